@@ -1,0 +1,46 @@
+// Scoring the quads two adjacent triangles can form (eq. 8) and pairing triangles (Figure 6).
+#pragma once
+
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/field.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/quality.hpp"
+
+namespace quadify {
+
+enum class PairingStrategy { kGreedy, kRepair, kOptimal };
+
+// A quad that triangles t0 < t1 can form, with its score e = (1 − a)·e_g + a·e_d.
+struct Candidate {
+  double score;
+  Index t0, t1;
+};
+
+// The quad of triangles t and its neighbour across side k of t, counter-clockwise, starting at the
+// vertex of t opposite the shared side.
+std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
+
+// Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
+// area centroid). Pairs across a region border or a tagged edge are left out.
+// Returns false if cancelled.
+bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field,
+                      double weight, std::vector<Candidate>& out, const RunControl& control = {});
+
+// Sorts by score ascending, ties by (t0, t1): the same order on every machine.
+void sort_candidates(std::vector<Candidate>& candidates);
+
+// mate[t] is the triangle t is paired with, or kNone.
+struct Pairing {
+  std::vector<int32_t> mate;
+  size_t pairs = 0;
+};
+
+// Figure 6: take candidates in order, keep one whenever both triangles are still unpaired.
+Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted);
+
+// The quad-dominant mesh of a pairing: quads in the order of their smaller triangle, then the leftovers.
+QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing);
+
+}  // namespace quadify

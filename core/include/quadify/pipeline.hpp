@@ -1,0 +1,57 @@
+// The whole conversion: validate, adjacency, field, score, sort, pair, assemble, split, smooth, measure.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/field.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/metrics.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/smoothing.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify {
+
+enum class FieldSource {
+  kBoundary,     // §4.4 samples on the domain boundary, averaged by eq. 9
+  kSamples,      // user samples, eq. 9
+  kGrid,         // a user grid, eq. 5 only
+};
+
+struct FieldOptions {
+  FieldSource source = FieldSource::kBoundary;
+  Averaging averaging = Averaging::kCross;
+  FieldSamples samples;               // kSamples
+  DirectionGrid grid;                 // kGrid
+  int max_grid_points_per_axis = 128; // resolution of the grid built from samples (2 … 4096)
+  int max_samples_per_cell = 0;       // §4.4 remedy for clustered samples (0: use all)
+};
+
+struct ConvertOptions {
+  double weight = 0.5;  // a of eq. 8, in [0, 1]
+  PairingStrategy pairing = PairingStrategy::kGreedy;
+  bool all_quad = false;
+  int smoothing_iterations = 0;  // 0 … 10000
+  SmoothingMethod smoothing = SmoothingMethod::kLaplacian;
+  FieldOptions field;
+};
+
+struct ConvertResult {
+  Status status;
+  QuadMesh mesh;
+  Metrics metrics;
+  std::vector<std::string> warnings;
+  std::array<double, kStageCount> stage_ms{};  // indexed by Stage
+  double total_ms = 0;
+};
+
+// Faults of the options alone (weight, field, resolution, smoothing), without a mesh.
+void check_options(const ConvertOptions& options, FaultList& faults);
+
+// Never throws; every fault of the input is in result.status.
+ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control = {});
+
+}  // namespace quadify

@@ -1,0 +1,26 @@
+// Input validation: every fault of a mesh or option set, found before any work is done.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify {
+
+// Relative tolerance for zero-area triangles: |2·area| <= kZeroAreaTolerance · (longest edge)².
+constexpr double kZeroAreaTolerance = 1e-12;
+
+struct MeshCheck {
+  Status status;
+  size_t reoriented = 0;      // clockwise triangles turned counter-clockwise
+  size_t unused_vertices = 0; // vertices no triangle uses (kept, but reported)
+};
+
+// Checks the mesh for every fault of FaultKind and reorients clockwise triangles in place.
+// On a non-ok status the mesh may be partly reoriented and must not be used.
+MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control = {});
+
+}  // namespace quadify
