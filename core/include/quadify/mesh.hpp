@@ -24,8 +24,8 @@ struct TaggedEdge {
 struct TriMesh {
   std::vector<Point> vertices;
   std::vector<std::array<Index, 3>> triangles;
-  std::vector<int32_t> regions;         // empty, or one id per triangle
-  std::vector<TaggedEdge> tagged_edges; // constrained edges, kept in the output
+  std::vector<int32_t> regions;          // empty, or one id per triangle
+  std::vector<TaggedEdge> tagged_edges;  // constrained edges, kept in the output
 };
 
 // The output: quads (counter-clockwise), leftover triangles, and where each element came from.
@@ -41,17 +41,20 @@ struct QuadMesh {
 };
 
 // Undirected edges of a mesh of triangles and/or quads, numbered once each.
-// face_edges[f][k] is the edge from corner k to corner k+1 of face f (quads after triangles in a QuadMesh).
+// Faces are numbered as given (in a QuadMesh: the quads, then the triangles).
 struct EdgeTopology {
-  std::vector<std::array<Index, 2>> edges;  // (smaller vertex, larger vertex)
-  std::vector<std::array<int32_t, 2>> edge_faces;  // up to two faces per edge, kNone where absent
-  std::vector<uint8_t> edge_face_count;            // how many faces use the edge (>2 is non-manifold)
+  std::vector<std::array<Index, 2>> edges;         // (smaller vertex, larger vertex)
+  std::vector<std::array<int32_t, 2>> edge_faces;  // the first two faces on the edge, kNone where absent
+  std::vector<uint8_t> edge_face_count;            // how many faces use the edge (> 2: non-manifold)
+  std::vector<int32_t> side_edge;                  // [face·4 + k]: edge from corner k to corner k + 1
+
+  int32_t edge_of(size_t face, int side) const { return side_edge[face * 4 + side]; }
 };
 
-// Triangle adjacency ΔT of the paper: neighbour[t][k] is the triangle across edge (k, k+1), or kNone.
+// Triangle adjacency ΔT of the paper: neighbor[t][k] is the triangle across side (k, k+1), or kNone
+// (a boundary side, or a non-manifold one, which validation rejects).
 struct TriAdjacency {
   std::vector<std::array<int32_t, 3>> neighbor;
-  std::vector<std::array<Index, 3>> edge_of;  // edge id of each triangle side, into `topology.edges`
   EdgeTopology topology;
 };
 
@@ -61,6 +64,9 @@ TriAdjacency build_adjacency(const TriMesh& mesh);
 // Edges of a mixed mesh; faces are the quads followed by the triangles.
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,
                                  const std::vector<std::array<Index, 3>>& triangles);
+
+// The id of edge {a, b}, or kNone (binary search: edges are sorted by (smaller, larger) vertex).
+int32_t find_edge(const EdgeTopology& topology, Index a, Index b);
 
 // Per-vertex flag: on an edge used by exactly one face.
 std::vector<uint8_t> boundary_vertices(size_t vertex_count, const EdgeTopology& topology);

@@ -10,13 +10,13 @@ struct Metrics {
   size_t quads = 0;
   size_t triangles = 0;
   size_t vertices = 0;
-  double mean_e_g = 0;           // eq. 10, over quads
-  double mean_e_d = 0;           // eq. 11, over quads
-  double e_t = 0;                // eq. 12 as the paper writes it: D = 4 inside, 2 on the boundary
-  double e_t_interior = 0;       // eq. 12 over interior nodes only
-  double max_e_g = 0;            // worst quad
-  double min_scaled_jacobian = 1;// over quads (and triangles, normalised); ≤ 0 means an invalid element
-  size_t inverted_elements = 0;  // elements with scaled Jacobian ≤ 0
+  double mean_e_g = 0;             // eq. 10, over quads
+  double mean_e_d = 0;             // eq. 11, over quads
+  double e_t = 0;                  // eq. 12 as the paper writes it: D = 4 inside, 2 on the boundary
+  double e_t_interior = 0;         // eq. 12 over interior nodes only
+  double max_e_g = 0;              // worst quad
+  double min_scaled_jacobian = 1;  // over quads (and triangles, normalised); ≤ 0 means an invalid element
+  size_t inverted_elements = 0;    // elements with scaled Jacobian ≤ 0
 };
 
 Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field);

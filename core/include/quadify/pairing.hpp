@@ -25,8 +25,8 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid). Pairs across a region border or a tagged edge are left out.
 // Returns false if cancelled.
-bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field,
-                      double weight, std::vector<Candidate>& out, const RunControl& control = {});
+bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field, double weight,
+                      std::vector<Candidate>& out, const RunControl& control = {});
 
 // Sorts by score ascending, ties by (t0, t1): the same order on every machine.
 void sort_candidates(std::vector<Candidate>& candidates);

@@ -16,18 +16,18 @@
 namespace quadify {
 
 enum class FieldSource {
-  kBoundary,     // §4.4 samples on the domain boundary, averaged by eq. 9
-  kSamples,      // user samples, eq. 9
-  kGrid,         // a user grid, eq. 5 only
+  kBoundary,  // §4.4 samples on the domain boundary, averaged by eq. 9
+  kSamples,   // user samples, eq. 9
+  kGrid,      // a user grid, eq. 5 only
 };
 
 struct FieldOptions {
   FieldSource source = FieldSource::kBoundary;
   Averaging averaging = Averaging::kCross;
-  FieldSamples samples;               // kSamples
-  DirectionGrid grid;                 // kGrid
-  int max_grid_points_per_axis = 128; // resolution of the grid built from samples (2 … 4096)
-  int max_samples_per_cell = 0;       // §4.4 remedy for clustered samples (0: use all)
+  FieldSamples samples;                // kSamples
+  DirectionGrid grid;                  // kGrid
+  int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
+  int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
 };
 
 struct ConvertOptions {

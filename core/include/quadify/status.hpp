@@ -9,7 +9,7 @@
 
 namespace quadify {
 
-enum class StatusCode { kOk, kInvalidArgument, kCancelled, kResourceExhausted, kInternal };
+enum class StatusCode { kOk, kInvalidArgument, kCancelled, kResourceExhausted, kUnimplemented, kInternal };
 
 // What is wrong with an input, and where. `index` is the element, vertex or sample at fault (-1: none).
 enum class FaultKind {
@@ -19,7 +19,7 @@ enum class FaultKind {
   kRepeatedVertex,        // index: triangle
   kZeroArea,              // index: triangle
   kDuplicateTriangle,     // index: the later of the two triangles
-  kNonManifoldEdge,       // index: a triangle on the edge (the third one seen)
+  kNonManifoldEdge,       // index: the first triangle on the edge (the message names the edge)
   kOverlappingTriangles,  // index: triangle that folds over its neighbour across a shared edge
   kBadWeight,             // index: -1
   kNonFiniteFieldVector,  // index: sample or grid point

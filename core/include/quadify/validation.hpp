@@ -15,8 +15,9 @@ constexpr double kZeroAreaTolerance = 1e-12;
 
 struct MeshCheck {
   Status status;
-  size_t reoriented = 0;      // clockwise triangles turned counter-clockwise
-  size_t unused_vertices = 0; // vertices no triangle uses (kept, but reported)
+  TriAdjacency adjacency;      // built on the way, valid when status is ok
+  size_t reoriented = 0;       // clockwise triangles turned counter-clockwise
+  size_t unused_vertices = 0;  // vertices no triangle uses (kept, but reported)
 };
 
 // Checks the mesh for every fault of FaultKind and reorients clockwise triangles in place.

@@ -1,0 +1,201 @@
+#include "quadify/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <new>
+#include <string>
+
+#include "quadify/split.hpp"
+#include "quadify/validation.hpp"
+
+namespace quadify {
+namespace {
+
+constexpr int kMaxSmoothingIterations = 10000;
+constexpr int kMinGridPoints = 2, kMaxGridPointsPerAxis = 4096;
+
+class StageClock {
+ public:
+  explicit StageClock(ConvertResult& result) : result_(result), start_(now()), lap_(start_) {}
+  void lap(Stage stage) {
+    const auto t = now();
+    result_.stage_ms[static_cast<size_t>(stage)] += ms(lap_, t);
+    lap_ = t;
+  }
+  void finish() { result_.total_ms = ms(start_, now()); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static Clock::time_point now() { return Clock::now(); }
+  static double ms(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  }
+  ConvertResult& result_;
+  Clock::time_point start_, lap_;
+};
+
+// Adds the faults of `status` to `faults` (so mesh and option faults are reported together).
+Status merge(const Status& status, const FaultList& more) {
+  if (status.is_ok()) return more.to_status();
+  if (status.code() != StatusCode::kInvalidArgument) return status;
+  std::vector<Fault> faults = status.faults();
+  size_t total = status.fault_count();
+  if (!more.empty()) {
+    const Status extra = more.to_status();
+    faults.insert(faults.end(), extra.faults().begin(), extra.faults().end());
+    total += extra.fault_count();
+  }
+  return Status::invalid(std::move(faults), total);
+}
+
+ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+  ConvertResult result;
+  StageClock clock(result);
+  auto stop = [&](Status status) {
+    result.status = std::move(status);
+    clock.finish();
+    return std::move(result);
+  };
+  auto cancelled = [&](Stage stage) {
+    return stop(Status::cancelled("cancelled during " + std::string(stage_name(stage))));
+  };
+
+  FaultList option_faults;
+  check_options(options, option_faults);
+  MeshCheck check = validate_and_orient(mesh, control);
+  if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
+  if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
+  if (options.pairing != PairingStrategy::kGreedy) {
+    return stop({StatusCode::kUnimplemented, "pairing: only the paper's greedy pairing is implemented"});
+  }
+  if (check.reoriented > 0) {
+    result.warnings.push_back(std::to_string(check.reoriented) + " clockwise triangles were reoriented");
+  }
+  if (check.unused_vertices > 0) {
+    result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
+  }
+  clock.lap(Stage::kValidate);
+  const TriAdjacency adjacency = std::move(check.adjacency);
+  clock.lap(Stage::kAdjacency);
+
+  const FieldOptions& fo = options.field;
+  DirectionField field;
+  switch (fo.source) {
+    case FieldSource::kGrid:
+      field = DirectionField::from_grid(fo.grid, fo.averaging);
+      break;
+    case FieldSource::kSamples:
+      field = DirectionField::from_samples(fo.samples, choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
+                                           fo.max_samples_per_cell, control);
+      break;
+    case FieldSource::kBoundary:
+      field = DirectionField::from_samples(boundary_samples(mesh, adjacency),
+                                           choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
+                                           fo.max_samples_per_cell, control);
+      break;
+  }
+  if (control.cancelled && control.cancelled()) return cancelled(Stage::kField);
+  clock.lap(Stage::kField);
+
+  std::vector<Candidate> candidates;
+  if (!score_candidates(mesh, adjacency, field, options.weight, candidates, control)) return cancelled(Stage::kScoring);
+  clock.lap(Stage::kScoring);
+  sort_candidates(candidates);
+  if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
+  clock.lap(Stage::kSorting);
+  const Pairing pairing = pair_greedy(mesh.triangles.size(), candidates);
+  candidates = {};
+  clock.lap(Stage::kPairing);
+
+  result.mesh = assemble(mesh, adjacency, pairing);
+  clock.lap(Stage::kAssembly);
+  if (options.all_quad) {
+    result.mesh = split_to_all_quads(result.mesh);
+    if (control.cancelled && control.cancelled()) return cancelled(Stage::kSplit);
+    clock.lap(Stage::kSplit);
+  }
+  if (options.smoothing_iterations > 0) {
+    if (!smooth(result.mesh, options.smoothing_iterations, options.smoothing, control))
+      return cancelled(Stage::kSmoothing);
+    clock.lap(Stage::kSmoothing);
+  }
+  result.metrics = compute_metrics(result.mesh, field);
+  clock.lap(Stage::kMetrics);
+  if (result.metrics.inverted_elements > 0) {
+    result.warnings.push_back(std::to_string(result.metrics.inverted_elements) +
+                              " elements have a scaled Jacobian <= 0 (smoothing folded them; try guarded smoothing)");
+  }
+  return stop(Status::ok());
+}
+
+}  // namespace
+
+std::string_view stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::kValidate:
+      return "validate";
+    case Stage::kAdjacency:
+      return "adjacency";
+    case Stage::kField:
+      return "field";
+    case Stage::kScoring:
+      return "scoring";
+    case Stage::kSorting:
+      return "sorting";
+    case Stage::kPairing:
+      return "pairing";
+    case Stage::kAssembly:
+      return "assembly";
+    case Stage::kSplit:
+      return "split";
+    case Stage::kSmoothing:
+      return "smoothing";
+    case Stage::kMetrics:
+      return "metrics";
+  }
+  return "unknown";
+}
+
+void check_options(const ConvertOptions& options, FaultList& faults) {
+  if (!(options.weight >= 0 && options.weight <= 1)) {  // also rejects NaN
+    faults.add(FaultKind::kBadWeight, -1, "weight: must be in [0, 1], got " + std::to_string(options.weight));
+  }
+  if (options.smoothing_iterations < 0 || options.smoothing_iterations > kMaxSmoothingIterations) {
+    faults.add(FaultKind::kBadOption, -1,
+               "smoothing_iterations: must be in [0, " + std::to_string(kMaxSmoothingIterations) + "], got " +
+                   std::to_string(options.smoothing_iterations));
+  }
+  const FieldOptions& fo = options.field;
+  if (fo.max_grid_points_per_axis < kMinGridPoints || fo.max_grid_points_per_axis > kMaxGridPointsPerAxis) {
+    faults.add(FaultKind::kBadOption, -1,
+               "field.max_grid_points_per_axis: must be in [2, " + std::to_string(kMaxGridPointsPerAxis) + "], got " +
+                   std::to_string(fo.max_grid_points_per_axis));
+  }
+  if (fo.max_samples_per_cell < 0) {
+    faults.add(FaultKind::kBadOption, -1,
+               "field.max_samples_per_cell: must be >= 0, got " + std::to_string(fo.max_samples_per_cell));
+  }
+  if (fo.source == FieldSource::kGrid) check_grid(fo.grid, faults);
+  if (fo.source == FieldSource::kSamples) check_samples(fo.samples, faults);
+}
+
+ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+  try {
+    return run(std::move(mesh), options, control);
+  } catch (const std::bad_alloc&) {
+    ConvertResult result;
+    result.status = {StatusCode::kResourceExhausted, "out of memory while converting"};
+    return result;
+  } catch (const std::exception& e) {
+    ConvertResult result;
+    result.status = {StatusCode::kInternal, std::string("internal error: ") + e.what()};
+    return result;
+  } catch (...) {
+    ConvertResult result;
+    result.status = {StatusCode::kInternal, "internal error"};
+    return result;
+  }
+}
+
+}  // namespace quadify

@@ -1,0 +1,53 @@
+#include "quadify/split.hpp"
+
+namespace quadify {
+
+QuadMesh split_to_all_quads(const QuadMesh& mesh) {  // Figure 2
+  const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
+  const size_t nv = mesh.vertices.size(), ne = topo.edges.size(), nq = mesh.quads.size();
+  const size_t nt = mesh.triangles.size();
+
+  QuadMesh out;
+  out.vertices.reserve(nv + ne + nq + nt);
+  out.vertices = mesh.vertices;
+  for (const auto& e : topo.edges) out.vertices.push_back((mesh.vertices[e[0]] + mesh.vertices[e[1]]) / 2);
+  const auto midpoint = [&](size_t face, int side) { return static_cast<Index>(nv + topo.edge_of(face, side)); };
+
+  out.quads.reserve(4 * nq + 3 * nt);
+  out.quad_sources.reserve(4 * nq + 3 * nt);
+  const bool has_regions = !mesh.quad_regions.empty() || !mesh.triangle_regions.empty();
+
+  // Corner k of an n-gon becomes the quad (corner k, midpoint of side k, centre, midpoint of side k − 1).
+  auto split_face = [&](size_t face, const Index* corners, int n, std::array<int32_t, 2> source, int32_t region) {
+    Point centre = Point::Zero();
+    for (int k = 0; k < n; ++k) centre += mesh.vertices[corners[k]];
+    const auto c = static_cast<Index>(out.vertices.size());
+    out.vertices.push_back(centre / n);
+    for (int k = 0; k < n; ++k) {
+      out.quads.push_back({corners[k], midpoint(face, k), c, midpoint(face, (k + n - 1) % n)});
+      out.quad_sources.push_back(source);
+      if (has_regions) out.quad_regions.push_back(region);
+    }
+  };
+  for (size_t q = 0; q < nq; ++q) {
+    split_face(q, mesh.quads[q].data(), 4,
+               mesh.quad_sources.empty() ? std::array<int32_t, 2>{kNone, kNone} : mesh.quad_sources[q],
+               mesh.quad_regions.empty() ? 0 : mesh.quad_regions[q]);
+  }
+  for (size_t t = 0; t < nt; ++t) {
+    const int32_t source = mesh.triangle_sources.empty() ? kNone : mesh.triangle_sources[t];
+    split_face(nq + t, mesh.triangles[t].data(), 3, {source, kNone},
+               mesh.triangle_regions.empty() ? 0 : mesh.triangle_regions[t]);
+  }
+
+  for (const auto& te : mesh.tagged_edges) {
+    const int32_t e = find_edge(topo, te.v0, te.v1);
+    if (e == kNone) continue;
+    const auto m = static_cast<Index>(nv + e);
+    out.tagged_edges.push_back({te.v0, m, te.tag});
+    out.tagged_edges.push_back({m, te.v1, te.tag});
+  }
+  return out;
+}
+
+}  // namespace quadify

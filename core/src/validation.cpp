@@ -1,0 +1,172 @@
+#include "quadify/validation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "quadify/quality.hpp"
+
+namespace quadify {
+namespace {
+
+constexpr size_t kMaxTriangles = size_t{1} << 29;  // face·4 + side must fit in 32 bits
+
+std::string tri_name(size_t t) {
+  return "triangle " + std::to_string(t);
+}
+std::string vertex_name(size_t v) {
+  return "vertex " + std::to_string(v);
+}
+
+// Per-triangle checks; returns false where the triangle's indices cannot be used for topology.
+bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite, FaultList& faults,
+                    size_t& reoriented) {
+  auto& tri = mesh.triangles[t];
+  const size_t nv = mesh.vertices.size();
+  for (int k = 0; k < 3; ++k) {
+    if (tri[k] >= nv) {
+      faults.add(FaultKind::kIndexOutOfRange, static_cast<int64_t>(t),
+                 tri_name(t) + ": vertex index " + std::to_string(tri[k]) + " out of range (mesh has " +
+                     std::to_string(nv) + " vertices)");
+      return false;
+    }
+  }
+  if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+    faults.add(FaultKind::kRepeatedVertex, static_cast<int64_t>(t),
+               tri_name(t) + ": repeated vertex (" + std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " +
+                   std::to_string(tri[2]) + ")");
+    return false;
+  }
+  if (!finite[tri[0]] || !finite[tri[1]] || !finite[tri[2]]) return true;  // already reported per vertex
+  const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+  const double twice_area = cross(b - a, c - a);
+  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  if (!(std::abs(twice_area) > kZeroAreaTolerance * longest2)) {
+    faults.add(FaultKind::kZeroArea, static_cast<int64_t>(t), tri_name(t) + ": zero area (its vertices are collinear)");
+    return true;
+  }
+  if (twice_area < 0) {
+    std::swap(tri[1], tri[2]);
+    ++reoriented;
+  }
+  return true;
+}
+
+bool same_vertex_set(std::array<Index, 3> a, std::array<Index, 3> b) {
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  return a == b;
+}
+
+// Whether triangle t runs along its side from lo to hi (as opposed to hi to lo).
+bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
+  for (int k = 0; k < 3; ++k)
+    if (tri[k] == lo && tri[(k + 1) % 3] == hi) return true;
+  return false;
+}
+
+void check_topology(const TriMesh& mesh, const EdgeTopology& topo, FaultList& faults, const RunControl& control) {
+  std::vector<uint8_t> duplicate_reported(mesh.triangles.size(), 0);
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    if (e % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, e, topo.edges.size())) return;
+    const int count = topo.edge_face_count[e];
+    if (count < 2) continue;
+    const auto [lo, hi] = topo.edges[e];
+    const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
+    const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
+    if (count > 2) {
+      faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(f0),
+                 edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(f0) + ", " + tri_name(f1) +
+                     ", ...)");
+    }
+    if (same_vertex_set(mesh.triangles[f0], mesh.triangles[f1])) {
+      if (!duplicate_reported[f1]) {
+        duplicate_reported[f1] = 1;
+        faults.add(FaultKind::kDuplicateTriangle, static_cast<int64_t>(f1), tri_name(f1) + " repeats " + tri_name(f0));
+      }
+    } else if (count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi)) {
+      faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(f1),
+                 tri_name(f1) + " folds over " + tri_name(f0) + " across " + edge);
+    }
+  }
+}
+
+void check_tagged_edges(const TriMesh& mesh, const EdgeTopology* topo, FaultList& faults) {
+  const size_t nv = mesh.vertices.size();
+  for (size_t i = 0; i < mesh.tagged_edges.size(); ++i) {
+    const auto& te = mesh.tagged_edges[i];
+    const std::string name = "tagged edge " + std::to_string(i);
+    if (te.v0 >= nv || te.v1 >= nv) {
+      faults.add(FaultKind::kBadConstrainedEdge, static_cast<int64_t>(i), name + ": vertex index out of range");
+    } else if (te.v0 == te.v1) {
+      faults.add(FaultKind::kBadConstrainedEdge, static_cast<int64_t>(i), name + ": both ends are the same vertex");
+    } else if (topo && find_edge(*topo, te.v0, te.v1) == kNone) {
+      faults.add(FaultKind::kBadConstrainedEdge, static_cast<int64_t>(i),
+                 name + ": (" + std::to_string(te.v0) + ", " + std::to_string(te.v1) + ") is not an edge of the mesh");
+    }
+  }
+}
+
+}  // namespace
+
+MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control) {
+  MeshCheck check;
+  FaultList faults;
+  if (mesh.vertices.empty() || mesh.triangles.empty()) {
+    faults.add(FaultKind::kEmptyMesh, -1,
+               "the mesh is empty (" + std::to_string(mesh.vertices.size()) + " vertices, " +
+                   std::to_string(mesh.triangles.size()) + " triangles)");
+    check.status = faults.to_status();
+    return check;
+  }
+  if (mesh.triangles.size() > kMaxTriangles || mesh.vertices.size() > std::numeric_limits<int32_t>::max()) {
+    faults.add(FaultKind::kBadOption, -1, "the mesh is too large for 32-bit indices");
+    check.status = faults.to_status();
+    return check;
+  }
+
+  std::vector<uint8_t> finite(mesh.vertices.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    finite[v] = mesh.vertices[v].allFinite();
+    if (!finite[v])
+      faults.add(FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(v), vertex_name(v) + ": non-finite coordinate");
+  }
+
+  bool indices_usable = true;
+  std::vector<uint8_t> used(mesh.vertices.size(), 0);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (t % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, t, mesh.triangles.size())) {
+      check.status = Status::cancelled("cancelled during validation");
+      return check;
+    }
+    if (!check_triangle(mesh, t, finite, faults, check.reoriented)) {
+      indices_usable = false;
+      continue;
+    }
+    for (Index v : mesh.triangles[t]) used[v] = 1;
+  }
+  for (uint8_t u : used) check.unused_vertices += u ? 0 : 1;
+
+  if (!mesh.regions.empty() && mesh.regions.size() != mesh.triangles.size()) {
+    faults.add(FaultKind::kBadRegion, -1,
+               "regions: " + std::to_string(mesh.regions.size()) + " ids for " + std::to_string(mesh.triangles.size()) +
+                   " triangles");
+  }
+
+  if (indices_usable) {
+    check.adjacency = build_adjacency(mesh);
+    check_topology(mesh, check.adjacency.topology, faults, control);
+    check_tagged_edges(mesh, &check.adjacency.topology, faults);
+  } else {
+    check_tagged_edges(mesh, nullptr, faults);
+  }
+  if (control.cancelled && control.cancelled()) {
+    check.status = Status::cancelled("cancelled during validation");
+    return check;
+  }
+  check.status = faults.to_status();
+  if (!check.status.is_ok()) check.adjacency = {};
+  return check;
+}
+
+}  // namespace quadify
