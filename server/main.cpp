@@ -1,0 +1,56 @@
+// quadify-server: the MeshConverter gRPC service. Stops gracefully on SIGINT or SIGTERM.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "server.hpp"
+
+int main(int argc, char** argv) {
+  quadify::server::ServerOptions options;
+  size_t max_message_mb = options.max_message_bytes >> 20;
+  std::string log_level = "info";
+
+  CLI::App app{"quadify-server: converts planar triangle meshes to quad meshes over gRPC (quadify.v1)"};
+  app.add_option("--listen", options.listen, "host:port to listen on; port 0 picks a free port")->capture_default_str();
+  app.add_option("--threads", options.worker_threads, "conversion worker threads (0: one per core)")
+      ->capture_default_str();
+  app.add_option("--max-message-mb", max_message_mb, "largest request or response, in MiB")
+      ->check(CLI::Range(size_t{1}, size_t{2047}))
+      ->capture_default_str();
+  app.add_option("--max-triangles", options.max_triangles, "largest mesh accepted, in triangles")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  options.max_message_bytes = max_message_mb << 20;
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  // Block the stop signals in every thread; the main thread waits for them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  std::string error;
+  auto server = quadify::server::QuadifyServer::start(options, error);
+  if (!server) {
+    spdlog::critical("{}", error);
+    return 1;
+  }
+  // Scripts read the bound port from this line (useful with --listen HOST:0).
+  std::printf("quadify-server listening on port %d\n", server->port());
+  std::fflush(stdout);
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  spdlog::info("received {}: draining in-flight requests", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+  server->shutdown();
+  spdlog::info("stopped");
+  return 0;
+}

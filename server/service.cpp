@@ -1,0 +1,109 @@
+#include "service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <exception>
+#include <new>
+#include <string>
+
+#include "quadify/pipeline.hpp"
+#include "status_mapping.hpp"
+#include "translate.hpp"
+
+namespace quadify::server {
+namespace {
+
+grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertResponse& response,
+                                const ServiceConfig& config, const CallState& call) {
+  const uint64_t triangle_count = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
+  if (triangle_count > config.max_triangles) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the mesh has " + std::to_string(triangle_count) +
+                                                      " triangles; this server accepts at most " +
+                                                      std::to_string(config.max_triangles) + " per request"};
+  }
+  CoreRequest core_request;
+  v1::FaultReport faults;
+  from_proto(request, core_request, faults);
+  if (faults.total() > 0) return invalid_argument(faults);
+
+  RunControl control;
+  control.cancelled = call.cancelled;
+  ConvertResult result = convert(std::move(core_request.mesh), core_request.options, control);
+  const bool deadline_passed = call.deadline_passed && call.deadline_passed();
+  grpc::Status status = to_grpc_status(result.status, deadline_passed);
+  if (status.ok()) to_proto(result, core_request, response);
+  return status;
+}
+
+// One line per request, key=value, on one line even when the error lists many faults.
+void log_request(const std::string& id, const std::string& peer, const v1::ConvertRequest& request,
+                 const v1::ConvertResponse& response, double ms, const grpc::Status& status) {
+  std::string error;
+  if (!status.ok()) {
+    error = status.error_message().substr(0, 300);
+    for (char& c : error) {
+      if (c == '\n') c = ';';
+    }
+    error = " error=\"" + error + "\"";
+  }
+  const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
+  spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
+              peer, request.mesh().triangles_size() / 3, response.quads_size() / 4, response.triangles_size() / 3, ms,
+              code_name(status.error_code()), error);
+}
+
+}  // namespace
+
+grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertResponse& response,
+                            const ServiceConfig& config, const CallState& call) {
+  try {
+    return convert_translated(request, response, config, call);
+  } catch (const std::bad_alloc&) {
+    response.Clear();
+    spdlog::error("convert ran out of memory");
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the server ran out of memory for this request"};
+  } catch (const std::exception& e) {
+    response.Clear();
+    spdlog::error("convert failed unexpectedly: {}", e.what());
+    return {grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what()};
+  } catch (...) {
+    response.Clear();
+    spdlog::error("convert failed unexpectedly with a non-standard exception");
+    return {grpc::StatusCode::INTERNAL, "internal error"};
+  }
+}
+
+ConverterService::ConverterService(ServiceConfig config) : config_(config), workers_(config.worker_threads) {}
+
+grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext* context,
+                                                    const v1::ConvertRequest* request, v1::ConvertResponse* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  const std::string id = std::to_string(next_id_.fetch_add(1));
+  const auto start = std::chrono::steady_clock::now();
+  workers_.submit([this, context, request, response, reactor, id, start] {
+    const auto deadline = context->deadline();
+    CallState call;
+    call.deadline_passed = [deadline] { return std::chrono::system_clock::now() >= deadline; };
+    call.cancelled = [context, deadline_passed = call.deadline_passed] {
+      return context->IsCancelled() || deadline_passed();
+    };
+    grpc::Status status;
+    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up
+      status = call.deadline_passed() ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded")
+                                      : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+    } else {
+      status = handle_convert(*request, *response, config_, call);
+    }
+    if (status.ok()) response->set_request_id(id);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    try {
+      log_request(id, context->peer(), *request, *response, ms, status);
+    } catch (...) {  // a log line is never worth a call
+    }
+    reactor->Finish(status);
+  });
+  return reactor;
+}
+
+}  // namespace quadify::server

@@ -1,0 +1,108 @@
+#include "status_mapping.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "translate.hpp"
+
+namespace quadify::server {
+namespace {
+
+std::string fault_kind_label(v1::FaultKind kind) {
+  std::string name = v1::FaultKind_Name(kind);
+  return name.empty() ? "FAULT_" + std::to_string(static_cast<int>(kind)) : name;
+}
+
+}  // namespace
+
+grpc::Status invalid_argument(const v1::FaultReport& report) {
+  std::string message =
+      std::to_string(report.total()) + (report.total() == 1 ? " fault" : " faults") + " in the request";
+  constexpr int kListedInMessage = 20;  // the details carry all of them
+  for (int i = 0; i < std::min(report.faults_size(), kListedInMessage); ++i) {
+    const v1::Fault& fault = report.faults(i);
+    message.append("\n").append(fault_kind_label(fault.kind()));
+    if (fault.index() >= 0) message.append(" ").append(std::to_string(fault.index()));
+    message.append(": ").append(fault.message());
+  }
+  if (report.total() > static_cast<uint64_t>(std::min(report.faults_size(), kListedInMessage))) {
+    message += "\n…";
+  }
+  v1::RpcStatus details;
+  details.set_code(grpc::StatusCode::INVALID_ARGUMENT);
+  details.set_message(message);
+  v1::RpcAny* any = details.add_details();
+  any->set_type_url(kFaultReportTypeUrl);
+  any->set_value(report.SerializeAsString());
+  return {grpc::StatusCode::INVALID_ARGUMENT, message, details.SerializeAsString()};
+}
+
+grpc::Status to_grpc_status(const Status& status, bool deadline_passed) {
+  switch (status.code()) {
+    case StatusCode::kOk:
+      return grpc::Status::OK;
+    case StatusCode::kInvalidArgument: {
+      v1::FaultReport report = to_proto(status);
+      if (report.total() == 0) {  // an invalid status without faults still names its problem
+        report.set_total(1);
+        report.add_faults()->set_message(status.message());
+      }
+      return invalid_argument(report);
+    }
+    case StatusCode::kCancelled:
+      return deadline_passed
+                 ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded: " + status.message())
+                 : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled: " + status.message());
+    case StatusCode::kResourceExhausted:
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED, status.message()};
+    case StatusCode::kUnimplemented:
+      return {grpc::StatusCode::UNIMPLEMENTED, status.message()};
+    case StatusCode::kInternal:
+      return {grpc::StatusCode::INTERNAL, "internal error: " + status.message()};
+  }
+  return {grpc::StatusCode::INTERNAL,
+          "internal error: unknown core status " + std::to_string(static_cast<int>(status.code()))};
+}
+
+const char* code_name(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return "OK";
+    case grpc::StatusCode::CANCELLED:
+      return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN:
+      return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND:
+      return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "PERMISSION_DENIED";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "UNAUTHENTICATED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED:
+      return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL:
+      return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE:
+      return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS:
+      return "DATA_LOSS";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+}  // namespace quadify::server
