@@ -1,1 +1,2 @@
+add_subdirectory(mesh_io)
 # filled in by the module's own work

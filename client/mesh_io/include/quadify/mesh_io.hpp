@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,12 +22,17 @@ struct ReadResult {
   std::string error;               // on failure: file, line (or byte offset), what was expected
   QuadMesh mesh;                   // triangles and quads found; regions and tagged edges where the file has them
   std::vector<std::string> notes;  // what was skipped, e.g. "skipped 40 line elements"
+  std::map<int32_t, std::string> region_names;    // .msh $PhysicalNames of surfaces, by physical tag
+  std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
 };
 
 // Reads any supported format; 3D coordinates are accepted only when every z is the same (planar) .
+// Vertices no triangle, quad or tagged edge uses are dropped (and counted in notes); the rest keep file order.
 ReadResult read_mesh(const std::filesystem::path& path);
 
 // Writes .msh 4.1 (ASCII), .vtk (legacy ASCII) or .obj; returns the error message, empty on success.
+// Regions go to .msh (physical surfaces; region 0 is written without one, negative regions are an error) and
+// .vtk (CELL_DATA "region"); tagged edges (positive tags) only to .msh, as physical lines. .obj holds geometry.
 std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh);
 
 // The triangles of a read mesh as conversion input; fails (error set) when the mesh has quads.

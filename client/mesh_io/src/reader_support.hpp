@@ -1,0 +1,180 @@
+// What every reader shares: a cursor over the file's bytes (text and binary), node-tag lookup, and the raw
+// mesh a reader fills before it is checked for planarity and turned into a QuadMesh.
+#pragma once
+
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "quadify/mesh.hpp"
+
+namespace quadify::io::detail {
+
+// A malformed file. Thrown inside the readers only; read_mesh turns it into ReadResult::error.
+struct ParseError {
+  std::string message;
+};
+
+// A position in a file held in memory. Text reads report the line, binary reads the byte offset.
+class Cursor {
+ public:
+  Cursor(std::string_view data, std::string file_name) : data_(data), file_(std::move(file_name)) {}
+
+  const std::string& file_name() const { return file_; }
+  size_t pos() const { return pos_; }
+  size_t remaining() const { return data_.size() - pos_; }
+  std::string_view data() const { return data_; }
+  void seek(size_t pos) { pos_ = pos < data_.size() ? pos : data_.size(); }
+
+  // ---- text ----
+  void skip_blanks() {  // spaces, tabs and carriage returns; not newlines
+    while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
+  }
+  void skip_whitespace() {
+    while (pos_ < data_.size() && is_space(data_[pos_])) ++pos_;
+  }
+  bool at_line_end() {
+    skip_blanks();
+    return pos_ >= data_.size() || data_[pos_] == '\n' || (hash_comments_ && data_[pos_] == '#');
+  }
+  // Makes '#' start a comment that runs to the end of the line (OBJ, OFF, Triangle).
+  void set_hash_comments(bool on) { hash_comments_ = on; }
+  // Moves to the start of the next line with content, past blank and comment lines; false at the end.
+  bool next_content_line();
+  bool at_end() {
+    skip_whitespace();
+    return pos_ >= data_.size();
+  }
+  // Moves past the next newline, ignoring the rest of the line.
+  void next_line() {
+    const size_t nl = data_.find('\n', pos_);
+    pos_ = nl == std::string_view::npos ? data_.size() : nl + 1;
+  }
+  // The rest of the line without its newline (and trailing blanks); moves past the newline.
+  std::string_view rest_of_line();
+  // Fails unless only blanks remain on the line; then moves past the newline.
+  void expect_line_end(std::string_view after);
+  // The next token on this line; fails if the line ends first.
+  std::string_view line_token(std::string_view what);
+  // The next token anywhere after whitespace; fails at the end of the file.
+  std::string_view token(std::string_view what);
+
+  int64_t line_int(std::string_view what) { return parse_int(line_token(what), what); }
+  double line_real(std::string_view what) { return parse_real(line_token(what), what); }
+  int64_t next_int(std::string_view what) { return parse_int(token(what), what); }
+  double next_real(std::string_view what) { return parse_real(token(what), what); }
+  int64_t parse_int(std::string_view token, std::string_view what);
+  double parse_real(std::string_view token, std::string_view what);
+
+  // ---- binary ----
+  template <class T>
+  T binary(bool swap, std::string_view what) {
+    need_bytes(sizeof(T), what);
+    T value;
+    std::memcpy(&value, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    if (swap) value = byte_swapped(value);
+    return value;
+  }
+  void need_bytes(size_t count, std::string_view what);
+  void skip_bytes(size_t count, std::string_view what) {
+    need_bytes(count, what);
+    pos_ += count;
+  }
+
+  // Fails unless `count` items of at least `min_bytes` each fit in the rest of the file, so that no lying
+  // header makes a reader reserve more than the file could hold.
+  void check_count(uint64_t count, size_t min_bytes, std::string_view what);
+
+  // ---- errors ----
+  [[noreturn]] void fail(const std::string& message) const { fail_at(token_start_, message); }
+  [[noreturn]] void fail_here(const std::string& message) const { fail_at(pos_, message); }
+  [[noreturn]] void fail_at(size_t pos, const std::string& message) const;
+  [[noreturn]] void fail_binary(const std::string& message) const;  // "file: byte N: message"
+  size_t line_of(size_t pos) const;
+  void mark() { token_start_ = pos_; }  // errors from fail() point here
+
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+ private:
+  template <class T>
+  static T byte_swapped(T value) {
+    std::array<unsigned char, sizeof(T)> bytes;
+    std::memcpy(bytes.data(), &value, sizeof(T));
+    for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+    std::memcpy(&value, bytes.data(), sizeof(T));
+    return value;
+  }
+
+  std::string_view data_;
+  std::string file_;
+  size_t pos_ = 0;
+  size_t token_start_ = 0;
+  bool hash_comments_ = false;
+};
+
+// A token shown in an error message: quoted, shortened, "end of line" when empty.
+std::string quoted(std::string_view token);
+
+// File node tags to vertex indices; dense for compact tag ranges, hashed for sparse ones.
+class TagMap {
+ public:
+  static constexpr Index kAbsent = UINT32_MAX;
+  explicit TagMap(size_t expected_count) : dense_limit_(4 * expected_count + 1024) {}
+  bool insert(int64_t tag, Index index);  // false if the tag is already there
+  Index find(int64_t tag) const {
+    if (tag >= 0 && static_cast<uint64_t>(tag) < dense_limit_) {
+      return static_cast<uint64_t>(tag) < dense_.size() ? dense_[tag] : kAbsent;
+    }
+    const auto it = sparse_.find(tag);
+    return it == sparse_.end() ? kAbsent : it->second;
+  }
+
+ private:
+  uint64_t dense_limit_;
+  std::vector<Index> dense_;
+  std::unordered_map<int64_t, Index> sparse_;
+};
+
+// What a reader found, before the planarity check.
+struct RawMesh {
+  std::vector<std::array<double, 3>> vertices;
+  std::vector<std::array<Index, 3>> triangles;
+  std::vector<std::array<Index, 4>> quads;
+  std::vector<int32_t> triangle_regions;  // filled alongside the faces; dropped unless has_regions
+  std::vector<int32_t> quad_regions;
+  bool has_regions = false;
+  std::vector<TaggedEdge> tagged_edges;
+  std::map<std::string, size_t> skipped;  // kind of element -> count, reported in notes
+  std::vector<std::string> notes;
+  std::map<int32_t, std::string> region_names;
+  std::map<int32_t, std::string> edge_tag_names;
+
+  void add_triangle(Index a, Index b, Index c, int32_t region) {
+    triangles.push_back({a, b, c});
+    triangle_regions.push_back(region);
+  }
+  void add_quad(Index a, Index b, Index c, Index d, int32_t region) {
+    quads.push_back({a, b, c, d});
+    quad_regions.push_back(region);
+  }
+  void skip(const std::string& kind, size_t count = 1) { skipped[kind] += count; }
+};
+
+// Fails unless a vertex count fits the 32-bit indices of the core.
+void check_index_range(const Cursor& cursor, uint64_t count, std::string_view what);
+
+// Readers, one per format; each throws ParseError.
+void read_msh(Cursor& cursor, RawMesh& mesh);
+void read_vtk(Cursor& cursor, RawMesh& mesh);
+void read_obj(Cursor& cursor, RawMesh& mesh);
+void read_off(Cursor& cursor, RawMesh& mesh);
+void read_triangle(Cursor& node_cursor, Cursor& ele_cursor, RawMesh& mesh);
+
+}  // namespace quadify::io::detail
