@@ -28,9 +28,10 @@ Point encode(const Point& unit, Averaging averaging) {
   return averaging == Averaging::kCross ? encode_cross(unit) : unit;
 }
 
-Point decode(const Point& value, Averaging averaging) {
+// `scale` is what |value| would be without cancellation; a value far below it has no direction.
+Point decode(const Point& value, double scale, Averaging averaging) {
   const double n = value.norm();
-  if (!(n > 1e-12)) return Point::Zero();
+  if (!(n > 1e-9 * scale) || n == 0) return Point::Zero();
   return averaging == Averaging::kCross ? half_angle(half_angle(value)) : Point(value / n);
 }
 
@@ -53,6 +54,7 @@ DirectionField DirectionField::from_grid(const DirectionGrid& grid, Averaging av
   field.averaging_ = averaging;
   field.values_.reserve(grid.directions.size());
   for (const Point& d : grid.directions) field.values_.push_back(encode(d.normalized(), averaging));
+  field.weights_.assign(field.values_.size(), 1.0);
   return field;
 }
 
@@ -89,6 +91,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
   field.spec_ = spec;
   field.averaging_ = averaging;
   field.values_.assign(static_cast<size_t>(spec.nx) * spec.ny, Point::Zero());
+  field.weights_.assign(field.values_.size(), 0.0);
   // A sample closer than this to a grid point gives that point its own value (eq. 9's singularity).
   const double coincide2 = std::pow(1e-9 * std::min(spec.spacing.x(), spec.spacing.y()), 2);
   for (int j = 0; j < spec.ny; ++j) {
@@ -96,17 +99,21 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
     for (int i = 0; i < spec.nx; ++i) {
       const Point g = spec.origin + Point(i * spec.spacing.x(), j * spec.spacing.y());
       Point weighted = Point::Zero(), on_point = Point::Zero();
-      bool coincident = false;
+      double weight_sum = 0;
+      int coincident = 0;
       for (size_t k = 0; k < pts.size(); ++k) {  // eq. 9
         const double dist2 = (g - pts[k]).squaredNorm();
         if (dist2 <= coincide2) {
-          coincident = true;
+          ++coincident;
           on_point += enc[k];
         } else {
           weighted += enc[k] / dist2;
+          weight_sum += 1 / dist2;
         }
       }
-      field.values_[static_cast<size_t>(j) * spec.nx + i] = coincident ? on_point : weighted;
+      const size_t at = static_cast<size_t>(j) * spec.nx + i;
+      field.values_[at] = coincident ? on_point : weighted;
+      field.weights_[at] = coincident ? coincident : weight_sum;
     }
   }
   return field;
@@ -120,8 +127,11 @@ Point DirectionField::direction_at(const Point& p) const {  // eq. 5
   const Point& d10 = values_[j * nx + i + 1];
   const Point& d01 = values_[(j + 1) * nx + i];
   const Point& d11 = values_[(j + 1) * nx + i + 1];
-  const Point d = (1 - s) * ((1 - t) * d00 + t * d01) + s * ((1 - t) * d10 + t * d11);
-  return decode(d, averaging_);
+  const double w00 = (1 - s) * (1 - t), w01 = (1 - s) * t, w10 = s * (1 - t), w11 = s * t;
+  const Point d = w00 * d00 + w01 * d01 + w10 * d10 + w11 * d11;
+  const double scale = w00 * weights_[j * nx + i] + w01 * weights_[(j + 1) * nx + i] + w10 * weights_[j * nx + i + 1] +
+                       w11 * weights_[(j + 1) * nx + i + 1];
+  return decode(d, scale, averaging_);
 }
 
 void check_grid(const DirectionGrid& grid, FaultList& faults) {

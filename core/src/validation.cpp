@@ -1,7 +1,9 @@
 #include "quadify/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <string>
 
 #include "quadify/quality.hpp"
@@ -52,10 +54,35 @@ bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite,
   return true;
 }
 
-bool same_vertex_set(std::array<Index, 3> a, std::array<Index, 3> b) {
-  std::sort(a.begin(), a.end());
-  std::sort(b.begin(), b.end());
-  return a == b;
+std::array<Index, 3> sorted(std::array<Index, 3> t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+// Triangles with the vertex set of an earlier one, found by bucketing under the smallest vertex: O(n).
+std::vector<uint8_t> find_duplicates(const TriMesh& mesh, FaultList& faults) {
+  const size_t nt = mesh.triangles.size();
+  std::vector<uint32_t> start(mesh.vertices.size() + 1, 0);
+  for (const auto& t : mesh.triangles) ++start[std::min({t[0], t[1], t[2]}) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<uint32_t> bucket(nt), fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangles[t];
+    bucket[fill[std::min({tri[0], tri[1], tri[2]})]++] = static_cast<uint32_t>(t);  // ascending t per bucket
+  }
+  std::vector<uint8_t> duplicate(nt, 0);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
+      const auto key = sorted(mesh.triangles[bucket[i]]);
+      for (uint32_t j = start[v]; j < i; ++j) {
+        if (duplicate[bucket[j]] || sorted(mesh.triangles[bucket[j]]) != key) continue;
+        duplicate[bucket[i]] = 1;
+        faults.add(FaultKind::kDuplicateTriangle, bucket[i], tri_name(bucket[i]) + " repeats " + tri_name(bucket[j]));
+        break;
+      }
+    }
+  }
+  return duplicate;
 }
 
 // Whether triangle t runs along its side from lo to hi (as opposed to hi to lo).
@@ -65,28 +92,24 @@ bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
   return false;
 }
 
-void check_topology(const TriMesh& mesh, const EdgeTopology& topo, FaultList& faults, const RunControl& control) {
-  std::vector<uint8_t> duplicate_reported(mesh.triangles.size(), 0);
+// `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed).
+void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original,
+                    FaultList& faults, const RunControl& control) {
   for (size_t e = 0; e < topo.edges.size(); ++e) {
     if (e % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, e, topo.edges.size())) return;
     const int count = topo.edge_face_count[e];
     if (count < 2) continue;
     const auto [lo, hi] = topo.edges[e];
     const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
+    const size_t t0 = original[f0], t1 = original[f1];
     const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
     if (count > 2) {
-      faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(f0),
-                 edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(f0) + ", " + tri_name(f1) +
+      faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(t0),
+                 edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(t0) + ", " + tri_name(t1) +
                      ", ...)");
-    }
-    if (same_vertex_set(mesh.triangles[f0], mesh.triangles[f1])) {
-      if (!duplicate_reported[f1]) {
-        duplicate_reported[f1] = 1;
-        faults.add(FaultKind::kDuplicateTriangle, static_cast<int64_t>(f1), tri_name(f1) + " repeats " + tri_name(f0));
-      }
-    } else if (count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi)) {
-      faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(f1),
-                 tri_name(f1) + " folds over " + tri_name(f0) + " across " + edge);
+    } else if (runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi)) {
+      faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(t1),
+                 tri_name(t1) + " folds over " + tri_name(t0) + " across " + edge);
     }
   }
 }
@@ -154,9 +177,26 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control) {
   }
 
   if (indices_usable) {
-    check.adjacency = build_adjacency(mesh);
-    check_topology(mesh, check.adjacency.topology, faults, control);
-    check_tagged_edges(mesh, &check.adjacency.topology, faults);
+    const std::vector<uint8_t> duplicate = find_duplicates(mesh, faults);
+    std::vector<uint32_t> original(mesh.triangles.size());
+    std::iota(original.begin(), original.end(), 0u);
+    if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
+      check.adjacency = build_adjacency(mesh);
+      check_topology(mesh, check.adjacency.topology, original, faults, control);
+      check_tagged_edges(mesh, &check.adjacency.topology, faults);
+    } else {  // check the rest of the topology as if the repeats were not there
+      TriMesh unique;
+      unique.vertices = mesh.vertices;
+      original.clear();
+      for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+        if (duplicate[t]) continue;
+        unique.triangles.push_back(mesh.triangles[t]);
+        original.push_back(static_cast<uint32_t>(t));
+      }
+      const TriAdjacency adjacency = build_adjacency(unique);
+      check_topology(unique, adjacency.topology, original, faults, control);
+      check_tagged_edges(mesh, &adjacency.topology, faults);
+    }
   } else {
     check_tagged_edges(mesh, nullptr, faults);
   }

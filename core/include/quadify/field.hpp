@@ -41,7 +41,8 @@ class DirectionField {
                                      int max_per_cell = 0, const RunControl& control = {});
 
   // Unit direction at p (eq. 5; points outside the grid clamp to the nearest cell);
-  // zero where the averaged field vanishes (only possible in kPaper mode or for cancelling crosses).
+  // zero where the averaged field vanishes: |sum| at most 1e-9 of the sum of the weights (samples that
+  // cancel, as opposite vectors do in kPaper mode and crosses 45° apart do in kCross mode).
   Point direction_at(const Point& p) const;
 
   Averaging averaging() const { return averaging_; }
@@ -53,6 +54,7 @@ class DirectionField {
   GridSpec spec_;
   Averaging averaging_ = Averaging::kCross;
   std::vector<Point> values_;
+  std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another
 };
 
 // Faults of a user grid or sample set (kMalformedGrid, kNonFinite*, kZeroFieldVector), added to `faults`.

@@ -1,0 +1,181 @@
+#include "quadify/field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "quadify/validation.hpp"
+
+namespace quadify {
+namespace {
+
+Point at_degrees(double deg) {
+  const double r = deg * M_PI / 180;
+  return {std::cos(r), std::sin(r)};
+}
+
+double degrees_of(const Point& d) {
+  return std::atan2(d.y(), d.x()) * 180 / M_PI;
+}
+
+DirectionGrid two_by_two(Point d00, Point d10, Point d01, Point d11) {
+  DirectionGrid grid;
+  grid.spec = {Point(0, 0), Point(1, 1), 2, 2};
+  grid.directions = {d00, d10, d01, d11};  // row by row: (0,0), (1,0), then (0,1), (1,1)
+  return grid;
+}
+
+TEST(GridField, BilinearInterpolationInPaperMode) {
+  const auto field =
+      DirectionField::from_grid(two_by_two(Point(1, 0), Point(1, 0), Point(0, 1), Point(0, 1)), Averaging::kPaper);
+  // At (0.5, 0.25): eq. 5 gives 0.75·(1,0) + 0.25·(0,1), normalised.
+  const Point d = field.direction_at(Point(0.5, 0.25));
+  EXPECT_NEAR(d.x(), 0.75 / std::sqrt(0.625), 1e-14);
+  EXPECT_NEAR(d.y(), 0.25 / std::sqrt(0.625), 1e-14);
+  // Outside the grid the nearest cell clamps: (5, −3) reads the corner (1, 0).
+  const Point outside = field.direction_at(Point(5, -3));
+  EXPECT_NEAR(outside.x(), 1.0, 1e-15);
+  EXPECT_NEAR(outside.y(), 0.0, 1e-15);
+}
+
+TEST(GridField, CrossModeTreatsPerpendicularDirectionsAsTheSame) {
+  const auto grid = two_by_two(at_degrees(0), at_degrees(90), at_degrees(180), at_degrees(-90));
+  const Point cross = DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point(0.5, 0.5));
+  EXPECT_NEAR(std::abs(cross.x()), 1.0, 1e-12);  // all four are the same quad alignment: 0°
+  // The plain vector sum of 0°, 90°, 180°, −90° cancels: no direction at the centre.
+  EXPECT_EQ(DirectionField::from_grid(grid, Averaging::kPaper).direction_at(Point(0.5, 0.5)), Point::Zero());
+}
+
+TEST(GridField, CrossModeAveragesAngles) {
+  // 10° and 30° on the two columns: halfway, (cos 40°, sin 40°) and (cos 120°, sin 120°) average to 80°,
+  // which reads back as 20°.
+  const auto grid = two_by_two(at_degrees(10), at_degrees(30), at_degrees(10), at_degrees(30));
+  EXPECT_NEAR(degrees_of(DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point(0.5, 0.7))), 20.0,
+              1e-12);
+}
+
+TEST(SampleField, InverseSquareWeightsOfEquationNine) {
+  FieldSamples samples;
+  samples.points = {Point(0, 0), Point(3, 0)};
+  samples.directions = {Point(2, 0), Point(0, 5)};      // any length: the paper's d_k are unit vectors
+  const GridSpec spec{Point(1, 0), Point(1, 1), 2, 2};  // grid point (0, 0) sits at (1, 0)
+  // At (1, 0): weights 1/1² and 1/2²: d = (1, 0) + (0, 1)/4.
+  const auto paper = DirectionField::from_samples(samples, spec, Averaging::kPaper);
+  EXPECT_NEAR(paper.encoded_values()[0].x(), 1.0, 1e-15);
+  EXPECT_NEAR(paper.encoded_values()[0].y(), 0.25, 1e-15);
+  EXPECT_NEAR(degrees_of(paper.direction_at(Point(1, 0))), std::atan(0.25) * 180 / M_PI, 1e-12);
+  // As crosses both are (1, 0): the sum is (1.25, 0) and the direction 0°.
+  const auto cross = DirectionField::from_samples(samples, spec, Averaging::kCross);
+  EXPECT_NEAR(cross.encoded_values()[0].x(), 1.25, 1e-15);
+  EXPECT_NEAR(degrees_of(cross.direction_at(Point(1, 0))), 0.0, 1e-12);
+}
+
+TEST(SampleField, SampleOnAGridPointTakesThatPoint) {
+  FieldSamples samples;
+  samples.points = {Point(1, 0), Point(1.5, 0.5)};
+  samples.directions = {at_degrees(30), at_degrees(-60)};
+  const auto field = DirectionField::from_samples(samples, {Point(1, 0), Point(1, 1), 2, 2}, Averaging::kPaper);
+  EXPECT_NEAR(degrees_of(field.direction_at(Point(1, 0))), 30.0, 1e-12);
+}
+
+TEST(SampleField, AtMostKSamplesPerCellTamesClusters) {
+  // 50 identical samples at 0° in the cell at the origin and one at 90° far away, on a 3 × 2 grid of
+  // unit cells. Read at grid point (2, 0), which is 2 from the cluster and 1 from the lone sample.
+  FieldSamples samples;
+  for (int k = 0; k < 50; ++k) {
+    samples.points.push_back(Point(0.5, 0.5));
+    samples.directions.push_back(at_degrees(0));
+  }
+  samples.points.push_back(Point(2.5, 0.5));
+  samples.directions.push_back(at_degrees(90));
+  const GridSpec spec{Point(0, 0), Point(1, 1), 4, 2};
+  // Distances² to grid point (2, 0): cluster 1.5² + 0.5² = 2.5, lone sample 0.5² + 0.5² = 0.5.
+  const auto all = DirectionField::from_samples(samples, spec, Averaging::kPaper, 0);
+  EXPECT_NEAR(all.encoded_values()[2].x(), 50 / 2.5, 1e-12);
+  EXPECT_NEAR(all.encoded_values()[2].y(), 1 / 0.5, 1e-12);
+  const auto one_per_cell = DirectionField::from_samples(samples, spec, Averaging::kPaper, 1);
+  EXPECT_NEAR(one_per_cell.encoded_values()[2].x(), 1 / 2.5, 1e-12);
+  EXPECT_NEAR(one_per_cell.encoded_values()[2].y(), 1 / 0.5, 1e-12);
+}
+
+TEST(BoundaryField, PaperModeCancelsAtTheCentreOfASquareAndCrossModeDoesNot) {
+  TriMesh square = testing::structured_grid(8, 8, 0.25);  // the square [0, 2]²
+  const MeshCheck check = validate_and_orient(square);
+  ASSERT_TRUE(check.status.is_ok());
+  const FieldSamples samples = boundary_samples(square, check.adjacency);
+  ASSERT_EQ(samples.points.size(), 32u);                    // 8 boundary edges a side
+  const GridSpec spec{Point(0, 0), Point(0.5, 0.5), 5, 5};  // grid point 12 is the centre (1, 1)
+  double weight_sum = 0;
+  for (const Point& p : samples.points) weight_sum += 1 / (p - Point(1, 1)).squaredNorm();
+
+  const auto paper = DirectionField::from_samples(samples, spec, Averaging::kPaper);
+  EXPECT_LT(paper.encoded_values()[12].norm(), 1e-12 * weight_sum);
+  EXPECT_EQ(paper.direction_at(Point(1, 1)), Point::Zero());
+
+  const auto cross = DirectionField::from_samples(samples, spec, Averaging::kCross);
+  EXPECT_NEAR(cross.encoded_values()[12].x(), weight_sum, 1e-9 * weight_sum);  // every tangent is 0° or 90°
+  const Point d = cross.direction_at(Point(1, 1));
+  EXPECT_NEAR(std::abs(d.x() * d.y()), 0.0, 1e-12);
+  EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+}
+
+TEST(BoundaryField, SamplesSitAtBoundaryMidpointsAlongCounterClockwiseTangents) {
+  TriMesh mesh = testing::structured_grid(1, 1);
+  const MeshCheck check = validate_and_orient(mesh);
+  const FieldSamples s = boundary_samples(mesh, check.adjacency);
+  ASSERT_EQ(s.points.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) {
+    // On the unit square, the counter-clockwise tangent at midpoint m is (0.5 − m.y, m.x − 0.5)·2.
+    const Point& m = s.points[k];
+    EXPECT_NEAR(s.directions[k].x(), 2 * (0.5 - m.y()), 1e-15);
+    EXPECT_NEAR(s.directions[k].y(), 2 * (m.x() - 0.5), 1e-15);
+  }
+}
+
+TEST(ChooseGrid, AboutTwoEdgeLengthsACellAndCapped) {
+  // 10 × 5 unit squares: edges 1, 1 and √2, so the mean edge is (2 + √2)/3 and the cell 2(2 + √2)/3 ≈ 2.276.
+  const TriMesh mesh = testing::structured_grid(10, 5);
+  const double cell = 2 * (2 + std::sqrt(2.0)) / 3;
+  const GridSpec spec = choose_grid(mesh);
+  EXPECT_EQ(spec.nx, static_cast<int>(std::ceil(10 / cell)) + 1);
+  EXPECT_EQ(spec.ny, static_cast<int>(std::ceil(5 / cell)) + 1);
+  EXPECT_NEAR(spec.origin.x() + (spec.nx - 1) * spec.spacing.x(), 10.0, 1e-12);
+  const GridSpec capped = choose_grid(testing::structured_grid(400, 10), 64);
+  EXPECT_EQ(capped.nx, 64);
+}
+
+TEST(FieldFaults, GridAndSampleFaultsNameTheirIndex) {
+  DirectionGrid grid = two_by_two(Point(1, 0), Point(0, 0), Point(NAN, 1), Point(1, 1));
+  FaultList faults;
+  check_grid(grid, faults);
+  const Status s = faults.to_status();
+  ASSERT_EQ(s.faults().size(), 2u);
+  EXPECT_EQ(s.faults()[0].kind, FaultKind::kZeroFieldVector);
+  EXPECT_EQ(s.faults()[0].index, 1);
+  EXPECT_EQ(s.faults()[1].kind, FaultKind::kNonFiniteFieldVector);
+  EXPECT_EQ(s.faults()[1].index, 2);
+
+  DirectionGrid short_grid = grid;
+  short_grid.directions.pop_back();
+  short_grid.spec.spacing = Point(0, 1);
+  FaultList grid_faults;
+  check_grid(short_grid, grid_faults);
+  ASSERT_EQ(grid_faults.total(), 2u);
+  EXPECT_EQ(grid_faults.to_status().faults()[0].kind, FaultKind::kMalformedGrid);
+
+  FieldSamples samples;
+  samples.points = {Point(0, 0), Point(INFINITY, 0)};
+  samples.directions = {Point(0, 0), Point(1, 0)};
+  FaultList sample_faults;
+  check_samples(samples, sample_faults);
+  const Status ss = sample_faults.to_status();
+  ASSERT_EQ(ss.faults().size(), 2u);
+  EXPECT_EQ(ss.faults()[0].kind, FaultKind::kZeroFieldVector);
+  EXPECT_EQ(ss.faults()[0].index, 0);
+  EXPECT_EQ(ss.faults()[1].kind, FaultKind::kNonFiniteSamplePoint);
+  EXPECT_EQ(ss.faults()[1].index, 1);
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,61 @@
+#include "quadify/metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+
+namespace quadify {
+namespace {
+
+DirectionField uniform(double degrees) {
+  const double r = degrees * M_PI / 180;
+  DirectionGrid grid;
+  grid.spec = {Point(-100, -100), Point(200, 200), 2, 2};
+  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
+  return DirectionField::from_grid(grid, Averaging::kCross);
+}
+
+TEST(Metrics, StructuredQuadGrid) {
+  const int m = 5;
+  const Metrics metrics = compute_metrics(testing::structured_quads(m, m), uniform(0));
+  EXPECT_EQ(metrics.quads, 25u);
+  EXPECT_EQ(metrics.triangles, 0u);
+  EXPECT_NEAR(metrics.mean_e_g, 0.0, 1e-15);
+  EXPECT_NEAR(metrics.mean_e_d, 0.0, 1e-15);
+  EXPECT_NEAR(metrics.max_e_g, 0.0, 1e-15);
+  EXPECT_NEAR(metrics.min_scaled_jacobian, 1.0, 1e-15);
+  EXPECT_EQ(metrics.inverted_elements, 0u);
+  // Eq. 12 on an m × m grid: corners have 2 neighbours (D = 2), the 4(m − 1) other boundary nodes have 3
+  // (|3 − 2| = 1), interior nodes have 4: e_t = 4(m − 1)/(m + 1)². Over interior nodes only: 0.
+  EXPECT_NEAR(metrics.e_t, 4.0 * (m - 1) / ((m + 1) * (m + 1)), 1e-15);
+  EXPECT_NEAR(metrics.e_t_interior, 0.0, 1e-15);
+}
+
+TEST(Metrics, FortyFiveDegreeFieldOnSquaresAndAMixedMesh) {
+  QuadMesh mesh = testing::structured_quads(2, 1);
+  mesh.vertices.push_back(Point(3, 0.5));
+  mesh.triangles.push_back({2, 6, 5});  // a triangle to the right of the two squares
+  const Metrics metrics = compute_metrics(mesh, uniform(45));
+  EXPECT_EQ(metrics.quads, 2u);
+  EXPECT_EQ(metrics.triangles, 1u);
+  EXPECT_NEAR(metrics.mean_e_d, 1.0, 1e-14);  // e_d of a square at 45° is 1 (quality_test)
+  // Node degrees: 0 → 2, 1 → 3, 2 → 3 (1, 5, 6), 3 → 2, 4 → 3, 5 → 3 (2, 4, 6), 6 → 2; all on the boundary:
+  // Σ|dv − 2| = 0 + 1 + 1 + 0 + 1 + 1 + 0 = 4 over 7 nodes.
+  EXPECT_NEAR(metrics.e_t, 4.0 / 7, 1e-15);
+  EXPECT_EQ(metrics.e_t_interior, 0.0);
+}
+
+TEST(Metrics, InvertedQuadIsCounted) {
+  QuadMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(2, 1), Point(0, 2), Point(1.5, 1)};
+  mesh.quads = {{0, 1, 2, 3}};
+  const Metrics metrics = compute_metrics(mesh, uniform(0));
+  EXPECT_LT(metrics.min_scaled_jacobian, 0.0);
+  EXPECT_EQ(metrics.inverted_elements, 1u);
+  EXPECT_EQ(metrics.max_e_g, 1.0);
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,155 @@
+#include "quadify/pairing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "fixtures.hpp"
+#include "quadify/metrics.hpp"
+#include "quadify/validation.hpp"
+
+namespace quadify {
+namespace {
+
+DirectionField uniform(double degrees) {
+  const double r = degrees * M_PI / 180;
+  DirectionGrid grid;
+  grid.spec = {Point(-1e3, -1e3), Point(2e3, 2e3), 2, 2};
+  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
+  return DirectionField::from_grid(grid, Averaging::kCross);
+}
+
+struct Paired {
+  TriMesh mesh;
+  TriAdjacency adjacency;
+  std::vector<Candidate> candidates;
+  Pairing pairing;
+  QuadMesh quads;
+};
+
+Paired pair(TriMesh mesh, const DirectionField& field, double weight) {
+  Paired p;
+  MeshCheck check = validate_and_orient(mesh);
+  EXPECT_TRUE(check.status.is_ok()) << check.status.message();
+  p.mesh = std::move(mesh);
+  p.adjacency = std::move(check.adjacency);
+  EXPECT_TRUE(score_candidates(p.mesh, p.adjacency, field, weight, p.candidates));
+  sort_candidates(p.candidates);
+  p.pairing = pair_greedy(p.mesh.triangles.size(), p.candidates);
+  p.quads = assemble(p.mesh, p.adjacency, p.pairing);
+  return p;
+}
+
+// In structured_grid every square is cut along its diagonal: triangles 2k and 2k + 1 share it.
+bool shares_diagonal(const std::array<int32_t, 2>& source) {
+  return source[0] / 2 == source[1] / 2;
+}
+
+TEST(Pairing, StructuredGridWithAxisFieldPairsIntoTheSquares) {
+  for (double degrees : {0.0, 90.0}) {
+    for (double weight : {0.0, 0.5, 1.0}) {
+      const Paired p = pair(testing::structured_grid(9, 6), uniform(degrees), weight);
+      EXPECT_TRUE(p.quads.triangles.empty()) << degrees << "° a=" << weight;
+      ASSERT_EQ(p.quads.quads.size(), 54u);
+      for (const auto& source : p.quads.quad_sources) EXPECT_TRUE(shares_diagonal(source));
+      const Metrics m = compute_metrics(p.quads, uniform(degrees));
+      EXPECT_NEAR(m.mean_e_d, 0.0, 1e-12);
+      EXPECT_NEAR(m.mean_e_g, 0.0, 1e-12);
+    }
+  }
+}
+
+TEST(Pairing, FortyFiveDegreeFieldAtWeightOneChoosesTheOtherDiagonal) {
+  // At 45° a square scores e_d = 1 and the parallelogram across a leg scores 1/2 (quality_test works both
+  // out by hand). With a = 1 every parallelogram candidate is taken before any square: a square can only
+  // pair up at the end, from two triangles whose leg neighbours are all taken. With a = 0 all are squares.
+  const Paired shape = pair(testing::structured_grid(8, 8), uniform(45), 0.0);
+  for (const auto& source : shape.quads.quad_sources) EXPECT_TRUE(shares_diagonal(source));
+
+  const Paired p = pair(testing::structured_grid(8, 8), uniform(45), 1.0);
+  size_t across_legs = 0;
+  for (size_t q = 0; q < p.quads.quads.size(); ++q) {
+    const auto& source = p.quads.quad_sources[q];
+    if (!shares_diagonal(source)) {
+      ++across_legs;
+      continue;
+    }
+    for (int32_t t : source) {
+      for (int32_t nb : p.adjacency.neighbor[t]) {
+        if (nb != kNone && nb / 2 != t / 2) EXPECT_NE(p.pairing.mate[nb], kNone);  // leg neighbour was taken
+      }
+    }
+  }
+  EXPECT_GE(across_legs, 9 * p.quads.quads.size() / 10);
+  const Metrics m = compute_metrics(p.quads, uniform(45));
+  const double squares = static_cast<double>(p.quads.quads.size() - across_legs);
+  EXPECT_NEAR(m.mean_e_d, (0.5 * across_legs + 1.0 * squares) / p.quads.quads.size(), 1e-12);
+}
+
+TEST(Pairing, NonConvexQuadsAreNeverCandidates) {
+  // Two triangles whose union is a dart: (0,0) (2,1) (0.5,1) and (0.5,1) (2,1) (0,2).
+  TriMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(2, 1), Point(0.5, 1), Point(0, 2)};
+  mesh.triangles = {{0, 1, 2}, {2, 1, 3}};
+  const Paired p = pair(mesh, uniform(0), 0.5);
+  EXPECT_TRUE(p.candidates.empty());
+  EXPECT_EQ(p.quads.triangles.size(), 2u);
+}
+
+TEST(Pairing, CandidatesAreSortedWithDeterministicTies) {
+  const Paired p = pair(testing::structured_grid(6, 6), uniform(0), 0.5);  // many equal scores
+  for (size_t k = 1; k < p.candidates.size(); ++k) {
+    const Candidate &x = p.candidates[k - 1], &y = p.candidates[k];
+    ASSERT_TRUE(x.score < y.score || (x.score == y.score && (x.t0 < y.t0 || (x.t0 == y.t0 && x.t1 < y.t1))));
+    ASSERT_LT(y.t0, y.t1);
+  }
+}
+
+TEST(Pairing, GreedyResultIsMaximalAndEachCandidateScoredOnce) {
+  for (const auto& [name, mesh] : testing::irregular_meshes()) {
+    const Paired p = pair(mesh, uniform(20), 0.5);
+    std::set<std::pair<Index, Index>> seen;
+    for (const Candidate& c : p.candidates) EXPECT_TRUE(seen.insert({c.t0, c.t1}).second) << name;
+    // Maximal: no candidate has both triangles unpaired (Figure 6 would have taken it).
+    for (const Candidate& c : p.candidates) {
+      EXPECT_FALSE(p.pairing.mate[c.t0] == kNone && p.pairing.mate[c.t1] == kNone) << name;
+    }
+    // Mates are mutual and adjacent.
+    for (size_t t = 0; t < p.pairing.mate.size(); ++t) {
+      const int32_t m = p.pairing.mate[t];
+      if (m == kNone) continue;
+      EXPECT_EQ(p.pairing.mate[m], static_cast<int32_t>(t)) << name;
+      const auto& nb = p.adjacency.neighbor[t];
+      EXPECT_TRUE(nb[0] == m || nb[1] == m || nb[2] == m) << name;
+    }
+  }
+}
+
+TEST(Pairing, QuadOfStartsAtTheApexAndRunsCounterClockwise) {
+  TriMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  // Side 2 of triangle 0 runs 2 → 0; its apex is 1; the neighbour's other vertex is 3.
+  const auto q = quad_of(mesh, 0, 2, 1);
+  EXPECT_EQ(q, (std::array<Index, 4>{1, 2, 3, 0}));
+}
+
+TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {
+  // Nodes 0 1 2 / 3 4 5. Square 0 is cut into triangles 0 = (0,1,4) and 1 = (0,4,3), square 1 into
+  // 2 = (1,2,5) and 3 = (1,5,4). Triangles 0 and 1 lie in different regions; the diagonal 1–5 of square 1
+  // is tagged. Only triangles 0 and 3 (same region, across the untagged edge 1–4) may pair.
+  TriMesh mesh = testing::structured_grid(2, 1);
+  mesh.regions = {1, 2, 1, 1};
+  mesh.tagged_edges = {{1, 5, 7}};
+  const Paired p = pair(mesh, uniform(0), 0.5);
+  ASSERT_EQ(p.candidates.size(), 1u);
+  EXPECT_EQ(p.candidates[0].t0, 0u);
+  EXPECT_EQ(p.candidates[0].t1, 3u);
+  ASSERT_EQ(p.quads.quads.size(), 1u);
+  EXPECT_EQ(p.quads.quad_regions, std::vector<int32_t>{1});
+  EXPECT_EQ(p.quads.triangle_regions, (std::vector<int32_t>{2, 1}));
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,199 @@
+#include "quadify/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "fixtures.hpp"
+#include "quadify/quality.hpp"
+
+namespace quadify {
+namespace {
+
+DirectionGrid uniform_grid(double degrees) {
+  const double r = degrees * M_PI / 180;
+  DirectionGrid grid;
+  grid.spec = {Point(-1e3, -1e3), Point(2e3, 2e3), 2, 2};
+  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
+  return grid;
+}
+
+ConvertOptions with_grid(double degrees, double weight) {
+  ConvertOptions options;
+  options.weight = weight;
+  options.field.source = FieldSource::kGrid;
+  options.field.grid = uniform_grid(degrees);
+  return options;
+}
+
+size_t boundary_edge_count(const QuadMesh& mesh) {
+  const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
+  size_t n = 0;
+  for (uint8_t c : topo.edge_face_count) n += c == 1;
+  return n;
+}
+
+size_t boundary_edge_count(const TriMesh& mesh) {
+  QuadMesh as_quads;
+  as_quads.vertices = mesh.vertices;
+  as_quads.triangles = mesh.triangles;
+  return boundary_edge_count(as_quads);
+}
+
+TEST(Pipeline, InvariantsOverIrregularMeshes) {
+  const auto meshes = testing::irregular_meshes();
+  ASSERT_GE(meshes.size(), 3u);
+  for (const auto& [name, input] : meshes) {
+    for (bool all_quad : {false, true}) {
+      for (FieldSource source : {FieldSource::kBoundary, FieldSource::kGrid}) {
+        ConvertOptions options = with_grid(25, 0.5);
+        options.field.source = source;
+        options.all_quad = all_quad;
+        const ConvertResult r = convert(input, options);
+        const std::string what = name + (all_quad ? " all-quad" : " quad-dominant");
+        ASSERT_TRUE(r.status.is_ok()) << what << ": " << r.status.message();
+        // Each input triangle is used exactly once (by one element, or by the four or three of a split one).
+        std::vector<int> uses(input.triangles.size(), 0);
+        std::set<std::array<int32_t, 2>> parents;
+        for (const auto& s : r.mesh.quad_sources) parents.insert(s);
+        for (const auto& s : parents)
+          for (int32_t t : s)
+            if (t != kNone) ++uses[t];
+        for (int32_t t : r.mesh.triangle_sources) ++uses[t];
+        for (size_t t = 0; t < uses.size(); ++t) ASSERT_EQ(uses[t], 1) << what << " triangle " << t;
+        // Area is preserved.
+        const double area = testing::area(input);
+        EXPECT_NEAR(testing::area(r.mesh), area, 1e-12 * area) << what;
+        // Conforming: no edge has more than two elements, and the boundary is the input's (halved when split).
+        const EdgeTopology topo = build_edge_topology(r.mesh.vertices.size(), r.mesh.quads, r.mesh.triangles);
+        for (uint8_t c : topo.edge_face_count) ASSERT_LE(c, 2) << what;
+        EXPECT_EQ(boundary_edge_count(r.mesh), (all_quad ? 2 : 1) * boundary_edge_count(input)) << what;
+        // No inverted element before smoothing, checked independently of the metrics.
+        for (const auto& q : r.mesh.quads) {
+          const Quad g{r.mesh.vertices[q[0]], r.mesh.vertices[q[1]], r.mesh.vertices[q[2]], r.mesh.vertices[q[3]]};
+          ASSERT_GT(triangle_signed_area(g[0], g[1], g[2]), 0.0) << what;
+          ASSERT_GT(triangle_signed_area(g[0], g[2], g[3]), 0.0) << what;
+          ASSERT_TRUE(is_strictly_convex(g)) << what;
+        }
+        EXPECT_EQ(r.metrics.inverted_elements, 0u) << what;
+        EXPECT_GT(r.metrics.min_scaled_jacobian, 0.0) << what;
+        EXPECT_EQ(r.metrics.quads, r.mesh.quads.size());
+        EXPECT_EQ(r.metrics.triangles, r.mesh.triangles.size());
+        if (all_quad) {
+          EXPECT_TRUE(r.mesh.triangles.empty()) << what;
+        }
+      }
+    }
+  }
+}
+
+TEST(Pipeline, WeightTradesShapeForAlignmentAsInTable1) {
+  // The paper's Table 1 trend on one fixed irregular mesh and a field at 30°.
+  const TriMesh mesh = testing::perturbed_grid(30, 30, 0.3, 42);
+  const ConvertResult shape = convert(mesh, with_grid(30, 0.0));
+  const ConvertResult aligned = convert(mesh, with_grid(30, 1.0));
+  ASSERT_TRUE(shape.status.is_ok() && aligned.status.is_ok());
+  EXPECT_LT(aligned.metrics.mean_e_d, 0.8 * shape.metrics.mean_e_d);
+  EXPECT_LT(shape.metrics.mean_e_g, 0.8 * aligned.metrics.mean_e_g);
+}
+
+TEST(Pipeline, SampleFieldOfUniformSamplesPairsLikeTheUniformGrid) {
+  const TriMesh mesh = testing::perturbed_grid(10, 10, 0.3, 5);
+  ConvertOptions options = with_grid(0, 0.7);
+  const ConvertResult by_grid = convert(mesh, options);
+  options.field.source = FieldSource::kSamples;
+  options.field.samples.points = {Point(0, 0), Point(10, 10), Point(3, 7)};
+  options.field.samples.directions.assign(3, Point(1, 0));
+  const ConvertResult by_samples = convert(mesh, options);
+  ASSERT_TRUE(by_grid.status.is_ok() && by_samples.status.is_ok());
+  EXPECT_EQ(by_grid.mesh.quads, by_samples.mesh.quads);
+}
+
+TEST(Pipeline, SmoothingKeepsTheBoundaryAndTheArea) {
+  const TriMesh mesh = testing::perturbed_grid(12, 12, 0.3, 9);
+  ConvertOptions options = with_grid(0, 0.5);
+  options.all_quad = true;
+  options.smoothing_iterations = 5;
+  const ConvertResult r = convert(mesh, options);
+  ASSERT_TRUE(r.status.is_ok());
+  EXPECT_NEAR(testing::area(r.mesh), 144.0, 1e-9);  // boundary nodes fixed on the 12 × 12 square
+}
+
+TEST(Pipeline, OptionFaultsAndMeshFaultsAreReportedTogether) {
+  TriMesh mesh = testing::structured_grid(2, 2);
+  mesh.triangles[3][0] = 99;
+  ConvertOptions options;
+  options.weight = std::nan("");
+  options.smoothing_iterations = -1;
+  const ConvertResult r = convert(mesh, options);
+  ASSERT_EQ(r.status.code(), StatusCode::kInvalidArgument);
+  ASSERT_EQ(r.status.fault_count(), 3u);
+  EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kIndexOutOfRange);
+  EXPECT_EQ(r.status.faults()[0].index, 3);
+  EXPECT_EQ(r.status.faults()[1].kind, FaultKind::kBadWeight);
+  EXPECT_EQ(r.status.faults()[2].kind, FaultKind::kBadOption);
+  EXPECT_NE(r.status.faults()[2].message.find("smoothing_iterations"), std::string::npos);
+}
+
+TEST(Pipeline, WeightOutsideTheUnitIntervalAndBadGridResolution) {
+  ConvertOptions options;
+  options.weight = 1.5;
+  options.field.max_grid_points_per_axis = 1;
+  const ConvertResult r = convert(testing::structured_grid(2, 2), options);
+  ASSERT_EQ(r.status.fault_count(), 2u);
+  EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kBadWeight);
+  EXPECT_EQ(r.status.faults()[1].kind, FaultKind::kBadOption);
+}
+
+TEST(Pipeline, CancellationStopsTheRunAndProgressIsReported) {
+  const TriMesh mesh = testing::structured_grid(200, 200);
+  RunControl control;
+  std::set<Stage> stages;
+  bool fractions_ok = true;
+  control.progress = [&](Stage stage, double fraction) {
+    stages.insert(stage);
+    fractions_ok = fractions_ok && fraction >= 0 && fraction <= 1;
+  };
+  ASSERT_TRUE(convert(mesh, {}, control).status.is_ok());
+  EXPECT_TRUE(fractions_ok);
+  EXPECT_TRUE(stages.count(Stage::kValidate) && stages.count(Stage::kScoring) && stages.count(Stage::kField));
+
+  int polls = 0;
+  control.cancelled = [&] { return ++polls > 3; };
+  const ConvertResult r = convert(mesh, {}, control);
+  EXPECT_EQ(r.status.code(), StatusCode::kCancelled);
+  EXPECT_TRUE(r.mesh.quads.empty());
+}
+
+TEST(Pipeline, WarningsNameReorientedTrianglesAndUnusedVertices) {
+  TriMesh mesh = testing::structured_grid(2, 2);
+  std::swap(mesh.triangles[0][1], mesh.triangles[0][2]);
+  mesh.vertices.push_back(Point(50, 50));
+  const ConvertResult r = convert(mesh, {});
+  ASSERT_TRUE(r.status.is_ok());
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_NE(r.warnings[0].find("1 clockwise"), std::string::npos);
+  EXPECT_NE(r.warnings[1].find("1 vertices"), std::string::npos);
+}
+
+TEST(Pipeline, StageTimesAddUpToAtMostTheTotal) {
+  const ConvertResult r = convert(testing::perturbed_grid(40, 40, 0.3, 3), {});
+  ASSERT_TRUE(r.status.is_ok());
+  double sum = 0;
+  for (double ms : r.stage_ms) {
+    EXPECT_GE(ms, 0.0);
+    sum += ms;
+  }
+  EXPECT_LE(sum, r.total_ms + 1e-9);
+}
+
+TEST(Pipeline, SameInputSameOutput) {
+  const TriMesh mesh = testing::perturbed_grid(25, 25, 0.35, 8);
+  const ConvertResult a = convert(mesh, {}), b = convert(mesh, {});
+  EXPECT_EQ(a.mesh.quads, b.mesh.quads);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,100 @@
+#include "quadify/quality.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace quadify {
+namespace {
+
+const double kSqrt2 = std::sqrt(2.0);
+
+Quad unit_square() {
+  return {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+}
+
+Point at_degrees(double deg) {
+  const double r = deg * M_PI / 180;
+  return {std::cos(r), std::sin(r)};
+}
+
+TEST(Geometry, CircumradiusOfEquilateralTriangleIsSideOverRootThree) {
+  EXPECT_NEAR(circumradius(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
+  EXPECT_TRUE(std::isinf(circumradius(Point(0, 0), Point(1, 0), Point(2, 0))));
+}
+
+TEST(Geometry, TangentCircleOfThreeSidesOfASquareHasHalfTheSide) {
+  // Lines y = 0, x = 1 and y = 1: the circle between the parallel lines has radius 1/2.
+  EXPECT_NEAR(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)), 0.5, 1e-15);
+  // Three collinear-parallel lines have no such circle.
+  EXPECT_TRUE(std::isnan(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(2, 0), Point(3, 0))));
+}
+
+TEST(GeometricIrregularity, SquareScoresZero) {
+  // R = √2/2 (half the diagonal), r = 1/2, so r/R = 1/√2 and e_g = 1 − √2/√2 = 0.
+  EXPECT_NEAR(geometric_irregularity(unit_square()), 0.0, 1e-15);
+}
+
+TEST(GeometricIrregularity, TwoByOneRectangle) {
+  // R is half the diagonal: √5/2. The runs (bottom, right, top) and (top, left, bottom) fit the circle
+  // between the long sides, r = 1/2; the other two runs give r = 1. So r/R = 1/√5, e_g = 1 − √2/√5.
+  const Quad q{Point(0, 0), Point(2, 0), Point(2, 1), Point(0, 1)};
+  EXPECT_NEAR(geometric_irregularity(q), 1 - kSqrt2 / std::sqrt(5.0), 1e-14);
+}
+
+TEST(GeometricIrregularity, Kite) {
+  // Kite A(0,−1) B(1,0) C(0,2) D(−1,0). A kite has an incircle, which is the tangent circle of every run:
+  // r = area / semiperimeter = 3 / (√2 + √5). Circumradii: DAB → 1 (centre 0), BCD → 1.25 (centre (0, 0.75)),
+  // ABC and CDA → √2.5 (centre (∓0.5, 0.5)). So e_g = 1 − √2 · r / √2.5.
+  const Quad q{Point(0, -1), Point(1, 0), Point(0, 2), Point(-1, 0)};
+  const double r = 3 / (kSqrt2 + std::sqrt(5.0));
+  EXPECT_NEAR(geometric_irregularity(q), 1 - kSqrt2 * r / std::sqrt(2.5), 1e-14);
+}
+
+TEST(GeometricIrregularity, NonConvexAndDegenerateQuadsScoreOne) {
+  const Quad dart{Point(0, 0), Point(2, 1), Point(0, 2), Point(0.5, 1)};  // reflex corner at (0.5, 1)
+  EXPECT_FALSE(is_strictly_convex(dart));
+  EXPECT_EQ(geometric_irregularity(dart), 1.0);
+  const Quad flat{Point(0, 0), Point(1, 0), Point(2, 0), Point(1, 1)};  // three collinear corners
+  EXPECT_FALSE(is_strictly_convex(flat));
+  EXPECT_EQ(geometric_irregularity(flat), 1.0);
+  const Quad clockwise{Point(0, 0), Point(0, 1), Point(1, 1), Point(1, 0)};
+  EXPECT_EQ(geometric_irregularity(clockwise), 1.0);
+}
+
+TEST(DirectionalityError, SquareAgainstUniformFields) {
+  EXPECT_NEAR(directionality_error(unit_square(), at_degrees(0)), 0.0, 1e-15);
+  EXPECT_NEAR(directionality_error(unit_square(), at_degrees(90)), 0.0, 1e-15);
+  // At 45° each edge gives max(|cos 45°|, |sin 45°|) = 1/√2: (2 + √2)(1 − 1/√2) = 1.
+  EXPECT_NEAR(directionality_error(unit_square(), at_degrees(45)), 1.0, 1e-15);
+  // At 30°: each edge gives cos 30° = √3/2.
+  EXPECT_NEAR(directionality_error(unit_square(), at_degrees(30)), (2 + kSqrt2) * (1 - std::sqrt(3.0) / 2), 1e-14);
+  EXPECT_EQ(directionality_error(unit_square(), Point::Zero()), 0.0);
+}
+
+TEST(DirectionalityError, ParallelogramHalfAligned) {
+  // Edges (1,0) and (1,1) against 45°: 1/√2 for the horizontal pair and 1 for the diagonal pair, so
+  // e_d = (2 + √2)(1 − (1 + 1/√2)/2) = 1/2.
+  const Quad q{Point(0, 0), Point(1, 0), Point(2, 1), Point(1, 1)};
+  EXPECT_NEAR(directionality_error(q, at_degrees(45)), 0.5, 1e-14);
+}
+
+TEST(ScaledJacobian, RectangleParallelogramAndInvertedQuad) {
+  EXPECT_NEAR(scaled_jacobian({Point(0, 0), Point(3, 0), Point(3, 1), Point(0, 1)}), 1.0, 1e-15);
+  // Corner angles 60° and 120°: sin = √3/2 at every corner.
+  const Point s(0.5, std::sqrt(3.0) / 2);
+  EXPECT_NEAR(scaled_jacobian({Point(0, 0), Point(1, 0), Point(1, 0) + s, s}), std::sqrt(3.0) / 2, 1e-15);
+  EXPECT_LT(scaled_jacobian({Point(0, 0), Point(2, 1), Point(0, 2), Point(1.5, 1)}), 0.0);  // reflex corner
+  EXPECT_NEAR(triangle_scaled_jacobian(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1.0, 1e-15);
+  EXPECT_LT(triangle_scaled_jacobian(Point(0, 0), Point(0, 1), Point(1, 0)), 0.0);
+}
+
+TEST(QuadCentroid, AreaCentroidOfATrapezoid) {
+  // Trapezoid with parallel sides 4 (y = 0) and 2 (y = 1): centroid height h(b + 2a)/(3(a + b)) = 4/9.
+  const Point c = quad_centroid({Point(0, 0), Point(4, 0), Point(3, 1), Point(1, 1)});
+  EXPECT_NEAR(c.x(), 2.0, 1e-14);
+  EXPECT_NEAR(c.y(), 1.0 * (4 + 2 * 2) / (3.0 * 6), 1e-14);
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,148 @@
+#include "quadify/validation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+
+namespace quadify {
+namespace {
+
+// The single fault of a mesh that has exactly one.
+Fault only_fault(TriMesh mesh) {
+  const MeshCheck check = validate_and_orient(mesh);
+  EXPECT_EQ(check.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(check.status.faults().size(), 1u) << check.status.message();
+  return check.status.faults().empty() ? Fault{FaultKind::kBadOption, -2, ""} : check.status.faults()[0];
+}
+
+TriMesh two_squares() {
+  return testing::structured_grid(2, 1);
+}  // 6 vertices, 4 triangles
+
+TEST(Validation, ValidGridPasses) {
+  TriMesh mesh = testing::structured_grid(4, 3);
+  const MeshCheck check = validate_and_orient(mesh);
+  EXPECT_TRUE(check.status.is_ok());
+  EXPECT_EQ(check.reoriented, 0u);
+  EXPECT_EQ(check.adjacency.neighbor.size(), mesh.triangles.size());
+}
+
+TEST(Validation, EmptyMesh) {
+  const Fault f = only_fault(TriMesh{});
+  EXPECT_EQ(f.kind, FaultKind::kEmptyMesh);
+  EXPECT_EQ(f.index, -1);
+}
+
+TEST(Validation, NonFiniteCoordinateNamesTheVertex) {
+  TriMesh mesh = two_squares();
+  mesh.vertices[4].y() = NAN;
+  const Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kNonFiniteCoordinate);
+  EXPECT_EQ(f.index, 4);
+}
+
+TEST(Validation, IndexOutOfRangeNamesTheTriangle) {
+  TriMesh mesh = two_squares();
+  mesh.triangles[2][1] = 6;
+  const Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kIndexOutOfRange);
+  EXPECT_EQ(f.index, 2);
+  EXPECT_NE(f.message.find("6"), std::string::npos);
+}
+
+TEST(Validation, RepeatedVertex) {
+  TriMesh mesh = two_squares();
+  mesh.triangles[3] = {1, 5, 1};
+  const Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kRepeatedVertex);
+  EXPECT_EQ(f.index, 3);
+}
+
+TEST(Validation, ZeroAreaIsRelativeToTheTriangleSize) {
+  TriMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(1, 0), Point(2, 1e-13), Point(0, 1)};
+  mesh.triangles = {{0, 1, 3}, {0, 2, 1}};  // triangle 1 is collinear to 1e-13 relative
+  Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kZeroArea);
+  EXPECT_EQ(f.index, 1);
+  // The same shape scaled down by 1e-9 is still degenerate; a small but well-shaped triangle is not.
+  for (auto& p : mesh.vertices) p *= 1e-9;
+  EXPECT_EQ(only_fault(mesh).kind, FaultKind::kZeroArea);
+  TriMesh tiny;
+  tiny.vertices = {Point(0, 0), Point(1e-9, 0), Point(0, 1e-9)};
+  tiny.triangles = {{0, 1, 2}};
+  EXPECT_TRUE(validate_and_orient(tiny).status.is_ok());
+}
+
+TEST(Validation, DuplicateTriangleNamesTheLaterOne) {
+  TriMesh mesh = two_squares();
+  mesh.triangles.push_back({4, 1, 0});  // triangle 0 again, rotated
+  const Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kDuplicateTriangle);
+  EXPECT_EQ(f.index, 4);
+}
+
+TEST(Validation, NonManifoldEdge) {
+  TriMesh mesh = two_squares();
+  mesh.vertices.push_back(Point(1.5, -1));
+  mesh.vertices.push_back(Point(0.5, -1));
+  // Edge 0–1 gets a second triangle below it (fine), then a third one (not).
+  mesh.triangles.push_back({0, 7, 1});
+  mesh.triangles.push_back({0, 6, 1});
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_EQ(check.status.code(), StatusCode::kInvalidArgument);
+  bool found = false;
+  for (const Fault& f : check.status.faults()) {
+    if (f.kind != FaultKind::kNonManifoldEdge) continue;
+    found = true;
+    EXPECT_EQ(f.index, 0);
+    EXPECT_NE(f.message.find("(0, 1)"), std::string::npos);
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(Validation, FoldedTriangleIsReportedAsOverlapping) {
+  TriMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(2, 0), Point(1, 1), Point(1, 0.5)};
+  mesh.triangles = {{0, 1, 2}, {0, 1, 3}};  // both on the same side of edge 0–1
+  const Fault f = only_fault(mesh);
+  EXPECT_EQ(f.kind, FaultKind::kOverlappingTriangles);
+  EXPECT_EQ(f.index, 1);
+}
+
+TEST(Validation, ClockwiseTrianglesAreReorientedAndCounted) {
+  TriMesh mesh = testing::structured_grid(3, 3);
+  std::swap(mesh.triangles[1][1], mesh.triangles[1][2]);
+  std::swap(mesh.triangles[7][0], mesh.triangles[7][1]);
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_TRUE(check.status.is_ok()) << check.status.message();
+  EXPECT_EQ(check.reoriented, 2u);
+  EXPECT_NEAR(testing::area(mesh), 9.0, 1e-14);  // every triangle counter-clockwise again
+}
+
+TEST(Validation, BadRegionsAndTaggedEdges) {
+  TriMesh mesh = two_squares();
+  mesh.regions = {1, 2};
+  mesh.tagged_edges = {{0, 1, 1}, {0, 5, 1}, {2, 2, 1}, {0, 9, 1}};
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_EQ(check.status.faults().size(), 4u) << check.status.message();
+  EXPECT_EQ(check.status.faults()[0].kind, FaultKind::kBadRegion);
+  EXPECT_EQ(check.status.faults()[1].kind, FaultKind::kBadConstrainedEdge);
+  EXPECT_EQ(check.status.faults()[1].index, 1);  // 0–5 is no edge of the mesh
+  EXPECT_EQ(check.status.faults()[2].index, 2);
+  EXPECT_EQ(check.status.faults()[3].index, 3);
+}
+
+TEST(Validation, EveryFaultIsCountedButTheListIsCapped) {
+  TriMesh mesh = testing::structured_grid(20, 20);
+  for (auto& t : mesh.triangles) t[0] = t[1];  // 800 repeated-vertex faults
+  const MeshCheck check = validate_and_orient(mesh);
+  EXPECT_EQ(check.status.fault_count(), 800u);
+  EXPECT_EQ(check.status.faults().size(), Status::kMaxFaults);
+  EXPECT_EQ(check.status.faults()[99].index, 99);
+}
+
+}  // namespace
+}  // namespace quadify

@@ -1,0 +1,116 @@
+#include "fixtures.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include "quadify/quality.hpp"
+#ifdef QUADIFY_TEST_HAVE_MESH_IO
+#include "quadify/mesh_io.hpp"
+#endif
+
+namespace quadify::testing {
+namespace {
+
+// A uniform double in [0, 1) from mt19937's 32-bit output: the same on every standard library.
+double unit(std::mt19937& rng) {
+  return static_cast<double>(rng()) / 4294967296.0;
+}
+
+Index node(int i, int j, int nx) {
+  return static_cast<Index>(j * (nx + 1) + i);
+}
+
+}  // namespace
+
+TriMesh structured_grid(int nx, int ny, double cell) {
+  TriMesh mesh;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const Index a = node(i, j, nx), b = node(i + 1, j, nx), c = node(i + 1, j + 1, nx), d = node(i, j + 1, nx);
+      mesh.triangles.push_back({a, b, c});
+      mesh.triangles.push_back({a, c, d});
+    }
+  }
+  return mesh;
+}
+
+QuadMesh structured_quads(int nx, int ny, double cell) {
+  QuadMesh mesh;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      mesh.quads.push_back({node(i, j, nx), node(i + 1, j, nx), node(i + 1, j + 1, nx), node(i, j + 1, nx)});
+  return mesh;
+}
+
+TriMesh perturbed_grid(int nx, int ny, double amplitude, uint32_t seed) {
+  std::mt19937 rng(seed);
+  TriMesh mesh;
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      Point p(i, j);
+      if (i > 0 && i < nx && j > 0 && j < ny) p += amplitude * Point(2 * unit(rng) - 1, 2 * unit(rng) - 1);
+      mesh.vertices.push_back(p);
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const Index a = node(i, j, nx), b = node(i + 1, j, nx), c = node(i + 1, j + 1, nx), d = node(i, j + 1, nx);
+      if (unit(rng) < 0.5) {
+        mesh.triangles.push_back({a, b, c});
+        mesh.triangles.push_back({a, c, d});
+      } else {
+        mesh.triangles.push_back({a, b, d});
+        mesh.triangles.push_back({b, c, d});
+      }
+    }
+  }
+  return mesh;
+}
+
+std::filesystem::path data_dir() {
+  return QUADIFY_TEST_DATA_DIR;
+}
+
+std::vector<NamedMesh> irregular_meshes() {
+  std::vector<NamedMesh> meshes;
+  meshes.push_back({"perturbed_12x9", perturbed_grid(12, 9, 0.3, 1)});
+  meshes.push_back({"perturbed_20x20", perturbed_grid(20, 20, 0.35, 2)});
+  meshes.push_back({"perturbed_7x31", perturbed_grid(7, 31, 0.25, 3)});
+#ifdef QUADIFY_TEST_HAVE_MESH_IO
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(data_dir()))
+    if (entry.path().extension() == ".msh") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    const io::ReadResult read = io::read_mesh(file);
+    TriMesh tri;
+    std::string error;
+    if (read.ok && read.mesh.quads.empty() && io::to_tri_mesh(read.mesh, tri, error)) {
+      meshes.push_back({file.filename().string(), std::move(tri)});
+    }
+  }
+#endif
+  return meshes;
+}
+
+double area(const TriMesh& mesh) {
+  double sum = 0;
+  for (const auto& t : mesh.triangles)
+    sum += triangle_signed_area(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+  return sum;
+}
+
+double area(const QuadMesh& mesh) {
+  const auto& V = mesh.vertices;
+  double sum = 0;
+  for (const auto& q : mesh.quads)
+    sum += triangle_signed_area(V[q[0]], V[q[1]], V[q[2]]) + triangle_signed_area(V[q[0]], V[q[2]], V[q[3]]);
+  for (const auto& t : mesh.triangles) sum += triangle_signed_area(V[t[0]], V[t[1]], V[t[2]]);
+  return sum;
+}
+
+}  // namespace quadify::testing

@@ -1,0 +1,32 @@
+// Meshes shared by every test suite: structured and perturbed grids, and the gmsh-made files in tests/data.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "quadify/mesh.hpp"
+
+namespace quadify::testing {
+
+// nx × ny squares of side `cell`, each cut by the diagonal from its lower-left to its upper-right corner.
+TriMesh structured_grid(int nx, int ny, double cell = 1.0);
+// The same grid as quads.
+QuadMesh structured_quads(int nx, int ny, double cell = 1.0);
+// A grid with interior vertices moved by up to `amplitude` cells and each square cut by a random diagonal;
+// deterministic for a seed on every machine.
+TriMesh perturbed_grid(int nx, int ny, double amplitude, uint32_t seed);
+
+struct NamedMesh {
+  std::string name;
+  TriMesh mesh;
+};
+// Perturbed grids and every triangle mesh in tests/data (gmsh-made), for invariant tests.
+std::vector<NamedMesh> irregular_meshes();
+std::filesystem::path data_dir();
+
+double area(const TriMesh& mesh);
+double area(const QuadMesh& mesh);  // sum of the signed areas of all elements
+
+}  // namespace quadify::testing
