@@ -77,7 +77,8 @@ TEST(Pairing, FortyFiveDegreeFieldAtWeightOneChoosesTheOtherDiagonal) {
     }
     for (int32_t t : source) {
       for (int32_t nb : p.adjacency.neighbor[t]) {
-        if (nb != kNone && nb / 2 != t / 2) EXPECT_NE(p.pairing.mate[nb], kNone);  // leg neighbour was taken
+        const bool leg_neighbour = nb != kNone && nb / 2 != t / 2;
+        EXPECT_TRUE(!leg_neighbour || p.pairing.mate[nb] != kNone);  // it was taken by another pair
       }
     }
   }
