@@ -1,2 +1,21 @@
 add_subdirectory(mesh_io)
-# filled in by the module's own work
+
+# quadify_client_lib: field SPECs, the RPC's client side, metrics reports, SVG pictures, the subcommands.
+# quadify: the command line.
+find_package(gRPC CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(quadify_client_lib
+  field_spec.cpp
+  report.cpp
+  svg.cpp
+  rpc.cpp
+  commands.cpp
+)
+target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadify_client_lib
+  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json)
+
+add_executable(quadify main.cpp)
+target_link_libraries(quadify PRIVATE quadify_client_lib CLI11::CLI11)

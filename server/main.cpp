@@ -1,4 +1,5 @@
 // quadify-server: the MeshConverter gRPC service. Stops gracefully on SIGINT or SIGTERM.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.max_message_bytes = max_message_mb << 20;
+  // Logs go to stderr; stdout carries only the "listening on port" line scripts read.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("quadify-server"));
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   // Block the stop signals in every thread; the main thread waits for them with sigwait.

@@ -1,0 +1,207 @@
+#include "commands.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
+#include "field_spec.hpp"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "quadify/mesh_io.hpp"
+#include "quadify/v1/quadify.grpc.pb.h"
+#include "report.hpp"
+#include "rpc.hpp"
+#include "svg.hpp"
+
+namespace quadify::client {
+namespace {
+
+void set_timeout(grpc::ClientContext& context, double seconds) {
+  if (seconds <= 0) return;
+  context.set_deadline(
+      std::chrono::system_clock::now() +
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
+}
+
+// Prints why a call failed and returns the exit code for it.
+int report_rpc_failure(const grpc::Status& status, const std::string& server) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::INVALID_ARGUMENT: {
+      v1::FaultReport faults;
+      if (faults_of(status, faults)) {
+        std::cerr << "quadify: the server rejected the input (" << faults.total()
+                  << (faults.total() == 1 ? " fault" : " faults") << "):\n";
+        for (const v1::Fault& fault : faults.faults()) std::cerr << "  " << describe(fault) << "\n";
+        if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
+          std::cerr << "  … and " << faults.total() - static_cast<uint64_t>(faults.faults_size()) << " more\n";
+        }
+      } else {
+        std::cerr << "quadify: the server rejected the input: " << status.error_message() << "\n";
+      }
+      return kExitBadInput;
+    }
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      std::cerr << "quadify: the input is too large for the server: " << status.error_message() << "\n";
+      return kExitBadInput;
+    case grpc::StatusCode::UNIMPLEMENTED:
+      std::cerr << "quadify: not supported by the server: " << status.error_message() << "\n";
+      return kExitUsage;
+    case grpc::StatusCode::UNAVAILABLE:
+      std::cerr << "quadify: cannot reach the server at " << server << ": " << status.error_message() << "\n";
+      return kExitUnreachable;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      std::cerr << "quadify: timed out waiting for the server at " << server << "\n";
+      return kExitUnreachable;
+    case grpc::StatusCode::CANCELLED:
+      std::cerr << "quadify: the call was cancelled: " << status.error_message() << "\n";
+      return kExitUnreachable;
+    default:
+      std::cerr << "quadify: the server failed (" << static_cast<int>(status.error_code())
+                << "): " << status.error_message() << "\n";
+      return kExitFailure;
+  }
+}
+
+std::optional<FieldSpec> field_spec_or_complain(const std::string& text) {
+  std::string error;
+  auto spec = parse_field_spec(text, error);
+  if (!spec) std::cerr << "quadify: --field: " << error << "\n";
+  return spec;
+}
+
+Averaging averaging_of(const std::string& name) {
+  return name == "paper" ? Averaging::kPaper : Averaging::kCross;
+}
+
+// Reads a mesh file; prints the error and returns false on failure.
+bool read_or_complain(const std::string& path, io::ReadResult& result) {
+  result = io::read_mesh(path);
+  if (!result.ok) {
+    std::cerr << "quadify: " << result.error << "\n";
+    return false;
+  }
+  for (const std::string& note : result.notes) std::cerr << "quadify: note: " << path << ": " << note << "\n";
+  return true;
+}
+
+}  // namespace
+
+std::string default_server_address() {
+  const char* env = std::getenv("QUADIFY_SERVER");
+  return env != nullptr && *env != '\0' ? env : "127.0.0.1:50051";
+}
+
+int run_convert(const ConvertArgs& args) {
+  const auto output_format = io::format_from_path(args.output);
+  if (!output_format || (*output_format != io::MeshFormat::kMsh && *output_format != io::MeshFormat::kVtk &&
+                         *output_format != io::MeshFormat::kObj)) {
+    std::cerr << "quadify: -o " << args.output << ": the output must end in .msh, .vtk or .obj\n";
+    return kExitUsage;
+  }
+  const auto spec = field_spec_or_complain(args.field);
+  if (!spec) return kExitUsage;
+
+  io::ReadResult input;
+  if (!read_or_complain(args.input, input)) return kExitBadInput;
+  TriMesh mesh;
+  std::string error;
+  if (!io::to_tri_mesh(input.mesh, mesh, error)) {
+    std::cerr << "quadify: " << args.input << ": " << error << "\n";
+    return kExitBadInput;
+  }
+
+  ConvertOptions options;
+  options.weight = args.weight;
+  options.pairing = args.pairing == "repair"    ? PairingStrategy::kRepair
+                    : args.pairing == "optimal" ? PairingStrategy::kOptimal
+                                                : PairingStrategy::kGreedy;
+  options.all_quad = args.all_quad;
+  options.smoothing_iterations = args.smooth;
+  std::vector<std::string> notes;
+  if (!make_field_options(*spec, mesh, averaging_of(args.averaging), options.field, notes, error)) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitBadInput;
+  }
+  for (const std::string& note : notes) std::cerr << "quadify: warning: " << note << "\n";
+
+  const v1::ConvertRequest request = make_request(mesh, options);
+  auto stub = v1::MeshConverter::NewStub(make_channel(args.server));
+  grpc::ClientContext context;
+  set_timeout(context, args.timeout_seconds);
+  v1::ConvertResponse response;
+  const grpc::Status status = stub->Convert(&context, request, &response);
+  if (!status.ok()) return report_rpc_failure(status, args.server);
+
+  QuadMesh result;
+  Report report;
+  if (!read_response(response, result, report, error)) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitFailure;
+  }
+  for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
+  if (const std::string write_error = io::write_mesh(args.output, result); !write_error.empty()) {
+    std::cerr << "quadify: " << write_error << "\n";
+    return kExitFailure;
+  }
+  if (!args.metrics_json.empty()) {
+    if (const std::string json_error = write_json(args.metrics_json, to_json(report)); !json_error.empty()) {
+      std::cerr << "quadify: " << json_error << "\n";
+      return kExitFailure;
+    }
+  }
+  if (!args.svg.empty()) {
+    SvgOptions svg;
+    svg.title = std::filesystem::path(args.input).filename().string() + ", field " + args.field;
+    const DirectionField field = build_field(mesh, options.field);
+    if (const std::string svg_error = write_svg(args.svg, result, field, report.metrics, svg); !svg_error.empty()) {
+      std::cerr << "quadify: " << svg_error << "\n";
+      return kExitFailure;
+    }
+  }
+  std::cout << summary_line(report) << std::endl;
+  return kExitOk;
+}
+
+int run_metrics(const MetricsArgs& args) {
+  const auto spec = field_spec_or_complain(args.field);
+  if (!spec) return kExitUsage;
+  io::ReadResult input;
+  if (!read_or_complain(args.mesh, input)) return kExitBadInput;
+  if (input.mesh.quads.empty() && input.mesh.triangles.empty()) {
+    std::cerr << "quadify: " << args.mesh << ": the mesh has no elements\n";
+    return kExitBadInput;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  DirectionField field;
+  std::string error;
+  if (!build_field_for_mesh(input.mesh, *spec, averaging_of(args.averaging), field, error)) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitBadInput;
+  }
+  Report report;
+  report.metrics = compute_metrics(input.mesh, field);
+  report.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  report.timings_ms.emplace_back("metrics", report.total_ms);
+  if (!args.metrics_json.empty()) {
+    if (const std::string json_error = write_json(args.metrics_json, to_json(report)); !json_error.empty()) {
+      std::cerr << "quadify: " << json_error << "\n";
+      return kExitFailure;
+    }
+  }
+  std::cout << summary_line(report) << std::endl;
+  return kExitOk;
+}
+
+int run_health(const HealthArgs& args) {
+  auto stub = grpc::health::v1::Health::NewStub(make_channel(args.server));
+  grpc::ClientContext context;
+  set_timeout(context, args.timeout_seconds);
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status = stub->Check(&context, request, &response);
+  if (!status.ok()) return report_rpc_failure(status, args.server);
+  const std::string name = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
+  std::cout << name << std::endl;
+  return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitFailure;
+}
+
+}  // namespace quadify::client

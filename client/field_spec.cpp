@@ -1,0 +1,362 @@
+#include "field_spec.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "quadify/validation.hpp"
+
+namespace quadify::client {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+std::optional<double> parse_number(std::string_view s) {
+  s = trim(s);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double value = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::vector<std::string_view> split(std::string_view s, char separator) {
+  std::vector<std::string_view> parts;
+  size_t start = 0;
+  for (;;) {
+    const size_t at = s.find(separator, start);
+    parts.push_back(s.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start));
+    if (at == std::string_view::npos) return parts;
+    start = at + 1;
+  }
+}
+
+struct Box {
+  Point min = Point::Constant(INFINITY), max = Point::Constant(-INFINITY);
+  void add(const Point& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  bool empty() const { return !(min.x() <= max.x() && min.y() <= max.y()); }
+};
+
+// Grid of spacing h over the box, with the centre in the middle of a cell (no grid point on the singularity).
+GridSpec grid_about(const Box& box, const Point& center, double h) {
+  GridSpec spec;
+  spec.spacing = Point(h, h);
+  for (int axis = 0; axis < 2; ++axis) {
+    const double c = center[axis];
+    const double k = std::floor((box.min[axis] - c) / h - 0.5);
+    spec.origin[axis] = c + (k + 0.5) * h;
+    const int n = static_cast<int>(std::ceil((box.max[axis] - spec.origin[axis]) / h)) + 1;
+    (axis == 0 ? spec.nx : spec.ny) = std::max(n, 2);
+  }
+  return spec;
+}
+
+DirectionGrid sample_grid(const FieldSpec& spec, const GridSpec& grid_spec) {
+  DirectionGrid grid;
+  grid.spec = grid_spec;
+  grid.directions.resize(static_cast<size_t>(grid_spec.nx) * static_cast<size_t>(grid_spec.ny));
+  for (int j = 0; j < grid_spec.ny; ++j) {
+    for (int i = 0; i < grid_spec.nx; ++i) {
+      const Point p = grid_spec.origin + Point(i * grid_spec.spacing.x(), j * grid_spec.spacing.y());
+      grid.directions[static_cast<size_t>(j) * grid_spec.nx + i] = analytic_direction(spec, p);
+    }
+  }
+  return grid;
+}
+
+}  // namespace
+
+std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error) {
+  const std::string usage = "expected uniform:DEG, circular:CX,CY, radial:CX,CY, samples:FILE.csv or boundary; got '" +
+                            std::string(text) + "'";
+  FieldSpec spec;
+  const size_t colon = text.find(':');
+  const std::string_view name = text.substr(0, colon);
+  const std::string_view args = colon == std::string_view::npos ? std::string_view() : text.substr(colon + 1);
+  if (name == "boundary") {
+    if (colon != std::string_view::npos) {
+      error = "field 'boundary' takes no arguments; " + usage;
+      return std::nullopt;
+    }
+    return spec;
+  }
+  if (colon == std::string_view::npos) {
+    error = usage;
+    return std::nullopt;
+  }
+  if (name == "uniform") {
+    const auto degrees = parse_number(args);
+    if (!degrees) {
+      error = "field 'uniform:DEG' needs an angle in degrees, got '" + std::string(args) + "'";
+      return std::nullopt;
+    }
+    spec.kind = FieldKind::kUniform;
+    spec.degrees = *degrees;
+    return spec;
+  }
+  if (name == "circular" || name == "radial") {
+    const auto parts = split(args, ',');
+    const auto cx = parts.size() == 2 ? parse_number(parts[0]) : std::nullopt;
+    const auto cy = parts.size() == 2 ? parse_number(parts[1]) : std::nullopt;
+    if (!cx || !cy) {
+      error = "field '" + std::string(name) + ":CX,CY' needs two numbers, got '" + std::string(args) + "'";
+      return std::nullopt;
+    }
+    spec.kind = name == "circular" ? FieldKind::kCircular : FieldKind::kRadial;
+    spec.center = Point(*cx, *cy);
+    return spec;
+  }
+  if (name == "samples") {
+    if (trim(args).empty()) {
+      error = "field 'samples:FILE.csv' needs a file name";
+      return std::nullopt;
+    }
+    spec.kind = FieldKind::kSamples;
+    spec.samples = std::filesystem::path(std::string(args));
+    return spec;
+  }
+  error = "unknown field '" + std::string(name) + "'; " + usage;
+  return std::nullopt;
+}
+
+bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = path.string() + ": cannot open the samples file";
+    return false;
+  }
+  out = {};
+  std::string line;
+  size_t line_number = 0;
+  bool seen_data = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string_view text = trim(line);
+    if (text.empty() || text.front() == '#') continue;
+    const auto fields = split(text, ',');
+    std::vector<double> values;
+    for (const std::string_view field : fields) {
+      if (const auto value = parse_number(field)) values.push_back(*value);
+    }
+    if (!seen_data && values.empty()) {
+      seen_data = true;  // a header line such as "x,y,dx,dy"
+      continue;
+    }
+    seen_data = true;
+    if (fields.size() != 4 || values.size() != 4) {
+      error = path.string() + ":" + std::to_string(line_number) +
+              ": expected four finite numbers x,y,dx,dy separated by commas, got '" + std::string(text) + "'";
+      return false;
+    }
+    if (values[2] == 0 && values[3] == 0) {
+      error = path.string() + ":" + std::to_string(line_number) + ": the direction (dx, dy) is zero";
+      return false;
+    }
+    out.points.emplace_back(values[0], values[1]);
+    out.directions.emplace_back(values[2], values[3]);
+  }
+  if (in.bad()) {
+    error = path.string() + ":" + std::to_string(line_number) + ": read error";
+    return false;
+  }
+  if (out.points.empty()) {
+    error = path.string() + ": no samples (expected lines x,y,dx,dy)";
+    return false;
+  }
+  return true;
+}
+
+Point analytic_direction(const FieldSpec& spec, const Point& p) {
+  switch (spec.kind) {
+    case FieldKind::kUniform: {
+      const double radians = spec.degrees * std::numbers::pi / 180.0;
+      return Point(std::cos(radians), std::sin(radians));
+    }
+    case FieldKind::kCircular: {
+      const Point r = p - spec.center;
+      const double length = r.norm();
+      return length > 0 ? Point(-r.y() / length, r.x() / length) : Point::Zero();
+    }
+    case FieldKind::kRadial: {
+      const Point r = p - spec.center;
+      const double length = r.norm();
+      return length > 0 ? Point(r / length) : Point::Zero();
+    }
+    case FieldKind::kBoundary:
+    case FieldKind::kSamples:
+      break;
+  }
+  return Point::Zero();
+}
+
+double direction_error_degrees(const Point& a, const Point& b, Averaging averaging) {
+  if (a.squaredNorm() == 0 || b.squaredNorm() == 0) return 90;
+  const double period = averaging == Averaging::kCross ? 90.0 : 180.0;
+  double angle = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180.0 / std::numbers::pi;
+  angle = std::fmod(std::fabs(angle), period);
+  return std::min(angle, period - angle);
+}
+
+std::vector<Point> field_check_points(const TriMesh& mesh) {
+  std::vector<Point> points;
+  points.reserve(mesh.vertices.size() + 4 * mesh.triangles.size());
+  for (const Point& v : mesh.vertices) {
+    if (v.allFinite()) points.push_back(v);
+  }
+  const size_t n = mesh.vertices.size();
+  for (const auto& t : mesh.triangles) {
+    if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
+    points.push_back((a + b + c) / 3);
+    points.push_back((a + b) / 2);
+    points.push_back((b + c) / 2);
+    points.push_back((c + a) / 2);
+  }
+  return points;
+}
+
+AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& check_points, Averaging averaging,
+                           double tolerance_degrees, int max_points_per_axis) {
+  Box box;
+  for (const Point& p : check_points) box.add(p);
+  if (box.empty()) box.add(Point::Zero());
+  const double diagonal = std::max((box.max - box.min).norm(), 1e-9 * std::max(1.0, box.max.cwiseAbs().maxCoeff()));
+  const double margin = 0.01 * diagonal + 1e-12;
+  box.min -= Point::Constant(margin);
+  box.max += Point::Constant(margin);
+
+  AnalyticGrid result;
+  if (spec.kind == FieldKind::kUniform) {  // constant: two points per axis are exact
+    GridSpec grid_spec;
+    grid_spec.origin = box.min;
+    grid_spec.spacing = box.max - box.min;
+    grid_spec.nx = grid_spec.ny = 2;
+    result.grid = sample_grid(spec, grid_spec);
+    return result;
+  }
+
+  double h = (box.max - box.min).maxCoeff() / 8;
+  for (;;) {
+    result.grid = sample_grid(spec, grid_about(box, spec.center, h));
+    const DirectionField field = DirectionField::from_grid(result.grid, averaging);
+    result.max_error_degrees = 0;
+    double failing_radius = 0;
+    for (const Point& p : check_points) {
+      const Point exact = analytic_direction(spec, p);
+      if (exact.squaredNorm() == 0) continue;  // the centre itself has no direction
+      const double error = direction_error_degrees(field.direction_at(p), exact, averaging);
+      result.max_error_degrees = std::max(result.max_error_degrees, error);
+      if (error > tolerance_degrees) failing_radius = std::max(failing_radius, (p - spec.center).norm());
+    }
+    if (result.max_error_degrees <= tolerance_degrees) return result;
+    const GridSpec& s = result.grid.spec;
+    if (2 * std::max(s.nx, s.ny) > max_points_per_axis) {
+      std::ostringstream warning;
+      warning << "the field turns too fast near its centre (" << spec.center.x() << ", " << spec.center.y()
+              << ") for a " << s.nx << "x" << s.ny << " grid: within " << failing_radius
+              << " of it the interpolated direction is off by up to " << result.max_error_degrees
+              << " degrees (elsewhere within " << tolerance_degrees << ")";
+      result.warning = warning.str();
+      return result;
+    }
+    h /= 2;
+    ++result.refinements;
+  }
+}
+
+bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging averaging, FieldOptions& out,
+                        std::vector<std::string>& notes, std::string& error) {
+  out = {};
+  out.averaging = averaging;
+  switch (spec.kind) {
+    case FieldKind::kBoundary:
+      out.source = FieldSource::kBoundary;
+      return true;
+    case FieldKind::kSamples:
+      out.source = FieldSource::kSamples;
+      return read_samples_csv(spec.samples, out.samples, error);
+    case FieldKind::kUniform:
+    case FieldKind::kCircular:
+    case FieldKind::kRadial: {
+      AnalyticGrid grid = analytic_grid(spec, field_check_points(mesh), averaging);
+      if (grid.warning) notes.push_back(*grid.warning);
+      out.source = FieldSource::kGrid;
+      out.grid = std::move(grid.grid);
+      return true;
+    }
+  }
+  return true;
+}
+
+DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
+  switch (options.source) {
+    case FieldSource::kGrid:
+      return DirectionField::from_grid(options.grid, options.averaging);
+    case FieldSource::kSamples:
+      return DirectionField::from_samples(options.samples, choose_grid(mesh, options.max_grid_points_per_axis),
+                                          options.averaging, options.max_samples_per_cell);
+    case FieldSource::kBoundary:
+      break;
+  }
+  TriMesh oriented = mesh;  // as the core does it: boundary tangents follow counter-clockwise triangles
+  const MeshCheck check = validate_and_orient(oriented);
+  return DirectionField::from_samples(boundary_samples(oriented, check.adjacency),
+                                      choose_grid(oriented, options.max_grid_points_per_axis), options.averaging,
+                                      options.max_samples_per_cell);
+}
+
+bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
+                          std::string& error) {
+  // The triangles of the mesh (quads cut along a diagonal) give the grid its extent and cell size.
+  TriMesh triangles;
+  triangles.vertices = mesh.vertices;
+  triangles.triangles = mesh.triangles;
+  for (const auto& q : mesh.quads) {
+    triangles.triangles.push_back({q[0], q[1], q[2]});
+    triangles.triangles.push_back({q[0], q[2], q[3]});
+  }
+  FieldOptions options;
+  std::vector<std::string> notes;
+  if (!make_field_options(spec, triangles, averaging, options, notes, error)) return false;
+  if (options.source != FieldSource::kBoundary) {
+    out = build_field(triangles, options);
+    return true;
+  }
+  // §4.4 on the mesh's own boundary: one sample per boundary side, along the side as its face runs.
+  const EdgeTopology topology = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
+  FieldSamples samples;
+  auto add_sides = [&](size_t face, const auto& corners) {
+    const int n = static_cast<int>(corners.size());
+    for (int k = 0; k < n; ++k) {
+      const int32_t edge = topology.edge_of(face, k);
+      if (edge == kNone || topology.edge_face_count[static_cast<size_t>(edge)] != 1) continue;
+      const Point& a = mesh.vertices[corners[k]];
+      const Point& b = mesh.vertices[corners[(k + 1) % n]];
+      if (a == b) continue;
+      samples.points.push_back((a + b) / 2);
+      samples.directions.push_back(b - a);
+    }
+  };
+  for (size_t q = 0; q < mesh.quads.size(); ++q) add_sides(q, mesh.quads[q]);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) add_sides(mesh.quads.size() + t, mesh.triangles[t]);
+  if (samples.points.empty()) {
+    error = "the mesh has no boundary edges to build a boundary field from";
+    return false;
+  }
+  out = DirectionField::from_samples(samples, choose_grid(triangles, options.max_grid_points_per_axis), averaging,
+                                     options.max_samples_per_cell);
+  return true;
+}
+
+}  // namespace quadify::client

@@ -1,0 +1,73 @@
+// The client's --field SPEC: parsing, the samples CSV, and analytic fields turned into a grid the core
+// interpolates to within a tolerance of the analytic direction.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "quadify/field.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/pipeline.hpp"
+
+namespace quadify::client {
+
+enum class FieldKind {
+  kBoundary,  // `boundary`: §4.4, built by the core from the mesh's boundary edges
+  kUniform,   // `uniform:DEG`: one direction, DEG degrees counter-clockwise from +x
+  kCircular,  // `circular:CX,CY`: tangent to the circles about (CX, CY)
+  kRadial,    // `radial:CX,CY`: along the rays from (CX, CY)
+  kSamples,   // `samples:FILE.csv`: lines x,y,dx,dy
+};
+
+struct FieldSpec {
+  FieldKind kind = FieldKind::kBoundary;
+  double degrees = 0;             // kUniform
+  Point center = Point::Zero();   // kCircular, kRadial
+  std::filesystem::path samples;  // kSamples
+};
+
+// nullopt with `error` naming the problem when `text` is not a SPEC.
+std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error);
+
+// Reads `x,y,dx,dy` lines ('#' comments, blank lines and one header line allowed); false with `error`
+// "FILE:LINE: …" on the first bad line, a zero direction or an empty file.
+bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std::string& error);
+
+// The analytic direction of a uniform, circular or radial spec at p (zero at the centre).
+Point analytic_direction(const FieldSpec& spec, const Point& p);
+
+// Angle in degrees between two directions, modulo the symmetry of the averaging (90° for crosses, 180°
+// for plain vectors); 90 if either is zero.
+double direction_error_degrees(const Point& a, const Point& b, Averaging averaging);
+
+// A grid holding the analytic directions exactly at its points, refined until bilinear interpolation (as the
+// core does it) is within `tolerance_degrees` at every check point, or until `max_points_per_axis`.
+struct AnalyticGrid {
+  DirectionGrid grid;
+  double max_error_degrees = 0;  // over the check points
+  size_t refinements = 0;
+  std::optional<std::string> warning;  // set when the tolerance could not be met everywhere
+};
+AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& check_points, Averaging averaging,
+                           double tolerance_degrees = 0.5, int max_points_per_axis = 1024);
+
+// Points where the field matters: finite vertices, and the centroid and edge midpoints of every triangle
+// whose indices are in range (the mesh need not be valid).
+std::vector<Point> field_check_points(const TriMesh& mesh);
+
+// The field part of a request for this spec and mesh. False with `error` for an unreadable samples file.
+bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging averaging, FieldOptions& out,
+                        std::vector<std::string>& notes, std::string& error);
+
+// The field the core builds from `options` for a valid triangle mesh (used for pictures).
+DirectionField build_field(const TriMesh& mesh, const FieldOptions& options);
+
+// The field for a finished mesh of quads and triangles (counter-clockwise): boundary samples from its boundary
+// edges, or the spec's samples or grid. False with `error` for an unreadable samples file.
+bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
+                          std::string& error);
+
+}  // namespace quadify::client

@@ -1,0 +1,49 @@
+#include "report.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+namespace quadify::client {
+
+nlohmann::json to_json(const Report& report) {
+  const Metrics& m = report.metrics;
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [stage, ms] : report.timings_ms) timings[stage] = ms;
+  timings["total"] = report.total_ms;
+  return {
+      {"quads", m.quads},
+      {"triangles", m.triangles},
+      {"vertices", m.vertices},
+      {"e_g", m.mean_e_g},
+      {"e_d", m.mean_e_d},
+      {"e_t", m.e_t},
+      {"e_t_interior", m.e_t_interior},
+      {"max_e_g", m.max_e_g},
+      {"min_scaled_jacobian", m.min_scaled_jacobian},
+      {"inverted_elements", m.inverted_elements},
+      {"timings_ms", timings},
+      {"warnings", report.warnings},
+  };
+}
+
+std::string summary_line(const Report& report) {
+  const Metrics& m = report.metrics;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "quads %zu, triangles %zu, vertices %zu | e_g %.4f (max %.4f), e_d %.4f, e_t %.4f | "
+                "min scaled Jacobian %.4f, inverted %zu | %.1f ms",
+                m.quads, m.triangles, m.vertices, m.mean_e_g, m.max_e_g, m.mean_e_d, m.e_t, m.min_scaled_jacobian,
+                m.inverted_elements, report.total_ms);
+  return line;
+}
+
+std::string write_json(const std::filesystem::path& path, const nlohmann::json& json) {
+  std::ofstream out(path);
+  if (!out) return path.string() + ": cannot open for writing";
+  out << json.dump(2) << '\n';
+  out.close();
+  if (!out) return path.string() + ": write failed";
+  return {};
+}
+
+}  // namespace quadify::client

@@ -1,0 +1,31 @@
+// What the client reports about a mesh: the metrics as one JSON object and as one readable line.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "quadify/metrics.hpp"
+
+namespace quadify::client {
+
+struct Report {
+  Metrics metrics;
+  std::vector<std::pair<std::string, double>> timings_ms;  // per stage, in order; "total" is added last
+  double total_ms = 0;
+  std::vector<std::string> warnings;
+};
+
+// Keys: quads, triangles, vertices, e_g, e_d, e_t, e_t_interior, max_e_g, min_scaled_jacobian,
+// inverted_elements, timings_ms {stage…, total}, warnings.
+nlohmann::json to_json(const Report& report);
+// "quads 980, triangles 12, vertices 1010 | e_g 0.142 (max 0.611) e_d 0.083 e_t 0.051 | min scaled Jacobian 0.43 | 12.3
+// ms"
+std::string summary_line(const Report& report);
+// Empty on success, else the error.
+std::string write_json(const std::filesystem::path& path, const nlohmann::json& json);
+
+}  // namespace quadify::client

@@ -1,0 +1,204 @@
+#include "svg.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "quadify/quality.hpp"
+
+namespace quadify::client {
+namespace {
+
+// Viridis at five stops, linearly interpolated: dark purple (0) to yellow (1).
+std::string color_for(double t) {
+  static constexpr std::array<std::array<double, 3>, 5> kStops = {
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  t = std::clamp(std::isfinite(t) ? t : 1.0, 0.0, 1.0) * (kStops.size() - 1);
+  const size_t i = std::min(static_cast<size_t>(t), kStops.size() - 2);
+  const double f = t - static_cast<double>(i);
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "#%02x%02x%02x",
+                static_cast<int>(std::lround(kStops[i][0] * (1 - f) + kStops[i + 1][0] * f)),
+                static_cast<int>(std::lround(kStops[i][1] * (1 - f) + kStops[i + 1][1] * f)),
+                static_cast<int>(std::lround(kStops[i][2] * (1 - f) + kStops[i + 1][2] * f)));
+  return hex;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", v);
+  return text;
+}
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const Metrics& metrics,
+                       const SvgOptions& options) {
+  constexpr double kLegendWidth = 230, kMargin = 20;
+  const double plot_width = options.width - kLegendWidth - 2 * kMargin;
+  const double plot_height = options.height - 2 * kMargin;
+
+  Point lo = Point::Constant(INFINITY), hi = Point::Constant(-INFINITY);
+  for (const Point& p : mesh.vertices) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (mesh.vertices.empty()) lo = hi = Point::Zero();
+  const Point extent = (hi - lo).cwiseMax(Point::Constant(1e-300));
+  const double scale = std::min(plot_width / extent.x(), plot_height / extent.y());
+  const Point offset(kMargin + (plot_width - scale * extent.x()) / 2, kMargin + (plot_height - scale * extent.y()) / 2);
+  auto px = [&](const Point& p) {
+    return Point(offset.x() + (p.x() - lo.x()) * scale, offset.y() + (hi.y() - p.y()) * scale);
+  };
+  auto xy = [&](const Point& p) {
+    const Point q = px(p);
+    return number(q.x()) + "," + number(q.y());
+  };
+
+  // e_g is shaded over [0, top]: the worst quad rounded up to a tenth, so small differences stay visible.
+  const double top = std::clamp(std::ceil(std::max(metrics.max_e_g, 1e-9) * 10) / 10, 0.1, 1.0);
+  const size_t elements = mesh.quads.size() + mesh.triangles.size();
+  const double edge_width = elements > 20000 ? 0.15 : elements > 3000 ? 0.35 : 0.7;
+
+  std::string svg;
+  svg.reserve(elements * 90 + 4096);
+  svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(options.width) + "\" height=\"" +
+         std::to_string(options.height) + "\" viewBox=\"0 0 " + std::to_string(options.width) + " " +
+         std::to_string(options.height) + "\" font-family=\"sans-serif\" font-size=\"13\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+
+  svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
+  for (const auto& q : mesh.quads) {
+    const Quad corners = {mesh.vertices[q[0]], mesh.vertices[q[1]], mesh.vertices[q[2]], mesh.vertices[q[3]]};
+    const double e_g = geometric_irregularity(corners);
+    svg += "<polygon points=\"" + xy(corners[0]) + " " + xy(corners[1]) + " " + xy(corners[2]) + " " + xy(corners[3]) +
+           "\" fill=\"" + color_for(e_g / top) + "\"/>\n";
+  }
+  svg += "</g>\n";
+  svg += "<g id=\"triangles\" fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"" + number(2 * edge_width) +
+         "\" stroke-linejoin=\"round\">\n";
+  for (const auto& t : mesh.triangles) {
+    svg += "<polygon points=\"" + xy(mesh.vertices[t[0]]) + " " + xy(mesh.vertices[t[1]]) + " " +
+           xy(mesh.vertices[t[2]]) + "\"/>\n";
+  }
+  svg += "</g>\n";
+
+  // Field strokes at element centres, every stride-th element; length about half an element.
+  const size_t stride =
+      std::max<size_t>(1, (elements + options.max_field_strokes - 1) / std::max<size_t>(options.max_field_strokes, 1));
+  const double element_size = elements > 0 ? std::sqrt(extent.x() * extent.y() / static_cast<double>(elements)) : 1;
+  const double half = std::max(0.3 * element_size * std::sqrt(static_cast<double>(stride)) * scale, 3.0);
+  std::string strokes;
+  for (size_t e = 0; e < elements; e += stride) {
+    Point centre = Point::Zero();
+    if (e < mesh.quads.size()) {
+      for (const Index v : mesh.quads[e]) centre += mesh.vertices[v] / 4;
+    } else {
+      for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre += mesh.vertices[v] / 3;
+    }
+    const Point d = field.direction_at(centre);
+    if (d.squaredNorm() == 0) continue;
+    const Point c = px(centre);
+    const Point s(d.x() * half, -d.y() * half);  // y grows downward on screen
+    strokes += "<line x1=\"" + number(c.x() - s.x()) + "\" y1=\"" + number(c.y() - s.y()) + "\" x2=\"" +
+               number(c.x() + s.x()) + "\" y2=\"" + number(c.y() + s.y()) + "\"/>\n";
+  }
+  // A dark halo under a white stroke reads on every shade.
+  svg +=
+      "<g id=\"field-halo\" stroke=\"#000000\" stroke-opacity=\"0.55\" stroke-width=\"3\" stroke-linecap=\"round\">\n" +
+      strokes + "</g>\n";
+  svg += "<g id=\"field\" stroke=\"#ffffff\" stroke-width=\"1.4\" stroke-linecap=\"round\">\n" + strokes + "</g>\n";
+
+  // Legend.
+  const double lx = options.width - kLegendWidth + 10;
+  double ly = kMargin + 10;
+  svg += "<g id=\"legend\">\n";
+  if (!options.title.empty()) {
+    svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\" font-weight=\"bold\">" + escape(options.title) +
+           "</text>\n";
+    ly += 24;
+  }
+  svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\">quad shape error e_g (eq. 6)</text>\n";
+  ly += 10;
+  svg += "<defs><linearGradient id=\"eg\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
+  for (int i = 0; i <= 8; ++i) {
+    svg += "<stop offset=\"" + number(i / 8.0) + "\" stop-color=\"" + color_for(i / 8.0) + "\"/>";
+  }
+  svg += "</linearGradient></defs>\n";
+  const double bar_height = 200;
+  svg += "<rect x=\"" + number(lx) + "\" y=\"" + number(ly) + "\" width=\"24\" height=\"" + number(bar_height) +
+         "\" fill=\"url(#eg)\" stroke=\"#202020\" stroke-width=\"0.7\"/>\n";
+  for (int i = 0; i <= 4; ++i) {
+    const double y = ly + bar_height * (1 - i / 4.0);
+    svg += "<line x1=\"" + number(lx + 24) + "\" y1=\"" + number(y) + "\" x2=\"" + number(lx + 30) + "\" y2=\"" +
+           number(y) + "\" stroke=\"#202020\"/>";
+    svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(y + 4) + "\">" + number(top * i / 4.0) +
+           (i == 0 ? " (square)" : "") + "</text>\n";
+  }
+  ly += bar_height + 30;
+  svg += "<polygon points=\"" + number(lx) + "," + number(ly + 6) + " " + number(lx + 24) + "," + number(ly + 6) + " " +
+         number(lx + 12) + "," + number(ly - 12) + "\" fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"1.4\"/>\n";
+  svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(ly + 2) + "\">leftover triangle (" +
+         std::to_string(mesh.triangles.size()) + ")</text>\n";
+  ly += 30;
+  svg += "<rect x=\"" + number(lx) + "\" y=\"" + number(ly - 12) + "\" width=\"24\" height=\"16\" fill=\"" +
+         color_for(0.35) + "\"/>";
+  svg += "<line x1=\"" + number(lx + 3) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 21) + "\" y2=\"" +
+         number(ly - 4) + "\" stroke=\"#000000\" stroke-opacity=\"0.55\" stroke-width=\"3\" stroke-linecap=\"round\"/>";
+  svg += "<line x1=\"" + number(lx + 3) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 21) + "\" y2=\"" +
+         number(ly - 4) + "\" stroke=\"#ffffff\" stroke-width=\"1.4\" stroke-linecap=\"round\"/>\n";
+  svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(ly) + "\">field direction</text>\n";
+  ly += 34;
+  const std::array<std::string, 6> lines = {
+      "quads " + std::to_string(metrics.quads) + ", triangles " + std::to_string(metrics.triangles),
+      "mean e_g " + number(metrics.mean_e_g) + ", max " + number(metrics.max_e_g),
+      "mean e_d " + number(metrics.mean_e_d),
+      "e_t " + number(metrics.e_t),
+      "min scaled Jacobian " + number(metrics.min_scaled_jacobian),
+      "vertices " + std::to_string(metrics.vertices)};
+  for (const std::string& line : lines) {
+    svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\">" + escape(line) + "</text>\n";
+    ly += 18;
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+std::string write_svg(const std::filesystem::path& path, const QuadMesh& mesh, const DirectionField& field,
+                      const Metrics& metrics, const SvgOptions& options) {
+  std::ofstream out(path);
+  if (!out) return path.string() + ": cannot open for writing";
+  out << render_svg(mesh, field, metrics, options);
+  out.close();
+  if (!out) return path.string() + ": write failed";
+  return {};
+}
+
+}  // namespace quadify::client
