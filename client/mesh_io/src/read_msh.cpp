@@ -162,11 +162,12 @@ class MshReader {
     c_.expect_line_end("the data size");
     binary_ = file_type == 1;
     if (binary_) {
+      c_.use_byte_offsets();
       const auto one = c_.binary<int32_t>(false, "the binary endianness check (int 1)");
       if (one == 0x01000000) {
         swap_ = true;
       } else if (one != 1) {
-        c_.fail_binary("expected the int 1 after the binary format line, found " + std::to_string(one));
+        c_.fail("expected the int 1 after the binary format line, found " + std::to_string(one));
       }
     }
     expect_section_end("MeshFormat");
@@ -203,13 +204,13 @@ class MshReader {
   double real(std::string_view what) {
     if (!binary_) return c_.line_real(what);
     const auto value = c_.binary<double>(swap_, what);
-    if (!std::isfinite(value)) c_.fail_binary("expected " + std::string(what) + " (a finite number)");
+    if (!std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
     return value;
   }
   void line_end(std::string_view after) {
     if (!binary_) c_.expect_line_end(after);
   }
-  [[noreturn]] void fail(const std::string& message) { binary_ ? c_.fail_binary(message) : c_.fail(message); }
+  [[noreturn]] void fail(const std::string& message) { binary_ ? c_.fail(message) : c_.fail(message); }
 
   // ---- 4.1 ----
 

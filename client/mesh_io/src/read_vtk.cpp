@@ -130,6 +130,7 @@ class VtkReader {
     const std::string kind = upper(c_.token("ASCII or BINARY"));
     if (kind != "ASCII" && kind != "BINARY") c_.fail("expected ASCII or BINARY, found " + quoted(kind));
     binary_ = kind == "BINARY";
+    if (binary_) c_.use_byte_offsets();
     const std::string_view dataset = c_.token("DATASET");
     if (upper(dataset) != "DATASET") c_.fail("expected DATASET, found " + quoted(dataset));
     const std::string type = upper(c_.token("the dataset type"));
@@ -175,7 +176,7 @@ class VtkReader {
       } else {
         std::memcpy(&value, &bits, 8);
       }
-      if (!std::isfinite(value)) c_.fail_binary("expected " + std::string(what) + " (a finite number)");
+      if (!std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
       return value;
     }
     if (!type.is_signed) return static_cast<double>(bits);
@@ -189,7 +190,6 @@ class VtkReader {
 
   // An integer in [lo, hi]; the error names the offending value and where it is.
   int64_t integer(const ValueType& type, std::string_view what, int64_t lo, int64_t hi) {
-    const size_t at = c_.pos();
     int64_t value;
     if (binary_) {
       const double v = binary_value(type, what);
@@ -200,10 +200,6 @@ class VtkReader {
     if (value < lo || value > hi) {
       const std::string message = "expected " + std::string(what) + " in [" + std::to_string(lo) + ", " +
                                   std::to_string(hi) + "], found " + std::to_string(value);
-      if (binary_) {
-        c_.seek(at);
-        c_.fail_binary(message);
-      }
       c_.fail(message);
     }
     return value;
@@ -285,7 +281,15 @@ class VtkReader {
     }
     const ValueType int32{4, true, true};
     cell_types_.resize(static_cast<size_t>(n));
-    for (auto& t : cell_types_) t = integer(int32, "a cell type", 0, 255);
+    for (size_t i = 0; i < cell_types_.size(); ++i) {
+      cell_types_[i] = integer(int32, "a cell type", 0, 255);
+      const int64_t points = cells_.offsets[i + 1] - cells_.offsets[i];
+      const int64_t needs = cell_types_[i] == 5 ? 3 : cell_types_[i] == 8 || cell_types_[i] == 9 ? 4 : points;
+      if (points != needs) {
+        c_.fail("cell " + std::to_string(i) + " has " + std::to_string(points) + " points, but VTK type " +
+                std::to_string(cell_types_[i]) + " needs " + std::to_string(needs));
+      }
+    }
   }
 
   size_t cell_count() const {
@@ -416,13 +420,10 @@ class VtkReader {
   // METADATA blocks (version 5) end at an empty line.
   void skip_metadata() {
     c_.expect_line_end("METADATA");
-    while (!c_.at_end()) {
-      c_.skip_blanks();
-      if (c_.at_line_end()) {
-        c_.next_line();
-        return;
-      }
+    while (c_.remaining() > 0) {
+      const bool blank = c_.at_line_end();
       c_.next_line();
+      if (blank) return;
     }
   }
   void skip_metadata_if_next() {

@@ -21,11 +21,8 @@ size_t Cursor::line_of(size_t pos) const {
 }
 
 void Cursor::fail_at(size_t pos, const std::string& message) const {
+  if (byte_offsets_) throw ParseError{file_ + ": byte " + std::to_string(pos) + ": " + message};
   throw ParseError{file_ + ":" + std::to_string(line_of(pos)) + ": " + message};
-}
-
-void Cursor::fail_binary(const std::string& message) const {
-  throw ParseError{file_ + ": byte " + std::to_string(pos_) + ": " + message};
 }
 
 std::string_view Cursor::rest_of_line() {
@@ -109,9 +106,10 @@ double Cursor::parse_real(std::string_view token, std::string_view what) {
 }
 
 void Cursor::need_bytes(size_t count, std::string_view what) {
+  mark();
   if (count > remaining()) {
-    fail_binary("expected " + std::string(what) + " (" + std::to_string(count) + " bytes), but the file ends after " +
-                std::to_string(remaining()) + " more");
+    fail("expected " + std::string(what) + " (" + std::to_string(count) + " bytes), but the file ends after " +
+         std::to_string(remaining()) + " more");
   }
 }
 

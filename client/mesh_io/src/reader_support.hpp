@@ -82,7 +82,7 @@ class Cursor {
     if (swap) value = byte_swapped(value);
     return value;
   }
-  void need_bytes(size_t count, std::string_view what);
+  void need_bytes(size_t count, std::string_view what);  // errors from fail() then point at the current byte
   void skip_bytes(size_t count, std::string_view what) {
     need_bytes(count, what);
     pos_ += count;
@@ -92,11 +92,11 @@ class Cursor {
   // header makes a reader reserve more than the file could hold.
   void check_count(uint64_t count, size_t min_bytes, std::string_view what);
 
-  // ---- errors ----
+  // ---- errors: "file:line: message", or "file: byte N: message" once binary offsets are on ----
   [[noreturn]] void fail(const std::string& message) const { fail_at(token_start_, message); }
   [[noreturn]] void fail_here(const std::string& message) const { fail_at(pos_, message); }
   [[noreturn]] void fail_at(size_t pos, const std::string& message) const;
-  [[noreturn]] void fail_binary(const std::string& message) const;  // "file: byte N: message"
+  void use_byte_offsets() { byte_offsets_ = true; }  // for binary files, from the end of their text header
   size_t line_of(size_t pos) const;
   void mark() { token_start_ = pos_; }  // errors from fail() point here
 
@@ -117,6 +117,7 @@ class Cursor {
   size_t pos_ = 0;
   size_t token_start_ = 0;
   bool hash_comments_ = false;
+  bool byte_offsets_ = false;
 };
 
 // A token shown in an error message: quoted, shortened, "end of line" when empty.
