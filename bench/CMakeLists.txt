@@ -1,1 +1,11 @@
-# filled in by the module's own work
+# Benchmarks: Google Benchmark per stage, and a one-shot pipeline run that reports wall time and peak memory.
+find_package(benchmark REQUIRED)
+if(NOT TARGET quadify_test_fixtures)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${CMAKE_CURRENT_BINARY_DIR}/support)
+endif()
+
+add_executable(core_bench core_bench.cpp)
+target_link_libraries(core_bench PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
+
+add_executable(pipeline_peak pipeline_peak.cpp)
+target_link_libraries(pipeline_peak PRIVATE quadify_core quadify_test_fixtures)

@@ -4,7 +4,8 @@ include(GoogleTest)
 add_subdirectory(support)
 
 # Each suite mirrors a source module; a module's suite is added once its folder has a CMakeLists.txt.
-foreach(suite core mesh_io server e2e interop)
+set(QUADIFY_TEST_SUITES "core;mesh_io;server;e2e;interop" CACHE STRING "Test suites to build")
+foreach(suite ${QUADIFY_TEST_SUITES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

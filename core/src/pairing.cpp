@@ -1,6 +1,12 @@
 #include "quadify/pairing.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
+#include <thread>
+#include <utility>
+
+#include "parallel.hpp"
 
 namespace quadify {
 namespace {
@@ -28,35 +34,76 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control) {
+                      std::vector<Candidate>& out, const RunControl& control, int threads) {
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
-  out.clear();
-  out.reserve(mesh.triangles.size() * 3 / 2);
   const size_t n = mesh.triangles.size();
-  for (size_t t = 0; t < n; ++t) {
-    if (t % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kScoring, t, n)) return false;
-    for (int k = 0; k < 3; ++k) {
-      const int32_t nb = adjacency.neighbor[t][k];
-      if (nb <= static_cast<int32_t>(t)) continue;  // boundary, or scored from the smaller triangle
-      if (locked[adjacency.topology.edge_of(t, k)]) continue;
-      if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
-      const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-      const Quad q{mesh.vertices[idx[0]], mesh.vertices[idx[1]], mesh.vertices[idx[2]], mesh.vertices[idx[3]]};
-      if (!is_strictly_convex(q)) continue;  // a non-convex quad is never formed
-      const double e_g = geometric_irregularity(q);
-      const double e_d = weight > 0 ? directionality_error(q, field.direction_at(quad_centroid(q))) : 0.0;
-      out.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
+  std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
+  std::atomic<bool> stop{false};
+  std::atomic<size_t> blocks_done{0};
+  const auto caller = std::this_thread::get_id();
+  detail::for_each_block(n, threads, [&](size_t block, size_t begin, size_t end) {
+    if (stop.load(std::memory_order_relaxed)) return;
+    if (control.cancelled && control.cancelled()) {
+      stop = true;
+      return;
     }
+    if (control.progress && std::this_thread::get_id() == caller) {
+      control.progress(Stage::kScoring, static_cast<double>(blocks_done.load()) / per_block.size());
+    }
+    std::vector<Candidate>& local = per_block[block];
+    local.reserve((end - begin) * 3 / 2 + 4);
+    for (size_t t = begin; t < end; ++t) {
+      const size_t first = local.size();
+      for (int k = 0; k < 3; ++k) {
+        const int32_t nb = adjacency.neighbor[t][k];
+        if (nb <= static_cast<int32_t>(t)) continue;  // boundary, or scored from the smaller triangle
+        if (locked[adjacency.topology.edge_of(t, k)]) continue;
+        if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
+        const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
+        const Quad q{mesh.vertices[idx[0]], mesh.vertices[idx[1]], mesh.vertices[idx[2]], mesh.vertices[idx[3]]};
+        const double e_g = geometric_irregularity(q);
+        if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
+        const double e_d = weight > 0 ? directionality_error(q, field.direction_at(quad_centroid(q))) : 0.0;
+        local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
+      }
+      // Candidates of one triangle by neighbour index, so that the order is (t0, t1) throughout.
+      std::sort(local.begin() + first, local.end(), [](const Candidate& x, const Candidate& y) { return x.t1 < y.t1; });
+    }
+    ++blocks_done;
+  });
+  if (stop) return false;
+  size_t total = 0;
+  for (const auto& b : per_block) total += b.size();
+  out.clear();
+  out.reserve(total);
+  for (auto& b : per_block) {
+    out.insert(out.end(), b.begin(), b.end());
+    b = {};
   }
   return true;
 }
 
 void sort_candidates(std::vector<Candidate>& candidates) {
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-    if (x.score != y.score) return x.score < y.score;
-    return x.t0 != y.t0 ? x.t0 < y.t0 : x.t1 < y.t1;
-  });
+  // Stable LSD radix sort on the score's order-preserving bit pattern, 16 bits a pass; passes where every
+  // key has the same digit are skipped. Stability keeps the (t0, t1) order among equal scores.
+  auto key = [](double score) {
+    const uint64_t bits = std::bit_cast<uint64_t>(score);
+    return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
+  };
+  const size_t n = candidates.size();
+  std::vector<Candidate> buffer(n);
+  std::vector<uint32_t> count(1u << 16);
+  for (int pass = 0; pass < 4; ++pass) {
+    const int shift = 16 * pass;
+    std::fill(count.begin(), count.end(), 0u);
+    for (const Candidate& c : candidates) ++count[(key(c.score) >> shift) & 0xFFFF];
+    if (n == 0 || count[(key(candidates[0].score) >> shift) & 0xFFFF] == n) continue;
+    uint32_t sum = 0;
+    for (uint32_t& c : count) sum += std::exchange(c, sum);
+    for (const Candidate& c : candidates) buffer[count[(key(c.score) >> shift) & 0xFFFF]++] = c;
+    candidates.swap(buffer);
+  }
 }
 
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {

@@ -1,6 +1,5 @@
 #include "quadify/quality.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +14,20 @@ Point left_normal(const Point& u) {
   return {-u.y(), u.x()};
 }
 
+// The circle tangent to three lines n_i · x = h_i (n_i unit normals pointing to the inner side): its centre
+// x and radius r solve n_i · x − r = h_i. Rows (n_i.x, n_i.y, −1 | h_i); r by Cramer's rule. NaN if singular.
+double tangent_radius_of_lines(const Point& n0, const Point& n1, const Point& n2, double h0, double h1, double h2) {
+  const double m0 = cross(n1, n2), m1 = cross(n0, n2), m2 = cross(n0, n1);  // minors of the third column
+  const double det = -(m0 - m1 + m2);
+  if (!(std::abs(det) > 1e-12)) return std::numeric_limits<double>::quiet_NaN();
+  return (h0 * m0 - h1 * m1 + h2 * m2) / det;
+}
+
+// abc / (4 · area), from the three side lengths and twice the signed area.
+double circumradius_of(double a, double b, double c, double twice_area) {
+  return twice_area == 0 ? std::numeric_limits<double>::infinity() : a * b * c / (2 * std::abs(twice_area));
+}
+
 }  // namespace
 
 double cross(const Point& a, const Point& b) {
@@ -26,27 +39,19 @@ double triangle_signed_area(const Point& a, const Point& b, const Point& c) {
 }
 
 double circumradius(const Point& a, const Point& b, const Point& c) {
-  const double twice_area = std::abs(cross(b - a, c - a));
-  if (twice_area == 0) return std::numeric_limits<double>::infinity();
-  return (b - a).norm() * (c - b).norm() * (a - c).norm() / (2 * twice_area);
+  return circumradius_of((b - a).norm(), (c - b).norm(), (a - c).norm(), cross(b - a, c - a));
 }
 
 double tangent_circle_radius(const Point& a, const Point& b, const Point& c, const Point& d) {
-  // Centre x and radius r solve n_i · x − r = n_i · p_i for the three lines, n_i the unit left normal.
-  const Point segs[3][2] = {{a, b}, {b, c}, {c, d}};
-  Eigen::Matrix3d A;
-  Eigen::Vector3d rhs;
+  const Point u[3] = {b - a, c - b, d - c};
+  Point n[3];
   for (int i = 0; i < 3; ++i) {
-    const Point u = segs[i][1] - segs[i][0];
-    const double len = u.norm();
+    const double len = u[i].norm();
     if (len == 0) return std::numeric_limits<double>::quiet_NaN();
-    const Point n = left_normal(u / len);
-    A.row(i) << n.x(), n.y(), -1.0;
-    rhs(i) = n.dot(segs[i][0]);
+    n[i] = left_normal(u[i] / len);
   }
-  const double det = A.determinant();
-  if (!(std::abs(det) > 1e-12)) return std::numeric_limits<double>::quiet_NaN();
-  return A.partialPivLu().solve(rhs)(2);
+  // Offsets relative to a, so that far-off coordinates keep their precision.
+  return tangent_radius_of_lines(n[0], n[1], n[2], 0.0, n[1].dot(b - a), n[2].dot(c - a));
 }
 
 bool is_strictly_convex(const Quad& q) {
@@ -72,13 +77,29 @@ Point quad_centroid(const Quad& q) {
 }
 
 double geometric_irregularity(const Quad& q) {  // eq. 6
-  if (!is_strictly_convex(q)) return 1.0;
-  double R = 0;  // largest circumradius over the four corner triangles
-  for (int k = 0; k < 4; ++k) R = std::max(R, circumradius(q[k], q[(k + 1) % 4], q[(k + 2) % 4]));
+  // Everything from the four edges: lengths, unit left normals, and the lines' offsets relative to q[0].
+  Point e[4], n[4];
+  double len[4], offset[4];
+  for (int k = 0; k < 4; ++k) {
+    e[k] = q[(k + 1) % 4] - q[k];
+    len[k] = e[k].norm();
+    if (!(len[k] > 0)) return 1.0;
+    n[k] = left_normal(e[k] / len[k]);
+    offset[k] = n[k].dot(q[k] - q[0]);
+  }
+  double turn[4];  // cross(e_k, e_k+1): twice the area of corner triangle (q_k, q_k+1, q_k+2)
+  for (int k = 0; k < 4; ++k) {
+    turn[k] = cross(e[k], e[(k + 1) % 4]);
+    if (!(turn[k] > kConvexTolerance * len[k] * len[(k + 1) % 4])) return 1.0;  // not strictly convex
+  }
+  const double diagonal[2] = {(q[2] - q[0]).norm(), (q[3] - q[1]).norm()};
+  double R = 0;  // largest circumradius of the four corner triangles
+  for (int k = 0; k < 4; ++k) R = std::max(R, circumradius_of(len[k], len[(k + 1) % 4], diagonal[k % 2], turn[k]));
   double r = std::numeric_limits<double>::infinity();  // smallest tangent circle over runs of three edges
   for (int k = 0; k < 4; ++k) {
-    const double rk = tangent_circle_radius(q[k], q[(k + 1) % 4], q[(k + 2) % 4], q[(k + 3) % 4]);
-    if (rk > 0) r = std::min(r, rk);
+    const int k1 = (k + 1) % 4, k2 = (k + 2) % 4;
+    const double rk = tangent_radius_of_lines(n[k], n[k1], n[k2], offset[k], offset[k1], offset[k2]);
+    if (rk > 0) r = std::min(r, rk);  // skips singular runs (NaN) and circles on the outer side
   }
   if (!std::isfinite(R) || !std::isfinite(r)) return 1.0;
   return std::clamp(1.0 - kSqrt2 * r / R, 0.0, 1.0);

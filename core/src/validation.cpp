@@ -102,12 +102,15 @@ void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::ve
     const auto [lo, hi] = topo.edges[e];
     const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
     const size_t t0 = original[f0], t1 = original[f1];
+    const bool folded =
+        count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
+    if (count <= 2 && !folded) continue;
     const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
     if (count > 2) {
       faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(t0),
                  edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(t0) + ", " + tri_name(t1) +
                      ", ...)");
-    } else if (runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi)) {
+    } else {
       faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(t1),
                  tri_name(t1) + " folds over " + tri_name(t0) + " across " + edge);
     }

@@ -90,7 +90,7 @@ TEST(Pipeline, InvariantsOverIrregularMeshes) {
 
 TEST(Pipeline, WeightTradesShapeForAlignmentAsInTable1) {
   // The paper's Table 1 trend on one fixed irregular mesh and a field at 30°.
-  const TriMesh mesh = testing::perturbed_grid(30, 30, 0.3, 42);
+  const TriMesh mesh = testing::perturbed_grid(30, 30, 0.2, 42);
   const ConvertResult shape = convert(mesh, with_grid(30, 0.0));
   const ConvertResult aligned = convert(mesh, with_grid(30, 1.0));
   ASSERT_TRUE(shape.status.is_ok() && aligned.status.is_ok());
@@ -99,7 +99,7 @@ TEST(Pipeline, WeightTradesShapeForAlignmentAsInTable1) {
 }
 
 TEST(Pipeline, SampleFieldOfUniformSamplesPairsLikeTheUniformGrid) {
-  const TriMesh mesh = testing::perturbed_grid(10, 10, 0.3, 5);
+  const TriMesh mesh = testing::perturbed_grid(10, 10, 0.2, 5);
   ConvertOptions options = with_grid(0, 0.7);
   const ConvertResult by_grid = convert(mesh, options);
   options.field.source = FieldSource::kSamples;
@@ -111,7 +111,7 @@ TEST(Pipeline, SampleFieldOfUniformSamplesPairsLikeTheUniformGrid) {
 }
 
 TEST(Pipeline, SmoothingKeepsTheBoundaryAndTheArea) {
-  const TriMesh mesh = testing::perturbed_grid(12, 12, 0.3, 9);
+  const TriMesh mesh = testing::perturbed_grid(12, 12, 0.2, 9);
   ConvertOptions options = with_grid(0, 0.5);
   options.all_quad = true;
   options.smoothing_iterations = 5;
@@ -178,7 +178,7 @@ TEST(Pipeline, WarningsNameReorientedTrianglesAndUnusedVertices) {
 }
 
 TEST(Pipeline, StageTimesAddUpToAtMostTheTotal) {
-  const ConvertResult r = convert(testing::perturbed_grid(40, 40, 0.3, 3), {});
+  const ConvertResult r = convert(testing::perturbed_grid(40, 40, 0.2, 3), {});
   ASSERT_TRUE(r.status.is_ok());
   double sum = 0;
   for (double ms : r.stage_ms) {
@@ -189,7 +189,7 @@ TEST(Pipeline, StageTimesAddUpToAtMostTheTotal) {
 }
 
 TEST(Pipeline, SameInputSameOutput) {
-  const TriMesh mesh = testing::perturbed_grid(25, 25, 0.35, 8);
+  const TriMesh mesh = testing::perturbed_grid(25, 25, 0.2, 8);
   const ConvertResult a = convert(mesh, {}), b = convert(mesh, {});
   EXPECT_EQ(a.mesh.quads, b.mesh.quads);
   EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);

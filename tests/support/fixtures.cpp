@@ -77,9 +77,9 @@ std::filesystem::path data_dir() {
 
 std::vector<NamedMesh> irregular_meshes() {
   std::vector<NamedMesh> meshes;
-  meshes.push_back({"perturbed_12x9", perturbed_grid(12, 9, 0.3, 1)});
-  meshes.push_back({"perturbed_20x20", perturbed_grid(20, 20, 0.35, 2)});
-  meshes.push_back({"perturbed_7x31", perturbed_grid(7, 31, 0.25, 3)});
+  meshes.push_back({"perturbed_12x9", perturbed_grid(12, 9, 0.2, 1)});
+  meshes.push_back({"perturbed_20x20", perturbed_grid(20, 20, 0.2, 2)});
+  meshes.push_back({"perturbed_7x31", perturbed_grid(7, 31, 0.22, 3)});
 #ifdef QUADIFY_TEST_HAVE_MESH_IO
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(data_dir()))

@@ -14,8 +14,9 @@ namespace quadify::testing {
 TriMesh structured_grid(int nx, int ny, double cell = 1.0);
 // The same grid as quads.
 QuadMesh structured_quads(int nx, int ny, double cell = 1.0);
-// A grid with interior vertices moved by up to `amplitude` cells and each square cut by a random diagonal;
-// deterministic for a seed on every machine.
+// A grid with interior vertices moved by up to `amplitude` cells along each axis and each square cut by a
+// random diagonal; deterministic for a seed on every machine. Below 0.25 no triangle can fold: a vertex and
+// the opposite side move at most 2·√2·amplitude toward each other, less than the 1/√2 between them.
 TriMesh perturbed_grid(int nx, int ny, double amplitude, uint32_t seed);
 
 struct NamedMesh {

@@ -23,8 +23,8 @@ constexpr size_t kStageCount = 10;
 std::string_view stage_name(Stage stage);
 
 struct RunControl {
-  std::function<bool()> cancelled;                       // true: stop as soon as possible
-  std::function<void(Stage, double fraction)> progress;  // fraction of the stage done, in [0, 1]
+  std::function<bool()> cancelled;                       // true: stop soon; may be called from several threads
+  std::function<void(Stage, double fraction)> progress;  // fraction of the stage done, in [0, 1]; caller's thread
 
   // Called every kPollInterval iterations by long loops; returns false once the caller asked to stop.
   static constexpr size_t kPollInterval = 1u << 14;

@@ -23,12 +23,13 @@ struct Candidate {
 std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
-// area centroid). Pairs across a region border or a tagged edge are left out.
-// Returns false if cancelled.
+// area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.
+// Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control = {});
+                      std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0);
 
-// Sorts by score ascending, ties by (t0, t1): the same order on every machine.
+// Sorts by score ascending, ties by (t0, t1): the same order on every machine. Expects the (t0, t1) order
+// score_candidates makes (a stable radix sort on the score's bits keeps it for ties).
 void sort_candidates(std::vector<Candidate>& candidates);
 
 // mate[t] is the triangle t is paired with, or kNone.

@@ -1,0 +1,158 @@
+// Per-stage cost of the core on generated perturbed grids of about 10k, 100k and 1M triangles.
+// Run: build/bench/core_bench --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+
+#include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
+#include "quadify/split.hpp"
+#include "quadify/validation.hpp"
+
+namespace quadify {
+namespace {
+
+// A perturbed grid with about `triangles` triangles, made once per size.
+const TriMesh& mesh_of(int64_t triangles) {
+  static std::map<int64_t, TriMesh> cache;
+  auto it = cache.find(triangles);
+  if (it == cache.end()) {
+    const int side = static_cast<int>(std::lround(std::sqrt(triangles / 2.0)));
+    it = cache.emplace(triangles, testing::perturbed_grid(side, side, 0.2, 1)).first;
+  }
+  return it->second;
+}
+
+DirectionGrid uniform_grid(double degrees) {
+  DirectionGrid grid;
+  grid.spec = {Point(-1, -1), Point(1e4, 1e4), 2, 2};
+  grid.directions.assign(4, Point(std::cos(degrees * M_PI / 180), std::sin(degrees * M_PI / 180)));
+  return grid;
+}
+
+void per_triangle(benchmark::State& state, size_t triangles) {
+  state.counters["ns_per_tri"] =
+      benchmark::Counter(static_cast<double>(triangles) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+struct Prepared {
+  TriMesh mesh;
+  TriAdjacency adjacency;
+  DirectionField field;
+  std::vector<Candidate> sorted;
+  Pairing pairing;
+  QuadMesh dominant;
+};
+
+const Prepared& prepared(int64_t triangles) {
+  static std::map<int64_t, Prepared> cache;
+  auto it = cache.find(triangles);
+  if (it != cache.end()) return it->second;
+  Prepared p;
+  p.mesh = mesh_of(triangles);
+  p.adjacency = validate_and_orient(p.mesh).adjacency;
+  p.field = DirectionField::from_grid(uniform_grid(30), Averaging::kCross);
+  score_candidates(p.mesh, p.adjacency, p.field, 0.5, p.sorted);
+  sort_candidates(p.sorted);
+  p.pairing = pair_greedy(p.mesh.triangles.size(), p.sorted);
+  p.dominant = assemble(p.mesh, p.adjacency, p.pairing);
+  return cache.emplace(triangles, std::move(p)).first->second;
+}
+
+void BM_Validate(benchmark::State& state) {
+  const TriMesh& mesh = mesh_of(state.range(0));
+  for (auto _ : state) {
+    TriMesh copy = mesh;
+    benchmark::DoNotOptimize(validate_and_orient(copy));
+  }
+  per_triangle(state, mesh.triangles.size());
+}
+
+void BM_Adjacency(benchmark::State& state) {
+  const TriMesh& mesh = mesh_of(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(build_adjacency(mesh));
+  per_triangle(state, mesh.triangles.size());
+}
+
+void BM_BoundaryField(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        DirectionField::from_samples(boundary_samples(p.mesh, p.adjacency), choose_grid(p.mesh), Averaging::kCross));
+  }
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+void BM_Scoring(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  std::vector<Candidate> candidates;
+  for (auto _ : state) score_candidates(p.mesh, p.adjacency, p.field, 0.5, candidates);
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+void BM_Sort(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  std::vector<Candidate> unsorted;
+  score_candidates(p.mesh, p.adjacency, p.field, 0.5, unsorted);
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<Candidate> c = unsorted;
+    state.ResumeTiming();
+    sort_candidates(c);
+  }
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+void BM_PairGreedy(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(pair_greedy(p.mesh.triangles.size(), p.sorted));
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+void BM_Assemble(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(assemble(p.mesh, p.adjacency, p.pairing));
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+void BM_AllQuad(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(split_to_all_quads(p.dominant));
+  per_triangle(state, p.mesh.triangles.size());
+}
+
+// The whole core pipeline: greedy, no smoothing, a uniform grid field, metrics included.
+void BM_ConvertGrid(benchmark::State& state) {
+  const TriMesh& mesh = mesh_of(state.range(0));
+  ConvertOptions options;
+  options.field.source = FieldSource::kGrid;
+  options.field.grid = uniform_grid(30);
+  for (auto _ : state) benchmark::DoNotOptimize(convert(mesh, options));
+  per_triangle(state, mesh.triangles.size());
+}
+
+// The same with the default boundary-aligned field.
+void BM_ConvertBoundary(benchmark::State& state) {
+  const TriMesh& mesh = mesh_of(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(convert(mesh, {}));
+  per_triangle(state, mesh.triangles.size());
+}
+
+#define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Validate) SIZES;
+BENCHMARK(BM_Adjacency) SIZES;
+BENCHMARK(BM_BoundaryField) SIZES;
+BENCHMARK(BM_Scoring) SIZES;
+BENCHMARK(BM_Sort) SIZES;
+BENCHMARK(BM_PairGreedy) SIZES;
+BENCHMARK(BM_Assemble) SIZES;
+BENCHMARK(BM_AllQuad) SIZES;
+BENCHMARK(BM_ConvertGrid) SIZES;
+BENCHMARK(BM_ConvertBoundary) SIZES;
+
+}  // namespace
+}  // namespace quadify
+
+BENCHMARK_MAIN();

@@ -1,0 +1,51 @@
+// Internal: running fixed-size blocks of a loop on a few threads. Blocks are the same whatever the thread
+// count, so per-block results combined in block order are identical on every machine.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <exception>
+#include <thread>
+#include <vector>
+
+namespace quadify::detail {
+
+constexpr size_t kBlock = 1u << 15;
+
+inline size_t block_count(size_t n) {
+  return (n + kBlock - 1) / kBlock;
+}
+
+// Calls fn(block, begin, end) for every block of [0, n) on up to `threads` threads (0: all cores).
+// The first exception thrown by fn is rethrown here after all threads have stopped.
+template <typename Fn>
+void for_each_block(size_t n, int threads, Fn&& fn) {
+  const size_t blocks = block_count(n);
+  size_t workers = threads > 0 ? static_cast<size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  workers = std::min(workers, blocks);
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto work = [&] {
+    for (size_t b; !failed.load(std::memory_order_relaxed) && (b = next.fetch_add(1)) < blocks;) {
+      try {
+        fn(b, b * kBlock, std::min(n, (b + 1) * kBlock));
+      } catch (...) {
+        if (!failed.exchange(true)) error = std::current_exception();
+      }
+    }
+  };
+  if (workers <= 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(workers - 1);
+    for (size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace quadify::detail
