@@ -43,7 +43,9 @@ size_t boundary_edge_count(const TriMesh& mesh) {
 
 TEST(Pipeline, InvariantsOverIrregularMeshes) {
   const auto meshes = testing::irregular_meshes();
-  ASSERT_GE(meshes.size(), 3u);
+  size_t gmsh_made = 0;
+  for (const auto& m : meshes) gmsh_made += m.name.ends_with(".msh");
+  ASSERT_GE(gmsh_made, 5u) << "the gmsh-made fixtures in tests/data were not read";
   for (const auto& [name, input] : meshes) {
     for (bool all_quad : {false, true}) {
       for (FieldSource source : {FieldSource::kBoundary, FieldSource::kGrid}) {
