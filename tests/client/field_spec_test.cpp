@@ -1,0 +1,186 @@
+#include "field_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "fixtures.hpp"
+
+namespace quadify::client {
+namespace {
+
+std::filesystem::path scratch(const std::string& name) {
+  return std::filesystem::path(QUADIFY_TEST_SCRATCH_DIR) / name;
+}
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+  const auto path = scratch(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Angle of a line field modulo 90° (cross symmetry), computed here with no client code.
+double cross_angle_error_degrees(const Point& a, const Point& b) {
+  const double delta = std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x());
+  const double d = std::fabs(std::remainder(delta * 180 / std::numbers::pi, 90.0));
+  return d;
+}
+
+TEST(FieldSpec, ParsesEveryForm) {
+  std::string error;
+  auto spec = parse_field_spec("boundary", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->kind, FieldKind::kBoundary);
+  spec = parse_field_spec("uniform:30", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->kind, FieldKind::kUniform);
+  EXPECT_EQ(spec->degrees, 30);
+  spec = parse_field_spec("circular:1.5,-2", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->kind, FieldKind::kCircular);
+  EXPECT_EQ(spec->center, Point(1.5, -2));
+  spec = parse_field_spec("radial:0,0", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->kind, FieldKind::kRadial);
+  spec = parse_field_spec("samples:dir/f.csv", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->samples, std::filesystem::path("dir/f.csv"));
+}
+
+TEST(FieldSpec, RejectsMalformedSpecsWithAMessage) {
+  for (const char* text : {"", "uniform", "uniform:", "uniform:abc", "uniform:1x", "circular:1", "circular:1,2,3",
+                           "radial:a,b", "spiral:1", "boundary:1", "samples:", "uniform:nan"}) {
+    std::string error;
+    EXPECT_FALSE(parse_field_spec(text, error)) << text;
+    EXPECT_FALSE(error.empty()) << text;
+  }
+}
+
+TEST(SamplesCsv, ReadsHeaderCommentsAndData) {
+  const auto path = write_file("good.csv", "x,y,dx,dy\n# a comment\n0,0,1,0\n\n 1.5 , 2 , 0 , -1 \n");
+  FieldSamples samples;
+  std::string error;
+  ASSERT_TRUE(read_samples_csv(path, samples, error)) << error;
+  ASSERT_EQ(samples.points.size(), 2u);
+  EXPECT_EQ(samples.points[1], Point(1.5, 2));
+  EXPECT_EQ(samples.directions[1], Point(0, -1));
+}
+
+TEST(SamplesCsv, NamesTheBadLine) {
+  FieldSamples samples;
+  std::string error;
+  EXPECT_FALSE(read_samples_csv(write_file("bad.csv", "0,0,1,0\n1,1,1,0\n2,2,one,0\n"), samples, error));
+  EXPECT_NE(error.find("bad.csv:3:"), std::string::npos) << error;
+  EXPECT_FALSE(read_samples_csv(write_file("short.csv", "0,0,1\n"), samples, error));
+  EXPECT_NE(error.find("short.csv:1:"), std::string::npos) << error;
+  EXPECT_FALSE(read_samples_csv(write_file("zero.csv", "0,0,1,0\n3,4,0,0\n"), samples, error));
+  EXPECT_NE(error.find("zero.csv:2:"), std::string::npos) << error;
+  EXPECT_FALSE(read_samples_csv(write_file("empty.csv", "# nothing\n"), samples, error));
+  EXPECT_FALSE(read_samples_csv(scratch("missing.csv"), samples, error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+}
+
+TEST(AnalyticGrid, UniformIsExactEverywhere) {
+  std::string error;
+  const FieldSpec spec = *parse_field_spec("uniform:30", error);
+  const TriMesh mesh = testing::structured_grid(4, 3, 0.5);
+  const AnalyticGrid grid = analytic_grid(spec, field_check_points(mesh), Averaging::kCross);
+  const DirectionField field = DirectionField::from_grid(grid.grid, Averaging::kCross);
+  const Point expected(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6));
+  for (const Point& p : mesh.vertices) EXPECT_LT(cross_angle_error_degrees(field.direction_at(p), expected), 1e-9);
+}
+
+// The grid holds the analytic direction at its points, and interpolation stays within 0.5° over the mesh.
+void expect_within_half_degree(const char* text, const TriMesh& mesh, Averaging averaging) {
+  std::string error;
+  const FieldSpec spec = *parse_field_spec(text, error);
+  const AnalyticGrid grid = analytic_grid(spec, field_check_points(mesh), averaging);
+  EXPECT_FALSE(grid.warning) << text << ": " << *grid.warning;
+  const GridSpec& s = grid.grid.spec;
+  for (int j = 0; j < s.ny; j += 7) {
+    for (int i = 0; i < s.nx; i += 5) {
+      const Point p = s.origin + Point(i * s.spacing.x(), j * s.spacing.y());
+      const Point r = p - spec.center;
+      const Point exact = spec.kind == FieldKind::kCircular ? Point(-r.y(), r.x()) : r;
+      EXPECT_LT(cross_angle_error_degrees(grid.grid.directions[static_cast<size_t>(j) * s.nx + i], exact), 1e-9);
+    }
+  }
+  // Random points inside random triangles of the mesh: an independent sampling of "over the mesh".
+  const DirectionField field = DirectionField::from_grid(grid.grid, averaging);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::uniform_int_distribution<size_t> pick(0, mesh.triangles.size() - 1);
+  double worst = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const auto& t = mesh.triangles[pick(random)];
+    double u = unit(random), v = unit(random);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Point p = mesh.vertices[t[0]] + u * (mesh.vertices[t[1]] - mesh.vertices[t[0]]) +
+                    v * (mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Point r = p - spec.center;
+    const Point exact = spec.kind == FieldKind::kCircular ? Point(-r.y(), r.x()) : r;
+    worst = std::max(worst, cross_angle_error_degrees(field.direction_at(p), exact));
+  }
+  EXPECT_LE(worst, 0.5) << text;
+}
+
+// An annulus-like ring of triangles about (0.3, -0.2): the centre itself is not on the mesh.
+TriMesh ring_mesh() {
+  TriMesh mesh;
+  const int around = 48, across = 4;
+  for (int j = 0; j <= across; ++j) {
+    for (int i = 0; i < around; ++i) {
+      const double r = 0.25 + 0.75 * j / across, a = 2 * std::numbers::pi * i / around;
+      mesh.vertices.emplace_back(0.3 + r * std::cos(a), -0.2 + r * std::sin(a));
+    }
+  }
+  for (int j = 0; j < across; ++j) {
+    for (int i = 0; i < around; ++i) {
+      const Index a = j * around + i, b = j * around + (i + 1) % around, c = a + around, d = b + around;
+      mesh.triangles.push_back({a, b, d});
+      mesh.triangles.push_back({a, d, c});
+    }
+  }
+  return mesh;
+}
+
+TEST(AnalyticGrid, CircularAndRadialWithinHalfADegree) {
+  expect_within_half_degree("circular:0.3,-0.2", ring_mesh(), Averaging::kCross);
+  expect_within_half_degree("radial:0.3,-0.2", ring_mesh(), Averaging::kCross);
+  expect_within_half_degree("circular:0.3,-0.2", ring_mesh(), Averaging::kPaper);
+  expect_within_half_degree("circular:-3,2", testing::structured_grid(6, 4, 0.5), Averaging::kCross);
+}
+
+TEST(AnalyticGrid, CentreInsideTheMeshIsReportedNotHidden) {
+  std::string error;
+  // 0.05 from the midpoint of a diagonal: no 32-point grid can follow the field there.
+  const FieldSpec spec = *parse_field_spec("circular:2.45,2.5", error);
+  const AnalyticGrid grid =
+      analytic_grid(spec, field_check_points(testing::structured_grid(5, 5)), Averaging::kCross, 0.5, 32);
+  ASSERT_TRUE(grid.warning);
+  EXPECT_NE(grid.warning->find("centre"), std::string::npos);
+  for (const Point& d : grid.grid.directions) EXPECT_GT(d.norm(), 0);  // no grid point on the singularity
+}
+
+TEST(DirectionError, UsesTheAveragingsSymmetry) {
+  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(0, 1), Averaging::kCross), 0, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(0, 1), Averaging::kPaper), 90, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(-1, 0), Averaging::kPaper), 0, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(1, 1), Averaging::kCross), 45, 1e-12);
+  EXPECT_EQ(direction_error_degrees(Point(0, 0), Point(1, 1), Averaging::kCross), 90);
+}
+
+TEST(FieldForMesh, BoundaryFieldFollowsAStraightBoundary) {
+  const QuadMesh quads = testing::structured_quads(8, 2, 1.0);
+  std::string error;
+  DirectionField field;
+  ASSERT_TRUE(build_field_for_mesh(quads, FieldSpec{}, Averaging::kCross, field, error)) << error;
+  // Along the long bottom edge the boundary field is along x (or y: the same cross).
+  EXPECT_LT(direction_error_degrees(field.direction_at(Point(4, 0.05)), Point(1, 0), Averaging::kCross), 1.0);
+}
+
+}  // namespace
+}  // namespace quadify::client

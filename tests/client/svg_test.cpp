@@ -1,0 +1,47 @@
+#include "svg.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+
+namespace quadify::client {
+namespace {
+
+size_t count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(Svg, DrawsEveryElementStrokesAndALegend) {
+  QuadMesh mesh = testing::structured_quads(4, 3);
+  mesh.vertices.push_back(Point(5, 0));
+  mesh.triangles.push_back({4, 20, 9});  // right of the grid's bottom-right square
+  DirectionGrid grid;
+  grid.spec.origin = Point(0, 0);
+  grid.spec.spacing = Point(5, 3);
+  grid.spec.nx = grid.spec.ny = 2;
+  grid.directions.assign(4, Point(1, 0));
+  Metrics metrics;
+  metrics.quads = 12;
+  metrics.triangles = 1;
+  const std::string svg = render_svg(mesh, DirectionField::from_grid(grid, Averaging::kCross), metrics);
+
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  const size_t quads_at = svg.find("<g id=\"quads\""), triangles_at = svg.find("<g id=\"triangles\"");
+  ASSERT_NE(quads_at, std::string::npos);
+  ASSERT_NE(triangles_at, std::string::npos);
+  EXPECT_EQ(count(svg.substr(quads_at, triangles_at - quads_at), "<polygon"), 12u);
+  const size_t field_at = svg.find("<g id=\"field\"");
+  ASSERT_NE(field_at, std::string::npos);
+  EXPECT_EQ(count(svg.substr(triangles_at, field_at - triangles_at), "<polygon"), 1u);
+  const size_t legend_at = svg.find("<g id=\"legend\"");
+  ASSERT_NE(legend_at, std::string::npos);
+  EXPECT_EQ(count(svg.substr(field_at, legend_at - field_at), "<line"), 13u);  // a stroke per element
+  EXPECT_NE(svg.find("leftover triangle (1)"), std::string::npos);
+  EXPECT_NE(svg.find("e_g"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace quadify::client

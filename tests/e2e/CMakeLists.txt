@@ -1,0 +1,33 @@
+# End-to-end tests: the real quadify-server on a free loopback port, driven by the real quadify binary.
+# Each case starts its own server (--listen 127.0.0.1:0), reads the bound port it prints, and kills it at the end.
+find_program(BASH_PROGRAM bash REQUIRED)
+find_program(PYTHON3_PROGRAM python3 REQUIRED)
+
+set(e2e_cases
+  convert_fixture
+  convert_area_all_quad
+  convert_analytic_fields
+  convert_samples
+  bad_file
+  bad_samples_file
+  bad_field_spec
+  bad_usage
+  invalid_mesh
+  index_out_of_range
+  unimplemented_pairing
+  server_down
+  timeout_tiny
+  health
+  sigterm_drains
+  metrics_command
+)
+foreach(case ${e2e_cases})
+  add_test(NAME e2e.${case}
+    COMMAND ${BASH_PROGRAM} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh ${case}
+      $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${PROJECT_SOURCE_DIR}/tests/data
+      ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(e2e.${case} PROPERTIES TIMEOUT 120 ENVIRONMENT "PYTHON3=${PYTHON3_PROGRAM}")
+endforeach()
+
+# The client library's unit tests live in tests/client (the client module's mirror).
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DIR}/../client)

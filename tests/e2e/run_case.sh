@@ -1,0 +1,233 @@
+#!/usr/bin/env bash
+# One end-to-end case: starts quadify-server on a free loopback port, runs the real quadify client against it,
+# checks exit codes and outputs, and always stops the server. Every wait is bounded.
+# usage: run_case.sh CASE SERVER_BIN CLIENT_BIN DATA_DIR WORK_DIR
+set -uo pipefail
+case_name=$1 server_bin=$2 client_bin=$3 data=$4
+work=$5/$case_name
+here=$(cd "$(dirname "$0")" && pwd)
+python=${PYTHON3:-python3}
+rm -rf "$work" && mkdir -p "$work"
+unset QUADIFY_SERVER
+server_pid=""
+
+fail() {
+  echo "FAIL [$case_name]: $*" >&2
+  [ -f "$work/server.err" ] && { echo "--- server log" >&2; tail -n 20 "$work/server.err" >&2; }
+  exit 1
+}
+
+stop_server() {
+  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
+    kill -TERM "$server_pid" 2>/dev/null
+    for _ in $(seq 1 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$server_pid" 2>/dev/null
+  fi
+  server_pid=""
+}
+trap stop_server EXIT
+
+# Starts the server on port 0 and sets $address from the port it prints.
+start_server() {
+  "$server_bin" --listen 127.0.0.1:0 --threads 2 "$@" >"$work/server.out" 2>"$work/server.err" &
+  server_pid=$!
+  for _ in $(seq 1 200); do
+    port=$(sed -n 's/^quadify-server listening on port \([0-9][0-9]*\)$/\1/p' "$work/server.out")
+    [ -n "$port" ] && break
+    kill -0 "$server_pid" 2>/dev/null || fail "the server exited before listening"
+    sleep 0.05
+  done
+  [ -n "${port:-}" ] || fail "the server did not print its port within 10 s"
+  address=127.0.0.1:$port
+}
+
+# Runs the client with a bound on its time; sets $rc, output in $work/out.txt and $work/err.txt.
+client() {
+  timeout 60 "$client_bin" "$@" >"$work/out.txt" 2>"$work/err.txt"
+  rc=$?
+}
+
+expect_rc() {
+  [ "$rc" -eq "$1" ] || fail "expected exit $1, got $rc; stderr: $(cat "$work/err.txt")"
+}
+
+expect_stderr() {
+  grep -q -- "$1" "$work/err.txt" || fail "stderr lacks '$1': $(cat "$work/err.txt")"
+}
+
+# A port nothing listens on: bound and released by the kernel.
+free_port() {
+  "$python" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1]); s.close()'
+}
+
+case "$case_name" in
+  convert_fixture)
+    start_server
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" \
+      --svg "$work/out.svg"
+    expect_rc 0
+    grep -q "^quads [0-9]*, triangles [0-9]*" "$work/out.txt" || fail "no metrics line: $(cat "$work/out.txt")"
+    # plate 4 × 2 with a hole of radius 0.5: 8 − π/4, less the slivers between the circle and its polygon
+    "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --area 7.2146 --tolerance 0.003 ||
+      fail "output does not match its metrics or area"
+    grep -q "</svg>" "$work/out.svg" || fail "SVG not written"
+    grep -q "convert id=1 peer=.* triangles_in=[0-9]* quads_out=[0-9]* triangles_out=[0-9]* ms=.* status=OK" \
+      "$work/server.err" || fail "no structured request log line"
+    # msh and vtk outputs too
+    client convert "$data/plate_hole.msh" -o "$work/out.msh" --server "$address"
+    expect_rc 0
+    client convert "$data/plate_hole.msh" -o "$work/out.vtk" --server "$address" --smooth 5
+    expect_rc 0
+    ;;
+  convert_area_all_quad)
+    start_server
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" --all-quad
+    expect_rc 0
+    "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --input-obj "$data/e2e/square.obj" \
+      --no-triangles || fail "all-quad output wrong"
+    ;;
+  convert_analytic_fields)
+    start_server
+    for spec in uniform:30 circular:1.4,1 radial:1.4,1; do
+      client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" \
+        --field "$spec" --weight 0.7 --averaging paper
+      expect_rc 0
+      "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --area 7.2146 --tolerance 0.003 ||
+        fail "output for $spec wrong"
+    done
+    ;;
+  convert_samples)
+    start_server
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" \
+      --field "samples:$data/e2e/samples.csv"
+    expect_rc 0
+    "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --input-obj "$data/e2e/square.obj" ||
+      fail "samples output wrong"
+    ;;
+  bad_file)
+    start_server
+    client convert "$data/e2e/bad_syntax.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 3
+    expect_stderr "bad_syntax.obj:4"
+    client convert "$work/does_not_exist.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 3
+    [ ! -e "$work/out.obj" ] || fail "an output was written for a bad input"
+    ;;
+  bad_samples_file)
+    start_server
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address" --field "samples:$data/e2e/bad_samples.csv"
+    expect_rc 3
+    expect_stderr "bad_samples.csv:3"
+    ;;
+  bad_field_spec)
+    for spec in spiral:1 uniform:abc circular:1 "boundary:2"; do
+      client convert "$data/e2e/square.obj" -o "$work/out.obj" --field "$spec"
+      expect_rc 2
+      expect_stderr "field"
+    done
+    ;;
+  bad_usage)
+    client convert "$data/e2e/square.obj"
+    expect_rc 2
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --weight 2
+    expect_rc 2
+    client convert "$data/e2e/square.obj" -o "$work/out.off"
+    expect_rc 2
+    client frobnicate
+    expect_rc 2
+    client --help
+    expect_rc 0
+    for sub in convert metrics health; do
+      client "$sub" --help
+      expect_rc 0
+      grep -q -- "--" "$work/out.txt" || fail "$sub --help printed no options"
+    done
+    "$server_bin" --help >/dev/null || fail "quadify-server --help failed"
+    ;;
+  invalid_mesh)
+    start_server
+    client convert "$data/e2e/zero_area.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 3
+    expect_stderr "ZERO_AREA at 1"
+    grep -q "status=INVALID_ARGUMENT" "$work/server.err" || fail "server did not log the rejection"
+    # the server keeps serving
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 0
+    ;;
+  index_out_of_range)
+    client convert "$data/e2e/out_of_range.obj" -o "$work/out.obj" --server 127.0.0.1:1
+    expect_rc 3
+    expect_stderr "out_of_range.obj:6"
+    ;;
+  unimplemented_pairing)
+    start_server
+    for pairing in repair optimal; do
+      client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address" --pairing "$pairing"
+      expect_rc 2
+      expect_stderr "not supported"
+    done
+    grep -q "status=UNIMPLEMENTED" "$work/server.err" || fail "server did not log UNIMPLEMENTED"
+    client health --server "$address"
+    expect_rc 0
+    ;;
+  server_down)
+    port=$(free_port)
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "127.0.0.1:$port"
+    expect_rc 4
+    expect_stderr "cannot reach"
+    QUADIFY_SERVER=127.0.0.1:$port client health
+    expect_rc 4
+    ;;
+  timeout_tiny)
+    start_server
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --timeout 0.000001
+    expect_rc 4
+    expect_stderr "timed out"
+    client health --server "$address"
+    expect_rc 0
+    ;;
+  health)
+    start_server
+    client health --server "$address"
+    expect_rc 0
+    grep -q "^SERVING$" "$work/out.txt" || fail "health printed $(cat "$work/out.txt")"
+    QUADIFY_SERVER=$address client health
+    expect_rc 0
+    ;;
+  sigterm_drains)
+    start_server
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address"
+    expect_rc 0
+    kill -TERM "$server_pid"
+    timeout 30 tail --pid="$server_pid" -f /dev/null
+    wait "$server_pid"
+    server_rc=$?
+    server_pid=""
+    [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
+    grep -q "stopped" "$work/server.err" || fail "server did not log its stop"
+    ;;
+  metrics_command)
+    start_server
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/convert.json"
+    expect_rc 0
+    stop_server
+    client metrics "$work/out.obj" --metrics-json "$work/metrics.json"
+    expect_rc 0
+    # The field-independent figures of the written file equal what the server measured.
+    "$python" - "$work/convert.json" "$work/metrics.json" <<'PY' || fail "metrics of the written file differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+bad = [k for k in ("quads", "triangles", "vertices") if a[k] != b[k]]
+bad += [k for k in ("e_g", "max_e_g", "e_t", "min_scaled_jacobian") if abs(a[k] - b[k]) > 1e-9]
+sys.exit(print("differ:", bad, a, b) or 1 if bad else 0)
+PY
+    client metrics "$data/e2e/bad_syntax.obj"
+    expect_rc 3
+    client metrics "$work/out.obj" --field nope
+    expect_rc 2
+    ;;
+  *)
+    fail "unknown case"
+    ;;
+esac
+echo "ok [$case_name]"

@@ -1,0 +1,8 @@
+# Unit tests of the server library: translation, status mapping, and the service on an in-process server (port 0).
+add_executable(server_tests
+  translate_test.cpp
+  status_mapping_test.cpp
+  service_test.cpp
+)
+target_link_libraries(server_tests PRIVATE quadify_server_lib quadify_test_fixtures GTest::gtest_main)
+gtest_discover_tests(server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,224 @@
+// The service on a real in-process server bound to port 0, driven through a real channel.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "fixtures.hpp"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "quadify/v1/quadify.grpc.pb.h"
+#include "server.hpp"
+#include "service.hpp"
+#include "status_mapping.hpp"
+
+namespace quadify::server {
+namespace {
+
+v1::ConvertRequest request_for(const TriMesh& mesh) {
+  v1::ConvertRequest request;
+  v1::Mesh& m = *request.mutable_mesh();
+  for (const Point& p : mesh.vertices) {
+    m.add_coordinates(p.x());
+    m.add_coordinates(p.y());
+  }
+  for (const auto& t : mesh.triangles) {
+    for (const Index v : t) m.add_triangles(v);
+  }
+  return request;
+}
+
+// Shoelace area of the response's elements, computed here from the raw arrays.
+double response_area(const v1::ConvertResponse& r) {
+  auto at = [&](uint32_t v) { return Point(r.coordinates(2 * v), r.coordinates(2 * v + 1)); };
+  auto polygon = [&](const auto& indices, int first, int n) {
+    double twice = 0;
+    for (int k = 0; k < n; ++k) {
+      const Point a = at(indices[first + k]), b = at(indices[first + (k + 1) % n]);
+      twice += a.x() * b.y() - a.y() * b.x();
+    }
+    return twice / 2;
+  };
+  double area = 0;
+  for (int q = 0; q < r.quads_size(); q += 4) area += polygon(r.quads(), q, 4);
+  for (int t = 0; t < r.triangles_size(); t += 3) area += polygon(r.triangles(), t, 3);
+  return area;
+}
+
+v1::FaultReport faults_of(const grpc::Status& status) {
+  v1::RpcStatus details;
+  v1::FaultReport report;
+  if (details.ParseFromString(status.error_details()) && details.details_size() == 1) {
+    report.ParseFromString(details.details(0).value());
+  }
+  return report;
+}
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.worker_threads = 2;
+    options.max_triangles = 1000;
+    std::string error;
+    server_ = QuadifyServer::start(options, error);
+    ASSERT_TRUE(server_) << error;
+    ASSERT_GT(server_->port(), 0);
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials());
+    stub_ = v1::MeshConverter::NewStub(channel_);
+  }
+
+  grpc::Status call(const v1::ConvertRequest& request, v1::ConvertResponse& response) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));  // a bound, not an assert
+    return stub_->Convert(&context, request, &response);
+  }
+
+  std::unique_ptr<QuadifyServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::MeshConverter::Stub> stub_;
+};
+
+TEST_F(ServiceTest, ConvertsAGridKeepingAreaAndUsingEveryTriangleOnce) {
+  const TriMesh mesh = testing::perturbed_grid(8, 6, 0.2, 11);
+  v1::ConvertResponse response;
+  const grpc::Status status = call(request_for(mesh), response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+
+  EXPECT_NEAR(response_area(response), testing::area(mesh), 1e-9);
+  EXPECT_EQ(response.metrics().quads(), static_cast<uint64_t>(response.quads_size() / 4));
+  EXPECT_EQ(response.metrics().triangles(), static_cast<uint64_t>(response.triangles_size() / 3));
+  EXPECT_GT(response.quads_size(), 0);
+  std::multiset<int32_t> used(response.quad_sources().begin(), response.quad_sources().end());
+  used.insert(response.triangle_sources().begin(), response.triangle_sources().end());
+  used.erase(-1);
+  ASSERT_EQ(used.size(), mesh.triangles.size());
+  for (int32_t t = 0; t < static_cast<int32_t>(mesh.triangles.size()); ++t) EXPECT_EQ(used.count(t), 1u) << t;
+  EXPECT_EQ(response.stage_timings_size(), 10);
+  EXPECT_FALSE(response.request_id().empty());
+}
+
+TEST_F(ServiceTest, AllQuadLeavesNoTriangles) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(5, 5));
+  request.mutable_options()->set_all_quad(true);
+  v1::ConvertResponse response;
+  ASSERT_TRUE(call(request, response).ok());
+  EXPECT_EQ(response.triangles_size(), 0);
+  EXPECT_NEAR(response_area(response), 25.0, 1e-9);
+}
+
+TEST_F(ServiceTest, InvalidMeshListsFaultsAndServerKeepsServing) {
+  TriMesh mesh = testing::structured_grid(3, 3);
+  mesh.triangles[4] = {0, 1, 99};  // out of range
+  mesh.vertices.push_back(Point(10, 10));
+  mesh.vertices.push_back(Point(11, 11));
+  mesh.vertices.push_back(Point(12, 12));
+  const Index n = static_cast<Index>(mesh.vertices.size());
+  mesh.triangles.push_back({n - 3, n - 2, n - 1});  // collinear: zero area
+  v1::ConvertResponse response;
+  const grpc::Status status = call(request_for(mesh), response);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  const v1::FaultReport report = faults_of(status);
+  bool out_of_range = false, zero_area = false;
+  for (const v1::Fault& fault : report.faults()) {
+    out_of_range |= fault.kind() == v1::FAULT_INDEX_OUT_OF_RANGE && fault.index() == 4;
+    zero_area |=
+        fault.kind() == v1::FAULT_ZERO_AREA && fault.index() == static_cast<int64_t>(mesh.triangles.size() - 1);
+  }
+  EXPECT_TRUE(out_of_range) << status.error_message();
+  EXPECT_TRUE(zero_area) << status.error_message();
+
+  v1::ConvertResponse good;
+  EXPECT_TRUE(call(request_for(testing::structured_grid(2, 2)), good).ok());
+}
+
+TEST_F(ServiceTest, MalformedRequestIsInvalidArgument) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(2, 2));
+  request.mutable_mesh()->add_triangles(1);
+  v1::ConvertResponse response;
+  const grpc::Status status = call(request, response);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  ASSERT_EQ(faults_of(status).faults_size(), 1);
+  EXPECT_EQ(faults_of(status).faults(0).kind(), v1::FAULT_MALFORMED_REQUEST);
+}
+
+TEST_F(ServiceTest, BadWeightIsInvalidArgument) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(2, 2));
+  request.mutable_field()->set_weight(1.5);
+  v1::ConvertResponse response;
+  const grpc::Status status = call(request, response);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  ASSERT_GE(faults_of(status).faults_size(), 1);
+  EXPECT_EQ(faults_of(status).faults(0).kind(), v1::FAULT_BAD_WEIGHT);
+}
+
+TEST_F(ServiceTest, TooManyTrianglesIsResourceExhausted) {
+  v1::ConvertResponse response;
+  const grpc::Status status = call(request_for(testing::structured_grid(30, 30)), response);  // 1800 > 1000
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(status.error_message().find("1800"), std::string::npos);
+}
+
+TEST_F(ServiceTest, ReservedPairingStrategiesAreUnimplemented) {
+  for (const v1::PairingStrategy pairing : {v1::PAIRING_REPAIR, v1::PAIRING_OPTIMAL}) {
+    v1::ConvertRequest request = request_for(testing::structured_grid(2, 2));
+    request.mutable_options()->set_pairing(pairing);
+    v1::ConvertResponse response;
+    EXPECT_EQ(call(request, response).error_code(), grpc::StatusCode::UNIMPLEMENTED) << pairing;
+  }
+}
+
+TEST_F(ServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() - std::chrono::seconds(1));
+  v1::ConvertResponse response;
+  EXPECT_EQ(stub_->Convert(&context, request_for(testing::structured_grid(2, 2)), &response).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+}
+
+TEST_F(ServiceTest, HealthReportsServingForTheServerAndTheService) {
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  for (const std::string service : {"", "quadify.v1.MeshConverter"}) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    grpc::health::v1::HealthCheckResponse response;
+    ASSERT_TRUE(health->Check(&context, request, &response).ok()) << service;
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING) << service;
+  }
+}
+
+TEST(HandleConvert, CancellationStopsTheCore) {
+  ServiceConfig config;
+  const v1::ConvertRequest request = request_for(testing::structured_grid(4, 4));
+  v1::ConvertResponse response;
+  CallState cancelled_by_client{[] { return true; }, [] { return false; }};
+  EXPECT_EQ(handle_convert(request, response, config, cancelled_by_client).error_code(), grpc::StatusCode::CANCELLED);
+  CallState deadline{[] { return true; }, [] { return true; }};
+  EXPECT_EQ(handle_convert(request, response, config, deadline).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_EQ(response.quads_size(), 0);
+}
+
+TEST(HandleConvert, ThreeDimensionalPlanarMeshComesBackInItsPlane) {
+  const TriMesh mesh = testing::structured_grid(2, 2);
+  v1::ConvertRequest request;
+  request.mutable_mesh()->set_dimension(3);
+  for (const Point& p : mesh.vertices) {
+    request.mutable_mesh()->add_coordinates(p.x());
+    request.mutable_mesh()->add_coordinates(p.y());
+    request.mutable_mesh()->add_coordinates(2.5);
+  }
+  for (const auto& t : mesh.triangles) {
+    for (const Index v : t) request.mutable_mesh()->add_triangles(v);
+  }
+  v1::ConvertResponse response;
+  ASSERT_TRUE(handle_convert(request, response, ServiceConfig{}, CallState{}).ok());
+  EXPECT_EQ(response.dimension(), 3u);
+  ASSERT_EQ(response.coordinates_size() % 3, 0);
+  for (int v = 0; v < response.coordinates_size() / 3; ++v) EXPECT_EQ(response.coordinates(3 * v + 2), 2.5);
+}
+
+}  // namespace
+}  // namespace quadify::server

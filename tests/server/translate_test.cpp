@@ -1,0 +1,166 @@
+#include "translate.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+
+namespace quadify::server {
+namespace {
+
+v1::ConvertRequest request_for(const TriMesh& mesh) {
+  v1::ConvertRequest request;
+  v1::Mesh& m = *request.mutable_mesh();
+  m.set_dimension(2);
+  for (const Point& p : mesh.vertices) {
+    m.add_coordinates(p.x());
+    m.add_coordinates(p.y());
+  }
+  for (const auto& t : mesh.triangles) {
+    for (const Index v : t) m.add_triangles(v);
+  }
+  return request;
+}
+
+TEST(Translate, ReadsMeshAndDefaults) {
+  const TriMesh mesh = testing::structured_grid(3, 2);
+  CoreRequest out;
+  v1::FaultReport faults;
+  from_proto(request_for(mesh), out, faults);
+  EXPECT_EQ(faults.total(), 0u);
+  ASSERT_EQ(out.mesh.vertices.size(), mesh.vertices.size());
+  ASSERT_EQ(out.mesh.triangles.size(), mesh.triangles.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) EXPECT_EQ(out.mesh.vertices[v], mesh.vertices[v]);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) EXPECT_EQ(out.mesh.triangles[t], mesh.triangles[t]);
+  EXPECT_EQ(out.options.weight, 0.5);  // unset weight
+  EXPECT_EQ(out.options.field.source, FieldSource::kBoundary);
+  EXPECT_EQ(out.options.field.averaging, Averaging::kCross);
+  EXPECT_EQ(out.options.pairing, PairingStrategy::kGreedy);
+}
+
+TEST(Translate, ZeroWeightIsKept) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
+  request.mutable_field()->set_weight(0.0);
+  CoreRequest out;
+  v1::FaultReport faults;
+  from_proto(request, out, faults);
+  EXPECT_EQ(out.options.weight, 0.0);
+}
+
+TEST(Translate, ShapeFaultsAreNamed) {
+  struct Case {
+    const char* name;
+    void (*mutate)(v1::ConvertRequest&);
+    v1::FaultKind kind;
+    int64_t index;
+  };
+  const Case cases[] = {
+      {"dimension", [](v1::ConvertRequest& r) { r.mutable_mesh()->set_dimension(4); }, v1::FAULT_MALFORMED_REQUEST, -1},
+      {"odd coordinates", [](v1::ConvertRequest& r) { r.mutable_mesh()->add_coordinates(1.0); },
+       v1::FAULT_MALFORMED_REQUEST, -1},
+      {"partial triangle", [](v1::ConvertRequest& r) { r.mutable_mesh()->add_triangles(0); },
+       v1::FAULT_MALFORMED_REQUEST, -1},
+      {"grid length",
+       [](v1::ConvertRequest& r) {
+         v1::FieldGrid& g = *r.mutable_field()->mutable_grid();
+         g.set_nx(2);
+         g.set_ny(2);
+         g.add_directions(1.0);
+       },
+       v1::FAULT_MALFORMED_REQUEST, -1},
+      {"samples length",
+       [](v1::ConvertRequest& r) {
+         r.mutable_field()->mutable_samples()->add_points(1.0);
+         r.mutable_field()->mutable_samples()->add_points(1.0);
+       },
+       v1::FAULT_MALFORMED_REQUEST, -1},
+      {"pairing value",
+       [](v1::ConvertRequest& r) { r.mutable_options()->set_pairing(static_cast<v1::PairingStrategy>(77)); },
+       v1::FAULT_BAD_OPTION, -1},
+      {"averaging value",
+       [](v1::ConvertRequest& r) { r.mutable_field()->set_averaging(static_cast<v1::Averaging>(9)); },
+       v1::FAULT_BAD_OPTION, -1},
+  };
+  for (const Case& c : cases) {
+    v1::ConvertRequest request = request_for(testing::structured_grid(2, 2));
+    c.mutate(request);
+    CoreRequest out;
+    v1::FaultReport faults;
+    from_proto(request, out, faults);
+    ASSERT_EQ(faults.total(), 1u) << c.name;
+    EXPECT_EQ(faults.faults(0).kind(), c.kind) << c.name;
+    EXPECT_EQ(faults.faults(0).index(), c.index) << c.name;
+    EXPECT_FALSE(faults.faults(0).message().empty()) << c.name;
+  }
+}
+
+TEST(Translate, ThreeDimensionalMeshMustBePlanar) {
+  v1::ConvertRequest request;
+  v1::Mesh& m = *request.mutable_mesh();
+  m.set_dimension(3);
+  for (const double c : {0.0, 0.0, 5.0, 1.0, 0.0, 5.0, 0.0, 1.0, 5.0, 1.0, 1.0, 5.5}) m.add_coordinates(c);
+  for (const uint32_t v : {0u, 1u, 2u, 1u, 3u, 2u}) m.add_triangles(v);
+  CoreRequest out;
+  v1::FaultReport faults;
+  from_proto(request, out, faults);
+  ASSERT_EQ(faults.total(), 1u);
+  EXPECT_EQ(faults.faults(0).kind(), v1::FAULT_MALFORMED_REQUEST);
+  EXPECT_EQ(faults.faults(0).index(), 3);  // the vertex off the plane
+
+  m.set_coordinates(11, 5.0);
+  CoreRequest planar;
+  v1::FaultReport none;
+  from_proto(request, planar, none);
+  EXPECT_EQ(none.total(), 0u);
+  EXPECT_EQ(planar.dimension, 3);
+  EXPECT_EQ(planar.plane_z, 5.0);
+  EXPECT_EQ(planar.mesh.vertices[3], Point(1, 1));
+}
+
+TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
+  ConvertResult result;
+  result.mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1), Point(2, 0)};
+  result.mesh.quads = {{0, 1, 2, 3}};
+  result.mesh.quad_sources = {{0, 1}};
+  result.mesh.triangles = {{1, 4, 2}};
+  result.mesh.triangle_sources = {2};
+  result.metrics.quads = 1;
+  result.metrics.triangles = 1;
+  result.metrics.max_e_g = 0.25;
+  result.stage_ms[static_cast<size_t>(Stage::kPairing)] = 3.5;
+  result.total_ms = 7;
+  result.warnings = {"2 clockwise triangles were reoriented"};
+  CoreRequest request;
+  request.dimension = 3;
+  request.plane_z = -2;
+
+  v1::ConvertResponse response;
+  to_proto(result, request, response);
+  EXPECT_EQ(response.dimension(), 3u);
+  ASSERT_EQ(response.coordinates_size(), 15);
+  EXPECT_EQ(response.coordinates(3), 1.0);
+  EXPECT_EQ(response.coordinates(5), -2.0);
+  ASSERT_EQ(response.quads_size(), 4);
+  EXPECT_EQ(response.quads(2), 2u);
+  ASSERT_EQ(response.quad_sources_size(), 2);
+  EXPECT_EQ(response.quad_sources(1), 1);
+  ASSERT_EQ(response.triangles_size(), 3);
+  EXPECT_EQ(response.triangles(1), 4u);
+  EXPECT_EQ(response.triangle_sources(0), 2);
+  EXPECT_EQ(response.metrics().max_e_g(), 0.25);
+  ASSERT_EQ(response.stage_timings_size(), static_cast<int>(kStageCount));
+  EXPECT_EQ(response.stage_timings(static_cast<int>(Stage::kPairing)).stage(), "pairing");
+  EXPECT_EQ(response.stage_timings(static_cast<int>(Stage::kPairing)).ms(), 3.5);
+  EXPECT_EQ(response.total_ms(), 7.0);
+  ASSERT_EQ(response.warnings_size(), 1);
+}
+
+TEST(Translate, EveryCoreFaultKindHasAProtoKind) {
+  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kBadConstrainedEdge); ++k) {
+    const v1::FaultKind kind = to_proto(static_cast<FaultKind>(k));
+    EXPECT_NE(kind, v1::FAULT_UNSPECIFIED) << k;
+    EXPECT_NE(kind, v1::FAULT_MALFORMED_REQUEST) << k;
+  }
+}
+
+}  // namespace
+}  // namespace quadify::server
