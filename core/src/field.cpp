@@ -1,9 +1,13 @@
 #include "quadify/field.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
+
+#include "parallel.hpp"
 
 namespace quadify {
 namespace {
@@ -35,9 +39,7 @@ Point decode(const Point& value, double scale, Averaging averaging) {
   return averaging == Averaging::kCross ? half_angle(half_angle(value)) : Point(value / n);
 }
 
-bool usable_vector(const Point& d) {
-  return d.allFinite() && d.squaredNorm() > 0;
-}
+bool usable_vector(const Point& d) { return d.allFinite() && d.squaredNorm() > 0; }
 
 // The cell containing p along one axis (clamped to the grid), and p's parameter in it (clamped to [0, 1]).
 std::pair<int, double> locate(double p, double origin, double spacing, int n) {
@@ -59,7 +61,7 @@ DirectionField DirectionField::from_grid(const DirectionGrid& grid, Averaging av
 }
 
 DirectionField DirectionField::from_samples(const FieldSamples& samples, const GridSpec& spec, Averaging averaging,
-                                            int max_per_cell, const RunControl& control) {
+                                            int max_per_cell, const RunControl& control, int threads) {
   // §4.4: limit the samples used per grid cell so that clusters do not outweigh the rest.
   std::vector<size_t> chosen;
   if (max_per_cell > 0) {
@@ -79,43 +81,67 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
     chosen.resize(samples.points.size());
     for (size_t k = 0; k < chosen.size(); ++k) chosen[k] = k;
   }
-  std::vector<Point> pts, enc;
-  pts.reserve(chosen.size());
-  enc.reserve(chosen.size());
-  for (size_t k : chosen) {
-    pts.push_back(samples.points[k]);
-    enc.push_back(encode(samples.directions[k].normalized(), averaging));
+  // Structure of arrays, so that the inner loop of eq. 9 vectorises.
+  const size_t ns = chosen.size();
+  std::vector<double> px(ns), py(ns), ex(ns), ey(ns);
+  for (size_t m = 0; m < ns; ++m) {
+    const size_t k = chosen[m];
+    const Point e = encode(samples.directions[k].normalized(), averaging);
+    px[m] = samples.points[k].x();
+    py[m] = samples.points[k].y();
+    ex[m] = e.x();
+    ey[m] = e.y();
   }
 
   DirectionField field;
   field.spec_ = spec;
   field.averaging_ = averaging;
-  field.values_.assign(static_cast<size_t>(spec.nx) * spec.ny, Point::Zero());
+  const size_t nx = static_cast<size_t>(spec.nx), ny = static_cast<size_t>(spec.ny);
+  field.values_.assign(nx * ny, Point::Zero());
   field.weights_.assign(field.values_.size(), 0.0);
   // A sample closer than this to a grid point gives that point its own value (eq. 9's singularity).
   const double coincide2 = std::pow(1e-9 * std::min(spec.spacing.x(), spec.spacing.y()), 2);
-  for (int j = 0; j < spec.ny; ++j) {
-    if (!control.keep_going(Stage::kField, static_cast<size_t>(j), static_cast<size_t>(spec.ny))) return field;
-    for (int i = 0; i < spec.nx; ++i) {
-      const Point g = spec.origin + Point(i * spec.spacing.x(), j * spec.spacing.y());
-      Point weighted = Point::Zero(), on_point = Point::Zero();
-      double weight_sum = 0;
-      int coincident = 0;
-      for (size_t k = 0; k < pts.size(); ++k) {  // eq. 9
-        const double dist2 = (g - pts[k]).squaredNorm();
-        if (dist2 <= coincide2) {
-          ++coincident;
-          on_point += enc[k];
-        } else {
-          weighted += enc[k] / dist2;
-          weight_sum += 1 / dist2;
+  std::atomic<bool> stop{false};
+  const auto caller = std::this_thread::get_id();
+  detail::for_each_block(
+      nx * ny, threads,
+      [&](size_t row, size_t begin, size_t end) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        if (control.cancelled && control.cancelled()) {
+          stop = true;
+          return;
         }
-      }
-      const size_t at = static_cast<size_t>(j) * spec.nx + i;
-      field.values_[at] = coincident ? on_point : weighted;
-      field.weights_[at] = coincident ? coincident : weight_sum;
-    }
-  }
+        if (control.progress && std::this_thread::get_id() == caller) {
+          control.progress(Stage::kField, static_cast<double>(row) / static_cast<double>(ny));
+        }
+        for (size_t at = begin; at < end; ++at) {
+          const double gx = spec.origin.x() + static_cast<double>(at % nx) * spec.spacing.x();
+          const double gy = spec.origin.y() + static_cast<double>(at / nx) * spec.spacing.y();
+          double wx = 0, wy = 0, weight_sum = 0, min_dist2 = std::numeric_limits<double>::infinity();
+          for (size_t m = 0; m < ns; ++m) {  // eq. 9
+            const double dx = gx - px[m], dy = gy - py[m];
+            const double dist2 = dx * dx + dy * dy;
+            min_dist2 = std::min(min_dist2, dist2);
+            const double w = 1 / dist2;
+            wx += w * ex[m];
+            wy += w * ey[m];
+            weight_sum += w;
+          }
+          if (min_dist2 <= coincide2) {  // the samples on the point alone decide it
+            wx = wy = weight_sum = 0;
+            for (size_t m = 0; m < ns; ++m) {
+              const double dx = gx - px[m], dy = gy - py[m];
+              if (dx * dx + dy * dy > coincide2) continue;
+              wx += ex[m];
+              wy += ey[m];
+              weight_sum += 1;
+            }
+          }
+          field.values_[at] = Point(wx, wy);
+          field.weights_[at] = weight_sum;
+        }
+      },
+      nx);
   return field;
 }
 

@@ -3,27 +3,45 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "parallel.hpp"
 #include "quadify/quality.hpp"
 
 namespace quadify {
-Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field) {
+Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int threads) {
   Metrics m;
   m.quads = mesh.quads.size();
   m.triangles = mesh.triangles.size();
   m.vertices = mesh.vertices.size();
   const auto& V = mesh.vertices;
 
-  double sum_g = 0, sum_d = 0;  // eqs. 10 and 11
+  // Eqs. 10 and 11, summed per fixed block and then in block order: the same figures for any thread count.
+  struct Sums {
+    double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2;
+    size_t inverted = 0;
+  };
+  std::vector<Sums> blocks(detail::block_count(mesh.quads.size()));
+  detail::for_each_block(mesh.quads.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    Sums& s = blocks[b];
+    for (size_t i = begin; i < end; ++i) {
+      const auto& idx = mesh.quads[i];
+      const Quad q{V[idx[0]], V[idx[1]], V[idx[2]], V[idx[3]]};
+      const double e_g = geometric_irregularity(q);
+      s.e_g += e_g;
+      s.max_e_g = std::max(s.max_e_g, e_g);
+      s.e_d += directionality_error(q, field.direction_at(quad_centroid(q)));
+      const double sj = scaled_jacobian(q);
+      s.min_sj = std::min(s.min_sj, sj);
+      s.inverted += sj <= 0 ? 1 : 0;
+    }
+  });
+  double sum_g = 0, sum_d = 0;
   m.min_scaled_jacobian = mesh.quads.empty() ? 1.0 : 2.0;
-  for (const auto& idx : mesh.quads) {
-    const Quad q{V[idx[0]], V[idx[1]], V[idx[2]], V[idx[3]]};
-    const double e_g = geometric_irregularity(q);
-    sum_g += e_g;
-    m.max_e_g = std::max(m.max_e_g, e_g);
-    sum_d += directionality_error(q, field.direction_at(quad_centroid(q)));
-    const double sj = scaled_jacobian(q);
-    m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, sj);
-    m.inverted_elements += sj <= 0 ? 1 : 0;
+  for (const Sums& s : blocks) {
+    sum_g += s.e_g;
+    sum_d += s.e_d;
+    m.max_e_g = std::max(m.max_e_g, s.max_e_g);
+    m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, s.min_sj);
+    m.inverted_elements += s.inverted;
   }
   for (const auto& t : mesh.triangles) m.inverted_elements += triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]) <= 0;
   if (m.quads > 0) {

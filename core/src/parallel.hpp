@@ -13,15 +13,13 @@ namespace quadify::detail {
 
 constexpr size_t kBlock = 1u << 15;
 
-inline size_t block_count(size_t n) {
-  return (n + kBlock - 1) / kBlock;
-}
+inline size_t block_count(size_t n, size_t block = kBlock) { return (n + block - 1) / block; }
 
 // Calls fn(block, begin, end) for every block of [0, n) on up to `threads` threads (0: all cores).
 // The first exception thrown by fn is rethrown here after all threads have stopped.
 template <typename Fn>
-void for_each_block(size_t n, int threads, Fn&& fn) {
-  const size_t blocks = block_count(n);
+void for_each_block(size_t n, int threads, Fn&& fn, size_t block_size = kBlock) {
+  const size_t blocks = block_count(n, block_size);
   size_t workers = threads > 0 ? static_cast<size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
   workers = std::min(workers, blocks);
   std::atomic<size_t> next{0};
@@ -30,7 +28,7 @@ void for_each_block(size_t n, int threads, Fn&& fn) {
   auto work = [&] {
     for (size_t b; !failed.load(std::memory_order_relaxed) && (b = next.fetch_add(1)) < blocks;) {
       try {
-        fn(b, b * kBlock, std::min(n, (b + 1) * kBlock));
+        fn(b, b * block_size, std::min(n, (b + 1) * block_size));
       } catch (...) {
         if (!failed.exchange(true)) error = std::current_exception();
       }

@@ -63,7 +63,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
 
   FaultList option_faults;
   check_options(options, option_faults);
-  MeshCheck check = validate_and_orient(mesh, control);
+  MeshCheck check = validate_and_orient(mesh, control, options.threads);
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
   if (options.pairing != PairingStrategy::kGreedy) {
@@ -87,19 +87,20 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       break;
     case FieldSource::kSamples:
       field = DirectionField::from_samples(fo.samples, choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                           fo.max_samples_per_cell, control);
+                                           fo.max_samples_per_cell, control, options.threads);
       break;
     case FieldSource::kBoundary:
       field = DirectionField::from_samples(boundary_samples(mesh, adjacency),
                                            choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                           fo.max_samples_per_cell, control);
+                                           fo.max_samples_per_cell, control, options.threads);
       break;
   }
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kField);
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;
-  if (!score_candidates(mesh, adjacency, field, options.weight, candidates, control)) return cancelled(Stage::kScoring);
+  if (!score_candidates(mesh, adjacency, field, options.weight, candidates, control, options.threads))
+    return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
@@ -120,7 +121,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }
-  result.metrics = compute_metrics(result.mesh, field);
+  result.metrics = compute_metrics(result.mesh, field, options.threads);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     result.warnings.push_back(std::to_string(result.metrics.inverted_elements) +
@@ -171,6 +172,9 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
     faults.add(FaultKind::kBadOption, -1,
                "field.max_grid_points_per_axis: must be in [2, " + std::to_string(kMaxGridPointsPerAxis) + "], got " +
                    std::to_string(fo.max_grid_points_per_axis));
+  }
+  if (options.threads < 0 || options.threads > 256) {
+    faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));
   }
   if (fo.max_samples_per_cell < 0) {
     faults.add(FaultKind::kBadOption, -1,

@@ -10,9 +10,7 @@ namespace {
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kConvexTolerance = 1e-12;  // relative to the product of the two edge lengths
 
-Point left_normal(const Point& u) {
-  return {-u.y(), u.x()};
-}
+Point left_normal(const Point& u) { return {-u.y(), u.x()}; }
 
 // The circle tangent to three lines n_i · x = h_i (n_i unit normals pointing to the inner side): its centre
 // x and radius r solve n_i · x − r = h_i. Rows (n_i.x, n_i.y, −1 | h_i); r by Cramer's rule. NaN if singular.
@@ -30,13 +28,9 @@ double circumradius_of(double a, double b, double c, double twice_area) {
 
 }  // namespace
 
-double cross(const Point& a, const Point& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
+double cross(const Point& a, const Point& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double triangle_signed_area(const Point& a, const Point& b, const Point& c) {
-  return 0.5 * cross(b - a, c - a);
-}
+double triangle_signed_area(const Point& a, const Point& b, const Point& c) { return 0.5 * cross(b - a, c - a); }
 
 double circumradius(const Point& a, const Point& b, const Point& c) {
   return circumradius_of((b - a).norm(), (c - b).norm(), (a - c).norm(), cross(b - a, c - a));

@@ -58,8 +58,14 @@ void FaultList::add(FaultKind kind, int64_t index, std::string message) {
   if (faults_.size() < Status::kMaxFaults) faults_.push_back({kind, index, std::move(message)});
 }
 
-Status FaultList::to_status() const {
-  return empty() ? Status::ok() : Status::invalid(faults_, total_);
+void FaultList::append(const FaultList& other) {
+  for (const Fault& f : other.faults_) {
+    if (faults_.size() >= Status::kMaxFaults) break;
+    faults_.push_back(f);
+  }
+  total_ += other.total_;
 }
+
+Status FaultList::to_status() const { return empty() ? Status::ok() : Status::invalid(faults_, total_); }
 
 }  // namespace quadify

@@ -1,11 +1,13 @@
 #include "quadify/validation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <string>
 
+#include "parallel.hpp"
 #include "quadify/quality.hpp"
 
 namespace quadify {
@@ -13,12 +15,8 @@ namespace {
 
 constexpr size_t kMaxTriangles = size_t{1} << 29;  // face·4 + side must fit in 32 bits
 
-std::string tri_name(size_t t) {
-  return "triangle " + std::to_string(t);
-}
-std::string vertex_name(size_t v) {
-  return "vertex " + std::to_string(v);
-}
+std::string tri_name(size_t t) { return "triangle " + std::to_string(t); }
+std::string vertex_name(size_t v) { return "vertex " + std::to_string(v); }
 
 // Per-triangle checks; returns false where the triangle's indices cannot be used for topology.
 bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite, FaultList& faults,
@@ -135,7 +133,7 @@ void check_tagged_edges(const TriMesh& mesh, const EdgeTopology* topo, FaultList
 
 }  // namespace
 
-MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control) {
+MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int threads) {
   MeshCheck check;
   FaultList faults;
   if (mesh.vertices.empty() || mesh.triangles.empty()) {
@@ -158,19 +156,36 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control) {
       faults.add(FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(v), vertex_name(v) + ": non-finite coordinate");
   }
 
-  bool indices_usable = true;
-  std::vector<uint8_t> used(mesh.vertices.size(), 0);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (t % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, t, mesh.triangles.size())) {
-      check.status = Status::cancelled("cancelled during validation");
-      return check;
+  // Per-triangle checks in fixed blocks; faults are merged in block order, as a serial loop would list them.
+  struct BlockResult {
+    FaultList faults;
+    size_t reoriented = 0;
+    bool indices_usable = true;
+  };
+  std::vector<BlockResult> blocks(detail::block_count(mesh.triangles.size()));
+  std::atomic<bool> stop{false};
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    if (stop.load(std::memory_order_relaxed) || !control.keep_going(Stage::kValidate, begin, mesh.triangles.size())) {
+      stop = true;
+      return;
     }
-    if (!check_triangle(mesh, t, finite, faults, check.reoriented)) {
-      indices_usable = false;
-      continue;
-    }
-    for (Index v : mesh.triangles[t]) used[v] = 1;
+    BlockResult& r = blocks[b];
+    for (size_t t = begin; t < end; ++t) r.indices_usable &= check_triangle(mesh, t, finite, r.faults, r.reoriented);
+  });
+  if (stop) {
+    check.status = Status::cancelled("cancelled during validation");
+    return check;
   }
+  bool indices_usable = true;
+  for (const BlockResult& r : blocks) {
+    faults.append(r.faults);
+    check.reoriented += r.reoriented;
+    indices_usable &= r.indices_usable;
+  }
+  std::vector<uint8_t> used(mesh.vertices.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (Index v : t)
+      if (v < used.size()) used[v] = 1;
   for (uint8_t u : used) check.unused_vertices += u ? 0 : 1;
 
   if (!mesh.regions.empty() && mesh.regions.size() != mesh.triangles.size()) {

@@ -37,8 +37,9 @@ class DirectionField {
   // From direction vectors given at the grid points.
   static DirectionField from_grid(const DirectionGrid& grid, Averaging averaging);
   // Eq. 9 at every grid point; at most `max_per_cell` samples of each grid cell are used (0: all).
+  // Runs on up to `threads` threads (0: all cores); the values do not depend on it.
   static DirectionField from_samples(const FieldSamples& samples, const GridSpec& spec, Averaging averaging,
-                                     int max_per_cell = 0, const RunControl& control = {});
+                                     int max_per_cell = 0, const RunControl& control = {}, int threads = 0);
 
   // Unit direction at p (eq. 5; points outside the grid clamp to the nearest cell);
   // zero where the averaged field vanishes: |sum| at most 1e-9 of the sum of the weights (samples that

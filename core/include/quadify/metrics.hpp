@@ -19,6 +19,7 @@ struct Metrics {
   size_t inverted_elements = 0;    // elements with scaled Jacobian ≤ 0
 };
 
-Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field);
+// Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
+Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int threads = 0);
 
 }  // namespace quadify

@@ -37,6 +37,7 @@ struct ConvertOptions {
   int smoothing_iterations = 0;  // 0 … 10000
   SmoothingMethod smoothing = SmoothingMethod::kLaplacian;
   FieldOptions field;
+  int threads = 0;  // 0: all cores; the result does not depend on it
 };
 
 struct ConvertResult {

@@ -68,6 +68,7 @@ class Status {
 class FaultList {
  public:
   void add(FaultKind kind, int64_t index, std::string message);
+  void append(const FaultList& other);  // other's faults after these, still capped, all counted
   bool empty() const { return total_ == 0; }
   size_t total() const { return total_; }
   Status to_status() const;

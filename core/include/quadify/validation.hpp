@@ -22,6 +22,7 @@ struct MeshCheck {
 
 // Checks the mesh for every fault of FaultKind and reorients clockwise triangles in place.
 // On a non-ok status the mesh may be partly reoriented and must not be used.
-MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control = {});
+// Runs on up to `threads` threads (0: all cores); the result does not depend on it.
+MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control = {}, int threads = 0);
 
 }  // namespace quadify
