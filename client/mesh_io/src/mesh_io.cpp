@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <new>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "reader_support.hpp"
 
@@ -16,6 +20,7 @@ namespace {
 using detail::Cursor;
 using detail::ParseError;
 using detail::RawMesh;
+using detail::TagMap;
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -23,39 +28,63 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
-// The whole file in memory; the readers parse from the buffer.
-bool load_file(const std::filesystem::path& path, std::string& contents, std::string& error) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    error = path.string() + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
-    return false;
+// A file's bytes, memory-mapped read-only (read into a buffer where mapping is not possible).
+class FileBytes {
+ public:
+  FileBytes() = default;
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes() {
+    if (mapped_) ::munmap(mapped_, size_);
   }
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) {
-    error = path.string() + ": cannot open: " + std::strerror(errno);
-    return false;
+
+  bool open(const std::filesystem::path& path, std::string& error) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      error = path.string() + ": " + (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+      return false;
+    }
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+      error = path.string() + ": cannot open: " + std::strerror(errno);
+      return false;
+    }
+    struct stat info {};
+    bool ok = ::fstat(fd, &info) == 0;
+    size_ = ok ? static_cast<size_t>(info.st_size) : 0;
+    if (ok && size_ > 0) {
+      void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (map != MAP_FAILED) {
+        mapped_ = map;
+      } else {
+        buffer_.resize(size_);
+        size_t got = 0;
+        while (ok && got < size_) {
+          const ssize_t n = ::read(fd, buffer_.data() + got, size_ - got);
+          ok = n > 0;
+          got += ok ? static_cast<size_t>(n) : 0;
+        }
+      }
+    }
+    ::close(fd);
+    if (!ok) error = path.string() + ": read error: " + std::strerror(errno);
+    return ok;
   }
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) {
-    std::fclose(file);
-    error = path.string() + ": cannot get the file size: " + ec.message();
-    return false;
+
+  std::string_view view() const {
+    return mapped_ ? std::string_view(static_cast<const char*>(mapped_), size_) : std::string_view(buffer_);
   }
-  contents.resize(size);
-  const size_t got = size == 0 ? 0 : std::fread(contents.data(), 1, size, file);
-  const bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed || got != size) {
-    error = path.string() + ": read error";
-    return false;
-  }
-  return true;
-}
+
+ private:
+  void* mapped_ = nullptr;
+  size_t size_ = 0;
+  std::string buffer_;
+};
 
 // Checks that the faces lie in one plane z = const, drops unused vertices and builds the QuadMesh.
 void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   if (raw.triangles.empty() && raw.quads.empty()) throw ParseError{file + ": no triangles or quads found"};
-  std::vector<Index> remap(raw.vertices.size(), detail::TagMap::kAbsent);
+  std::vector<Index> remap(raw.vertices.size(), TagMap::kAbsent);
   for (const auto& t : raw.triangles) {
     for (Index v : t) remap[v] = 0;
   }
@@ -64,38 +93,52 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   }
   for (const auto& e : raw.tagged_edges) remap[e.v0] = remap[e.v1] = 0;
 
+  const auto& xy = raw.vertices.xy;
+  const auto& z = raw.vertices.z;
   double extent = 0, z0 = 0;
   bool first = true;
   size_t first_vertex = 0;
-  for (size_t i = 0; i < raw.vertices.size(); ++i) {
+  for (size_t i = 0; i < xy.size(); ++i) {
     if (remap[i] != 0) continue;
-    if (first) z0 = raw.vertices[i][2], first_vertex = i, first = false;
-    extent = std::max({extent, std::abs(raw.vertices[i][0]), std::abs(raw.vertices[i][1])});
+    if (first) {
+      z0 = z[i];
+      first_vertex = i;
+      first = false;
+    }
+    extent = std::max({extent, std::abs(xy[i].x()), std::abs(xy[i].y())});
   }
   const double tolerance = 1e-12 * std::max(1.0, extent);
   Index next = 0;
-  QuadMesh& mesh = result.mesh;
-  mesh = {};
-  for (size_t i = 0; i < raw.vertices.size(); ++i) {
+  for (size_t i = 0; i < xy.size(); ++i) {
     if (remap[i] != 0) continue;
-    if (std::abs(raw.vertices[i][2] - z0) > tolerance) {
-      throw ParseError{file + ": vertex " + std::to_string(i) + " has z = " + std::to_string(raw.vertices[i][2]) +
-                       " but vertex " + std::to_string(first_vertex) + " has z = " + std::to_string(z0) +
+    if (std::abs(z[i] - z0) > tolerance) {
+      throw ParseError{file + ": vertex " + std::to_string(i) + " has z = " + std::to_string(z[i]) + " but vertex " +
+                       std::to_string(first_vertex) + " has z = " + std::to_string(z0) +
                        "; only planar meshes (one z for all vertices) are supported"};
     }
     remap[i] = next++;
-    mesh.vertices.emplace_back(raw.vertices[i][0], raw.vertices[i][1]);
   }
-  if (next != raw.vertices.size()) {
+  QuadMesh& mesh = result.mesh;
+  mesh = {};
+  if (next == xy.size()) {
+    mesh.vertices = std::move(raw.vertices.xy);
+  } else {
+    mesh.vertices.reserve(next);
+    for (size_t i = 0; i < raw.vertices.size(); ++i) {
+      if (remap[i] != TagMap::kAbsent) mesh.vertices.push_back(raw.vertices.xy[i]);
+    }
     result.notes.push_back("dropped " + std::to_string(raw.vertices.size() - next) +
                            " vertices no face or tagged edge uses");
   }
   if (z0 != 0) result.notes.push_back("the mesh lies in the plane z = " + std::to_string(z0));
-  mesh.triangles.reserve(raw.triangles.size());
-  for (const auto& t : raw.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-  mesh.quads.reserve(raw.quads.size());
-  for (const auto& q : raw.quads) mesh.quads.push_back({remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]});
-  for (const auto& e : raw.tagged_edges) mesh.tagged_edges.push_back({remap[e.v0], remap[e.v1], e.tag});
+  if (next != remap.size()) {  // renumber; otherwise the indices stand
+    for (auto& t : raw.triangles) t = {remap[t[0]], remap[t[1]], remap[t[2]]};
+    for (auto& q : raw.quads) q = {remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]};
+    for (auto& e : raw.tagged_edges) e = {remap[e.v0], remap[e.v1], e.tag};
+  }
+  mesh.triangles = std::move(raw.triangles);
+  mesh.quads = std::move(raw.quads);
+  mesh.tagged_edges = std::move(raw.tagged_edges);
   if (raw.has_regions) {
     mesh.triangle_regions = std::move(raw.triangle_regions);
     mesh.quad_regions = std::move(raw.quad_regions);
@@ -108,20 +151,21 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
 
 void read_into(const std::filesystem::path& path, MeshFormat format, ReadResult& result) {
   RawMesh raw;
-  std::string contents, error;
+  std::string error;
   if (format == MeshFormat::kTriangle) {
     std::filesystem::path node_path = path, ele_path = path;
     node_path.replace_extension(".node");
     ele_path.replace_extension(".ele");
-    std::string ele_contents;
-    if (!load_file(node_path, contents, error) || !load_file(ele_path, ele_contents, error)) throw ParseError{error};
-    Cursor node(contents, node_path.string()), ele(ele_contents, ele_path.string());
+    FileBytes node_bytes, ele_bytes;
+    if (!node_bytes.open(node_path, error) || !ele_bytes.open(ele_path, error)) throw ParseError{error};
+    Cursor node(node_bytes.view(), node_path.string()), ele(ele_bytes.view(), ele_path.string());
     detail::read_triangle(node, ele, raw);
     finish(raw, path.string(), result);
     return;
   }
-  if (!load_file(path, contents, error)) throw ParseError{error};
-  Cursor cursor(contents, path.string());
+  FileBytes bytes;
+  if (!bytes.open(path, error)) throw ParseError{error};
+  Cursor cursor(bytes.view(), path.string());
   switch (format) {
     case MeshFormat::kMsh:
       detail::read_msh(cursor, raw);

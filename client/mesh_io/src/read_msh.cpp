@@ -298,6 +298,8 @@ class MshReader {
     line_end("the $Elements header");
     c_.check_count(total, binary_ ? 2 * size_bytes_ : 4, "elements");
     c_.check_count(blocks, binary_ ? 12 + size_bytes_ : 8, "element blocks");
+    m_.triangles.reserve(total);  // mostly triangles in the files we read; bounded by the file size
+    m_.triangle_regions.reserve(total);
     uint64_t seen = 0;
     for (uint64_t b = 0; b < blocks; ++b) {
       const int64_t dim = integer("the entity dimension");
@@ -403,6 +405,8 @@ class MshReader {
   void read_elements_22() {
     const uint64_t total = count_22("the number of elements");
     c_.check_count(total, binary_ ? 12 : 8, "elements");
+    m_.triangles.reserve(total);
+    m_.triangle_regions.reserve(total);
     Index corners[kMaxElementNodes];
     if (binary_) {
       uint64_t seen = 0;
@@ -464,8 +468,6 @@ class MshReader {
 
 }  // namespace
 
-void read_msh(Cursor& cursor, RawMesh& mesh) {
-  MshReader(cursor, mesh).run();
-}
+void read_msh(Cursor& cursor, RawMesh& mesh) { MshReader(cursor, mesh).run(); }
 
 }  // namespace quadify::io::detail

@@ -215,9 +215,10 @@ class VtkReader {
     end_keyword_line("POINTS");
     check_array_size(3 * static_cast<uint64_t>(n), type, "point coordinates");
     check_index_range(c_, static_cast<uint64_t>(n), "points");
-    m_.vertices.resize(static_cast<size_t>(n));
-    for (auto& p : m_.vertices) {
-      for (double& x : p) x = real(type, "a point coordinate");
+    m_.vertices.reserve(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) {
+      const double x = real(type, "a point coordinate"), y = real(type, "a point coordinate");
+      m_.vertices.push_back({x, y, real(type, "a point coordinate")});
     }
     have_points_ = true;
   }
@@ -537,8 +538,6 @@ class VtkReader {
 
 }  // namespace
 
-void read_vtk(Cursor& cursor, RawMesh& mesh) {
-  VtkReader(cursor, mesh).run();
-}
+void read_vtk(Cursor& cursor, RawMesh& mesh) { VtkReader(cursor, mesh).run(); }
 
 }  // namespace quadify::io::detail

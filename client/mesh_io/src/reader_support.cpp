@@ -66,17 +66,14 @@ std::string_view Cursor::line_token(std::string_view what) {
     fail("expected " + std::string(what) + ", found end of line");
   }
   mark();
-  const size_t start = pos_;
-  while (pos_ < data_.size() && !is_space(data_[pos_])) ++pos_;
-  if (pos_ == start) fail("expected " + std::string(what) + ", found end of line");
+  const size_t start = skip_token();
   return data_.substr(start, pos_ - start);
 }
 
 std::string_view Cursor::token(std::string_view what) {
   skip_whitespace();
   mark();
-  const size_t start = pos_;
-  while (pos_ < data_.size() && !is_space(data_[pos_])) ++pos_;
+  const size_t start = skip_token();
   if (pos_ == start) fail("expected " + std::string(what) + ", found end of file");
   return data_.substr(start, pos_ - start);
 }
@@ -121,10 +118,24 @@ void Cursor::check_count(uint64_t count, size_t min_bytes, std::string_view what
 }
 
 bool TagMap::insert(int64_t tag, Index index) {
+  if (consecutive_) {
+    if (count_ == 0 && index == 0) first_tag_ = tag;
+    if (index == count_ && tag == first_tag_ + static_cast<int64_t>(count_) && tag < INT64_MAX) {
+      ++count_;
+      return true;
+    }
+    consecutive_ = false;  // move the run so far into the table
+    for (size_t i = 0; i < count_; ++i) insert_mapped(first_tag_ + static_cast<int64_t>(i), static_cast<Index>(i));
+  }
+  return insert_mapped(tag, index);
+}
+
+bool TagMap::insert_mapped(int64_t tag, Index index) {
   if (tag >= 0 && static_cast<uint64_t>(tag) < dense_limit_) {
     const auto slot = static_cast<size_t>(tag);
-    if (slot >= dense_.size())
+    if (slot >= dense_.size()) {
       dense_.resize(std::max<size_t>(slot + 1, std::min<uint64_t>(2 * dense_.size(), dense_limit_)), kAbsent);
+    }
     if (dense_[slot] != kAbsent) return false;
     dense_[slot] = index;
     return true;

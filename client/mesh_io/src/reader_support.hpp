@@ -33,11 +33,28 @@ class Cursor {
   void seek(size_t pos) { pos_ = pos < data_.size() ? pos : data_.size(); }
 
   // ---- text ----
+  // The scans keep the position in a local: a store to pos_ per character would be reloaded on every step,
+  // since the compiler must assume the file's chars alias this object.
   void skip_blanks() {  // spaces, tabs and carriage returns; not newlines
-    while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
+    const char* d = data_.data();
+    size_t p = pos_;
+    while (p < data_.size() && (d[p] == ' ' || d[p] == '\t' || d[p] == '\r')) ++p;
+    pos_ = p;
   }
   void skip_whitespace() {
-    while (pos_ < data_.size() && is_space(data_[pos_])) ++pos_;
+    const char* d = data_.data();
+    size_t p = pos_;
+    while (p < data_.size() && is_space(d[p])) ++p;
+    pos_ = p;
+  }
+  // Moves past the next run of non-space characters and returns where it started.
+  size_t skip_token() {
+    const char* d = data_.data();
+    const size_t start = pos_;
+    size_t p = start;
+    while (p < data_.size() && !is_space(d[p])) ++p;
+    pos_ = p;
+    return start;
   }
   bool at_line_end() {
     skip_blanks();
@@ -65,7 +82,20 @@ class Cursor {
   // The next token anywhere after whitespace; fails at the end of the file.
   std::string_view token(std::string_view what);
 
-  int64_t line_int(std::string_view what) { return parse_int(line_token(what), what); }
+  int64_t line_int(std::string_view what) {
+    skip_blanks();
+    const char* d = data_.data();
+    const size_t start = pos_;
+    size_t p = start;
+    int64_t value = 0;
+    while (p < data_.size() && p - start < 18 && d[p] >= '0' && d[p] <= '9') value = 10 * value + (d[p++] - '0');
+    if (p > start && (p == data_.size() || is_space(d[p]))) {  // the common case: a plain non-negative integer
+      token_start_ = start;
+      pos_ = p;
+      return value;
+    }
+    return parse_int(line_token(what), what);
+  }
   double line_real(std::string_view what) { return parse_real(line_token(what), what); }
   int64_t next_int(std::string_view what) { return parse_int(token(what), what); }
   double next_real(std::string_view what) { return parse_real(token(what), what); }
@@ -123,13 +153,18 @@ class Cursor {
 // A token shown in an error message: quoted, shortened, "end of line" when empty.
 std::string quoted(std::string_view token);
 
-// File node tags to vertex indices; dense for compact tag ranges, hashed for sparse ones.
+// File node tags to vertex indices, which are given in order 0, 1, 2 ... While the tags run consecutively
+// (the usual case) a lookup is a subtraction; otherwise a dense table for compact ranges, a hash for sparse ones.
 class TagMap {
  public:
   static constexpr Index kAbsent = UINT32_MAX;
   explicit TagMap(size_t expected_count) : dense_limit_(4 * expected_count + 1024) {}
   bool insert(int64_t tag, Index index);  // false if the tag is already there
   Index find(int64_t tag) const {
+    if (consecutive_) {
+      return tag >= first_tag_ && tag - first_tag_ < static_cast<int64_t>(count_) ? static_cast<Index>(tag - first_tag_)
+                                                                                  : kAbsent;
+    }
     if (tag >= 0 && static_cast<uint64_t>(tag) < dense_limit_) {
       return static_cast<uint64_t>(tag) < dense_.size() ? dense_[tag] : kAbsent;
     }
@@ -138,14 +173,36 @@ class TagMap {
   }
 
  private:
+  bool insert_mapped(int64_t tag, Index index);
+
+  bool consecutive_ = true;  // tags so far are first_tag_, first_tag_ + 1, ... for indices 0, 1, ...
+  int64_t first_tag_ = 0;
+  size_t count_ = 0;
   uint64_t dense_limit_;
   std::vector<Index> dense_;
   std::unordered_map<int64_t, Index> sparse_;
 };
 
+// Vertex coordinates as read: x, y as the core wants them, z apart for the planarity check.
+struct RawVertices {
+  std::vector<Point> xy;
+  std::vector<double> z;
+
+  size_t size() const { return xy.size(); }
+  bool empty() const { return xy.empty(); }
+  void reserve(size_t n) {
+    xy.reserve(n);
+    z.reserve(n);
+  }
+  void push_back(const std::array<double, 3>& p) {
+    xy.emplace_back(p[0], p[1]);
+    z.push_back(p[2]);
+  }
+};
+
 // What a reader found, before the planarity check.
 struct RawMesh {
-  std::vector<std::array<double, 3>> vertices;
+  RawVertices vertices;
   std::vector<std::array<Index, 3>> triangles;
   std::vector<std::array<Index, 4>> quads;
   std::vector<int32_t> triangle_regions;  // filled alongside the faces; dropped unless has_regions
