@@ -68,9 +68,7 @@ std::optional<FieldSpec> field_spec_or_complain(const std::string& text) {
   return spec;
 }
 
-Averaging averaging_of(const std::string& name) {
-  return name == "paper" ? Averaging::kPaper : Averaging::kCross;
-}
+Averaging averaging_of(const std::string& name) { return name == "paper" ? Averaging::kPaper : Averaging::kCross; }
 
 // Reads a mesh file; prints the error and returns false on failure.
 bool read_or_complain(const std::string& path, io::ReadResult& result) {
@@ -150,7 +148,7 @@ int run_convert(const ConvertArgs& args) {
   }
   if (!args.svg.empty()) {
     SvgOptions svg;
-    svg.title = std::filesystem::path(args.input).filename().string() + ", field " + args.field;
+    svg.title = std::filesystem::path(args.input).filename().string() + "\nfield " + args.field;
     const DirectionField field = build_field(mesh, options.field);
     if (const std::string svg_error = write_svg(args.svg, result, field, report.metrics, svg); !svg_error.empty()) {
       std::cerr << "quadify: " << svg_error << "\n";

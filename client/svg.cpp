@@ -60,7 +60,7 @@ std::string escape(const std::string& text) {
 
 std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const Metrics& metrics,
                        const SvgOptions& options) {
-  constexpr double kLegendWidth = 230, kMargin = 20;
+  constexpr double kLegendWidth = 260, kMargin = 20;
   const double plot_width = options.width - kLegendWidth - 2 * kMargin;
   const double plot_height = options.height - 2 * kMargin;
 
@@ -115,6 +115,7 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
       std::max<size_t>(1, (elements + options.max_field_strokes - 1) / std::max<size_t>(options.max_field_strokes, 1));
   const double element_size = elements > 0 ? std::sqrt(extent.x() * extent.y() / static_cast<double>(elements)) : 1;
   const double half = std::max(0.3 * element_size * std::sqrt(static_cast<double>(stride)) * scale, 3.0);
+  const bool cross_field = field.averaging() == Averaging::kCross;
   std::string strokes;
   for (size_t e = 0; e < elements; e += stride) {
     Point centre = Point::Zero();
@@ -126,9 +127,14 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
     const Point d = field.direction_at(centre);
     if (d.squaredNorm() == 0) continue;
     const Point c = px(centre);
-    const Point s(d.x() * half, -d.y() * half);  // y grows downward on screen
-    strokes += "<line x1=\"" + number(c.x() - s.x()) + "\" y1=\"" + number(c.y() - s.y()) + "\" x2=\"" +
-               number(c.x() + s.x()) + "\" y2=\"" + number(c.y() + s.y()) + "\"/>\n";
+    auto stroke = [&](const Point& u, double length) {
+      const Point s(u.x() * length, -u.y() * length);  // y grows downward on screen
+      strokes += "<line x1=\"" + number(c.x() - s.x()) + "\" y1=\"" + number(c.y() - s.y()) + "\" x2=\"" +
+                 number(c.x() + s.x()) + "\" y2=\"" + number(c.y() + s.y()) + "\"/>\n";
+    };
+    stroke(d, half);
+    // A cross field has no preferred arm: both d and d turned 90° are drawn.
+    if (cross_field) stroke(Point(-d.y(), d.x()), half);
   }
   // A dark halo under a white stroke reads on every shade.
   svg +=
@@ -140,11 +146,17 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   const double lx = options.width - kLegendWidth + 10;
   double ly = kMargin + 10;
   svg += "<g id=\"legend\">\n";
-  if (!options.title.empty()) {
-    svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\" font-weight=\"bold\">" + escape(options.title) +
-           "</text>\n";
-    ly += 24;
+  for (size_t start = 0; start < options.title.size();) {  // the title, in lines that fit the legend
+    constexpr size_t kChars = 28;
+    size_t end = options.title.find('\n', start);
+    if (end == std::string::npos) end = options.title.size();
+    end = std::min(end, start + kChars);
+    svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\" font-weight=\"bold\">" +
+           escape(options.title.substr(start, end - start)) + "</text>\n";
+    ly += 18;
+    start = end < options.title.size() && options.title[end] == '\n' ? end + 1 : end;
   }
+  if (!options.title.empty()) ly += 8;
   svg += "<text x=\"" + number(lx) + "\" y=\"" + number(ly) + "\">quad shape error e_g (eq. 6)</text>\n";
   ly += 10;
   svg += "<defs><linearGradient id=\"eg\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
@@ -174,7 +186,8 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
          number(ly - 4) + "\" stroke=\"#000000\" stroke-opacity=\"0.55\" stroke-width=\"3\" stroke-linecap=\"round\"/>";
   svg += "<line x1=\"" + number(lx + 3) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 21) + "\" y2=\"" +
          number(ly - 4) + "\" stroke=\"#ffffff\" stroke-width=\"1.4\" stroke-linecap=\"round\"/>\n";
-  svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(ly) + "\">field direction</text>\n";
+  svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(ly) + "\">" +
+         std::string(cross_field ? "field, cross (d and d + 90°)" : "field direction") + "</text>\n";
   ly += 34;
   const std::array<std::string, 6> lines = {
       "quads " + std::to_string(metrics.quads) + ", triangles " + std::to_string(metrics.triangles),

@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   app.add_option("--listen", options.listen, "host:port to listen on; port 0 picks a free port")->capture_default_str();
   app.add_option("--threads", options.worker_threads, "conversion worker threads (0: one per core)")
       ->capture_default_str();
+  app.add_option("--core-threads", options.core_threads, "threads one conversion may use (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   app.add_option("--max-message-mb", max_message_mb, "largest request or response, in MiB")
       ->check(CLI::Range(size_t{1}, size_t{2047}))
       ->capture_default_str();

@@ -17,6 +17,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   config.worker_threads =
       options.worker_threads != 0 ? options.worker_threads : std::max(1u, std::thread::hardware_concurrency());
   config.max_triangles = options.max_triangles;
+  config.core_threads = options.core_threads;
 
   std::unique_ptr<QuadifyServer> server(new QuadifyServer());
   server->service_ = std::make_unique<ConverterService>(config);
@@ -49,8 +50,6 @@ void QuadifyServer::shutdown() {
   server_->Wait();
 }
 
-QuadifyServer::~QuadifyServer() {
-  shutdown();
-}
+QuadifyServer::~QuadifyServer() { shutdown(); }
 
 }  // namespace quadify::server

@@ -16,6 +16,7 @@ struct ServerOptions {
   size_t worker_threads = 0;               // 0: one per core
   size_t max_message_bytes = 512u << 20;   // both directions; a 1M-triangle request and reply are ~30 MB each
   uint64_t max_triangles = 5'000'000;
+  int core_threads = 0;  // threads one conversion may use; 0: all cores
 };
 
 class QuadifyServer {

@@ -27,6 +27,7 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   from_proto(request, core_request, faults);
   if (faults.total() > 0) return invalid_argument(faults);
 
+  core_request.options.threads = config.core_threads;
   RunControl control;
   control.cancelled = call.cancelled;
   ConvertResult result = convert(std::move(core_request.mesh), core_request.options, control);

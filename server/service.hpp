@@ -13,6 +13,7 @@ namespace quadify::server {
 struct ServiceConfig {
   size_t worker_threads = 1;
   uint64_t max_triangles = 5'000'000;  // more → RESOURCE_EXHAUSTED
+  int core_threads = 0;                // threads one conversion may use (0: all cores)
 };
 
 // What a call can tell the handler about itself while the core runs.

@@ -21,9 +21,7 @@ void malformed(v1::FaultReport& report, std::string message, int64_t index = -1)
 }
 
 // Proto counts are unsigned 32-bit; the core's are int. Values beyond int stay out of range for the core.
-int to_int(uint32_t value) {
-  return value > static_cast<uint32_t>(INT_MAX) ? INT_MAX : static_cast<int>(value);
-}
+int to_int(uint32_t value) { return value > static_cast<uint32_t>(INT_MAX) ? INT_MAX : static_cast<int>(value); }
 
 void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
   const uint32_t dimension = in.dimension() == 0 ? 2 : in.dimension();

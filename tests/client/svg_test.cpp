@@ -38,9 +38,30 @@ TEST(Svg, DrawsEveryElementStrokesAndALegend) {
   EXPECT_EQ(count(svg.substr(triangles_at, field_at - triangles_at), "<polygon"), 1u);
   const size_t legend_at = svg.find("<g id=\"legend\"");
   ASSERT_NE(legend_at, std::string::npos);
-  EXPECT_EQ(count(svg.substr(field_at, legend_at - field_at), "<line"), 13u);  // a stroke per element
+  EXPECT_EQ(count(svg.substr(field_at, legend_at - field_at), "<line"), 2 * 13u);  // a cross per element
   EXPECT_NE(svg.find("leftover triangle (1)"), std::string::npos);
   EXPECT_NE(svg.find("e_g"), std::string::npos);
+}
+
+TEST(Svg, PlainVectorFieldDrawsOneStrokePerElement) {
+  const QuadMesh mesh = testing::structured_quads(3, 2);
+  DirectionGrid grid;
+  grid.spec.spacing = Point(3, 2);
+  grid.spec.nx = grid.spec.ny = 2;
+  grid.directions.assign(4, Point(0, 1));
+  const std::string svg = render_svg(mesh, DirectionField::from_grid(grid, Averaging::kPaper), Metrics{});
+  const size_t field_at = svg.find("<g id=\"field\""), legend_at = svg.find("<g id=\"legend\"");
+  ASSERT_NE(field_at, std::string::npos);
+  ASSERT_NE(legend_at, std::string::npos);
+  const std::string strokes = svg.substr(field_at, legend_at - field_at);
+  EXPECT_EQ(count(strokes, "<line"), 6u);
+  // Vertical field: every stroke has x1 == x2.
+  for (size_t at = strokes.find("x1=\""); at != std::string::npos; at = strokes.find("x1=\"", at + 1)) {
+    const std::string x1 = strokes.substr(at + 4, strokes.find('"', at + 4) - at - 4);
+    const size_t x2_at = strokes.find("x2=\"", at);
+    const std::string x2 = strokes.substr(x2_at + 4, strokes.find('"', x2_at + 4) - x2_at - 4);
+    EXPECT_EQ(x1, x2);
+  }
 }
 
 }  // namespace
