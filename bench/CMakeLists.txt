@@ -7,5 +7,8 @@ endif()
 add_executable(core_bench core_bench.cpp)
 target_link_libraries(core_bench PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
 
+add_executable(pairing_bench pairing_bench.cpp)
+target_link_libraries(pairing_bench PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
+
 add_executable(pipeline_peak pipeline_peak.cpp)
 target_link_libraries(pipeline_peak PRIVATE quadify_core quadify_test_fixtures)

@@ -6,6 +6,8 @@ add_library(quadify_core
   src/field.cpp
   src/quality.cpp
   src/pairing.cpp
+  src/repair.cpp
+  src/matching.cpp
   src/split.cpp
   src/smoothing.cpp
   src/metrics.cpp
@@ -13,4 +15,11 @@ add_library(quadify_core
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)
+# LEMON (Debian liblemon-dev, header-only for what we use) for the weighted blossom of --pairing optimal.
+# LEMON 1.3.1 uses std::allocator members that C++20 removed, so its one translation unit is C++17.
+find_package(LEMON REQUIRED CONFIG NAMES lemon LEMON)
+add_library(quadify_lemon_matching OBJECT src/lemon_matching.cpp)
+target_include_directories(quadify_lemon_matching SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
+set_target_properties(quadify_lemon_matching PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+target_sources(quadify_core PRIVATE $<TARGET_OBJECTS:quadify_lemon_matching>)
 set_target_properties(quadify_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

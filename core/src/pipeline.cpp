@@ -6,6 +6,8 @@
 #include <new>
 #include <string>
 
+#include "quadify/matching.hpp"
+#include "quadify/repair.hpp"
 #include "quadify/split.hpp"
 #include "quadify/validation.hpp"
 
@@ -66,9 +68,6 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   MeshCheck check = validate_and_orient(mesh, control, options.threads);
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
-  if (options.pairing != PairingStrategy::kGreedy) {
-    return stop({StatusCode::kUnimplemented, "pairing: only the paper's greedy pairing is implemented"});
-  }
   if (check.reoriented > 0) {
     result.warnings.push_back(std::to_string(check.reoriented) + " clockwise triangles were reoriented");
   }
@@ -105,7 +104,19 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   sort_candidates(candidates);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
-  const Pairing pairing = pair_greedy(mesh.triangles.size(), candidates);
+  Pairing pairing;
+  switch (options.pairing) {
+    case PairingStrategy::kGreedy:
+      pairing = pair_greedy(mesh.triangles.size(), candidates);
+      break;
+    case PairingStrategy::kRepair:
+      pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control);
+      break;
+    case PairingStrategy::kOptimal:
+      pairing = optimal_pairing(mesh.triangles.size(), candidates, control);
+      break;
+  }
+  if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
   clock.lap(Stage::kPairing);
 

@@ -4,6 +4,8 @@ add_executable(core_tests
   quality_test.cpp
   field_test.cpp
   pairing_test.cpp
+  repair_test.cpp
+  matching_test.cpp
   split_test.cpp
   smoothing_test.cpp
   metrics_test.cpp
