@@ -61,8 +61,8 @@ std::string escape(const std::string& text) {
 std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const Metrics& metrics,
                        const SvgOptions& options) {
   constexpr double kLegendWidth = 260, kMargin = 20;
+  constexpr double kLegendHeight = 520;  // the legend's own height: the picture is never shorter
   const double plot_width = options.width - kLegendWidth - 2 * kMargin;
-  const double plot_height = options.height - 2 * kMargin;
 
   Point lo = Point::Constant(INFINITY), hi = Point::Constant(-INFINITY);
   for (const Point& p : mesh.vertices) {
@@ -71,6 +71,10 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   }
   if (mesh.vertices.empty()) lo = hi = Point::Zero();
   const Point extent = (hi - lo).cwiseMax(Point::Constant(1e-300));
+  // As tall as the mesh needs at full width, between the legend's height and options.height.
+  const int height = static_cast<int>(std::clamp(plot_width * extent.y() / extent.x() + 2 * kMargin, kLegendHeight,
+                                                 static_cast<double>(std::max(options.height, 1))));
+  const double plot_height = height - 2 * kMargin;
   const double scale = std::min(plot_width / extent.x(), plot_height / extent.y());
   const Point offset(kMargin + (plot_width - scale * extent.x()) / 2, kMargin + (plot_height - scale * extent.y()) / 2);
   auto px = [&](const Point& p) {
@@ -90,8 +94,8 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   svg.reserve(elements * 90 + 4096);
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(options.width) + "\" height=\"" +
-         std::to_string(options.height) + "\" viewBox=\"0 0 " + std::to_string(options.width) + " " +
-         std::to_string(options.height) + "\" font-family=\"sans-serif\" font-size=\"13\">\n";
+         std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(options.width) + " " + std::to_string(height) +
+         "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
 
   svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
@@ -182,10 +186,14 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   ly += 30;
   svg += "<rect x=\"" + number(lx) + "\" y=\"" + number(ly - 12) + "\" width=\"24\" height=\"16\" fill=\"" +
          color_for(0.35) + "\"/>";
-  svg += "<line x1=\"" + number(lx + 3) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 21) + "\" y2=\"" +
-         number(ly - 4) + "\" stroke=\"#000000\" stroke-opacity=\"0.55\" stroke-width=\"3\" stroke-linecap=\"round\"/>";
-  svg += "<line x1=\"" + number(lx + 3) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 21) + "\" y2=\"" +
-         number(ly - 4) + "\" stroke=\"#ffffff\" stroke-width=\"1.4\" stroke-linecap=\"round\"/>\n";
+  std::string swatch = "<line x1=\"" + number(lx + 4) + "\" y1=\"" + number(ly - 4) + "\" x2=\"" + number(lx + 20) +
+                       "\" y2=\"" + number(ly - 4) + "\"/>";
+  if (cross_field) {
+    swatch += "<line x1=\"" + number(lx + 12) + "\" y1=\"" + number(ly - 11) + "\" x2=\"" + number(lx + 12) +
+              "\" y2=\"" + number(ly + 3) + "\"/>";
+  }
+  svg += "<g stroke=\"#000000\" stroke-opacity=\"0.55\" stroke-width=\"3\" stroke-linecap=\"round\">" + swatch + "</g>";
+  svg += "<g stroke=\"#ffffff\" stroke-width=\"1.4\" stroke-linecap=\"round\">" + swatch + "</g>\n";
   svg += "<text x=\"" + number(lx + 34) + "\" y=\"" + number(ly) + "\">" +
          std::string(cross_field ? "field, cross (d and d + 90°)" : "field direction") + "</text>\n";
   ly += 34;

@@ -12,9 +12,9 @@
 namespace quadify::client {
 
 struct SvgOptions {
-  int width = 1000;  // pixels, legend included
-  int height = 800;
-  size_t max_field_strokes = 900;  // strokes at evenly chosen element centres
+  int width = 1000;                // pixels, legend included
+  int height = 800;                // at most; shorter when the mesh is wide
+  size_t max_field_strokes = 400;  // strokes at evenly chosen element centres
   std::string title;               // shown above the legend
 };
 
