@@ -83,6 +83,8 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
   const std::string id = std::to_string(next_id_.fetch_add(1));
   const auto start = std::chrono::steady_clock::now();
   workers_.submit([this, context, request, response, reactor, id, start] {
+    spdlog::debug("convert id={} started peer={} triangles_in={}", id, context->peer(),
+                  request->mesh().triangles_size() / 3);
     const auto deadline = context->deadline();
     CallState call;
     call.deadline_passed = [deadline] { return std::chrono::system_clock::now() >= deadline; };

@@ -19,6 +19,7 @@ set(e2e_cases
   timeout_tiny
   health
   sigterm_drains
+  sigterm_drains_in_flight
   metrics_command
 )
 foreach(case ${e2e_cases})

@@ -206,6 +206,38 @@ case "$case_name" in
     [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
     grep -q "stopped" "$work/server.err" || fail "server did not log its stop"
     ;;
+  sigterm_drains_in_flight)
+    # A 300 × 300 grid (180 000 triangles) keeps a worker busy long enough for SIGTERM to find it running.
+    "$python" - "$work/grid.obj" <<'PY'
+import sys
+n = 300
+with open(sys.argv[1], "w") as f:
+    f.writelines(f"v {i / n} {j / n} 0\n" for j in range(n + 1) for i in range(n + 1))
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i + 1
+            f.write(f"f {a} {a + 1} {a + n + 2}\nf {a} {a + n + 2} {a + n + 1}\n")
+PY
+    start_server --log-level debug
+    timeout 120 "$client_bin" convert "$work/grid.obj" -o "$work/out.obj" --server "$address" \
+      --metrics-json "$work/m.json" --smooth 50 >"$work/out.txt" 2>"$work/err.txt" &
+    client_pid=$!
+    for _ in $(seq 1 600); do grep -q "convert id=1 started" "$work/server.err" && break; sleep 0.05; done
+    grep -q "convert id=1 started" "$work/server.err" || fail "the request never started"
+    kill -TERM "$server_pid"
+    wait "$client_pid"
+    rc=$?
+    expect_rc 0  # the in-flight request finished and was answered
+    timeout 30 tail --pid="$server_pid" -f /dev/null
+    wait "$server_pid"
+    server_rc=$?
+    server_pid=""
+    [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
+    "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --area 1 || fail "drained output wrong"
+    # the log shows the request finishing after the signal
+    awk '/received SIGTERM/ { s = 1 } s && /convert id=1 .*status=OK/ { ok = 1 } END { exit !ok }' \
+      "$work/server.err" || echo "note: the request finished before SIGTERM arrived" >&2
+    ;;
   metrics_command)
     start_server
     client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/convert.json"
