@@ -1,4 +1,5 @@
 // The service on a real in-process server bound to port 0, driven through a real channel.
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -187,6 +188,43 @@ TEST_F(ServiceTest, HealthReportsServingForTheServerAndTheService) {
     grpc::health::v1::HealthCheckResponse response;
     ASSERT_TRUE(health->Check(&context, request, &response).ok()) << service;
     EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING) << service;
+  }
+}
+
+// Server reflection, spoken at the byte level (the reflection proto is not installed): list_services.
+TEST_F(ServiceTest, ReflectionListsTheServices) {
+  grpc::CompletionQueue queue;
+  grpc::GenericStub stub(channel_);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto call = stub.PrepareCall(&context, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &queue);
+  auto step = [&](auto start) {
+    void* tag = nullptr;
+    bool ok = false;
+    start(reinterpret_cast<void*>(1));
+    return queue.Next(&tag, &ok) && ok;
+  };
+  ASSERT_TRUE(step([&](void* tag) { call->StartCall(tag); }));
+  const std::string list_services("\x3a\x00", 2);  // field 7 (list_services), empty string
+  grpc::Slice slice(list_services);
+  grpc::ByteBuffer request(&slice, 1);
+  ASSERT_TRUE(step([&](void* tag) { call->Write(request, tag); }));
+  ASSERT_TRUE(step([&](void* tag) { call->WritesDone(tag); }));
+  grpc::ByteBuffer response;
+  ASSERT_TRUE(step([&](void* tag) { call->Read(&response, tag); }));
+  grpc::Status status;
+  ASSERT_TRUE(step([&](void* tag) { call->Finish(&status, tag); }));
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(response.Dump(&slices).ok());
+  std::string bytes;
+  for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  EXPECT_NE(bytes.find("quadify.v1.MeshConverter"), std::string::npos);
+  EXPECT_NE(bytes.find("grpc.health.v1.Health"), std::string::npos);
+  queue.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (queue.Next(&tag, &ok)) {
   }
 }
 
