@@ -4,6 +4,7 @@ add_library(quadify_core
   src/mesh.cpp
   src/validation.cpp
   src/field.cpp
+  src/cross_field.cpp
   src/quality.cpp
   src/pairing.cpp
   src/repair.cpp

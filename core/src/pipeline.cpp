@@ -89,10 +89,22 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
                                            fo.max_samples_per_cell, control, options.threads);
       break;
     case FieldSource::kBoundary:
+    case FieldSource::kBoundaryIdw:
       field = DirectionField::from_samples(boundary_samples(mesh, adjacency),
                                            choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
                                            fo.max_samples_per_cell, control, options.threads);
       break;
+    case FieldSource::kBoundaryLaplace: {
+      FaultList sample_faults;
+      if (!fo.samples.points.empty() || !fo.samples.directions.empty()) check_samples(fo.samples, sample_faults);
+      if (!sample_faults.empty()) return stop(sample_faults.to_status());
+      BoundaryFieldOptions laplace;
+      laplace.averaging = fo.averaging;
+      const Status status = boundary_harmonic_field(mesh, adjacency, fo.samples, laplace, control, field);
+      if (status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
+      if (!status.is_ok()) return stop(status);
+      break;
+    }
   }
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kField);
   clock.lap(Stage::kField);

@@ -3,6 +3,7 @@ add_executable(core_tests
   validation_test.cpp
   quality_test.cpp
   field_test.cpp
+  cross_field_test.cpp
   pairing_test.cpp
   repair_test.cpp
   matching_test.cpp

@@ -1,7 +1,10 @@
 // Direction fields: a grid with bilinear interpolation (eq. 5), built from sparse samples (eq. 9)
-// or from the domain boundary (§4.4), averaged as plain vectors or as 4-fold crosses.
+// or from the domain boundary (§4.4), averaged as plain vectors or as 4-fold crosses; or values at the
+// vertices of a triangle mesh, interpolated linearly on each triangle.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <vector>
 
 #include "quadify/control.hpp"
@@ -31,6 +34,34 @@ struct FieldSamples {
   std::vector<Point> directions;  // one nonzero vector per point
 };
 
+// The triangle of a mesh containing a point, found through a uniform grid of buckets over the mesh's bounding box
+// (about one bucket per triangle). Keeps its own copy of the vertices and triangles; const and thread-safe.
+class TriangleLocator {
+ public:
+  struct Location {
+    int32_t triangle = kNone;             // kNone only when the mesh has no triangle
+    std::array<double, 3> barycentric{};  // of p, or of the point of `triangle` nearest to p
+  };
+
+  TriangleLocator() = default;
+  explicit TriangleLocator(const TriMesh& mesh);  // indices in range; degenerate triangles are never found
+
+  // A triangle containing p (on a shared side: either one); else the nearest triangle, with the barycentrics
+  // of its point nearest to p (clamped to the triangle).
+  Location locate(const Point& p) const;
+
+  const TriMesh& mesh() const { return mesh_; }
+
+ private:
+  TriMesh mesh_;  // vertices and triangles only
+  Point origin_ = Point::Zero();
+  Point inverse_cell_ = Point::Ones();
+  double cell_ = 1;  // the smaller side of a bucket
+  int nx_ = 0, ny_ = 0;
+  std::vector<uint32_t> bucket_start_;  // nx·ny + 1 offsets into bucket_triangles_
+  std::vector<uint32_t> bucket_triangles_;
+};
+
 class DirectionField {
  public:
   DirectionField() = default;
@@ -40,23 +71,40 @@ class DirectionField {
   // Runs on up to `threads` threads (0: all cores); the values do not depend on it.
   static DirectionField from_samples(const FieldSamples& samples, const GridSpec& spec, Averaging averaging,
                                      int max_per_cell = 0, const RunControl& control = {}, int threads = 0);
+  // From values at the vertices of a triangle mesh, one per vertex, encoded as `averaging` encodes them
+  // ((cos 4θ, sin 4θ) in kCross, the vector in kPaper) and of length at most about 1; linear on each triangle.
+  // Vertices of no triangle are unused.
+  static DirectionField from_vertex_values(const TriMesh& mesh, std::vector<Point> encoded,
+                                           Averaging averaging = Averaging::kCross);
+  static DirectionField from_vertex_values(TriangleLocator locator, std::vector<Point> encoded,
+                                           Averaging averaging = Averaging::kCross);
 
   // Unit direction at p (eq. 5; points outside the grid clamp to the nearest cell);
   // zero where the averaged field vanishes: |sum| at most 1e-9 of the sum of the weights (samples that
   // cancel, as opposite vectors do in kPaper mode and crosses 45° apart do in kCross mode).
+  // A mesh field interpolates its triangle containing p (points outside the mesh: the nearest triangle's
+  // nearest point) and is zero where |value| is at most 1e-9. Const and thread-safe.
   Point direction_at(const Point& p) const;
 
   Averaging averaging() const { return averaging_; }
   const GridSpec& spec() const { return spec_; }
-  // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross).
+  // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross); for a mesh
+  // field, the encoded value per vertex (and spec() is empty).
   const std::vector<Point>& encoded_values() const { return values_; }
+  bool is_mesh_field() const { return mesh_ != nullptr; }
 
  private:
+  Point mesh_direction_at(const Point& p) const;
+
+  std::shared_ptr<const TriangleLocator> mesh_;  // mesh fields only; immutable, so copies share it
   GridSpec spec_;
   Averaging averaging_ = Averaging::kCross;
   std::vector<Point> values_;
-  std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another
+  std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another (grid fields)
 };
+
+// A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
+Point encode_direction(const Point& unit, Averaging averaging);
 
 // Faults of a user grid or sample set (kMalformedGrid, kNonFinite*, kZeroFieldVector), added to `faults`.
 void check_grid(const DirectionGrid& grid, FaultList& faults);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "quadify/control.hpp"
+#include "quadify/cross_field.hpp"
 #include "quadify/field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/metrics.hpp"
@@ -16,15 +17,17 @@
 namespace quadify {
 
 enum class FieldSource {
-  kBoundary,  // §4.4 samples on the domain boundary, averaged by eq. 9
-  kSamples,   // user samples, eq. 9
-  kGrid,      // a user grid, eq. 5 only
+  kBoundary,         // the recommended boundary-aligned field: today kBoundaryIdw
+  kSamples,          // user samples, eq. 9
+  kGrid,             // a user grid, eq. 5 only
+  kBoundaryIdw,      // §4.4 samples on the domain boundary, averaged by eq. 9
+  kBoundaryLaplace,  // harmonic field held to the boundary tangents (cross_field.hpp); samples, if any, pull it
 };
 
 struct FieldOptions {
   FieldSource source = FieldSource::kBoundary;
   Averaging averaging = Averaging::kCross;
-  FieldSamples samples;                // kSamples
+  FieldSamples samples;                // kSamples; kBoundaryLaplace: optional soft constraints
   DirectionGrid grid;                  // kGrid
   int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
   int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
