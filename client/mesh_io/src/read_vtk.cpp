@@ -193,6 +193,7 @@ class VtkReader {
     int64_t value;
     if (binary_) {
       const double v = binary_value(type, what);
+      if (!(v >= -9.2e18 && v <= 9.2e18)) c_.fail("expected " + std::string(what) + ", found " + std::to_string(v));
       value = static_cast<int64_t>(v);
     } else {
       value = c_.next_int(what);
@@ -333,6 +334,7 @@ class VtkReader {
         c_.token("the table name");
         const int64_t size = c_.next_int("the table size");
         if (size < 0) c_.fail("expected a non-negative table size");
+        c_.check_count(static_cast<uint64_t>(size), 4, "lookup table entries");
         end_keyword_line("LOOKUP_TABLE");
         skip_values(4 * static_cast<uint64_t>(size), binary_ ? ValueType{1, true, false} : ValueType{4});
       } else if (key == "VECTORS" || key == "NORMALS" || key == "TENSORS" || key == "TENSORS6") {
@@ -397,6 +399,7 @@ class VtkReader {
       }
       array.integer_type = type.integer;
       c_.check_count(static_cast<uint64_t>(components), 1, "components");
+      c_.check_count(static_cast<uint64_t>(tuples), 1, "tuples");
       read_array(array, static_cast<uint64_t>(components) * static_cast<uint64_t>(tuples), type);
       if (keep && components == 1) keep->push_back(std::move(array));
       skip_metadata_if_next();

@@ -26,8 +26,11 @@ struct ReadResult {
   std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
 };
 
-// Reads any supported format; 3D coordinates are accepted only when every z is the same (planar) .
+// Reads any supported format; 3D coordinates are accepted only when every z is the same (planar).
 // Vertices no triangle, quad or tagged edge uses are dropped (and counted in notes); the rest keep file order.
+// Regions: the .msh physical surface (0 for faces outside one when others have one), the VTK cell array
+// "region", "gmsh:physical", "CellEntityIds" or else the first integer one, the first .ele attribute.
+// Never throws; files are memory-mapped and no count in a header is trusted beyond what the file can hold.
 ReadResult read_mesh(const std::filesystem::path& path);
 
 // Writes .msh 4.1 (ASCII), .vtk (legacy ASCII) or .obj; returns the error message, empty on success.
