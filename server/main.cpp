@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
 
   CLI::App app{"quadify-server: converts planar triangle meshes to quad meshes over gRPC (quadify.v1)"};
   app.add_option("--listen", options.listen, "host:port to listen on; port 0 picks a free port")->capture_default_str();
-  app.add_option("--threads", options.worker_threads, "conversion worker threads (0: one per core)")
+  int worker_threads = 0;
+  app.add_option("--threads", worker_threads, "conversion worker threads (0: one per core)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   app.add_option("--core-threads", options.core_threads, "threads one conversion may use (0: all cores)")
       ->check(CLI::Range(0, 1024))
@@ -32,6 +34,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.max_message_bytes = max_message_mb << 20;
+  options.worker_threads = static_cast<size_t>(worker_threads);
   // Logs go to stderr; stdout carries only the "listening on port" line scripts read.
   spdlog::set_default_logger(spdlog::stderr_color_mt("quadify-server"));
   spdlog::set_level(spdlog::level::from_str(log_level));

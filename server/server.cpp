@@ -24,6 +24,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
 
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &server->port_);
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);  // a port in use is an error, not a shared port
   const int max_bytes = static_cast<int>(std::min<size_t>(options.max_message_bytes, INT32_MAX));
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);
@@ -31,8 +32,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   server->server_ = builder.BuildAndStart();
   if (!server->server_ || server->port_ == 0) {
     error = "cannot listen on " + options.listen + " (address in use, or not host:port?)";
-    if (server->server_) server->server_->Shutdown();
-    return nullptr;
+    return nullptr;  // the destructor shuts down a server that started on port 0
   }
   grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
   health->SetServingStatus("", true);
@@ -43,7 +43,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
 }
 
 void QuadifyServer::shutdown() {
-  if (stopped_) return;
+  if (stopped_ || !server_) return;
   stopped_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
   server_->Shutdown();                           // no deadline: in-flight calls finish

@@ -143,6 +143,18 @@ case "$case_name" in
       grep -q -- "--" "$work/out.txt" || fail "$sub --help printed no options"
     done
     "$server_bin" --help >/dev/null || fail "quadify-server --help failed"
+    for flags in "--threads -1" "--max-message-mb 0" "--log-level loud" "--listen nonsense:x"; do
+      # shellcheck disable=SC2086
+      timeout 20 "$server_bin" $flags >/dev/null 2>"$work/err.txt"
+      rc=$?
+      [ "$rc" -ne 0 ] && [ "$rc" -lt 124 ] || fail "quadify-server $flags exited $rc"
+    done
+    # a port that is already taken is refused, not shared
+    start_server
+    timeout 20 "$server_bin" --listen "$address" >/dev/null 2>"$work/err.txt"
+    rc=$?
+    expect_rc 1
+    expect_stderr "cannot listen"
     ;;
   invalid_mesh)
     start_server
