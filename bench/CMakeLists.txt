@@ -12,3 +12,6 @@ target_link_libraries(pairing_bench PRIVATE quadify_core quadify_test_fixtures b
 
 add_executable(pipeline_peak pipeline_peak.cpp)
 target_link_libraries(pipeline_peak PRIVATE quadify_core quadify_test_fixtures)
+
+add_executable(field_compare field_compare.cpp)
+target_link_libraries(field_compare PRIVATE quadify_core quadify_test_fixtures)

@@ -22,6 +22,44 @@ double cotangent(const Point& a, const Point& b, const Point& c) {
 
 Status cancelled_status() { return Status::cancelled("cancelled while solving the boundary field"); }
 
+// Conjugate gradients on both columns from the values given, polling `control` every few hundred iterations.
+template <typename Solver>
+Status iterate(Solver& cg, const SparseMatrix& A, const Eigen::MatrixX2d& rhs, const std::vector<int>& unknown,
+               const std::vector<Point>& values, const HarmonicOptions& options, const RunControl& control,
+               Eigen::MatrixX2d& z, HarmonicStats* stats) {
+  constexpr size_t kSteps = 4;
+  cg.compute(A);
+  if (cg.info() != Eigen::Success) {
+    return {StatusCode::kInternal, "boundary field: the preconditioner could not be built"};
+  }
+  if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
+  cg.setTolerance(options.tolerance);
+  constexpr int kChunk = 200;  // iterations between polls (each poll restarts the iteration from its result)
+  int total = 0;
+  for (int c = 0; c < 2; ++c) {
+    Eigen::VectorXd x(A.rows());
+    for (size_t v = 0; v < unknown.size(); ++v)
+      if (unknown[v] >= 0) x[unknown[v]] = values[v][c];
+    for (;;) {
+      cg.setMaxIterations(std::min(kChunk, std::max(1, options.max_iterations - total)));
+      x = cg.solveWithGuess(rhs.col(c), x);
+      total += static_cast<int>(cg.iterations());
+      if (cg.info() == Eigen::Success) break;
+      if (total >= options.max_iterations) {
+        return {StatusCode::kInternal, "boundary field: conjugate gradients did not converge in " +
+                                           std::to_string(options.max_iterations) + " iterations"};
+      }
+      if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
+    }
+    z.col(c) = x;
+  }
+  if (stats) {
+    stats->nonzeros = static_cast<size_t>(A.nonZeros());
+    stats->iterations = total;
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<uint8_t>& fixed,
@@ -111,37 +149,14 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
     if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
     z = ldlt.solve(rhs);
     if (stats) stats->nonzeros = static_cast<size_t>(ldlt.matrixL().nestedExpression().nonZeros());
-  } else {
+  } else if (options.solver == HarmonicSolver::kConjugateGradient) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
-    cg.compute(A);
-    if (cg.info() != Eigen::Success) {
-      return {StatusCode::kInternal, "boundary field: the preconditioner could not be built"};
-    }
-    if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
-    cg.setTolerance(options.tolerance);
-    constexpr int kChunk = 200;  // iterations between polls (each poll restarts the iteration from its result)
-    int total = 0;
-    for (int c = 0; c < 2; ++c) {
-      Eigen::VectorXd x(n);
-      for (size_t v = 0; v < nv; ++v)
-        if (unknown[v] >= 0) x[unknown[v]] = values[v][c];
-      for (;;) {
-        cg.setMaxIterations(std::min(kChunk, std::max(1, options.max_iterations - total)));
-        x = cg.solveWithGuess(rhs.col(c), x);
-        total += static_cast<int>(cg.iterations());
-        if (cg.info() == Eigen::Success) break;
-        if (total >= options.max_iterations) {
-          return {StatusCode::kInternal, "boundary field: conjugate gradients did not converge in " +
-                                             std::to_string(options.max_iterations) + " iterations"};
-        }
-        if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
-      }
-      z.col(c) = x;
-    }
-    if (stats) {
-      stats->nonzeros = static_cast<size_t>(A.nonZeros());
-      stats->iterations = total;
-    }
+    const Status status = iterate(cg, A, rhs, unknown, values, options, control, z, stats);
+    if (!status.is_ok()) return status;
+  } else {
+    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, Eigen::DiagonalPreconditioner<double>> cg;
+    const Status status = iterate(cg, A, rhs, unknown, values, options, control, z, stats);
+    if (!status.is_ok()) return status;
   }
   if (!z.allFinite()) return {StatusCode::kInternal, "boundary field: the solve gave non-finite values"};
   for (size_t v = 0; v < nv; ++v)

@@ -23,8 +23,9 @@ struct SoftConstraint {
 };
 
 enum class HarmonicSolver {
-  kCholesky,           // Eigen::SimplicialLDLT with AMD ordering: exact, one factorisation
-  kConjugateGradient,  // Eigen::ConjugateGradient, incomplete Cholesky preconditioner, from `values` as given
+  kCholesky,                   // Eigen::SimplicialLDLT with AMD ordering: exact, one factorisation
+  kConjugateGradient,          // Eigen::ConjugateGradient, incomplete Cholesky preconditioner, from `values` as given
+  kConjugateGradientDiagonal,  // the same with the diagonal (Jacobi) preconditioner
 };
 
 struct HarmonicOptions {
