@@ -228,6 +228,36 @@ TEST_F(ServiceTest, ReflectionListsTheServices) {
   }
 }
 
+TEST(ServerLimits, MessageOverTheSizeLimitIsResourceExhausted) {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.max_message_bytes = 1u << 20;
+  std::string error;
+  auto server = QuadifyServer::start(options, error);
+  ASSERT_TRUE(server) << error;
+  grpc::ChannelArguments args;
+  args.SetMaxSendMessageSize(-1);
+  auto stub = v1::MeshConverter::NewStub(grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(server->port()),
+                                                                   grpc::InsecureChannelCredentials(), args));
+  const v1::ConvertRequest request = request_for(testing::structured_grid(250, 250));  // 125 000 triangles, ~1.9 MB
+  ASSERT_GT(request.ByteSizeLong(), size_t{1} << 20);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::ConvertResponse response;
+  EXPECT_EQ(stub->Convert(&context, request, &response).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+}
+
+TEST(ServerLimits, TakenPortIsAnError) {
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  std::string error;
+  auto first = QuadifyServer::start(options, error);
+  ASSERT_TRUE(first) << error;
+  options.listen = "127.0.0.1:" + std::to_string(first->port());
+  EXPECT_EQ(QuadifyServer::start(options, error), nullptr);
+  EXPECT_NE(error.find("cannot listen"), std::string::npos);
+}
+
 TEST(HandleConvert, CancellationStopsTheCore) {
   ServiceConfig config;
   const v1::ConvertRequest request = request_for(testing::structured_grid(4, 4));
