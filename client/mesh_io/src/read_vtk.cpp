@@ -236,7 +236,10 @@ class VtkReader {
       const size_t before = c_.pos();
       const std::string_view offsets_key = c_.token("OFFSETS");
       if (upper(offsets_key) != "OFFSETS") {
-        if (first == 0) return c_.seek(before);
+        if (first == 0) {  // no cells: writers may leave out OFFSETS and CONNECTIVITY
+          c_.seek(before);
+          return;
+        }
         c_.fail("expected OFFSETS, found " + quoted(offsets_key));
       }
       if (first == 0) c_.fail("expected at least one offset");
@@ -541,6 +544,8 @@ class VtkReader {
 
 }  // namespace
 
-void read_vtk(Cursor& cursor, RawMesh& mesh) { VtkReader(cursor, mesh).run(); }
+void read_vtk(Cursor& cursor, RawMesh& mesh) {
+  VtkReader(cursor, mesh).run();
+}
 
 }  // namespace quadify::io::detail
