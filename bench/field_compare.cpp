@@ -1,7 +1,7 @@
 // The two boundary fields side by side: quality of the conversion of every triangle mesh in tests/data with
 // the §4.4 inverse-square field and with the harmonic one; and, with --time, the cost of each on a generated mesh.
 // Usage: field_compare                  (the table)
-//        field_compare --time TRIANGLES (solve times: Cholesky, CG from zero, CG from the IDW field)
+//        field_compare --time TRIANGLES (solve times: Cholesky; CG and multigrid CG, from zero and from IDW)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -85,13 +85,17 @@ int timing(long triangles) {
   std::vector<Point> held(mesh.vertices.size(), Point::Zero());
   for (size_t v = 0; v < held.size(); ++v)
     if (fixed[v]) held[v] = laplace.encoded_values()[v];
-  for (int variant = 0; variant < 5; ++variant) {
+  // FIELD_COMPARE_SOLVERS, e.g. "056": which of the variants below to run (default: all).
+  const char* chosen = std::getenv("FIELD_COMPARE_SOLVERS");
+  for (int variant = 0; variant < 7; ++variant) {
+    if (chosen && !std::strchr(chosen, '0' + variant)) continue;
     std::vector<Point> values = held;
     HarmonicOptions options;
     options.solver = variant == 0   ? HarmonicSolver::kCholesky
                      : variant <= 2 ? HarmonicSolver::kConjugateGradient
-                                    : HarmonicSolver::kConjugateGradientDiagonal;
-    if (variant == 2 || variant == 4) {
+                     : variant <= 4 ? HarmonicSolver::kConjugateGradientDiagonal
+                                    : HarmonicSolver::kMultigrid;
+    if (variant == 2 || variant == 4 || variant == 6) {
       for (size_t v = 0; v < values.size(); ++v)
         if (!fixed[v]) values[v] = encode_direction(idw.direction_at(mesh.vertices[v]), Averaging::kCross);
     }
@@ -102,12 +106,18 @@ int timing(long triangles) {
     double worst = 0;
     for (size_t v = 0; v < values.size(); ++v)
       worst = std::max(worst, (values[v] - laplace.encoded_values()[v]).norm());
-    const char* what[] = {"Cholesky", "CG (IC), zero start", "CG (IC), IDW start", "CG (diag), zero start",
-                          "CG (diag), IDW start"};
+    const char* what[] = {"Cholesky",
+                          "CG (IC), zero start",
+                          "CG (IC), IDW start",
+                          "CG (diag), zero start",
+                          "CG (diag), IDW start",
+                          "AMG-CG, zero start",
+                          "AMG-CG, IDW start"};
     std::printf(
-        "  solve_harmonic %-22s %9.1f ms  %s  unknowns %zu  nonzeros %zu  iterations %d  max |z − z_chol| %.2e\n",
+        "  solve_harmonic %-22s %9.1f ms  %s  unknowns %zu  nonzeros %zu  iterations %d  levels %zu  max |z − z_chol| "
+        "%.2e\n",
         what[variant], ms, status.is_ok() ? "ok" : status.message().c_str(), stats.unknowns, stats.nonzeros,
-        stats.iterations, worst);
+        stats.iterations, stats.levels, worst);
   }
 
   std::vector<Point> centroids;

@@ -60,6 +60,172 @@ Status iterate(Solver& cg, const SparseMatrix& A, const Eigen::MatrixX2d& rhs, c
   return Status::ok();
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// Smoothed-aggregation algebraic multigrid (Vaněk, Mandel and Brezina 1996), a V-cycle preconditioning CG.
+
+using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+class AggregationMultigrid {
+ public:
+  // Builds the levels from the full symmetric matrix; false once `control` asks to stop.
+  bool build(RowMatrix A, const RunControl& control) {
+    constexpr int kCoarsest = 2000, kMaxLevels = 25;
+    levels_.clear();
+    for (;;) {
+      Level level;
+      level.A = std::move(A);
+      const int n = static_cast<int>(level.A.rows());
+      Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
+      double radius = 0;  // Gershgorin bound on the spectral radius of D⁻¹A
+      for (int i = 0; i < n; ++i) {
+        double row_sum = 0;
+        for (RowMatrix::InnerIterator it(level.A, i); it; ++it) {
+          if (it.col() == i) diagonal[i] = it.value();
+          row_sum += std::abs(it.value());
+        }
+        radius = std::max(radius, row_sum / diagonal[i]);
+      }
+      level.inverse_diagonal = diagonal.cwiseInverse();
+      level.omega = 4 / (3 * radius);
+      std::vector<int> aggregate;
+      const int aggregates = static_cast<int>(levels_.size()) + 1 < kMaxLevels && n > kCoarsest
+                                 ? aggregate_nodes(level.A, diagonal, aggregate)
+                                 : n;
+      if (aggregates >= 0.9 * n) {  // small enough, or no longer coarsening: solve it directly
+        coarsest_.compute(Eigen::SparseMatrix<double>(level.A));
+        levels_.push_back(std::move(level));
+        return coarsest_.info() == Eigen::Success;
+      }
+      // P = (I − ω D⁻¹ A)·T, T the piecewise-constant prolongator of the aggregates.
+      std::vector<Triplet> entries;
+      std::vector<std::pair<int, double>> row;
+      for (int i = 0; i < n; ++i) {
+        row.assign(1, {aggregate[i], 1.0});
+        const double scale = level.omega * level.inverse_diagonal[i];
+        for (RowMatrix::InnerIterator it(level.A, i); it; ++it)
+          row.emplace_back(aggregate[it.col()], -scale * it.value());
+        std::sort(row.begin(), row.end());
+        for (size_t k = 0; k < row.size();) {
+          double sum = 0;
+          const int col = row[k].first;
+          for (; k < row.size() && row[k].first == col; ++k) sum += row[k].second;
+          if (sum != 0) entries.emplace_back(i, col, sum);
+        }
+      }
+      level.P.resize(n, aggregates);
+      level.P.setFromTriplets(entries.begin(), entries.end());
+      const RowMatrix AP = level.A * level.P;
+      A = RowMatrix(level.P.transpose() * AP);
+      levels_.push_back(std::move(level));
+      if (control.cancelled && control.cancelled()) return false;
+    }
+  }
+
+  // z = M⁻¹ r: one V-cycle from zero.
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const { cycle(0, r, z); }
+  size_t levels() const { return levels_.size(); }
+
+ private:
+  struct Level {
+    RowMatrix A, P;  // P: to this level from the next (coarser) one
+    Eigen::VectorXd inverse_diagonal;
+    double omega = 1;  // damping of the prolongator smoothing and of the Jacobi smoother
+  };
+
+  // Standard three-phase aggregation over the strong couplings; returns the number of aggregates.
+  static int aggregate_nodes(const RowMatrix& A, const Eigen::VectorXd& diagonal, std::vector<int>& aggregate) {
+    constexpr double kStrength = 0.08;
+    const int n = static_cast<int>(A.rows());
+    auto strong = [&](int i, int j, double a) {
+      return i != j && std::abs(a) >= kStrength * std::sqrt(diagonal[i] * diagonal[j]);
+    };
+    aggregate.assign(n, -1);
+    int count = 0;
+    for (int i = 0; i < n; ++i) {  // 1: a node whose strong neighbours are all free takes them all
+      if (aggregate[i] >= 0) continue;
+      bool free = true;
+      for (RowMatrix::InnerIterator it(A, i); it && free; ++it)
+        free = !strong(i, static_cast<int>(it.col()), it.value()) || aggregate[it.col()] < 0;
+      if (!free) continue;
+      aggregate[i] = count;
+      for (RowMatrix::InnerIterator it(A, i); it; ++it)
+        if (strong(i, static_cast<int>(it.col()), it.value())) aggregate[it.col()] = count;
+      ++count;
+    }
+    const std::vector<int> first = aggregate;
+    for (int i = 0; i < n; ++i) {  // 2: the rest join the aggregate of their strongest aggregated neighbour
+      if (aggregate[i] >= 0) continue;
+      double best = 0;
+      for (RowMatrix::InnerIterator it(A, i); it; ++it) {
+        const int j = static_cast<int>(it.col());
+        if (strong(i, j, it.value()) && first[j] >= 0 && std::abs(it.value()) > best) {
+          best = std::abs(it.value());
+          aggregate[i] = first[j];
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) {  // 3: what is left forms aggregates with its free neighbours
+      if (aggregate[i] >= 0) continue;
+      aggregate[i] = count;
+      for (RowMatrix::InnerIterator it(A, i); it; ++it)
+        if (aggregate[it.col()] < 0 && strong(i, static_cast<int>(it.col()), it.value())) aggregate[it.col()] = count;
+      ++count;
+    }
+    return count;
+  }
+
+  void cycle(size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+    constexpr int kSweeps = 2;  // damped Jacobi before and after the coarse correction (symmetric)
+    const Level& level = levels_[l];
+    if (l + 1 == levels_.size()) {
+      x = coarsest_.solve(b);
+      return;
+    }
+    x = level.omega * level.inverse_diagonal.cwiseProduct(b);
+    for (int s = 1; s < kSweeps; ++s) x += level.omega * level.inverse_diagonal.cwiseProduct(b - level.A * x);
+    const Eigen::VectorXd coarse_b = level.P.transpose() * (b - level.A * x);
+    Eigen::VectorXd coarse_x;
+    cycle(l + 1, coarse_b, coarse_x);
+    x += level.P * coarse_x;
+    for (int s = 0; s < kSweeps; ++s) x += level.omega * level.inverse_diagonal.cwiseProduct(b - level.A * x);
+  }
+
+  std::vector<Level> levels_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarsest_;
+};
+
+// Preconditioned conjugate gradients for A x = b from x as given; polls `control` every 16 iterations.
+Status multigrid_cg(const RowMatrix& A, const AggregationMultigrid& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                    const HarmonicOptions& options, const RunControl& control, int& iterations) {
+  const double b_norm = b.norm();
+  if (b_norm == 0) {
+    x.setZero();
+    return Status::ok();
+  }
+  Eigen::VectorXd r = b - A * x, z, p, Ap;
+  if (r.norm() <= options.tolerance * b_norm) return Status::ok();
+  M.apply(r, z);
+  p = z;
+  double rz = r.dot(z);
+  for (int k = 1;; ++k) {
+    Ap = A * p;
+    const double alpha = rz / p.dot(Ap);
+    x += alpha * p;
+    r -= alpha * Ap;
+    ++iterations;
+    if (r.norm() <= options.tolerance * b_norm) return Status::ok();
+    if (iterations >= options.max_iterations || !std::isfinite(alpha)) {
+      return {StatusCode::kInternal, "boundary field: multigrid conjugate gradients did not converge in " +
+                                         std::to_string(iterations) + " iterations"};
+    }
+    if (k % 16 == 0 && control.cancelled && control.cancelled()) return cancelled_status();
+    M.apply(r, z);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+}
+
 }  // namespace
 
 Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<uint8_t>& fixed,
@@ -153,10 +319,30 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>> cg;
     const Status status = iterate(cg, A, rhs, unknown, values, options, control, z, stats);
     if (!status.is_ok()) return status;
-  } else {
+  } else if (options.solver == HarmonicSolver::kConjugateGradientDiagonal) {
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, Eigen::DiagonalPreconditioner<double>> cg;
     const Status status = iterate(cg, A, rhs, unknown, values, options, control, z, stats);
     if (!status.is_ok()) return status;
+  } else {
+    RowMatrix full = A.selfadjointView<Eigen::Lower>();
+    A = SparseMatrix();
+    AggregationMultigrid multigrid;
+    if (!multigrid.build(full, control)) return cancelled_status();
+    if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
+    int iterations = 0;
+    for (int c = 0; c < 2; ++c) {
+      Eigen::VectorXd x(n);
+      for (size_t v = 0; v < nv; ++v)
+        if (unknown[v] >= 0) x[unknown[v]] = values[v][c];
+      const Status status = multigrid_cg(full, multigrid, rhs.col(c), x, options, control, iterations);
+      if (!status.is_ok()) return status;
+      z.col(c) = x;
+    }
+    if (stats) {
+      stats->nonzeros = static_cast<size_t>(full.nonZeros());
+      stats->iterations = iterations;
+      stats->levels = multigrid.levels();
+    }
   }
   if (!z.allFinite()) return {StatusCode::kInternal, "boundary field: the solve gave non-finite values"};
   for (size_t v = 0; v < nv; ++v)

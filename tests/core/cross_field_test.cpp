@@ -64,13 +64,15 @@ Point centroid(const TriMesh& mesh, size_t t) {
 
 TEST(HarmonicSolve, ReproducesLinearFunctionsOnAnIrregularMesh) {
   // A linear function is harmonic and lies in the P1 space, so the Galerkin solution is exactly it.
-  const TriMesh mesh = testing::perturbed_grid(14, 11, 0.22, 7);
+  // 80 × 60 cells: enough unknowns (4661) for the multigrid to build a coarse level.
+  const TriMesh mesh = testing::perturbed_grid(80, 60, 0.22, 7);
   const TriAdjacency adjacency = build_adjacency(mesh);
   const std::vector<uint8_t> fixed = boundary_vertices(mesh.vertices.size(), adjacency.topology);
   auto linear = [](const Point& p) {
     return Point(0.3 + 0.7 * p.x() - 0.2 * p.y(), -1.1 + 0.05 * p.x() + 0.4 * p.y());
   };
-  for (HarmonicSolver solver : {HarmonicSolver::kCholesky, HarmonicSolver::kConjugateGradient}) {
+  for (HarmonicSolver solver : {HarmonicSolver::kCholesky, HarmonicSolver::kConjugateGradient,
+                                HarmonicSolver::kConjugateGradientDiagonal, HarmonicSolver::kMultigrid}) {
     std::vector<Point> values(mesh.vertices.size(), Point::Zero());
     size_t interior = 0;
     for (size_t v = 0; v < values.size(); ++v) {
@@ -83,6 +85,10 @@ TEST(HarmonicSolve, ReproducesLinearFunctionsOnAnIrregularMesh) {
     HarmonicStats stats;
     ASSERT_TRUE(solve_harmonic(mesh, adjacency.topology, fixed, values, {}, options, {}, &stats).is_ok());
     EXPECT_EQ(stats.unknowns, interior);
+    if (solver == HarmonicSolver::kMultigrid) {
+      EXPECT_GE(stats.levels, 2u);
+      EXPECT_LT(stats.iterations, 60);
+    }
     const double tolerance = solver == HarmonicSolver::kCholesky ? 1e-12 : 1e-9;
     for (size_t v = 0; v < values.size(); ++v) {
       EXPECT_NEAR(values[v].x(), linear(mesh.vertices[v]).x(), tolerance) << "vertex " << v;
@@ -142,7 +148,8 @@ TEST(HarmonicSolve, CancellationStopsItAndLeavesTheOutputAlone) {
   const Status status = boundary_harmonic_field(mesh, adjacency, {}, {}, control, field);
   EXPECT_EQ(status.code(), StatusCode::kCancelled);
   EXPECT_FALSE(field.is_mesh_field());
-  for (HarmonicSolver solver : {HarmonicSolver::kCholesky, HarmonicSolver::kConjugateGradient}) {
+  for (HarmonicSolver solver : {HarmonicSolver::kCholesky, HarmonicSolver::kConjugateGradient,
+                                HarmonicSolver::kConjugateGradientDiagonal, HarmonicSolver::kMultigrid}) {
     for (int after = 0; after < 3; ++after) {
       polls = 0;
       control.cancelled = [&, after] { return ++polls > after; };

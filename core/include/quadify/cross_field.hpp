@@ -26,6 +26,7 @@ enum class HarmonicSolver {
   kCholesky,                   // Eigen::SimplicialLDLT with AMD ordering: exact, one factorisation
   kConjugateGradient,          // Eigen::ConjugateGradient, incomplete Cholesky preconditioner, from `values` as given
   kConjugateGradientDiagonal,  // the same with the diagonal (Jacobi) preconditioner
+  kMultigrid,  // CG preconditioned by a smoothed-aggregation algebraic multigrid V-cycle, from `values` as given
 };
 
 struct HarmonicOptions {
@@ -36,8 +37,9 @@ struct HarmonicOptions {
 
 struct HarmonicStats {
   size_t unknowns = 0;  // vertices solved for
-  size_t nonzeros = 0;  // of the factor (kCholesky) or of the matrix (kConjugateGradient)
-  int iterations = 0;   // kConjugateGradient, both components
+  size_t nonzeros = 0;  // of the factor (kCholesky) or of the matrix (iterative solvers)
+  int iterations = 0;   // iterative solvers, both components
+  size_t levels = 0;    // kMultigrid
 };
 
 // Minimises the P1 Dirichlet energy ½ Σ_t ∫_t |∇z|² of both components of z (the cotangent stiffness matrix),
