@@ -85,12 +85,15 @@ void BM_Convert(benchmark::State& state, PairingStrategy strategy) {
 }
 
 #define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)
+// Optimal stops at 100k: LEMON's blossom grows faster than linearly (about 5 µs a triangle on these grids at
+// 10k–100k, 12 s at 1M; 3–4 s already at 94k on a gmsh plate), so 1M would only time the solver's worst side.
+#define OPTIMAL_SIZES ->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_PairingGreedy) SIZES;
 BENCHMARK(BM_PairingRepair) SIZES;
-BENCHMARK(BM_PairingOptimal) SIZES;
+BENCHMARK(BM_PairingOptimal) OPTIMAL_SIZES;
 BENCHMARK_CAPTURE(BM_Convert, greedy, PairingStrategy::kGreedy) SIZES;
 BENCHMARK_CAPTURE(BM_Convert, repair, PairingStrategy::kRepair) SIZES;
-BENCHMARK_CAPTURE(BM_Convert, optimal, PairingStrategy::kOptimal) SIZES;
+BENCHMARK_CAPTURE(BM_Convert, optimal, PairingStrategy::kOptimal) OPTIMAL_SIZES;
 
 }  // namespace
 }  // namespace quadify

@@ -12,4 +12,8 @@ namespace quadify::detail {
 std::vector<int32_t> max_weight_matching(int32_t node_count, const std::vector<int32_t>& ends,
                                          const std::vector<int64_t>& weights);
 
+// A maximum-weight perfect matching of the same kind of graph; empty if the graph has none.
+std::vector<int32_t> max_weight_perfect_matching(int32_t node_count, const std::vector<int32_t>& ends,
+                                                 const std::vector<int64_t>& weights);
+
 }  // namespace quadify::detail

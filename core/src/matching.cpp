@@ -25,27 +25,52 @@ void match_component(const std::vector<Index>& nodes, const std::vector<size_t>&
     lo = std::min(lo, candidates[e].score);
     hi = std::max(hi, candidates[e].score);
   }
-  // Weight C − q with q = round((score − lo)·Q) ∈ [0, Q·span]: an augmenting path adds one pair and changes at
-  // most k + 1 ≤ |V|/2 + 1 scores, so C > (|V|/2 + 1)·Q·span makes every maximum-weight matching a maximum-
-  // cardinality one, and among those one of least Σq. LEMON scales integer duals by 4; Q halves until
-  // 4·(|V|/2)·C stays below 2^62.
+  // First a perfect matching of the component (plus, when it is odd, a dummy node joined to every triangle,
+  // which leaves the one triangle whose absence costs least) of maximum weight −q, q = round((score − lo)·Q):
+  // it exists in nearly every component and LEMON finds it faster than the general matching, for which the
+  // weights must carry the cardinality too.
   const double span = hi - lo;
-  const int64_t half = static_cast<int64_t>(nodes.size() / 2) + 2;
-  double quantum = double(1 << 20);
-  auto weight_scale = [&](double q) { return half * (static_cast<int64_t>(std::ceil(q * span)) + 1) + 1; };
-  while (quantum > 1 && 4.0 * double(half) * double(weight_scale(quantum)) > std::ldexp(1.0, 62)) quantum /= 2;
-  const int64_t c = weight_scale(quantum);
+  const int32_t count = static_cast<int32_t>(nodes.size());
+  const bool odd = count % 2 == 1;
   std::vector<int32_t> ends;
   std::vector<int64_t> weights;
-  ends.reserve(2 * edges.size());
-  weights.reserve(edges.size());
+  ends.reserve(2 * (edges.size() + (odd ? nodes.size() : 0)));
+  weights.reserve(edges.size() + (odd ? nodes.size() : 0));
+  constexpr double kQuantum = double(1 << 20);
   for (size_t e : edges) {
     const Candidate& cand = candidates[e];
     ends.push_back(local[cand.t0]);
     ends.push_back(local[cand.t1]);
-    weights.push_back(c - std::llround((cand.score - lo) * quantum));
+    weights.push_back(-std::llround((cand.score - lo) * kQuantum));
   }
-  const std::vector<int32_t> mate = detail::max_weight_matching(static_cast<int32_t>(nodes.size()), ends, weights);
+  if (odd) {
+    for (int32_t i = 0; i < count; ++i) {
+      ends.push_back(i);
+      ends.push_back(count);
+      weights.push_back(0);
+    }
+  }
+  std::vector<int32_t> mate = detail::max_weight_perfect_matching(count + (odd ? 1 : 0), ends, weights);
+  if (!mate.empty()) {
+    mate.resize(nodes.size());
+    for (int32_t& m : mate)
+      if (m == count) m = kNone;  // the dummy's mate stays a triangle
+  } else {
+    // No (near-)perfect matching: weight C − q, where C > (|V|/2 + 1)·Q·span makes every maximum-weight
+    // matching a maximum-cardinality one (an augmenting path adds one pair and changes at most |V|/2 + 1
+    // scores), and among those one of least Σq. LEMON scales integer duals by 4; Q halves until 4·(|V|/2)·C
+    // stays below 2^62.
+    const int64_t half = static_cast<int64_t>(nodes.size() / 2) + 2;
+    double quantum = kQuantum;
+    auto weight_scale = [&](double q) { return half * (static_cast<int64_t>(std::ceil(q * span)) + 1) + 1; };
+    while (quantum > 1 && 4.0 * double(half) * double(weight_scale(quantum)) > std::ldexp(1.0, 62)) quantum /= 2;
+    const int64_t c = weight_scale(quantum);
+    ends.resize(2 * edges.size());
+    weights.resize(edges.size());
+    for (size_t i = 0; i < edges.size(); ++i)
+      weights[i] = c - std::llround((candidates[edges[i]].score - lo) * quantum);
+    mate = detail::max_weight_matching(count, ends, weights);
+  }
   for (size_t i = 0; i < nodes.size(); ++i) {
     if (mate[i] == kNone) continue;
     const Index t = nodes[i], u = nodes[static_cast<size_t>(mate[i])];

@@ -9,19 +9,24 @@
 
 namespace quadify {
 
-// Bounds of the alternating-path searches, in triangles settled (popped from the search's heap).
+// Bounds of the alternating-path searches, in triangles settled (popped from a search's heap). The defaults
+// keep repair within about one Dijkstra over the mesh for the augmenting phases and one for the moves.
 struct RepairLimits {
-  size_t first_settled = 64;        // per leftover, first attempt
-  size_t max_settled = 16384;       // per leftover, after growing ×8 each time nothing was found
-  size_t budget_per_triangle = 16;  // all searches together settle at most this × triangle count (+ max_settled)
+  int max_phases = 32;                 // many-source augmenting phases (each settles every triangle at most once)
+  size_t first_tree = 64;              // triangles a tree may settle in the first phase, ×4 each phase after
+  double augment_budget = 1.0;         // all augmenting phases together settle at most this × triangle count
+  size_t budget_floor = 1 << 18;       // … plus this many (small meshes run every phase)
+  size_t max_settled_per_move = 1024;  // per leftover moved to the boundary
+  double move_budget = 1.0;            // all moves together settle at most this × triangle count
 };
 
 // Starting from `greedy` (which it consumes), pairs leftover triangles two at a time along alternating paths
-// of candidate pairs found by a bounded Dijkstra search on the increase in total score, leftovers in index
-// order; then moves each triangle still left over to the region's boundary along the cheapest even alternating
-// path found, when one is within the bound. Only candidate pairs are ever formed, so every quad stays strictly
-// convex, and the result never has fewer pairs than `greedy`. Single-threaded and deterministic. If
-// `control` asks to stop, returns the (valid) pairing reached so far; the caller checks `control.cancelled`.
+// of candidate pairs, cheapest first by the increase in total score, found by a bounded Dijkstra grown from
+// all leftovers at once (in phases, like Hopcroft–Karp, but ignoring blossoms); then moves each triangle still left
+// over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
+// candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
+// `greedy`. Single-threaded and deterministic. If `control` asks to stop, returns the (valid) pairing reached so far;
+// the caller checks `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
                        Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {});
 
