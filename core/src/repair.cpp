@@ -49,7 +49,7 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Alternating-path search.
+// Alternating paths, and the single-source search that moves a leftover to the boundary.
 //
 // "Outer" triangles are those an alternating path from the source u reaches at an even step: u itself, and
 // the old mate y' of every triangle y the path enters across a non-pair candidate edge. Stepping from outer x
@@ -60,17 +60,16 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
 // hard bound on settled triangles, and the length penalty it adds prefers short paths, which disturb fewer
 // quads (an augmenting path always adds one pair, so ranking by length too does not trade away pairs).
 //
-// Blossoms are ignored (the issue asks for the heuristic, not Edmonds): a pair is crossed in one direction
-// only — once either of its triangles is settled as outer, the other never is — so a path never visits a
-// triangle twice. Ties in the heap break on triangle index, so the search is deterministic.
+// Blossoms are ignored (the issue asks for the heuristic, not Edmonds): each triangle is settled once, and a
+// path that would hold both triangles of a pair as outer (an odd cycle) is skipped where it would be used.
+// (Crossing each pair in one direction only, which needs no check, found far fewer paths: 1338 → 72 left
+// instead of → 12 on a 94k-triangle gmsh plate.) Ties in the heap break on triangle index: deterministic.
 
 class AlternatingSearch {
  public:
-  enum class Goal { kLeftover, kBoundary };
   struct Found {
-    int32_t last = kNone;    // the path's last outer triangle
-    int32_t target = kNone;  // kLeftover: the leftover triangle reached from `last`
-    double cost = 0;         // true change of the total score
+    int32_t last = kNone;  // the path's last outer triangle
+    double cost = 0;       // true change of the total score
   };
 
   AlternatingSearch(const CandidateGraph& graph, Pairing& pairing)
@@ -87,29 +86,23 @@ class AlternatingSearch {
       if (p_.mate[t] != kNone) mate_score_[t] = g_.score(static_cast<Index>(t), static_cast<Index>(p_.mate[t]));
   }
 
-  // Searches from leftover u, settling at most `limit` triangles; `settled_count` gets how many it settled.
-  // kLeftover: the first leftover reached in shifted-cost order. kBoundary: the first outer boundary triangle
-  // (u excluded) settled, in the same order.
-  Found search(Index u, Goal goal, size_t limit, size_t& settled_count) {
+  // Searches from leftover u for the first outer boundary triangle (u excluded) settled in shifted-cost order
+  // whose path is simple, settling at most `limit` triangles; `settled_count` gets how many it settled.
+  Found search_boundary(Index u, size_t limit, size_t& settled_count) {
     Found found;
     settled_count = 0;
     const auto& neighbor = g_.adjacency.neighbor;
-    push({0, 0, u, kNone, false});
+    push({0, 0, u, kNone});
     while (!heap_.empty() && settled_count < limit) {
       const Entry e = heap_.top();
       heap_.pop();
-      if (e.target) {
-        if (!simple_path(e.from)) continue;
-        found = {e.from, static_cast<int32_t>(e.node), e.cost};
-        break;
-      }
       const Index o = e.node;
       if (settled_[o]) continue;
       settled_[o] = 1;
       pred_[o] = e.from;
       ++settled_count;
-      if (goal == Goal::kBoundary && o != u && g_.boundary[o]) {
-        found = {static_cast<int32_t>(o), kNone, e.cost};
+      if (o != u && g_.boundary[o] && simple_path(static_cast<int32_t>(o))) {
+        found = {static_cast<int32_t>(o), e.cost};
         break;
       }
       for (int k = 0; k < 3; ++k) {
@@ -117,14 +110,10 @@ class AlternatingSearch {
         const int32_t y = neighbor[o][k];
         if (s == kNoCandidate || y == p_.mate[o] || y == static_cast<int32_t>(u)) continue;
         const int32_t y_mate = p_.mate[y];
-        if (y_mate == kNone) {
-          if (goal == Goal::kLeftover) push({e.key + s + g_.shift, e.cost + s, Index(y), int32_t(o), true});
-          continue;
-        }
-        if (settled_[y_mate] || y_mate == static_cast<int32_t>(o)) continue;
+        if (y_mate == kNone || settled_[y_mate] || y_mate == static_cast<int32_t>(o)) continue;
         const double change = s - mate_score_[y];
         const double key = e.key + change + g_.shift;
-        if (key < best_[y_mate]) push({key, e.cost + change, Index(y_mate), int32_t(o), false});
+        if (key < best_[y_mate]) push({key, e.cost + change, Index(y_mate), int32_t(o)});
       }
     }
     return found;
@@ -138,19 +127,6 @@ class AlternatingSearch {
     }
     touched_.clear();
     heap_ = {};
-  }
-
-  // Augments along the path to found.target: u and found.target become paired, every pair on the way turns.
-  void augment(const Found& found) {
-    int32_t cur = found.last, partner = found.target;
-    for (;;) {
-      const int32_t old = p_.mate[cur];
-      pair(cur, partner);
-      if (pred_[cur] == kNone) break;  // cur is the source
-      partner = old;
-      cur = pred_[cur];
-    }
-    ++p_.pairs;
   }
 
   // Moves the source's leftover status to found.last: every pair on the way turns, found.last is left over.
@@ -173,7 +149,6 @@ class AlternatingSearch {
     double cost;  // true cost
     Index node;
     int32_t from;
-    bool target;
     bool operator>(const Entry& o) const {
       if (key != o.key) return key > o.key;
       if (node != o.node) return node > o.node;
@@ -182,13 +157,11 @@ class AlternatingSearch {
   };
 
   void push(const Entry& e) {
-    if (!e.target) {
-      if (!touched_flag_[e.node]) {
-        touched_flag_[e.node] = 1;
-        touched_.push_back(e.node);
-      }
-      best_[e.node] = e.key;
+    if (!touched_flag_[e.node]) {
+      touched_flag_[e.node] = 1;
+      touched_.push_back(e.node);
     }
+    best_[e.node] = e.key;
     heap_.push(e);
   }
 
@@ -443,8 +416,7 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
     const Index u = leftovers[i];
     if (pairing.mate[u] != kNone || graph.boundary[u]) continue;
     size_t settled = 0;
-    const auto found =
-        search.search(u, AlternatingSearch::Goal::kBoundary, std::min(limits.max_settled_per_move, budget), settled);
+    const auto found = search.search_boundary(u, std::min(limits.max_settled_per_move, budget), settled);
     budget -= std::min(budget, settled);
     if (found.last != kNone) search.move(found);
     search.reset();
