@@ -376,6 +376,7 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
                        Pairing greedy, const RunControl& control, const RepairLimits& limits) {
   Pairing pairing = std::move(greedy);
   const size_t n = pairing.mate.size();
+  if (2 * pairing.pairs == n) return pairing;  // nothing left over: skip building the search's arrays
   const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates);
   size_t budget = static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor;
 
@@ -402,6 +403,8 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
       std::erase_if(leftovers, [&](Index t) { return pairing.mate[t] != kNone; });
     }
   }
+  std::erase_if(leftovers, [&](Index t) { return pairing.mate[t] != kNone || graph.boundary[t]; });
+  if (leftovers.empty()) return pairing;
   AlternatingSearch search(graph, pairing);
   budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;
 

@@ -14,8 +14,8 @@ namespace quadify {
 struct RepairLimits {
   int max_phases = 32;                 // many-source augmenting phases (each settles every triangle at most once)
   size_t first_tree = 64;              // triangles a tree may settle in the first phase, ×4 each phase after
-  double augment_budget = 1.0;         // all augmenting phases together settle at most this × triangle count
-  size_t budget_floor = 1 << 18;       // … plus this many (small meshes run every phase)
+  double augment_budget = 0.5;         // all augmenting phases together settle at most this × triangle count
+  size_t budget_floor = 1 << 15;       // … plus this many (small meshes run every phase)
   size_t max_settled_per_move = 1024;  // per leftover moved to the boundary
   double move_budget = 1.0;            // all moves together settle at most this × triangle count
 };
