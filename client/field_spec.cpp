@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "quadify/cross_field.hpp"
 #include "quadify/validation.hpp"
 
 namespace quadify::client {
@@ -84,11 +85,13 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
   const std::string_view name = text.substr(0, colon);
   const std::string_view args = colon == std::string_view::npos ? std::string_view() : text.substr(colon + 1);
   if (name == "boundary") {
-    if (colon != std::string_view::npos) {
-      error = "field 'boundary' takes no arguments; " + usage;
-      return std::nullopt;
+    if (colon == std::string_view::npos) return spec;
+    if (args == "idw" || args == "laplace") {
+      spec.boundary = args == "idw" ? FieldSource::kBoundaryIdw : FieldSource::kBoundaryLaplace;
+      return spec;
     }
-    return spec;
+    error = "field 'boundary' takes no argument, or 'idw' or 'laplace'; " + usage;
+    return std::nullopt;
   }
   if (colon == std::string_view::npos) {
     error = usage;
@@ -281,7 +284,7 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
   out.averaging = averaging;
   switch (spec.kind) {
     case FieldKind::kBoundary:
-      out.source = FieldSource::kBoundary;
+      out.source = spec.boundary;
       return true;
     case FieldKind::kSamples:
       out.source = FieldSource::kSamples;
@@ -307,10 +310,19 @@ DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
       return DirectionField::from_samples(options.samples, choose_grid(mesh, options.max_grid_points_per_axis),
                                           options.averaging, options.max_samples_per_cell);
     case FieldSource::kBoundary:
+    case FieldSource::kBoundaryIdw:
+    case FieldSource::kBoundaryLaplace:
       break;
   }
   TriMesh oriented = mesh;  // as the core does it: boundary tangents follow counter-clockwise triangles
   const MeshCheck check = validate_and_orient(oriented);
+  if (options.source == FieldSource::kBoundaryLaplace) {
+    BoundaryFieldOptions laplace;
+    laplace.averaging = options.averaging;
+    DirectionField field;
+    boundary_harmonic_field(oriented, check.adjacency, options.samples, laplace, {}, field);
+    return field;
+  }
   return DirectionField::from_samples(boundary_samples(oriented, check.adjacency),
                                       choose_grid(oriented, options.max_grid_points_per_axis), options.averaging,
                                       options.max_samples_per_cell);
@@ -329,7 +341,7 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
   FieldOptions options;
   std::vector<std::string> notes;
   if (!make_field_options(spec, triangles, averaging, options, notes, error)) return false;
-  if (options.source != FieldSource::kBoundary) {
+  if (options.source != FieldSource::kBoundary && options.source != FieldSource::kBoundaryIdw) {
     out = build_field(triangles, options);
     return true;
   }

@@ -15,7 +15,7 @@
 namespace quadify::client {
 
 enum class FieldKind {
-  kBoundary,  // `boundary`: §4.4, built by the core from the mesh's boundary edges
+  kBoundary,  // `boundary[:idw|:laplace]`: built by the core from the mesh's boundary edges
   kUniform,   // `uniform:DEG`: one direction, DEG degrees counter-clockwise from +x
   kCircular,  // `circular:CX,CY`: tangent to the circles about (CX, CY)
   kRadial,    // `radial:CX,CY`: along the rays from (CX, CY)
@@ -27,6 +27,8 @@ struct FieldSpec {
   double degrees = 0;             // kUniform
   Point center = Point::Zero();   // kCircular, kRadial
   std::filesystem::path samples;  // kSamples
+  FieldSource boundary =
+      FieldSource::kBoundary;  // kBoundary: kBoundary (recommended), kBoundaryIdw or kBoundaryLaplace
 };
 
 // nullopt with `error` naming the problem when `text` is not a SPEC.

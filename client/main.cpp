@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
   convert_cmd->add_option("--weight", convert.weight, "a of eq. 8: 0 shape only … 1 field only")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  convert_cmd->add_option("--pairing", convert.pairing, "greedy (the paper); repair, optimal: not yet implemented")
+  convert_cmd
+      ->add_option(
+          "--pairing", convert.pairing,
+          "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
       ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
       ->capture_default_str();
   convert_cmd->add_flag("--all-quad", convert.all_quad, "split into quads only (Figure 2)");

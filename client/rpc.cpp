@@ -38,6 +38,12 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
     case FieldSource::kBoundary:
       field.mutable_boundary();
       break;
+    case FieldSource::kBoundaryIdw:
+      field.mutable_boundary()->set_method(v1::BoundaryField::METHOD_IDW);
+      break;
+    case FieldSource::kBoundaryLaplace:
+      field.mutable_boundary()->set_method(v1::BoundaryField::METHOD_LAPLACE);
+      break;
     case FieldSource::kSamples: {
       v1::FieldSamples& samples = *field.mutable_samples();
       for (size_t i = 0; i < fo.samples.points.size(); ++i) {

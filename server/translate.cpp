@@ -106,8 +106,23 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
 
   switch (in.source_case()) {
     case v1::Field::SOURCE_NOT_SET:
-    case v1::Field::kBoundary:
       out.source = FieldSource::kBoundary;
+      break;
+    case v1::Field::kBoundary:
+      switch (in.boundary().method()) {
+        case v1::BoundaryField::METHOD_UNSPECIFIED:
+          out.source = FieldSource::kBoundary;
+          break;
+        case v1::BoundaryField::METHOD_IDW:
+          out.source = FieldSource::kBoundaryIdw;
+          break;
+        case v1::BoundaryField::METHOD_LAPLACE:
+          out.source = FieldSource::kBoundaryLaplace;
+          break;
+        default:
+          add_fault(faults, v1::FAULT_BAD_OPTION, -1,
+                    "field.boundary.method has unknown value " + std::to_string(in.boundary().method()));
+      }
       break;
     case v1::Field::kSamples: {
       const v1::FieldSamples& samples = in.samples();

@@ -34,6 +34,10 @@ TEST(FieldSpec, ParsesEveryForm) {
   auto spec = parse_field_spec("boundary", error);
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kBoundary);
+  spec = parse_field_spec("boundary:laplace", error);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->kind, FieldKind::kBoundary);
+  EXPECT_EQ(spec->boundary, FieldSource::kBoundaryLaplace);
   spec = parse_field_spec("uniform:30", error);
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kUniform);
@@ -51,8 +55,9 @@ TEST(FieldSpec, ParsesEveryForm) {
 }
 
 TEST(FieldSpec, RejectsMalformedSpecsWithAMessage) {
-  for (const char* text : {"", "uniform", "uniform:", "uniform:abc", "uniform:1x", "circular:1", "circular:1,2,3",
-                           "radial:a,b", "spiral:1", "boundary:1", "samples:", "uniform:nan"}) {
+  for (const char* text :
+       {"", "uniform", "uniform:", "uniform:abc", "uniform:1x", "circular:1", "circular:1,2,3", "radial:a,b",
+        "spiral:1", "boundary:1", "boundary:", "boundary:idw,2", "samples:", "uniform:nan"}) {
     std::string error;
     EXPECT_FALSE(parse_field_spec(text, error)) << text;
     EXPECT_FALSE(error.empty()) << text;

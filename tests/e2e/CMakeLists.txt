@@ -14,7 +14,7 @@ set(e2e_cases
   bad_usage
   invalid_mesh
   index_out_of_range
-  unimplemented_pairing
+  pairing_strategies
   server_down
   timeout_tiny
   health

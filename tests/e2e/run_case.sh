@@ -88,7 +88,7 @@ case "$case_name" in
     ;;
   convert_analytic_fields)
     start_server
-    for spec in uniform:30 circular:1.4,1 radial:1.4,1; do
+    for spec in uniform:30 circular:1.4,1 radial:1.4,1 boundary:idw boundary:laplace; do
       client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" \
         --field "$spec" --weight 0.7 --averaging paper
       expect_rc 0
@@ -171,16 +171,22 @@ case "$case_name" in
     expect_rc 3
     expect_stderr "out_of_range.obj:6"
     ;;
-  unimplemented_pairing)
+  pairing_strategies)
     start_server
-    for pairing in repair optimal; do
-      client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address" --pairing "$pairing"
-      expect_rc 2
-      expect_stderr "not supported"
-    done
-    grep -q "status=UNIMPLEMENTED" "$work/server.err" || fail "server did not log UNIMPLEMENTED"
-    client health --server "$address"
+    client convert "$data/plate_hole.msh" -o "$work/greedy.obj" --server "$address" --metrics-json "$work/greedy.json" \
+      --pairing greedy
     expect_rc 0
+    for pairing in repair optimal; do
+      client convert "$data/plate_hole.msh" -o "$work/$pairing.obj" --server "$address" \
+        --metrics-json "$work/$pairing.json" --pairing "$pairing"
+      expect_rc 0
+      "$python" "$here/check_output.py" "$work/$pairing.obj" "$work/$pairing.json" --area 7.2146 --tolerance 0.003 ||
+        fail "$pairing output wrong"
+      "$python" -c 'import json, sys; a, b = (json.load(open(p))["triangles"] for p in sys.argv[1:]); sys.exit(b > a)' \
+        "$work/greedy.json" "$work/$pairing.json" || fail "$pairing left more triangles than greedy"
+    done
+    client convert "$data/plate_hole.msh" -o "$work/x.obj" --server "$address" --pairing best
+    expect_rc 2
     ;;
   server_down)
     port=$(free_port)

@@ -161,12 +161,24 @@ TEST_F(ServiceTest, TooManyTrianglesIsResourceExhausted) {
   EXPECT_NE(status.error_message().find("1800"), std::string::npos);
 }
 
-TEST_F(ServiceTest, ReservedPairingStrategiesAreUnimplemented) {
+// Repair and optimal pairing keep every triangle exactly once and never leave more triangles than greedy.
+TEST_F(ServiceTest, PairingStrategiesLeaveNoMoreTrianglesThanGreedy) {
+  const TriMesh mesh = testing::perturbed_grid(12, 9, 0.3, 5);
+  v1::ConvertRequest request = request_for(mesh);
+  v1::ConvertResponse greedy;
+  ASSERT_TRUE(call(request, greedy).ok());
   for (const v1::PairingStrategy pairing : {v1::PAIRING_REPAIR, v1::PAIRING_OPTIMAL}) {
-    v1::ConvertRequest request = request_for(testing::structured_grid(2, 2));
     request.mutable_options()->set_pairing(pairing);
     v1::ConvertResponse response;
-    EXPECT_EQ(call(request, response).error_code(), grpc::StatusCode::UNIMPLEMENTED) << pairing;
+    const grpc::Status status = call(request, response);
+    ASSERT_TRUE(status.ok()) << pairing << ": " << status.error_message();
+    EXPECT_LE(response.triangles_size(), greedy.triangles_size()) << pairing;
+    EXPECT_NEAR(response_area(response), testing::area(mesh), 1e-9) << pairing;
+    std::multiset<int32_t> used(response.quad_sources().begin(), response.quad_sources().end());
+    used.insert(response.triangle_sources().begin(), response.triangle_sources().end());
+    used.erase(-1);
+    EXPECT_EQ(used.size(), mesh.triangles.size()) << pairing;
+    EXPECT_EQ(std::set<int32_t>(used.begin(), used.end()).size(), mesh.triangles.size()) << pairing;
   }
 }
 
