@@ -394,13 +394,14 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
     // Trees may grow to first_tree triangles in the first phase, ×4 each phase after: the many near leftovers
     // pair cheaply, and only the few far ones left pay for wide trees.
     size_t cap = limits.first_tree;
-    for (int phase = 0; phase < limits.max_phases && budget > 0 && leftovers.size() > 1; ++phase, cap *= 4) {
+    for (int phase = 0; phase < limits.max_phases && budget > 0 && leftovers.size() > 1; ++phase) {
       size_t settled = 0;
       const size_t augmented = forest.phase(leftovers, cap, budget, settled, keep_going);
       budget -= std::min(budget, settled);
       if (stopped) return pairing;
       if (augmented == 0 && cap >= n) break;
       std::erase_if(leftovers, [&](Index t) { return pairing.mate[t] != kNone; });
+      if (cap < n) cap *= 4;  // no further once a tree may cover the mesh (and never overflowing)
     }
   }
   std::erase_if(leftovers, [&](Index t) { return pairing.mate[t] != kNone || graph.boundary[t]; });
