@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 
 #include "fixtures.hpp"
@@ -22,6 +23,9 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
+
+// CPU time of this process, so that figures on a busy machine mean something.
+double cpu_ms() { return 1e3 * static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 int table() {
   std::printf("%-26s %-8s %9s %9s %9s %8s %7s %9s %9s\n", "mesh", "field", "mean e_d", "mean e_g", "e_t", "leftover",
@@ -71,14 +75,18 @@ int timing(long triangles) {
   std::printf("triangles %zu  vertices %zu\n", mesh.triangles.size(), mesh.vertices.size());
 
   auto start = Clock::now();
+  double cpu = cpu_ms();
   const DirectionField idw =
       DirectionField::from_samples(boundary_samples(mesh, adjacency), choose_grid(mesh), Averaging::kCross);
-  std::printf("  idw field (eq. 9 on the grid)        %9.1f ms\n", ms_since(start));
+  std::printf("  idw field (eq. 9 on the grid)             %9.1f ms wall %9.1f ms cpu\n", ms_since(start),
+              cpu_ms() - cpu);
 
   start = Clock::now();
+  cpu = cpu_ms();
   DirectionField laplace;
   if (!boundary_harmonic_field(mesh, adjacency, {}, {}, {}, laplace).is_ok()) return 1;
-  std::printf("  laplace field, Cholesky (all steps)  %9.1f ms\n", ms_since(start));
+  std::printf("  laplace field, default solver (all steps) %9.1f ms wall %9.1f ms cpu\n", ms_since(start),
+              cpu_ms() - cpu);
 
   // The solve alone, with held values as boundary_harmonic_field sets them (the interior unknown).
   const std::vector<uint8_t> fixed = boundary_vertices(mesh.vertices.size(), adjacency.topology);
@@ -101,8 +109,9 @@ int timing(long triangles) {
     }
     HarmonicStats stats;
     start = Clock::now();
+    cpu = cpu_ms();
     const Status status = solve_harmonic(mesh, adjacency.topology, fixed, values, {}, options, {}, &stats);
-    const double ms = ms_since(start);
+    const double ms = ms_since(start), ms_cpu = cpu_ms() - cpu;
     double worst = 0;
     for (size_t v = 0; v < values.size(); ++v)
       worst = std::max(worst, (values[v] - laplace.encoded_values()[v]).norm());
@@ -114,9 +123,10 @@ int timing(long triangles) {
                           "AMG-CG, zero start",
                           "AMG-CG, IDW start"};
     std::printf(
-        "  solve_harmonic %-22s %9.1f ms  %s  unknowns %zu  nonzeros %zu  iterations %d  levels %zu  max |z − z_chol| "
+        "  solve_harmonic %-22s %9.1f ms wall %9.1f ms cpu  %s  unknowns %zu  nonzeros %zu  iterations %d  levels %zu  "
+        "max |z − z_field| "
         "%.2e\n",
-        what[variant], ms, status.is_ok() ? "ok" : status.message().c_str(), stats.unknowns, stats.nonzeros,
+        what[variant], ms, ms_cpu, status.is_ok() ? "ok" : status.message().c_str(), stats.unknowns, stats.nonzeros,
         stats.iterations, stats.levels, worst);
   }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 namespace quadify {
 namespace {
@@ -65,15 +66,100 @@ Status iterate(Solver& cg, const SparseMatrix& A, const Eigen::MatrixX2d& rhs, c
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
+// Sorts the columns of rows [first, last) of M, given unsorted and without repeats.
+void sort_rows(RowMatrix& M, int first, int last, std::vector<std::pair<int, double>>& row) {
+  int* inner = M.innerIndexPtr();
+  double* value = M.valuePtr();
+  for (int i = first; i < last; ++i) {
+    const int begin = M.outerIndexPtr()[i], end = M.outerIndexPtr()[i + 1];
+    row.clear();
+    for (int k = begin; k < end; ++k) row.emplace_back(inner[k], value[k]);
+    std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (int k = begin; k < end; ++k) std::tie(inner[k], value[k]) = row[k - begin];
+  }
+}
+
+// A row-major matrix from (column, value) entries listed row by row (row i: entries[outer[i] … outer[i+1]),
+// in any order, repeats summed); built in place, so no copy of the matrix is made.
+RowMatrix from_rows(int rows, int cols, const std::vector<int>& outer, std::vector<std::pair<int, double>>& entries) {
+  RowMatrix M(rows, cols);
+  M.resizeNonZeros(static_cast<Eigen::Index>(entries.size()));
+  int* mo = M.outerIndexPtr();
+  int* mi = M.innerIndexPtr();
+  double* mv = M.valuePtr();
+  int write = 0;
+  for (int i = 0; i < rows; ++i) {
+    const auto begin = entries.begin() + outer[i], end = entries.begin() + outer[i + 1];
+    std::sort(begin, end, [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto it = begin; it != end; ++it) {
+      if (write > mo[i] && mi[write - 1] == it->first) {
+        mv[write - 1] += it->second;
+      } else {
+        mi[write] = it->first;
+        mv[write++] = it->second;
+      }
+    }
+    mo[i + 1] = write;
+  }
+  M.resizeNonZeros(write);
+  return M;
+}
+
+// X·Y, row by row with a dense accumulator (Gustavson): a counting pass, then the products in place.
+RowMatrix multiply(const RowMatrix& X, const RowMatrix& Y) {
+  const int rows = static_cast<int>(X.rows()), cols = static_cast<int>(Y.cols());
+  std::vector<int> slot(static_cast<size_t>(cols), -1);
+  RowMatrix M(rows, cols);
+  int* mo = M.outerIndexPtr();
+  int count = 0;
+  for (int i = 0; i < rows; ++i) {
+    for (RowMatrix::InnerIterator x(X, i); x; ++x) {
+      for (RowMatrix::InnerIterator y(Y, x.col()); y; ++y) {
+        if (slot[y.col()] != i) {
+          slot[y.col()] = i;
+          ++count;
+        }
+      }
+    }
+    mo[i + 1] = count;
+  }
+  M.resizeNonZeros(count);
+  int* mi = M.innerIndexPtr();
+  double* mv = M.valuePtr();
+  std::fill(slot.begin(), slot.end(), -1);
+  for (int i = 0; i < rows; ++i) {
+    const int start = mo[i];
+    int end = start;
+    for (RowMatrix::InnerIterator x(X, i); x; ++x) {
+      for (RowMatrix::InnerIterator y(Y, x.col()); y; ++y) {
+        const int j = static_cast<int>(y.col());
+        if (slot[j] < start) {  // not yet in this row (earlier rows' positions are below start)
+          slot[j] = end;
+          mi[end] = j;
+          mv[end++] = x.value() * y.value();
+        } else {
+          mv[slot[j]] += x.value() * y.value();
+        }
+      }
+    }
+  }
+  std::vector<std::pair<int, double>> row;
+  sort_rows(M, 0, rows, row);
+  return M;
+}
+
 class AggregationMultigrid {
  public:
-  // Builds the levels from the full symmetric matrix; false once `control` asks to stop.
-  bool build(RowMatrix A, const RunControl& control) {
+  // Builds the levels from the full symmetric matrix, which it takes over (A is left empty); false once
+  // `control` asks to stop.
+  bool build(RowMatrix& A, const RunControl& control) {
     constexpr int kCoarsest = 2000, kMaxLevels = 25;
     levels_.clear();
+    levels_.reserve(kMaxLevels);  // Eigen 3.4's sparse matrices copy when moved: levels stay where they are
     for (;;) {
-      Level level;
-      level.A = std::move(A);
+      levels_.emplace_back();
+      Level& level = levels_.back();
+      level.A.swap(A);
       const int n = static_cast<int>(level.A.rows());
       Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
       double radius = 0;  // Gershgorin bound on the spectral radius of D⁻¹A
@@ -86,50 +172,56 @@ class AggregationMultigrid {
         radius = std::max(radius, row_sum / diagonal[i]);
       }
       level.inverse_diagonal = diagonal.cwiseInverse();
+      level.b.resize(n, 2);
+      level.x.resize(n, 2);
+      level.work.resize(n, 2);
       level.omega = 4 / (3 * radius);
       std::vector<int> aggregate;
-      const int aggregates = static_cast<int>(levels_.size()) + 1 < kMaxLevels && n > kCoarsest
+      const int aggregates = static_cast<int>(levels_.size()) < kMaxLevels && n > kCoarsest
                                  ? aggregate_nodes(level.A, diagonal, aggregate)
                                  : n;
       if (aggregates >= 0.9 * n) {  // small enough, or no longer coarsening: solve it directly
         coarsest_.compute(Eigen::SparseMatrix<double>(level.A));
-        levels_.push_back(std::move(level));
         return coarsest_.info() == Eigen::Success;
       }
-      // P = (I − ω D⁻¹ A)·T, T the piecewise-constant prolongator of the aggregates.
-      std::vector<Triplet> entries;
-      std::vector<std::pair<int, double>> row;
+      // P = (I − ω D⁻¹ A)·T, T the piecewise-constant prolongator of the aggregates; coarse A = Pᵀ A P.
+      RowMatrix smoother = level.A;  // I − ω D⁻¹ A
       for (int i = 0; i < n; ++i) {
-        row.assign(1, {aggregate[i], 1.0});
         const double scale = level.omega * level.inverse_diagonal[i];
-        for (RowMatrix::InnerIterator it(level.A, i); it; ++it)
-          row.emplace_back(aggregate[it.col()], -scale * it.value());
-        std::sort(row.begin(), row.end());
-        for (size_t k = 0; k < row.size();) {
-          double sum = 0;
-          const int col = row[k].first;
-          for (; k < row.size() && row[k].first == col; ++k) sum += row[k].second;
-          if (sum != 0) entries.emplace_back(i, col, sum);
-        }
+        for (RowMatrix::InnerIterator it(smoother, i); it; ++it)
+          it.valueRef() = (it.col() == i ? 1.0 : 0.0) - scale * it.value();
       }
-      level.P.resize(n, aggregates);
-      level.P.setFromTriplets(entries.begin(), entries.end());
-      const RowMatrix AP = level.A * level.P;
-      A = RowMatrix(level.P.transpose() * AP);
-      levels_.push_back(std::move(level));
+      RowMatrix tentative(n, aggregates);
+      tentative.resizeNonZeros(n);
+      for (int i = 0; i < n; ++i) {
+        tentative.outerIndexPtr()[i + 1] = i + 1;
+        tentative.innerIndexPtr()[i] = aggregate[i];
+        tentative.valuePtr()[i] = 1.0;
+      }
+      RowMatrix P = multiply(smoother, tentative);
+      level.P.swap(P);
+      level.Pt = level.P.transpose();
+      RowMatrix coarse = multiply(level.Pt, multiply(level.A, level.P));
+      A.swap(coarse);
       if (control.cancelled && control.cancelled()) return false;
     }
   }
 
-  // z = M⁻¹ r: one V-cycle from zero.
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) const { cycle(0, r, z); }
+  // z = M⁻¹ r for both columns: one V-cycle from zero. Uses the levels' work arrays, so one call at a time.
+  void apply(const Eigen::MatrixX2d& r, Eigen::MatrixX2d& z) {
+    levels_[0].b = r;
+    cycle(0);
+    z = levels_[0].x;
+  }
   size_t levels() const { return levels_.size(); }
+  const RowMatrix& matrix() const { return levels_[0].A; }
 
  private:
   struct Level {
-    RowMatrix A, P;  // P: to this level from the next (coarser) one
+    RowMatrix A, P, Pt;  // P: to this level from the next (coarser) one; Pt its transpose
     Eigen::VectorXd inverse_diagonal;
-    double omega = 1;  // damping of the prolongator smoothing and of the Jacobi smoother
+    double omega = 1;             // damping of the prolongator smoothing and of the Jacobi smoother
+    Eigen::MatrixX2d b, x, work;  // the cycle's right-hand side, solution and residual (allocated once)
   };
 
   // Standard three-phase aggregation over the strong couplings; returns the number of aggregates.
@@ -174,54 +266,66 @@ class AggregationMultigrid {
     return count;
   }
 
-  void cycle(size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  void cycle(size_t l) {
     constexpr int kSweeps = 2;  // damped Jacobi before and after the coarse correction (symmetric)
-    const Level& level = levels_[l];
+    Level& level = levels_[l];
     if (l + 1 == levels_.size()) {
-      x = coarsest_.solve(b);
+      level.x = coarsest_.solve(level.b);
       return;
     }
-    x = level.omega * level.inverse_diagonal.cwiseProduct(b);
-    for (int s = 1; s < kSweeps; ++s) x += level.omega * level.inverse_diagonal.cwiseProduct(b - level.A * x);
-    const Eigen::VectorXd coarse_b = level.P.transpose() * (b - level.A * x);
-    Eigen::VectorXd coarse_x;
-    cycle(l + 1, coarse_b, coarse_x);
-    x += level.P * coarse_x;
-    for (int s = 0; s < kSweeps; ++s) x += level.omega * level.inverse_diagonal.cwiseProduct(b - level.A * x);
+    auto sweep = [&] {
+      level.work.noalias() = level.A * level.x;
+      level.x += level.omega * (level.inverse_diagonal.asDiagonal() * (level.b - level.work));
+    };
+    level.x = level.omega * (level.inverse_diagonal.asDiagonal() * level.b);
+    for (int s = 1; s < kSweeps; ++s) sweep();
+    level.work.noalias() = level.A * level.x;
+    level.work = level.b - level.work;
+    Level& coarse = levels_[l + 1];
+    coarse.b.noalias() = level.Pt * level.work;
+    cycle(l + 1);
+    level.x.noalias() += level.P * coarse.x;
+    for (int s = 0; s < kSweeps; ++s) sweep();
   }
 
   std::vector<Level> levels_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarsest_;
 };
 
-// Preconditioned conjugate gradients for A x = b from x as given; polls `control` every 16 iterations.
-Status multigrid_cg(const RowMatrix& A, const AggregationMultigrid& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+// Preconditioned conjugate gradients for A X = B, both columns at once (each with its own step lengths), from
+// X as given; polls `control` every 16 iterations.
+Status multigrid_cg(const RowMatrix& A, AggregationMultigrid& M, const Eigen::MatrixX2d& B, Eigen::MatrixX2d& X,
                     const HarmonicOptions& options, const RunControl& control, int& iterations) {
-  const double b_norm = b.norm();
-  if (b_norm == 0) {
-    x.setZero();
-    return Status::ok();
-  }
-  Eigen::VectorXd r = b - A * x, z, p, Ap;
-  if (r.norm() <= options.tolerance * b_norm) return Status::ok();
-  M.apply(r, z);
-  p = z;
-  double rz = r.dot(z);
+  const Eigen::Array2d limit = options.tolerance * B.colwise().norm().array().transpose();
+  Eigen::MatrixX2d R = B - A * X, Z(X.rows(), 2), P, AP(X.rows(), 2);
+  auto active = [&] { return (R.colwise().norm().array().transpose() > limit).eval(); };
+  Eigen::Array<bool, 2, 1> going = active();
+  if (!going.any()) return Status::ok();
+  M.apply(R, Z);
+  P = Z;
+  Eigen::Array2d rz = R.cwiseProduct(Z).colwise().sum().array().transpose();
   for (int k = 1;; ++k) {
-    Ap = A * p;
-    const double alpha = rz / p.dot(Ap);
-    x += alpha * p;
-    r -= alpha * Ap;
+    AP.noalias() = A * P;
+    const Eigen::Array2d pAp = P.cwiseProduct(AP).colwise().sum().array().transpose();
+    Eigen::Array2d alpha = Eigen::Array2d::Zero();
+    for (int c = 0; c < 2; ++c)
+      if (going[c] && pAp[c] > 0) alpha[c] = rz[c] / pAp[c];
+    X.noalias() += P * alpha.matrix().asDiagonal();
+    R.noalias() -= AP * alpha.matrix().asDiagonal();
     ++iterations;
-    if (r.norm() <= options.tolerance * b_norm) return Status::ok();
-    if (iterations >= options.max_iterations || !std::isfinite(alpha)) {
+    going = going && active();
+    if (!going.any()) return Status::ok();
+    if (iterations >= options.max_iterations || !alpha.allFinite()) {
       return {StatusCode::kInternal, "boundary field: multigrid conjugate gradients did not converge in " +
                                          std::to_string(iterations) + " iterations"};
     }
     if (k % 16 == 0 && control.cancelled && control.cancelled()) return cancelled_status();
-    M.apply(r, z);
-    const double rz_next = r.dot(z);
-    p = z + (rz_next / rz) * p;
+    M.apply(R, Z);
+    const Eigen::Array2d rz_next = R.cwiseProduct(Z).colwise().sum().array().transpose();
+    Eigen::Array2d beta = Eigen::Array2d::Zero();
+    for (int c = 0; c < 2; ++c)
+      if (going[c] && rz[c] != 0) beta[c] = rz_next[c] / rz[c];
+    P = Z + P * beta.matrix().asDiagonal();
     rz = rz_next;
   }
 }
@@ -258,20 +362,35 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
   }
   if (!control.keep_going(Stage::kField, 1, kSteps)) return cancelled_status();
 
-  // The rows of the unknowns; held neighbours move to the right-hand side. Lower triangle only.
-  std::vector<Triplet> entries;
-  entries.reserve(static_cast<size_t>(n) + topology.edges.size() + 6 * soft.size());
-  std::vector<double> diagonal(static_cast<size_t>(n), 0.0);
+  // The rows of the unknowns (diagonal first, then free neighbours); held neighbours move to the right.
+  std::vector<int> outer(static_cast<size_t>(n) + 1, 1);
+  outer[0] = 0;
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const int ia = unknown[topology.edges[e][0]], ib = unknown[topology.edges[e][1]];
+    if (weight[e] != 0 && ia >= 0 && ib >= 0) {
+      ++outer[ia + 1];
+      ++outer[ib + 1];
+    }
+  }
+  for (const SoftConstraint& s : soft)
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 3; ++l)
+        if (l != k && unknown[s.vertices[k]] >= 0 && unknown[s.vertices[l]] >= 0) ++outer[unknown[s.vertices[k]] + 1];
+  for (int i = 0; i < n; ++i) outer[i + 1] += outer[i];
+  std::vector<std::pair<int, double>> entries(static_cast<size_t>(outer[n]));
+  std::vector<int> next(outer.begin(), outer.end() - 1);
+  for (int i = 0; i < n; ++i) entries[next[i]++] = {i, 0.0};  // the diagonal, summed below
   Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(n, 2);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     const double w = weight[e];
     if (w == 0) continue;
     const Index a = topology.edges[e][0], b = topology.edges[e][1];
     const int ia = unknown[a], ib = unknown[b];
-    if (ia >= 0) diagonal[ia] += w;
-    if (ib >= 0) diagonal[ib] += w;
+    if (ia >= 0) entries[outer[ia]].second += w;
+    if (ib >= 0) entries[outer[ib]].second += w;
     if (ia >= 0 && ib >= 0) {
-      entries.emplace_back(std::max(ia, ib), std::min(ia, ib), -w);
+      entries[next[ia]++] = {ib, -w};
+      entries[next[ib]++] = {ia, -w};
     } else if (ia >= 0) {
       rhs.row(ia) += w * values[b].transpose();
     } else if (ib >= 0) {
@@ -289,21 +408,21 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
         if (il < 0) {
           rhs.row(ik) -= wk * s.barycentric[l] * values[s.vertices[l]].transpose();
         } else if (il == ik) {
-          diagonal[ik] += wk * s.barycentric[k];
-        } else if (il < ik) {
-          entries.emplace_back(ik, il, wk * s.barycentric[l]);
+          entries[outer[ik]].second += wk * s.barycentric[k];
+        } else {
+          entries[next[ik]++] = {il, wk * s.barycentric[l]};
         }
       }
     }
   }
-  for (int i = 0; i < n; ++i) entries.emplace_back(i, i, diagonal[i]);
-  SparseMatrix A(n, n);
-  A.setFromTriplets(entries.begin(), entries.end());
+  weight = {};
+  RowMatrix full = from_rows(n, n, outer, entries);  // symmetric, so also its own column-major transpose
   entries = {};
-  diagonal = {};
   if (!control.keep_going(Stage::kField, 2, kSteps)) return cancelled_status();
 
   Eigen::MatrixX2d z(n, 2);
+  SparseMatrix A;
+  if (options.solver != HarmonicSolver::kMultigrid) A = full;
   if (options.solver == HarmonicSolver::kCholesky) {
     Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
     ldlt.analyzePattern(A);
@@ -324,22 +443,16 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
     const Status status = iterate(cg, A, rhs, unknown, values, options, control, z, stats);
     if (!status.is_ok()) return status;
   } else {
-    RowMatrix full = A.selfadjointView<Eigen::Lower>();
-    A = SparseMatrix();
     AggregationMultigrid multigrid;
     if (!multigrid.build(full, control)) return cancelled_status();
     if (!control.keep_going(Stage::kField, 3, kSteps)) return cancelled_status();
     int iterations = 0;
-    for (int c = 0; c < 2; ++c) {
-      Eigen::VectorXd x(n);
-      for (size_t v = 0; v < nv; ++v)
-        if (unknown[v] >= 0) x[unknown[v]] = values[v][c];
-      const Status status = multigrid_cg(full, multigrid, rhs.col(c), x, options, control, iterations);
-      if (!status.is_ok()) return status;
-      z.col(c) = x;
-    }
+    for (size_t v = 0; v < nv; ++v)
+      if (unknown[v] >= 0) z.row(unknown[v]) = values[v].transpose();
+    const Status status = multigrid_cg(multigrid.matrix(), multigrid, rhs, z, options, control, iterations);
+    if (!status.is_ok()) return status;
     if (stats) {
-      stats->nonzeros = static_cast<size_t>(full.nonZeros());
+      stats->nonzeros = static_cast<size_t>(multigrid.matrix().nonZeros());
       stats->iterations = iterations;
       stats->levels = multigrid.levels();
     }

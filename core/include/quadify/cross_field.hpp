@@ -30,15 +30,15 @@ enum class HarmonicSolver {
 };
 
 struct HarmonicOptions {
-  HarmonicSolver solver = HarmonicSolver::kCholesky;
-  double tolerance = 1e-8;      // kConjugateGradient: relative residual
-  int max_iterations = 100000;  // kConjugateGradient
+  HarmonicSolver solver = HarmonicSolver::kMultigrid;  // linear in the mesh size; Cholesky is 5× slower at 1M
+  double tolerance = 1e-6;      // iterative solvers: relative residual (z to about 1e-6: directions to ~1e-4°)
+  int max_iterations = 100000;  // iterative solvers
 };
 
 struct HarmonicStats {
   size_t unknowns = 0;  // vertices solved for
   size_t nonzeros = 0;  // of the factor (kCholesky) or of the matrix (iterative solvers)
-  int iterations = 0;   // iterative solvers, both components
+  int iterations = 0;   // iterative solvers: both components (kMultigrid solves them together)
   size_t levels = 0;    // kMultigrid
 };
 
