@@ -148,6 +148,24 @@ RowMatrix multiply(const RowMatrix& X, const RowMatrix& Y) {
   return M;
 }
 
+// Y = A·X (or Y += A·X) for both columns in one pass over A.
+void multiply_into(const RowMatrix& A, const Eigen::MatrixX2d& X, Eigen::MatrixX2d& Y, bool add = false) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* a = A.valuePtr();
+  const double *x0 = X.data(), *x1 = X.data() + X.rows();
+  double *y0 = Y.data(), *y1 = Y.data() + Y.rows();
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    double s0 = 0, s1 = 0;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      s0 += a[k] * x0[inner[k]];
+      s1 += a[k] * x1[inner[k]];
+    }
+    y0[i] = add ? y0[i] + s0 : s0;
+    y1[i] = add ? y1[i] + s1 : s1;
+  }
+}
+
 class AggregationMultigrid {
  public:
   // Builds the levels from the full symmetric matrix, which it takes over (A is left empty); false once
@@ -274,17 +292,17 @@ class AggregationMultigrid {
       return;
     }
     auto sweep = [&] {
-      level.work.noalias() = level.A * level.x;
+      multiply_into(level.A, level.x, level.work);
       level.x += level.omega * (level.inverse_diagonal.asDiagonal() * (level.b - level.work));
     };
     level.x = level.omega * (level.inverse_diagonal.asDiagonal() * level.b);
     for (int s = 1; s < kSweeps; ++s) sweep();
-    level.work.noalias() = level.A * level.x;
+    multiply_into(level.A, level.x, level.work);
     level.work = level.b - level.work;
     Level& coarse = levels_[l + 1];
-    coarse.b.noalias() = level.Pt * level.work;
+    multiply_into(level.Pt, level.work, coarse.b);
     cycle(l + 1);
-    level.x.noalias() += level.P * coarse.x;
+    multiply_into(level.P, coarse.x, level.x, true);
     for (int s = 0; s < kSweeps; ++s) sweep();
   }
 
@@ -305,7 +323,7 @@ Status multigrid_cg(const RowMatrix& A, AggregationMultigrid& M, const Eigen::Ma
   P = Z;
   Eigen::Array2d rz = R.cwiseProduct(Z).colwise().sum().array().transpose();
   for (int k = 1;; ++k) {
-    AP.noalias() = A * P;
+    multiply_into(A, P, AP);
     const Eigen::Array2d pAp = P.cwiseProduct(AP).colwise().sum().array().transpose();
     Eigen::Array2d alpha = Eigen::Array2d::Zero();
     for (int c = 0; c < 2; ++c)
