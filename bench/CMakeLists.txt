@@ -15,3 +15,6 @@ target_link_libraries(pipeline_peak PRIVATE quadify_core quadify_test_fixtures)
 
 add_executable(field_compare field_compare.cpp)
 target_link_libraries(field_compare PRIVATE quadify_core quadify_test_fixtures)
+
+add_executable(make_mesh make_mesh.cpp)
+target_link_libraries(make_mesh PRIVATE quadify_test_fixtures quadify_mesh_io)

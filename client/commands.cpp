@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -14,6 +15,20 @@
 
 namespace quadify::client {
 namespace {
+
+// Milliseconds since the previous lap (or construction).
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 void set_timeout(grpc::ClientContext& context, double seconds) {
   if (seconds <= 0) return;
@@ -98,6 +113,7 @@ int run_convert(const ConvertArgs& args) {
   const auto spec = field_spec_or_complain(args.field);
   if (!spec) return kExitUsage;
 
+  Stopwatch clock;
   io::ReadResult input;
   if (!read_or_complain(args.input, input)) return kExitBadInput;
   TriMesh mesh;
@@ -107,6 +123,8 @@ int run_convert(const ConvertArgs& args) {
     return kExitBadInput;
   }
 
+  std::vector<std::pair<std::string, double>> client_ms;
+  client_ms.emplace_back("read", clock.lap());
   ConvertOptions options;
   options.weight = args.weight;
   options.pairing = args.pairing == "repair"    ? PairingStrategy::kRepair
@@ -121,13 +139,24 @@ int run_convert(const ConvertArgs& args) {
   }
   for (const std::string& note : notes) std::cerr << "quadify: warning: " << note << "\n";
 
+  client_ms.emplace_back("field", clock.lap());
   const v1::ConvertRequest request = make_request(mesh, options);
-  auto stub = v1::MeshConverter::NewStub(make_channel(args.server));
+  client_ms.emplace_back("request", clock.lap());
+  // Connect first (bounded by the timeout, at most 5 s here), so that "rpc" times the call alone; a failed
+  // connection is reported by the call itself.
+  const auto channel = make_channel(args.server);
+  const double connect_s = args.timeout_seconds > 0 ? std::min(args.timeout_seconds, 5.0) : 5.0;
+  channel->WaitForConnected(
+      std::chrono::system_clock::now() +
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(connect_s)));
+  client_ms.emplace_back("connect", clock.lap());
+  auto stub = v1::MeshConverter::NewStub(channel);
   grpc::ClientContext context;
   set_timeout(context, args.timeout_seconds);
   v1::ConvertResponse response;
   const grpc::Status status = stub->Convert(&context, request, &response);
   if (!status.ok()) return report_rpc_failure(status, args.server);
+  client_ms.emplace_back("rpc", clock.lap());
 
   QuadMesh result;
   Report report;
@@ -135,11 +164,14 @@ int run_convert(const ConvertArgs& args) {
     std::cerr << "quadify: " << error << "\n";
     return kExitFailure;
   }
+  client_ms.emplace_back("response", clock.lap());
   for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
   if (const std::string write_error = io::write_mesh(args.output, result); !write_error.empty()) {
     std::cerr << "quadify: " << write_error << "\n";
     return kExitFailure;
   }
+  client_ms.emplace_back("write", clock.lap());
+  report.client_ms = std::move(client_ms);
   if (!args.metrics_json.empty()) {
     if (const std::string json_error = write_json(args.metrics_json, to_json(report)); !json_error.empty()) {
       std::cerr << "quadify: " << json_error << "\n";

@@ -10,7 +10,7 @@ nlohmann::json to_json(const Report& report) {
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [stage, ms] : report.timings_ms) timings[stage] = ms;
   timings["total"] = report.total_ms;
-  return {
+  nlohmann::json json = {
       {"quads", m.quads},
       {"triangles", m.triangles},
       {"vertices", m.vertices},
@@ -24,6 +24,12 @@ nlohmann::json to_json(const Report& report) {
       {"timings_ms", timings},
       {"warnings", report.warnings},
   };
+  if (!report.client_ms.empty()) {
+    nlohmann::json client = nlohmann::json::object();
+    for (const auto& [stage, ms] : report.client_ms) client[stage] = ms;
+    json["client_ms"] = client;
+  }
+  return json;
 }
 
 std::string summary_line(const Report& report) {
