@@ -85,8 +85,8 @@ void BM_Convert(benchmark::State& state, PairingStrategy strategy) {
 }
 
 #define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)
-// Optimal stops at 100k: LEMON's blossom grows faster than linearly (about 5 µs a triangle on these grids at
-// 10k–100k, 12 s at 1M; 3–4 s already at 94k on a gmsh plate), so 1M would only time the solver's worst side.
+// Optimal stops at 100k: LEMON's blossom is far from linear on real meshes (these grids pair perfectly almost
+// at once, but a 94k-triangle gmsh plate takes 1.2–1.9 s and a 938k one 65 s of CPU), so 1M is impractical.
 #define OPTIMAL_SIZES ->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_PairingGreedy) SIZES;
 BENCHMARK(BM_PairingRepair) SIZES;

@@ -2,6 +2,11 @@
 
 #include <lemon/matching.h>
 #include <lemon/smart_graph.h>
+#include <pthread.h>
+
+#include <algorithm>
+#include <exception>
+#include <functional>
 
 namespace quadify::detail {
 
@@ -18,6 +23,37 @@ void build(Graph& graph, Graph::EdgeMap<int64_t>& weight, int32_t node_count, co
     const Graph::Edge e = graph.addEdge(graph.nodeFromId(ends[2 * i]), graph.nodeFromId(ends[2 * i + 1]));
     weight.set(e, weights[i]);
   }
+}
+
+// LEMON extracts nested blossoms recursively, one frame per level, and a gmsh mesh of 1M triangles nests them
+// deeply enough to overflow an 8 MB stack. The solver therefore runs on a thread of its own with a stack of
+// 1 KiB per node (reserved address space; only what the recursion touches is committed). Returns false if the
+// thread could not be made or the solver threw (bad_alloc); the caller then has no matching.
+bool run_on_large_stack(int32_t node_count, const std::function<void()>& work) {
+  struct Job {
+    const std::function<void()>* work;
+    bool ok = false;
+  } job{&work};
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return false;
+  const size_t stack = std::max<size_t>(size_t{16} << 20, size_t{1024} * static_cast<size_t>(node_count));
+  pthread_attr_setstacksize(&attr, stack);
+  pthread_t thread;
+  auto body = [](void* arg) -> void* {
+    Job* j = static_cast<Job*>(arg);
+    try {
+      (*j->work)();
+      j->ok = true;
+    } catch (...) {
+      j->ok = false;
+    }
+    return nullptr;
+  };
+  const bool started = pthread_create(&thread, &attr, body, &job) == 0;
+  pthread_attr_destroy(&attr);
+  if (!started) return false;
+  pthread_join(thread, nullptr);
+  return job.ok;
 }
 
 template <typename Solver>
@@ -37,9 +73,14 @@ std::vector<int32_t> max_weight_matching(int32_t node_count, const std::vector<i
   Graph graph;
   Graph::EdgeMap<int64_t> weight(graph);
   build(graph, weight, node_count, ends, weights);
-  lemon::MaxWeightedMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
-  solver.run();  // fractionalInit() (a warm start from the fractional matching), then start()
-  return mates(graph, solver, node_count);
+  std::vector<int32_t> mate;
+  run_on_large_stack(node_count, [&] {
+    lemon::MaxWeightedMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
+    solver.run();  // fractionalInit() (a warm start from the fractional matching), then start()
+    mate = mates(graph, solver, node_count);
+  });
+  if (mate.empty()) mate.assign(static_cast<size_t>(node_count), -1);
+  return mate;
 }
 
 std::vector<int32_t> max_weight_perfect_matching(int32_t node_count, const std::vector<int32_t>& ends,
@@ -47,9 +88,12 @@ std::vector<int32_t> max_weight_perfect_matching(int32_t node_count, const std::
   Graph graph;
   Graph::EdgeMap<int64_t> weight(graph);
   build(graph, weight, node_count, ends, weights);
-  lemon::MaxWeightedPerfectMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
-  if (!solver.run()) return {};
-  return mates(graph, solver, node_count);
+  std::vector<int32_t> mate;
+  run_on_large_stack(node_count, [&] {
+    lemon::MaxWeightedPerfectMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
+    if (solver.run()) mate = mates(graph, solver, node_count);
+  });
+  return mate;
 }
 
 }  // namespace quadify::detail

@@ -8,7 +8,8 @@
 namespace quadify::detail {
 
 // A maximum-weight matching of the graph on nodes 0 … node_count − 1 with edges (ends[2i], ends[2i + 1]) of
-// weight weights[i]; returns each node's mate, or −1.
+// weight weights[i]; returns each node's mate, or −1 (all −1 if the solver could not run: out of memory, or no
+// thread for its large stack).
 std::vector<int32_t> max_weight_matching(int32_t node_count, const std::vector<int32_t>& ends,
                                          const std::vector<int64_t>& weights);
 
