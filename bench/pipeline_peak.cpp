@@ -1,9 +1,10 @@
 // One conversion of a generated mesh, reporting wall time per stage and the process's peak memory.
-// Usage: pipeline_peak TRIANGLES [grid|boundary]
+// Usage: pipeline_peak TRIANGLES [grid|boundary] [RUNS]   (reports the last of RUNS conversions, default 1)
 #include <sys/resource.h>
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   using namespace quadify;
   const long triangles = argc > 1 ? std::atol(argv[1]) : 1'000'000;
   const std::string field = argc > 2 ? argv[2] : "grid";
+  const int runs = argc > 3 ? std::max(1, std::atoi(argv[3])) : 1;
   const int side = static_cast<int>(std::lround(std::sqrt(triangles / 2.0)));
   TriMesh mesh = testing::perturbed_grid(side, side, 0.2, 1);
   const size_t n = mesh.triangles.size();
@@ -35,7 +37,8 @@ int main(int argc, char** argv) {
     options.field.grid.spec = {Point(-1, -1), Point(1e4, 1e4), 2, 2};
     options.field.grid.directions.assign(4, Point(std::cos(M_PI / 6), std::sin(M_PI / 6)));
   }
-  const ConvertResult r = convert(std::move(mesh), options);
+  ConvertResult r;
+  for (int run = 0; run < runs; ++run) r = convert(mesh, options);
   if (!r.status.is_ok()) {
     std::fprintf(stderr, "conversion failed: %s\n", r.status.message().c_str());
     return 1;

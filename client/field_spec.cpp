@@ -303,29 +303,12 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
 }
 
 DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
-  switch (options.source) {
-    case FieldSource::kGrid:
-      return DirectionField::from_grid(options.grid, options.averaging);
-    case FieldSource::kSamples:
-      return DirectionField::from_samples(options.samples, choose_grid(mesh, options.max_grid_points_per_axis),
-                                          options.averaging, options.max_samples_per_cell);
-    case FieldSource::kBoundary:
-    case FieldSource::kBoundaryIdw:
-    case FieldSource::kBoundaryLaplace:
-      break;
-  }
   TriMesh oriented = mesh;  // as the core does it: boundary tangents follow counter-clockwise triangles
   const MeshCheck check = validate_and_orient(oriented);
-  if (options.source == FieldSource::kBoundaryLaplace) {
-    BoundaryFieldOptions laplace;
-    laplace.averaging = options.averaging;
-    DirectionField field;
-    boundary_harmonic_field(oriented, check.adjacency, options.samples, laplace, {}, field);
-    return field;
-  }
-  return DirectionField::from_samples(boundary_samples(oriented, check.adjacency),
-                                      choose_grid(oriented, options.max_grid_points_per_axis), options.averaging,
-                                      options.max_samples_per_cell);
+  DirectionField field;  // no direction anywhere, for a mesh the core would reject
+  if (check.status.is_ok())
+    quadify::build_field(oriented, check.adjacency, options, {}, 0, field);  // the pipeline's own field stage
+  return field;
 }
 
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,

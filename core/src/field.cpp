@@ -147,6 +147,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
 
 Point DirectionField::direction_at(const Point& p) const {  // eq. 5
   if (mesh_) return mesh_direction_at(p);
+  if (values_.empty()) return Point::Zero();  // a default-constructed field has no preference
   const auto [i, s] = locate(p.x(), spec_.origin.x(), spec_.spacing.x(), spec_.nx);
   const auto [j, t] = locate(p.y(), spec_.origin.y(), spec_.spacing.y(), spec_.ny);
   const size_t nx = static_cast<size_t>(spec_.nx);

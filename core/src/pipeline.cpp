@@ -78,34 +78,10 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   const TriAdjacency adjacency = std::move(check.adjacency);
   clock.lap(Stage::kAdjacency);
 
-  const FieldOptions& fo = options.field;
   DirectionField field;
-  switch (fo.source) {
-    case FieldSource::kGrid:
-      field = DirectionField::from_grid(fo.grid, fo.averaging);
-      break;
-    case FieldSource::kSamples:
-      field = DirectionField::from_samples(fo.samples, choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                           fo.max_samples_per_cell, control, options.threads);
-      break;
-    case FieldSource::kBoundary:
-    case FieldSource::kBoundaryIdw:
-      field = DirectionField::from_samples(boundary_samples(mesh, adjacency),
-                                           choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                           fo.max_samples_per_cell, control, options.threads);
-      break;
-    case FieldSource::kBoundaryLaplace: {
-      FaultList sample_faults;
-      if (!fo.samples.points.empty() || !fo.samples.directions.empty()) check_samples(fo.samples, sample_faults);
-      if (!sample_faults.empty()) return stop(sample_faults.to_status());
-      BoundaryFieldOptions laplace;
-      laplace.averaging = fo.averaging;
-      const Status status = boundary_harmonic_field(mesh, adjacency, fo.samples, laplace, control, field);
-      if (status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
-      if (!status.is_ok()) return stop(status);
-      break;
-    }
-  }
+  const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field);
+  if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
+  if (!field_status.is_ok()) return stop(field_status);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kField);
   clock.lap(Stage::kField);
 
@@ -179,6 +155,37 @@ std::string_view stage_name(Stage stage) {
       return "metrics";
   }
   return "unknown";
+}
+
+Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
+                   const RunControl& control, int threads, DirectionField& out) {
+  switch (fo.source) {
+    case FieldSource::kGrid:
+      out = DirectionField::from_grid(fo.grid, fo.averaging);
+      break;
+    case FieldSource::kSamples:
+      out = DirectionField::from_samples(fo.samples, choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
+                                         fo.max_samples_per_cell, control, threads);
+      break;
+    case FieldSource::kBoundary:
+    case FieldSource::kBoundaryIdw:
+      out = DirectionField::from_samples(boundary_samples(mesh, adjacency),
+                                         choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
+                                         fo.max_samples_per_cell, control, threads);
+      break;
+    case FieldSource::kBoundaryLaplace: {
+      FaultList sample_faults;
+      if (!fo.samples.points.empty() || !fo.samples.directions.empty()) check_samples(fo.samples, sample_faults);
+      if (!sample_faults.empty()) return sample_faults.to_status();
+      BoundaryFieldOptions laplace;
+      laplace.averaging = fo.averaging;
+      const Status status = boundary_harmonic_field(mesh, adjacency, fo.samples, laplace, control, out);
+      if (!status.is_ok()) return status;
+      break;
+    }
+  }
+  if (control.cancelled && control.cancelled()) return Status::cancelled("cancelled while building the field");
+  return Status::ok();
 }
 
 void check_options(const ConvertOptions& options, FaultList& faults) {

@@ -52,6 +52,11 @@ struct ConvertResult {
   double total_ms = 0;
 };
 
+// The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
+// that need the same field, e.g. to draw it). Option faults are not checked here: see check_options.
+Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
+                   const RunControl& control, int threads, DirectionField& out);
+
 // Faults of the options alone (weight, field, resolution, smoothing), without a mesh.
 void check_options(const ConvertOptions& options, FaultList& faults);
 
