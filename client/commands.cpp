@@ -132,6 +132,7 @@ int run_convert(const ConvertArgs& args) {
                                                 : PairingStrategy::kGreedy;
   options.all_quad = args.all_quad;
   options.smoothing_iterations = args.smooth;
+  options.smoothing = args.smoothing == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
   std::vector<std::string> notes;
   if (!make_field_options(*spec, mesh, averaging_of(args.averaging), options.field, notes, error)) {
     std::cerr << "quadify: " << error << "\n";

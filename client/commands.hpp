@@ -25,6 +25,7 @@ struct ConvertArgs {
   std::string pairing = "greedy";
   bool all_quad = false;
   int smooth = 0;
+  std::string smoothing = "guarded";
   std::string averaging = "cross";
   std::string metrics_json, svg;
   double timeout_seconds = 0;  // 0: no deadline

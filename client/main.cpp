@@ -31,8 +31,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
       ->capture_default_str();
   convert_cmd->add_flag("--all-quad", convert.all_quad, "split into quads only (Figure 2)");
-  convert_cmd->add_option("--smooth", convert.smooth, "Laplacian smoothing iterations")
+  convert_cmd->add_option("--smooth", convert.smooth, "smoothing iterations (boundary nodes stay)")
       ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  convert_cmd
+      ->add_option("--smoothing", convert.smoothing,
+                   "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
+                   "laplacian (the paper's plain smoothing)")
+      ->check(CLI::IsMember({"guarded", "laplacian"}))
       ->capture_default_str();
   convert_cmd->add_option("--averaging", convert.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")
       ->check(CLI::IsMember({"cross", "paper"}))

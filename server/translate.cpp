@@ -174,10 +174,10 @@ void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& f
       add_fault(faults, v1::FAULT_BAD_OPTION, -1, "options.pairing has unknown value " + std::to_string(in.pairing()));
   }
   switch (in.smoothing()) {
-    case v1::SMOOTHING_UNSPECIFIED:
     case v1::SMOOTHING_LAPLACIAN:
       out.smoothing = SmoothingMethod::kLaplacian;
       break;
+    case v1::SMOOTHING_UNSPECIFIED:
     case v1::SMOOTHING_GUARDED:
       out.smoothing = SmoothingMethod::kGuarded;
       break;

@@ -199,3 +199,31 @@ TEST(Pipeline, SameInputSameOutput) {
 
 }  // namespace
 }  // namespace quadify
+
+namespace quadify {
+namespace {
+
+TEST(Pipeline, GuardedSmoothingNeverInvertsAnElementAndNeverLowersTheWorst) {
+  for (const auto& [name, mesh] : testing::irregular_meshes()) {
+    for (bool all_quad : {false, true}) {
+      ConvertOptions options;
+      options.all_quad = all_quad;
+      const ConvertResult raw = convert(mesh, options);
+      options.smoothing_iterations = 10;
+      options.smoothing = SmoothingMethod::kGuarded;
+      const ConvertResult smoothed = convert(mesh, options);
+      ASSERT_TRUE(raw.status.is_ok() && smoothed.status.is_ok()) << name;
+      EXPECT_EQ(smoothed.metrics.inverted_elements, 0u) << name;
+      for (const auto& q : smoothed.mesh.quads) {
+        const auto& V = smoothed.mesh.vertices;
+        ASSERT_GT(scaled_jacobian({V[q[0]], V[q[1]], V[q[2]], V[q[3]]}), 0.0) << name;
+      }
+      EXPECT_GE(smoothed.metrics.min_scaled_jacobian, raw.metrics.min_scaled_jacobian) << name;
+      const double area = testing::area(mesh);
+      EXPECT_NEAR(testing::area(smoothed.mesh), area, 1e-9 * area) << name;  // boundary nodes stay
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadify

@@ -37,8 +37,8 @@ struct ConvertOptions {
   double weight = 0.5;  // a of eq. 8, in [0, 1]
   PairingStrategy pairing = PairingStrategy::kGreedy;
   bool all_quad = false;
-  int smoothing_iterations = 0;  // 0 … 10000
-  SmoothingMethod smoothing = SmoothingMethod::kLaplacian;
+  int smoothing_iterations = 0;                           // 0 … 10000
+  SmoothingMethod smoothing = SmoothingMethod::kGuarded;  // never inverts an element; kLaplacian is the paper's
   FieldOptions field;
   int threads = 0;  // 0: all cores; the result does not depend on it
 };
