@@ -2,9 +2,9 @@
 // Usage: pipeline_peak TRIANGLES [grid|boundary] [RUNS]   (reports the last of RUNS conversions, default 1)
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <string>
 

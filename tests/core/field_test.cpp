@@ -15,9 +15,7 @@ Point at_degrees(double deg) {
   return {std::cos(r), std::sin(r)};
 }
 
-double degrees_of(const Point& d) {
-  return std::atan2(d.y(), d.x()) * 180 / M_PI;
-}
+double degrees_of(const Point& d) { return std::atan2(d.y(), d.x()) * 180 / M_PI; }
 
 DirectionGrid two_by_two(Point d00, Point d10, Point d01, Point d11) {
   DirectionGrid grid;

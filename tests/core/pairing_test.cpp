@@ -42,9 +42,7 @@ Paired pair(TriMesh mesh, const DirectionField& field, double weight) {
 }
 
 // In structured_grid every square is cut along its diagonal: triangles 2k and 2k + 1 share it.
-bool shares_diagonal(const std::array<int32_t, 2>& source) {
-  return source[0] / 2 == source[1] / 2;
-}
+bool shares_diagonal(const std::array<int32_t, 2>& source) { return source[0] / 2 == source[1] / 2; }
 
 TEST(Pairing, StructuredGridWithAxisFieldPairsIntoTheSquares) {
   for (double degrees : {0.0, 90.0}) {

@@ -9,9 +9,7 @@ namespace {
 
 const double kSqrt2 = std::sqrt(2.0);
 
-Quad unit_square() {
-  return {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
-}
+Quad unit_square() { return {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)}; }
 
 Point at_degrees(double deg) {
   const double r = deg * M_PI / 180;

@@ -17,9 +17,7 @@ Fault only_fault(TriMesh mesh) {
   return check.status.faults().empty() ? Fault{FaultKind::kBadOption, -2, ""} : check.status.faults()[0];
 }
 
-TriMesh two_squares() {
-  return testing::structured_grid(2, 1);
-}  // 6 vertices, 4 triangles
+TriMesh two_squares() { return testing::structured_grid(2, 1); }  // 6 vertices, 4 triangles
 
 TEST(Validation, ValidGridPasses) {
   TriMesh mesh = testing::structured_grid(4, 3);

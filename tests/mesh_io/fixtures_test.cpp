@@ -45,9 +45,7 @@ Summary summarize(const QuadMesh& m) {
 }
 
 // A regular n-gon inscribed in a circle of radius r: what a meshed circle's boundary encloses.
-double inscribed_polygon_area(double r, size_t n) {
-  return 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n);
-}
+double inscribed_polygon_area(double r, size_t n) { return 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n); }
 
 struct Shape {
   const char* file;

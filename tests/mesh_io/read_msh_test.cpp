@@ -39,9 +39,7 @@ TEST(ReadMsh, Version41Ascii) {
   EXPECT_EQ(r.edge_tag_names.at(7), "wall");
 }
 
-TEST(ReadMsh, Version41Binary) {
-  expect_sample(read_text("sample.msh", msh41_binary_sample()));
-}
+TEST(ReadMsh, Version41Binary) { expect_sample(read_text("sample.msh", msh41_binary_sample())); }
 
 TEST(ReadMsh, Version22Ascii) {
   const ReadResult r = read_text("sample.msh", msh22_ascii_sample());
@@ -49,9 +47,7 @@ TEST(ReadMsh, Version22Ascii) {
   EXPECT_EQ(r.region_names.at(3), "plate");
 }
 
-TEST(ReadMsh, Version22Binary) {
-  expect_sample(read_text("sample.msh", msh22_binary_sample()));
-}
+TEST(ReadMsh, Version22Binary) { expect_sample(read_text("sample.msh", msh22_binary_sample())); }
 
 TEST(ReadMsh, CrlfLineEndingsAndUnknownSections) {
   std::string text = msh41_ascii_sample();

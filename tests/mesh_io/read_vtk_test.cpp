@@ -83,12 +83,8 @@ CellEntityIds 1 5 int
   EXPECT_TRUE(has_note(r, "CellEntityIds"));
 }
 
-TEST(ReadVtk, ClassicBinary) {
-  expect_sample(read_text("sample.vtk", vtk_binary_sample(false)));
-}
-TEST(ReadVtk, Version5Binary) {
-  expect_sample(read_text("sample.vtk", vtk_binary_sample(true)));
-}
+TEST(ReadVtk, ClassicBinary) { expect_sample(read_text("sample.vtk", vtk_binary_sample(false))); }
+TEST(ReadVtk, Version5Binary) { expect_sample(read_text("sample.vtk", vtk_binary_sample(true))); }
 
 TEST(ReadVtk, PolydataPolygonsAndStrips) {
   // Cell data order is vertices, lines, polygons, strips; the only int array gives the regions.

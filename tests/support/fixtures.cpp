@@ -12,13 +12,9 @@ namespace quadify::testing {
 namespace {
 
 // A uniform double in [0, 1) from mt19937's 32-bit output: the same on every standard library.
-double unit(std::mt19937& rng) {
-  return static_cast<double>(rng()) / 4294967296.0;
-}
+double unit(std::mt19937& rng) { return static_cast<double>(rng()) / 4294967296.0; }
 
-Index node(int i, int j, int nx) {
-  return static_cast<Index>(j * (nx + 1) + i);
-}
+Index node(int i, int j, int nx) { return static_cast<Index>(j * (nx + 1) + i); }
 
 }  // namespace
 
@@ -71,9 +67,7 @@ TriMesh perturbed_grid(int nx, int ny, double amplitude, uint32_t seed) {
   return mesh;
 }
 
-std::filesystem::path data_dir() {
-  return QUADIFY_TEST_DATA_DIR;
-}
+std::filesystem::path data_dir() { return QUADIFY_TEST_DATA_DIR; }
 
 std::vector<NamedMesh> irregular_meshes() {
   std::vector<NamedMesh> meshes;

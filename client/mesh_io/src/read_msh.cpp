@@ -468,8 +468,6 @@ class MshReader {
 
 }  // namespace
 
-void read_msh(Cursor& cursor, RawMesh& mesh) {
-  MshReader(cursor, mesh).run();
-}
+void read_msh(Cursor& cursor, RawMesh& mesh) { MshReader(cursor, mesh).run(); }
 
 }  // namespace quadify::io::detail

@@ -544,8 +544,6 @@ class VtkReader {
 
 }  // namespace
 
-void read_vtk(Cursor& cursor, RawMesh& mesh) {
-  VtkReader(cursor, mesh).run();
-}
+void read_vtk(Cursor& cursor, RawMesh& mesh) { VtkReader(cursor, mesh).run(); }
 
 }  // namespace quadify::io::detail

@@ -74,9 +74,7 @@ std::string check_mesh(const QuadMesh& mesh) {
   return {};
 }
 
-bool has_regions(const QuadMesh& mesh) {
-  return !mesh.triangle_regions.empty() || !mesh.quad_regions.empty();
-}
+bool has_regions(const QuadMesh& mesh) { return !mesh.triangle_regions.empty() || !mesh.quad_regions.empty(); }
 
 // ---- .msh 4.1 ----
 
