@@ -31,10 +31,10 @@ DirectionGrid uniform_grid(double degrees) {
   return grid;
 }
 
+// Time per triangle, printed with an SI prefix ("52n" is 52 ns); from wall time, as the benchmarks use real time.
 void per_triangle(benchmark::State& state, size_t triangles) {
-  state.counters["ns_per_tri"] =
-      benchmark::Counter(static_cast<double>(triangles) * 1e-9,
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_tri"] = benchmark::Counter(
+      static_cast<double>(triangles), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 struct Prepared {
@@ -140,7 +140,8 @@ void BM_ConvertBoundary(benchmark::State& state) {
   per_triangle(state, mesh.triangles.size());
 }
 
-#define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)
+// Wall time is what counts for the threaded stages (scoring, field, validation, metrics, convert).
+#define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Validate) SIZES;
 BENCHMARK(BM_Adjacency) SIZES;
 BENCHMARK(BM_BoundaryField) SIZES;
