@@ -24,13 +24,6 @@ const TriMesh& mesh_of(int64_t triangles) {
   return it->second;
 }
 
-DirectionGrid uniform_grid(double degrees) {
-  DirectionGrid grid;
-  grid.spec = {Point(-1, -1), Point(1e4, 1e4), 2, 2};
-  grid.directions.assign(4, Point(std::cos(degrees * M_PI / 180), std::sin(degrees * M_PI / 180)));
-  return grid;
-}
-
 // Time per triangle, printed with an SI prefix ("52n" is 52 ns); from wall time, as the benchmarks use real time.
 void per_triangle(benchmark::State& state, size_t triangles) {
   state.counters["per_tri"] = benchmark::Counter(
@@ -53,7 +46,7 @@ const Prepared& prepared(int64_t triangles) {
   Prepared p;
   p.mesh = mesh_of(triangles);
   p.adjacency = validate_and_orient(p.mesh).adjacency;
-  p.field = DirectionField::from_grid(uniform_grid(30), Averaging::kCross);
+  p.field = DirectionField::from_grid(testing::uniform_grid(30), Averaging::kCross);
   score_candidates(p.mesh, p.adjacency, p.field, 0.5, p.sorted);
   sort_candidates(p.sorted);
   p.pairing = pair_greedy(p.mesh.triangles.size(), p.sorted);
@@ -128,7 +121,7 @@ void BM_ConvertGrid(benchmark::State& state) {
   const TriMesh& mesh = mesh_of(state.range(0));
   ConvertOptions options;
   options.field.source = FieldSource::kGrid;
-  options.field.grid = uniform_grid(30);
+  options.field.grid = testing::uniform_grid(30);
   for (auto _ : state) benchmark::DoNotOptimize(convert(mesh, options));
   per_triangle(state, mesh.triangles.size());
 }

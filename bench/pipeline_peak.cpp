@@ -34,8 +34,7 @@ int main(int argc, char** argv) {
   ConvertOptions options;
   if (field == "grid") {
     options.field.source = FieldSource::kGrid;
-    options.field.grid.spec = {Point(-1, -1), Point(1e4, 1e4), 2, 2};
-    options.field.grid.directions.assign(4, Point(std::cos(M_PI / 6), std::sin(M_PI / 6)));
+    options.field.grid = testing::uniform_grid(30);
   }
   ConvertResult r;
   for (int run = 0; run < runs; ++run) r = convert(mesh, options);

@@ -9,17 +9,9 @@
 namespace quadify {
 namespace {
 
-DirectionField uniform(double degrees) {
-  const double r = degrees * M_PI / 180;
-  DirectionGrid grid;
-  grid.spec = {Point(-100, -100), Point(200, 200), 2, 2};
-  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
-  return DirectionField::from_grid(grid, Averaging::kCross);
-}
-
 TEST(Metrics, StructuredQuadGrid) {
   const int m = 5;
-  const Metrics metrics = compute_metrics(testing::structured_quads(m, m), uniform(0));
+  const Metrics metrics = compute_metrics(testing::structured_quads(m, m), testing::uniform_field(0));
   EXPECT_EQ(metrics.quads, 25u);
   EXPECT_EQ(metrics.triangles, 0u);
   EXPECT_NEAR(metrics.mean_e_g, 0.0, 1e-15);
@@ -37,7 +29,7 @@ TEST(Metrics, FortyFiveDegreeFieldOnSquaresAndAMixedMesh) {
   QuadMesh mesh = testing::structured_quads(2, 1);
   mesh.vertices.push_back(Point(3, 0.5));
   mesh.triangles.push_back({2, 6, 5});  // a triangle to the right of the two squares
-  const Metrics metrics = compute_metrics(mesh, uniform(45));
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(45));
   EXPECT_EQ(metrics.quads, 2u);
   EXPECT_EQ(metrics.triangles, 1u);
   EXPECT_NEAR(metrics.mean_e_d, 1.0, 1e-14);  // e_d of a square at 45° is 1 (quality_test)
@@ -51,7 +43,7 @@ TEST(Metrics, InvertedQuadIsCounted) {
   QuadMesh mesh;
   mesh.vertices = {Point(0, 0), Point(2, 1), Point(0, 2), Point(1.5, 1)};
   mesh.quads = {{0, 1, 2, 3}};
-  const Metrics metrics = compute_metrics(mesh, uniform(0));
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0));
   EXPECT_LT(metrics.min_scaled_jacobian, 0.0);
   EXPECT_EQ(metrics.inverted_elements, 1u);
   EXPECT_EQ(metrics.max_e_g, 1.0);

@@ -14,14 +14,6 @@
 
 namespace quadify::testing {
 
-inline DirectionField uniform_field(double degrees) {
-  const double r = degrees * M_PI / 180;
-  DirectionGrid grid;
-  grid.spec = {Point(-1e3, -1e3), Point(2e3, 2e3), 2, 2};
-  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
-  return DirectionField::from_grid(grid, Averaging::kCross);
-}
-
 struct Scored {
   TriMesh mesh;
   TriAdjacency adjacency;

@@ -12,14 +12,6 @@
 namespace quadify {
 namespace {
 
-DirectionField uniform(double degrees) {
-  const double r = degrees * M_PI / 180;
-  DirectionGrid grid;
-  grid.spec = {Point(-1e3, -1e3), Point(2e3, 2e3), 2, 2};
-  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
-  return DirectionField::from_grid(grid, Averaging::kCross);
-}
-
 struct Paired {
   TriMesh mesh;
   TriAdjacency adjacency;
@@ -47,11 +39,11 @@ bool shares_diagonal(const std::array<int32_t, 2>& source) { return source[0] / 
 TEST(Pairing, StructuredGridWithAxisFieldPairsIntoTheSquares) {
   for (double degrees : {0.0, 90.0}) {
     for (double weight : {0.0, 0.5, 1.0}) {
-      const Paired p = pair(testing::structured_grid(9, 6), uniform(degrees), weight);
+      const Paired p = pair(testing::structured_grid(9, 6), testing::uniform_field(degrees), weight);
       EXPECT_TRUE(p.quads.triangles.empty()) << degrees << "° a=" << weight;
       ASSERT_EQ(p.quads.quads.size(), 54u);
       for (const auto& source : p.quads.quad_sources) EXPECT_TRUE(shares_diagonal(source));
-      const Metrics m = compute_metrics(p.quads, uniform(degrees));
+      const Metrics m = compute_metrics(p.quads, testing::uniform_field(degrees));
       EXPECT_NEAR(m.mean_e_d, 0.0, 1e-12);
       EXPECT_NEAR(m.mean_e_g, 0.0, 1e-12);
     }
@@ -62,10 +54,10 @@ TEST(Pairing, FortyFiveDegreeFieldAtWeightOneChoosesTheOtherDiagonal) {
   // At 45° a square scores e_d = 1 and the parallelogram across a leg scores 1/2 (quality_test works both
   // out by hand). With a = 1 every parallelogram candidate is taken before any square: a square can only
   // pair up at the end, from two triangles whose leg neighbours are all taken. With a = 0 all are squares.
-  const Paired shape = pair(testing::structured_grid(8, 8), uniform(45), 0.0);
+  const Paired shape = pair(testing::structured_grid(8, 8), testing::uniform_field(45), 0.0);
   for (const auto& source : shape.quads.quad_sources) EXPECT_TRUE(shares_diagonal(source));
 
-  const Paired p = pair(testing::structured_grid(8, 8), uniform(45), 1.0);
+  const Paired p = pair(testing::structured_grid(8, 8), testing::uniform_field(45), 1.0);
   size_t across_legs = 0;
   for (size_t q = 0; q < p.quads.quads.size(); ++q) {
     const auto& source = p.quads.quad_sources[q];
@@ -81,7 +73,7 @@ TEST(Pairing, FortyFiveDegreeFieldAtWeightOneChoosesTheOtherDiagonal) {
     }
   }
   EXPECT_GE(across_legs, 9 * p.quads.quads.size() / 10);
-  const Metrics m = compute_metrics(p.quads, uniform(45));
+  const Metrics m = compute_metrics(p.quads, testing::uniform_field(45));
   const double squares = static_cast<double>(p.quads.quads.size() - across_legs);
   EXPECT_NEAR(m.mean_e_d, (0.5 * across_legs + 1.0 * squares) / p.quads.quads.size(), 1e-12);
 }
@@ -91,13 +83,13 @@ TEST(Pairing, NonConvexQuadsAreNeverCandidates) {
   TriMesh mesh;
   mesh.vertices = {Point(0, 0), Point(2, 1), Point(0.5, 1), Point(0, 2)};
   mesh.triangles = {{0, 1, 2}, {2, 1, 3}};
-  const Paired p = pair(mesh, uniform(0), 0.5);
+  const Paired p = pair(mesh, testing::uniform_field(0), 0.5);
   EXPECT_TRUE(p.candidates.empty());
   EXPECT_EQ(p.quads.triangles.size(), 2u);
 }
 
 TEST(Pairing, CandidatesAreSortedWithDeterministicTies) {
-  const Paired p = pair(testing::structured_grid(6, 6), uniform(0), 0.5);  // many equal scores
+  const Paired p = pair(testing::structured_grid(6, 6), testing::uniform_field(0), 0.5);  // many equal scores
   for (size_t k = 1; k < p.candidates.size(); ++k) {
     const Candidate &x = p.candidates[k - 1], &y = p.candidates[k];
     ASSERT_TRUE(x.score < y.score || (x.score == y.score && (x.t0 < y.t0 || (x.t0 == y.t0 && x.t1 < y.t1))));
@@ -107,7 +99,7 @@ TEST(Pairing, CandidatesAreSortedWithDeterministicTies) {
 
 TEST(Pairing, GreedyResultIsMaximalAndEachCandidateScoredOnce) {
   for (const auto& [name, mesh] : testing::irregular_meshes()) {
-    const Paired p = pair(mesh, uniform(20), 0.5);
+    const Paired p = pair(mesh, testing::uniform_field(20), 0.5);
     std::set<std::pair<Index, Index>> seen;
     for (const Candidate& c : p.candidates) EXPECT_TRUE(seen.insert({c.t0, c.t1}).second) << name;
     // Maximal: no candidate has both triangles unpaired (Figure 6 would have taken it).
@@ -141,7 +133,7 @@ TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {
   TriMesh mesh = testing::structured_grid(2, 1);
   mesh.regions = {1, 2, 1, 1};
   mesh.tagged_edges = {{1, 5, 7}};
-  const Paired p = pair(mesh, uniform(0), 0.5);
+  const Paired p = pair(mesh, testing::uniform_field(0), 0.5);
   ASSERT_EQ(p.candidates.size(), 1u);
   EXPECT_EQ(p.candidates[0].t0, 0u);
   EXPECT_EQ(p.candidates[0].t1, 3u);

@@ -11,19 +11,11 @@
 namespace quadify {
 namespace {
 
-DirectionGrid uniform_grid(double degrees) {
-  const double r = degrees * M_PI / 180;
-  DirectionGrid grid;
-  grid.spec = {Point(-1e3, -1e3), Point(2e3, 2e3), 2, 2};
-  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
-  return grid;
-}
-
 ConvertOptions with_grid(double degrees, double weight) {
   ConvertOptions options;
   options.weight = weight;
   options.field.source = FieldSource::kGrid;
-  options.field.grid = uniform_grid(degrees);
+  options.field.grid = testing::uniform_grid(degrees);
   return options;
 }
 

@@ -1,6 +1,7 @@
 #include "fixtures.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "quadify/quality.hpp"
@@ -89,6 +90,18 @@ std::vector<NamedMesh> irregular_meshes() {
   }
 #endif
   return meshes;
+}
+
+DirectionGrid uniform_grid(double degrees) {
+  const double r = degrees * M_PI / 180;
+  DirectionGrid grid;
+  grid.spec = {Point(0, 0), Point(1, 1), 2, 2};
+  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
+  return grid;
+}
+
+DirectionField uniform_field(double degrees, Averaging averaging) {
+  return DirectionField::from_grid(uniform_grid(degrees), averaging);
 }
 
 double area(const TriMesh& mesh) {

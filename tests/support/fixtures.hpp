@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "quadify/field.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::testing {
@@ -26,6 +27,10 @@ struct NamedMesh {
 // Perturbed grids and every triangle mesh in tests/data (gmsh-made), for invariant tests.
 std::vector<NamedMesh> irregular_meshes();
 std::filesystem::path data_dir();
+
+// A field at `degrees` everywhere (a 2 × 2 grid; points outside a grid read its nearest cell).
+DirectionGrid uniform_grid(double degrees);
+DirectionField uniform_field(double degrees, Averaging averaging = Averaging::kCross);
 
 double area(const TriMesh& mesh);
 double area(const QuadMesh& mesh);  // sum of the signed areas of all elements

@@ -1,0 +1,861 @@
+#!/usr/bin/python3
+"""Quality and speed of quadify's pairings against gmsh's own recombination (issue 4); writes docs/QUALITY.md.
+
+  bench/quality.py [--quick] [--sizes 1k,10k,100k,1M] [--work build/quality] [--build build-quality]
+
+1. Generates gmsh meshes (triangles only, msh 4.1; one thread, fixed seed, so the same on every run) and caches
+   them under WORK/meshes: a plate with a hole, an L-shape, an annulus, a graded square and a NACA 0012 airfoil
+   in a box, with gmsh's frontal-Delaunay (algorithm 6) and Delaunay (5) mesher. The size of every geometry is
+   scaled so its triangle count comes near each nominal size, and the number of boundary nodes is nudged to
+   make the triangle count even (gmsh's blossom refuses an odd surface), odd for `l_shape_odd`.
+2. Starts quadify-server on a free loopback port and, for every mesh, field (uniform:30, circular about the
+   domain centre, boundary) and pairing (greedy, repair, optimal), smoothed (--smooth 5) and not, runs
+   `quadify convert --metrics-json` and measures the written mesh with `quadify metrics --field SPEC`.
+3. Recombines the very same triangles with gmsh (Mesh.RecombinationAlgorithm 0 simple, 1 blossom;
+   gmsh.model.mesh.recombine()), times it, checks the vertices are untouched, writes the result and measures it
+   with the same `quadify metrics`.
+4. Writes the machine, the command, one table per mesh and the targets of issue 4, evaluated from the numbers.
+
+Every figure in the tables comes from `quadify metrics`; quadify's time is `timings_ms.total` of the convert
+JSON (the core's whole conversion), gmsh's is the wall time of recombine() alone. gmsh runs in child processes
+of this script (`_generate`, `_recombine`) so that every step has a timeout. Needs /usr/bin/python3 (gmsh).
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import queue
+import re
+import shlex
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+# name -> (geometry, gmsh 2D algorithm, parity of the triangle count: 0 even, 1 odd)
+MESHES = {
+    "plate_hole_frontal": ("plate_hole", 6, 0),
+    "plate_hole_delaunay": ("plate_hole", 5, 0),
+    "l_shape_frontal": ("l_shape", 6, 0),
+    "l_shape_odd": ("l_shape_asym", 5, 1),
+    "annulus_frontal": ("annulus", 6, 0),
+    "graded_square_frontal": ("graded_square", 6, 0),
+    "graded_square_delaunay": ("graded_square", 5, 0),
+    "airfoil_frontal": ("airfoil", 6, 0),
+    "airfoil_delaunay": ("airfoil", 5, 0),
+}
+# Meshes also made at the sizes above 20k (the rest stay small to keep the run near 20 minutes).
+BIG_MESHES = ["plate_hole_frontal", "graded_square_delaunay", "airfoil_frontal"]
+PAIRINGS = ["greedy", "repair", "optimal"]
+SMOOTH = 5
+GMSH_TOPOLOGY_PASSES = 0  # Mesh.RecombineOptimizeTopology for recombine()
+
+
+def parse_size(text):
+    text = text.strip().lower()
+    mult = {"k": 1000, "m": 1000000}.get(text[-1:], 1)
+    return int(float(text[:-1] if mult > 1 else text) * mult)
+
+
+def size_label(n):
+    if n >= 1000000 and n % 1000000 == 0:
+        return f"{n // 1000000}M"
+    if n >= 1000 and n % 1000 == 0:
+        return f"{n // 1000}k"
+    return str(n)
+
+
+# ---------------------------------------------------------------------------------------------- gmsh children
+
+def gmsh_start(name):
+    import gmsh
+    gmsh.initialize(["quality"], readConfigFiles=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.option.setNumber("General.NumThreads", 1)
+    gmsh.option.setNumber("Mesh.RandomSeed", 1)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.option.setNumber("Mesh.Binary", 0)
+    gmsh.option.setNumber("Mesh.SaveAll", 0)
+    gmsh.model.add(name)
+    return gmsh
+
+
+def naca0012(n):
+    """Closed NACA 0012 polygon, chord 1 from (0, 0), 2n points (cosine spacing), counter-clockwise."""
+    pts = []
+    for i in range(n + 1):
+        x = 0.5 * (1 - math.cos(math.pi * i / n))
+        t = 0.12 / 0.2 * (0.2969 * math.sqrt(x) - 0.1260 * x - 0.3516 * x ** 2 + 0.2843 * x ** 3 - 0.1036 * x ** 4)
+        pts.append((x, t))
+    lower = [(x, -t) for x, t in pts]  # leading edge -> trailing edge
+    upper = [(x, t) for x, t in reversed(pts[1:-1])]  # trailing edge -> leading edge (without ends)
+    return lower + upper
+
+
+def build_geometry(gmsh, geometry, s):
+    """Defines the geometry with every size multiplied by s; one physical surface (region 1)."""
+    geo, occ = gmsh.model.geo, gmsh.model.occ
+    if geometry == "plate_hole":
+        plate = occ.addRectangle(0, 0, 0, 4, 2)
+        hole = occ.addDisk(1.4, 1.0, 0, 0.5, 0.5)
+        occ.cut([(2, plate)], [(2, hole)])
+        occ.synchronize()
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.17 * s)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", 0.17 * s)
+    elif geometry == "annulus":
+        outer = occ.addDisk(0, 0, 0, 2.0, 2.0)
+        inner = occ.addDisk(0, 0, 0, 1.0, 1.0)
+        occ.cut([(2, outer)], [(2, inner)])
+        occ.synchronize()
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.175 * s)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", 0.175 * s)
+    elif geometry in ("l_shape", "l_shape_asym"):
+        h = 0.135 * s
+        corners = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
+        if geometry == "l_shape_asym":  # unequal arms, so the boundary node count can be odd
+            corners = [(0, 0), (2.3, 0), (2.3, 0.9), (0.9, 0.9), (0.9, 2), (0, 2)]
+        p = [geo.addPoint(x, y, 0, h) for x, y in corners]
+        lines = [geo.addLine(p[i], p[(i + 1) % len(p)]) for i in range(len(p))]
+        geo.addPlaneSurface([geo.addCurveLoop(lines)])
+        geo.synchronize()
+    elif geometry == "graded_square":
+        fine, coarse = 0.006 * s, 0.09 * s
+        p = [geo.addPoint(x, y, 0, coarse) for x, y in [(0, 0), (1, 0), (1, 1), (0, 1)]]
+        lines = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
+        geo.addPlaneSurface([geo.addCurveLoop(lines)])
+        geo.synchronize()
+        field = gmsh.model.mesh.field
+        distance = field.add("Distance")
+        field.setNumbers(distance, "PointsList", [p[0]])
+        threshold = field.add("Threshold")
+        field.setNumber(threshold, "InField", distance)
+        field.setNumber(threshold, "SizeMin", fine)
+        field.setNumber(threshold, "SizeMax", coarse)
+        field.setNumber(threshold, "DistMin", 0.0)
+        field.setNumber(threshold, "DistMax", 1.0)
+        field.setAsBackgroundMesh(threshold)
+        gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
+        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+    elif geometry == "airfoil":
+        h_box, h_air = 0.25 * s, 0.025 * s
+        box = [geo.addPoint(x, y, 0, h_box) for x, y in [(-1.5, -1.5), (3.5, -1.5), (3.5, 1.5), (-1.5, 1.5)]]
+        box_loop = geo.addCurveLoop([geo.addLine(box[i], box[(i + 1) % 4]) for i in range(4)])
+        foil = [geo.addPoint(x, y, 0, h_air) for x, y in naca0012(60)]
+        foil_loop = geo.addCurveLoop([geo.addLine(foil[i], foil[(i + 1) % len(foil)]) for i in range(len(foil))])
+        geo.addPlaneSurface([box_loop, foil_loop])
+        geo.synchronize()
+        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 1)
+    else:
+        raise ValueError(f"unknown geometry {geometry}")
+    surfaces = [tag for _, tag in gmsh.model.getEntities(2)]
+    gmsh.model.addPhysicalGroup(2, surfaces, 1)
+    gmsh.model.setPhysicalName(2, 1, "domain")
+    gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
+
+
+def triangle_count(gmsh):
+    types, tags, _ = gmsh.model.mesh.getElements(2)
+    counts = {gmsh.model.mesh.getElementProperties(t)[0]: len(g) for t, g in zip(types, tags)}
+    if set(counts) - {"Triangle 3"}:
+        raise RuntimeError(f"gmsh made other elements than triangles: {counts}")
+    return counts.get("Triangle 3", 0)
+
+
+def child_generate(name, target, out):
+    """Meshes MESHES[name] near `target` triangles (of the wanted parity) and writes out (+ out.json)."""
+    geometry, algorithm, parity = MESHES[name]
+
+    def mesh_at(s, dim):
+        gmsh = gmsh_start(name)
+        gmsh.option.setNumber("Mesh.Algorithm", algorithm)
+        build_geometry(gmsh, geometry, s)
+        gmsh.model.mesh.generate(dim)
+        return gmsh
+
+    s = 1.0
+    for step in range(2):  # count ~ s^-2: guess from the base size, then once more from a mesh of at most 20k
+        if step == 1 and target <= 20000:
+            break
+        trial = s if step == 0 else s * math.sqrt(target / 20000)
+        gmsh = mesh_at(trial, 2)
+        count = triangle_count(gmsh)
+        gmsh.finalize()
+        s = trial * math.sqrt(count / target)
+    tries = []
+    for _ in range(40):  # triangles ≡ boundary nodes (mod 2) for any triangulation: nudge the 1D mesh only
+        gmsh = mesh_at(s, 1)
+        boundary_nodes = len(gmsh.model.mesh.getNodes()[0])
+        tries.append((s, boundary_nodes))
+        if boundary_nodes % 2 == parity:
+            break
+        gmsh.finalize()
+        s *= 1.002
+    else:
+        raise RuntimeError(f"{name}: no boundary node count of parity {parity} near scale {s}: (scale, nodes) {tries[-5:]}")
+    gmsh.model.mesh.generate(2)
+    tris = triangle_count(gmsh)
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    xs, ys = coords[0::3], coords[1::3]
+    gmsh.write(out)
+    gmsh.finalize()
+    info = {"name": name, "geometry": geometry, "algorithm": algorithm, "target": target, "scale": s,
+            "triangles": tris, "vertices": len(tags), "boundary_nodes": tries[-1][1],
+            "bbox": [min(xs), min(ys), max(xs), max(ys)]}
+    with open(out + ".json", "w") as f:
+        json.dump(info, f, indent=1)
+
+
+def child_recombine(src, algorithm, out):
+    """gmsh's recombination of the triangles in src: time of recombine(), vertex check, out (+ out.json)."""
+    import gmsh
+    gmsh.initialize(["quality"], readConfigFiles=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.option.setNumber("General.NumThreads", 1)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.option.setNumber("Mesh.Binary", 0)
+    gmsh.option.setNumber("Mesh.SaveAll", 0)
+    gmsh.open(src)
+    tris_in = triangle_count(gmsh)
+    tags0, coords0, _ = gmsh.model.mesh.getNodes()
+    before = dict(zip(tags0.tolist(), zip(coords0[0::3].tolist(), coords0[1::3].tolist(), coords0[2::3].tolist())))
+    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", algorithm)
+    # The default (5 passes) merges and moves vertices after recombining; 0 keeps the input's vertices.
+    gmsh.option.setNumber("Mesh.RecombineOptimizeTopology", GMSH_TOPOLOGY_PASSES)
+    gmsh.logger.start()
+    t0 = time.perf_counter()
+    gmsh.model.mesh.recombine()
+    ms = (time.perf_counter() - t0) * 1000.0
+    log = gmsh.logger.get()
+    gmsh.logger.stop()
+    tags1, coords1, _ = gmsh.model.mesh.getNodes()
+    after = dict(zip(tags1.tolist(), zip(coords1[0::3].tolist(), coords1[1::3].tolist(), coords1[2::3].tolist())))
+    moved = sum(1 for t, c in before.items() if t in after and after[t] != c)
+    types, etags, _ = gmsh.model.mesh.getElements(2)
+    counts = {gmsh.model.mesh.getElementProperties(t)[0]: len(g) for t, g in zip(types, etags)}
+    quads, tris = counts.get("Quadrilateral 4", 0), counts.get("Triangle 3", 0)
+    gmsh.write(out)
+    gmsh.finalize()
+    notes = [line for line in log if "lossom" in line or "ecombin" in line]
+    info = {"algorithm": algorithm, "ms": ms, "vertices_before": len(before), "vertices_after": len(after),
+            "vertices_moved": moved, "same_vertices": len(before) == len(after) and moved == 0
+            and set(before) == set(after), "triangles_in": tris_in, "quads": quads, "triangles": tris,
+            "triangles_conserved": 2 * quads + tris == tris_in,
+            "blossom_refused": any("Cannot apply Blossom" in line for line in log), "log": notes[:20]}
+    with open(out + ".json", "w") as f:
+        json.dump(info, f, indent=1)
+
+
+# ---------------------------------------------------------------------------------------------- the parent
+
+class Failure(Exception):
+    pass
+
+
+def run(cmd, timeout, what):
+    """Runs cmd; returns its CompletedProcess; raises Failure with the command and its output if it fails."""
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise Failure(f"{what}: timed out after {timeout:.0f} s: {shlex.join(cmd)}")
+    if p.returncode != 0:
+        tail = (p.stderr.strip() or p.stdout.strip())[-800:]
+        raise Failure(f"{what}: exit {p.returncode}: {shlex.join(cmd)}\n{tail}")
+    p.wall = time.perf_counter() - t0
+    return p
+
+
+class Server:
+    """quadify-server on 127.0.0.1:0; the port is read from its first line of stdout."""
+
+    def __init__(self, binary, log_path):
+        self.binary, self.log_path, self.starts = binary, log_path, 0
+        self.start()
+
+    def restart(self):
+        self.stop()
+        self.start()
+
+    def start(self):
+        binary, log_path = self.binary, self.log_path
+        self.starts += 1
+        self.log = open(log_path, "a")
+        self.proc = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--threads", "1",
+                                      "--max-message-mb", "2047", "--log-level", "info"],
+                                     stdout=subprocess.PIPE, stderr=self.log, text=True)
+        lines = queue.Queue()
+        threading.Thread(target=lambda: [lines.put(l) for l in self.proc.stdout], daemon=True).start()
+        try:
+            line = lines.get(timeout=20)
+        except queue.Empty:
+            self.stop()
+            raise Failure(f"quadify-server printed no port within 20 s (log: {log_path})")
+        m = re.search(r"listening on port (\d+)", line)
+        if not m:
+            self.stop()
+            raise Failure(f"quadify-server: unexpected first line {line!r} (log: {log_path})")
+        self.address = f"127.0.0.1:{m.group(1)}"
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def metrics(quadify, mesh, spec, out_json, timeout):
+    run([quadify, "metrics", mesh, "--field", spec, "--metrics-json", out_json], timeout, f"metrics {mesh}")
+    return read_json(out_json)
+
+
+def row(method, field, smoothed, m, tris_in, ms, note=""):
+    return {"method": method, "field": field, "smoothed": smoothed, "quads": m["quads"],
+            "triangles": m["triangles"], "left_pct": 100.0 * m["triangles"] / tris_in, "e_g": m["e_g"],
+            "e_d": m["e_d"], "e_t": m["e_t"], "min_sj": m["min_scaled_jacobian"],
+            "inverted": m["inverted_elements"], "ms": ms, "note": note}
+
+
+def generate(args, name, size):
+    path = os.path.join(args.work, "meshes", f"{name}_{size_label(size)}.msh")
+    if not (os.path.exists(path) and os.path.exists(path + ".json")):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        t0 = time.perf_counter()
+        run([sys.executable, os.path.abspath(__file__), "_generate", name, str(size), path], args.gmsh_timeout,
+            f"gmsh meshing {name} at {size_label(size)}")
+        log(f"  generated {path} in {time.perf_counter() - t0:.1f} s")
+    return path, read_json(path + ".json")
+
+
+def recombine(args, mesh_path, algorithm):
+    out = mesh_path[:-4] + f"_gmsh{'blossom' if algorithm else 'simple'}.msh"
+    if args.fresh_gmsh or not (os.path.exists(out) and os.path.exists(out + ".json")):
+        run([sys.executable, os.path.abspath(__file__), "_recombine", mesh_path, str(algorithm), out],
+            args.gmsh_timeout, f"gmsh recombine (algorithm {algorithm}) {mesh_path}")
+    return out, read_json(out + ".json")
+
+
+def log(msg):
+    print(msg, flush=True)
+
+
+def measure_mesh(args, quadify, server, name, size, skipped):
+    path, info = generate(args, name, size)
+    tris_in = info["triangles"]
+    x0, y0, x1, y1 = info["bbox"]
+    fields = ["uniform:30", f"circular:{(x0 + x1) / 2:g},{(y0 + y1) / 2:g}", "boundary"]
+    out_dir = os.path.join(args.work, "out")
+    os.makedirs(out_dir, exist_ok=True)
+    stem = os.path.join(out_dir, os.path.basename(path)[:-4])
+    rows, gmsh_info = [], {}
+    label = f"{name} {size_label(size)}"
+    convert_timeout = args.convert_timeout * max(1.0, tris_in / 100000)
+    for alg, method, limit in [(0, "gmsh simple", args.simple_max), (1, "gmsh blossom", args.blossom_max)]:
+        if size > limit:
+            skipped.append(f"{label}: {method} not run (nominal size above {size_label(limit)})")
+            continue
+        try:
+            out, ginfo = recombine(args, path, alg)
+        except Failure as e:
+            skipped.append(f"{label}: {method} failed: {e}")
+            continue
+        gmsh_info[method] = ginfo
+        note = "gmsh refused blossom (odd), fell back to simple" if ginfo["blossom_refused"] and alg == 1 else ""
+        for spec in fields:
+            m = metrics(quadify, out, spec, stem + f"_{method.split()[1]}_{spec.split(':')[0]}.json",
+                        args.metrics_timeout * max(1.0, tris_in / 100000))
+            rows.append(row(method, spec, False, m, tris_in, ginfo["ms"], note))
+        log(f"  {label}: {method} {ginfo['ms']:.0f} ms")
+    for spec in fields:
+        fname = spec.split(":")[0]
+        for pairing in PAIRINGS:
+            if pairing == "optimal" and size > args.optimal_max:
+                if spec == fields[0]:
+                    skipped.append(f"{label}: optimal not run (nominal size above --optimal-max "
+                                   f"{size_label(args.optimal_max)}; see the note above)")
+                continue
+            for smooth in (0, SMOOTH):
+                out = stem + f"_{pairing}_{fname}_s{smooth}.msh"
+                cj, mj = out[:-4] + "_convert.json", out[:-4] + "_metrics.json"
+                cmd = [quadify, "convert", path, "-o", out, "--server", server.address, "--field", spec,
+                       "--weight", "0.5", "--pairing", pairing, "--smooth", str(smooth), "--metrics-json", cj,
+                       "--timeout", f"{convert_timeout:.0f}"] + (args.smoothing_flag if smooth else [])
+                try:
+                    for attempt in (1, 2):  # once more if the server had gone (crashed, or stopped from outside)
+                        try:
+                            run(cmd[:cmd.index("--server") + 1] + [server.address] + cmd[cmd.index("--server") + 2:],
+                                convert_timeout + 30, f"{label} convert")
+                            break
+                        except Failure as e:
+                            if server.proc.poll() is None or attempt == 2:
+                                raise
+                            note = (f"{label} {fname}: {pairing} smooth {smooth}: quadify-server exited with status "
+                                    f"{server.proc.returncode} during the request (see {server.log_path}); "
+                                    f"restarted and retried. The first attempt: {e}")
+                            skipped.append(note)
+                            log(f"  RETRY {note}")
+                            server.restart()
+                    conv = read_json(cj)
+                    m = metrics(quadify, out, spec, mj, args.metrics_timeout * max(1.0, tris_in / 100000))
+                except Failure as e:
+                    msg = f"{label} {fname}: {pairing} smooth {smooth} failed: {e}"
+                    if server.proc.poll() is not None:
+                        msg += (f"\n  quadify-server exited with status {server.proc.returncode} "
+                                f"(log {server.log_path}); restarted")
+                        server.restart()
+                    skipped.append(msg)
+                    log(f"  FAILED {msg}")
+                    continue
+                finally:
+                    if tris_in > args.keep_max and os.path.exists(out):
+                        os.remove(out)
+                if (m["quads"], m["triangles"]) != (conv["quads"], conv["triangles"]):
+                    skipped.append(f"{label} {fname} {pairing}: convert reported {conv['quads']} quads "
+                                   f"{conv['triangles']} triangles, metrics of the file {m['quads']}/{m['triangles']}")
+                rows.append(row(pairing, spec, smooth > 0, m, tris_in, conv["timings_ms"]["total"]))
+        log(f"  {label}: {spec} done")
+    return {"name": name, "size": size, "path": path, "info": info, "fields": fields, "rows": rows,
+            "gmsh": gmsh_info}
+
+
+# ---------------------------------------------------------------------------------------------- the report
+
+def fmt(x, digits=4):
+    return f"{x:.{digits}f}"
+
+
+def find(rows, method, field, smoothed=False):
+    for r in rows:
+        if r["method"] == method and r["field"] == field and r["smoothed"] == smoothed:
+            return r
+    return None
+
+
+def verdict(ok):
+    return "PASS" if ok else "FAIL"
+
+
+def evaluate(results):
+    """The targets of issue 4: a list of (title, [lines]) with PASS/FAIL and the figures."""
+    sections = []
+    ok_all = {}
+
+    def add(title, lines, oks):
+        sections.append((title, lines, oks))
+
+    # 1a/1b repair leftovers
+    lines, oks = [], []
+    for res in results:
+        label, tris_in = f"{res['name']} {size_label(res['size'])}", res["info"]["triangles"]
+        rep = [r for r in res["rows"] if r["method"] == "repair"]
+        if not rep:
+            lines.append(f"- {label}: n/a (repair not run)")
+            continue
+        worst = max(rep, key=lambda r: r["triangles"])
+        allowed = tris_in % 2  # single region
+        ok_pct = worst["left_pct"] <= 0.5
+        ok_one = worst["triangles"] <= allowed
+        oks.append(ok_pct and ok_one)
+        lines.append(f"- {label} ({tris_in} triangles, {'odd' if allowed else 'even'}): ≤ 0.5 % "
+                     f"{verdict(ok_pct)}, ≤ {allowed} left {verdict(ok_one)} — worst {worst['triangles']} left "
+                     f"({fmt(worst['left_pct'], 3)} %, {worst['field']}, {'smoothed' if worst['smoothed'] else 'unsmoothed'})")
+    add("Repair leaves at most 0.5 % triangles, at most one per odd region (every field, smoothed and not)", lines, oks)
+
+    # 1c repair e_d vs greedy
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            for sm in (False, True):
+                g, r = find(res["rows"], "greedy", spec, sm), find(res["rows"], "repair", spec, sm)
+                if not (g and r):
+                    continue
+                ok = r["e_d"] <= 1.10 * g["e_d"] + 1e-12
+                mesh_ok &= ok
+                ratio = r["e_d"] / g["e_d"] if g["e_d"] > 0 else float("inf") if r["e_d"] > 0 else 1.0
+                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {fmt(r['e_d'])} vs {fmt(g['e_d'])} "
+                             f"(×{ratio:.3f}){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    add("Repair's mean e_d at most 10 % above greedy's (same field and smoothing; /s = smoothed)", lines, oks)
+
+    # 1d repair e_g vs blossom
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts, mesh_ok, na = [], True, None
+        for spec in res["fields"]:
+            b, r = find(res["rows"], "gmsh blossom", spec), find(res["rows"], "repair", spec)
+            if not b:
+                na = "gmsh blossom not run"
+                break
+            if b["note"]:
+                na = b["note"]
+                break
+            if not r:
+                continue
+            ok = r["e_g"] <= 1.05 * b["e_g"]
+            mesh_ok &= ok
+            parts.append(f"{spec.split(':')[0]} {fmt(r['e_g'])} vs {fmt(b['e_g'])} (×{r['e_g'] / b['e_g']:.3f})"
+                         f"{'' if ok else ' ✗'}")
+        if na:
+            lines.append(f"- {label}: n/a ({na})")
+        elif parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    add("Repair's mean e_g at most 5 % above gmsh blossom's on the same input (unsmoothed, a = 0.5)", lines, oks)
+
+    # 2 optimal on even meshes
+    lines, oks = [], []
+    for res in results:
+        label, tris_in = f"{res['name']} {size_label(res['size'])}", res["info"]["triangles"]
+        opt = [r for r in res["rows"] if r["method"] == "optimal"]
+        if not opt:
+            lines.append(f"- {label}: n/a (optimal not run)")
+            continue
+        worst = max(r["triangles"] for r in opt)
+        if tris_in % 2:
+            lines.append(f"- {label}: n/a (odd region, {tris_in} triangles); optimal left at most {worst}")
+            continue
+        oks.append(worst == 0)
+        b = [r for r in res["rows"] if r["method"] == "gmsh blossom"]
+        extra = f"; gmsh blossom left {b[0]['triangles']}" if b else ""
+        lines.append(f"- {label}: {verdict(worst == 0)} — at most {worst} left over {len(opt)} runs{extra}")
+    add("Optimal leaves no triangle in a region with an even triangle count", lines, oks)
+
+    # 3 scaled Jacobian
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        ours = [r for r in res["rows"] if not r["method"].startswith("gmsh")]
+        theirs = [r for r in res["rows"] if r["method"].startswith("gmsh")]
+        if not ours:
+            continue
+        worst = min(ours, key=lambda r: r["min_sj"])
+        ok = worst["min_sj"] > 0 and all(r["inverted"] == 0 for r in ours)
+        oks.append(ok)
+        extra = f"; gmsh's lowest {fmt(min(r['min_sj'] for r in theirs))}" if theirs else ""
+        lines.append(f"- {label}: {verdict(ok)} — lowest {fmt(worst['min_sj'])} ({worst['method']}, "
+                     f"{worst['field'].split(':')[0]}, {'smoothed' if worst['smoothed'] else 'unsmoothed'}){extra}")
+    add("No element with scaled Jacobian ≤ 0 in any quadify output, smoothed or not", lines, oks)
+
+    # 4 e_d vs blossom
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts, mesh_ok, na = [], True, None
+        for spec in res["fields"]:
+            b = find(res["rows"], "gmsh blossom", spec)
+            if not b or b["note"]:
+                na = b["note"] if b else "gmsh blossom not run"
+                break
+            for pairing in PAIRINGS:
+                r = find(res["rows"], pairing, spec)
+                if not r:
+                    continue
+                ok = r["e_d"] <= 0.75 * b["e_d"]
+                mesh_ok &= ok
+                parts.append(f"{spec.split(':')[0]} {pairing} {fmt(r['e_d'])} vs {fmt(b['e_d'])} "
+                             f"({100 * (1 - r['e_d'] / b['e_d']):.0f} % below){'' if ok else ' ✗'}")
+        if na:
+            lines.append(f"- {label}: n/a ({na})")
+        elif parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    add("With a field, mean e_d at a = 0.5 at least 25 % below gmsh blossom's (unsmoothed, every pairing)",
+        lines, oks)
+
+    # 5a repair time vs greedy at 1M
+    lines, oks = [], []
+    for res in results:
+        if res["size"] < 1000000:
+            continue
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            for sm in (False, True):
+                g, r = find(res["rows"], "greedy", spec, sm), find(res["rows"], "repair", spec, sm)
+                if not (g and r):
+                    continue
+                ok = r["ms"] <= 1.5 * g["ms"]
+                mesh_ok &= ok
+                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {r['ms']:.0f} vs {g['ms']:.0f} ms "
+                             f"(×{r['ms'] / g['ms']:.2f}){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    if not lines:
+        lines.append("- n/a: no mesh of 1M triangles in this run")
+    add("Repair costs at most 1.5 × greedy's time at 1M triangles (timings_ms.total)", lines, oks)
+
+    # 5b repair/optimal ≥ 100× faster than blossom at 100k
+    lines, oks = [], []
+    for res in results:
+        if res["size"] != 100000:
+            continue
+        label = f"{res['name']} {size_label(res['size'])}"
+        b = res["gmsh"].get("gmsh blossom")
+        if not b:
+            lines.append(f"- {label}: n/a (gmsh blossom not run)")
+            continue
+        parts, mesh_ok = [], True
+        for pairing in ("repair", "optimal"):
+            runs = [r for r in res["rows"] if r["method"] == pairing and not r["smoothed"]]
+            if not runs:
+                mesh_ok = False
+                parts.append(f"{pairing} not run ✗")
+                continue
+            slowest = max(r["ms"] for r in runs)
+            ok = b["ms"] >= 100 * slowest
+            mesh_ok &= ok
+            parts.append(f"{pairing} slowest {slowest:.0f} ms (×{b['ms'] / slowest:.0f} faster){'' if ok else ' ✗'}")
+        oks.append(mesh_ok)
+        lines.append(f"- {label}: {verdict(mesh_ok)} — gmsh blossom {b['ms']:.0f} ms; " + "; ".join(parts))
+    if not lines:
+        lines.append("- n/a: no mesh of 100k triangles in this run")
+    add("At 100k triangles repair and optimal at least 100 × faster than gmsh blossom (unsmoothed, every field)",
+        lines, oks)
+    return sections
+
+
+def machine():
+    model = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    mem = "unknown"
+    try:
+        with open("/proc/meminfo") as f:
+            kb = int(re.search(r"MemTotal:\s+(\d+)", f.read()).group(1))
+            mem = f"{kb / 1024 / 1024:.1f} GiB"
+    except (OSError, AttributeError):
+        pass
+    return f"{os.cpu_count()} CPUs (nproc {len(os.sched_getaffinity(0))}), {model}, {mem} RAM, {platform.platform()}"
+
+
+def git_head():
+    """HEAD, and the source files that differ from it (the binaries are built from the working tree)."""
+    try:
+        head = subprocess.run(["git", "-C", ROOT, "log", "-1", "--format=%h %s"], capture_output=True, text=True,
+                              timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--", "core", "client", "server",
+                                "proto"], capture_output=True, text=True, timeout=10).stdout.split("\n")
+        dirty = [line[3:] for line in dirty if line.strip()]
+        return head + (f"` plus uncommitted changes to {', '.join(dirty)}" if dirty else "`")
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown`"
+
+
+def write_doc(args, results, skipped, started, wall_s, path):
+    out = []
+    w = out.append
+    w("# Quality: quadify's pairings against gmsh's recombination\n")
+    w("Made by `bench/quality.py` (issue 4); rerun it to reproduce. Every e_g, e_d, e_t, scaled Jacobian and "
+      "triangle count below was computed by `quadify metrics OUTPUT --field SPEC` on the written mesh, for "
+      "quadify's outputs and gmsh's alike.\n")
+    w(f"- Date: {started.strftime('%Y-%m-%d %H:%M UTC')}; total run time {wall_s / 60:.1f} min")
+    w(f"- Command: `{args.command}`")
+    w(f"- Machine: {machine()} (shared with other work while it ran)")
+    w(f"- quadify at `{args.git_head} (binaries from `{args.build}`); gmsh {args.gmsh_version} (Debian) through its "
+      f"Python API")
+    w("")
+    w("## Method\n")
+    w("- Meshes: gmsh, one thread, `Mesh.RandomSeed` 1, triangles only, msh 4.1, one physical surface (one "
+      "region). Each geometry's sizes are scaled so its triangle count lands near the nominal size; the 1D mesh "
+      "is then nudged (size × 1.002 at a time) until the boundary has an even number of nodes, which makes the "
+      "triangle count even (T = 2V − V_b + 2h − 2), since gmsh's blossom refuses a surface with an odd count. "
+      "`l_shape_odd` is nudged to an odd count instead, to exercise the odd case.")
+    w("- quadify: `quadify convert MESH -o OUT --server ADDR --field SPEC --weight 0.5 --pairing P --smooth N "
+      "--metrics-json J` against a `quadify-server --listen 127.0.0.1:0 --threads 1` started by the script, "
+      "then `quadify metrics OUT --field SPEC --metrics-json M`. Time is `timings_ms.total` from J (the core's "
+      "whole conversion: validation, field, scores, sorting, pairing, smoothing, metrics; not file or RPC "
+      "transfer).")
+    if args.smoothing_flag:
+        w(f"- Smoothing: `--smooth {SMOOTH} {' '.join(args.smoothing_flag)}` (the CLI's guarded smoothing: a move "
+          "is kept only if no element inverts and the star's worst quality holds).")
+    else:
+        w(f"- Smoothing: `--smooth {SMOOTH}`. The CLI had no flag for guarded smoothing (`SMOOTHING_GUARDED` exists "
+          "only in the RPC), so the smoothed rows use the CLI's Laplacian smoothing (the paper's).")
+    w("- Fields: `uniform:30`, `circular:CX,CY` about the centre of the mesh's bounding box, `boundary` (the "
+      "CLI's default boundary field). gmsh's result is field-independent and is measured against each field.")
+    w("- gmsh: the same .msh opened with `gmsh.open`, `Mesh.RecombinationAlgorithm` 0 (simple) or 1 (blossom), "
+      "`gmsh.model.mesh.recombine()` timed alone (wall clock), the result written as msh 4.1. The script checks "
+      "the vertex tags and coordinates before and after and that 2·quads + triangles equals the input count. "
+      f"`Mesh.RecombineOptimizeTopology` is set to {GMSH_TOPOLOGY_PASSES}: at its default (5) gmsh 4.8 removes and "
+      "moves vertices after recombining (seen on l_shape_odd: 942 → 941 vertices, 46 moved), so it would no "
+      "longer be a recombination of the same triangles.")
+    w("- triangles left % = leftover triangles / input triangles × 100.")
+    w("")
+    w("## Meshes\n")
+    w("| mesh | geometry | gmsh algorithm | triangles | vertices | parity | gmsh kept the vertices |")
+    w("| --- | --- | --- | ---: | ---: | --- | --- |")
+    for res in results:
+        info = res["info"]
+        kept = []
+        for method, g in res["gmsh"].items():
+            kept.append(f"{method.split()[1]}: {'yes' if g['same_vertices'] and g['triangles_conserved'] else 'NO'}"
+                        f"{' (blossom refused: odd count)' if g.get('blossom_refused') and g['algorithm'] else ''}")
+        w(f"| {res['name']} {size_label(res['size'])} | {info['geometry']} | "
+          f"{ {6: '6 frontal-Delaunay', 5: '5 Delaunay'}[info['algorithm']] } | {info['triangles']} | "
+          f"{info['vertices']} | {'odd' if info['triangles'] % 2 else 'even'} | {', '.join(kept) or '—'} |")
+    w("")
+    w("## Targets\n")
+    sections = evaluate(results)
+    for title, lines, oks in sections:
+        summary = "no figures" if not oks else (f"PASS on all {len(oks)}" if all(oks) else
+                                                f"FAIL on {oks.count(False)} of {len(oks)}")
+        w(f"### {title}: {summary}\n")
+        out.extend(lines)
+        w("")
+    w("## Skipped or failed\n")
+    w(f"`--pairing optimal` is run up to {size_label(args.optimal_max)} triangles: core/include/quadify/matching.hpp "
+      "gives it as practical to about 100k (65 s at 938k), which would be six minutes per 1M mesh and field here. "
+      "(In a trial by hand with a build from before commit fffc022, optimal on plate_hole_frontal 1M, 896922 "
+      "triangles, crashed quadify-server with a segmentation fault after 99 s; that commit moved LEMON onto a "
+      "thread with a larger stack for exactly this.) gmsh blossom is run up to "
+      f"{size_label(args.blossom_max)} and gmsh simple up to {size_label(args.simple_max)}.\n")
+    if skipped:
+        out.extend(f"- {s}" for s in skipped)
+    else:
+        w("- nothing")
+    w("")
+    w("## Tables\n")
+    w("One table per mesh; a = 0.5; time is `timings_ms.total` for quadify and the recombine() wall time for "
+      "gmsh.\n")
+    for res in results:
+        w(f"### {res['name']} {size_label(res['size'])} ({res['info']['triangles']} triangles)\n")
+        w("| method | field | smoothed | quads | triangles left % | e_g | e_d | e_t | min scaled Jacobian | time ms |")
+        w("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+        for r in res["rows"]:
+            w(f"| {r['method']}{' (' + r['note'] + ')' if r['note'] else ''} | {r['field']} | "
+              f"{'yes' if r['smoothed'] else 'no'} | {r['quads']} | {fmt(r['left_pct'], 3)} | {fmt(r['e_g'])} | "
+              f"{fmt(r['e_d'])} | {fmt(r['e_t'])} | {fmt(r['min_sj'])} | {r['ms']:.1f} |")
+        w("")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("\n".join(out))
+    return sections
+
+
+def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "_generate":
+        child_generate(sys.argv[2], int(sys.argv[3]), sys.argv[4])
+        return 0
+    if len(sys.argv) > 1 and sys.argv[1] == "_recombine":
+        child_recombine(sys.argv[2], int(sys.argv[3]), sys.argv[4])
+        return 0
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--work", default=os.path.join(ROOT, "build", "quality"), help="cache and outputs")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build-quality"), help="build dir with the binaries")
+    ap.add_argument("--sizes", default="1k,10k,100k,1M", help="nominal triangle counts, e.g. 1k,10k,100k,1M")
+    ap.add_argument("--quick", action="store_true", help="sizes 2k,15k only (a couple of minutes)")
+    ap.add_argument("--meshes", default=",".join(MESHES), help="which meshes (comma-separated)")
+    ap.add_argument("--big", default=",".join(BIG_MESHES), help="meshes also made at sizes above 20k")
+    ap.add_argument("--blossom-max", type=parse_size, default=100000, help="largest size for gmsh blossom")
+    ap.add_argument("--simple-max", type=parse_size, default=1000000, help="largest size for gmsh simple")
+    ap.add_argument("--optimal-max", type=parse_size, default=100000,
+                    help="largest size for --pairing optimal (at 0.9M quadify-server crashed after 99 s)")
+    ap.add_argument("--keep-max", type=parse_size, default=20000, help="delete quadify outputs above this size")
+    ap.add_argument("--fresh-gmsh", action="store_true", help="redo gmsh recombinations even if cached")
+    ap.add_argument("--convert-timeout", type=float, default=40, help="seconds per convert per 100k triangles")
+    ap.add_argument("--metrics-timeout", type=float, default=60, help="seconds per metrics per 100k triangles")
+    ap.add_argument("--gmsh-timeout", type=float, default=900, help="seconds per gmsh child")
+    ap.add_argument("--report-only", action="store_true", help="rewrite the doc from WORK/results.json")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "QUALITY.md"), help="where to write the report")
+    args = ap.parse_args()
+    args.command = shlex.join(["bench/quality.py"] + sys.argv[1:])
+    sizes = [2000, 15000] if args.quick else sorted(parse_size(s) for s in args.sizes.split(","))
+    names = [n for n in args.meshes.split(",") if n]
+    big = set(args.big.split(","))
+    for n in names:
+        if n not in MESHES:
+            ap.error(f"unknown mesh {n}; known: {', '.join(MESHES)}")
+    quadify = os.path.join(args.build, "client", "quadify")
+    server_bin = os.path.join(args.build, "server", "quadify-server")
+    for b in (quadify, server_bin):
+        if not os.access(b, os.X_OK):
+            ap.error(f"{b} not found; build with: ninja -C {args.build} quadify quadify-server")
+    try:
+        import gmsh
+        args.gmsh_version = gmsh.GMSH_API_VERSION
+    except ImportError:
+        ap.error("no gmsh Python module: run with /usr/bin/python3 (Debian's python3-gmsh)")
+    os.makedirs(args.work, exist_ok=True)
+    if args.report_only:  # rewrite the doc from WORK/results.json of an earlier run
+        saved = read_json(os.path.join(args.work, "results.json"))
+        meta = saved["meta"]
+        for key in ("command", "build", "gmsh_version", "optimal_max", "blossom_max", "simple_max",
+                    "smoothing_flag"):
+            setattr(args, key, meta[key])
+        args.git_head = meta["git_head"]
+        write_doc(args, saved["results"], saved["skipped"], datetime.datetime.fromisoformat(meta["started"]),
+                  meta["wall_s"], args.doc)
+        log(f"wrote {args.doc} from {args.work}/results.json")
+        return 0
+    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
+    started = datetime.datetime.now(datetime.timezone.utc)
+    args.git_head = git_head()
+    usage = run([quadify, "convert", "--help"], 30, "quadify convert --help").stdout
+    args.smoothing_flag = ["--smoothing", "guarded"] if re.search(r"--smoothing\b.*guarded", usage) else []
+    t0 = time.perf_counter()
+    skipped = []
+    plan = [(n, s) for s in sizes for n in names if s <= 20000 or n in big]
+    skipped += [f"{n} at {size_label(s)}: not made (only {', '.join(sorted(big))} run above 20k, to keep the run "
+                f"short)" for s in sizes for n in names if s > 20000 and n not in big]
+    server = Server(server_bin, os.path.join(args.work, "server.log"))
+    log(f"quadify-server at {server.address}; {len(plan)} meshes")
+    results = []
+    try:
+        for name, size in plan:
+            log(f"{name} {size_label(size)}")
+            try:
+                results.append(measure_mesh(args, quadify, server, name, size, skipped))
+            except Failure as e:
+                skipped.append(f"{name} {size_label(size)}: {e}")
+                log(f"  FAILED {e}")
+            if server.proc.poll() is not None:
+                raise Failure(f"quadify-server exited with {server.proc.returncode} (log in {args.work})")
+    finally:
+        server.stop()
+    wall = time.perf_counter() - t0
+    meta = {"command": args.command, "started": started.isoformat(), "wall_s": wall, "build": args.build,
+            "gmsh_version": args.gmsh_version, "git_head": args.git_head, "optimal_max": args.optimal_max,
+            "blossom_max": args.blossom_max, "simple_max": args.simple_max,
+            "smoothing_flag": args.smoothing_flag}
+    with open(os.path.join(args.work, "results.json"), "w") as f:
+        json.dump({"meta": meta, "results": results, "skipped": skipped}, f, indent=1)
+    sections = write_doc(args, results, skipped, started, wall, args.doc)
+    for title, _, oks in sections:
+        log(f"{'PASS' if oks and all(oks) else 'FAIL' if oks else 'n/a '} {title}")
+    log(f"wrote {args.doc} in {wall / 60:.1f} min")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except Failure as e:
+        print(f"quality.py: {e}", file=sys.stderr)
+        sys.exit(1)
