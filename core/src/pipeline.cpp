@@ -74,15 +74,13 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (check.unused_vertices > 0) {
     result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
   }
+  const TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   clock.lap(Stage::kValidate);
-  const TriAdjacency adjacency = std::move(check.adjacency);
-  clock.lap(Stage::kAdjacency);
 
   DirectionField field;
   const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field);
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
-  if (control.cancelled && control.cancelled()) return cancelled(Stage::kField);
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;

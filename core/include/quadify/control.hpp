@@ -8,8 +8,8 @@
 namespace quadify {
 
 enum class Stage {
-  kValidate,
-  kAdjacency,
+  kValidate,   // includes building the adjacency, which validation needs
+  kAdjacency,  // the adjacency alone, where it is built apart from validation (reported as 0 by convert)
   kField,
   kScoring,
   kSorting,
