@@ -634,6 +634,35 @@ def evaluate(results):
     return sections
 
 
+def cross_check(args, results):
+    """Rows whose metrics figures differ from the convert JSON's for the same output (file names as measure_mesh)."""
+    lines = []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        for r in res["rows"]:
+            if r["method"].startswith("gmsh"):
+                continue
+            cj = os.path.join(args.work, "out", f"{res['name']}_{size_label(res['size'])}_{r['method']}_"
+                              f"{r['field'].split(':')[0]}_s{SMOOTH if r['smoothed'] else 0}_convert.json")
+            try:
+                conv = read_json(cj)
+            except (OSError, ValueError):
+                lines.append(f"- {label} {r['method']} {r['field']}: no convert JSON at {cj}")
+                continue
+            diffs = []
+            for key, conv_key in (("quads", "quads"), ("triangles", "triangles"), ("e_g", "e_g"), ("e_d", "e_d"),
+                                  ("e_t", "e_t"), ("min_sj", "min_scaled_jacobian"), ("inverted", "inverted_elements")):
+                a, b = r[key], conv[conv_key]
+                tolerance = 0.01 * abs(b) + 1e-4 if key in ("e_g", "e_d", "e_t", "min_sj") else 0  # file rounding
+                if abs(a - b) > tolerance:
+                    diffs.append(f"{key} {a:.6g} (metrics) vs {b:.6g} (convert)")
+            if diffs:
+                warn = f"; convert warned: {'; '.join(conv['warnings'])}" if conv.get("warnings") else ""
+                lines.append(f"- {label} {r['method']} {r['field']} {'smoothed' if r['smoothed'] else 'unsmoothed'}: "
+                             f"{', '.join(diffs)} (min scaled Jacobian {r['min_sj']:.3g}){warn}")
+    return lines
+
+
 def machine():
     model = "unknown"
     try:
@@ -675,6 +704,9 @@ def write_doc(args, results, skipped, started, wall_s, path):
       "triangle count below was computed by `quadify metrics OUTPUT --field SPEC` on the written mesh, for "
       "quadify's outputs and gmsh's alike.\n")
     w(f"- Date: {started.strftime('%Y-%m-%d %H:%M UTC')}; total run time {wall_s / 60:.1f} min")
+    if args.report_only:
+        w(f"- This file was re-rendered from that run's WORK/results.json (and its convert JSONs) by "
+          f"`bench/quality.py --report-only` at {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}")
     w(f"- Command: `{args.command}`")
     w(f"- Machine: {machine()} (shared with other work while it ran)")
     w(f"- quadify at `{args.git_head} (binaries from `{args.build}`); gmsh {args.gmsh_version} (Debian) through its "
@@ -728,6 +760,13 @@ def write_doc(args, results, skipped, started, wall_s, path):
         w(f"### {title}: {summary}\n")
         out.extend(lines)
         w("")
+    w("## Convert and metrics disagree\n")
+    w("The script compares every quadify row's `quadify metrics` figures with the metrics `quadify convert` "
+      "returned for the same output and field spec, and lists those that differ by more than 1 % (+ 1e-4; counts "
+      "exactly). Differences with `boundary` mean the two commands build different boundary fields:\n")
+    disagreements = cross_check(args, results)
+    out.extend(disagreements or ["- nowhere"])
+    w("")
     w("## Skipped or failed\n")
     w(f"`--pairing optimal` is run up to {size_label(args.optimal_max)} triangles: core/include/quadify/matching.hpp "
       "gives it as practical to about 100k (65 s at 938k), which would be six minutes per 1M mesh and field here. "
