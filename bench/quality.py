@@ -485,6 +485,10 @@ def evaluate(results):
                 g, r = find(res["rows"], "greedy", spec, sm), find(res["rows"], "repair", spec, sm)
                 if not (g and r):
                     continue
+                if any((label, x["method"], spec, sm) in SUSPECT for x in (g, r)):
+                    parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} not evaluated (quadify metrics gave "
+                                 f"e_d 0, convert did not; see Convert and metrics disagree)")
+                    continue
                 ok = r["e_d"] <= 1.10 * g["e_d"] + 1e-12
                 mesh_ok &= ok
                 ratio = r["e_d"] / g["e_d"] if g["e_d"] > 0 else float("inf") if r["e_d"] > 0 else 1.0
@@ -634,6 +638,9 @@ def evaluate(results):
     return sections
 
 
+SUSPECT = set()  # (mesh label, method, field, smoothed) whose metrics e_d is 0 while convert's is not
+
+
 def cross_check(args, results):
     """Rows whose metrics figures differ from the convert JSON's for the same output (file names as measure_mesh)."""
     lines = []
@@ -656,6 +663,8 @@ def cross_check(args, results):
                 tolerance = 0.01 * abs(b) + 1e-4 if key in ("e_g", "e_d", "e_t", "min_sj") else 0  # file rounding
                 if abs(a - b) > tolerance:
                     diffs.append(f"{key} {a:.6g} (metrics) vs {b:.6g} (convert)")
+            if r["e_d"] == 0 and conv["e_d"] > 0:
+                SUSPECT.add((label, r["method"], r["field"], r["smoothed"]))
             if diffs:
                 warn = f"; convert warned: {'; '.join(conv['warnings'])}" if conv.get("warnings") else ""
                 lines.append(f"- {label} {r['method']} {r['field']} {'smoothed' if r['smoothed'] else 'unsmoothed'}: "
@@ -753,6 +762,7 @@ def write_doc(args, results, skipped, started, wall_s, path):
           f"{info['vertices']} | {'odd' if info['triangles'] % 2 else 'even'} | {', '.join(kept) or '—'} |")
     w("")
     w("## Targets\n")
+    disagreements = cross_check(args, results)  # also fills SUSPECT, which the e_d targets consult
     sections = evaluate(results)
     for title, lines, oks in sections:
         summary = "no figures" if not oks else (f"PASS on all {len(oks)}" if all(oks) else
@@ -764,7 +774,6 @@ def write_doc(args, results, skipped, started, wall_s, path):
     w("The script compares every quadify row's `quadify metrics` figures with the metrics `quadify convert` "
       "returned for the same output and field spec, and lists those that differ by more than 1 % (+ 1e-4; counts "
       "exactly). Differences with `boundary` mean the two commands build different boundary fields:\n")
-    disagreements = cross_check(args, results)
     out.extend(disagreements or ["- nowhere"])
     w("")
     w("## Skipped or failed\n")
