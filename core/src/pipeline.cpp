@@ -121,8 +121,11 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   result.metrics = compute_metrics(result.mesh, field, options.threads);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
+    const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;
     result.warnings.push_back(std::to_string(result.metrics.inverted_elements) +
-                              " elements have a scaled Jacobian <= 0 (smoothing folded them; try guarded smoothing)");
+                              " elements have a scaled Jacobian <= 0" +
+                              (plain_smoothing ? " (plain Laplacian smoothing folded them; guarded smoothing does not)"
+                                               : " (a bug: please report the input)"));
   }
   return stop(Status::ok());
 }
