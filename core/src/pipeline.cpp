@@ -7,6 +7,7 @@
 #include <string>
 
 #include "quadify/matching.hpp"
+#include "quadify/quality.hpp"
 #include "quadify/repair.hpp"
 #include "quadify/split.hpp"
 #include "quadify/validation.hpp"
@@ -49,6 +50,29 @@ Status merge(const Status& status, const FaultList& more) {
     total += extra.fault_count();
   }
   return Status::invalid(std::move(faults), total);
+}
+
+// Unpairs every pair that is not a candidate (adjacent, same region, strictly convex quad), so that no strategy
+// can emit an invalid element; returns how many pairs it dropped (0 unless a strategy has a bug).
+size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing) {
+  size_t dropped = 0;
+  for (size_t t = 0; t < pairing.mate.size(); ++t) {
+    const int32_t m = pairing.mate[t];
+    if (m == kNone || m < static_cast<int32_t>(t)) continue;
+    int side = 0;
+    while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
+    bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
+    if (valid) {
+      const auto q = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
+      valid = is_strictly_convex({mesh.vertices[q[0]], mesh.vertices[q[1]], mesh.vertices[q[2]], mesh.vertices[q[3]]});
+    }
+    if (valid) continue;
+    pairing.mate[t] = kNone;
+    if (pairing.mate[m] == static_cast<int32_t>(t)) pairing.mate[m] = kNone;
+    --pairing.pairs;
+    ++dropped;
+  }
+  return dropped;
 }
 
 ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
@@ -104,6 +128,11 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   }
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
+  if (const size_t dropped = drop_invalid_pairs(mesh, adjacency, pairing); dropped > 0) {
+    result.warnings.push_back(std::to_string(dropped) +
+                              " pairs the pairing strategy made were not valid quads and were left as triangles "
+                              "(a bug: please report the input)");
+  }
   clock.lap(Stage::kPairing);
 
   result.mesh = assemble(mesh, adjacency, pairing);
