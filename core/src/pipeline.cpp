@@ -128,7 +128,9 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   }
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
-  if (const size_t dropped = drop_invalid_pairs(mesh, adjacency, pairing); dropped > 0) {
+  // Greedy pairs are candidates by construction; the other strategies' pairs are checked.
+  const size_t dropped = options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing);
+  if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "
                               "(a bug: please report the input)");
