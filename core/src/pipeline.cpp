@@ -38,7 +38,7 @@ class StageClock {
   Clock::time_point start_, lap_;
 };
 
-// Adds the faults of `status` to `faults` (so mesh and option faults are reported together).
+// The mesh's faults (in `status`) followed by the options' faults (`more`), reported together as one status.
 Status merge(const Status& status, const FaultList& more) {
   if (status.is_ok()) return more.to_status();
   if (status.code() != StatusCode::kInvalidArgument) return status;
