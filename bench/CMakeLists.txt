@@ -18,3 +18,6 @@ target_link_libraries(field_compare PRIVATE quadify_core quadify_test_fixtures)
 
 add_executable(make_mesh make_mesh.cpp)
 target_link_libraries(make_mesh PRIVATE quadify_test_fixtures quadify_mesh_io)
+
+add_executable(pairing_probe pairing_probe.cpp)
+target_link_libraries(pairing_probe PRIVATE quadify_client_lib)

@@ -14,4 +14,12 @@ add_executable(core_tests
   robustness_test.cpp
 )
 target_link_libraries(core_tests PRIVATE quadify_core quadify_test_fixtures GTest::gtest_main)
+
+# LEMON's unweighted maximum matching, the independent reference for repair's cardinality; C++17 for the reason
+# core/CMakeLists.txt gives.
+find_package(LEMON REQUIRED CONFIG NAMES lemon LEMON)
+add_library(quadify_test_max_cardinality OBJECT max_cardinality.cpp)
+target_include_directories(quadify_test_max_cardinality SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
+set_target_properties(quadify_test_max_cardinality PROPERTIES CXX_STANDARD 17)
+target_sources(core_tests PRIVATE $<TARGET_OBJECTS:quadify_test_max_cardinality>)
 gtest_discover_tests(core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "fixtures.hpp"
+#include "max_cardinality.hpp"
 #include "pairing_checks.hpp"
 
 namespace quadify {
@@ -73,6 +76,62 @@ TEST(Repair, LoneTriangleOfAnOddMeshEndsOnTheBoundary) {
     if (repaired.mate[t] != kNone) continue;
     const auto& nb = s.adjacency.neighbor[t];
     EXPECT_TRUE(nb[0] == kNone || nb[1] == kNone || nb[2] == kNone) << "leftover " << t << " is interior";
+  }
+}
+
+size_t maximum_pairs(const testing::Scored& s) {
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (const Candidate& c : s.sorted) edges.emplace_back(c.t0, c.t1);
+  return testing::maximum_matching_size(s.mesh.triangles.size(), edges);
+}
+
+// Meshes with holes punched in (odd cycles of candidates around them, and regions the greedy pairing splits
+// badly), on top of the fixtures: gmsh's Delaunay meshes are where a search that skips blossoms falls short.
+std::vector<testing::NamedMesh> meshes_with_blossoms() {
+  auto meshes = testing::irregular_meshes();
+  for (uint32_t seed = 11; seed < 15; ++seed) {
+    TriMesh mesh = testing::perturbed_grid(24, 18, 0.25, seed);
+    std::vector<std::array<Index, 3>> kept;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+      if ((t * 2654435761u + seed) % 23 != 0) kept.push_back(mesh.triangles[t]);  // about 1 in 23 removed
+    mesh.triangles = kept;
+    meshes.push_back({"holed_grid_" + std::to_string(seed), std::move(mesh)});
+  }
+  return meshes;
+}
+
+TEST(Repair, UnboundedReachesMaximumCardinalityThroughBlossoms) {
+  RepairLimits unbounded;
+  unbounded.max_path_cost = std::numeric_limits<double>::infinity();
+  unbounded.augment_budget = 1e6;
+  unbounded.max_phases = 1000;
+  for (const auto& named : meshes_with_blossoms()) {
+    for (double weight : {0.0, 0.5, 1.0}) {
+      const auto s = scored(named.mesh, weight);
+      const size_t n = s.mesh.triangles.size();
+      const Pairing repaired = repair_pairing(s.mesh, s.adjacency, s.sorted, pair_greedy(n, s.sorted), {}, unbounded);
+      expect_valid(repaired, s.sorted, named.name);
+      EXPECT_EQ(repaired.pairs, maximum_pairs(s)) << named.name << " at a = " << weight << ", " << n << " triangles";
+    }
+  }
+}
+
+TEST(Repair, NoAugmentingPathCostsMoreThanTheBound) {
+  // Without the moves to the boundary (which keep the pair count), every pair repair adds comes from one
+  // augmenting path whose cost is at most max_path_cost, so the total rises by at most that much per pair.
+  for (double bound : {0.25, 1.0}) {
+    RepairLimits limits;
+    limits.max_path_cost = bound;
+    limits.max_settled_per_move = 0;
+    for (const auto& named : meshes_with_blossoms()) {
+      const auto s = scored(named.mesh);
+      const Pairing greedy = pair_greedy(s.mesh.triangles.size(), s.sorted);
+      const double before = expect_valid(greedy, s.sorted, named.name);
+      const Pairing repaired = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+      const double after = expect_valid(repaired, s.sorted, named.name);
+      ASSERT_GE(repaired.pairs, greedy.pairs);
+      EXPECT_LE(after - before, static_cast<double>(repaired.pairs - greedy.pairs) * bound + 1e-9) << named.name;
+    }
   }
 }
 

@@ -9,23 +9,24 @@
 
 namespace quadify {
 
-// Bounds of the alternating-path searches, in triangles settled (popped from a search's heap). The defaults
-// keep repair within about one Dijkstra over the mesh for the augmenting phases and one for the moves.
+// Bounds of the alternating-path searches, in triangles scanned or settled (taken from a search's queue).
 struct RepairLimits {
-  int max_phases = 32;                 // many-source augmenting phases (each settles every triangle at most once)
-  size_t first_tree = 64;              // triangles a tree may settle in the first phase, ×4 each phase after
-  double augment_budget = 0.5;         // all augmenting phases together settle at most this × triangle count
+  int max_phases = 32;           // many-source augmenting phases (each scans every triangle at most once)
+  size_t first_tree = 64;        // triangles a tree may scan in the first phase, ×4 each phase after
+  double augment_budget = 1.5;   // all augmenting phases together scan at most this × triangle count
+  double max_path_cost = 2.0;    // an augmenting path may raise the total score by at most this (a quad scores 0.3 on average)
   size_t budget_floor = 1 << 15;       // … plus this many (small meshes run every phase)
-  size_t max_settled_per_move = 1024;  // per leftover moved to the boundary
-  double move_budget = 1.0;            // all moves together settle at most this × triangle count
+  size_t max_settled_per_move = 256;  // per leftover moved to the boundary
+  double move_budget = 0.25;          // all moves together settle at most this × triangle count
 };
 
 // Starting from `greedy` (which it consumes), pairs leftover triangles two at a time along alternating paths
 // of candidate pairs, cheapest first by the increase in total score, found by a bounded Dijkstra grown from
-// all leftovers at once (in phases, like Hopcroft–Karp, but ignoring blossoms); then moves each triangle still left
+// all leftovers at once, through blossoms (Edmonds' search in forest form, in phases like Hopcroft–Karp); a path
+// that would raise the total score by more than `max_path_cost` is not taken. Then moves each triangle still left
 // over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
-// `greedy`. Single-threaded and deterministic. If `control` asks to stop, returns the (valid) pairing reached so far;
+// `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality. Single-threaded and deterministic. If `control` asks to stop, returns the (valid) pairing reached so far;
 // the caller checks `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
                        Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {});

@@ -1,0 +1,66 @@
+// The core's conversion of one mesh file with each pairing strategy, without the server: for comparing
+// strategies by hand on gmsh meshes. Prints, per strategy, triangles left, mean e_g and e_d, the minimum scaled
+// Jacobian, and the pairing stage's and the whole conversion's time.
+// Run: build/bench/pairing_probe MESH [FIELD_SPEC] [WEIGHT] [STRATEGIES, e.g. greedy,repair,optimal]
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "field_spec.hpp"
+#include "quadify/mesh_io.hpp"
+#include "quadify/pipeline.hpp"
+
+using namespace quadify;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s MESH [FIELD_SPEC] [WEIGHT] [greedy,repair,optimal]\n", argv[0]);
+    return 2;
+  }
+  const std::string spec_text = argc > 2 ? argv[2] : "boundary";
+  const double weight = argc > 3 ? std::stod(argv[3]) : 0.5;
+  const std::string strategies = argc > 4 ? argv[4] : "greedy,repair";
+  io::ReadResult read = io::read_mesh(argv[1]);
+  if (!read.ok) {
+    std::fprintf(stderr, "%s\n", read.error.c_str());
+    return 3;
+  }
+  TriMesh mesh;
+  std::string error;
+  if (!io::to_tri_mesh(read.mesh, mesh, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 3;
+  }
+  const auto spec = client::parse_field_spec(spec_text, error);
+  if (!spec) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 2;
+  }
+  ConvertOptions options;
+  options.weight = weight;
+  std::vector<std::string> notes;
+  if (!client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 3;
+  }
+  std::printf("%s: %zu triangles, field %s, a = %g\n", argv[1], mesh.triangles.size(), spec_text.c_str(), weight);
+  std::printf("%-8s %8s %8s %8s %8s %8s %10s %10s\n", "pairing", "left", "left%", "e_g", "e_d", "min_sj", "pair_ms",
+              "total_ms");
+  std::stringstream list(strategies);
+  for (std::string name; std::getline(list, name, ',');) {
+    options.pairing = name == "optimal"  ? PairingStrategy::kOptimal
+                      : name == "repair" ? PairingStrategy::kRepair
+                                         : PairingStrategy::kGreedy;
+    const ConvertResult r = convert(mesh, options);
+    if (!r.status.is_ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), r.status.message().c_str());
+      continue;
+    }
+    for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+    const double left = static_cast<double>(r.metrics.triangles);
+    std::printf("%-8s %8zu %8.3f %8.4f %8.4f %8.4f %10.1f %10.1f\n", name.c_str(), r.metrics.triangles,
+                100.0 * left / static_cast<double>(mesh.triangles.size()), r.metrics.mean_e_g, r.metrics.mean_e_d,
+                r.metrics.min_scaled_jacobian, r.stage_ms[static_cast<size_t>(Stage::kPairing)], r.total_ms);
+  }
+  return 0;
+}
