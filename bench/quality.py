@@ -525,6 +525,33 @@ def evaluate(results):
             lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
     add("Repair's mean e_g at most 5 % above gmsh blossom's on the same input (unsmoothed, a = 0.5)", lines, oks)
 
+    # 1e: can a pairing with as many quads as optimal's meet 1c and 1d together? Optimal minimises the total
+    # score Σ((1 − a)·e_g + a·e_d) over the pairings with the most quads, so at a = 0.5 its 0.5·(mean e_g + mean
+    # e_d) is the least any pairing with that many quads can have, and the two targets together allow at most
+    # 0.5·(1.05·blossom e_g + 1.10·greedy e_d). This says nothing of pairings that leave more triangles (repair
+    # may leave up to 0.5 %): dropping the few most expensive paths can lower the mean a lot. Fields whose e_d
+    # `quadify metrics` computes as the conversion scored it: the analytic ones.
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts = []
+        for spec in res["fields"]:
+            if spec == "boundary":
+                continue
+            b, g, o = (find(res["rows"], m, spec) for m in ("gmsh blossom", "greedy", "optimal"))
+            if not (b and g and o) or b["note"]:
+                continue
+            ceiling = 0.5 * (1.05 * b["e_g"] + 1.10 * g["e_d"])
+            least = 0.5 * (o["e_g"] + o["e_d"])
+            reachable = least <= ceiling
+            oks.append(reachable)
+            parts.append(f"{spec.split(':')[0]}: least {fmt(least)} (optimal, {o['quads']} quads) vs allowed "
+                         f"{fmt(ceiling)} — {'not excluded' if reachable else 'unreachable at that count'}")
+        if parts:
+            lines.append(f"- {label}: " + "; ".join(parts))
+    add("Could a pairing with optimal's quad count meet repair's e_d and e_g targets together? (PASS: not "
+        "excluded by optimal's bound)", lines, oks)
+
     # 2 optimal on even meshes
     lines, oks = [], []
     for res in results:
@@ -630,6 +657,11 @@ def evaluate(results):
             mesh_ok &= ok
             parts.append(f"{pairing} slowest {slowest:.0f} ms (×{b['ms'] / slowest:.0f} faster){'' if ok else ' ✗'}")
         oks.append(mesh_ok)
+        greedy_runs = [r["ms"] for r in res["rows"] if r["method"] == "greedy" and not r["smoothed"]]
+        if greedy_runs and b["ms"] < 100 * min(greedy_runs):
+            parts.append(f"unreachable here: greedy's whole conversion, which repair starts from and whose "
+                         f"validation, field, scoring and metrics every strategy shares, takes {min(greedy_runs):.0f} ms "
+                         f"> 1/100 of gmsh blossom's")
         lines.append(f"- {label}: {verdict(mesh_ok)} — gmsh blossom {b['ms']:.0f} ms; " + "; ".join(parts))
     if not lines:
         lines.append("- n/a: no mesh of 100k triangles in this run")

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
+#include "max_cardinality.hpp"
 #include "pairing_checks.hpp"
 #include "quadify/repair.hpp"
 
@@ -69,6 +70,18 @@ TEST(Optimal, MatchesExhaustiveSearchOnSmallMeshes) {
       EXPECT_EQ(p.pairs, best.pairs) << name;
       EXPECT_NEAR(total, best.score, 1e-5) << name;
     }
+  }
+}
+
+TEST(Optimal, AsManyPairsAsLemonsUnweightedMaximumMatching) {
+  // So a triangle optimal leaves in an even region is one no convex pairing can take.
+  for (const auto& named : testing::irregular_meshes()) {
+    const auto s = scored(named.mesh);
+    const Pairing optimal = optimal_pairing(s.mesh.triangles.size(), s.sorted);
+    expect_valid(optimal, s.sorted, named.name);
+    std::vector<std::pair<uint32_t, uint32_t>> edges;
+    for (const Candidate& c : s.sorted) edges.emplace_back(c.t0, c.t1);
+    EXPECT_EQ(optimal.pairs, testing::maximum_matching_size(s.mesh.triangles.size(), edges)) << named.name;
   }
 }
 
