@@ -34,8 +34,49 @@ struct CandidateGraph {
   }
 };
 
+// The triangles in Z (Morton) order of their centroids: new index i is old triangle order[i]. The searches jump
+// from a triangle to its neighbours, and gmsh numbers a Delaunay mesh's triangles in no spatial order (the median
+// index gap between neighbours is 156k on a 1M mesh), so in file order nearly every step misses the cache; in Z
+// order neighbours are mostly close (repair ran 4× faster at 1M triangles).
+std::vector<Index> z_order(const TriMesh& mesh) {
+  const size_t n = mesh.triangles.size();
+  Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Point& v : mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Point scale = (hi - lo).cwiseMax(Point::Constant(1e-300)).cwiseInverse() * 65535.0;
+  auto spread = [](uint32_t x) {  // the 16 bits of x to the even bits of the result
+    x = (x | (x << 8)) & 0x00FF00FFu;
+    x = (x | (x << 4)) & 0x0F0F0F0Fu;
+    x = (x | (x << 2)) & 0x33333333u;
+    return (x | (x << 1)) & 0x55555555u;
+  };
+  std::vector<uint64_t> keys(n);
+  for (size_t t = 0; t < n; ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Point c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+    const Point q = ((c - lo).cwiseProduct(scale)).cwiseMax(Point::Zero()).cwiseMin(Point::Constant(65535.0));
+    const uint64_t code = spread(static_cast<uint32_t>(q.x())) | (spread(static_cast<uint32_t>(q.y())) << 1);
+    keys[t] = (code << 32) | t;  // ties keep file order
+  }
+  // LSD radix sort on the code's two 16-bit halves (the low 32 bits only break ties, already in order).
+  std::vector<uint64_t> tmp(n);
+  for (int shift : {32, 48}) {
+    std::vector<size_t> count((1u << 16) + 1, 0);
+    for (uint64_t k : keys) ++count[((k >> shift) & 0xFFFF) + 1];
+    for (size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
+    for (uint64_t k : keys) tmp[count[(k >> shift) & 0xFFFF]++] = k;
+    keys.swap(tmp);
+  }
+  std::vector<Index> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(keys[i] & 0xFFFFFFFFu);
+  return order;
+}
+
+// The candidate graph in the new numbering (rank[old] = new).
 CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacency,
-                               const std::vector<Candidate>& candidates) {
+                               const std::vector<Candidate>& candidates, const std::vector<Index>& rank) {
   const size_t n = adjacency.neighbor.size();
   CandidateGraph g;
   g.sides.assign(n, Sides{{kNone, kNone, kNone}, {0, 0, 0}});
@@ -45,8 +86,8 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
     for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
       for (int k = 0; k < 3; ++k) {
         if (adjacency.neighbor[t][k] != static_cast<int32_t>(other)) continue;
-        g.sides[t].to[k] = static_cast<int32_t>(other);
-        g.sides[t].score[k] = static_cast<float>(c.score);
+        g.sides[rank[t]].to[k] = static_cast<int32_t>(rank[other]);
+        g.sides[rank[t]].score[k] = static_cast<float>(c.score);
       }
     }
     lo = std::min(lo, c.score);
@@ -56,166 +97,23 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
   const bool has_regions = !mesh.regions.empty();
   for (size_t t = 0; t < n; ++t) {
     for (int32_t nb : adjacency.neighbor[t]) {
-      if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[t] = 1;
+      if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[rank[t]] = 1;
     }
   }
   return g;
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Alternating paths, and the single-source search that moves a leftover to the boundary.
+// Alternating paths and their cost.
 //
-// "Outer" triangles are those an alternating path from the source u reaches at an even step: u itself, and
-// the old mate y' of every triangle y the path enters across a non-pair candidate edge. Stepping from outer x
+// "Outer" triangles are those an alternating path from a leftover u reaches at an even step: u itself, and
+// the old mate y' of every triangle y the path enters across a non-pair candidate side. Stepping from outer x
 // across candidate x–y to y' = mate(y) replaces the pair y–y' by x–y and changes the total score by
 // score(x, y) − score(y, y'), which may be negative. Dijkstra needs non-negative steps, so each step costs that
 // change plus `shift` = max − min score (≥ 0): a path of k steps is ranked by its true cost + k·shift. We chose
-// this over a label-correcting search on the true cost because it keeps the plain O(m log m) Dijkstra with a
-// hard bound on settled triangles, and the length penalty it adds prefers short paths, which disturb fewer
-// quads (an augmenting path always adds one pair, so ranking by length too does not trade away pairs).
-//
-// Blossoms are ignored (the issue asks for the heuristic, not Edmonds): each triangle is settled once, and a
-// path that would hold both triangles of a pair as outer (an odd cycle) is skipped where it would be used.
-// (Crossing each pair in one direction only, which needs no check, found far fewer paths: 1338 → 72 left
-// instead of → 12 on a 94k-triangle gmsh plate.) Ties in the heap break on triangle index: deterministic.
-
-class AlternatingSearch {
- public:
-  struct Found {
-    int32_t last = kNone;  // the path's last outer triangle
-    double cost = 0;       // true change of the total score
-  };
-
-  AlternatingSearch(const CandidateGraph& graph, Pairing& pairing)
-      : g_(graph),
-        p_(pairing),
-        n_(pairing.mate.size()),
-        settled_(n_, 0),
-        touched_flag_(n_, 0),
-        on_path_(n_, 0),
-        best_(n_, kNoCandidate),
-        pred_(n_, kNone),
-        mate_score_(n_, 0) {
-    for (size_t t = 0; t < n_; ++t)
-      if (p_.mate[t] != kNone) mate_score_[t] = g_.score(static_cast<int32_t>(t), p_.mate[t]);
-  }
-
-  // Searches from leftover u for the first outer boundary triangle (u excluded) settled in shifted-cost order
-  // whose path is simple, settling at most `limit` triangles; `settled_count` gets how many it settled.
-  Found search_boundary(Index u, size_t limit, size_t& settled_count) {
-    Found found;
-    settled_count = 0;
-    push({0, 0, u, kNone});
-    while (!heap_.empty() && settled_count < limit) {
-      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
-      const Entry e = heap_.back();
-      heap_.pop_back();
-      const Index o = e.node;
-      if (settled_[o]) continue;
-      settled_[o] = 1;
-      pred_[o] = e.from;
-      ++settled_count;
-      if (o != u && g_.boundary[o] && simple_path(static_cast<int32_t>(o))) {
-        found = {static_cast<int32_t>(o), e.cost};
-        break;
-      }
-      const Sides& sides = g_.sides[o];
-      for (int k = 0; k < 3; ++k) {
-        const double s = sides.score[k];
-        const int32_t y = sides.to[k];
-        if (y == kNone || y == p_.mate[o] || y == static_cast<int32_t>(u)) continue;
-        const int32_t y_mate = p_.mate[y];
-        if (y_mate == kNone || settled_[y_mate] || y_mate == static_cast<int32_t>(o)) continue;
-        const double change = s - mate_score_[y];
-        const double key = e.key + change + g_.shift;
-        if (key < best_[y_mate]) push({key, e.cost + change, Index(y_mate), int32_t(o)});
-      }
-    }
-    return found;
-  }
-
-  // Clears the scratch state of the last search.
-  void reset() {
-    for (Index t : touched_) {
-      settled_[t] = touched_flag_[t] = 0;
-      best_[t] = kNoCandidate;
-    }
-    touched_.clear();
-    heap_.clear();
-  }
-
-  // Moves the source's leftover status to found.last: every pair on the way turns, found.last is left over.
-  void move(const Found& found) {
-    int32_t cur = found.last;
-    int32_t m = p_.mate[cur];
-    p_.mate[cur] = kNone;
-    while (pred_[cur] != kNone) {
-      const int32_t p = pred_[cur];
-      const int32_t next = p_.mate[p];
-      pair(p, m);
-      m = next;
-      cur = p;
-    }
-  }
-
- private:
-  struct Entry {
-    double key;   // shifted cost, the heap's order
-    double cost;  // true cost
-    Index node;
-    int32_t from;
-    bool operator>(const Entry& o) const {
-      if (key != o.key) return key > o.key;
-      if (node != o.node) return node > o.node;
-      return from > o.from;
-    }
-  };
-
-  void push(const Entry& e) {
-    if (!touched_flag_[e.node]) {
-      touched_flag_[e.node] = 1;
-      touched_.push_back(e.node);
-    }
-    best_[e.node] = e.key;
-    heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
-  }
-
-  // Whether the path back from outer triangle `last` visits each triangle once: it does not when it holds
-  // both triangles of a pair as outer (an odd cycle, a blossom this search does not shrink).
-  bool simple_path(int32_t last) {
-    bool simple = true;
-    for (int32_t o = last; o != kNone; o = pred_[o]) {
-      if (on_path_[o]) simple = false;
-      on_path_[o] = 1;
-      if (p_.mate[o] != kNone) {
-        if (on_path_[p_.mate[o]]) simple = false;
-        on_path_[p_.mate[o]] = 1;
-      }
-    }
-    for (int32_t o = last; o != kNone; o = pred_[o]) {
-      on_path_[o] = 0;
-      if (p_.mate[o] != kNone) on_path_[p_.mate[o]] = 0;
-    }
-    return simple;
-  }
-
-  void pair(int32_t a, int32_t b) {
-    p_.mate[a] = b;
-    p_.mate[b] = a;
-    mate_score_[a] = mate_score_[b] = g_.score(a, b);
-  }
-
-  const CandidateGraph& g_;
-  Pairing& p_;
-  size_t n_;
-  std::vector<uint8_t> settled_, touched_flag_, on_path_;
-  std::vector<double> best_;  // least shifted cost pushed for an outer triangle in this search
-  std::vector<int32_t> pred_;
-  std::vector<double> mate_score_;
-  std::vector<Index> touched_;
-  std::vector<Entry> heap_;  // a binary heap whose storage is kept from one search to the next
-};
+// this over a label-correcting search on the true cost because it keeps a plain Dijkstra with a hard bound on
+// the triangles it takes, and the length penalty it adds prefers short paths, which disturb fewer quads (an
+// augmenting path always adds one pair, so ranking by length too does not trade away pairs).
 
 // ---------------------------------------------------------------------------------------------------------
 // A monotone bucket queue. Dijkstra's keys never fall below the key last taken, so entries go into buckets of
@@ -227,7 +125,7 @@ template <typename T>
 class BucketQueue {
  public:
   void reset(double width) {
-    for (size_t b = current_; b < used_; ++b) buckets_[b].clear();
+    for (size_t b = current_; b < used_; ++b) retire(b);
     width_ = width > 0 ? width : 1.0;
     current_ = head_ = used_ = 0;
   }
@@ -237,6 +135,10 @@ class BucketQueue {
     size_t b = scaled < static_cast<double>(kMaxBuckets) ? static_cast<size_t>(std::max(0.0, scaled)) : kMaxBuckets;
     b = std::max(b, current_);  // rounding may put a key a hair below the one taken last
     if (b >= buckets_.size()) buckets_.resize(b + 1);
+    if (buckets_[b].capacity() == 0 && !spare_.empty()) {  // storage of a bucket already emptied
+      buckets_[b].swap(spare_.back());
+      spare_.pop_back();
+    }
     used_ = std::max(used_, b + 1);
     buckets_[b].push_back(item);
   }
@@ -248,14 +150,23 @@ class BucketQueue {
         out = bucket[head_++];
         return true;
       }
-      bucket.clear();
+      retire(current_);
     }
     return false;
   }
 
  private:
   static constexpr size_t kMaxBuckets = size_t{1} << 22;  // keys beyond share the last bucket
-  std::vector<std::vector<T>> buckets_;
+
+  // An emptied bucket's storage goes to the spares, so the queue holds about as much memory as its fullest
+  // moment needs rather than all that ever passed through it (fresh pages are costly).
+  void retire(size_t b) {
+    buckets_[b].clear();
+    if (buckets_[b].capacity() > 0) spare_.push_back(std::move(buckets_[b]));
+    buckets_[b] = {};
+  }
+
+  std::vector<std::vector<T>> buckets_, spare_;
   double width_ = 1.0;
   size_t current_ = 0, head_ = 0, used_ = 0;
 };
@@ -264,7 +175,7 @@ class BucketQueue {
 // Augmenting paths from all leftovers at once, through blossoms.
 //
 // Edmonds' maximum-matching search in its forest form: one alternating tree per leftover (its root), all grown
-// together in order of shifted cost, the step cost of AlternatingSearch (an inner triangle joins the tree
+// together in order of shifted cost (above; an inner triangle joins the tree
 // across the cheapest step that reaches it: the step is queued and taken when it comes out, if no other tree
 // has the triangle by then). Scanning outer x finds, across each candidate side x–y:
 //  - y in no tree: a step to y, whose mate becomes outer; or, when y is unpaired, an augmenting path;
@@ -274,9 +185,10 @@ class BucketQueue {
 //    that a path can leave the blossom at its base going either way round (Edmonds 1965);
 //  - y outer in another live tree: a meeting, queued with key = both depths + score(x, y) + shift and taken
 //    when it comes out, so that cheap augmenting paths go first.
-// Taking a path turns the pairs along it and retires both trees (their triangles stay put, so no other path
-// crosses them in this phase); other trees are untouched, as every triangle belongs to one tree. Trees that
-// could not grow past a retired one try again in the next phase.
+// Taking a path turns the pairs along it and retires both trees; other trees are untouched, as every triangle
+// belongs to one tree. A retired tree's triangles are then free for the live trees to grow into, with their new
+// pairs (in Hopcroft–Karp they stay blocked until the next phase; here trees that met one go on growing, which
+// pairs in the first phase most of what a second one found).
 //
 // A path is taken only if it raises the total score by at most `max_path_cost`. On structured (frontal) meshes
 // the last leftovers are far apart and the paths joining them turn dozens of well-aligned quads: pairing every
@@ -285,7 +197,7 @@ class BucketQueue {
 class BlossomForest {
  public:
   BlossomForest(const CandidateGraph& graph, const Pairing& pairing, double max_path_cost)
-      : g_(graph), max_path_cost_(max_path_cost), node_(pairing.mate.size()), stamp_(pairing.mate.size(), 0) {
+      : g_(graph), max_path_cost_(max_path_cost), node_(pairing.mate.size()) {
     for (size_t t = 0; t < node_.size(); ++t) {
       Node& d = node_[t];
       d.mate = pairing.mate[t];
@@ -302,34 +214,94 @@ class BlossomForest {
     out.pairs += augmented_;
   }
 
+  // Moves leftover u to a triangle on the boundary of its region, where a lone triangle disturbs the quad mesh
+  // least: along the even alternating path of least shifted cost (the nearest, cheapest first) whose triangles
+  // are all different, taking at most `limit` triangles from the queue (counted into `settled`). Blossoms are not
+  // shrunk here: a path that holds both triangles of a pair is passed over. The move is made whatever its
+  // (small) score change, since a leftover inside the mesh costs more in quality than the score says (it makes
+  // irregular vertices inside). Returns whether it moved.
+  bool move_to_boundary(int32_t u, size_t limit, size_t& settled) {
+    const float shift = static_cast<float>(g_.shift);
+    int32_t found = kNone;
+    push_move({0, u, kNone});
+    while (!heap_.empty() && settled < limit) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
+      const MoveEntry e = heap_.back();
+      heap_.pop_back();
+      Node& d = node_[e.node];
+      if (d.outer) continue;
+      d.outer = 1;
+      d.parent = e.from;
+      ++settled;
+      if (e.node != u && g_.boundary[e.node] && simple_path(e.node)) {
+        found = e.node;
+        break;
+      }
+      const Sides& sides = g_.sides[e.node];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t y = sides.to[k];
+        if (y == kNone || y == d.mate || y == u) continue;
+        const int32_t ym = node_[y].mate;
+        if (ym == kNone || ym == e.node || node_[ym].outer) continue;
+        const float key = e.key + sides.score[k] - node_[y].mate_score + shift;
+        if (node_[ym].tree == kNone || key < node_[ym].key) push_move({key, ym, e.node});
+      }
+    }
+    if (found != kNone) {  // every pair on the way turns, and `found` is left over instead of u
+      int32_t cur = found, m = node_[cur].mate;
+      node_[cur].mate = kNone;
+      node_[cur].mate_score = 0;
+      for (; node_[cur].parent != kNone; cur = node_[cur].parent) {
+        const int32_t next = node_[node_[cur].parent].mate;
+        pair(node_[cur].parent, m);
+        m = next;
+      }
+    }
+    for (int32_t t : touched_) {
+      Node& d = node_[t];
+      d.tree = d.parent = kNone;
+      d.outer = 0;
+    }
+    touched_.clear();
+    heap_.clear();
+    return found != kNone;
+  }
+
   struct PhaseResult {
     size_t augmented = 0;
     bool capped = false;  // a tree reached tree_cap, or the phase ran out of budget
     bool stopped = false;
   };
 
-  // One phase from the unpaired triangles among `roots`; each tree scans at most `tree_cap` outer triangles (no
-  // limit from 2^16 − 1 up), the phase at most `budget` (counted into `scanned`). False from `keep_going` stops it.
+  // One phase from the unpaired triangles among `roots`; each tree scans at most `tree_cap` outer triangles, the
+  // phase at most `budget` (counted into `scanned`). False from `keep_going` stops it.
   template <typename KeepGoing>
   PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t& scanned,
                     KeepGoing&& keep_going) {
     PhaseResult result;
     queue_.reset(g_.shift / 8);
+    retired_.clear();
+    tree_scans_.clear();
     for (Index u : roots) {
-      if (node_[u].mate == kNone) make_outer(static_cast<int32_t>(u), static_cast<int32_t>(u), 0, 0);
+      if (node_[u].mate != kNone) continue;
+      const auto id = static_cast<int32_t>(retired_.size());
+      retired_.push_back(0);
+      tree_scans_.push_back(0);
+      join(static_cast<int32_t>(u), id);
+      make_outer(static_cast<int32_t>(u), 0, 0);
     }
     const float shift = static_cast<float>(g_.shift);
-    const bool per_tree_cap = tree_cap < UINT16_MAX;  // a wider cap is none: Node::tree_scans is 16 bits
     Entry e;
     for (size_t pops = 1; queue_.pop(e); ++pops) {
       if (pops % RunControl::kPollInterval == 0 && !keep_going()) {
         result.stopped = true;
         break;
       }
-      if (e.kind == Kind::kMeet) {  // outer e.from of one tree, outer e.node of another
-        Node &rx = node_[node_[e.from].tree], &ry = node_[node_[e.node].tree];
-        if (rx.retired || ry.retired) continue;
-        rx.retired = ry.retired = 1;
+      if (e.kind == Kind::kMeet) {  // outer e.from of one tree, outer e.node of another (checked again: trees
+                                    // may have taken a path and their triangles joined others since)
+        const Node &x = node_[e.from], &y = node_[e.node];
+        if (!live(x) || !live(y) || !x.outer || !y.outer || x.tree == y.tree) continue;
+        retired_[x.tree] = retired_[y.tree] = 1;
         augment_meeting(e.from, e.node);
         ++result.augmented;
         continue;
@@ -337,18 +309,19 @@ class BlossomForest {
       if (e.kind == Kind::kStep) {  // inner e.node reached from outer e.from, unless a tree has it now
         const Node& from = node_[e.from];
         Node& to = node_[e.node];
+        if (!live(from) || !from.outer || live(to)) continue;
         const int32_t r = from.tree;
-        if (node_[r].retired || to.tree != kNone) continue;
         join(e.node, r);
         to.parent = e.from;
         if (to.mate == kNone) {  // an unpaired triangle outside every tree (not a root): a path
-          node_[r].retired = 1;
+          retired_[r] = 1;
           augment_from(e.node);
           ++result.augmented;
           continue;
         }
         const float change = g_.sides[e.from].score[e.side] - to.mate_score;
-        make_outer(to.mate, r, from.key + change + shift, from.cost + change);
+        join(to.mate, r);
+        make_outer(to.mate, from.key + change + shift, from.cost + change);
         continue;
       }
       const int32_t v = e.node;
@@ -356,18 +329,16 @@ class BlossomForest {
       const int32_t r = nv.tree;
       // A path through v would already cost more than the bound, unless later steps lowered it, which after the
       // greedy pairing is rare: v is not scanned, and that bounds each tree's reach.
-      if (node_[r].retired || nv.cost > max_path_cost_) continue;
+      if (!live(nv) || !nv.outer || nv.cost > max_path_cost_) continue;
       if (scanned >= budget) {
         result.capped = true;
         break;
       }
-      if (per_tree_cap) {
-        if (node_[r].tree_scans >= tree_cap) {
-          result.capped = true;
-          continue;
-        }
-        ++node_[r].tree_scans;
+      if (tree_scans_[r] >= tree_cap) {
+        result.capped = true;
+        continue;
       }
+      ++tree_scans_[r];
       ++scanned;
       const Sides& sides = g_.sides[v];
       for (int k = 0; k < 3; ++k) {
@@ -375,7 +346,7 @@ class BlossomForest {
         if (y == kNone || y == nv.mate) continue;
         const Node& ny = node_[y];
         const float s = sides.score[k];
-        if (ny.tree == kNone) {
+        if (!live(ny)) {
           const float change = s - ny.mate_score;
           if (ny.mate == kNone && nv.cost + change > max_path_cost_) continue;
           queue_.push(nv.key + change + shift, {y, v, Kind::kStep, static_cast<uint8_t>(k)});
@@ -383,7 +354,7 @@ class BlossomForest {
           continue;  // inner: an even cycle within a tree, or another tree's (it cannot pass through us)
         } else if (ny.tree == r) {
           if (find(v) != find(y)) shrink(v, y);
-        } else if (!node_[ny.tree].retired && nv.cost + ny.cost + s <= max_path_cost_) {
+        } else if (nv.cost + ny.cost + s <= max_path_cost_) {
           queue_.push(nv.key + ny.key + s + shift, {y, v, Kind::kMeet, static_cast<uint8_t>(k)});
         }
       }
@@ -395,17 +366,17 @@ class BlossomForest {
 
  private:
   // A triangle's search state and its pair, in one 32-byte record: a scan reads the records of the triangle
-  // and of its three neighbours, one cache line each.
+  // and of its three neighbours, one cache line each. The state of a triangle whose tree is retired is stale
+  // and cleared when it joins another (join).
   struct Node {
     int32_t mate = kNone;
-    int32_t tree = kNone;    // the root of the tree holding the triangle, or kNone
     int32_t parent = kNone;  // inner: the outer triangle it was reached from; outer in a blossom: mark_path
     int32_t base = 0;        // union–find towards the base of the triangle's blossom
     float key = 0, cost = 0;  // outer: shifted and true cost of its path from the root
     float mate_score = 0;     // 0 for an unpaired triangle
-    uint8_t outer = 0;
-    uint8_t retired = 0;      // a root: its tree took a path in this phase
-    uint16_t tree_scans = 0;  // a root: outer triangles its tree scanned in this phase
+    int32_t tree = kNone;    // the tree holding the triangle (an index into retired_), or kNone
+    uint8_t outer = 0;       // move_to_boundary: settled
+    uint8_t mark = 0;        // common_base's and simple_path's scratch, 0 between calls
   };
   static_assert(sizeof(Node) == 32);
 
@@ -417,14 +388,61 @@ class BlossomForest {
     uint8_t side = 0;  // kStep, kMeet: the side of `from` crossed
   };
 
-  void join(int32_t t, int32_t root) {
-    node_[t].tree = root;
-    touched_.push_back(t);
+  struct MoveEntry {
+    float key;  // shifted cost
+    int32_t node;
+    int32_t from;
+    bool operator>(const MoveEntry& o) const {
+      if (key != o.key) return key > o.key;
+      if (node != o.node) return node > o.node;
+      return from > o.from;
+    }
+  };
+
+  // move_to_boundary's queue; Node::tree = 0 marks a triangle it has touched, Node::key its best key so far.
+  void push_move(const MoveEntry& e) {
+    Node& d = node_[e.node];
+    if (d.tree == kNone) {
+      d.tree = 0;
+      touched_.push_back(e.node);
+    }
+    d.key = e.key;
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
   }
 
-  void make_outer(int32_t t, int32_t root, float key, float cost) {
+  // Whether the path back from settled `last` visits each triangle once: it does not when it holds both
+  // triangles of a pair as outer (an odd cycle, which move_to_boundary does not shrink).
+  bool simple_path(int32_t last) {
+    bool simple = true;
+    marked_.clear();
+    for (int32_t o = last; o != kNone; o = node_[o].parent) {
+      for (int32_t t : {o, node_[o].mate}) {
+        if (t == kNone) continue;
+        if (node_[t].mark) simple = false;
+        node_[t].mark = 1;
+        marked_.push_back(t);
+      }
+    }
+    for (int32_t t : marked_) node_[t].mark = 0;
+    return simple;
+  }
+
+  // In a tree that has not taken a path in this phase. A retired tree's triangles are free to join others.
+  bool live(const Node& d) const { return d.tree != kNone && !retired_[d.tree]; }
+
+  // Into tree `id`, as inner, clearing what an earlier (retired) tree left.
+  void join(int32_t t, int32_t id) {
     Node& d = node_[t];
-    if (d.tree == kNone) join(t, root);
+    if (d.tree == kNone) touched_.push_back(t);
+    d.tree = id;
+    d.parent = kNone;
+    d.base = t;
+    d.outer = 0;
+  }
+
+  void make_outer(int32_t t, float key, float cost) {
+    Node& d = node_[t];
     d.outer = 1;
     d.key = key;
     d.cost = cost;
@@ -441,18 +459,21 @@ class BlossomForest {
 
   // The base of the blossom where the paths from outer a and b (one tree) to the root first meet.
   int32_t common_base(int32_t a, int32_t b) {
-    ++stamp_value_;
+    marked_.clear();
     for (;;) {
       a = find(a);
-      stamp_[a] = stamp_value_;
+      node_[a].mark = 1;
+      marked_.push_back(a);
       if (node_[a].mate == kNone) break;  // the root
       a = node_[node_[a].mate].parent;
     }
     for (;;) {
       b = find(b);
-      if (stamp_[b] == stamp_value_) return b;
+      if (node_[b].mark) break;
       b = node_[node_[b].mate].parent;
     }
+    for (int32_t t : marked_) node_[t].mark = 0;
+    return b;
   }
 
   // Outer v and y of one tree, in different blossoms, close an odd cycle: shrink it into its base. The inner
@@ -464,7 +485,7 @@ class BlossomForest {
     mark_path(y, b, v);
     const Node& nv = node_[v];
     for (int32_t t : cycle_)
-      if (!node_[t].outer) make_outer(t, nv.tree, nv.key, nv.cost);
+      if (!node_[t].outer) make_outer(t, nv.key, nv.cost);
     for (int32_t t : cycle_) node_[find(t)].base = b;
   }
 
@@ -515,8 +536,7 @@ class BlossomForest {
       Node& d = node_[t];
       d.tree = d.parent = kNone;
       d.base = t;
-      d.outer = d.retired = 0;
-      d.tree_scans = 0;
+      d.outer = 0;
     }
     touched_.clear();
   }
@@ -524,21 +544,19 @@ class BlossomForest {
   const CandidateGraph& g_;
   double max_path_cost_;
   std::vector<Node> node_;
-  std::vector<uint32_t> stamp_;  // common_base's marks
-  uint32_t stamp_value_ = 0;
-  std::vector<int32_t> touched_, cycle_;
+  std::vector<uint8_t> retired_;       // per tree of this phase: it took a path
+  std::vector<uint32_t> tree_scans_;  // per tree of this phase: outer triangles it scanned
+  std::vector<int32_t> touched_, cycle_, marked_;
+  std::vector<MoveEntry> heap_;  // move_to_boundary's binary heap, kept from one move to the next
   BucketQueue<Entry> queue_;  // kept across phases, so its storage is reused
   size_t augmented_ = 0;
 };
 
 }  // namespace
 
-Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
-                       Pairing greedy, const RunControl& control, const RepairLimits& limits) {
-  Pairing pairing = std::move(greedy);
+// repair_pairing on the renumbered graph; `pairing` in the same numbering.
+void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits) {
   const size_t n = pairing.mate.size();
-  if (2 * pairing.pairs == n) return pairing;  // nothing left over: skip building the search's arrays
-  const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates);
   size_t budget = static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor;
 
   // Phase 1: augmenting paths from all leftovers at once, phase after phase while one augments.
@@ -568,31 +586,42 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
       if (100 * result.augmented < before && phase > 0 && std::isfinite(limits.max_path_cost)) break;
       if (cap < n) cap *= 4;  // no further once a tree may cover the mesh
     }
+    if (stopped) {
+      forest.write(pairing);
+      return;
+    }
+    // Then each triangle still left over (the odd one of a region, or one no cheap path reached) moves to the
+    // boundary of its region, if it is not there already.
+    std::erase_if(leftovers, [&](Index t) { return forest.paired(t) || graph.boundary[t]; });
+    budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;
+    for (size_t i = 0; i < leftovers.size() && budget > 0; ++i) {
+      if (i % 256 == 0 && !control.keep_going(Stage::kPairing, leftovers.size() + i, 2 * leftovers.size())) break;
+      if (forest.paired(leftovers[i])) continue;  // an earlier move ended there
+      size_t settled = 0;
+      forest.move_to_boundary(static_cast<int32_t>(leftovers[i]), std::min(limits.max_settled_per_move, budget),
+                              settled);
+      budget -= std::min(budget, settled);
+    }
     forest.write(pairing);
-    if (stopped) return pairing;
   }
-  std::erase_if(leftovers, [&](Index t) { return pairing.mate[t] != kNone || graph.boundary[t]; });
-  if (leftovers.empty()) return pairing;
-  AlternatingSearch search(graph, pairing);
-  budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;
+}
 
-  // Phase 2: a triangle still left over (the odd one of a region, or one no path reached) is moved to the
-  // boundary of its region, where a lone triangle disturbs the quad mesh least: along the even alternating
-  // path of least shifted cost to a boundary triangle (the nearest, cheapest first). The move is made whatever
-  // its (small) score change, since a leftover inside the mesh costs more in quality than the score says (it
-  // makes irregular vertices inside); a leftover already on the boundary stays.
-  for (size_t i = 0; i < leftovers.size() && budget > 0; ++i) {
-    if (i % 256 == 0 && !control.keep_going(Stage::kPairing, leftovers.size() + i, 2 * leftovers.size()))
-      return pairing;
-    const Index u = leftovers[i];
-    if (pairing.mate[u] != kNone || graph.boundary[u]) continue;
-    size_t settled = 0;
-    const auto found = search.search_boundary(u, std::min(limits.max_settled_per_move, budget), settled);
-    budget -= std::min(budget, settled);
-    if (found.last != kNone) search.move(found);
-    search.reset();
-  }
-  return pairing;
+Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
+                       Pairing greedy, const RunControl& control, const RepairLimits& limits) {
+  const size_t n = greedy.mate.size();
+  if (2 * greedy.pairs == n) return greedy;  // nothing left over: skip building the search's arrays
+  const std::vector<Index> order = z_order(mesh);
+  std::vector<Index> rank(n);
+  for (size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<Index>(i);
+  const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, rank);
+  Pairing local{std::vector<int32_t>(n, kNone), greedy.pairs};
+  for (size_t t = 0; t < n; ++t)
+    if (greedy.mate[t] != kNone) local.mate[rank[t]] = static_cast<int32_t>(rank[greedy.mate[t]]);
+  repair(graph, local, control, limits);
+  for (size_t i = 0; i < n; ++i)
+    greedy.mate[order[i]] = local.mate[i] == kNone ? kNone : static_cast<int32_t>(order[local.mate[i]]);
+  greedy.pairs = local.pairs;
+  return greedy;
 }
 
 }  // namespace quadify
