@@ -13,7 +13,7 @@ namespace quadify {
 struct RepairLimits {
   int max_phases = 32;           // many-source augmenting phases (each scans every triangle at most once)
   size_t first_tree = 64;        // triangles a tree may scan in the first phase, ×4 each phase after
-  double augment_budget = 1.5;   // all augmenting phases together scan at most this × triangle count
+  double augment_budget = 1.0;   // all augmenting phases together scan at most this × triangle count
   double max_path_cost = 2.0;    // an augmenting path may raise the total score by at most this (a quad scores 0.3 on average)
   size_t budget_floor = 1 << 15;       // … plus this many (small meshes run every phase)
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
