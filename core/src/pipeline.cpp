@@ -119,9 +119,13 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
     case PairingStrategy::kGreedy:
       pairing = pair_greedy(mesh.triangles.size(), candidates);
       break;
-    case PairingStrategy::kRepair:
-      pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control);
+    case PairingStrategy::kRepair: {
+      RepairLimits limits;
+      limits.max_path_cost = options.repair_max_path_cost;
+      pairing =
+          repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control, limits);
       break;
+    }
     case PairingStrategy::kOptimal:
       pairing = optimal_pairing(mesh.triangles.size(), candidates, control);
       break;
@@ -234,6 +238,10 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
     faults.add(FaultKind::kBadOption, -1,
                "field.max_grid_points_per_axis: must be in [2, " + std::to_string(kMaxGridPointsPerAxis) + "], got " +
                    std::to_string(fo.max_grid_points_per_axis));
+  }
+  if (!(options.repair_max_path_cost > 0)) {  // also rejects NaN; +∞ is allowed
+    faults.add(FaultKind::kBadOption, -1,
+               "repair_max_path_cost: must be > 0 (or infinite), got " + std::to_string(options.repair_max_path_cost));
   }
   if (options.threads < 0 || options.threads > 256) {
     faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));

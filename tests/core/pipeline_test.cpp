@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "fixtures.hpp"
@@ -138,6 +139,35 @@ TEST(Pipeline, WeightOutsideTheUnitIntervalAndBadGridResolution) {
   ASSERT_EQ(r.status.fault_count(), 2u);
   EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kBadWeight);
   EXPECT_EQ(r.status.faults()[1].kind, FaultKind::kBadOption);
+}
+
+TEST(Pipeline, RepairMaxPathCostMustBePositiveAndBoundsWhatRepairTakes) {
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    ConvertOptions options;
+    options.pairing = PairingStrategy::kRepair;
+    options.repair_max_path_cost = bad;
+    const ConvertResult r = convert(testing::structured_grid(2, 2), options);
+    ASSERT_EQ(r.status.fault_count(), 1u) << bad;
+    EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kBadOption);
+    EXPECT_NE(r.status.faults()[0].message.find("repair_max_path_cost"), std::string::npos);
+  }
+  // With no bound, repair reaches the most quads on these small meshes (repair_test checks that against LEMON),
+  // so it leaves no more triangles than with the default bound; no bound makes an invalid element.
+  for (const auto& named : testing::irregular_meshes()) {
+    size_t previous = SIZE_MAX;
+    for (double bound : {0.05, 2.0, std::numeric_limits<double>::infinity()}) {
+      ConvertOptions options;
+      options.pairing = PairingStrategy::kRepair;
+      options.repair_max_path_cost = bound;
+      const ConvertResult r = convert(named.mesh, options);
+      ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+      EXPECT_EQ(r.metrics.inverted_elements, 0u) << named.name;
+      if (bound == std::numeric_limits<double>::infinity()) {
+        EXPECT_LE(r.mesh.triangles.size(), previous) << named.name;
+      }
+      previous = r.mesh.triangles.size();
+    }
+  }
 }
 
 TEST(Pipeline, CancellationStopsTheRunAndProgressIsReported) {

@@ -11,6 +11,7 @@
 #include "quadify/mesh.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/pairing.hpp"
+#include "quadify/repair.hpp"
 #include "quadify/smoothing.hpp"
 #include "quadify/status.hpp"
 
@@ -36,6 +37,9 @@ struct FieldOptions {
 struct ConvertOptions {
   double weight = 0.5;  // a of eq. 8, in [0, 1]
   PairingStrategy pairing = PairingStrategy::kGreedy;
+  // kRepair: an augmenting path may raise the total score by at most this (> 0; +∞: no bound, the most quads
+  // the search finds). See RepairLimits.
+  double repair_max_path_cost = RepairLimits{}.max_path_cost;
   bool all_quad = false;
   int smoothing_iterations = 0;                           // 0 … 10000
   SmoothingMethod smoothing = SmoothingMethod::kGuarded;  // never inverts an element; kLaplacian is the paper's
