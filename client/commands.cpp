@@ -130,6 +130,7 @@ int run_convert(const ConvertArgs& args) {
   options.pairing = args.pairing == "repair"    ? PairingStrategy::kRepair
                     : args.pairing == "optimal" ? PairingStrategy::kOptimal
                                                 : PairingStrategy::kGreedy;
+  if (args.repair_max_cost > 0) options.repair_max_path_cost = args.repair_max_cost;
   options.all_quad = args.all_quad;
   options.smoothing_iterations = args.smooth;
   options.smoothing = args.smoothing == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;

@@ -23,6 +23,7 @@ struct ConvertArgs {
   std::string field = "boundary";
   double weight = 0.5;
   std::string pairing = "greedy";
+  double repair_max_cost = 0;  // 0: the core's default
   bool all_quad = false;
   int smooth = 0;
   std::string smoothing = "guarded";

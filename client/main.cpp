@@ -1,6 +1,9 @@
 // quadify: converts mesh files through a quadify-server, measures meshes, checks a server's health.
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
+#include <string>
+
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -30,6 +33,17 @@ int main(int argc, char** argv) {
           "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
       ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
       ->capture_default_str();
+  convert_cmd
+      ->add_option("--repair-max-cost", convert.repair_max_cost,
+                   "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
+                   "pair all it can reach)")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            char* end = nullptr;
+            const double c = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && *end == '\0' && c > 0 ? std::string() : "must be > 0 or inf, got " + text;
+          },
+          "C > 0 or inf"));
   convert_cmd->add_flag("--all-quad", convert.all_quad, "split into quads only (Figure 2)");
   convert_cmd->add_option("--smooth", convert.smooth, "smoothing iterations (boundary nodes stay)")
       ->check(CLI::Range(0, 10000))

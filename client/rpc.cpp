@@ -85,6 +85,7 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       break;
   }
   o.set_all_quad(options.all_quad);
+  o.set_repair_max_path_cost(options.repair_max_path_cost);
   o.set_smoothing_iterations(static_cast<uint32_t>(options.smoothing_iterations));
   o.set_smoothing(options.smoothing == SmoothingMethod::kGuarded ? v1::SMOOTHING_GUARDED : v1::SMOOTHING_LAPLACIAN);
   return request;

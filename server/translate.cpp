@@ -187,6 +187,7 @@ void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& f
   }
   out.all_quad = in.all_quad();
   out.smoothing_iterations = to_int(in.smoothing_iterations());
+  if (in.repair_max_path_cost() != 0) out.repair_max_path_cost = in.repair_max_path_cost();  // 0: the default
 }
 
 template <size_t N, typename T>

@@ -185,6 +185,14 @@ case "$case_name" in
       "$python" -c 'import json, sys; a, b = (json.load(open(p))["triangles"] for p in sys.argv[1:]); sys.exit(b > a)' \
         "$work/greedy.json" "$work/$pairing.json" || fail "$pairing left more triangles than greedy"
     done
+    # no bound on repair's paths: at least as many quads as with the default bound
+    client convert "$data/plate_hole.msh" -o "$work/unbounded.obj" --server "$address" --pairing repair \
+      --repair-max-cost inf --metrics-json "$work/unbounded.json"
+    expect_rc 0
+    "$python" -c 'import json, sys; a, b = (json.load(open(p))["triangles"] for p in sys.argv[1:]); sys.exit(b > a)' \
+      "$work/repair.json" "$work/unbounded.json" || fail "repair without a bound left more triangles"
+    client convert "$data/plate_hole.msh" -o "$work/x.obj" --server "$address" --pairing repair --repair-max-cost -1
+    expect_rc 2
     client convert "$data/plate_hole.msh" -o "$work/x.obj" --server "$address" --pairing best
     expect_rc 2
     ;;

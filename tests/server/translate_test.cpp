@@ -37,6 +37,21 @@ TEST(Translate, ReadsMeshAndDefaults) {
   EXPECT_EQ(out.options.pairing, PairingStrategy::kGreedy);
 }
 
+TEST(Translate, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
+  CoreRequest out;
+  v1::FaultReport faults;
+  from_proto(request, out, faults);
+  EXPECT_EQ(out.options.repair_max_path_cost, RepairLimits{}.max_path_cost);
+  request.mutable_options()->set_repair_max_path_cost(std::numeric_limits<double>::infinity());
+  from_proto(request, out, faults);
+  EXPECT_EQ(out.options.repair_max_path_cost, std::numeric_limits<double>::infinity());
+  // A negative bound reaches the core, whose option check names it (pipeline_test).
+  request.mutable_options()->set_repair_max_path_cost(-1);
+  from_proto(request, out, faults);
+  EXPECT_EQ(out.options.repair_max_path_cost, -1);
+}
+
 TEST(Translate, ZeroWeightIsKept) {
   v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
   request.mutable_field()->set_weight(0.0);
