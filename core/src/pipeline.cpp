@@ -6,6 +6,7 @@
 #include <new>
 #include <string>
 
+#include "parallel.hpp"
 #include "quadify/matching.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/repair.hpp"
@@ -52,25 +53,35 @@ Status merge(const Status& status, const FaultList& more) {
   return Status::invalid(std::move(faults), total);
 }
 
-// Unpairs every pair that is not a candidate (adjacent, same region, strictly convex quad), so that no strategy
-// can emit an invalid element; returns how many pairs it dropped (0 unless a strategy has a bug).
-size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing) {
-  size_t dropped = 0;
-  for (size_t t = 0; t < pairing.mate.size(); ++t) {
-    const int32_t m = pairing.mate[t];
-    if (m == kNone || m < static_cast<int32_t>(t)) continue;
-    int side = 0;
-    while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
-    bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
-    if (valid) {
-      const auto q = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
-      valid = is_strictly_convex({mesh.vertices[q[0]], mesh.vertices[q[1]], mesh.vertices[q[2]], mesh.vertices[q[3]]});
+// Unpairs every pair that is not a candidate (adjacent, strictly convex quad), so that no strategy can emit an
+// invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). The check runs in parallel
+// blocks; the (rare) unpairing after it, in triangle order.
+size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing, int threads) {
+  std::vector<std::vector<Index>> invalid(detail::block_count(pairing.mate.size()));
+  detail::for_each_block(pairing.mate.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const int32_t m = pairing.mate[t];
+      if (m == kNone || m < static_cast<int32_t>(t)) continue;
+      int side = 0;
+      while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
+      bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
+      if (valid) {
+        const auto q = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
+        const auto& V = mesh.vertices;
+        valid = is_strictly_convex({V[q[0]], V[q[1]], V[q[2]], V[q[3]]});
+      }
+      if (!valid) invalid[b].push_back(static_cast<Index>(t));
     }
-    if (valid) continue;
-    pairing.mate[t] = kNone;
-    if (pairing.mate[m] == static_cast<int32_t>(t)) pairing.mate[m] = kNone;
-    --pairing.pairs;
-    ++dropped;
+  });
+  size_t dropped = 0;
+  for (const auto& block : invalid) {
+    for (Index t : block) {
+      const int32_t m = pairing.mate[t];
+      pairing.mate[t] = kNone;
+      if (pairing.mate[m] == static_cast<int32_t>(t)) pairing.mate[m] = kNone;
+      --pairing.pairs;
+      ++dropped;
+    }
   }
   return dropped;
 }
@@ -133,7 +144,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
   // Greedy pairs are candidates by construction; the other strategies' pairs are checked.
-  const size_t dropped = options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing);
+  const size_t dropped = options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing, options.threads);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "
