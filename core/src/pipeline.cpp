@@ -134,7 +134,8 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       RepairLimits limits;
       limits.max_path_cost = options.repair_max_path_cost;
       pairing =
-          repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control, limits);
+          repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control, limits,
+                         options.threads);
       break;
     }
     case PairingStrategy::kOptimal:

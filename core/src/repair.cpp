@@ -1,11 +1,13 @@
 #include "quadify/repair.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <array>
 #include <utility>
+
+#include "parallel.hpp"
 
 namespace quadify {
 namespace {
@@ -38,7 +40,7 @@ struct CandidateGraph {
 // from a triangle to its neighbours, and gmsh numbers a Delaunay mesh's triangles in no spatial order (the median
 // index gap between neighbours is 156k on a 1M mesh), so in file order nearly every step misses the cache; in Z
 // order neighbours are mostly close (repair ran 4× faster at 1M triangles).
-std::vector<Index> z_order(const TriMesh& mesh) {
+std::vector<Index> z_order(const TriMesh& mesh, int threads) {
   const size_t n = mesh.triangles.size();
   Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Point& v : mesh.vertices) {
@@ -53,13 +55,15 @@ std::vector<Index> z_order(const TriMesh& mesh) {
     return (x | (x << 1)) & 0x55555555u;
   };
   std::vector<uint64_t> keys(n);
-  for (size_t t = 0; t < n; ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Point c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
-    const Point q = ((c - lo).cwiseProduct(scale)).cwiseMax(Point::Zero()).cwiseMin(Point::Constant(65535.0));
-    const uint64_t code = spread(static_cast<uint32_t>(q.x())) | (spread(static_cast<uint32_t>(q.y())) << 1);
-    keys[t] = (code << 32) | t;  // ties keep file order
-  }
+  detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Point c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
+      const Point q = ((c - lo).cwiseProduct(scale)).cwiseMax(Point::Zero()).cwiseMin(Point::Constant(65535.0));
+      const uint64_t code = spread(static_cast<uint32_t>(q.x())) | (spread(static_cast<uint32_t>(q.y())) << 1);
+      keys[t] = (code << 32) | t;  // ties keep file order
+    }
+  });
   // LSD radix sort on the code's two 16-bit halves (the low 32 bits only break ties, already in order).
   std::vector<uint64_t> tmp(n);
   for (int shift : {32, 48}) {
@@ -74,32 +78,48 @@ std::vector<Index> z_order(const TriMesh& mesh) {
   return order;
 }
 
-// The candidate graph in the new numbering (rank[old] = new).
+// The candidate graph in the new numbering (rank[old] = new). Built in parallel blocks: each candidate writes
+// its own two sides, so blocks never write the same record field.
 CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacency,
-                               const std::vector<Candidate>& candidates, const std::vector<Index>& rank) {
+                               const std::vector<Candidate>& candidates, const std::vector<Index>& rank, int threads) {
   const size_t n = adjacency.neighbor.size();
   CandidateGraph g;
   g.sides.assign(n, Sides{{kNone, kNone, kNone}, {0, 0, 0}});
   g.boundary.assign(n, 0);
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const Candidate& c : candidates) {
-    for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
-      for (int k = 0; k < 3; ++k) {
-        if (adjacency.neighbor[t][k] != static_cast<int32_t>(other)) continue;
-        g.sides[rank[t]].to[k] = static_cast<int32_t>(rank[other]);
-        g.sides[rank[t]].score[k] = static_cast<float>(c.score);
+  std::vector<std::pair<double, double>> range(detail::block_count(candidates.size()),
+                                               {std::numeric_limits<double>::infinity(), 0.0});
+  detail::for_each_block(candidates.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    auto& [lo, hi] = range[b];
+    hi = -lo;
+    for (size_t i = begin; i < end; ++i) {
+      const Candidate& c = candidates[i];
+      for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
+        for (int k = 0; k < 3; ++k) {
+          if (adjacency.neighbor[t][k] != static_cast<int32_t>(other)) continue;
+          g.sides[rank[t]].to[k] = static_cast<int32_t>(rank[other]);
+          g.sides[rank[t]].score[k] = static_cast<float>(c.score);
+        }
+      }
+      lo = std::min(lo, c.score);
+      hi = std::max(hi, c.score);
+    }
+  });
+  if (!candidates.empty()) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& [block_lo, block_hi] : range) {
+      lo = std::min(lo, block_lo);
+      hi = std::max(hi, block_hi);
+    }
+    g.shift = hi - lo;
+  }
+  const bool has_regions = !mesh.regions.empty();
+  detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      for (int32_t nb : adjacency.neighbor[t]) {
+        if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[rank[t]] = 1;
       }
     }
-    lo = std::min(lo, c.score);
-    hi = std::max(hi, c.score);
-  }
-  if (!candidates.empty()) g.shift = hi - lo;
-  const bool has_regions = !mesh.regions.empty();
-  for (size_t t = 0; t < n; ++t) {
-    for (int32_t nb : adjacency.neighbor[t]) {
-      if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[rank[t]] = 1;
-    }
-  }
+  });
   return g;
 }
 
@@ -609,19 +629,26 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
 }
 
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
-                       Pairing greedy, const RunControl& control, const RepairLimits& limits) {
+                       Pairing greedy, const RunControl& control, const RepairLimits& limits, int threads) {
   const size_t n = greedy.mate.size();
   if (2 * greedy.pairs == n) return greedy;  // nothing left over: skip building the search's arrays
-  const std::vector<Index> order = z_order(mesh);
+  const std::vector<Index> order = z_order(mesh, threads);
   std::vector<Index> rank(n);
-  for (size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<Index>(i);
-  const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, rank);
+  auto blocks = [&](auto&& body) {
+    detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) body(i);
+    });
+  };
+  blocks([&](size_t i) { rank[order[i]] = static_cast<Index>(i); });
+  const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, rank, threads);
   Pairing local{std::vector<int32_t>(n, kNone), greedy.pairs};
-  for (size_t t = 0; t < n; ++t)
+  blocks([&](size_t t) {
     if (greedy.mate[t] != kNone) local.mate[rank[t]] = static_cast<int32_t>(rank[greedy.mate[t]]);
+  });
   repair(graph, local, control, limits);
-  for (size_t i = 0; i < n; ++i)
+  blocks([&](size_t i) {
     greedy.mate[order[i]] = local.mate[i] == kNone ? kNone : static_cast<int32_t>(order[local.mate[i]]);
+  });
   greedy.pairs = local.pairs;
   return greedy;
 }

@@ -61,6 +61,11 @@ TEST(Repair, DeterministicAndIndependentOfScoringThreads) {
   sort_candidates(threaded);
   const Pairing c = repair_pairing(one.mesh, one.adjacency, threaded, pair_greedy(mesh.triangles.size(), threaded));
   EXPECT_EQ(a.mate, c.mate);
+  for (int threads : {1, 2, 3}) {
+    const Pairing d = repair_pairing(one.mesh, one.adjacency, one.sorted, pair_greedy(mesh.triangles.size(), one.sorted),
+                                     {}, {}, threads);
+    EXPECT_EQ(a.mate, d.mate) << threads << " threads";
+  }
 }
 
 TEST(Repair, LoneTriangleOfAnOddMeshEndsOnTheBoundary) {

@@ -21,14 +21,17 @@ struct RepairLimits {
 };
 
 // Starting from `greedy` (which it consumes), pairs leftover triangles two at a time along alternating paths
-// of candidate pairs, cheapest first by the increase in total score, found by a bounded Dijkstra grown from
+// of candidate pairs, found by a bounded Dijkstra on the increase in total score grown from
 // all leftovers at once, through blossoms (Edmonds' search in forest form, in phases like Hopcroft–Karp); a path
 // that would raise the total score by more than `max_path_cost` is not taken. Then moves each triangle still left
 // over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
-// `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality. Single-threaded and deterministic. If `control` asks to stop, returns the (valid) pairing reached so far;
-// the caller checks `control.cancelled`.
+// `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality.
+// The searches are sequential; building their graph (the triangles renumbered in Z order) runs on up to
+// `threads` threads (0: all cores). Deterministic, and the same for any thread count. If `control` asks to stop,
+// returns the (valid) pairing reached so far; the caller checks `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
-                       Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {});
+                       Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {},
+                       int threads = 0);
 
 }  // namespace quadify
