@@ -42,8 +42,11 @@ Point decode(const Point& value, double scale, Averaging averaging) {
 bool usable_vector(const Point& d) { return d.allFinite() && d.squaredNorm() > 0; }
 
 // The cell containing p along one axis (clamped to the grid), and p's parameter in it (clamped to [0, 1]).
+// Where the parameter is not a number (a grid whose extent overflowed to infinity), the first cell's corner:
+// defined, unlike casting NaN to an index.
 std::pair<int, double> locate(double p, double origin, double spacing, int n) {
-  const double u = (p - origin) / spacing;
+  const double ratio = (p - origin) / spacing;
+  const double u = std::isnan(ratio) ? 0.0 : ratio;
   const int i = static_cast<int>(std::clamp(std::floor(u), 0.0, static_cast<double>(n - 2)));
   return {i, std::clamp(u - i, 0.0, 1.0)};
 }
@@ -146,6 +149,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
 }
 
 Point DirectionField::direction_at(const Point& p) const {  // eq. 5
+  if (!p.allFinite()) return Point::Zero();  // no cell to read (and casting NaN to a cell index is undefined)
   if (mesh_) return mesh_direction_at(p);
   if (values_.empty()) return Point::Zero();  // a default-constructed field has no preference
   const auto [i, s] = locate(p.x(), spec_.origin.x(), spec_.spacing.x(), spec_.nx);

@@ -1,7 +1,9 @@
 #include "quadify/metrics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "parallel.hpp"
 #include "quadify/quality.hpp"
@@ -15,9 +17,13 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
   const auto& V = mesh.vertices;
 
   // Eqs. 10 and 11, summed per fixed block and then in block order: the same figures for any thread count.
+  // Degenerate quads have finite scores by definition (e_g and e_d score a zero side 1, the Jacobian 0). A score
+  // that is not a finite number means the quad cannot be measured at all (finite corners whose differences
+  // overflow, or no finite direction at its centroid): such a quad is left out of the sums, the maximum and the
+  // minimum and counted instead, so that it neither makes a mean NaN (which JSON cannot carry) nor passes unseen.
   struct Sums {
     double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2;
-    size_t inverted = 0;
+    size_t inverted = 0, unmeasured = 0;
   };
   std::vector<Sums> blocks(detail::block_count(mesh.quads.size()));
   detail::for_each_block(mesh.quads.size(), threads, [&](size_t b, size_t begin, size_t end) {
@@ -26,27 +32,46 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
       const auto& idx = mesh.quads[i];
       const Quad q{V[idx[0]], V[idx[1]], V[idx[2]], V[idx[3]]};
       const double e_g = geometric_irregularity(q);
+      const Point centroid = quad_centroid(q);
+      const double e_d = centroid.allFinite() ? directionality_error(q, field.direction_at(centroid))
+                                              : std::numeric_limits<double>::quiet_NaN();
+      const double sj = scaled_jacobian(q);
+      if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {
+        ++s.unmeasured;
+        continue;
+      }
       s.e_g += e_g;
       s.max_e_g = std::max(s.max_e_g, e_g);
-      s.e_d += directionality_error(q, field.direction_at(quad_centroid(q)));
-      const double sj = scaled_jacobian(q);
+      s.e_d += e_d;
       s.min_sj = std::min(s.min_sj, sj);
       s.inverted += sj <= 0 ? 1 : 0;
     }
   });
   double sum_g = 0, sum_d = 0;
-  m.min_scaled_jacobian = mesh.quads.empty() ? 1.0 : 2.0;
+  size_t unmeasured_quads = 0;
+  m.min_scaled_jacobian = 2.0;
   for (const Sums& s : blocks) {
     sum_g += s.e_g;
     sum_d += s.e_d;
     m.max_e_g = std::max(m.max_e_g, s.max_e_g);
     m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, s.min_sj);
     m.inverted_elements += s.inverted;
+    unmeasured_quads += s.unmeasured;
   }
-  for (const auto& t : mesh.triangles) m.inverted_elements += triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]) <= 0;
-  if (m.quads > 0) {
-    m.mean_e_g = sum_g / static_cast<double>(m.quads);
-    m.mean_e_d = sum_d / static_cast<double>(m.quads);
+  const size_t measured_quads = m.quads - unmeasured_quads;
+  if (measured_quads == 0) m.min_scaled_jacobian = 1.0;
+  m.unmeasured_elements = unmeasured_quads;
+  for (const auto& t : mesh.triangles) {
+    const double sj = triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]);
+    if (!std::isfinite(sj)) {
+      ++m.unmeasured_elements;
+    } else {
+      m.inverted_elements += sj <= 0;
+    }
+  }
+  if (measured_quads > 0) {
+    m.mean_e_g = sum_g / static_cast<double>(measured_quads);
+    m.mean_e_d = sum_d / static_cast<double>(measured_quads);
   }
 
   // Eq. 12: dv is the number of nodes sharing an element edge with the node.

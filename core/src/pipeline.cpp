@@ -158,6 +158,11 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
                               (plain_smoothing ? " (plain Laplacian smoothing folded them; guarded smoothing does not)"
                                                : " (a bug: please report the input)"));
   }
+  if (result.metrics.unmeasured_elements > 0) {
+    result.warnings.push_back(std::to_string(result.metrics.unmeasured_elements) +
+                              " elements could not be measured (a score is not a number: coordinates too far apart "
+                              "for double precision?); the metrics leave them out");
+  }
   return stop(Status::ok());
 }
 

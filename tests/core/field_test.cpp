@@ -53,6 +53,15 @@ TEST(GridField, CrossModeAveragesAngles) {
               1e-12);
 }
 
+TEST(GridField, NonFinitePointHasNoDirection) {
+  const auto field =
+      DirectionField::from_grid(two_by_two(Point(1, 0), Point(1, 0), Point(1, 0), Point(1, 0)), Averaging::kCross);
+  for (const Point& p : {Point(NAN, 0.5), Point(0.5, NAN), Point(INFINITY, -INFINITY)})
+    EXPECT_EQ(field.direction_at(p), Point::Zero()) << p.transpose();
+  // A finite point far outside still reads the nearest cell.
+  EXPECT_NEAR(field.direction_at(Point(1e300, -1e300)).x(), 1.0, 1e-15);
+}
+
 TEST(SampleField, InverseSquareWeightsOfEquationNine) {
   FieldSamples samples;
   samples.points = {Point(0, 0), Point(3, 0)};

@@ -49,5 +49,36 @@ TEST(Metrics, InvertedQuadIsCounted) {
   EXPECT_EQ(metrics.max_e_g, 1.0);
 }
 
+// Corners 2·10^308 apart are finite, but their differences overflow: no score of that quad (or triangle) is a
+// number. They are counted and left out; the unit square alone gives the means (at 45° its e_d is 1).
+TEST(Metrics, ElementsWhoseScoresOverflowAreCountedAndLeftOut) {
+  QuadMesh mesh = testing::structured_quads(1, 1);
+  const double far = 1e308;
+  for (const Point& p : {Point(-far, -far), Point(far, -far), Point(far, far), Point(-far, far)})
+    mesh.vertices.push_back(p);
+  mesh.quads.push_back({4, 5, 6, 7});
+  mesh.triangles.push_back({4, 5, 6});
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(45));
+  EXPECT_EQ(metrics.quads, 2u);
+  EXPECT_EQ(metrics.triangles, 1u);
+  EXPECT_EQ(metrics.unmeasured_elements, 2u);
+  EXPECT_NEAR(metrics.mean_e_d, 1.0, 1e-14);
+  EXPECT_NEAR(metrics.mean_e_g, 0.0, 1e-15);
+  EXPECT_NEAR(metrics.max_e_g, 0.0, 1e-15);
+  EXPECT_NEAR(metrics.min_scaled_jacobian, 1.0, 1e-15);
+  EXPECT_EQ(metrics.inverted_elements, 0u);
+}
+
+TEST(Metrics, NoElementMeasuredLeavesZeroMeansAndSaysSo) {
+  QuadMesh mesh;
+  const double far = 1e308;
+  mesh.vertices = {Point(-far, -far), Point(far, -far), Point(far, far), Point(-far, far)};
+  mesh.quads = {{0, 1, 2, 3}};
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(30));
+  EXPECT_EQ(metrics.unmeasured_elements, 1u);
+  EXPECT_EQ(metrics.mean_e_d, 0.0);
+  EXPECT_EQ(metrics.mean_e_g, 0.0);
+}
+
 }  // namespace
 }  // namespace quadify

@@ -83,7 +83,7 @@ class DirectionField {
   // zero where the averaged field vanishes: |sum| at most 1e-9 of the sum of the weights (samples that
   // cancel, as opposite vectors do in kPaper mode and crosses 45° apart do in kCross mode).
   // A mesh field interpolates its triangle containing p (points outside the mesh: the nearest triangle's
-  // nearest point) and is zero where |value| is at most 1e-9. Const and thread-safe.
+  // nearest point) and is zero where |value| is at most 1e-9. Zero at a non-finite p. Const and thread-safe.
   Point direction_at(const Point& p) const;
 
   Averaging averaging() const { return averaging_; }

@@ -17,6 +17,10 @@ struct Metrics {
   double max_e_g = 0;              // worst quad
   double min_scaled_jacobian = 1;  // over quads (and triangles, normalised); ≤ 0 means an invalid element
   size_t inverted_elements = 0;    // elements with scaled Jacobian ≤ 0
+  // Elements with a score that is not a number (finite corners whose differences overflow, or a field that
+  // gives no finite direction): left out of every mean, maximum and minimum above and counted here, so that one
+  // such element neither turns a mean into NaN nor hides; the means are over the measured quads (0 if none).
+  size_t unmeasured_elements = 0;
 };
 
 // Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
