@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 
@@ -201,6 +202,18 @@ int run_metrics(const MetricsArgs& args) {
     std::cerr << "quadify: " << args.mesh << ": the mesh has no elements\n";
     return kExitBadInput;
   }
+  // Every finite coordinate reads, but a mesh wider than the largest double cannot be measured: the fields' grids
+  // and the scores subtract coordinates. Said here rather than measured as NaN or left to a grid of infinite cells.
+  Point lo = Point::Constant(INFINITY), hi = Point::Constant(-INFINITY);
+  for (const Point& p : input.mesh.vertices) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (!(hi - lo).allFinite()) {
+    std::cerr << "quadify: " << args.mesh << ": the coordinates span more than a double can hold (from (" << lo.x()
+              << ", " << lo.y() << ") to (" << hi.x() << ", " << hi.y() << ")); scale the mesh down\n";
+    return kExitBadInput;
+  }
   const auto start = std::chrono::steady_clock::now();
   DirectionField field;
   std::string error;
@@ -212,6 +225,13 @@ int run_metrics(const MetricsArgs& args) {
   report.metrics = compute_metrics(input.mesh, field);
   report.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   report.timings_ms.emplace_back("metrics", report.total_ms);
+  if (const size_t unmeasured = report.metrics.unmeasured_elements; unmeasured > 0) {
+    report.warnings.push_back(std::to_string(unmeasured) + " of " +
+                              std::to_string(report.metrics.quads + report.metrics.triangles) +
+                              " elements could not be measured (a score is not a number: coordinates too far apart "
+                              "for double precision?); the figures leave them out");
+  }
+  for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
   if (!args.metrics_json.empty()) {
     if (const std::string json_error = write_json(args.metrics_json, to_json(report)); !json_error.empty()) {
       std::cerr << "quadify: " << json_error << "\n";

@@ -324,9 +324,47 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
   FieldOptions options;
   std::vector<std::string> notes;
   if (!make_field_options(spec, triangles, averaging, options, notes, error)) return false;
-  if (options.source != FieldSource::kBoundary && options.source != FieldSource::kBoundaryIdw) {
-    out = build_field(triangles, options);
-    return true;
+  // A grid or a sample set is a field of its own, as in the pipeline's field stage: it needs no valid
+  // triangulation, so a collapsed or inverted quad (the elements this command exists to find) cannot take it
+  // away. Only the harmonic field solves on the triangles, and says so when they do not form a valid mesh.
+  switch (options.source) {
+    case FieldSource::kGrid:
+      out = DirectionField::from_grid(options.grid, averaging);
+      return true;
+    case FieldSource::kSamples:
+      out = DirectionField::from_samples(options.samples, choose_grid(triangles, options.max_grid_points_per_axis),
+                                         averaging, options.max_samples_per_cell);
+      return true;
+    case FieldSource::kBoundaryLaplace: {
+      TriMesh oriented = triangles;
+      const MeshCheck check = validate_and_orient(oriented);
+      if (!check.status.is_ok()) {
+        // The cut triangles are the mesh's triangles, then two per quad: name the element of the file.
+        std::string where = check.status.message();
+        if (!check.status.faults().empty()) {
+          const Fault& fault = check.status.faults().front();
+          const size_t t = static_cast<size_t>(std::max<int64_t>(fault.index, 0));
+          where = std::string(fault_kind_name(fault.kind)) +
+                  (fault.index < 0             ? std::string()
+                   : t < mesh.triangles.size() ? " at triangle " + std::to_string(t)
+                                               : " at quad " + std::to_string((t - mesh.triangles.size()) / 2));
+        }
+        error =
+            "boundary:laplace solves on the mesh's triangles (each quad cut along a diagonal), which do not form "
+            "a valid mesh here (" +
+            where + "); --field boundary needs no valid triangulation";
+        return false;
+      }
+      const Status status = quadify::build_field(oriented, check.adjacency, options, {}, 0, out);
+      if (!status.is_ok()) {
+        error = "boundary:laplace: " + status.message();
+        return false;
+      }
+      return true;
+    }
+    case FieldSource::kBoundary:
+    case FieldSource::kBoundaryIdw:
+      break;
   }
   // §4.4 on the mesh's own boundary: one sample per boundary side, along the side as its face runs.
   const EdgeTopology topology = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);

@@ -68,7 +68,9 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
 DirectionField build_field(const TriMesh& mesh, const FieldOptions& options);
 
 // The field for a finished mesh of quads and triangles (counter-clockwise): boundary samples from its boundary
-// edges, or the spec's samples or grid. False with `error` for an unreadable samples file.
+// edges, or the spec's samples or grid, whatever the elements' shapes. False with `error` for an unreadable
+// samples file, and for boundary:laplace when the mesh's triangles (quads cut along a diagonal) are not a valid
+// mesh (it solves on them).
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
                           std::string& error);
 

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "fixtures.hpp"
+#include "quadify/metrics.hpp"
 
 namespace quadify::client {
 namespace {
@@ -185,6 +186,31 @@ TEST(FieldForMesh, BoundaryFieldFollowsAStraightBoundary) {
   ASSERT_TRUE(build_field_for_mesh(quads, FieldSpec{}, Averaging::kCross, field, error)) << error;
   // Along the long bottom edge the boundary field is along x (or y: the same cross).
   EXPECT_LT(direction_error_degrees(field.direction_at(Point(4, 0.05)), Point(1, 0), Averaging::kCross), 1.0);
+}
+
+// A unit square, a bow tie (an inverted quad) and a quad collapsed onto a segment: the analytic field does not
+// depend on the mesh being a valid triangulation, so e_d is measured against it on every quad. Eq. 7 by hand at
+// 30°: an edge along an axis gives max(cos 30°, sin 30°) = cos 30°; the bow tie's diagonal sides (±1, ±1)/√2
+// give cos 15°.
+TEST(FieldForMesh, AnalyticFieldMeasuresDegenerateAndInvertedQuads) {
+  QuadMesh mesh;
+  mesh.vertices = {Point(0, 0), Point(1, 0), Point(2, 0), Point(0, 1),  Point(1, 1),
+                   Point(2, 1), Point(3, 0), Point(4, 0), Point(2.5, 0)};
+  mesh.quads = {{0, 1, 4, 3}, {1, 2, 4, 5}, {2, 6, 7, 8}};  // square; bow tie; zero area, all corners on y = 0
+  std::string error;
+  const auto spec = parse_field_spec("uniform:30", error);
+  ASSERT_TRUE(spec) << error;
+  DirectionField field;
+  ASSERT_TRUE(build_field_for_mesh(mesh, *spec, Averaging::kCross, field, error)) << error;
+  const double c30 = std::cos(std::numbers::pi / 6), c15 = std::cos(std::numbers::pi / 12);
+  for (const Point& p : {Point(0.5, 0.5), Point(1.5, 0.5), Point(3, 0)}) {
+    EXPECT_LT(cross_angle_error_degrees(field.direction_at(p), Point(c30, 0.5)), 1e-9) << p.transpose();
+  }
+  const double axis_aligned = (2 + std::sqrt(2.0)) * (1 - c30);
+  const double bow_tie = (2 + std::sqrt(2.0)) * (1 - (c30 + c15) / 2);
+  const Metrics metrics = compute_metrics(mesh, field);
+  EXPECT_NEAR(metrics.mean_e_d, (2 * axis_aligned + bow_tie) / 3, 1e-12);
+  EXPECT_EQ(metrics.inverted_elements, 2u);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ set(e2e_cases
   sigterm_drains
   sigterm_drains_in_flight
   metrics_command
+  metrics_degenerate_quads
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

@@ -276,6 +276,32 @@ PY
     client metrics "$work/out.obj" --field nope
     expect_rc 2
     ;;
+  metrics_degenerate_quads)
+    # An inverted and a zero-area quad take nothing away from the field: e_d is eq. 7 on every quad, computed
+    # here by hand at 30° (edges along an axis give cos 30°, the bow tie's sides (±1, ±1)/√2 give cos 15°).
+    client metrics "$data/e2e/degenerate_quads.obj" --field uniform:30 --metrics-json "$work/metrics.json"
+    expect_rc 0
+    "$python" - "$work/metrics.json" <<'PY' || fail "e_d of the degenerate quads is wrong"
+import json, math, sys
+m = json.load(open(sys.argv[1]))
+k = 2 + math.sqrt(2)
+axis, bow_tie = k * (1 - math.cos(math.pi / 6)), k * (1 - (math.cos(math.pi / 6) + math.cos(math.pi / 12)) / 2)
+want = (2 * axis + bow_tie) / 3
+ok = m["quads"] == 3 and m["inverted_elements"] == 2 and abs(m["e_d"] - want) < 1e-9
+sys.exit(0 if ok else print("want e_d", want, "got", m) or 1)
+PY
+    # The harmonic field needs a valid triangulation: said, not measured as 0.
+    client metrics "$data/e2e/degenerate_quads.obj" --field boundary:laplace
+    expect_rc 3
+    expect_stderr "boundary:laplace"
+    # Finite coordinates whose differences overflow cannot be measured: said, not measured as NaN.
+    printf 'v -1e308 0 0\nv 1e308 0 0\nv 1e308 1 0\nv -1e308 1 0\nf 1 2 3 4\n' >"$work/wide.obj"
+    for spec in uniform:30 boundary circular:0,0; do
+      client metrics "$work/wide.obj" --field "$spec"
+      expect_rc 3
+      expect_stderr "span more than a double"
+    done
+    ;;
   *)
     fail "unknown case"
     ;;
