@@ -313,13 +313,16 @@ DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
 
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
                           std::string& error) {
-  // The triangles of the mesh (quads cut along a diagonal) give the grid its extent and cell size.
+  // The triangles of the mesh give grids their extent and cell size (two mean edge lengths, choose_grid). Each
+  // quad is cut along q1–q3, the side its two source triangles shared (QuadMesh), so that for a converted mesh
+  // without split or smoothing these are the input's triangles and the grid is the one the conversion used; the
+  // other diagonal is longer, and the wider cells it gave made e_d differ by a few percent.
   TriMesh triangles;
   triangles.vertices = mesh.vertices;
   triangles.triangles = mesh.triangles;
   for (const auto& q : mesh.quads) {
-    triangles.triangles.push_back({q[0], q[1], q[2]});
-    triangles.triangles.push_back({q[0], q[2], q[3]});
+    triangles.triangles.push_back({q[0], q[1], q[3]});
+    triangles.triangles.push_back({q[1], q[2], q[3]});
   }
   FieldOptions options;
   std::vector<std::string> notes;

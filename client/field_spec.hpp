@@ -68,9 +68,10 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
 DirectionField build_field(const TriMesh& mesh, const FieldOptions& options);
 
 // The field for a finished mesh of quads and triangles (counter-clockwise): boundary samples from its boundary
-// edges, or the spec's samples or grid, whatever the elements' shapes. False with `error` for an unreadable
-// samples file, and for boundary:laplace when the mesh's triangles (quads cut along a diagonal) are not a valid
-// mesh (it solves on them).
+// edges, or the spec's samples or grid, whatever the elements' shapes. Grids are sized from the mesh's triangles,
+// each quad cut along q1–q3: for a converted mesh without split or smoothing, the conversion's own field. False
+// with `error` for an unreadable samples file, and for boundary:laplace when those triangles are not a valid mesh
+// (it solves on them).
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
                           std::string& error);
 

@@ -51,7 +51,12 @@ int main(int argc, char** argv) {
   MetricsArgs metrics;
   CLI::App* metrics_cmd = app.add_subcommand("metrics", "the quality metrics of any mesh file (no server needed)");
   metrics_cmd->add_option("MESH", metrics.mesh, "mesh: .msh, .vtk, .obj, .off, .node/.ele")->required();
-  metrics_cmd->add_option("--field", metrics.field, "the field e_d is measured against (as for convert)")
+  metrics_cmd
+      ->add_option(
+          "--field", metrics.field,
+          "the field e_d is measured against (SPEC as for convert). boundary: from MESH's own boundary "
+          "sides, on a grid sized from MESH's triangles with each quad cut between its second and fourth corners; for "
+          "convert's output without --all-quad that is the field convert measured with")
       ->capture_default_str();
   metrics_cmd->add_option("--averaging", metrics.averaging, "cross or paper")
       ->check(CLI::IsMember({"cross", "paper"}))

@@ -9,6 +9,7 @@
 
 #include "fixtures.hpp"
 #include "quadify/metrics.hpp"
+#include "quadify/quality.hpp"
 
 namespace quadify::client {
 namespace {
@@ -211,6 +212,34 @@ TEST(FieldForMesh, AnalyticFieldMeasuresDegenerateAndInvertedQuads) {
   const Metrics metrics = compute_metrics(mesh, field);
   EXPECT_NEAR(metrics.mean_e_d, (2 * axis_aligned + bow_tie) / 3, 1e-12);
   EXPECT_EQ(metrics.inverted_elements, 2u);
+}
+
+// Without the all-quad split and smoothing, a converted mesh has the input's vertices and boundary sides, and its
+// quads hold the input's triangles: the boundary field metrics builds from it is the conversion's own, to rounding.
+TEST(FieldForMesh, BoundaryFieldOfAConvertedMeshIsTheConversionsOwn) {
+  for (const auto& [name, input] : testing::irregular_meshes()) {
+    for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kRepair}) {
+      ConvertOptions options;
+      options.pairing = pairing;
+      const ConvertResult result = convert(input, options);
+      ASSERT_TRUE(result.status.is_ok()) << name << ": " << result.status.message();
+      DirectionField field;
+      std::string error;
+      ASSERT_TRUE(build_field_for_mesh(result.mesh, FieldSpec{}, Averaging::kCross, field, error)) << name << error;
+      const DirectionField conversions = build_field(input, options.field);
+      ASSERT_EQ(field.spec().nx, conversions.spec().nx) << name;
+      ASSERT_EQ(field.spec().ny, conversions.spec().ny) << name;
+      for (const auto& q : result.mesh.quads) {
+        const Point c = quad_centroid({result.mesh.vertices[q[0]], result.mesh.vertices[q[1]],
+                                       result.mesh.vertices[q[2]], result.mesh.vertices[q[3]]});
+        EXPECT_LT(direction_error_degrees(field.direction_at(c), conversions.direction_at(c), Averaging::kCross), 1e-9)
+            << name << " at " << c.transpose();
+      }
+      const Metrics metrics = compute_metrics(result.mesh, field);
+      EXPECT_NEAR(metrics.mean_e_d, result.metrics.mean_e_d, 1e-12) << name;
+      EXPECT_NEAR(metrics.mean_e_g, result.metrics.mean_e_g, 1e-12) << name;
+    }
+  }
 }
 
 }  // namespace

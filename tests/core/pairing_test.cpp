@@ -36,6 +36,25 @@ Paired pair(TriMesh mesh, const DirectionField& field, double weight) {
 // In structured_grid every square is cut along its diagonal: triangles 2k and 2k + 1 share it.
 bool shares_diagonal(const std::array<int32_t, 2>& source) { return source[0] / 2 == source[1] / 2; }
 
+// QuadMesh's promise, which lets a reader of an output file recover the triangles of every quad: the two source
+// triangles are (q0, q1, q3) and (q1, q2, q3), so q1–q3 is the side they shared.
+TEST(Pairing, AQuadsSourceTrianglesShareItsDiagonalFromCornerOneToThree) {
+  for (const auto& [name, mesh] : testing::irregular_meshes()) {
+    const Paired p = pair(mesh, testing::uniform_field(30), 0.5);
+    ASSERT_FALSE(p.quads.quads.empty()) << name;
+    for (size_t i = 0; i < p.quads.quads.size(); ++i) {
+      const auto& q = p.quads.quads[i];
+      const std::set<std::set<Index>> halves = {{q[0], q[1], q[3]}, {q[1], q[2], q[3]}};
+      std::set<std::set<Index>> sources;
+      for (const int32_t t : p.quads.quad_sources[i]) {
+        const auto& tri = p.mesh.triangles[static_cast<size_t>(t)];
+        sources.insert({tri[0], tri[1], tri[2]});
+      }
+      EXPECT_EQ(halves, sources) << name << " quad " << i;
+    }
+  }
+}
+
 TEST(Pairing, StructuredGridWithAxisFieldPairsIntoTheSquares) {
   for (double degrees : {0.0, 90.0}) {
     for (double weight : {0.0, 0.5, 1.0}) {

@@ -22,6 +22,7 @@ set(e2e_cases
   sigterm_drains_in_flight
   metrics_command
   metrics_degenerate_quads
+  metrics_boundary_matches_convert
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

@@ -276,6 +276,24 @@ PY
     client metrics "$work/out.obj" --field nope
     expect_rc 2
     ;;
+  metrics_boundary_matches_convert)
+    # Without the all-quad split the output has the input's boundary sides and its quads hold the input's
+    # triangles: metrics builds the same boundary field as convert did and reports the same e_d and e_g.
+    start_server
+    for mesh in plate_hole annulus; do
+      client convert "$data/$mesh.msh" -o "$work/$mesh.msh" --server "$address" --field boundary \
+        --metrics-json "$work/$mesh.convert.json"
+      expect_rc 0
+      client metrics "$work/$mesh.msh" --field boundary --metrics-json "$work/$mesh.metrics.json"
+      expect_rc 0
+      "$python" - "$work/$mesh.convert.json" "$work/$mesh.metrics.json" <<'PY' || fail "$mesh: metrics and convert differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+bad = [(k, a[k], b[k]) for k in ("e_d", "e_g") if abs(a[k] - b[k]) > 1e-12 * max(1.0, abs(a[k]))]
+sys.exit(print("convert vs metrics:", bad) or 1 if bad else 0)
+PY
+    done
+    ;;
   metrics_degenerate_quads)
     # An inverted and a zero-area quad take nothing away from the field: e_d is eq. 7 on every quad, computed
     # here by hand at 30° (edges along an axis give cos 30°, the bow tie's sides (±1, ±1)/√2 give cos 15°).

@@ -29,6 +29,8 @@ struct TriMesh {
 };
 
 // The output: quads (counter-clockwise), leftover triangles, and where each element came from.
+// A quad made by pairing is cut by its diagonal q1–q3 into its two source triangles, (q0, q1, q3) and
+// (q1, q2, q3): the side they shared. (Quads of the all-quad split have no source triangles of their own.)
 struct QuadMesh {
   std::vector<Point> vertices;
   std::vector<std::array<Index, 4>> quads;
