@@ -6,6 +6,7 @@
 #include <exception>
 #include <new>
 #include <string>
+#include <utility>
 
 #include "quadify/pipeline.hpp"
 #include "status_mapping.hpp"
@@ -15,7 +16,7 @@ namespace quadify::server {
 namespace {
 
 grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                                const ServiceConfig& config, const CallState& call) {
+                                const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
   const uint64_t triangle_count = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
   if (triangle_count > config.max_triangles) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the mesh has " + std::to_string(triangle_count) +
@@ -30,7 +31,7 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   core_request.options.threads = config.core_threads;
   RunControl control;
   control.cancelled = call.cancelled;
-  ConvertResult result = convert(std::move(core_request.mesh), core_request.options, control);
+  ConvertResult result = run(std::move(core_request.mesh), core_request.options, control);
   const bool deadline_passed = call.deadline_passed && call.deadline_passed();
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
   if (status.ok()) to_proto(result, core_request, response);
@@ -57,9 +58,9 @@ void log_request(const std::string& id, const std::string& peer, const v1::Conve
 }  // namespace
 
 grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                            const ServiceConfig& config, const CallState& call) {
+                            const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
   try {
-    return convert_translated(request, response, config, call);
+    return convert_translated(request, response, config, call, run);
   } catch (const std::bad_alloc&) {
     response.Clear();
     spdlog::error("convert ran out of memory");
@@ -75,7 +76,8 @@ grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertRespon
   }
 }
 
-ConverterService::ConverterService(ServiceConfig config) : config_(config), workers_(config.worker_threads) {}
+ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)
+    : config_(config), run_(std::move(run)), workers_(config.worker_threads) {}
 
 grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext* context,
                                                     const v1::ConvertRequest* request, v1::ConvertResponse* response) {
@@ -96,7 +98,7 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
       status = call.deadline_passed() ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded")
                                       : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
     } else {
-      status = handle_convert(*request, *response, config_, call);
+      status = handle_convert(*request, *response, config_, call, run_);
     }
     if (status.ok()) response->set_request_id(id);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "quadify/pipeline.hpp"
 #include "quadify/v1/quadify.grpc.pb.h"
 #include "worker_pool.hpp"
 
@@ -22,19 +23,26 @@ struct CallState {
   std::function<bool()> deadline_passed;  // the deadline passed (decides DEADLINE_EXCEEDED over CANCELLED)
 };
 
-// One Convert call without gRPC's context: translation, size limit, core, mapping. Never throws.
+// The conversion a call runs: the core's convert(), which never throws. Tests pass one that does, to reach the
+// last-resort catch that guards against a bug anywhere between the request and the response.
+using ConvertFunction = std::function<ConvertResult(TriMesh, const ConvertOptions&, const RunControl&)>;
+
+// One Convert call without gRPC's context: translation, size limit, core, mapping. Never throws: std::bad_alloc
+// becomes RESOURCE_EXHAUSTED, any other exception INTERNAL, each with a log line.
 grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                            const ServiceConfig& config, const CallState& call);
+                            const ServiceConfig& config, const CallState& call,
+                            const ConvertFunction& run = &quadify::convert);
 
 class ConverterService final : public v1::MeshConverter::CallbackService {
  public:
-  explicit ConverterService(ServiceConfig config);
+  explicit ConverterService(ServiceConfig config, ConvertFunction run = &quadify::convert);
 
   grpc::ServerUnaryReactor* Convert(grpc::CallbackServerContext* context, const v1::ConvertRequest* request,
                                     v1::ConvertResponse* response) override;
 
  private:
   ServiceConfig config_;
+  ConvertFunction run_;
   std::atomic<uint64_t> next_id_{1};
   WorkerPool workers_;  // last member: joined first, while the rest is still alive
 };

@@ -3,8 +3,15 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
 #include <cmath>
+#include <new>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "fixtures.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -268,6 +275,107 @@ TEST(ServerLimits, TakenPortIsAnError) {
   options.listen = "127.0.0.1:" + std::to_string(first->port());
   EXPECT_EQ(QuadifyServer::start(options, error), nullptr);
   EXPECT_NE(error.find("cannot listen"), std::string::npos);
+}
+
+// The last-resort catch, reached through a real server: a conversion that throws, on purpose, whatever the test
+// asks of it next; then the real one, to show the server still serves.
+class FailingConversionTest : public ::testing::Test {
+ protected:
+  enum class Next { kConvert, kThrowRuntimeError, kThrowBadAlloc, kThrowNonStandard };
+
+  void SetUp() override {
+    // Log lines into a string, to check the failure is logged; the default logger is restored after.
+    previous_logger_ = spdlog::default_logger();
+    spdlog::set_default_logger(
+        std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::ostream_sink_mt>(log_)));
+    ServiceConfig config;
+    config.worker_threads = 1;
+    service_ = std::make_unique<ConverterService>(
+        config, [this](TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+          switch (next_.load()) {
+            case Next::kThrowRuntimeError:
+              throw std::runtime_error("injected failure");
+            case Next::kThrowBadAlloc:
+              throw std::bad_alloc();
+            case Next::kThrowNonStandard:
+              throw 42;
+            case Next::kConvert:
+              break;
+          }
+          return convert(std::move(mesh), options, control);
+        });
+    grpc::ServerBuilder builder;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
+    builder.RegisterService(service_.get());
+    server_ = builder.BuildAndStart();
+    ASSERT_TRUE(server_);
+    ASSERT_GT(port_, 0);
+    stub_ = v1::MeshConverter::NewStub(
+        grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials()));
+  }
+
+  void TearDown() override {
+    if (server_) server_->Shutdown();
+    spdlog::set_default_logger(previous_logger_);
+  }
+
+  grpc::Status call(Next next, v1::ConvertResponse& response) {
+    next_ = next;
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));  // a bound, not an assert
+    return stub_->Convert(&context, request_for(testing::structured_grid(3, 2)), &response);
+  }
+
+  std::string log() {
+    spdlog::default_logger()->flush();
+    return log_.str();
+  }
+
+  std::atomic<Next> next_{Next::kConvert};
+  std::ostringstream log_;
+  std::shared_ptr<spdlog::logger> previous_logger_;
+  std::unique_ptr<ConverterService> service_;
+  std::unique_ptr<grpc::Server> server_;  // declared after the service: destroyed before it
+  int port_ = 0;
+  std::unique_ptr<v1::MeshConverter::Stub> stub_;
+};
+
+TEST_F(FailingConversionTest, ExceptionIsInternalWithAMessageAndALogLineAndTheServerKeepsServing) {
+  v1::ConvertResponse failed;
+  const grpc::Status status = call(Next::kThrowRuntimeError, failed);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INTERNAL);
+  EXPECT_NE(status.error_message().find("injected failure"), std::string::npos) << status.error_message();
+  EXPECT_EQ(failed.quads_size(), 0);
+  EXPECT_NE(log().find("convert failed unexpectedly: injected failure"), std::string::npos) << log();
+  EXPECT_NE(log().find("status=INTERNAL"), std::string::npos) << log();
+
+  // The next call converts: the 3 × 2 grid's 12 triangles come back as quads and triangles of the same area.
+  v1::ConvertResponse response;
+  const grpc::Status again = call(Next::kConvert, response);
+  ASSERT_TRUE(again.ok()) << again.error_message();
+  EXPECT_GT(response.quads_size(), 0);
+  EXPECT_NEAR(response_area(response), 6.0, 1e-12);
+}
+
+TEST_F(FailingConversionTest, NonStandardExceptionIsInternalToo) {
+  v1::ConvertResponse response;
+  const grpc::Status status = call(Next::kThrowNonStandard, response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INTERNAL);
+  EXPECT_FALSE(status.error_message().empty());
+  EXPECT_NE(log().find("non-standard exception"), std::string::npos) << log();
+  EXPECT_TRUE(call(Next::kConvert, response).ok());
+}
+
+// Out of memory is a limit of this server for this request, not a bug: RESOURCE_EXHAUSTED, as the proto says.
+TEST_F(FailingConversionTest, OutOfMemoryIsResourceExhaustedAndTheServerKeepsServing) {
+  v1::ConvertResponse failed;
+  const grpc::Status status = call(Next::kThrowBadAlloc, failed);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(status.error_message().find("memory"), std::string::npos) << status.error_message();
+  EXPECT_NE(log().find("ran out of memory"), std::string::npos) << log();
+  v1::ConvertResponse response;
+  EXPECT_TRUE(call(Next::kConvert, response).ok());
+  EXPECT_NEAR(response_area(response), 6.0, 1e-12);
 }
 
 TEST(HandleConvert, CancellationStopsTheCore) {
