@@ -284,6 +284,50 @@ PY
     client metrics "$work/out.obj" --field nope
     expect_rc 2
     ;;
+  metrics_boundary_matches_convert)
+    # Without the all-quad split the output has the input's boundary sides and its quads hold the input's
+    # triangles: metrics builds the same boundary field as convert did and reports the same e_d and e_g.
+    start_server
+    for mesh in plate_hole annulus; do
+      client convert "$data/$mesh.msh" -o "$work/$mesh.msh" --server "$address" --field boundary \
+        --metrics-json "$work/$mesh.convert.json"
+      expect_rc 0
+      client metrics "$work/$mesh.msh" --field boundary --metrics-json "$work/$mesh.metrics.json"
+      expect_rc 0
+      "$python" - "$work/$mesh.convert.json" "$work/$mesh.metrics.json" <<'PY' || fail "$mesh: metrics and convert differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+bad = [(k, a[k], b[k]) for k in ("e_d", "e_g") if abs(a[k] - b[k]) > 1e-12 * max(1.0, abs(a[k]))]
+sys.exit(print("convert vs metrics:", bad) or 1 if bad else 0)
+PY
+    done
+    ;;
+  metrics_degenerate_quads)
+    # An inverted and a zero-area quad take nothing away from the field: e_d is eq. 7 on every quad, computed
+    # here by hand at 30° (edges along an axis give cos 30°, the bow tie's sides (±1, ±1)/√2 give cos 15°).
+    client metrics "$data/e2e/degenerate_quads.obj" --field uniform:30 --metrics-json "$work/metrics.json"
+    expect_rc 0
+    "$python" - "$work/metrics.json" <<'PY' || fail "e_d of the degenerate quads is wrong"
+import json, math, sys
+m = json.load(open(sys.argv[1]))
+k = 2 + math.sqrt(2)
+axis, bow_tie = k * (1 - math.cos(math.pi / 6)), k * (1 - (math.cos(math.pi / 6) + math.cos(math.pi / 12)) / 2)
+want = (2 * axis + bow_tie) / 3
+ok = m["quads"] == 3 and m["inverted_elements"] == 2 and abs(m["e_d"] - want) < 1e-9
+sys.exit(0 if ok else print("want e_d", want, "got", m) or 1)
+PY
+    # The harmonic field needs a valid triangulation: said, not measured as 0.
+    client metrics "$data/e2e/degenerate_quads.obj" --field boundary:laplace
+    expect_rc 3
+    expect_stderr "boundary:laplace"
+    # Finite coordinates whose differences overflow cannot be measured: said, not measured as NaN.
+    printf 'v -1e308 0 0\nv 1e308 0 0\nv 1e308 1 0\nv -1e308 1 0\nf 1 2 3 4\n' >"$work/wide.obj"
+    for spec in uniform:30 boundary circular:0,0; do
+      client metrics "$work/wide.obj" --field "$spec"
+      expect_rc 3
+      expect_stderr "span more than a double"
+    done
+    ;;
   *)
     fail "unknown case"
     ;;
