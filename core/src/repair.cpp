@@ -226,6 +226,7 @@ class BlossomForest {
   }
 
   bool paired(Index t) const { return node_[t].mate != kNone; }
+  void set_max_path_cost(double cost) { max_path_cost_ = cost; }
 
   // Writes the pairing reached into `out` (which started as the one given to the constructor).
   void write(Pairing& out) const {
@@ -293,10 +294,11 @@ class BlossomForest {
   };
 
   // One phase from the unpaired triangles among `roots`; each tree scans at most `tree_cap` outer triangles, the
-  // phase at most `budget` (counted into `scanned`). False from `keep_going` stops it.
+  // phase at most `budget` (counted into `scanned`), and it ends after `max_paths` paths. False from
+  // `keep_going` stops it.
   template <typename KeepGoing>
-  PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t& scanned,
-                    KeepGoing&& keep_going) {
+  PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t max_paths,
+                    size_t& scanned, KeepGoing&& keep_going) {
     PhaseResult result;
     queue_.reset(g_.shift / 8);
     retired_.clear();
@@ -311,7 +313,7 @@ class BlossomForest {
     }
     const float shift = static_cast<float>(g_.shift);
     Entry e;
-    for (size_t pops = 1; queue_.pop(e); ++pops) {
+    for (size_t pops = 1; result.augmented < max_paths && queue_.pop(e); ++pops) {
       if (pops % RunControl::kPollInterval == 0 && !keep_going()) {
         result.stopped = true;
         break;
@@ -595,18 +597,30 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
     // Trees may scan first_tree triangles in the first phase, ×4 each phase after: the many near leftovers
     // pair cheaply, and only the few far ones left pay for wide trees. A phase that pairs under 1% of the
     // leftovers it started from ends the search: on frontal meshes the later phases each cost a pass over the
-    // mesh for a handful of paths.
-    size_t cap = limits.first_tree;
-    for (int phase = 0; phase < limits.max_phases && budget > 0 && leftovers.size() > 1; ++phase) {
-      size_t scanned = 0;
-      const auto result = forest.phase(leftovers, cap, budget, scanned, keep_going);
-      budget -= std::min(budget, scanned);
-      if (stopped) break;
-      const size_t before = leftovers.size();
-      std::erase_if(leftovers, [&](Index t) { return forest.paired(t); });
-      if (result.augmented == 0 && !result.capped) break;        // a Hungarian forest: maximum cardinality
-      if (100 * result.augmented < before && phase > 0 && std::isfinite(limits.max_path_cost)) break;
-      if (cap < n) cap *= 4;  // no further once a tree may cover the mesh
+    // mesh for a handful of paths. `max_paths` ends a round early once it has paired what it was asked to.
+    auto round = [&](size_t round_budget, size_t max_paths) {
+      size_t cap = limits.first_tree;
+      for (int phase = 0; phase < limits.max_phases && round_budget > 0 && leftovers.size() > 1 && max_paths > 0;
+           ++phase) {
+        size_t scanned = 0;
+        const auto result = forest.phase(leftovers, cap, round_budget, max_paths, scanned, keep_going);
+        round_budget -= std::min(round_budget, scanned);
+        max_paths -= std::min(max_paths, result.augmented);
+        if (stopped) return;
+        const size_t before = leftovers.size();
+        std::erase_if(leftovers, [&](Index t) { return forest.paired(t); });
+        if (result.augmented == 0 && !result.capped) return;  // a Hungarian forest: maximum cardinality
+        if (100 * result.augmented < before && phase > 0) return;
+        if (cap < n) cap *= 4;  // no further once a tree may cover the mesh
+      }
+    };
+    round(budget, SIZE_MAX);
+    // Where the cost bound left more than leftover_target of the triangles (frontal meshes, whose last
+    // leftovers are far apart), dearer paths are taken too, until that fraction is reached.
+    const auto target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
+    if (!stopped && leftovers.size() > std::max<size_t>(target, 1) && std::isfinite(limits.max_path_cost)) {
+      forest.set_max_path_cost(std::numeric_limits<double>::infinity());
+      round(budget, (leftovers.size() - target + 1) / 2);
     }
     if (stopped) {
       forest.write(pairing);

@@ -122,12 +122,14 @@ TEST(Repair, UnboundedReachesMaximumCardinalityThroughBlossoms) {
 }
 
 TEST(Repair, NoAugmentingPathCostsMoreThanTheBound) {
-  // Without the moves to the boundary (which keep the pair count), every pair repair adds comes from one
-  // augmenting path whose cost is at most max_path_cost, so the total rises by at most that much per pair.
+  // Without the moves to the boundary (which keep the pair count) and the round of dearer paths (leftover_target
+  // 1: never), every pair repair adds comes from one augmenting path whose cost is at most max_path_cost, so the
+  // total rises by at most that much per pair.
   for (double bound : {0.25, 1.0}) {
     RepairLimits limits;
     limits.max_path_cost = bound;
     limits.max_settled_per_move = 0;
+    limits.leftover_target = 1.0;
     for (const auto& named : meshes_with_blossoms()) {
       const auto s = scored(named.mesh);
       const Pairing greedy = pair_greedy(s.mesh.triangles.size(), s.sorted);
@@ -137,6 +139,25 @@ TEST(Repair, NoAugmentingPathCostsMoreThanTheBound) {
       ASSERT_GE(repaired.pairs, greedy.pairs);
       EXPECT_LE(after - before, static_cast<double>(repaired.pairs - greedy.pairs) * bound + 1e-9) << named.name;
     }
+  }
+}
+
+TEST(Repair, DearerPathsUntilAtMostTheLeftoverTargetStays) {
+  // A bound so tight that hardly any path passes it: the second round takes dearer ones until at most
+  // leftover_target of the triangles stay, or as few as any pairing can leave (LEMON's maximum matching).
+  RepairLimits limits;
+  limits.max_path_cost = 1e-3;
+  limits.leftover_target = 0.02;
+  for (const auto& named : meshes_with_blossoms()) {
+    const auto s = scored(named.mesh);
+    const size_t n = s.mesh.triangles.size();
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    const Pairing repaired = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+    expect_valid(repaired, s.sorted, named.name);
+    const size_t target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
+    const size_t fewest = n - 2 * maximum_pairs(s);
+    EXPECT_LE(n - 2 * repaired.pairs, std::max({target, fewest, size_t{1}})) << named.name << ", greedy left "
+                                                                             << n - 2 * greedy.pairs;
   }
 }
 
