@@ -633,6 +633,9 @@ def evaluate(results):
             lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
     if not lines:
         lines.append("- n/a: no mesh of 1M triangles in this run")
+    else:
+        lines.append("- These are single conversions through the server while the machine may be shared (see the date "
+                     "line); `docs/PERFORMANCE.md` has best-of-two runs of the core alone on a quiet machine.")
     add("Repair costs at most 1.5 × greedy's time at 1M triangles (timings_ms.total)", lines, oks)
 
     # 5b repair/optimal ≥ 100× faster than blossom at 100k
