@@ -133,9 +133,8 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
     case PairingStrategy::kRepair: {
       RepairLimits limits;
       limits.max_path_cost = options.repair_max_path_cost;
-      pairing =
-          repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control, limits,
-                         options.threads);
+      pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control,
+                               limits, options.threads);
       break;
     }
     case PairingStrategy::kOptimal:
@@ -145,7 +144,8 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
   // Greedy pairs are candidates by construction; the other strategies' pairs are checked.
-  const size_t dropped = options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing, options.threads);
+  const size_t dropped =
+      options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing, options.threads);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "

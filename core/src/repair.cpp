@@ -297,12 +297,11 @@ class BlossomForest {
   // phase at most `budget` (counted into `scanned`), and it ends after `max_paths` paths. False from
   // `keep_going` stops it.
   template <typename KeepGoing>
-  PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t max_paths,
-                    size_t& scanned, KeepGoing&& keep_going) {
+  PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t max_paths, size_t& scanned,
+                    KeepGoing&& keep_going) {
     PhaseResult result;
     size_t pops = 0;
-    for (size_t first = 0;
-         first < roots.size() && !result.stopped && result.augmented < max_paths && scanned < budget;
+    for (size_t first = 0; first < roots.size() && !result.stopped && result.augmented < max_paths && scanned < budget;
          first += kChunk) {
       seed(roots, first);
       grow(tree_cap, budget, max_paths, scanned, pops, result, keep_going);
@@ -417,13 +416,13 @@ class BlossomForest {
   // and cleared when it joins another (join).
   struct Node {
     int32_t mate = kNone;
-    int32_t parent = kNone;  // inner: the outer triangle it was reached from; outer in a blossom: mark_path
-    int32_t base = 0;        // union–find towards the base of the triangle's blossom
+    int32_t parent = kNone;   // inner: the outer triangle it was reached from; outer in a blossom: mark_path
+    int32_t base = 0;         // union–find towards the base of the triangle's blossom
     float key = 0, cost = 0;  // outer: shifted and true cost of its path from the root
     float mate_score = 0;     // 0 for an unpaired triangle
-    int32_t tree = kNone;    // the tree holding the triangle (an index into retired_), or kNone
-    uint8_t outer = 0;       // move_to_boundary: settled
-    uint8_t mark = 0;        // common_base's and simple_path's scratch, 0 between calls
+    int32_t tree = kNone;     // the tree holding the triangle (an index into retired_), or kNone
+    uint8_t outer = 0;        // move_to_boundary: settled
+    uint8_t mark = 0;         // common_base's and simple_path's scratch, 0 between calls
   };
   static_assert(sizeof(Node) == 32);
 
@@ -591,11 +590,11 @@ class BlossomForest {
   const CandidateGraph& g_;
   double max_path_cost_;
   std::vector<Node> node_;
-  std::vector<uint8_t> retired_;       // per tree of this phase: it took a path
+  std::vector<uint8_t> retired_;      // per tree of this phase: it took a path
   std::vector<uint32_t> tree_scans_;  // per tree of this phase: outer triangles it scanned
   std::vector<int32_t> touched_, cycle_, marked_;
   std::vector<MoveEntry> heap_;  // move_to_boundary's binary heap, kept from one move to the next
-  BucketQueue<Entry> queue_;  // kept across phases, so its storage is reused
+  BucketQueue<Entry> queue_;     // kept across phases, so its storage is reused
   size_t augmented_ = 0;
 };
 

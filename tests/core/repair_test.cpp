@@ -62,8 +62,8 @@ TEST(Repair, DeterministicAndIndependentOfScoringThreads) {
   const Pairing c = repair_pairing(one.mesh, one.adjacency, threaded, pair_greedy(mesh.triangles.size(), threaded));
   EXPECT_EQ(a.mate, c.mate);
   for (int threads : {1, 2, 3}) {
-    const Pairing d = repair_pairing(one.mesh, one.adjacency, one.sorted, pair_greedy(mesh.triangles.size(), one.sorted),
-                                     {}, {}, threads);
+    const Pairing d = repair_pairing(one.mesh, one.adjacency, one.sorted,
+                                     pair_greedy(mesh.triangles.size(), one.sorted), {}, {}, threads);
     EXPECT_EQ(a.mate, d.mate) << threads << " threads";
   }
 }
@@ -156,8 +156,8 @@ TEST(Repair, DearerPathsUntilAtMostTheLeftoverTargetStays) {
     expect_valid(repaired, s.sorted, named.name);
     const size_t target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
     const size_t fewest = n - 2 * maximum_pairs(s);
-    EXPECT_LE(n - 2 * repaired.pairs, std::max({target, fewest, size_t{1}})) << named.name << ", greedy left "
-                                                                             << n - 2 * greedy.pairs;
+    EXPECT_LE(n - 2 * repaired.pairs, std::max({target, fewest, size_t{1}}))
+        << named.name << ", greedy left " << n - 2 * greedy.pairs;
   }
 }
 

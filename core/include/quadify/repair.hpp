@@ -11,12 +11,13 @@ namespace quadify {
 
 // Bounds of the alternating-path searches, in triangles scanned or settled (taken from a search's queue).
 struct RepairLimits {
-  int max_phases = 32;           // many-source augmenting phases (each scans every triangle at most once)
-  size_t first_tree = 64;        // triangles a tree may scan in the first phase, ×4 each phase after
-  double augment_budget = 1.0;   // all augmenting phases together scan at most this × triangle count
-  double max_path_cost = 2.0;    // an augmenting path may raise the total score by at most this (a quad scores 0.3 on average)
-  double leftover_target = 0.005;  // … unless more than this fraction of the triangles would stay: then dearer too
-  size_t budget_floor = 1 << 15;       // … plus this many (small meshes run every phase)
+  int max_phases = 32;          // many-source augmenting phases (each scans every triangle at most once)
+  size_t first_tree = 64;       // triangles a tree may scan in the first phase, ×4 each phase after
+  double augment_budget = 1.0;  // all augmenting phases together scan at most this × triangle count
+  double max_path_cost =
+      2.0;  // an augmenting path may raise the total score by at most this (a quad scores 0.3 on average)
+  double leftover_target = 0.005;     // … unless more than this fraction of the triangles would stay: then dearer too
+  size_t budget_floor = 1 << 15;      // … plus this many (small meshes run every phase)
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
 };
