@@ -1,5 +1,7 @@
 #include "rpc.hpp"
 
+#include "quadify/packed.hpp"
+
 namespace quadify::client {
 
 std::shared_ptr<grpc::Channel> make_channel(const std::string& address) {
@@ -13,15 +15,8 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
   m.set_dimension(2);
-  m.mutable_coordinates()->Reserve(static_cast<int>(2 * mesh.vertices.size()));
-  for (const Point& p : mesh.vertices) {
-    m.mutable_coordinates()->AddAlreadyReserved(p.x());
-    m.mutable_coordinates()->AddAlreadyReserved(p.y());
-  }
-  m.mutable_triangles()->Reserve(static_cast<int>(3 * mesh.triangles.size()));
-  for (const auto& t : mesh.triangles) {
-    for (const Index v : t) m.mutable_triangles()->AddAlreadyReserved(v);
-  }
+  proto::append_packed(mesh.vertices, *m.mutable_coordinates());
+  proto::append_packed(mesh.triangles, *m.mutable_triangles());
   m.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
   for (const TaggedEdge& e : mesh.tagged_edges) {
     m.add_tagged_edges(e.v0);
@@ -101,10 +96,14 @@ bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& 
   }
   mesh = {};
   const size_t vertex_count = static_cast<size_t>(response.coordinates_size()) / dimension;
-  mesh.vertices.resize(vertex_count);
-  for (size_t v = 0; v < vertex_count; ++v) {
-    mesh.vertices[v] = Point(response.coordinates(static_cast<int>(dimension * v)),
-                             response.coordinates(static_cast<int>(dimension * v + 1)));
+  if (dimension == 2) {
+    proto::assign_packed(response.coordinates(), mesh.vertices);
+  } else {
+    mesh.vertices.resize(vertex_count);
+    for (size_t v = 0; v < vertex_count; ++v) {
+      mesh.vertices[v] =
+          Point(response.coordinates(static_cast<int>(3 * v)), response.coordinates(static_cast<int>(3 * v + 1)));
+    }
   }
   for (const uint32_t v : response.quads()) {
     if (v >= vertex_count) {
@@ -118,16 +117,9 @@ bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& 
       return false;
     }
   }
-  mesh.quads.resize(static_cast<size_t>(response.quads_size()) / 4);
-  for (size_t q = 0; q < mesh.quads.size(); ++q) {
-    for (int k = 0; k < 4; ++k) mesh.quads[q][k] = response.quads(static_cast<int>(4 * q) + k);
-    mesh.quad_sources.push_back(
-        {response.quad_sources(static_cast<int>(2 * q)), response.quad_sources(static_cast<int>(2 * q + 1))});
-  }
-  mesh.triangles.resize(static_cast<size_t>(response.triangles_size()) / 3);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    for (int k = 0; k < 3; ++k) mesh.triangles[t][k] = response.triangles(static_cast<int>(3 * t) + k);
-  }
+  proto::assign_packed(response.quads(), mesh.quads);
+  proto::assign_packed(response.quad_sources(), mesh.quad_sources);
+  proto::assign_packed(response.triangles(), mesh.triangles);
   mesh.triangle_sources.assign(response.triangle_sources().begin(), response.triangle_sources().end());
   if (static_cast<size_t>(response.quad_regions_size()) == mesh.quads.size() &&
       static_cast<size_t>(response.triangle_regions_size()) == mesh.triangles.size()) {

@@ -1,4 +1,5 @@
-# quadify_proto: the generated messages and gRPC stubs of quadify.v1 (and the grpc.health.v1 client stub).
+# quadify_proto: the generated messages and gRPC stubs of quadify.v1 (and the grpc.health.v1 client stub), and
+# packed.hpp, block copies between flat arrays and packed fields.
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
@@ -32,6 +33,7 @@ endforeach()
 
 add_library(quadify_proto ${generated_sources})
 target_include_directories(quadify_proto SYSTEM PUBLIC ${generated_dir})
+target_include_directories(quadify_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)  # packed.hpp
 target_link_libraries(quadify_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Generated code is not ours to make warning-clean.
 target_compile_options(quadify_proto PRIVATE -w)

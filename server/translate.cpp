@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "quadify/packed.hpp"
+
 namespace quadify::server {
 namespace {
 
@@ -37,9 +39,13 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
     return;
   }
   const size_t vertex_count = coordinates.size() / dimension;
-  out.mesh.vertices.resize(vertex_count);
-  for (size_t v = 0; v < vertex_count; ++v) {
-    out.mesh.vertices[v] = Point(coordinates[dimension * v], coordinates[dimension * v + 1]);
+  if (dimension == 2) {
+    proto::assign_packed(coordinates, out.mesh.vertices);
+  } else {
+    out.mesh.vertices.resize(vertex_count);
+    for (size_t v = 0; v < vertex_count; ++v) {
+      out.mesh.vertices[v] = Point(coordinates[3 * v], coordinates[3 * v + 1]);
+    }
   }
   if (dimension == 3 && vertex_count > 0) {
     out.plane_z = coordinates[2];
@@ -60,10 +66,7 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
     malformed(faults, "mesh.triangles has " + std::to_string(indices.size()) + " indices, not a multiple of 3");
     return;
   }
-  out.mesh.triangles.resize(static_cast<size_t>(indices.size()) / 3);
-  for (size_t t = 0; t < out.mesh.triangles.size(); ++t) {
-    out.mesh.triangles[t] = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
-  }
+  proto::assign_packed(indices, out.mesh.triangles);
   out.mesh.regions.assign(in.regions().begin(), in.regions().end());
 
   const auto& edges = in.tagged_edges();
@@ -189,14 +192,6 @@ void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& f
   out.smoothing_iterations = to_int(in.smoothing_iterations());
 }
 
-template <size_t N, typename T>
-void append_flat(const std::vector<std::array<T, N>>& in, google::protobuf::RepeatedField<T>& out) {
-  out.Reserve(static_cast<int>(in.size() * N));
-  for (const auto& element : in) {
-    for (const T value : element) out.AddAlreadyReserved(value);
-  }
-}
-
 }  // namespace
 
 void from_proto(const v1::ConvertRequest& request, CoreRequest& out, v1::FaultReport& faults) {
@@ -210,15 +205,19 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   const QuadMesh& mesh = result.mesh;
   response.set_dimension(static_cast<uint32_t>(request.dimension));
   auto& coordinates = *response.mutable_coordinates();
-  coordinates.Reserve(static_cast<int>(mesh.vertices.size() * static_cast<size_t>(request.dimension)));
-  for (const Point& p : mesh.vertices) {
-    coordinates.AddAlreadyReserved(p.x());
-    coordinates.AddAlreadyReserved(p.y());
-    if (request.dimension == 3) coordinates.AddAlreadyReserved(request.plane_z);
+  if (request.dimension == 2) {
+    proto::append_packed(mesh.vertices, coordinates);
+  } else {
+    coordinates.Reserve(static_cast<int>(3 * mesh.vertices.size()));
+    for (const Point& p : mesh.vertices) {
+      coordinates.AddAlreadyReserved(p.x());
+      coordinates.AddAlreadyReserved(p.y());
+      coordinates.AddAlreadyReserved(request.plane_z);
+    }
   }
-  append_flat(mesh.quads, *response.mutable_quads());
-  append_flat(mesh.triangles, *response.mutable_triangles());
-  append_flat(mesh.quad_sources, *response.mutable_quad_sources());
+  proto::append_packed(mesh.quads, *response.mutable_quads());
+  proto::append_packed(mesh.triangles, *response.mutable_triangles());
+  proto::append_packed(mesh.quad_sources, *response.mutable_quad_sources());
   response.mutable_triangle_sources()->Add(mesh.triangle_sources.begin(), mesh.triangle_sources.end());
   response.mutable_quad_regions()->Add(mesh.quad_regions.begin(), mesh.quad_regions.end());
   response.mutable_triangle_regions()->Add(mesh.triangle_regions.begin(), mesh.triangle_regions.end());

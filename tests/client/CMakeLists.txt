@@ -1,9 +1,11 @@
-# Unit tests of the client library: field SPECs, analytic grids, samples files, reports, SVG.
+# Unit tests of the client library: field SPECs, analytic grids, samples files, reports, SVG, and the RPC's
+# translation against the server's (which is why the server library is linked).
 add_executable(client_tests
   field_spec_test.cpp
   report_test.cpp
   svg_test.cpp
+  rpc_test.cpp
 )
-target_link_libraries(client_tests PRIVATE quadify_client_lib quadify_test_fixtures GTest::gtest_main)
+target_link_libraries(client_tests PRIVATE quadify_client_lib quadify_server_lib quadify_test_fixtures GTest::gtest_main)
 target_compile_definitions(client_tests PRIVATE QUADIFY_TEST_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(client_tests TEST_PREFIX "client." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
