@@ -1,30 +1,14 @@
 // quadify: converts mesh files through a quadify-server, measures meshes, checks a server's health.
-#include <malloc.h>
-
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <string>
 
 #include "commands.hpp"
-
-namespace {
-
-// convert reads a file, growing and freeing large vectors on the way, then builds, sends and parses messages of
-// tens of MB. glibc's defaults unmap freed large blocks and map fresh ones, and first touches are expensive on
-// VMs: on the one of docs/PERFORMANCE.md a 1M-triangle request took 17 ms to build on fresh huge pages, 85 ms on
-// fresh small pages and 3 ms on reused ones. So: one heap, large blocks from it too, never trimmed. Must run
-// before any thread starts.
-void keep_freed_memory() {
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
-}
-
-}  // namespace
+#include "quadify/process_memory.hpp"
 
 int main(int argc, char** argv) {
-  keep_freed_memory();
+  quadify::proto::tune_process_memory(argv);
   using namespace quadify::client;
   CLI::App app{"quadify: planar triangle meshes to quad meshes along a direction field (Itoh & Shimada 2002)"};
   app.require_subcommand(1);

@@ -2,32 +2,16 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <malloc.h>
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <thread>
 
+#include "quadify/process_memory.hpp"
 #include "server.hpp"
 
-namespace {
-
-// A 1M-triangle call allocates and frees a few hundred MB in large blocks: gRPC's buffers, the parsed request,
-// its core copy, the core's arrays, the response. glibc's defaults map every large block afresh and unmap it when
-// freed, trim the heap, and give each thread its own heap, so every request page-faulted all of its memory in
-// again. First touches are expensive on VMs: on the one of docs/PERFORMANCE.md they were over half of the RPC
-// round trip, and the core ran up to twice as fast once its pages were reused. So: one heap, large blocks from it
-// too, never trimmed. The resident size stays at its peak. Must run before any thread starts.
-void keep_freed_memory() {
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  keep_freed_memory();
+  quadify::proto::tune_process_memory(argv);
   quadify::server::ServerOptions options;
   size_t max_message_mb = options.max_message_bytes >> 20;
   std::string log_level = "info";

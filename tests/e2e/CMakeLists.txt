@@ -18,6 +18,7 @@ set(e2e_cases
   server_down
   timeout_tiny
   health
+  huge_pages_by_default
   sigterm_drains
   sigterm_drains_in_flight
   metrics_command

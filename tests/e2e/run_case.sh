@@ -212,6 +212,24 @@ case "$case_name" in
     client health --server "$address"
     expect_rc 0
     ;;
+  huge_pages_by_default)
+    # Started without GLIBC_TUNABLES, the server runs itself again with glibc's huge pages on (same pid)...
+    env -u GLIBC_TUNABLES "$server_bin" --listen 127.0.0.1:0 --threads 1 >"$work/server.out" 2>"$work/server.err" &
+    server_pid=$!
+    for _ in $(seq 1 200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
+    tr '\0' '\n' <"/proc/$server_pid/environ" | grep -qx "GLIBC_TUNABLES=glibc.malloc.hugetlb=1" ||
+      fail "the server's environment lacks the hugetlb tunable"
+    kill "$server_pid"; wait "$server_pid" 2>/dev/null
+    # ... and one started with GLIBC_TUNABLES set (even empty) keeps it as it is.
+    GLIBC_TUNABLES= "$server_bin" --listen 127.0.0.1:0 --threads 1 >"$work/server.out" 2>"$work/server.err" &
+    server_pid=$!
+    for _ in $(seq 1 200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
+    tr '\0' '\n' <"/proc/$server_pid/environ" | grep -qx "GLIBC_TUNABLES=" ||
+      fail "the server changed an explicit GLIBC_TUNABLES"
+    # the client does the same; its help still works after running itself again
+    env -u GLIBC_TUNABLES "$client_bin" --help >"$work/out.txt" 2>"$work/err.txt" || fail "client --help failed"
+    grep -q "quadify" "$work/out.txt" || fail "client --help printed nothing"
+    ;;
   health)
     start_server
     client health --server "$address"
