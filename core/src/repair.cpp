@@ -605,7 +605,7 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
   const size_t n = pairing.mate.size();
   size_t budget = static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor;
 
-  // Phase 1: augmenting paths from all leftovers at once, phase after phase while one augments.
+  // Augmenting paths from all leftovers at once, in rounds of phases.
   std::vector<Index> leftovers;
   for (size_t t = 0; t < n; ++t)
     if (pairing.mate[t] == kNone) leftovers.push_back(static_cast<Index>(t));
@@ -618,9 +618,10 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
     };
     // Trees may scan first_tree triangles in the first phase, ×4 each phase after: the many near leftovers
     // pair cheaply, and only the few far ones left pay for wide trees. A phase that pairs under 1% of the
-    // leftovers it started from ends the search: on frontal meshes the later phases each cost a pass over the
-    // mesh for a handful of paths. `max_paths` ends a round early once it has paired what it was asked to.
-    auto round = [&](size_t round_budget, size_t max_paths) {
+    // leftovers it started from ends a round with a cost bound: on frontal meshes the later phases each cost a
+    // pass over the mesh for a handful of paths. Without a bound, the round goes on while phases pair (towards
+    // maximum cardinality) or until it has paired `max_paths`.
+    auto round = [&](size_t round_budget, size_t max_paths, bool bounded) {
       size_t cap = limits.first_tree;
       for (int phase = 0; phase < limits.max_phases && round_budget > 0 && leftovers.size() > 1 && max_paths > 0;
            ++phase) {
@@ -632,17 +633,17 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
         const size_t before = leftovers.size();
         std::erase_if(leftovers, [&](Index t) { return forest.paired(t); });
         if (result.augmented == 0 && !result.capped) return;  // a Hungarian forest: maximum cardinality
-        if (100 * result.augmented < before && phase > 0) return;
+        if (bounded && 100 * result.augmented < before && phase > 0) return;
         if (cap < n) cap *= 4;  // no further once a tree may cover the mesh
       }
     };
-    round(budget, SIZE_MAX);
+    round(budget, SIZE_MAX, std::isfinite(limits.max_path_cost));
     // Where the cost bound left more than leftover_target of the triangles (frontal meshes, whose last
     // leftovers are far apart), dearer paths are taken too, until that fraction is reached.
     const auto target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
     if (!stopped && leftovers.size() > std::max<size_t>(target, 1) && std::isfinite(limits.max_path_cost)) {
       forest.set_max_path_cost(std::numeric_limits<double>::infinity());
-      round(budget, (leftovers.size() - target + 1) / 2);
+      round(budget, (leftovers.size() - target + 1) / 2, false);
     }
     if (stopped) {
       forest.write(pairing);
