@@ -59,7 +59,6 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
     unmeasured_quads += s.unmeasured;
   }
   const size_t measured_quads = m.quads - unmeasured_quads;
-  if (measured_quads == 0) m.min_scaled_jacobian = 1.0;
   m.unmeasured_elements = unmeasured_quads;
   for (const auto& t : mesh.triangles) {
     const double sj = triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]);
@@ -67,8 +66,10 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
       ++m.unmeasured_elements;
     } else {
       m.inverted_elements += sj <= 0;
+      m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, sj);
     }
   }
+  if (m.min_scaled_jacobian > 1.0) m.min_scaled_jacobian = 1.0;  // no element measured
   if (measured_quads > 0) {
     m.mean_e_g = sum_g / static_cast<double>(measured_quads);
     m.mean_e_d = sum_d / static_cast<double>(measured_quads);

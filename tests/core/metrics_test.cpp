@@ -69,6 +69,18 @@ TEST(Metrics, ElementsWhoseScoresOverflowAreCountedAndLeftOut) {
   EXPECT_EQ(metrics.inverted_elements, 0u);
 }
 
+TEST(Metrics, MinimumScaledJacobianCoversTheTriangles) {
+  // A unit square (scaled Jacobian 1) and a leftover right isosceles triangle beside it, whose worst corners are
+  // 45°: sin 45° normalised by sin 60° = (√2 / 2)·(2 / √3) = √(2/3).
+  QuadMesh mesh = testing::structured_quads(1, 1);
+  const auto right = static_cast<Index>(mesh.vertices.size());
+  mesh.vertices.push_back(Point(2, 0));
+  mesh.triangles.push_back({1, right, 3});  // (1,0), (2,0), (1,1): the right angle at (1,0)
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0));
+  EXPECT_NEAR(metrics.min_scaled_jacobian, std::sqrt(2.0 / 3.0), 1e-12);
+  EXPECT_EQ(metrics.inverted_elements, 0u);
+}
+
 TEST(Metrics, NoElementMeasuredLeavesZeroMeansAndSaysSo) {
   QuadMesh mesh;
   const double far = 1e308;

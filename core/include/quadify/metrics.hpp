@@ -15,7 +15,7 @@ struct Metrics {
   double e_t = 0;                  // eq. 12 as the paper writes it: D = 4 inside, 2 on the boundary
   double e_t_interior = 0;         // eq. 12 over interior nodes only
   double max_e_g = 0;              // worst quad
-  double min_scaled_jacobian = 1;  // over quads (and triangles, normalised); ≤ 0 means an invalid element
+  double min_scaled_jacobian = 1;  // over quads and triangles (normalised: 1 square / equilateral); ≤ 0 invalid
   size_t inverted_elements = 0;    // elements with scaled Jacobian ≤ 0
   // Elements with a score that is not a number (finite corners whose differences overflow, or a field that
   // gives no finite direction): left out of every mean, maximum and minimum above and counted here, so that one
