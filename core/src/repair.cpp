@@ -194,24 +194,25 @@ class BucketQueue {
 // ---------------------------------------------------------------------------------------------------------
 // Augmenting paths from all leftovers at once, through blossoms.
 //
-// Edmonds' maximum-matching search in its forest form: one alternating tree per leftover (its root), all grown
-// together in order of shifted cost (above; an inner triangle joins the tree
-// across the cheapest step that reaches it: the step is queued and taken when it comes out, if no other tree
-// has the triangle by then). Scanning outer x finds, across each candidate side x–y:
+// Edmonds' maximum-matching search in its forest form: one alternating tree per leftover (its root), grown
+// together in order of shifted cost (above; an inner triangle joins the tree across the cheapest step that
+// reaches it: the step is queued and taken when it comes out, if no other tree has the triangle by then), a
+// chunk of roots at a time (see kChunk). Scanning outer x finds, across each candidate side x–y:
 //  - y in no tree: a step to y, whose mate becomes outer; or, when y is unpaired, an augmenting path;
 //  - y outer in the same tree, in another blossom: an odd cycle, shrunk into its base (the base of each
 //    triangle is kept in a union–find, so a shrink costs the cycle's length, not a pass over the tree); its
 //    inner triangles become outer and are scanned, and its outer ones get a parent across the closing side, so
 //    that a path can leave the blossom at its base going either way round (Edmonds 1965);
-//  - y outer in another live tree: a meeting, an augmenting path, taken at once (see phase()).
+//  - y outer in another live tree: a meeting, an augmenting path, taken at once (see grow()).
 // Taking a path turns the pairs along it and retires both trees; other trees are untouched, as every triangle
 // belongs to one tree. A retired tree's triangles are then free for the live trees to grow into, with their new
 // pairs (in Hopcroft–Karp they stay blocked until the next phase; here trees that met one go on growing, which
 // pairs in the first phase most of what a second one found).
 //
-// A path is taken only if it raises the total score by at most `max_path_cost`. On structured (frontal) meshes
-// the last leftovers are far apart and the paths joining them turn dozens of well-aligned quads: pairing every
-// one of them raised mean e_d by half on a 100k plate while pairing 0.3% more triangles.
+// A path is taken only if it raises the total score by at most `max_path_cost` (repair() may lift the bound
+// for a second round). On structured (frontal) meshes the last leftovers are far apart and the paths joining
+// them turn dozens of well-aligned quads: pairing every one of them raised mean e_d by half on a 100k plate
+// while pairing 0.3% more triangles.
 
 class BlossomForest {
  public:
