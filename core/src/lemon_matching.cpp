@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <exception>
 #include <functional>
+#include <type_traits>
 
 namespace quadify::detail {
 
@@ -66,34 +67,38 @@ std::vector<int32_t> mates(const Graph& graph, const Solver& solver, int32_t nod
   return mate;
 }
 
-}  // namespace
-
-std::vector<int32_t> max_weight_matching(int32_t node_count, const std::vector<int32_t>& ends,
-                                         const std::vector<int64_t>& weights) {
+// Builds the graph and runs LEMON's `Solver` on it (on the large stack); empty if the solver could not run or,
+// for the perfect matching, found none.
+template <template <typename, typename> class Solver>
+std::vector<int32_t> solve(int32_t node_count, const std::vector<int32_t>& ends, const std::vector<int64_t>& weights) {
   Graph graph;
   Graph::EdgeMap<int64_t> weight(graph);
   build(graph, weight, node_count, ends, weights);
   std::vector<int32_t> mate;
   run_on_large_stack(node_count, [&] {
-    lemon::MaxWeightedMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
-    solver.run();  // fractionalInit() (a warm start from the fractional matching), then start()
-    mate = mates(graph, solver, node_count);
+    Solver<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
+    if constexpr (std::is_void_v<decltype(solver.run())>) {
+      solver.run();  // MaxWeightedMatching: fractionalInit() (a warm start from the fractional matching), start()
+      mate = mates(graph, solver, node_count);
+    } else if (solver.run()) {  // MaxWeightedPerfectMatching: false when there is none
+      mate = mates(graph, solver, node_count);
+    }
   });
+  return mate;
+}
+
+}  // namespace
+
+std::vector<int32_t> max_weight_matching(int32_t node_count, const std::vector<int32_t>& ends,
+                                         const std::vector<int64_t>& weights) {
+  std::vector<int32_t> mate = solve<lemon::MaxWeightedMatching>(node_count, ends, weights);
   if (mate.empty()) mate.assign(static_cast<size_t>(node_count), -1);
   return mate;
 }
 
 std::vector<int32_t> max_weight_perfect_matching(int32_t node_count, const std::vector<int32_t>& ends,
                                                  const std::vector<int64_t>& weights) {
-  Graph graph;
-  Graph::EdgeMap<int64_t> weight(graph);
-  build(graph, weight, node_count, ends, weights);
-  std::vector<int32_t> mate;
-  run_on_large_stack(node_count, [&] {
-    lemon::MaxWeightedPerfectMatching<Graph, Graph::EdgeMap<int64_t>> solver(graph, weight);
-    if (solver.run()) mate = mates(graph, solver, node_count);
-  });
-  return mate;
+  return solve<lemon::MaxWeightedPerfectMatching>(node_count, ends, weights);
 }
 
 }  // namespace quadify::detail

@@ -86,11 +86,10 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
   CandidateGraph g;
   g.sides.assign(n, Sides{{kNone, kNone, kNone}, {0, 0, 0}});
   g.boundary.assign(n, 0);
-  std::vector<std::pair<double, double>> range(detail::block_count(candidates.size()),
-                                               {std::numeric_limits<double>::infinity(), 0.0});
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, double>> range(detail::block_count(candidates.size()), {kInf, -kInf});
   detail::for_each_block(candidates.size(), threads, [&](size_t b, size_t begin, size_t end) {
     auto& [lo, hi] = range[b];
-    hi = -lo;
     for (size_t i = begin; i < end; ++i) {
       const Candidate& c = candidates[i];
       for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
@@ -105,7 +104,7 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
     }
   });
   if (!candidates.empty()) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    double lo = kInf, hi = -kInf;
     for (const auto& [block_lo, block_hi] : range) {
       lo = std::min(lo, block_lo);
       hi = std::max(hi, block_hi);
