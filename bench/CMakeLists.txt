@@ -21,3 +21,9 @@ target_link_libraries(make_mesh PRIVATE quadify_test_fixtures quadify_mesh_io)
 
 add_executable(pairing_probe pairing_probe.cpp)
 target_link_libraries(pairing_probe PRIVATE quadify_client_lib)
+
+# A Lagrangian lower bound (LEMON's weighted blossom, reached through the core's internal wrapper) on what any
+# pairing can reach: proves or fails to prove issue 4's e_g/e_d ceilings unreachable (bench/quality.py).
+add_executable(target_bound target_bound.cpp)
+target_include_directories(target_bound PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(target_bound PRIVATE quadify_client_lib)

@@ -1,8 +1,11 @@
 // The core's conversion of one mesh file with each pairing strategy, without the server: for comparing
 // strategies by hand on gmsh meshes. Prints, per strategy, triangles left, mean e_g and e_d, the minimum scaled
-// Jacobian, and the pairing stage's and the whole conversion's time.
+// Jacobian, and the pairing stage's and the whole conversion's time, then each stage's time.
+// QUADIFY_THREADS sets the core's thread count (default: all cores); QUADIFY_SMOOTH=N smooths N iterations,
+// QUADIFY_SMOOTHING=laplacian|guarded (default guarded) says how.
 // Run: build/bench/pairing_probe MESH [FIELD_SPEC] [WEIGHT] [STRATEGIES, e.g. greedy,repair,optimal]
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -38,6 +41,10 @@ int main(int argc, char** argv) {
   }
   ConvertOptions options;
   options.weight = weight;
+  if (const char* threads = std::getenv("QUADIFY_THREADS")) options.threads = std::atoi(threads);
+  if (const char* smooth = std::getenv("QUADIFY_SMOOTH")) options.smoothing_iterations = std::atoi(smooth);
+  if (const char* method = std::getenv("QUADIFY_SMOOTHING"))
+    options.smoothing = std::string(method) == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
   std::vector<std::string> notes;
   if (!client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
@@ -61,6 +68,10 @@ int main(int argc, char** argv) {
     std::printf("%-8s %8zu %8.3f %8.4f %8.4f %8.4f %10.1f %10.1f\n", name.c_str(), r.metrics.triangles,
                 100.0 * left / static_cast<double>(mesh.triangles.size()), r.metrics.mean_e_g, r.metrics.mean_e_d,
                 r.metrics.min_scaled_jacobian, r.stage_ms[static_cast<size_t>(Stage::kPairing)], r.total_ms);
+    std::printf("        ");
+    for (size_t s = 0; s < kStageCount; ++s)
+      if (r.stage_ms[s] > 0) std::printf(" %s %.1f", stage_name(static_cast<Stage>(s)).data(), r.stage_ms[s]);
+    std::printf("\n");
   }
   return 0;
 }

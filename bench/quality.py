@@ -525,32 +525,66 @@ def evaluate(results):
             lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
     add("Repair's mean e_g at most 5 % above gmsh blossom's on the same input (unsmoothed, a = 0.5)", lines, oks)
 
-    # 1e: can a pairing with as many quads as optimal's meet 1c and 1d together? Optimal minimises the total
-    # score Σ((1 − a)·e_g + a·e_d) over the pairings with the most quads, so at a = 0.5 its 0.5·(mean e_g + mean
-    # e_d) is the least any pairing with that many quads can have, and the two targets together allow at most
-    # 0.5·(1.05·blossom e_g + 1.10·greedy e_d). This says nothing of pairings that leave more triangles (repair
-    # may leave up to 0.5 %): dropping the few most expensive paths can lower the mean a lot. Fields whose e_d
-    # `quadify metrics` computes as the conversion scored it: the analytic ones.
+    # 1e: can any pairing that leaves at most 0.5 % triangles meet 1c and 1d together? bench/target_bound's
+    # Lagrangian bound (see its header) over the candidate graph answers "no" with a proof where it is positive.
+    # Fields whose e_d `quadify metrics` computes as the conversion scored it: the analytic ones.
     lines, oks = [], []
     for res in results:
         label = f"{res['name']} {size_label(res['size'])}"
         parts = []
-        for spec in res["fields"]:
-            if spec == "boundary":
+        for spec, bound in sorted(res.get("bounds", {}).items()):
+            if bound.get("self_check", 0) > 1e-6:
+                parts.append(f"{spec.split(':')[0]}: BOUND FAILED ITS SELF-CHECK (it excludes repair's own figures, "
+                             f"bound {bound['self_check']:.3g}); not counted")
                 continue
-            b, g, o = (find(res["rows"], m, spec) for m in ("gmsh blossom", "greedy", "optimal"))
-            if not (b and g and o) or b["note"]:
-                continue
-            ceiling = 0.5 * (1.05 * b["e_g"] + 1.10 * g["e_d"])
-            least = 0.5 * (o["e_g"] + o["e_d"])
-            reachable = least <= ceiling
+            reachable = not bound["unreachable"]
             oks.append(reachable)
-            parts.append(f"{spec.split(':')[0]}: least {fmt(least)} (optimal, {o['quads']} quads) vs allowed "
-                         f"{fmt(ceiling)} — {'not excluded' if reachable else 'unreachable at that count'}")
+            if reachable:
+                parts.append(f"{spec.split(':')[0]}: not excluded (best bound {bound['bound']:.3g} ≤ 0)")
+            else:
+                parts.append(f"{spec.split(':')[0]}: unreachable — every pairing with ≥ {bound['min_quads']:.0f} "
+                             f"quads has Σ λ·(e_g − {fmt(bound['max_e_g'])}) + (1 − λ)·(e_d − "
+                             f"{fmt(bound['max_e_d'])}) ≥ {bound['bound']:.3g} > 0 at λ = {bound['lambda']:.1f}")
         if parts:
             lines.append(f"- {label}: " + "; ".join(parts))
-    add("Could a pairing with optimal's quad count meet repair's e_d and e_g targets together? (PASS: not "
-        "excluded by optimal's bound)", lines, oks)
+    checks = [b["self_check"] for res in results for b in res.get("bounds", {}).values() if "self_check" in b]
+    if checks:
+        lines.append(f"- Self-check: {sum(c <= 1e-6 for c in checks)} of {len(checks)} bounds with repair's own "
+                     f"figures as the ceilings are ≤ 0, as they must be (highest {max(checks):.3g})")
+    lines.append("")
+    lines.append("How to read it: a pairing is a matching of the candidate graph (only strictly convex pairs within a "
+                 "region can be quads). If one had at least m quads (at most 0.5 % triangles left) with mean e_g ≤ "
+                 "G (1.05 × blossom's) and mean e_d ≤ D (1.10 × greedy's), then Σ over its quads of λ·(e_g − G) + "
+                 "(1 − λ)·(e_d − D) would be ≤ 0 for every λ in [0, 1]. `bench/target_bound` bounds that sum from "
+                 "below over all such pairings by Lagrangian relaxation (a price μ per quad; LEMON's weighted "
+                 "blossom solves each relaxed problem exactly), so a positive bound proves the two targets cannot "
+                 "hold together on that mesh and field, whatever the pairing algorithm. As a self-check the script "
+                 "also bounds with repair's own means and quad count as the ceilings, which a real pairing meets and "
+                 "so must never be excluded. The bound says nothing of smoothed meshes (smoothing moves the "
+                 "vertices), nor of methods that are not pairings.")
+    add("Could any pairing that leaves at most 0.5 % triangles meet repair's e_d and e_g targets together? "
+        "(PASS: not excluded by bench/target_bound)", lines, oks)
+
+    # 1f: repair against the optimum it approximates: optimal minimises the same total score among the pairings
+    # with the most quads.
+    lines, oks = [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            r, o = find(res["rows"], "repair", spec), find(res["rows"], "optimal", spec)
+            if not (r and o):
+                continue
+            ratio = (r["e_g"] + r["e_d"]) / (o["e_g"] + o["e_d"])
+            ok = ratio <= 1.05
+            mesh_ok &= ok
+            parts.append(f"{spec.split(':')[0]} {fmt(0.5 * (r['e_g'] + r['e_d']))} vs "
+                         f"{fmt(0.5 * (o['e_g'] + o['e_d']))} (×{ratio:.3f}; repair {r['quads']} quads, optimal "
+                         f"{o['quads']}){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    add("Not an issue target: repair's mean e = 0.5·(e_g + e_d) within 5 % of optimal's (unsmoothed)", lines, oks)
 
     # 2 optimal on even meshes
     lines, oks = [], []
@@ -676,6 +710,35 @@ def evaluate(results):
 SUSPECT = set()  # (mesh label, method, field, smoothed) whose metrics e_d is 0 while convert's is not
 
 
+def compute_bounds(args, results):
+    """bench/target_bound for the analytic fields of every mesh gmsh blossom ran on (targets 1c and 1d)."""
+    binary = os.path.join(args.build, "bench", "target_bound")
+    if not os.access(binary, os.X_OK):
+        log(f"no {binary}: the reachability bound is left out (build the target_bound target)")
+        return
+    for res in results:
+        tris = res["info"]["triangles"]
+        min_quads = -(-(tris - int(0.005 * tris)) // 2)
+        for spec in res["fields"]:
+            b, g = find(res["rows"], "gmsh blossom", spec), find(res["rows"], "greedy", spec)
+            if spec == "boundary" or not (b and g) or b["note"]:
+                continue
+            cmd = [binary, res["path"], spec, repr(1.05 * b["e_g"]), repr(1.10 * g["e_d"]), str(min_quads),
+                   "9" if tris <= 20000 else "3"]
+            out = run(cmd, 3600, f"target_bound {res['name']} {spec}").stdout
+            bound = json.loads(out)
+            log(f"  bound {res['name']} {size_label(res['size'])} {spec}: {out.strip()}")
+            # Self-check: ceilings a real pairing meets (repair's own means at its own quad count) must never be
+            # excluded; a positive bound there would be a bug in the bound or in the scores it reads.
+            r = find(res["rows"], "repair", spec)
+            if r:
+                check = json.loads(run([binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
+                                        "1"], 3600, f"target_bound self-check {res['name']} {spec}").stdout)
+                bound["self_check"] = check["bound"]
+            bound["git_head"] = git_head()
+            res.setdefault("bounds", {})[spec] = bound
+
+
 def cross_check(args, results):
     """Rows whose metrics figures differ from the convert JSON's for the same output (file names as measure_mesh)."""
     lines = []
@@ -752,6 +815,10 @@ def write_doc(args, results, skipped, started, wall_s, path):
         w(f"- This file was re-rendered from that run's WORK/results.json (and its convert JSONs) by "
           f"`bench/quality.py --report-only` at {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}")
     w(f"- Command: `{args.command}`")
+    heads = sorted({b.get("git_head", "?") for res in results for b in res.get("bounds", {}).values()})
+    if heads:
+        w(f"- The reachability bounds (section \"Could any pairing …\") were computed by `bench/target_bound` at "
+          f"`{'`, `'.join(heads)}`")
     w(f"- Machine: {machine()} (shared with other work while it ran)")
     w(f"- quadify at `{args.git_head} (binaries from `{args.build}`); gmsh {args.gmsh_version} (Debian) through its "
       f"Python API")
@@ -866,6 +933,8 @@ def main():
     ap.add_argument("--metrics-timeout", type=float, default=60, help="seconds per metrics per 100k triangles")
     ap.add_argument("--gmsh-timeout", type=float, default=900, help="seconds per gmsh child")
     ap.add_argument("--report-only", action="store_true", help="rewrite the doc from WORK/results.json")
+    ap.add_argument("--bounds", action="store_true",
+                    help="with --report-only: compute the reachability bounds too (build/bench/target_bound)")
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "QUALITY.md"), help="where to write the report")
     args = ap.parse_args()
     args.command = shlex.join(["bench/quality.py"] + sys.argv[1:])
@@ -889,10 +958,15 @@ def main():
     if args.report_only:  # rewrite the doc from WORK/results.json of an earlier run
         saved = read_json(os.path.join(args.work, "results.json"))
         meta = saved["meta"]
+        cli_build = args.build  # the binaries for --bounds: this run's, not the recorded run's
         for key in ("command", "build", "gmsh_version", "optimal_max", "blossom_max", "simple_max",
                     "smoothing_flag"):
             setattr(args, key, meta[key])
         args.git_head = meta["git_head"]
+        if args.bounds:
+            compute_bounds(argparse.Namespace(build=cli_build), saved["results"])
+            with open(os.path.join(args.work, "results.json"), "w") as f:
+                json.dump(saved, f, indent=1)
         write_doc(args, saved["results"], saved["skipped"], datetime.datetime.fromisoformat(meta["started"]),
                   meta["wall_s"], args.doc)
         log(f"wrote {args.doc} from {args.work}/results.json")
@@ -922,6 +996,7 @@ def main():
                 raise Failure(f"quadify-server exited with {server.proc.returncode} (log in {args.work})")
     finally:
         server.stop()
+    compute_bounds(args, results)
     wall = time.perf_counter() - t0
     meta = {"command": args.command, "started": started.isoformat(), "wall_s": wall, "build": args.build,
             "gmsh_version": args.gmsh_version, "git_head": args.git_head, "optimal_max": args.optimal_max,
