@@ -539,8 +539,14 @@ def evaluate(results):
                 continue
             reachable = not bound["unreachable"]
             oks.append(reachable)
-            if reachable:
-                parts.append(f"{spec.split(':')[0]}: not excluded (best bound {bound['bound']:.3g} ≤ 0)")
+            wit = bound.get("witness")
+            if reachable and wit:
+                parts.append(f"{spec.split(':')[0]}: reachable — the relaxation found a pairing with {wit['quads']} "
+                             f"quads (≥ {bound['min_quads']:.0f}), mean e_g {fmt(wit['mean_e_g'])} ≤ "
+                             f"{fmt(bound['max_e_g'])}, mean e_d {fmt(wit['mean_e_d'])} ≤ {fmt(bound['max_e_d'])}")
+            elif reachable:
+                parts.append(f"{spec.split(':')[0]}: not decided (best bound {bound['bound']:.3g} ≤ 0, no pairing "
+                             f"found that meets both)")
             else:
                 parts.append(f"{spec.split(':')[0]}: unreachable — every pairing with ≥ {bound['min_quads']:.0f} "
                              f"quads has Σ λ·(e_g − {fmt(bound['max_e_g'])}) + (1 − λ)·(e_d − "
@@ -558,7 +564,9 @@ def evaluate(results):
                  "(1 − λ)·(e_d − D) would be ≤ 0 for every λ in [0, 1]. `bench/target_bound` bounds that sum from "
                  "below over all such pairings by Lagrangian relaxation (a price μ per quad; LEMON's weighted "
                  "blossom solves each relaxed problem exactly), so a positive bound proves the two targets cannot "
-                 "hold together on that mesh and field, whatever the pairing algorithm. As a self-check the script "
+                 "hold together on that mesh and field, whatever the pairing algorithm. Each relaxed problem's "
+                 "solution is itself a pairing; where one has enough quads and meets both ceilings it is shown as "
+                 "proof of the opposite (reachable). As a self-check the script "
                  "also bounds with repair's own means and quad count as the ceilings, which a real pairing meets and "
                  "so must never be excluded. The bound says nothing of smoothed meshes (smoothing moves the "
                  "vertices), nor of methods that are not pairings.")

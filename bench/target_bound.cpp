@@ -12,7 +12,9 @@
 //
 // Run: build/bench/target_bound MESH FIELD_SPEC MAX_E_G MAX_E_D MIN_QUADS [LAMBDAS]  (LAMBDAS: how many of the nine
 // λ values to try, 1 … 9, default 9; each costs about 22 weighted matchings)
-// Prints one JSON object: the best (λ, μ, L), whether it proves the ceilings unreachable, and the run time.
+// Prints one JSON object: the best (λ, μ, L), whether it proves the ceilings unreachable, the run time, and a
+// witness: a pairing one of the relaxations found that meets both ceilings with enough quads (proof that they can
+// hold together), or null. The search stops at the first proof either way.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -39,8 +41,15 @@ struct Graph {
   std::vector<double> e_g, e_d;
 };
 
-// L(λ, μ) for ceilings G and D and at least m quads.
-double lagrangian(const Graph& g, double lambda, double mu, double G, double D, double m) {
+// A pairing the relaxation found that meets both ceilings with at least m quads: proof that they can hold together.
+struct Witness {
+  bool found = false;
+  size_t quads = 0;
+  double mean_e_g = 0, mean_e_d = 0;
+};
+
+// L(λ, μ) for ceilings G and D and at least m quads; records the relaxation's matching in `witness` if it is one.
+double lagrangian(const Graph& g, double lambda, double mu, double G, double D, double m, Witness& witness) {
   std::vector<int64_t> weights(g.e_g.size());
   for (size_t i = 0; i < weights.size(); ++i) {
     const double c = lambda * (g.e_g[i] - G) + (1 - lambda) * (g.e_d[i] - D);
@@ -49,13 +58,18 @@ double lagrangian(const Graph& g, double lambda, double mu, double G, double D, 
   const std::vector<int32_t> mate = detail::max_weight_matching(g.nodes, g.ends, weights);
   if (mate.empty()) return -INFINITY;
   // Σ (c_q − μ) over the matching found, in exact (unrounded) terms.
-  double sum = 0;
+  double sum = 0, sum_g = 0, sum_d = 0;
   size_t pairs = 0;
   for (size_t i = 0; i < weights.size(); ++i) {
     if (mate[g.ends[2 * i]] != g.ends[2 * i + 1]) continue;
     sum += lambda * (g.e_g[i] - G) + (1 - lambda) * (g.e_d[i] - D) - mu;
+    sum_g += g.e_g[i];
+    sum_d += g.e_d[i];
     ++pairs;
   }
+  const double n = static_cast<double>(pairs);
+  if (!witness.found && n >= m && n > 0 && sum_g / n <= G && sum_d / n <= D)
+    witness = {true, pairs, sum_g / n, sum_d / n};
   // The matching is optimal for the rounded weights; the true minimum is at most |M'|·2^-30 below its true value.
   return sum - static_cast<double>(pairs) / kScale + mu * m;
 }
@@ -119,6 +133,7 @@ int main(int argc, char** argv) {
   // quad; forcing in the last quads takes long alternating paths, which can cost far more than one quad's score.
   // Any μ gives a valid bound, so a μ beyond the range only weakens it.
   double best = -INFINITY, best_lambda = 0, best_mu = 0;
+  Witness witness;
   int evaluations = 0;
   const double phi = (std::sqrt(5.0) - 1) / 2;
   const double lambda_order[] = {0.5, 0.3, 0.7, 0.1, 0.9, 0.2, 0.4, 0.6, 0.8};
@@ -126,7 +141,7 @@ int main(int argc, char** argv) {
     const double lambda = lambda_order[li];
     double lo = 0, hi = 64;
     double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
-    double f1 = lagrangian(graph, lambda, x1, G, D, m), f2 = lagrangian(graph, lambda, x2, G, D, m);
+    double f1 = lagrangian(graph, lambda, x1, G, D, m, witness), f2 = lagrangian(graph, lambda, x2, G, D, m, witness);
     evaluations += 2;
     for (int it = 0; it < 20; ++it) {
       if (f1 < f2) {
@@ -134,13 +149,13 @@ int main(int argc, char** argv) {
         x1 = x2;
         f1 = f2;
         x2 = lo + phi * (hi - lo);
-        f2 = lagrangian(graph, lambda, x2, G, D, m);
+        f2 = lagrangian(graph, lambda, x2, G, D, m, witness);
       } else {
         hi = x2;
         x2 = x1;
         f2 = f1;
         x1 = hi - phi * (hi - lo);
-        f1 = lagrangian(graph, lambda, x1, G, D, m);
+        f1 = lagrangian(graph, lambda, x1, G, D, m, witness);
       }
       ++evaluations;
     }
@@ -150,12 +165,18 @@ int main(int argc, char** argv) {
       best_lambda = lambda;
       best_mu = f1 >= f2 ? x1 : x2;
     }
-    if (best > 0) break;
+    if (best > 0 || witness.found) break;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf(
       "{\"unreachable\": %s, \"bound\": %.6g, \"lambda\": %.2f, \"mu\": %.6g, \"candidates\": %zu, "
-      "\"min_quads\": %.0f, \"max_e_g\": %.6g, \"max_e_d\": %.6g, \"evaluations\": %d, \"seconds\": %.2f}\n",
+      "\"min_quads\": %.0f, \"max_e_g\": %.6g, \"max_e_d\": %.6g, \"evaluations\": %d, \"seconds\": %.2f, "
+      "\"witness\": ",
       best > 0 ? "true" : "false", best, best_lambda, best_mu, graph.e_g.size(), m, G, D, evaluations, seconds);
+  if (witness.found)
+    std::printf("{\"quads\": %zu, \"mean_e_g\": %.6g, \"mean_e_d\": %.6g}}\n", witness.quads, witness.mean_e_g,
+                witness.mean_e_d);
+  else
+    std::printf("null}\n");
   return 0;
 }
