@@ -470,9 +470,23 @@ def evaluate(results):
         ok_pct = worst["left_pct"] <= 0.5
         ok_one = worst["triangles"] <= allowed
         oks.append(ok_pct and ok_one)
+        floor = ""
+        if "max_pairs" in res:
+            least = tris_in - 2 * res["max_pairs"]
+            floor = f"; no pairing can leave fewer than {least}" if least else "; a pairing with none left exists"
         lines.append(f"- {label} ({tris_in} triangles, {'odd' if allowed else 'even'}): ≤ 0.5 % "
                      f"{verdict(ok_pct)}, ≤ {allowed} left {verdict(ok_one)} — worst {worst['triangles']} left "
-                     f"({fmt(worst['left_pct'], 3)} %, {worst['field']}, {'smoothed' if worst['smoothed'] else 'unsmoothed'})")
+                     f"({fmt(worst['left_pct'], 3)} %, {worst['field']}, {'smoothed' if worst['smoothed'] else 'unsmoothed'})"
+                     f"{floor}")
+    if any("max_pairs" in res for res in results):
+        lines.append("")
+        lines.append("\"No pairing can leave fewer\": the candidate graph's maximum matching (`bench/target_bound "
+                     "MESH SPEC --max-pairs`, LEMON with unit weights) has k pairs, so every pairing leaves at least "
+                     "T − 2k triangles; where that is above the allowance, the stricter reading cannot be met by any "
+                     "pairing. Repair with `--repair-max-cost inf` reaches k too (tests/core), at a cost in e_d and "
+                     "time: on plate_hole_frontal 1M, 0 left instead of 0.17 %, e_d 0.283 instead of 0.210, pairing "
+                     "5.0 s instead of 0.18 s (`bench/pairing_probe`, unrecorded core settings; see the note on "
+                     "issue 4).")
     add("Repair leaves at most 0.5 % triangles, at most one per odd region (every field, smoothed and not)", lines, oks)
 
     # 1c repair e_d vs greedy
@@ -609,6 +623,10 @@ def evaluate(results):
         oks.append(worst == 0)
         b = [r for r in res["rows"] if r["method"] == "gmsh blossom"]
         extra = f"; gmsh blossom left {b[0]['triangles']}" if b else ""
+        if "max_pairs" in res:
+            least = tris_in - 2 * res["max_pairs"]
+            extra += (f"; the candidate graph's maximum matching leaves {least}"
+                      f"{', so no pairing can leave none' if least else ''}")
         lines.append(f"- {label}: {verdict(worst == 0)} — at most {worst} left over {len(opt)} runs{extra}")
     add("Optimal leaves no triangle in a region with an even triangle count", lines, oks)
 
@@ -726,6 +744,9 @@ def compute_bounds(args, results):
         return
     for res in results:
         tris = res["info"]["triangles"]
+        if res["size"] <= args.optimal_max:
+            res["max_pairs"] = json.loads(run([binary, res["path"], res["fields"][0], "--max-pairs"], 3600,
+                                              f"target_bound --max-pairs {res['name']}").stdout)["max_pairs"]
         min_quads = -(-(tris - int(0.005 * tris)) // 2)
         for spec in res["fields"]:
             b, g = find(res["rows"], "gmsh blossom", spec), find(res["rows"], "greedy", spec)
@@ -972,7 +993,7 @@ def main():
             setattr(args, key, meta[key])
         args.git_head = meta["git_head"]
         if args.bounds:
-            compute_bounds(argparse.Namespace(build=cli_build), saved["results"])
+            compute_bounds(argparse.Namespace(build=cli_build, optimal_max=meta["optimal_max"]), saved["results"])
             with open(os.path.join(args.work, "results.json"), "w") as f:
                 json.dump(saved, f, indent=1)
         write_doc(args, saved["results"], saved["skipped"], datetime.datetime.fromisoformat(meta["started"]),

@@ -15,6 +15,7 @@
 // Prints one JSON object: the best (λ, μ, L), whether it proves the ceilings unreachable, the run time, and a
 // witness: a pairing one of the relaxations found that meets both ceilings with enough quads (proof that they can
 // hold together), or null. The search stops at the first proof either way.
+// With --max-pairs instead of the ceilings: the largest number of quads any pairing can form (LEMON, unit weights).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -77,13 +78,18 @@ double lagrangian(const Graph& g, double lambda, double mu, double G, double D, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 6 && argc != 7) {
-    std::fprintf(stderr, "usage: %s MESH FIELD_SPEC MAX_E_G MAX_E_D MIN_QUADS [LAMBDAS]\n", argv[0]);
+  const bool max_pairs_only = argc == 4 && std::string(argv[3]) == "--max-pairs";
+  if (argc != 6 && argc != 7 && !max_pairs_only) {
+    std::fprintf(
+        stderr,
+        "usage: %s MESH FIELD_SPEC MAX_E_G MAX_E_D MIN_QUADS [LAMBDAS]\n       %s MESH FIELD_SPEC --max-pairs\n",
+        argv[0], argv[0]);
     return 2;
   }
   const int lambdas = argc == 7 ? std::clamp(std::stoi(argv[6]), 1, 9) : 9;
   const auto started = std::chrono::steady_clock::now();
-  const double G = std::stod(argv[3]), D = std::stod(argv[4]), m = std::stod(argv[5]);
+  const double G = max_pairs_only ? 0 : std::stod(argv[3]), D = max_pairs_only ? 0 : std::stod(argv[4]),
+               m = max_pairs_only ? 0 : std::stod(argv[5]);
   io::ReadResult read = io::read_mesh(argv[1]);
   TriMesh mesh;
   std::string error;
@@ -127,6 +133,17 @@ int main(int argc, char** argv) {
     graph.ends.push_back(static_cast<int32_t>(by_shape[i].t1));
     graph.e_g.push_back(by_shape[i].score);
     graph.e_d.push_back(by_direction[i].score);
+  }
+
+  if (max_pairs_only) {  // the most quads any pairing can have: a maximum-cardinality matching (unit weights)
+    const std::vector<int32_t> mate =
+        detail::max_weight_matching(graph.nodes, graph.ends, std::vector<int64_t>(graph.e_g.size(), 1));
+    if (mate.empty()) return 5;
+    size_t matched = 0;
+    for (int32_t v : mate) matched += v >= 0;
+    std::printf("{\"triangles\": %d, \"candidates\": %zu, \"max_pairs\": %zu}\n", graph.nodes, graph.e_g.size(),
+                matched / 2);
+    return 0;
   }
 
   // For each λ, a golden-section search for the μ in [0, 64] that maximises L (concave in μ). μ prices one more
