@@ -449,10 +449,51 @@ def verdict(ok):
     return "PASS" if ok else "FAIL"
 
 
+# Ceiling pairs bench/target_bound tests, by key: e_g ≤ 1.05 × blossom's always; e_d ≤ the text's, computed by
+# BOUND_CEILINGS from the blossom and greedy rows.
+BOUND_QUESTIONS = {"greedy": "1.10 × greedy's (repair's two targets)",
+                   "blossom": "0.75 × blossom's (repair's e_g target and the 25 % e_d target)"}
+BOUND_CEILINGS = {"greedy": lambda b, g: 1.10 * g["e_d"], "blossom": lambda b, g: 0.75 * b["e_d"]}
+
+
+def bound_lines(results, key):
+    """The lines and verdicts of one BOUND_QUESTIONS entry, one line per mesh."""
+    lines, oks, checks = [], [], []
+    for res in results:
+        label = f"{res['name']} {size_label(res['size'])}"
+        parts = []
+        for spec, bound in sorted(res.get("bounds", {}).get(key, {}).items()):
+            name = spec.split(":")[0]
+            if "self_check" in bound:
+                checks.append(bound["self_check"])
+            if bound.get("self_check", 0) > 1e-6:
+                parts.append(f"{name}: BOUND FAILED ITS SELF-CHECK (it excludes repair's own figures, bound "
+                             f"{bound['self_check']:.3g}); not counted")
+                continue
+            reachable, wit = not bound["unreachable"], bound.get("witness")
+            oks.append(reachable)
+            if reachable and wit:
+                parts.append(f"{name}: reachable — the relaxation found a pairing with {wit['quads']} quads (≥ "
+                             f"{bound['min_quads']:.0f}), mean e_g {fmt(wit['mean_e_g'])} ≤ {fmt(bound['max_e_g'])}, "
+                             f"mean e_d {fmt(wit['mean_e_d'])} ≤ {fmt(bound['max_e_d'])}")
+            elif reachable:
+                parts.append(f"{name}: not decided (best bound {bound['bound']:.3g} ≤ 0, no pairing found that meets "
+                             f"both)")
+            else:
+                parts.append(f"{name}: unreachable — every pairing with ≥ {bound['min_quads']:.0f} quads has "
+                             f"Σ λ·(e_g − {fmt(bound['max_e_g'])}) + (1 − λ)·(e_d − {fmt(bound['max_e_d'])}) ≥ "
+                             f"{bound['bound']:.3g} > 0 at λ = {bound['lambda']:.1f}")
+        if parts:
+            lines.append(f"- {label}: " + "; ".join(parts))
+    if checks:
+        lines.append(f"- Self-check: {sum(c <= 1e-6 for c in checks)} of {len(checks)} bounds with repair's own "
+                     f"figures as the ceilings are ≤ 0, as they must be (highest {max(checks):.3g})")
+    return lines, oks
+
+
 def evaluate(results):
     """The targets of issue 4: a list of (title, [lines]) with PASS/FAIL and the figures."""
     sections = []
-    ok_all = {}
 
     def add(title, lines, oks):
         sections.append((title, lines, oks))
@@ -539,53 +580,26 @@ def evaluate(results):
             lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
     add("Repair's mean e_g at most 5 % above gmsh blossom's on the same input (unsmoothed, a = 0.5)", lines, oks)
 
-    # 1e: can any pairing that leaves at most 0.5 % triangles meet 1c and 1d together? bench/target_bound's
-    # Lagrangian bound (see its header) over the candidate graph answers "no" with a proof where it is positive.
-    # Fields whose e_d `quadify metrics` computes as the conversion scored it: the analytic ones.
-    lines, oks = [], []
-    for res in results:
-        label = f"{res['name']} {size_label(res['size'])}"
-        parts = []
-        for spec, bound in sorted(res.get("bounds", {}).items()):
-            if bound.get("self_check", 0) > 1e-6:
-                parts.append(f"{spec.split(':')[0]}: BOUND FAILED ITS SELF-CHECK (it excludes repair's own figures, "
-                             f"bound {bound['self_check']:.3g}); not counted")
-                continue
-            reachable = not bound["unreachable"]
-            oks.append(reachable)
-            wit = bound.get("witness")
-            if reachable and wit:
-                parts.append(f"{spec.split(':')[0]}: reachable — the relaxation found a pairing with {wit['quads']} "
-                             f"quads (≥ {bound['min_quads']:.0f}), mean e_g {fmt(wit['mean_e_g'])} ≤ "
-                             f"{fmt(bound['max_e_g'])}, mean e_d {fmt(wit['mean_e_d'])} ≤ {fmt(bound['max_e_d'])}")
-            elif reachable:
-                parts.append(f"{spec.split(':')[0]}: not decided (best bound {bound['bound']:.3g} ≤ 0, no pairing "
-                             f"found that meets both)")
-            else:
-                parts.append(f"{spec.split(':')[0]}: unreachable — every pairing with ≥ {bound['min_quads']:.0f} "
-                             f"quads has Σ λ·(e_g − {fmt(bound['max_e_g'])}) + (1 − λ)·(e_d − "
-                             f"{fmt(bound['max_e_d'])}) ≥ {bound['bound']:.3g} > 0 at λ = {bound['lambda']:.1f}")
-        if parts:
-            lines.append(f"- {label}: " + "; ".join(parts))
-    checks = [b["self_check"] for res in results for b in res.get("bounds", {}).values() if "self_check" in b]
-    if checks:
-        lines.append(f"- Self-check: {sum(c <= 1e-6 for c in checks)} of {len(checks)} bounds with repair's own "
-                     f"figures as the ceilings are ≤ 0, as they must be (highest {max(checks):.3g})")
-    lines.append("")
-    lines.append("How to read it: a pairing is a matching of the candidate graph (only strictly convex pairs within a "
-                 "region can be quads). If one had at least m quads (at most 0.5 % triangles left) with mean e_g ≤ "
-                 "G (1.05 × blossom's) and mean e_d ≤ D (1.10 × greedy's), then Σ over its quads of λ·(e_g − G) + "
-                 "(1 − λ)·(e_d − D) would be ≤ 0 for every λ in [0, 1]. `bench/target_bound` bounds that sum from "
-                 "below over all such pairings by Lagrangian relaxation (a price μ per quad; LEMON's weighted "
-                 "blossom solves each relaxed problem exactly), so a positive bound proves the two targets cannot "
-                 "hold together on that mesh and field, whatever the pairing algorithm. Each relaxed problem's "
-                 "solution is itself a pairing; where one has enough quads and meets both ceilings it is shown as "
-                 "proof of the opposite (reachable). As a self-check the script "
-                 "also bounds with repair's own means and quad count as the ceilings, which a real pairing meets and "
-                 "so must never be excluded. The bound says nothing of smoothed meshes (smoothing moves the "
-                 "vertices), nor of methods that are not pairings.")
-    add("Could any pairing that leaves at most 0.5 % triangles meet repair's e_d and e_g targets together? "
-        "(PASS: not excluded by bench/target_bound)", lines, oks)
+    # 1e: can any pairing that leaves at most 0.5 % triangles meet 1d together with 1c, or with the e_d target
+    # against blossom? bench/target_bound's Lagrangian bound (see its header) answers "no" with a proof where it is
+    # positive. Fields whose e_d `quadify metrics` computes as the conversion scored it: the analytic ones.
+    for key, d_text in BOUND_QUESTIONS.items():
+        lines, oks = bound_lines(results, key)
+        lines.append("")
+        lines.append("How to read it: a pairing is a matching of the candidate graph (only strictly convex pairs "
+                     "within a region can be quads). If one had at least m quads (at most 0.5 % triangles left) with "
+                     f"mean e_g ≤ G (1.05 × blossom's) and mean e_d ≤ D ({d_text}), then Σ over its quads of "
+                     "λ·(e_g − G) + (1 − λ)·(e_d − D) would be ≤ 0 for every λ in [0, 1]. `bench/target_bound` "
+                     "bounds that sum from below over all such pairings by Lagrangian relaxation (a price μ per quad; "
+                     "LEMON's weighted blossom solves each relaxed problem exactly), so a positive bound proves the "
+                     "two targets cannot hold together on that mesh and field, whatever the pairing algorithm. Each "
+                     "relaxed problem's solution is itself a pairing; where one has enough quads and meets both "
+                     "ceilings it is shown as proof of the opposite (reachable). As a self-check the script also "
+                     "bounds with repair's own means and quad count as the ceilings, which a real pairing meets and "
+                     "so must never be excluded. The bound says nothing of smoothed meshes (smoothing moves the "
+                     "vertices), nor of methods that are not pairings.")
+        add(f"Could any pairing that leaves at most 0.5 % triangles have mean e_g ≤ 1.05 × blossom's and mean e_d ≤ "
+            f"{d_text} together? (PASS: not excluded by bench/target_bound)", lines, oks)
 
     # 1f: repair against the optimum it approximates: optimal minimises the same total score among the pairings
     # with the most quads.
@@ -748,24 +762,28 @@ def compute_bounds(args, results):
             res["max_pairs"] = json.loads(run([binary, res["path"], res["fields"][0], "--max-pairs"], 3600,
                                               f"target_bound --max-pairs {res['name']}").stdout)["max_pairs"]
         min_quads = -(-(tris - int(0.005 * tris)) // 2)
+        res["bounds"] = {}
         for spec in res["fields"]:
             b, g = find(res["rows"], "gmsh blossom", spec), find(res["rows"], "greedy", spec)
             if spec == "boundary" or not (b and g) or b["note"]:
                 continue
-            cmd = [binary, res["path"], spec, repr(1.05 * b["e_g"]), repr(1.10 * g["e_d"]), str(min_quads),
-                   "9" if tris <= 20000 else "3"]
-            out = run(cmd, 3600, f"target_bound {res['name']} {spec}").stdout
-            bound = json.loads(out)
-            log(f"  bound {res['name']} {size_label(res['size'])} {spec}: {out.strip()}")
             # Self-check: ceilings a real pairing meets (repair's own means at its own quad count) must never be
             # excluded; a positive bound there would be a bug in the bound or in the scores it reads.
             r = find(res["rows"], "repair", spec)
+            check = None
             if r:
                 check = json.loads(run([binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
-                                        "1"], 3600, f"target_bound self-check {res['name']} {spec}").stdout)
-                bound["self_check"] = check["bound"]
-            bound["git_head"] = git_head()
-            res.setdefault("bounds", {})[spec] = bound
+                                        "1"], 3600, f"target_bound self-check {res['name']} {spec}").stdout)["bound"]
+            for key, ceiling in BOUND_CEILINGS.items():
+                cmd = [binary, res["path"], spec, repr(1.05 * b["e_g"]), repr(ceiling(b, g)), str(min_quads),
+                       "9" if tris <= 20000 else "3"]
+                out = run(cmd, 3600, f"target_bound {res['name']} {spec}").stdout
+                log(f"  bound {key} {res['name']} {size_label(res['size'])} {spec}: {out.strip()}")
+                bound = json.loads(out)
+                if check is not None:
+                    bound["self_check"] = check
+                bound["git_head"] = git_head()
+                res["bounds"].setdefault(key, {})[spec] = bound
 
 
 def cross_check(args, results):
@@ -844,9 +862,10 @@ def write_doc(args, results, skipped, started, wall_s, path):
         w(f"- This file was re-rendered from that run's WORK/results.json (and its convert JSONs) by "
           f"`bench/quality.py --report-only` at {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M UTC}")
     w(f"- Command: `{args.command}`")
-    heads = sorted({b.get("git_head", "?") for res in results for b in res.get("bounds", {}).values()})
+    heads = sorted({b.get("git_head", "?") for res in results for q in res.get("bounds", {}).values()
+                    for b in q.values()})
     if heads:
-        w(f"- The reachability bounds (section \"Could any pairing …\") were computed by `bench/target_bound` at "
+        w(f"- The reachability bounds (sections \"Could any pairing …\") were computed by `bench/target_bound` at "
           f"`{'`, `'.join(heads)}`")
     w(f"- Machine: {machine()} (shared with other work while it ran)")
     w(f"- quadify at `{args.git_head} (binaries from `{args.build}`); gmsh {args.gmsh_version} (Debian) through its "
