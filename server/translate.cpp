@@ -284,6 +284,8 @@ v1::FaultKind to_proto(FaultKind kind) {
       return v1::FAULT_BAD_REGION;
     case FaultKind::kBadConstrainedEdge:
       return v1::FAULT_BAD_CONSTRAINED_EDGE;
+    case FaultKind::kCoordinateRange:
+      return v1::FAULT_COORDINATE_RANGE;
   }
   return v1::FAULT_UNSPECIFIED;
 }

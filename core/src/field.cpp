@@ -20,11 +20,12 @@ Point encode_cross(const Point& unit) {
   return {c2 * c2 - s2 * s2, 2 * c2 * s2};
 }
 
-// Half of the angle of a nonzero vector, as a unit vector with angle in (−π/2, π/2].
+// Half of the angle of a nonzero vector, as a unit vector with angle in (−π/2, π/2]. (hypot, not norm(): a
+// value of 1e-180 squares to zero.)
 Point half_angle(const Point& v) {
-  const Point u = v.normalized();
+  const Point u = v / std::hypot(v.x(), v.y());
   const Point bisector(1 + u.x(), u.y());
-  const double n = bisector.norm();
+  const double n = std::hypot(bisector.x(), bisector.y());
   return n > 1e-12 ? Point(bisector / n) : Point(0, 1);
 }
 
@@ -34,7 +35,7 @@ Point encode(const Point& unit, Averaging averaging) {
 
 // `scale` is what |value| would be without cancellation; a value far below it has no direction.
 Point decode(const Point& value, double scale, Averaging averaging) {
-  const double n = value.norm();
+  const double n = std::hypot(value.x(), value.y());
   if (!(n > 1e-9 * scale) || n == 0) return Point::Zero();
   return averaging == Averaging::kCross ? half_angle(half_angle(value)) : Point(value / n);
 }
@@ -104,6 +105,9 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
   field.weights_.assign(field.values_.size(), 0.0);
   // A sample closer than this to a grid point gives that point its own value (eq. 9's singularity).
   const double coincide2 = std::pow(1e-9 * std::min(spec.spacing.x(), spec.spacing.y()), 2);
+  // Eq. 9's weights 1/r² in units of the grid's cell area, so that they neither underflow on a mesh of 1e90 nor
+  // overflow on one of 1e-90 (the field does not change: eq. 9 divides by the sum of the weights).
+  const double unit2 = spec.spacing.x() * spec.spacing.y();
   std::atomic<bool> stop{false};
   const auto caller = std::this_thread::get_id();
   detail::for_each_block(
@@ -125,7 +129,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
             const double dx = gx - px[m], dy = gy - py[m];
             const double dist2 = dx * dx + dy * dy;
             min_dist2 = std::min(min_dist2, dist2);
-            const double w = 1 / dist2;
+            const double w = unit2 / dist2;
             wx += w * ex[m];
             wy += w * ey[m];
             weight_sum += w;

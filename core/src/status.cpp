@@ -38,6 +38,8 @@ std::string_view fault_kind_name(FaultKind kind) {
       return "bad_region";
     case FaultKind::kBadConstrainedEdge:
       return "bad_constrained_edge";
+    case FaultKind::kCoordinateRange:
+      return "coordinate_range";
   }
   return "unknown";
 }

@@ -41,6 +41,12 @@ bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite,
   const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
   const double twice_area = cross(b - a, c - a);
   const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  if (longest2 > 0 && !(longest2 >= kMinEdgeLength * kMinEdgeLength && longest2 <= kMaxEdgeLength * kMaxEdgeLength)) {
+    faults.add(FaultKind::kCoordinateRange, static_cast<int64_t>(t),
+               tri_name(t) + ": its longest edge is " + (longest2 > 1 ? "longer than 1e100" : "shorter than 1e-100") +
+                   ", outside what quadify computes with in double precision; rescale the mesh");
+    return true;
+  }
   if (!(std::abs(twice_area) > kZeroAreaTolerance * longest2)) {
     faults.add(FaultKind::kZeroArea, static_cast<int64_t>(t), tri_name(t) + ": zero area (its vertices are collinear)");
     return true;

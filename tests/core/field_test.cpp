@@ -113,8 +113,8 @@ TEST(BoundaryField, PaperModeCancelsAtTheCentreOfASquareAndCrossModeDoesNot) {
   const FieldSamples samples = boundary_samples(square, check.adjacency);
   ASSERT_EQ(samples.points.size(), 32u);                    // 8 boundary edges a side
   const GridSpec spec{Point(0, 0), Point(0.5, 0.5), 5, 5};  // grid point 12 is the centre (1, 1)
-  double weight_sum = 0;
-  for (const Point& p : samples.points) weight_sum += 1 / (p - Point(1, 1)).squaredNorm();
+  double weight_sum = 0;  // eq. 9's weights, which the grid stores in units of its cell area (0.5 × 0.5)
+  for (const Point& p : samples.points) weight_sum += 0.25 / (p - Point(1, 1)).squaredNorm();
 
   const auto paper = DirectionField::from_samples(samples, spec, Averaging::kPaper);
   EXPECT_LT(paper.encoded_values()[12].norm(), 1e-12 * weight_sum);

@@ -212,6 +212,32 @@ TEST(Pipeline, StageTimesAddUpToAtMostTheTotal) {
   EXPECT_LE(sum, r.total_ms + 1e-9);
 }
 
+// The method has no length scale: a mesh scaled by 1e90 or 1e-90 (edges well inside the validated range) pairs
+// the same triangles and scores the same, with the given field and with the boundary field built from the mesh.
+TEST(Pipeline, ScalingTheMeshChangesNothingWithinTheValidatedRange) {
+  const TriMesh mesh = testing::perturbed_grid(12, 9, 0.25, 3);
+  for (const bool boundary_field : {false, true}) {
+    ConvertOptions options = with_grid(30, 0.5);
+    if (boundary_field) options.field = {};
+    options.pairing = PairingStrategy::kRepair;
+    const ConvertResult unit = convert(mesh, options);
+    ASSERT_TRUE(unit.status.is_ok()) << unit.status.message();
+    for (const double scale : {1e90, 1e-90}) {
+      TriMesh scaled = mesh;
+      for (Point& p : scaled.vertices) p *= scale;
+      const ConvertResult r = convert(scaled, options);
+      ASSERT_TRUE(r.status.is_ok()) << scale << ": " << r.status.message();
+      EXPECT_EQ(r.mesh.quads, unit.mesh.quads) << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_EQ(r.mesh.triangles, unit.mesh.triangles) << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_NEAR(r.metrics.mean_e_g, unit.metrics.mean_e_g, 1e-9) << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_NEAR(r.metrics.mean_e_d, unit.metrics.mean_e_d, 1e-9) << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_NEAR(r.metrics.min_scaled_jacobian, unit.metrics.min_scaled_jacobian, 1e-9)
+          << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_EQ(r.metrics.unmeasured_elements, 0u) << scale << (boundary_field ? " boundary" : " grid");
+    }
+  }
+}
+
 TEST(Pipeline, SameInputSameOutput) {
   const TriMesh mesh = testing::perturbed_grid(25, 25, 0.2, 8);
   const ConvertResult a = convert(mesh, {}), b = convert(mesh, {});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "fixtures.hpp"
 
@@ -39,6 +40,38 @@ TEST(Validation, NonFiniteCoordinateNamesTheVertex) {
   const Fault f = only_fault(mesh);
   EXPECT_EQ(f.kind, FaultKind::kNonFiniteCoordinate);
   EXPECT_EQ(f.index, 4);
+}
+
+// Finite coordinates whose differences overflow (or whose triangles are too small to score) are named as such, per
+// triangle, not as zero area: the user has to rescale, not repair the mesh.
+TEST(Validation, EdgesOutsideTheComputableRangeNameTheTriangle) {
+  TriMesh huge = two_squares();
+  huge.vertices[5] = Point(1e308, 1e308);  // in triangles 2 and 3 of the 2 × 1 grid
+  MeshCheck check = validate_and_orient(huge);
+  ASSERT_EQ(check.status.code(), StatusCode::kInvalidArgument);
+  std::set<int64_t> named;
+  for (const Fault& f : check.status.faults()) {
+    EXPECT_EQ(f.kind, FaultKind::kCoordinateRange) << f.message;
+    EXPECT_NE(f.message.find("longer than 1e100"), std::string::npos) << f.message;
+    named.insert(f.index);
+  }
+  std::set<int64_t> using_vertex_5;
+  for (size_t t = 0; t < huge.triangles.size(); ++t)
+    for (Index v : huge.triangles[t]) using_vertex_5.insert(v == 5 ? static_cast<int64_t>(t) : -1);
+  using_vertex_5.erase(-1);
+  EXPECT_EQ(named, using_vertex_5);
+
+  TriMesh tiny = testing::structured_grid(2, 1, 1e-120);
+  check = validate_and_orient(tiny);
+  ASSERT_EQ(check.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(check.status.faults().size(), tiny.triangles.size());
+  EXPECT_EQ(check.status.faults()[0].kind, FaultKind::kCoordinateRange);
+  EXPECT_NE(check.status.faults()[0].message.find("shorter than 1e-100"), std::string::npos);
+
+  TriMesh at_the_limits = testing::structured_grid(2, 1, 1e99);
+  EXPECT_TRUE(validate_and_orient(at_the_limits).status.is_ok());
+  at_the_limits = testing::structured_grid(2, 1, 1e-99);
+  EXPECT_TRUE(validate_and_orient(at_the_limits).status.is_ok());
 }
 
 TEST(Validation, IndexOutOfRangeNamesTheTriangle) {

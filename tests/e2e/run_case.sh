@@ -162,6 +162,12 @@ case "$case_name" in
     expect_rc 3
     expect_stderr "ZERO_AREA at 1"
     grep -q "status=INVALID_ARGUMENT" "$work/server.err" || fail "server did not log the rejection"
+    # finite coordinates too far apart to compute with: named as such (not as zero area), per triangle
+    printf 'v -1e308 0 0\nv 1e308 0 0\nv 1e308 1 0\nv -1e308 1 0\nf 1 2 3\nf 1 3 4\n' >"$work/wide.obj"
+    client convert "$work/wide.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 3
+    expect_stderr "COORDINATE_RANGE at 0"
+    expect_stderr "longer than 1e100"
     # the server keeps serving
     client convert "$data/e2e/square.obj" -o "$work/out.obj" --server "$address"
     expect_rc 0

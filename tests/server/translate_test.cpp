@@ -170,7 +170,7 @@ TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
 }
 
 TEST(Translate, EveryCoreFaultKindHasAProtoKind) {
-  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kBadConstrainedEdge); ++k) {
+  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kCoordinateRange); ++k) {
     const v1::FaultKind kind = to_proto(static_cast<FaultKind>(k));
     EXPECT_NE(kind, v1::FAULT_UNSPECIFIED) << k;
     EXPECT_NE(kind, v1::FAULT_MALFORMED_REQUEST) << k;

@@ -88,7 +88,8 @@ class DirectionField {
 
   Averaging averaging() const { return averaging_; }
   const GridSpec& spec() const { return spec_; }
-  // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross); for a mesh
+  // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross), eq. 9's sums with
+  // weights in units of the grid's cell area (spacing.x·spacing.y / r², so that no mesh scale overflows); for a mesh
   // field, the encoded value per vertex (and spec() is empty).
   const std::vector<Point>& encoded_values() const { return values_; }
   bool is_mesh_field() const { return mesh_ != nullptr; }

@@ -29,6 +29,7 @@ enum class FaultKind {
   kBadOption,             // index: -1 (message names the option)
   kBadRegion,             // index: triangle (region list length or value)
   kBadConstrainedEdge,    // index: constrained edge
+  kCoordinateRange,       // index: triangle whose edges are too long or too short for double precision
 };
 
 std::string_view fault_kind_name(FaultKind kind);

@@ -12,6 +12,11 @@ namespace quadify {
 
 // Relative tolerance for zero-area triangles: |2·area| <= kZeroAreaTolerance · (longest edge)².
 constexpr double kZeroAreaTolerance = 1e-12;
+// The lengths a triangle's longest edge may have. The scores multiply up to three lengths (eq. 6's radii), which
+// must stay well inside a double: beyond these the figures would overflow or underflow, so the mesh is refused
+// with a fault that says to rescale it (coordinates of 1e308 are finite, but their differences are not).
+constexpr double kMinEdgeLength = 1e-100;
+constexpr double kMaxEdgeLength = 1e100;
 
 struct MeshCheck {
   Status status;
