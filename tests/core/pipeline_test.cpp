@@ -213,12 +213,13 @@ TEST(Pipeline, StageTimesAddUpToAtMostTheTotal) {
 }
 
 // The method has no length scale: a mesh scaled by 1e90 or 1e-90 (edges well inside the validated range) pairs
-// the same triangles and scores the same, with the given field and with the boundary field built from the mesh.
+// the same triangles and scores the same, with the given field and with the boundary fields built from the mesh.
 TEST(Pipeline, ScalingTheMeshChangesNothingWithinTheValidatedRange) {
   const TriMesh mesh = testing::perturbed_grid(12, 9, 0.25, 3);
-  for (const bool boundary_field : {false, true}) {
+  for (const int source : {0, 1, 2}) {  // a grid, the §4.4 boundary field, the harmonic boundary field
     ConvertOptions options = with_grid(30, 0.5);
-    if (boundary_field) options.field = {};
+    if (source > 0) options.field = {};
+    if (source == 2) options.field.source = FieldSource::kBoundaryLaplace;
     options.pairing = PairingStrategy::kRepair;
     const ConvertResult unit = convert(mesh, options);
     ASSERT_TRUE(unit.status.is_ok()) << unit.status.message();
@@ -227,13 +228,13 @@ TEST(Pipeline, ScalingTheMeshChangesNothingWithinTheValidatedRange) {
       for (Point& p : scaled.vertices) p *= scale;
       const ConvertResult r = convert(scaled, options);
       ASSERT_TRUE(r.status.is_ok()) << scale << ": " << r.status.message();
-      EXPECT_EQ(r.mesh.quads, unit.mesh.quads) << scale << (boundary_field ? " boundary" : " grid");
-      EXPECT_EQ(r.mesh.triangles, unit.mesh.triangles) << scale << (boundary_field ? " boundary" : " grid");
-      EXPECT_NEAR(r.metrics.mean_e_g, unit.metrics.mean_e_g, 1e-9) << scale << (boundary_field ? " boundary" : " grid");
-      EXPECT_NEAR(r.metrics.mean_e_d, unit.metrics.mean_e_d, 1e-9) << scale << (boundary_field ? " boundary" : " grid");
+      EXPECT_EQ(r.mesh.quads, unit.mesh.quads) << scale << " field " << source;
+      EXPECT_EQ(r.mesh.triangles, unit.mesh.triangles) << scale << " field " << source;
+      EXPECT_NEAR(r.metrics.mean_e_g, unit.metrics.mean_e_g, 1e-9) << scale << " field " << source;
+      EXPECT_NEAR(r.metrics.mean_e_d, unit.metrics.mean_e_d, 1e-9) << scale << " field " << source;
       EXPECT_NEAR(r.metrics.min_scaled_jacobian, unit.metrics.min_scaled_jacobian, 1e-9)
-          << scale << (boundary_field ? " boundary" : " grid");
-      EXPECT_EQ(r.metrics.unmeasured_elements, 0u) << scale << (boundary_field ? " boundary" : " grid");
+          << scale << " field " << source;
+      EXPECT_EQ(r.metrics.unmeasured_elements, 0u) << scale << " field " << source;
     }
   }
 }
