@@ -21,6 +21,7 @@ nlohmann::json to_json(const Report& report) {
       {"max_e_g", m.max_e_g},
       {"min_scaled_jacobian", m.min_scaled_jacobian},
       {"inverted_elements", m.inverted_elements},
+      {"unmeasured_elements", m.unmeasured_elements},
       {"timings_ms", timings},
       {"warnings", report.warnings},
   };

@@ -146,6 +146,7 @@ bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& 
   report.metrics.max_e_g = m.max_e_g();
   report.metrics.min_scaled_jacobian = m.min_scaled_jacobian();
   report.metrics.inverted_elements = m.inverted_elements();
+  report.metrics.unmeasured_elements = m.unmeasured_elements();
   for (const v1::StageTiming& timing : response.stage_timings())
     report.timings_ms.emplace_back(timing.stage(), timing.ms());
   report.total_ms = response.total_ms();

@@ -240,6 +240,7 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   metrics.set_max_e_g(m.max_e_g);
   metrics.set_min_scaled_jacobian(m.min_scaled_jacobian);
   metrics.set_inverted_elements(m.inverted_elements);
+  metrics.set_unmeasured_elements(m.unmeasured_elements);
 
   for (size_t s = 0; s < kStageCount; ++s) {
     v1::StageTiming* timing = response.add_stage_timings();

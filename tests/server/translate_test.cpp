@@ -141,6 +141,7 @@ TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
   result.metrics.quads = 1;
   result.metrics.triangles = 1;
   result.metrics.max_e_g = 0.25;
+  result.metrics.unmeasured_elements = 3;
   result.stage_ms[static_cast<size_t>(Stage::kPairing)] = 3.5;
   result.total_ms = 7;
   result.warnings = {"2 clockwise triangles were reoriented"};
@@ -162,6 +163,7 @@ TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
   EXPECT_EQ(response.triangles(1), 4u);
   EXPECT_EQ(response.triangle_sources(0), 2);
   EXPECT_EQ(response.metrics().max_e_g(), 0.25);
+  EXPECT_EQ(response.metrics().unmeasured_elements(), 3u);
   ASSERT_EQ(response.stage_timings_size(), static_cast<int>(kStageCount));
   EXPECT_EQ(response.stage_timings(static_cast<int>(Stage::kPairing)).stage(), "pairing");
   EXPECT_EQ(response.stage_timings(static_cast<int>(Stage::kPairing)).ms(), 3.5);
