@@ -218,11 +218,11 @@ int run_metrics(const MetricsArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   DirectionField field;
   std::string error;
-  if (!build_field_for_mesh(input.mesh, *spec, averaging_of(args.averaging), field, error)) {
+  Report report;
+  if (!build_field_for_mesh(input.mesh, *spec, averaging_of(args.averaging), field, error, &report.warnings)) {
     std::cerr << "quadify: " << error << "\n";
     return kExitBadInput;
   }
-  Report report;
   report.metrics = compute_metrics(input.mesh, field);
   report.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   report.timings_ms.emplace_back("metrics", report.total_ms);

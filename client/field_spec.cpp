@@ -312,7 +312,7 @@ DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
 }
 
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
-                          std::string& error) {
+                          std::string& error, std::vector<std::string>* notes) {
   // The triangles of the mesh give grids their extent and cell size (two mean edge lengths, choose_grid). Each
   // quad is cut along q1–q3, the side its two source triangles shared (QuadMesh), so that for a converted mesh
   // without split or smoothing these are the input's triangles and the grid is the one the conversion used; the
@@ -325,8 +325,9 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
     triangles.triangles.push_back({q[1], q[2], q[3]});
   }
   FieldOptions options;
-  std::vector<std::string> notes;
-  if (!make_field_options(spec, triangles, averaging, options, notes, error)) return false;
+  std::vector<std::string> field_notes;
+  if (!make_field_options(spec, triangles, averaging, options, field_notes, error)) return false;
+  if (notes) notes->insert(notes->end(), field_notes.begin(), field_notes.end());
   // A grid or a sample set is a field of its own, as in the pipeline's field stage: it needs no valid
   // triangulation, so a collapsed or inverted quad (the elements this command exists to find) cannot take it
   // away. Only the harmonic field solves on the triangles, and says so when they do not form a valid mesh.

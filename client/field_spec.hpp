@@ -71,8 +71,9 @@ DirectionField build_field(const TriMesh& mesh, const FieldOptions& options);
 // edges, or the spec's samples or grid, whatever the elements' shapes. Grids are sized from the mesh's triangles,
 // each quad cut along q1–q3: for a converted mesh without split or smoothing, the conversion's own field. False
 // with `error` for an unreadable samples file, and for boundary:laplace when those triangles are not a valid mesh
-// (it solves on them).
+// (it solves on them). Warnings about the field (as convert gives them: an analytic field that turns too fast for
+// its grid) are added to `notes` if given.
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
-                          std::string& error);
+                          std::string& error, std::vector<std::string>* notes = nullptr);
 
 }  // namespace quadify::client

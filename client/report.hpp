@@ -23,8 +23,8 @@ struct Report {
 };
 
 // Keys: quads, triangles, vertices, e_g, e_d, e_t, e_t_interior, max_e_g, min_scaled_jacobian,
-// inverted_elements, unmeasured_elements, timings_ms {stage…, total}, warnings, and for convert client_ms {read, field, request, connect,
-// rpc, response, write}.
+// inverted_elements, unmeasured_elements, timings_ms {stage…, total}, warnings, and for convert client_ms {read, field,
+// request, connect, rpc, response, write}.
 nlohmann::json to_json(const Report& report);
 // "quads 980, triangles 12, vertices 1010 | e_g 0.142 (max 0.611) e_d 0.083 e_t 0.051 | min scaled Jacobian 0.43 | 12.3
 // ms"

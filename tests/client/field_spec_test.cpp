@@ -189,6 +189,27 @@ TEST(FieldForMesh, BoundaryFieldFollowsAStraightBoundary) {
   EXPECT_LT(direction_error_degrees(field.direction_at(Point(4, 0.05)), Point(1, 0), Averaging::kCross), 1.0);
 }
 
+// A circular field turns without bound at its centre, so no grid of at most 128 points a side interpolates it within
+// 0.5° at a vertex 0.001 away: convert warns, and metrics, which builds the same grid from the same spec, must warn
+// alike (it used to drop the note).
+TEST(FieldForMesh, AnalyticFieldTooFastForItsGridIsReportedAsConvertReportsIt) {
+  const QuadMesh quads = testing::structured_quads(8, 8, 1.0);
+  std::string error;
+  const auto spec = parse_field_spec("circular:4.001,4", error);
+  ASSERT_TRUE(spec) << error;
+  DirectionField field;
+  std::vector<std::string> notes;
+  ASSERT_TRUE(build_field_for_mesh(quads, *spec, Averaging::kCross, field, error, &notes)) << error;
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("turns too fast near its centre (4.001, 4)"), std::string::npos) << notes[0];
+
+  const TriMesh triangles = testing::structured_grid(8, 8, 1.0);
+  FieldOptions options;
+  std::vector<std::string> convert_notes;
+  ASSERT_TRUE(make_field_options(*spec, triangles, Averaging::kCross, options, convert_notes, error)) << error;
+  EXPECT_EQ(convert_notes, notes);
+}
+
 // A unit square, a bow tie (an inverted quad) and a quad collapsed onto a segment: the analytic field does not
 // depend on the mesh being a valid triangulation, so e_d is measured against it on every quad. Eq. 7 by hand at
 // 30°: an edge along an axis gives max(cos 30°, sin 30°) = cos 30°; the bow tie's diagonal sides (±1, ±1)/√2
