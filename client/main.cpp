@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   convert_cmd
       ->add_option("--repair-max-cost", convert.repair_max_cost,
                    "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
-                   "pair all it can reach)")
+                   "as many quads as any pairing can form)")
       ->check(CLI::Validator(
           [](const std::string& text) {
             char* end = nullptr;

@@ -132,6 +132,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       break;
     case PairingStrategy::kRepair: {
       RepairLimits limits;
+      if (std::isinf(options.repair_max_path_cost)) limits = RepairLimits::unbounded();
       limits.max_path_cost = options.repair_max_path_cost;
       pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control,
                                limits, options.threads);

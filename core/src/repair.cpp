@@ -603,7 +603,9 @@ class BlossomForest {
 // repair_pairing on the renumbered graph; `pairing` in the same numbering.
 void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits) {
   const size_t n = pairing.mate.size();
-  size_t budget = static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor;
+  size_t budget = std::isfinite(limits.augment_budget)
+                      ? static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor
+                      : SIZE_MAX;
 
   // Augmenting paths from all leftovers at once, in rounds of phases.
   std::vector<Index> leftovers;
@@ -663,6 +665,14 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
     }
     forest.write(pairing);
   }
+}
+
+RepairLimits RepairLimits::unbounded() {
+  RepairLimits limits;
+  limits.max_path_cost = std::numeric_limits<double>::infinity();
+  limits.augment_budget = std::numeric_limits<double>::infinity();
+  limits.max_phases = std::numeric_limits<int>::max();
+  return limits;
 }
 
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,

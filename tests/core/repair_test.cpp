@@ -106,10 +106,7 @@ std::vector<testing::NamedMesh> meshes_with_blossoms() {
 }
 
 TEST(Repair, UnboundedReachesMaximumCardinalityThroughBlossoms) {
-  RepairLimits unbounded;
-  unbounded.max_path_cost = std::numeric_limits<double>::infinity();
-  unbounded.augment_budget = 1e6;
-  unbounded.max_phases = 1000;
+  const RepairLimits unbounded = RepairLimits::unbounded();
   for (const auto& named : meshes_with_blossoms()) {
     for (double weight : {0.0, 0.5, 1.0}) {
       const auto s = scored(named.mesh, weight);
@@ -119,6 +116,29 @@ TEST(Repair, UnboundedReachesMaximumCardinalityThroughBlossoms) {
       EXPECT_EQ(repaired.pairs, maximum_pairs(s)) << named.name << " at a = " << weight << ", " << n << " triangles";
     }
   }
+}
+
+// The search budgets bind (here made tiny, as they bind at default size on 1M-triangle frontal meshes), and
+// RepairLimits::unbounded() lifts them all: the cost bound alone being infinite does not reach the maximum.
+TEST(Repair, UnboundedLiftsTheSearchBudgetsToo) {
+  RepairLimits starved;
+  starved.max_path_cost = std::numeric_limits<double>::infinity();
+  starved.augment_budget = 0;
+  starved.budget_floor = 8;
+  starved.first_tree = 4;
+  size_t checked = 0;
+  for (const auto& named : meshes_with_blossoms()) {
+    const auto s = scored(named.mesh, 0.5);
+    const size_t n = s.mesh.triangles.size();
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    if (2 * (maximum_pairs(s) - greedy.pairs) < 8) continue;  // too few to starve
+    const Pairing starved_result = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, starved);
+    const Pairing full = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, RepairLimits::unbounded());
+    EXPECT_LT(starved_result.pairs, maximum_pairs(s)) << named.name;
+    EXPECT_EQ(full.pairs, maximum_pairs(s)) << named.name;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0u);
 }
 
 TEST(Repair, NoAugmentingPathCostsMoreThanTheBound) {

@@ -37,8 +37,8 @@ struct FieldOptions {
 struct ConvertOptions {
   double weight = 0.5;  // a of eq. 8, in [0, 1]
   PairingStrategy pairing = PairingStrategy::kGreedy;
-  // kRepair: an augmenting path may raise the total score by at most this (> 0; +∞: no bound, the most quads
-  // the search finds). See RepairLimits.
+  // kRepair: an augmenting path may raise the total score by at most this (> 0; +∞: no bound and no search
+  // budget, RepairLimits::unbounded(): maximum cardinality, as many quads as kOptimal). See RepairLimits.
   double repair_max_path_cost = RepairLimits{}.max_path_cost;
   bool all_quad = false;
   int smoothing_iterations = 0;                           // 0 … 10000

@@ -20,6 +20,11 @@ struct RepairLimits {
   size_t budget_floor = 1 << 15;      // … plus this many (small meshes run every phase)
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
+
+  // No cost bound and no search budget (augment_budget +∞, phases without limit): the result has maximum
+  // cardinality, as many quads as `--pairing optimal`, at the price of the long paths to the last leftovers
+  // (`--repair-max-cost inf`).
+  static RepairLimits unbounded();
 };
 
 // Starting from `greedy` (which it consumes), pairs leftover triangles two at a time along alternating paths
