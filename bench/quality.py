@@ -52,7 +52,11 @@ MESHES = {
 }
 # Meshes also made at the sizes above 20k (the rest stay small to keep the run near 20 minutes).
 BIG_MESHES = ["plate_hole_frontal", "graded_square_delaunay", "airfoil_frontal"]
-PAIRINGS = ["greedy", "repair", "optimal"]
+PAIRINGS = ["greedy", "repair", "optimal", "repair inf"]
+# Method name → the convert flags it adds; "repair inf" (repair without bound or budget, the most quads any pairing
+# can form) runs unsmoothed only: it is here for the leftovers-against-alignment trade-off, not a target of its own.
+PAIRING_FLAGS = {"greedy": ["--pairing", "greedy"], "repair": ["--pairing", "repair"],
+                 "optimal": ["--pairing", "optimal"], "repair inf": ["--pairing", "repair", "--repair-max-cost", "inf"]}
 SMOOTH = 5
 GMSH_TOPOLOGY_PASSES = 0  # Mesh.RecombineOptimizeTopology for recombine()
 
@@ -388,11 +392,11 @@ def measure_mesh(args, quadify, server, name, size, skipped):
                     skipped.append(f"{label}: optimal not run (nominal size above --optimal-max "
                                    f"{size_label(args.optimal_max)}; see the note above)")
                 continue
-            for smooth in (0, SMOOTH):
-                out = stem + f"_{pairing}_{fname}_s{smooth}.msh"
+            for smooth in (0,) if pairing == "repair inf" else (0, SMOOTH):
+                out = stem + f"_{pairing.replace(' ', '_')}_{fname}_s{smooth}.msh"
                 cj, mj = out[:-4] + "_convert.json", out[:-4] + "_metrics.json"
                 cmd = [quadify, "convert", path, "-o", out, "--server", server.address, "--field", spec,
-                       "--weight", "0.5", "--pairing", pairing, "--smooth", str(smooth), "--metrics-json", cj,
+                       "--weight", "0.5"] + PAIRING_FLAGS[pairing] + ["--smooth", str(smooth), "--metrics-json", cj,
                        "--timeout", f"{convert_timeout:.0f}"] + (args.smoothing_flag if smooth else [])
                 try:
                     for attempt in (1, 2):  # once more if the server had gone (crashed, or stopped from outside)
@@ -529,6 +533,31 @@ def evaluate(results):
                      "5.0 s instead of 0.18 s (`bench/pairing_probe`, unrecorded core settings; see the note on "
                      "issue 4).")
     add("Repair leaves at most 0.5 % triangles, at most one per odd region (every field, smoothed and not)", lines, oks)
+
+    # 1b': repair without bound or budget: the stricter reading of 1a where a pairing can meet it, and its price
+    lines, oks = [], []
+    for res in results:
+        label, tris_in = f"{res['name']} {size_label(res['size'])}", res["info"]["triangles"]
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            u, r = find(res["rows"], "repair inf", spec), find(res["rows"], "repair", spec)
+            if not (u and r):
+                continue
+            floor = tris_in - 2 * res["max_pairs"] if "max_pairs" in res else None
+            ok = floor is None or u["triangles"] == floor
+            mesh_ok &= ok
+            parts.append(f"{spec.split(':')[0]} {u['triangles']} left{'' if floor is None else f' (floor {floor})'}, "
+                         f"e_d {fmt(u['e_d'])} vs {fmt(r['e_d'])} (×{u['e_d'] / r['e_d']:.2f}), "
+                         f"{u['ms']:.0f} vs {r['ms']:.0f} ms{'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    lines.append("")
+    lines.append("`--repair-max-cost inf` lifts the cost bound and the search budgets: it leaves only what no pairing "
+                 "can avoid (PASS: exactly the floor of `target_bound --max-pairs`, where it was computed), at the "
+                 "price in alignment and time shown against the default repair (unsmoothed).")
+    add("Not an issue target: repair with no bound (`--repair-max-cost inf`) against the floor and against the "
+        "default repair", lines, oks)
 
     # 1c repair e_d vs greedy
     lines, oks = [], []
@@ -672,7 +701,7 @@ def evaluate(results):
                 break
             for pairing in PAIRINGS:
                 r = find(res["rows"], pairing, spec)
-                if not r:
+                if not r or pairing == "repair inf":
                     continue
                 ok = r["e_d"] <= 0.75 * b["e_d"]
                 mesh_ok &= ok
@@ -794,7 +823,7 @@ def cross_check(args, results):
         for r in res["rows"]:
             if r["method"].startswith("gmsh"):
                 continue
-            cj = os.path.join(args.work, "out", f"{res['name']}_{size_label(res['size'])}_{r['method']}_"
+            cj = os.path.join(args.work, "out", f"{res['name']}_{size_label(res['size'])}_{r['method'].replace(' ', '_')}_"
                               f"{r['field'].split(':')[0]}_s{SMOOTH if r['smoothed'] else 0}_convert.json")
             try:
                 conv = read_json(cj)
