@@ -430,7 +430,22 @@ def measure_mesh(args, quadify, server, name, size, skipped):
                 if (m["quads"], m["triangles"]) != (conv["quads"], conv["triangles"]):
                     skipped.append(f"{label} {fname} {pairing}: convert reported {conv['quads']} quads "
                                    f"{conv['triangles']} triangles, metrics of the file {m['quads']}/{m['triangles']}")
-                rows.append(row(pairing, spec, smooth > 0, m, tris_in, conv["timings_ms"]["total"]))
+                ms = conv["timings_ms"]["total"]
+                if size >= args.time_twice_from and pairing in ("greedy", "repair"):
+                    # The repair-to-greedy time target is judged on these: a second conversion, the faster kept,
+                    # so that one slow run on this shared VM does not decide it.
+                    again, again_json = out[:-4] + "_again.msh", cj[:-5] + "_again.json"
+                    try:
+                        cmd2 = [again if a == out else again_json if a == cj else a for a in cmd]
+                        cmd2[cmd2.index("--server") + 1] = server.address
+                        run(cmd2, convert_timeout + 30, f"{label} convert again")
+                        ms = min(ms, read_json(again_json)["timings_ms"]["total"])
+                    except Failure as e:
+                        skipped.append(f"{label} {fname}: {pairing} smooth {smooth}: the timing rerun failed: {e}")
+                    finally:
+                        if os.path.exists(again):
+                            os.remove(again)
+                rows.append(row(pairing, spec, smooth > 0, m, tris_in, ms))
         log(f"  {label}: {spec} done")
     return {"name": name, "size": size, "path": path, "info": info, "fields": fields, "rows": rows,
             "gmsh": gmsh_info}
@@ -737,8 +752,9 @@ def evaluate(results):
     if not lines:
         lines.append("- n/a: no mesh of 1M triangles in this run")
     else:
-        lines.append("- These are single conversions through the server while the machine may be shared (see the date "
-                     "line); `docs/PERFORMANCE.md` has best-of-two runs of the core alone on a quiet machine.")
+        lines.append("- Each time is the faster of two conversions through the server (`--time-twice-from`), while the "
+                     "machine may be shared (see the date line); `docs/PERFORMANCE.md` has best-of-three runs of the "
+                     "core alone on a quiet machine.")
     add("Repair costs at most 1.5 × greedy's time at 1M triangles (timings_ms.total)", lines, oks)
 
     # 5b repair/optimal ≥ 100× faster than blossom at 100k
@@ -910,7 +926,8 @@ def write_doc(args, results, skipped, started, wall_s, path):
       "--metrics-json J` against a `quadify-server --listen 127.0.0.1:0 --threads 1` started by the script, "
       "then `quadify metrics OUT --field SPEC --metrics-json M`. Time is `timings_ms.total` from J (the core's "
       "whole conversion: validation, field, scores, sorting, pairing, smoothing, metrics; not file or RPC "
-      "transfer).")
+      "transfer). At 1M triangles greedy and repair convert twice and keep the faster time (the figures of "
+      "the first).")
     if args.smoothing_flag:
         w(f"- Smoothing: `--smooth {SMOOTH} {' '.join(args.smoothing_flag)}` (the CLI's guarded smoothing: a move "
           "is kept only if no element inverts and the star's worst quality holds).")
@@ -1004,6 +1021,8 @@ def main():
     ap.add_argument("--simple-max", type=parse_size, default=1000000, help="largest size for gmsh simple")
     ap.add_argument("--optimal-max", type=parse_size, default=100000,
                     help="largest size for --pairing optimal (at 0.9M quadify-server crashed after 99 s)")
+    ap.add_argument("--time-twice-from", type=parse_size, default=1000000,
+                    help="from this size, greedy and repair convert twice and the faster time is kept")
     ap.add_argument("--keep-max", type=parse_size, default=20000, help="delete quadify outputs above this size")
     ap.add_argument("--fresh-gmsh", action="store_true", help="redo gmsh recombinations even if cached")
     ap.add_argument("--convert-timeout", type=float, default=40, help="seconds per convert per 100k triangles")
