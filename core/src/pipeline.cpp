@@ -54,14 +54,17 @@ Status merge(const Status& status, const FaultList& more) {
 }
 
 // Unpairs every pair that is not a candidate (adjacent, strictly convex quad), so that no strategy can emit an
-// invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). The check runs in parallel
-// blocks; the (rare) unpairing after it, in triangle order.
-size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing, int threads) {
+// invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). Pairs also in `checked`
+// (greedy's pairing, which repair starts from: candidates by construction) are skipped if it is given. The check
+// runs in parallel blocks; the (rare) unpairing after it, in triangle order.
+size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing, int threads,
+                          const std::vector<int32_t>* checked = nullptr) {
   std::vector<std::vector<Index>> invalid(detail::block_count(pairing.mate.size()));
   detail::for_each_block(pairing.mate.size(), threads, [&](size_t b, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       const int32_t m = pairing.mate[t];
       if (m == kNone || m < static_cast<int32_t>(t)) continue;
+      if (checked && (*checked)[t] == m && (*checked)[m] == static_cast<int32_t>(t)) continue;
       int side = 0;
       while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
       bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
@@ -126,6 +129,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
   Pairing pairing;
+  std::vector<int32_t> greedy_mates;  // kRepair: the pairs it started from, which need no check
   switch (options.pairing) {
     case PairingStrategy::kGreedy:
       pairing = pair_greedy(mesh.triangles.size(), candidates);
@@ -134,8 +138,9 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       RepairLimits limits;
       if (std::isinf(options.repair_max_path_cost)) limits = RepairLimits::unbounded();
       limits.max_path_cost = options.repair_max_path_cost;
-      pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates), control,
-                               limits, options.threads);
+      Pairing greedy = pair_greedy(mesh.triangles.size(), candidates);
+      greedy_mates = greedy.mate;
+      pairing = repair_pairing(mesh, adjacency, candidates, std::move(greedy), control, limits, options.threads);
       break;
     }
     case PairingStrategy::kOptimal:
@@ -144,9 +149,12 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   }
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
-  // Greedy pairs are candidates by construction; the other strategies' pairs are checked.
-  const size_t dropped =
-      options.pairing == PairingStrategy::kGreedy ? 0 : drop_invalid_pairs(mesh, adjacency, pairing, options.threads);
+  // Greedy pairs are candidates by construction; the other strategies' pairs are checked (repair's only where they
+  // differ from the greedy pairing it started from).
+  const size_t dropped = options.pairing == PairingStrategy::kGreedy
+                             ? 0
+                             : drop_invalid_pairs(mesh, adjacency, pairing, options.threads,
+                                                  greedy_mates.empty() ? nullptr : &greedy_mates);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "
