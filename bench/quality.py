@@ -510,6 +510,25 @@ def bound_lines(results, key):
     return lines, oks
 
 
+def per_field(results, methods, judge):
+    """One line per mesh: judge(res, spec, *rows) → (ok, text) for each field with an unsmoothed row of every
+    method; the mesh passes if every field does."""
+    lines, oks = [], []
+    for res in results:
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            rows = [find(res["rows"], m, spec) for m in methods]
+            if not all(rows):
+                continue
+            ok, text = judge(res, spec, *rows)
+            mesh_ok &= ok
+            parts.append(text + ("" if ok else " ✗"))
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    return lines, oks
+
+
 def evaluate(results):
     """The targets of issue 4: a list of (title, [lines]) with PASS/FAIL and the figures."""
     sections = []
@@ -550,23 +569,14 @@ def evaluate(results):
     add("Repair leaves at most 0.5 % triangles, at most one per odd region (every field, smoothed and not)", lines, oks)
 
     # 1b': repair without bound or budget: the stricter reading of 1a where a pairing can meet it, and its price
-    lines, oks = [], []
-    for res in results:
-        label, tris_in = f"{res['name']} {size_label(res['size'])}", res["info"]["triangles"]
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            u, r = find(res["rows"], "repair inf", spec), find(res["rows"], "repair", spec)
-            if not (u and r):
-                continue
-            floor = tris_in - 2 * res["max_pairs"] if "max_pairs" in res else None
-            ok = floor is None or u["triangles"] == floor
-            mesh_ok &= ok
-            parts.append(f"{spec.split(':')[0]} {u['triangles']} left{'' if floor is None else f' (floor {floor})'}, "
-                         f"e_d {fmt(u['e_d'])} vs {fmt(r['e_d'])} (×{u['e_d'] / r['e_d']:.2f}), "
-                         f"{u['ms']:.0f} vs {r['ms']:.0f} ms{'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    def against_floor(res, spec, u, r):
+        floor = res["info"]["triangles"] - 2 * res["max_pairs"] if "max_pairs" in res else None
+        ok = floor is None or u["triangles"] == floor
+        return ok, (f"{spec.split(':')[0]} {u['triangles']} left{'' if floor is None else f' (floor {floor})'}, "
+                    f"e_d {fmt(u['e_d'])} vs {fmt(r['e_d'])} (×{u['e_d'] / r['e_d']:.2f}), "
+                    f"{u['ms']:.0f} vs {r['ms']:.0f} ms")
+
+    lines, oks = per_field(results, ("repair inf", "repair"), against_floor)
     lines.append("")
     lines.append("`--repair-max-cost inf` lifts the cost bound and the search budgets: it leaves only what no pairing "
                  "can avoid (PASS: exactly the floor of `target_bound --max-pairs`, where it was computed), at the "
@@ -647,23 +657,13 @@ def evaluate(results):
 
     # 1f: repair against the optimum it approximates: optimal minimises the same total score among the pairings
     # with the most quads.
-    lines, oks = [], []
-    for res in results:
-        label = f"{res['name']} {size_label(res['size'])}"
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            r, o = find(res["rows"], "repair", spec), find(res["rows"], "optimal", spec)
-            if not (r and o):
-                continue
-            ratio = (r["e_g"] + r["e_d"]) / (o["e_g"] + o["e_d"])
-            ok = ratio <= 1.05
-            mesh_ok &= ok
-            parts.append(f"{spec.split(':')[0]} {fmt(0.5 * (r['e_g'] + r['e_d']))} vs "
-                         f"{fmt(0.5 * (o['e_g'] + o['e_d']))} (×{ratio:.3f}; repair {r['quads']} quads, optimal "
-                         f"{o['quads']}){'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    def against_optimal(res, spec, r, o):
+        ratio = (r["e_g"] + r["e_d"]) / (o["e_g"] + o["e_d"])
+        return ratio <= 1.05, (f"{spec.split(':')[0]} {fmt(0.5 * (r['e_g'] + r['e_d']))} vs "
+                               f"{fmt(0.5 * (o['e_g'] + o['e_d']))} (×{ratio:.3f}; repair {r['quads']} quads, "
+                               f"optimal {o['quads']})")
+
+    lines, oks = per_field(results, ("repair", "optimal"), against_optimal)
     add("Not an issue target: repair's mean e = 0.5·(e_g + e_d) within 5 % of optimal's (unsmoothed)", lines, oks)
 
     # 2 optimal on even meshes
