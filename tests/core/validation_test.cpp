@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -57,8 +58,8 @@ TEST(Validation, EdgesOutsideTheComputableRangeNameTheTriangle) {
   }
   std::set<int64_t> using_vertex_5;
   for (size_t t = 0; t < huge.triangles.size(); ++t)
-    for (Index v : huge.triangles[t]) using_vertex_5.insert(v == 5 ? static_cast<int64_t>(t) : -1);
-  using_vertex_5.erase(-1);
+    if (std::ranges::find(huge.triangles[t], Index{5}) != huge.triangles[t].end())
+      using_vertex_5.insert(static_cast<int64_t>(t));
   EXPECT_EQ(named, using_vertex_5);
 
   TriMesh tiny = testing::structured_grid(2, 1, 1e-120);
