@@ -5,6 +5,7 @@ add_library(quadify_core
   src/validation.cpp
   src/field.cpp
   src/cross_field.cpp
+  src/geometry.cpp
   src/quality.cpp
   src/pairing.cpp
   src/repair.cpp

@@ -8,18 +8,13 @@
 #include <string>
 #include <tuple>
 
+#include "quadify/geometry.hpp"
+
 namespace quadify {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Triplet = Eigen::Triplet<double, int>;
-
-// cot of the angle at a between sides a→b and a→c (either orientation).
-double cotangent(const Point& a, const Point& b, const Point& c) {
-  const Point u = b - a, v = c - a;
-  const double cross = std::abs(u.x() * v.y() - u.y() * v.x());
-  return cross > 0 ? u.dot(v) / cross : 0.0;
-}
 
 Status cancelled_status() { return Status::cancelled("cancelled while solving the boundary field"); }
 

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "parallel.hpp"
+#include "quadify/geometry.hpp"
 
 namespace quadify {
 namespace {
@@ -173,40 +174,18 @@ Point DirectionField::direction_at(const Point& p) const {  // eq. 5
 // ---------------------------------------------------------------------------------------------------------------
 // Mesh fields
 
-namespace {
-
-// Barycentrics of p in triangle (a, b, c) of twice signed area `area2` (either orientation).
-std::array<double, 3> barycentric(const Point& p, const Point& a, const Point& b, const Point& c, double area2) {
-  auto cross = [](const Point& u, const Point& v) { return u.x() * v.y() - u.y() * v.x(); };
-  const double l1 = cross(p - a, c - a) / area2, l2 = cross(b - a, p - a) / area2;
-  return {1 - l1 - l2, l1, l2};
-}
-
-// Squared distance from p to segment (a, b), and the parameter of the nearest point.
-std::pair<double, double> segment_distance2(const Point& p, const Point& a, const Point& b) {
-  const Point ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return {(a + t * ab - p).squaredNorm(), t};
-}
-
-}  // namespace
-
 TriangleLocator::TriangleLocator(const TriMesh& mesh) {
   mesh_.vertices = mesh.vertices;
   mesh_.triangles = mesh.triangles;
   const size_t n = mesh.triangles.size();
   if (n == 0) return;
-  Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const auto& t : mesh.triangles) {
-    for (Index v : t) {
-      lo = lo.cwiseMin(mesh.vertices[v]);
-      hi = hi.cwiseMax(mesh.vertices[v]);
-    }
-  }
+  BoundingBox<Point> box;
+  for (const auto& t : mesh.triangles)
+    for (Index v : t) box.add(mesh.vertices[v]);
+  const Point lo = box.lo;
   // About one square bucket per triangle; at most 2^24 buckets, 2^16 along an axis.
   constexpr double kMaxBuckets = 1 << 24, kMaxPerAxis = 1 << 16;
-  const Point size = (hi - lo).cwiseMax(Point::Constant(1e-300));
+  const Point size = box.size().cwiseMax(Point::Constant(1e-300));
   const double buckets = std::min(static_cast<double>(n), kMaxBuckets);
   double side = std::sqrt(size.x() * size.y() / buckets);
   if (!(side > 0)) side = std::max(size.x(), size.y()) / buckets;
@@ -268,7 +247,7 @@ TriangleLocator::Location TriangleLocator::locate(const Point& p) const {
     const uint32_t t = bucket_triangles_[k];
     const auto& tri = mesh_.triangles[t];
     const Point &a = V[tri[0]], &b = V[tri[1]], &c = V[tri[2]];
-    const double area2 = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    const double area2 = cross(b - a, c - a);
     if (area2 == 0) continue;
     const auto l = barycentric(p, a, b, c, area2);
     constexpr double kSlack = -1e-12;
@@ -398,13 +377,12 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
 }
 
 GridSpec choose_grid(const TriMesh& mesh, int max_points_per_axis) {
-  Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  BoundingBox<Point> box;
   double edge_sum = 0;
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       const Point& p = mesh.vertices[t[k]];
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
+      box.add(p);
       edge_sum += (mesh.vertices[t[(k + 1) % 3]] - p).norm();
     }
   }
@@ -412,8 +390,8 @@ GridSpec choose_grid(const TriMesh& mesh, int max_points_per_axis) {
   const double cell = 2 * mean_edge;
   const int cap = std::max(2, max_points_per_axis);
   GridSpec spec;
-  spec.origin = lo;
-  const Point size = hi - lo;
+  spec.origin = box.lo;
+  const Point size = box.size();
   auto points_along = [&](double extent) {
     if (!(cell > 0) || !(extent > 0)) return 2;
     return static_cast<int>(std::clamp(std::ceil(extent / cell) + 1, 2.0, static_cast<double>(cap)));

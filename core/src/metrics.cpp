@@ -30,7 +30,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
     Sums& s = blocks[b];
     for (size_t i = begin; i < end; ++i) {
       const auto& idx = mesh.quads[i];
-      const Quad q{V[idx[0]], V[idx[1]], V[idx[2]], V[idx[3]]};
+      const Quad q = corners(V, idx);
       const double e_g = geometric_irregularity(q);
       const Point centroid = quad_centroid(q);
       const double e_d = centroid.allFinite() ? directionality_error(q, field.direction_at(centroid))

@@ -61,7 +61,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         if (locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-        const Quad q{mesh.vertices[idx[0]], mesh.vertices[idx[1]], mesh.vertices[idx[2]], mesh.vertices[idx[3]]};
+        const Quad q = corners(mesh.vertices, idx);
         const double e_g = geometric_irregularity(q);
         if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
         const double e_d = weight > 0 ? directionality_error(q, field.direction_at(quad_centroid(q))) : 0.0;

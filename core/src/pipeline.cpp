@@ -70,8 +70,7 @@ size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pa
       bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
       if (valid) {
         const auto q = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
-        const auto& V = mesh.vertices;
-        valid = is_strictly_convex({V[q[0]], V[q[1]], V[q[2]], V[q[3]]});
+        valid = is_strictly_convex(corners(mesh.vertices, q));
       }
       if (!valid) invalid[b].push_back(static_cast<Index>(t));
     }

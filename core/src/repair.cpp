@@ -42,12 +42,10 @@ struct CandidateGraph {
 // order neighbours are mostly close (repair ran 4× faster at 1M triangles).
 std::vector<Index> z_order(const TriMesh& mesh, int threads) {
   const size_t n = mesh.triangles.size();
-  Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const Point& v : mesh.vertices) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  const Point scale = (hi - lo).cwiseMax(Point::Constant(1e-300)).cwiseInverse() * 65535.0;
+  BoundingBox<Point> box;
+  for (const Point& v : mesh.vertices) box.add(v);
+  const Point lo = box.lo;
+  const Point scale = box.size().cwiseMax(Point::Constant(1e-300)).cwiseInverse() * 65535.0;
   auto spread = [](uint32_t x) {  // the 16 bits of x to the even bits of the result
     x = (x | (x << 8)) & 0x00FF00FFu;
     x = (x | (x << 4)) & 0x0F0F0F0Fu;

@@ -57,7 +57,7 @@ double face_quality(const QuadMesh& mesh, size_t face) {
   const auto& V = mesh.vertices;
   if (face < mesh.quads.size()) {
     const auto& q = mesh.quads[face];
-    return scaled_jacobian({V[q[0]], V[q[1]], V[q[2]], V[q[3]]});
+    return scaled_jacobian(corners(V, q));
   }
   const auto& t = mesh.triangles[face - mesh.quads.size()];
   return triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]);

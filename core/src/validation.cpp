@@ -8,7 +8,7 @@
 #include <string>
 
 #include "parallel.hpp"
-#include "quadify/quality.hpp"
+#include "quadify/geometry.hpp"
 
 namespace quadify {
 namespace {

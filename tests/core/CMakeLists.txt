@@ -1,6 +1,7 @@
 add_executable(core_tests
   mesh_test.cpp
   validation_test.cpp
+  geometry_test.cpp
   quality_test.cpp
   field_test.cpp
   cross_field_test.cpp

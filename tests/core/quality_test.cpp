@@ -16,18 +16,6 @@ Point at_degrees(double deg) {
   return {std::cos(r), std::sin(r)};
 }
 
-TEST(Geometry, CircumradiusOfEquilateralTriangleIsSideOverRootThree) {
-  EXPECT_NEAR(circumradius(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
-  EXPECT_TRUE(std::isinf(circumradius(Point(0, 0), Point(1, 0), Point(2, 0))));
-}
-
-TEST(Geometry, TangentCircleOfThreeSidesOfASquareHasHalfTheSide) {
-  // Lines y = 0, x = 1 and y = 1: the circle between the parallel lines has radius 1/2.
-  EXPECT_NEAR(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)), 0.5, 1e-15);
-  // Three collinear-parallel lines have no such circle.
-  EXPECT_TRUE(std::isnan(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(2, 0), Point(3, 0))));
-}
-
 TEST(GeometricIrregularity, SquareScoresZero) {
   // R = √2/2 (half the diagonal), r = 1/2, so r/R = 1/√2 and e_g = 1 − √2/√2 = 0.
   EXPECT_NEAR(geometric_irregularity(unit_square()), 0.0, 1e-15);
@@ -85,13 +73,6 @@ TEST(ScaledJacobian, RectangleParallelogramAndInvertedQuad) {
   EXPECT_LT(scaled_jacobian({Point(0, 0), Point(2, 1), Point(0, 2), Point(1.5, 1)}), 0.0);  // reflex corner
   EXPECT_NEAR(triangle_scaled_jacobian(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1.0, 1e-15);
   EXPECT_LT(triangle_scaled_jacobian(Point(0, 0), Point(0, 1), Point(1, 0)), 0.0);
-}
-
-TEST(QuadCentroid, AreaCentroidOfATrapezoid) {
-  // Trapezoid with parallel sides 4 (y = 0) and 2 (y = 1): centroid height h(b + 2a)/(3(a + b)) = 4/9.
-  const Point c = quad_centroid({Point(0, 0), Point(4, 0), Point(3, 1), Point(1, 1)});
-  EXPECT_NEAR(c.x(), 2.0, 1e-14);
-  EXPECT_NEAR(c.y(), 1.0 * (4 + 2 * 2) / (3.0 * 6), 1e-14);
 }
 
 }  // namespace

@@ -6,11 +6,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "quadify/geometry.hpp"
 #include "quadify/status.hpp"
 
 namespace quadify {
 
-using Point = Eigen::Vector2d;  // the core is planar; a 3D surface variant would add a normal per element
+using Point = Point2;  // the mesh is planar today (issue 9 moves it to Point3 with a frame per element)
 using Index = uint32_t;
 constexpr int32_t kNone = -1;
 

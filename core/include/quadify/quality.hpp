@@ -1,23 +1,12 @@
-// Geometry of triangles and quads, and the paper's element scores: one place for all of it.
+// The paper's element scores (eqs. 6 and 7) and the FEM validity measure; the geometry they use is geometry.hpp's.
 #pragma once
 
 #include <array>
 
+#include "quadify/geometry.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify {
-
-using Quad = std::array<Point, 4>;  // corners in counter-clockwise order
-
-double cross(const Point& a, const Point& b);                                 // z of a × b
-double triangle_signed_area(const Point& a, const Point& b, const Point& c);  // > 0 counter-clockwise
-double circumradius(const Point& a, const Point& b, const Point& c);          // +inf for collinear points
-// Radius of the circle tangent to the lines ab, bc and cd with its centre on the left of all three
-// (the inner side of a counter-clockwise polygon); <= 0 or NaN where no such circle exists.
-double tangent_circle_radius(const Point& a, const Point& b, const Point& c, const Point& d);
-
-bool is_strictly_convex(const Quad& q);
-Point quad_centroid(const Quad& q);  // area centroid; the vertex mean if the area is zero
 
 // Eq. 6: 1 − √2·r/R; 0 for a square, 1 for a non-convex or degenerate quad.
 double geometric_irregularity(const Quad& q);
