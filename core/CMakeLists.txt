@@ -5,6 +5,9 @@ add_library(quadify_core
   src/validation.cpp
   src/field.cpp
   src/cross_field.cpp
+  src/numerical/sparse_matrix.cpp
+  src/numerical/multigrid.cpp
+  src/numerical/linear_solve.cpp
   src/geometry.cpp
   src/quality.cpp
   src/pairing.cpp

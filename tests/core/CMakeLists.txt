@@ -5,6 +5,7 @@ add_executable(core_tests
   quality_test.cpp
   field_test.cpp
   cross_field_test.cpp
+  numerical_test.cpp
   pairing_test.cpp
   repair_test.cpp
   matching_test.cpp

@@ -10,6 +10,7 @@
 #include "quadify/control.hpp"
 #include "quadify/field.hpp"
 #include "quadify/mesh.hpp"
+#include "quadify/numerical/linear_solve.hpp"
 #include "quadify/status.hpp"
 
 namespace quadify {
@@ -22,12 +23,7 @@ struct SoftConstraint {
   double weight = 1;  // against the cotangent stiffness, whose entries are O(1) whatever the mesh's scale
 };
 
-enum class HarmonicSolver {
-  kCholesky,                   // Eigen::SimplicialLDLT with AMD ordering: exact, one factorisation
-  kConjugateGradient,          // Eigen::ConjugateGradient, incomplete Cholesky preconditioner, from `values` as given
-  kConjugateGradientDiagonal,  // the same with the diagonal (Jacobi) preconditioner
-  kMultigrid,  // CG preconditioned by a smoothed-aggregation algebraic multigrid V-cycle, from `values` as given
-};
+using HarmonicSolver = numerical::LinearSolver;  // kMultigrid, kCholesky, kConjugateGradient(Diagonal)
 
 struct HarmonicOptions {
   HarmonicSolver solver = HarmonicSolver::kMultigrid;  // linear in the mesh size; Cholesky is 5× slower at 1M
