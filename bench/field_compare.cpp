@@ -11,7 +11,7 @@
 #include <string>
 
 #include "fixtures.hpp"
-#include "quadify/cross_field.hpp"
+#include "quadify/field/harmonic.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/validation.hpp"
 

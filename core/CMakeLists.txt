@@ -3,8 +3,13 @@ add_library(quadify_core
   src/status.cpp
   src/mesh.cpp
   src/validation.cpp
-  src/field.cpp
-  src/cross_field.cpp
+  src/field/direction_field.cpp
+  src/field/triangle_locator.cpp
+  src/field/grid.cpp
+  src/field/samples.cpp
+  src/field/boundary.cpp
+  src/field/harmonic.cpp
+  src/field/field_options.cpp
   src/numerical/sparse_matrix.cpp
   src/numerical/multigrid.cpp
   src/numerical/linear_solve.cpp
@@ -18,7 +23,7 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
 )
-target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)
 # LEMON (Debian liblemon-dev, header-only for what we use) for the weighted blossom of --pairing optimal.
 # LEMON 1.3.1 uses std::allocator members that C++20 removed, so its one translation unit is C++17.

@@ -17,7 +17,6 @@ namespace quadify {
 namespace {
 
 constexpr int kMaxSmoothingIterations = 10000;
-constexpr int kMinGridPoints = 2, kMaxGridPointsPerAxis = 4096;
 
 class StageClock {
  public:
@@ -218,37 +217,6 @@ std::string_view stage_name(Stage stage) {
   return "unknown";
 }
 
-Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
-                   const RunControl& control, int threads, DirectionField& out) {
-  switch (fo.source) {
-    case FieldSource::kGrid:
-      out = DirectionField::from_grid(fo.grid, fo.averaging);
-      break;
-    case FieldSource::kSamples:
-      out = DirectionField::from_samples(fo.samples, choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                         fo.max_samples_per_cell, control, threads);
-      break;
-    case FieldSource::kBoundary:
-    case FieldSource::kBoundaryIdw:
-      out = DirectionField::from_samples(boundary_samples(mesh, adjacency),
-                                         choose_grid(mesh, fo.max_grid_points_per_axis), fo.averaging,
-                                         fo.max_samples_per_cell, control, threads);
-      break;
-    case FieldSource::kBoundaryLaplace: {
-      FaultList sample_faults;
-      if (!fo.samples.points.empty() || !fo.samples.directions.empty()) check_samples(fo.samples, sample_faults);
-      if (!sample_faults.empty()) return sample_faults.to_status();
-      BoundaryFieldOptions laplace;
-      laplace.averaging = fo.averaging;
-      const Status status = boundary_harmonic_field(mesh, adjacency, fo.samples, laplace, control, out);
-      if (!status.is_ok()) return status;
-      break;
-    }
-  }
-  if (control.cancelled && control.cancelled()) return Status::cancelled("cancelled while building the field");
-  return Status::ok();
-}
-
 void check_options(const ConvertOptions& options, FaultList& faults) {
   if (!(options.weight >= 0 && options.weight <= 1)) {  // also rejects NaN
     faults.add(FaultKind::kBadWeight, -1, "weight: must be in [0, 1], got " + std::to_string(options.weight));
@@ -258,12 +226,6 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
                "smoothing_iterations: must be in [0, " + std::to_string(kMaxSmoothingIterations) + "], got " +
                    std::to_string(options.smoothing_iterations));
   }
-  const FieldOptions& fo = options.field;
-  if (fo.max_grid_points_per_axis < kMinGridPoints || fo.max_grid_points_per_axis > kMaxGridPointsPerAxis) {
-    faults.add(FaultKind::kBadOption, -1,
-               "field.max_grid_points_per_axis: must be in [2, " + std::to_string(kMaxGridPointsPerAxis) + "], got " +
-                   std::to_string(fo.max_grid_points_per_axis));
-  }
   if (!(options.repair_max_path_cost > 0)) {  // also rejects NaN; +∞ is allowed
     faults.add(FaultKind::kBadOption, -1,
                "repair_max_path_cost: must be > 0 (or infinite), got " + std::to_string(options.repair_max_path_cost));
@@ -271,12 +233,7 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
   if (options.threads < 0 || options.threads > 256) {
     faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));
   }
-  if (fo.max_samples_per_cell < 0) {
-    faults.add(FaultKind::kBadOption, -1,
-               "field.max_samples_per_cell: must be >= 0, got " + std::to_string(fo.max_samples_per_cell));
-  }
-  if (fo.source == FieldSource::kGrid) check_grid(fo.grid, faults);
-  if (fo.source == FieldSource::kSamples) check_samples(fo.samples, faults);
+  check_field_options(options.field, faults);
 }
 
 ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {

@@ -4,7 +4,7 @@ add_executable(core_tests
   geometry_test.cpp
   quality_test.cpp
   field_test.cpp
-  cross_field_test.cpp
+  harmonic_field_test.cpp
   numerical_test.cpp
   pairing_test.cpp
   repair_test.cpp

@@ -9,6 +9,7 @@
 #include <set>
 #include <utility>
 
+#include "quadify/field.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/validation.hpp"
 

@@ -7,6 +7,7 @@
 #include "fixtures.hpp"
 #include "max_cardinality.hpp"
 #include "pairing_checks.hpp"
+#include "quadify/field.hpp"
 
 namespace quadify {
 namespace {

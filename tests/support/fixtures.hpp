@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "quadify/field.hpp"
+#include "quadify/field/direction_field.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::testing {

@@ -1,7 +1,7 @@
 // The quality figures of §5 (eqs. 10–12) and the FEM validity measure.
 #pragma once
 
-#include "quadify/field.hpp"
+#include "quadify/field/direction_field.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify {

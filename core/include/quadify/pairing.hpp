@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "quadify/control.hpp"
-#include "quadify/field.hpp"
+#include "quadify/field/direction_field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/quality.hpp"
 

@@ -6,8 +6,9 @@
 #include <vector>
 
 #include "quadify/control.hpp"
-#include "quadify/cross_field.hpp"
 #include "quadify/field.hpp"
+#include "quadify/field/field_options.hpp"
+#include "quadify/field/harmonic.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/pairing.hpp"
@@ -16,23 +17,6 @@
 #include "quadify/status.hpp"
 
 namespace quadify {
-
-enum class FieldSource {
-  kBoundary,         // the recommended boundary-aligned field: today kBoundaryIdw
-  kSamples,          // user samples, eq. 9
-  kGrid,             // a user grid, eq. 5 only
-  kBoundaryIdw,      // §4.4 samples on the domain boundary, averaged by eq. 9
-  kBoundaryLaplace,  // harmonic field held to the boundary tangents (cross_field.hpp); samples, if any, pull it
-};
-
-struct FieldOptions {
-  FieldSource source = FieldSource::kBoundary;
-  Averaging averaging = Averaging::kCross;
-  FieldSamples samples;                // kSamples; kBoundaryLaplace: optional soft constraints
-  DirectionGrid grid;                  // kGrid
-  int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
-  int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
-};
 
 struct ConvertOptions {
   double weight = 0.5;  // a of eq. 8, in [0, 1]
@@ -55,11 +39,6 @@ struct ConvertResult {
   std::array<double, kStageCount> stage_ms{};  // indexed by Stage
   double total_ms = 0;
 };
-
-// The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
-// that need the same field, e.g. to draw it). Option faults are not checked here: see check_options.
-Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
-                   const RunControl& control, int threads, DirectionField& out);
 
 // Faults of the options alone (weight, field, resolution, smoothing), without a mesh.
 void check_options(const ConvertOptions& options, FaultList& faults);

@@ -1,4 +1,4 @@
-#include "quadify/cross_field.hpp"
+#include "quadify/field/harmonic.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,82 @@
+// The direction field every stage reads: a grid with bilinear interpolation (eq. 5), built from sparse samples
+// (eq. 9) or given as is, or values at the vertices of a triangle mesh, interpolated linearly on each triangle;
+// averaged as plain vectors or as 4-fold crosses. How each kind is built: grid.hpp, samples.hpp, boundary.hpp,
+// harmonic.hpp; which one a conversion uses: field_options.hpp.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/field/triangle_locator.hpp"
+#include "quadify/mesh.hpp"
+
+namespace quadify {
+
+// kPaper sums vectors exactly as eqs. 5 and 9 write them: opposite samples cancel.
+// kCross averages (cos 4θ, sin 4θ) and reads back atan2/4: d, −d and d turned 90° are the same alignment.
+enum class Averaging { kCross, kPaper };
+
+// Grid point (i, j) sits at origin + (i·spacing.x, j·spacing.y); values are stored row by row (j·nx + i).
+struct GridSpec {
+  Point origin = Point::Zero();
+  Point spacing = Point::Ones();
+  int nx = 0, ny = 0;
+};
+
+struct DirectionGrid {
+  GridSpec spec;
+  std::vector<Point> directions;  // nx·ny vectors, nonzero and finite
+};
+
+struct FieldSamples {
+  std::vector<Point> points;
+  std::vector<Point> directions;  // one nonzero vector per point
+};
+
+class DirectionField {
+ public:
+  DirectionField() = default;
+  // From direction vectors given at the grid points.
+  static DirectionField from_grid(const DirectionGrid& grid, Averaging averaging);
+  // Eq. 9 at every grid point; at most `max_per_cell` samples of each grid cell are used (0: all).
+  // Runs on up to `threads` threads (0: all cores); the values do not depend on it.
+  static DirectionField from_samples(const FieldSamples& samples, const GridSpec& spec, Averaging averaging,
+                                     int max_per_cell = 0, const RunControl& control = {}, int threads = 0);
+  // From values at the vertices of a triangle mesh, one per vertex, encoded as `averaging` encodes them
+  // ((cos 4θ, sin 4θ) in kCross, the vector in kPaper) and of length at most about 1; linear on each triangle.
+  // Vertices of no triangle are unused.
+  static DirectionField from_vertex_values(const TriMesh& mesh, std::vector<Point> encoded,
+                                           Averaging averaging = Averaging::kCross);
+  static DirectionField from_vertex_values(TriangleLocator locator, std::vector<Point> encoded,
+                                           Averaging averaging = Averaging::kCross);
+
+  // Unit direction at p (eq. 5; points outside the grid clamp to the nearest cell);
+  // zero where the averaged field vanishes: |sum| at most 1e-9 of the sum of the weights (samples that
+  // cancel, as opposite vectors do in kPaper mode and crosses 45° apart do in kCross mode).
+  // A mesh field interpolates its triangle containing p (points outside the mesh: the nearest triangle's
+  // nearest point) and is zero where |value| is at most 1e-9. Zero at a non-finite p. Const and thread-safe.
+  Point direction_at(const Point& p) const;
+
+  Averaging averaging() const { return averaging_; }
+  const GridSpec& spec() const { return spec_; }
+  // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross), eq. 9's sums with
+  // weights in units of the grid's cell area (spacing.x·spacing.y / r², so that no mesh scale overflows); for a mesh
+  // field, the encoded value per vertex (and spec() is empty).
+  const std::vector<Point>& encoded_values() const { return values_; }
+  bool is_mesh_field() const { return mesh_ != nullptr; }
+
+ private:
+  Point mesh_direction_at(const Point& p) const;
+
+  std::shared_ptr<const TriangleLocator> mesh_;  // mesh fields only; immutable, so copies share it
+  GridSpec spec_;
+  Averaging averaging_ = Averaging::kCross;
+  std::vector<Point> values_;
+  std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another (grid fields)
+};
+
+// A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
+Point encode_direction(const Point& unit, Averaging averaging);
+
+}  // namespace quadify

@@ -1,0 +1,37 @@
+// Which direction field a conversion uses, and building it: the pipeline's field stage.
+#pragma once
+
+#include "quadify/control.hpp"
+#include "quadify/field/direction_field.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify {
+
+enum class FieldSource {
+  kBoundary,         // the recommended boundary-aligned field: today kBoundaryIdw
+  kSamples,          // user samples, eq. 9
+  kGrid,             // a user grid, eq. 5 only
+  kBoundaryIdw,      // §4.4 samples on the domain boundary, averaged by eq. 9
+  kBoundaryLaplace,  // harmonic field held to the boundary tangents (harmonic.hpp); samples, if any, pull it
+};
+
+struct FieldOptions {
+  FieldSource source = FieldSource::kBoundary;
+  Averaging averaging = Averaging::kCross;
+  FieldSamples samples;                // kSamples; kBoundaryLaplace: optional soft constraints
+  DirectionGrid grid;                  // kGrid
+  int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
+  int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
+};
+
+// The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
+// that need the same field, e.g. to draw it). Option faults are not checked here: see check_field_options.
+Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
+                   const RunControl& control, int threads, DirectionField& out);
+
+// Faults of the field options alone (resolution, per-cell cap, the grid or samples of the chosen source),
+// added to `faults`.
+void check_field_options(const FieldOptions& options, FaultList& faults);
+
+}  // namespace quadify
