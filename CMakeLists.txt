@@ -33,3 +33,4 @@ endif()
 if(QUADIFY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)  # the Python client package: generated stubs, and its pytest suite
