@@ -3,11 +3,9 @@
 meshio (Debian's python3-meshio) is imported only when this is called.
 """
 
-import warnings
-
 import numpy as np
 
-_SKIPPED_QUIETLY = {"vertex"}  # gmsh's corner points
+_IGNORED = {"vertex"}  # gmsh's corner points
 
 
 def convert_meshio(mesh, client=None, *, region_key="gmsh:physical", **options):
@@ -19,8 +17,8 @@ def convert_meshio(mesh, client=None, *, region_key="gmsh:physical", **options):
 
     When the triangles carry cell data `region_key` (gmsh's physical surfaces, by default), it is sent as their
     regions, so triangles of different regions are never paired; line cells carrying it (physical curves) are
-    sent as tagged edges and come back as a "line" block. Other cells (quads, volumes) are skipped with a
-    warning.
+    sent as tagged edges and come back as a "line" block; "vertex" cells are left out. Any other cells (quads,
+    volumes) are a ValueError, as for the CLI: conversion takes triangles only.
 
     The output has a "quad" block, a "triangle" block for leftover triangles and a "line" block for the tagged
     edges, each only when not empty. Every cell data array of the triangles is carried to the elements made
@@ -34,10 +32,13 @@ def convert_meshio(mesh, client=None, *, region_key="gmsh:physical", **options):
 
     triangle_blocks = [i for i, block in enumerate(mesh.cells) if block.type == "triangle"]
     line_blocks = [i for i, block in enumerate(mesh.cells) if block.type == "line"]
-    skipped = sorted({block.type for block in mesh.cells} - {"triangle", "line"} - _SKIPPED_QUIETLY)
-    if skipped:
-        warnings.warn(f"convert_meshio: converting the triangles only; skipped the {', '.join(skipped)} cells",
-                      stacklevel=2)
+    others = {}
+    for block in mesh.cells:
+        if block.type not in {"triangle", "line"} | _IGNORED:
+            others[block.type] = others.get(block.type, 0) + len(block.data)
+    if others:
+        counts = ", ".join(f"{count} {cell_type}" for cell_type, count in others.items())
+        raise ValueError(f"convert_meshio: the mesh has {counts} cells; conversion takes triangles only")
     if not triangle_blocks:
         raise ValueError("convert_meshio: the mesh has no triangle cells")
 

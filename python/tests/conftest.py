@@ -21,13 +21,15 @@ _PORT_LINE = re.compile(rb"^quadify-server listening on port (\d+)$", re.MULTILI
 
 
 class Server:
-    """One quadify-server on 127.0.0.1, port 0; its stderr (the request log) goes to `log_path`."""
+    """One quadify-server on 127.0.0.1, port 0 (two workers unless `flags` say otherwise); its stderr (the
+    request log) goes to `log_path`."""
 
     def __init__(self, binary, work_dir, *flags):
         self.log_path = work_dir / f"server-{id(self)}.err"
         self._out_path = work_dir / f"server-{id(self)}.out"
         with open(self._out_path, "wb") as out, open(self.log_path, "wb") as err:
-            self.process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", "--threads", "2", *flags],
+            threads = [] if "--threads" in flags else ["--threads", "2"]
+            self.process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", *threads, *flags],
                                             stdout=out, stderr=err)
         deadline = time.monotonic() + 10
         while True:
@@ -59,13 +61,22 @@ class Server:
         self.process.wait(timeout=10)
 
     def stop(self):
+        self.terminate()
+        self.wait()
+
+    def terminate(self):
         if self.process.poll() is None:
             self.process.terminate()
-            try:
-                self.process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait(timeout=10)
+
+    def wait(self, timeout=3.0):
+        """Waits for the process to exit after terminate(), killing it after `timeout` seconds. (SIGTERM drains, and the drain
+        waits for every connection to close: gRPC Python sometimes keeps one open after a round-robin channel
+        is closed, until its process exits.)"""
+        try:
+            self.process.wait(timeout=max(timeout, 0))
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait(timeout=10)
 
 
 def _required_path(variable):
@@ -91,8 +102,11 @@ def start_server(work_dir):
         return servers[-1]
 
     yield start
+    for server in servers:  # all at once, and given 3 s in all to drain
+        server.terminate()
+    deadline = time.monotonic() + 3
     for server in servers:
-        server.stop()
+        server.wait(deadline - time.monotonic())
 
 
 @pytest.fixture(scope="session")
