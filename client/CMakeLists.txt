@@ -1,6 +1,7 @@
 add_subdirectory(mesh_io)
 
-# quadify_client_lib: field SPECs, the RPC's client side, metrics reports, SVG pictures, the subcommands.
+# quadify_client_lib: field SPECs, the RPC's client side, metrics reports, SVG pictures, the subcommands (bench: the
+# load generator).
 # quadify: the command line.
 find_package(gRPC CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -12,10 +13,12 @@ add_library(quadify_client_lib
   svg.cpp
   rpc.cpp
   commands.cpp
+  bench.cpp
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_client_lib
-  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json)
+  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11)
 
 add_executable(quadify main.cpp)
 target_link_libraries(quadify PRIVATE quadify_client_lib CLI11::CLI11)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "bench.hpp"
 #include "commands.hpp"
 #include "quadify/process_memory.hpp"
 
@@ -86,6 +87,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  BenchArgs bench;
+  CLI::App* bench_cmd = add_bench_command(app, bench);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,5 +97,6 @@ int main(int argc, char** argv) {
   }
   if (*convert_cmd) return run_convert(convert);
   if (*metrics_cmd) return run_metrics(metrics);
+  if (*bench_cmd) return run_bench(bench);
   return run_health(health);
 }

@@ -24,6 +24,7 @@ set(e2e_cases
   metrics_command
   metrics_degenerate_quads
   metrics_boundary_matches_convert
+  bench_mix
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

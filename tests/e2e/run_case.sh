@@ -352,6 +352,29 @@ PY
       expect_stderr "span more than a double"
     done
     ;;
+  bench_mix)
+    # Two seconds of four clients on three meshes, a fifth of the calls malformed and a fifth deadline-limited or
+    # cancelled: the report's counts add up, each class gets its status, nothing unexpected (check_bench.py).
+    start_server
+    meshes=("$data/plate_hole.msh" "$data/annulus.msh" "$data/l_shape.msh")
+    client bench --server "$address" --clients 4 --duration 2 --mesh "${meshes[@]}" --field uniform:30 \
+      --malformed-fraction 0.2 --cancel-fraction 0.2 --json "$work/bench.json"
+    expect_rc 0
+    grep -q "^unexpected statuses: 0$" "$work/out.txt" || fail "no summary: $(cat "$work/out.txt")"
+    "$python" "$here/check_bench.py" "$work/bench.json" 9 || fail "bench report does not hold together"
+    if grep -q $'\r' "$work/err.txt"; then fail "a progress line went to a stderr that is not a terminal"; fi
+    # On a terminal, a progress line rewritten in place.
+    timeout 60 script -qec "'$client_bin' bench --server $address --clients 2 --duration 1 --mesh '$data/l_shape.msh'" \
+      /dev/null >"$work/tty.txt" || fail "bench on a terminal failed"
+    grep -q $'\r *[0-9.]* / 1 s .* requests .*/s' "$work/tty.txt" || fail "no progress line: $(cat -v "$work/tty.txt")"
+    # Unreadable mesh, unreachable server.
+    client bench --server "$address" --duration 1 --mesh "$work/missing.msh"
+    expect_rc 3
+    stop_server
+    client bench --server "$address" --duration 1 --mesh "${meshes[0]}"
+    expect_rc 4
+    expect_stderr "cannot reach the server"
+    ;;
   *)
     fail "unknown case"
     ;;

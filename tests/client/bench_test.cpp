@@ -1,0 +1,151 @@
+// The load generator's parts: its malformed requests against the server's own handler (each must draw the fault it is
+// named for, and only for the class it belongs to), the judging of statuses per request class, and the percentiles.
+#include "bench.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "fixtures.hpp"
+#include "rpc.hpp"
+#include "service.hpp"
+
+namespace quadify::client {
+namespace {
+
+// The server's verdict on a request, with no gRPC in between.
+grpc::Status serve(const v1::ConvertRequest& request, v1::ConvertResponse& response) {
+  server::ServiceConfig config;
+  server::CallState call;
+  call.cancelled = [] { return false; };
+  call.deadline_passed = [] { return false; };
+  return server::handle_convert(request, response, config, call);
+}
+
+v1::ConvertRequest valid_request(const TriMesh& mesh) {
+  ConvertOptions options;
+  options.field.source = FieldSource::kGrid;
+  options.field.grid = testing::uniform_grid(30);
+  return make_request(mesh, options);
+}
+
+grpc::Status with_fault(v1::FaultKind kind) {
+  v1::FaultReport report;
+  report.set_total(1);
+  report.add_faults()->set_kind(kind);
+  v1::RpcAny any;
+  any.set_type_url("type.googleapis.com/quadify.v1.FaultReport");
+  any.set_value(report.SerializeAsString());
+  v1::RpcStatus details;
+  details.set_code(static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+  *details.add_details() = any;
+  return {grpc::StatusCode::INVALID_ARGUMENT, "bad mesh", details.SerializeAsString()};
+}
+
+TEST(BenchMalformed, EachVariantDrawsTheFaultItIsNamedFor) {
+  for (const auto& [mesh_name, mesh] : testing::irregular_meshes()) {
+    SCOPED_TRACE(mesh_name);
+    const v1::ConvertRequest valid = valid_request(mesh);
+    v1::ConvertResponse response;
+    ASSERT_TRUE(serve(valid, response).ok());
+    EXPECT_TRUE(response_accounts_for_input(response, mesh.triangles.size()));
+
+    const std::vector<MalformedRequest> variants = malformed_variants(valid);
+    std::set<v1::FaultKind> kinds;
+    for (const MalformedRequest& bad : variants) {
+      SCOPED_TRACE(bad.name);
+      kinds.insert(bad.fault);
+      v1::ConvertResponse bad_response;
+      const grpc::Status status = serve(bad.request, bad_response);
+      ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+      v1::FaultReport faults;
+      ASSERT_TRUE(faults_of(status, faults));
+      ASSERT_GT(faults.faults_size(), 0);
+      // The first fault is the one the variant is named for (others may follow from it, such as the edges a
+      // duplicated triangle makes non-manifold).
+      EXPECT_EQ(faults.faults(0).kind(), bad.fault) << describe(faults.faults(0));
+      EXPECT_TRUE(is_expected(RequestClass::kMalformed, status, bad.fault));
+      EXPECT_FALSE(is_expected(RequestClass::kValid, status, bad.fault));
+    }
+    EXPECT_EQ(kinds.size(), variants.size()) << "two variants test the same fault";
+  }
+}
+
+TEST(BenchJudge, MalformedNeedsItsOwnFault) {
+  const grpc::Status zero_area = with_fault(v1::FAULT_ZERO_AREA);
+  EXPECT_TRUE(is_expected(RequestClass::kMalformed, zero_area, v1::FAULT_ZERO_AREA));
+  EXPECT_FALSE(is_expected(RequestClass::kMalformed, zero_area, v1::FAULT_INDEX_OUT_OF_RANGE));
+  // INVALID_ARGUMENT without a fault report, and OK, are not what a malformed request should get.
+  EXPECT_FALSE(is_expected(RequestClass::kMalformed, {grpc::StatusCode::INVALID_ARGUMENT, "bad"}, v1::FAULT_ZERO_AREA));
+  EXPECT_FALSE(is_expected(RequestClass::kMalformed, grpc::Status::OK, v1::FAULT_ZERO_AREA));
+}
+
+TEST(BenchJudge, EachClassExpectsItsOwnCodes) {
+  const grpc::Status ok = grpc::Status::OK;
+  const grpc::Status deadline{grpc::StatusCode::DEADLINE_EXCEEDED, "Deadline Exceeded"};
+  const grpc::Status cancelled{grpc::StatusCode::CANCELLED, "Cancelled"};
+  const grpc::Status internal{grpc::StatusCode::INTERNAL, "internal error"};
+  const grpc::Status unavailable{grpc::StatusCode::UNAVAILABLE, "connection reset"};
+  const grpc::Status too_large{grpc::StatusCode::RESOURCE_EXHAUSTED, "the mesh has 9 triangles; at most 5"};
+  const grpc::Status busy{grpc::StatusCode::RESOURCE_EXHAUSTED, "the server is busy: 4 requests queued"};
+  const auto f = v1::FAULT_UNSPECIFIED;
+
+  EXPECT_TRUE(is_expected(RequestClass::kValid, ok, f));
+  EXPECT_FALSE(is_expected(RequestClass::kValid, deadline, f));
+  EXPECT_FALSE(is_expected(RequestClass::kValid, cancelled, f));
+
+  EXPECT_TRUE(is_expected(RequestClass::kDeadline, deadline, f));
+  EXPECT_TRUE(is_expected(RequestClass::kDeadline, ok, f));  // finished in time
+  EXPECT_FALSE(is_expected(RequestClass::kDeadline, cancelled, f));
+
+  EXPECT_TRUE(is_expected(RequestClass::kCancel, cancelled, f));
+  EXPECT_TRUE(is_expected(RequestClass::kCancel, ok, f));  // finished before the cancel
+  EXPECT_FALSE(is_expected(RequestClass::kCancel, deadline, f));
+
+  for (const RequestClass c :
+       {RequestClass::kValid, RequestClass::kMalformed, RequestClass::kDeadline, RequestClass::kCancel}) {
+    SCOPED_TRACE(class_name(c));
+    EXPECT_FALSE(is_expected(c, internal, f));
+    EXPECT_FALSE(is_expected(c, unavailable, f));
+    EXPECT_FALSE(is_expected(c, too_large, f));
+    EXPECT_TRUE(is_expected(c, busy, f));  // admission control may refuse any call
+  }
+  // An OK that does not account for the input is wrong whatever the class.
+  EXPECT_FALSE(is_expected(RequestClass::kValid, ok, f, /*response_consistent=*/false));
+  EXPECT_FALSE(is_expected(RequestClass::kCancel, ok, f, /*response_consistent=*/false));
+}
+
+TEST(BenchJudge, BusyIsToldApartFromOtherExhaustion) {
+  EXPECT_EQ(outcome_label({grpc::StatusCode::RESOURCE_EXHAUSTED, "server busy"}), "RESOURCE_EXHAUSTED:busy");
+  EXPECT_EQ(outcome_label({grpc::StatusCode::RESOURCE_EXHAUSTED, "too many triangles"}), "RESOURCE_EXHAUSTED");
+  EXPECT_EQ(outcome_label(grpc::Status::OK), "OK");
+  EXPECT_EQ(outcome_label({grpc::StatusCode::DEADLINE_EXCEEDED, ""}), "DEADLINE_EXCEEDED");
+}
+
+TEST(BenchResponse, AccountsForEveryInputTriangleOnce) {
+  v1::ConvertResponse response;
+  for (int i = 0; i < 8; ++i) response.add_quads(0);         // 2 quads
+  for (int i = 0; i < 4; ++i) response.add_quad_sources(0);  // 2 sources each
+  for (int i = 0; i < 3; ++i) response.add_triangles(0);     // 1 triangle
+  response.add_triangle_sources(0);
+  EXPECT_TRUE(response_accounts_for_input(response, 5));
+  EXPECT_FALSE(response_accounts_for_input(response, 4));
+  EXPECT_FALSE(response_accounts_for_input(response, 6));
+  response.add_quad_sources(0);
+  EXPECT_FALSE(response_accounts_for_input(response, 5));
+}
+
+TEST(BenchPercentile, NearestRank) {
+  std::vector<double> one_to_ten;
+  for (int i = 1; i <= 10; ++i) one_to_ten.push_back(i);
+  EXPECT_EQ(percentile(one_to_ten, 50), 5);   // rank ⌈5⌉
+  EXPECT_EQ(percentile(one_to_ten, 51), 6);   // rank ⌈5.1⌉
+  EXPECT_EQ(percentile(one_to_ten, 95), 10);  // rank ⌈9.5⌉
+  EXPECT_EQ(percentile(one_to_ten, 10), 1);
+  EXPECT_EQ(percentile(one_to_ten, 100), 10);
+  EXPECT_EQ(percentile({7.5}, 99), 7.5);
+  EXPECT_EQ(percentile({}, 50), 0);
+}
+
+}  // namespace
+}  // namespace quadify::client
