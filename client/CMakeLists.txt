@@ -11,6 +11,7 @@ add_library(quadify_client_lib
   report.cpp
   svg.cpp
   rpc.cpp
+  target.cpp
   commands.cpp
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,6 +16,11 @@ enum ExitCode : int {
 
 // $QUADIFY_SERVER, else 127.0.0.1:50051.
 std::string default_server_address();
+// What --server takes.
+inline constexpr const char* kServerHelp =
+    "server host:port, or a gRPC target: dns:///HOST:PORT (every address HOST resolves to) or "
+    "ipv4:IP:PORT,IP:PORT,... (replicas; round-robin, a call retried on another when one is unavailable); "
+    "default $QUADIFY_SERVER, else 127.0.0.1:50051";
 
 struct ConvertArgs {
   std::string input, output;

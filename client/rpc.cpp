@@ -1,14 +1,23 @@
 #include "rpc.hpp"
 
+#include <climits>
+
 #include "quadify/packed.hpp"
+#include "target.hpp"
 
 namespace quadify::client {
 
-std::shared_ptr<grpc::Channel> make_channel(const std::string& address) {
+std::shared_ptr<grpc::Channel> make_channel(const std::string& target) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(-1);
   args.SetMaxSendMessageSize(-1);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  // Balancing and retries come from our service config alone, not from DNS TXT records.
+  args.SetServiceConfigJSON(kServiceConfigJson);
+  args.SetInt(GRPC_ARG_SERVICE_CONFIG_DISABLE_RESOLUTION, 1);
+  // gRPC retries a call only while its retry buffer holds the whole request (256 KiB by default; a 1M-triangle
+  // request is ~30 MB), so no request is too large to retry.
+  args.SetInt(GRPC_ARG_PER_RPC_RETRY_BUFFER_SIZE, INT_MAX);
+  return grpc::CreateCustomChannel(shuffled_target(target), grpc::InsecureChannelCredentials(), args);
 }
 
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options) {

@@ -12,8 +12,10 @@
 
 namespace quadify::client {
 
-// A channel whose messages may be as large as the server allows (a 1M-triangle mesh is ~30 MB).
-std::shared_ptr<grpc::Channel> make_channel(const std::string& address);
+// A channel to `target` (host:port or a gRPC target URI such as dns:///host:port or ipv4:a:p,b:p; target.hpp),
+// balanced round-robin over its addresses with retries on UNAVAILABLE, whose messages may be as large as the
+// server allows (a 1M-triangle mesh is ~30 MB).
+std::shared_ptr<grpc::Channel> make_channel(const std::string& target);
 
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options);
 
