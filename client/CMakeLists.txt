@@ -12,6 +12,7 @@ add_library(quadify_client_lib
   report.cpp
   svg.cpp
   rpc.cpp
+  target.cpp
   commands.cpp
   bench.cpp
 )
