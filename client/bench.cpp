@@ -165,6 +165,14 @@ struct ClientPlan {
   uint64_t seed;
 };
 
+RequestClass class_of_draw(double draw, const ClientPlan& plan) {
+  if (draw < plan.malformed_fraction) return RequestClass::kMalformed;
+  draw -= plan.malformed_fraction;
+  if (draw < plan.cancel_fraction / 2) return RequestClass::kDeadline;
+  if (draw < plan.cancel_fraction) return RequestClass::kCancel;
+  return RequestClass::kValid;
+}
+
 Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& live) {
   const std::vector<Target>& targets = *plan.targets;
   Tally tally;
@@ -177,12 +185,7 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
   while (Clock::now() < plan.end) {
     const size_t t = std::uniform_int_distribution<size_t>(0, targets.size() - 1)(random);
     const Target& target = targets[t];
-    const double draw = unit(random);
-    const RequestClass request_class = draw < plan.malformed_fraction ? RequestClass::kMalformed
-                                       : draw < plan.malformed_fraction + plan.cancel_fraction / 2
-                                           ? RequestClass::kDeadline
-                                       : draw < plan.malformed_fraction + plan.cancel_fraction ? RequestClass::kCancel
-                                                                                               : RequestClass::kValid;
+    const RequestClass request_class = class_of_draw(unit(random), plan);
     const grpc::ByteBuffer* request = &target.valid;
     v1::FaultKind fault = v1::FAULT_UNSPECIFIED;
     if (request_class == RequestClass::kMalformed) {
@@ -192,11 +195,13 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
       fault = bad.fault;
       ++tally.malformed_sent[bad.name];
     }
-    const auto limit = std::chrono::microseconds(static_cast<int64_t>(1000 * typical_ms[t] * unit(random)));
+    const auto within_typical = [&] {
+      return std::chrono::microseconds(static_cast<int64_t>(1000 * typical_ms[t] * unit(random)));
+    };
 
     grpc::ByteBuffer response_bytes;
     const auto start = Clock::now();
-    const grpc::Status status = call_once(stub, *request, response_bytes, request_class, limit);
+    const grpc::Status status = call_once(stub, *request, response_bytes, request_class, within_typical());
     const double ms = ms_between(start, Clock::now());
 
     bool consistent = true;
@@ -206,8 +211,7 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
                    response_accounts_for_input(response, target.triangles);
     }
     const bool expected = is_expected(request_class, status, fault, consistent);
-    std::string label = outcome_label(status);
-    if (!consistent) label += ":inconsistent";
+    const std::string label = outcome_label(status) + (consistent ? "" : ":inconsistent");
     ClassTally& counts = tally.classes[static_cast<int>(request_class)];
     ++counts.requests;
     ++(expected ? counts.expected : counts.unexpected)[label];
@@ -223,6 +227,9 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
     live.requests.fetch_add(1, std::memory_order_relaxed);
     if (!status.ok()) live.not_ok.fetch_add(1, std::memory_order_relaxed);
     if (!expected) live.unexpected.fetch_add(1, std::memory_order_relaxed);
+    // Refused as busy: come back within a typical conversion time, as a client that heeds the push-back would,
+    // rather than spin on refusals.
+    if (label == "RESOURCE_EXHAUSTED:busy") std::this_thread::sleep_for(within_typical());
   }
   return tally;
 }

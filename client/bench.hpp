@@ -1,6 +1,7 @@
 // `quadify bench`: a load generator. N clients share one channel and loop for S seconds: each picks a mesh and a
 // request class, sends that class's prebuilt request, and records the latency and the status, judged against what the
-// class should get. Malformed, deadline-limited and cancelled calls make the soak's mix of bad traffic.
+// class should get. Malformed, deadline-limited and cancelled calls make the soak's mix of bad traffic. A client refused
+// as busy (admission control) waits up to one typical conversion time of that mesh before its next call.
 #pragma once
 
 #include <grpcpp/support/status.h>
