@@ -79,6 +79,7 @@ bool prepare_target(const std::string& file, const FieldSpec& spec, Target& targ
     std::cerr << "quadify: " << error << "\n";
     return false;
   }
+  for (const std::string& note : notes) std::cerr << "quadify: warning: " << file << ": " << note << "\n";
   const v1::ConvertRequest request = make_request(mesh, options);
   target.file = file;
   target.triangles = mesh.triangles.size();
