@@ -12,7 +12,9 @@ add_library(quadify_client_lib
   svg.cpp
   rpc.cpp
   target.cpp
+  conversion.cpp
   commands.cpp
+  batch.cpp
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_client_lib

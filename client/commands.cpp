@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "conversion.hpp"
 #include "field_spec.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "quadify/mesh_io.hpp"
@@ -31,60 +32,11 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-void set_timeout(grpc::ClientContext& context, double seconds) {
-  if (seconds <= 0) return;
-  context.set_deadline(
-      std::chrono::system_clock::now() +
-      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
+// Prints a failed step's message; returns its exit code.
+int complain(const Outcome& outcome) {
+  std::cerr << "quadify: " << outcome.message << "\n";
+  return outcome.exit_code;
 }
-
-// Prints why a call failed and returns the exit code for it.
-int report_rpc_failure(const grpc::Status& status, const std::string& server) {
-  switch (status.error_code()) {
-    case grpc::StatusCode::INVALID_ARGUMENT: {
-      v1::FaultReport faults;
-      if (faults_of(status, faults)) {
-        std::cerr << "quadify: the server rejected the input (" << faults.total()
-                  << (faults.total() == 1 ? " fault" : " faults") << "):\n";
-        for (const v1::Fault& fault : faults.faults()) std::cerr << "  " << describe(fault) << "\n";
-        if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
-          std::cerr << "  … and " << faults.total() - static_cast<uint64_t>(faults.faults_size()) << " more\n";
-        }
-      } else {
-        std::cerr << "quadify: the server rejected the input: " << status.error_message() << "\n";
-      }
-      return kExitBadInput;
-    }
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      std::cerr << "quadify: the input is too large for the server: " << status.error_message() << "\n";
-      return kExitBadInput;
-    case grpc::StatusCode::UNIMPLEMENTED:
-      std::cerr << "quadify: not supported by the server: " << status.error_message() << "\n";
-      return kExitUsage;
-    case grpc::StatusCode::UNAVAILABLE:
-      std::cerr << "quadify: cannot reach the server at " << server << ": " << status.error_message() << "\n";
-      return kExitUnreachable;
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      std::cerr << "quadify: timed out waiting for the server at " << server << "\n";
-      return kExitUnreachable;
-    case grpc::StatusCode::CANCELLED:
-      std::cerr << "quadify: the call was cancelled: " << status.error_message() << "\n";
-      return kExitUnreachable;
-    default:
-      std::cerr << "quadify: the server failed (" << static_cast<int>(status.error_code())
-                << "): " << status.error_message() << "\n";
-      return kExitFailure;
-  }
-}
-
-std::optional<FieldSpec> field_spec_or_complain(const std::string& text) {
-  std::string error;
-  auto spec = parse_field_spec(text, error);
-  if (!spec) std::cerr << "quadify: --field: " << error << "\n";
-  return spec;
-}
-
-Averaging averaging_of(const std::string& name) { return name == "paper" ? Averaging::kPaper : Averaging::kCross; }
 
 // Reads a mesh file; prints the error and returns false on failure.
 bool read_or_complain(const std::string& path, io::ReadResult& result) {
@@ -105,42 +57,23 @@ std::string default_server_address() {
 }
 
 int run_convert(const ConvertArgs& args) {
-  const auto output_format = io::format_from_path(args.output);
-  if (!output_format || (*output_format != io::MeshFormat::kMsh && *output_format != io::MeshFormat::kVtk &&
-                         *output_format != io::MeshFormat::kObj)) {
-    std::cerr << "quadify: -o " << args.output << ": the output must end in .msh, .vtk or .obj\n";
-    return kExitUsage;
-  }
-  const auto spec = field_spec_or_complain(args.field);
-  if (!spec) return kExitUsage;
+  if (Outcome checked = check_output_path(args.output); !checked.ok()) return complain(checked);
+  FieldSpec spec;
+  if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
 
   Stopwatch clock;
-  io::ReadResult input;
-  if (!read_or_complain(args.input, input)) return kExitBadInput;
   TriMesh mesh;
-  std::string error;
-  if (!io::to_tri_mesh(input.mesh, mesh, error)) {
-    std::cerr << "quadify: " << args.input << ": " << error << "\n";
-    return kExitBadInput;
-  }
+  std::vector<std::string> notes;
+  const Outcome read = read_input(args.input, mesh, notes);
+  for (const std::string& note : notes) std::cerr << "quadify: note: " << args.input << ": " << note << "\n";
+  if (!read.ok()) return complain(read);
 
   std::vector<std::pair<std::string, double>> client_ms;
   client_ms.emplace_back("read", clock.lap());
   ConvertOptions options;
-  options.weight = args.weight;
-  options.pairing = args.pairing == "repair"    ? PairingStrategy::kRepair
-                    : args.pairing == "optimal" ? PairingStrategy::kOptimal
-                                                : PairingStrategy::kGreedy;
-  if (args.repair_max_cost > 0) options.repair_max_path_cost = args.repair_max_cost;
-  options.all_quad = args.all_quad;
-  options.smoothing_iterations = args.smooth;
-  options.smoothing = args.smoothing == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
-  std::vector<std::string> notes;
-  if (!make_field_options(*spec, mesh, averaging_of(args.averaging), options.field, notes, error)) {
-    std::cerr << "quadify: " << error << "\n";
-    return kExitBadInput;
-  }
-  for (const std::string& note : notes) std::cerr << "quadify: warning: " << note << "\n";
+  std::vector<std::string> warnings;
+  if (Outcome made = make_options(args, spec, mesh, options, warnings); !made.ok()) return complain(made);
+  for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << warning << "\n";
 
   client_ms.emplace_back("field", clock.lap());
   const v1::ConvertRequest request = make_request(mesh, options);
@@ -154,25 +87,16 @@ int run_convert(const ConvertArgs& args) {
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(connect_s)));
   client_ms.emplace_back("connect", clock.lap());
   auto stub = v1::MeshConverter::NewStub(channel);
-  grpc::ClientContext context;
-  set_timeout(context, args.timeout_seconds);
   v1::ConvertResponse response;
-  const grpc::Status status = stub->Convert(&context, request, &response);
-  if (!status.ok()) return report_rpc_failure(status, args.server);
+  if (Outcome called = call_convert(*stub, request, args, response); !called.ok()) return complain(called);
   client_ms.emplace_back("rpc", clock.lap());
 
   QuadMesh result;
   Report report;
-  if (!read_response(response, result, report, error)) {
-    std::cerr << "quadify: " << error << "\n";
-    return kExitFailure;
-  }
+  if (Outcome decoded = decode_response(response, result, report); !decoded.ok()) return complain(decoded);
   client_ms.emplace_back("response", clock.lap());
   for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
-  if (const std::string write_error = io::write_mesh(args.output, result); !write_error.empty()) {
-    std::cerr << "quadify: " << write_error << "\n";
-    return kExitFailure;
-  }
+  if (Outcome written = write_output(args.output, result); !written.ok()) return complain(written);
   client_ms.emplace_back("write", clock.lap());
   report.client_ms = std::move(client_ms);
   if (!args.metrics_json.empty()) {
@@ -195,8 +119,8 @@ int run_convert(const ConvertArgs& args) {
 }
 
 int run_metrics(const MetricsArgs& args) {
-  const auto spec = field_spec_or_complain(args.field);
-  if (!spec) return kExitUsage;
+  FieldSpec spec;
+  if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
   io::ReadResult input;
   if (!read_or_complain(args.mesh, input)) return kExitBadInput;
   if (input.mesh.quads.empty() && input.mesh.triangles.empty()) {
@@ -219,7 +143,7 @@ int run_metrics(const MetricsArgs& args) {
   DirectionField field;
   std::string error;
   Report report;
-  if (!build_field_for_mesh(input.mesh, *spec, averaging_of(args.averaging), field, error, &report.warnings)) {
+  if (!build_field_for_mesh(input.mesh, spec, averaging_of(args.averaging), field, error, &report.warnings)) {
     std::cerr << "quadify: " << error << "\n";
     return kExitBadInput;
   }
@@ -250,7 +174,7 @@ int run_health(const HealthArgs& args) {
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return report_rpc_failure(status, args.server);
+  if (!status.ok()) return complain(rpc_failure(status, args.server));
   const std::string name = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
   std::cout << name << std::endl;
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitFailure;

@@ -22,8 +22,8 @@ inline constexpr const char* kServerHelp =
     "ipv4:IP:PORT,IP:PORT,... (replicas; round-robin, a call retried on another when one is unavailable); "
     "default $QUADIFY_SERVER, else 127.0.0.1:50051";
 
-struct ConvertArgs {
-  std::string input, output;
+// What a conversion is asked for and where it is sent: the options `convert` and `convert-batch` share.
+struct ConvertSettings {
   std::string server = default_server_address();
   std::string field = "boundary";
   double weight = 0.5;
@@ -33,8 +33,12 @@ struct ConvertArgs {
   int smooth = 0;
   std::string smoothing = "guarded";
   std::string averaging = "cross";
-  std::string metrics_json, svg;
   double timeout_seconds = 0;  // 0: no deadline
+};
+
+struct ConvertArgs : ConvertSettings {
+  std::string input, output;
+  std::string metrics_json, svg;
 };
 int run_convert(const ConvertArgs& args);
 

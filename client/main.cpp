@@ -4,8 +4,54 @@
 #include <cstdlib>
 #include <string>
 
+#include "batch.hpp"
 #include "commands.hpp"
 #include "quadify/process_memory.hpp"
+
+namespace {
+
+// The options of a conversion, registered once for both `convert` and `convert-batch`.
+void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& settings) {
+  using namespace quadify::client;
+  command.add_option("--server", settings.server, kServerHelp);
+  command.add_option("--field", settings.field,
+                   "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
+      ->capture_default_str();
+  command.add_option("--weight", settings.weight, "a of eq. 8: 0 shape only … 1 field only")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command.add_option(
+          "--pairing", settings.pairing,
+          "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
+      ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
+      ->capture_default_str();
+  command.add_option("--repair-max-cost", settings.repair_max_cost,
+                   "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
+                   "as many quads as any pairing can form)")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            char* end = nullptr;
+            const double c = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && *end == '\0' && c > 0 ? std::string() : "must be > 0 or inf, got " + text;
+          },
+          "C > 0 or inf"));
+  command.add_flag("--all-quad", settings.all_quad, "split into quads only (Figure 2)");
+  command.add_option("--smooth", settings.smooth, "smoothing iterations (boundary nodes stay)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  command.add_option("--smoothing", settings.smoothing,
+                   "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
+                   "laplacian (the paper's plain smoothing)")
+      ->check(CLI::IsMember({"guarded", "laplacian"}))
+      ->capture_default_str();
+  command.add_option("--averaging", settings.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")
+      ->check(CLI::IsMember({"cross", "paper"}))
+      ->capture_default_str();
+  command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
+      ->check(CLI::PositiveNumber);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   quadify::proto::tune_process_memory(argv);
@@ -20,48 +66,24 @@ int main(int argc, char** argv) {
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
   convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .node/.ele")->required();
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
-  convert_cmd->add_option("--server", convert.server, kServerHelp);
-  convert_cmd
-      ->add_option("--field", convert.field,
-                   "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
-      ->capture_default_str();
-  convert_cmd->add_option("--weight", convert.weight, "a of eq. 8: 0 shape only … 1 field only")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  convert_cmd
-      ->add_option(
-          "--pairing", convert.pairing,
-          "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
-      ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
-      ->capture_default_str();
-  convert_cmd
-      ->add_option("--repair-max-cost", convert.repair_max_cost,
-                   "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
-                   "as many quads as any pairing can form)")
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            char* end = nullptr;
-            const double c = std::strtod(text.c_str(), &end);
-            return end != text.c_str() && *end == '\0' && c > 0 ? std::string() : "must be > 0 or inf, got " + text;
-          },
-          "C > 0 or inf"));
-  convert_cmd->add_flag("--all-quad", convert.all_quad, "split into quads only (Figure 2)");
-  convert_cmd->add_option("--smooth", convert.smooth, "smoothing iterations (boundary nodes stay)")
-      ->check(CLI::Range(0, 10000))
-      ->capture_default_str();
-  convert_cmd
-      ->add_option("--smoothing", convert.smoothing,
-                   "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
-                   "laplacian (the paper's plain smoothing)")
-      ->check(CLI::IsMember({"guarded", "laplacian"}))
-      ->capture_default_str();
-  convert_cmd->add_option("--averaging", convert.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")
-      ->check(CLI::IsMember({"cross", "paper"}))
-      ->capture_default_str();
+  add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
   convert_cmd->add_option("--svg", convert.svg, "draw OUTPUT: quads shaded by e_g, triangles, field, legend");
-  convert_cmd->add_option("--timeout", convert.timeout_seconds, "give up after SECONDS (default: no deadline)")
-      ->check(CLI::PositiveNumber);
+
+  BatchArgs batch;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "convert-batch",
+      "convert many files, N at a time over one connection; exit 3 if any file failed (the others are written)");
+  batch_cmd->add_option("INPUT", batch.inputs, "triangle meshes: .msh, .vtk, .obj, .off, .node/.ele")->required();
+  batch_cmd->add_option("-o,--output-dir", batch.output_dir, "folder for the quad meshes (made if missing)")
+      ->required();
+  batch_cmd->add_option("--jobs", batch.jobs, "conversions at once")->check(CLI::Range(1, 256))->capture_default_str();
+  batch_cmd->add_option("--format", batch.format, "output format: OUTDIR/NAME.FORMAT for INPUT NAME.*")
+      ->check(CLI::IsMember({"msh", "vtk", "obj"}))
+      ->capture_default_str();
+  batch_cmd->add_option("--report", batch.report,
+                        "CSV, one row per INPUT in order: file,status,quads,triangles,e_g,e_d,milliseconds,error");
+  add_convert_settings(*batch_cmd, batch);
 
   MetricsArgs metrics;
   CLI::App* metrics_cmd = app.add_subcommand("metrics", "the quality metrics of any mesh file (no server needed)");
@@ -91,6 +113,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   if (*convert_cmd) return run_convert(convert);
+  if (*batch_cmd) return run_convert_batch(batch);
   if (*metrics_cmd) return run_metrics(metrics);
   return run_health(health);
 }

@@ -35,3 +35,13 @@ endforeach()
 
 # The client library's unit tests live in tests/client (the client module's mirror).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DIR}/../client)
+
+# Python end-to-end tests (Debian's /usr/bin/python3; tests/e2e/servers.py starts and always stops the servers).
+set(QUADIFY_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the end-to-end scripts (Debian's)")
+foreach(case report_and_outputs progress_on_terminal usage_and_unreachable)
+  add_test(NAME e2e.batch.${case}
+    COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py ${case}
+      $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${PROJECT_SOURCE_DIR}/tests/data
+      ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(e2e.batch.${case} PROPERTIES TIMEOUT 120)
+endforeach()

@@ -1,0 +1,112 @@
+#include "conversion.hpp"
+
+#include <chrono>
+
+#include "quadify/mesh_io.hpp"
+#include "rpc.hpp"
+
+namespace quadify::client {
+
+Averaging averaging_of(const std::string& name) { return name == "paper" ? Averaging::kPaper : Averaging::kCross; }
+
+Outcome check_output_path(const std::filesystem::path& output) {
+  const auto format = io::format_from_path(output);
+  if (!format || (*format != io::MeshFormat::kMsh && *format != io::MeshFormat::kVtk &&
+                  *format != io::MeshFormat::kObj)) {
+    return {kExitUsage, "-o " + output.string() + ": the output must end in .msh, .vtk or .obj"};
+  }
+  return {};
+}
+
+Outcome parse_field(const std::string& text, FieldSpec& spec) {
+  std::string error;
+  auto parsed = parse_field_spec(text, error);
+  if (!parsed) return {kExitUsage, "--field: " + error};
+  spec = *parsed;
+  return {};
+}
+
+Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes) {
+  io::ReadResult input = io::read_mesh(path);
+  if (!input.ok) return {kExitBadInput, input.error};
+  notes.insert(notes.end(), input.notes.begin(), input.notes.end());
+  std::string error;
+  if (!io::to_tri_mesh(input.mesh, mesh, error)) return {kExitBadInput, path.string() + ": " + error};
+  return {};
+}
+
+Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
+                     ConvertOptions& options, std::vector<std::string>& warnings) {
+  options = {};
+  options.weight = settings.weight;
+  options.pairing = settings.pairing == "repair"    ? PairingStrategy::kRepair
+                    : settings.pairing == "optimal" ? PairingStrategy::kOptimal
+                                                    : PairingStrategy::kGreedy;
+  if (settings.repair_max_cost > 0) options.repair_max_path_cost = settings.repair_max_cost;
+  options.all_quad = settings.all_quad;
+  options.smoothing_iterations = settings.smooth;
+  options.smoothing = settings.smoothing == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
+  std::string error;
+  if (!make_field_options(spec, mesh, averaging_of(settings.averaging), options.field, warnings, error)) {
+    return {kExitBadInput, error};
+  }
+  return {};
+}
+
+void set_timeout(grpc::ClientContext& context, double seconds) {
+  if (seconds <= 0) return;
+  context.set_deadline(
+      std::chrono::system_clock::now() +
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
+}
+
+Outcome call_convert(v1::MeshConverter::StubInterface& stub, const v1::ConvertRequest& request,
+                     const ConvertSettings& settings, v1::ConvertResponse& response) {
+  grpc::ClientContext context;
+  set_timeout(context, settings.timeout_seconds);
+  const grpc::Status status = stub.Convert(&context, request, &response);
+  if (!status.ok()) return rpc_failure(status, settings.server);
+  return {};
+}
+
+Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report) {
+  std::string error;
+  if (!read_response(response, mesh, report, error)) return {kExitFailure, error};
+  return {};
+}
+
+Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh) {
+  if (std::string error = io::write_mesh(output, mesh); !error.empty()) return {kExitFailure, std::move(error)};
+  return {};
+}
+
+Outcome rpc_failure(const grpc::Status& status, const std::string& server) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::INVALID_ARGUMENT: {
+      v1::FaultReport faults;
+      if (!faults_of(status, faults)) return {kExitBadInput, "the server rejected the input: " + status.error_message()};
+      std::string message = "the server rejected the input (" + std::to_string(faults.total()) +
+                            (faults.total() == 1 ? " fault" : " faults") + "):";
+      for (const v1::Fault& fault : faults.faults()) message += "\n  " + describe(fault);
+      if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
+        message += "\n  … and " + std::to_string(faults.total() - static_cast<uint64_t>(faults.faults_size())) + " more";
+      }
+      return {kExitBadInput, message};
+    }
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return {kExitBadInput, "the input is too large for the server: " + status.error_message()};
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return {kExitUsage, "not supported by the server: " + status.error_message()};
+    case grpc::StatusCode::UNAVAILABLE:
+      return {kExitUnreachable, "cannot reach the server at " + server + ": " + status.error_message()};
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return {kExitUnreachable, "timed out waiting for the server at " + server};
+    case grpc::StatusCode::CANCELLED:
+      return {kExitUnreachable, "the call was cancelled: " + status.error_message()};
+    default:
+      return {kExitFailure, "the server failed (" + std::to_string(static_cast<int>(status.error_code())) +
+                                "): " + status.error_message()};
+  }
+}
+
+}  // namespace quadify::client

@@ -1,0 +1,57 @@
+// The steps of one file's conversion that `convert` and `convert-batch` share, each returning why it failed.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "field_spec.hpp"
+#include "quadify/pipeline.hpp"
+#include "quadify/v1/quadify.grpc.pb.h"
+#include "report.hpp"
+
+namespace quadify::client {
+
+// A step's result: kExitOk, or the process's exit code for the failure and what to tell the user (without the
+// "quadify: " prefix; a fault list spans several lines).
+struct Outcome {
+  int exit_code = kExitOk;
+  std::string message;
+  bool ok() const { return exit_code == kExitOk; }
+};
+
+// kExitUsage unless OUTPUT ends in .msh, .vtk or .obj.
+Outcome check_output_path(const std::filesystem::path& output);
+
+// kExitUsage when `text` is not a field SPEC.
+Outcome parse_field(const std::string& text, FieldSpec& spec);
+
+// The triangles of a mesh file; what the reader skipped goes to `notes`.
+Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes);
+
+// The core options `settings` ask for, with the field built from `spec` for `mesh`; warnings about the field (an
+// analytic grid that misses its tolerance) go to `warnings`.
+Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
+                     ConvertOptions& options, std::vector<std::string>& warnings);
+
+// One Convert call, bounded by settings.timeout_seconds.
+Outcome call_convert(v1::MeshConverter::StubInterface& stub, const v1::ConvertRequest& request,
+                     const ConvertSettings& settings, v1::ConvertResponse& response);
+
+// The response's mesh and report (kExitFailure when the response is inconsistent).
+Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report);
+
+// The mesh written to OUTPUT in the format its extension names.
+Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh);
+
+// Why a call to `server` failed, and the exit code for it.
+Outcome rpc_failure(const grpc::Status& status, const std::string& server);
+
+// "paper" or "cross" (the CLI checks the name).
+Averaging averaging_of(const std::string& name);
+
+// Sets a deadline SECONDS from now; none for 0.
+void set_timeout(grpc::ClientContext& context, double seconds);
+
+}  // namespace quadify::client
