@@ -5,6 +5,7 @@
 #include <string>
 
 #include "batch.hpp"
+#include "bench.hpp"
 #include "commands.hpp"
 #include "quadify/process_memory.hpp"
 
@@ -107,6 +108,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  BenchArgs bench;
+  CLI::App* bench_cmd = add_bench_command(app, bench);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -115,5 +119,6 @@ int main(int argc, char** argv) {
   if (*convert_cmd) return run_convert(convert);
   if (*batch_cmd) return run_convert_batch(batch);
   if (*metrics_cmd) return run_metrics(metrics);
+  if (*bench_cmd) return run_bench(bench);
   return run_health(health);
 }

@@ -5,6 +5,7 @@ add_executable(client_tests
   report_test.cpp
   svg_test.cpp
   rpc_test.cpp
+  bench_test.cpp
   channel_test.cpp
   batch_test.cpp
 )
