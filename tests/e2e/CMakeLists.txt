@@ -46,3 +46,9 @@ foreach(case report_and_outputs progress_on_terminal usage_and_unreachable)
       ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(e2e.batch.${case} PROPERTIES TIMEOUT 120)
 endforeach()
+foreach(case spread kill)
+  add_test(NAME e2e.replicas.${case}
+    COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replicas_kill_test.py ${case}
+      $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(e2e.replicas.${case} PROPERTIES TIMEOUT 180)
+endforeach()
