@@ -11,12 +11,13 @@ import time
 class Server:
     """One quadify-server on 127.0.0.1:0; its stderr (the request log) goes to LOG."""
 
-    def __init__(self, binary, log, *flags):
+    def __init__(self, binary, log, *flags, listen="127.0.0.1:0"):
+        """LISTEN None: FLAGS give --listen themselves (with port 0)."""
         self.log = log
         self._out = open(log + ".out", "w+")
         self._err = open(log, "w")
-        self.process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", *flags], stdout=self._out,
-                                        stderr=self._err)
+        listen_flags = ["--listen", listen] if listen is not None else []
+        self.process = subprocess.Popen([binary, *listen_flags, *flags], stdout=self._out, stderr=self._err)
         self.port = None
         deadline = time.monotonic() + 10
         while self.port is None:
