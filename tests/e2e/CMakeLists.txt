@@ -52,3 +52,6 @@ foreach(case spread kill)
       $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(e2e.replicas.${case} PROPERTIES TIMEOUT 180)
 endforeach()
+
+# The deployment manifests run the real server too (tests/deploy, the deploy/ folder's mirror).
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
