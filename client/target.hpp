@@ -11,9 +11,10 @@ namespace quadify::client {
 extern const char* const kServiceConfigJson;
 
 // The target gRPC is given for `target` ("host:port", "dns:///host:port", "ipv4:a:p,b:p,…", "ipv6:[a]:p,…", …):
-// an ipv4: or ipv6: list with its addresses shuffled by `random`, anything else unchanged. round_robin sends a
-// fresh channel's first call to the address that connects first, which on equal links is the first one listed, so a
-// script that runs one process per call would otherwise load the first replica with every call.
+// an ipv4: or ipv6: list with its addresses shuffled by `random`, anything else unchanged. gRPC 1.51's round_robin
+// starts every new picker at the same place, so a fresh channel's first call goes to one of the first addresses to
+// connect, on equal links the first ones listed: a script that runs one process per call would otherwise load the
+// first replica with most calls.
 std::string shuffled_target(const std::string& target, std::mt19937_64& random);
 
 // shuffled_target seeded from std::random_device: a different order in every process.
