@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 
@@ -56,6 +57,11 @@ GridSpec grid_about(const Box& box, const Point& center, double h) {
     const double c = center[axis];
     const double k = std::floor((box.min[axis] - c) / h - 0.5);
     spec.origin[axis] = c + (k + 0.5) * h;
+    // A centre so far away that c + (k + 0.5)·h lost the box (in rounding) cannot put a grid point on the
+    // singularity either: start at the box.
+    if (!(spec.origin[axis] <= box.min[axis] && spec.origin[axis] >= box.min[axis] - 2 * h)) {
+      spec.origin[axis] = box.min[axis];
+    }
     const int n = static_cast<int>(std::ceil((box.max[axis] - spec.origin[axis]) / h)) + 1;
     (axis == 0 ? spec.nx : spec.ny) = std::max(n, 2);
   }
@@ -133,20 +139,28 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
 }
 
 bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std::string& error) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = path.string() + ": cannot open the samples file";
     return false;
   }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    error = path.string() + ": read error";
+    return false;
+  }
+  return parse_samples_csv(text, path.string(), out, error);
+}
+
+bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error) {
   out = {};
-  std::string line;
   size_t line_number = 0;
   bool seen_data = false;
-  while (std::getline(in, line)) {
+  for (const std::string_view raw_line : split(text, '\n')) {
     ++line_number;
-    const std::string_view text = trim(line);
-    if (text.empty() || text.front() == '#') continue;
-    const auto fields = split(text, ',');
+    const std::string_view line = trim(raw_line);
+    if (line.empty() || line.front() == '#') continue;
+    const auto fields = split(line, ',');
     std::vector<double> values;
     for (const std::string_view field : fields) {
       if (const auto value = parse_number(field)) values.push_back(*value);
@@ -157,23 +171,19 @@ bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std:
     }
     seen_data = true;
     if (fields.size() != 4 || values.size() != 4) {
-      error = path.string() + ":" + std::to_string(line_number) +
-              ": expected four finite numbers x,y,dx,dy separated by commas, got '" + std::string(text) + "'";
+      error = name + ":" + std::to_string(line_number) +
+              ": expected four finite numbers x,y,dx,dy separated by commas, got '" + std::string(line) + "'";
       return false;
     }
     if (values[2] == 0 && values[3] == 0) {
-      error = path.string() + ":" + std::to_string(line_number) + ": the direction (dx, dy) is zero";
+      error = name + ":" + std::to_string(line_number) + ": the direction (dx, dy) is zero";
       return false;
     }
     out.points.emplace_back(values[0], values[1]);
     out.directions.emplace_back(values[2], values[3]);
   }
-  if (in.bad()) {
-    error = path.string() + ":" + std::to_string(line_number) + ": read error";
-    return false;
-  }
   if (out.points.empty()) {
-    error = path.string() + ": no samples (expected lines x,y,dx,dy)";
+    error = name + ": no samples (expected lines x,y,dx,dy)";
     return false;
   }
   return true;
@@ -182,17 +192,17 @@ bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std:
 Point analytic_direction(const FieldSpec& spec, const Point& p) {
   switch (spec.kind) {
     case FieldKind::kUniform: {
-      const double radians = spec.degrees * std::numbers::pi / 180.0;
+      const double radians = std::fmod(spec.degrees, 360.0) * std::numbers::pi / 180.0;  // finite for any angle
       return Point(std::cos(radians), std::sin(radians));
     }
     case FieldKind::kCircular: {
       const Point r = p - spec.center;
-      const double length = r.norm();
+      const double length = std::hypot(r.x(), r.y());  // r.norm() overflows beyond 1e154
       return length > 0 ? Point(-r.y() / length, r.x() / length) : Point::Zero();
     }
     case FieldKind::kRadial: {
       const Point r = p - spec.center;
-      const double length = r.norm();
+      const double length = std::hypot(r.x(), r.y());
       return length > 0 ? Point(r / length) : Point::Zero();
     }
     case FieldKind::kBoundary:
@@ -231,15 +241,27 @@ std::vector<Point> field_check_points(const TriMesh& mesh) {
 
 AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& check_points, Averaging averaging,
                            double tolerance_degrees, int max_points_per_axis) {
+  // Beyond this the box's size or its grid's points would overflow; the core refuses such meshes anyway
+  // (COORDINATE_RANGE). Points outside the clamped box read the grid's nearest cell.
+  constexpr double kMaxCoordinate = 1e300;
   Box box;
   for (const Point& p : check_points) box.add(p);
   if (box.empty()) box.add(Point::Zero());
-  const double diagonal = std::max((box.max - box.min).norm(), 1e-9 * std::max(1.0, box.max.cwiseAbs().maxCoeff()));
+  const bool clamped = box.min.minCoeff() < -kMaxCoordinate || box.max.maxCoeff() > kMaxCoordinate;
+  box.min = box.min.cwiseMax(-kMaxCoordinate);
+  box.max = box.max.cwiseMin(kMaxCoordinate);
+  const Point size = box.max - box.min;
+  const double diagonal = std::max(std::hypot(size.x(), size.y()), 1e-9 * std::max(1.0, box.max.cwiseAbs().maxCoeff()));
   const double margin = 0.01 * diagonal + 1e-12;
   box.min -= Point::Constant(margin);
   box.max += Point::Constant(margin);
 
   AnalyticGrid result;
+  if (clamped) {
+    std::ostringstream warning;
+    warning << "coordinates beyond +-" << kMaxCoordinate << " lie outside the field's grid";
+    result.warning = warning.str();
+  }
   if (spec.kind == FieldKind::kUniform) {  // constant: two points per axis are exact
     GridSpec grid_spec;
     grid_spec.origin = box.min;
@@ -266,6 +288,7 @@ AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& chec
     const GridSpec& s = result.grid.spec;
     if (2 * std::max(s.nx, s.ny) > max_points_per_axis) {
       std::ostringstream warning;
+      if (result.warning) warning << *result.warning << "; ";
       warning << "the field turns too fast near its centre (" << spec.center.x() << ", " << spec.center.y()
               << ") for a " << s.nx << "x" << s.ny << " grid: within " << failing_radius
               << " of it the interpolated direction is off by up to " << result.max_error_degrees

@@ -37,6 +37,8 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
 // Reads `x,y,dx,dy` lines ('#' comments, blank lines and one header line allowed); false with `error`
 // "FILE:LINE: …" on the first bad line, a zero direction or an empty file.
 bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std::string& error);
+// The same for a file's text already in memory; `name` stands for the file in messages.
+bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error);
 
 // The analytic direction of a uniform, circular or radial spec at p (zero at the centre).
 Point analytic_direction(const FieldSpec& spec, const Point& p);

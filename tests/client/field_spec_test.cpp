@@ -264,4 +264,47 @@ TEST(FieldForMesh, BoundaryFieldOfAConvertedMeshIsTheConversionsOwn) {
 }
 
 }  // namespace
+// ---- found by fuzzing (tests/fuzz/fuzz_field_spec) ----
+
+// The first finding: check points 1e232 apart made the box's diagonal overflow, and the grid's size a NaN cast to
+// int (undefined; the sanitized suite stops on it). Now the grid is finite and holds unit directions.
+TEST(AnalyticGrid, HugeCoordinatesGiveAFiniteGridOfUnitDirections) {
+  std::string error;
+  for (const char* text : {"radial:0,0", "circular:0,0", "radial:1e300,-1e300", "uniform:45"}) {
+    const FieldSpec spec = *parse_field_spec(text, error);
+    const AnalyticGrid grid =
+        analytic_grid(spec, {{-1e232, 4}, {4, 43}, {3, 4}, {1e308, -1e308}}, Averaging::kCross, 0.5, 64);
+    const GridSpec& s = grid.grid.spec;
+    EXPECT_GE(s.nx, 2) << text;
+    EXPECT_GE(s.ny, 2) << text;
+    EXPECT_TRUE(s.origin.allFinite() && s.spacing.allFinite() && s.spacing.minCoeff() > 0) << text;
+    ASSERT_EQ(grid.grid.directions.size(), static_cast<size_t>(s.nx) * static_cast<size_t>(s.ny)) << text;
+    for (const Point& d : grid.grid.directions) {
+      EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12) << text << ": " << d.transpose();
+    }
+    ASSERT_TRUE(grid.warning) << text;
+    EXPECT_NE(grid.warning->find("outside the field's grid"), std::string::npos) << *grid.warning;
+  }
+}
+
+// Beyond 1e154 Point::norm() overflows; the direction must not become zero there.
+TEST(AnalyticDirection, FarFromTheCentreIsStillAUnitVector) {
+  std::string error;
+  const double s = std::sqrt(0.5);
+  EXPECT_LT((analytic_direction(*parse_field_spec("radial:0,0", error), {1e200, 1e200}) - Point(s, s)).norm(), 1e-15);
+  EXPECT_LT((analytic_direction(*parse_field_spec("circular:0,0", error), {1e200, 1e200}) - Point(-s, s)).norm(),
+            1e-15);
+}
+
+// An angle is taken modulo 360 before it becomes radians: huge angles keep their direction (and 1e308 degrees
+// no longer overflows to a NaN direction).
+TEST(AnalyticDirection, HugeAnglesAreReducedExactly) {
+  std::string error;
+  const double turns = std::ldexp(1.0, 40);  // 360·2^40 + 30 is exact in a double
+  const Point d = analytic_direction(*parse_field_spec("uniform:" + std::to_string(360 * turns + 30), error), {0, 0});
+  EXPECT_LT((d - Point(std::sqrt(3.0) / 2, 0.5)).norm(), 1e-12) << d.transpose();
+  const Point huge = analytic_direction(*parse_field_spec("uniform:1e308", error), {0, 0});
+  EXPECT_NEAR(huge.norm(), 1.0, 1e-12) << huge.transpose();
+}
+
 }  // namespace quadify::client

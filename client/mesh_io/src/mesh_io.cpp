@@ -149,23 +149,9 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   result.edge_tag_names = std::move(raw.edge_tag_names);
 }
 
-void read_into(const std::filesystem::path& path, MeshFormat format, ReadResult& result) {
+void parse(MeshFormat format, const FileView& file, const FileView& ele, ReadResult& result) {
   RawMesh raw;
-  std::string error;
-  if (format == MeshFormat::kTriangle) {
-    std::filesystem::path node_path = path, ele_path = path;
-    node_path.replace_extension(".node");
-    ele_path.replace_extension(".ele");
-    FileBytes node_bytes, ele_bytes;
-    if (!node_bytes.open(node_path, error) || !ele_bytes.open(ele_path, error)) throw ParseError{error};
-    Cursor node(node_bytes.view(), node_path.string()), ele(ele_bytes.view(), ele_path.string());
-    detail::read_triangle(node, ele, raw);
-    finish(raw, path.string(), result);
-    return;
-  }
-  FileBytes bytes;
-  if (!bytes.open(path, error)) throw ParseError{error};
-  Cursor cursor(bytes.view(), path.string());
+  Cursor cursor(file.bytes, file.name);
   switch (format) {
     case MeshFormat::kMsh:
       detail::read_msh(cursor, raw);
@@ -179,10 +165,33 @@ void read_into(const std::filesystem::path& path, MeshFormat format, ReadResult&
     case MeshFormat::kOff:
       detail::read_off(cursor, raw);
       break;
-    case MeshFormat::kTriangle:
+    case MeshFormat::kTriangle: {
+      Cursor ele_cursor(ele.bytes, ele.name);
+      detail::read_triangle(cursor, ele_cursor, raw);
       break;
+    }
   }
-  finish(raw, path.string(), result);
+  finish(raw, file.name, result);
+}
+
+// Runs `read` and turns whatever it throws into ReadResult::error, naming `name`.
+template <class Read>
+ReadResult guarded(const std::string& name, Read read) {
+  ReadResult result;
+  try {
+    read(result);
+    result.ok = true;
+  } catch (const ParseError& e) {
+    result = {};
+    result.error = e.message;
+  } catch (const std::bad_alloc&) {
+    result = {};
+    result.error = name + ": out of memory while reading";
+  } catch (const std::exception& e) {
+    result = {};
+    result.error = name + ": " + e.what();
+  }
+  return result;
 }
 
 }  // namespace
@@ -198,26 +207,31 @@ std::optional<MeshFormat> format_from_path(const std::filesystem::path& path) {
 }
 
 ReadResult read_mesh(const std::filesystem::path& path) {
-  ReadResult result;
   const auto format = format_from_path(path);
   if (!format) {
+    ReadResult result;
     result.error = path.string() + ": unknown mesh format (expected .msh, .vtk, .obj, .off, .node or .ele)";
     return result;
   }
-  try {
-    read_into(path, *format, result);
-    result.ok = true;
-  } catch (const ParseError& e) {
-    result = {};
-    result.error = e.message;
-  } catch (const std::bad_alloc&) {
-    result = {};
-    result.error = path.string() + ": out of memory while reading";
-  } catch (const std::exception& e) {
-    result = {};
-    result.error = path.string() + ": " + e.what();
-  }
-  return result;
+  return guarded(path.string(), [&](ReadResult& result) {
+    std::string error;
+    if (*format == MeshFormat::kTriangle) {
+      std::filesystem::path node_path = path, ele_path = path;
+      node_path.replace_extension(".node");
+      ele_path.replace_extension(".ele");
+      FileBytes node_bytes, ele_bytes;
+      if (!node_bytes.open(node_path, error) || !ele_bytes.open(ele_path, error)) throw ParseError{error};
+      parse(*format, {node_bytes.view(), node_path.string()}, {ele_bytes.view(), ele_path.string()}, result);
+      return;
+    }
+    FileBytes bytes;
+    if (!bytes.open(path, error)) throw ParseError{error};
+    parse(*format, {bytes.view(), path.string()}, {}, result);
+  });
+}
+
+ReadResult read_mesh(MeshFormat format, const FileView& file, const FileView& ele) {
+  return guarded(file.name, [&](ReadResult& result) { parse(format, file, ele, result); });
 }
 
 bool to_tri_mesh(const QuadMesh& mesh, TriMesh& out, std::string& error) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "quadify/mesh.hpp"
@@ -32,6 +33,16 @@ struct ReadResult {
 // "region", "gmsh:physical", "CellEntityIds" or else the first integer one, the first .ele attribute.
 // Never throws; files are memory-mapped and no count in a header is trusted beyond what the file can hold.
 ReadResult read_mesh(const std::filesystem::path& path);
+
+// A file's bytes already in memory, and the name its messages give it.
+struct FileView {
+  std::string_view bytes;
+  std::string name;
+};
+
+// As read_mesh, from bytes in memory (the format is given, not taken from a name). kTriangle reads `file` as the
+// .node file and `ele` as the .ele file; the other formats ignore `ele`.
+ReadResult read_mesh(MeshFormat format, const FileView& file, const FileView& ele = {});
 
 // Writes .msh 4.1 (ASCII), .vtk (legacy ASCII) or .obj; returns the error message, empty on success.
 // Regions go to .msh (physical surfaces; region 0 is written without one, negative regions are an error) and
