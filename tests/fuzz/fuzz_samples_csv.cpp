@@ -1,0 +1,21 @@
+// libFuzzer target: the samples CSV of `--field samples:FILE.csv` (lines x,y,dx,dy).
+#include <cmath>
+
+#include "field_spec.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using quadify::fuzz::require;
+  quadify::FieldSamples samples;
+  std::string error;
+  if (!quadify::client::parse_samples_csv(quadify::fuzz::as_text(data, size), "fuzz.csv", samples, error)) {
+    require(error.rfind("fuzz.csv", 0) == 0, "the error does not name the file: " + error);
+    return 0;
+  }
+  require(!samples.points.empty() && samples.points.size() == samples.directions.size(), "samples without pairs");
+  for (size_t i = 0; i < samples.points.size(); ++i) {
+    require(samples.points[i].allFinite() && samples.directions[i].allFinite(), "a non-finite sample");
+    require(samples.directions[i] != quadify::Point::Zero(), "a zero direction");
+  }
+  return 0;
+}
