@@ -11,12 +11,26 @@ endif()
 
 option(QUADIFY_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QUADIFY_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(QUADIFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Sanitizers (scripts/test --sanitize): ON or address = AddressSanitizer and UndefinedBehaviorSanitizer, thread =
+# ThreadSanitizer. Every report stops the program, so a test that triggers one fails.
+set(QUADIFY_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON or address (ASan + UBSan), thread (TSan)")
+set_property(CACHE QUADIFY_SANITIZE PROPERTY STRINGS OFF ON address thread)
+# libFuzzer targets of tests/fuzz (scripts/fuzz), clang only; the whole build gets ASan + UBSan and coverage.
+option(QUADIFY_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-if(QUADIFY_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+if(QUADIFY_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(QUADIFY_SANITIZE OR QUADIFY_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(QUADIFY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "QUADIFY_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -34,3 +48,6 @@ if(QUADIFY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(python)  # the Python client package: generated stubs, and its pytest suite
+if(QUADIFY_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
