@@ -19,8 +19,7 @@
 #include <random>
 #include <thread>
 
-#include "field_spec.hpp"
-#include "quadify/mesh_io.hpp"
+#include "conversion.hpp"
 #include "quadify/v1/quadify.grpc.pb.h"
 #include "report.hpp"
 #include "rpc.hpp"
@@ -57,16 +56,13 @@ struct Target {
 };
 
 // False (the error printed) when the file cannot be read or its field built.
-bool prepare_target(const std::string& file, const FieldSpec& spec, Target& target) {
-  const io::ReadResult input = io::read_mesh(file);
-  if (!input.ok) {
-    std::cerr << "quadify: " << input.error << "\n";
-    return false;
-  }
+bool prepare_target(const std::string& file, const BenchArgs& args, const FieldSpec& spec, Target& target) {
   TriMesh mesh;
-  std::string error;
-  if (!io::to_tri_mesh(input.mesh, mesh, error)) {
-    std::cerr << "quadify: " << file << ": " << error << "\n";
+  std::vector<std::string> notes;
+  const Outcome read = read_input(file, mesh, notes);
+  for (const std::string& note : notes) std::cerr << "quadify: note: " << file << ": " << note << "\n";
+  if (!read.ok()) {
+    std::cerr << "quadify: " << read.message << "\n";
     return false;
   }
   if (mesh.triangles.size() < 2) {
@@ -74,12 +70,12 @@ bool prepare_target(const std::string& file, const FieldSpec& spec, Target& targ
     return false;
   }
   ConvertOptions options;
-  std::vector<std::string> notes;
-  if (!make_field_options(spec, mesh, options.field.averaging, options.field, notes, error)) {
-    std::cerr << "quadify: " << error << "\n";
+  std::vector<std::string> warnings;
+  if (const Outcome made = make_options(args, spec, mesh, options, warnings); !made.ok()) {
+    std::cerr << "quadify: " << made.message << "\n";
     return false;
   }
-  for (const std::string& note : notes) std::cerr << "quadify: warning: " << file << ": " << note << "\n";
+  for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << file << ": " << warning << "\n";
   const v1::ConvertRequest request = make_request(mesh, options);
   target.file = file;
   target.triangles = mesh.triangles.size();
@@ -136,11 +132,16 @@ const std::string& convert_method() {
   return method;
 }
 
-// One call; a deadline `limit` after the start for kDeadline, a TryCancel `limit` after it for kCancel.
+// One call within `timeout_seconds` (0: none); a deadline `limit` after the start for kDeadline instead, a TryCancel
+// `limit` after it for kCancel.
 grpc::Status call_once(grpc::GenericStub& stub, const grpc::ByteBuffer& request, grpc::ByteBuffer& response,
-                       RequestClass request_class, std::chrono::microseconds limit) {
+                       RequestClass request_class, std::chrono::microseconds limit, double timeout_seconds) {
   grpc::ClientContext context;
-  if (request_class == RequestClass::kDeadline) context.set_deadline(std::chrono::system_clock::now() + limit);
+  if (request_class == RequestClass::kDeadline) {
+    context.set_deadline(std::chrono::system_clock::now() + limit);
+  } else {
+    set_timeout(context, timeout_seconds);
+  }
   std::mutex mutex;
   std::condition_variable finished;
   bool done = false;
@@ -162,6 +163,8 @@ grpc::Status call_once(grpc::GenericStub& stub, const grpc::ByteBuffer& request,
 struct ClientPlan {
   const std::vector<Target>* targets;
   double malformed_fraction, cancel_fraction;
+  double timeout_seconds;
+  bool all_quad;
   Clock::time_point end;
   uint64_t seed;
 };
@@ -202,14 +205,15 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
 
     grpc::ByteBuffer response_bytes;
     const auto start = Clock::now();
-    const grpc::Status status = call_once(stub, *request, response_bytes, request_class, within_typical());
+    const grpc::Status status =
+        call_once(stub, *request, response_bytes, request_class, within_typical(), plan.timeout_seconds);
     const double ms = ms_between(start, Clock::now());
 
     bool consistent = true;
     if (status.ok()) {
       v1::ConvertResponse response;
       consistent = grpc::SerializationTraits<v1::ConvertResponse>::Deserialize(&response_bytes, &response).ok() &&
-                   response_accounts_for_input(response, target.triangles);
+                   response_accounts_for_input(response, target.triangles, plan.all_quad);
     }
     const bool expected = is_expected(request_class, status, fault, consistent);
     const std::string label = outcome_label(status) + (consistent ? "" : ":inconsistent");
@@ -274,6 +278,7 @@ nlohmann::json report_json(const BenchArgs& args, const std::vector<Target>& tar
           {"duration_s", args.duration_seconds},
           {"elapsed_s", elapsed_s},
           {"field", args.field},
+          {"pairing", args.pairing},
           {"malformed_fraction", args.malformed_fraction},
           {"cancel_fraction", args.cancel_fraction},
           {"seed", args.seed},
@@ -419,12 +424,26 @@ bool is_expected(RequestClass request_class, const grpc::Status& status, v1::Fau
   return false;
 }
 
-bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t input_triangles) {
-  const auto quads = static_cast<uint64_t>(response.quads_size()) / 4;
-  const auto triangles = static_cast<uint64_t>(response.triangles_size()) / 3;
-  return response.quads_size() % 4 == 0 && response.triangles_size() % 3 == 0 &&
-         2 * quads + triangles == input_triangles && static_cast<uint64_t>(response.quad_sources_size()) == 2 * quads &&
-         static_cast<uint64_t>(response.triangle_sources_size()) == triangles;
+bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t input_triangles, bool all_quad) {
+  if (response.quads_size() % 4 != 0 || response.triangles_size() % 3 != 0 ||
+      response.quad_sources_size() != response.quads_size() / 2 ||
+      response.triangle_sources_size() != response.triangles_size() / 3) {
+    return false;
+  }
+  std::vector<uint32_t> uses(input_triangles, 0);
+  const auto use = [&](int32_t source) {
+    if (source < 0 || static_cast<uint64_t>(source) >= input_triangles) return false;
+    ++uses[static_cast<size_t>(source)];
+    return true;
+  };
+  for (int q = 0; q < response.quad_sources_size(); q += 2) {
+    const int32_t second = response.quad_sources(q + 1);
+    if (!use(response.quad_sources(q)) || !((all_quad && second == -1) || use(second))) return false;
+  }
+  for (const int32_t source : response.triangle_sources()) {
+    if (!use(source)) return false;
+  }
+  return std::all_of(uses.begin(), uses.end(), [&](uint32_t n) { return all_quad ? n >= 1 : n == 1; });
 }
 
 double percentile(const std::vector<double>& sorted, double p) {
@@ -438,7 +457,6 @@ double percentile(const std::vector<double>& sorted, double p) {
 CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
   CLI::App* cmd = app.add_subcommand(
       "bench", "load a server with concurrent conversions; prints throughput, latency percentiles and status counts");
-  cmd->add_option("--server", args.server, "server host:port (default $QUADIFY_SERVER, else 127.0.0.1:50051)");
   cmd->add_option("--clients", args.clients, "concurrent clients (calls in flight), on one channel")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
@@ -448,7 +466,6 @@ CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
   cmd->add_option("--mesh", args.meshes, "triangle mesh files, each read once; every call picks one at random")
       ->required()
       ->expected(1, -1);
-  cmd->add_option("--field", args.field, "field SPEC, as for convert")->capture_default_str();
   cmd->add_option("--malformed-fraction", args.malformed_fraction,
                   "fraction of calls with one bad-input fault (expected: INVALID_ARGUMENT naming it)")
       ->check(CLI::Range(0.0, 1.0))
@@ -468,15 +485,14 @@ int run_bench(const BenchArgs& args) {
     std::cerr << "quadify: --malformed-fraction plus --cancel-fraction is more than 1\n";
     return kExitUsage;
   }
-  std::string error;
-  const auto spec = parse_field_spec(args.field, error);
-  if (!spec) {
-    std::cerr << "quadify: --field: " << error << "\n";
-    return kExitUsage;
+  FieldSpec spec;
+  if (const Outcome parsed = parse_field(args.field, spec); !parsed.ok()) {
+    std::cerr << "quadify: " << parsed.message << "\n";
+    return parsed.exit_code;
   }
   std::vector<Target> targets(args.meshes.size());
   for (size_t t = 0; t < targets.size(); ++t) {
-    if (!prepare_target(args.meshes[t], *spec, targets[t])) return kExitBadInput;
+    if (!prepare_target(args.meshes[t], args, spec, targets[t])) return kExitBadInput;
   }
   const auto channel = make_channel(args.server);
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
@@ -488,8 +504,14 @@ int run_bench(const BenchArgs& args) {
   LiveCounts live;
   const auto start = Clock::now();
   const ClientPlan plan{
-      &targets, args.malformed_fraction, args.cancel_fraction,
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(args.duration_seconds)), 0};
+      .targets = &targets,
+      .malformed_fraction = args.malformed_fraction,
+      .cancel_fraction = args.cancel_fraction,
+      .timeout_seconds = args.timeout_seconds,
+      .all_quad = args.all_quad,
+      .end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(args.duration_seconds)),
+      .seed = 0,
+  };
   std::vector<Tally> tallies(static_cast<size_t>(args.clients));
   std::vector<std::thread> clients;
   for (int c = 0; c < args.clients; ++c) {

@@ -1,7 +1,7 @@
 // `quadify bench`: a load generator. N clients share one channel and loop for S seconds: each picks a mesh and a
 // request class, sends that class's prebuilt request, and records the latency and the status, judged against what the
-// class should get. Malformed, deadline-limited and cancelled calls make the soak's mix of bad traffic. A client refused
-// as busy (admission control) waits up to one typical conversion time of that mesh before its next call.
+// class should get. Malformed, deadline-limited and cancelled calls make the soak's mix of bad traffic. A client
+// refused as busy (admission control) waits up to one typical conversion time of that mesh before its next call.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -19,19 +19,19 @@ class App;
 
 namespace quadify::client {
 
-struct BenchArgs {
-  std::string server = default_server_address();
+// The conversion settings are convert's (registered by main with convert's options); timeout_seconds, when set, is
+// every call's deadline, and a valid call that misses it is unexpected.
+struct BenchArgs : ConvertSettings {
   int clients = 4;
   double duration_seconds = 10;
   std::vector<std::string> meshes;
-  std::string field = "boundary";  // as for convert
-  double malformed_fraction = 0;   // of the requests, broken in one of malformed_variants' ways
-  double cancel_fraction = 0;      // of the requests, half with a short deadline and half cancelled mid-call
+  double malformed_fraction = 0;  // of the requests, broken in one of malformed_variants' ways
+  double cancel_fraction = 0;     // of the requests, half with a short deadline and half cancelled mid-call
   uint64_t seed = 1;
   std::string json;
 };
 
-// Adds the `bench` subcommand, filling `args`; run it with run_bench when the subcommand was given.
+// Adds the `bench` subcommand with its own options, filling `args`; run it with run_bench when it was given.
 CLI::App* add_bench_command(CLI::App& app, BenchArgs& args);
 
 // Prints the report (and writes --json). Exit 0 when every status was one its request class should get, 1 when any was
@@ -65,9 +65,10 @@ std::string outcome_label(const grpc::Status& status);
 bool is_expected(RequestClass request_class, const grpc::Status& status, v1::FaultKind fault,
                  bool response_consistent = true);
 
-// True when the response's quads and triangles use each of `input_triangles` triangles once (2 per quad, 1 per
-// triangle) with a source for each: what a conversion without the all-quad split must return.
-bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t input_triangles);
+// True when the response's sources name each of the `input_triangles` triangles exactly once (a quad's two, a leftover
+// triangle's one), or with the all-quad split at least once (a quad split from one triangle has −1 as its second):
+// what every conversion must return, whatever the mesh.
+bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t input_triangles, bool all_quad);
 
 // The p-th percentile (0 < p ≤ 100) of ascending `sorted` by the nearest-rank rule; 0 when empty.
 double percentile(const std::vector<double>& sorted, double p);

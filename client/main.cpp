@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
 
   BenchArgs bench;
   CLI::App* bench_cmd = add_bench_command(app, bench);
+  add_convert_settings(*bench_cmd, bench);
 
   try {
     app.parse(argc, argv);

@@ -48,7 +48,7 @@ TEST(BenchMalformed, EachVariantDrawsTheFaultItIsNamedFor) {
     const v1::ConvertRequest valid = valid_request(mesh);
     v1::ConvertResponse response;
     ASSERT_TRUE(serve(valid, response).ok());
-    EXPECT_TRUE(response_accounts_for_input(response, mesh.triangles.size()));
+    EXPECT_TRUE(response_accounts_for_input(response, mesh.triangles.size(), false));
 
     const std::vector<MalformedRequest> variants = malformed_variants(valid);
     std::set<v1::FaultKind> kinds;
@@ -123,16 +123,35 @@ TEST(BenchJudge, BusyIsToldApartFromOtherExhaustion) {
 }
 
 TEST(BenchResponse, AccountsForEveryInputTriangleOnce) {
+  // Triangles 0..4: quads of (0, 3) and (4, 1), triangle 2 left over.
   v1::ConvertResponse response;
-  for (int i = 0; i < 8; ++i) response.add_quads(0);         // 2 quads
-  for (int i = 0; i < 4; ++i) response.add_quad_sources(0);  // 2 sources each
-  for (int i = 0; i < 3; ++i) response.add_triangles(0);     // 1 triangle
-  response.add_triangle_sources(0);
-  EXPECT_TRUE(response_accounts_for_input(response, 5));
-  EXPECT_FALSE(response_accounts_for_input(response, 4));
-  EXPECT_FALSE(response_accounts_for_input(response, 6));
-  response.add_quad_sources(0);
-  EXPECT_FALSE(response_accounts_for_input(response, 5));
+  for (int i = 0; i < 8; ++i) response.add_quads(0);
+  for (const int32_t source : {0, 3, 4, 1}) response.add_quad_sources(source);
+  for (int i = 0; i < 3; ++i) response.add_triangles(0);
+  response.add_triangle_sources(2);
+  EXPECT_TRUE(response_accounts_for_input(response, 5, false));
+  EXPECT_FALSE(response_accounts_for_input(response, 6, false));  // triangle 5 missing
+  EXPECT_FALSE(response_accounts_for_input(response, 4, false));  // a source out of range
+
+  v1::ConvertResponse twice = response;
+  twice.set_triangle_sources(0, 3);  // 3 twice, 2 never
+  EXPECT_FALSE(response_accounts_for_input(twice, 5, false));
+
+  v1::ConvertResponse ragged = response;
+  ragged.add_quad_sources(2);
+  EXPECT_FALSE(response_accounts_for_input(ragged, 5, false));
+
+  // All-quad: triangle 2 split into quads whose second source is −1; each triangle named at least once.
+  v1::ConvertResponse all_quad = response;
+  all_quad.clear_triangles();
+  all_quad.clear_triangle_sources();
+  for (int i = 0; i < 12; ++i) all_quad.add_quads(0);
+  for (int i = 0; i < 3; ++i) {
+    all_quad.add_quad_sources(2);
+    all_quad.add_quad_sources(-1);
+  }
+  EXPECT_TRUE(response_accounts_for_input(all_quad, 5, true));
+  EXPECT_FALSE(response_accounts_for_input(all_quad, 5, false));  // −1 only with the split
 }
 
 TEST(BenchPercentile, NearestRank) {
