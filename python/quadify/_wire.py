@@ -9,10 +9,15 @@ Only the packed numeric arrays are hand-encoded: everything else (field, options
 the generated messages, and a message is the concatenation of its records, so the two kinds of bytes join.
 """
 
+import sys
+
 import numpy as np
 from google.protobuf.descriptor import FieldDescriptor
 
-_U64 = np.uint64
+_U32, _U64 = np.uint32, np.uint64
+_LITTLE_ENDIAN = sys.byteorder == "little"  # the fast encoder views uint32 values as their bytes
+# _WHOLE_BYTES[size][n]: the low n bytes of a `size`-byte word.
+_WHOLE_BYTES = {size: np.array([(1 << (8 * n)) - 1 for n in range(size + 1)], dtype=f"<u{size}") for size in (4, 8)}
 _WIRE_VARINT, _WIRE_FIXED64, _WIRE_LENGTH, _WIRE_FIXED32 = 0, 1, 2, 5
 
 _VARINT_TYPES = {
@@ -32,10 +37,6 @@ _FIXED_TYPES = {
     FieldDescriptor.TYPE_SFIXED32: np.dtype("<i4"),
 }
 
-# _CONTINUATION[n]: the 0x80 bits of the first n − 1 bytes of an n-byte varint, as a little-endian uint64.
-_CONTINUATION = np.array([sum(0x80 << (8 * i) for i in range(n - 1)) for n in range(9)], dtype=np.uint64)
-# _LOW_GROUPS[n]: the low 7·n bits, the value held by the first n groups of a varint.
-_LOW_GROUPS = np.array([(1 << (7 * n)) - 1 for n in range(6)], dtype=np.uint64)
 
 
 def _is_packable(field):
@@ -59,29 +60,38 @@ def encode_varint(value):
 
 def encode_varints(values):
     """The concatenated varints of an integer array, as protobuf writes a packed field (negative values of a
-    signed type take 10 bytes, sign-extended to 64 bits)."""
+    signed type take 10 bytes, sign-extended to 64 bits), as a uint8 array."""
     x = np.asarray(values).ravel()
     if x.size == 0:
-        return b""
+        return np.empty(0, dtype=np.uint8)
     if x.dtype.kind == "i" and x.min() < 0:
         return _encode_long_varints(x.astype(np.int64).view(np.uint64))
-    x = x.astype(np.uint64, copy=False)
-    if int(x.max()) >= 1 << 35:
-        return _encode_long_varints(x)
-    # Values below 2**35 take at most 5 groups of 7 bits: spread the groups of each value into the bytes of one
-    # uint64 (group k to byte k), set the continuation bits, and keep the first `lengths` bytes of each.
-    lengths = np.ones(x.size, dtype=np.uint8)
-    for bits in (7, 14, 21, 28):
-        lengths += x >= _U64(1 << bits)
-    width = int(lengths.max())
-    spread = x & _U64(0x7F)
+    top = int(x.max())
+    if top >= 1 << 28 or not _LITTLE_ENDIAN:
+        return _encode_long_varints(x.astype(np.uint64))
+    # Values below 2**28 take at most 4 groups of 7 bits. Spread the groups of each value into the bytes of one
+    # uint32 (group k to byte k); byte k goes on the wire, with its continuation bit, when a later byte is not zero.
+    # Both are found for all bytes at once: OR-ing the later bytes into each byte leaves at most 0x7F there, so
+    # adding 0x7F to every byte carries into its 0x80 bit exactly when it was not zero, and never into the next
+    # byte. Every step is a pass over a contiguous array (strided views of the bytes cost several times more).
+    x = x.astype(_U32)
+    width = max(1, (top.bit_length() + 6) // 7)
+    groups = x & _U32(0x7F)
+    scratch = np.empty_like(x)
     for k in range(1, width):
-        spread |= (x << _U64(k)) & _U64(0x7F << (8 * k))
-    spread |= _CONTINUATION[lengths]
-    value_bytes = spread.view(np.uint8).reshape(-1, 8)[:, :width]
-    if lengths.min() == width:
-        return value_bytes.tobytes()
-    return value_bytes[np.arange(width, dtype=np.uint8) < lengths[:, None]].tobytes()
+        np.left_shift(x, k, out=scratch)
+        np.bitwise_and(scratch, _U32(0x7F << (8 * k)), out=scratch)
+        np.bitwise_or(groups, scratch, out=groups)
+    later = groups >> _U32(8)
+    for k in range(2, width):
+        np.right_shift(groups, _U32(8 * k), out=scratch)
+        np.bitwise_or(later, scratch, out=later)
+    np.add(later, _U32(0x7F7F7F7F), out=later)
+    continues = np.bitwise_and(later, _U32(0x80808080), out=later)  # 0x80 in each byte that is not the last
+    np.bitwise_or(groups, continues, out=groups)
+    sent = np.left_shift(continues, _U32(1), out=continues)  # 0x01 in the byte after each one that goes on
+    np.bitwise_or(sent, _U32(1), out=sent)  # and in byte 0 of every value
+    return groups.view(np.uint8)[sent.view(np.bool_)]
 
 
 def _encode_long_varints(x):
@@ -95,7 +105,7 @@ def _encode_long_varints(x):
             lengths += (shifted != 0).astype(np.uint8)
     columns = np.arange(10, dtype=np.uint8)[None, :]
     groups |= (columns < lengths[:, None] - 1).astype(np.uint8) << 7
-    return groups[columns < lengths[:, None]].tobytes()
+    return groups[columns < lengths[:, None]]
 
 
 def decode_varints(buffer, dtype):
@@ -109,25 +119,34 @@ def decode_varints(buffer, dtype):
         raise ValueError("a packed field ends inside a varint")
     starts = np.empty_like(ends)
     starts[0] = 0
-    starts[1:] = ends[:-1] + 1
-    lengths = ends - starts + 1
-    if np.dtype(dtype).itemsize <= 4 or int(lengths.max()) <= 5:
-        values = _decode_short(b, starts, lengths)
-    else:
-        values = _decode_long(b, starts, lengths)
-    return values.astype(dtype)
+    np.add(ends[:-1], 1, out=starts[1:])
+    lengths = ends - starts
+    lengths += 1
+    longest = int(lengths.max())
+    if longest <= 4:
+        return _decode_window(b, starts, lengths, longest, "<u4").astype(dtype)
+    if np.dtype(dtype).itemsize <= 4:  # the low 32 bits are all in the first 5 bytes
+        return _decode_window(b, starts, np.minimum(lengths, 5), 5, "<u8").astype(dtype)
+    return _decode_long(b, starts, lengths).astype(dtype)
 
 
-def _decode_short(b, starts, lengths):
-    """The low 35 bits of each varint (all a 32-bit value needs): read the 8 bytes from each start as one uint64
-    (an unaligned strided view over a padded copy) and squeeze out the continuation bits."""
-    padded = np.zeros(b.size + 8, dtype=np.uint8)
+def _decode_window(b, starts, lengths, width, window_type):
+    """Varints of at most `width` bytes (`lengths` each): read the bytes from each start as one little-endian
+    integer (a view of the bytes at every offset, gathered at the starts), keep its first `length` bytes and
+    squeeze out the continuation bits."""
+    word = np.dtype(window_type)
+    padded = np.zeros(b.size + word.itemsize, dtype=np.uint8)
     padded[: b.size] = b
-    windows = np.ndarray((b.size,), dtype="<u8", buffer=padded, strides=(1,))[starts]
-    values = windows & _U64(0x7F)
-    for k in range(1, 5):
-        values |= (windows >> _U64(k)) & _U64(0x7F << (7 * k))
-    return values & _LOW_GROUPS[np.minimum(lengths, 5)]
+    windows = np.ndarray((b.size,), dtype=word, buffer=padded, strides=(1,))[starts]
+    windows &= _WHOLE_BYTES[word.itemsize][lengths]
+    one = word.type
+    values = windows & one(0x7F)
+    scratch = np.empty_like(windows)
+    for k in range(1, width):
+        np.right_shift(windows, one(k), out=scratch)
+        np.bitwise_and(scratch, one(0x7F << (7 * k)), out=scratch)
+        np.bitwise_or(values, scratch, out=values)
+    return values
 
 
 def _decode_long(b, starts, lengths):
@@ -142,20 +161,32 @@ def _decode_long(b, starts, lengths):
 # Records
 
 
-def packed_record(field, values):
-    """The bytes of repeated numeric `field` (a FieldDescriptor) holding `values`, packed; b"" when empty."""
+def packed_chunks(field, values):
+    """The record of repeated numeric `field` (a FieldDescriptor) holding `values`, packed, as a list of buffers
+    to join ([] when empty): the payload stays a numpy array, so that joining copies it once."""
     if field.type in _FIXED_TYPES:
-        payload = np.ascontiguousarray(values, dtype=_FIXED_TYPES[field.type]).tobytes()
+        payload = np.ascontiguousarray(values, dtype=_FIXED_TYPES[field.type]).ravel()
     else:
         payload = encode_varints(values)
-    if not payload:
-        return b""
-    return encode_varint(field.number << 3 | _WIRE_LENGTH) + encode_varint(len(payload)) + payload
+    if payload.size == 0:
+        return []
+    return [encode_varint(field.number << 3 | _WIRE_LENGTH) + encode_varint(payload.nbytes), payload]
+
+
+def message_chunks(field_number, chunks):
+    """The record of a length-delimited field (a sub-message) whose payload is the buffers `chunks`."""
+    length = sum(memoryview(chunk).nbytes for chunk in chunks)
+    return [encode_varint(field_number << 3 | _WIRE_LENGTH) + encode_varint(length), *chunks]
+
+
+def packed_record(field, values):
+    """packed_chunks(field, values) joined into bytes."""
+    return b"".join(packed_chunks(field, values))
 
 
 def message_record(field_number, payload):
-    """The bytes of a length-delimited field (a sub-message) with these payload bytes."""
-    return encode_varint(field_number << 3 | _WIRE_LENGTH) + encode_varint(len(payload)) + payload
+    """message_chunks for one payload, joined into bytes."""
+    return b"".join(message_chunks(field_number, [payload]))
 
 
 def _read_varint(data, pos):

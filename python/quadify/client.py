@@ -278,28 +278,28 @@ def _encode_request(points, triangles, regions, tagged_edges, tagged_edge_tags, 
     """The bytes of a ConvertRequest: the mesh's packed arrays encoded by _wire, the field and options by
     protobuf (a message is the concatenation of its fields' records)."""
     triangles = _index_array("triangles", triangles, 3)
-    parts = [pb.Mesh(dimension=points.shape[1]).SerializeToString(),
-             _wire.packed_record(_MESH_FIELDS["coordinates"], points),
-             _wire.packed_record(_MESH_FIELDS["triangles"], triangles)]
+    chunks = [pb.Mesh(dimension=points.shape[1]).SerializeToString(),
+              *_wire.packed_chunks(_MESH_FIELDS["coordinates"], points),
+              *_wire.packed_chunks(_MESH_FIELDS["triangles"], triangles)]
     if regions is not None:
         regions = _int32_array("regions", regions)
         if regions.shape != (len(triangles),):
             raise ValueError(f"regions must hold one id per triangle ({len(triangles)}), got shape {regions.shape}")
-        parts.append(_wire.packed_record(_MESH_FIELDS["regions"], regions))
+        chunks += _wire.packed_chunks(_MESH_FIELDS["regions"], regions)
     if tagged_edges is not None:
         edges = _index_array("tagged_edges", tagged_edges, 2)
-        parts.append(_wire.packed_record(_MESH_FIELDS["tagged_edges"], edges))
+        chunks += _wire.packed_chunks(_MESH_FIELDS["tagged_edges"], edges)
         if tagged_edge_tags is not None:
             tags = _int32_array("tagged_edge_tags", tagged_edge_tags)
             if tags.shape != (len(edges),):
                 raise ValueError(f"tagged_edge_tags must hold one tag per tagged edge ({len(edges)}), "
                                  f"got shape {tags.shape}")
-            parts.append(_wire.packed_record(_MESH_FIELDS["tagged_edge_tags"], tags))
+            chunks += _wire.packed_chunks(_MESH_FIELDS["tagged_edge_tags"], tags)
     elif tagged_edge_tags is not None:
         raise ValueError("tagged_edge_tags given without tagged_edges")
-    mesh = b"".join(parts)
+    mesh_number = pb.ConvertRequest.DESCRIPTOR.fields_by_name["mesh"].number
     rest = pb.ConvertRequest(field=field, options=options).SerializeToString()
-    return _wire.message_record(pb.ConvertRequest.DESCRIPTOR.fields_by_name["mesh"].number, mesh) + rest
+    return b"".join([*_wire.message_chunks(mesh_number, chunks), rest])  # the one copy of the arrays
 
 
 def _index_array(what, values, width):
@@ -310,11 +310,10 @@ def _index_array(what, values, width):
         raise ValueError(f"{what} must be an (N, {width}) array of vertex indices, got shape {array.shape}")
     if array.dtype.kind not in "iu":
         raise ValueError(f"{what} must hold integers, got {array.dtype}")
-    if array.size:
+    if array.size and (array.min() < 0 or array.max() > np.iinfo(np.uint32).max):
         bad = (array < 0) | (array > np.iinfo(np.uint32).max)
-        if bad.any():
-            row = int(np.flatnonzero(bad.any(axis=1))[0])
-            raise ValueError(f"{what} {row}: vertex index {array[row].tolist()} is negative or over 2**32 - 1")
+        row = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise ValueError(f"{what} {row}: vertex index {array[row].tolist()} is negative or over 2**32 - 1")
     return array
 
 

@@ -137,7 +137,8 @@ def _choice(what, value, table):
 def _padded_box(points):
     """The bounding box of the finite points, widened by 1 % of its diagonal (the CLI's analytic_grid)."""
     xy = np.asarray(points, dtype=np.float64).reshape(len(points), -1)[:, :2]
-    xy = xy[np.isfinite(xy).all(axis=1)]
+    if not np.isfinite(xy).all():
+        xy = xy[np.isfinite(xy).all(axis=1)]
     low, high = (xy.min(axis=0), xy.max(axis=0)) if len(xy) else (np.zeros(2), np.zeros(2))
     diagonal = max(float(np.hypot(*(high - low))), 1e-9 * max(1.0, float(np.abs(high).max())))
     margin = 0.01 * diagonal + 1e-12
