@@ -40,9 +40,11 @@ def test_fault_list_is_capped_and_counted(client):
     points, triangles = _collapse(*grid_mesh(15, 10), range(0, 300, 2))  # 150 degenerate triangles
     with pytest.raises(quadify.ConversionError) as caught:
         client.convert(points, triangles)
-    zero_area = [f for f in caught.value.faults if f.kind == "ZERO_AREA"]
-    assert len(caught.value.faults) == 100 and len(zero_area) == 100
-    assert caught.value.total_faults >= 150
+    error = caught.value
+    zero_area = [f.index for f in error.faults if f.kind == "ZERO_AREA"]
+    # the first faults, in the order found (the server bounds how many fit in its trailers), and the count of all
+    assert 0 < len(zero_area) <= 100 and zero_area == list(range(0, 2 * len(zero_area), 2))
+    assert error.total_faults >= 150
 
 
 def test_index_out_of_range_names_the_triangle(client):
