@@ -16,12 +16,14 @@ add_library(quadify_core
   src/geometry.cpp
   src/quality.cpp
   src/pairing.cpp
+  src/pairing_strategy.cpp
   src/repair.cpp
   src/matching.cpp
   src/split.cpp
   src/smoothing.cpp
   src/metrics.cpp
   src/pipeline.cpp
+  src/option_names.cpp
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)

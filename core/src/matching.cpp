@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "lemon_matching.hpp"
+#include "quadify/pairing_strategy.hpp"
 
 namespace quadify {
 namespace {
@@ -126,6 +127,10 @@ Pairing optimal_pairing(size_t triangle_count, const std::vector<Candidate>& can
     done += comp_nodes.size();
   }
   return pairing;
+}
+
+PairingResult optimal_strategy(const PairingInput& input) {
+  return {optimal_pairing(input.mesh.triangles.size(), input.sorted, input.control), false, {}};
 }
 
 }  // namespace quadify

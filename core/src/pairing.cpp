@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "quadify/pairing_strategy.hpp"
 
 namespace quadify {
 namespace {
@@ -116,6 +117,10 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
     ++pairing.pairs;
   }
   return pairing;
+}
+
+PairingResult greedy_strategy(const PairingInput& input) {
+  return {pair_greedy(input.mesh.triangles.size(), input.sorted), true, {}};  // only candidates, by construction
 }
 
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing) {

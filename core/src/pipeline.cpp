@@ -7,9 +7,8 @@
 #include <string>
 
 #include "parallel.hpp"
-#include "quadify/matching.hpp"
+#include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
-#include "quadify/repair.hpp"
 #include "quadify/split.hpp"
 #include "quadify/validation.hpp"
 
@@ -54,7 +53,7 @@ Status merge(const Status& status, const FaultList& more) {
 
 // Unpairs every pair that is not a candidate (adjacent, strictly convex quad), so that no strategy can emit an
 // invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). Pairs also in `checked`
-// (greedy's pairing, which repair starts from: candidates by construction) are skipped if it is given. The check
+// (PairingResult::candidate_mates, e.g. the greedy pairing repair starts from) are skipped if it is given. The check
 // runs in parallel blocks; the (rare) unpairing after it, in triangle order.
 size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing, int threads,
                           const std::vector<int32_t>* checked = nullptr) {
@@ -126,33 +125,16 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   sort_candidates(candidates);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
-  Pairing pairing;
-  std::vector<int32_t> greedy_mates;  // kRepair: the pairs it started from, which need no check
-  switch (options.pairing) {
-    case PairingStrategy::kGreedy:
-      pairing = pair_greedy(mesh.triangles.size(), candidates);
-      break;
-    case PairingStrategy::kRepair: {
-      RepairLimits limits;
-      if (std::isinf(options.repair_max_path_cost)) limits = RepairLimits::unbounded();
-      limits.max_path_cost = options.repair_max_path_cost;
-      Pairing greedy = pair_greedy(mesh.triangles.size(), candidates);
-      greedy_mates = greedy.mate;
-      pairing = repair_pairing(mesh, adjacency, candidates, std::move(greedy), control, limits, options.threads);
-      break;
-    }
-    case PairingStrategy::kOptimal:
-      pairing = optimal_pairing(mesh.triangles.size(), candidates, control);
-      break;
-  }
+  const PairingStrategyInfo* strategy = find_pairing_strategy(options.pairing);  // check_options: never null
+  PairingResult paired =
+      strategy->run({mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
-  // Greedy pairs are candidates by construction; the other strategies' pairs are checked (repair's only where they
-  // differ from the greedy pairing it started from).
-  const size_t dropped = options.pairing == PairingStrategy::kGreedy
+  Pairing& pairing = paired.pairing;
+  const size_t dropped = paired.all_candidates
                              ? 0
                              : drop_invalid_pairs(mesh, adjacency, pairing, options.threads,
-                                                  greedy_mates.empty() ? nullptr : &greedy_mates);
+                                                  paired.candidate_mates.empty() ? nullptr : &paired.candidate_mates);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "
@@ -229,6 +211,10 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
   if (!(options.repair_max_path_cost > 0)) {  // also rejects NaN; +∞ is allowed
     faults.add(FaultKind::kBadOption, -1,
                "repair_max_path_cost: must be > 0 (or infinite), got " + std::to_string(options.repair_max_path_cost));
+  }
+  if (!find_pairing_strategy(options.pairing)) {
+    faults.add(FaultKind::kBadOption, -1,
+               "pairing: no strategy has the value " + std::to_string(static_cast<int>(options.pairing)));
   }
   if (options.threads < 0 || options.threads > 256) {
     faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "quadify/pairing_strategy.hpp"
 
 namespace quadify {
 namespace {
@@ -696,6 +697,18 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
   });
   greedy.pairs = local.pairs;
   return greedy;
+}
+
+PairingResult repair_strategy(const PairingInput& input) {
+  RepairLimits limits;
+  if (std::isinf(input.repair_max_path_cost)) limits = RepairLimits::unbounded();
+  limits.max_path_cost = input.repair_max_path_cost;
+  PairingResult result;
+  Pairing greedy = pair_greedy(input.mesh.triangles.size(), input.sorted);
+  result.candidate_mates = greedy.mate;  // the pairs it starts from: candidates, so the pipeline skips them
+  result.pairing = repair_pairing(input.mesh, input.adjacency, input.sorted, std::move(greedy), input.control, limits,
+                                  input.threads);
+  return result;
 }
 
 }  // namespace quadify

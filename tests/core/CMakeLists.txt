@@ -7,6 +7,8 @@ add_executable(core_tests
   harmonic_field_test.cpp
   numerical_test.cpp
   pairing_test.cpp
+  pairing_strategy_test.cpp
+  option_names_test.cpp
   repair_test.cpp
   matching_test.cpp
   split_test.cpp

@@ -1,0 +1,54 @@
+// One signature for every pairing strategy, and the table of them: a new strategy is its own file, a value of
+// PairingStrategy and one line in pairing_strategies().
+#pragma once
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/pairing.hpp"
+
+namespace quadify {
+
+// What a strategy gets: the validated mesh, its adjacency, the candidates sorted by sort_candidates, and the
+// options that concern pairing.
+struct PairingInput {
+  const TriMesh& mesh;
+  const TriAdjacency& adjacency;
+  const std::vector<Candidate>& sorted;
+  double repair_max_path_cost = 2.0;  // ConvertOptions::repair_max_path_cost
+  const RunControl& control;
+  int threads = 0;
+};
+
+// What it gives back. The pipeline checks every pair that is not known to be a candidate (so that no strategy
+// can emit an invalid quad): none if all_candidates, else those not in candidate_mates (a mate array of pairs
+// known to be candidates, e.g. the greedy pairing a strategy started from; empty: check every pair).
+struct PairingResult {
+  Pairing pairing;
+  bool all_candidates = false;
+  std::vector<int32_t> candidate_mates;
+};
+
+using PairingFunction = PairingResult (*)(const PairingInput&);
+
+struct PairingStrategyInfo {
+  std::string_view name;  // the CLI's and the messages' name of it
+  PairingStrategy strategy;
+  PairingFunction run;
+  std::string_view summary;  // one line for help texts
+};
+
+// Every strategy, in the order the help texts list them.
+std::span<const PairingStrategyInfo> pairing_strategies();
+// The entry of a strategy, or nullptr for a value that names none.
+const PairingStrategyInfo* find_pairing_strategy(PairingStrategy strategy);
+
+// The three strategies behind the one signature (defined beside each algorithm).
+PairingResult greedy_strategy(const PairingInput& input);   // pairing.cpp: Figure 6
+PairingResult repair_strategy(const PairingInput& input);   // repair.cpp: greedy, then alternating paths
+PairingResult optimal_strategy(const PairingInput& input);  // matching.cpp: minimum-score maximum matching
+
+}  // namespace quadify

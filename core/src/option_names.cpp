@@ -1,0 +1,77 @@
+#include "quadify/option_names.hpp"
+
+#include <array>
+
+namespace quadify {
+namespace {
+
+constexpr std::array<OptionName<SmoothingMethod>, 2> kSmoothing{{
+    {"guarded", SmoothingMethod::kGuarded},
+    {"laplacian", SmoothingMethod::kLaplacian},
+}};
+
+constexpr std::array<OptionName<Averaging>, 2> kAveraging{{
+    {"cross", Averaging::kCross},
+    {"paper", Averaging::kPaper},
+}};
+
+constexpr std::array<OptionName<FieldSource>, 5> kFieldSource{{
+    {"boundary", FieldSource::kBoundary},
+    {"samples", FieldSource::kSamples},
+    {"grid", FieldSource::kGrid},
+    {"boundary-idw", FieldSource::kBoundaryIdw},
+    {"boundary-laplace", FieldSource::kBoundaryLaplace},
+}};
+
+constexpr std::array<OptionName<numerical::LinearSolver>, 4> kLinearSolver{{
+    {"multigrid", numerical::LinearSolver::kMultigrid},
+    {"cholesky", numerical::LinearSolver::kCholesky},
+    {"cg", numerical::LinearSolver::kConjugateGradient},
+    {"cg-diagonal", numerical::LinearSolver::kConjugateGradientDiagonal},
+}};
+
+}  // namespace
+
+// option_names<PairingStrategy>() is defined in pairing_strategy.cpp, beside the strategy table it reads.
+template <>
+std::string_view option_title<PairingStrategy>() {
+  return "pairing";
+}
+
+template <>
+std::span<const OptionName<SmoothingMethod>> option_names() {
+  return kSmoothing;
+}
+template <>
+std::string_view option_title<SmoothingMethod>() {
+  return "smoothing";
+}
+
+template <>
+std::span<const OptionName<Averaging>> option_names() {
+  return kAveraging;
+}
+template <>
+std::string_view option_title<Averaging>() {
+  return "averaging";
+}
+
+template <>
+std::span<const OptionName<FieldSource>> option_names() {
+  return kFieldSource;
+}
+template <>
+std::string_view option_title<FieldSource>() {
+  return "field source";
+}
+
+template <>
+std::span<const OptionName<numerical::LinearSolver>> option_names() {
+  return kLinearSolver;
+}
+template <>
+std::string_view option_title<numerical::LinearSolver>() {
+  return "solver";
+}
+
+}  // namespace quadify
