@@ -18,6 +18,8 @@ add_library(quadify_core
   src/pairing.cpp
   src/pairing_strategy.cpp
   src/repair.cpp
+  src/repair/candidate_graph.cpp
+  src/repair/z_order.cpp
   src/matching.cpp
   src/split.cpp
   src/smoothing.cpp
