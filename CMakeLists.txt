@@ -47,6 +47,7 @@ endif()
 if(QUADIFY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)  # the Python client package: generated stubs, and its pytest suite
 if(QUADIFY_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -24,6 +24,7 @@ set(e2e_cases
   metrics_command
   metrics_degenerate_quads
   metrics_boundary_matches_convert
+  bench_mix
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}
@@ -35,3 +36,23 @@ endforeach()
 
 # The client library's unit tests live in tests/client (the client module's mirror).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DIR}/../client)
+
+# Python end-to-end tests (Debian's /usr/bin/python3; tests/e2e/servers.py starts and always stops the servers).
+set(QUADIFY_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the end-to-end scripts (Debian's)")
+foreach(case report_and_outputs progress_on_terminal usage_and_unreachable)
+  add_test(NAME e2e.batch.${case}
+    COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py ${case}
+      $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${PROJECT_SOURCE_DIR}/tests/data
+      ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(e2e.batch.${case} PROPERTIES TIMEOUT 120)
+endforeach()
+foreach(case spread kill)
+  add_test(NAME e2e.replicas.${case}
+    COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replicas_kill_test.py ${case}
+      $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${CMAKE_CURRENT_BINARY_DIR}/work)
+  set_tests_properties(e2e.replicas.${case} PROPERTIES TIMEOUT 180)
+endforeach()
+
+# The deployment manifests run the real server too (tests/deploy, the deploy/ folder's mirror).
+# Enabled once quadify-server has the flags the manifests use (TLS, tokens, admission, connection age).
+# add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
