@@ -10,3 +10,9 @@ foreach(suite ${QUADIFY_TEST_SUITES})
     add_subdirectory(${suite})
   endif()
 endforeach()
+
+# The fuzz targets' regression inputs, replayed without libFuzzer (scripts/fuzz runs the real fuzzing), with the
+# full suite only.
+if("mesh_io" IN_LIST QUADIFY_TEST_SUITES AND NOT QUADIFY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
