@@ -189,7 +189,7 @@ def message_record(field_number, payload):
     return b"".join(message_chunks(field_number, [payload]))
 
 
-def _read_varint(data, pos):
+def read_varint(data, pos):
     result = shift = 0
     while True:
         if pos >= len(data):
@@ -204,15 +204,15 @@ def _read_varint(data, pos):
             raise ValueError("a varint is longer than 10 bytes")
 
 
-def _skip(data, pos, wire_type):
+def skip_field(data, pos, wire_type):
     if wire_type == _WIRE_VARINT:
-        return _read_varint(data, pos)[1]
+        return read_varint(data, pos)[1]
     if wire_type == _WIRE_FIXED64:
         return pos + 8
     if wire_type == _WIRE_FIXED32:
         return pos + 4
     if wire_type == _WIRE_LENGTH:
-        length, pos = _read_varint(data, pos)
+        length, pos = read_varint(data, pos)
         return pos + length
     raise ValueError(f"unsupported wire type {wire_type}")
 
@@ -232,16 +232,16 @@ def parse_with_arrays(message_class, data):
     pos = 0
     while pos < len(view):
         start = pos
-        key, pos = _read_varint(view, pos)
+        key, pos = read_varint(view, pos)
         number, wire_type = key >> 3, key & 7
         if number in packable and wire_type == _WIRE_LENGTH:
-            length, pos = _read_varint(view, pos)
+            length, pos = read_varint(view, pos)
             if pos + length > len(view):
                 raise ValueError(f"field {packable[number].name} runs past the end of the message")
             chunks[number].append(view[pos : pos + length])
             pos += length
             continue
-        pos = _skip(view, pos, wire_type)
+        pos = skip_field(view, pos, wire_type)
         if pos > len(view):
             raise ValueError("a field runs past the end of the message")
         unpacked_seen |= number in packable

@@ -129,7 +129,8 @@ class Client:
     `tls_key`, each a PEM file path or PEM bytes; TLS is on when any of them is given or `tls` is True.
     `tls_server_name` checks the server's certificate against this name instead of the target's host.
     `token` is sent as `authorization: Bearer TOKEN` with every call (in clear text without TLS).
-    `timeout`: the default deadline of each call, in seconds (None: none)."""
+    `timeout`: the default deadline of each call, in seconds (None: none). `channel_options` are added to the
+    channel's; `rng` shuffles ipv4:/ipv6: lists (a seeded random.Random makes the order repeatable)."""
 
     def __init__(self, target=None, *, tls_ca=None, tls_cert=None, tls_key=None, tls=None, tls_server_name=None,
                  token=None, timeout=None, channel_options=(), rng=random):
@@ -186,11 +187,11 @@ class Client:
             raise from_rpc_error(error) from None
         status, pos = 0, 0
         while pos < len(response):  # HealthCheckResponse: status = 1 (an enum); skip anything else
-            key, pos = _wire._read_varint(response, pos)
+            key, pos = _wire.read_varint(response, pos)
             if key == (1 << 3):
-                status, pos = _wire._read_varint(response, pos)
+                status, pos = _wire.read_varint(response, pos)
             else:
-                pos = _wire._skip(response, pos, key & 7)
+                pos = _wire.skip_field(response, pos, key & 7)
         return _HEALTH_STATUSES[status] if status < len(_HEALTH_STATUSES) else str(status)
 
     def convert(self, points, triangles, *, field=None, weight=None, averaging=None, max_grid_points_per_axis=0,

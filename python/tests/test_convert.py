@@ -98,3 +98,11 @@ def test_weight_trades_shape_for_direction(client, plate):
     direction = client.convert(points, triangles, field=quadify.Uniform(30), weight=1.0).metrics
     assert direction["mean_e_d"] < shape["mean_e_d"]
     assert shape["mean_e_g"] < direction["mean_e_g"]
+
+
+def test_health_is_serving(client):
+    assert client.health() == "SERVING"
+    assert client.health("quadify.v1.MeshConverter") == "SERVING"
+    with pytest.raises(quadify.ConversionError) as caught:
+        client.health("no.such.Service")
+    assert caught.value.code.name == "NOT_FOUND"
