@@ -1,9 +1,10 @@
 """Protobuf wire format for the big packed arrays, done with numpy.
 
-protobuf's Python API moves a repeated field one value at a time (about 0.5 s for the 4M values of a
-1M-triangle mesh each way); here a packed field is one numpy pass. Doubles go on the wire as raw little-endian
-bytes (np.frombuffer / tobytes); integers are varints, 1 to 10 bytes each, encoded and decoded below on whole
-arrays. Field numbers and types come from the generated descriptors, so nothing here repeats the .proto.
+protobuf's Python API moves a repeated field one value at a time, a Python object each; here a packed field takes
+a few numpy passes over whole arrays. Doubles go on the wire as raw little-endian bytes (np.frombuffer, buffers
+joined as they are); integers are varints, 1 to 10 bytes each, encoded and decoded below on whole arrays. Field
+numbers and types come from the generated descriptors, so nothing here repeats the .proto (docs/PERFORMANCE.md
+has the figures).
 
 Only the packed numeric arrays are hand-encoded: everything else (field, options, metrics, timings) goes through
 the generated messages, and a message is the concatenation of its records, so the two kinds of bytes join.
@@ -36,7 +37,6 @@ _FIXED_TYPES = {
     FieldDescriptor.TYPE_SFIXED64: np.dtype("<i8"),
     FieldDescriptor.TYPE_SFIXED32: np.dtype("<i4"),
 }
-
 
 
 def _is_packable(field):
