@@ -22,7 +22,8 @@ MAX_ATTEMPTS = 4
 
 _SERVICE = pb.DESCRIPTOR.services_by_name["MeshConverter"]
 _CONVERT_METHOD = f"/{_SERVICE.full_name}/{_SERVICE.methods_by_name['Convert'].name}"
-_HEALTH_METHOD = "/grpc.health.v1.Health/Check"
+_HEALTH_SERVICE = "grpc.health.v1.Health"
+_HEALTH_METHOD = f"/{_HEALTH_SERVICE}/Check"
 _HEALTH_STATUSES = ("UNKNOWN", "SERVING", "NOT_SERVING", "SERVICE_UNKNOWN")
 # A retried call resends its request, so gRPC keeps a copy: up to 256 KiB by default, after which the call is no
 # longer retried. Requests of a million triangles are about 20 MB.
@@ -52,12 +53,13 @@ def default_target():
 
 
 def service_config():
-    """The channel's service config: round_robin over every address the target resolves to, and Convert
-    retried on UNAVAILABLE (at most MAX_ATTEMPTS tries, exponential backoff from 0.2 s up to 2 s)."""
+    """The channel's service config (the CLI's too, client/target.cpp): round_robin over every address the target
+    resolves to, and Convert and Check retried on UNAVAILABLE (at most MAX_ATTEMPTS tries, exponential backoff
+    from 0.2 s up to 2 s)."""
     return json.dumps({
         "loadBalancingConfig": [{"round_robin": {}}],
         "methodConfig": [{
-            "name": [{"service": _SERVICE.full_name}],
+            "name": [{"service": _SERVICE.full_name}, {"service": _HEALTH_SERVICE}],
             "retryPolicy": {
                 "maxAttempts": MAX_ATTEMPTS,
                 "initialBackoff": "0.2s",
@@ -141,6 +143,7 @@ class Client:
             ("grpc.max_receive_message_length", -1),
             ("grpc.max_send_message_length", -1),
             ("grpc.service_config", service_config()),
+            ("grpc.service_config_disable_resolution", 1),  # ours alone, not one from DNS TXT records
             ("grpc.enable_retries", 1),
             ("grpc.per_rpc_retry_buffer_size", _RETRY_BUFFER_BYTES),
             ("grpc.max_metadata_size", _MAX_METADATA_BYTES),

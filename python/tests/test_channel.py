@@ -28,7 +28,7 @@ def test_service_config_balances_and_retries_unavailable():
     config = json.loads(quadify.service_config())
     assert config["loadBalancingConfig"] == [{"round_robin": {}}]
     (method,) = config["methodConfig"]
-    assert method["name"] == [{"service": "quadify.v1.MeshConverter"}]
+    assert method["name"] == [{"service": "quadify.v1.MeshConverter"}, {"service": "grpc.health.v1.Health"}]
     policy = method["retryPolicy"]
     assert policy["maxAttempts"] == 4 and policy["retryableStatusCodes"] == ["UNAVAILABLE"]
     assert float(policy["initialBackoff"].rstrip("s")) > 0 and policy["backoffMultiplier"] > 1
