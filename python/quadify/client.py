@@ -128,16 +128,22 @@ class Client:
     addresses round robin and retried on UNAVAILABLE (service_config()).
 
     TLS: `tls_ca` (the CA to trust; default the system's) and, for client certificates, `tls_cert` and
-    `tls_key`, each a PEM file path or PEM bytes; TLS is on when any of them is given or `tls` is True.
-    `tls_server_name` checks the server's certificate against this name instead of the target's host.
-    `token` is sent as `authorization: Bearer TOKEN` with every call (in clear text without TLS).
+    `tls_key`, each a PEM file path or PEM bytes (default, as for the CLI: $QUADIFY_TLS_CA, $QUADIFY_TLS_CERT,
+    $QUADIFY_TLS_KEY); TLS is on when any of them is set or `tls` is True. `tls_server_name` checks the server's
+    certificate against this name instead of the target's host. `token` (or the first line of `token_file`;
+    default $QUADIFY_TOKEN) is sent as `authorization: Bearer TOKEN` with every call (in clear text without TLS).
     `timeout`: the default deadline of each call, in seconds (None: none). `channel_options` are added to the
     channel's; `rng` shuffles ipv4:/ipv6: lists (a seeded random.Random makes the order repeatable)."""
 
     def __init__(self, target=None, *, tls_ca=None, tls_cert=None, tls_key=None, tls=None, tls_server_name=None,
-                 token=None, timeout=None, channel_options=(), rng=random):
+                 token=None, token_file=None, timeout=None, channel_options=(), rng=random):
         self.target = target or default_target()
         self.timeout = timeout
+        tls_ca, tls_cert, tls_key = (value if value is not None else os.environ.get(variable) or None for
+                                     value, variable in ((tls_ca, "QUADIFY_TLS_CA"), (tls_cert, "QUADIFY_TLS_CERT"),
+                                                         (tls_key, "QUADIFY_TLS_KEY")))
+        if token is None:
+            token = _first_line(token_file) if token_file is not None else os.environ.get("QUADIFY_TOKEN", "").strip()
         self._metadata = (("authorization", f"Bearer {token}"),) if token else None
         options = [
             ("grpc.max_receive_message_length", -1),
@@ -384,6 +390,14 @@ def _decode_response(data, with_regions):
         warnings=list(message.warnings),
         request_id=message.request_id,
     )
+
+
+def _first_line(path):
+    with open(path, encoding="utf-8") as file:
+        token = file.readline().strip()
+    if not token:
+        raise ValueError(f"{path}: the first line holds no token")
+    return token
 
 
 def _pem(value):

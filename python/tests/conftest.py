@@ -17,6 +17,10 @@ import pytest
 
 import quadify
 
+# The client's defaults from the environment, as the CLI's; the tests say what they mean instead.
+for _variable in ("QUADIFY_SERVER", "QUADIFY_TLS_CA", "QUADIFY_TLS_CERT", "QUADIFY_TLS_KEY", "QUADIFY_TOKEN"):
+    os.environ.pop(_variable, None)
+
 _PORT_LINE = re.compile(rb"^quadify-server listening on port (\d+)$", re.MULTILINE)
 
 
