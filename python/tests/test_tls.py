@@ -85,3 +85,27 @@ def test_tls_and_a_token_together(start_server, certs, tokens):
         assert _converts(client)
     with quadify.Client(server.address, tls_ca=certs / "ca.pem", timeout=20) as client:
         assert _code_of(client) == grpc.StatusCode.UNAUTHENTICATED
+
+
+def test_token_from_a_file_or_the_environment(start_server, tokens, tmp_path, monkeypatch):
+    server = start_server("--auth-token-file", tokens, "--allow-insecure-tokens")
+    token_file = tmp_path / "token"
+    token_file.write_text("second-token\n")
+    with quadify.Client(server.address, token_file=token_file, timeout=20) as client:
+        assert _converts(client)
+    monkeypatch.setenv("QUADIFY_TOKEN", "first-token")
+    with quadify.Client(server.address, timeout=20) as client:
+        assert _converts(client)
+    token_file.write_text("\n")
+    with pytest.raises(ValueError, match="holds no token"):
+        quadify.Client(server.address, token_file=token_file)
+
+
+def test_tls_files_from_the_environment(start_server, certs, monkeypatch):
+    server = start_server("--tls-cert", certs / "server.pem", "--tls-key", certs / "server.key",
+                          "--tls-client-ca", certs / "ca.pem")
+    monkeypatch.setenv("QUADIFY_TLS_CA", str(certs / "ca.pem"))
+    monkeypatch.setenv("QUADIFY_TLS_CERT", str(certs / "client.pem"))
+    monkeypatch.setenv("QUADIFY_TLS_KEY", str(certs / "client.key"))
+    with quadify.Client(server.address, timeout=20) as client:
+        assert _converts(client)
