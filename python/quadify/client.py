@@ -22,7 +22,8 @@ MAX_ATTEMPTS = 4
 
 _SERVICE = pb.DESCRIPTOR.services_by_name["MeshConverter"]
 _CONVERT_METHOD = f"/{_SERVICE.full_name}/{_SERVICE.methods_by_name['Convert'].name}"
-_HEALTH_METHOD = "/grpc.health.v1.Health/Check"
+_HEALTH_SERVICE = "grpc.health.v1.Health"
+_HEALTH_METHOD = f"/{_HEALTH_SERVICE}/Check"
 _HEALTH_STATUSES = ("UNKNOWN", "SERVING", "NOT_SERVING", "SERVICE_UNKNOWN")
 # A retried call resends its request, so gRPC keeps a copy: up to 256 KiB by default, after which the call is no
 # longer retried. Requests of a million triangles are about 20 MB.
@@ -52,12 +53,13 @@ def default_target():
 
 
 def service_config():
-    """The channel's service config: round_robin over every address the target resolves to, and Convert
-    retried on UNAVAILABLE (at most MAX_ATTEMPTS tries, exponential backoff from 0.2 s up to 2 s)."""
+    """The channel's service config (the CLI's too, client/target.cpp): round_robin over every address the target
+    resolves to, and Convert and Check retried on UNAVAILABLE (at most MAX_ATTEMPTS tries, exponential backoff
+    from 0.2 s up to 2 s)."""
     return json.dumps({
         "loadBalancingConfig": [{"round_robin": {}}],
         "methodConfig": [{
-            "name": [{"service": _SERVICE.full_name}],
+            "name": [{"service": _SERVICE.full_name}, {"service": _HEALTH_SERVICE}],
             "retryPolicy": {
                 "maxAttempts": MAX_ATTEMPTS,
                 "initialBackoff": "0.2s",
@@ -126,20 +128,28 @@ class Client:
     addresses round robin and retried on UNAVAILABLE (service_config()).
 
     TLS: `tls_ca` (the CA to trust; default the system's) and, for client certificates, `tls_cert` and
-    `tls_key`, each a PEM file path or PEM bytes; TLS is on when any of them is given or `tls` is True.
-    `tls_server_name` checks the server's certificate against this name instead of the target's host.
-    `token` is sent as `authorization: Bearer TOKEN` with every call (in clear text without TLS).
-    `timeout`: the default deadline of each call, in seconds (None: none)."""
+    `tls_key`, each a PEM file path or PEM bytes (default, as for the CLI: $QUADIFY_TLS_CA, $QUADIFY_TLS_CERT,
+    $QUADIFY_TLS_KEY); TLS is on when any of them is set or `tls` is True. `tls_server_name` checks the server's
+    certificate against this name instead of the target's host. `token` (or the first line of `token_file`;
+    default $QUADIFY_TOKEN) is sent as `authorization: Bearer TOKEN` with every call (in clear text without TLS).
+    `timeout`: the default deadline of each call, in seconds (None: none). `channel_options` are added to the
+    channel's; `rng` shuffles ipv4:/ipv6: lists (a seeded random.Random makes the order repeatable)."""
 
     def __init__(self, target=None, *, tls_ca=None, tls_cert=None, tls_key=None, tls=None, tls_server_name=None,
-                 token=None, timeout=None, channel_options=(), rng=random):
+                 token=None, token_file=None, timeout=None, channel_options=(), rng=random):
         self.target = target or default_target()
         self.timeout = timeout
+        tls_ca, tls_cert, tls_key = (value if value is not None else os.environ.get(variable) or None for
+                                     value, variable in ((tls_ca, "QUADIFY_TLS_CA"), (tls_cert, "QUADIFY_TLS_CERT"),
+                                                         (tls_key, "QUADIFY_TLS_KEY")))
+        if token is None:
+            token = _first_line(token_file) if token_file is not None else os.environ.get("QUADIFY_TOKEN", "").strip()
         self._metadata = (("authorization", f"Bearer {token}"),) if token else None
         options = [
             ("grpc.max_receive_message_length", -1),
             ("grpc.max_send_message_length", -1),
             ("grpc.service_config", service_config()),
+            ("grpc.service_config_disable_resolution", 1),  # ours alone, not one from DNS TXT records
             ("grpc.enable_retries", 1),
             ("grpc.per_rpc_retry_buffer_size", _RETRY_BUFFER_BYTES),
             ("grpc.max_metadata_size", _MAX_METADATA_BYTES),
@@ -186,11 +196,11 @@ class Client:
             raise from_rpc_error(error) from None
         status, pos = 0, 0
         while pos < len(response):  # HealthCheckResponse: status = 1 (an enum); skip anything else
-            key, pos = _wire._read_varint(response, pos)
+            key, pos = _wire.read_varint(response, pos)
             if key == (1 << 3):
-                status, pos = _wire._read_varint(response, pos)
+                status, pos = _wire.read_varint(response, pos)
             else:
-                pos = _wire._skip(response, pos, key & 7)
+                pos = _wire.skip_field(response, pos, key & 7)
         return _HEALTH_STATUSES[status] if status < len(_HEALTH_STATUSES) else str(status)
 
     def convert(self, points, triangles, *, field=None, weight=None, averaging=None, max_grid_points_per_axis=0,
@@ -380,6 +390,14 @@ def _decode_response(data, with_regions):
         warnings=list(message.warnings),
         request_id=message.request_id,
     )
+
+
+def _first_line(path):
+    with open(path, encoding="utf-8") as file:
+        token = file.readline().strip()
+    if not token:
+        raise ValueError(f"{path}: the first line holds no token")
+    return token
 
 
 def _pem(value):
