@@ -10,12 +10,14 @@ add_library(quadify_client_lib
   field_spec.cpp
   report.cpp
   svg.cpp
+  channel.cpp
   rpc.cpp
   commands.cpp
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_client_lib
-  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json)
+  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11)
 
 add_executable(quadify main.cpp)
 target_link_libraries(quadify PRIVATE quadify_client_lib CLI11::CLI11)

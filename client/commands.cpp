@@ -56,11 +56,19 @@ int report_rpc_failure(const grpc::Status& status, const std::string& server) {
       return kExitBadInput;
     }
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      if (status.error_message().rfind("server busy", 0) == 0) {
+        std::cerr << "quadify: " << status.error_message() << "\n";
+        return kExitUnreachable;
+      }
       std::cerr << "quadify: the input is too large for the server: " << status.error_message() << "\n";
       return kExitBadInput;
     case grpc::StatusCode::UNIMPLEMENTED:
       std::cerr << "quadify: not supported by the server: " << status.error_message() << "\n";
       return kExitUsage;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      std::cerr << "quadify: the server at " << server << " refused the call: " << status.error_message()
+                << " (give --token-file FILE or $QUADIFY_TOKEN)\n";
+      return kExitFailure;
     case grpc::StatusCode::UNAVAILABLE:
       std::cerr << "quadify: cannot reach the server at " << server << ": " << status.error_message() << "\n";
       return kExitUnreachable;
@@ -98,11 +106,6 @@ bool read_or_complain(const std::string& path, io::ReadResult& result) {
 }
 
 }  // namespace
-
-std::string default_server_address() {
-  const char* env = std::getenv("QUADIFY_SERVER");
-  return env != nullptr && *env != '\0' ? env : "127.0.0.1:50051";
-}
 
 int run_convert(const ConvertArgs& args) {
   const auto output_format = io::format_from_path(args.output);
@@ -147,7 +150,12 @@ int run_convert(const ConvertArgs& args) {
   client_ms.emplace_back("request", clock.lap());
   // Connect first (bounded by the timeout, at most 5 s here), so that "rpc" times the call alone; a failed
   // connection is reported by the call itself.
-  const auto channel = make_channel(args.server);
+  const auto connection = connect(args.connection, error);
+  if (!connection) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitUsage;
+  }
+  const auto& channel = connection->channel;
   const double connect_s = args.timeout_seconds > 0 ? std::min(args.timeout_seconds, 5.0) : 5.0;
   channel->WaitForConnected(
       std::chrono::system_clock::now() +
@@ -156,9 +164,10 @@ int run_convert(const ConvertArgs& args) {
   auto stub = v1::MeshConverter::NewStub(channel);
   grpc::ClientContext context;
   set_timeout(context, args.timeout_seconds);
+  connection->prepare(context);
   v1::ConvertResponse response;
   const grpc::Status status = stub->Convert(&context, request, &response);
-  if (!status.ok()) return report_rpc_failure(status, args.server);
+  if (!status.ok()) return report_rpc_failure(status, args.connection.server);
   client_ms.emplace_back("rpc", clock.lap());
 
   QuadMesh result;
@@ -244,13 +253,20 @@ int run_metrics(const MetricsArgs& args) {
 }
 
 int run_health(const HealthArgs& args) {
-  auto stub = grpc::health::v1::Health::NewStub(make_channel(args.server));
+  std::string error;
+  const auto connection = connect(args.connection, error);
+  if (!connection) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitUsage;
+  }
+  auto stub = grpc::health::v1::Health::NewStub(connection->channel);
   grpc::ClientContext context;
   set_timeout(context, args.timeout_seconds);
+  connection->prepare(context);
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return report_rpc_failure(status, args.server);
+  if (!status.ok()) return report_rpc_failure(status, args.connection.server);
   const std::string name = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
   std::cout << name << std::endl;
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitFailure;

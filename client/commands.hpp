@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "channel.hpp"
+
 namespace quadify::client {
 
 enum ExitCode : int {
@@ -11,15 +13,12 @@ enum ExitCode : int {
   kExitFailure = 1,      // anything else: the server failed internally, the output could not be written
   kExitUsage = 2,        // bad command line, field SPEC, or an option the server does not implement
   kExitBadInput = 3,     // unreadable mesh or samples file, or the server rejected the mesh (faults printed)
-  kExitUnreachable = 4,  // no server at the address, or the call timed out
+  kExitUnreachable = 4,  // no server at the address, the call timed out, or the server was busy (retry later)
 };
-
-// $QUADIFY_SERVER, else 127.0.0.1:50051.
-std::string default_server_address();
 
 struct ConvertArgs {
   std::string input, output;
-  std::string server = default_server_address();
+  ConnectionOptions connection;
   std::string field = "boundary";
   double weight = 0.5;
   std::string pairing = "greedy";
@@ -42,7 +41,7 @@ struct MetricsArgs {
 int run_metrics(const MetricsArgs& args);
 
 struct HealthArgs {
-  std::string server = default_server_address();
+  ConnectionOptions connection;
   double timeout_seconds = 5;
 };
 int run_health(const HealthArgs& args);

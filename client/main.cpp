@@ -20,8 +20,7 @@ int main(int argc, char** argv) {
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
   convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .node/.ele")->required();
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
-  convert_cmd->add_option("--server", convert.server,
-                          "server host:port (default $QUADIFY_SERVER, else 127.0.0.1:50051)");
+  add_connection_options(*convert_cmd, convert.connection);
   convert_cmd
       ->add_option("--field", convert.field,
                    "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
@@ -81,7 +80,7 @@ int main(int argc, char** argv) {
 
   HealthArgs health;
   CLI::App* health_cmd = app.add_subcommand("health", "exit 0 when the server reports SERVING");
-  health_cmd->add_option("--server", health.server, "server host:port (default $QUADIFY_SERVER, else 127.0.0.1:50051)");
+  add_connection_options(*health_cmd, health.connection);
   health_cmd->add_option("--timeout", health.timeout_seconds, "give up after SECONDS")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -4,13 +4,6 @@
 
 namespace quadify::client {
 
-std::shared_ptr<grpc::Channel> make_channel(const std::string& address) {
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(-1);
-  args.SetMaxSendMessageSize(-1);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
-}
-
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();

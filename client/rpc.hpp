@@ -12,9 +12,6 @@
 
 namespace quadify::client {
 
-// A channel whose messages may be as large as the server allows (a 1M-triangle mesh is ~30 MB).
-std::shared_ptr<grpc::Channel> make_channel(const std::string& address);
-
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options);
 
 // The response's mesh and report; false with `error` when the response is inconsistent (lengths, indices).

@@ -31,6 +31,38 @@ int main(int argc, char** argv) {
   app.add_option("--max-triangles", options.max_triangles, "largest mesh accepted, in triangles")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-queue", options.max_queue,
+                 "requests that may wait for a worker; more are refused at once with RESOURCE_EXHAUSTED "
+                 "(default: twice --threads)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-inflight-triangles", options.max_inflight_triangles,
+                 "triangles converting and queued at once, a memory budget; a request over it is refused at once "
+                 "(default: no budget)")
+      ->check(CLI::PositiveNumber);
+  quadify::server::SecurityOptions& security = options.security;
+  app.add_option("--tls-cert", security.tls_cert, "PEM certificate chain: serve TLS only (needs --tls-key)");
+  app.add_option("--tls-key", security.tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-client-ca", security.tls_client_ca,
+                 "PEM CA certificates: require a client certificate they signed (mTLS)");
+  app.add_option("--auth-token-file", security.auth_token_file,
+                 "accepted bearer tokens, one per line ('#' comments): Convert and reflection need "
+                 "'authorization: Bearer TOKEN'; health stays open");
+  app.add_flag("--allow-insecure-tokens", security.allow_insecure_tokens,
+               "allow --auth-token-file without TLS (loopback clients only; for tests)");
+  app.add_option("--keepalive-time", options.keepalive_time_s, "ping a connection idle this many seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--keepalive-timeout", options.keepalive_timeout_s, "close it if the ping is unanswered this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-connection-age", options.max_connection_age_s,
+                 "seconds before a connection is asked to reconnect (GOAWAY), so load balancers can rebalance "
+                 "(default 0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-connection-age-grace", options.max_connection_age_grace_s,
+                 "seconds calls on an aged connection may still run")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
@@ -60,7 +92,8 @@ int main(int argc, char** argv) {
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
-  spdlog::info("received {}: draining in-flight requests", signal_number == SIGINT ? "SIGINT" : "SIGTERM");
+  spdlog::info("received {}: draining {} in-flight requests", signal_number == SIGINT ? "SIGINT" : "SIGTERM",
+               server->in_flight());
   server->shutdown();
   spdlog::info("stopped");
   return 0;

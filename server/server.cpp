@@ -5,9 +5,26 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <thread>
 
 namespace quadify::server {
+namespace {
+
+int milliseconds(double seconds) { return static_cast<int>(std::min(seconds * 1000.0, double{INT32_MAX})); }
+
+void add_connection_arguments(const ServerOptions& options, grpc::ServerBuilder& builder) {
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, milliseconds(options.keepalive_time_s));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, milliseconds(options.keepalive_timeout_s));
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10'000);  // clients may ping
+  if (options.max_connection_age_s > 0) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, milliseconds(options.max_connection_age_s));
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, milliseconds(options.max_connection_age_grace_s));
+  }
+}
+
+}  // namespace
 
 std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options, std::string& error) {
   grpc::EnableDefaultHealthCheckService(true);
@@ -18,13 +35,19 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
       options.worker_threads != 0 ? options.worker_threads : std::max(1u, std::thread::hardware_concurrency());
   config.max_triangles = options.max_triangles;
   config.core_threads = options.core_threads;
+  config.max_queue = options.max_queue != 0 ? options.max_queue : 2 * config.worker_threads;
+  config.max_inflight_triangles = options.max_inflight_triangles;
+
+  const std::shared_ptr<grpc::ServerCredentials> credentials = make_server_credentials(options.security, error);
+  if (!credentials) return nullptr;
 
   std::unique_ptr<QuadifyServer> server(new QuadifyServer());
   server->service_ = std::make_unique<ConverterService>(config);
 
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &server->port_);
+  builder.AddListeningPort(options.listen, credentials, &server->port_);
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);  // a port in use is an error, not a shared port
+  add_connection_arguments(options, builder);
   const int max_bytes = static_cast<int>(std::min<size_t>(options.max_message_bytes, INT32_MAX));
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);
@@ -37,8 +60,11 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
   health->SetServingStatus("", true);
   health->SetServingStatus(v1::MeshConverter::service_full_name(), true);
-  spdlog::info("listening on port {} ({} workers, max {} triangles, max message {} MiB)", server->port_,
-               config.worker_threads, config.max_triangles, max_bytes >> 20);
+  spdlog::info("listening on port {} ({}; {} workers, queue {}, max {} triangles, {} in flight, max message {} MiB)",
+               server->port_, describe_security(options.security), config.worker_threads, config.max_queue,
+               config.max_triangles,
+               config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any",
+               max_bytes >> 20);
   return server;
 }
 
@@ -46,7 +72,9 @@ void QuadifyServer::shutdown() {
   if (stopped_ || !server_) return;
   stopped_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
-  server_->Shutdown();                           // no deadline: in-flight calls finish
+  service_->drain();                             // admitted conversions finish and are answered
+  // Nothing of value is left: without a deadline, Shutdown would wait seconds for idle clients to hang up.
+  server_->Shutdown(std::chrono::system_clock::now());
   server_->Wait();
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "credentials.hpp"
 #include "service.hpp"
 
 namespace quadify::server {
@@ -17,6 +18,16 @@ struct ServerOptions {
   size_t max_message_bytes = 512u << 20;   // both directions; a 1M-triangle request and reply are ~30 MB each
   uint64_t max_triangles = 5'000'000;
   int core_threads = 0;  // threads one conversion may use; 0: all cores
+  size_t max_queue = 0;  // calls that may wait for a worker; 0: twice the workers
+  uint64_t max_inflight_triangles = 0;  // triangles running and queued at once; 0: no budget
+  SecurityOptions security;
+
+  // Connections (seconds). Keepalive pings find dead peers; a maximum age makes clients reconnect now and then,
+  // so that a load balancer can spread them again. 0: no maximum age.
+  double keepalive_time_s = 60;            // ping a connection idle this long
+  double keepalive_timeout_s = 20;         // close it when the ping is not answered this fast
+  double max_connection_age_s = 0;         // then GOAWAY: new calls go to a new connection
+  double max_connection_age_grace_s = 300;  // calls still running on an aged connection get this long
 };
 
 class QuadifyServer {
@@ -26,7 +37,9 @@ class QuadifyServer {
   ~QuadifyServer();
 
   int port() const { return port_; }
-  // Health turns NOT_SERVING, new calls are refused, in-flight calls finish; then returns.
+  size_t in_flight() const { return service_->in_flight(); }  // Convert calls admitted and not yet answered
+  // Health turns NOT_SERVING, new Convert calls are refused (UNAVAILABLE), admitted ones finish and are answered;
+  // then whatever else is open (idle connections, health watches) is closed at once, and it returns.
   void shutdown();
 
  private:

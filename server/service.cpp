@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <exception>
 #include <new>
 #include <string>
@@ -76,15 +78,62 @@ grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertRespon
   }
 }
 
+namespace {
+
+// A reactor that says when gRPC is done with the call (the status sent, or the call cancelled), so that the
+// call's place is released only when nothing of it is left.
+class ConvertReactor final : public grpc::ServerUnaryReactor {
+ public:
+  explicit ConvertReactor(std::function<void()> on_done) : on_done_(std::move(on_done)) {}
+  void OnDone() override {
+    if (on_done_) on_done_();
+    delete this;
+  }
+  void OnCancel() override {}  // the worker polls IsCancelled()
+
+ private:
+  std::function<void()> on_done_;
+};
+
+AdmissionLimits admission_limits(const ServiceConfig& config) {
+  AdmissionLimits limits;
+  limits.workers = std::max<size_t>(config.worker_threads, 1);
+  limits.max_queue = config.max_queue;
+  limits.max_triangles = config.max_triangles;
+  limits.max_inflight_triangles = config.max_inflight_triangles;
+  return limits;
+}
+
+}  // namespace
+
 ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)
-    : config_(config), run_(std::move(run)), workers_(config.worker_threads) {}
+    : config_(config), run_(std::move(run)), admission_(admission_limits(config)), workers_(config.worker_threads) {}
 
 grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext* context,
                                                     const v1::ConvertRequest* request, v1::ConvertResponse* response) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const std::string id = std::to_string(next_id_.fetch_add(1));
   const auto start = std::chrono::steady_clock::now();
-  workers_.submit([this, context, request, response, reactor, id, start] {
+  auto finish = [context, request, response, id, start](grpc::ServerUnaryReactor* reactor, grpc::Status status) {
+    if (status.ok()) response->set_request_id(id);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    try {
+      log_request(id, context->peer(), *request, *response, ms, status);
+    } catch (...) {  // a log line is never worth a call
+    }
+    reactor->Finish(status);
+  };
+
+  // Refused before it takes any place: over a limit, or the server is busy or stopping.
+  const uint64_t triangles = static_cast<uint64_t>(request->mesh().triangles_size()) / 3;
+  if (const auto refusal = admission_.admit(triangles)) {
+    auto* reactor = new ConvertReactor(nullptr);
+    const auto code = *refusal == "server shutting down" ? grpc::StatusCode::UNAVAILABLE
+                                                         : grpc::StatusCode::RESOURCE_EXHAUSTED;
+    finish(reactor, grpc::Status(code, *refusal));
+    return reactor;
+  }
+  auto* reactor = new ConvertReactor([this, triangles] { admission_.release(triangles); });
+  workers_.submit([this, context, request, response, reactor, id, finish] {
     spdlog::debug("convert id={} started peer={} triangles_in={}", id, context->peer(),
                   request->mesh().triangles_size() / 3);
     const auto deadline = context->deadline();
@@ -94,19 +143,14 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
       return context->IsCancelled() || deadline_passed();
     };
     grpc::Status status;
-    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up
-      status = call.deadline_passed() ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded")
-                                      : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up: never started
+      status = call.deadline_passed()
+                   ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded while queued")
+                   : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled while queued");
     } else {
       status = handle_convert(*request, *response, config_, call, run_);
     }
-    if (status.ok()) response->set_request_id(id);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    try {
-      log_request(id, context->peer(), *request, *response, ms, status);
-    } catch (...) {  // a log line is never worth a call
-    }
-    reactor->Finish(status);
+    finish(reactor, status);
   });
   return reactor;
 }

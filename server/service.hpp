@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "admission.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/v1/quadify.grpc.pb.h"
 #include "worker_pool.hpp"
@@ -15,6 +16,8 @@ struct ServiceConfig {
   size_t worker_threads = 1;
   uint64_t max_triangles = 5'000'000;  // more → RESOURCE_EXHAUSTED
   int core_threads = 0;                // threads one conversion may use (0: all cores)
+  size_t max_queue = 2;                // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
+  uint64_t max_inflight_triangles = 0;  // triangles running and waiting at once; 0: no budget
 };
 
 // What a call can tell the handler about itself while the core runs.
@@ -37,13 +40,20 @@ class ConverterService final : public v1::MeshConverter::CallbackService {
  public:
   explicit ConverterService(ServiceConfig config, ConvertFunction run = &quadify::convert);
 
+  // Admits the call or refuses it at once (see Admission); an admitted call runs on a worker unless its deadline
+  // passed or its client cancelled while it waited.
   grpc::ServerUnaryReactor* Convert(grpc::CallbackServerContext* context, const v1::ConvertRequest* request,
                                     v1::ConvertResponse* response) override;
+
+  // Refuses every new call (UNAVAILABLE) and returns once every admitted call has been answered.
+  void drain() { admission_.drain(); }
+  size_t in_flight() const { return admission_.in_flight(); }  // admitted calls not yet answered
 
  private:
   ServiceConfig config_;
   ConvertFunction run_;
   std::atomic<uint64_t> next_id_{1};
+  Admission admission_;
   WorkerPool workers_;  // last member: joined first, while the rest is still alive
 };
 

@@ -1,0 +1,43 @@
+// How the client reaches a server: the address, the transport's security, the bearer token. Every channel the
+// client opens is made by connect(), from one ConnectionOptions.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace quadify::client {
+
+// $QUADIFY_SERVER, else 127.0.0.1:50051.
+std::string default_server_address();
+
+struct ConnectionOptions {
+  std::string server = default_server_address();  // host:port
+  bool tls = false;               // TLS trusting the system's roots (implied by any tls_* file)
+  std::string tls_ca;             // PEM CAs to trust instead of the system's ($QUADIFY_TLS_CA)
+  std::string tls_cert, tls_key;  // PEM client certificate and key, for mTLS ($QUADIFY_TLS_CERT, $QUADIFY_TLS_KEY)
+  std::string token_file;         // first token line is sent as "authorization: Bearer TOKEN" (else $QUADIFY_TOKEN)
+};
+
+// --server, --tls, --tls-ca, --tls-cert, --tls-key, --token-file on a subcommand that talks to a server.
+void add_connection_options(CLI::App& command, ConnectionOptions& options);
+
+// A channel and what each call on it carries.
+struct Connection {
+  std::shared_ptr<grpc::Channel> channel;
+  std::string token;  // empty: none
+
+  void prepare(grpc::ClientContext& context) const;  // adds the bearer token, if any
+};
+
+// The connection the options describe, the environment filling what no flag gave; nullopt and `error` naming the
+// flag and file when a file cannot be read or holds nothing usable, or when a certificate lacks its key.
+std::optional<Connection> connect(const ConnectionOptions& options, std::string& error);
+
+}  // namespace quadify::client

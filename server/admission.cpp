@@ -1,0 +1,52 @@
+#include "admission.hpp"
+
+namespace quadify::server {
+
+std::optional<std::string> Admission::admit(uint64_t triangles) {
+  const std::string limit_of_one = " triangles; this server accepts at most ";
+  if (triangles > limits_.max_triangles) {
+    return "the mesh has " + std::to_string(triangles) + limit_of_one + std::to_string(limits_.max_triangles) +
+           " per request (--max-triangles)";
+  }
+  if (limits_.max_inflight_triangles > 0 && triangles > limits_.max_inflight_triangles) {
+    return "the mesh has " + std::to_string(triangles) + limit_of_one + std::to_string(limits_.max_inflight_triangles) +
+           " in flight at once (--max-inflight-triangles)";
+  }
+  std::lock_guard lock(mutex_);
+  if (draining_) return std::string("server shutting down");
+  // A call waits behind calls_ − workers others; it may wait behind at most max_queue.
+  if (calls_ >= limits_.workers + limits_.max_queue) {
+    return "server busy: " + std::to_string(calls_) + " requests in flight (" + std::to_string(limits_.workers) +
+           " workers, --max-queue " + std::to_string(limits_.max_queue) + "); retry later";
+  }
+  if (limits_.max_inflight_triangles > 0 && triangles_ + triangles > limits_.max_inflight_triangles) {
+    return "server busy: " + std::to_string(triangles_) + " triangles in flight, this request's " +
+           std::to_string(triangles) + " would pass --max-inflight-triangles " +
+           std::to_string(limits_.max_inflight_triangles) + "; retry later";
+  }
+  ++calls_;
+  triangles_ += triangles;
+  return std::nullopt;
+}
+
+void Admission::release(uint64_t triangles) {
+  {
+    std::lock_guard lock(mutex_);
+    --calls_;
+    triangles_ -= triangles;
+  }
+  released_.notify_all();
+}
+
+void Admission::drain() {
+  std::unique_lock lock(mutex_);
+  draining_ = true;
+  released_.wait(lock, [this] { return calls_ == 0; });
+}
+
+size_t Admission::in_flight() const {
+  std::lock_guard lock(mutex_);
+  return calls_;
+}
+
+}  // namespace quadify::server

@@ -1,0 +1,44 @@
+// Admission control: which calls may wait for a worker, decided the moment they arrive, so that a burst is refused
+// at once (RESOURCE_EXHAUSTED "server busy") instead of queueing until memory or deadlines run out.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace quadify::server {
+
+struct AdmissionLimits {
+  size_t workers = 1;                   // calls that run at once
+  size_t max_queue = 2;                 // calls that may wait behind the running ones
+  uint64_t max_triangles = 5'000'000;   // one request
+  uint64_t max_inflight_triangles = 0;  // running and waiting together (a memory budget); 0: no budget
+};
+
+class Admission {
+ public:
+  explicit Admission(AdmissionLimits limits) : limits_(limits) {}
+
+  // Takes a place for a call of `triangles` triangles, or says why not (the message the client sees). A call that
+  // can never fit (over max_triangles or the whole budget) is refused the same way, naming the limit.
+  std::optional<std::string> admit(uint64_t triangles);
+  void release(uint64_t triangles);  // the call admitted with `triangles` is done
+
+  // From now on every call is refused ("shutting down"); returns once every admitted call was released.
+  void drain();
+
+  size_t in_flight() const;
+  const AdmissionLimits& limits() const { return limits_; }
+
+ private:
+  const AdmissionLimits limits_;
+  mutable std::mutex mutex_;
+  std::condition_variable released_;
+  size_t calls_ = 0;
+  uint64_t triangles_ = 0;
+  bool draining_ = false;
+};
+
+}  // namespace quadify::server
