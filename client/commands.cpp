@@ -38,18 +38,25 @@ void set_timeout(grpc::ClientContext& context, double seconds) {
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
 }
 
+// Prints the faults the server found in the input; returns the exit code for it.
+int report_faults(const v1::FaultReport& faults, bool complete) {
+  std::cerr << "quadify: the server rejected the input (" << faults.total()
+            << (faults.total() == 1 ? " fault" : " faults") << "):\n";
+  for (const v1::Fault& fault : faults.faults()) std::cerr << "  " << describe(fault) << "\n";
+  if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
+    std::cerr << "  … and " << faults.total() - static_cast<uint64_t>(faults.faults_size()) << " more"
+              << (complete ? "" : " (--all-faults lists up to 100)") << "\n";
+  }
+  return kExitBadInput;
+}
+
 // Prints why a call failed and returns the exit code for it.
 int report_rpc_failure(const grpc::Status& status, const std::string& server) {
   switch (status.error_code()) {
     case grpc::StatusCode::INVALID_ARGUMENT: {
       v1::FaultReport faults;
       if (faults_of(status, faults)) {
-        std::cerr << "quadify: the server rejected the input (" << faults.total()
-                  << (faults.total() == 1 ? " fault" : " faults") << "):\n";
-        for (const v1::Fault& fault : faults.faults()) std::cerr << "  " << describe(fault) << "\n";
-        if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
-          std::cerr << "  … and " << faults.total() - static_cast<uint64_t>(faults.faults_size()) << " more\n";
-        }
+        report_faults(faults, false);
       } else {
         std::cerr << "quadify: the server rejected the input: " << status.error_message() << "\n";
       }
@@ -146,7 +153,8 @@ int run_convert(const ConvertArgs& args) {
   for (const std::string& note : notes) std::cerr << "quadify: warning: " << note << "\n";
 
   client_ms.emplace_back("field", clock.lap());
-  const v1::ConvertRequest request = make_request(mesh, options);
+  v1::ConvertRequest request = make_request(mesh, options);
+  request.set_faults_in_response(args.all_faults);
   client_ms.emplace_back("request", clock.lap());
   // Connect first (bounded by the timeout, at most 5 s here), so that "rpc" times the call alone; a failed
   // connection is reported by the call itself.
@@ -168,6 +176,7 @@ int run_convert(const ConvertArgs& args) {
   v1::ConvertResponse response;
   const grpc::Status status = stub->Convert(&context, request, &response);
   if (!status.ok()) return report_rpc_failure(status, args.connection.server);
+  if (response.has_faults()) return report_faults(response.faults(), true);
   client_ms.emplace_back("rpc", clock.lap());
 
   QuadMesh result;

@@ -29,6 +29,7 @@ struct ConvertArgs {
   std::string averaging = "cross";
   std::string metrics_json, svg;
   double timeout_seconds = 0;  // 0: no deadline
+  bool all_faults = false;     // ask for the server's full fault report, not the first faults only
 };
 int run_convert(const ConvertArgs& args);
 

@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
   convert_cmd->add_option("--svg", convert.svg, "draw OUTPUT: quads shaded by e_g, triangles, field, legend");
+  convert_cmd->add_flag("--all-faults", convert.all_faults,
+                        "when the server rejects the mesh, list up to 100 of its faults (default: the first few)");
   convert_cmd->add_option("--timeout", convert.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
 

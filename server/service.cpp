@@ -17,6 +17,16 @@
 namespace quadify::server {
 namespace {
 
+// INVALID_ARGUMENT with the first faults in the trailers, or, if the request asked for it, OK with every fault in
+// the response.
+grpc::Status refuse_invalid(const v1::ConvertRequest& request, v1::FaultReport faults,
+                            v1::ConvertResponse& response) {
+  if (!request.faults_in_response()) return invalid_argument(faults);
+  response.Clear();
+  *response.mutable_faults() = std::move(faults);
+  return grpc::Status::OK;
+}
+
 grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertResponse& response,
                                 const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
   const uint64_t triangle_count = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
@@ -28,13 +38,16 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   CoreRequest core_request;
   v1::FaultReport faults;
   from_proto(request, core_request, faults);
-  if (faults.total() > 0) return invalid_argument(faults);
+  if (faults.total() > 0) return refuse_invalid(request, std::move(faults), response);
 
   core_request.options.threads = config.core_threads;
   RunControl control;
   control.cancelled = call.cancelled;
   ConvertResult result = run(std::move(core_request.mesh), core_request.options, control);
   const bool deadline_passed = call.deadline_passed && call.deadline_passed();
+  if (result.status.code() == StatusCode::kInvalidArgument) {
+    return refuse_invalid(request, fault_report(result.status), response);
+  }
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
   if (status.ok()) to_proto(result, core_request, response);
   return status;
@@ -52,6 +65,7 @@ void log_request(const std::string& id, const std::string& peer, const v1::Conve
     error = " error=\"" + error + "\"";
   }
   const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
+  if (response.has_faults()) error = " faults_in_response=" + std::to_string(response.faults().total());
   spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
               peer, request.mesh().triangles_size() / 3, response.quads_size() / 4, response.triangles_size() / 3, ms,
               code_name(status.error_code()), error);

@@ -13,42 +13,73 @@ std::string fault_kind_label(v1::FaultKind kind) {
   return name.empty() ? "FAULT_" + std::to_string(static_cast<int>(kind)) : name;
 }
 
+// "ZERO_AREA 12: triangle 12: zero area …", cut to a bounded length (a fault's message has no length limit).
+std::string fault_line(const v1::Fault& fault) {
+  constexpr size_t kMaxLine = 200;
+  std::string line = fault_kind_label(fault.kind());
+  if (fault.index() >= 0) line.append(" ").append(std::to_string(fault.index()));
+  line.append(": ").append(fault.message());
+  if (line.size() > kMaxLine) {
+    line.resize(kMaxLine - 3);
+    line += "...";
+  }
+  return line;
+}
+
 }  // namespace
 
 grpc::Status invalid_argument(const v1::FaultReport& report) {
-  std::string message =
+  const std::string total =
       std::to_string(report.total()) + (report.total() == 1 ? " fault" : " faults") + " in the request";
-  constexpr int kListedInMessage = 20;  // the details carry all of them
-  for (int i = 0; i < std::min(report.faults_size(), kListedInMessage); ++i) {
-    const v1::Fault& fault = report.faults(i);
-    message.append("\n").append(fault_kind_label(fault.kind()));
-    if (fault.index() >= 0) message.append(" ").append(std::to_string(fault.index()));
-    message.append(": ").append(fault.message());
+  // The message: the total and the first faults that fit its budget.
+  std::string message = total;
+  int listed = 0;
+  for (; listed < report.faults_size(); ++listed) {
+    const std::string line = fault_line(report.faults(listed));
+    if (message.size() + 1 + line.size() > kTrailerMessageBudget) break;
+    message.append("\n").append(line);
   }
-  if (report.total() > static_cast<uint64_t>(std::min(report.faults_size(), kListedInMessage))) {
-    message += "\n…";
+  if (report.total() > static_cast<uint64_t>(listed)) {
+    message += "\n… and " + std::to_string(report.total() - static_cast<uint64_t>(listed)) +
+               " more (set ConvertRequest.faults_in_response for the full report)";
+  }
+  // The details: the first faults that fit their budget, and the total.
+  v1::FaultReport first;
+  first.set_total(report.total());
+  for (const v1::Fault& fault : report.faults()) {
+    v1::Fault& copy = *first.add_faults();
+    copy.set_kind(fault.kind());
+    copy.set_index(fault.index());
+    copy.set_message(fault.message().substr(0, 200));
+    if (first.ByteSizeLong() > kTrailerDetailsBudget) {
+      first.mutable_faults()->RemoveLast();
+      break;
+    }
   }
   v1::RpcStatus details;
   details.set_code(grpc::StatusCode::INVALID_ARGUMENT);
-  details.set_message(message);
+  details.set_message(total);
   v1::RpcAny* any = details.add_details();
   any->set_type_url(kFaultReportTypeUrl);
-  any->set_value(report.SerializeAsString());
+  any->set_value(first.SerializeAsString());
   return {grpc::StatusCode::INVALID_ARGUMENT, message, details.SerializeAsString()};
+}
+
+v1::FaultReport fault_report(const Status& status) {
+  v1::FaultReport report = to_proto(status);
+  if (report.total() == 0) {  // an invalid status without faults still names its problem
+    report.set_total(1);
+    report.add_faults()->set_message(status.message());
+  }
+  return report;
 }
 
 grpc::Status to_grpc_status(const Status& status, bool deadline_passed) {
   switch (status.code()) {
     case StatusCode::kOk:
       return grpc::Status::OK;
-    case StatusCode::kInvalidArgument: {
-      v1::FaultReport report = to_proto(status);
-      if (report.total() == 0) {  // an invalid status without faults still names its problem
-        report.set_total(1);
-        report.add_faults()->set_message(status.message());
-      }
-      return invalid_argument(report);
-    }
+    case StatusCode::kInvalidArgument:
+      return invalid_argument(fault_report(status));
     case StatusCode::kCancelled:
       return deadline_passed
                  ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded: " + status.message())

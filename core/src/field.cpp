@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "parallel.hpp"
 
@@ -109,17 +108,14 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
   // overflow on one of 1e-90 (the field does not change: eq. 9 divides by the sum of the weights).
   const double unit2 = spec.spacing.x() * spec.spacing.y();
   std::atomic<bool> stop{false};
-  const auto caller = std::this_thread::get_id();
+  const detail::BlockControl block_control(control);
   detail::for_each_block(
       nx * ny, threads,
       [&](size_t row, size_t begin, size_t end) {
         if (stop.load(std::memory_order_relaxed)) return;
-        if (control.cancelled && control.cancelled()) {
+        if (!block_control.keep_going(Stage::kField, row, ny)) {
           stop = true;
           return;
-        }
-        if (control.progress && std::this_thread::get_id() == caller) {
-          control.progress(Stage::kField, static_cast<double>(row) / static_cast<double>(ny));
         }
         for (size_t at = begin; at < end; ++at) {
           const double gx = spec.origin.x() + static_cast<double>(at % nx) * spec.spacing.x();

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <thread>
 #include <utility>
 
 #include "parallel.hpp"
@@ -41,15 +40,12 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
   std::atomic<bool> stop{false};
   std::atomic<size_t> blocks_done{0};
-  const auto caller = std::this_thread::get_id();
+  const detail::BlockControl block_control(control);
   detail::for_each_block(n, threads, [&](size_t block, size_t begin, size_t end) {
     if (stop.load(std::memory_order_relaxed)) return;
-    if (control.cancelled && control.cancelled()) {
+    if (!block_control.keep_going(Stage::kScoring, blocks_done.load(), per_block.size())) {
       stop = true;
       return;
-    }
-    if (control.progress && std::this_thread::get_id() == caller) {
-      control.progress(Stage::kScoring, static_cast<double>(blocks_done.load()) / per_block.size());
     }
     std::vector<Candidate>& local = per_block[block];
     local.reserve((end - begin) * 3 / 2 + 4);

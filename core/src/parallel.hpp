@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "quadify/control.hpp"
+
 namespace quadify::detail {
 
 constexpr size_t kBlock = 1u << 15;
@@ -45,5 +47,20 @@ void for_each_block(size_t n, int threads, Fn&& fn, size_t block_size = kBlock) 
   }
   if (error) std::rethrow_exception(error);
 }
+
+// RunControl::keep_going for the body of for_each_block: cancellation is polled on every thread, progress is
+// reported only on the thread that called for_each_block, as RunControl promises its caller.
+class BlockControl {
+ public:
+  explicit BlockControl(const RunControl& control) : control_(control), caller_(std::this_thread::get_id()) {}
+  bool keep_going(Stage stage, size_t done, size_t total) const {
+    if (std::this_thread::get_id() == caller_) return control_.keep_going(stage, done, total);
+    return !(control_.cancelled && control_.cancelled());
+  }
+
+ private:
+  const RunControl& control_;
+  std::thread::id caller_;
+};
 
 }  // namespace quadify::detail

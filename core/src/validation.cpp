@@ -41,7 +41,10 @@ bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite,
   const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
   const double twice_area = cross(b - a, c - a);
   const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  if (longest2 > 0 && !(longest2 >= kMinEdgeLength * kMinEdgeLength && longest2 <= kMaxEdgeLength * kMaxEdgeLength)) {
+  // Distinct corners whose squared edges underflow to 0 (subnormal coordinates such as 1e-310) are out of range,
+  // not collinear: only corners at one point have no extent at all.
+  const bool extent = longest2 > 0 || a != b || b != c;
+  if (extent && !(longest2 >= kMinEdgeLength * kMinEdgeLength && longest2 <= kMaxEdgeLength * kMaxEdgeLength)) {
     faults.add(FaultKind::kCoordinateRange, static_cast<int64_t>(t),
                tri_name(t) + ": its longest edge is " + (longest2 > 1 ? "longer than 1e100" : "shorter than 1e-100") +
                    ", outside what quadify computes with in double precision; rescale the mesh");
@@ -170,8 +173,10 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
   };
   std::vector<BlockResult> blocks(detail::block_count(mesh.triangles.size()));
   std::atomic<bool> stop{false};
+  const detail::BlockControl block_control(control);
   detail::for_each_block(mesh.triangles.size(), threads, [&](size_t b, size_t begin, size_t end) {
-    if (stop.load(std::memory_order_relaxed) || !control.keep_going(Stage::kValidate, begin, mesh.triangles.size())) {
+    if (stop.load(std::memory_order_relaxed) ||
+        !block_control.keep_going(Stage::kValidate, begin, mesh.triangles.size())) {
       stop = true;
       return;
     }

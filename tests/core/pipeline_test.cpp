@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <thread>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "quadify/quality.hpp"
@@ -188,6 +190,24 @@ TEST(Pipeline, CancellationStopsTheRunAndProgressIsReported) {
   const ConvertResult r = convert(mesh, {}, control);
   EXPECT_EQ(r.status.code(), StatusCode::kCancelled);
   EXPECT_TRUE(r.mesh.quads.empty());
+}
+
+// control.hpp promises progress on the caller's thread, so a caller may keep plain (unsynchronised) state in it.
+// Several blocks per stage on several threads: a call from a worker shows as a foreign thread id here, and as a
+// data race on `calls` under ThreadSanitizer.
+TEST(Pipeline, ProgressIsReportedOnTheCallersThreadOnly) {
+  const TriMesh mesh = testing::structured_grid(300, 300);  // 180 000 triangles: 6 blocks of 32 768
+  ConvertOptions options;
+  options.threads = 4;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<std::thread::id> calls;  // deliberately not synchronised
+  RunControl control;
+  control.progress = [&](Stage, double) { calls.push_back(std::this_thread::get_id()); };
+  ASSERT_TRUE(convert(mesh, options, control).status.is_ok());
+  ASSERT_FALSE(calls.empty());
+  size_t foreign = 0;
+  for (const std::thread::id id : calls) foreign += id != caller ? 1 : 0;
+  EXPECT_EQ(foreign, 0u) << "of " << calls.size() << " progress calls";
 }
 
 TEST(Pipeline, WarningsNameReorientedTrianglesAndUnusedVertices) {

@@ -75,6 +75,31 @@ TEST(Validation, EdgesOutsideTheComputableRangeNameTheTriangle) {
   EXPECT_TRUE(validate_and_orient(at_the_limits).status.is_ok());
 }
 
+// Subnormal coordinates (1e-310): the squared edges underflow to exactly 0, which once read as "collinear". The
+// corners are distinct, so the fault is the range, per triangle; a triangle whose corners all coincide stays zero area.
+TEST(Validation, SubnormalCoordinatesAreOutOfRangeNotZeroArea) {
+  TriMesh subnormal = testing::structured_grid(2, 1, 1e-310);
+  ASSERT_NE(subnormal.vertices[1], subnormal.vertices[0]);  // the grid is still made of distinct points
+  MeshCheck check = validate_and_orient(subnormal);
+  ASSERT_EQ(check.status.code(), StatusCode::kInvalidArgument);
+  ASSERT_EQ(check.status.faults().size(), subnormal.triangles.size());
+  for (size_t t = 0; t < subnormal.triangles.size(); ++t) {
+    EXPECT_EQ(check.status.faults()[t].kind, FaultKind::kCoordinateRange) << check.status.faults()[t].message;
+    EXPECT_EQ(check.status.faults()[t].index, static_cast<int64_t>(t));
+  }
+
+  TriMesh one_point = two_squares();
+  one_point.vertices[1] = one_point.vertices[0];
+  one_point.vertices[4] = one_point.vertices[0];
+  size_t zero_area = 0;
+  const MeshCheck coincident = validate_and_orient(one_point);
+  for (const Fault& f : coincident.status.faults()) {
+    if (f.kind == FaultKind::kCoordinateRange) ADD_FAILURE() << f.message;
+    zero_area += f.kind == FaultKind::kZeroArea ? 1 : 0;
+  }
+  EXPECT_GT(zero_area, 0u);
+}
+
 TEST(Validation, IndexOutOfRangeNamesTheTriangle) {
   TriMesh mesh = two_squares();
   mesh.triangles[2][1] = 6;
