@@ -26,7 +26,8 @@ void add_connection_arguments(const ServerOptions& options, grpc::ServerBuilder&
 
 }  // namespace
 
-std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options, std::string& error) {
+std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options, std::string& error,
+                                                    ConvertFunction run) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
@@ -42,7 +43,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   if (!credentials) return nullptr;
 
   std::unique_ptr<QuadifyServer> server(new QuadifyServer());
-  server->service_ = std::make_unique<ConverterService>(config);
+  server->service_ = std::make_unique<ConverterService>(config, std::move(run));
 
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, credentials, &server->port_);

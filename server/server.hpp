@@ -32,8 +32,10 @@ struct ServerOptions {
 
 class QuadifyServer {
  public:
-  // Starts listening; nullptr and `error` set if the address cannot be bound.
-  static std::unique_ptr<QuadifyServer> start(const ServerOptions& options, std::string& error);
+  // Starts listening; nullptr and `error` set if the address cannot be bound or a security file is refused.
+  // `run` is the conversion (tests pass one they can hold).
+  static std::unique_ptr<QuadifyServer> start(const ServerOptions& options, std::string& error,
+                                              ConvertFunction run = &quadify::convert);
   ~QuadifyServer();
 
   int port() const { return port_; }

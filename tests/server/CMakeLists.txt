@@ -3,6 +3,8 @@ add_executable(server_tests
   translate_test.cpp
   status_mapping_test.cpp
   service_test.cpp
+  admission_test.cpp
+  queue_test.cpp
 )
 target_link_libraries(server_tests PRIVATE quadify_server_lib quadify_test_fixtures GTest::gtest_main)
 gtest_discover_tests(server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "fixtures.hpp"
+#include "requests.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "quadify/v1/quadify.grpc.pb.h"
 #include "server.hpp"
@@ -22,19 +23,6 @@
 
 namespace quadify::server {
 namespace {
-
-v1::ConvertRequest request_for(const TriMesh& mesh) {
-  v1::ConvertRequest request;
-  v1::Mesh& m = *request.mutable_mesh();
-  for (const Point& p : mesh.vertices) {
-    m.add_coordinates(p.x());
-    m.add_coordinates(p.y());
-  }
-  for (const auto& t : mesh.triangles) {
-    for (const Index v : t) m.add_triangles(v);
-  }
-  return request;
-}
 
 // Shoelace area of the response's elements, computed here from the raw arrays.
 double response_area(const v1::ConvertResponse& r) {
@@ -51,15 +39,6 @@ double response_area(const v1::ConvertResponse& r) {
   for (int q = 0; q < r.quads_size(); q += 4) area += polygon(r.quads(), q, 4);
   for (int t = 0; t < r.triangles_size(); t += 3) area += polygon(r.triangles(), t, 3);
   return area;
-}
-
-v1::FaultReport faults_of(const grpc::Status& status) {
-  v1::RpcStatus details;
-  v1::FaultReport report;
-  if (details.ParseFromString(status.error_details()) && details.details_size() == 1) {
-    report.ParseFromString(details.details(0).value());
-  }
-  return report;
 }
 
 class ServiceTest : public ::testing::Test {
@@ -189,14 +168,6 @@ TEST_F(ServiceTest, PairingStrategiesLeaveNoMoreTrianglesThanGreedy) {
   }
 }
 
-TEST_F(ServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() - std::chrono::seconds(1));
-  v1::ConvertResponse response;
-  EXPECT_EQ(stub_->Convert(&context, request_for(testing::structured_grid(2, 2)), &response).error_code(),
-            grpc::StatusCode::DEADLINE_EXCEEDED);
-}
-
 TEST_F(ServiceTest, HealthReportsServingForTheServerAndTheService) {
   auto health = grpc::health::v1::Health::NewStub(channel_);
   for (const std::string service : {"", "quadify.v1.MeshConverter"}) {
@@ -264,6 +235,65 @@ TEST(ServerLimits, MessageOverTheSizeLimitIsResourceExhausted) {
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
   v1::ConvertResponse response;
   EXPECT_EQ(stub->Convert(&context, request, &response).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+}
+
+// 10 000 zero-area triangles along a line: far more faults than trailers could list. A client with gRPC's default
+// settings (8 KiB of metadata) still gets INVALID_ARGUMENT with the first faults and the total; asking for the
+// faults in the response brings the core's full report (100 listed).
+TEST(ServerFaults, TenThousandFaultsFitTheTrailersAndTheFullReportComesInTheResponse) {
+  constexpr uint32_t kFaulty = 10'000;
+  v1::ConvertRequest request;
+  for (uint32_t i = 0; i < kFaulty + 2; ++i) {
+    request.mutable_mesh()->add_coordinates(i);
+    request.mutable_mesh()->add_coordinates(0);
+  }
+  for (uint32_t t = 0; t < kFaulty; ++t) {
+    for (uint32_t k = 0; k < 3; ++k) request.mutable_mesh()->add_triangles(t + k);
+  }
+  ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.worker_threads = 1;
+  std::string error;
+  auto server = QuadifyServer::start(options, error);
+  ASSERT_TRUE(server) << error;
+  auto stub = v1::MeshConverter::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(server->port()), grpc::InsecureChannelCredentials()));
+  auto call = [&](v1::ConvertResponse& response) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));  // a bound, not an assert
+    return stub->Convert(&context, request, &response);
+  };
+
+  v1::ConvertResponse response;
+  const grpc::Status status = call(response);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message().substr(0, 300);
+  // Well under gRPC's 8 KiB default (which clients enforce with some probability past it): at most half, with the
+  // details counted as sent, base64-encoded.
+  const size_t trailer_bytes = status.error_message().size() + (status.error_details().size() + 2) / 3 * 4;
+  EXPECT_LE(trailer_bytes, size_t{4096});
+  const v1::FaultReport first = faults_of(status);
+  EXPECT_GE(first.total(), kFaulty);
+  ASSERT_GT(first.faults_size(), 0);
+  EXPECT_EQ(first.faults(0).kind(), v1::FAULT_ZERO_AREA);
+  EXPECT_EQ(first.faults(0).index(), 0);
+  EXPECT_NE(status.error_message().find(std::to_string(first.total()) + " faults"), std::string::npos);
+
+  request.set_faults_in_response(true);
+  const grpc::Status in_response = call(response);
+  ASSERT_TRUE(in_response.ok()) << in_response.error_message();
+  ASSERT_TRUE(response.has_faults());
+  EXPECT_EQ(response.faults().total(), first.total());
+  EXPECT_EQ(response.faults().faults_size(), 100);  // Status::kMaxFaults
+  EXPECT_EQ(response.quads_size(), 0);
+  for (int i = 0; i < first.faults_size(); ++i) {  // the trailers' faults are the report's first ones
+    EXPECT_EQ(response.faults().faults(i).index(), first.faults(i).index());
+  }
+
+  request = request_for(testing::structured_grid(2, 2));  // a valid request converts as usual
+  request.set_faults_in_response(true);
+  ASSERT_TRUE(call(response).ok());
+  EXPECT_FALSE(response.has_faults());
+  EXPECT_GT(response.quads_size(), 0);
 }
 
 TEST(ServerLimits, TakenPortIsAnError) {

@@ -1,0 +1,81 @@
+// Admission decisions alone, without gRPC: what is admitted, what is refused and why, and when a place frees.
+#include "admission.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+namespace quadify::server {
+namespace {
+
+AdmissionLimits limits(size_t workers, size_t max_queue, uint64_t budget = 0) {
+  AdmissionLimits l;
+  l.workers = workers;
+  l.max_queue = max_queue;
+  l.max_triangles = 1000;
+  l.max_inflight_triangles = budget;
+  return l;
+}
+
+bool contains(const std::optional<std::string>& refusal, const std::string& text) {
+  return refusal && refusal->find(text) != std::string::npos;
+}
+
+TEST(Admission, AdmitsTheWorkersAndTheQueueThenRefusesAsBusy) {
+  Admission admission(limits(2, 3));
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(admission.admit(10)) << i;  // 2 running, 3 waiting
+  EXPECT_EQ(admission.in_flight(), 5u);
+  const auto refusal = admission.admit(10);
+  EXPECT_TRUE(contains(refusal, "server busy")) << refusal.value_or("admitted");
+  EXPECT_TRUE(contains(refusal, "--max-queue 3")) << *refusal;
+  admission.release(10);
+  EXPECT_FALSE(admission.admit(10));  // the freed place is taken again
+}
+
+TEST(Admission, ZeroQueueAdmitsOnlyWhatCanRunAtOnce) {
+  Admission admission(limits(1, 0));
+  EXPECT_FALSE(admission.admit(1));
+  EXPECT_TRUE(contains(admission.admit(1), "server busy"));
+}
+
+TEST(Admission, TriangleBudgetCountsRunningAndWaitingTogether) {
+  Admission admission(limits(4, 4, 100));
+  EXPECT_FALSE(admission.admit(60));
+  const auto over = admission.admit(41);  // 60 + 41 > 100
+  EXPECT_TRUE(contains(over, "server busy")) << over.value_or("admitted");
+  EXPECT_TRUE(contains(over, "--max-inflight-triangles 100")) << *over;
+  EXPECT_FALSE(admission.admit(40));  // 60 + 40 = 100 fits
+  admission.release(60);
+  EXPECT_FALSE(admission.admit(60));
+  EXPECT_EQ(admission.in_flight(), 2u);
+}
+
+TEST(Admission, RequestsThatCanNeverFitNameTheirLimitNotBusy) {
+  Admission admission(limits(1, 1, 500));
+  const auto too_large = admission.admit(1001);
+  EXPECT_TRUE(contains(too_large, "at most 1000 per request (--max-triangles)")) << too_large.value_or("admitted");
+  const auto over_budget = admission.admit(501);
+  EXPECT_TRUE(contains(over_budget, "--max-inflight-triangles")) << over_budget.value_or("admitted");
+  EXPECT_FALSE(contains(over_budget, "busy")) << *over_budget;
+  EXPECT_EQ(admission.in_flight(), 0u);
+}
+
+TEST(Admission, DrainRefusesNewCallsAndWaitsForTheAdmittedOnes) {
+  Admission admission(limits(1, 0));
+  ASSERT_FALSE(admission.admit(5));
+  std::atomic<bool> drained{false};
+  std::thread drainer([&] {
+    admission.drain();
+    drained = true;
+  });
+  // Once draining has begun every new call is refused; until the admitted one is released, drain() waits.
+  while (!contains(admission.admit(1), "shutting down")) std::this_thread::yield();
+  EXPECT_FALSE(drained.load());
+  admission.release(5);
+  drainer.join();
+  EXPECT_TRUE(drained.load());
+}
+
+}  // namespace
+}  // namespace quadify::server

@@ -1,0 +1,211 @@
+// The service under load, with conversions the test holds at a gate: who waits, who is refused at once and why,
+// a deadline that passes while queued, and a drain that answers every admitted call.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <future>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "fixtures.hpp"
+#include "quadify/v1/quadify.grpc.pb.h"
+#include "requests.hpp"
+#include "server.hpp"
+
+namespace quadify::server {
+namespace {
+
+// Conversions wait here until the test opens the gate; `started` counts those that reached the core.
+class Gate {
+ public:
+  ConvertResult pass(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+    {
+      std::unique_lock lock(mutex_);
+      ++started_;
+      changed_.notify_all();
+      changed_.wait(lock, [this] { return open_; });
+    }
+    return convert(std::move(mesh), options, control);
+  }
+  void open() {
+    std::lock_guard lock(mutex_);
+    open_ = true;
+    changed_.notify_all();
+  }
+  void wait_started(int n) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return started_ >= n; });
+  }
+  int started() {
+    std::lock_guard lock(mutex_);
+    return started_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int started_ = 0;
+  bool open_ = false;
+};
+
+class QueueTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    previous_logger_ = spdlog::default_logger();
+    spdlog::set_default_logger(
+        std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::ostream_sink_mt>(log_)));
+  }
+  void TearDown() override {
+    gate_.open();  // whatever a failed test left waiting
+    server_.reset();
+    spdlog::set_default_logger(previous_logger_);
+  }
+
+  void start(size_t workers, size_t max_queue, uint64_t max_inflight_triangles = 0) {
+    ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.worker_threads = workers;
+    options.max_queue = max_queue;
+    options.max_triangles = 1000;
+    options.max_inflight_triangles = max_inflight_triangles;
+    std::string error;
+    server_ = QuadifyServer::start(
+        options, error, [this](TriMesh m, const ConvertOptions& o, const RunControl& c) {
+          return gate_.pass(std::move(m), o, c);
+        });
+    ASSERT_TRUE(server_) << error;
+    stub_ = v1::MeshConverter::NewStub(
+        grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
+  }
+
+  // A call on its own thread; `seconds` bounds it (a bound, not an assert).
+  std::future<grpc::Status> call_async(v1::ConvertRequest request, double seconds = 60) {
+    return std::async(std::launch::async, [this, request = std::move(request), seconds] {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() +
+                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                               std::chrono::duration<double>(seconds)));
+      v1::ConvertResponse response;
+      return stub_->Convert(&context, request, &response);
+    });
+  }
+  grpc::Status call(const v1::ConvertRequest& request) { return call_async(request).get(); }
+
+  void wait_in_flight(size_t n) {
+    while (server_->in_flight() < n) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+
+  std::string log() {
+    spdlog::default_logger()->flush();
+    return log_.str();
+  }
+
+  Gate gate_;
+  std::ostringstream log_;
+  std::shared_ptr<spdlog::logger> previous_logger_;
+  std::unique_ptr<QuadifyServer> server_;
+  std::unique_ptr<v1::MeshConverter::Stub> stub_;
+};
+
+const v1::ConvertRequest kSmall = request_for(testing::structured_grid(3, 3));  // 18 triangles
+
+// One worker held, one call queued: the third call is refused while the other two still wait. Were it queued,
+// it would wait for the gate, which opens only after it returned: it would end DEADLINE_EXCEEDED instead.
+TEST_F(QueueTest, CallBeyondTheQueueIsRefusedAtOnceAsBusy) {
+  start(1, 1);
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  auto queued = call_async(kSmall);
+  wait_in_flight(2);
+  const grpc::Status refused = call(kSmall);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(refused.error_message().rfind("server busy", 0), 0u) << refused.error_message();
+  EXPECT_EQ(gate_.started(), 1);
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+  EXPECT_TRUE(queued.get().ok());
+  EXPECT_TRUE(call(kSmall).ok());  // the places are free again
+}
+
+// Over --max-triangles is refused without waiting for the busy worker.
+TEST_F(QueueTest, TooManyTrianglesIsRefusedBeforeQueueing) {
+  start(1, 4);
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  const grpc::Status refused = call(request_for(testing::structured_grid(30, 30)));  // 1800 > 1000
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(refused.error_message().find("--max-triangles"), std::string::npos) << refused.error_message();
+  EXPECT_EQ(gate_.started(), 1);
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+}
+
+// The budget counts the triangles of every admitted call; a call that would pass it is refused as busy.
+TEST_F(QueueTest, TriangleBudgetRefusesWhatWouldPassIt) {
+  start(2, 4, 600);
+  auto first = call_async(request_for(testing::structured_grid(20, 10)));  // 400 triangles
+  gate_.wait_started(1);
+  const grpc::Status refused = call(request_for(testing::structured_grid(15, 10)));  // 300: 700 > 600
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(refused.error_message().find("--max-inflight-triangles 600"), std::string::npos)
+      << refused.error_message();
+  auto fits = call_async(request_for(testing::structured_grid(10, 10)));  // 200: 600 fits
+  gate_.wait_started(2);
+  gate_.open();
+  EXPECT_TRUE(first.get().ok());
+  EXPECT_TRUE(fits.get().ok());
+}
+
+// A request whose deadline passes while it waits is answered without reaching the core. The client sees
+// DEADLINE_EXCEEDED from its own clock either way; the server's log line and the gate's count show its path.
+TEST_F(QueueTest, DeadlinePassedWhileQueuedIsNeverStarted) {
+  start(1, 4);
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  auto late = call_async(kSmall, 0.2);
+  wait_in_flight(2);
+  EXPECT_EQ(late.get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+  while (server_->in_flight() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(gate_.started(), 1);
+  EXPECT_NE(log().find("convert id=2 "), std::string::npos) << log();
+  EXPECT_NE(log().find("status=DEADLINE_EXCEEDED error=\"deadline exceeded while queued\""), std::string::npos)
+      << log();
+}
+
+// shutdown() answers the admitted calls (the running one converts, the queued one too) and refuses new ones.
+TEST_F(QueueTest, ShutdownAnswersEveryAdmittedCallAndRefusesNewOnes) {
+  start(1, 1);  // full: until draining begins, a new call is refused as busy
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  auto queued = call_async(kSmall);
+  wait_in_flight(2);
+  std::atomic<bool> stopped{false};
+  std::thread stopper([&] {
+    server_->shutdown();
+    stopped = true;
+  });
+  // Draining has begun once a new call is refused (by the service, or by gRPC once it shut down).
+  grpc::Status refused;
+  do {
+    refused = call(kSmall);
+  } while (refused.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::UNAVAILABLE) << refused.error_message();
+  EXPECT_FALSE(stopped.load());  // two admitted calls are still unanswered
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+  EXPECT_TRUE(queued.get().ok());
+  stopper.join();
+  EXPECT_TRUE(stopped.load());
+  EXPECT_EQ(gate_.started(), 2);
+}
+
+}  // namespace
+}  // namespace quadify::server
