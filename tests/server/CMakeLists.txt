@@ -5,6 +5,10 @@ add_executable(server_tests
   service_test.cpp
   admission_test.cpp
   queue_test.cpp
+  security_test.cpp
 )
 target_link_libraries(server_tests PRIVATE quadify_server_lib quadify_test_fixtures GTest::gtest_main)
 gtest_discover_tests(server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# The TLS tests make throwaway certificates at run time with this script (openssl).
+target_compile_definitions(server_tests PRIVATE
+  QUADIFY_MAKE_TEST_CERTS="${PROJECT_SOURCE_DIR}/tests/support/make_test_certs.sh")
