@@ -1,6 +1,7 @@
 add_subdirectory(mesh_io)
 
-# quadify_client_lib: field SPECs, the RPC's client side, metrics reports, SVG pictures, the subcommands.
+# quadify_client_lib: field SPECs, the RPC's client side, metrics reports, SVG pictures, the subcommands (bench: the
+# load generator).
 # quadify: the command line.
 find_package(gRPC CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -12,7 +13,11 @@ add_library(quadify_client_lib
   svg.cpp
   channel.cpp
   rpc.cpp
+  target.cpp
+  conversion.cpp
   commands.cpp
+  batch.cpp
+  bench.cpp
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_client_lib

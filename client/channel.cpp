@@ -3,10 +3,13 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include "target.hpp"
 
 namespace quadify::client {
 namespace {
@@ -85,7 +88,7 @@ std::string default_server_address() {
 }
 
 void add_connection_options(CLI::App& command, ConnectionOptions& options) {
-  command.add_option("--server", options.server, "server host:port (default $QUADIFY_SERVER, else 127.0.0.1:50051)");
+  command.add_option("--server", options.server, kServerHelp);
   command.add_flag("--tls", options.tls, "connect with TLS, trusting the system's CA certificates");
   command.add_option("--tls-ca", options.tls_ca, "connect with TLS, trusting the CAs in this PEM file ($QUADIFY_TLS_CA)");
   command.add_option("--tls-cert", options.tls_cert, "client certificate for mTLS, PEM ($QUADIFY_TLS_CERT)");
@@ -98,12 +101,14 @@ void Connection::prepare(grpc::ClientContext& context) const {
   if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
 }
 
-std::optional<Connection> connect(const ConnectionOptions& given, std::string& error) {
-  ConnectionOptions options = given;
+ConnectionOptions with_environment(ConnectionOptions options) {
   if (options.tls_ca.empty()) options.tls_ca = environment("QUADIFY_TLS_CA");
   if (options.tls_cert.empty()) options.tls_cert = environment("QUADIFY_TLS_CERT");
   if (options.tls_key.empty()) options.tls_key = environment("QUADIFY_TLS_KEY");
+  return options;
+}
 
+std::optional<Connection> connect(const ConnectionOptions& options, std::string& error) {
   Connection connection;
   if (!options.token_file.empty()) {
     auto token = read_token(options.token_file, error);
@@ -115,9 +120,15 @@ std::optional<Connection> connect(const ConnectionOptions& given, std::string& e
   const auto credentials = channel_credentials(options, error);
   if (!credentials) return std::nullopt;
   grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(-1);  // as large as the server allows (a 1M-triangle mesh is ~30 MB)
+  args.SetMaxReceiveMessageSize(-1);
   args.SetMaxSendMessageSize(-1);
-  connection.channel = grpc::CreateCustomChannel(options.server, credentials, args);
+  // Balancing and retries come from our service config alone, not from DNS TXT records.
+  args.SetServiceConfigJSON(kServiceConfigJson);
+  args.SetInt(GRPC_ARG_SERVICE_CONFIG_DISABLE_RESOLUTION, 1);
+  // gRPC retries a call only while its retry buffer holds the whole request (256 KiB by default; a 1M-triangle
+  // request is ~30 MB), so no request is too large to retry.
+  args.SetInt(GRPC_ARG_PER_RPC_RETRY_BUFFER_SIZE, INT_MAX);
+  connection.channel = grpc::CreateCustomChannel(shuffled_target(options.server), credentials, args);
   return connection;
 }
 

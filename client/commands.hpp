@@ -16,8 +16,8 @@ enum ExitCode : int {
   kExitUnreachable = 4,  // no server at the address, the call timed out, or the server was busy (retry later)
 };
 
-struct ConvertArgs {
-  std::string input, output;
+// What a conversion is asked for and where it is sent: the options `convert` and `convert-batch` share.
+struct ConvertSettings {
   ConnectionOptions connection;
   std::string field = "boundary";
   double weight = 0.5;
@@ -27,9 +27,13 @@ struct ConvertArgs {
   int smooth = 0;
   std::string smoothing = "guarded";
   std::string averaging = "cross";
-  std::string metrics_json, svg;
   double timeout_seconds = 0;  // 0: no deadline
   bool all_faults = false;     // ask for the server's full fault report, not the first faults only
+};
+
+struct ConvertArgs : ConvertSettings {
+  std::string input, output;
+  std::string metrics_json, svg;
 };
 int run_convert(const ConvertArgs& args);
 

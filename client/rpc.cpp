@@ -1,8 +1,16 @@
 #include "rpc.hpp"
 
+#include "channel.hpp"
 #include "quadify/packed.hpp"
 
 namespace quadify::client {
+
+std::shared_ptr<grpc::Channel> make_channel(const std::string& target) {
+  ConnectionOptions options;
+  options.server = target;
+  std::string error;
+  return connect(options, error)->channel;  // no file to read: cannot fail
+}
 
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options) {
   v1::ConvertRequest request;

@@ -12,6 +12,10 @@
 
 namespace quadify::client {
 
+// A plaintext channel to `target` (host:port or a gRPC target URI such as dns:///host:port or ipv4:a:p,b:p),
+// made by connect() (channel.hpp) with no TLS and no token.
+std::shared_ptr<grpc::Channel> make_channel(const std::string& target);
+
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options);
 
 // The response's mesh and report; false with `error` when the response is inconsistent (lengths, indices).

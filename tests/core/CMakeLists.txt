@@ -1,6 +1,7 @@
 add_executable(core_tests
   mesh_test.cpp
   validation_test.cpp
+  geometry_test.cpp
   quality_test.cpp
   field_test.cpp
   cross_field_test.cpp
@@ -11,6 +12,7 @@ add_executable(core_tests
   smoothing_test.cpp
   metrics_test.cpp
   pipeline_test.cpp
+  regression_test.cpp
   robustness_test.cpp
 )
 target_link_libraries(core_tests PRIVATE quadify_core quadify_test_fixtures GTest::gtest_main)
