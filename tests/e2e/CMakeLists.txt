@@ -21,6 +21,10 @@ set(e2e_cases
   huge_pages_by_default
   sigterm_drains
   sigterm_drains_in_flight
+  sigterm_idle_connection
+  tls_and_tokens
+  tls_bad_files
+  many_faults
   metrics_command
   metrics_degenerate_quads
   metrics_boundary_matches_convert

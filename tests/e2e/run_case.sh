@@ -7,6 +7,7 @@ case_name=$1 server_bin=$2 client_bin=$3 data=$4
 work=$5/$case_name
 here=$(cd "$(dirname "$0")" && pwd)
 python=${PYTHON3:-python3}
+grpc_python=/usr/bin/python3  # Debian's, which has python3-grpcio
 rm -rf "$work" && mkdir -p "$work"
 unset QUADIFY_SERVER
 server_pid=""
@@ -284,9 +285,120 @@ PY
     server_pid=""
     [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
     "$python" "$here/check_output.py" "$work/out.obj" "$work/m.json" --area 1 || fail "drained output wrong"
-    # the log shows the request finishing after the signal
+    # SIGTERM found the request in flight (the server counts the calls it has not answered yet), and the log shows
+    # the request finishing after the signal
+    grep -q "received SIGTERM: draining [1-9][0-9]* in-flight requests" "$work/server.err" ||
+      fail "SIGTERM did not find the request in flight: $(grep 'received SIGTERM' "$work/server.err")"
     awk '/received SIGTERM/ { s = 1 } s && /convert id=1 .*status=OK/ { ok = 1 } END { exit !ok }' \
-      "$work/server.err" || echo "note: the request finished before SIGTERM arrived" >&2
+      "$work/server.err" || fail "the in-flight request did not finish after SIGTERM"
+    ;;
+  sigterm_idle_connection)
+    # A client holds an idle connection; the server still stops at once on SIGTERM, without waiting for it.
+    start_server
+    "$grpc_python" - "$address" <<'PY' &
+import sys, time, grpc
+channel = grpc.insecure_channel(sys.argv[1])
+grpc.channel_ready_future(channel).result(timeout=30)
+time.sleep(60)
+PY
+    holder_pid=$!
+    client health --server "$address"
+    expect_rc 0
+    started=$(date +%s.%N)
+    kill -TERM "$server_pid"
+    timeout 30 tail --pid="$server_pid" -f /dev/null
+    wait "$server_pid"
+    server_rc=$?
+    server_pid=""
+    took=$("$python" -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.2f}')" "$started" "$(date +%s.%N)")
+    kill -0 "$holder_pid" 2>/dev/null || fail "the idle client hung up before the server stopped"
+    kill "$holder_pid" 2>/dev/null
+    wait "$holder_pid" 2>/dev/null
+    [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
+    grep -q "stopped" "$work/server.err" || fail "server did not log its stop"
+    echo "SIGTERM with an idle client connection: stopped in ${took} s"
+    ;;
+  tls_and_tokens)
+    bash "$here/../support/make_test_certs.sh" "$work/certs" || fail "cannot make test certificates"
+    certs=$work/certs
+    printf '# tokens for this case\nfirst-token\n  second-token\n' >"$work/tokens.txt"
+    printf 'second-token\n' >"$work/client-token.txt"
+    start_server --tls-cert "$certs/server.pem" --tls-key "$certs/server.key" --tls-client-ca "$certs/ca.pem" \
+      --auth-token-file "$work/tokens.txt"
+    mtls=(--tls-ca "$certs/ca.pem" --tls-cert "$certs/client.pem" --tls-key "$certs/client.key")
+    client health --server "$address" --timeout 5
+    expect_rc 4  # plaintext to a TLS server
+    client health --server "$address" --timeout 5 --tls-ca "$certs/ca.pem"
+    expect_rc 4  # TLS without a client certificate to an mTLS server
+    client health --server "$address" --timeout 5 --tls-ca "$certs/ca.pem" --tls-cert "$certs/other_client.pem" \
+      --tls-key "$certs/other_client.key"
+    expect_rc 4  # a certificate from another CA
+    client health --server "$address" --timeout 5 "${mtls[@]}"
+    expect_rc 0  # health needs no token
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" "${mtls[@]}"
+    expect_rc 1
+    expect_stderr "refused the call: no bearer token"
+    QUADIFY_TOKEN=third-token client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" \
+      "${mtls[@]}"
+    expect_rc 1
+    expect_stderr "the bearer token is not accepted"
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" "${mtls[@]}" \
+      --token-file "$work/client-token.txt"
+    expect_rc 0
+    # the same from the environment alone
+    QUADIFY_TLS_CA=$certs/ca.pem QUADIFY_TLS_CERT=$certs/client.pem QUADIFY_TLS_KEY=$certs/client.key \
+      QUADIFY_TOKEN=first-token client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address"
+    expect_rc 0
+    grep -q "unauthenticated call method=/quadify.v1.MeshConverter/Convert" "$work/server.err" ||
+      fail "no log line for the refused calls"
+    ! grep -q "third-token\|first-token\|second-token" "$work/server.err" || fail "a token reached the log"
+    ;;
+  tls_bad_files)
+    bash "$here/../support/make_test_certs.sh" "$work/certs" || fail "cannot make test certificates"
+    certs=$work/certs
+    refuses() {  # EXPECTED FLAGS...: the server exits 1 at start, its error containing EXPECTED
+      local expected=$1
+      shift
+      timeout 30 "$server_bin" --listen 127.0.0.1:0 "$@" >"$work/refused.out" 2>"$work/refused.err"
+      local server_rc=$?
+      [ "$server_rc" -eq 1 ] || fail "server started (or crashed, exit $server_rc) with $*"
+      grep -q -- "$expected" "$work/refused.err" || fail "error lacks '$expected': $(cat "$work/refused.err")"
+      ! grep -q "listening" "$work/refused.out" || fail "server listened with $*"
+    }
+    refuses "--tls-cert $work/absent.pem: cannot read" --tls-cert "$work/absent.pem" --tls-key "$certs/server.key"
+    printf 'not a certificate\n' >"$work/garbage.pem"
+    refuses "--tls-cert $work/garbage.pem: not a PEM certificate" --tls-cert "$work/garbage.pem" \
+      --tls-key "$certs/server.key"
+    refuses "--tls-key $certs/client.key: this key does not belong to the certificate in --tls-cert $certs/server.pem" \
+      --tls-cert "$certs/server.pem" --tls-key "$certs/client.key"
+    refuses "--tls-client-ca $work/garbage.pem" --tls-cert "$certs/server.pem" --tls-key "$certs/server.key" \
+      --tls-client-ca "$work/garbage.pem"
+    printf 'a-token\n' >"$work/tokens.txt"
+    refuses "--allow-insecure-tokens" --auth-token-file "$work/tokens.txt"
+    refuses "--auth-token-file $work/absent.txt: cannot read" --auth-token-file "$work/absent.txt" \
+      --tls-cert "$certs/server.pem" --tls-key "$certs/server.key"
+    ;;
+  many_faults)
+    # 10 000 zero-area triangles along a line: far more faults than the trailers can list.
+    "$python" - "$work/line.obj" <<'PY'
+import sys
+n = 10000
+with open(sys.argv[1], "w") as f:
+    f.writelines(f"v {i} 0 0\n" for i in range(n + 2))
+    f.writelines(f"f {t + 1} {t + 2} {t + 3}\n" for t in range(n))
+PY
+    start_server
+    client convert "$work/line.obj" -o "$work/out.obj" --server "$address"
+    expect_rc 3
+    expect_stderr "the server rejected the input ([0-9]* faults)"
+    expect_stderr "ZERO_AREA at 0: triangle 0: zero area"
+    expect_stderr "more (--all-faults lists up to 100)"
+    client convert "$work/line.obj" -o "$work/out.obj" --server "$address" --all-faults
+    expect_rc 3
+    [ "$(grep -c '^  ZERO_AREA at' "$work/err.txt")" -eq 100 ] || fail "--all-faults did not list 100 faults"
+    expect_stderr "ZERO_AREA at 99: triangle 99: zero area"
+    # a grpcio client with default settings
+    "$grpc_python" "$here/grpcio_faults.py" "$address" 10000 "$work" || fail "the grpcio client did not get the faults"
     ;;
   metrics_command)
     start_server
