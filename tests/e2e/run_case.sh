@@ -306,7 +306,7 @@ PY
     expect_rc 0
     started=$(date +%s.%N)
     kill -TERM "$server_pid"
-    timeout 30 tail --pid="$server_pid" -f /dev/null
+    for _ in $(seq 1 1500); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.02; done  # at most 30 s
     wait "$server_pid"
     server_rc=$?
     server_pid=""
