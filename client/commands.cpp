@@ -51,11 +51,6 @@ bool read_or_complain(const std::string& path, io::ReadResult& result) {
 
 }  // namespace
 
-std::string default_server_address() {
-  const char* env = std::getenv("QUADIFY_SERVER");
-  return env != nullptr && *env != '\0' ? env : "127.0.0.1:50051";
-}
-
 int run_convert(const ConvertArgs& args) {
   if (Outcome checked = check_output_path(args.output); !checked.ok()) return complain(checked);
   FieldSpec spec;
@@ -76,11 +71,15 @@ int run_convert(const ConvertArgs& args) {
   for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << warning << "\n";
 
   client_ms.emplace_back("field", clock.lap());
-  const v1::ConvertRequest request = make_request(mesh, options);
+  v1::ConvertRequest request = make_request(mesh, options);
+  request.set_faults_in_response(args.all_faults);
   client_ms.emplace_back("request", clock.lap());
   // Connect first (bounded by the timeout, at most 5 s here), so that "rpc" times the call alone; a failed
   // connection is reported by the call itself.
-  const auto channel = make_channel(args.server);
+  std::string error;
+  const auto connection = connect(with_environment(args.connection), error);
+  if (!connection) return complain({kExitUsage, error});
+  const auto& channel = connection->channel;
   const double connect_s = args.timeout_seconds > 0 ? std::min(args.timeout_seconds, 5.0) : 5.0;
   channel->WaitForConnected(
       std::chrono::system_clock::now() +
@@ -88,7 +87,7 @@ int run_convert(const ConvertArgs& args) {
   client_ms.emplace_back("connect", clock.lap());
   auto stub = v1::MeshConverter::NewStub(channel);
   v1::ConvertResponse response;
-  if (Outcome called = call_convert(*stub, request, args, response); !called.ok()) return complain(called);
+  if (Outcome called = call_convert(*connection, *stub, request, args, response); !called.ok()) return complain(called);
   client_ms.emplace_back("rpc", clock.lap());
 
   QuadMesh result;
@@ -168,13 +167,17 @@ int run_metrics(const MetricsArgs& args) {
 }
 
 int run_health(const HealthArgs& args) {
-  auto stub = grpc::health::v1::Health::NewStub(make_channel(args.server));
+  std::string error;
+  const auto connection = connect(with_environment(args.connection), error);
+  if (!connection) return complain({kExitUsage, error});
+  auto stub = grpc::health::v1::Health::NewStub(connection->channel);
   grpc::ClientContext context;
   set_timeout(context, args.timeout_seconds);
+  connection->prepare(context);
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) return complain(rpc_failure(status, args.server));
+  if (!status.ok()) return complain(rpc_failure(status, args.connection.server));
   const std::string name = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
   std::cout << name << std::endl;
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING ? kExitOk : kExitFailure;

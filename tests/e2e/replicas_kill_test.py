@@ -60,7 +60,10 @@ def kill():
     total, workers = 200, 8
     # --smooth 30 makes each conversion take 50-150 ms on the server, so that a kill finds one in flight.
     options = ["--smooth", "30"]
-    with servers(server_bin, work, 3, "--threads", "2", "--core-threads", "1", "--log-level", "debug") as replicas:
+    # --max-queue 8: after the kill, the 8 clients may all pick one survivor; they wait there instead of being
+    # refused as busy (admission control is not what this case is about).
+    with servers(server_bin, work, 3, "--threads", "2", "--core-threads", "1", "--max-queue", "8",
+                 "--log-level", "debug") as replicas:
         target = "ipv4:" + ",".join(s.address for s in replicas)
         results = [None] * total
         next_job = iter(range(total))
