@@ -479,6 +479,18 @@ PY
     timeout 60 script -qec "'$client_bin' bench --server $address --clients 2 --duration 1 --mesh '$data/l_shape.msh'" \
       /dev/null >"$work/tty.txt" || fail "bench on a terminal failed"
     grep -q $'\r *[0-9.]* / 1 s .* requests .*/s' "$work/tty.txt" || fail "no progress line: $(cat -v "$work/tty.txt")"
+    # Admission control refusing as busy is expected of any class, counted apart.
+    stop_server
+    start_server --max-queue 1
+    client bench --server "$address" --clients 8 --duration 1 --mesh "$data/l_shape.msh" --cancel-fraction 0.2 \
+      --json "$work/busy.json"
+    expect_rc 0
+    "$python" - "$work/busy.json" <<'PY' || fail "no busy refusal counted as expected: $(cat "$work/out.txt")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+busy = sum(c["expected"].get("RESOURCE_EXHAUSTED:busy", 0) for c in r["classes"].values())
+sys.exit(0 if busy > 0 and r["unexpected"] == 0 and r["status_counts"]["RESOURCE_EXHAUSTED"] == busy else 1)
+PY
     # Unreadable mesh, unreachable server.
     client bench --server "$address" --duration 1 --mesh "$work/missing.msh"
     expect_rc 3
