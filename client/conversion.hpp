@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "channel.hpp"
 #include "commands.hpp"
 #include "field_spec.hpp"
 #include "quadify/pipeline.hpp"
@@ -35,15 +36,22 @@ Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector
 Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
                      ConvertOptions& options, std::vector<std::string>& warnings);
 
-// One Convert call, bounded by settings.timeout_seconds.
-Outcome call_convert(v1::MeshConverter::StubInterface& stub, const v1::ConvertRequest& request,
-                     const ConvertSettings& settings, v1::ConvertResponse& response);
+// One Convert call on a stub of connection.channel, carrying the connection's token, bounded by
+// settings.timeout_seconds. The faults of a rejected mesh fail it with kExitBadInput, whether they came in the
+// status or (settings.all_faults) in the response.
+Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
+                     const v1::ConvertRequest& request, const ConvertSettings& settings,
+                     v1::ConvertResponse& response);
 
 // The response's mesh and report (kExitFailure when the response is inconsistent).
 Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report);
 
 // The mesh written to OUTPUT in the format its extension names.
 Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh);
+
+// "the server rejected the input (N faults):" and one line per fault listed; `complete`: the server's full report
+// (else the first faults from the status, with a hint at --all-faults).
+std::string describe_faults(const v1::FaultReport& faults, bool complete);
 
 // Why a call to `server` failed, and the exit code for it.
 Outcome rpc_failure(const grpc::Status& status, const std::string& server);

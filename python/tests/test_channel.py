@@ -28,7 +28,7 @@ def test_service_config_balances_and_retries_unavailable():
     config = json.loads(quadify.service_config())
     assert config["loadBalancingConfig"] == [{"round_robin": {}}]
     (method,) = config["methodConfig"]
-    assert method["name"] == [{"service": "quadify.v1.MeshConverter"}]
+    assert method["name"] == [{"service": "quadify.v1.MeshConverter"}, {"service": "grpc.health.v1.Health"}]
     policy = method["retryPolicy"]
     assert policy["maxAttempts"] == 4 and policy["retryableStatusCodes"] == ["UNAVAILABLE"]
     assert float(policy["initialBackoff"].rstrip("s")) > 0 and policy["backoffMultiplier"] > 1
@@ -66,7 +66,8 @@ def test_fresh_clients_spread_over_the_replicas(replicas):
 
 
 def test_calls_in_flight_on_a_killed_replica_are_retried(start_server):
-    victim, survivor = (start_server("--log-level", "debug", "--threads", "1") for _ in range(2))
+    # --max-queue: after the kill, all 4 clients' calls wait on the survivor's one worker instead of being refused.
+    victim, survivor = (start_server("--log-level", "debug", "--threads", "1", "--max-queue", "8") for _ in range(2))
     mesh = grid_mesh(150, 150, jitter=0.3)  # 45k triangles, about 1 MB a request: over gRPC's 256 KiB default
     killed_in_flight = threading.Event()
 
