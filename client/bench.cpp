@@ -273,7 +273,7 @@ nlohmann::json report_json(const BenchArgs& args, const std::vector<Target>& tar
                       {"latency_ms", latency_json(ms)}});
   }
   const uint64_t conversions = all_ms.size();
-  return {{"server", args.server},
+  return {{"server", args.connection.server},
           {"clients", args.clients},
           {"duration_s", args.duration_seconds},
           {"elapsed_s", elapsed_s},
@@ -494,9 +494,9 @@ int run_bench(const BenchArgs& args) {
   for (size_t t = 0; t < targets.size(); ++t) {
     if (!prepare_target(args.meshes[t], args, spec, targets[t])) return kExitBadInput;
   }
-  const auto channel = make_channel(args.server);
+  const auto channel = make_channel(args.connection.server);
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
-    std::cerr << "quadify: cannot reach the server at " << args.server << "\n";
+    std::cerr << "quadify: cannot reach the server at " << args.connection.server << "\n";
     return kExitUnreachable;
   }
   grpc::GenericStub stub(channel);
