@@ -60,3 +60,10 @@ endforeach()
 # The deployment manifests run the real server too (tests/deploy, the deploy/ folder's mirror).
 # Enabled once quadify-server has the flags the manifests use (TLS, tokens, admission, connection age).
 # add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
+
+# Admission control under a small burst (bench/admission_burst.py at full size is the figure in docs/RELIABILITY.md):
+# every request succeeds or is refused RESOURCE_EXHAUSTED, and the peak memory stays within the budget.
+add_test(NAME e2e.admission_burst
+  COMMAND ${QUADIFY_TEST_PYTHON} ${PROJECT_SOURCE_DIR}/bench/admission_burst.py $<TARGET_FILE:quadify-server>
+    --requests 24 --grid 60 --threads 1 --max-queue 2 --no-unbounded --refusal-ms 0)
+set_tests_properties(e2e.admission_burst PROPERTIES TIMEOUT 120)
