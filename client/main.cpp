@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 success, 1 other failure, 2 bad usage, 3 bad input (file or mesh faults), "
-      "4 server unreachable or timed out.");
+      "4 server unreachable, timed out or busy.");
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
