@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _wire
 from ._proto import quadify_pb2 as pb
-from .errors import ConversionError, from_rpc_error
+from .errors import ConversionError, from_fault_report, from_rpc_error
 from .fields import field_proto
 
 DEFAULT_TARGET = "127.0.0.1:50051"
@@ -28,9 +28,9 @@ _HEALTH_STATUSES = ("UNKNOWN", "SERVING", "NOT_SERVING", "SERVICE_UNKNOWN")
 # A retried call resends its request, so gRPC keeps a copy: up to 256 KiB by default, after which the call is no
 # longer retried. Requests of a million triangles are about 20 MB.
 _RETRY_BUFFER_BYTES = 1 << 30
-# The trailers of an INVALID_ARGUMENT carry the faults twice (in the message, and up to 100 in the FaultReport of
-# grpc-status-details-bin, base64-encoded): about 10 KB for 100 faults, over gRPC's default limit of 8 KiB, which
-# turns the error into RESOURCE_EXHAUSTED "received initial metadata size exceeds limit".
+# Servers before faults_in_response put up to 100 faults in an INVALID_ARGUMENT's trailers twice (the message, and
+# the base64 FaultReport of grpc-status-details-bin): about 10 KB, over gRPC's default limit of 8 KiB, which turns
+# the error into RESOURCE_EXHAUSTED "received initial metadata size exceeds limit".
 _MAX_METADATA_BYTES = 1 << 20
 
 
@@ -205,7 +205,7 @@ class Client:
 
     def convert(self, points, triangles, *, field=None, weight=None, averaging=None, max_grid_points_per_axis=0,
                 pairing=None, repair_max_path_cost=0.0, all_quad=False, smoothing_iterations=0, smoothing=None,
-                regions=None, tagged_edges=None, tagged_edge_tags=None, timeout=...):
+                regions=None, tagged_edges=None, tagged_edge_tags=None, all_faults=True, timeout=...):
         """Converts one triangle mesh: `points` (V, 2), or (V, 3) with one z for all; `triangles` (T, 3) vertex
         indices, either orientation. Returns a ConvertResult; raises ConversionError when the server says no,
         and ValueError for arrays of the wrong shape (before anything is sent).
@@ -215,20 +215,24 @@ class Client:
         pairing "greedy" (default), "repair" or "optimal"; repair_max_path_cost (repair only; 0: 2.0,
         math.inf: no bound); all_quad; smoothing_iterations and smoothing "guarded" (default) or "laplacian";
         regions: one id per triangle; tagged_edges (E, 2) mesh edges kept in the output, with tagged_edge_tags
-        (E,); timeout in seconds (default: the client's)."""
+        (E,); timeout in seconds (default: the client's). all_faults: the server answers an invalid request with its
+        full fault report in the response (faults_in_response; up to 100 listed) rather than with the first faults
+        that fit in the status trailers; either way it is a ConversionError INVALID_ARGUMENT."""
         started = time.perf_counter()
         points = np.asarray(points, dtype=np.float64)
         if points.ndim != 2 or points.shape[1] not in (2, 3):
             raise ValueError(f"points must be a (V, 2) or (V, 3) array, got shape {points.shape}")
         request = _encode_request(
             points, triangles, regions, tagged_edges, tagged_edge_tags,
-            _field_message(field, points, weight, averaging, max_grid_points_per_axis),
-            pb.Options(
-                pairing=_choice("pairing", pairing, _PAIRINGS),
-                all_quad=bool(all_quad),
-                smoothing_iterations=int(smoothing_iterations),
-                smoothing=_choice("smoothing", smoothing, _SMOOTHINGS),
-                repair_max_path_cost=float(repair_max_path_cost)))
+            pb.ConvertRequest(
+                field=_field_message(field, points, weight, averaging, max_grid_points_per_axis),
+                options=pb.Options(
+                    pairing=_choice("pairing", pairing, _PAIRINGS),
+                    all_quad=bool(all_quad),
+                    smoothing_iterations=int(smoothing_iterations),
+                    smoothing=_choice("smoothing", smoothing, _SMOOTHINGS),
+                    repair_max_path_cost=float(repair_max_path_cost)),
+                faults_in_response=bool(all_faults)))
         encoded = time.perf_counter()
         try:
             response = self._convert(request, timeout=self.timeout if timeout is ... else timeout,
@@ -284,9 +288,9 @@ def _field_message(field, points, weight, averaging, max_grid_points_per_axis):
 _MESH_FIELDS = pb.Mesh.DESCRIPTOR.fields_by_name
 
 
-def _encode_request(points, triangles, regions, tagged_edges, tagged_edge_tags, field, options):
-    """The bytes of a ConvertRequest: the mesh's packed arrays encoded by _wire, the field and options by
-    protobuf (a message is the concatenation of its fields' records)."""
+def _encode_request(points, triangles, regions, tagged_edges, tagged_edge_tags, rest):
+    """The bytes of a ConvertRequest: the mesh's packed arrays encoded by _wire, and `rest` (a ConvertRequest
+    without its mesh: field, options, …) by protobuf (a message is the concatenation of its fields' records)."""
     triangles = _index_array("triangles", triangles, 3)
     chunks = [pb.Mesh(dimension=points.shape[1]).SerializeToString(),
               *_wire.packed_chunks(_MESH_FIELDS["coordinates"], points),
@@ -308,8 +312,7 @@ def _encode_request(points, triangles, regions, tagged_edges, tagged_edge_tags, 
     elif tagged_edge_tags is not None:
         raise ValueError("tagged_edge_tags given without tagged_edges")
     mesh_number = pb.ConvertRequest.DESCRIPTOR.fields_by_name["mesh"].number
-    rest = pb.ConvertRequest(field=field, options=options).SerializeToString()
-    return b"".join([*_wire.message_chunks(mesh_number, chunks), rest])  # the one copy of the arrays
+    return b"".join([*_wire.message_chunks(mesh_number, chunks), rest.SerializeToString()])  # the arrays' one copy
 
 
 def _index_array(what, values, width):
@@ -353,6 +356,8 @@ def _decode_response(data, with_regions):
         message, arrays = _wire.parse_with_arrays(pb.ConvertResponse, data)
     except Exception as error:  # noqa: BLE001 - DecodeError or ValueError from the bytes
         raise _malformed(str(error)) from None
+    if message.HasField("faults"):  # an invalid request, answered in full because it asked for faults_in_response
+        raise from_fault_report(message.faults)
     dimension = message.dimension or 2
     coordinates, quads, triangles = arrays["coordinates"], arrays["quads"], arrays["triangles"]
     if dimension not in (2, 3) or len(coordinates) % dimension or len(quads) % 4 or len(triangles) % 3:

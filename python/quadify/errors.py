@@ -9,6 +9,7 @@ from ._proto import quadify_pb2 as pb
 
 _DETAILS_KEY = "grpc-status-details-bin"
 _FAULT_REPORT_TYPE = "type.googleapis.com/" + pb.FaultReport.DESCRIPTOR.full_name
+_MESSAGE_FAULTS = 10  # faults spelt out in the message of a from_fault_report error
 
 
 class Fault(NamedTuple):
@@ -19,8 +20,8 @@ class Fault(NamedTuple):
     index: int
     message: str
 
-    def __str__(self):
-        where = f" at {self.index}" if self.index >= 0 else ""
+    def __str__(self):  # as the server's status message lists it
+        where = f" {self.index}" if self.index >= 0 else ""
         return f"{self.kind}{where}: {self.message}"
 
 
@@ -29,7 +30,8 @@ class ConversionError(Exception):
     was malformed.
 
     `code` is the grpc.StatusCode, `message` the status message; for INVALID_ARGUMENT, `faults` lists what the
-    server found wrong (at most 100 of them; `total_faults` counts all)."""
+    server found wrong (up to 100 of them, or only the first few when the client asked for them in the status
+    trailers: Client.convert(all_faults=False)), and `total_faults` counts all."""
 
     def __init__(self, code, message, faults=(), total_faults=None):
         self.code = code
@@ -37,6 +39,17 @@ class ConversionError(Exception):
         self.faults: List[Fault] = list(faults)
         self.total_faults = len(self.faults) if total_faults is None else total_faults
         super().__init__(f"{code.name}: {message}")
+
+
+def from_fault_report(report) -> ConversionError:
+    """The INVALID_ARGUMENT ConversionError for a FaultReport the server sent in its response (faults_in_response):
+    every fault listed there, and a message as the server's status gives it (the total and the first faults)."""
+    faults = [Fault(_kind_name(f.kind), f.index, f.message) for f in report.faults]
+    total = max(report.total, len(faults))
+    lines = [f"{total} fault{'' if total == 1 else 's'} in the request", *map(str, faults[:_MESSAGE_FAULTS])]
+    if total > _MESSAGE_FAULTS:
+        lines.append(f"… and {total - _MESSAGE_FAULTS} more (the exception's faults list up to {len(faults)})")
+    return ConversionError(grpc.StatusCode.INVALID_ARGUMENT, "\n".join(lines), faults, total)
 
 
 def from_rpc_error(error: grpc.RpcError) -> ConversionError:

@@ -22,12 +22,13 @@ def _collapse(points, triangles, which):
     return points, triangles
 
 
-def test_zero_area_triangles_raise_invalid_argument_naming_them(client):
+@pytest.mark.parametrize("all_faults", [True, False])
+def test_zero_area_triangles_raise_invalid_argument_naming_them(client, all_faults):
     points, triangles = _collapse(*grid_mesh(5, 5), [3, 17, 40])
     degenerate = np.flatnonzero(polygon_areas(points, triangles) == 0)  # found independently
     assert degenerate.tolist() == [3, 17, 40]
     with pytest.raises(quadify.ConversionError) as caught:
-        client.convert(points, triangles)
+        client.convert(points, triangles, all_faults=all_faults)
     error = caught.value
     assert error.code == grpc.StatusCode.INVALID_ARGUMENT
     zero_area = sorted(f.index for f in error.faults if f.kind == "ZERO_AREA")
@@ -36,15 +37,27 @@ def test_zero_area_triangles_raise_invalid_argument_naming_them(client):
     assert "ZERO_AREA" in str(error) and "triangle 3" in error.message
 
 
-def test_fault_list_is_capped_and_counted(client):
+def test_the_full_fault_list_comes_in_the_response(client):
     points, triangles = _collapse(*grid_mesh(15, 10), range(0, 300, 2))  # 150 degenerate triangles
     with pytest.raises(quadify.ConversionError) as caught:
-        client.convert(points, triangles)
-    # The trailers carry the first faults that fit well under gRPC's 8 KiB metadata limit, and the total.
-    faults = caught.value.faults
-    assert 0 < len(faults) < 150 and all(f.kind == "ZERO_AREA" for f in faults)
-    assert [f.index for f in faults] == list(range(0, 2 * len(faults), 2))  # the first ones, in order
-    assert caught.value.total_faults >= 150
+        client.convert(points, triangles)  # all_faults: the report in the response, up to 100 faults
+    error = caught.value
+    assert error.code == grpc.StatusCode.INVALID_ARGUMENT
+    assert [(f.kind, f.index) for f in error.faults] == [("ZERO_AREA", t) for t in range(0, 200, 2)]
+    assert error.total_faults == 150
+    assert error.message.startswith("150 faults in the request\nZERO_AREA 0: triangle 0")
+
+
+def test_the_trailers_carry_the_first_faults_and_the_total(client):
+    points, triangles = _collapse(*grid_mesh(15, 10), range(0, 300, 2))
+    with pytest.raises(quadify.ConversionError) as caught:
+        client.convert(points, triangles, all_faults=False)
+    error = caught.value
+    assert error.code == grpc.StatusCode.INVALID_ARGUMENT
+    # the first faults, in the order found, as many as fit the server's trailer budget
+    assert 0 < len(error.faults) < 100
+    assert [(f.kind, f.index) for f in error.faults] == [("ZERO_AREA", 2 * i) for i in range(len(error.faults))]
+    assert error.total_faults == 150 and "150 faults in the request" in error.message
 
 
 def test_index_out_of_range_names_the_triangle(client):

@@ -90,9 +90,10 @@ def test_request_bytes_parse_as_the_request_protobuf_would_build():
     field = pb.Field(weight=0.25)
     field.boundary.method = pb.BoundaryField.METHOD_LAPLACE
     options = pb.Options(pairing=pb.PAIRING_REPAIR, smoothing_iterations=3)
-    data = _encode_request(points, triangles, np.array([4, -2]), np.array([[0, 1]]), np.array([9]), field, options)
+    rest = pb.ConvertRequest(field=field, options=options, faults_in_response=True)
+    data = _encode_request(points, triangles, np.array([4, -2]), np.array([[0, 1]]), np.array([9]), rest)
 
-    expected = pb.ConvertRequest(field=field, options=options)
+    expected = pb.ConvertRequest(field=field, options=options, faults_in_response=True)
     expected.mesh.dimension = 2
     expected.mesh.coordinates.extend(points.ravel().tolist())
     expected.mesh.triangles.extend(triangles.ravel().tolist())
