@@ -11,6 +11,7 @@ add_library(quadify_client_lib
   field_spec.cpp
   report.cpp
   svg.cpp
+  channel.cpp
   rpc.cpp
   target.cpp
   conversion.cpp

@@ -60,8 +60,8 @@ std::string number(double value, const char* format) {
 
 // One input through the same steps as `quadify convert`, on a shared stub.
 BatchRow convert_one(const std::string& input, const std::filesystem::path& output, const FieldSpec& spec,
-                     const ConvertSettings& settings, v1::MeshConverter::StubInterface& stub,
-                     std::vector<std::string>& warnings) {
+                     const ConvertSettings& settings, const Connection& connection,
+                     v1::MeshConverter::StubInterface& stub, std::vector<std::string>& warnings) {
   const auto start = std::chrono::steady_clock::now();
   BatchRow row;
   row.file = input;
@@ -74,7 +74,9 @@ BatchRow convert_one(const std::string& input, const std::filesystem::path& outp
     ConvertOptions options;
     if (Outcome made = make_options(settings, spec, mesh, options, warnings); !made.ok()) return made;
     v1::ConvertResponse response;
-    if (Outcome called = call_convert(stub, make_request(mesh, options), settings, response); !called.ok()) {
+    v1::ConvertRequest request = make_request(mesh, options);
+    request.set_faults_in_response(settings.all_faults);
+    if (Outcome called = call_convert(connection, stub, request, settings, response); !called.ok()) {
       return called;
     }
     QuadMesh result;
@@ -194,14 +196,17 @@ int run_convert_batch(const BatchArgs& args) {
   }
 
   const auto start = std::chrono::steady_clock::now();
-  const auto stub = v1::MeshConverter::NewStub(make_channel(args.server));
+  std::string connect_error;
+  const auto connection = connect(with_environment(args.connection), connect_error);
+  if (!connection) return complain({kExitUsage, connect_error});
+  const auto stub = v1::MeshConverter::NewStub(connection->channel);
   std::vector<BatchRow> rows(args.inputs.size());
   Progress progress(rows.size(), isatty(STDERR_FILENO) == 1);
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i; (i = next.fetch_add(1)) < rows.size();) {
       std::vector<std::string> warnings;
-      rows[i] = convert_one(args.inputs[i], outputs[i], spec, args, *stub, warnings);
+      rows[i] = convert_one(args.inputs[i], outputs[i], spec, args, *connection, *stub, warnings);
       progress.finished(rows[i], outputs[i], warnings);
     }
   };

@@ -60,12 +60,15 @@ void set_timeout(grpc::ClientContext& context, double seconds) {
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
 }
 
-Outcome call_convert(v1::MeshConverter::StubInterface& stub, const v1::ConvertRequest& request,
-                     const ConvertSettings& settings, v1::ConvertResponse& response) {
+Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
+                     const v1::ConvertRequest& request, const ConvertSettings& settings,
+                     v1::ConvertResponse& response) {
   grpc::ClientContext context;
   set_timeout(context, settings.timeout_seconds);
+  connection.prepare(context);
   const grpc::Status status = stub.Convert(&context, request, &response);
-  if (!status.ok()) return rpc_failure(status, settings.server);
+  if (!status.ok()) return rpc_failure(status, settings.connection.server);
+  if (response.has_faults()) return {kExitBadInput, describe_faults(response.faults(), true)};
   return {};
 }
 
@@ -80,21 +83,30 @@ Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh) 
   return {};
 }
 
+std::string describe_faults(const v1::FaultReport& faults, bool complete) {
+  std::string message = "the server rejected the input (" + std::to_string(faults.total()) +
+                        (faults.total() == 1 ? " fault" : " faults") + "):";
+  for (const v1::Fault& fault : faults.faults()) message += "\n  " + describe(fault);
+  if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
+    message += "\n  … and " + std::to_string(faults.total() - static_cast<uint64_t>(faults.faults_size())) + " more";
+    if (!complete) message += " (--all-faults lists up to 100)";
+  }
+  return message;
+}
+
 Outcome rpc_failure(const grpc::Status& status, const std::string& server) {
   switch (status.error_code()) {
     case grpc::StatusCode::INVALID_ARGUMENT: {
       v1::FaultReport faults;
       if (!faults_of(status, faults)) return {kExitBadInput, "the server rejected the input: " + status.error_message()};
-      std::string message = "the server rejected the input (" + std::to_string(faults.total()) +
-                            (faults.total() == 1 ? " fault" : " faults") + "):";
-      for (const v1::Fault& fault : faults.faults()) message += "\n  " + describe(fault);
-      if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
-        message += "\n  … and " + std::to_string(faults.total() - static_cast<uint64_t>(faults.faults_size())) + " more";
-      }
-      return {kExitBadInput, message};
+      return {kExitBadInput, describe_faults(faults, false)};
     }
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      if (status.error_message().rfind("server busy", 0) == 0) return {kExitUnreachable, status.error_message()};
       return {kExitBadInput, "the input is too large for the server: " + status.error_message()};
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return {kExitFailure, "the server at " + server + " refused the call: " + status.error_message() +
+                                " (give --token-file FILE or $QUADIFY_TOKEN)"};
     case grpc::StatusCode::UNIMPLEMENTED:
       return {kExitUsage, "not supported by the server: " + status.error_message()};
     case grpc::StatusCode::UNAVAILABLE:

@@ -14,7 +14,7 @@ namespace {
 // The options of a conversion, registered once for both `convert` and `convert-batch`.
 void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& settings) {
   using namespace quadify::client;
-  command.add_option("--server", settings.server, kServerHelp);
+  add_connection_options(command, settings.connection);
   command.add_option("--field", settings.field,
                    "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
       ->capture_default_str();
@@ -50,6 +50,8 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
       ->capture_default_str();
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
+  command.add_flag("--all-faults", settings.all_faults,
+                   "when the server rejects a mesh, list up to 100 of its faults (default: the first few)");
 }
 
 }  // namespace
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 success, 1 other failure, 2 bad usage, 3 bad input (file or mesh faults), "
-      "4 server unreachable or timed out.");
+      "4 server unreachable, timed out or busy.");
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
@@ -103,7 +105,7 @@ int main(int argc, char** argv) {
 
   HealthArgs health;
   CLI::App* health_cmd = app.add_subcommand("health", "exit 0 when the server reports SERVING");
-  health_cmd->add_option("--server", health.server, kServerHelp);
+  add_connection_options(*health_cmd, health.connection);
   health_cmd->add_option("--timeout", health.timeout_seconds, "give up after SECONDS")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <exception>
 #include <new>
 #include <string>
@@ -15,6 +17,16 @@
 namespace quadify::server {
 namespace {
 
+// INVALID_ARGUMENT with the first faults in the trailers, or, if the request asked for it, OK with every fault in
+// the response.
+grpc::Status refuse_invalid(const v1::ConvertRequest& request, v1::FaultReport faults,
+                            v1::ConvertResponse& response) {
+  if (!request.faults_in_response()) return invalid_argument(faults);
+  response.Clear();
+  *response.mutable_faults() = std::move(faults);
+  return grpc::Status::OK;
+}
+
 grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertResponse& response,
                                 const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
   const uint64_t triangle_count = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
@@ -26,13 +38,16 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   CoreRequest core_request;
   v1::FaultReport faults;
   from_proto(request, core_request, faults);
-  if (faults.total() > 0) return invalid_argument(faults);
+  if (faults.total() > 0) return refuse_invalid(request, std::move(faults), response);
 
   core_request.options.threads = config.core_threads;
   RunControl control;
   control.cancelled = call.cancelled;
   ConvertResult result = run(std::move(core_request.mesh), core_request.options, control);
   const bool deadline_passed = call.deadline_passed && call.deadline_passed();
+  if (result.status.code() == StatusCode::kInvalidArgument) {
+    return refuse_invalid(request, fault_report(result.status), response);
+  }
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
   if (status.ok()) to_proto(result, core_request, response);
   return status;
@@ -50,6 +65,7 @@ void log_request(const std::string& id, const std::string& peer, const v1::Conve
     error = " error=\"" + error + "\"";
   }
   const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
+  if (response.has_faults()) error = " faults_in_response=" + std::to_string(response.faults().total());
   spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
               peer, request.mesh().triangles_size() / 3, response.quads_size() / 4, response.triangles_size() / 3, ms,
               code_name(status.error_code()), error);
@@ -76,15 +92,62 @@ grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertRespon
   }
 }
 
+namespace {
+
+// A reactor that says when gRPC is done with the call (the status sent, or the call cancelled), so that the
+// call's place is released only when nothing of it is left.
+class ConvertReactor final : public grpc::ServerUnaryReactor {
+ public:
+  explicit ConvertReactor(std::function<void()> on_done) : on_done_(std::move(on_done)) {}
+  void OnDone() override {
+    if (on_done_) on_done_();
+    delete this;
+  }
+  void OnCancel() override {}  // the worker polls IsCancelled()
+
+ private:
+  std::function<void()> on_done_;
+};
+
+AdmissionLimits admission_limits(const ServiceConfig& config) {
+  AdmissionLimits limits;
+  limits.workers = std::max<size_t>(config.worker_threads, 1);
+  limits.max_queue = config.max_queue;
+  limits.max_triangles = config.max_triangles;
+  limits.max_inflight_triangles = config.max_inflight_triangles;
+  return limits;
+}
+
+}  // namespace
+
 ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)
-    : config_(config), run_(std::move(run)), workers_(config.worker_threads) {}
+    : config_(config), run_(std::move(run)), admission_(admission_limits(config)), workers_(config.worker_threads) {}
 
 grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext* context,
                                                     const v1::ConvertRequest* request, v1::ConvertResponse* response) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   const std::string id = std::to_string(next_id_.fetch_add(1));
   const auto start = std::chrono::steady_clock::now();
-  workers_.submit([this, context, request, response, reactor, id, start] {
+  auto finish = [context, request, response, id, start](grpc::ServerUnaryReactor* reactor, grpc::Status status) {
+    if (status.ok()) response->set_request_id(id);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    try {
+      log_request(id, context->peer(), *request, *response, ms, status);
+    } catch (...) {  // a log line is never worth a call
+    }
+    reactor->Finish(status);
+  };
+
+  // Refused before it takes any place: over a limit, or the server is busy or stopping.
+  const uint64_t triangles = static_cast<uint64_t>(request->mesh().triangles_size()) / 3;
+  if (const auto refusal = admission_.admit(triangles)) {
+    auto* reactor = new ConvertReactor(nullptr);
+    const auto code = *refusal == "server shutting down" ? grpc::StatusCode::UNAVAILABLE
+                                                         : grpc::StatusCode::RESOURCE_EXHAUSTED;
+    finish(reactor, grpc::Status(code, *refusal));
+    return reactor;
+  }
+  auto* reactor = new ConvertReactor([this, triangles] { admission_.release(triangles); });
+  workers_.submit([this, context, request, response, reactor, id, finish] {
     spdlog::debug("convert id={} started peer={} triangles_in={}", id, context->peer(),
                   request->mesh().triangles_size() / 3);
     const auto deadline = context->deadline();
@@ -94,19 +157,14 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
       return context->IsCancelled() || deadline_passed();
     };
     grpc::Status status;
-    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up
-      status = call.deadline_passed() ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded")
-                                      : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up: never started
+      status = call.deadline_passed()
+                   ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded while queued")
+                   : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled while queued");
     } else {
       status = handle_convert(*request, *response, config_, call, run_);
     }
-    if (status.ok()) response->set_request_id(id);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    try {
-      log_request(id, context->peer(), *request, *response, ms, status);
-    } catch (...) {  // a log line is never worth a call
-    }
-    reactor->Finish(status);
+    finish(reactor, status);
   });
   return reactor;
 }

@@ -1,9 +1,10 @@
 """Protobuf wire format for the big packed arrays, done with numpy.
 
-protobuf's Python API moves a repeated field one value at a time (about 0.5 s for the 4M values of a
-1M-triangle mesh each way); here a packed field is one numpy pass. Doubles go on the wire as raw little-endian
-bytes (np.frombuffer / tobytes); integers are varints, 1 to 10 bytes each, encoded and decoded below on whole
-arrays. Field numbers and types come from the generated descriptors, so nothing here repeats the .proto.
+protobuf's Python API moves a repeated field one value at a time, a Python object each; here a packed field takes
+a few numpy passes over whole arrays. Doubles go on the wire as raw little-endian bytes (np.frombuffer, buffers
+joined as they are); integers are varints, 1 to 10 bytes each, encoded and decoded below on whole arrays. Field
+numbers and types come from the generated descriptors, so nothing here repeats the .proto (docs/PERFORMANCE.md
+has the figures).
 
 Only the packed numeric arrays are hand-encoded: everything else (field, options, metrics, timings) goes through
 the generated messages, and a message is the concatenation of its records, so the two kinds of bytes join.
@@ -36,7 +37,6 @@ _FIXED_TYPES = {
     FieldDescriptor.TYPE_SFIXED64: np.dtype("<i8"),
     FieldDescriptor.TYPE_SFIXED32: np.dtype("<i4"),
 }
-
 
 
 def _is_packable(field):
@@ -189,7 +189,7 @@ def message_record(field_number, payload):
     return b"".join(message_chunks(field_number, [payload]))
 
 
-def _read_varint(data, pos):
+def read_varint(data, pos):
     result = shift = 0
     while True:
         if pos >= len(data):
@@ -204,15 +204,15 @@ def _read_varint(data, pos):
             raise ValueError("a varint is longer than 10 bytes")
 
 
-def _skip(data, pos, wire_type):
+def skip_field(data, pos, wire_type):
     if wire_type == _WIRE_VARINT:
-        return _read_varint(data, pos)[1]
+        return read_varint(data, pos)[1]
     if wire_type == _WIRE_FIXED64:
         return pos + 8
     if wire_type == _WIRE_FIXED32:
         return pos + 4
     if wire_type == _WIRE_LENGTH:
-        length, pos = _read_varint(data, pos)
+        length, pos = read_varint(data, pos)
         return pos + length
     raise ValueError(f"unsupported wire type {wire_type}")
 
@@ -232,16 +232,16 @@ def parse_with_arrays(message_class, data):
     pos = 0
     while pos < len(view):
         start = pos
-        key, pos = _read_varint(view, pos)
+        key, pos = read_varint(view, pos)
         number, wire_type = key >> 3, key & 7
         if number in packable and wire_type == _WIRE_LENGTH:
-            length, pos = _read_varint(view, pos)
+            length, pos = read_varint(view, pos)
             if pos + length > len(view):
                 raise ValueError(f"field {packable[number].name} runs past the end of the message")
             chunks[number].append(view[pos : pos + length])
             pos += length
             continue
-        pos = _skip(view, pos, wire_type)
+        pos = skip_field(view, pos, wire_type)
         if pos > len(view):
             raise ValueError("a field runs past the end of the message")
         unpacked_seen |= number in packable
