@@ -3,11 +3,13 @@
 #include <chrono>
 
 #include "quadify/mesh_io.hpp"
+#include "quadify/option_names.hpp"
 #include "rpc.hpp"
 
 namespace quadify::client {
 
-Averaging averaging_of(const std::string& name) { return name == "paper" ? Averaging::kPaper : Averaging::kCross; }
+// The names were checked against the same tables when the command line was parsed (main.cpp).
+Averaging averaging_of(const std::string& name) { return parse_option<Averaging>(name).value_or(Averaging::kCross); }
 
 Outcome check_output_path(const std::filesystem::path& output) {
   const auto format = io::format_from_path(output);
@@ -39,13 +41,11 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
                      ConvertOptions& options, std::vector<std::string>& warnings) {
   options = {};
   options.weight = settings.weight;
-  options.pairing = settings.pairing == "repair"    ? PairingStrategy::kRepair
-                    : settings.pairing == "optimal" ? PairingStrategy::kOptimal
-                                                    : PairingStrategy::kGreedy;
+  options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(PairingStrategy::kGreedy);
   if (settings.repair_max_cost > 0) options.repair_max_path_cost = settings.repair_max_cost;
   options.all_quad = settings.all_quad;
   options.smoothing_iterations = settings.smooth;
-  options.smoothing = settings.smoothing == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
+  options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);
   std::string error;
   if (!make_field_options(spec, mesh, averaging_of(settings.averaging), options.field, warnings, error)) {
     return {kExitBadInput, error};

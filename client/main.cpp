@@ -7,6 +7,7 @@
 #include "batch.hpp"
 #include "bench.hpp"
 #include "commands.hpp"
+#include "quadify/option_names.hpp"
 #include "quadify/process_memory.hpp"
 
 namespace {
@@ -24,7 +25,7 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command.add_option(
           "--pairing", settings.pairing,
           "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
-      ->check(CLI::IsMember({"greedy", "repair", "optimal"}))
+      ->check(CLI::IsMember(quadify::option_name_list<quadify::PairingStrategy>()))
       ->capture_default_str();
   command.add_option("--repair-max-cost", settings.repair_max_cost,
                    "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
@@ -43,10 +44,10 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command.add_option("--smoothing", settings.smoothing,
                    "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
                    "laplacian (the paper's plain smoothing)")
-      ->check(CLI::IsMember({"guarded", "laplacian"}))
+      ->check(CLI::IsMember(quadify::option_name_list<quadify::SmoothingMethod>()))
       ->capture_default_str();
   command.add_option("--averaging", settings.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")
-      ->check(CLI::IsMember({"cross", "paper"}))
+      ->check(CLI::IsMember(quadify::option_name_list<quadify::Averaging>()))
       ->capture_default_str();
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
           "convert's output without --all-quad that is the field convert measured with")
       ->capture_default_str();
   metrics_cmd->add_option("--averaging", metrics.averaging, "cross or paper")
-      ->check(CLI::IsMember({"cross", "paper"}))
+      ->check(CLI::IsMember(quadify::option_name_list<quadify::Averaging>()))
       ->capture_default_str();
   metrics_cmd->add_option("--metrics-json", metrics.metrics_json, "write the metrics as one JSON object");
 
