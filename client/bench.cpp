@@ -134,9 +134,11 @@ const std::string& convert_method() {
 
 // One call within `timeout_seconds` (0: none); a deadline `limit` after the start for kDeadline instead, a TryCancel
 // `limit` after it for kCancel.
-grpc::Status call_once(grpc::GenericStub& stub, const grpc::ByteBuffer& request, grpc::ByteBuffer& response,
-                       RequestClass request_class, std::chrono::microseconds limit, double timeout_seconds) {
+grpc::Status call_once(const Connection& connection, grpc::GenericStub& stub, const grpc::ByteBuffer& request,
+                       grpc::ByteBuffer& response, RequestClass request_class, std::chrono::microseconds limit,
+                       double timeout_seconds) {
   grpc::ClientContext context;
+  connection.prepare(context);
   if (request_class == RequestClass::kDeadline) {
     context.set_deadline(std::chrono::system_clock::now() + limit);
   } else {
@@ -161,6 +163,7 @@ grpc::Status call_once(grpc::GenericStub& stub, const grpc::ByteBuffer& request,
 }
 
 struct ClientPlan {
+  const Connection* connection;
   const std::vector<Target>* targets;
   double malformed_fraction, cancel_fraction;
   double timeout_seconds;
@@ -205,8 +208,8 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
 
     grpc::ByteBuffer response_bytes;
     const auto start = Clock::now();
-    const grpc::Status status =
-        call_once(stub, *request, response_bytes, request_class, within_typical(), plan.timeout_seconds);
+    const grpc::Status status = call_once(*plan.connection, stub, *request, response_bytes, request_class,
+                                          within_typical(), plan.timeout_seconds);
     const double ms = ms_between(start, Clock::now());
 
     bool consistent = true;
@@ -273,7 +276,7 @@ nlohmann::json report_json(const BenchArgs& args, const std::vector<Target>& tar
                       {"latency_ms", latency_json(ms)}});
   }
   const uint64_t conversions = all_ms.size();
-  return {{"server", args.server},
+  return {{"server", args.connection.server},
           {"clients", args.clients},
           {"duration_s", args.duration_seconds},
           {"elapsed_s", elapsed_s},
@@ -494,9 +497,15 @@ int run_bench(const BenchArgs& args) {
   for (size_t t = 0; t < targets.size(); ++t) {
     if (!prepare_target(args.meshes[t], args, spec, targets[t])) return kExitBadInput;
   }
-  const auto channel = make_channel(args.server);
+  std::string error;
+  const auto connection = connect(with_environment(args.connection), error);
+  if (!connection) {
+    std::cerr << "quadify: " << error << "\n";
+    return kExitUsage;
+  }
+  const auto& channel = connection->channel;
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
-    std::cerr << "quadify: cannot reach the server at " << args.server << "\n";
+    std::cerr << "quadify: cannot reach the server at " << args.connection.server << "\n";
     return kExitUnreachable;
   }
   grpc::GenericStub stub(channel);
@@ -504,6 +513,7 @@ int run_bench(const BenchArgs& args) {
   LiveCounts live;
   const auto start = Clock::now();
   const ClientPlan plan{
+      .connection = &*connection,
       .targets = &targets,
       .malformed_fraction = args.malformed_fraction,
       .cancel_fraction = args.cancel_fraction,

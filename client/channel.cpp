@@ -90,7 +90,8 @@ std::string default_server_address() {
 void add_connection_options(CLI::App& command, ConnectionOptions& options) {
   command.add_option("--server", options.server, kServerHelp);
   command.add_flag("--tls", options.tls, "connect with TLS, trusting the system's CA certificates");
-  command.add_option("--tls-ca", options.tls_ca, "connect with TLS, trusting the CAs in this PEM file ($QUADIFY_TLS_CA)");
+  command.add_option("--tls-ca", options.tls_ca,
+                     "connect with TLS, trusting the CAs in this PEM file ($QUADIFY_TLS_CA)");
   command.add_option("--tls-cert", options.tls_cert, "client certificate for mTLS, PEM ($QUADIFY_TLS_CERT)");
   command.add_option("--tls-key", options.tls_key, "private key of --tls-cert, PEM ($QUADIFY_TLS_KEY)");
   command.add_option("--token-file", options.token_file,

@@ -24,8 +24,8 @@ inline constexpr const char* kServerHelp =
 
 struct ConnectionOptions {
   std::string server = default_server_address();  // host:port or a gRPC target URI (target.hpp)
-  bool tls = false;               // TLS trusting the system's roots (implied by any tls_* file)
-  std::string tls_ca;             // PEM CAs to trust instead of the system's ($QUADIFY_TLS_CA)
+  bool tls = false;                               // TLS trusting the system's roots (implied by any tls_* file)
+  std::string tls_ca;                             // PEM CAs to trust instead of the system's ($QUADIFY_TLS_CA)
   std::string tls_cert, tls_key;  // PEM client certificate and key, for mTLS ($QUADIFY_TLS_CERT, $QUADIFY_TLS_KEY)
   std::string token_file;         // first token line is sent as "authorization: Bearer TOKEN" (else $QUADIFY_TOKEN)
 };

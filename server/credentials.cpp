@@ -43,8 +43,9 @@ std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityO
   std::optional<std::vector<std::string>> tokens;
   if (!options.auth_token_file.empty()) {
     if (!uses_tls(options) && !options.allow_insecure_tokens) {
-      error = "--auth-token-file over plaintext would send tokens in the clear: add --tls-cert and --tls-key, or "
-              "--allow-insecure-tokens for loopback tests";
+      error =
+          "--auth-token-file over plaintext would send tokens in the clear: add --tls-cert and --tls-key, or "
+          "--allow-insecure-tokens for loopback tests";
       return nullptr;
     }
     tokens = read_token_file(options.auth_token_file, error);
@@ -61,7 +62,8 @@ std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityO
   } else {
     credentials = grpc::InsecureServerCredentials();
   }
-  if (credentials && tokens) credentials->SetAuthMetadataProcessor(std::make_shared<TokenAuthProcessor>(TokenSet(*tokens)));
+  if (credentials && tokens)
+    credentials->SetAuthMetadataProcessor(std::make_shared<TokenAuthProcessor>(TokenSet(*tokens)));
   return credentials;
 }
 

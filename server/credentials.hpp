@@ -11,10 +11,10 @@
 namespace quadify::server {
 
 struct SecurityOptions {
-  std::string tls_cert;       // PEM certificate chain of the server; with tls_key, the port speaks TLS only
-  std::string tls_key;        // PEM private key of tls_cert
-  std::string tls_client_ca;  // PEM CAs; a client must present a certificate they signed (mTLS). Needs TLS.
-  std::string auth_token_file;  // one accepted token per line, '#' comments; Convert and reflection need one
+  std::string tls_cert;                // PEM certificate chain of the server; with tls_key, the port speaks TLS only
+  std::string tls_key;                 // PEM private key of tls_cert
+  std::string tls_client_ca;           // PEM CAs; a client must present a certificate they signed (mTLS). Needs TLS.
+  std::string auth_token_file;         // one accepted token per line, '#' comments; Convert and reflection need one
   bool allow_insecure_tokens = false;  // tokens over plaintext (loopback clients only); refused otherwise
 };
 

@@ -61,11 +61,10 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
   health->SetServingStatus("", true);
   health->SetServingStatus(v1::MeshConverter::service_full_name(), true);
-  spdlog::info("listening on port {} ({}; {} workers, queue {}, max {} triangles, {} in flight, max message {} MiB)",
-               server->port_, describe_security(options.security), config.worker_threads, config.max_queue,
-               config.max_triangles,
-               config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any",
-               max_bytes >> 20);
+  spdlog::info(
+      "listening on port {} ({}; {} workers, queue {}, max {} triangles, {} in flight, max message {} MiB)",
+      server->port_, describe_security(options.security), config.worker_threads, config.max_queue, config.max_triangles,
+      config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any", max_bytes >> 20);
   return server;
 }
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <exception>
+#include <functional>
 #include <new>
 #include <string>
 #include <utility>
@@ -19,8 +19,7 @@ namespace {
 
 // INVALID_ARGUMENT with the first faults in the trailers, or, if the request asked for it, OK with every fault in
 // the response.
-grpc::Status refuse_invalid(const v1::ConvertRequest& request, v1::FaultReport faults,
-                            v1::ConvertResponse& response) {
+grpc::Status refuse_invalid(const v1::ConvertRequest& request, v1::FaultReport faults, v1::ConvertResponse& response) {
   if (!request.faults_in_response()) return invalid_argument(faults);
   response.Clear();
   *response.mutable_faults() = std::move(faults);
@@ -141,8 +140,8 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
   const uint64_t triangles = static_cast<uint64_t>(request->mesh().triangles_size()) / 3;
   if (const auto refusal = admission_.admit(triangles)) {
     auto* reactor = new ConvertReactor(nullptr);
-    const auto code = *refusal == "server shutting down" ? grpc::StatusCode::UNAVAILABLE
-                                                         : grpc::StatusCode::RESOURCE_EXHAUSTED;
+    const auto code =
+        *refusal == "server shutting down" ? grpc::StatusCode::UNAVAILABLE : grpc::StatusCode::RESOURCE_EXHAUSTED;
     finish(reactor, grpc::Status(code, *refusal));
     return reactor;
   }

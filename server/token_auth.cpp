@@ -38,7 +38,8 @@ std::string peer_of(const grpc::AuthContext& context) {
     peer.append(label).append(view(value));
   };
   for (const auto& name : context.GetPeerIdentity()) add("identity=", name);
-  for (const auto& type : context.FindPropertyValues(GRPC_TRANSPORT_SECURITY_TYPE_PROPERTY_NAME)) add("transport=", type);
+  for (const auto& type : context.FindPropertyValues(GRPC_TRANSPORT_SECURITY_TYPE_PROPERTY_NAME))
+    add("transport=", type);
   return peer.empty() ? "unknown" : peer;
 }
 
@@ -98,8 +99,9 @@ grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata, grp
   spdlog::warn("unauthenticated call method={} peer={}: {}", path.empty() ? "?" : std::string(path),
                context != nullptr ? peer_of(*context) : "unknown",
                missing ? "no bearer token" : "a token this server does not accept");
-  return {grpc::StatusCode::UNAUTHENTICATED, missing ? "no bearer token: send the metadata 'authorization: Bearer TOKEN'"
-                                                     : "the bearer token is not accepted"};
+  return {grpc::StatusCode::UNAUTHENTICATED, missing
+                                                 ? "no bearer token: send the metadata 'authorization: Bearer TOKEN'"
+                                                 : "the bearer token is not accepted"};
 }
 
 }  // namespace quadify::server

@@ -75,10 +75,9 @@ class QueueTest : public ::testing::Test {
     options.max_triangles = 1000;
     options.max_inflight_triangles = max_inflight_triangles;
     std::string error;
-    server_ = QuadifyServer::start(
-        options, error, [this](TriMesh m, const ConvertOptions& o, const RunControl& c) {
-          return gate_.pass(std::move(m), o, c);
-        });
+    server_ = QuadifyServer::start(options, error, [this](TriMesh m, const ConvertOptions& o, const RunControl& c) {
+      return gate_.pass(std::move(m), o, c);
+    });
     ASSERT_TRUE(server_) << error;
     stub_ = v1::MeshConverter::NewStub(
         grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
@@ -88,9 +87,9 @@ class QueueTest : public ::testing::Test {
   std::future<grpc::Status> call_async(v1::ConvertRequest request, double seconds = 60) {
     return std::async(std::launch::async, [this, request = std::move(request), seconds] {
       grpc::ClientContext context;
-      context.set_deadline(std::chrono::system_clock::now() +
-                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                               std::chrono::duration<double>(seconds)));
+      context.set_deadline(
+          std::chrono::system_clock::now() +
+          std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
       v1::ConvertResponse response;
       return stub_->Convert(&context, request, &response);
     });
@@ -153,8 +152,7 @@ TEST_F(QueueTest, TriangleBudgetRefusesWhatWouldPassIt) {
   gate_.wait_started(1);
   const grpc::Status refused = call(request_for(testing::structured_grid(15, 10)));  // 300: 700 > 600
   EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_NE(refused.error_message().find("--max-inflight-triangles 600"), std::string::npos)
-      << refused.error_message();
+  EXPECT_NE(refused.error_message().find("--max-inflight-triangles 600"), std::string::npos) << refused.error_message();
   auto fits = call_async(request_for(testing::structured_grid(10, 10)));  // 200: 600 fits
   gate_.wait_started(2);
   gate_.open();

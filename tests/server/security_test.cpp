@@ -225,22 +225,30 @@ TEST_F(SecurityTest, BadSecurityFilesAreRefusedAtStartNamingTheFile) {
     change(o);
     cases.push_back({what + " (" + named + ")", o, expected});
   };
-  with("missing certificate", [&](SecurityOptions& o) { o.tls_cert = file("absent.pem"); }, "absent.pem",
-       "--tls-cert");
-  with("missing key", [&](SecurityOptions& o) { o.tls_key = file("absent.key"); }, "absent.key", "--tls-key");
-  with("malformed certificate", [&](SecurityOptions& o) { o.tls_cert = file("garbage.pem"); }, "garbage.pem",
-       "not a PEM certificate");
-  with("key that is a certificate", [&](SecurityOptions& o) { o.tls_key = file("ca.pem"); }, "ca.pem",
-       "not a PEM private key");
-  with("key of another certificate", [&](SecurityOptions& o) { o.tls_key = file("client.key"); }, "client.key",
-       "does not belong");
-  with("malformed client CA", [&](SecurityOptions& o) { o.tls_client_ca = file("tokens.txt"); }, "tokens.txt",
-       "--tls-client-ca");
-  with("missing token file", [&](SecurityOptions& o) { o.auth_token_file = file("absent.txt"); }, "absent.txt",
-       "--auth-token-file");
-  with("token file without tokens", [&](SecurityOptions& o) { o.auth_token_file = file("empty.txt"); }, "empty.txt",
-       "no token");
-  with("certificate without key", [&](SecurityOptions& o) { o.tls_key.clear(); }, "--tls-key", "--tls-cert");
+  with(
+      "missing certificate", [&](SecurityOptions& o) { o.tls_cert = file("absent.pem"); }, "absent.pem", "--tls-cert");
+  with(
+      "missing key", [&](SecurityOptions& o) { o.tls_key = file("absent.key"); }, "absent.key", "--tls-key");
+  with(
+      "malformed certificate", [&](SecurityOptions& o) { o.tls_cert = file("garbage.pem"); }, "garbage.pem",
+      "not a PEM certificate");
+  with(
+      "key that is a certificate", [&](SecurityOptions& o) { o.tls_key = file("ca.pem"); }, "ca.pem",
+      "not a PEM private key");
+  with(
+      "key of another certificate", [&](SecurityOptions& o) { o.tls_key = file("client.key"); }, "client.key",
+      "does not belong");
+  with(
+      "malformed client CA", [&](SecurityOptions& o) { o.tls_client_ca = file("tokens.txt"); }, "tokens.txt",
+      "--tls-client-ca");
+  with(
+      "missing token file", [&](SecurityOptions& o) { o.auth_token_file = file("absent.txt"); }, "absent.txt",
+      "--auth-token-file");
+  with(
+      "token file without tokens", [&](SecurityOptions& o) { o.auth_token_file = file("empty.txt"); }, "empty.txt",
+      "no token");
+  with(
+      "certificate without key", [&](SecurityOptions& o) { o.tls_key.clear(); }, "--tls-key", "--tls-cert");
   for (const Case& c : cases) {
     const std::string error = start(c.options);
     EXPECT_EQ(server_, nullptr) << c.what;
