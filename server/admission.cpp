@@ -2,27 +2,31 @@
 
 namespace quadify::server {
 
-std::optional<std::string> Admission::admit(uint64_t triangles) {
+std::optional<Refusal> Admission::admit(uint64_t triangles) {
+  using Reason = Refusal::Reason;
   const std::string limit_of_one = " triangles; this server accepts at most ";
   if (triangles > limits_.max_triangles) {
-    return "the mesh has " + std::to_string(triangles) + limit_of_one + std::to_string(limits_.max_triangles) +
-           " per request (--max-triangles)";
+    return Refusal{Reason::kTooLarge, "the mesh has " + std::to_string(triangles) + limit_of_one +
+                                          std::to_string(limits_.max_triangles) + " per request (--max-triangles)"};
   }
   if (limits_.max_inflight_triangles > 0 && triangles > limits_.max_inflight_triangles) {
-    return "the mesh has " + std::to_string(triangles) + limit_of_one + std::to_string(limits_.max_inflight_triangles) +
-           " in flight at once (--max-inflight-triangles)";
+    return Refusal{Reason::kTooLarge, "the mesh has " + std::to_string(triangles) + limit_of_one +
+                                          std::to_string(limits_.max_inflight_triangles) +
+                                          " in flight at once (--max-inflight-triangles)"};
   }
   std::lock_guard lock(mutex_);
-  if (draining_) return std::string("server shutting down");
+  if (draining_) return Refusal{Reason::kShuttingDown, "server shutting down"};
   // A call waits behind calls_ − workers others; it may wait behind at most max_queue.
   if (calls_ >= limits_.workers + limits_.max_queue) {
-    return "server busy: " + std::to_string(calls_) + " requests in flight (" + std::to_string(limits_.workers) +
-           " workers, --max-queue " + std::to_string(limits_.max_queue) + "); retry later";
+    return Refusal{Reason::kBusy, "server busy: " + std::to_string(calls_) + " requests in flight (" +
+                                      std::to_string(limits_.workers) + " workers, --max-queue " +
+                                      std::to_string(limits_.max_queue) + "); retry later"};
   }
   if (limits_.max_inflight_triangles > 0 && triangles_ + triangles > limits_.max_inflight_triangles) {
-    return "server busy: " + std::to_string(triangles_) + " triangles in flight, this request's " +
-           std::to_string(triangles) + " would pass --max-inflight-triangles " +
-           std::to_string(limits_.max_inflight_triangles) + "; retry later";
+    return Refusal{Reason::kBusy, "server busy: " + std::to_string(triangles_) +
+                                      " triangles in flight, this request's " + std::to_string(triangles) +
+                                      " would pass --max-inflight-triangles " +
+                                      std::to_string(limits_.max_inflight_triangles) + "; retry later"};
   }
   ++calls_;
   triangles_ += triangles;

@@ -17,13 +17,23 @@ struct AdmissionLimits {
   uint64_t max_inflight_triangles = 0;  // running and waiting together (a memory budget); 0: no budget
 };
 
+// Why a call was not admitted, and the message its client sees.
+struct Refusal {
+  enum class Reason {
+    kTooLarge,      // over max_triangles or the whole budget: it can never fit
+    kBusy,          // the queue or the budget is full now: it may fit later
+    kShuttingDown,  // draining
+  };
+  Reason reason;
+  std::string message;
+};
+
 class Admission {
  public:
   explicit Admission(AdmissionLimits limits) : limits_(limits) {}
 
-  // Takes a place for a call of `triangles` triangles, or says why not (the message the client sees). A call that
-  // can never fit (over max_triangles or the whole budget) is refused the same way, naming the limit.
-  std::optional<std::string> admit(uint64_t triangles);
+  // Takes a place for a call of `triangles` triangles, or says why not.
+  std::optional<Refusal> admit(uint64_t triangles);
   void release(uint64_t triangles);  // the call admitted with `triangles` is done
 
   // From now on every call is refused ("shutting down"); returns once every admitted call was released.

@@ -140,9 +140,9 @@ grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext*
   const uint64_t triangles = static_cast<uint64_t>(request->mesh().triangles_size()) / 3;
   if (const auto refusal = admission_.admit(triangles)) {
     auto* reactor = new ConvertReactor(nullptr);
-    const auto code =
-        *refusal == "server shutting down" ? grpc::StatusCode::UNAVAILABLE : grpc::StatusCode::RESOURCE_EXHAUSTED;
-    finish(reactor, grpc::Status(code, *refusal));
+    const auto code = refusal->reason == Refusal::Reason::kShuttingDown ? grpc::StatusCode::UNAVAILABLE
+                                                                        : grpc::StatusCode::RESOURCE_EXHAUSTED;
+    finish(reactor, grpc::Status(code, refusal->message));
     return reactor;
   }
   auto* reactor = new ConvertReactor([this, triangles] { admission_.release(triangles); });

@@ -18,17 +18,20 @@ AdmissionLimits limits(size_t workers, size_t max_queue, uint64_t budget = 0) {
   return l;
 }
 
-bool contains(const std::optional<std::string>& refusal, const std::string& text) {
-  return refusal && refusal->find(text) != std::string::npos;
+bool contains(const std::optional<Refusal>& refusal, const std::string& text) {
+  return refusal && refusal->message.find(text) != std::string::npos;
 }
+
+std::string text(const std::optional<Refusal>& refusal) { return refusal ? refusal->message : "admitted"; }
 
 TEST(Admission, AdmitsTheWorkersAndTheQueueThenRefusesAsBusy) {
   Admission admission(limits(2, 3));
   for (int i = 0; i < 5; ++i) EXPECT_FALSE(admission.admit(10)) << i;  // 2 running, 3 waiting
   EXPECT_EQ(admission.in_flight(), 5u);
   const auto refusal = admission.admit(10);
-  EXPECT_TRUE(contains(refusal, "server busy")) << refusal.value_or("admitted");
-  EXPECT_TRUE(contains(refusal, "--max-queue 3")) << *refusal;
+  EXPECT_TRUE(contains(refusal, "server busy")) << text(refusal);
+  EXPECT_EQ(refusal->reason, Refusal::Reason::kBusy);
+  EXPECT_TRUE(contains(refusal, "--max-queue 3")) << text(refusal);
   admission.release(10);
   EXPECT_FALSE(admission.admit(10));  // the freed place is taken again
 }
@@ -43,8 +46,9 @@ TEST(Admission, TriangleBudgetCountsRunningAndWaitingTogether) {
   Admission admission(limits(4, 4, 100));
   EXPECT_FALSE(admission.admit(60));
   const auto over = admission.admit(41);  // 60 + 41 > 100
-  EXPECT_TRUE(contains(over, "server busy")) << over.value_or("admitted");
-  EXPECT_TRUE(contains(over, "--max-inflight-triangles 100")) << *over;
+  EXPECT_TRUE(contains(over, "server busy")) << text(over);
+  EXPECT_EQ(over->reason, Refusal::Reason::kBusy);
+  EXPECT_TRUE(contains(over, "--max-inflight-triangles 100")) << text(over);
   EXPECT_FALSE(admission.admit(40));  // 60 + 40 = 100 fits
   admission.release(60);
   EXPECT_FALSE(admission.admit(60));
@@ -54,10 +58,11 @@ TEST(Admission, TriangleBudgetCountsRunningAndWaitingTogether) {
 TEST(Admission, RequestsThatCanNeverFitNameTheirLimitNotBusy) {
   Admission admission(limits(1, 1, 500));
   const auto too_large = admission.admit(1001);
-  EXPECT_TRUE(contains(too_large, "at most 1000 per request (--max-triangles)")) << too_large.value_or("admitted");
+  EXPECT_TRUE(contains(too_large, "at most 1000 per request (--max-triangles)")) << text(too_large);
   const auto over_budget = admission.admit(501);
-  EXPECT_TRUE(contains(over_budget, "--max-inflight-triangles")) << over_budget.value_or("admitted");
-  EXPECT_FALSE(contains(over_budget, "busy")) << *over_budget;
+  EXPECT_TRUE(contains(over_budget, "--max-inflight-triangles")) << text(over_budget);
+  EXPECT_FALSE(contains(over_budget, "busy")) << text(over_budget);
+  EXPECT_EQ(over_budget->reason, Refusal::Reason::kTooLarge);
   EXPECT_EQ(admission.in_flight(), 0u);
 }
 
