@@ -250,18 +250,17 @@ def check_base():
     return deployment
 
 
-def make_certificates(folder):
-    """A CA and a server certificate for localhost, as the overlay's quadify-tls Secret holds them."""
-    os.makedirs(folder)
-    def openssl(*args):
-        subprocess.run(["openssl", *args], cwd=folder, check=True, capture_output=True)
-    openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca.key", "-out", "ca.crt", "-days", "2",
-            "-subj", "/CN=quadify test CA")
-    openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", "tls.key", "-out", "tls.csr", "-subj", "/CN=localhost")
-    with open(os.path.join(folder, "san.ext"), "w") as f:
-        f.write("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
-    openssl("x509", "-req", "-in", "tls.csr", "-CA", "ca.crt", "-CAkey", "ca.key", "-CAcreateserial", "-out",
-            "tls.crt", "-days", "2", "-extfile", "san.ext")
+def make_secrets(folder):
+    """The overlay's two Secrets as the kubelet would mount them, made from tests/support/make_test_certs.sh's files
+    (a CA and a server certificate for localhost), as `kubectl create secret generic --from-file=KEY=FILE` names them."""
+    certificates = os.path.join(work, "certificates")
+    subprocess.run(["bash", os.path.join(source, "tests", "support", "make_test_certs.sh"), certificates], check=True)
+    os.makedirs(os.path.join(folder, "tls"))
+    for key, made in (("tls.crt", "server.pem"), ("tls.key", "server.key"), ("ca.crt", "ca.pem")):
+        shutil.copy(os.path.join(certificates, made), os.path.join(folder, "tls", key))
+    os.makedirs(os.path.join(folder, "tokens"))
+    with open(os.path.join(folder, "tokens", "tokens"), "w") as f:
+        f.write("# accepted tokens\ns3cret-token\n")
 
 
 def check_overlay(base):
@@ -286,10 +285,7 @@ def check_overlay(base):
 
     # started for real with such files, and its exec probes run against it
     secrets_here = os.path.join(work, "secrets")
-    make_certificates(os.path.join(secrets_here, "tls"))
-    os.makedirs(os.path.join(secrets_here, "tokens"))
-    with open(os.path.join(secrets_here, "tokens", "tokens"), "w") as f:
-        f.write("# accepted tokens\ns3cret-token\n")
+    make_secrets(secrets_here)
     path_map = [("/etc/quadify/", secrets_here + "/")]
     args = on_loopback(container["args"])
     for inside, here in path_map:

@@ -58,5 +58,4 @@ foreach(case spread kill)
 endforeach()
 
 # The deployment manifests run the real server too (tests/deploy, the deploy/ folder's mirror).
-# Enabled once quadify-server has the flags the manifests use (TLS, tokens, admission, connection age).
-# add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
