@@ -43,7 +43,7 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DI
 
 # Python end-to-end tests (Debian's /usr/bin/python3; tests/e2e/servers.py starts and always stops the servers).
 set(QUADIFY_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the end-to-end scripts (Debian's)")
-foreach(case report_and_outputs progress_on_terminal usage_and_unreachable)
+foreach(case report_and_outputs progress_on_terminal usage_and_unreachable tls_and_token)
   add_test(NAME e2e.batch.${case}
     COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py ${case}
       $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${PROJECT_SOURCE_DIR}/tests/data

@@ -118,6 +118,24 @@ def usage_and_unreachable():
     assert [r["status"] for r in read_report(f"{work}/r.csv")] == ["unreachable", "unreachable"]
 
 
-{"report_and_outputs": report_and_outputs, "progress_on_terminal": progress_on_terminal,
+def tls_and_token():
+    """Every file's call carries the connection's TLS and token: accepted with them, refused without the token."""
+    certificates = os.path.join(work, "certificates")
+    subprocess.run(["bash", os.path.join(data, "..", "support", "make_test_certs.sh"), certificates], check=True)
+    with open(f"{work}/tokens", "w") as f:
+        f.write("batch-token\n")
+    with servers(server_bin, work, 1, "--tls-cert", f"{certificates}/server.pem", "--tls-key",
+                 f"{certificates}/server.key", "--auth-token-file", f"{work}/tokens") as (server,):
+        address = f"localhost:{server.port}"
+        tls = ["--server", address, "--tls-ca", f"{certificates}/ca.pem"]
+        good = run("convert-batch", *GOOD, "-o", f"{work}/out", "--jobs", "2", "--token-file", f"{work}/tokens", *tls)
+        assert good.returncode == 0, good.stderr
+        assert all(os.path.getsize(f"{work}/out/{stem(g)}.msh") > 0 for g in GOOD)
+        refused = run("convert-batch", *GOOD, "-o", f"{work}/out2", "--report", f"{work}/r.csv", *tls)
+        assert refused.returncode == 3 and "bearer token" in refused.stderr, refused.stderr
+        assert [r["status"] for r in read_report(f"{work}/r.csv")] == ["failed"] * len(GOOD)
+
+
+{"report_and_outputs": report_and_outputs, "tls_and_token": tls_and_token, "progress_on_terminal": progress_on_terminal,
  "usage_and_unreachable": usage_and_unreachable}[case]()
 print(f"batch_test {case}: ok")
