@@ -73,9 +73,8 @@ class Server:
             self.process.terminate()
 
     def wait(self, timeout=3.0):
-        """Waits for the process to exit after terminate(), killing it after `timeout` seconds. (SIGTERM drains, and the drain
-        waits for every connection to close: gRPC Python sometimes keeps one open after a round-robin channel
-        is closed, until its process exits.)"""
+        """Waits for the process to exit after terminate() (SIGTERM drains the calls in flight, then closes idle
+        connections), killing it after `timeout` seconds."""
         try:
             self.process.wait(timeout=max(timeout, 0))
         except subprocess.TimeoutExpired:
