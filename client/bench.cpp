@@ -76,7 +76,8 @@ bool prepare_target(const std::string& file, const BenchArgs& args, const FieldS
     return false;
   }
   for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << file << ": " << warning << "\n";
-  const v1::ConvertRequest request = make_request(mesh, options);
+  v1::ConvertRequest request = make_request(mesh, options);
+  request.set_faults_in_response(args.all_faults);
   target.file = file;
   target.triangles = mesh.triangles.size();
   target.valid = serialized(request);
@@ -503,12 +504,11 @@ int run_bench(const BenchArgs& args) {
     std::cerr << "quadify: " << error << "\n";
     return kExitUsage;
   }
-  const auto& channel = connection->channel;
-  if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
+  if (!connection->channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
     std::cerr << "quadify: cannot reach the server at " << args.connection.server << "\n";
     return kExitUnreachable;
   }
-  grpc::GenericStub stub(channel);
+  grpc::GenericStub stub(connection->channel);
 
   LiveCounts live;
   const auto start = Clock::now();
