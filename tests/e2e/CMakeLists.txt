@@ -43,7 +43,7 @@ add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DI
 
 # Python end-to-end tests (Debian's /usr/bin/python3; tests/e2e/servers.py starts and always stops the servers).
 set(QUADIFY_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the end-to-end scripts (Debian's)")
-foreach(case report_and_outputs progress_on_terminal usage_and_unreachable)
+foreach(case report_and_outputs progress_on_terminal usage_and_unreachable tls_and_token)
   add_test(NAME e2e.batch.${case}
     COMMAND ${QUADIFY_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py ${case}
       $<TARGET_FILE:quadify-server> $<TARGET_FILE:quadify> ${PROJECT_SOURCE_DIR}/tests/data
@@ -58,5 +58,11 @@ foreach(case spread kill)
 endforeach()
 
 # The deployment manifests run the real server too (tests/deploy, the deploy/ folder's mirror).
-# Enabled once quadify-server has the flags the manifests use (TLS, tokens, admission, connection age).
-# add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../deploy ${CMAKE_CURRENT_BINARY_DIR}/../deploy)
+
+# Admission control under a small burst (bench/admission_burst.py at full size is the figure in docs/RELIABILITY.md):
+# every request succeeds or is refused RESOURCE_EXHAUSTED, and the peak memory stays within the budget.
+add_test(NAME e2e.admission_burst
+  COMMAND ${QUADIFY_TEST_PYTHON} ${PROJECT_SOURCE_DIR}/bench/admission_burst.py $<TARGET_FILE:quadify-server>
+    --requests 24 --grid 60 --threads 1 --max-queue 2 --no-unbounded --refusal-ms 0)
+set_tests_properties(e2e.admission_burst PROPERTIES TIMEOUT 120)
