@@ -58,8 +58,8 @@ def kill():
     mesh = os.path.join(work, "grid10k.obj")
     write_grid(mesh, 100, 50, seed=3)
     total, workers = 200, 8
-    # --smooth 30 makes each conversion take 50-150 ms on the server, so that a kill finds one in flight.
-    options = ["--smooth", "30"]
+    # --smooth 15 makes each conversion take 30-100 ms on the server, so that a kill finds one in flight.
+    options = ["--smooth", "15"]
     # --max-queue 8: after the kill, the 8 clients may all pick one survivor; they wait there instead of being
     # refused as busy (admission control is not what this case is about).
     with servers(server_bin, work, 3, "--threads", "2", "--core-threads", "1", "--max-queue", "8",
