@@ -96,8 +96,14 @@ class QueueTest : public ::testing::Test {
   }
   grpc::Status call(const v1::ConvertRequest& request) { return call_async(request).get(); }
 
+  // Waits until n calls are admitted; fails (instead of hanging the suite) if that takes a minute.
   void wait_in_flight(size_t n) {
-    while (server_->in_flight() < n) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+    while (server_->in_flight() < n) {
+      ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "only " << server_->in_flight() << " of " << n
+                                                           << " calls admitted";
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
 
   std::string log() {
@@ -166,7 +172,8 @@ TEST_F(QueueTest, DeadlinePassedWhileQueuedIsNeverStarted) {
   start(1, 4);
   auto running = call_async(kSmall);
   gate_.wait_started(1);
-  auto late = call_async(kSmall, 0.2);
+  // Long enough to reach the queue on a loaded or sanitized machine, and it still passes while the worker is held.
+  auto late = call_async(kSmall, 3.0);
   wait_in_flight(2);
   EXPECT_EQ(late.get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   gate_.open();
