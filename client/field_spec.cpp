@@ -245,11 +245,13 @@ AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& chec
   // (COORDINATE_RANGE). Points outside the clamped box read the grid's nearest cell.
   constexpr double kMaxCoordinate = 1e300;
   Box box;
-  for (const Point& p : check_points) box.add(p);
+  for (const Point& p : check_points) {
+    if (p.allFinite()) box.add(p);  // a non-finite point has no place on a grid
+  }
   if (box.empty()) box.add(Point::Zero());
   const bool clamped = box.min.minCoeff() < -kMaxCoordinate || box.max.maxCoeff() > kMaxCoordinate;
-  box.min = box.min.cwiseMax(-kMaxCoordinate);
-  box.max = box.max.cwiseMin(kMaxCoordinate);
+  box.min = box.min.cwiseMax(-kMaxCoordinate).cwiseMin(kMaxCoordinate);
+  box.max = box.max.cwiseMax(-kMaxCoordinate).cwiseMin(kMaxCoordinate);
   const Point size = box.max - box.min;
   const double diagonal = std::max(std::hypot(size.x(), size.y()), 1e-9 * std::max(1.0, box.max.cwiseAbs().maxCoeff()));
   const double margin = 0.01 * diagonal + 1e-12;
@@ -278,6 +280,7 @@ AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& chec
     result.max_error_degrees = 0;
     double failing_radius = 0;
     for (const Point& p : check_points) {
+      if (!p.allFinite()) continue;
       const Point exact = analytic_direction(spec, p);
       if (exact.squaredNorm() == 0) continue;  // the centre itself has no direction
       const double error = direction_error_degrees(field.direction_at(p), exact, averaging);

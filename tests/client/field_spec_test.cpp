@@ -287,6 +287,22 @@ TEST(AnalyticGrid, HugeCoordinatesGiveAFiniteGridOfUnitDirections) {
   }
 }
 
+// The second finding (in the final 10-minute run): a check point (2, inf) left the box's lower corner at inf
+// above its upper one, and the grid's size NaN again. Non-finite points are left out of the box and the error.
+TEST(AnalyticGrid, NonFiniteCheckPointsAreLeftOut) {
+  std::string error;
+  const FieldSpec spec = *parse_field_spec("circular:0,0", error);
+  for (const std::vector<Point>& points : std::vector<std::vector<Point>>{
+           {{2, INFINITY}}, {{NAN, 1}, {3, 4}}, {{-INFINITY, -INFINITY}, {1, 1}, {2, 3}}}) {
+    const AnalyticGrid grid = analytic_grid(spec, points, Averaging::kCross, 0.5, 64);
+    const GridSpec& s = grid.grid.spec;
+    EXPECT_TRUE(s.origin.allFinite() && s.spacing.allFinite() && s.spacing.minCoeff() > 0) << points[0].transpose();
+    ASSERT_EQ(grid.grid.directions.size(), static_cast<size_t>(s.nx) * static_cast<size_t>(s.ny));
+    for (const Point& d : grid.grid.directions) EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12);
+    EXPECT_TRUE(std::isfinite(grid.max_error_degrees));
+  }
+}
+
 // Beyond 1e154 Point::norm() overflows; the direction must not become zero there.
 TEST(AnalyticDirection, FarFromTheCentreIsStillAUnitVector) {
   std::string error;
