@@ -109,7 +109,8 @@ class Progress {
     ++done_;
     if (row.status != "ok") ++failed_;
     if (terminal_) std::cerr << "\r\033[K";
-    for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << row.file << ": " << warning << "\n";
+    for (const std::string& warning : warnings)
+      std::cerr << "quadify: warning: " << row.file << ": " << warning << "\n";
     if (row.status != "ok") {
       // A reader's error already starts with the file's name; the server's does not.
       const bool named = row.error.rfind(row.file, 0) == 0;
@@ -224,9 +225,8 @@ int run_convert_batch(const BatchArgs& args) {
     if (!report) return complain({kExitFailure, "--report " + args.report + ": cannot write the file"});
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "converted " << rows.size() - failed << " of " << rows.size() << " files in "
-            << number(seconds, "%.1f") << " s" << (failed > 0 ? "; " + std::to_string(failed) + " failed" : "")
-            << std::endl;
+  std::cout << "converted " << rows.size() - failed << " of " << rows.size() << " files in " << number(seconds, "%.1f")
+            << " s" << (failed > 0 ? "; " + std::to_string(failed) + " failed" : "") << std::endl;
   return failed > 0 ? kExitBadInput : kExitOk;
 }
 

@@ -13,8 +13,8 @@ Averaging averaging_of(const std::string& name) { return parse_option<Averaging>
 
 Outcome check_output_path(const std::filesystem::path& output) {
   const auto format = io::format_from_path(output);
-  if (!format || (*format != io::MeshFormat::kMsh && *format != io::MeshFormat::kVtk &&
-                  *format != io::MeshFormat::kObj)) {
+  if (!format ||
+      (*format != io::MeshFormat::kMsh && *format != io::MeshFormat::kVtk && *format != io::MeshFormat::kObj)) {
     return {kExitUsage, "-o " + output.string() + ": the output must end in .msh, .vtk or .obj"};
   }
   return {};
@@ -98,7 +98,8 @@ Outcome rpc_failure(const grpc::Status& status, const std::string& server) {
   switch (status.error_code()) {
     case grpc::StatusCode::INVALID_ARGUMENT: {
       v1::FaultReport faults;
-      if (!faults_of(status, faults)) return {kExitBadInput, "the server rejected the input: " + status.error_message()};
+      if (!faults_of(status, faults))
+        return {kExitBadInput, "the server rejected the input: " + status.error_message()};
       return {kExitBadInput, describe_faults(faults, false)};
     }
     case grpc::StatusCode::RESOURCE_EXHAUSTED:

@@ -40,8 +40,7 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
 // settings.timeout_seconds. The faults of a rejected mesh fail it with kExitBadInput, whether they came in the
 // status or (settings.all_faults) in the response.
 Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
-                     const v1::ConvertRequest& request, const ConvertSettings& settings,
-                     v1::ConvertResponse& response);
+                     const v1::ConvertRequest& request, const ConvertSettings& settings, v1::ConvertResponse& response);
 
 // The response's mesh and report (kExitFailure when the response is inconsistent).
 Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report);

@@ -16,20 +16,23 @@ namespace {
 void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& settings) {
   using namespace quadify::client;
   add_connection_options(command, settings.connection);
-  command.add_option("--field", settings.field,
-                   "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
+  command
+      .add_option("--field", settings.field,
+                  "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
       ->capture_default_str();
   command.add_option("--weight", settings.weight, "a of eq. 8: 0 shape only … 1 field only")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  command.add_option(
+  command
+      .add_option(
           "--pairing", settings.pairing,
           "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::PairingStrategy>()))
       ->capture_default_str();
-  command.add_option("--repair-max-cost", settings.repair_max_cost,
-                   "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
-                   "as many quads as any pairing can form)")
+  command
+      .add_option("--repair-max-cost", settings.repair_max_cost,
+                  "repair: skip an alternating path that raises the total score by more than C (default 2; inf: "
+                  "as many quads as any pairing can form)")
       ->check(CLI::Validator(
           [](const std::string& text) {
             char* end = nullptr;
@@ -41,9 +44,10 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command.add_option("--smooth", settings.smooth, "smoothing iterations (boundary nodes stay)")
       ->check(CLI::Range(0, 10000))
       ->capture_default_str();
-  command.add_option("--smoothing", settings.smoothing,
-                   "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
-                   "laplacian (the paper's plain smoothing)")
+  command
+      .add_option("--smoothing", settings.smoothing,
+                  "guarded (a move is kept only if no element inverts and the star's worst quality holds) or "
+                  "laplacian (the paper's plain smoothing)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::SmoothingMethod>()))
       ->capture_default_str();
   command.add_option("--averaging", settings.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")

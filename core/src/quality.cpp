@@ -29,7 +29,8 @@ double geometric_irregularity(const Quad& q) {  // eq. 6
   }
   const double diagonal[2] = {(q[2] - q[0]).norm(), (q[3] - q[1]).norm()};
   double R = 0;  // largest circumradius of the four corner triangles
-  for (int k = 0; k < 4; ++k) R = std::max(R, circumradius_from_sides(len[k], len[(k + 1) % 4], diagonal[k % 2], turn[k]));
+  for (int k = 0; k < 4; ++k)
+    R = std::max(R, circumradius_from_sides(len[k], len[(k + 1) % 4], diagonal[k % 2], turn[k]));
   double r = std::numeric_limits<double>::infinity();  // smallest tangent circle over runs of three edges
   for (int k = 0; k < 4; ++k) {
     const int k1 = (k + 1) % 4, k2 = (k + 2) % 4;

@@ -66,7 +66,9 @@ double cotangent(const P& a, const P& b, const P& c) {
 // Triangles
 
 // Positive where a, b, c run counter-clockwise (planar).
-inline double triangle_signed_area(const Point2& a, const Point2& b, const Point2& c) { return 0.5 * cross(b - a, c - a); }
+inline double triangle_signed_area(const Point2& a, const Point2& b, const Point2& c) {
+  return 0.5 * cross(b - a, c - a);
+}
 
 // The orientation predicate: +1 counter-clockwise, −1 clockwise, 0 collinear (planar, not exact arithmetic).
 inline int orientation(const Point2& a, const Point2& b, const Point2& c) {

@@ -80,8 +80,9 @@ Status solve_symmetric(SparseRowMatrix& full, const TwoColumns& B, TwoColumns& X
     case LinearSolver::kMultigrid: {
       AggregationMultigrid multigrid;
       if (!multigrid.build(full, control)) {
-        return cancelled(control) ? cancelled_status()
-                                  : Status(StatusCode::kInternal, "the coarsest multigrid level could not be factorised");
+        return cancelled(control)
+                   ? cancelled_status()
+                   : Status(StatusCode::kInternal, "the coarsest multigrid level could not be factorised");
       }
       if (cancelled(control)) return cancelled_status();
       int iterations = 0;

@@ -156,10 +156,11 @@ Status multigrid_cg(const SparseRowMatrix& A, AggregationMultigrid& M, const Two
     going = going && active();
     if (!going.any()) return Status::ok();
     if (iterations >= limits.max_iterations || !alpha.allFinite()) {
-      return {StatusCode::kInternal, "multigrid conjugate gradients did not converge in " +
-                                         std::to_string(iterations) + " iterations"};
+      return {StatusCode::kInternal,
+              "multigrid conjugate gradients did not converge in " + std::to_string(iterations) + " iterations"};
     }
-    if (k % 16 == 0 && control.cancelled && control.cancelled()) return Status::cancelled("cancelled while solving a linear system");
+    if (k % 16 == 0 && control.cancelled && control.cancelled())
+      return Status::cancelled("cancelled while solving a linear system");
     M.apply(R, Z);
     const Eigen::Array2d rz_next = R.cwiseProduct(Z).colwise().sum().array().transpose();
     Eigen::Array2d beta = Eigen::Array2d::Zero();

@@ -21,7 +21,8 @@ void sort_rows(SparseRowMatrix& M, int first, int last, std::vector<std::pair<in
 
 }  // namespace
 
-SparseRowMatrix from_rows(int rows, int cols, const std::vector<int>& outer, std::vector<std::pair<int, double>>& entries) {
+SparseRowMatrix from_rows(int rows, int cols, const std::vector<int>& outer,
+                          std::vector<std::pair<int, double>>& entries) {
   SparseRowMatrix M(rows, cols);
   M.resizeNonZeros(static_cast<Eigen::Index>(entries.size()));
   int* mo = M.outerIndexPtr();

@@ -15,7 +15,8 @@ using TwoColumns = Eigen::MatrixX2d;  // two right-hand sides (or unknowns) hand
 
 // A row-major matrix from (column, value) entries listed row by row (row i: entries[outer[i] … outer[i+1]),
 // in any order, repeats summed); built in place, so no copy of the matrix is made. Sorts `entries` per row.
-SparseRowMatrix from_rows(int rows, int cols, const std::vector<int>& outer, std::vector<std::pair<int, double>>& entries);
+SparseRowMatrix from_rows(int rows, int cols, const std::vector<int>& outer,
+                          std::vector<std::pair<int, double>>& entries);
 
 // X·Y, row by row with a dense accumulator (Gustavson); columns sorted in every row.
 SparseRowMatrix multiply(const SparseRowMatrix& X, const SparseRowMatrix& Y);
