@@ -173,9 +173,12 @@ TEST_F(QueueTest, DeadlinePassedWhileQueuedIsNeverStarted) {
   auto running = call_async(kSmall);
   gate_.wait_started(1);
   // Long enough to reach the queue on a loaded or sanitized machine, and it still passes while the worker is held.
-  auto late = call_async(kSmall, 3.0);
+  auto late = call_async(kSmall, 1.0);
   wait_in_flight(2);
   EXPECT_EQ(late.get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The server's copy of the deadline was set when the call arrived, a little after the client's: let it pass too
+  // before the worker is freed, or the worker could still find the call in time.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   gate_.open();
   EXPECT_TRUE(running.get().ok());
   while (server_->in_flight() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
