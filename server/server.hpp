@@ -17,16 +17,16 @@ struct ServerOptions {
   size_t worker_threads = 0;               // 0: one per core
   size_t max_message_bytes = 512u << 20;   // both directions; a 1M-triangle request and reply are ~30 MB each
   uint64_t max_triangles = 5'000'000;
-  int core_threads = 0;  // threads one conversion may use; 0: all cores
-  size_t max_queue = 0;  // calls that may wait for a worker; 0: twice the workers
+  int core_threads = 0;                 // threads one conversion may use; 0: all cores
+  size_t max_queue = 0;                 // calls that may wait for a worker; 0: twice the workers
   uint64_t max_inflight_triangles = 0;  // triangles running and queued at once; 0: no budget
   SecurityOptions security;
 
   // Connections (seconds). Keepalive pings find dead peers; a maximum age makes clients reconnect now and then,
   // so that a load balancer can spread them again. 0: no maximum age.
-  double keepalive_time_s = 60;            // ping a connection idle this long
-  double keepalive_timeout_s = 20;         // close it when the ping is not answered this fast
-  double max_connection_age_s = 0;         // then GOAWAY: new calls go to a new connection
+  double keepalive_time_s = 60;             // ping a connection idle this long
+  double keepalive_timeout_s = 20;          // close it when the ping is not answered this fast
+  double max_connection_age_s = 0;          // then GOAWAY: new calls go to a new connection
   double max_connection_age_grace_s = 300;  // calls still running on an aged connection get this long
 };
 

@@ -14,9 +14,9 @@ namespace quadify::server {
 
 struct ServiceConfig {
   size_t worker_threads = 1;
-  uint64_t max_triangles = 5'000'000;  // more → RESOURCE_EXHAUSTED
-  int core_threads = 0;                // threads one conversion may use (0: all cores)
-  size_t max_queue = 2;                // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
+  uint64_t max_triangles = 5'000'000;   // more → RESOURCE_EXHAUSTED
+  int core_threads = 0;                 // threads one conversion may use (0: all cores)
+  size_t max_queue = 2;                 // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
   uint64_t max_inflight_triangles = 0;  // triangles running and waiting at once; 0: no budget
 };
 

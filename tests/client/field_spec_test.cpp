@@ -292,8 +292,8 @@ TEST(AnalyticGrid, HugeCoordinatesGiveAFiniteGridOfUnitDirections) {
 TEST(AnalyticGrid, NonFiniteCheckPointsAreLeftOut) {
   std::string error;
   const FieldSpec spec = *parse_field_spec("circular:0,0", error);
-  for (const std::vector<Point>& points : std::vector<std::vector<Point>>{
-           {{2, INFINITY}}, {{NAN, 1}, {3, 4}}, {{-INFINITY, -INFINITY}, {1, 1}, {2, 3}}}) {
+  for (const std::vector<Point>& points :
+       std::vector<std::vector<Point>>{{{2, INFINITY}}, {{NAN, 1}, {3, 4}}, {{-INFINITY, -INFINITY}, {1, 1}, {2, 3}}}) {
     const AnalyticGrid grid = analytic_grid(spec, points, Averaging::kCross, 0.5, 64);
     const GridSpec& s = grid.grid.spec;
     EXPECT_TRUE(s.origin.allFinite() && s.spacing.allFinite() && s.spacing.minCoeff() > 0) << points[0].transpose();

@@ -36,7 +36,6 @@ TEST(QuadCentroid, AreaCentroidOfATrapezoid) {
   EXPECT_NEAR(c.y(), 1.0 * (4 + 2 * 2) / (3.0 * 6), 1e-14);
 }
 
-
 TEST(Geometry, CrossIsTheZComponentInThePlaneAndTheVectorInSpace) {
   EXPECT_EQ(cross(Point2(2, 0), Point2(0, 3)), 6.0);
   EXPECT_EQ(cross(Point2(0, 3), Point2(2, 0)), -6.0);
@@ -68,8 +67,8 @@ TEST(Geometry, OrientationAndSignedSineFollowTheTurn) {
 }
 
 TEST(Geometry, CotangentOfKnownAngles) {
-  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(1, 1)), 1.0, 1e-15);                  // 45°
-  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(0, 2)), 0.0, 1e-15);                  // 90°
+  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(1, 1)), 1.0, 1e-15);  // 45°
+  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(0, 2)), 0.0, 1e-15);  // 90°
   EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
   EXPECT_EQ(cotangent(Point(0, 0), Point(1, 0), Point(2, 0)), 0.0);  // parallel sides
 }

@@ -109,8 +109,9 @@ std::vector<Case> cases(const TriMesh& mesh) {
     std::string name;
     PairingStrategy strategy;
   };
-  const Pairing pairings[] = {
-      {"greedy", PairingStrategy::kGreedy}, {"repair", PairingStrategy::kRepair}, {"optimal", PairingStrategy::kOptimal}};
+  const Pairing pairings[] = {{"greedy", PairingStrategy::kGreedy},
+                              {"repair", PairingStrategy::kRepair},
+                              {"optimal", PairingStrategy::kOptimal}};
   struct Post {
     std::string name;
     bool all_quad;
@@ -151,9 +152,11 @@ std::vector<Case> cases(const TriMesh& mesh) {
   return out;
 }
 
-// One line: the counts (quads, triangles, vertices), hashes of the pairs and of the output vertices, and the metrics in round-trip precision.
+// One line: the counts (quads, triangles, vertices), hashes of the pairs and of the output vertices, and the metrics in
+// round-trip precision.
 std::string record(const ConvertResult& r) {
-  if (!r.status.is_ok()) return "status=" + std::to_string(static_cast<int>(r.status.code())) + " " + r.status.message();
+  if (!r.status.is_ok())
+    return "status=" + std::to_string(static_cast<int>(r.status.code())) + " " + r.status.message();
   const QuadMesh& m = r.mesh;
   Hash pairs, coordinates;
   for (size_t q = 0; q < m.quads.size(); ++q) {

@@ -18,7 +18,8 @@ namespace {
 // refuse are kept so that their checks are tried.
 void lower_limits(quadify::v1::ConvertRequest& request) {
   auto& options = *request.mutable_options();
-  if (options.smoothing_iterations() <= 10000) options.set_smoothing_iterations(std::min(options.smoothing_iterations(), 4u));
+  if (options.smoothing_iterations() <= 10000)
+    options.set_smoothing_iterations(std::min(options.smoothing_iterations(), 4u));
   auto& field = *request.mutable_field();
   const uint32_t grid_points = field.max_grid_points_per_axis();
   if (grid_points == 0 || (grid_points > 64 && grid_points <= 4096)) field.set_max_grid_points_per_axis(64);

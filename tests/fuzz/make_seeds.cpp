@@ -57,7 +57,8 @@ void mesh_seeds(const fs::path& out) {
   write(out / "fuzz_obj", "quads_and_negative",
         "# quads\nv 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1 4/1\nf -4 -2 -1\nl 1 2\n");
   write(out / "fuzz_off", "square", "OFF\n# a square\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
-  write(out / "fuzz_off", "quad_coloured", "COFF 4 1 4\n0 0 0 255 0 0\n1 0 0 0 0 0\n1 1 0 0 0 0\n0 1 0 0 0 0\n4 0 1 2 3 1 1 1\n");
+  write(out / "fuzz_off", "quad_coloured",
+        "COFF 4 1 4\n0 0 0 255 0 0\n1 0 0 0 0 0\n1 1 0 0 0 0\n0 1 0 0 0 0\n4 0 1 2 3 1 1 1\n");
   write(out / "fuzz_triangle", "square_1based",
         std::string("4 2 1 1\n1 0 0 0.5 1\n2 1 0 0.5 1\n3 1 1 0.5 1\n4 0 1 0.5 0\n") + '\0' +
             "2 3 1\n1 1 2 3 7\n2 1 3 4 8\n");
@@ -69,8 +70,14 @@ void mesh_seeds(const fs::path& out) {
 void csv_and_spec_seeds(const fs::path& out) {
   write(out / "fuzz_samples_csv", "header_comments", "x,y,dx,dy\n# a comment\n0,0,1,0\n\n1.5, 2 ,0,-1\r\n");
   write(out / "fuzz_samples_csv", "exponents", "1e3,-2E-3,+1,1e-300\n");
-  const char* specs[] = {"uniform:30", "circular:0,0", "radial:1.5,-2", "boundary", "boundary:laplace",
-                         "samples:field.csv", "circular:2,1.5\n0 0\n4 0\n4 3\n0 3", "radial:0,0\n-1e3 0\n1e3 1"};
+  const char* specs[] = {"uniform:30",
+                         "circular:0,0",
+                         "radial:1.5,-2",
+                         "boundary",
+                         "boundary:laplace",
+                         "samples:field.csv",
+                         "circular:2,1.5\n0 0\n4 0\n4 3\n0 3",
+                         "radial:0,0\n-1e3 0\n1e3 1"};
   int i = 0;
   for (const char* spec : specs) write(out / "fuzz_field_spec", "spec" + std::to_string(i++), spec);
 }
@@ -79,7 +86,9 @@ void request_seeds(const fs::path& out) {
   const fs::path dir = out / "fuzz_convert_request";
   TriMesh mesh = testing::perturbed_grid(3, 3, 0.2, 7);
   ConvertOptions options;
-  auto add = [&](const std::string& name) { write(dir, name, client::make_request(mesh, options).SerializeAsString()); };
+  auto add = [&](const std::string& name) {
+    write(dir, name, client::make_request(mesh, options).SerializeAsString());
+  };
   add("greedy_boundary");
   options.pairing = PairingStrategy::kRepair;
   options.all_quad = true;

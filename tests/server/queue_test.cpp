@@ -100,8 +100,8 @@ class QueueTest : public ::testing::Test {
   void wait_in_flight(size_t n) {
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
     while (server_->in_flight() < n) {
-      ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "only " << server_->in_flight() << " of " << n
-                                                           << " calls admitted";
+      ASSERT_LT(std::chrono::steady_clock::now(), give_up)
+          << "only " << server_->in_flight() << " of " << n << " calls admitted";
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }

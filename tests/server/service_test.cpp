@@ -14,9 +14,9 @@
 #include <stdexcept>
 
 #include "fixtures.hpp"
-#include "requests.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "quadify/v1/quadify.grpc.pb.h"
+#include "requests.hpp"
 #include "server.hpp"
 #include "service.hpp"
 #include "status_mapping.hpp"
