@@ -5,6 +5,7 @@
 #include <string>
 
 #include "channel.hpp"
+#include "quadify/option_names.hpp"
 
 namespace quadify::client {
 
@@ -21,7 +22,7 @@ struct ConvertSettings {
   ConnectionOptions connection;
   std::string field = "boundary";
   double weight = 0.5;
-  std::string pairing = "greedy";
+  std::string pairing = std::string(option_name(kDefaultPairing));
   double repair_max_cost = 0;  // 0: the core's default
   bool all_quad = false;
   int smooth = 0;

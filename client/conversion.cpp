@@ -41,7 +41,7 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
                      ConvertOptions& options, std::vector<std::string>& warnings) {
   options = {};
   options.weight = settings.weight;
-  options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(PairingStrategy::kGreedy);
+  options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(kDefaultPairing);
   if (settings.repair_max_cost > 0) options.repair_max_path_cost = settings.repair_max_cost;
   options.all_quad = settings.all_quad;
   options.smoothing_iterations = settings.smooth;

@@ -26,7 +26,7 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command
       .add_option(
           "--pairing", settings.pairing,
-          "greedy (the paper), repair (greedy + alternating-path repair), optimal (most quads, then least score)")
+          "repair (greedy + alternating-path repair), greedy (the paper), optimal (most quads, then least score)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::PairingStrategy>()))
       ->capture_default_str();
   command

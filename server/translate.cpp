@@ -164,6 +164,8 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
 void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& faults) {
   switch (in.pairing()) {
     case v1::PAIRING_UNSPECIFIED:
+      out.pairing = kDefaultPairing;
+      break;
     case v1::PAIRING_GREEDY:
       out.pairing = PairingStrategy::kGreedy;
       break;

@@ -212,7 +212,7 @@ class Client:
 
         field: a quadify.Boundary (default), Uniform, Samples or Grid, a dict, or a spec string ("uniform:30");
         weight: a of eq. 8 in [0, 1] (None: 0.5); averaging "cross" (default) or "paper";
-        pairing "greedy" (default), "repair" or "optimal"; repair_max_path_cost (repair only; 0: 2.0,
+        pairing "repair" (default), "greedy" (the paper) or "optimal"; repair_max_path_cost (repair only; 0: 2.0,
         math.inf: no bound); all_quad; smoothing_iterations and smoothing "guarded" (default) or "laplacian";
         regions: one id per triangle; tagged_edges (E, 2) mesh edges kept in the output, with tagged_edge_tags
         (E,); timeout in seconds (default: the client's). all_faults: the server answers an invalid request with its

@@ -87,9 +87,12 @@ TEST(Pipeline, InvariantsOverIrregularMeshes) {
 
 TEST(Pipeline, WeightTradesShapeForAlignmentAsInTable1) {
   // The paper's Table 1 trend on one fixed irregular mesh and a field at 30°.
+  // The paper's method: greedy pairing (repair, the default, re-pairs leftovers whatever their alignment).
   const TriMesh mesh = testing::perturbed_grid(30, 30, 0.2, 42);
-  const ConvertResult shape = convert(mesh, with_grid(30, 0.0));
-  const ConvertResult aligned = convert(mesh, with_grid(30, 1.0));
+  ConvertOptions shape_options = with_grid(30, 0.0), aligned_options = with_grid(30, 1.0);
+  shape_options.pairing = aligned_options.pairing = PairingStrategy::kGreedy;
+  const ConvertResult shape = convert(mesh, shape_options);
+  const ConvertResult aligned = convert(mesh, aligned_options);
   ASSERT_TRUE(shape.status.is_ok() && aligned.status.is_ok());
   EXPECT_LT(aligned.metrics.mean_e_d, 0.8 * shape.metrics.mean_e_d);
   EXPECT_LT(shape.metrics.mean_e_g, 0.8 * aligned.metrics.mean_e_g);

@@ -141,6 +141,7 @@ std::vector<Case> cases(const TriMesh& mesh) {
     Case c{"uniform30/greedy/plain/weight" + std::to_string(weight).substr(0, 3), {}};
     c.options.field = fields[0].options;
     c.options.weight = weight;
+    c.options.pairing = PairingStrategy::kGreedy;  // the name says greedy (recorded when it was the default)
     out.push_back(std::move(c));
   }
   {

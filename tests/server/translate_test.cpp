@@ -34,7 +34,7 @@ TEST(Translate, ReadsMeshAndDefaults) {
   EXPECT_EQ(out.options.weight, 0.5);  // unset weight
   EXPECT_EQ(out.options.field.source, FieldSource::kBoundary);
   EXPECT_EQ(out.options.field.averaging, Averaging::kCross);
-  EXPECT_EQ(out.options.pairing, PairingStrategy::kGreedy);
+  EXPECT_EQ(out.options.pairing, PairingStrategy::kRepair);  // unset pairing: repair, the default (issue 13)
 }
 
 TEST(Translate, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {

@@ -12,6 +12,10 @@ namespace quadify {
 
 enum class PairingStrategy { kGreedy, kRepair, kOptimal };
 
+// What a conversion uses unless told: repair (greedy, then alternating paths through the leftovers; issue 13's
+// targets in docs/QUALITY.md). kGreedy is the paper's method.
+constexpr PairingStrategy kDefaultPairing = PairingStrategy::kRepair;
+
 // A quad that triangles t0 < t1 can form, with its score e = (1 − a)·e_g + a·e_d.
 struct Candidate {
   double score;

@@ -20,7 +20,7 @@ namespace quadify {
 
 struct ConvertOptions {
   double weight = 0.5;  // a of eq. 8, in [0, 1]
-  PairingStrategy pairing = PairingStrategy::kGreedy;
+  PairingStrategy pairing = kDefaultPairing;
   // kRepair: an augmenting path may raise the total score by at most this (> 0; +∞: no bound and no search
   // budget, RepairLimits::unbounded(): maximum cardinality, as many quads as kOptimal). See RepairLimits.
   double repair_max_path_cost = RepairLimits{}.max_path_cost;
