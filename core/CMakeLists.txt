@@ -23,6 +23,7 @@ add_library(quadify_core
   src/matching.cpp
   src/split.cpp
   src/smoothing.cpp
+  src/surface_projection.cpp
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp

@@ -12,6 +12,7 @@ add_executable(core_tests
   repair_test.cpp
   matching_test.cpp
   split_test.cpp
+  surface_projection_test.cpp
   smoothing_test.cpp
   metrics_test.cpp
   pipeline_test.cpp
