@@ -65,9 +65,9 @@ int timing(long triangles) {
   // A perturbed grid bent onto a sector of the annulus 1 ≤ r ≤ 2, 0 ≤ φ ≤ 0.6 (no seam): a field that is
   // not constant, tangent to the circles.
   TriMesh mesh = testing::perturbed_grid(side, side, 0.2, 1);
-  for (Point& p : mesh.vertices) {
+  for (Point3& p : mesh.vertices) {
     const double r = 1 + p.x() / side, phi = 0.6 * p.y() / side;
-    p = Point(r * std::cos(phi), r * std::sin(phi));
+    p = Point3(r * std::cos(phi), r * std::sin(phi), 0);
   }
   MeshCheck check = validate_and_orient(mesh);
   if (!check.status.is_ok()) return 1;
@@ -90,14 +90,14 @@ int timing(long triangles) {
 
   // The solve alone, with held values as boundary_harmonic_field sets them (the interior unknown).
   const std::vector<uint8_t> fixed = boundary_vertices(mesh.vertices.size(), adjacency.topology);
-  std::vector<Point> held(mesh.vertices.size(), Point::Zero());
+  std::vector<Point2> held(mesh.vertices.size(), Point2::Zero());
   for (size_t v = 0; v < held.size(); ++v)
     if (fixed[v]) held[v] = laplace.encoded_values()[v];
   // FIELD_COMPARE_SOLVERS, e.g. "056": which of the variants below to run (default: all).
   const char* chosen = std::getenv("FIELD_COMPARE_SOLVERS");
   for (int variant = 0; variant < 7; ++variant) {
     if (chosen && !std::strchr(chosen, '0' + variant)) continue;
-    std::vector<Point> values = held;
+    std::vector<Point2> values = held;
     HarmonicOptions options;
     options.solver = variant == 0   ? HarmonicSolver::kCholesky
                      : variant <= 2 ? HarmonicSolver::kConjugateGradient
@@ -105,7 +105,7 @@ int timing(long triangles) {
                                     : HarmonicSolver::kMultigrid;
     if (variant == 2 || variant == 4 || variant == 6) {
       for (size_t v = 0; v < values.size(); ++v)
-        if (!fixed[v]) values[v] = encode_direction(idw.direction_at(mesh.vertices[v]), Averaging::kCross);
+        if (!fixed[v]) values[v] = encode_direction(idw.direction_at(xy(mesh.vertices[v])), Averaging::kCross);
     }
     HarmonicStats stats;
     start = Clock::now();
@@ -130,14 +130,14 @@ int timing(long triangles) {
         stats.iterations, stats.levels, worst);
   }
 
-  std::vector<Point> centroids;
+  std::vector<Point2> centroids;
   centroids.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles)
-    centroids.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3);
+    centroids.push_back((xy(mesh.vertices[t[0]]) + xy(mesh.vertices[t[1]]) + xy(mesh.vertices[t[2]])) / 3);
   for (const DirectionField* field : {&idw, static_cast<const DirectionField*>(&laplace)}) {
     start = Clock::now();
-    Point sum = Point::Zero();
-    for (const Point& p : centroids) sum += field->direction_at(p);
+    Point2 sum = Point2::Zero();
+    for (const Point2& p : centroids) sum += field->direction_at(p);
     const double ms = ms_since(start);
     std::printf("  direction_at %-8s %zu queries %8.1f ms (%.0f ns each; checksum %.3f)\n",
                 field == &idw ? "idw" : "laplace", centroids.size(), ms, 1e6 * ms / centroids.size(), sum.norm());

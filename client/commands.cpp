@@ -128,10 +128,10 @@ int run_metrics(const MetricsArgs& args) {
   }
   // Every finite coordinate reads, but a mesh wider than the largest double cannot be measured: the fields' grids
   // and the scores subtract coordinates. Said here rather than measured as NaN or left to a grid of infinite cells.
-  Point lo = Point::Constant(INFINITY), hi = Point::Constant(-INFINITY);
-  for (const Point& p : input.mesh.vertices) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  Point2 lo = Point2::Constant(INFINITY), hi = Point2::Constant(-INFINITY);
+  for (const Point3& p : input.mesh.vertices) {
+    lo = lo.cwiseMin(xy(p));
+    hi = hi.cwiseMax(xy(p));
   }
   if (!(hi - lo).allFinite()) {
     std::cerr << "quadify: " << args.mesh << ": the coordinates span more than a double can hold (from (" << lo.x()

@@ -41,8 +41,8 @@ std::vector<std::string_view> split(std::string_view s, char separator) {
 }
 
 struct Box {
-  Point min = Point::Constant(INFINITY), max = Point::Constant(-INFINITY);
-  void add(const Point& p) {
+  Point2 min = Point2::Constant(INFINITY), max = Point2::Constant(-INFINITY);
+  void add(const Point2& p) {
     min = min.cwiseMin(p);
     max = max.cwiseMax(p);
   }
@@ -50,9 +50,9 @@ struct Box {
 };
 
 // Grid of spacing h over the box, with the centre in the middle of a cell (no grid point on the singularity).
-GridSpec grid_about(const Box& box, const Point& center, double h) {
+GridSpec grid_about(const Box& box, const Point2& center, double h) {
   GridSpec spec;
-  spec.spacing = Point(h, h);
+  spec.spacing = Point2(h, h);
   for (int axis = 0; axis < 2; ++axis) {
     const double c = center[axis];
     const double k = std::floor((box.min[axis] - c) / h - 0.5);
@@ -74,7 +74,7 @@ DirectionGrid sample_grid(const FieldSpec& spec, const GridSpec& grid_spec) {
   grid.directions.resize(static_cast<size_t>(grid_spec.nx) * static_cast<size_t>(grid_spec.ny));
   for (int j = 0; j < grid_spec.ny; ++j) {
     for (int i = 0; i < grid_spec.nx; ++i) {
-      const Point p = grid_spec.origin + Point(i * grid_spec.spacing.x(), j * grid_spec.spacing.y());
+      const Point2 p = grid_spec.origin + Point2(i * grid_spec.spacing.x(), j * grid_spec.spacing.y());
       grid.directions[static_cast<size_t>(j) * grid_spec.nx + i] = analytic_direction(spec, p);
     }
   }
@@ -122,7 +122,7 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
       return std::nullopt;
     }
     spec.kind = name == "circular" ? FieldKind::kCircular : FieldKind::kRadial;
-    spec.center = Point(*cx, *cy);
+    spec.center = Point2(*cx, *cy);
     return spec;
   }
   if (name == "samples") {
@@ -189,30 +189,30 @@ bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamp
   return true;
 }
 
-Point analytic_direction(const FieldSpec& spec, const Point& p) {
+Point2 analytic_direction(const FieldSpec& spec, const Point2& p) {
   switch (spec.kind) {
     case FieldKind::kUniform: {
       const double radians = std::fmod(spec.degrees, 360.0) * std::numbers::pi / 180.0;  // finite for any angle
-      return Point(std::cos(radians), std::sin(radians));
+      return Point2(std::cos(radians), std::sin(radians));
     }
     case FieldKind::kCircular: {
-      const Point r = p - spec.center;
+      const Point2 r = p - spec.center;
       const double length = std::hypot(r.x(), r.y());  // r.norm() overflows beyond 1e154
-      return length > 0 ? Point(-r.y() / length, r.x() / length) : Point::Zero();
+      return length > 0 ? Point2(-r.y() / length, r.x() / length) : Point2::Zero();
     }
     case FieldKind::kRadial: {
-      const Point r = p - spec.center;
+      const Point2 r = p - spec.center;
       const double length = std::hypot(r.x(), r.y());
-      return length > 0 ? Point(r / length) : Point::Zero();
+      return length > 0 ? Point2(r / length) : Point2::Zero();
     }
     case FieldKind::kBoundary:
     case FieldKind::kSamples:
       break;
   }
-  return Point::Zero();
+  return Point2::Zero();
 }
 
-double direction_error_degrees(const Point& a, const Point& b, Averaging averaging) {
+double direction_error_degrees(const Point2& a, const Point2& b, Averaging averaging) {
   if (a.squaredNorm() == 0 || b.squaredNorm() == 0) return 90;
   const double period = averaging == Averaging::kCross ? 90.0 : 180.0;
   double angle = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180.0 / std::numbers::pi;
@@ -220,16 +220,16 @@ double direction_error_degrees(const Point& a, const Point& b, Averaging averagi
   return std::min(angle, period - angle);
 }
 
-std::vector<Point> field_check_points(const TriMesh& mesh) {
-  std::vector<Point> points;
+std::vector<Point2> field_check_points(const TriMesh& mesh) {
+  std::vector<Point2> points;
   points.reserve(mesh.vertices.size() + 4 * mesh.triangles.size());
-  for (const Point& v : mesh.vertices) {
-    if (v.allFinite()) points.push_back(v);
+  for (const Point3& v : mesh.vertices) {
+    if (v.allFinite()) points.push_back(xy(v));
   }
   const size_t n = mesh.vertices.size();
   for (const auto& t : mesh.triangles) {
     if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
-    const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const Point2 a = xy(mesh.vertices[t[0]]), b = xy(mesh.vertices[t[1]]), c = xy(mesh.vertices[t[2]]);
     if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
     points.push_back((a + b + c) / 3);
     points.push_back((a + b) / 2);
@@ -239,24 +239,24 @@ std::vector<Point> field_check_points(const TriMesh& mesh) {
   return points;
 }
 
-AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& check_points, Averaging averaging,
+AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point2>& check_points, Averaging averaging,
                            double tolerance_degrees, int max_points_per_axis) {
   // Beyond this the box's size or its grid's points would overflow; the core refuses such meshes anyway
   // (COORDINATE_RANGE). Points outside the clamped box read the grid's nearest cell.
   constexpr double kMaxCoordinate = 1e300;
   Box box;
-  for (const Point& p : check_points) {
+  for (const Point2& p : check_points) {
     if (p.allFinite()) box.add(p);  // a non-finite point has no place on a grid
   }
-  if (box.empty()) box.add(Point::Zero());
+  if (box.empty()) box.add(Point2::Zero());
   const bool clamped = box.min.minCoeff() < -kMaxCoordinate || box.max.maxCoeff() > kMaxCoordinate;
   box.min = box.min.cwiseMax(-kMaxCoordinate).cwiseMin(kMaxCoordinate);
   box.max = box.max.cwiseMax(-kMaxCoordinate).cwiseMin(kMaxCoordinate);
-  const Point size = box.max - box.min;
+  const Point2 size = box.max - box.min;
   const double diagonal = std::max(std::hypot(size.x(), size.y()), 1e-9 * std::max(1.0, box.max.cwiseAbs().maxCoeff()));
   const double margin = 0.01 * diagonal + 1e-12;
-  box.min -= Point::Constant(margin);
-  box.max += Point::Constant(margin);
+  box.min -= Point2::Constant(margin);
+  box.max += Point2::Constant(margin);
 
   AnalyticGrid result;
   if (clamped) {
@@ -279,9 +279,9 @@ AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& chec
     const DirectionField field = DirectionField::from_grid(result.grid, averaging);
     result.max_error_degrees = 0;
     double failing_radius = 0;
-    for (const Point& p : check_points) {
+    for (const Point2& p : check_points) {
       if (!p.allFinite()) continue;
-      const Point exact = analytic_direction(spec, p);
+      const Point2 exact = analytic_direction(spec, p);
       if (exact.squaredNorm() == 0) continue;  // the centre itself has no direction
       const double error = direction_error_degrees(field.direction_at(p), exact, averaging);
       result.max_error_degrees = std::max(result.max_error_degrees, error);
@@ -404,8 +404,8 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
     for (int k = 0; k < n; ++k) {
       const int32_t edge = topology.edge_of(face, k);
       if (edge == kNone || topology.edge_face_count[static_cast<size_t>(edge)] != 1) continue;
-      const Point& a = mesh.vertices[corners[k]];
-      const Point& b = mesh.vertices[corners[(k + 1) % n]];
+      const Point2 a = xy(mesh.vertices[corners[k]]);
+      const Point2 b = xy(mesh.vertices[corners[(k + 1) % n]]);
       if (a == b) continue;
       samples.points.push_back((a + b) / 2);
       samples.directions.push_back(b - a);

@@ -24,9 +24,9 @@ enum class FieldKind {
 
 struct FieldSpec {
   FieldKind kind = FieldKind::kBoundary;
-  double degrees = 0;             // kUniform
-  Point center = Point::Zero();   // kCircular, kRadial
-  std::filesystem::path samples;  // kSamples
+  double degrees = 0;              // kUniform
+  Point2 center = Point2::Zero();  // kCircular, kRadial
+  std::filesystem::path samples;   // kSamples
   FieldSource boundary =
       FieldSource::kBoundary;  // kBoundary: kBoundary (recommended), kBoundaryIdw or kBoundaryLaplace
 };
@@ -41,11 +41,11 @@ bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std:
 bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error);
 
 // The analytic direction of a uniform, circular or radial spec at p (zero at the centre).
-Point analytic_direction(const FieldSpec& spec, const Point& p);
+Point2 analytic_direction(const FieldSpec& spec, const Point2& p);
 
 // Angle in degrees between two directions, modulo the symmetry of the averaging (90° for crosses, 180°
 // for plain vectors); 90 if either is zero.
-double direction_error_degrees(const Point& a, const Point& b, Averaging averaging);
+double direction_error_degrees(const Point2& a, const Point2& b, Averaging averaging);
 
 // A grid holding the analytic directions exactly at its points, refined until bilinear interpolation (as the
 // core does it) is within `tolerance_degrees` at every check point, or until `max_points_per_axis`.
@@ -55,12 +55,12 @@ struct AnalyticGrid {
   size_t refinements = 0;
   std::optional<std::string> warning;  // set when the tolerance could not be met everywhere
 };
-AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point>& check_points, Averaging averaging,
+AnalyticGrid analytic_grid(const FieldSpec& spec, const std::vector<Point2>& check_points, Averaging averaging,
                            double tolerance_degrees = 0.5, int max_points_per_axis = 1024);
 
 // Points where the field matters: finite vertices, and the centroid and edge midpoints of every triangle
 // whose indices are in range (the mesh need not be valid).
-std::vector<Point> field_check_points(const TriMesh& mesh);
+std::vector<Point2> field_check_points(const TriMesh& mesh);
 
 // The field part of a request for this spec and mesh. False with `error` for an unreadable samples file.
 bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging averaging, FieldOptions& out,

@@ -16,7 +16,7 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
   m.set_dimension(2);
-  proto::append_packed(mesh.vertices, *m.mutable_coordinates());
+  proto::append_points(mesh.vertices, 2, *m.mutable_coordinates());
   proto::append_packed(mesh.triangles, *m.mutable_triangles());
   m.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
   for (const TaggedEdge& e : mesh.tagged_edges) {
@@ -60,7 +60,7 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       grid.set_nx(static_cast<uint32_t>(fo.grid.spec.nx));
       grid.set_ny(static_cast<uint32_t>(fo.grid.spec.ny));
       grid.mutable_directions()->Reserve(static_cast<int>(2 * fo.grid.directions.size()));
-      for (const Point& d : fo.grid.directions) {
+      for (const Point2& d : fo.grid.directions) {
         grid.mutable_directions()->AddAlreadyReserved(d.x());
         grid.mutable_directions()->AddAlreadyReserved(d.y());
       }
@@ -98,15 +98,7 @@ bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& 
   }
   mesh = {};
   const size_t vertex_count = static_cast<size_t>(response.coordinates_size()) / dimension;
-  if (dimension == 2) {
-    proto::assign_packed(response.coordinates(), mesh.vertices);
-  } else {
-    mesh.vertices.resize(vertex_count);
-    for (size_t v = 0; v < vertex_count; ++v) {
-      mesh.vertices[v] =
-          Point(response.coordinates(static_cast<int>(3 * v)), response.coordinates(static_cast<int>(3 * v + 1)));
-    }
-  }
+  proto::assign_points(response.coordinates(), static_cast<int>(dimension), mesh.vertices);
   for (const uint32_t v : response.quads()) {
     if (v >= vertex_count) {
       error = "the server's response is malformed (quad index out of range)";

@@ -64,24 +64,25 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   constexpr double kLegendHeight = 520;  // the legend's own height: the picture is never shorter
   const double plot_width = options.width - kLegendWidth - 2 * kMargin;
 
-  Point lo = Point::Constant(INFINITY), hi = Point::Constant(-INFINITY);
-  for (const Point& p : mesh.vertices) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  Point2 lo = Point2::Constant(INFINITY), hi = Point2::Constant(-INFINITY);
+  for (const Point3& p : mesh.vertices) {
+    lo = lo.cwiseMin(quadify::xy(p));
+    hi = hi.cwiseMax(quadify::xy(p));
   }
-  if (mesh.vertices.empty()) lo = hi = Point::Zero();
-  const Point extent = (hi - lo).cwiseMax(Point::Constant(1e-300));
+  if (mesh.vertices.empty()) lo = hi = Point2::Zero();
+  const Point2 extent = (hi - lo).cwiseMax(Point2::Constant(1e-300));
   // As tall as the mesh needs at full width, between the legend's height and options.height.
   const int height = static_cast<int>(std::clamp(plot_width * extent.y() / extent.x() + 2 * kMargin, kLegendHeight,
                                                  static_cast<double>(std::max(options.height, 1))));
   const double plot_height = height - 2 * kMargin;
   const double scale = std::min(plot_width / extent.x(), plot_height / extent.y());
-  const Point offset(kMargin + (plot_width - scale * extent.x()) / 2, kMargin + (plot_height - scale * extent.y()) / 2);
-  auto px = [&](const Point& p) {
-    return Point(offset.x() + (p.x() - lo.x()) * scale, offset.y() + (hi.y() - p.y()) * scale);
+  const Point2 offset(kMargin + (plot_width - scale * extent.x()) / 2,
+                      kMargin + (plot_height - scale * extent.y()) / 2);
+  auto px = [&](const Point2& p) {
+    return Point2(offset.x() + (p.x() - lo.x()) * scale, offset.y() + (hi.y() - p.y()) * scale);
   };
-  auto xy = [&](const Point& p) {
-    const Point q = px(p);
+  auto xy = [&](const auto& p) {  // a vertex or a corner
+    const Point2 q = px(quadify::xy(p));
     return number(q.x()) + "," + number(q.y());
   };
 
@@ -100,7 +101,7 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
 
   svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
   for (const auto& q : mesh.quads) {
-    const Quad corners = {mesh.vertices[q[0]], mesh.vertices[q[1]], mesh.vertices[q[2]], mesh.vertices[q[3]]};
+    const Quad corners = quadify::corners(mesh.vertices, q);
     const double e_g = geometric_irregularity(corners);
     svg += "<polygon points=\"" + xy(corners[0]) + " " + xy(corners[1]) + " " + xy(corners[2]) + " " + xy(corners[3]) +
            "\" fill=\"" + color_for(e_g / top) + "\"/>\n";
@@ -122,23 +123,23 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   const bool cross_field = field.averaging() == Averaging::kCross;
   std::string strokes;
   for (size_t e = 0; e < elements; e += stride) {
-    Point centre = Point::Zero();
+    Point2 centre = Point2::Zero();
     if (e < mesh.quads.size()) {
-      for (const Index v : mesh.quads[e]) centre += mesh.vertices[v] / 4;
+      for (const Index v : mesh.quads[e]) centre += quadify::xy(mesh.vertices[v]) / 4;
     } else {
-      for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre += mesh.vertices[v] / 3;
+      for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre += quadify::xy(mesh.vertices[v]) / 3;
     }
-    const Point d = field.direction_at(centre);
+    const Point2 d = field.direction_at(centre);
     if (d.squaredNorm() == 0) continue;
-    const Point c = px(centre);
-    auto stroke = [&](const Point& u, double length) {
-      const Point s(u.x() * length, -u.y() * length);  // y grows downward on screen
+    const Point2 c = px(centre);
+    auto stroke = [&](const Point2& u, double length) {
+      const Point2 s(u.x() * length, -u.y() * length);  // y grows downward on screen
       strokes += "<line x1=\"" + number(c.x() - s.x()) + "\" y1=\"" + number(c.y() - s.y()) + "\" x2=\"" +
                  number(c.x() + s.x()) + "\" y2=\"" + number(c.y() + s.y()) + "\"/>\n";
     };
     stroke(d, half);
     // A cross field has no preferred arm: both d and d turned 90° are drawn.
-    if (cross_field) stroke(Point(-d.y(), d.x()), half);
+    if (cross_field) stroke(Point2(-d.y(), d.x()), half);
   }
   // A dark halo under a white stroke reads on every shade.
   svg +=

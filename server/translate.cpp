@@ -39,14 +39,7 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
     return;
   }
   const size_t vertex_count = coordinates.size() / dimension;
-  if (dimension == 2) {
-    proto::assign_packed(coordinates, out.mesh.vertices);
-  } else {
-    out.mesh.vertices.resize(vertex_count);
-    for (size_t v = 0; v < vertex_count; ++v) {
-      out.mesh.vertices[v] = Point(coordinates[3 * v], coordinates[3 * v + 1]);
-    }
-  }
+  proto::assign_points(coordinates, out.dimension, out.mesh.vertices);
   if (dimension == 3 && vertex_count > 0) {
     out.plane_z = coordinates[2];
     for (size_t v = 1; v < vertex_count; ++v) {
@@ -87,9 +80,9 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
   }
 }
 
-void read_points(const google::protobuf::RepeatedField<double>& values, std::vector<Point>& out) {
+void read_points(const google::protobuf::RepeatedField<double>& values, std::vector<Point2>& out) {
   out.resize(static_cast<size_t>(values.size()) / 2);
-  for (size_t i = 0; i < out.size(); ++i) out[i] = Point(values[2 * i], values[2 * i + 1]);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = Point2(values[2 * i], values[2 * i + 1]);
 }
 
 void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults) {
@@ -151,8 +144,8 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
                               std::to_string(expected));
         return;
       }
-      out.grid.spec.origin = Point(grid.origin_x(), grid.origin_y());
-      out.grid.spec.spacing = Point(grid.spacing_x(), grid.spacing_y());
+      out.grid.spec.origin = Point2(grid.origin_x(), grid.origin_y());
+      out.grid.spec.spacing = Point2(grid.spacing_x(), grid.spacing_y());
       out.grid.spec.nx = to_int(grid.nx());
       out.grid.spec.ny = to_int(grid.ny());
       read_points(grid.directions(), out.grid.directions);
@@ -206,15 +199,9 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   const QuadMesh& mesh = result.mesh;
   response.set_dimension(static_cast<uint32_t>(request.dimension));
   auto& coordinates = *response.mutable_coordinates();
-  if (request.dimension == 2) {
-    proto::append_packed(mesh.vertices, coordinates);
-  } else {
-    coordinates.Reserve(static_cast<int>(3 * mesh.vertices.size()));
-    for (const Point& p : mesh.vertices) {
-      coordinates.AddAlreadyReserved(p.x());
-      coordinates.AddAlreadyReserved(p.y());
-      coordinates.AddAlreadyReserved(request.plane_z);
-    }
+  proto::append_points(mesh.vertices, request.dimension, coordinates);
+  if (request.dimension == 3) {  // the request's plane exactly (new vertices average z, which rounds)
+    for (int i = 2; i < coordinates.size(); i += 3) coordinates[i] = request.plane_z;
   }
   proto::append_packed(mesh.quads, *response.mutable_quads());
   proto::append_packed(mesh.triangles, *response.mutable_triangles());

@@ -32,7 +32,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
       const auto& idx = mesh.quads[i];
       const Quad q = corners(V, idx);
       const double e_g = geometric_irregularity(q);
-      const Point centroid = quad_centroid(q);
+      const Point2 centroid = quad_centroid(q);
       const double e_d = centroid.allFinite() ? directionality_error(q, field.direction_at(centroid))
                                               : std::numeric_limits<double>::quiet_NaN();
       const double sj = scaled_jacobian(q);
@@ -61,7 +61,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
   const size_t measured_quads = m.quads - unmeasured_quads;
   m.unmeasured_elements = unmeasured_quads;
   for (const auto& t : mesh.triangles) {
-    const double sj = triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]);
+    const double sj = triangle_scaled_jacobian(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
     if (!std::isfinite(sj)) {
       ++m.unmeasured_elements;
     } else {

@@ -13,7 +13,7 @@ constexpr double kSqrt2 = 1.4142135623730951;
 
 double geometric_irregularity(const Quad& q) {  // eq. 6
   // Everything from the four edges: lengths, unit left normals, and the lines' offsets relative to q[0].
-  Point e[4], n[4];
+  Point2 e[4], n[4];
   double len[4], offset[4];
   for (int k = 0; k < 4; ++k) {
     e[k] = q[(k + 1) % 4] - q[k];
@@ -41,12 +41,12 @@ double geometric_irregularity(const Quad& q) {  // eq. 6
   return std::clamp(1.0 - kSqrt2 * r / R, 0.0, 1.0);
 }
 
-double directionality_error(const Quad& q, const Point& d) {  // eq. 7
+double directionality_error(const Quad& q, const Point2& d) {  // eq. 7
   if (d.squaredNorm() == 0) return 0.0;
-  const Point n_cross_d = turn_left(d);
+  const Point2 n_cross_d = turn_left(d);
   double sum = 0;
   for (int k = 0; k < 4; ++k) {
-    const Point e = q[(k + 1) % 4] - q[k];
+    const Point2 e = q[(k + 1) % 4] - q[k];
     const double len = e.norm();
     if (len == 0) return 1.0;
     sum += std::max(std::abs(e.dot(d)), std::abs(e.dot(n_cross_d))) / len;
@@ -57,19 +57,19 @@ double directionality_error(const Quad& q, const Point& d) {  // eq. 7
 double scaled_jacobian(const Quad& q) {
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
-    const Point to_next = q[(k + 1) % 4] - q[k];
-    const Point to_prev = q[(k + 3) % 4] - q[k];
+    const Point2 to_next = q[(k + 1) % 4] - q[k];
+    const Point2 to_prev = q[(k + 3) % 4] - q[k];
     worst = std::min(worst, signed_sine(to_next, to_prev));
   }
   return worst;
 }
 
-double triangle_scaled_jacobian(const Point& a, const Point& b, const Point& c) {
-  const Point p[3] = {a, b, c};
+double triangle_scaled_jacobian(const Point2& a, const Point2& b, const Point2& c) {
+  const Point2 p[3] = {a, b, c};
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    const Point to_next = p[(k + 1) % 3] - p[k];
-    const Point to_prev = p[(k + 2) % 3] - p[k];
+    const Point2 to_next = p[(k + 1) % 3] - p[k];
+    const Point2 to_prev = p[(k + 2) % 3] - p[k];
     worst = std::min(worst, signed_sine(to_next, to_prev));
   }
   return worst * 2 / std::sqrt(3.0);  // sin 60° → 1

@@ -60,7 +60,7 @@ double face_quality(const QuadMesh& mesh, size_t face) {
     return scaled_jacobian(corners(V, q));
   }
   const auto& t = mesh.triangles[face - mesh.quads.size()];
-  return triangle_scaled_jacobian(V[t[0]], V[t[1]], V[t[2]]);
+  return triangle_scaled_jacobian(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
 }
 
 double star_quality(const QuadMesh& mesh, const Csr& faces, size_t v) {
@@ -98,14 +98,14 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
   const Csr neighbours = vertex_neighbours(mesh.vertices.size(), topo);
   const std::vector<uint8_t> fixed = fixed_vertices(mesh, topo, neighbours);
   const size_t nv = mesh.vertices.size();
-  auto centre_of_neighbours = [&](const std::vector<Point>& V, size_t v) {
-    Point sum = Point::Zero();
+  auto centre_of_neighbours = [&](const std::vector<Point3>& V, size_t v) {
+    Point3 sum = Point3::Zero();
     for (Index u : neighbours.row(v)) sum += V[u];
-    return Point(sum / static_cast<double>(neighbours.row(v).size()));
+    return Point3(sum / static_cast<double>(neighbours.row(v).size()));
   };
 
   if (method == SmoothingMethod::kLaplacian) {  // Jacobi sweeps: each node to the centre of its neighbours
-    std::vector<Point> next = mesh.vertices;
+    std::vector<Point3> next = mesh.vertices;
     for (int it = 0; it < iterations; ++it) {
       if (!control.keep_going(Stage::kSmoothing, static_cast<size_t>(it), static_cast<size_t>(iterations)))
         return false;
@@ -121,9 +121,9 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     if (!control.keep_going(Stage::kSmoothing, static_cast<size_t>(it), static_cast<size_t>(iterations))) return false;
     for (size_t v = 0; v < nv; ++v) {
       if (fixed[v]) continue;
-      const Point old = mesh.vertices[v];
+      const Point3 old = mesh.vertices[v];
       const double before = star_quality(mesh, faces, v);
-      const Point target = centre_of_neighbours(mesh.vertices, v);
+      const Point3 target = centre_of_neighbours(mesh.vertices, v);
       bool accepted = false;
       for (double step : {1.0, 0.5, 0.25}) {
         mesh.vertices[v] = old + step * (target - old);

@@ -19,7 +19,7 @@ QuadMesh split_to_all_quads(const QuadMesh& mesh) {  // Figure 2
 
   // Corner k of an n-gon becomes the quad (corner k, midpoint of side k, centre, midpoint of side k − 1).
   auto split_face = [&](size_t face, const Index* corners, int n, std::array<int32_t, 2> source, int32_t region) {
-    Point centre = Point::Zero();
+    Point3 centre = Point3::Zero();
     for (int k = 0; k < n; ++k) centre += mesh.vertices[corners[k]];
     const auto c = static_cast<Index>(out.vertices.size());
     out.vertices.push_back(centre / n);

@@ -38,7 +38,7 @@ bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite,
     return false;
   }
   if (!finite[tri[0]] || !finite[tri[1]] || !finite[tri[2]]) return true;  // already reported per vertex
-  const Point &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+  const Point2 a = xy(mesh.vertices[tri[0]]), b = xy(mesh.vertices[tri[1]]), c = xy(mesh.vertices[tri[2]]);
   const double twice_area = cross(b - a, c - a);
   const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
   // Distinct corners whose squared edges underflow to 0 (subnormal coordinates such as 1e-310) are out of range,

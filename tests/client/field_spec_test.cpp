@@ -25,7 +25,7 @@ std::filesystem::path write_file(const std::string& name, const std::string& tex
 }
 
 // Angle of a line field modulo 90° (cross symmetry), computed here with no client code.
-double cross_angle_error_degrees(const Point& a, const Point& b) {
+double cross_angle_error_degrees(const Point2& a, const Point2& b) {
   const double delta = std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x());
   const double d = std::fabs(std::remainder(delta * 180 / std::numbers::pi, 90.0));
   return d;
@@ -47,7 +47,7 @@ TEST(FieldSpec, ParsesEveryForm) {
   spec = parse_field_spec("circular:1.5,-2", error);
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kCircular);
-  EXPECT_EQ(spec->center, Point(1.5, -2));
+  EXPECT_EQ(spec->center, Point2(1.5, -2));
   spec = parse_field_spec("radial:0,0", error);
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kRadial);
@@ -72,8 +72,8 @@ TEST(SamplesCsv, ReadsHeaderCommentsAndData) {
   std::string error;
   ASSERT_TRUE(read_samples_csv(path, samples, error)) << error;
   ASSERT_EQ(samples.points.size(), 2u);
-  EXPECT_EQ(samples.points[1], Point(1.5, 2));
-  EXPECT_EQ(samples.directions[1], Point(0, -1));
+  EXPECT_EQ(samples.points[1], Point2(1.5, 2));
+  EXPECT_EQ(samples.directions[1], Point2(0, -1));
 }
 
 TEST(SamplesCsv, NamesTheBadLine) {
@@ -96,8 +96,8 @@ TEST(AnalyticGrid, UniformIsExactEverywhere) {
   const TriMesh mesh = testing::structured_grid(4, 3, 0.5);
   const AnalyticGrid grid = analytic_grid(spec, field_check_points(mesh), Averaging::kCross);
   const DirectionField field = DirectionField::from_grid(grid.grid, Averaging::kCross);
-  const Point expected(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6));
-  for (const Point& p : mesh.vertices) EXPECT_LT(cross_angle_error_degrees(field.direction_at(p), expected), 1e-9);
+  const Point2 expected(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6));
+  for (const Point3& p : mesh.vertices) EXPECT_LT(cross_angle_error_degrees(field.direction_at(xy(p)), expected), 1e-9);
 }
 
 // The grid holds the analytic direction at its points, and interpolation stays within 0.5° over the mesh.
@@ -109,9 +109,9 @@ void expect_within_half_degree(const char* text, const TriMesh& mesh, Averaging 
   const GridSpec& s = grid.grid.spec;
   for (int j = 0; j < s.ny; j += 7) {
     for (int i = 0; i < s.nx; i += 5) {
-      const Point p = s.origin + Point(i * s.spacing.x(), j * s.spacing.y());
-      const Point r = p - spec.center;
-      const Point exact = spec.kind == FieldKind::kCircular ? Point(-r.y(), r.x()) : r;
+      const Point2 p = s.origin + Point2(i * s.spacing.x(), j * s.spacing.y());
+      const Point2 r = p - spec.center;
+      const Point2 exact = spec.kind == FieldKind::kCircular ? Point2(-r.y(), r.x()) : r;
       EXPECT_LT(cross_angle_error_degrees(grid.grid.directions[static_cast<size_t>(j) * s.nx + i], exact), 1e-9);
     }
   }
@@ -125,10 +125,10 @@ void expect_within_half_degree(const char* text, const TriMesh& mesh, Averaging 
     const auto& t = mesh.triangles[pick(random)];
     double u = unit(random), v = unit(random);
     if (u + v > 1) u = 1 - u, v = 1 - v;
-    const Point p = mesh.vertices[t[0]] + u * (mesh.vertices[t[1]] - mesh.vertices[t[0]]) +
-                    v * (mesh.vertices[t[2]] - mesh.vertices[t[0]]);
-    const Point r = p - spec.center;
-    const Point exact = spec.kind == FieldKind::kCircular ? Point(-r.y(), r.x()) : r;
+    const Point2 a = xy(mesh.vertices[t[0]]), b = xy(mesh.vertices[t[1]]), c = xy(mesh.vertices[t[2]]);
+    const Point2 p = a + u * (b - a) + v * (c - a);
+    const Point2 r = p - spec.center;
+    const Point2 exact = spec.kind == FieldKind::kCircular ? Point2(-r.y(), r.x()) : r;
     worst = std::max(worst, cross_angle_error_degrees(field.direction_at(p), exact));
   }
   EXPECT_LE(worst, 0.5) << text;
@@ -141,7 +141,7 @@ TriMesh ring_mesh() {
   for (int j = 0; j <= across; ++j) {
     for (int i = 0; i < around; ++i) {
       const double r = 0.25 + 0.75 * j / across, a = 2 * std::numbers::pi * i / around;
-      mesh.vertices.emplace_back(0.3 + r * std::cos(a), -0.2 + r * std::sin(a));
+      mesh.vertices.emplace_back(0.3 + r * std::cos(a), -0.2 + r * std::sin(a), 0);
     }
   }
   for (int j = 0; j < across; ++j) {
@@ -169,15 +169,15 @@ TEST(AnalyticGrid, CentreInsideTheMeshIsReportedNotHidden) {
       analytic_grid(spec, field_check_points(testing::structured_grid(5, 5)), Averaging::kCross, 0.5, 32);
   ASSERT_TRUE(grid.warning);
   EXPECT_NE(grid.warning->find("centre"), std::string::npos);
-  for (const Point& d : grid.grid.directions) EXPECT_GT(d.norm(), 0);  // no grid point on the singularity
+  for (const Point2& d : grid.grid.directions) EXPECT_GT(d.norm(), 0);  // no grid point on the singularity
 }
 
 TEST(DirectionError, UsesTheAveragingsSymmetry) {
-  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(0, 1), Averaging::kCross), 0, 1e-12);
-  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(0, 1), Averaging::kPaper), 90, 1e-12);
-  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(-1, 0), Averaging::kPaper), 0, 1e-12);
-  EXPECT_NEAR(direction_error_degrees(Point(1, 0), Point(1, 1), Averaging::kCross), 45, 1e-12);
-  EXPECT_EQ(direction_error_degrees(Point(0, 0), Point(1, 1), Averaging::kCross), 90);
+  EXPECT_NEAR(direction_error_degrees(Point2(1, 0), Point2(0, 1), Averaging::kCross), 0, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point2(1, 0), Point2(0, 1), Averaging::kPaper), 90, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point2(1, 0), Point2(-1, 0), Averaging::kPaper), 0, 1e-12);
+  EXPECT_NEAR(direction_error_degrees(Point2(1, 0), Point2(1, 1), Averaging::kCross), 45, 1e-12);
+  EXPECT_EQ(direction_error_degrees(Point2(0, 0), Point2(1, 1), Averaging::kCross), 90);
 }
 
 TEST(FieldForMesh, BoundaryFieldFollowsAStraightBoundary) {
@@ -186,7 +186,7 @@ TEST(FieldForMesh, BoundaryFieldFollowsAStraightBoundary) {
   DirectionField field;
   ASSERT_TRUE(build_field_for_mesh(quads, FieldSpec{}, Averaging::kCross, field, error)) << error;
   // Along the long bottom edge the boundary field is along x (or y: the same cross).
-  EXPECT_LT(direction_error_degrees(field.direction_at(Point(4, 0.05)), Point(1, 0), Averaging::kCross), 1.0);
+  EXPECT_LT(direction_error_degrees(field.direction_at(Point2(4, 0.05)), Point2(1, 0), Averaging::kCross), 1.0);
 }
 
 // A circular field turns without bound at its centre, so no grid of at most 128 points a side interpolates it within
@@ -216,8 +216,8 @@ TEST(FieldForMesh, AnalyticFieldTooFastForItsGridIsReportedAsConvertReportsIt) {
 // give cos 15°.
 TEST(FieldForMesh, AnalyticFieldMeasuresDegenerateAndInvertedQuads) {
   QuadMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(2, 0), Point(0, 1),  Point(1, 1),
-                   Point(2, 1), Point(3, 0), Point(4, 0), Point(2.5, 0)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(2, 0, 0), Point3(0, 1, 0),  Point3(1, 1, 0),
+                   Point3(2, 1, 0), Point3(3, 0, 0), Point3(4, 0, 0), Point3(2.5, 0, 0)};
   mesh.quads = {{0, 1, 4, 3}, {1, 2, 4, 5}, {2, 6, 7, 8}};  // square; bow tie; zero area, all corners on y = 0
   std::string error;
   const auto spec = parse_field_spec("uniform:30", error);
@@ -225,8 +225,8 @@ TEST(FieldForMesh, AnalyticFieldMeasuresDegenerateAndInvertedQuads) {
   DirectionField field;
   ASSERT_TRUE(build_field_for_mesh(mesh, *spec, Averaging::kCross, field, error)) << error;
   const double c30 = std::cos(std::numbers::pi / 6), c15 = std::cos(std::numbers::pi / 12);
-  for (const Point& p : {Point(0.5, 0.5), Point(1.5, 0.5), Point(3, 0)}) {
-    EXPECT_LT(cross_angle_error_degrees(field.direction_at(p), Point(c30, 0.5)), 1e-9) << p.transpose();
+  for (const Point2& p : {Point2(0.5, 0.5), Point2(1.5, 0.5), Point2(3, 0)}) {
+    EXPECT_LT(cross_angle_error_degrees(field.direction_at(p), Point2(c30, 0.5)), 1e-9) << p.transpose();
   }
   const double axis_aligned = (2 + std::sqrt(2.0)) * (1 - c30);
   const double bow_tie = (2 + std::sqrt(2.0)) * (1 - (c30 + c15) / 2);
@@ -251,8 +251,7 @@ TEST(FieldForMesh, BoundaryFieldOfAConvertedMeshIsTheConversionsOwn) {
       ASSERT_EQ(field.spec().nx, conversions.spec().nx) << name;
       ASSERT_EQ(field.spec().ny, conversions.spec().ny) << name;
       for (const auto& q : result.mesh.quads) {
-        const Point c = quad_centroid({result.mesh.vertices[q[0]], result.mesh.vertices[q[1]],
-                                       result.mesh.vertices[q[2]], result.mesh.vertices[q[3]]});
+        const Point2 c = quad_centroid(corners(result.mesh.vertices, q));
         EXPECT_LT(direction_error_degrees(field.direction_at(c), conversions.direction_at(c), Averaging::kCross), 1e-9)
             << name << " at " << c.transpose();
       }
@@ -279,7 +278,7 @@ TEST(AnalyticGrid, HugeCoordinatesGiveAFiniteGridOfUnitDirections) {
     EXPECT_GE(s.ny, 2) << text;
     EXPECT_TRUE(s.origin.allFinite() && s.spacing.allFinite() && s.spacing.minCoeff() > 0) << text;
     ASSERT_EQ(grid.grid.directions.size(), static_cast<size_t>(s.nx) * static_cast<size_t>(s.ny)) << text;
-    for (const Point& d : grid.grid.directions) {
+    for (const Point2& d : grid.grid.directions) {
       EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12) << text << ": " << d.transpose();
     }
     ASSERT_TRUE(grid.warning) << text;
@@ -292,23 +291,23 @@ TEST(AnalyticGrid, HugeCoordinatesGiveAFiniteGridOfUnitDirections) {
 TEST(AnalyticGrid, NonFiniteCheckPointsAreLeftOut) {
   std::string error;
   const FieldSpec spec = *parse_field_spec("circular:0,0", error);
-  for (const std::vector<Point>& points :
-       std::vector<std::vector<Point>>{{{2, INFINITY}}, {{NAN, 1}, {3, 4}}, {{-INFINITY, -INFINITY}, {1, 1}, {2, 3}}}) {
+  for (const std::vector<Point2>& points : std::vector<std::vector<Point2>>{
+           {{2, INFINITY}}, {{NAN, 1}, {3, 4}}, {{-INFINITY, -INFINITY}, {1, 1}, {2, 3}}}) {
     const AnalyticGrid grid = analytic_grid(spec, points, Averaging::kCross, 0.5, 64);
     const GridSpec& s = grid.grid.spec;
     EXPECT_TRUE(s.origin.allFinite() && s.spacing.allFinite() && s.spacing.minCoeff() > 0) << points[0].transpose();
     ASSERT_EQ(grid.grid.directions.size(), static_cast<size_t>(s.nx) * static_cast<size_t>(s.ny));
-    for (const Point& d : grid.grid.directions) EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12);
+    for (const Point2& d : grid.grid.directions) EXPECT_NEAR(std::hypot(d.x(), d.y()), 1.0, 1e-12);
     EXPECT_TRUE(std::isfinite(grid.max_error_degrees));
   }
 }
 
-// Beyond 1e154 Point::norm() overflows; the direction must not become zero there.
+// Beyond 1e154 Point2::norm() overflows; the direction must not become zero there.
 TEST(AnalyticDirection, FarFromTheCentreIsStillAUnitVector) {
   std::string error;
   const double s = std::sqrt(0.5);
-  EXPECT_LT((analytic_direction(*parse_field_spec("radial:0,0", error), {1e200, 1e200}) - Point(s, s)).norm(), 1e-15);
-  EXPECT_LT((analytic_direction(*parse_field_spec("circular:0,0", error), {1e200, 1e200}) - Point(-s, s)).norm(),
+  EXPECT_LT((analytic_direction(*parse_field_spec("radial:0,0", error), {1e200, 1e200}) - Point2(s, s)).norm(), 1e-15);
+  EXPECT_LT((analytic_direction(*parse_field_spec("circular:0,0", error), {1e200, 1e200}) - Point2(-s, s)).norm(),
             1e-15);
 }
 
@@ -317,9 +316,9 @@ TEST(AnalyticDirection, FarFromTheCentreIsStillAUnitVector) {
 TEST(AnalyticDirection, HugeAnglesAreReducedExactly) {
   std::string error;
   const double turns = std::ldexp(1.0, 40);  // 360·2^40 + 30 is exact in a double
-  const Point d = analytic_direction(*parse_field_spec("uniform:" + std::to_string(360 * turns + 30), error), {0, 0});
-  EXPECT_LT((d - Point(std::sqrt(3.0) / 2, 0.5)).norm(), 1e-12) << d.transpose();
-  const Point huge = analytic_direction(*parse_field_spec("uniform:1e308", error), {0, 0});
+  const Point2 d = analytic_direction(*parse_field_spec("uniform:" + std::to_string(360 * turns + 30), error), {0, 0});
+  EXPECT_LT((d - Point2(std::sqrt(3.0) / 2, 0.5)).norm(), 1e-12) << d.transpose();
+  const Point2 huge = analytic_direction(*parse_field_spec("uniform:1e308", error), {0, 0});
   EXPECT_NEAR(huge.norm(), 1.0, 1e-12) << huge.transpose();
 }
 

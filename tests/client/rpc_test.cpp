@@ -72,7 +72,9 @@ TEST(RpcRoundTrip, ResponseCarriesTheQuadMeshExactly) {
       std::string error;
       ASSERT_TRUE(read_response(response, mesh, report, error)) << error;
       const QuadMesh& sent = result.mesh;
-      EXPECT_EQ(mesh.vertices, sent.vertices);
+      std::vector<Point3> in_plane = sent.vertices;  // the response's z is the request's plane
+      for (Point3& p : in_plane) p.z() = dimension == 3 ? request.plane_z : 0.0;
+      EXPECT_EQ(mesh.vertices, in_plane);
       EXPECT_EQ(mesh.quads, sent.quads);
       EXPECT_EQ(mesh.triangles, sent.triangles);
       EXPECT_EQ(mesh.quad_sources, sent.quad_sources);
@@ -89,7 +91,7 @@ TEST(RpcRoundTrip, ResponseCarriesTheQuadMeshExactly) {
 
 TEST(RpcRoundTrip, InconsistentResponsesAreRejected) {
   ConvertResult result;
-  result.mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+  result.mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
   result.mesh.quads = {{0, 1, 2, 3}};
   result.mesh.quad_sources = {{0, 1}};
   v1::ConvertResponse good;

@@ -15,13 +15,13 @@ size_t count(const std::string& text, const std::string& what) {
 
 TEST(Svg, DrawsEveryElementStrokesAndALegend) {
   QuadMesh mesh = testing::structured_quads(4, 3);
-  mesh.vertices.push_back(Point(5, 0));
+  mesh.vertices.push_back(Point3(5, 0, 0));
   mesh.triangles.push_back({4, 20, 9});  // right of the grid's bottom-right square
   DirectionGrid grid;
-  grid.spec.origin = Point(0, 0);
-  grid.spec.spacing = Point(5, 3);
+  grid.spec.origin = Point2(0, 0);
+  grid.spec.spacing = Point2(5, 3);
   grid.spec.nx = grid.spec.ny = 2;
-  grid.directions.assign(4, Point(1, 0));
+  grid.directions.assign(4, Point2(1, 0));
   Metrics metrics;
   metrics.quads = 12;
   metrics.triangles = 1;
@@ -46,9 +46,9 @@ TEST(Svg, DrawsEveryElementStrokesAndALegend) {
 TEST(Svg, PlainVectorFieldDrawsOneStrokePerElement) {
   const QuadMesh mesh = testing::structured_quads(3, 2);
   DirectionGrid grid;
-  grid.spec.spacing = Point(3, 2);
+  grid.spec.spacing = Point2(3, 2);
   grid.spec.nx = grid.spec.ny = 2;
-  grid.directions.assign(4, Point(0, 1));
+  grid.directions.assign(4, Point2(0, 1));
   const std::string svg = render_svg(mesh, DirectionField::from_grid(grid, Averaging::kPaper), Metrics{});
   const size_t field_at = svg.find("<g id=\"field\""), legend_at = svg.find("<g id=\"legend\"");
   ASSERT_NE(field_at, std::string::npos);

@@ -10,80 +10,80 @@
 namespace quadify {
 namespace {
 
-Point at_degrees(double deg) {
+Point2 at_degrees(double deg) {
   const double r = deg * M_PI / 180;
   return {std::cos(r), std::sin(r)};
 }
 
-double degrees_of(const Point& d) { return std::atan2(d.y(), d.x()) * 180 / M_PI; }
+double degrees_of(const Point2& d) { return std::atan2(d.y(), d.x()) * 180 / M_PI; }
 
-DirectionGrid two_by_two(Point d00, Point d10, Point d01, Point d11) {
+DirectionGrid two_by_two(Point2 d00, Point2 d10, Point2 d01, Point2 d11) {
   DirectionGrid grid;
-  grid.spec = {Point(0, 0), Point(1, 1), 2, 2};
+  grid.spec = {Point2(0, 0), Point2(1, 1), 2, 2};
   grid.directions = {d00, d10, d01, d11};  // row by row: (0,0), (1,0), then (0,1), (1,1)
   return grid;
 }
 
 TEST(GridField, BilinearInterpolationInPaperMode) {
   const auto field =
-      DirectionField::from_grid(two_by_two(Point(1, 0), Point(1, 0), Point(0, 1), Point(0, 1)), Averaging::kPaper);
+      DirectionField::from_grid(two_by_two(Point2(1, 0), Point2(1, 0), Point2(0, 1), Point2(0, 1)), Averaging::kPaper);
   // At (0.5, 0.25): eq. 5 gives 0.75·(1,0) + 0.25·(0,1), normalised.
-  const Point d = field.direction_at(Point(0.5, 0.25));
+  const Point2 d = field.direction_at(Point2(0.5, 0.25));
   EXPECT_NEAR(d.x(), 0.75 / std::sqrt(0.625), 1e-14);
   EXPECT_NEAR(d.y(), 0.25 / std::sqrt(0.625), 1e-14);
   // Outside the grid the nearest cell clamps: (5, −3) reads the corner (1, 0).
-  const Point outside = field.direction_at(Point(5, -3));
+  const Point2 outside = field.direction_at(Point2(5, -3));
   EXPECT_NEAR(outside.x(), 1.0, 1e-15);
   EXPECT_NEAR(outside.y(), 0.0, 1e-15);
 }
 
 TEST(GridField, CrossModeTreatsPerpendicularDirectionsAsTheSame) {
   const auto grid = two_by_two(at_degrees(0), at_degrees(90), at_degrees(180), at_degrees(-90));
-  const Point cross = DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point(0.5, 0.5));
+  const Point2 cross = DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point2(0.5, 0.5));
   EXPECT_NEAR(std::abs(cross.x()), 1.0, 1e-12);  // all four are the same quad alignment: 0°
   // The plain vector sum of 0°, 90°, 180°, −90° cancels: no direction at the centre.
-  EXPECT_EQ(DirectionField::from_grid(grid, Averaging::kPaper).direction_at(Point(0.5, 0.5)), Point::Zero());
+  EXPECT_EQ(DirectionField::from_grid(grid, Averaging::kPaper).direction_at(Point2(0.5, 0.5)), Point2::Zero());
 }
 
 TEST(GridField, CrossModeAveragesAngles) {
   // 10° and 30° on the two columns: halfway, (cos 40°, sin 40°) and (cos 120°, sin 120°) average to 80°,
   // which reads back as 20°.
   const auto grid = two_by_two(at_degrees(10), at_degrees(30), at_degrees(10), at_degrees(30));
-  EXPECT_NEAR(degrees_of(DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point(0.5, 0.7))), 20.0,
+  EXPECT_NEAR(degrees_of(DirectionField::from_grid(grid, Averaging::kCross).direction_at(Point2(0.5, 0.7))), 20.0,
               1e-12);
 }
 
 TEST(GridField, NonFinitePointHasNoDirection) {
   const auto field =
-      DirectionField::from_grid(two_by_two(Point(1, 0), Point(1, 0), Point(1, 0), Point(1, 0)), Averaging::kCross);
-  for (const Point& p : {Point(NAN, 0.5), Point(0.5, NAN), Point(INFINITY, -INFINITY)})
-    EXPECT_EQ(field.direction_at(p), Point::Zero()) << p.transpose();
+      DirectionField::from_grid(two_by_two(Point2(1, 0), Point2(1, 0), Point2(1, 0), Point2(1, 0)), Averaging::kCross);
+  for (const Point2& p : {Point2(NAN, 0.5), Point2(0.5, NAN), Point2(INFINITY, -INFINITY)})
+    EXPECT_EQ(field.direction_at(p), Point2::Zero()) << p.transpose();
   // A finite point far outside still reads the nearest cell.
-  EXPECT_NEAR(field.direction_at(Point(1e300, -1e300)).x(), 1.0, 1e-15);
+  EXPECT_NEAR(field.direction_at(Point2(1e300, -1e300)).x(), 1.0, 1e-15);
 }
 
 TEST(SampleField, InverseSquareWeightsOfEquationNine) {
   FieldSamples samples;
-  samples.points = {Point(0, 0), Point(3, 0)};
-  samples.directions = {Point(2, 0), Point(0, 5)};      // any length: the paper's d_k are unit vectors
-  const GridSpec spec{Point(1, 0), Point(1, 1), 2, 2};  // grid point (0, 0) sits at (1, 0)
+  samples.points = {Point2(0, 0), Point2(3, 0)};
+  samples.directions = {Point2(2, 0), Point2(0, 5)};      // any length: the paper's d_k are unit vectors
+  const GridSpec spec{Point2(1, 0), Point2(1, 1), 2, 2};  // grid point (0, 0) sits at (1, 0)
   // At (1, 0): weights 1/1² and 1/2²: d = (1, 0) + (0, 1)/4.
   const auto paper = DirectionField::from_samples(samples, spec, Averaging::kPaper);
   EXPECT_NEAR(paper.encoded_values()[0].x(), 1.0, 1e-15);
   EXPECT_NEAR(paper.encoded_values()[0].y(), 0.25, 1e-15);
-  EXPECT_NEAR(degrees_of(paper.direction_at(Point(1, 0))), std::atan(0.25) * 180 / M_PI, 1e-12);
+  EXPECT_NEAR(degrees_of(paper.direction_at(Point2(1, 0))), std::atan(0.25) * 180 / M_PI, 1e-12);
   // As crosses both are (1, 0): the sum is (1.25, 0) and the direction 0°.
   const auto cross = DirectionField::from_samples(samples, spec, Averaging::kCross);
   EXPECT_NEAR(cross.encoded_values()[0].x(), 1.25, 1e-15);
-  EXPECT_NEAR(degrees_of(cross.direction_at(Point(1, 0))), 0.0, 1e-12);
+  EXPECT_NEAR(degrees_of(cross.direction_at(Point2(1, 0))), 0.0, 1e-12);
 }
 
 TEST(SampleField, SampleOnAGridPointTakesThatPoint) {
   FieldSamples samples;
-  samples.points = {Point(1, 0), Point(1.5, 0.5)};
+  samples.points = {Point2(1, 0), Point2(1.5, 0.5)};
   samples.directions = {at_degrees(30), at_degrees(-60)};
-  const auto field = DirectionField::from_samples(samples, {Point(1, 0), Point(1, 1), 2, 2}, Averaging::kPaper);
-  EXPECT_NEAR(degrees_of(field.direction_at(Point(1, 0))), 30.0, 1e-12);
+  const auto field = DirectionField::from_samples(samples, {Point2(1, 0), Point2(1, 1), 2, 2}, Averaging::kPaper);
+  EXPECT_NEAR(degrees_of(field.direction_at(Point2(1, 0))), 30.0, 1e-12);
 }
 
 TEST(SampleField, AtMostKSamplesPerCellTamesClusters) {
@@ -91,12 +91,12 @@ TEST(SampleField, AtMostKSamplesPerCellTamesClusters) {
   // unit cells. Read at grid point (2, 0), which is 2 from the cluster and 1 from the lone sample.
   FieldSamples samples;
   for (int k = 0; k < 50; ++k) {
-    samples.points.push_back(Point(0.5, 0.5));
+    samples.points.push_back(Point2(0.5, 0.5));
     samples.directions.push_back(at_degrees(0));
   }
-  samples.points.push_back(Point(2.5, 0.5));
+  samples.points.push_back(Point2(2.5, 0.5));
   samples.directions.push_back(at_degrees(90));
-  const GridSpec spec{Point(0, 0), Point(1, 1), 4, 2};
+  const GridSpec spec{Point2(0, 0), Point2(1, 1), 4, 2};
   // Distances² to grid point (2, 0): cluster 1.5² + 0.5² = 2.5, lone sample 0.5² + 0.5² = 0.5.
   const auto all = DirectionField::from_samples(samples, spec, Averaging::kPaper, 0);
   EXPECT_NEAR(all.encoded_values()[2].x(), 50 / 2.5, 1e-12);
@@ -111,18 +111,18 @@ TEST(BoundaryField, PaperModeCancelsAtTheCentreOfASquareAndCrossModeDoesNot) {
   const MeshCheck check = validate_and_orient(square);
   ASSERT_TRUE(check.status.is_ok());
   const FieldSamples samples = boundary_samples(square, check.adjacency);
-  ASSERT_EQ(samples.points.size(), 32u);                    // 8 boundary edges a side
-  const GridSpec spec{Point(0, 0), Point(0.5, 0.5), 5, 5};  // grid point 12 is the centre (1, 1)
+  ASSERT_EQ(samples.points.size(), 32u);                      // 8 boundary edges a side
+  const GridSpec spec{Point2(0, 0), Point2(0.5, 0.5), 5, 5};  // grid point 12 is the centre (1, 1)
   double weight_sum = 0;  // eq. 9's weights, which the grid stores in units of its cell area (0.5 × 0.5)
-  for (const Point& p : samples.points) weight_sum += 0.25 / (p - Point(1, 1)).squaredNorm();
+  for (const Point2& p : samples.points) weight_sum += 0.25 / (p - Point2(1, 1)).squaredNorm();
 
   const auto paper = DirectionField::from_samples(samples, spec, Averaging::kPaper);
   EXPECT_LT(paper.encoded_values()[12].norm(), 1e-12 * weight_sum);
-  EXPECT_EQ(paper.direction_at(Point(1, 1)), Point::Zero());
+  EXPECT_EQ(paper.direction_at(Point2(1, 1)), Point2::Zero());
 
   const auto cross = DirectionField::from_samples(samples, spec, Averaging::kCross);
   EXPECT_NEAR(cross.encoded_values()[12].x(), weight_sum, 1e-9 * weight_sum);  // every tangent is 0° or 90°
-  const Point d = cross.direction_at(Point(1, 1));
+  const Point2 d = cross.direction_at(Point2(1, 1));
   EXPECT_NEAR(std::abs(d.x() * d.y()), 0.0, 1e-12);
   EXPECT_NEAR(d.norm(), 1.0, 1e-12);
 }
@@ -134,7 +134,7 @@ TEST(BoundaryField, SamplesSitAtBoundaryMidpointsAlongCounterClockwiseTangents) 
   ASSERT_EQ(s.points.size(), 4u);
   for (size_t k = 0; k < 4; ++k) {
     // On the unit square, the counter-clockwise tangent at midpoint m is (0.5 − m.y, m.x − 0.5)·2.
-    const Point& m = s.points[k];
+    const Point2& m = s.points[k];
     EXPECT_NEAR(s.directions[k].x(), 2 * (0.5 - m.y()), 1e-15);
     EXPECT_NEAR(s.directions[k].y(), 2 * (m.x() - 0.5), 1e-15);
   }
@@ -153,7 +153,7 @@ TEST(ChooseGrid, AboutTwoEdgeLengthsACellAndCapped) {
 }
 
 TEST(FieldFaults, GridAndSampleFaultsNameTheirIndex) {
-  DirectionGrid grid = two_by_two(Point(1, 0), Point(0, 0), Point(NAN, 1), Point(1, 1));
+  DirectionGrid grid = two_by_two(Point2(1, 0), Point2(0, 0), Point2(NAN, 1), Point2(1, 1));
   FaultList faults;
   check_grid(grid, faults);
   const Status s = faults.to_status();
@@ -165,15 +165,15 @@ TEST(FieldFaults, GridAndSampleFaultsNameTheirIndex) {
 
   DirectionGrid short_grid = grid;
   short_grid.directions.pop_back();
-  short_grid.spec.spacing = Point(0, 1);
+  short_grid.spec.spacing = Point2(0, 1);
   FaultList grid_faults;
   check_grid(short_grid, grid_faults);
   ASSERT_EQ(grid_faults.total(), 2u);
   EXPECT_EQ(grid_faults.to_status().faults()[0].kind, FaultKind::kMalformedGrid);
 
   FieldSamples samples;
-  samples.points = {Point(0, 0), Point(INFINITY, 0)};
-  samples.directions = {Point(0, 0), Point(1, 0)};
+  samples.points = {Point2(0, 0), Point2(INFINITY, 0)};
+  samples.directions = {Point2(0, 0), Point2(1, 0)};
   FaultList sample_faults;
   check_samples(samples, sample_faults);
   const Status ss = sample_faults.to_status();

@@ -9,7 +9,7 @@
 namespace quadify {
 namespace {
 
-using Point = Point2;
+using Point2 = Point2;
 
 // A rigid rotation of space (about the axis (1, 2, 3) by 0.7 rad) and a shift: no axis stays where it was.
 Point3 moved(const Point2& p) {
@@ -18,20 +18,20 @@ Point3 moved(const Point2& p) {
 }
 
 TEST(Geometry, CircumradiusOfEquilateralTriangleIsSideOverRootThree) {
-  EXPECT_NEAR(circumradius(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
-  EXPECT_TRUE(std::isinf(circumradius(Point(0, 0), Point(1, 0), Point(2, 0))));
+  EXPECT_NEAR(circumradius(Point2(0, 0), Point2(1, 0), Point2(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
+  EXPECT_TRUE(std::isinf(circumradius(Point2(0, 0), Point2(1, 0), Point2(2, 0))));
 }
 
 TEST(Geometry, TangentCircleOfThreeSidesOfASquareHasHalfTheSide) {
   // Lines y = 0, x = 1 and y = 1: the circle between the parallel lines has radius 1/2.
-  EXPECT_NEAR(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)), 0.5, 1e-15);
+  EXPECT_NEAR(tangent_circle_radius(Point2(0, 0), Point2(1, 0), Point2(1, 1), Point2(0, 1)), 0.5, 1e-15);
   // Three collinear-parallel lines have no such circle.
-  EXPECT_TRUE(std::isnan(tangent_circle_radius(Point(0, 0), Point(1, 0), Point(2, 0), Point(3, 0))));
+  EXPECT_TRUE(std::isnan(tangent_circle_radius(Point2(0, 0), Point2(1, 0), Point2(2, 0), Point2(3, 0))));
 }
 
 TEST(QuadCentroid, AreaCentroidOfATrapezoid) {
   // Trapezoid with parallel sides 4 (y = 0) and 2 (y = 1): centroid height h(b + 2a)/(3(a + b)) = 4/9.
-  const Point c = quad_centroid({Point(0, 0), Point(4, 0), Point(3, 1), Point(1, 1)});
+  const Point2 c = quad_centroid({Point2(0, 0), Point2(4, 0), Point2(3, 1), Point2(1, 1)});
   EXPECT_NEAR(c.x(), 2.0, 1e-14);
   EXPECT_NEAR(c.y(), 1.0 * (4 + 2 * 2) / (3.0 * 6), 1e-14);
 }
@@ -57,20 +57,20 @@ TEST(Geometry, TurnLeftInThePlaneIsTheNormalCrossInSpace) {
 }
 
 TEST(Geometry, OrientationAndSignedSineFollowTheTurn) {
-  EXPECT_EQ(orientation(Point(0, 0), Point(1, 0), Point(0, 1)), 1);
-  EXPECT_EQ(orientation(Point(0, 0), Point(0, 1), Point(1, 0)), -1);
-  EXPECT_EQ(orientation(Point(0, 0), Point(1, 1), Point(2, 2)), 0);
-  EXPECT_NEAR(signed_sine(Point(1, 0), Point(1, 1)), std::sqrt(0.5), 1e-15);
-  EXPECT_NEAR(signed_sine(Point(1, 1), Point(1, 0)), -std::sqrt(0.5), 1e-15);
-  EXPECT_EQ(signed_sine(Point(0, 0), Point(1, 0)), 0.0);
-  EXPECT_NEAR(triangle_signed_area(Point(0, 0), Point(2, 0), Point(0, 3)), 3.0, 1e-15);
+  EXPECT_EQ(orientation(Point2(0, 0), Point2(1, 0), Point2(0, 1)), 1);
+  EXPECT_EQ(orientation(Point2(0, 0), Point2(0, 1), Point2(1, 0)), -1);
+  EXPECT_EQ(orientation(Point2(0, 0), Point2(1, 1), Point2(2, 2)), 0);
+  EXPECT_NEAR(signed_sine(Point2(1, 0), Point2(1, 1)), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(signed_sine(Point2(1, 1), Point2(1, 0)), -std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(signed_sine(Point2(0, 0), Point2(1, 0)), 0.0);
+  EXPECT_NEAR(triangle_signed_area(Point2(0, 0), Point2(2, 0), Point2(0, 3)), 3.0, 1e-15);
 }
 
 TEST(Geometry, CotangentOfKnownAngles) {
-  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(1, 1)), 1.0, 1e-15);  // 45°
-  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(0, 2)), 0.0, 1e-15);  // 90°
-  EXPECT_NEAR(cotangent(Point(0, 0), Point(1, 0), Point(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
-  EXPECT_EQ(cotangent(Point(0, 0), Point(1, 0), Point(2, 0)), 0.0);  // parallel sides
+  EXPECT_NEAR(cotangent(Point2(0, 0), Point2(1, 0), Point2(1, 1)), 1.0, 1e-15);  // 45°
+  EXPECT_NEAR(cotangent(Point2(0, 0), Point2(1, 0), Point2(0, 2)), 0.0, 1e-15);  // 90°
+  EXPECT_NEAR(cotangent(Point2(0, 0), Point2(1, 0), Point2(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
+  EXPECT_EQ(cotangent(Point2(0, 0), Point2(1, 0), Point2(2, 0)), 0.0);  // parallel sides
 }
 
 TEST(Geometry, DimensionGenericMeasuresDoNotChangeUnderARigidMotionIntoSpace) {
@@ -86,26 +86,26 @@ TEST(Geometry, DimensionGenericMeasuresDoNotChangeUnderARigidMotionIntoSpace) {
 }
 
 TEST(Geometry, SegmentDistanceClampsToTheEnds) {
-  const auto [d2, t] = segment_distance2(Point(3, 1), Point(0, 0), Point(2, 0));
+  const auto [d2, t] = segment_distance2(Point2(3, 1), Point2(0, 0), Point2(2, 0));
   EXPECT_NEAR(d2, 2.0, 1e-15);
   EXPECT_EQ(t, 1.0);
-  const auto [d2_mid, t_mid] = segment_distance2(Point(0.5, 2), Point(0, 0), Point(2, 0));
+  const auto [d2_mid, t_mid] = segment_distance2(Point2(0.5, 2), Point2(0, 0), Point2(2, 0));
   EXPECT_NEAR(d2_mid, 4.0, 1e-15);
   EXPECT_NEAR(t_mid, 0.25, 1e-15);
 }
 
 TEST(Geometry, BarycentricCoordinatesRebuildThePoint) {
-  const Point a(0.3, -0.1), b(2.1, 0.4), c(0.9, 1.7), p(1.0, 0.6);
+  const Point2 a(0.3, -0.1), b(2.1, 0.4), c(0.9, 1.7), p(1.0, 0.6);
   const auto l = barycentric(p, a, b, c, cross(b - a, c - a));
   EXPECT_NEAR(l[0] + l[1] + l[2], 1.0, 1e-15);
-  const Point back = l[0] * a + l[1] * b + l[2] * c;
+  const Point2 back = l[0] * a + l[1] * b + l[2] * c;
   EXPECT_NEAR((back - p).norm(), 0.0, 1e-14);
   const auto flipped = barycentric(p, a, c, b, cross(c - a, b - a));  // either orientation
   EXPECT_NEAR(flipped[1], l[2], 1e-15);
 }
 
 TEST(Geometry, StrictConvexityAndCorners) {
-  const std::vector<Point> V{Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1), Point(0.5, 0.2)};
+  const std::vector<Point2> V{Point2(0, 0), Point2(1, 0), Point2(1, 1), Point2(0, 1), Point2(0.5, 0.2)};
   EXPECT_TRUE(is_strictly_convex(corners(V, std::array<uint32_t, 4>{0, 1, 2, 3})));
   EXPECT_FALSE(is_strictly_convex(corners(V, std::array<uint32_t, 4>{0, 1, 4, 3})));  // reflex at 4
   EXPECT_FALSE(is_strictly_convex(corners(V, std::array<uint32_t, 4>{0, 3, 2, 1})));  // clockwise

@@ -13,7 +13,7 @@ namespace {
 TEST(Adjacency, MatchesThePapersFigureOneExample) {
   // Figure 1(a): t1 = (v1, v2, v3), t2 = (v2, v4, v3), t3 = (v2, v5, v4); ΔT = ((f, t2, f), (t3, f, t1), (f, f, t2)).
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(0, 1), Point(1, 1), Point(2, 0)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(0, 1, 0), Point3(1, 1, 0), Point3(2, 0, 0)};
   mesh.triangles = {{0, 1, 2}, {1, 3, 2}, {1, 4, 3}};
   const TriAdjacency adj = build_adjacency(mesh);
   EXPECT_EQ(adj.neighbor[0], (std::array<int32_t, 3>{kNone, 1, kNone}));

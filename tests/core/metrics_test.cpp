@@ -27,7 +27,7 @@ TEST(Metrics, StructuredQuadGrid) {
 
 TEST(Metrics, FortyFiveDegreeFieldOnSquaresAndAMixedMesh) {
   QuadMesh mesh = testing::structured_quads(2, 1);
-  mesh.vertices.push_back(Point(3, 0.5));
+  mesh.vertices.push_back(Point3(3, 0.5, 0));
   mesh.triangles.push_back({2, 6, 5});  // a triangle to the right of the two squares
   const Metrics metrics = compute_metrics(mesh, testing::uniform_field(45));
   EXPECT_EQ(metrics.quads, 2u);
@@ -41,7 +41,7 @@ TEST(Metrics, FortyFiveDegreeFieldOnSquaresAndAMixedMesh) {
 
 TEST(Metrics, InvertedQuadIsCounted) {
   QuadMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(2, 1), Point(0, 2), Point(1.5, 1)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(2, 1, 0), Point3(0, 2, 0), Point3(1.5, 1, 0)};
   mesh.quads = {{0, 1, 2, 3}};
   const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0));
   EXPECT_LT(metrics.min_scaled_jacobian, 0.0);
@@ -54,7 +54,7 @@ TEST(Metrics, InvertedQuadIsCounted) {
 TEST(Metrics, ElementsWhoseScoresOverflowAreCountedAndLeftOut) {
   QuadMesh mesh = testing::structured_quads(1, 1);
   const double far = 1e308;
-  for (const Point& p : {Point(-far, -far), Point(far, -far), Point(far, far), Point(-far, far)})
+  for (const Point3& p : {Point3(-far, -far, 0), Point3(far, -far, 0), Point3(far, far, 0), Point3(-far, far, 0)})
     mesh.vertices.push_back(p);
   mesh.quads.push_back({4, 5, 6, 7});
   mesh.triangles.push_back({4, 5, 6});
@@ -74,7 +74,7 @@ TEST(Metrics, MinimumScaledJacobianCoversTheTriangles) {
   // 45°: sin 45° normalised by sin 60° = (√2 / 2)·(2 / √3) = √(2/3).
   QuadMesh mesh = testing::structured_quads(1, 1);
   const auto right = static_cast<Index>(mesh.vertices.size());
-  mesh.vertices.push_back(Point(2, 0));
+  mesh.vertices.push_back(Point3(2, 0, 0));
   mesh.triangles.push_back({1, right, 3});  // (1,0), (2,0), (1,1): the right angle at (1,0)
   const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0));
   EXPECT_NEAR(metrics.min_scaled_jacobian, std::sqrt(2.0 / 3.0), 1e-12);
@@ -84,7 +84,7 @@ TEST(Metrics, MinimumScaledJacobianCoversTheTriangles) {
 TEST(Metrics, NoElementMeasuredLeavesZeroMeansAndSaysSo) {
   QuadMesh mesh;
   const double far = 1e308;
-  mesh.vertices = {Point(-far, -far), Point(far, -far), Point(far, far), Point(-far, far)};
+  mesh.vertices = {Point3(-far, -far, 0), Point3(far, -far, 0), Point3(far, far, 0), Point3(-far, far, 0)};
   mesh.quads = {{0, 1, 2, 3}};
   const Metrics metrics = compute_metrics(mesh, testing::uniform_field(30));
   EXPECT_EQ(metrics.unmeasured_elements, 1u);

@@ -79,7 +79,8 @@ inline size_t odd_regions(const TriMesh& mesh) {
 // (1,0)–(1,1).
 inline TriMesh four_triangle_strip() {
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(2, 0), Point(0, 1), Point(1, 1), Point(2, 1)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(2, 0, 0),
+                   Point3(0, 1, 0), Point3(1, 1, 0), Point3(2, 1, 0)};
   mesh.triangles = {{0, 1, 3}, {1, 4, 3}, {1, 2, 4}, {2, 5, 4}};
   return mesh;
 }

@@ -100,7 +100,7 @@ TEST(Pairing, FortyFiveDegreeFieldAtWeightOneChoosesTheOtherDiagonal) {
 TEST(Pairing, NonConvexQuadsAreNeverCandidates) {
   // Two triangles whose union is a dart: (0,0) (2,1) (0.5,1) and (0.5,1) (2,1) (0,2).
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(2, 1), Point(0.5, 1), Point(0, 2)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(2, 1, 0), Point3(0.5, 1, 0), Point3(0, 2, 0)};
   mesh.triangles = {{0, 1, 2}, {2, 1, 3}};
   const Paired p = pair(mesh, testing::uniform_field(0), 0.5);
   EXPECT_TRUE(p.candidates.empty());
@@ -138,7 +138,7 @@ TEST(Pairing, GreedyResultIsMaximalAndEachCandidateScoredOnce) {
 
 TEST(Pairing, QuadOfStartsAtTheApexAndRunsCounterClockwise) {
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
   // Side 2 of triangle 0 runs 2 → 0; its apex is 1; the neighbour's other vertex is 3.
   const auto q = quad_of(mesh, 0, 2, 1);

@@ -68,7 +68,7 @@ TEST(Pipeline, InvariantsOverIrregularMeshes) {
         EXPECT_EQ(boundary_edge_count(r.mesh), (all_quad ? 2 : 1) * boundary_edge_count(input)) << what;
         // No inverted element before smoothing, checked independently of the metrics.
         for (const auto& q : r.mesh.quads) {
-          const Quad g{r.mesh.vertices[q[0]], r.mesh.vertices[q[1]], r.mesh.vertices[q[2]], r.mesh.vertices[q[3]]};
+          const Quad g = corners(r.mesh.vertices, q);
           ASSERT_GT(triangle_signed_area(g[0], g[1], g[2]), 0.0) << what;
           ASSERT_GT(triangle_signed_area(g[0], g[2], g[3]), 0.0) << what;
           ASSERT_TRUE(is_strictly_convex(g)) << what;
@@ -100,8 +100,8 @@ TEST(Pipeline, SampleFieldOfUniformSamplesPairsLikeTheUniformGrid) {
   ConvertOptions options = with_grid(0, 0.7);
   const ConvertResult by_grid = convert(mesh, options);
   options.field.source = FieldSource::kSamples;
-  options.field.samples.points = {Point(0, 0), Point(10, 10), Point(3, 7)};
-  options.field.samples.directions.assign(3, Point(1, 0));
+  options.field.samples.points = {Point2(0, 0), Point2(10, 10), Point2(3, 7)};
+  options.field.samples.directions.assign(3, Point2(1, 0));
   const ConvertResult by_samples = convert(mesh, options);
   ASSERT_TRUE(by_grid.status.is_ok() && by_samples.status.is_ok());
   EXPECT_EQ(by_grid.mesh.quads, by_samples.mesh.quads);
@@ -213,7 +213,7 @@ TEST(Pipeline, ProgressIsReportedOnTheCallersThreadOnly) {
 TEST(Pipeline, WarningsNameReorientedTrianglesAndUnusedVertices) {
   TriMesh mesh = testing::structured_grid(2, 2);
   std::swap(mesh.triangles[0][1], mesh.triangles[0][2]);
-  mesh.vertices.push_back(Point(50, 50));
+  mesh.vertices.push_back(Point3(50, 50, 0));
   const ConvertResult r = convert(mesh, {});
   ASSERT_TRUE(r.status.is_ok());
   ASSERT_EQ(r.warnings.size(), 2u);
@@ -245,7 +245,7 @@ TEST(Pipeline, ScalingTheMeshChangesNothingWithinTheValidatedRange) {
     ASSERT_TRUE(unit.status.is_ok()) << unit.status.message();
     for (const double scale : {1e90, 1e-90}) {
       TriMesh scaled = mesh;
-      for (Point& p : scaled.vertices) p *= scale;
+      for (Point3& p : scaled.vertices) p *= scale;
       const ConvertResult r = convert(scaled, options);
       ASSERT_TRUE(r.status.is_ok()) << scale << ": " << r.status.message();
       EXPECT_EQ(r.mesh.quads, unit.mesh.quads) << scale << " field " << source;
@@ -285,7 +285,7 @@ TEST(Pipeline, GuardedSmoothingNeverInvertsAnElementAndNeverLowersTheWorst) {
       EXPECT_EQ(smoothed.metrics.inverted_elements, 0u) << name;
       for (const auto& q : smoothed.mesh.quads) {
         const auto& V = smoothed.mesh.vertices;
-        ASSERT_GT(scaled_jacobian({V[q[0]], V[q[1]], V[q[2]], V[q[3]]}), 0.0) << name;
+        ASSERT_GT(scaled_jacobian(corners(V, q)), 0.0) << name;
       }
       EXPECT_GE(smoothed.metrics.min_scaled_jacobian, raw.metrics.min_scaled_jacobian) << name;
       const double area = testing::area(mesh);

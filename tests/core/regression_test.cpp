@@ -56,17 +56,17 @@ struct Case {
 
 // Deterministic samples on a 3 × 3 lattice over the mesh's bounding box, each at its own angle.
 FieldSamples lattice_samples(const TriMesh& mesh) {
-  Point lo = mesh.vertices[0], hi = lo;
-  for (const Point& p : mesh.vertices) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  Point2 lo = xy(mesh.vertices[0]), hi = lo;
+  for (const Point3& p : mesh.vertices) {
+    lo = lo.cwiseMin(xy(p));
+    hi = hi.cwiseMax(xy(p));
   }
   FieldSamples samples;
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 3; ++i) {
       const double angle = (20.0 + 35.0 * (3 * j + i)) * M_PI / 180;
-      samples.points.push_back(lo + Point((i + 1) / 4.0 * (hi.x() - lo.x()), (j + 1) / 4.0 * (hi.y() - lo.y())));
-      samples.directions.push_back(Point(std::cos(angle), std::sin(angle)));
+      samples.points.push_back(lo + Point2((i + 1) / 4.0 * (hi.x() - lo.x()), (j + 1) / 4.0 * (hi.y() - lo.y())));
+      samples.directions.push_back(Point2(std::cos(angle), std::sin(angle)));
     }
   }
   return samples;
@@ -167,8 +167,8 @@ std::string record(const ConvertResult& r) {
     for (Index v : m.triangles[t]) pairs.add(v);
     pairs.add(static_cast<uint32_t>(m.triangle_sources[t]));
   }
-  for (const Point& p : m.vertices)
-    for (int k = 0; k < p.size(); ++k) coordinates.add_double(p[k]);
+  for (const Point3& p : m.vertices)  // (x, y): the golden records of planar runs
+    for (int k = 0; k < 2; ++k) coordinates.add_double(p[k]);
   const Metrics& x = r.metrics;
   char buffer[512];
   std::snprintf(buffer, sizeof buffer,

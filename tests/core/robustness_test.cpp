@@ -62,8 +62,8 @@ TEST(Robustness, RandomlyDamagedMeshesGetAStatusAndValidOutput) {
     options.all_quad = trial % 2 == 0;
     options.smoothing_iterations = trial % 4;
     options.field.source = static_cast<FieldSource>(trial % 3 == 0 ? 0 : 1);
-    options.field.samples.points = {Point(0.5, 0.5)};
-    options.field.samples.directions = {trial % 7 == 0 ? Point(0, 0) : Point(1, 2)};
+    options.field.samples.points = {Point2(0.5, 0.5)};
+    options.field.samples.directions = {trial % 7 == 0 ? Point2(0, 0) : Point2(1, 2)};
     const ConvertResult r = convert(mesh, options);
     if (!r.status.is_ok()) {
       ASSERT_EQ(r.status.code(), StatusCode::kInvalidArgument) << trial << ": " << r.status.message();
@@ -77,7 +77,7 @@ TEST(Robustness, RandomlyDamagedMeshesGetAStatusAndValidOutput) {
     // element is valid.
     double area = 0;
     for (const auto& t : mesh.triangles)
-      area += std::abs(triangle_signed_area(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
+      area += std::abs(triangle_signed_area(xy(mesh.vertices[t[0]]), xy(mesh.vertices[t[1]]), xy(mesh.vertices[t[2]])));
     ASSERT_NEAR(testing::area(r.mesh), area, 1e-9 * std::abs(area)) << trial;
     ASSERT_EQ(r.metrics.inverted_elements, 0u) << trial;
   }

@@ -14,7 +14,7 @@ namespace {
 TEST(Split, OneQuadAndOneTriangleByHand) {
   // Unit square 0 1 2 3 plus triangle 1 4 2 on its right: 5 vertices, 6 edges (1–2 shared), 2 faces.
   QuadMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1), Point(2, 0.5)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0), Point3(2, 0.5, 0)};
   mesh.quads = {{0, 1, 2, 3}};
   mesh.quad_sources = {{0, 1}};
   mesh.triangles = {{1, 4, 2}};
@@ -25,8 +25,8 @@ TEST(Split, OneQuadAndOneTriangleByHand) {
   ASSERT_EQ(out.quads.size(), 4u + 3u);
   EXPECT_NEAR(testing::area(out), testing::area(mesh), 1e-15);
   // The quad's centre is (0.5, 0.5); the triangle's is (4/3, 0.5).
-  EXPECT_EQ(out.vertices[11], Point(0.5, 0.5));
-  EXPECT_NEAR((out.vertices[12] - Point(4.0 / 3, 0.5)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(out.vertices[11], Point3(0.5, 0.5, 0));
+  EXPECT_NEAR((out.vertices[12] - Point3(4.0 / 3, 0.5, 0)).norm(), 0.0, 1e-15);
   for (int k = 0; k < 4; ++k) EXPECT_EQ(out.quad_sources[k], (std::array<int32_t, 2>{0, 1}));
   for (int k = 4; k < 7; ++k) EXPECT_EQ(out.quad_sources[k], (std::array<int32_t, 2>{2, kNone}));
   // The midpoint of the shared edge 1–2 is one vertex, used by both sides: the edge is interior.
@@ -56,7 +56,7 @@ TEST(Split, ConformingValidAndAreaPreservingOnIrregularMeshes) {
     // No hanging node: a T-junction would leave extra one-sided edges inside.
     EXPECT_EQ(boundary_after, 2 * boundary_before) << name;
     for (const auto& q : out.quads) {
-      const Quad g{out.vertices[q[0]], out.vertices[q[1]], out.vertices[q[2]], out.vertices[q[3]]};
+      const Quad g = corners(out.vertices, q);
       EXPECT_GT(scaled_jacobian(g), 0.0) << name;
     }
   }
@@ -64,7 +64,7 @@ TEST(Split, ConformingValidAndAreaPreservingOnIrregularMeshes) {
 
 TEST(Split, TaggedEdgesAreHalvedAndRegionsCarried) {
   QuadMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
   mesh.quads = {{0, 1, 2, 3}};
   mesh.quad_regions = {5};
   mesh.tagged_edges = {{0, 1, 9}};
@@ -72,7 +72,7 @@ TEST(Split, TaggedEdgesAreHalvedAndRegionsCarried) {
   EXPECT_EQ(out.quad_regions, std::vector<int32_t>(4, 5));
   ASSERT_EQ(out.tagged_edges.size(), 2u);
   const Index mid = out.tagged_edges[0].v1;
-  EXPECT_EQ(out.vertices[mid], Point(0.5, 0));
+  EXPECT_EQ(out.vertices[mid], Point3(0.5, 0, 0));
   EXPECT_EQ(out.tagged_edges[1].v0, mid);
   EXPECT_EQ(out.tagged_edges[1].v1, 1u);
   EXPECT_EQ(out.tagged_edges[1].tag, 9);

@@ -47,7 +47,7 @@ TEST(Validation, NonFiniteCoordinateNamesTheVertex) {
 // triangle, not as zero area: the user has to rescale, not repair the mesh.
 TEST(Validation, EdgesOutsideTheComputableRangeNameTheTriangle) {
   TriMesh huge = two_squares();
-  huge.vertices[5] = Point(1e308, 1e308);  // in triangles 2 and 3 of the 2 × 1 grid
+  huge.vertices[5] = Point3(1e308, 1e308, 0);  // in triangles 2 and 3 of the 2 × 1 grid
   MeshCheck check = validate_and_orient(huge);
   ASSERT_EQ(check.status.code(), StatusCode::kInvalidArgument);
   std::set<int64_t> named;
@@ -119,7 +119,7 @@ TEST(Validation, RepeatedVertex) {
 
 TEST(Validation, ZeroAreaIsRelativeToTheTriangleSize) {
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(1, 0), Point(2, 1e-13), Point(0, 1)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(2, 1e-13, 0), Point3(0, 1, 0)};
   mesh.triangles = {{0, 1, 3}, {0, 2, 1}};  // triangle 1 is collinear to 1e-13 relative
   Fault f = only_fault(mesh);
   EXPECT_EQ(f.kind, FaultKind::kZeroArea);
@@ -128,7 +128,7 @@ TEST(Validation, ZeroAreaIsRelativeToTheTriangleSize) {
   for (auto& p : mesh.vertices) p *= 1e-9;
   EXPECT_EQ(only_fault(mesh).kind, FaultKind::kZeroArea);
   TriMesh tiny;
-  tiny.vertices = {Point(0, 0), Point(1e-9, 0), Point(0, 1e-9)};
+  tiny.vertices = {Point3(0, 0, 0), Point3(1e-9, 0, 0), Point3(0, 1e-9, 0)};
   tiny.triangles = {{0, 1, 2}};
   EXPECT_TRUE(validate_and_orient(tiny).status.is_ok());
 }
@@ -143,8 +143,8 @@ TEST(Validation, DuplicateTriangleNamesTheLaterOne) {
 
 TEST(Validation, NonManifoldEdge) {
   TriMesh mesh = two_squares();
-  mesh.vertices.push_back(Point(1.5, -1));
-  mesh.vertices.push_back(Point(0.5, -1));
+  mesh.vertices.push_back(Point3(1.5, -1, 0));
+  mesh.vertices.push_back(Point3(0.5, -1, 0));
   // Edge 0–1 gets a second triangle below it (fine), then a third one (not).
   mesh.triangles.push_back({0, 7, 1});
   mesh.triangles.push_back({0, 6, 1});
@@ -162,7 +162,7 @@ TEST(Validation, NonManifoldEdge) {
 
 TEST(Validation, FoldedTriangleIsReportedAsOverlapping) {
   TriMesh mesh;
-  mesh.vertices = {Point(0, 0), Point(2, 0), Point(1, 1), Point(1, 0.5)};
+  mesh.vertices = {Point3(0, 0, 0), Point3(2, 0, 0), Point3(1, 1, 0), Point3(1, 0.5, 0)};
   mesh.triangles = {{0, 1, 2}, {0, 1, 3}};  // both on the same side of edge 0–1
   const Fault f = only_fault(mesh);
   EXPECT_EQ(f.kind, FaultKind::kOverlappingTriangles);

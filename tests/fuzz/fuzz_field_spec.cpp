@@ -10,8 +10,8 @@
 
 namespace {
 
-std::vector<quadify::Point> check_points(std::string_view text) {
-  std::vector<quadify::Point> points;
+std::vector<quadify::Point2> check_points(std::string_view text) {
+  std::vector<quadify::Point2> points;
   while (!text.empty() && points.size() < 64) {
     const size_t end = text.find('\n');
     std::string_view line = text.substr(0, end);

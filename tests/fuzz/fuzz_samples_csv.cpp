@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   require(!samples.points.empty() && samples.points.size() == samples.directions.size(), "samples without pairs");
   for (size_t i = 0; i < samples.points.size(); ++i) {
     require(samples.points[i].allFinite() && samples.directions[i].allFinite(), "a non-finite sample");
-    require(samples.directions[i] != quadify::Point::Zero(), "a zero direction");
+    require(samples.directions[i] != quadify::Point2::Zero(), "a zero direction");
   }
   return 0;
 }

@@ -44,7 +44,7 @@ inline void check_read(const io::ReadResult& result, const std::string& name) {
           "triangle regions do not match the triangles");
   require(mesh.quad_regions.empty() || mesh.quad_regions.size() == mesh.quads.size(),
           "quad regions do not match the quads");
-  for (const Point& p : mesh.vertices) require(p.allFinite(), "a vertex with a non-finite coordinate");
+  for (const Point3& p : mesh.vertices) require(p.allFinite(), "a vertex with a non-finite coordinate");
 }
 
 // One read of `data` as a file of `format`.

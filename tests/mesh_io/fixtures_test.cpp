@@ -32,7 +32,7 @@ Summary summarize(const QuadMesh& m) {
     }
     double area = 0;
     for (size_t k = 1; k + 1 < f.size(); ++k)
-      area += signed_area(m.vertices[f[0]], m.vertices[f[k]], m.vertices[f[k + 1]]);
+      area += signed_area(xy(m.vertices[f[0]]), xy(m.vertices[f[k]]), xy(m.vertices[f[k + 1]]));
     s.area += area;
     s.min_area = std::min(s.min_area, area);
     ++s.faces;
@@ -98,7 +98,7 @@ TEST(Fixtures, CurvedBoundariesLieOnTheirCircles) {
   ASSERT_TRUE(plate.ok) << plate.error;
   size_t on_hole = 0;
   for (const auto& p : plate.mesh.vertices) {
-    const double d = (p - Point(1.4, 1)).norm();
+    const double d = (xy(p) - Point2(1.4, 1)).norm();
     EXPECT_GE(d, 0.5 - 1e-9);
     on_hole += std::abs(d - 0.5) < 1e-9;
   }
@@ -119,8 +119,8 @@ TEST(Fixtures, GradedSquareIsFinestAtTheOrigin) {
   int near = 0, far = 0;
   for (const auto& t : r.mesh.triangles) {
     const auto& V = r.mesh.vertices;
-    const Point c = (V[t[0]] + V[t[1]] + V[t[2]]) / 3;
-    const double a = signed_area(V[t[0]], V[t[1]], V[t[2]]);
+    const Point2 c = (xy(V[t[0]]) + xy(V[t[1]]) + xy(V[t[2]])) / 3;
+    const double a = signed_area(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
     if (c.norm() < 0.15) near_sum += a, ++near;
     if (c.norm() > 0.9) far_sum += a, ++far;
   }
@@ -149,7 +149,7 @@ TEST(Fixtures, TwoRegionsWithABottomLine) {
     ASSERT_TRUE(region == 1 || region == 2) << region;
     const double cx = (V[f[0]].x() + V[f[1]].x() + V[f[2]].x()) / 3;
     EXPECT_EQ(region, cx < 1 ? 1 : 2);  // left square [0,1]², right square [1,2]×[0,1]
-    area[region] += signed_area(V[f[0]], V[f[1]], V[f[2]]);
+    area[region] += signed_area(xy(V[f[0]]), xy(V[f[1]]), xy(V[f[2]]));
   }
   EXPECT_NEAR(area[1], 1, 1e-12);
   EXPECT_NEAR(area[2], 1, 1e-12);

@@ -12,7 +12,7 @@ void expect_sample(const ReadResult& r) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.mesh.vertices.size(), 6u);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_EQ(r.mesh.vertices[i], Point(kX[i], kY[i])) << "vertex " << i;
+    EXPECT_EQ(r.mesh.vertices[i], Point3(kX[i], kY[i], 0)) << "vertex " << i;
   }
   ASSERT_EQ(r.mesh.quads.size(), 1u);
   EXPECT_EQ(r.mesh.quads[0], (std::array<Index, 4>{0, 2, 4, 5}));
@@ -111,7 +111,7 @@ $EndElements
 )");
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.mesh.vertices.size(), 3u);
-  EXPECT_EQ(r.mesh.vertices[1], Point(3, 0));
+  EXPECT_EQ(r.mesh.vertices[1], Point3(3, 0, 0));
   EXPECT_EQ(r.mesh.triangles[0], (std::array<Index, 3>{2, 0, 1}));
 }
 
@@ -161,7 +161,7 @@ $Elements
 $EndElements
 )");
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_EQ(r.mesh.vertices[2], Point(0, 1));
+  EXPECT_EQ(r.mesh.vertices[2], Point3(0, 1, 2.5));
   EXPECT_TRUE(has_note(r, "z = 2.5"));
 }
 

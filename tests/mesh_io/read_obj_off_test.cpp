@@ -29,7 +29,7 @@ f 1 2 3 4 5
 )");
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.mesh.vertices.size(), 6u);
-  EXPECT_EQ(r.mesh.vertices[5], Point(2, 1));
+  EXPECT_EQ(r.mesh.vertices[5], Point3(2, 1, 0));
   EXPECT_EQ(r.mesh.triangles, (std::vector<std::array<Index, 3>>{{0, 1, 2}, {0, 2, 3}}));
   EXPECT_EQ(r.mesh.quads, (std::vector<std::array<Index, 4>>{{1, 4, 5, 2}}));
   EXPECT_TRUE(r.mesh.triangle_regions.empty());
@@ -40,7 +40,7 @@ f 1 2 3 4 5
 TEST(ReadObj, TwoDimensionalVertices) {
   const ReadResult r = read_text("flat.obj", "v 0 0\nv 1 0\nv 0 1\nf 1 2 3\n");
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_EQ(r.mesh.vertices[1], Point(1, 0));
+  EXPECT_EQ(r.mesh.vertices[1], Point3(1, 0, 0));
 }
 
 TEST(ReadOff, CommentsColoursAndCountsOnTheHeaderLine) {
@@ -58,7 +58,7 @@ TEST(ReadOff, CommentsColoursAndCountsOnTheHeaderLine) {
 )");
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.mesh.vertices.size(), 4u);  // (2, 0.5) is used only by the skipped pentagon
-  EXPECT_EQ(r.mesh.vertices[1], Point(1, 0));
+  EXPECT_EQ(r.mesh.vertices[1], Point3(1, 0, 0));
   EXPECT_TRUE(has_note(r, "dropped 1 vertices"));
   EXPECT_EQ(r.mesh.triangles, (std::vector<std::array<Index, 3>>{{0, 1, 2}}));
   EXPECT_EQ(r.mesh.quads, (std::vector<std::array<Index, 4>>{{0, 1, 2, 3}}));

@@ -25,7 +25,7 @@ TEST(ReadTriangle, OneBasedWithAttributesAndMarkersFromEitherName) {
     const ReadResult r = read_mesh(test_dir() / name);
     ASSERT_TRUE(r.ok) << r.error;
     ASSERT_EQ(r.mesh.vertices.size(), 5u);
-    EXPECT_EQ(r.mesh.vertices[4], Point(0.5, 0.5));
+    EXPECT_EQ(r.mesh.vertices[4], Point3(0.5, 0.5, 0));
     EXPECT_EQ(r.mesh.triangles, (std::vector<std::array<Index, 3>>{{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}));
     EXPECT_EQ(r.mesh.triangle_regions, std::vector<int32_t>({10, 10, 20, 20}));
   }

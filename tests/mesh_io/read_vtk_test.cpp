@@ -10,7 +10,7 @@ namespace {
 void expect_sample(const ReadResult& r) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.mesh.vertices.size(), 6u);
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(r.mesh.vertices[i], Point(kX[i], kY[i])) << "vertex " << i;
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(r.mesh.vertices[i], Point3(kX[i], kY[i], 0)) << "vertex " << i;
   ASSERT_EQ(r.mesh.quads.size(), 1u);
   EXPECT_EQ(r.mesh.quads[0], (std::array<Index, 4>{0, 2, 4, 5}));
   ASSERT_EQ(r.mesh.triangles.size(), 2u);
@@ -130,7 +130,8 @@ TRIANGLE_STRIPS 1 6
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.mesh.triangles.size(), 3u);  // n - 2
   const auto& V = r.mesh.vertices;
-  for (const auto& t : r.mesh.triangles) EXPECT_LT(signed_area(V[t[0]], V[t[1]], V[t[2]]), 0);  // as (0,1,2)
+  for (const auto& t : r.mesh.triangles)
+    EXPECT_LT(signed_area(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]])), 0);  // as (0,1,2)
 }
 
 TEST(ReadVtk, NamedRegionArrayWinsOverOthers) {

@@ -74,7 +74,7 @@ inline bool has_note(const ReadResult& result, std::string_view text) {
   return false;
 }
 
-inline double signed_area(const Point& a, const Point& b, const Point& c) {
+inline double signed_area(const Point2& a, const Point2& b, const Point2& c) {
   return 0.5 * ((b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y()));
 }
 

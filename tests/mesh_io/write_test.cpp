@@ -14,7 +14,7 @@ QuadMesh mixed_mesh() {
   QuadMesh m;
   const double xs[] = {0, 0.1, 1.0 / 3.0, 2.5e-7};
   for (int j = 0; j < 2; ++j) {
-    for (int i = 0; i < 4; ++i) m.vertices.emplace_back(i + xs[i], j * 1.7 + (i == 3 ? 1e-12 : 0));
+    for (int i = 0; i < 4; ++i) m.vertices.emplace_back(i + xs[i], j * 1.7 + (i == 3 ? 1e-12 : 0), 0);
   }
   m.quads = {{0, 1, 5, 4}, {1, 2, 6, 5}};
   m.triangles = {{2, 3, 7}, {2, 7, 6}};

@@ -11,7 +11,7 @@ namespace quadify::server {
 inline v1::ConvertRequest request_for(const TriMesh& mesh) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
-  for (const Point& p : mesh.vertices) {
+  for (const Point3& p : mesh.vertices) {
     m.add_coordinates(p.x());
     m.add_coordinates(p.y());
   }

@@ -26,11 +26,11 @@ namespace {
 
 // Shoelace area of the response's elements, computed here from the raw arrays.
 double response_area(const v1::ConvertResponse& r) {
-  auto at = [&](uint32_t v) { return Point(r.coordinates(2 * v), r.coordinates(2 * v + 1)); };
+  auto at = [&](uint32_t v) { return Point2(r.coordinates(2 * v), r.coordinates(2 * v + 1)); };
   auto polygon = [&](const auto& indices, int first, int n) {
     double twice = 0;
     for (int k = 0; k < n; ++k) {
-      const Point a = at(indices[first + k]), b = at(indices[first + (k + 1) % n]);
+      const Point2 a = at(indices[first + k]), b = at(indices[first + (k + 1) % n]);
       twice += a.x() * b.y() - a.y() * b.x();
     }
     return twice / 2;
@@ -98,9 +98,9 @@ TEST_F(ServiceTest, AllQuadLeavesNoTriangles) {
 TEST_F(ServiceTest, InvalidMeshListsFaultsAndServerKeepsServing) {
   TriMesh mesh = testing::structured_grid(3, 3);
   mesh.triangles[4] = {0, 1, 99};  // out of range
-  mesh.vertices.push_back(Point(10, 10));
-  mesh.vertices.push_back(Point(11, 11));
-  mesh.vertices.push_back(Point(12, 12));
+  mesh.vertices.push_back(Point3(10, 10, 0));
+  mesh.vertices.push_back(Point3(11, 11, 0));
+  mesh.vertices.push_back(Point3(12, 12, 0));
   const Index n = static_cast<Index>(mesh.vertices.size());
   mesh.triangles.push_back({n - 3, n - 2, n - 1});  // collinear: zero area
   v1::ConvertResponse response;
@@ -423,7 +423,7 @@ TEST(HandleConvert, ThreeDimensionalPlanarMeshComesBackInItsPlane) {
   const TriMesh mesh = testing::structured_grid(2, 2);
   v1::ConvertRequest request;
   request.mutable_mesh()->set_dimension(3);
-  for (const Point& p : mesh.vertices) {
+  for (const Point3& p : mesh.vertices) {
     request.mutable_mesh()->add_coordinates(p.x());
     request.mutable_mesh()->add_coordinates(p.y());
     request.mutable_mesh()->add_coordinates(2.5);

@@ -11,7 +11,7 @@ v1::ConvertRequest request_for(const TriMesh& mesh) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
   m.set_dimension(2);
-  for (const Point& p : mesh.vertices) {
+  for (const Point3& p : mesh.vertices) {
     m.add_coordinates(p.x());
     m.add_coordinates(p.y());
   }
@@ -128,12 +128,12 @@ TEST(Translate, ThreeDimensionalMeshMustBePlanar) {
   EXPECT_EQ(none.total(), 0u);
   EXPECT_EQ(planar.dimension, 3);
   EXPECT_EQ(planar.plane_z, 5.0);
-  EXPECT_EQ(planar.mesh.vertices[3], Point(1, 1));
+  EXPECT_EQ(planar.mesh.vertices[3], Point3(1, 1, 5));
 }
 
 TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
   ConvertResult result;
-  result.mesh.vertices = {Point(0, 0), Point(1, 0), Point(1, 1), Point(0, 1), Point(2, 0)};
+  result.mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0), Point3(2, 0, 0)};
   result.mesh.quads = {{0, 1, 2, 3}};
   result.mesh.quad_sources = {{0, 1}};
   result.mesh.triangles = {{1, 4, 2}};

@@ -22,7 +22,7 @@ Index node(int i, int j, int nx) { return static_cast<Index>(j * (nx + 1) + i); 
 TriMesh structured_grid(int nx, int ny, double cell) {
   TriMesh mesh;
   for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell);
+    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell, 0);
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const Index a = node(i, j, nx), b = node(i + 1, j, nx), c = node(i + 1, j + 1, nx), d = node(i, j + 1, nx);
@@ -36,7 +36,7 @@ TriMesh structured_grid(int nx, int ny, double cell) {
 QuadMesh structured_quads(int nx, int ny, double cell) {
   QuadMesh mesh;
   for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell);
+    for (int i = 0; i <= nx; ++i) mesh.vertices.emplace_back(i * cell, j * cell, 0);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i)
       mesh.quads.push_back({node(i, j, nx), node(i + 1, j, nx), node(i + 1, j + 1, nx), node(i, j + 1, nx)});
@@ -48,9 +48,9 @@ TriMesh perturbed_grid(int nx, int ny, double amplitude, uint32_t seed) {
   TriMesh mesh;
   for (int j = 0; j <= ny; ++j) {
     for (int i = 0; i <= nx; ++i) {
-      Point p(i, j);
-      if (i > 0 && i < nx && j > 0 && j < ny) p += amplitude * Point(2 * unit(rng) - 1, 2 * unit(rng) - 1);
-      mesh.vertices.push_back(p);
+      Point2 p(i, j);
+      if (i > 0 && i < nx && j > 0 && j < ny) p += amplitude * Point2(2 * unit(rng) - 1, 2 * unit(rng) - 1);
+      mesh.vertices.emplace_back(p.x(), p.y(), 0);
     }
   }
   for (int j = 0; j < ny; ++j) {
@@ -95,8 +95,8 @@ std::vector<NamedMesh> irregular_meshes() {
 DirectionGrid uniform_grid(double degrees) {
   const double r = degrees * M_PI / 180;
   DirectionGrid grid;
-  grid.spec = {Point(0, 0), Point(1, 1), 2, 2};
-  grid.directions.assign(4, Point(std::cos(r), std::sin(r)));
+  grid.spec = {Point2(0, 0), Point2(1, 1), 2, 2};
+  grid.directions.assign(4, Point2(std::cos(r), std::sin(r)));
   return grid;
 }
 
@@ -107,7 +107,7 @@ DirectionField uniform_field(double degrees, Averaging averaging) {
 double area(const TriMesh& mesh) {
   double sum = 0;
   for (const auto& t : mesh.triangles)
-    sum += triangle_signed_area(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+    sum += triangle_signed_area(xy(mesh.vertices[t[0]]), xy(mesh.vertices[t[1]]), xy(mesh.vertices[t[2]]));
   return sum;
 }
 
@@ -115,8 +115,9 @@ double area(const QuadMesh& mesh) {
   const auto& V = mesh.vertices;
   double sum = 0;
   for (const auto& q : mesh.quads)
-    sum += triangle_signed_area(V[q[0]], V[q[1]], V[q[2]]) + triangle_signed_area(V[q[0]], V[q[2]], V[q[3]]);
-  for (const auto& t : mesh.triangles) sum += triangle_signed_area(V[t[0]], V[t[1]], V[t[2]]);
+    sum += triangle_signed_area(xy(V[q[0]]), xy(V[q[1]]), xy(V[q[2]])) +
+           triangle_signed_area(xy(V[q[0]]), xy(V[q[2]]), xy(V[q[3]]));
+  for (const auto& t : mesh.triangles) sum += triangle_signed_area(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
   return sum;
 }
 

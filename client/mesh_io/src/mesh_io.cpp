@@ -120,13 +120,11 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   }
   QuadMesh& mesh = result.mesh;
   mesh = {};
-  if (next == xy.size()) {
-    mesh.vertices = std::move(raw.vertices.xy);
-  } else {
-    mesh.vertices.reserve(next);
-    for (size_t i = 0; i < raw.vertices.size(); ++i) {
-      if (remap[i] != TagMap::kAbsent) mesh.vertices.push_back(raw.vertices.xy[i]);
-    }
+  mesh.vertices.reserve(next);
+  for (size_t i = 0; i < raw.vertices.size(); ++i) {
+    if (remap[i] != TagMap::kAbsent) mesh.vertices.emplace_back(xy[i].x(), xy[i].y(), z[i]);
+  }
+  if (next != xy.size()) {
     result.notes.push_back("dropped " + std::to_string(raw.vertices.size() - next) +
                            " vertices no face or tagged edge uses");
   }

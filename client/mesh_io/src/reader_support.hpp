@@ -185,7 +185,7 @@ class TagMap {
 
 // Vertex coordinates as read: x, y as the core wants them, z apart for the planarity check.
 struct RawVertices {
-  std::vector<Point> xy;
+  std::vector<Point2> xy;
   std::vector<double> z;
 
   size_t size() const { return xy.size(); }

@@ -16,6 +16,10 @@ namespace quadify {
 using Point2 = Eigen::Vector2d;
 using Point3 = Eigen::Vector3d;
 
+// The (x, y) of a point: how a planar stage reads a mesh vertex (the components themselves, no arithmetic).
+inline Point2 xy(const Point3& p) { return {p.x(), p.y()}; }
+inline const Point2& xy(const Point2& p) { return p; }
+
 // The number of components of an Eigen vector type (or expression): 2 or 3.
 template <typename V>
 constexpr int dimension_of = static_cast<int>(V::RowsAtCompileTime);
@@ -125,11 +129,11 @@ double tangent_circle_radius(const Point2& a, const Point2& b, const Point2& c, 
 
 using Quad = std::array<Point2, 4>;  // corners in counter-clockwise order
 
-// The corners of an element given by vertex indices.
+// The (x, y) corners of an element given by vertex indices.
 template <typename Points, typename Index, size_t N>
 std::array<Point2, N> corners(const Points& vertices, const std::array<Index, N>& element) {
   std::array<Point2, N> out;
-  for (size_t k = 0; k < N; ++k) out[k] = vertices[element[k]];
+  for (size_t k = 0; k < N; ++k) out[k] = xy(vertices[element[k]]);
   return out;
 }
 
@@ -140,7 +144,7 @@ bool is_strictly_convex(const Quad& q);
 Point2 quad_centroid(const Quad& q);  // area centroid; the vertex mean if the area is zero
 
 // ---------------------------------------------------------------------------------------------------------------
-// Point sets
+// Point2 sets
 
 // The axis-aligned box of the points added (empty: lo = +inf, hi = −inf).
 template <typename P>

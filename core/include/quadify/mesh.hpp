@@ -1,4 +1,5 @@
-// Planar triangle meshes, the quad-dominant meshes made from them, and their edge connectivity.
+// Triangle meshes in space (a planar mesh: every z the same), the quad-dominant meshes made from them, and their
+// edge connectivity.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,7 +12,6 @@
 
 namespace quadify {
 
-using Point = Point2;  // the mesh is planar today (issue 9 moves it to Point3 with a frame per element)
 using Index = uint32_t;
 constexpr int32_t kNone = -1;
 
@@ -23,7 +23,7 @@ struct TaggedEdge {
 
 // The input: vertices, triangles as vertex-index triples, optional region per triangle, optional tagged edges.
 struct TriMesh {
-  std::vector<Point> vertices;
+  std::vector<Point3> vertices;  // a planar stage reads (x, y) only (xy())
   std::vector<std::array<Index, 3>> triangles;
   std::vector<int32_t> regions;          // empty, or one id per triangle
   std::vector<TaggedEdge> tagged_edges;  // constrained edges, kept in the output
@@ -33,7 +33,7 @@ struct TriMesh {
 // A quad made by pairing is cut by its diagonal q1–q3 into its two source triangles, (q0, q1, q3) and
 // (q1, q2, q3): the side they shared. (Quads of the all-quad split have no source triangles of their own.)
 struct QuadMesh {
-  std::vector<Point> vertices;
+  std::vector<Point3> vertices;
   std::vector<std::array<Index, 4>> quads;
   std::vector<std::array<Index, 3>> triangles;
   std::vector<std::array<int32_t, 2>> quad_sources;  // input triangles of each quad (second kNone if one)

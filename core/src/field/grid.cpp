@@ -34,7 +34,7 @@ void check_grid(const DirectionGrid& grid, FaultList& faults) {
     return;
   }
   for (size_t k = 0; k < grid.directions.size(); ++k) {
-    const Point& d = grid.directions[k];
+    const Point2& d = grid.directions[k];
     if (!d.allFinite()) {
       faults.add(FaultKind::kNonFiniteFieldVector, static_cast<int64_t>(k),
                  "field.grid: direction at grid point " + std::to_string(k) + " is not finite");
@@ -46,13 +46,13 @@ void check_grid(const DirectionGrid& grid, FaultList& faults) {
 }
 
 GridSpec choose_grid(const TriMesh& mesh, int max_points_per_axis) {
-  BoundingBox<Point> box;
+  BoundingBox<Point2> box;
   double edge_sum = 0;
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
-      const Point& p = mesh.vertices[t[k]];
+      const Point2 p = xy(mesh.vertices[t[k]]);
       box.add(p);
-      edge_sum += (mesh.vertices[t[(k + 1) % 3]] - p).norm();
+      edge_sum += (xy(mesh.vertices[t[(k + 1) % 3]]) - p).norm();
     }
   }
   const double mean_edge = edge_sum / (3.0 * std::max<size_t>(mesh.triangles.size(), 1));
@@ -60,14 +60,14 @@ GridSpec choose_grid(const TriMesh& mesh, int max_points_per_axis) {
   const int cap = std::max(2, max_points_per_axis);
   GridSpec spec;
   spec.origin = box.lo;
-  const Point size = box.size();
+  const Point2 size = box.size();
   auto points_along = [&](double extent) {
     if (!(cell > 0) || !(extent > 0)) return 2;
     return static_cast<int>(std::clamp(std::ceil(extent / cell) + 1, 2.0, static_cast<double>(cap)));
   };
   spec.nx = points_along(size.x());
   spec.ny = points_along(size.y());
-  spec.spacing = Point(size.x() > 0 ? size.x() / (spec.nx - 1) : 1.0, size.y() > 0 ? size.y() / (spec.ny - 1) : 1.0);
+  spec.spacing = Point2(size.x() > 0 ? size.x() / (spec.nx - 1) : 1.0, size.y() > 0 ? size.y() / (spec.ny - 1) : 1.0);
   return spec;
 }
 

@@ -15,7 +15,7 @@ Status cancelled_status() { return Status::cancelled("cancelled while solving th
 }  // namespace
 
 Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<uint8_t>& fixed,
-                      std::vector<Point>& values, const std::vector<SoftConstraint>& soft,
+                      std::vector<Point2>& values, const std::vector<SoftConstraint>& soft,
                       const HarmonicOptions& options, const RunControl& control, HarmonicStats* stats) {
   constexpr size_t kSteps = 4;
   const size_t nv = mesh.vertices.size();
@@ -39,7 +39,8 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const Index a = tri[k], b = tri[(k + 1) % 3], c = tri[(k + 2) % 3];
-      weight[topology.edge_of(t, (k + 1) % 3)] += 0.5 * cotangent(mesh.vertices[a], mesh.vertices[b], mesh.vertices[c]);
+      weight[topology.edge_of(t, (k + 1) % 3)] +=
+          0.5 * cotangent(xy(mesh.vertices[a]), xy(mesh.vertices[b]), xy(mesh.vertices[c]));
     }
   }
   if (!control.keep_going(Stage::kField, 1, kSteps)) return cancelled_status();
@@ -125,12 +126,12 @@ Status boundary_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacenc
                                const BoundaryFieldOptions& options, const RunControl& control, DirectionField& out) {
   const size_t nv = mesh.vertices.size();
   const EdgeTopology& topology = adjacency.topology;
-  std::vector<Point> sum(nv, Point::Zero());
+  std::vector<Point2> sum(nv, Point2::Zero());
   std::vector<uint8_t> fixed(nv, 0);
   auto hold_along = [&](Index a, Index b) {
-    const Point d = mesh.vertices[b] - mesh.vertices[a];
+    const Point2 d = xy(mesh.vertices[b]) - xy(mesh.vertices[a]);
     if (!(d.squaredNorm() > 0)) return;
-    const Point encoded = encode_direction(d.normalized(), options.averaging);
+    const Point2 encoded = encode_direction(d.normalized(), options.averaging);
     sum[a] += encoded;
     sum[b] += encoded;
     fixed[a] = fixed[b] = 1;
@@ -149,7 +150,7 @@ Status boundary_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacenc
       if (id != kNone && topology.edge_face_count[id] == 2) hold_along(e.v0, e.v1);
     }
   }
-  std::vector<Point> values(nv, Point::Zero());
+  std::vector<Point2> values(nv, Point2::Zero());
   for (size_t v = 0; v < nv; ++v) {
     const double length = sum[v].norm();
     if (fixed[v] && length > 1e-9) values[v] = sum[v] / length;  // cancelled: held to zero
@@ -160,8 +161,8 @@ Status boundary_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacenc
   std::vector<SoftConstraint> soft;
   if (samples.points.size() == samples.directions.size()) {
     for (size_t k = 0; k < samples.points.size(); ++k) {
-      const Point& p = samples.points[k];
-      const Point& d = samples.directions[k];
+      const Point2& p = samples.points[k];
+      const Point2& d = samples.directions[k];
       if (!p.allFinite() || !d.allFinite() || !(d.squaredNorm() > 0)) continue;
       const TriangleLocator::Location at = locator.locate(p);
       if (at.triangle == kNone) continue;

@@ -12,7 +12,7 @@
 namespace quadify {
 namespace {
 
-bool usable_vector(const Point& d) { return d.allFinite() && d.squaredNorm() > 0; }
+bool usable_vector(const Point2& d) { return d.allFinite() && d.squaredNorm() > 0; }
 
 }  // namespace
 
@@ -42,7 +42,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
   std::vector<double> px(ns), py(ns), ex(ns), ey(ns);
   for (size_t m = 0; m < ns; ++m) {
     const size_t k = chosen[m];
-    const Point e = encode_direction(samples.directions[k].normalized(), averaging);
+    const Point2 e = encode_direction(samples.directions[k].normalized(), averaging);
     px[m] = samples.points[k].x();
     py[m] = samples.points[k].y();
     ex[m] = e.x();
@@ -53,7 +53,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
   field.spec_ = spec;
   field.averaging_ = averaging;
   const size_t nx = static_cast<size_t>(spec.nx), ny = static_cast<size_t>(spec.ny);
-  field.values_.assign(nx * ny, Point::Zero());
+  field.values_.assign(nx * ny, Point2::Zero());
   field.weights_.assign(field.values_.size(), 0.0);
   // A sample closer than this to a grid point gives that point its own value (eq. 9's singularity).
   const double coincide2 = std::pow(1e-9 * std::min(spec.spacing.x(), spec.spacing.y()), 2);
@@ -93,7 +93,7 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
               weight_sum += 1;
             }
           }
-          field.values_[at] = Point(wx, wy);
+          field.values_[at] = Point2(wx, wy);
           field.weights_[at] = weight_sum;
         }
       },
@@ -114,7 +114,7 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
       faults.add(FaultKind::kNonFiniteSamplePoint, static_cast<int64_t>(k),
                  "field.samples: point of sample " + std::to_string(k) + " is not finite");
     }
-    const Point& d = samples.directions[k];
+    const Point2& d = samples.directions[k];
     if (!d.allFinite()) {
       faults.add(FaultKind::kNonFiniteFieldVector, static_cast<int64_t>(k),
                  "field.samples: direction of sample " + std::to_string(k) + " is not finite");

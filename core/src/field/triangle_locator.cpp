@@ -12,13 +12,13 @@ TriangleLocator::TriangleLocator(const TriMesh& mesh) {
   mesh_.triangles = mesh.triangles;
   const size_t n = mesh.triangles.size();
   if (n == 0) return;
-  BoundingBox<Point> box;
+  BoundingBox<Point2> box;
   for (const auto& t : mesh.triangles)
-    for (Index v : t) box.add(mesh.vertices[v]);
-  const Point lo = box.lo;
+    for (Index v : t) box.add(xy(mesh.vertices[v]));
+  const Point2 lo = box.lo;
   // About one square bucket per triangle; at most 2^24 buckets, 2^16 along an axis.
   constexpr double kMaxBuckets = 1 << 24, kMaxPerAxis = 1 << 16;
-  const Point size = box.size().cwiseMax(Point::Constant(1e-300));
+  const Point2 size = box.size().cwiseMax(Point2::Constant(1e-300));
   const double buckets = std::min(static_cast<double>(n), kMaxBuckets);
   double side = std::sqrt(size.x() * size.y() / buckets);
   if (!(side > 0)) side = std::max(size.x(), size.y()) / buckets;
@@ -29,15 +29,15 @@ TriangleLocator::TriangleLocator(const TriMesh& mesh) {
     ny_ = std::max(1, ny_ / 2);
   }
   origin_ = lo;
-  inverse_cell_ = Point(nx_ / size.x(), ny_ / size.y());
+  inverse_cell_ = Point2(nx_ / size.x(), ny_ / size.y());
   cell_ = std::min(size.x() / nx_, size.y() / ny_);
 
   // Every triangle goes into each bucket its bounding box overlaps (counting pass, then filling pass).
   auto bucket_range = [&](const std::array<Index, 3>& t) {
-    Point a = mesh.vertices[t[0]], b = a;
+    Point2 a = xy(mesh.vertices[t[0]]), b = a;
     for (int k = 1; k < 3; ++k) {
-      a = a.cwiseMin(mesh.vertices[t[k]]);
-      b = b.cwiseMax(mesh.vertices[t[k]]);
+      a = a.cwiseMin(xy(mesh.vertices[t[k]]));
+      b = b.cwiseMax(xy(mesh.vertices[t[k]]));
     }
     auto cell = [&](double x, double o, double inv, int count) {
       return static_cast<int>(std::clamp(std::floor((x - o) * inv), 0.0, static_cast<double>(count - 1)));
@@ -63,7 +63,7 @@ TriangleLocator::TriangleLocator(const TriMesh& mesh) {
   }
 }
 
-TriangleLocator::Location TriangleLocator::locate(const Point& p) const {
+TriangleLocator::Location TriangleLocator::locate(const Point2& p) const {
   Location found;
   if (mesh_.triangles.empty()) return found;
   const auto& V = mesh_.vertices;
@@ -79,7 +79,7 @@ TriangleLocator::Location TriangleLocator::locate(const Point& p) const {
   for (uint32_t k = bucket_start_[home]; k < bucket_start_[home + 1]; ++k) {
     const uint32_t t = bucket_triangles_[k];
     const auto& tri = mesh_.triangles[t];
-    const Point &a = V[tri[0]], &b = V[tri[1]], &c = V[tri[2]];
+    const Point2 a = xy(V[tri[0]]), b = xy(V[tri[1]]), c = xy(V[tri[2]]);
     const double area2 = cross(b - a, c - a);
     if (area2 == 0) continue;
     const auto l = barycentric(p, a, b, c, area2);
@@ -100,7 +100,7 @@ TriangleLocator::Location TriangleLocator::locate(const Point& p) const {
       const uint32_t t = bucket_triangles_[k];
       const auto& tri = mesh_.triangles[t];
       for (int e = 0; e < 3; ++e) {
-        const auto [d2, s] = segment_distance2(p, V[tri[e]], V[tri[(e + 1) % 3]]);
+        const auto [d2, s] = segment_distance2(p, xy(V[tri[e]]), xy(V[tri[(e + 1) % 3]]));
         if (d2 < best) {
           best = d2;
           found.triangle = static_cast<int32_t>(t);

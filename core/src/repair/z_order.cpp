@@ -14,10 +14,10 @@ namespace quadify::repair_detail {
 // order neighbours are mostly close (repair ran 4× faster at 1M triangles).
 std::vector<Index> z_order(const TriMesh& mesh, int threads) {
   const size_t n = mesh.triangles.size();
-  BoundingBox<Point> box;
-  for (const Point& v : mesh.vertices) box.add(v);
-  const Point lo = box.lo;
-  const Point scale = box.size().cwiseMax(Point::Constant(1e-300)).cwiseInverse() * 65535.0;
+  BoundingBox<Point2> box;
+  for (const Point3& v : mesh.vertices) box.add(xy(v));
+  const Point2 lo = box.lo;
+  const Point2 scale = box.size().cwiseMax(Point2::Constant(1e-300)).cwiseInverse() * 65535.0;
   auto spread = [](uint32_t x) {  // the 16 bits of x to the even bits of the result
     x = (x | (x << 8)) & 0x00FF00FFu;
     x = (x | (x << 4)) & 0x0F0F0F0Fu;
@@ -28,8 +28,8 @@ std::vector<Index> z_order(const TriMesh& mesh, int threads) {
   detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       const auto& tri = mesh.triangles[t];
-      const Point c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3.0;
-      const Point q = ((c - lo).cwiseProduct(scale)).cwiseMax(Point::Zero()).cwiseMin(Point::Constant(65535.0));
+      const Point2 c = (xy(mesh.vertices[tri[0]]) + xy(mesh.vertices[tri[1]]) + xy(mesh.vertices[tri[2]])) / 3.0;
+      const Point2 q = ((c - lo).cwiseProduct(scale)).cwiseMax(Point2::Zero()).cwiseMin(Point2::Constant(65535.0));
       const uint64_t code = spread(static_cast<uint32_t>(q.x())) | (spread(static_cast<uint32_t>(q.y())) << 1);
       keys[t] = (code << 32) | t;  // ties keep file order
     }

@@ -35,4 +35,22 @@ void assign_packed(const google::protobuf::RepeatedField<T>& in, std::vector<Ele
   if (!out.empty()) std::memcpy(static_cast<void*>(out.data()), in.data(), out.size() * sizeof(Element));
 }
 
+// Appends the first `dimension` coordinates of each point (a fixed-size Eigen vector of at least that many).
+template <typename Point>
+void append_points(const std::vector<Point>& in, int dimension, google::protobuf::RepeatedField<double>& out) {
+  if (dimension == static_cast<int>(Point::RowsAtCompileTime)) return append_packed(in, out);
+  out.Reserve(out.size() + static_cast<int>(in.size()) * dimension);
+  for (const Point& p : in)
+    for (int k = 0; k < dimension; ++k) out.AddAlreadyReserved(p[k]);
+}
+
+// Replaces `out` with the points of `dimension` values each that `in` holds; components past `dimension` are 0.
+template <typename Point>
+void assign_points(const google::protobuf::RepeatedField<double>& in, int dimension, std::vector<Point>& out) {
+  if (dimension == static_cast<int>(Point::RowsAtCompileTime)) return assign_packed(in, out);
+  out.assign(static_cast<size_t>(in.size()) / static_cast<size_t>(dimension), Point::Zero());
+  for (size_t i = 0; i < out.size(); ++i)
+    for (int k = 0; k < dimension; ++k) out[i][k] = in[static_cast<int>(i) * dimension + k];
+}
+
 }  // namespace quadify::proto

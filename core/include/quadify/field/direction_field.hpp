@@ -19,19 +19,19 @@ enum class Averaging { kCross, kPaper };
 
 // Grid point (i, j) sits at origin + (i·spacing.x, j·spacing.y); values are stored row by row (j·nx + i).
 struct GridSpec {
-  Point origin = Point::Zero();
-  Point spacing = Point::Ones();
+  Point2 origin = Point2::Zero();
+  Point2 spacing = Point2::Ones();
   int nx = 0, ny = 0;
 };
 
 struct DirectionGrid {
   GridSpec spec;
-  std::vector<Point> directions;  // nx·ny vectors, nonzero and finite
+  std::vector<Point2> directions;  // nx·ny vectors, nonzero and finite
 };
 
 struct FieldSamples {
-  std::vector<Point> points;
-  std::vector<Point> directions;  // one nonzero vector per point
+  std::vector<Point2> points;
+  std::vector<Point2> directions;  // one nonzero vector per point
 };
 
 class DirectionField {
@@ -46,9 +46,9 @@ class DirectionField {
   // From values at the vertices of a triangle mesh, one per vertex, encoded as `averaging` encodes them
   // ((cos 4θ, sin 4θ) in kCross, the vector in kPaper) and of length at most about 1; linear on each triangle.
   // Vertices of no triangle are unused.
-  static DirectionField from_vertex_values(const TriMesh& mesh, std::vector<Point> encoded,
+  static DirectionField from_vertex_values(const TriMesh& mesh, std::vector<Point2> encoded,
                                            Averaging averaging = Averaging::kCross);
-  static DirectionField from_vertex_values(TriangleLocator locator, std::vector<Point> encoded,
+  static DirectionField from_vertex_values(TriangleLocator locator, std::vector<Point2> encoded,
                                            Averaging averaging = Averaging::kCross);
 
   // Unit direction at p (eq. 5; points outside the grid clamp to the nearest cell);
@@ -56,27 +56,27 @@ class DirectionField {
   // cancel, as opposite vectors do in kPaper mode and crosses 45° apart do in kCross mode).
   // A mesh field interpolates its triangle containing p (points outside the mesh: the nearest triangle's
   // nearest point) and is zero where |value| is at most 1e-9. Zero at a non-finite p. Const and thread-safe.
-  Point direction_at(const Point& p) const;
+  Point2 direction_at(const Point2& p) const;
 
   Averaging averaging() const { return averaging_; }
   const GridSpec& spec() const { return spec_; }
   // The stored grid values: plain vectors (kPaper) or (cos 4θ, sin 4θ)-encoded sums (kCross), eq. 9's sums with
   // weights in units of the grid's cell area (spacing.x·spacing.y / r², so that no mesh scale overflows); for a mesh
   // field, the encoded value per vertex (and spec() is empty).
-  const std::vector<Point>& encoded_values() const { return values_; }
+  const std::vector<Point2>& encoded_values() const { return values_; }
   bool is_mesh_field() const { return mesh_ != nullptr; }
 
  private:
-  Point mesh_direction_at(const Point& p) const;
+  Point2 mesh_direction_at(const Point2& p) const;
 
   std::shared_ptr<const TriangleLocator> mesh_;  // mesh fields only; immutable, so copies share it
   GridSpec spec_;
   Averaging averaging_ = Averaging::kCross;
-  std::vector<Point> values_;
+  std::vector<Point2> values_;
   std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another (grid fields)
 };
 
 // A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
-Point encode_direction(const Point& unit, Averaging averaging);
+Point2 encode_direction(const Point2& unit, Averaging averaging);
 
 }  // namespace quadify

@@ -19,7 +19,7 @@ namespace quadify {
 struct SoftConstraint {
   std::array<Index, 3> vertices{};
   std::array<double, 3> barycentric{};
-  Point value = Point::Zero();
+  Point2 value = Point2::Zero();
   double weight = 1;  // against the cotangent stiffness, whose entries are O(1) whatever the mesh's scale
 };
 
@@ -45,7 +45,7 @@ struct HarmonicStats {
 // `topology` is the mesh's (build_adjacency(mesh).topology). Returns ok, kCancelled (values unchanged), or
 // kInternal when the factorisation or the iteration fails. Polls `control` between steps (as Stage::kField).
 Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<uint8_t>& fixed,
-                      std::vector<Point>& values, const std::vector<SoftConstraint>& soft = {},
+                      std::vector<Point2>& values, const std::vector<SoftConstraint>& soft = {},
                       const HarmonicOptions& options = {}, const RunControl& control = {},
                       HarmonicStats* stats = nullptr);
 

@@ -23,14 +23,14 @@ class TriangleLocator {
 
   // A triangle containing p (on a shared side: either one); else the nearest triangle, with the barycentrics
   // of its point nearest to p (clamped to the triangle).
-  Location locate(const Point& p) const;
+  Location locate(const Point2& p) const;
 
   const TriMesh& mesh() const { return mesh_; }
 
  private:
   TriMesh mesh_;  // vertices and triangles only
-  Point origin_ = Point::Zero();
-  Point inverse_cell_ = Point::Ones();
+  Point2 origin_ = Point2::Zero();
+  Point2 inverse_cell_ = Point2::Ones();
   double cell_ = 1;  // the smaller side of a bucket
   int nx_ = 0, ny_ = 0;
   std::vector<uint32_t> bucket_start_;  // nx·ny + 1 offsets into bucket_triangles_
