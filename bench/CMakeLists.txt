@@ -27,3 +27,7 @@ target_link_libraries(pairing_probe PRIVATE quadify_client_lib)
 add_executable(target_bound target_bound.cpp)
 target_include_directories(target_bound PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(target_bound PRIVATE quadify_client_lib)
+
+# Reads and writes of one mesh file, timed (docs/PERFORMANCE.md, "Mesh files at disk speed").
+add_executable(mesh_io_bench mesh_io_bench.cpp)
+target_link_libraries(mesh_io_bench PRIVATE quadify_mesh_io)

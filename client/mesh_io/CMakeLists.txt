@@ -6,6 +6,7 @@ add_library(quadify_mesh_io STATIC
   src/read_vtk.cpp
   src/read_obj_off.cpp
   src/read_triangle.cpp
+  src/output.cpp
   src/write_mesh.cpp
 )
 target_include_directories(quadify_mesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,7 @@
 // Gmsh .msh 4.1 and 2.2, ASCII and binary (https://gmsh.info/doc/texinfo/gmsh.html#MSH-file-format).
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <utility>
@@ -269,25 +271,60 @@ class MshReader {
         fail("node blocks hold more nodes than the header's " + std::to_string(total));
       c_.check_count(n, min_bytes, "nodes in the block");
       tags.resize(n);
+      const int params = parametric != 0 ? static_cast<int>(dim) : 0;
+      if (binary_ && !swap_ && size_bytes_ == 8 && params == 0) {
+        read_node_block_binary(tags);
+        continue;
+      }
       for (uint64_t i = 0; i < n; ++i) {
         tags[i] = binary_ ? static_cast<int64_t>(count("a node tag")) : c_.line_int("a node tag");
         line_end("the node tag");
       }
-      const int params = parametric != 0 ? static_cast<int>(dim) : 0;
       for (uint64_t i = 0; i < n; ++i) {
         const double x = real("the x coordinate"), y = real("the y coordinate"), z = real("the z coordinate");
         for (int p = 0; p < params; ++p) real("a parametric coordinate");
         line_end("the node coordinates");
-        if (!nodes_->insert(tags[i], static_cast<Index>(m_.vertices.size()))) {
-          fail("node tag " + std::to_string(tags[i]) + " appears twice");
-        }
-        m_.vertices.push_back({x, y, z});
+        add_node(tags[i], {x, y, z});
       }
     }
     if (m_.vertices.size() != total) {
       fail("expected " + std::to_string(total) + " nodes, found " + std::to_string(m_.vertices.size()));
     }
     expect_section_end("Nodes");
+  }
+
+  void add_node(int64_t tag, const std::array<double, 3>& p) {
+    if (!nodes_->insert(tag, static_cast<Index>(m_.vertices.size()))) {
+      fail("node tag " + std::to_string(tag) + " appears twice");
+    }
+    m_.vertices.push_back(p);
+  }
+
+  // A binary block in this machine's order with 8-byte tags and no parametric coordinates, copied as it lies:
+  // the tags, then x, y, z of each node.
+  void read_node_block_binary(std::vector<int64_t>& tags) {
+    const size_t n = tags.size();
+    c_.need_bytes(8 * n, "the node tags of the block");
+    std::memcpy(tags.data(), c_.data().data() + c_.pos(), 8 * n);
+    c_.skip_bytes(8 * n, "the node tags of the block");
+    c_.need_bytes(24 * n, "the node coordinates of the block");
+    const size_t start = c_.pos();
+    const char* bytes = c_.data().data() + start;
+    for (size_t i = 0; i < n; ++i) {
+      std::array<double, 3> p;
+      std::memcpy(p.data(), bytes + 24 * i, 24);
+      if (!std::isfinite(p[0] + p[1] + p[2])) {
+        c_.seek(start + 24 * i);  // the value-by-value reader words the error, at the same byte
+        real("the x coordinate"), real("the y coordinate"), real("the z coordinate");
+      }
+      if (!nodes_->insert(tags[i], static_cast<Index>(m_.vertices.size()))) {
+        c_.seek(start + 24 * i + 16);  // where the value-by-value reader's error points
+        c_.mark();
+        fail("node tag " + std::to_string(tags[i]) + " appears twice");
+      }
+      m_.vertices.push_back(p);
+    }
+    c_.seek(start + 24 * n);
   }
 
   void read_elements_41() {
@@ -358,7 +395,7 @@ class MshReader {
         c_.mark();
         c_.fail("expected " + std::to_string(info.nodes) + " node tags, found more");
       }
-      c_.next_line();
+      c_.end_line();
     }
   }
 

@@ -95,7 +95,7 @@ double Cursor::parse_real(std::string_view token, std::string_view what) {
   std::string_view digits = token;
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   double value = 0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  const auto [end, ec] = fast_float::from_chars(digits.data(), digits.data() + digits.size(), value);
   if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty() || !std::isfinite(value)) {
     fail("expected " + std::string(what) + " (a finite number), found " + quoted(token));
   }

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -11,6 +12,8 @@
 #include <string_view>
 #include <unordered_map>
 #include <vector>
+
+#include <fast_float/fast_float.h>
 
 #include "quadify/mesh.hpp"
 
@@ -68,6 +71,14 @@ class Cursor {
     skip_whitespace();
     return pos_ >= data_.size();
   }
+  // Moves past the newline at the current position, or else past the next one (after at_line_end).
+  void end_line() {
+    if (pos_ < data_.size() && data_[pos_] == '\n') {
+      ++pos_;
+    } else {
+      next_line();
+    }
+  }
   // Moves past the next newline, ignoring the rest of the line.
   void next_line() {
     const size_t nl = data_.find('\n', pos_);
@@ -82,23 +93,28 @@ class Cursor {
   // The next token anywhere after whitespace; fails at the end of the file.
   std::string_view token(std::string_view what);
 
+  // Numbers: the common case is parsed in place; anything else goes the slow way, through the token, which also
+  // words the error.
   int64_t line_int(std::string_view what) {
     skip_blanks();
-    const char* d = data_.data();
-    const size_t start = pos_;
-    size_t p = start;
-    int64_t value = 0;
-    while (p < data_.size() && p - start < 18 && d[p] >= '0' && d[p] <= '9') value = 10 * value + (d[p++] - '0');
-    if (p > start && (p == data_.size() || is_space(d[p]))) {  // the common case: a plain non-negative integer
-      token_start_ = start;
-      pos_ = p;
-      return value;
-    }
-    return parse_int(line_token(what), what);
+    int64_t value;
+    return plain_int(value) ? value : parse_int(line_token(what), what);
   }
-  double line_real(std::string_view what) { return parse_real(line_token(what), what); }
-  int64_t next_int(std::string_view what) { return parse_int(token(what), what); }
-  double next_real(std::string_view what) { return parse_real(token(what), what); }
+  double line_real(std::string_view what) {
+    skip_blanks();
+    double value;
+    return plain_real(value) ? value : parse_real(line_token(what), what);
+  }
+  int64_t next_int(std::string_view what) {
+    skip_whitespace();
+    int64_t value;
+    return plain_int(value) ? value : parse_int(token(what), what);
+  }
+  double next_real(std::string_view what) {
+    skip_whitespace();
+    double value;
+    return plain_real(value) ? value : parse_real(token(what), what);
+  }
   int64_t parse_int(std::string_view token, std::string_view what);
   double parse_real(std::string_view token, std::string_view what);
 
@@ -133,6 +149,31 @@ class Cursor {
   static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
  private:
+  // A non-negative integer of at most 18 digits followed by a space or the end, at pos_: read it and move past.
+  bool plain_int(int64_t& value) {
+    const char* d = data_.data();
+    const size_t start = pos_;
+    size_t p = start;
+    value = 0;
+    while (p < data_.size() && p - start < 18 && d[p] >= '0' && d[p] <= '9') value = 10 * value + (d[p++] - '0');
+    if (p == start || (p < data_.size() && !is_space(d[p]))) return false;
+    token_start_ = start;
+    pos_ = p;
+    return true;
+  }
+  // A finite number (an optional '+' first) followed by a space or the end, at pos_: read it and move past.
+  bool plain_real(double& value) {
+    const char* d = data_.data();
+    const char* end = d + data_.size();
+    const char* first = d + pos_;
+    if (first < end && *first == '+') ++first;
+    const auto [ptr, ec] = fast_float::from_chars(first, end, value);
+    if (ec != std::errc() || ptr == first || (ptr < end && !is_space(*ptr)) || !std::isfinite(value)) return false;
+    token_start_ = pos_;
+    pos_ = static_cast<size_t>(ptr - d);
+    return true;
+  }
+
   template <class T>
   static T byte_swapped(T value) {
     std::array<unsigned char, sizeof(T)> bytes;

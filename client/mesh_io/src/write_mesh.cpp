@@ -1,46 +1,21 @@
-// Writers: Gmsh .msh 4.1 ASCII, VTK legacy ASCII UNSTRUCTURED_GRID, Wavefront .obj. Coordinates are written in
-// the shortest form that reads back to the same double.
+// Writers: Gmsh .msh 4.1 and VTK legacy UNSTRUCTURED_GRID (ASCII or binary), Wavefront .obj. Everything goes out
+// through one large buffer (output.hpp); coordinates in text are the shortest form that reads back to the same
+// double, in binary the double itself.
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <charconv>
-#include <cstdio>
-#include <cstring>
+#include <array>
 #include <map>
 #include <set>
 
+#include "output.hpp"
 #include "quadify/mesh_io.hpp"
 
 namespace quadify::io {
 namespace {
 
-class Text {
- public:
-  Text& operator<<(std::string_view s) {
-    out_.append(s);
-    return *this;
-  }
-  Text& operator<<(char c) {
-    out_.push_back(c);
-    return *this;
-  }
-  Text& operator<<(double v) { return number(v); }
-  Text& operator<<(int64_t v) { return number(v); }
-  Text& operator<<(int32_t v) { return number(v); }
-  Text& operator<<(uint32_t v) { return number(v); }
-  Text& operator<<(size_t v) { return number(v); }
-  const std::string& str() const { return out_; }
+using detail::Output;
 
- private:
-  template <class T>
-  Text& number(T v) {
-    char buffer[32];
-    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-    out_.append(buffer, end);
-    return *this;
-  }
-  std::string out_;
-};
+// A vertex as the files hold it: x, y, z.
+std::array<double, 3> xyz(const Point& p) { return {p.x(), p.y(), 0.0}; }
 
 // Index ranges and region list lengths; the message names the first fault.
 std::string check_mesh(const QuadMesh& mesh) {
@@ -78,8 +53,48 @@ bool has_regions(const QuadMesh& mesh) { return !mesh.triangle_regions.empty() |
 
 // ---- .msh 4.1 ----
 
-std::string write_msh(const QuadMesh& mesh, Text& out) {
-  // One surface entity per region (tag 1, 2, ... in region order), one curve entity per edge tag.
+// The fields of a .msh 4.1 record: ASCII separated by spaces, one record a line, or binary (size_t and int as
+// this machine stores them, like Gmsh itself).
+class MshFields {
+ public:
+  MshFields(Output& out, bool binary) : out_(out), binary_(binary) {}
+
+  MshFields& size(uint64_t v) { return field(v); }
+  MshFields& integer(int32_t v) { return field(v); }
+  MshFields& real(double v) { return field(v); }
+  void end() {
+    if (!binary_) out_ << '\n';
+    first_ = true;
+  }
+  void section_end(std::string_view name) {  // binary data ends with a newline before $EndName
+    if (binary_) out_ << '\n';
+    out_ << "$End" << name << '\n';
+  }
+
+ private:
+  template <class T>
+  MshFields& field(T v) {
+    if (binary_) {
+      out_.binary(v, false);
+    } else {
+      if (!first_) out_ << ' ';
+      out_ << v;
+    }
+    first_ = false;
+    return *this;
+  }
+  Output& out_;
+  bool binary_;
+  bool first_ = true;
+};
+
+// The physical groups of a .msh: the regions (0 when the mesh has none) and the edge tags, each sorted.
+struct MshGroups {
+  std::vector<int32_t> regions, tags;
+};
+
+// Fails when a region or edge tag cannot be a Gmsh physical tag.
+std::string msh_groups(const QuadMesh& mesh, MshGroups& groups) {
   std::set<int32_t> region_set(mesh.triangle_regions.begin(), mesh.triangle_regions.end());
   region_set.insert(mesh.quad_regions.begin(), mesh.quad_regions.end());
   if (!has_regions(mesh)) region_set.insert(0);
@@ -90,28 +105,44 @@ std::string write_msh(const QuadMesh& mesh, Text& out) {
   if (!tag_set.empty() && *tag_set.begin() <= 0) {
     return "edge tag " + std::to_string(*tag_set.begin()) + " cannot be a Gmsh physical tag (must be positive)";
   }
-  const std::vector<int32_t> regions(region_set.begin(), region_set.end());
-  const std::vector<int32_t> tags(tag_set.begin(), tag_set.end());
+  groups = {{region_set.begin(), region_set.end()}, {tag_set.begin(), tag_set.end()}};
+  return {};
+}
+
+void write_msh(const QuadMesh& mesh, const MshGroups& groups, bool binary, Output& out) {
+  // One surface entity per region (tag 1, 2, ... in region order), one curve entity per edge tag.
+  const std::vector<int32_t>& regions = groups.regions;
+  const std::vector<int32_t>& tags = groups.tags;
   auto surface_of = [&](int32_t region) {
-    return static_cast<int64_t>(std::lower_bound(regions.begin(), regions.end(), region) - regions.begin()) + 1;
+    return static_cast<int32_t>(std::lower_bound(regions.begin(), regions.end(), region) - regions.begin()) + 1;
   };
   auto curve_of = [&](int32_t tag) {
-    return static_cast<int64_t>(std::lower_bound(tags.begin(), tags.end(), tag) - tags.begin()) + 1;
+    return static_cast<int32_t>(std::lower_bound(tags.begin(), tags.end(), tag) - tags.begin()) + 1;
   };
 
-  double lo[2] = {0, 0}, hi[2] = {0, 0};
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int k = 0; k < 2; ++k) {
-      lo[k] = i == 0 ? mesh.vertices[i][k] : std::min(lo[k], mesh.vertices[i][k]);
-      hi[k] = i == 0 ? mesh.vertices[i][k] : std::max(hi[k], mesh.vertices[i][k]);
+    const auto p = xyz(mesh.vertices[i]);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = i == 0 ? p[k] : std::min(lo[k], p[k]);
+      hi[k] = i == 0 ? p[k] : std::max(hi[k], p[k]);
     }
   }
-  auto box = [&] { out << lo[0] << ' ' << lo[1] << " 0 " << hi[0] << ' ' << hi[1] << " 0 "; };
+  MshFields f(out, binary);
+  auto box = [&] {
+    for (double v : lo) f.real(v);
+    for (double v : hi) f.real(v);
+  };
 
-  out << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  out << "$MeshFormat\n4.1 " << (binary ? "1" : "0") << " 8\n";
+  if (binary) {
+    out.binary(int32_t{1}, false);
+    out << '\n';
+  }
+  out << "$EndMeshFormat\n";
   const size_t named =
       static_cast<size_t>(std::count_if(regions.begin(), regions.end(), [](int32_t r) { return r > 0; }));
-  if (named + tags.size() > 0) {
+  if (named + tags.size() > 0) {  // ASCII in binary files too
     out << "$PhysicalNames\n" << named + tags.size() << '\n';
     for (int32_t tag : tags) out << "1 " << tag << " \"edges " << tag << "\"\n";
     for (int32_t r : regions) {
@@ -119,34 +150,35 @@ std::string write_msh(const QuadMesh& mesh, Text& out) {
     }
     out << "$EndPhysicalNames\n";
   }
-  out << "$Entities\n0 " << tags.size() << ' ' << regions.size() << " 0\n";
+  out << "$Entities\n";
+  f.size(0).size(tags.size()).size(regions.size()).size(0).end();
   for (size_t c = 0; c < tags.size(); ++c) {
-    out << c + 1 << ' ';
+    f.integer(static_cast<int32_t>(c + 1));
     box();
-    out << "1 " << tags[c] << " 0\n";
+    f.size(1).integer(tags[c]).size(0).end();
   }
   for (size_t s = 0; s < regions.size(); ++s) {
-    out << s + 1 << ' ';
+    f.integer(static_cast<int32_t>(s + 1));
     box();
-    if (regions[s] > 0) {
-      out << "1 " << regions[s] << " 0\n";
-    } else {
-      out << "0 0\n";
-    }
+    regions[s] > 0 ? f.size(1).integer(regions[s]).size(0).end() : f.size(0).size(0).end();
   }
-  out << "$EndEntities\n";
+  f.section_end("Entities");
 
   const size_t n = mesh.vertices.size();
-  out << "$Nodes\n" << (n > 0 ? 1 : 0) << ' ' << n << ' ' << (n > 0 ? 1 : 0) << ' ' << n << '\n';
+  out << "$Nodes\n";
+  f.size(n > 0 ? 1 : 0).size(n).size(n > 0 ? 1 : 0).size(n).end();
   if (n > 0) {
-    out << "2 1 0 " << n << '\n';
-    for (size_t i = 1; i <= n; ++i) out << i << '\n';
-    for (const auto& p : mesh.vertices) out << p.x() << ' ' << p.y() << " 0\n";
+    f.integer(2).integer(1).integer(0).size(n).end();
+    for (size_t i = 1; i <= n; ++i) f.size(i).end();
+    for (const auto& p : mesh.vertices) {
+      for (double v : xyz(p)) f.real(v);
+      f.end();
+    }
   }
-  out << "$EndNodes\n";
+  f.section_end("Nodes");
 
   // Blocks: (entity dim, entity tag, element type) -> element indices.
-  std::map<std::array<int64_t, 3>, std::vector<size_t>> blocks;
+  std::map<std::array<int32_t, 3>, std::vector<size_t>> blocks;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     blocks[{2, surface_of(has_regions(mesh) ? mesh.triangle_regions[t] : 0), 2}].push_back(t);
   }
@@ -155,51 +187,83 @@ std::string write_msh(const QuadMesh& mesh, Text& out) {
   }
   for (size_t e = 0; e < mesh.tagged_edges.size(); ++e) blocks[{1, curve_of(mesh.tagged_edges[e].tag), 1}].push_back(e);
   const size_t total = mesh.triangles.size() + mesh.quads.size() + mesh.tagged_edges.size();
-  out << "$Elements\n" << blocks.size() << ' ' << total << ' ' << (total > 0 ? 1 : 0) << ' ' << total << '\n';
-  size_t element_tag = 1;
+  out << "$Elements\n";
+  f.size(blocks.size()).size(total).size(total > 0 ? 1 : 0).size(total).end();
+  uint64_t element_tag = 1;
   for (const auto& [key, elements] : blocks) {
-    out << key[0] << ' ' << key[1] << ' ' << key[2] << ' ' << elements.size() << '\n';
+    f.integer(key[0]).integer(key[1]).integer(key[2]).size(elements.size()).end();
     for (size_t i : elements) {
-      out << element_tag++;
+      f.size(element_tag++);
       if (key[2] == 2) {
-        for (Index v : mesh.triangles[i]) out << ' ' << v + 1;
+        for (Index v : mesh.triangles[i]) f.size(v + uint64_t{1});
       } else if (key[2] == 3) {
-        for (Index v : mesh.quads[i]) out << ' ' << v + 1;
+        for (Index v : mesh.quads[i]) f.size(v + uint64_t{1});
       } else {
-        out << ' ' << mesh.tagged_edges[i].v0 + 1 << ' ' << mesh.tagged_edges[i].v1 + 1;
+        f.size(mesh.tagged_edges[i].v0 + uint64_t{1}).size(mesh.tagged_edges[i].v1 + uint64_t{1});
       }
-      out << '\n';
+      f.end();
     }
   }
-  out << "$EndElements\n";
-  return {};
+  f.section_end("Elements");
 }
 
-// ---- .vtk ----
+// ---- .vtk (legacy, version 4.2 cell layout; binary is big-endian) ----
 
-void write_vtk(const QuadMesh& mesh, Text& out) {
+void write_vtk(const QuadMesh& mesh, bool binary, Output& out) {
   const size_t cells = mesh.triangles.size() + mesh.quads.size();
-  out << "# vtk DataFile Version 4.2\nquadify mesh\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+  auto one_a_line = [&](int32_t v) {  // CELL_TYPES and CELL_DATA values
+    if (binary) {
+      out.binary(v, true);
+    } else {
+      out << v << '\n';
+    }
+  };
+  out << "# vtk DataFile Version 4.2\nquadify mesh\n" << (binary ? "BINARY" : "ASCII") << "\nDATASET UNSTRUCTURED_GRID\n";
   out << "POINTS " << mesh.vertices.size() << " double\n";
-  for (const auto& p : mesh.vertices) out << p.x() << ' ' << p.y() << " 0\n";
+  for (const auto& p : mesh.vertices) {
+    const auto c = xyz(p);
+    if (binary) {
+      for (double v : c) out.binary(v, true);
+    } else {
+      out << c[0] << ' ' << c[1] << ' ' << c[2] << '\n';
+    }
+  }
+  if (binary) out << '\n';
   out << "CELLS " << cells << ' ' << 4 * mesh.triangles.size() + 5 * mesh.quads.size() << '\n';
-  for (const auto& t : mesh.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
-  for (const auto& q : mesh.quads) out << "4 " << q[0] << ' ' << q[1] << ' ' << q[2] << ' ' << q[3] << '\n';
+  if (binary) {
+    for (const auto& t : mesh.triangles) {
+      out.binary(int32_t{3}, true);
+      for (Index v : t) out.binary(static_cast<int32_t>(v), true);
+    }
+    for (const auto& q : mesh.quads) {
+      out.binary(int32_t{4}, true);
+      for (Index v : q) out.binary(static_cast<int32_t>(v), true);
+    }
+    out << '\n';
+  } else {
+    for (const auto& t : mesh.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    for (const auto& q : mesh.quads) out << "4 " << q[0] << ' ' << q[1] << ' ' << q[2] << ' ' << q[3] << '\n';
+  }
   out << "CELL_TYPES " << cells << '\n';
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) out << "5\n";
-  for (size_t q = 0; q < mesh.quads.size(); ++q) out << "9\n";
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) one_a_line(5);
+  for (size_t q = 0; q < mesh.quads.size(); ++q) one_a_line(9);
+  if (binary) out << '\n';
   if (has_regions(mesh)) {
     out << "CELL_DATA " << cells << "\nSCALARS region int 1\nLOOKUP_TABLE default\n";
-    for (int32_t r : mesh.triangle_regions) out << r << '\n';
-    for (int32_t r : mesh.quad_regions) out << r << '\n';
+    for (int32_t r : mesh.triangle_regions) one_a_line(r);
+    for (int32_t r : mesh.quad_regions) one_a_line(r);
+    if (binary) out << '\n';
   }
 }
 
 // ---- .obj ----
 
-void write_obj(const QuadMesh& mesh, Text& out) {
+void write_obj(const QuadMesh& mesh, Output& out) {
   out << "# written by quadify\n";
-  for (const auto& p : mesh.vertices) out << "v " << p.x() << ' ' << p.y() << " 0\n";
+  for (const auto& p : mesh.vertices) {
+    const auto c = xyz(p);
+    out << "v " << c[0] << ' ' << c[1] << ' ' << c[2] << '\n';
+  }
   for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
   for (const auto& q : mesh.quads) {
     out << "f " << q[0] + 1 << ' ' << q[1] + 1 << ' ' << q[2] + 1 << ' ' << q[3] + 1 << '\n';
@@ -208,28 +272,29 @@ void write_obj(const QuadMesh& mesh, Text& out) {
 
 }  // namespace
 
-std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh) {
+std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh, const WriteOptions& options) {
   const std::string name = path.string();
   const auto format = format_from_path(path);
   if (!format || (*format != MeshFormat::kMsh && *format != MeshFormat::kVtk && *format != MeshFormat::kObj)) {
     return name + ": cannot write this format (writable: .msh, .vtk, .obj)";
   }
+  if (options.binary && *format == MeshFormat::kObj) return name + ": .obj has no binary form (binary: .msh, .vtk)";
   try {
     if (std::string fault = check_mesh(mesh); !fault.empty()) return name + ": invalid mesh: " + fault;
-    Text out;
+    MshGroups groups;
     if (*format == MeshFormat::kMsh) {
-      if (std::string fault = write_msh(mesh, out); !fault.empty()) return name + ": " + fault;
+      if (std::string fault = msh_groups(mesh, groups); !fault.empty()) return name + ": " + fault;
+    }
+    Output out;
+    if (!out.open(path)) return out.error();
+    if (*format == MeshFormat::kMsh) {
+      write_msh(mesh, groups, options.binary, out);
     } else if (*format == MeshFormat::kVtk) {
-      write_vtk(mesh, out);
+      write_vtk(mesh, options.binary, out);
     } else {
       write_obj(mesh, out);
     }
-    std::FILE* file = std::fopen(path.c_str(), "wb");
-    if (!file) return name + ": cannot open for writing: " + std::strerror(errno);
-    const size_t written = std::fwrite(out.str().data(), 1, out.str().size(), file);
-    const bool closed = std::fclose(file) == 0;
-    if (written != out.str().size() || !closed) return name + ": write error";
-    return {};
+    return out.close();
   } catch (const std::exception& e) {
     return name + ": " + e.what();
   }

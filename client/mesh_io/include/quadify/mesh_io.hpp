@@ -44,10 +44,14 @@ struct FileView {
 // .node file and `ele` as the .ele file; the other formats ignore `ele`.
 ReadResult read_mesh(MeshFormat format, const FileView& file, const FileView& ele = {});
 
-// Writes .msh 4.1 (ASCII), .vtk (legacy ASCII) or .obj; returns the error message, empty on success.
+struct WriteOptions {
+  bool binary = false;  // binary .msh 4.1 (this machine's byte order, as Gmsh writes it) and .vtk (big-endian)
+};
+
+// Writes .msh 4.1 or .vtk (legacy, ASCII or binary), or .obj; returns the error message, empty on success.
 // Regions go to .msh (physical surfaces; region 0 is written without one, negative regions are an error) and
 // .vtk (CELL_DATA "region"); tagged edges (positive tags) only to .msh, as physical lines. .obj holds geometry.
-std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh);
+std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh, const WriteOptions& options = {});
 
 // The triangles of a read mesh as conversion input; fails (error set) when the mesh has quads.
 bool to_tri_mesh(const QuadMesh& mesh, TriMesh& out, std::string& error);
