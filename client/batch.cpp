@@ -83,7 +83,7 @@ BatchRow convert_one(const std::string& input, const std::filesystem::path& outp
     Report report;
     if (Outcome decoded = decode_response(response, result, report); !decoded.ok()) return decoded;
     warnings.insert(warnings.end(), report.warnings.begin(), report.warnings.end());
-    if (Outcome written = write_output(output, result); !written.ok()) return written;
+    if (Outcome written = write_output(output, result, settings.binary); !written.ok()) return written;
     row.quads = report.metrics.quads;
     row.triangles = report.metrics.triangles;
     row.e_g = report.metrics.mean_e_g;
@@ -183,6 +183,7 @@ int run_convert_batch(const BatchArgs& args) {
   };
   FieldSpec spec;
   if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
+  if (args.binary && args.format == "obj") return complain({kExitUsage, "--binary writes msh or vtk; obj has none"});
   std::vector<std::filesystem::path> outputs;
   if (Outcome named = output_paths(args.inputs, args.output_dir, args.format, outputs); !named.ok()) {
     return complain(named);

@@ -52,7 +52,7 @@ bool read_or_complain(const std::string& path, io::ReadResult& result) {
 }  // namespace
 
 int run_convert(const ConvertArgs& args) {
-  if (Outcome checked = check_output_path(args.output); !checked.ok()) return complain(checked);
+  if (Outcome checked = check_output_path(args.output, args.binary); !checked.ok()) return complain(checked);
   FieldSpec spec;
   if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
 
@@ -95,7 +95,7 @@ int run_convert(const ConvertArgs& args) {
   if (Outcome decoded = decode_response(response, result, report); !decoded.ok()) return complain(decoded);
   client_ms.emplace_back("response", clock.lap());
   for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
-  if (Outcome written = write_output(args.output, result); !written.ok()) return complain(written);
+  if (Outcome written = write_output(args.output, result, args.binary); !written.ok()) return complain(written);
   client_ms.emplace_back("write", clock.lap());
   report.client_ms = std::move(client_ms);
   if (!args.metrics_json.empty()) {

@@ -29,6 +29,7 @@ struct ConvertSettings {
   std::string averaging = "cross";
   double timeout_seconds = 0;  // 0: no deadline
   bool all_faults = false;     // ask for the server's full fault report, not the first faults only
+  bool binary = false;         // write binary .msh / .vtk
 };
 
 struct ConvertArgs : ConvertSettings {

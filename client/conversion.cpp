@@ -11,11 +11,14 @@ namespace quadify::client {
 // The names were checked against the same tables when the command line was parsed (main.cpp).
 Averaging averaging_of(const std::string& name) { return parse_option<Averaging>(name).value_or(Averaging::kCross); }
 
-Outcome check_output_path(const std::filesystem::path& output) {
+Outcome check_output_path(const std::filesystem::path& output, bool binary) {
   const auto format = io::format_from_path(output);
   if (!format ||
       (*format != io::MeshFormat::kMsh && *format != io::MeshFormat::kVtk && *format != io::MeshFormat::kObj)) {
     return {kExitUsage, "-o " + output.string() + ": the output must end in .msh, .vtk or .obj"};
+  }
+  if (binary && *format == io::MeshFormat::kObj) {
+    return {kExitUsage, "-o " + output.string() + ": --binary writes .msh or .vtk; .obj has no binary form"};
   }
   return {};
 }
@@ -78,8 +81,10 @@ Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Rep
   return {};
 }
 
-Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh) {
-  if (std::string error = io::write_mesh(output, mesh); !error.empty()) return {kExitFailure, std::move(error)};
+Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh, bool binary) {
+  if (std::string error = io::write_mesh(output, mesh, {.binary = binary}); !error.empty()) {
+    return {kExitFailure, std::move(error)};
+  }
   return {};
 }
 

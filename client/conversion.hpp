@@ -22,8 +22,8 @@ struct Outcome {
   bool ok() const { return exit_code == kExitOk; }
 };
 
-// kExitUsage unless OUTPUT ends in .msh, .vtk or .obj.
-Outcome check_output_path(const std::filesystem::path& output);
+// kExitUsage unless OUTPUT ends in .msh, .vtk or .obj (.msh or .vtk when `binary`).
+Outcome check_output_path(const std::filesystem::path& output, bool binary);
 
 // kExitUsage when `text` is not a field SPEC.
 Outcome parse_field(const std::string& text, FieldSpec& spec);
@@ -45,8 +45,8 @@ Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterf
 // The response's mesh and report (kExitFailure when the response is inconsistent).
 Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report);
 
-// The mesh written to OUTPUT in the format its extension names.
-Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh);
+// The mesh written to OUTPUT in the format its extension names, binary when asked.
+Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh, bool binary);
 
 // "the server rejected the input (N faults):" and one line per fault listed; `complete`: the server's full report
 // (else the first faults from the status, with a hint at --all-faults).

@@ -79,6 +79,18 @@ case "$case_name" in
     expect_rc 0
     client convert "$data/plate_hole.msh" -o "$work/out.vtk" --server "$address" --smooth 5
     expect_rc 0
+    # --binary: the same mesh in binary .msh and .vtk, whose metrics are those of the ASCII file
+    client metrics "$work/out.msh" --field uniform:0 --metrics-json "$work/ascii.json"
+    expect_rc 0
+    for ext in msh vtk; do
+      client convert "$data/plate_hole.msh" -o "$work/binary.$ext" --server "$address" --binary
+      expect_rc 0
+      head -c 100 "$work/binary.$ext" | grep -a -q -e "^4.1 1 8" -e "^BINARY" || fail "binary.$ext is not binary"
+      client metrics "$work/binary.$ext" --field uniform:0 --metrics-json "$work/binary_$ext.json"
+      expect_rc 0
+      "$python" -c 'import json, sys; a, b = (json.load(open(f)) for f in sys.argv[1:]); [m.pop("timings_ms") for m in (a, b)]; sys.exit(a != b)' \
+        "$work/ascii.json" "$work/binary_$ext.json" || fail "binary.$ext measures differently from out.msh"
+    done
     ;;
   convert_area_all_quad)
     start_server
@@ -134,6 +146,9 @@ case "$case_name" in
     expect_rc 2
     client convert "$data/e2e/square.obj" -o "$work/out.off"
     expect_rc 2
+    client convert "$data/e2e/square.obj" -o "$work/out.obj" --binary
+    expect_rc 2
+    expect_stderr ".obj has no binary form"
     client frobnicate
     expect_rc 2
     client --help

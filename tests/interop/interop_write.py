@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Files quadify WRITES (.msh 4.1, .vtk, .obj) must read correctly in meshio and, for .msh, in gmsh.
+"""Files quadify WRITES (.msh 4.1 and .vtk, ASCII and binary, .obj) must read correctly in meshio and, for .msh
+and .vtk, in gmsh.
 
 Usage: interop_write.py WRITE_SAMPLE MESH_DUMP WORK_DIR
 The sample mesh is built here independently of write_sample.cpp, from the same description: a 3 x 2 grid with
@@ -54,6 +55,28 @@ def from_meshio(mesh, region_array):
     return m
 
 
+def from_gmsh_entities(path):
+    """Our .vtk as gmsh reads it: nodes, and the faces of every entity (a .vtk has no physical groups)."""
+    gmsh.initialize(readConfigFiles=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    try:
+        gmsh.open(path)
+        tags, coords, _ = gmsh.model.mesh.getNodes()
+        xyz = {int(t): (coords[3 * k], coords[3 * k + 1], coords[3 * k + 2]) for k, t in enumerate(tags)}
+        m = Mesh()
+        m.vertices = [point(p) for p in xyz.values()]
+        for dim, entity in gmsh.model.getEntities(2):
+            types, element_tags, node_tags = gmsh.model.mesh.getElements(dim, entity)
+            for t, elements, nodes in zip(types, element_tags, node_tags):
+                n = gmsh.model.mesh.getElementProperties(t)[3]
+                faces = m.triangles if n == 3 else m.quads
+                for e in range(len(elements)):
+                    faces.append((face_key([xyz[int(nodes[n * e + k])] for k in range(n)]), None))
+        return m, sorted({p[2] for p in xyz.values()})
+    finally:
+        gmsh.finalize()
+
+
 def from_gmsh(path):
     """Our .msh as gmsh itself reads it: nodes, elements of each physical group."""
     gmsh.initialize(readConfigFiles=False)
@@ -91,19 +114,29 @@ def from_gmsh(path):
 
 check = Checker()
 want = expected()
-for ext, region_array in ((".msh", "gmsh:physical"), (".vtk", "region"), (".obj", None)):
-    path = os.path.join(work, "sample" + ext)
-    subprocess.run([write_sample, path], check=True, timeout=60)
+for ext, region_array, binary in ((".msh", "gmsh:physical", False), (".vtk", "region", False), (".obj", None, False),
+                                  (".msh", "gmsh:physical", True), (".vtk", "region", True)):
+    path = os.path.join(work, ("binary" if binary else "sample") + ext)
+    subprocess.run([write_sample, path] + (["--binary"] if binary else []), check=True, timeout=60)
+    if binary:
+        ext += " (binary)"
+        with open(path, "rb") as f:
+            head = f.read(200)
+        check.equal(f"{ext}: says it is binary", b"4.1 1 8" in head or b"\nBINARY\n" in head, True)
     mesh = meshio.read(path)
     check.equal(f"meshio {ext}: cell types", sorted({b.type for b in mesh.cells}),
-                sorted(["triangle", "quad"] + (["line"] if ext == ".msh" else [])))
+                sorted(["triangle", "quad"] + (["line"] if ext.startswith(".msh") else [])))
     check.equal(f"meshio {ext}: z coordinates", sorted({float(p[2]) for p in mesh.points} if mesh.points.shape[1] == 3
                                                         else {0.0}), [0.0])
     got = from_meshio(mesh, region_array)
-    check.compare(f"meshio reads our {ext}", got, want, regions=region_array is not None, edges=ext == ".msh")
-    if ext == ".msh":
+    check.compare(f"meshio reads our {ext}", got, want, regions=region_array is not None, edges=ext.startswith(".msh"))
+    if ext.startswith(".vtk"):
+        got, z = from_gmsh_entities(path)
+        check.equal(f"gmsh {ext}: z coordinates", z, [0.0])
+        check.compare(f"gmsh reads our {ext}", got, want, regions=False, edges=False)
+    if ext.startswith(".msh"):
         got, z, total, grouped = from_gmsh(path)
-        check.equal("gmsh .msh: z coordinates", z, [0.0])
-        check.equal("gmsh .msh: every element in a physical group", grouped, total)
-        check.compare("gmsh reads our .msh", got, want)
+        check.equal(f"gmsh {ext}: z coordinates", z, [0.0])
+        check.equal(f"gmsh {ext}: every element in a physical group", grouped, total)
+        check.compare(f"gmsh reads our {ext}", got, want)
 check.finish("interop_write")

@@ -1,14 +1,16 @@
-// Writes the interop sample mesh to the path given (format from its extension). The mesh is a 3 × 2 grid of
+// Writes the interop sample mesh to the path given (format from its extension; binary with --binary). The mesh is a 3 × 2 grid of
 // cells with corners (1.5 i + 0.25 j, 0.75 j - 0.125), i = 0..3, j = 0..2, vertex i + 4 j: columns 0 and 1 are
 // quads, column 2 is cut into two triangles per cell; region 1 is column 0, region 2 the rest; the three bottom
 // edges are tagged 7. interop_write.py builds the same mesh on its own to check what the peers read.
 #include <cstdio>
+#include <string_view>
 
 #include "quadify/mesh_io.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s OUTPUT\n", argv[0]);
+  const bool binary = argc == 3 && std::string_view(argv[2]) == "--binary";
+  if (argc != 2 && !binary) {
+    std::fprintf(stderr, "usage: %s OUTPUT [--binary]\n", argv[0]);
     return 2;
   }
   quadify::QuadMesh m;
@@ -26,7 +28,7 @@ int main(int argc, char** argv) {
     m.triangle_regions.insert(m.triangle_regions.end(), {2, 2});
   }
   for (int i = 0; i < 3; ++i) m.tagged_edges.push_back({v(i, 0), v(i + 1, 0), 7});
-  const std::string error = quadify::io::write_mesh(argv[1], m);
+  const std::string error = quadify::io::write_mesh(argv[1], m, {.binary = binary});
   if (!error.empty()) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;

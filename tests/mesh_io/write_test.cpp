@@ -1,6 +1,8 @@
 // Writers: what is written reads back the same, for every writable format; bad meshes and paths are refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -144,6 +146,76 @@ TEST(Write, FixtureThroughEveryWritableFormat) {
       EXPECT_EQ(copy.mesh.triangle_regions, original.mesh.triangle_regions);
     }
   }
+}
+
+// The bytes of `v` in this machine's order, or reversed (big-endian on this little-endian machine).
+std::string bytes_of(double v, bool reversed) {
+  std::string b(sizeof v, '\0');
+  std::memcpy(b.data(), &v, sizeof v);
+  if (reversed) std::reverse(b.begin(), b.end());
+  return b;
+}
+
+TEST(Write, BinaryMshAndVtkReadBackExactly) {
+  const QuadMesh m = mixed_mesh();
+  for (const char* name : {"binary.msh", "binary.vtk"}) {
+    SCOPED_TRACE(name);
+    const auto path = test_dir() / name;
+    ASSERT_EQ(write_mesh(path, m, {.binary = true}), "");
+    const ReadResult r = read_mesh(path);
+    ASSERT_TRUE(r.ok) << r.error;
+    expect_same_geometry(m, r.mesh);
+    EXPECT_EQ(r.mesh.quad_regions, m.quad_regions);
+    EXPECT_EQ(r.mesh.triangle_regions, m.triangle_regions);
+    const std::string bytes = slurp(path);
+    const bool vtk = std::string(name) == "binary.vtk";
+    EXPECT_EQ(bytes.find(vtk ? "\nBINARY\n" : "$MeshFormat\n4.1 1 8\n"), vtk ? 39u : 0u);  // after the title line
+    // Vertex 2's x, 1/3 + 2, is in the file as the double itself (Gmsh: this machine's order; VTK: big-endian),
+    // and not as text.
+    EXPECT_NE(bytes.find(bytes_of(2 + 1.0 / 3.0, vtk)), std::string::npos);
+    EXPECT_EQ(bytes.find("2.3333333333333335"), std::string::npos);
+    EXPECT_EQ(r.mesh.tagged_edges.size(), vtk ? 0u : 3u);
+  }
+}
+
+TEST(Write, BinaryObjIsRefused) {
+  const std::string error = write_mesh(test_dir() / "binary.obj", mixed_mesh(), {.binary = true});
+  EXPECT_NE(error.find(".obj has no binary form"), std::string::npos) << error;
+}
+
+// More than the writer's 1 MiB buffer, in both encodings: what is read back is what was written.
+TEST(Write, FilesLargerThanTheBufferReadBackExactly) {
+  QuadMesh m;
+  constexpr int kSide = 300;  // 180k triangles: about 6 MB of ASCII .msh
+  for (int j = 0; j <= kSide; ++j) {
+    for (int i = 0; i <= kSide; ++i) m.vertices.emplace_back(i / 7.0, j / 3.0 + i * 1e-9);
+  }
+  auto v = [](int i, int j) { return static_cast<Index>(i + (kSide + 1) * j); };
+  for (int j = 0; j < kSide; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  }
+  for (const bool binary : {false, true}) {
+    for (const char* name : {"large.msh", "large.vtk"}) {
+      SCOPED_TRACE(std::string(name) + (binary ? " binary" : " ASCII"));
+      ASSERT_EQ(write_mesh(test_dir() / name, m, {.binary = binary}), "");
+      EXPECT_GT(std::filesystem::file_size(test_dir() / name), 2u << 20);
+      const ReadResult r = read_mesh(test_dir() / name);
+      ASSERT_TRUE(r.ok) << r.error;
+      expect_same_geometry(m, r.mesh);
+    }
+  }
+}
+
+TEST(Write, AFullDiskIsAWriteError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const auto link = test_dir() / "full.msh";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink("/dev/full", link);
+  const std::string error = write_mesh(link, mixed_mesh());
+  EXPECT_NE(error.find("full.msh: write error"), std::string::npos) << error;
 }
 
 }  // namespace
