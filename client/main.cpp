@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
-  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .node/.ele")->required();
+  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")->required();
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   CLI::App* batch_cmd = app.add_subcommand(
       "convert-batch",
       "convert many files, N at a time over one connection; exit 3 if any file failed (the others are written)");
-  batch_cmd->add_option("INPUT", batch.inputs, "triangle meshes: .msh, .vtk, .obj, .off, .node/.ele")->required();
+  batch_cmd->add_option("INPUT", batch.inputs, "triangle meshes: .msh, .vtk, .obj, .off, .stl, .node/.ele")->required();
   batch_cmd->add_option("-o,--output-dir", batch.output_dir, "folder for the quad meshes (made if missing)")
       ->required();
   batch_cmd->add_option("--jobs", batch.jobs, "conversions at once")->check(CLI::Range(1, 256))->capture_default_str();
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
 
   MetricsArgs metrics;
   CLI::App* metrics_cmd = app.add_subcommand("metrics", "the quality metrics of any mesh file (no server needed)");
-  metrics_cmd->add_option("MESH", metrics.mesh, "mesh: .msh, .vtk, .obj, .off, .node/.ele")->required();
+  metrics_cmd->add_option("MESH", metrics.mesh, "mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")->required();
   metrics_cmd
       ->add_option(
           "--field", metrics.field,

@@ -1,4 +1,4 @@
-# quadify_mesh_io: mesh files in and out (.msh, .vtk, .obj, .off, Triangle .node/.ele). Used by the client only.
+# quadify_mesh_io: mesh files in and out (.msh, .vtk, .obj, .off, .stl, Triangle .node/.ele). Used by the client only.
 add_library(quadify_mesh_io STATIC
   src/mesh_io.cpp
   src/reader_support.cpp
@@ -6,6 +6,7 @@ add_library(quadify_mesh_io STATIC
   src/read_vtk.cpp
   src/read_obj_off.cpp
   src/read_triangle.cpp
+  src/read_stl.cpp
   src/output.cpp
   src/write_mesh.cpp
 )

@@ -1,7 +1,7 @@
 # One fuzz target per parser or request path. With QUADIFY_FUZZ (clang only; scripts/fuzz builds and runs them)
 # they are libFuzzer programs, beside make_seeds, which writes their small generated seeds. Otherwise (the normal
 # suite) each is linked with replay_main.cpp, and a test replays its inputs in tests/data/fuzz-regressions.
-set(fuzz_targets msh vtk obj off triangle samples_csv field_spec convert_request)
+set(fuzz_targets msh vtk obj off triangle stl samples_csv field_spec convert_request)
 
 foreach(name ${fuzz_targets})
   add_executable(fuzz_${name} fuzz_${name}.cpp)

@@ -39,6 +39,21 @@ std::string written(const fs::path& scratch, const std::string& extension) {
   return read(path);
 }
 
+// A binary STL of two facets (a square and a facet that welds degenerate) whose header begins with "solid".
+std::string binary_stl_sample() {
+  std::string b = "solid binary, not ASCII";
+  b.resize(80, ' ');
+  auto put = [&](auto v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); };  // little-endian machines
+  put(uint32_t{3});
+  const float corners[3][9] = {{0, 0, 0, 1, 0, 0, 1, 1, 0}, {0, 0, 0, 1, 1, 0, 0, 1, 0}, {1, 0, 0, 1, 0, 0, 0, 1, 0}};
+  for (const auto& facet : corners) {
+    for (float v : {0.0f, 0.0f, 1.0f}) put(v);
+    for (float v : facet) put(v);
+    put(uint16_t{0});
+  }
+  return b;
+}
+
 void mesh_seeds(const fs::path& out) {
   const fs::path scratch = out / ".scratch";
   fs::create_directories(scratch);
@@ -64,6 +79,11 @@ void mesh_seeds(const fs::path& out) {
             "2 3 1\n1 1 2 3 7\n2 1 3 4 8\n");
   write(out / "fuzz_triangle", "six_node_0based",
         std::string("# 3d\n3 3 0 0\n0 0 0 2\n1 1 0 2\n2 0 1 2\n") + '\0' + "1 6\n0 0 1 2 0 1 2\n");
+  write(out / "fuzz_stl", "ascii_square",
+        "solid square\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 1 1 0\n"
+        "  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n"
+        "   vertex 0 1 1e-12\n  endloop\n endfacet\nendsolid square\n");
+  write(out / "fuzz_stl", "binary_solid_header", binary_stl_sample());
   fs::remove_all(scratch);
 }
 

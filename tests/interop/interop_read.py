@@ -4,8 +4,8 @@
 Usage: interop_read.py WRITE_SAMPLE MESH_DUMP WORK_DIR
 gmsh meshes a 3 x 2 rectangle in two physical surfaces (left: triangles, region 1; right: recombined quads,
 region 2) with a physical line (tag 5) along the bottom, and writes .msh 4.1 and 2.2 (ASCII and binary) and
-.vtk (ASCII and binary). meshio reads gmsh's .msh and writes .msh 4.1/2.2 (ASCII and binary), .vtk (legacy
-4.2 and 5.1 layouts, ASCII and binary), .obj and .off. Triangle's .node/.ele pair has no writer in either peer,
+.vtk and .stl (ASCII and binary). meshio reads gmsh's .msh and writes .msh 4.1/2.2 (ASCII and binary), .vtk
+(legacy 4.2 and 5.1 layouts, ASCII and binary), .obj, .off and .stl (ASCII and binary). Triangle's .node/.ele pair has no writer in either peer,
 so a few lines below write it (0- and 1-based) from meshio's triangles.
 Not covered by a peer: gmsh writes neither .obj nor .off; meshio's .off writer keeps triangles only (it drops
 quads with a warning), so quads in .off are covered by the unit tests alone.
@@ -124,6 +124,12 @@ for binary in (0, 1):
     gmsh.option.setNumber("Mesh.Binary", binary)
     gmsh.write(path)
     gmsh_files[path] = False  # gmsh's .vtk holds no physical tags
+stl_files = []
+for binary in (0, 1):  # STL holds triangles only, in single precision: compared with meshio's reading below
+    path = os.path.join(work, f"gmsh_{'binary' if binary else 'ascii'}.stl")
+    gmsh.option.setNumber("Mesh.Binary", binary)
+    gmsh.write(path)
+    stl_files.append(path)
 gmsh.finalize()
 
 for path, has_tags in gmsh_files.items():
@@ -162,6 +168,21 @@ for name, write_args, kept in meshio_files:
     if got:
         check.compare(f"ours reads meshio's {name}", got, meshio_reference(base, **kept),
                       regions=kept.get("regions", True), edges=kept.get("edges", True))
+
+# ---- STL: gmsh's (quads written as two triangles) and meshio's, against meshio's reading of the same file ----
+for binary in (False, True):
+    path = os.path.join(work, f"meshio_{'binary' if binary else 'ascii'}.stl")
+    meshio.write(path, triangles_only, file_format="stl", binary=binary)
+    stl_files.append(path)
+for path in stl_files:
+    got, notes = ours(path)
+    if got:
+        theirs = meshio.read(path)
+        check.compare(f"ours reads {os.path.basename(path)}", got,
+                      meshio_reference(theirs, regions=False, edges=False), regions=False, edges=False)
+        corners = 3 * sum(len(b.data) for b in theirs.cells if b.type == "triangle")
+        check.equal(f"ours welds {os.path.basename(path)}", any(
+            n.startswith(f"welded {corners} facet corners into {len(got.vertices)} vertices") for n in notes), True)
 
 # ---- Triangle's .node/.ele, written here per https://www.cs.cmu.edu/~quake/triangle.node.html ----
 triangles = [(cells, base.cell_data["gmsh:physical"][b]) for b, cells in enumerate(

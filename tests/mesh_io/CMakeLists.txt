@@ -5,6 +5,7 @@ add_executable(quadify_mesh_io_tests
   read_vtk_test.cpp
   read_obj_off_test.cpp
   read_triangle_test.cpp
+  read_stl_test.cpp
   samples.cpp
   malformed_test.cpp
   write_test.cpp

@@ -31,13 +31,16 @@ inline std::filesystem::path write_file(const std::string& name, std::string_vie
   return path;
 }
 
-// Builds binary files: native little-endian values (Gmsh binary .msh) or big-endian ones (VTK binary).
+// Builds binary files: native little-endian values (Gmsh binary .msh, STL) or big-endian ones (VTK binary).
 class Bytes {
  public:
   Bytes& text(std::string_view s) {
     data_.append(s);
     return *this;
   }
+  Bytes& u16(uint16_t v) { return put(v, false); }
+  Bytes& u32(uint32_t v) { return put(v, false); }
+  Bytes& f32(float v) { return put(v, false); }
   Bytes& i32(int32_t v) { return put(v, false); }
   Bytes& u64(uint64_t v) { return put(v, false); }
   Bytes& f64(double v) { return put(v, false); }

@@ -165,6 +165,9 @@ void parse(MeshFormat format, const FileView& file, const FileView& ele, ReadRes
     case MeshFormat::kOff:
       detail::read_off(cursor, raw);
       break;
+    case MeshFormat::kStl:
+      detail::read_stl(cursor, raw);
+      break;
     case MeshFormat::kTriangle: {
       Cursor ele_cursor(ele.bytes, ele.name);
       detail::read_triangle(cursor, ele_cursor, raw);
@@ -202,6 +205,7 @@ std::optional<MeshFormat> format_from_path(const std::filesystem::path& path) {
   if (ext == ".vtk") return MeshFormat::kVtk;
   if (ext == ".obj") return MeshFormat::kObj;
   if (ext == ".off") return MeshFormat::kOff;
+  if (ext == ".stl") return MeshFormat::kStl;
   if (ext == ".node" || ext == ".ele") return MeshFormat::kTriangle;
   return std::nullopt;
 }
@@ -210,7 +214,7 @@ ReadResult read_mesh(const std::filesystem::path& path) {
   const auto format = format_from_path(path);
   if (!format) {
     ReadResult result;
-    result.error = path.string() + ": unknown mesh format (expected .msh, .vtk, .obj, .off, .node or .ele)";
+    result.error = path.string() + ": unknown mesh format (expected .msh, .vtk, .obj, .off, .stl, .node or .ele)";
     return result;
   }
   return guarded(path.string(), [&](ReadResult& result) {

@@ -239,6 +239,7 @@ struct RawVertices {
     xy.emplace_back(p[0], p[1]);
     z.push_back(p[2]);
   }
+  std::array<double, 3> at(size_t i) const { return {xy[i].x(), xy[i].y(), z[i]}; }
 };
 
 // What a reader found, before the planarity check.
@@ -275,5 +276,6 @@ void read_vtk(Cursor& cursor, RawMesh& mesh);
 void read_obj(Cursor& cursor, RawMesh& mesh);
 void read_off(Cursor& cursor, RawMesh& mesh);
 void read_triangle(Cursor& node_cursor, Cursor& ele_cursor, RawMesh& mesh);
+void read_stl(Cursor& cursor, RawMesh& mesh);
 
 }  // namespace quadify::io::detail

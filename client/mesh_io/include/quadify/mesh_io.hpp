@@ -1,5 +1,5 @@
 // Mesh files: Gmsh .msh (4.1 and 2.2, ASCII and binary), VTK legacy .vtk (ASCII and binary), Wavefront
-// .obj, .off and Triangle's .node + .ele pair. The core never reads files; the client does, through this.
+// .obj, .off, STL (ASCII and binary) and Triangle's .node + .ele pair. The core never reads files; the client does, through this.
 #pragma once
 
 #include <filesystem>
@@ -13,9 +13,9 @@
 
 namespace quadify::io {
 
-enum class MeshFormat { kMsh, kVtk, kObj, kOff, kTriangle };
+enum class MeshFormat { kMsh, kVtk, kObj, kOff, kTriangle, kStl };
 
-// From the extension: .msh, .vtk, .obj, .off, and .node or .ele (the pair is found from either name).
+// From the extension: .msh, .vtk, .obj, .off, .stl, and .node or .ele (the pair is found from either name).
 std::optional<MeshFormat> format_from_path(const std::filesystem::path& path);
 
 struct ReadResult {
@@ -29,6 +29,10 @@ struct ReadResult {
 
 // Reads any supported format; 3D coordinates are accepted only when every z is the same (planar).
 // Vertices no triangle, quad or tagged edge uses are dropped (and counted in notes); the rest keep file order.
+// STL: corners closer than 1e-9 x the bounding box diagonal are welded into one vertex (in file order, through a
+// hash grid: deterministic); notes say how many were welded. Facets that weld degenerate are kept (validation
+// names them). A file is binary when its size is what the facet count at byte 80 says (even if it begins with
+// "solid"), unless what follows a "solid" line reads as ASCII STL.
 // Regions: the .msh physical surface (0 for faces outside one when others have one), the VTK cell array
 // "region", "gmsh:physical", "CellEntityIds" or else the first integer one, the first .ele attribute.
 // Never throws; files are memory-mapped and no count in a header is trusted beyond what the file can hold.
