@@ -1,6 +1,7 @@
 // Times quadify_mesh_io on one file: RUNS reads of MESH, then RUNS writes of what was read to OUTDIR/out.vtk and
-// OUTDIR/out.msh (ASCII, as the client writes by default). Prints one line per step and run, in milliseconds.
-// Usage: mesh_io_bench MESH OUTDIR [RUNS]
+// OUTDIR/out.msh (ASCII, as the client writes by default; binary with --binary, each then read back RUNS times).
+// Prints one line per step and run, in milliseconds.
+// Usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,12 +22,13 @@ double milliseconds(F f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3 || argc > 4) {
-    std::fprintf(stderr, "usage: mesh_io_bench MESH OUTDIR [RUNS]\n");
+  const bool binary = argc == 5 && std::string(argv[4]) == "--binary";
+  if (argc < 3 || argc > 5 || (argc == 5 && !binary)) {
+    std::fprintf(stderr, "usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary]\n");
     return 2;
   }
   const std::filesystem::path input = argv[1], outdir = argv[2];
-  const int runs = argc == 4 ? std::atoi(argv[3]) : 3;
+  const int runs = argc >= 4 ? std::atoi(argv[3]) : 3;
   quadify::io::ReadResult read;
   for (int r = 0; r < runs; ++r) {
     const double ms = milliseconds([&] { read = quadify::io::read_mesh(input); });
@@ -39,12 +41,22 @@ int main(int argc, char** argv) {
   for (const char* name : {"out.vtk", "out.msh"}) {
     for (int r = 0; r < runs; ++r) {
       std::string error;
-      const double ms = milliseconds([&] { error = quadify::io::write_mesh(outdir / name, read.mesh); });
+      const double ms =
+          milliseconds([&] { error = quadify::io::write_mesh(outdir / name, read.mesh, {.binary = binary}); });
       if (!error.empty()) {
         std::fprintf(stderr, "mesh_io_bench: %s\n", error.c_str());
         return 1;
       }
-      std::printf("write %s %.1f\n", name, ms);
+      std::printf("write %s%s %.1f\n", binary ? "binary " : "", name, ms);
+    }
+    for (int r = 0; binary && r < runs; ++r) {
+      quadify::io::ReadResult back;
+      const double ms = milliseconds([&] { back = quadify::io::read_mesh(outdir / name); });
+      if (!back.ok) {
+        std::fprintf(stderr, "mesh_io_bench: %s\n", back.error.c_str());
+        return 1;
+      }
+      std::printf("read binary %s %.1f\n", name, ms);
     }
   }
   std::printf("%zu triangles, %zu quads, %zu vertices\n", read.mesh.triangles.size(), read.mesh.quads.size(),

@@ -14,14 +14,15 @@ TEST(FormatFromPath, ByExtensionIgnoringCase) {
   EXPECT_EQ(format_from_path("x.off"), MeshFormat::kOff);
   EXPECT_EQ(format_from_path("x.node"), MeshFormat::kTriangle);
   EXPECT_EQ(format_from_path("x.1.ele"), MeshFormat::kTriangle);
-  EXPECT_EQ(format_from_path("x.stl"), std::nullopt);
+  EXPECT_EQ(format_from_path("x.STL"), MeshFormat::kStl);
+  EXPECT_EQ(format_from_path("x.ply"), std::nullopt);
   EXPECT_EQ(format_from_path("msh"), std::nullopt);
 }
 
 TEST(ReadMesh, UnknownExtensionAndMissingFile) {
-  ReadResult r = read_mesh("mesh.stl");
+  ReadResult r = read_mesh("mesh.ply");
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error, "mesh.stl: unknown mesh format (expected .msh, .vtk, .obj, .off, .node or .ele)");
+  EXPECT_EQ(r.error, "mesh.ply: unknown mesh format (expected .msh, .vtk, .obj, .off, .stl, .node or .ele)");
   r = read_mesh(test_dir() / "absent.msh");
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("absent.msh: no such file"), std::string::npos) << r.error;

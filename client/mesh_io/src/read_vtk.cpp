@@ -159,13 +159,11 @@ class VtkReader {
     c_.check_count(count, binary_ ? type.bytes : 2, what);
   }
 
-  // One value decoded from big-endian binary or ASCII, as double (exact for integers below 2^53).
-  double binary_value(const ValueType& type, std::string_view what) {
+  // A big-endian value at `at` as double (exact for integers below 2^53); NaN and infinities pass through.
+  static double decode(const ValueType& type, const char* at) {
     uint64_t bits = 0;
-    c_.need_bytes(type.bytes, what);
-    const auto* bytes = reinterpret_cast<const unsigned char*>(c_.data().data() + c_.pos());
+    const auto* bytes = reinterpret_cast<const unsigned char*>(at);
     for (size_t i = 0; i < type.bytes; ++i) bits = (bits << 8) | bytes[i];
-    c_.skip_bytes(type.bytes, what);
     if (!type.integer) {
       double value;
       if (type.bytes == 4) {
@@ -176,12 +174,35 @@ class VtkReader {
       } else {
         std::memcpy(&value, &bits, 8);
       }
-      if (!std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
       return value;
     }
     if (!type.is_signed) return static_cast<double>(bits);
     const int shift = 64 - 8 * static_cast<int>(type.bytes);
     return static_cast<double>(static_cast<int64_t>(bits << shift) >> shift);
+  }
+
+  // Up to `count` binary values in a row, decoded in one pass while `accept` takes them; returns how many were
+  // taken. The caller reads the rest value by value (binary_value, integer()), which words the error.
+  template <class Accept, class Store>
+  uint64_t binary_block(const ValueType& type, uint64_t count, Accept accept, Store store) {
+    if (count > c_.remaining() / type.bytes) return 0;
+    const char* at = c_.data().data() + c_.pos();
+    uint64_t i = 0;
+    for (; i < count; ++i) {
+      const double v = decode(type, at + i * type.bytes);
+      if (!accept(v)) break;
+      store(i, v);
+    }
+    return i;
+  }
+
+  // One value decoded from big-endian binary, as double (exact for integers below 2^53); a real must be finite.
+  double binary_value(const ValueType& type, std::string_view what) {
+    c_.need_bytes(type.bytes, what);
+    const double value = decode(type, c_.data().data() + c_.pos());
+    c_.skip_bytes(type.bytes, what);
+    if (!type.integer && !std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
+    return value;
   }
 
   double real(const ValueType& type, std::string_view what) {
@@ -217,7 +238,17 @@ class VtkReader {
     check_array_size(3 * static_cast<uint64_t>(n), type, "point coordinates");
     check_index_range(c_, static_cast<uint64_t>(n), "points");
     m_.vertices.reserve(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) {
+    if (binary_) {  // a block first; from a bad value on, the loop below words the error
+      std::array<double, 3> p;
+      binary_block(
+          type, 3 * static_cast<uint64_t>(n), [](double v) { return std::isfinite(v); },
+          [&](uint64_t i, double v) {
+            p[i % 3] = v;
+            if (i % 3 == 2) m_.vertices.push_back(p);
+          });
+      c_.seek(c_.pos() + 3 * type.bytes * m_.vertices.size());  // past the whole points taken
+    }
+    for (auto i = static_cast<int64_t>(m_.vertices.size()); i < n; ++i) {
       const double x = real(type, "a point coordinate"), y = real(type, "a point coordinate");
       m_.vertices.push_back({x, y, real(type, "a point coordinate")});
     }
@@ -269,7 +300,26 @@ class VtkReader {
     cells.offsets.reserve(static_cast<size_t>(first) + 1);
     cells.connectivity.reserve(static_cast<size_t>(second - first));
     int64_t left = second;
-    for (int64_t i = 0; i < first; ++i) {
+    int64_t i = 0;
+    if (binary_ && c_.remaining() / 4 >= static_cast<uint64_t>(second)) {
+      // A block first, cell by cell; from a bad count or index on, the loop below reads again and words the error.
+      const char* at = c_.data().data() + c_.pos();
+      auto value = [&](int64_t k) { return static_cast<int64_t>(decode(int32, at + 4 * k)); };
+      int64_t taken = 0;
+      for (; i < first; ++i) {
+        const int64_t k = value(taken);
+        if (k < 0 || k > left - 1) break;
+        bool in_range = true;
+        for (int64_t j = 1; j <= k && in_range; ++j) in_range = value(taken + j) >= 0 && value(taken + j) <= point_max;
+        if (!in_range) break;
+        for (int64_t j = 1; j <= k; ++j) cells.connectivity.push_back(value(taken + j));
+        cells.offsets.push_back(static_cast<int64_t>(cells.connectivity.size()));
+        taken += k + 1;
+        left -= k + 1;
+      }
+      c_.seek(c_.pos() + 4 * static_cast<size_t>(taken));
+    }
+    for (; i < first; ++i) {
       const int64_t k = integer(int32, "the number of points of a cell", 0, left - 1);
       left -= k + 1;
       for (int64_t j = 0; j < k; ++j) cells.connectivity.push_back(integer(int32, "a point index", 0, point_max));
