@@ -184,6 +184,61 @@ for path in stl_files:
         check.equal(f"ours welds {os.path.basename(path)}", any(
             n.startswith(f"welded {corners} facet corners into {len(got.vertices)} vertices") for n in notes), True)
 
+# ---- analysis results: gmsh views written as $NodeData (a vector) and $ElementData (a 9-component tensor) ----
+gmsh.initialize(readConfigFiles=False)
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.model.add("results")
+gmsh.model.occ.addRectangle(0, 0, 0, 2, 1)
+gmsh.model.occ.synchronize()
+gmsh.option.setNumber("Mesh.MeshSizeMax", 0.25)
+gmsh.model.mesh.generate(2)
+node_tags, node_xyz, _ = gmsh.model.mesh.getNodes()
+node_at = {int(t): (node_xyz[3 * k], node_xyz[3 * k + 1]) for k, t in enumerate(node_tags)}
+types, element_tags, element_nodes = gmsh.model.mesh.getElements(2)
+triangle_tags = [int(t) for t in element_tags[list(types).index(2)]]
+triangle_nodes = element_nodes[list(types).index(2)]
+centroid = {t: tuple(sum(node_at[int(triangle_nodes[3 * e + k])][c] for k in range(3)) / 3 for c in (0, 1))
+            for e, t in enumerate(triangle_tags)}
+
+
+def displacement(x, y):
+    return [x + 2 * y, x * y, 1.0]
+
+
+def stress(x, y):
+    return [x, y, 0.0, y, 2.0, 0.0, 0.0, 0.0, 1.0]
+
+
+views = [gmsh.view.add("displacement"), gmsh.view.add("stress")]
+gmsh.view.addModelData(views[0], 0, "results", "NodeData", list(node_at), [displacement(*p) for p in node_at.values()])
+gmsh.view.addModelData(views[1], 0, "results", "ElementData", triangle_tags, [stress(*centroid[t]) for t in triangle_tags])
+result_files = []
+for binary in (0, 1):
+    path = os.path.join(work, f"gmsh_results_{'binary' if binary else 'ascii'}.msh")
+    gmsh.option.setNumber("Mesh.Binary", binary)
+    gmsh.option.setNumber("PostProcessing.SaveMesh", 0)
+    gmsh.write(path)
+    for view in views:
+        gmsh.view.write(view, path, append=True)
+    result_files.append(path)
+gmsh.finalize()
+for path in result_files:
+    got, _ = ours(path)
+    if not got:
+        continue
+    name = os.path.basename(path)
+    location, components, rows = got.arrays.get("displacement", (None, 0, []))
+    check.equal(f"{name}: displacement is a 3-vector per vertex", (location, components, len(rows)),
+                ("vertex", 3, len(got.coordinates)))
+    check.equal(f"{name}: displacement values at our vertices", [[round(v, 9) for v in r] for r in rows],
+                [[round(v, 9) for v in displacement(x, y)] for x, y in got.coordinates])
+    location, components, rows = got.arrays.get("stress", (None, 0, []))
+    check.equal(f"{name}: stress is a 9-tensor per triangle", (location, components, len(rows)),
+                ("triangle", 9, len(got.triangle_corners)))
+    check.equal(f"{name}: stress values at our triangles", [[round(v, 9) for v in r] for r in rows],
+                [[round(v, 9) for v in stress(sum(c[0] for c in t) / 3, sum(c[1] for c in t) / 3)]
+                 for t in got.triangle_corners])
+
 # ---- Triangle's .node/.ele, written here per https://www.cs.cmu.edu/~quake/triangle.node.html ----
 triangles = [(cells, base.cell_data["gmsh:physical"][b]) for b, cells in enumerate(
     block.data for block in base.cells) if base.cells[b].type == "triangle"]

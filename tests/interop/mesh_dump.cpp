@@ -1,6 +1,6 @@
 // Reads a mesh with quadify_mesh_io and prints it as plain text for the interop scripts:
 //   vertices N / x y ... / triangles N regions R / a b c [region] ... / quads N regions R / ... /
-//   tagged_edges N / a b tag ... / notes N / text ...
+//   tagged_edges N / a b tag ... / notes N / text ... / arrays N / name vertex|triangle components rows / values ...
 // On a read error it prints "error <message>" and exits 1.
 #include <cstdio>
 
@@ -34,5 +34,15 @@ int main(int argc, char** argv) {
   for (const auto& e : m.tagged_edges) std::printf("%u %u %d\n", e.v0, e.v1, e.tag);
   std::printf("notes %zu\n", read.notes.size());
   for (const auto& note : read.notes) std::printf("%s\n", note.c_str());
+  std::printf("arrays %zu\n", read.data_arrays.size());
+  for (const auto& a : read.data_arrays) {
+    const size_t rows = a.values.size() / static_cast<size_t>(a.components);
+    std::printf("%s %s %d %zu\n", a.name.c_str(), a.location == quadify::io::DataLocation::kVertex ? "vertex" : "triangle",
+                a.components, rows);
+    for (size_t r = 0; r < rows; ++r) {
+      for (int k = 0; k < a.components; ++k) std::printf(k ? " %.17g" : "%.17g", a.values[r * a.components + k]);
+      std::printf("\n");
+    }
+  }
   return 0;
 }

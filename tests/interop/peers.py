@@ -42,6 +42,9 @@ class Mesh:
         self.triangles = []  # (face key, region or None)
         self.quads = []
         self.edges = []  # (edge key, tag)
+        self.coordinates = []  # our reader's vertices in its order (run_dump only)
+        self.triangle_corners = []  # per triangle, its corners' coordinates, in our order (run_dump only)
+        self.arrays = {}  # name -> (location, components, rows) from our reader (run_dump only)
 
 
 def run_dump(dump, path):
@@ -64,11 +67,14 @@ def run_dump(dump, path):
     xy = [tuple(float(v) for v in lines[pos + i].split()) for i in range(n)]
     pos += n
     m.vertices = [point(p) for p in xy]
+    m.coordinates = xy
     for kind, size, faces in (("triangles", 3, m.triangles), ("quads", 4, m.quads)):
         count, has_regions = header(kind)
         for i in range(count):
             values = [int(v) for v in lines[pos + i].split()]
             faces.append((face_key([xy[v] for v in values[:size]]), values[size] if has_regions else None))
+            if kind == "triangles":
+                m.triangle_corners.append([xy[v] for v in values[:3]])
         pos += count
     (count,) = header("tagged_edges")
     for i in range(count):
@@ -77,6 +83,15 @@ def run_dump(dump, path):
     pos += count
     (count,) = header("notes")
     notes = lines[pos:pos + count]
+    pos += count
+    if pos < len(lines):
+        (count,) = header("arrays")
+        for _ in range(count):
+            name, location, components, rows = lines[pos].rsplit(" ", 3)
+            rows = int(rows)
+            m.arrays[name] = (location, int(components),
+                              [[float(v) for v in lines[pos + 1 + r].split()] for r in range(rows)])
+            pos += 1 + rows
     return m, notes
 
 

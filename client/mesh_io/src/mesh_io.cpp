@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <unordered_map>
 #include <new>
 #include <system_error>
 
@@ -81,6 +83,55 @@ class FileBytes {
   std::string buffer_;
 };
 
+// The arrays' rows in mesh order: vertex rows through `remap` (raw vertex -> mesh vertex), cell rows through the
+// triangles' ids. Rows the file does not give are NaN, and counted in the notes.
+void place_arrays(RawMesh& raw, const std::vector<Index>& remap, size_t vertex_count, ReadResult& result) {
+  for (auto& [array, items] : raw.arrays) {
+    const bool by_vertex = array.location == DataLocation::kVertex;
+    const size_t rows = array.values.size() / static_cast<size_t>(array.components);
+    const auto width = static_cast<size_t>(array.components);
+    const size_t count = by_vertex ? vertex_count : raw.triangles.size();
+    std::vector<double> values(count * width, std::numeric_limits<double>::quiet_NaN());
+    std::vector<char> given(count, 0);
+    if (by_vertex) {
+      for (size_t r = 0; r < rows; ++r) {
+        const size_t raw_vertex = items.empty() ? r : static_cast<size_t>(items[r]);
+        const Index v = raw_vertex < remap.size() ? remap[raw_vertex] : TagMap::kAbsent;
+        if (v == TagMap::kAbsent) continue;  // a vertex no face uses
+        std::copy_n(array.values.begin() + static_cast<ptrdiff_t>(r * width), width, values.begin() + v * width);
+        given[v] = 1;
+      }
+    } else if (!raw.triangle_ids.empty()) {
+      std::unordered_map<int64_t, size_t> row_of;  // cell id -> row, where rows are not simply the cells in order
+      if (!items.empty()) {
+        row_of.reserve(rows);
+        for (size_t r = 0; r < rows; ++r) row_of.emplace(items[r], r);
+      }
+      for (size_t t = 0; t < count; ++t) {
+        const int64_t id = raw.triangle_ids[t];
+        size_t r = static_cast<size_t>(id);
+        if (!items.empty()) {
+          const auto it = row_of.find(id);
+          if (it == row_of.end()) continue;
+          r = it->second;
+        } else if (id < 0 || r >= rows) {
+          continue;
+        }
+        std::copy_n(array.values.begin() + static_cast<ptrdiff_t>(r * width), width, values.begin() + t * width);
+        given[t] = 1;
+      }
+    }
+    const auto missing = static_cast<size_t>(std::count(given.begin(), given.end(), 0));
+    if (missing > 0) {
+      result.notes.push_back("data array \"" + array.name + "\": " + std::to_string(missing) + " of " +
+                             std::to_string(count) + (by_vertex ? " vertices" : " triangles") +
+                             " have no value in the file (NaN)");
+    }
+    array.values = std::move(values);
+    result.data_arrays.push_back(std::move(array));
+  }
+}
+
 // Checks that the faces lie in one plane z = const, drops unused vertices and builds the QuadMesh.
 void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   if (raw.triangles.empty() && raw.quads.empty()) throw ParseError{file + ": no triangles or quads found"};
@@ -131,6 +182,7 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
                            " vertices no face or tagged edge uses");
   }
   if (z0 != 0) result.notes.push_back("the mesh lies in the plane z = " + std::to_string(z0));
+  place_arrays(raw, remap, next, result);
   if (next != remap.size()) {  // renumber; otherwise the indices stand
     for (auto& t : raw.triangles) t = {remap[t[0]], remap[t[1]], remap[t[2]]};
     for (auto& q : raw.quads) q = {remap[q[0]], remap[q[1]], remap[q[2]], remap[q[3]]};

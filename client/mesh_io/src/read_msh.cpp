@@ -110,6 +110,11 @@ class MshReader {
       } else if (name == "Nodes") {
         if (nodes_) c_.fail("a second $Nodes section");
         version_4_ ? read_nodes_41() : read_nodes_22();
+      } else if ((name == "NodeData" || name == "ElementData") && nodes_) {
+        read_data(name == "ElementData");
+      } else if (name == "NodeData" || name == "ElementData") {  // its node tags cannot be told yet
+        skip_section(name);
+        m_.notes.push_back("skipped a $" + name + " section before $Nodes");
       } else if (name == "Elements") {
         if (!nodes_) c_.fail("$Elements before $Nodes");
         if (have_elements) c_.fail("a second $Elements section");
@@ -363,7 +368,7 @@ class MshReader {
         const int64_t element_tag =
             binary_ ? static_cast<int64_t>(count("an element tag")) : c_.line_int("an element tag");
         read_element_nodes(info, element_tag, corners);
-        add_element(static_cast<int>(type), info, corners, has_physical, physical_tag);
+        add_element(static_cast<int>(type), info, corners, has_physical, physical_tag, element_tag);
       }
     }
     if (seen != total) fail("expected " + std::to_string(total) + " elements, found " + std::to_string(seen));
@@ -399,11 +404,17 @@ class MshReader {
     }
   }
 
-  void add_element(int type, const ElementType& info, const Index* v, bool has_physical, int32_t physical) {
+  void add_element(int type, const ElementType& info, const Index* v, bool has_physical, int32_t physical,
+                   int64_t element_tag) {
     if (type == kTriangle || type == kQuad) {
       if (has_physical) m_.has_regions = true;
       const int32_t region = has_physical ? physical : 0;
-      type == kTriangle ? m_.add_triangle(v[0], v[1], v[2], region) : m_.add_quad(v[0], v[1], v[2], v[3], region);
+      if (type == kTriangle) {
+        m_.add_triangle(v[0], v[1], v[2], region);
+        m_.triangle_ids.push_back(element_tag);  // for $ElementData
+      } else {
+        m_.add_quad(v[0], v[1], v[2], v[3], region);
+      }
     } else if (type == kLine && has_physical) {
       m_.tagged_edges.push_back({v[0], v[1], physical});
     } else if (type == kLine) {
@@ -411,6 +422,75 @@ class MshReader {
     } else {
       m_.skip(info.name);
     }
+  }
+
+  // ---- $NodeData and $ElementData (both versions) ----
+
+  // String tags (the first is the name), real tags (the time), integer tags (time step, components, rows, ...),
+  // then rows of a tag and its values (binary: an int tag and doubles).
+  void read_data(bool element_data) {
+    const std::string section = element_data ? "ElementData" : "NodeData";
+    const int64_t strings = count_22("the number of string tags");
+    c_.check_count(static_cast<uint64_t>(strings), 1, "string tags");
+    std::string name;
+    for (int64_t i = 0; i < strings; ++i) {
+      std::string_view tag = c_.rest_of_line();
+      while (!tag.empty() && Cursor::is_space(tag.front())) tag.remove_prefix(1);
+      if (tag.size() >= 2 && tag.front() == '"' && tag.back() == '"') tag = tag.substr(1, tag.size() - 2);
+      if (i == 0) name = tag;
+    }
+    if (name.empty()) name = section + " " + std::to_string(m_.arrays.size());
+    const int64_t reals = count_22("the number of real tags");
+    c_.check_count(static_cast<uint64_t>(reals), 2, "real tags");
+    for (int64_t i = 0; i < reals; ++i) {
+      c_.line_real("a real tag");
+      c_.expect_line_end("the real tag");
+    }
+    const int64_t integers = count_22("the number of integer tags");
+    c_.check_count(static_cast<uint64_t>(integers), 2, "integer tags");
+    std::vector<int64_t> tags;
+    for (int64_t i = 0; i < integers; ++i) {
+      tags.push_back(c_.line_int("an integer tag"));
+      c_.expect_line_end("the integer tag");
+    }
+    const std::string array = "array " + quoted(name);
+    if (tags.size() < 3) c_.fail(array + ": expected 3 integer tags (time step, components, rows)");
+    const int64_t components = tags[1], rows = tags[2];
+    if (components < 1 || components > 9) {
+      c_.fail(array + ": expected 1 to 9 components, found " + std::to_string(components));
+    }
+    if (rows < 0) c_.fail(array + ": expected a non-negative number of rows, found " + std::to_string(rows));
+    const auto width = static_cast<size_t>(components);
+    c_.check_count(static_cast<uint64_t>(rows), binary_ ? 4 + 8 * width : 2 * (width + 1), "data rows");
+    RawArray raw;
+    raw.array.name = name;
+    raw.array.location = element_data ? DataLocation::kTriangle : DataLocation::kVertex;
+    raw.array.kind = components == 3 ? DataKind::kVectors : components == 9 ? DataKind::kTensor
+                     : components == 1 ? DataKind::kScalars : DataKind::kField;
+    raw.array.components = static_cast<int>(components);
+    raw.array.values.resize(static_cast<size_t>(rows) * width);
+    raw.items.resize(static_cast<size_t>(rows));
+    int64_t r = 0;
+    try {
+      for (; r < rows; ++r) {
+        const int64_t tag = binary_ ? c_.binary<int32_t>(swap_, "a row's tag")
+                                    : c_.line_int(element_data ? "an element tag" : "a node tag");
+        for (size_t k = 0; k < width; ++k) raw.array.values[static_cast<size_t>(r) * width + k] = real("a value");
+        line_end("the row");
+        if (element_data) {
+          raw.items[static_cast<size_t>(r)] = tag;
+        } else {
+          const Index v = nodes_->find(tag);
+          if (v == TagMap::kAbsent) fail("node tag " + std::to_string(tag) + ", which is not in $Nodes");
+          raw.items[static_cast<size_t>(r)] = v;
+        }
+      }
+    } catch (ParseError& e) {
+      e.message += " (" + array + ", row " + std::to_string(r) + ")";
+      throw;
+    }
+    expect_section_end(section);
+    m_.add_array(std::move(raw));
   }
 
   // ---- 2.2 ----
@@ -465,7 +545,7 @@ class MshReader {
             if (t == 0) physical = value;
           }
           read_element_nodes(info, element_tag, corners);
-          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical));
+          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical), element_tag);
         }
         seen += static_cast<uint64_t>(n);
       }
@@ -487,7 +567,7 @@ class MshReader {
           continue;
         }
         read_element_nodes(info, element_tag, corners);
-        add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical));
+        add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical), element_tag);
       }
     }
     expect_section_end("Elements");

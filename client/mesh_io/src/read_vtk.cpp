@@ -105,7 +105,7 @@ class VtkReader {
       } else if (key == "CELL_DATA" || key == "POINT_DATA") {
         read_attributes(key == "CELL_DATA");
       } else if (key == "FIELD") {
-        read_field(std::nullopt, nullptr);
+        read_field(std::nullopt, false);
       } else if (key == "METADATA") {
         skip_metadata();
       } else {
@@ -375,7 +375,8 @@ class VtkReader {
         end_keyword_line("SCALARS");
         skip_lookup_table_line();
         array.integer_type = type.integer;
-        read_array(array, count * static_cast<uint64_t>(components), type);
+        read_array(array, count * static_cast<uint64_t>(components), type, static_cast<int>(components));
+        keep(array, cell_data, DataKind::kScalars, static_cast<int>(components));
         if (cell_data && components == 1) cell_arrays_.push_back(std::move(array));
       } else if (key == "COLOR_SCALARS") {
         c_.token("the array name");
@@ -391,11 +392,14 @@ class VtkReader {
         end_keyword_line("LOOKUP_TABLE");
         skip_values(4 * static_cast<uint64_t>(size), binary_ ? ValueType{1, true, false} : ValueType{4});
       } else if (key == "VECTORS" || key == "NORMALS" || key == "TENSORS" || key == "TENSORS6") {
-        c_.token("the array name");
+        NamedArray array{std::string(c_.token("the array name")), false, {}};
         const ValueType type = type_token("the data type");
         end_keyword_line(key);
-        const uint64_t per = key == "TENSORS" ? 9 : key == "TENSORS6" ? 6 : 3;
-        skip_values(per * count, type);
+        const int per = key == "TENSORS" ? 9 : key == "TENSORS6" ? 6 : 3;
+        read_array(array, static_cast<uint64_t>(per) * count, type, per);
+        keep(array, cell_data, key == "TENSORS" ? DataKind::kTensor : key == "TENSORS6" ? DataKind::kTensor6
+                                                                                          : DataKind::kVectors,
+             per);
       } else if (key == "TEXTURE_COORDINATES") {
         c_.token("the array name");
         const int64_t dim = c_.next_int("the texture dimension");
@@ -409,7 +413,7 @@ class VtkReader {
         end_keyword_line(key);
         skip_values(count, type);
       } else if (key == "FIELD") {
-        read_field(count, cell_data ? &cell_arrays_ : nullptr);
+        read_field(count, cell_data);
       } else if (key == "METADATA") {
         skip_metadata();
       } else {
@@ -432,8 +436,9 @@ class VtkReader {
     }
   }
 
-  // FIELD name n, then n arrays "name components tuples type" (tuples must match `expected` when given).
-  void read_field(std::optional<uint64_t> expected, std::vector<NamedArray>* keep) {
+  // FIELD name n, then n arrays "name components tuples type" (tuples must match `expected` when given: the
+  // arrays of POINT_DATA or CELL_DATA, which are kept; the dataset's own FIELD is read past).
+  void read_field(std::optional<uint64_t> expected, bool cell_data) {
     c_.token("the field name");
     const int64_t arrays = c_.next_int("the number of field arrays");
     if (arrays < 0) c_.fail("expected a non-negative number of field arrays");
@@ -453,16 +458,34 @@ class VtkReader {
       array.integer_type = type.integer;
       c_.check_count(static_cast<uint64_t>(components), 1, "components");
       c_.check_count(static_cast<uint64_t>(tuples), 1, "tuples");
-      read_array(array, static_cast<uint64_t>(components) * static_cast<uint64_t>(tuples), type);
-      if (keep && components == 1) keep->push_back(std::move(array));
+      read_array(array, static_cast<uint64_t>(components) * static_cast<uint64_t>(tuples), type,
+                 static_cast<int>(std::min<int64_t>(components, INT32_MAX)));
+      if (expected) keep(array, cell_data, DataKind::kField, static_cast<int>(components));
+      if (expected && cell_data && components == 1) cell_arrays_.push_back(std::move(array));
       skip_metadata_if_next();
     }
   }
 
-  void read_array(NamedArray& array, uint64_t count, const ValueType& type) {
+  // `count` values, `components` a row; an error names the array and the row.
+  void read_array(NamedArray& array, uint64_t count, const ValueType& type, int components) {
     check_array_size(count, type, "data values");
     array.values.resize(count);
-    for (double& v : array.values) v = real(type, "a data value");
+    size_t i = 0;
+    try {
+      for (; i < array.values.size(); ++i) array.values[i] = real(type, "a data value");
+    } catch (ParseError& e) {
+      e.message += " (array " + quoted(array.name) + ", row " + std::to_string(i / static_cast<size_t>(components)) + ")";
+      throw;
+    }
+  }
+
+  // A POINT_DATA or CELL_DATA array for ReadResult::data_arrays (a copy: cell scalars also serve as regions).
+  void keep(const NamedArray& array, bool cell_data, DataKind kind, int components) {
+    RawArray raw;
+    raw.array = {array.name, cell_data ? DataLocation::kTriangle : DataLocation::kVertex, kind, components,
+                 array.values};
+    m_.add_array(std::move(raw));
+    if (cell_data) cell_ids_ = true;
   }
 
   void skip_values(uint64_t count, const ValueType& type) {
@@ -536,6 +559,11 @@ class VtkReader {
   }
 
   void add_cell(const CellArray& cells, size_t i, int64_t type, int32_t region, size_t cell_index) {
+    add_faces(cells, i, type, region, cell_index);
+    if (cell_ids_) m_.triangle_ids.resize(m_.triangles.size(), static_cast<int64_t>(cell_index));
+  }
+
+  void add_faces(const CellArray& cells, size_t i, int64_t type, int32_t region, size_t cell_index) {
     const int64_t* v = cells.connectivity.data() + cells.offsets[i];
     const int64_t k = cells.offsets[i + 1] - cells.offsets[i];
     auto at = [&](int j) { return static_cast<Index>(v[j]); };
@@ -590,6 +618,7 @@ class VtkReader {
   std::vector<int64_t> cell_types_;
   CellArray poly_[4];
   std::vector<NamedArray> cell_arrays_;
+  bool cell_ids_ = false;  // some cell array is kept: each triangle records its cell
 };
 
 }  // namespace

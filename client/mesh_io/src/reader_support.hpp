@@ -15,6 +15,7 @@
 
 #include <fast_float/fast_float.h>
 
+#include "quadify/data_array.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::io::detail {
@@ -242,6 +243,12 @@ struct RawVertices {
   std::array<double, 3> at(size_t i) const { return {xy[i].x(), xy[i].y(), z[i]}; }
 };
 
+// A data array as the file gives it, before its rows are put in mesh order.
+struct RawArray {
+  DataArray array;             // rows in file order
+  std::vector<int64_t> items;  // the raw vertex index or triangle id of each row; empty: row i is item i
+};
+
 // What a reader found, before the planarity check.
 struct RawMesh {
   RawVertices vertices;
@@ -255,10 +262,22 @@ struct RawMesh {
   std::vector<std::string> notes;
   std::map<int32_t, std::string> region_names;
   std::map<int32_t, std::string> edge_tag_names;
+  std::vector<RawArray> arrays;
+  std::vector<int64_t> triangle_ids;  // empty, or per triangle the id its cell rows use (VTK cell, .msh element tag)
 
   void add_triangle(Index a, Index b, Index c, int32_t region) {
     triangles.push_back({a, b, c});
     triangle_regions.push_back(region);
+  }
+  // Adds an array, replacing one of the same name and location (an earlier time step).
+  void add_array(RawArray array) {
+    for (auto& a : arrays) {
+      if (a.array.name == array.array.name && a.array.location == array.array.location) {
+        a = std::move(array);
+        return;
+      }
+    }
+    arrays.push_back(std::move(array));
   }
   void add_quad(Index a, Index b, Index c, Index d, int32_t region) {
     quads.push_back({a, b, c, d});

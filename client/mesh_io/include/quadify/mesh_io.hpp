@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "quadify/data_array.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::io {
@@ -25,6 +26,7 @@ struct ReadResult {
   std::vector<std::string> notes;  // what was skipped, e.g. "skipped 40 line elements"
   std::map<int32_t, std::string> region_names;    // .msh $PhysicalNames of surfaces, by physical tag
   std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
+  std::vector<DataArray> data_arrays;               // in file order
 };
 
 // Reads any supported format; 3D coordinates are accepted only when every z is the same (planar).
