@@ -188,7 +188,7 @@ TEST(Write, FilesLargerThanTheBufferReadBackExactly) {
   QuadMesh m;
   constexpr int kSide = 300;  // 180k triangles: about 6 MB of ASCII .msh
   for (int j = 0; j <= kSide; ++j) {
-    for (int i = 0; i <= kSide; ++i) m.vertices.emplace_back(i / 7.0, j / 3.0 + i * 1e-9);
+    for (int i = 0; i <= kSide; ++i) m.vertices.emplace_back(i / 7.0, j / 3.0 + i * 1e-9, 0.0);
   }
   auto v = [](int i, int j) { return static_cast<Index>(i + (kSide + 1) * j); };
   for (int j = 0; j < kSide; ++j) {
