@@ -1,5 +1,7 @@
 // Gmsh .msh 4.1 and 2.2, ASCII and binary (https://gmsh.info/doc/texinfo/gmsh.html#MSH-file-format).
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <utility>
@@ -108,6 +110,11 @@ class MshReader {
       } else if (name == "Nodes") {
         if (nodes_) c_.fail("a second $Nodes section");
         version_4_ ? read_nodes_41() : read_nodes_22();
+      } else if ((name == "NodeData" || name == "ElementData") && nodes_) {
+        read_data(name == "ElementData");
+      } else if (name == "NodeData" || name == "ElementData") {  // its node tags cannot be told yet
+        skip_section(name);
+        m_.notes.push_back("skipped a $" + name + " section before $Nodes");
       } else if (name == "Elements") {
         if (!nodes_) c_.fail("$Elements before $Nodes");
         if (have_elements) c_.fail("a second $Elements section");
@@ -269,25 +276,60 @@ class MshReader {
         fail("node blocks hold more nodes than the header's " + std::to_string(total));
       c_.check_count(n, min_bytes, "nodes in the block");
       tags.resize(n);
+      const int params = parametric != 0 ? static_cast<int>(dim) : 0;
+      if (binary_ && !swap_ && size_bytes_ == 8 && params == 0) {
+        read_node_block_binary(tags);
+        continue;
+      }
       for (uint64_t i = 0; i < n; ++i) {
         tags[i] = binary_ ? static_cast<int64_t>(count("a node tag")) : c_.line_int("a node tag");
         line_end("the node tag");
       }
-      const int params = parametric != 0 ? static_cast<int>(dim) : 0;
       for (uint64_t i = 0; i < n; ++i) {
         const double x = real("the x coordinate"), y = real("the y coordinate"), z = real("the z coordinate");
         for (int p = 0; p < params; ++p) real("a parametric coordinate");
         line_end("the node coordinates");
-        if (!nodes_->insert(tags[i], static_cast<Index>(m_.vertices.size()))) {
-          fail("node tag " + std::to_string(tags[i]) + " appears twice");
-        }
-        m_.vertices.push_back({x, y, z});
+        add_node(tags[i], {x, y, z});
       }
     }
     if (m_.vertices.size() != total) {
       fail("expected " + std::to_string(total) + " nodes, found " + std::to_string(m_.vertices.size()));
     }
     expect_section_end("Nodes");
+  }
+
+  void add_node(int64_t tag, const std::array<double, 3>& p) {
+    if (!nodes_->insert(tag, static_cast<Index>(m_.vertices.size()))) {
+      fail("node tag " + std::to_string(tag) + " appears twice");
+    }
+    m_.vertices.push_back(p);
+  }
+
+  // A binary block in this machine's order with 8-byte tags and no parametric coordinates, copied as it lies:
+  // the tags, then x, y, z of each node.
+  void read_node_block_binary(std::vector<int64_t>& tags) {
+    const size_t n = tags.size();
+    c_.need_bytes(8 * n, "the node tags of the block");
+    std::memcpy(tags.data(), c_.data().data() + c_.pos(), 8 * n);
+    c_.skip_bytes(8 * n, "the node tags of the block");
+    c_.need_bytes(24 * n, "the node coordinates of the block");
+    const size_t start = c_.pos();
+    const char* bytes = c_.data().data() + start;
+    for (size_t i = 0; i < n; ++i) {
+      std::array<double, 3> p;
+      std::memcpy(p.data(), bytes + 24 * i, 24);
+      if (!std::isfinite(p[0] + p[1] + p[2])) {
+        c_.seek(start + 24 * i);  // the value-by-value reader words the error, at the same byte
+        real("the x coordinate"), real("the y coordinate"), real("the z coordinate");
+      }
+      if (!nodes_->insert(tags[i], static_cast<Index>(m_.vertices.size()))) {
+        c_.seek(start + 24 * i + 16);  // where the value-by-value reader's error points
+        c_.mark();
+        fail("node tag " + std::to_string(tags[i]) + " appears twice");
+      }
+      m_.vertices.push_back(p);
+    }
+    c_.seek(start + 24 * n);
   }
 
   void read_elements_41() {
@@ -326,7 +368,7 @@ class MshReader {
         const int64_t element_tag =
             binary_ ? static_cast<int64_t>(count("an element tag")) : c_.line_int("an element tag");
         read_element_nodes(info, element_tag, corners);
-        add_element(static_cast<int>(type), info, corners, has_physical, physical_tag);
+        add_element(static_cast<int>(type), info, corners, has_physical, physical_tag, element_tag);
       }
     }
     if (seen != total) fail("expected " + std::to_string(total) + " elements, found " + std::to_string(seen));
@@ -358,15 +400,21 @@ class MshReader {
         c_.mark();
         c_.fail("expected " + std::to_string(info.nodes) + " node tags, found more");
       }
-      c_.next_line();
+      c_.end_line();
     }
   }
 
-  void add_element(int type, const ElementType& info, const Index* v, bool has_physical, int32_t physical) {
+  void add_element(int type, const ElementType& info, const Index* v, bool has_physical, int32_t physical,
+                   int64_t element_tag) {
     if (type == kTriangle || type == kQuad) {
       if (has_physical) m_.has_regions = true;
       const int32_t region = has_physical ? physical : 0;
-      type == kTriangle ? m_.add_triangle(v[0], v[1], v[2], region) : m_.add_quad(v[0], v[1], v[2], v[3], region);
+      if (type == kTriangle) {
+        m_.add_triangle(v[0], v[1], v[2], region);
+        m_.triangle_ids.push_back(element_tag);  // for $ElementData
+      } else {
+        m_.add_quad(v[0], v[1], v[2], v[3], region);
+      }
     } else if (type == kLine && has_physical) {
       m_.tagged_edges.push_back({v[0], v[1], physical});
     } else if (type == kLine) {
@@ -374,6 +422,75 @@ class MshReader {
     } else {
       m_.skip(info.name);
     }
+  }
+
+  // ---- $NodeData and $ElementData (both versions) ----
+
+  // String tags (the first is the name), real tags (the time), integer tags (time step, components, rows, ...),
+  // then rows of a tag and its values (binary: an int tag and doubles).
+  void read_data(bool element_data) {
+    const std::string section = element_data ? "ElementData" : "NodeData";
+    const int64_t strings = count_22("the number of string tags");
+    c_.check_count(static_cast<uint64_t>(strings), 1, "string tags");
+    std::string name;
+    for (int64_t i = 0; i < strings; ++i) {
+      std::string_view tag = c_.rest_of_line();
+      while (!tag.empty() && Cursor::is_space(tag.front())) tag.remove_prefix(1);
+      if (tag.size() >= 2 && tag.front() == '"' && tag.back() == '"') tag = tag.substr(1, tag.size() - 2);
+      if (i == 0) name = tag;
+    }
+    if (name.empty()) name = section + " " + std::to_string(m_.arrays.size());
+    const int64_t reals = count_22("the number of real tags");
+    c_.check_count(static_cast<uint64_t>(reals), 2, "real tags");
+    for (int64_t i = 0; i < reals; ++i) {
+      c_.line_real("a real tag");
+      c_.expect_line_end("the real tag");
+    }
+    const int64_t integers = count_22("the number of integer tags");
+    c_.check_count(static_cast<uint64_t>(integers), 2, "integer tags");
+    std::vector<int64_t> tags;
+    for (int64_t i = 0; i < integers; ++i) {
+      tags.push_back(c_.line_int("an integer tag"));
+      c_.expect_line_end("the integer tag");
+    }
+    const std::string array = "array " + quoted(name);
+    if (tags.size() < 3) c_.fail(array + ": expected 3 integer tags (time step, components, rows)");
+    const int64_t components = tags[1], rows = tags[2];
+    if (components < 1 || components > 9) {
+      c_.fail(array + ": expected 1 to 9 components, found " + std::to_string(components));
+    }
+    if (rows < 0) c_.fail(array + ": expected a non-negative number of rows, found " + std::to_string(rows));
+    const auto width = static_cast<size_t>(components);
+    c_.check_count(static_cast<uint64_t>(rows), binary_ ? 4 + 8 * width : 2 * (width + 1), "data rows");
+    RawArray raw;
+    raw.array.name = name;
+    raw.array.location = element_data ? DataLocation::kTriangle : DataLocation::kVertex;
+    raw.array.kind = components == 3 ? DataKind::kVectors : components == 9 ? DataKind::kTensor
+                     : components == 1 ? DataKind::kScalars : DataKind::kField;
+    raw.array.components = static_cast<int>(components);
+    raw.array.values.resize(static_cast<size_t>(rows) * width);
+    raw.items.resize(static_cast<size_t>(rows));
+    int64_t r = 0;
+    try {
+      for (; r < rows; ++r) {
+        const int64_t tag = binary_ ? c_.binary<int32_t>(swap_, "a row's tag")
+                                    : c_.line_int(element_data ? "an element tag" : "a node tag");
+        for (size_t k = 0; k < width; ++k) raw.array.values[static_cast<size_t>(r) * width + k] = real("a value");
+        line_end("the row");
+        if (element_data) {
+          raw.items[static_cast<size_t>(r)] = tag;
+        } else {
+          const Index v = nodes_->find(tag);
+          if (v == TagMap::kAbsent) fail("node tag " + std::to_string(tag) + ", which is not in $Nodes");
+          raw.items[static_cast<size_t>(r)] = v;
+        }
+      }
+    } catch (ParseError& e) {
+      e.message += " (" + array + ", row " + std::to_string(r) + ")";
+      throw;
+    }
+    expect_section_end(section);
+    m_.add_array(std::move(raw));
   }
 
   // ---- 2.2 ----
@@ -428,7 +545,7 @@ class MshReader {
             if (t == 0) physical = value;
           }
           read_element_nodes(info, element_tag, corners);
-          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical));
+          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical), element_tag);
         }
         seen += static_cast<uint64_t>(n);
       }
@@ -450,7 +567,7 @@ class MshReader {
           continue;
         }
         read_element_nodes(info, element_tag, corners);
-        add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical));
+        add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical), element_tag);
       }
     }
     expect_section_end("Elements");
