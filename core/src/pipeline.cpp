@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 
 #include "parallel.hpp"
@@ -16,6 +17,15 @@ namespace quadify {
 namespace {
 
 constexpr int kMaxSmoothingIterations = 10000;
+// Feature edges for smoothing on surfaces (their nodes stay): until the options carry max_dihedral_deg.
+constexpr double kFeatureDihedralDeg = 30;
+
+// Whether every vertex has the same z: the planar special case, where every stage reads (x, y) only.
+bool is_planar(const TriMesh& mesh) {
+  for (const Point3& p : mesh.vertices)
+    if (p.z() != mesh.vertices.front().z()) return false;
+  return true;
+}
 
 class StageClock {
  public:
@@ -144,13 +154,22 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
 
   result.mesh = assemble(mesh, adjacency, pairing);
   clock.lap(Stage::kAssembly);
+  // A mesh off the plane: new and moved vertices are kept on the input triangles.
+  const bool on_surface = !is_planar(mesh);
   if (options.all_quad) {
-    result.mesh = split_to_all_quads(result.mesh);
+    result.mesh = split_to_all_quads(result.mesh, on_surface ? &mesh : nullptr);
     if (control.cancelled && control.cancelled()) return cancelled(Stage::kSplit);
     clock.lap(Stage::kSplit);
   }
   if (options.smoothing_iterations > 0) {
-    if (!smooth(result.mesh, options.smoothing_iterations, options.smoothing, control))
+    std::optional<SurfaceProjection> projection;
+    std::optional<SurfaceConstraint> constraint;
+    if (on_surface) {
+      projection.emplace(mesh.vertices, mesh.triangles, adjacency.neighbor);
+      constraint = surface_constraint(result.mesh, mesh, *projection, kFeatureDihedralDeg);
+    }
+    if (!smooth(result.mesh, options.smoothing_iterations, options.smoothing, control,
+                constraint ? &*constraint : nullptr))
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }

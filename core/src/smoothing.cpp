@@ -1,9 +1,13 @@
 #include "quadify/smoothing.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <span>
+
+#include <Eigen/Geometry>
 
 #include "quadify/quality.hpp"
 
@@ -53,7 +57,24 @@ Csr vertex_faces(const QuadMesh& mesh) {
   return csr;
 }
 
-double face_quality(const QuadMesh& mesh, size_t face) {
+// The smallest corner sine of a face on a surface, signed by the turn about `normal` (its source triangles' normal):
+// 1 for a rectangle or an equilateral triangle (scaled as triangle_scaled_jacobian), <= 0 where the face folds over.
+double surface_face_quality(const QuadMesh& mesh, size_t face, const Point3& normal) {
+  const auto& V = mesh.vertices;
+  const bool quad = face < mesh.quads.size();
+  const Index* c = quad ? mesh.quads[face].data() : mesh.triangles[face - mesh.quads.size()].data();
+  const int n = quad ? 4 : 3;
+  double worst = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const Point3 to_next = V[c[(k + 1) % n]] - V[c[k]], to_prev = V[c[(k + n - 1) % n]] - V[c[k]];
+    const double lengths = to_next.norm() * to_prev.norm();
+    worst = std::min(worst, lengths > 0 ? to_next.cross(to_prev).dot(normal) / lengths : 0.0);
+  }
+  return quad ? worst : worst * 2 / std::sqrt(3.0);
+}
+
+double face_quality(const QuadMesh& mesh, size_t face, const SurfaceConstraint* surface) {
+  if (surface) return surface_face_quality(mesh, face, surface->face_normals[face]);
   const auto& V = mesh.vertices;
   if (face < mesh.quads.size()) {
     const auto& q = mesh.quads[face];
@@ -63,14 +84,15 @@ double face_quality(const QuadMesh& mesh, size_t face) {
   return triangle_scaled_jacobian(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
 }
 
-double star_quality(const QuadMesh& mesh, const Csr& faces, size_t v) {
+double star_quality(const QuadMesh& mesh, const Csr& faces, size_t v, const SurfaceConstraint* surface) {
   double worst = std::numeric_limits<double>::infinity();
-  for (Index f : faces.row(v)) worst = std::min(worst, face_quality(mesh, f));
+  for (Index f : faces.row(v)) worst = std::min(worst, face_quality(mesh, f, surface));
   return worst;
 }
 
-// Boundary nodes, ends of tagged edges and nodes on region borders never move.
-std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& topo, const Csr& neighbours) {
+// Boundary nodes, ends of tagged edges, nodes on region borders and (on a surface) on feature edges never move.
+std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& topo, const Csr& neighbours,
+                                    const SurfaceConstraint* surface) {
   std::vector<uint8_t> fixed = boundary_vertices(mesh.vertices.size(), topo);
   for (const auto& te : mesh.tagged_edges) fixed[te.v0] = fixed[te.v1] = 1;
   const size_t nq = mesh.quads.size();
@@ -85,6 +107,14 @@ std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& to
         fixed[topo.edges[e][0]] = fixed[topo.edges[e][1]] = 1;
     }
   }
+  if (surface) {
+    const double cos_limit = std::cos(surface->max_dihedral_deg * std::numbers::pi / 180);
+    for (size_t e = 0; e < topo.edges.size(); ++e) {
+      const auto& faces = topo.edge_faces[e];
+      if (faces[1] != kNone && surface->face_normals[faces[0]].dot(surface->face_normals[faces[1]]) < cos_limit)
+        fixed[topo.edges[e][0]] = fixed[topo.edges[e][1]] = 1;
+    }
+  }
   for (size_t v = 0; v < fixed.size(); ++v)
     if (neighbours.row(v).empty()) fixed[v] = 1;
   return fixed;
@@ -92,11 +122,50 @@ std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& to
 
 }  // namespace
 
-bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control) {
+SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input, const SurfaceProjection& projection,
+                                     double max_dihedral_deg) {
+  SurfaceConstraint c;
+  c.projection = &projection;
+  c.max_dihedral_deg = max_dihedral_deg;
+  const size_t nq = mesh.quads.size(), nf = nq + mesh.triangles.size();
+  constexpr Index kUnset = ~Index{0};
+  c.host.assign(mesh.vertices.size(), kUnset);
+  c.face_normals.resize(nf);
+  auto twice_area_normal = [&](int32_t t) {
+    const auto& tri = input.triangles[t];
+    const auto& V = input.vertices;
+    return Point3((V[tri[1]] - V[tri[0]]).cross(V[tri[2]] - V[tri[0]]));
+  };
+  for (size_t f = 0; f < nf; ++f) {
+    const bool quad = f < nq;
+    const std::array<int32_t, 2> sources =
+        quad ? mesh.quad_sources[f] : std::array<int32_t, 2>{mesh.triangle_sources[f - nq], kNone};
+    Point3 normal = Point3::Zero();
+    for (int32_t s : sources)
+      if (s != kNone) normal += twice_area_normal(s);
+    c.face_normals[f] = normal.normalized();
+    const Index* corners = quad ? mesh.quads[f].data() : mesh.triangles[f - nq].data();
+    for (int k = 0; k < (quad ? 4 : 3); ++k)
+      if (c.host[corners[k]] == kUnset && sources[0] != kNone) c.host[corners[k]] = static_cast<Index>(sources[0]);
+  }
+  for (Index& h : c.host)
+    if (h == kUnset) h = 0;  // a vertex of no face never moves
+  return c;
+}
+
+bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control,
+            SurfaceConstraint* surface) {
   if (iterations <= 0) return true;
   const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
   const Csr neighbours = vertex_neighbours(mesh.vertices.size(), topo);
-  const std::vector<uint8_t> fixed = fixed_vertices(mesh, topo, neighbours);
+  const std::vector<uint8_t> fixed = fixed_vertices(mesh, topo, neighbours, surface);
+  // On a surface every position tried is first put back on the input surface (and the vertex's host follows it).
+  auto on_surface = [&](size_t v, const Point3& p) {
+    if (!surface) return p;
+    const SurfaceProjection::Hit hit = surface->projection->project(p, surface->host[v]);
+    surface->host[v] = hit.triangle;
+    return hit.point;
+  };
   const size_t nv = mesh.vertices.size();
   auto centre_of_neighbours = [&](const std::vector<Point3>& V, size_t v) {
     Point3 sum = Point3::Zero();
@@ -109,7 +178,8 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     for (int it = 0; it < iterations; ++it) {
       if (!control.keep_going(Stage::kSmoothing, static_cast<size_t>(it), static_cast<size_t>(iterations)))
         return false;
-      for (size_t v = 0; v < nv; ++v) next[v] = fixed[v] ? mesh.vertices[v] : centre_of_neighbours(mesh.vertices, v);
+      for (size_t v = 0; v < nv; ++v)
+        next[v] = fixed[v] ? mesh.vertices[v] : on_surface(v, centre_of_neighbours(mesh.vertices, v));
       mesh.vertices.swap(next);
     }
     return true;
@@ -122,18 +192,22 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     for (size_t v = 0; v < nv; ++v) {
       if (fixed[v]) continue;
       const Point3 old = mesh.vertices[v];
-      const double before = star_quality(mesh, faces, v);
+      const Index old_host = surface ? surface->host[v] : 0;
+      const double before = star_quality(mesh, faces, v, surface);
       const Point3 target = centre_of_neighbours(mesh.vertices, v);
       bool accepted = false;
       for (double step : {1.0, 0.5, 0.25}) {
-        mesh.vertices[v] = old + step * (target - old);
-        const double after = star_quality(mesh, faces, v);
+        mesh.vertices[v] = on_surface(v, old + step * (target - old));
+        const double after = star_quality(mesh, faces, v, surface);
         if (after > 0 && after >= before) {
           accepted = true;
           break;
         }
       }
-      if (!accepted) mesh.vertices[v] = old;
+      if (!accepted) {
+        mesh.vertices[v] = old;
+        if (surface) surface->host[v] = old_host;
+      }
     }
   }
   return true;

@@ -1,8 +1,31 @@
 #include "quadify/split.hpp"
 
-namespace quadify {
+#include <limits>
 
-QuadMesh split_to_all_quads(const QuadMesh& mesh) {  // Figure 2
+#include "quadify/surface_projection.hpp"
+
+namespace quadify {
+namespace {
+
+// The point of the source triangles (those given) nearest to p; p itself if none is given.
+Point3 nearest_on_sources(const TriMesh& surface, const Point3& p, const std::array<int32_t, 2>& sources) {
+  Point3 best = p;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int32_t s : sources) {
+    if (s == kNone) continue;
+    const auto& t = surface.triangles[s];
+    const Point3 q = closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]], surface.vertices[t[2]]);
+    if ((q - p).squaredNorm() < best_d2) {
+      best_d2 = (q - p).squaredNorm();
+      best = q;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+QuadMesh split_to_all_quads(const QuadMesh& mesh, const TriMesh* surface) {  // Figure 2
   const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
   const size_t nv = mesh.vertices.size(), ne = topo.edges.size(), nq = mesh.quads.size();
   const size_t nt = mesh.triangles.size();
@@ -21,8 +44,10 @@ QuadMesh split_to_all_quads(const QuadMesh& mesh) {  // Figure 2
   auto split_face = [&](size_t face, const Index* corners, int n, std::array<int32_t, 2> source, int32_t region) {
     Point3 centre = Point3::Zero();
     for (int k = 0; k < n; ++k) centre += mesh.vertices[corners[k]];
+    centre /= n;
+    if (surface && n == 4) centre = nearest_on_sources(*surface, centre, source);
     const auto c = static_cast<Index>(out.vertices.size());
-    out.vertices.push_back(centre / n);
+    out.vertices.push_back(centre);
     for (int k = 0; k < n; ++k) {
       out.quads.push_back({corners[k], midpoint(face, k), c, midpoint(face, (k + n - 1) % n)});
       out.quad_sources.push_back(source);

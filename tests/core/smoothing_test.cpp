@@ -6,6 +6,10 @@
 
 #include "fixtures.hpp"
 #include "quadify/quality.hpp"
+#include "quadify/split.hpp"
+#include "quadify/surface_projection.hpp"
+
+#include <Eigen/Geometry>
 
 namespace quadify {
 namespace {
@@ -60,6 +64,113 @@ TEST(Smoothing, CancelledSmoothingStops) {
   RunControl control;
   control.cancelled = [] { return true; };
   EXPECT_FALSE(smooth(mesh, 10, SmoothingMethod::kLaplacian, control));
+}
+
+}  // namespace
+}  // namespace quadify
+
+// ---------------------------------------------------------------------------------------------------------------
+// On surfaces
+
+namespace quadify {
+namespace {
+
+// A perturbed planar grid wrapped onto a cylinder of radius 1 (x: arc length, y: height): vertices on the cylinder,
+// facets chords of it, so the input surface is the faceted one and not the cylinder.
+TriMesh wrapped_grid(int n, double amplitude, uint32_t seed, double bend_at = -1) {
+  TriMesh mesh = testing::perturbed_grid(n, n, amplitude, seed);
+  for (Point3& p : mesh.vertices) {
+    if (bend_at >= 0 && std::round(p.x()) == bend_at * n) p.x() = bend_at * n;  // the crease: a column of vertices
+    const double arc = p.x() * 1.5 / n, height = p.y() / n;
+    if (bend_at < 0) {
+      p = Point3(std::cos(arc), std::sin(arc), height);
+    } else {  // a flat sheet bent 90° along the line x = bend_at (a crease, no curvature elsewhere)
+      const double x = p.x() / n;
+      p = x <= bend_at ? Point3(x, height, 0) : Point3(bend_at, height, x - bend_at);
+    }
+  }
+  return mesh;
+}
+
+double distance_to_surface(const TriMesh& surface, const Point3& p) {  // brute force over every triangle
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : surface.triangles)
+    best = std::min(best, (closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]],
+                                                     surface.vertices[t[2]]) -
+                           p)
+                              .norm());
+  return best;
+}
+
+// Every triangle of the input as its own face, then the all-quad split on the surface: the mesh to smooth.
+QuadMesh split_on_surface(const TriMesh& input) {
+  QuadMesh faces;
+  faces.vertices = input.vertices;
+  faces.triangles = input.triangles;
+  for (size_t t = 0; t < input.triangles.size(); ++t) faces.triangle_sources.push_back(static_cast<int32_t>(t));
+  return split_to_all_quads(faces, &input);
+}
+
+TEST(SmoothingOnSurface, VerticesStayOnTheInputSurfaceAndNoFaceFolds) {
+  const TriMesh input = wrapped_grid(10, 0.3, 4);
+  const TriAdjacency adjacency = build_adjacency(input);
+  QuadMesh mesh = split_on_surface(input);
+  const QuadMesh before = mesh;
+  for (const Point3& p : mesh.vertices) ASSERT_LE(distance_to_surface(input, p), 1e-12);  // the split's too
+
+  const SurfaceProjection projection(input.vertices, input.triangles, adjacency.neighbor);
+  for (SmoothingMethod method : {SmoothingMethod::kGuarded, SmoothingMethod::kLaplacian}) {
+    mesh = before;
+    SurfaceConstraint constraint = surface_constraint(mesh, input, projection, 30);
+    ASSERT_TRUE(smooth(mesh, 5, method, {}, &constraint));
+    double moved = 0;
+    const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
+    const std::vector<uint8_t> boundary = boundary_vertices(mesh.vertices.size(), topo);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      EXPECT_LE(distance_to_surface(input, mesh.vertices[v]), 1e-9) << "vertex " << v;  // the size is ~1.5
+      if (boundary[v]) EXPECT_EQ(mesh.vertices[v], before.vertices[v]) << "boundary vertex " << v;
+      moved = std::max(moved, (mesh.vertices[v] - before.vertices[v]).norm());
+    }
+    EXPECT_GT(moved, 1e-3);  // it did smooth
+    if (method == SmoothingMethod::kGuarded) {
+      // No face folds: each corner turns the same way about the face's source normal (computed here anew).
+      for (size_t q = 0; q < mesh.quads.size(); ++q) {
+        const auto& src = input.triangles[mesh.quad_sources[q][0]];
+        const Point3 n = (input.vertices[src[1]] - input.vertices[src[0]])
+                             .cross(input.vertices[src[2]] - input.vertices[src[0]]);
+        for (int k = 0; k < 4; ++k) {
+          const Point3& a = mesh.vertices[mesh.quads[q][k]];
+          const Point3 next = mesh.vertices[mesh.quads[q][(k + 1) % 4]] - a,
+                       prev = mesh.vertices[mesh.quads[q][(k + 3) % 4]] - a;
+          EXPECT_GT(next.cross(prev).dot(n), 0) << "quad " << q << " corner " << k;
+        }
+      }
+    }
+  }
+}
+
+TEST(SmoothingOnSurface, NodesOfACreaseStayAndTheRestMoves) {
+  const TriMesh input = wrapped_grid(10, 0.2, 8, 0.5);
+  const TriAdjacency adjacency = build_adjacency(input);
+  QuadMesh mesh = split_on_surface(input);
+  const QuadMesh before = mesh;
+  const SurfaceProjection projection(input.vertices, input.triangles, adjacency.neighbor);
+  SurfaceConstraint constraint = surface_constraint(mesh, input, projection, 30);
+  ASSERT_TRUE(smooth(mesh, 5, SmoothingMethod::kGuarded, {}, &constraint));
+  size_t on_crease = 0, moved_off_crease = 0;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Point3& p = before.vertices[v];
+    // On the crease: x = 0.5 and z = 0 (both sheets hold it); a node there never moves.
+    if (std::abs(p.x() - 0.5) < 1e-12 && std::abs(p.z()) < 1e-12) {
+      ++on_crease;
+      EXPECT_EQ(mesh.vertices[v], p) << "crease vertex " << v;
+    } else if ((mesh.vertices[v] - p).norm() > 1e-6) {
+      ++moved_off_crease;
+    }
+    EXPECT_LE(distance_to_surface(input, mesh.vertices[v]), 1e-9);
+  }
+  EXPECT_GT(on_crease, 10u);
+  EXPECT_GT(moved_off_crease, 10u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include "quadify/control.hpp"
 #include "quadify/mesh.hpp"
+#include "quadify/surface_projection.hpp"
 
 namespace quadify {
 
@@ -11,8 +12,24 @@ namespace quadify {
 // star does not drop; otherwise it is halved, then dropped.
 enum class SmoothingMethod { kLaplacian, kGuarded };
 
+// What keeps the vertices of a surface mesh on the surface while they move: every position tried is put back on
+// the input triangles (SurfaceProjection, searched from the vertex's host triangle), a face is judged by its
+// corners' turn about the normal of its source triangles (so that a fold shows), and the nodes of feature edges
+// (where those normals differ by more than max_dihedral_deg) stay fixed like those of tagged edges.
+struct SurfaceConstraint {
+  const SurfaceProjection* projection = nullptr;
+  std::vector<Index> host;           // per vertex: an input triangle at or near it; smoothing updates it
+  std::vector<Point3> face_normals;  // per face (the quads, then the triangles): unit normal of its sources
+  double max_dihedral_deg = 30;
+};
+
+// The constraint for a mesh made from `input` (its faces' quad_sources / triangle_sources name input triangles).
+SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input, const SurfaceProjection& projection,
+                                     double max_dihedral_deg);
+
 // Returns false if cancelled (the mesh then holds the last finished iteration).
-// Nodes on tagged edges and region borders stay fixed too.
-bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control = {});
+// Nodes on tagged edges and region borders stay fixed too. With `surface` (a mesh off the plane), as it says.
+bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control = {},
+            SurfaceConstraint* surface = nullptr);
 
 }  // namespace quadify
