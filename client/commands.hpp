@@ -24,6 +24,7 @@ struct ConvertSettings {
   double weight = 0.5;
   std::string pairing = std::string(option_name(kDefaultPairing));
   double repair_max_cost = 0;  // 0: the core's default
+  double max_dihedral = 30;    // degrees: surfaces' feature edges
   bool all_quad = false;
   int smooth = 0;
   std::string smoothing = "guarded";

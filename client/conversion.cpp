@@ -43,6 +43,7 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
   options.weight = settings.weight;
   options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(kDefaultPairing);
   if (settings.repair_max_cost > 0) options.repair_max_path_cost = settings.repair_max_cost;
+  options.max_dihedral_deg = settings.max_dihedral;
   options.all_quad = settings.all_quad;
   options.smoothing_iterations = settings.smooth;
   options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);

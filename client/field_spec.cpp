@@ -84,8 +84,9 @@ DirectionGrid sample_grid(const FieldSpec& spec, const GridSpec& grid_spec) {
 }  // namespace
 
 std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error) {
-  const std::string usage = "expected uniform:DEG, circular:CX,CY, radial:CX,CY, samples:FILE.csv or boundary; got '" +
-                            std::string(text) + "'";
+  const std::string usage =
+      "expected uniform:DEG, direction:DX,DY,DZ, circular:CX,CY, radial:CX,CY, samples:FILE.csv or boundary; got '" +
+      std::string(text) + "'";
   FieldSpec spec;
   const size_t colon = text.find(':');
   const std::string_view name = text.substr(0, colon);
@@ -111,6 +112,23 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
     }
     spec.kind = FieldKind::kUniform;
     spec.degrees = *degrees;
+    return spec;
+  }
+  if (name == "direction") {
+    const auto parts = split(args, ',');
+    std::vector<double> d;
+    for (const std::string_view part : parts)
+      if (const auto value = parse_number(part)) d.push_back(*value);
+    if (parts.size() != 3 || d.size() != 3) {
+      error = "field 'direction:DX,DY,DZ' needs three numbers, got '" + std::string(args) + "'";
+      return std::nullopt;
+    }
+    if (d[0] == 0 && d[1] == 0 && d[2] == 0) {
+      error = "field 'direction:DX,DY,DZ': the direction is zero";
+      return std::nullopt;
+    }
+    spec.kind = FieldKind::kDirection;
+    spec.direction = Point3(d[0], d[1], d[2]);
     return spec;
   }
   if (name == "circular" || name == "radial") {
@@ -207,6 +225,7 @@ Point2 analytic_direction(const FieldSpec& spec, const Point2& p) {
     }
     case FieldKind::kBoundary:
     case FieldKind::kSamples:
+    case FieldKind::kDirection:
       break;
   }
   return Point2::Zero();
@@ -315,6 +334,10 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
     case FieldKind::kSamples:
       out.source = FieldSource::kSamples;
       return read_samples_csv(spec.samples, out.samples, error);
+    case FieldKind::kDirection:
+      out.source = FieldSource::kDirection;
+      out.direction = spec.direction;
+      return true;
     case FieldKind::kUniform:
     case FieldKind::kCircular:
     case FieldKind::kRadial: {
@@ -388,6 +411,14 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
       const Status status = quadify::build_field(oriented, check.adjacency, options, {}, 0, out);
       if (!status.is_ok()) {
         error = "boundary:laplace: " + status.message();
+        return false;
+      }
+      return true;
+    }
+    case FieldSource::kDirection: {
+      const Status status = quadify::build_field(triangles, {}, options, {}, 0, out);
+      if (!status.is_ok()) {
+        error = "direction: " + status.message();
         return false;
       }
       return true;

@@ -15,18 +15,20 @@
 namespace quadify::client {
 
 enum class FieldKind {
-  kBoundary,  // `boundary[:idw|:laplace]`: built by the core from the mesh's boundary edges
-  kUniform,   // `uniform:DEG`: one direction, DEG degrees counter-clockwise from +x
-  kCircular,  // `circular:CX,CY`: tangent to the circles about (CX, CY)
-  kRadial,    // `radial:CX,CY`: along the rays from (CX, CY)
-  kSamples,   // `samples:FILE.csv`: lines x,y,dx,dy
+  kBoundary,   // `boundary[:idw|:laplace]`: built by the core from the mesh's boundary edges
+  kUniform,    // `uniform:DEG`: one direction, DEG degrees counter-clockwise from +x
+  kCircular,   // `circular:CX,CY`: tangent to the circles about (CX, CY)
+  kRadial,     // `radial:CX,CY`: along the rays from (CX, CY)
+  kSamples,    // `samples:FILE.csv`: lines x,y,dx,dy
+  kDirection,  // `direction:DX,DY,DZ`: one 3D direction, projected onto each element's tangent plane
 };
 
 struct FieldSpec {
   FieldKind kind = FieldKind::kBoundary;
-  double degrees = 0;              // kUniform
-  Point2 center = Point2::Zero();  // kCircular, kRadial
-  std::filesystem::path samples;   // kSamples
+  double degrees = 0;                  // kUniform
+  Point2 center = Point2::Zero();      // kCircular, kRadial
+  std::filesystem::path samples;       // kSamples
+  Point3 direction = Point3::UnitX();  // kDirection
   FieldSource boundary =
       FieldSource::kBoundary;  // kBoundary: kBoundary (recommended), kBoundaryIdw or kBoundaryLaplace
 };

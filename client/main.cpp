@@ -18,7 +18,8 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   add_connection_options(command, settings.connection);
   command
       .add_option("--field", settings.field,
-                  "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
+                  "uniform:DEG | direction:DX,DY,DZ (3D, projected onto the surface) | circular:CX,CY | radial:CX,CY | "
+                  "samples:FILE.csv (x,y,dx,dy) | boundary")
       ->capture_default_str();
   command.add_option("--weight", settings.weight, "a of eq. 8: 0 shape only … 1 field only")
       ->check(CLI::Range(0.0, 1.0))
@@ -40,6 +41,12 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
             return end != text.c_str() && *end == '\0' && c > 0 ? std::string() : "must be > 0 or inf, got " + text;
           },
           "C > 0 or inf"));
+  command
+      .add_option("--max-dihedral", settings.max_dihedral,
+                  "surfaces: never pair two triangles whose normals differ by more than DEG degrees; their edge is "
+                  "a feature edge, kept with tag 2147483647")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   command.add_flag("--all-quad", settings.all_quad, "split into quads only (Figure 2)");
   command.add_option("--smooth", settings.smooth, "smoothing iterations (boundary nodes stay)")
       ->check(CLI::Range(0, 10000))

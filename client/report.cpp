@@ -22,6 +22,8 @@ nlohmann::json to_json(const Report& report) {
       {"min_scaled_jacobian", m.min_scaled_jacobian},
       {"inverted_elements", m.inverted_elements},
       {"unmeasured_elements", m.unmeasured_elements},
+      {"max_warp_deg", m.max_warp_deg},
+      {"max_aspect_ratio", m.max_aspect_ratio},
       {"timings_ms", timings},
       {"warnings", report.warnings},
   };

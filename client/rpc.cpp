@@ -1,5 +1,7 @@
 #include "rpc.hpp"
 
+#include <algorithm>
+
 #include "channel.hpp"
 #include "quadify/packed.hpp"
 
@@ -15,8 +17,12 @@ std::shared_ptr<grpc::Channel> make_channel(const std::string& target) {
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
-  m.set_dimension(2);
-  proto::append_points(mesh.vertices, 2, *m.mutable_coordinates());
+  // 2D unless some z is not 0: a surface, or a planar mesh off the plane z = 0, whose z comes back exactly.
+  const bool in_xy_plane =
+      std::all_of(mesh.vertices.begin(), mesh.vertices.end(), [](const Point3& p) { return p.z() == 0; });
+  const int dimension = in_xy_plane ? 2 : 3;
+  m.set_dimension(static_cast<uint32_t>(dimension));
+  proto::append_points(mesh.vertices, dimension, *m.mutable_coordinates());
   proto::append_packed(mesh.triangles, *m.mutable_triangles());
   m.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
   for (const TaggedEdge& e : mesh.tagged_edges) {
@@ -66,6 +72,13 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       }
       break;
     }
+    case FieldSource::kDirection: {
+      v1::UniformField& uniform = *field.mutable_uniform();
+      uniform.set_x(fo.direction.x());
+      uniform.set_y(fo.direction.y());
+      uniform.set_z(fo.direction.z());
+      break;
+    }
   }
 
   v1::Options& o = *request.mutable_options();
@@ -82,6 +95,7 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
   }
   o.set_all_quad(options.all_quad);
   o.set_repair_max_path_cost(options.repair_max_path_cost);
+  o.set_max_dihedral_deg(options.max_dihedral_deg);
   o.set_smoothing_iterations(static_cast<uint32_t>(options.smoothing_iterations));
   o.set_smoothing(options.smoothing == SmoothingMethod::kGuarded ? v1::SMOOTHING_GUARDED : v1::SMOOTHING_LAPLACIAN);
   return request;
@@ -137,6 +151,8 @@ bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& 
   report.metrics.e_t = m.e_t();
   report.metrics.e_t_interior = m.e_t_interior();
   report.metrics.max_e_g = m.max_e_g();
+  report.metrics.max_warp_deg = m.max_warp_deg();
+  report.metrics.max_aspect_ratio = m.max_aspect_ratio();
   report.metrics.min_scaled_jacobian = m.min_scaled_jacobian();
   report.metrics.inverted_elements = m.inverted_elements();
   report.metrics.unmeasured_elements = m.unmeasured_elements();

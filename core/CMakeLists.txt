@@ -13,7 +13,9 @@ add_library(quadify_core
   src/numerical/sparse_matrix.cpp
   src/numerical/multigrid.cpp
   src/numerical/linear_solve.cpp
+  src/field/surface_field.cpp
   src/geometry.cpp
+  src/surface.cpp
   src/quality.cpp
   src/pairing.cpp
   src/pairing_strategy.cpp

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "quadify/packed.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify::server {
 namespace {
@@ -38,21 +39,9 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
                           " values, not a multiple of the dimension " + std::to_string(dimension));
     return;
   }
-  const size_t vertex_count = coordinates.size() / dimension;
   proto::assign_points(coordinates, out.dimension, out.mesh.vertices);
-  if (dimension == 3 && vertex_count > 0) {
-    out.plane_z = coordinates[2];
-    for (size_t v = 1; v < vertex_count; ++v) {
-      const double z = coordinates[3 * v + 2];
-      if (z != out.plane_z && std::isfinite(z) && std::isfinite(out.plane_z)) {
-        malformed(faults,
-                  "vertex " + std::to_string(v) + " has z = " + std::to_string(z) + " but vertex 0 has z = " +
-                      std::to_string(out.plane_z) + ": the mesh must lie in a plane z = const",
-                  static_cast<int64_t>(v));
-        break;
-      }
-    }
-  }
+  out.planar = is_planar(out.mesh.vertices);
+  out.plane_z = out.planar && !out.mesh.vertices.empty() ? out.mesh.vertices[0].z() : 0.0;
 
   const auto& indices = in.triangles();
   if (indices.size() % 3 != 0) {
@@ -151,6 +140,10 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
       read_points(grid.directions(), out.grid.directions);
       break;
     }
+    case v1::Field::kUniform:
+      out.source = FieldSource::kDirection;
+      out.direction = Point3(in.uniform().x(), in.uniform().y(), in.uniform().z());
+      break;
   }
 }
 
@@ -186,6 +179,7 @@ void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& f
   out.all_quad = in.all_quad();
   out.smoothing_iterations = to_int(in.smoothing_iterations());
   if (in.repair_max_path_cost() != 0) out.repair_max_path_cost = in.repair_max_path_cost();  // 0: the default
+  if (in.has_max_dihedral_deg()) out.max_dihedral_deg = in.max_dihedral_deg();
 }
 
 }  // namespace
@@ -202,7 +196,8 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   response.set_dimension(static_cast<uint32_t>(request.dimension));
   auto& coordinates = *response.mutable_coordinates();
   proto::append_points(mesh.vertices, request.dimension, coordinates);
-  if (request.dimension == 3) {  // the request's plane exactly (new vertices average z, which rounds)
+  if (request.dimension == 3 && request.planar) {
+    // A planar mesh's own plane exactly (the split's and smoothing's new vertices average z, which rounds).
     for (int i = 2; i < coordinates.size(); i += 3) coordinates[i] = request.plane_z;
   }
   proto::append_packed(mesh.quads, *response.mutable_quads());
@@ -227,6 +222,8 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   metrics.set_e_t(m.e_t);
   metrics.set_e_t_interior(m.e_t_interior);
   metrics.set_max_e_g(m.max_e_g);
+  metrics.set_max_warp_deg(m.max_warp_deg);
+  metrics.set_max_aspect_ratio(m.max_aspect_ratio);
   metrics.set_min_scaled_jacobian(m.min_scaled_jacobian);
   metrics.set_inverted_elements(m.inverted_elements);
   metrics.set_unmeasured_elements(m.unmeasured_elements);
@@ -276,6 +273,10 @@ v1::FaultKind to_proto(FaultKind kind) {
       return v1::FAULT_BAD_CONSTRAINED_EDGE;
     case FaultKind::kCoordinateRange:
       return v1::FAULT_COORDINATE_RANGE;
+    case FaultKind::kNonOrientable:
+      return v1::FAULT_NON_ORIENTABLE;
+    case FaultKind::kPlanarFieldOnSurface:
+      return v1::FAULT_PLANAR_FIELD_ON_SURFACE;
   }
   return v1::FAULT_UNSPECIFIED;
 }

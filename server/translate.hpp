@@ -11,11 +11,12 @@ namespace quadify::server {
 struct CoreRequest {
   TriMesh mesh;
   ConvertOptions options;
-  int dimension = 2;  // 2, or 3 for a mesh in the plane z = plane_z
+  int dimension = 2;   // of the request's coordinates: 2 or 3
+  bool planar = true;  // every vertex at one z, plane_z (a 2D request: z = 0)
   double plane_z = 0;
 };
 
-// Reads the request; faults of its shape (lengths, dimension, a non-planar z, unknown enum values) go to
+// Reads the request; faults of its shape (lengths, dimension, unknown enum values) go to
 // `faults`. The mesh's and options' contents are left to the core's validation.
 void from_proto(const v1::ConvertRequest& request, CoreRequest& out, v1::FaultReport& faults);
 

@@ -9,7 +9,7 @@
 #include "quadify/quality.hpp"
 
 namespace quadify {
-Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int threads) {
+Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads) {
   Metrics m;
   m.quads = mesh.quads.size();
   m.triangles = mesh.triangles.size();
@@ -22,20 +22,32 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
   // overflow, or no finite direction at its centroid): such a quad is left out of the sums, the maximum and the
   // minimum and counted instead, so that it neither makes a mean NaN (which JSON cannot carry) nor passes unseen.
   struct Sums {
-    double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2;
+    double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2, max_warp = 0, max_aspect = 0;
     size_t inverted = 0, unmeasured = 0;
   };
+  const bool planar = field.is_planar();
   std::vector<Sums> blocks(detail::block_count(mesh.quads.size()));
   detail::for_each_block(mesh.quads.size(), threads, [&](size_t b, size_t begin, size_t end) {
     Sums& s = blocks[b];
     for (size_t i = begin; i < end; ++i) {
       const auto& idx = mesh.quads[i];
-      const Quad q = corners(V, idx);
-      const double e_g = geometric_irregularity(q);
-      const Point2 centroid = quad_centroid(q);
-      const double e_d = centroid.allFinite() ? directionality_error(q, field.direction_at(centroid))
-                                              : std::numeric_limits<double>::quiet_NaN();
-      const double sj = scaled_jacobian(q);
+      const auto q3 = corners3(V, idx);
+      double e_g, e_d, sj;
+      if (planar) {
+        const Quad q = corners(V, idx);
+        e_g = geometric_irregularity(q);
+        const Point2 centroid = quad_centroid(q);
+        e_d = centroid.allFinite() ? directionality_error(q, field.planar().direction_at(centroid))
+                                   : std::numeric_limits<double>::quiet_NaN();
+        sj = scaled_jacobian(q);
+      } else {  // in the quad's best-fit plane, the field on its source triangles (none: not measured)
+        const SurfaceQuad q = surface_quad(q3);
+        const auto source = i < mesh.quad_sources.size() ? mesh.quad_sources[i] : std::array<int32_t, 2>{kNone, kNone};
+        e_g = geometric_irregularity(q.in_plane);
+        e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])
+                                 : std::numeric_limits<double>::quiet_NaN();
+        sj = surface_scaled_jacobian(q3);
+      }
       if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {
         ++s.unmeasured;
         continue;
@@ -45,6 +57,9 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
       s.e_d += e_d;
       s.min_sj = std::min(s.min_sj, sj);
       s.inverted += sj <= 0 ? 1 : 0;
+      // A side of length 0 has an infinite aspect ratio: left out of the maximum (the Jacobian shows it).
+      if (const double warp = warp_deg(q3); std::isfinite(warp)) s.max_warp = std::max(s.max_warp, warp);
+      if (const double aspect = aspect_ratio(q3); std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
     }
   });
   double sum_g = 0, sum_d = 0;
@@ -56,17 +71,23 @@ Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int t
     m.max_e_g = std::max(m.max_e_g, s.max_e_g);
     m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, s.min_sj);
     m.inverted_elements += s.inverted;
+    m.max_warp_deg = std::max(m.max_warp_deg, s.max_warp);
+    m.max_aspect_ratio = std::max(m.max_aspect_ratio, s.max_aspect);
     unmeasured_quads += s.unmeasured;
   }
   const size_t measured_quads = m.quads - unmeasured_quads;
   m.unmeasured_elements = unmeasured_quads;
   for (const auto& t : mesh.triangles) {
-    const double sj = triangle_scaled_jacobian(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]]));
+    const auto p = corners3(V, t);
+    const TangentFrame frame = planar ? TangentFrame{} : triangle_frame(p[0], p[1], p[2]);  // its own normal
+    const double sj = triangle_scaled_jacobian(frame.to_plane(p[0]), frame.to_plane(p[1]), frame.to_plane(p[2]));
+    const double aspect = aspect_ratio(p);
     if (!std::isfinite(sj)) {
       ++m.unmeasured_elements;
     } else {
       m.inverted_elements += sj <= 0;
       m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, sj);
+      if (std::isfinite(aspect)) m.max_aspect_ratio = std::max(m.max_aspect_ratio, aspect);
     }
   }
   if (m.min_scaled_jacobian > 1.0) m.min_scaled_jacobian = 1.0;  // no element measured

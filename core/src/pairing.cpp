@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cmath>
 #include <utility>
 
 #include "parallel.hpp"
@@ -33,9 +34,10 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
   return {apex, from, other, to};
 }
 
-bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field, double weight,
+bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads) {
   const auto locked = locked_edges(mesh, adjacency);
+  const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
   const size_t n = mesh.triangles.size();
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
@@ -58,11 +60,21 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         if (locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-        const Quad q = corners(mesh.vertices, idx);
-        const double e_g = geometric_irregularity(q);
-        if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
-        const double e_d = weight > 0 ? directionality_error(q, field.direction_at(quad_centroid(q))) : 0.0;
-        local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
+        if (planar) {
+          const Quad q = corners(mesh.vertices, idx);
+          const double e_g = geometric_irregularity(q);
+          if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
+          const double e_d = weight > 0 ? directionality_error(q, field.planar().direction_at(quad_centroid(q))) : 0.0;
+          local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
+          continue;
+        }
+        const SurfaceQuad q = surface_quad(corners3(mesh.vertices, idx));
+        const double e_g = geometric_irregularity(q.in_plane);
+        if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) continue;
+        const double e_d = weight > 0 ? directionality_error(q, field, static_cast<int32_t>(t), nb) : 0.0;
+        const double score =
+            std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+        local.push_back({score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
       // Candidates of one triangle by neighbour index, so that the order is (t0, t1) throughout.
       std::sort(local.begin() + first, local.end(), [](const Candidate& x, const Candidate& y) { return x.t1 < y.t1; });

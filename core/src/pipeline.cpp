@@ -10,6 +10,7 @@
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
+#include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
 
 namespace quadify {
@@ -55,8 +56,8 @@ Status merge(const Status& status, const FaultList& more) {
 // invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). Pairs also in `checked`
 // (PairingResult::candidate_mates, e.g. the greedy pairing repair starts from) are skipped if it is given. The check
 // runs in parallel blocks; the (rare) unpairing after it, in triangle order.
-size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pairing& pairing, int threads,
-                          const std::vector<int32_t>* checked = nullptr) {
+size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, bool planar, Pairing& pairing,
+                          int threads, const std::vector<int32_t>* checked = nullptr) {
   std::vector<std::vector<Index>> invalid(detail::block_count(pairing.mate.size()));
   detail::for_each_block(pairing.mate.size(), threads, [&](size_t b, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
@@ -68,7 +69,8 @@ size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, Pa
       bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
       if (valid) {
         const auto q = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
-        valid = is_strictly_convex(corners(mesh.vertices, q));
+        valid =
+            is_strictly_convex(planar ? corners(mesh.vertices, q) : surface_quad(corners3(mesh.vertices, q)).in_plane);
       }
       if (!valid) invalid[b].push_back(static_cast<Index>(t));
     }
@@ -104,22 +106,29 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
   if (check.reoriented > 0) {
-    result.warnings.push_back(std::to_string(check.reoriented) + " clockwise triangles were reoriented");
+    result.warnings.push_back(std::to_string(check.reoriented) +
+                              (check.planar ? " clockwise triangles were reoriented"
+                                            : " triangles were reoriented to agree with their neighbours"));
   }
   if (check.unused_vertices > 0) {
     result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
   }
   const TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
+  if (!check.planar) {                                        // feature edges are kept as tagged edges are
+    const auto features = feature_edges(adjacency, triangle_normals(mesh), options.max_dihedral_deg);
+    mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
+  }
   clock.lap(Stage::kValidate);
 
-  DirectionField field;
+  MeshField field;
   const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field);
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
+  const FieldView field_view(field, mesh);
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;
-  if (!score_candidates(mesh, adjacency, field, options.weight, candidates, control, options.threads))
+  if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates);
@@ -133,7 +142,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   Pairing& pairing = paired.pairing;
   const size_t dropped = paired.all_candidates
                              ? 0
-                             : drop_invalid_pairs(mesh, adjacency, pairing, options.threads,
+                             : drop_invalid_pairs(mesh, adjacency, check.planar, pairing, options.threads,
                                                   paired.candidate_mates.empty() ? nullptr : &paired.candidate_mates);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
@@ -154,7 +163,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }
-  result.metrics = compute_metrics(result.mesh, field, options.threads);
+  result.metrics = compute_metrics(result.mesh, field_view, options.threads);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;
@@ -215,6 +224,10 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
   if (!find_pairing_strategy(options.pairing)) {
     faults.add(FaultKind::kBadOption, -1,
                "pairing: no strategy has the value " + std::to_string(static_cast<int>(options.pairing)));
+  }
+  if (!(options.max_dihedral_deg >= 0 && options.max_dihedral_deg <= 180)) {  // also rejects NaN
+    faults.add(FaultKind::kBadOption, -1,
+               "max_dihedral_deg: must be in [0, 180], got " + std::to_string(options.max_dihedral_deg));
   }
   if (options.threads < 0 || options.threads > 256) {
     faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));

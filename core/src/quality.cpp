@@ -75,4 +75,44 @@ double triangle_scaled_jacobian(const Point2& a, const Point2& b, const Point2& 
   return worst * 2 / std::sqrt(3.0);  // sin 60° → 1
 }
 
+SurfaceQuad surface_quad(const std::array<Point3, 4>& corners) {
+  SurfaceQuad q{corners, quad_frame(corners), {}};
+  q.in_plane = in_frame(q.frame, corners);
+  return q;
+}
+
+double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1) {  // eq. 7
+  const Quad& p = q.in_plane;
+  const Point2 centroid = quad_centroid(p);
+  if (field.is_planar()) return directionality_error(p, field.planar().direction_at(centroid));
+  // The side of the diagonal q1–q3 the centroid is on: q0's is t0's.
+  const Point2 diagonal = p[3] - p[1];
+  const bool on_t0 = t1 == kNone || (cross(diagonal, centroid - p[1]) > 0) == (cross(diagonal, p[0] - p[1]) > 0);
+  const Point3 at = q.frame.origin + q.frame.to_space(centroid);
+  const Point3 d = field.direction(static_cast<size_t>(on_t0 ? t0 : t1), at);
+  const Point2 tangent = q.frame.tangent(d);
+  const double length = tangent.norm();
+  return directionality_error(p, length > 0 ? Point2(tangent / length) : Point2::Zero());
+}
+
+double surface_scaled_jacobian(const std::array<Point3, 4>& q) {
+  const Point3 n = polygon_normal(q);
+  double worst = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const Point3 to_next = q[(k + 1) % 4] - q[k], to_prev = q[(k + 3) % 4] - q[k];
+    const double lengths = to_next.norm() * to_prev.norm();
+    worst = std::min(worst, lengths > 0 ? to_next.cross(to_prev).dot(n) / lengths : 0.0);
+  }
+  return worst;
+}
+
+double warp_deg(const std::array<Point3, 4>& q) {
+  double worst = 0;
+  for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3
+    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+    worst = std::max(worst, angle_between_deg(triangle_normal(a, b, c), triangle_normal(a, c, d)));
+  }
+  return worst;
+}
+
 }  // namespace quadify

@@ -40,6 +40,10 @@ std::string_view fault_kind_name(FaultKind kind) {
       return "bad_constrained_edge";
     case FaultKind::kCoordinateRange:
       return "coordinate_range";
+    case FaultKind::kNonOrientable:
+      return "non_orientable";
+    case FaultKind::kPlanarFieldOnSurface:
+      return "planar_field_on_surface";
   }
   return "unknown";
 }

@@ -9,6 +9,7 @@
 
 #include "parallel.hpp"
 #include "quadify/geometry.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 namespace {
@@ -19,7 +20,9 @@ std::string tri_name(size_t t) { return "triangle " + std::to_string(t); }
 std::string vertex_name(size_t v) { return "vertex " + std::to_string(v); }
 
 // Per-triangle checks; returns false where the triangle's indices cannot be used for topology.
-bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite, FaultList& faults,
+// A planar mesh's clockwise triangle is turned counter-clockwise here; a surface's are oriented by
+// orient_components.
+bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite, bool planar, FaultList& faults,
                     size_t& reoriented) {
   auto& tri = mesh.triangles[t];
   const size_t nv = mesh.vertices.size();
@@ -38,12 +41,15 @@ bool check_triangle(TriMesh& mesh, size_t t, const std::vector<uint8_t>& finite,
     return false;
   }
   if (!finite[tri[0]] || !finite[tri[1]] || !finite[tri[2]]) return true;  // already reported per vertex
-  const Point2 a = xy(mesh.vertices[tri[0]]), b = xy(mesh.vertices[tri[1]]), c = xy(mesh.vertices[tri[2]]);
-  const double twice_area = cross(b - a, c - a);
-  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  const Point3 &a3 = mesh.vertices[tri[0]], &b3 = mesh.vertices[tri[1]], &c3 = mesh.vertices[tri[2]];
+  const Point2 a = xy(a3), b = xy(b3), c = xy(c3);
+  const double twice_area = planar ? cross(b - a, c - a) : cross_norm(b3 - a3, c3 - a3);
+  const double longest2 = planar
+                              ? std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()})
+                              : std::max({(b3 - a3).squaredNorm(), (c3 - b3).squaredNorm(), (a3 - c3).squaredNorm()});
   // Distinct corners whose squared edges underflow to 0 (subnormal coordinates such as 1e-310) are out of range,
   // not collinear: only corners at one point have no extent at all.
-  const bool extent = longest2 > 0 || a != b || b != c;
+  const bool extent = longest2 > 0 || a3 != b3 || b3 != c3;
   if (extent && !(longest2 >= kMinEdgeLength * kMinEdgeLength && longest2 <= kMaxEdgeLength * kMaxEdgeLength)) {
     faults.add(FaultKind::kCoordinateRange, static_cast<int64_t>(t),
                tri_name(t) + ": its longest edge is " + (longest2 > 1 ? "longer than 1e100" : "shorter than 1e-100") +
@@ -99,8 +105,59 @@ bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
   return false;
 }
 
-// `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed).
-void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original,
+// A surface's orientation, made consistent per connected component by a walk over the adjacency: each component
+// keeps the orientation most of its triangles have (ties: its first triangle's). A component on which no
+// orientation is consistent (a Möbius strip) is a fault, named at the triangle where the walk closes on itself.
+// Returns how many triangles were turned.
+size_t orient_components(TriMesh& mesh, const TriAdjacency& adjacency, FaultList& faults) {
+  const size_t nt = mesh.triangles.size();
+  std::vector<int8_t> flip(nt, -1);  // -1: not reached yet
+  std::vector<Index> component, queue;
+  size_t turned = 0;
+  for (size_t seed = 0; seed < nt; ++seed) {
+    if (flip[seed] >= 0) continue;
+    component.clear();
+    queue.assign(1, static_cast<Index>(seed));
+    flip[seed] = 0;
+    bool orientable = true;
+    size_t flipped = 0;
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const Index t = queue[head];
+      component.push_back(t);
+      flipped += flip[t];
+      const auto& tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t nb = adjacency.neighbor[t][k];
+        if (nb == kNone) continue;
+        // Consistent: the neighbour runs the shared side the other way, once both flips are applied.
+        const int8_t want = static_cast<int8_t>(flip[t] ^ runs_forward(mesh.triangles[nb], tri[k], tri[(k + 1) % 3]));
+        if (flip[nb] < 0) {
+          flip[nb] = want;
+          queue.push_back(static_cast<Index>(nb));
+        } else if (flip[nb] != want && orientable) {
+          orientable = false;
+          faults.add(FaultKind::kNonOrientable, nb,
+                     tri_name(static_cast<size_t>(nb)) + ": the surface of " + tri_name(seed) +
+                         " cannot be oriented consistently (a Möbius strip?): walking round it reaches " +
+                         tri_name(static_cast<size_t>(nb)) + " with both orientations");
+        }
+      }
+    }
+    if (!orientable) continue;
+    const int8_t keep = 2 * flipped > component.size() ? 1 : 0;  // the majority's orientation stays
+    for (Index t : component) {
+      if (flip[t] == keep) continue;
+      std::swap(mesh.triangles[t][1], mesh.triangles[t][2]);
+      ++turned;
+    }
+  }
+  return turned;
+}
+
+// `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed). A fold
+// (two triangles running a shared edge the same way) is a fault of planar meshes only: a surface's orientation
+// is made consistent by orient_components.
+void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
                     FaultList& faults, const RunControl& control) {
   for (size_t e = 0; e < topo.edges.size(); ++e) {
     if (e % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, e, topo.edges.size())) return;
@@ -110,7 +167,7 @@ void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::ve
     const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
     const size_t t0 = original[f0], t1 = original[f1];
     const bool folded =
-        count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
+        planar && count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
     if (count <= 2 && !folded) continue;
     const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
     if (count > 2) {
@@ -158,6 +215,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     return check;
   }
 
+  check.planar = is_planar(mesh.vertices);
   std::vector<uint8_t> finite(mesh.vertices.size());
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     finite[v] = mesh.vertices[v].allFinite();
@@ -181,7 +239,8 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
       return;
     }
     BlockResult& r = blocks[b];
-    for (size_t t = begin; t < end; ++t) r.indices_usable &= check_triangle(mesh, t, finite, r.faults, r.reoriented);
+    for (size_t t = begin; t < end; ++t)
+      r.indices_usable &= check_triangle(mesh, t, finite, check.planar, r.faults, r.reoriented);
   });
   if (stop) {
     check.status = Status::cancelled("cancelled during validation");
@@ -211,7 +270,11 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     std::iota(original.begin(), original.end(), 0u);
     if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
       check.adjacency = build_adjacency(mesh);
-      check_topology(mesh, check.adjacency.topology, original, faults, control);
+      if (!check.planar && faults.empty()) {
+        check.reoriented = orient_components(mesh, check.adjacency, faults);
+        if (check.reoriented > 0) check.adjacency = build_adjacency(mesh);
+      }
+      check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control);
       check_tagged_edges(mesh, &check.adjacency.topology, faults);
     } else {  // check the rest of the topology as if the repeats were not there
       TriMesh unique;
@@ -223,7 +286,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
         original.push_back(static_cast<uint32_t>(t));
       }
       const TriAdjacency adjacency = build_adjacency(unique);
-      check_topology(unique, adjacency.topology, original, faults, control);
+      check_topology(unique, adjacency.topology, original, check.planar, faults, control);
       check_tagged_edges(mesh, &adjacency.topology, faults);
     }
   } else {

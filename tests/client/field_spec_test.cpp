@@ -44,6 +44,14 @@ TEST(FieldSpec, ParsesEveryForm) {
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kUniform);
   EXPECT_EQ(spec->degrees, 30);
+  spec = parse_field_spec("direction:1,-2,0.5", error);
+  ASSERT_TRUE(spec) << error;
+  EXPECT_EQ(spec->kind, FieldKind::kDirection);
+  EXPECT_EQ(spec->direction, Point3(1, -2, 0.5));
+  for (const char* bad : {"direction:1,2", "direction:0,0,0", "direction:1,2,x"}) {
+    EXPECT_FALSE(parse_field_spec(bad, error)) << bad;
+    EXPECT_NE(error.find("direction"), std::string::npos) << error;
+  }
   spec = parse_field_spec("circular:1.5,-2", error);
   ASSERT_TRUE(spec);
   EXPECT_EQ(spec->kind, FieldKind::kCircular);

@@ -49,6 +49,26 @@ TEST(RpcRoundTrip, RequestCarriesTheMeshExactly) {
   }
 }
 
+TEST(RpcRoundTrip, ASurfaceAndItsUniformDirectionCrossIn3D) {
+  TriMesh mesh = mesh_with_everything();
+  for (Point3& p : mesh.vertices) p.z() = 0.1 * p.x() * p.y();  // a saddle
+  ConvertOptions options;
+  options.field.source = FieldSource::kDirection;
+  options.field.direction = Point3(0.25, -1, 3);
+  options.max_dihedral_deg = 12.5;
+  const v1::ConvertRequest request = make_request(mesh, options);
+  EXPECT_EQ(request.mesh().dimension(), 3u);
+  server::CoreRequest out;
+  v1::FaultReport faults;
+  server::from_proto(request, out, faults);
+  ASSERT_EQ(faults.total(), 0u);
+  EXPECT_FALSE(out.planar);
+  EXPECT_EQ(out.mesh.vertices, mesh.vertices);
+  EXPECT_EQ(out.options.field.source, FieldSource::kDirection);
+  EXPECT_EQ(out.options.field.direction, options.field.direction);
+  EXPECT_EQ(out.options.max_dihedral_deg, 12.5);
+}
+
 TEST(RpcRoundTrip, ResponseCarriesTheQuadMeshExactly) {
   ConvertOptions options;
   options.field.source = FieldSource::kGrid;

@@ -37,6 +37,25 @@ TEST(Translate, ReadsMeshAndDefaults) {
   EXPECT_EQ(out.options.pairing, PairingStrategy::kRepair);  // unset pairing: repair, the default (issue 13)
 }
 
+TEST(Translate, UniformFieldAndMaxDihedralReachTheCore) {
+  v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
+  CoreRequest unset;
+  v1::FaultReport faults;
+  from_proto(request, unset, faults);
+  EXPECT_EQ(unset.options.max_dihedral_deg, 30.0);  // unset: the core's default
+  v1::UniformField& uniform = *request.mutable_field()->mutable_uniform();
+  uniform.set_x(0.5);
+  uniform.set_y(-1);
+  uniform.set_z(2);
+  request.mutable_options()->set_max_dihedral_deg(75);
+  CoreRequest out;
+  from_proto(request, out, faults);
+  EXPECT_EQ(faults.total(), 0u);
+  EXPECT_EQ(out.options.field.source, FieldSource::kDirection);
+  EXPECT_EQ(out.options.field.direction, Point3(0.5, -1, 2));
+  EXPECT_EQ(out.options.max_dihedral_deg, 75.0);
+}
+
 TEST(Translate, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {
   v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
   CoreRequest out;
@@ -108,18 +127,18 @@ TEST(Translate, ShapeFaultsAreNamed) {
   }
 }
 
-TEST(Translate, ThreeDimensionalMeshMustBePlanar) {
+TEST(Translate, ThreeDimensionalMeshKeepsItsZAndSaysWhetherItIsPlanar) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
   m.set_dimension(3);
   for (const double c : {0.0, 0.0, 5.0, 1.0, 0.0, 5.0, 0.0, 1.0, 5.0, 1.0, 1.0, 5.5}) m.add_coordinates(c);
   for (const uint32_t v : {0u, 1u, 2u, 1u, 3u, 2u}) m.add_triangles(v);
-  CoreRequest out;
+  CoreRequest surface;
   v1::FaultReport faults;
-  from_proto(request, out, faults);
-  ASSERT_EQ(faults.total(), 1u);
-  EXPECT_EQ(faults.faults(0).kind(), v1::FAULT_MALFORMED_REQUEST);
-  EXPECT_EQ(faults.faults(0).index(), 3);  // the vertex off the plane
+  from_proto(request, surface, faults);
+  EXPECT_EQ(faults.total(), 0u);  // a surface: accepted
+  EXPECT_FALSE(surface.planar);
+  EXPECT_EQ(surface.mesh.vertices[3], Point3(1, 1, 5.5));
 
   m.set_coordinates(11, 5.0);
   CoreRequest planar;
@@ -127,6 +146,7 @@ TEST(Translate, ThreeDimensionalMeshMustBePlanar) {
   from_proto(request, planar, none);
   EXPECT_EQ(none.total(), 0u);
   EXPECT_EQ(planar.dimension, 3);
+  EXPECT_TRUE(planar.planar);
   EXPECT_EQ(planar.plane_z, 5.0);
   EXPECT_EQ(planar.mesh.vertices[3], Point3(1, 1, 5));
 }
@@ -172,7 +192,7 @@ TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
 }
 
 TEST(Translate, EveryCoreFaultKindHasAProtoKind) {
-  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kCoordinateRange); ++k) {
+  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kPlanarFieldOnSurface); ++k) {
     const v1::FaultKind kind = to_proto(static_cast<FaultKind>(k));
     EXPECT_NE(kind, v1::FAULT_UNSPECIFIED) << k;
     EXPECT_NE(kind, v1::FAULT_MALFORMED_REQUEST) << k;

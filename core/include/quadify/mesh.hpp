@@ -20,6 +20,9 @@ struct TaggedEdge {
   Index v0 = 0, v1 = 0;
   int32_t tag = 0;
 };
+// The tag of a surface's feature edges (its triangles' normals differ by more than max_dihedral_deg), which the
+// pipeline adds to the tagged edges: a positive tag, so that every format can carry it.
+constexpr int32_t kFeatureEdgeTag = 2147483647;
 
 // The input: vertices, triangles as vertex-index triples, optional region per triangle, optional tagged edges.
 struct TriMesh {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "quadify/field/direction_field.hpp"
+#include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify {
@@ -21,9 +22,15 @@ struct Metrics {
   // gives no finite direction): left out of every mean, maximum and minimum above and counted here, so that one
   // such element neither turns a mean into NaN nor hides; the means are over the measured quads (0 if none).
   size_t unmeasured_elements = 0;
+  // The shell checks of a pre-processor, over the measured elements: the largest angle between the two triangles
+  // of either diagonal split of a quad (0 for planar quads), and longest over shortest side (1: square, equilateral).
+  double max_warp_deg = 0;
+  double max_aspect_ratio = 0;  // 0 if no element was measured
 };
 
-// Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
-Metrics compute_metrics(const QuadMesh& mesh, const DirectionField& field, int threads = 0);
+// A planar field measures in the plane (x, y); a surface field, each quad in its best-fit plane (quality.hpp's
+// SurfaceQuad) with the field on the quad's source triangles (a quad with none is not measured) and each triangle
+// in its own plane. Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
+Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0);
 
 }  // namespace quadify

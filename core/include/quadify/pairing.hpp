@@ -28,9 +28,15 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.
+// A planar field scores the quad in the plane; a surface field, in the quad's best-fit plane (quality.hpp's
+// SurfaceQuad), with scores rounded to kSurfaceScoreQuantum so that ties stay ties under rigid motions.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
-bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const DirectionField& field, double weight,
+bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0);
+
+// A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
+// a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.
+constexpr double kSurfaceScoreQuantum = 0x1p-40;
 
 // Sorts by score ascending, ties by (t0, t1): the same order on every machine. Expects the (t0, t1) order
 // score_candidates makes (a stable radix sort on the score's bits keeps it for ties).

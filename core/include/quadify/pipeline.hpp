@@ -28,6 +28,9 @@ struct ConvertOptions {
   int smoothing_iterations = 0;                           // 0 … 10000
   SmoothingMethod smoothing = SmoothingMethod::kGuarded;  // never inverts an element; kLaplacian is the paper's
   FieldOptions field;
+  // A surface's pair whose two triangles' normals differ by more than this (degrees, in [0, 180]) is no candidate:
+  // its edge is a feature edge, added to the tagged edges with kFeatureEdgeTag. Planar meshes have none.
+  double max_dihedral_deg = 30;
   int threads = 0;  // 0: all cores; the result does not depend on it
 };
 

@@ -1,10 +1,14 @@
 // The paper's element scores (eqs. 6 and 7) and the FEM validity measure; the geometry they use is geometry.hpp's.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <limits>
 
+#include "quadify/field/surface_field.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/mesh.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 
@@ -17,5 +21,36 @@ double directionality_error(const Quad& q, const Point2& d);
 double scaled_jacobian(const Quad& q);
 // The same for a triangle, normalised so that an equilateral triangle scores 1.
 double triangle_scaled_jacobian(const Point2& a, const Point2& b, const Point2& c);
+
+// ---------------------------------------------------------------------------------------------------------------
+// Quads in space, read in their best-fit plane (eq. 6 there; eq. 7 with N the quad's normal)
+
+struct SurfaceQuad {
+  std::array<Point3, 4> corners;
+  TangentFrame frame;  // quad_frame(corners)
+  Quad in_plane;       // the corners in the frame: what the planar measures read
+};
+SurfaceQuad surface_quad(const std::array<Point3, 4>& corners);
+
+// Eq. 7 for a quad made of the triangles t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone:
+// a quad of t0 alone): the field read at the quad's centroid on the one of them the centroid lies in, projected
+// onto the quad's plane. A planar field is read at the centroid's (x, y) as directionality_error does.
+double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1);
+
+// Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.
+double surface_scaled_jacobian(const std::array<Point3, 4>& q);
+// The largest angle in degrees between the two triangles of either diagonal split of a quad: 0 when planar.
+double warp_deg(const std::array<Point3, 4>& q);
+// Longest over shortest side: 1 for a square or an equilateral triangle; +inf with a side of length 0.
+template <size_t N>
+double aspect_ratio(const std::array<Point3, N>& p) {
+  double shortest = std::numeric_limits<double>::infinity(), longest = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const double length = (p[(k + 1) % N] - p[k]).norm();
+    shortest = std::min(shortest, length);
+    longest = std::max(longest, length);
+  }
+  return shortest > 0 ? longest / shortest : std::numeric_limits<double>::infinity();
+}
 
 }  // namespace quadify

@@ -30,6 +30,8 @@ enum class FaultKind {
   kBadRegion,             // index: triangle (region list length or value)
   kBadConstrainedEdge,    // index: constrained edge
   kCoordinateRange,       // index: triangle whose edges are too long or too short for double precision
+  kNonOrientable,         // index: triangle where the orientation walk of its surface closes inconsistently
+  kPlanarFieldOnSurface,  // index: -1; a field source that exists only in the plane, given a surface mesh
 };
 
 std::string_view fault_kind_name(FaultKind kind);

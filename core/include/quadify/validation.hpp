@@ -20,12 +20,16 @@ constexpr double kMaxEdgeLength = 1e100;
 
 struct MeshCheck {
   Status status;
-  TriAdjacency adjacency;      // built on the way, valid when status is ok
-  size_t reoriented = 0;       // clockwise triangles turned counter-clockwise
+  TriAdjacency adjacency;  // built on the way, valid when status is ok
+  bool planar = true;      // every vertex at one z (surface.hpp's is_planar): the stages read (x, y)
+  // Planar: clockwise triangles turned counter-clockwise; a surface: triangles turned to agree with their
+  // component's majority.
+  size_t reoriented = 0;
   size_t unused_vertices = 0;  // vertices no triangle uses (kept, but reported)
 };
 
-// Checks the mesh for every fault of FaultKind and reorients clockwise triangles in place.
+// Checks the mesh for every fault of FaultKind and orients its triangles in place (planar: counter-clockwise; a
+// surface: consistently per connected component, see MeshCheck::reoriented).
 // On a non-ok status the mesh may be partly reoriented and must not be used.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it.
 MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control = {}, int threads = 0);

@@ -89,4 +89,6 @@ Point2 DirectionField::mesh_direction_at(const Point2& p) const {
 
 Point2 encode_direction(const Point2& unit, Averaging averaging) { return encode(unit, averaging); }
 
+Point2 decode_direction(const Point2& value, Averaging averaging) { return decode(value, 1.0, averaging); }
+
 }  // namespace quadify

@@ -6,17 +6,75 @@
 #include "quadify/field/grid.hpp"
 #include "quadify/field/harmonic.hpp"
 #include "quadify/field/samples.hpp"
+#include "quadify/option_names.hpp"
 
 namespace quadify {
 namespace {
 
 constexpr int kMinGridPoints = 2, kMaxGridPointsPerAxis = 4096;
 
+// kDirection on a planar mesh: the (x, y) of the direction, everywhere.
+Status planar_direction_field(const Point3& direction, Averaging averaging, DirectionField& out) {
+  const Point2 d = xy(direction);
+  if (!(d.squaredNorm() > 0)) {
+    FaultList faults;
+    faults.add(
+        FaultKind::kZeroFieldVector, -1,
+        "field.uniform: the direction (0, 0, z) is normal to the plane of the mesh, so it has no direction in it");
+    return faults.to_status();
+  }
+  DirectionGrid grid;
+  grid.spec.nx = grid.spec.ny = 2;
+  grid.directions.assign(4, d);
+  out = DirectionField::from_grid(grid, averaging);
+  return Status::ok();
+}
+
+Status surface_field(const TriMesh& mesh, const FieldOptions& fo, SurfaceField& out) {
+  if (is_planar_only(fo.source)) {
+    FaultList faults;
+    faults.add(FaultKind::kPlanarFieldOnSurface, -1,
+               "field: the " + std::string(option_name(fo.source)) +
+                   " field exists only for planar meshes (one z for all vertices); this mesh is a surface in 3D: "
+                   "give a uniform direction (x, y, z)");
+    return faults.to_status();
+  }
+  out = {SurfaceField::At::kTriangle, fo.averaging, std::vector<Point3>(mesh.triangles.size(), fo.direction)};
+  return Status::ok();
+}
+
 }  // namespace
+
+bool is_planar_only(FieldSource source) { return source != FieldSource::kDirection; }
+
+Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
+                   const RunControl& control, int threads, MeshField& out) {
+  if (!is_planar(mesh.vertices)) {
+    SurfaceField field;
+    const Status status = surface_field(mesh, fo, field);
+    if (status.is_ok()) out = std::move(field);
+    return status;
+  }
+  DirectionField field;
+  const Status status = build_field(mesh, adjacency, fo, control, threads, field);
+  if (status.is_ok()) out = std::move(field);
+  return status;
+}
 
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
                    const RunControl& control, int threads, DirectionField& out) {
+  if (!is_planar(mesh.vertices)) {
+    FaultList faults;
+    faults.add(FaultKind::kPlanarFieldOnSurface, -1,
+               "field: this field is read in the plane, and the mesh is not planar");
+    return faults.to_status();
+  }
   switch (fo.source) {
+    case FieldSource::kDirection: {
+      const Status status = planar_direction_field(fo.direction, fo.averaging, out);
+      if (!status.is_ok()) return status;
+      break;
+    }
     case FieldSource::kGrid:
       out = DirectionField::from_grid(fo.grid, fo.averaging);
       break;
@@ -57,6 +115,10 @@ void check_field_options(const FieldOptions& fo, FaultList& faults) {
   }
   if (fo.source == FieldSource::kGrid) check_grid(fo.grid, faults);
   if (fo.source == FieldSource::kSamples) check_samples(fo.samples, faults);
+  if (fo.source == FieldSource::kDirection && !(fo.direction.allFinite() && fo.direction.squaredNorm() > 0)) {
+    faults.add(fo.direction.allFinite() ? FaultKind::kZeroFieldVector : FaultKind::kNonFiniteFieldVector, -1,
+               "field.uniform: the direction must be finite and nonzero");
+  }
 }
 
 }  // namespace quadify

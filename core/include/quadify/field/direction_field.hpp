@@ -78,5 +78,8 @@ class DirectionField {
 
 // A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
 Point2 encode_direction(const Point2& unit, Averaging averaging);
+// The unit direction of an encoded value (a sum of encode_direction's of total weight about 1); zero where
+// |value| is at most 1e-9.
+Point2 decode_direction(const Point2& value, Averaging averaging);
 
 }  // namespace quadify

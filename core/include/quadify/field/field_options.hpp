@@ -3,6 +3,7 @@
 
 #include "quadify/control.hpp"
 #include "quadify/field/direction_field.hpp"
+#include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/status.hpp"
 
@@ -14,19 +15,28 @@ enum class FieldSource {
   kGrid,             // a user grid, eq. 5 only
   kBoundaryIdw,      // §4.4 samples on the domain boundary, averaged by eq. 9
   kBoundaryLaplace,  // harmonic field held to the boundary tangents (harmonic.hpp); samples, if any, pull it
+  kDirection,        // one constant 3D direction, projected onto each element's tangent plane
 };
+
+// Whether a source exists in the plane only (a non-planar mesh given one is a kPlanarFieldOnSurface fault).
+bool is_planar_only(FieldSource source);
 
 struct FieldOptions {
   FieldSource source = FieldSource::kBoundary;
   Averaging averaging = Averaging::kCross;
   FieldSamples samples;                // kSamples; kBoundaryLaplace: optional soft constraints
   DirectionGrid grid;                  // kGrid
+  Point3 direction = Point3::UnitX();  // kDirection: finite, nonzero (on a planar mesh: not along z)
   int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
   int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
 };
 
 // The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
-// that need the same field, e.g. to draw it). Option faults are not checked here: see check_field_options.
+// that need the same field, e.g. to draw it): a DirectionField on a planar mesh (is_planar), a SurfaceField on
+// any other. Option faults are not checked here: see check_field_options.
+Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
+                   const RunControl& control, int threads, MeshField& out);
+// The same on a planar mesh, for callers that read the field in the plane (a surface: kPlanarFieldOnSurface).
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
                    const RunControl& control, int threads, DirectionField& out);
 

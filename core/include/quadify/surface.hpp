@@ -1,0 +1,82 @@
+// Surfaces in space: triangle normals, an element's tangent frame, the best-fit plane of a quad, vertex normals.
+// A planar stage reads an element through its frame: the planar measures of quality.hpp then apply unchanged,
+// and a mesh in the plane z = const has the frame of the plane itself, which reads (x, y) exactly.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "quadify/geometry.hpp"
+#include "quadify/mesh.hpp"
+
+namespace quadify {
+
+// An orthonormal frame (e1, e2, n = e1 × e2) at origin: the tangent plane of an element.
+struct TangentFrame {
+  Point3 origin = Point3::Zero();
+  Point3 e1 = Point3::UnitX(), e2 = Point3::UnitY(), n = Point3::UnitZ();
+  bool is_xy = true;  // the frame of the plane z = const: to_plane and tangent read (x, y) with no arithmetic
+
+  // The point's coordinates in the plane (its projection onto it).
+  Point2 to_plane(const Point3& p) const {
+    if (is_xy) return xy(p);
+    const Point3 d = p - origin;
+    return {d.dot(e1), d.dot(e2)};
+  }
+  // The tangent components of a vector (its projection onto the plane).
+  Point2 tangent(const Point3& v) const { return is_xy ? xy(v) : Point2(v.dot(e1), v.dot(e2)); }
+  // The vector of tangent components u.
+  Point3 to_space(const Point2& u) const { return u.x() * e1 + u.y() * e2; }
+};
+
+// The frame with normal `normal` (unit) at `origin`, e1 along `along` projected onto the plane (or, if that is
+// zero, along the coordinate axis least aligned with the normal).
+TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Point3& along);
+
+// The unit normal of (a, b, c), counter-clockwise seen from its tip; zero for a degenerate triangle.
+Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
+// The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.
+template <size_t N>
+Point3 polygon_normal(const std::array<Point3, N>& p) {
+  Point3 sum = Point3::Zero();
+  for (size_t k = 0; k < N; ++k) sum += (p[k] - p[0]).cross(p[(k + 1) % N] - p[0]);  // relative: keeps precision
+  const double length = sum.norm();
+  return length > 0 ? Point3(sum / length) : Point3::Zero();
+}
+
+// The frame of a triangle (e1 along its first side) and of a quad's best-fit plane (e1 along q0→q1, origin at the
+// corners' mean): the plane itself (is_xy) for corners at one z whose normal is +z.
+TangentFrame triangle_frame(const Point3& a, const Point3& b, const Point3& c);
+TangentFrame quad_frame(const std::array<Point3, 4>& q);
+
+// The corners of an element in space, and in a frame.
+template <typename Index, size_t N>
+std::array<Point3, N> corners3(const std::vector<Point3>& vertices, const std::array<Index, N>& element) {
+  std::array<Point3, N> out;
+  for (size_t k = 0; k < N; ++k) out[k] = vertices[element[k]];
+  return out;
+}
+template <size_t N>
+std::array<Point2, N> in_frame(const TangentFrame& frame, const std::array<Point3, N>& p) {
+  std::array<Point2, N> out;
+  for (size_t k = 0; k < N; ++k) out[k] = frame.to_plane(p[k]);
+  return out;
+}
+
+// Per triangle: its unit normal (zero where degenerate).
+std::vector<Point3> triangle_normals(const TriMesh& mesh);
+// Per vertex: the area-weighted mean of the normals of its triangles, unit (zero for a vertex of none).
+std::vector<Point3> vertex_normals(const TriMesh& mesh);
+
+// The interior edges of a surface whose two triangles' normals (triangle_normals) differ by more than
+// max_dihedral_deg, tagged kFeatureEdgeTag, in edge order.
+std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::vector<Point3>& normals,
+                                      double max_dihedral_deg);
+
+// Whether every vertex has the same z: the planar case, which every stage reads in (x, y) as before.
+bool is_planar(const std::vector<Point3>& vertices);
+
+// The angle in degrees between two unit normals (0 for a zero normal).
+double angle_between_deg(const Point3& n0, const Point3& n1);
+
+}  // namespace quadify

@@ -1,0 +1,280 @@
+// Surfaces (issue 9): rigid motions, creases, orientation, the shell checks, a cylinder patch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
+#include "quadify/quality.hpp"
+#include "quadify/surface.hpp"
+#include "quadify/validation.hpp"
+
+namespace quadify {
+namespace {
+
+// A rotation about a skew axis, and a translation: no coordinate plane maps to one.
+Point3 moved(const Point3& p) {
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Point3(1, 2, 3).normalized()).toRotationMatrix();
+  return r * p + Point3(3, -2, 5);
+}
+Point3 turned(const Point3& v) { return moved(v) - moved(Point3::Zero()); }
+
+std::vector<testing::NamedMesh> golden_fixtures() {  // the meshes of regression_test.cpp
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  meshes.insert(meshes.begin(), {"structured_9x7", testing::structured_grid(9, 7, 0.5)});
+  testing::NamedMesh tagged{"structured_8x8_tagged", testing::structured_grid(8, 8)};
+  for (Index i = 0; i < 8; ++i) tagged.mesh.tagged_edges.push_back({4 * 9 + i, 4 * 9 + i + 1, 7});
+  tagged.mesh.tagged_edges.push_back({0, 1, 3});
+  meshes.insert(meshes.begin() + 1, std::move(tagged));
+  return meshes;
+}
+
+// A planar mesh moved rigidly into space, with its uniform field turned with it, gives the same pairs and figures:
+// the planar run reads (x, y), the moved one goes the surface path (frames, best-fit planes, the field projected).
+// (Not repair: it searches in the Z order of the triangles' (x, y), which a rotation changes; see the next test.)
+TEST(SurfaceRigidMotion, EveryGoldenFixtureGivesThePlanarPairsAndFigures) {
+  const Point3 d(std::cos(0.4), std::sin(0.4), 0);
+  for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kOptimal}) {
+    for (const auto& [name, mesh] : golden_fixtures()) {
+      SCOPED_TRACE(name + " pairing " + std::to_string(static_cast<int>(pairing)));
+      ConvertOptions options;
+      options.pairing = pairing;
+      options.field.source = FieldSource::kDirection;
+      options.field.direction = d;
+      const ConvertResult planar = convert(mesh, options);
+      ASSERT_TRUE(planar.status.is_ok()) << planar.status.message();
+      TriMesh moved_mesh = mesh;
+      for (Point3& p : moved_mesh.vertices) p = moved(p);
+      ASSERT_FALSE(is_planar(moved_mesh.vertices));
+      options.field.direction = turned(d);
+      const ConvertResult surface = convert(moved_mesh, options);
+      ASSERT_TRUE(surface.status.is_ok()) << surface.status.message();
+      EXPECT_EQ(surface.mesh.quad_sources, planar.mesh.quad_sources);
+      EXPECT_EQ(surface.mesh.quads, planar.mesh.quads);
+      EXPECT_EQ(surface.mesh.triangle_sources, planar.mesh.triangle_sources);
+      const Metrics &a = planar.metrics, &b = surface.metrics;
+      EXPECT_NEAR(b.mean_e_g, a.mean_e_g, 1e-9);
+      EXPECT_NEAR(b.mean_e_d, a.mean_e_d, 1e-9);
+      EXPECT_NEAR(b.max_e_g, a.max_e_g, 1e-9);
+      EXPECT_NEAR(b.e_t, a.e_t, 1e-9);
+      EXPECT_NEAR(b.min_scaled_jacobian, a.min_scaled_jacobian, 1e-9);
+      EXPECT_NEAR(b.max_aspect_ratio, a.max_aspect_ratio, 1e-9);
+      EXPECT_NEAR(b.max_warp_deg, 0.0, 1e-6);  // planar quads, moved
+      EXPECT_EQ(b.inverted_elements, a.inverted_elements);
+    }
+  }
+}
+
+// Repair on a moved fixture: never fewer quads than greedy on the same moved mesh, and as valid.
+TEST(SurfaceRigidMotion, RepairOnAMovedFixtureKeepsItsGuarantees) {
+  for (const auto& [name, mesh] : golden_fixtures()) {
+    SCOPED_TRACE(name);
+    TriMesh moved_mesh = mesh;
+    for (Point3& p : moved_mesh.vertices) p = moved(p);
+    ConvertOptions options;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = turned(Point3(1, 0, 0));
+    options.pairing = PairingStrategy::kGreedy;
+    const ConvertResult greedy = convert(moved_mesh, options);
+    options.pairing = PairingStrategy::kRepair;
+    const ConvertResult repair = convert(moved_mesh, options);
+    ASSERT_TRUE(greedy.status.is_ok() && repair.status.is_ok()) << repair.status.message();
+    EXPECT_GE(repair.mesh.quads.size(), greedy.mesh.quads.size());
+    EXPECT_EQ(repair.metrics.inverted_elements, 0u);
+    EXPECT_EQ(2 * repair.mesh.quads.size() + repair.mesh.triangles.size(), mesh.triangles.size());
+  }
+}
+
+// The 8×8 grid folded by 90° about the line x = y, which its cells' diagonals run along.
+TriMesh folded_sheet() {
+  TriMesh mesh = testing::structured_grid(8, 8);
+  for (Point3& p : mesh.vertices) {
+    if (p.y() <= p.x()) continue;
+    const double along = (p.x() + p.y()) / 2, off = (p.y() - p.x()) / std::numbers::sqrt2;
+    p = Point3(along, along, off);
+  }
+  return mesh;
+}
+
+// Whether a quad has corners strictly on both sides of the crease (y < x, and z > 0).
+bool spans_crease(const QuadMesh& mesh, const std::array<Index, 4>& q) {
+  bool flat = false, raised = false;
+  for (Index v : q) {
+    const Point3& p = mesh.vertices[v];
+    flat |= p.z() == 0 && p.y() < p.x();
+    raised |= p.z() > 0;
+  }
+  return flat && raised;
+}
+
+TEST(SurfaceCrease, NoQuadSpansA90DegreeCreaseAt30ButSomeDoAt100) {
+  for (const PairingStrategy pairing :
+       {PairingStrategy::kGreedy, PairingStrategy::kOptimal, PairingStrategy::kRepair}) {
+    ConvertOptions options;
+    options.pairing = pairing;
+    options.weight = 0;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = Point3(1, 1, 0);
+    const ConvertResult sharp = convert(folded_sheet(), options);
+    ASSERT_TRUE(sharp.status.is_ok()) << sharp.status.message();
+    size_t spanning = 0;
+    for (const auto& q : sharp.mesh.quads) spanning += spans_crease(sharp.mesh, q);
+    EXPECT_EQ(spanning, 0u);
+    size_t features = 0;
+    for (const TaggedEdge& e : sharp.mesh.tagged_edges) features += e.tag == kFeatureEdgeTag;
+    EXPECT_EQ(features, 8u);  // the diagonals of the cells (i, i), which the fold runs along
+    options.max_dihedral_deg = 100;
+    const ConvertResult blunt = convert(folded_sheet(), options);
+    ASSERT_TRUE(blunt.status.is_ok()) << blunt.status.message();
+    spanning = 0;
+    for (const auto& q : blunt.mesh.quads) spanning += spans_crease(blunt.mesh, q);
+    EXPECT_GT(spanning, 0u);
+    for (const TaggedEdge& e : blunt.mesh.tagged_edges) EXPECT_NE(e.tag, kFeatureEdgeTag);
+  }
+}
+
+// Two triangles of the unit square bent along its diagonal by 45°: one quad at 60°, none at 30°.
+TEST(SurfaceCrease, TheDihedralLimitDecidesASinglePair) {
+  TriMesh mesh;
+  const double c = std::cos(std::numbers::pi / 4), s = std::sin(std::numbers::pi / 4);
+  // (0,1,0) turned about the diagonal from (0,0,0) to (1,1,0) by 45°.
+  const Point3 off = Point3(-1, 1, 0) / 2;
+  mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0),
+                   Point3(0.5, 0.5, 0) + c * off + s * off.norm() * Point3(0, 0, 1)};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  ConvertOptions options;
+  options.pairing = PairingStrategy::kGreedy;
+  options.field.source = FieldSource::kDirection;
+  options.max_dihedral_deg = 30;
+  EXPECT_EQ(convert(mesh, options).mesh.quads.size(), 0u);
+  options.max_dihedral_deg = 60;
+  EXPECT_EQ(convert(mesh, options).mesh.quads.size(), 1u);
+  EXPECT_NEAR(angle_between_deg(triangle_normal(mesh.vertices[0], mesh.vertices[1], mesh.vertices[2]),
+                                triangle_normal(mesh.vertices[0], mesh.vertices[2], mesh.vertices[3])),
+              45.0, 1e-9);
+}
+
+// A strip round a circle with n segments; a half twist makes it a Möbius strip.
+TriMesh strip(int n, bool twisted) {
+  TriMesh mesh;
+  for (int i = 0; i < n; ++i) {
+    const double phi = 2 * std::numbers::pi * i / n, half = twisted ? phi / 2 : std::numbers::pi / 2;
+    const Point3 centre(3 * std::cos(phi), 3 * std::sin(phi), 0);
+    const Point3 across = std::cos(half) * Point3(std::cos(phi), std::sin(phi), 0) + std::sin(half) * Point3::UnitZ();
+    mesh.vertices.push_back(centre - 0.5 * across);
+    mesh.vertices.push_back(centre + 0.5 * across);
+  }
+  for (int i = 0; i < n; ++i) {
+    const bool closing = i == n - 1;
+    const Index a = 2 * i, b = 2 * i + 1;
+    // The next pair, swapped where a half twist closes the strip.
+    const Index c = closing ? (twisted ? 1 : 0) : 2 * i + 2, d = closing ? (twisted ? 0 : 1) : 2 * i + 3;
+    mesh.triangles.push_back({a, c, d});
+    mesh.triangles.push_back({a, d, b});
+  }
+  return mesh;
+}
+
+TEST(SurfaceOrientation, AMobiusStripIsNamedAndARingIsOriented) {
+  TriMesh mobius = strip(24, true);
+  const MeshCheck m = validate_and_orient(mobius);
+  ASSERT_FALSE(m.status.is_ok());
+  ASSERT_FALSE(m.status.faults().empty());
+  EXPECT_EQ(m.status.faults()[0].kind, FaultKind::kNonOrientable) << m.status.faults()[0].message;
+  EXPECT_EQ(m.status.fault_count(), 1u);
+
+  TriMesh ring = strip(24, false);
+  for (size_t t : {3u, 10u, 11u}) std::swap(ring.triangles[t][1], ring.triangles[t][2]);  // a minority flipped
+  const TriMesh given = ring;
+  const MeshCheck r = validate_and_orient(ring);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  EXPECT_FALSE(r.planar);
+  EXPECT_EQ(r.reoriented, 3u);
+  for (size_t t : {3u, 10u, 11u}) EXPECT_NE(ring.triangles[t], given.triangles[t]);
+  EXPECT_EQ(ring.triangles[0], given.triangles[0]);
+  // Consistent: the two triangles of every interior edge run it in opposite directions.
+  auto runs = [&](size_t t, Index from, Index to) {
+    for (int k = 0; k < 3; ++k)
+      if (ring.triangles[t][k] == from && ring.triangles[t][(k + 1) % 3] == to) return true;
+    return false;
+  };
+  const TriAdjacency adjacency = build_adjacency(ring);
+  size_t interior = 0;
+  for (size_t e = 0; e < adjacency.topology.edges.size(); ++e) {
+    const auto [f0, f1] = adjacency.topology.edge_faces[e];
+    if (f1 == kNone) continue;
+    ++interior;
+    const auto [lo, hi] = adjacency.topology.edges[e];
+    EXPECT_NE(runs(static_cast<size_t>(f0), lo, hi), runs(static_cast<size_t>(f1), lo, hi)) << "edge " << e;
+  }
+  EXPECT_EQ(interior, 2 * 24u);  // a diagonal and a rung per segment
+}
+
+TEST(SurfaceQuality, WarpAndAspectRatioAgainstHandValues) {
+  // (0,0,0) (1,0,0) (1,1,1) (0,1,0): the split along q0–q2 has normals (0,−1,1) and (−1,0,1), 60° apart; the one
+  // along q1–q3 has (−1,−1,1) and (0,0,1), acos(1/√3) ≈ 54.7° apart.
+  const std::array<Point3, 4> q = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 1), Point3(0, 1, 0)};
+  EXPECT_NEAR(warp_deg(q), 60.0, 1e-12);
+  EXPECT_NEAR(warp_deg({Point3(0, 0, 2), Point3(3, 0, 2), Point3(3, 1, 2), Point3(0, 1, 2)}), 0.0, 1e-12);
+  EXPECT_NEAR(aspect_ratio(std::array<Point3, 4>{Point3(0, 0, 0), Point3(3, 0, 0), Point3(3, 0, 1), Point3(0, 0, 1)}),
+              3.0, 1e-15);
+  EXPECT_NEAR(aspect_ratio(std::array<Point3, 3>{Point3(0, 0, 0), Point3(4, 0, 0), Point3(0, 3, 0)}), 5.0 / 3, 1e-15);
+  // Through the metrics: one quad of warp 60° and sides 1, √2, √2, 1.
+  QuadMesh mesh;
+  mesh.vertices = {q.begin(), q.end()};
+  mesh.quads = {{0, 1, 2, 3}};
+  mesh.quad_sources = {{0, 1}};
+  TriMesh triangles;
+  triangles.vertices = mesh.vertices;
+  triangles.triangles = {{0, 1, 3}, {1, 2, 3}};
+  const MeshField field =
+      SurfaceField{SurfaceField::At::kTriangle, Averaging::kCross, {Point3(1, 0, 0), Point3(1, 0, 0)}};
+  const Metrics m = compute_metrics(mesh, FieldView(field, triangles));
+  EXPECT_NEAR(m.max_warp_deg, 60.0, 1e-12);
+  EXPECT_NEAR(m.max_aspect_ratio, std::sqrt(2.0), 1e-15);
+}
+
+TEST(SurfaceCylinder, NoElementHasAScaledJacobianAtOrBelowZero) {
+  TriMesh patch = testing::perturbed_grid(16, 12, 0.25, 5);
+  for (Point3& p : patch.vertices) {  // a third of a cylinder of radius 4, axis z
+    const double angle = p.x() / 16 * 2 * std::numbers::pi / 3;
+    p = Point3(4 * std::cos(angle), 4 * std::sin(angle), p.y() * 0.7);
+  }
+  for (const PairingStrategy pairing :
+       {PairingStrategy::kGreedy, PairingStrategy::kOptimal, PairingStrategy::kRepair}) {
+    ConvertOptions options;
+    options.pairing = pairing;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = Point3(0, 0, 1);  // along the axis
+    const ConvertResult r = convert(patch, options);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    EXPECT_GT(r.mesh.quads.size(), patch.triangles.size() / 3);
+    EXPECT_EQ(r.metrics.inverted_elements, 0u);
+    EXPECT_GT(r.metrics.min_scaled_jacobian, 0.0);
+    for (const auto& q : r.mesh.quads) EXPECT_GT(surface_scaled_jacobian(corners3(r.mesh.vertices, q)), 0.0);
+    EXPECT_LT(r.metrics.max_warp_deg, options.max_dihedral_deg);
+  }
+}
+
+TEST(SurfaceField, APlanarOnlySourceOnASurfaceIsANamedFault) {
+  TriMesh ring = strip(12, false);
+  ConvertOptions options;  // the boundary field: planar only today
+  const ConvertResult r = convert(ring, options);
+  ASSERT_FALSE(r.status.is_ok());
+  ASSERT_FALSE(r.status.faults().empty());
+  EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kPlanarFieldOnSurface);
+}
+
+TEST(SurfaceFrame, APlaneAtOneZIsReadInXyExactly) {
+  const TangentFrame f =
+      quad_frame({Point3(0.1, 0.2, 7), Point3(1.3, 0.2, 7), Point3(1.3, 1.7, 7), Point3(0.1, 1.7, 7)});
+  EXPECT_TRUE(f.is_xy);
+  EXPECT_EQ(f.to_plane(Point3(0.1, 0.2, 7)), Point2(0.1, 0.2));
+  const TangentFrame g = triangle_frame(Point3(0, 0, 1), Point3(0, 1, 1), Point3(1, 0, 1));  // facing −z
+  EXPECT_FALSE(g.is_xy);
+  EXPECT_NEAR(g.n.z(), -1.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace quadify
