@@ -1,4 +1,4 @@
-# quadify_mesh_io: mesh files in and out (.msh, .vtk, .obj, .off, Triangle .node/.ele). Used by the client only.
+# quadify_mesh_io: mesh files in and out (.msh, .vtk, .obj, .off, .stl, Triangle .node/.ele). Used by the client only.
 add_library(quadify_mesh_io STATIC
   src/mesh_io.cpp
   src/reader_support.cpp
@@ -6,6 +6,8 @@ add_library(quadify_mesh_io STATIC
   src/read_vtk.cpp
   src/read_obj_off.cpp
   src/read_triangle.cpp
+  src/read_stl.cpp
+  src/output.cpp
   src/write_mesh.cpp
 )
 target_include_directories(quadify_mesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,5 @@
 // Mesh files: Gmsh .msh (4.1 and 2.2, ASCII and binary), VTK legacy .vtk (ASCII and binary), Wavefront
-// .obj, .off and Triangle's .node + .ele pair. The core never reads files; the client does, through this.
+// .obj, .off, STL (ASCII and binary) and Triangle's .node + .ele pair. The core never reads files; the client does, through this.
 #pragma once
 
 #include <filesystem>
@@ -9,13 +9,14 @@
 #include <string_view>
 #include <vector>
 
+#include "quadify/data_array.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::io {
 
-enum class MeshFormat { kMsh, kVtk, kObj, kOff, kTriangle };
+enum class MeshFormat { kMsh, kVtk, kObj, kOff, kTriangle, kStl };
 
-// From the extension: .msh, .vtk, .obj, .off, and .node or .ele (the pair is found from either name).
+// From the extension: .msh, .vtk, .obj, .off, .stl, and .node or .ele (the pair is found from either name).
 std::optional<MeshFormat> format_from_path(const std::filesystem::path& path);
 
 struct ReadResult {
@@ -25,10 +26,15 @@ struct ReadResult {
   std::vector<std::string> notes;  // what was skipped, e.g. "skipped 40 line elements"
   std::map<int32_t, std::string> region_names;    // .msh $PhysicalNames of surfaces, by physical tag
   std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
+  std::vector<DataArray> data_arrays;               // in file order
 };
 
 // Reads any supported format; 3D coordinates are accepted only when every z is the same (planar).
 // Vertices no triangle, quad or tagged edge uses are dropped (and counted in notes); the rest keep file order.
+// STL: corners closer than 1e-9 x the bounding box diagonal are welded into one vertex (in file order, through a
+// hash grid: deterministic); notes say how many were welded. Facets that weld degenerate are kept (validation
+// names them). A file is binary when its size is what the facet count at byte 80 says (even if it begins with
+// "solid"), unless what follows a "solid" line reads as ASCII STL.
 // Regions: the .msh physical surface (0 for faces outside one when others have one), the VTK cell array
 // "region", "gmsh:physical", "CellEntityIds" or else the first integer one, the first .ele attribute.
 // Never throws; files are memory-mapped and no count in a header is trusted beyond what the file can hold.
@@ -44,10 +50,14 @@ struct FileView {
 // .node file and `ele` as the .ele file; the other formats ignore `ele`.
 ReadResult read_mesh(MeshFormat format, const FileView& file, const FileView& ele = {});
 
-// Writes .msh 4.1 (ASCII), .vtk (legacy ASCII) or .obj; returns the error message, empty on success.
+struct WriteOptions {
+  bool binary = false;  // binary .msh 4.1 (this machine's byte order, as Gmsh writes it) and .vtk (big-endian)
+};
+
+// Writes .msh 4.1 or .vtk (legacy, ASCII or binary), or .obj; returns the error message, empty on success.
 // Regions go to .msh (physical surfaces; region 0 is written without one, negative regions are an error) and
 // .vtk (CELL_DATA "region"); tagged edges (positive tags) only to .msh, as physical lines. .obj holds geometry.
-std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh);
+std::string write_mesh(const std::filesystem::path& path, const QuadMesh& mesh, const WriteOptions& options = {});
 
 // The triangles of a read mesh as conversion input; fails (error set) when the mesh has quads.
 bool to_tri_mesh(const QuadMesh& mesh, TriMesh& out, std::string& error);
