@@ -1,7 +1,7 @@
 // Times quadify_mesh_io on one file: RUNS reads of MESH, then RUNS writes of what was read to OUTDIR/out.vtk and
 // OUTDIR/out.msh (ASCII, as the client writes by default; binary with --binary, each then read back RUNS times).
 // Prints one line per step and run, in milliseconds.
-// Usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary]
+// Usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary | --read-only]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,8 +23,9 @@ double milliseconds(F f) {
 
 int main(int argc, char** argv) {
   const bool binary = argc == 5 && std::string(argv[4]) == "--binary";
-  if (argc < 3 || argc > 5 || (argc == 5 && !binary)) {
-    std::fprintf(stderr, "usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary]\n");
+  const bool read_only = argc == 5 && std::string(argv[4]) == "--read-only";
+  if (argc < 3 || argc > 5 || (argc == 5 && !binary && !read_only)) {
+    std::fprintf(stderr, "usage: mesh_io_bench MESH OUTDIR [RUNS] [--binary | --read-only]\n");
     return 2;
   }
   const std::filesystem::path input = argv[1], outdir = argv[2];
@@ -39,10 +40,12 @@ int main(int argc, char** argv) {
     std::printf("read %s %.1f\n", input.filename().c_str(), ms);
   }
   for (const char* name : {"out.vtk", "out.msh"}) {
+    if (read_only) break;
     for (int r = 0; r < runs; ++r) {
       std::string error;
-      const double ms =
-          milliseconds([&] { error = quadify::io::write_mesh(outdir / name, read.mesh, {.binary = binary}); });
+      const double ms = milliseconds([&] {
+        error = quadify::io::write_mesh(outdir / name, read.mesh, {.binary = binary});
+      });
       if (!error.empty()) {
         std::fprintf(stderr, "mesh_io_bench: %s\n", error.c_str());
         return 1;

@@ -1,5 +1,7 @@
 #include "rpc.hpp"
 
+#include <algorithm>
+
 #include "channel.hpp"
 #include "quadify/packed.hpp"
 
@@ -15,8 +17,12 @@ std::shared_ptr<grpc::Channel> make_channel(const std::string& target) {
 v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
-  m.set_dimension(2);
-  proto::append_points(mesh.vertices, 2, *m.mutable_coordinates());
+  // Planar (dimension 2, x and y only) when every vertex has one z, as the readers make a planar file's; else 3D.
+  const bool planar = std::all_of(mesh.vertices.begin(), mesh.vertices.end(),
+                                  [&](const Point3& p) { return p.z() == mesh.vertices.front().z(); });
+  const int dimension = planar ? 2 : 3;
+  m.set_dimension(dimension);
+  proto::append_points(mesh.vertices, dimension, *m.mutable_coordinates());
   proto::append_packed(mesh.triangles, *m.mutable_triangles());
   m.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
   for (const TaggedEdge& e : mesh.tagged_edges) {

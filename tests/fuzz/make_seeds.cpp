@@ -142,7 +142,7 @@ void request_seeds(const fs::path& out) {
   v1::Mesh& m = *planar.mutable_mesh();
   m.set_dimension(3);
   m.clear_coordinates();
-  for (const Point2& p : testing::structured_grid(2, 1).vertices) {
+  for (const Point3& p : testing::structured_grid(2, 1).vertices) {
     m.add_coordinates(p.x());
     m.add_coordinates(p.y());
     m.add_coordinates(-4.5);

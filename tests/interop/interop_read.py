@@ -231,7 +231,7 @@ for path in result_files:
     check.equal(f"{name}: displacement is a 3-vector per vertex", (location, components, len(rows)),
                 ("vertex", 3, len(got.coordinates)))
     check.equal(f"{name}: displacement values at our vertices", [[round(v, 9) for v in r] for r in rows],
-                [[round(v, 9) for v in displacement(x, y)] for x, y in got.coordinates])
+                [[round(v, 9) for v in displacement(x, y)] for x, y, _ in got.coordinates])
     location, components, rows = got.arrays.get("stress", (None, 0, []))
     check.equal(f"{name}: stress is a 9-tensor per triangle", (location, components, len(rows)),
                 ("triangle", 9, len(got.triangle_corners)))

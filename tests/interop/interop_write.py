@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Files quadify WRITES (.msh 4.1 and .vtk, ASCII and binary, .obj) must read correctly in meshio and, for .msh
-and .vtk, in gmsh.
+"""Files quadify WRITES (.msh 4.1 and .vtk, ASCII and binary, .obj; planar and 3D) must read correctly in meshio and,
+for .msh and .vtk, in gmsh.
 
 Usage: interop_write.py WRITE_SAMPLE MESH_DUMP WORK_DIR
 The sample mesh is built here independently of write_sample.cpp, from the same description: a 3 x 2 grid with
@@ -18,8 +18,10 @@ write_sample, _, work = sys.argv[1:4]
 os.makedirs(work, exist_ok=True)
 
 
-def expected():
-    xy = [(1.5 * i + 0.25 * j, 0.75 * j - 0.125) for j in range(3) for i in range(4)]
+def expected(surface):
+    """The sample; with `surface` its vertices lifted to z = 0.5 i^2 - 0.25 j (a curved sheet)."""
+    xy = [(1.5 * i + 0.25 * j, 0.75 * j - 0.125, 0.5 * i * i - 0.25 * j if surface else 0.0)
+          for j in range(3) for i in range(4)]
 
     def v(i, j):
         return xy[i + 4 * j]
@@ -113,11 +115,16 @@ def from_gmsh(path):
 
 
 check = Checker()
-want = expected()
-for ext, region_array, binary in ((".msh", "gmsh:physical", False), (".vtk", "region", False), (".obj", None, False),
-                                  (".msh", "gmsh:physical", True), (".vtk", "region", True)):
-    path = os.path.join(work, ("binary" if binary else "sample") + ext)
-    subprocess.run([write_sample, path] + (["--binary"] if binary else []), check=True, timeout=60)
+cases = [(".msh", "gmsh:physical", False), (".vtk", "region", False), (".obj", None, False),
+         (".msh", "gmsh:physical", True), (".vtk", "region", True)]
+for (ext, region_array, binary), surface in [(c, s) for s in (False, True) for c in cases]:
+    want = expected(surface)
+    path = os.path.join(work, ("surface_" if surface else "") + ("binary" if binary else "sample") + ext)
+    subprocess.run([write_sample, path] + (["--binary"] if binary else []) + (["--surface"] if surface else []),
+                   check=True, timeout=60)
+    z_wanted = sorted({p[2] for p in want.vertices})
+    if surface:
+        ext += " (surface)"
     if binary:
         ext += " (binary)"
         with open(path, "rb") as f:
@@ -126,17 +133,16 @@ for ext, region_array, binary in ((".msh", "gmsh:physical", False), (".vtk", "re
     mesh = meshio.read(path)
     check.equal(f"meshio {ext}: cell types", sorted({b.type for b in mesh.cells}),
                 sorted(["triangle", "quad"] + (["line"] if ext.startswith(".msh") else [])))
-    check.equal(f"meshio {ext}: z coordinates", sorted({float(p[2]) for p in mesh.points} if mesh.points.shape[1] == 3
-                                                        else {0.0}), [0.0])
+    check.equal(f"meshio {ext}: z coordinates", sorted({round(float(p[2]), 9) for p in mesh.points}), z_wanted)
     got = from_meshio(mesh, region_array)
     check.compare(f"meshio reads our {ext}", got, want, regions=region_array is not None, edges=ext.startswith(".msh"))
     if ext.startswith(".vtk"):
         got, z = from_gmsh_entities(path)
-        check.equal(f"gmsh {ext}: z coordinates", z, [0.0])
+        check.equal(f"gmsh {ext}: z coordinates", [round(v, 9) for v in z], z_wanted)
         check.compare(f"gmsh reads our {ext}", got, want, regions=False, edges=False)
     if ext.startswith(".msh"):
         got, z, total, grouped = from_gmsh(path)
-        check.equal(f"gmsh {ext}: z coordinates", z, [0.0])
+        check.equal(f"gmsh {ext}: z coordinates", [round(v, 9) for v in z], z_wanted)
         check.equal(f"gmsh {ext}: every element in a physical group", grouped, total)
         check.compare(f"gmsh reads our {ext}", got, want)
 check.finish("interop_write")

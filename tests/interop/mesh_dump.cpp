@@ -1,5 +1,5 @@
 // Reads a mesh with quadify_mesh_io and prints it as plain text for the interop scripts:
-//   vertices N / x y ... / triangles N regions R / a b c [region] ... / quads N regions R / ... /
+//   dimension D / vertices N / x y z ... / triangles N regions R / a b c [region] ... / quads N regions R / ... /
 //   tagged_edges N / a b tag ... / notes N / text ... / arrays N / name vertex|triangle components rows / values ...
 // On a read error it prints "error <message>" and exits 1.
 #include <cstdio>
@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   }
   const quadify::QuadMesh& m = read.mesh;
   const bool regions = !m.triangle_regions.empty() || !m.quad_regions.empty();
+  std::printf("dimension %d\n", read.dimension);
   std::printf("vertices %zu\n", m.vertices.size());
-  for (const auto& p : m.vertices) std::printf("%.17g %.17g\n", p.x(), p.y());
+  for (const auto& p : m.vertices) std::printf("%.17g %.17g %.17g\n", p.x(), p.y(), p.z());
   std::printf("triangles %zu regions %d\n", m.triangles.size(), regions ? 1 : 0);
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     std::printf("%u %u %u %d\n", m.triangles[t][0], m.triangles[t][1], m.triangles[t][2],

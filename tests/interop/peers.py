@@ -20,8 +20,10 @@ def import_peers():
     return gmsh, meshio
 
 
-def point(xy):
-    return (round(float(xy[0]), 9) + 0.0, round(float(xy[1]), 9) + 0.0)
+def point(p):
+    """A vertex as a comparable key: x, y and z (0 for a 2D point), rounded to 1e-9."""
+    z = p[2] if len(p) > 2 else 0.0
+    return (round(float(p[0]), 9) + 0.0, round(float(p[1]), 9) + 0.0, round(float(z), 9) + 0.0)
 
 
 def face_key(corners):
@@ -63,6 +65,7 @@ def run_dump(dump, path):
         return [int(p) for p in parts[1::2]] if len(parts) > 2 else [int(parts[1])]
 
     m = Mesh()
+    (m.dimension,) = header("dimension")
     (n,) = header("vertices")
     xy = [tuple(float(v) for v in lines[pos + i].split()) for i in range(n)]
     pos += n

@@ -7,6 +7,7 @@ add_executable(quadify_mesh_io_tests
   read_triangle_test.cpp
   read_stl_test.cpp
   data_arrays_test.cpp
+  surfaces_test.cpp
   samples.cpp
   malformed_test.cpp
   write_test.cpp

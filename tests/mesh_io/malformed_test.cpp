@@ -76,9 +76,6 @@ std::vector<Case> cases() {
        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 0 x "
        "1 2 3\n",
        "bad.msh:12: expected an element tag value (an integer), found \"x\""},
-      {"MshNonPlanar", "bad.msh", msh41(kNodes, "0 0 0\n1 0 0\n1 1 0.5\n0 1 0\n", "2 1 2 1\n1 1 2 3\n"),
-       "bad.msh: vertex 2 has z = 0.500000 but vertex 0 has z = 0.000000; only planar meshes (one z for all "
-       "vertices) are supported"},
       {"MshOnlyLines", "bad.msh", msh41(kNodes, kCoordinates, "1 1 1 1\n1 1 2\n"),
        "bad.msh: no triangles or quads found"},
 

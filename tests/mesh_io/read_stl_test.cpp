@@ -50,7 +50,8 @@ void expect_square(const ReadResult& r) {
   EXPECT_EQ(r.mesh.triangles[0][0], r.mesh.triangles[1][0]);
   EXPECT_EQ(r.mesh.triangles[0][2], r.mesh.triangles[1][1]);
   for (const auto& t : r.mesh.triangles) {
-    EXPECT_NEAR(signed_area(r.mesh.vertices[t[0]], r.mesh.vertices[t[1]], r.mesh.vertices[t[2]]), 0.5, 1e-15);
+    const auto& V = r.mesh.vertices;
+    EXPECT_NEAR(signed_area(xy(V[t[0]]), xy(V[t[1]]), xy(V[t[2]])), 0.5, 1e-15);
   }
   EXPECT_TRUE(has_note(r, "welded 6 facet corners into 4 vertices (2 welded")) << ::testing::PrintToString(r.notes);
 }

@@ -38,6 +38,7 @@ void expect_same_geometry(const QuadMesh& want, const QuadMesh& got) {
   for (size_t i = 0; i < want.vertices.size(); ++i) {
     EXPECT_EQ(got.vertices[i].x(), want.vertices[i].x()) << "vertex " << i;  // exact: shortest round-trip form
     EXPECT_EQ(got.vertices[i].y(), want.vertices[i].y()) << "vertex " << i;
+    EXPECT_EQ(got.vertices[i].z(), want.vertices[i].z()) << "vertex " << i;
   }
   EXPECT_EQ(got.quads, want.quads);
   EXPECT_EQ(got.triangles, want.triangles);
@@ -188,7 +189,7 @@ TEST(Write, FilesLargerThanTheBufferReadBackExactly) {
   QuadMesh m;
   constexpr int kSide = 300;  // 180k triangles: about 6 MB of ASCII .msh
   for (int j = 0; j <= kSide; ++j) {
-    for (int i = 0; i <= kSide; ++i) m.vertices.emplace_back(i / 7.0, j / 3.0 + i * 1e-9);
+    for (int i = 0; i <= kSide; ++i) m.vertices.emplace_back(i / 7.0, j / 3.0 + i * 1e-9, (i - j) / 11.0);
   }
   auto v = [](int i, int j) { return static_cast<Index>(i + (kSide + 1) * j); };
   for (int j = 0; j < kSide; ++j) {
@@ -204,6 +205,7 @@ TEST(Write, FilesLargerThanTheBufferReadBackExactly) {
       EXPECT_GT(std::filesystem::file_size(test_dir() / name), 2u << 20);
       const ReadResult r = read_mesh(test_dir() / name);
       ASSERT_TRUE(r.ok) << r.error;
+      EXPECT_EQ(r.dimension, 3);
       expect_same_geometry(m, r.mesh);
     }
   }

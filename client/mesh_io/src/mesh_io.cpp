@@ -132,7 +132,8 @@ void place_arrays(RawMesh& raw, const std::vector<Index>& remap, size_t vertex_c
   }
 }
 
-// Checks that the faces lie in one plane z = const, drops unused vertices and builds the QuadMesh.
+// Drops unused vertices, tells a planar mesh (one z for every vertex a face or tagged edge uses, within 1e-12 of the
+// extent: its z are then made exactly that one) from a 3D one, and builds the QuadMesh.
 void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   if (raw.triangles.empty() && raw.quads.empty()) throw ParseError{file + ": no triangles or quads found"};
   std::vector<Index> remap(raw.vertices.size(), TagMap::kAbsent);
@@ -144,42 +145,40 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
   }
   for (const auto& e : raw.tagged_edges) remap[e.v0] = remap[e.v1] = 0;
 
-  const auto& xy = raw.vertices.xy;
-  const auto& z = raw.vertices.z;
+  std::vector<Point3>& points = raw.vertices.points;
   double extent = 0, z0 = 0;
   bool first = true;
-  size_t first_vertex = 0;
-  for (size_t i = 0; i < xy.size(); ++i) {
+  for (size_t i = 0; i < points.size(); ++i) {
     if (remap[i] != 0) continue;
-    if (first) {
-      z0 = z[i];
-      first_vertex = i;
-      first = false;
-    }
-    extent = std::max({extent, std::abs(xy[i].x()), std::abs(xy[i].y())});
+    if (first) z0 = points[i].z();
+    first = false;
+    extent = std::max({extent, std::abs(points[i].x()), std::abs(points[i].y())});
   }
   const double tolerance = 1e-12 * std::max(1.0, extent);
   Index next = 0;
-  for (size_t i = 0; i < xy.size(); ++i) {
+  bool planar = true;
+  for (size_t i = 0; i < points.size(); ++i) {
     if (remap[i] != 0) continue;
-    if (std::abs(z[i] - z0) > tolerance) {
-      throw ParseError{file + ": vertex " + std::to_string(i) + " has z = " + std::to_string(z[i]) + " but vertex " +
-                       std::to_string(first_vertex) + " has z = " + std::to_string(z0) +
-                       "; only planar meshes (one z for all vertices) are supported"};
-    }
+    planar = planar && std::abs(points[i].z() - z0) <= tolerance;
     remap[i] = next++;
   }
   QuadMesh& mesh = result.mesh;
   mesh = {};
-  mesh.vertices.reserve(next);
-  for (size_t i = 0; i < raw.vertices.size(); ++i) {
-    if (remap[i] != TagMap::kAbsent) mesh.vertices.emplace_back(xy[i].x(), xy[i].y(), z[i]);
-  }
-  if (next != xy.size()) {
-    result.notes.push_back("dropped " + std::to_string(raw.vertices.size() - next) +
+  if (next == points.size()) {
+    mesh.vertices = std::move(points);
+  } else {
+    mesh.vertices.reserve(next);
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (remap[i] != TagMap::kAbsent) mesh.vertices.push_back(points[i]);
+    }
+    result.notes.push_back("dropped " + std::to_string(points.size() - next) +
                            " vertices no face or tagged edge uses");
   }
-  if (z0 != 0) result.notes.push_back("the mesh lies in the plane z = " + std::to_string(z0));
+  result.dimension = planar ? 2 : 3;
+  if (planar) {
+    for (Point3& p : mesh.vertices) p.z() = z0;
+  }
+  if (planar && z0 != 0) result.notes.push_back("the mesh lies in the plane z = " + std::to_string(z0));
   place_arrays(raw, remap, next, result);
   if (next != remap.size()) {  // renumber; otherwise the indices stand
     for (auto& t : raw.triangles) t = {remap[t[0]], remap[t[1]], remap[t[2]]};

@@ -225,22 +225,15 @@ class TagMap {
   std::unordered_map<int64_t, Index> sparse_;
 };
 
-// Vertex coordinates as read: x, y as the core wants them, z apart for the planarity check.
+// Vertex coordinates as read, x, y, z.
 struct RawVertices {
-  std::vector<Point2> xy;
-  std::vector<double> z;
+  std::vector<Point3> points;
 
-  size_t size() const { return xy.size(); }
-  bool empty() const { return xy.empty(); }
-  void reserve(size_t n) {
-    xy.reserve(n);
-    z.reserve(n);
-  }
-  void push_back(const std::array<double, 3>& p) {
-    xy.emplace_back(p[0], p[1]);
-    z.push_back(p[2]);
-  }
-  std::array<double, 3> at(size_t i) const { return {xy[i].x(), xy[i].y(), z[i]}; }
+  size_t size() const { return points.size(); }
+  bool empty() const { return points.empty(); }
+  void reserve(size_t n) { points.reserve(n); }
+  void push_back(const std::array<double, 3>& p) { points.emplace_back(p[0], p[1], p[2]); }
+  std::array<double, 3> at(size_t i) const { return {points[i].x(), points[i].y(), points[i].z()}; }
 };
 
 // A data array as the file gives it, before its rows are put in mesh order.
@@ -249,7 +242,7 @@ struct RawArray {
   std::vector<int64_t> items;  // the raw vertex index or triangle id of each row; empty: row i is item i
 };
 
-// What a reader found, before the planarity check.
+// What a reader found, before unused vertices are dropped and the mesh is found planar or not.
 struct RawMesh {
   RawVertices vertices;
   std::vector<std::array<Index, 3>> triangles;

@@ -23,13 +23,15 @@ struct ReadResult {
   bool ok = false;
   std::string error;               // on failure: file, line (or byte offset), what was expected
   QuadMesh mesh;                   // triangles and quads found; regions and tagged edges where the file has them
+  int dimension = 2;               // 2: planar (every z the same, and made exactly that), 3: a surface in space
   std::vector<std::string> notes;  // what was skipped, e.g. "skipped 40 line elements"
   std::map<int32_t, std::string> region_names;    // .msh $PhysicalNames of surfaces, by physical tag
   std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
   std::vector<DataArray> data_arrays;               // in file order
 };
 
-// Reads any supported format; 3D coordinates are accepted only when every z is the same (planar).
+// Reads any supported format, in 3D: a mesh whose vertices all have one z (within 1e-12 of the extent) is planar
+// (dimension 2, z made exactly that one), else it is a surface in space (dimension 3).
 // Vertices no triangle, quad or tagged edge uses are dropped (and counted in notes); the rest keep file order.
 // STL: corners closer than 1e-9 x the bounding box diagonal are welded into one vertex (in file order, through a
 // hash grid: deterministic); notes say how many were welded. Facets that weld degenerate are kept (validation
