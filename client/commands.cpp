@@ -107,6 +107,7 @@ int run_convert(const ConvertArgs& args) {
   if (!args.svg.empty()) {
     SvgOptions svg;
     svg.title = std::filesystem::path(args.input).filename().string() + "\nfield " + args.field;
+    svg.view = parse_view(args.view).value_or(SvgView::kNormal);  // the name was checked on the command line
     const DirectionField field = build_field(mesh, options.field);
     if (const std::string svg_error = write_svg(args.svg, result, field, report.metrics, svg); !svg_error.empty()) {
       std::cerr << "quadify: " << svg_error << "\n";

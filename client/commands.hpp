@@ -36,6 +36,7 @@ struct ConvertSettings {
 struct ConvertArgs : ConvertSettings {
   std::string input, output;
   std::string metrics_json, svg;
+  std::string view = "normal";  // the SVG's view: normal, x, y, z or iso
 };
 int run_convert(const ConvertArgs& args);
 

@@ -78,6 +78,12 @@ int main(int argc, char** argv) {
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
   convert_cmd->add_option("--svg", convert.svg, "draw OUTPUT: quads shaded by e_g, triangles, field, legend");
+  convert_cmd
+      ->add_option("--view", convert.view,
+                   "the SVG's orthographic view of a surface: normal (along its mean normal; a planar mesh from +z), "
+                   "x, y, z (from that axis) or iso (from 1,1,1); faces are drawn back to front")
+      ->check(CLI::IsMember({"normal", "x", "y", "z", "iso"}))
+      ->capture_default_str();
 
   BatchArgs batch;
   CLI::App* batch_cmd = app.add_subcommand(

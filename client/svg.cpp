@@ -5,7 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
 
 #include "quadify/quality.hpp"
 
@@ -56,7 +60,58 @@ std::string escape(const std::string& text) {
   return out;
 }
 
+// An orthographic view: screen right, screen up, and the direction toward the viewer (right × up).
+struct ViewFrame {
+  Point3 right, up, toward;
+};
+
+// The area-weighted normal of the faces (0 when they cancel out).
+Point3 mean_normal(const QuadMesh& mesh) {
+  const auto& V = mesh.vertices;
+  Point3 sum = Point3::Zero();
+  for (const auto& q : mesh.quads) sum += (V[q[2]] - V[q[0]]).cross(V[q[3]] - V[q[1]]) / 2;
+  for (const auto& t : mesh.triangles) sum += (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]) / 2;
+  return sum;
+}
+
+ViewFrame view_frame(const QuadMesh& mesh, SvgView view) {
+  Point3 toward = Point3::UnitZ();
+  switch (view) {
+    case SvgView::kNormal: {
+      const bool planar = std::all_of(mesh.vertices.begin(), mesh.vertices.end(),
+                                      [&](const Point3& p) { return p.z() == mesh.vertices.front().z(); });
+      const Point3 n = mean_normal(mesh);
+      if (!planar && n.norm() > 0) toward = n.normalized();  // a planar mesh keeps +z, whichever way it turns
+      break;
+    }
+    case SvgView::kX:
+      toward = Point3::UnitX();
+      break;
+    case SvgView::kY:
+      toward = Point3::UnitY();
+      break;
+    case SvgView::kZ:
+      break;
+    case SvgView::kIso:
+      toward = Point3(1, 1, 1).normalized();
+      break;
+  }
+  // Up is world z seen from the side, world y seen from (nearly) above or below.
+  const Point3 reference = std::abs(toward.z()) > 0.9 ? Point3::UnitY() : Point3::UnitZ();
+  const Point3 up = (reference - reference.dot(toward) * toward).normalized();
+  return {up.cross(toward), up, toward};
+}
+
 }  // namespace
+
+std::optional<SvgView> parse_view(const std::string& name) {
+  if (name == "normal") return SvgView::kNormal;
+  if (name == "x") return SvgView::kX;
+  if (name == "y") return SvgView::kY;
+  if (name == "z") return SvgView::kZ;
+  if (name == "iso") return SvgView::kIso;
+  return std::nullopt;
+}
 
 std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const Metrics& metrics,
                        const SvgOptions& options) {
@@ -64,10 +119,12 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   constexpr double kLegendHeight = 520;  // the legend's own height: the picture is never shorter
   const double plot_width = options.width - kLegendWidth - 2 * kMargin;
 
+  const ViewFrame frame = view_frame(mesh, options.view);
+  auto on_screen = [&](const Point3& p) { return Point2(p.dot(frame.right), p.dot(frame.up)); };
   Point2 lo = Point2::Constant(INFINITY), hi = Point2::Constant(-INFINITY);
   for (const Point3& p : mesh.vertices) {
-    lo = lo.cwiseMin(quadify::xy(p));
-    hi = hi.cwiseMax(quadify::xy(p));
+    lo = lo.cwiseMin(on_screen(p));
+    hi = hi.cwiseMax(on_screen(p));
   }
   if (mesh.vertices.empty()) lo = hi = Point2::Zero();
   const Point2 extent = (hi - lo).cwiseMax(Point2::Constant(1e-300));
@@ -81,8 +138,8 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   auto px = [&](const Point2& p) {
     return Point2(offset.x() + (p.x() - lo.x()) * scale, offset.y() + (hi.y() - p.y()) * scale);
   };
-  auto xy = [&](const auto& p) {  // a vertex or a corner
-    const Point2 q = px(quadify::xy(p));
+  auto xy = [&](const Point3& p) {  // a vertex or a corner
+    const Point2 q = px(on_screen(p));
     return number(q.x()) + "," + number(q.y());
   };
 
@@ -99,21 +156,47 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
          "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
 
-  svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
-  for (const auto& q : mesh.quads) {
+  auto quad_polygon = [&](const std::array<Index, 4>& q) {
     const Quad corners = quadify::corners(mesh.vertices, q);
     const double e_g = geometric_irregularity(corners);
-    svg += "<polygon points=\"" + xy(corners[0]) + " " + xy(corners[1]) + " " + xy(corners[2]) + " " + xy(corners[3]) +
-           "\" fill=\"" + color_for(e_g / top) + "\"/>\n";
+    return "<polygon points=\"" + xy(mesh.vertices[q[0]]) + " " + xy(mesh.vertices[q[1]]) + " " +
+           xy(mesh.vertices[q[2]]) + " " + xy(mesh.vertices[q[3]]) + "\" fill=\"" + color_for(e_g / top) + "\"";
+  };
+  auto triangle_polygon = [&](const std::array<Index, 3>& t) {
+    return "<polygon points=\"" + xy(mesh.vertices[t[0]]) + " " + xy(mesh.vertices[t[1]]) + " " +
+           xy(mesh.vertices[t[2]]) + "\"";
+  };
+  const std::string triangle_style = "fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"" + number(2 * edge_width) + "\"";
+  // Faces in depth order, farthest first (a stable sort: faces at one depth keep quads-then-triangles order).
+  std::vector<double> depth(elements);
+  for (size_t e = 0; e < elements; ++e) {
+    Point3 centre = Point3::Zero();
+    if (e < mesh.quads.size()) {
+      for (const Index v : mesh.quads[e]) centre += mesh.vertices[v] / 4;
+    } else {
+      for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre += mesh.vertices[v] / 3;
+    }
+    depth[e] = centre.dot(frame.toward);
   }
-  svg += "</g>\n";
-  svg += "<g id=\"triangles\" fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"" + number(2 * edge_width) +
-         "\" stroke-linejoin=\"round\">\n";
-  for (const auto& t : mesh.triangles) {
-    svg += "<polygon points=\"" + xy(mesh.vertices[t[0]]) + " " + xy(mesh.vertices[t[1]]) + " " +
-           xy(mesh.vertices[t[2]]) + "\"/>\n";
+  if (std::all_of(depth.begin(), depth.end(), [&](double d) { return d == depth.front(); })) {  // flat, as seen
+    svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
+    for (const auto& q : mesh.quads) svg += quad_polygon(q) + "/>\n";
+    svg += "</g>\n";
+    svg += "<g id=\"triangles\" " + triangle_style + " stroke-linejoin=\"round\">\n";
+    for (const auto& t : mesh.triangles) svg += triangle_polygon(t) + "/>\n";
+    svg += "</g>\n";
+  } else {  // one group, back to front: a leftover triangle may lie behind a quad
+    std::vector<size_t> order(elements);
+    for (size_t e = 0; e < elements; ++e) order[e] = e;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return depth[a] < depth[b]; });
+    svg += "<g id=\"faces\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
+    for (const size_t e : order) {
+      svg += e < mesh.quads.size() ? quad_polygon(mesh.quads[e]) + "/>\n"
+                                   : triangle_polygon(mesh.triangles[e - mesh.quads.size()]) + " " + triangle_style +
+                                         "/>\n";
+    }
+    svg += "</g>\n";
   }
-  svg += "</g>\n";
 
   // Field strokes at element centres, every stride-th element; length about half an element.
   const size_t stride =
@@ -121,6 +204,7 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
   const double element_size = elements > 0 ? std::sqrt(extent.x() * extent.y() / static_cast<double>(elements)) : 1;
   const double half = std::max(0.3 * element_size * std::sqrt(static_cast<double>(stride)) * scale, 3.0);
   const bool cross_field = field.averaging() == Averaging::kCross;
+  const bool top_view = frame.right == Point3::UnitX() && frame.up == Point3::UnitY();
   std::string strokes;
   for (size_t e = 0; e < elements; e += stride) {
     Point2 centre = Point2::Zero();
@@ -129,9 +213,19 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
     } else {
       for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre += quadify::xy(mesh.vertices[v]) / 3;
     }
-    const Point2 d = field.direction_at(centre);
-    if (d.squaredNorm() == 0) continue;
-    const Point2 c = px(centre);
+    const Point2 planar_d = field.direction_at(centre);
+    // The field's direction (in the xy plane) as seen in the view; none where it points at the viewer.
+    const Point3 d3(planar_d.x(), planar_d.y(), 0);
+    Point2 d = top_view ? planar_d : Point2(d3.dot(frame.right), d3.dot(frame.up));
+    if (d.squaredNorm() == 0 || d.squaredNorm() < 1e-12 * planar_d.squaredNorm()) continue;
+    if (!top_view) d = d.normalized() * planar_d.norm();  // strokes keep their length in any view
+    Point3 centre3 = Point3::Zero();
+    if (e < mesh.quads.size()) {
+      for (const Index v : mesh.quads[e]) centre3 += mesh.vertices[v] / 4;
+    } else {
+      for (const Index v : mesh.triangles[e - mesh.quads.size()]) centre3 += mesh.vertices[v] / 3;
+    }
+    const Point2 c = px(on_screen(centre3));
     auto stroke = [&](const Point2& u, double length) {
       const Point2 s(u.x() * length, -u.y() * length);  // y grows downward on screen
       strokes += "<line x1=\"" + number(c.x() - s.x()) + "\" y1=\"" + number(c.y() - s.y()) + "\" x2=\"" +

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "quadify/field.hpp"
@@ -11,12 +12,20 @@
 
 namespace quadify::client {
 
+// The direction a surface is looked at from (orthographic): along its mean normal (a planar mesh: from +z, x to
+// the right and y up, as always), from +x, +y or +z, or from (1, 1, 1).
+enum class SvgView { kNormal, kX, kY, kZ, kIso };
+
 struct SvgOptions {
   int width = 1000;                // pixels, legend included
   int height = 800;                // at most; shorter when the mesh is wide
   size_t max_field_strokes = 400;  // strokes at evenly chosen element centres
   std::string title;               // shown above the legend
+  SvgView view = SvgView::kNormal;  // faces are drawn back to front along it
 };
+
+// "normal", "x", "y", "z" or "iso"; nullopt for any other name.
+std::optional<SvgView> parse_view(const std::string& name);
 
 // The document as text.
 std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const Metrics& metrics,
