@@ -55,7 +55,7 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
       ->capture_default_str();
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
-  command.add_flag("--binary", settings.binary, "write binary .msh (4.1) or .vtk (legacy): smaller, faster");
+  command.add_flag("--binary", settings.binary, "write binary .msh (4.1) or .vtk (legacy): faster to write and to read");
   command.add_flag("--all-faults", settings.all_faults,
                    "when the server rejects a mesh, list up to 100 of its faults (default: the first few)");
 }
