@@ -43,9 +43,8 @@ int main(int argc, char** argv) {
     if (read_only) break;
     for (int r = 0; r < runs; ++r) {
       std::string error;
-      const double ms = milliseconds([&] {
-        error = quadify::io::write_mesh(outdir / name, read.mesh, {.binary = binary});
-      });
+      const double ms =
+          milliseconds([&] { error = quadify::io::write_mesh(outdir / name, read.mesh, {.binary = binary}); });
       if (!error.empty()) {
         std::fprintf(stderr, "mesh_io_bench: %s\n", error.c_str());
         return 1;

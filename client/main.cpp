@@ -55,7 +55,8 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
       ->capture_default_str();
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
-  command.add_flag("--binary", settings.binary, "write binary .msh (4.1) or .vtk (legacy): faster to write and to read");
+  command.add_flag("--binary", settings.binary,
+                   "write binary .msh (4.1) or .vtk (legacy): faster to write and to read");
   command.add_flag("--all-faults", settings.all_faults,
                    "when the server rejects a mesh, list up to 100 of its faults (default: the first few)");
 }
@@ -73,7 +74,8 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
-  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")->required();
+  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")
+      ->required();
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");

@@ -166,7 +166,8 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
     return "<polygon points=\"" + xy(mesh.vertices[t[0]]) + " " + xy(mesh.vertices[t[1]]) + " " +
            xy(mesh.vertices[t[2]]) + "\"";
   };
-  const std::string triangle_style = "fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"" + number(2 * edge_width) + "\"";
+  const std::string triangle_style =
+      "fill=\"#ff3b30\" stroke=\"#7a0000\" stroke-width=\"" + number(2 * edge_width) + "\"";
   // Faces in depth order, farthest first (a stable sort: faces at one depth keep quads-then-triangles order).
   std::vector<double> depth(elements);
   for (size_t e = 0; e < elements; ++e) {
@@ -179,7 +180,8 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
     depth[e] = centre.dot(frame.toward);
   }
   if (std::all_of(depth.begin(), depth.end(), [&](double d) { return d == depth.front(); })) {  // flat, as seen
-    svg += "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
+    svg +=
+        "<g id=\"quads\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
     for (const auto& q : mesh.quads) svg += quad_polygon(q) + "/>\n";
     svg += "</g>\n";
     svg += "<g id=\"triangles\" " + triangle_style + " stroke-linejoin=\"round\">\n";
@@ -189,11 +191,12 @@ std::string render_svg(const QuadMesh& mesh, const DirectionField& field, const 
     std::vector<size_t> order(elements);
     for (size_t e = 0; e < elements; ++e) order[e] = e;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return depth[a] < depth[b]; });
-    svg += "<g id=\"faces\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
+    svg +=
+        "<g id=\"faces\" stroke=\"#202020\" stroke-width=\"" + number(edge_width) + "\" stroke-linejoin=\"round\">\n";
     for (const size_t e : order) {
-      svg += e < mesh.quads.size() ? quad_polygon(mesh.quads[e]) + "/>\n"
-                                   : triangle_polygon(mesh.triangles[e - mesh.quads.size()]) + " " + triangle_style +
-                                         "/>\n";
+      svg += e < mesh.quads.size()
+                 ? quad_polygon(mesh.quads[e]) + "/>\n"
+                 : triangle_polygon(mesh.triangles[e - mesh.quads.size()]) + " " + triangle_style + "/>\n";
     }
     svg += "</g>\n";
   }

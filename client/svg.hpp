@@ -17,10 +17,10 @@ namespace quadify::client {
 enum class SvgView { kNormal, kX, kY, kZ, kIso };
 
 struct SvgOptions {
-  int width = 1000;                // pixels, legend included
-  int height = 800;                // at most; shorter when the mesh is wide
-  size_t max_field_strokes = 400;  // strokes at evenly chosen element centres
-  std::string title;               // shown above the legend
+  int width = 1000;                 // pixels, legend included
+  int height = 800;                 // at most; shorter when the mesh is wide
+  size_t max_field_strokes = 400;   // strokes at evenly chosen element centres
+  std::string title;                // shown above the legend
   SvgView view = SvgView::kNormal;  // faces are drawn back to front along it
 };
 

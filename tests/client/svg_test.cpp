@@ -70,7 +70,8 @@ TEST(Svg, PlainVectorFieldDrawsOneStrokePerElement) {
 // The corners of every <polygon> in document order, as screen points.
 std::vector<std::vector<Point2>> polygons(const std::string& svg) {
   std::vector<std::vector<Point2>> out;
-  for (size_t at = svg.find("<polygon points=\""); at != std::string::npos; at = svg.find("<polygon points=\"", at + 1)) {
+  for (size_t at = svg.find("<polygon points=\""); at != std::string::npos;
+       at = svg.find("<polygon points=\"", at + 1)) {
     const size_t start = at + 17, end = svg.find('"', start);
     std::vector<Point2> corners;
     std::istringstream in(svg.substr(start, end - start));

@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
   std::printf("arrays %zu\n", read.data_arrays.size());
   for (const auto& a : read.data_arrays) {
     const size_t rows = a.values.size() / static_cast<size_t>(a.components);
-    std::printf("%s %s %d %zu\n", a.name.c_str(), a.location == quadify::io::DataLocation::kVertex ? "vertex" : "triangle",
-                a.components, rows);
+    std::printf("%s %s %d %zu\n", a.name.c_str(),
+                a.location == quadify::io::DataLocation::kVertex ? "vertex" : "triangle", a.components, rows);
     for (size_t r = 0; r < rows; ++r) {
       for (int k = 0; k < a.components; ++k) std::printf(k ? " %.17g" : "%.17g", a.values[r * a.components + k]);
       std::printf("\n");

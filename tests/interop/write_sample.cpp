@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   }
   quadify::QuadMesh m;
   for (int j = 0; j <= 2; ++j) {
-    for (int i = 0; i <= 3; ++i) m.vertices.emplace_back(1.5 * i + 0.25 * j, 0.75 * j - 0.125, surface ? 0.5 * i * i - 0.25 * j : 0);
+    for (int i = 0; i <= 3; ++i)
+      m.vertices.emplace_back(1.5 * i + 0.25 * j, 0.75 * j - 0.125, surface ? 0.5 * i * i - 0.25 * j : 0);
   }
   auto v = [](int i, int j) { return static_cast<quadify::Index>(i + 4 * j); };
   for (int j = 0; j < 2; ++j) {

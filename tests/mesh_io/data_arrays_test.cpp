@@ -102,7 +102,9 @@ std::string msh_with_data(const std::string& node_rows = "3\n10 1.5\n30 3.5\n40 
   return "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
          "$Nodes\n1 4 10 40\n2 1 0 4\n10\n20\n30\n40\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n$EndNodes\n"
          "$Elements\n1 2 100 200\n2 1 2 2\n100 10 20 30\n200 10 30 40\n$EndElements\n"
-         "$NodeData\n1\n\"pressure\"\n1\n0.0\n3\n0\n1\n" + node_rows + "$EndNodeData\n"
+         "$NodeData\n1\n\"pressure\"\n1\n0.0\n3\n0\n1\n" +
+         node_rows +
+         "$EndNodeData\n"
          "$ElementData\n1\n\"flux\"\n1\n0.0\n3\n0\n3\n2\n200 0 1 0\n100 1 0 0\n$EndElementData\n"
          "$ElementData\n1\n\"flux\"\n1\n1.0\n3\n1\n3\n2\n100 2 0 0\n200 0 2 0\n$EndElementData\n";
 }

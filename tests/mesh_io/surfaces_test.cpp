@@ -21,25 +21,28 @@ std::string corner_in(const std::string& format) {
   };
   if (format == "obj") {
     for (int i = 0; i < 7; ++i) s += "v " + point(i) + "\n";
-    for (const auto& f : kFaces) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
-                                      std::to_string(f[2] + 1) + "\n";
+    for (const auto& f : kFaces)
+      s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
   } else if (format == "off") {
     s = "OFF\n7 6 0\n";
     for (int i = 0; i < 7; ++i) s += point(i) + "\n";
-    for (const auto& f : kFaces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+    for (const auto& f : kFaces)
+      s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   } else if (format == "vtk") {
     s = "# vtk DataFile Version 4.2\ncorner\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 7 double\n";
     for (int i = 0; i < 7; ++i) s += point(i) + "\n";
     s += "CELLS 6 24\n";
-    for (const auto& f : kFaces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+    for (const auto& f : kFaces)
+      s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
     s += "CELL_TYPES 6\n5\n5\n5\n5\n5\n5\n";
   } else {  // msh 4.1
     s = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 7 1 7\n2 1 0 7\n1\n2\n3\n4\n5\n6\n7\n";
     for (int i = 0; i < 7; ++i) s += point(i) + "\n";
     s += "$EndNodes\n$Elements\n1 6 1 6\n2 1 2 6\n";
     int tag = 1;
-    for (const auto& f : kFaces) s += std::to_string(tag++) + " " + std::to_string(f[0] + 1) + " " +
-                                      std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+    for (const auto& f : kFaces)
+      s += std::to_string(tag++) + " " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+           std::to_string(f[2] + 1) + "\n";
     s += "$EndElements\n";
   }
   return s;
@@ -52,7 +55,8 @@ void expect_corner(const ReadResult& r) {
   for (int i = 0; i < 7; ++i) EXPECT_EQ(r.mesh.vertices[i], Point3(kCorner[i][0], kCorner[i][1], kCorner[i][2]));
   ASSERT_EQ(r.mesh.triangles.size(), 6u);
   for (int t = 0; t < 6; ++t) {
-    EXPECT_EQ(r.mesh.triangles[t], (std::array<Index, 3>{Index(kFaces[t][0]), Index(kFaces[t][1]), Index(kFaces[t][2])}));
+    EXPECT_EQ(r.mesh.triangles[t],
+              (std::array<Index, 3>{Index(kFaces[t][0]), Index(kFaces[t][1]), Index(kFaces[t][2])}));
   }
 }
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <unordered_map>
 #include <new>
 #include <system_error>
+#include <unordered_map>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -171,8 +171,7 @@ void finish(RawMesh& raw, const std::string& file, ReadResult& result) {
     for (size_t i = 0; i < points.size(); ++i) {
       if (remap[i] != TagMap::kAbsent) mesh.vertices.push_back(points[i]);
     }
-    result.notes.push_back("dropped " + std::to_string(points.size() - next) +
-                           " vertices no face or tagged edge uses");
+    result.notes.push_back("dropped " + std::to_string(points.size() - next) + " vertices no face or tagged edge uses");
   }
   result.dimension = planar ? 2 : 3;
   if (planar) {

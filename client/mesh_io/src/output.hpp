@@ -45,8 +45,7 @@ class Output {
     return *this;
   }
   template <class T>
-    requires std::is_arithmetic_v<T>
-  Output& operator<<(T v) {
+  requires std::is_arithmetic_v<T> Output& operator<<(T v) {
     room(kNumberBytes);
     char* at = buffer_.data() + used_;
     used_ += static_cast<size_t>(std::to_chars(at, at + kNumberBytes, v).ptr - at);

@@ -465,8 +465,10 @@ class MshReader {
     RawArray raw;
     raw.array.name = name;
     raw.array.location = element_data ? DataLocation::kTriangle : DataLocation::kVertex;
-    raw.array.kind = components == 3 ? DataKind::kVectors : components == 9 ? DataKind::kTensor
-                     : components == 1 ? DataKind::kScalars : DataKind::kField;
+    raw.array.kind = components == 3   ? DataKind::kVectors
+                     : components == 9 ? DataKind::kTensor
+                     : components == 1 ? DataKind::kScalars
+                                       : DataKind::kField;
     raw.array.components = static_cast<int>(components);
     raw.array.values.resize(static_cast<size_t>(rows) * width);
     raw.items.resize(static_cast<size_t>(rows));
@@ -545,7 +547,8 @@ class MshReader {
             if (t == 0) physical = value;
           }
           read_element_nodes(info, element_tag, corners);
-          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical), element_tag);
+          add_element(static_cast<int>(type), info, corners, physical != 0, static_cast<int32_t>(physical),
+                      element_tag);
         }
         seen += static_cast<uint64_t>(n);
       }

@@ -144,7 +144,7 @@ class Welder {
   double tolerance_, cell_;
   std::unordered_map<Corner, Index, CornerHash> identical_;
   std::unordered_map<std::array<int64_t, 3>, Index, KeyHash> cells_;  // cell -> its first vertex
-  std::vector<Index> next_;                                            // the next vertex in the same cell
+  std::vector<Index> next_;                                           // the next vertex in the same cell
   size_t inexact_ = 0;
 };
 
@@ -192,7 +192,8 @@ class StlReader {
 
   void read_ascii() {
     const std::string_view solid = c_.token("\"solid\"");
-    if (!equals_word(solid, "solid")) c_.fail("expected \"solid\" at the start of an ASCII STL, found " + quoted(solid));
+    if (!equals_word(solid, "solid"))
+      c_.fail("expected \"solid\" at the start of an ASCII STL, found " + quoted(solid));
     c_.rest_of_line();  // the solid's name
     size_t facet = 0;
     while (true) {

@@ -397,8 +397,10 @@ class VtkReader {
         end_keyword_line(key);
         const int per = key == "TENSORS" ? 9 : key == "TENSORS6" ? 6 : 3;
         read_array(array, static_cast<uint64_t>(per) * count, type, per);
-        keep(array, cell_data, key == "TENSORS" ? DataKind::kTensor : key == "TENSORS6" ? DataKind::kTensor6
-                                                                                          : DataKind::kVectors,
+        keep(array, cell_data,
+             key == "TENSORS"    ? DataKind::kTensor
+             : key == "TENSORS6" ? DataKind::kTensor6
+                                 : DataKind::kVectors,
              per);
       } else if (key == "TEXTURE_COORDINATES") {
         c_.token("the array name");
@@ -474,7 +476,8 @@ class VtkReader {
     try {
       for (; i < array.values.size(); ++i) array.values[i] = real(type, "a data value");
     } catch (ParseError& e) {
-      e.message += " (array " + quoted(array.name) + ", row " + std::to_string(i / static_cast<size_t>(components)) + ")";
+      e.message +=
+          " (array " + quoted(array.name) + ", row " + std::to_string(i / static_cast<size_t>(components)) + ")";
       throw;
     }
   }

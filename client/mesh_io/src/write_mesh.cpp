@@ -218,7 +218,8 @@ void write_vtk(const QuadMesh& mesh, bool binary, Output& out) {
       out << v << '\n';
     }
   };
-  out << "# vtk DataFile Version 4.2\nquadify mesh\n" << (binary ? "BINARY" : "ASCII") << "\nDATASET UNSTRUCTURED_GRID\n";
+  out << "# vtk DataFile Version 4.2\nquadify mesh\n"
+      << (binary ? "BINARY" : "ASCII") << "\nDATASET UNSTRUCTURED_GRID\n";
   out << "POINTS " << mesh.vertices.size() << " double\n";
   for (const auto& p : mesh.vertices) {
     const auto c = xyz(p);

@@ -1,5 +1,6 @@
 // Mesh files: Gmsh .msh (4.1 and 2.2, ASCII and binary), VTK legacy .vtk (ASCII and binary), Wavefront
-// .obj, .off, STL (ASCII and binary) and Triangle's .node + .ele pair. The core never reads files; the client does, through this.
+// .obj, .off, STL (ASCII and binary) and Triangle's .node + .ele pair. The core never reads files; the client does,
+// through this.
 #pragma once
 
 #include <filesystem>
@@ -27,7 +28,7 @@ struct ReadResult {
   std::vector<std::string> notes;  // what was skipped, e.g. "skipped 40 line elements"
   std::map<int32_t, std::string> region_names;    // .msh $PhysicalNames of surfaces, by physical tag
   std::map<int32_t, std::string> edge_tag_names;  // .msh $PhysicalNames of lines, by physical tag
-  std::vector<DataArray> data_arrays;               // in file order
+  std::vector<DataArray> data_arrays;             // in file order
 };
 
 // Reads any supported format, in 3D: a mesh whose vertices all have one z (within 1e-12 of the extent) is planar
