@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -188,7 +189,7 @@ TEST(Pipeline, CancellationStopsTheRunAndProgressIsReported) {
   EXPECT_TRUE(fractions_ok);
   EXPECT_TRUE(stages.count(Stage::kValidate) && stages.count(Stage::kScoring) && stages.count(Stage::kField));
 
-  int polls = 0;
+  std::atomic<int> polls{0};  // control.hpp: `cancelled` may be called from several threads
   control.cancelled = [&] { return ++polls > 3; };
   const ConvertResult r = convert(mesh, {}, control);
   EXPECT_EQ(r.status.code(), StatusCode::kCancelled);

@@ -4,6 +4,7 @@ add_executable(server_tests
   status_mapping_test.cpp
   service_test.cpp
   admission_test.cpp
+  worker_pool_test.cpp
   queue_test.cpp
   security_test.cpp
 )
