@@ -89,7 +89,7 @@ std::string describe_faults(const v1::FaultReport& faults, bool complete) {
   for (const v1::Fault& fault : faults.faults()) message += "\n  " + describe(fault);
   if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
     message += "\n  … and " + std::to_string(faults.total() - static_cast<uint64_t>(faults.faults_size())) + " more";
-    if (!complete) message += " (--all-faults lists up to 100)";
+    if (!complete) message += " (--all-faults lists them all)";
   }
   return message;
 }

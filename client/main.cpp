@@ -56,7 +56,7 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
   command.add_flag("--all-faults", settings.all_faults,
-                   "when the server rejects a mesh, list up to 100 of its faults (default: the first few)");
+                   "when the server rejects a mesh, list every one of its faults (default: the first few)");
 }
 
 }  // namespace

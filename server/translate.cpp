@@ -11,7 +11,6 @@ namespace {
 
 void add_fault(v1::FaultReport& report, v1::FaultKind kind, int64_t index, std::string message) {
   report.set_total(report.total() + 1);
-  if (static_cast<size_t>(report.faults_size()) >= Status::kMaxFaults) return;
   v1::Fault* fault = report.add_faults();
   fault->set_kind(kind);
   fault->set_index(index);

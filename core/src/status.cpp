@@ -47,7 +47,6 @@ std::string_view fault_kind_name(FaultKind kind) {
 Status Status::invalid(std::vector<Fault> faults, size_t total) {
   Status status(StatusCode::kInvalidArgument, "");
   total = std::max(total, faults.size());
-  if (faults.size() > kMaxFaults) faults.resize(kMaxFaults);
   status.message_ = std::to_string(total) + (total == 1 ? " fault" : " faults") + " in the input";
   if (!faults.empty()) status.message_ += "; first: " + faults.front().message;
   status.faults_ = std::move(faults);
@@ -56,18 +55,13 @@ Status Status::invalid(std::vector<Fault> faults, size_t total) {
 }
 
 void FaultList::add(FaultKind kind, int64_t index, std::string message) {
-  ++total_;
-  if (faults_.size() < Status::kMaxFaults) faults_.push_back({kind, index, std::move(message)});
+  faults_.push_back({kind, index, std::move(message)});
 }
 
 void FaultList::append(const FaultList& other) {
-  for (const Fault& f : other.faults_) {
-    if (faults_.size() >= Status::kMaxFaults) break;
-    faults_.push_back(f);
-  }
-  total_ += other.total_;
+  faults_.insert(faults_.end(), other.faults_.begin(), other.faults_.end());
 }
 
-Status FaultList::to_status() const { return empty() ? Status::ok() : Status::invalid(faults_, total_); }
+Status FaultList::to_status() const { return empty() ? Status::ok() : Status::invalid(faults_, faults_.size()); }
 
 }  // namespace quadify

@@ -216,7 +216,7 @@ class Client:
         math.inf: no bound); all_quad; smoothing_iterations and smoothing "guarded" (default) or "laplacian";
         regions: one id per triangle; tagged_edges (E, 2) mesh edges kept in the output, with tagged_edge_tags
         (E,); timeout in seconds (default: the client's). all_faults: the server answers an invalid request with its
-        full fault report in the response (faults_in_response; up to 100 listed) rather than with the first faults
+        full fault report in the response (faults_in_response; every fault) rather than with the first faults
         that fit in the status trailers; either way it is a ConversionError INVALID_ARGUMENT."""
         started = time.perf_counter()
         points = np.asarray(points, dtype=np.float64)

@@ -40,10 +40,10 @@ def test_zero_area_triangles_raise_invalid_argument_naming_them(client, all_faul
 def test_the_full_fault_list_comes_in_the_response(client):
     points, triangles = _collapse(*grid_mesh(15, 10), range(0, 300, 2))  # 150 degenerate triangles
     with pytest.raises(quadify.ConversionError) as caught:
-        client.convert(points, triangles)  # all_faults: the report in the response, up to 100 faults
+        client.convert(points, triangles)  # all_faults: the report in the response, every fault
     error = caught.value
     assert error.code == grpc.StatusCode.INVALID_ARGUMENT
-    assert [(f.kind, f.index) for f in error.faults] == [("ZERO_AREA", t) for t in range(0, 200, 2)]
+    assert [(f.kind, f.index) for f in error.faults] == [("ZERO_AREA", t) for t in range(0, 300, 2)]
     assert error.total_faults == 150
     assert error.message.startswith("150 faults in the request\nZERO_AREA 0: triangle 0")
 

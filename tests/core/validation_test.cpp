@@ -192,13 +192,16 @@ TEST(Validation, BadRegionsAndTaggedEdges) {
   EXPECT_EQ(check.status.faults()[3].index, 3);
 }
 
-TEST(Validation, EveryFaultIsCountedButTheListIsCapped) {
+TEST(Validation, EveryFaultIsListedInTriangleOrder) {
   TriMesh mesh = testing::structured_grid(20, 20);
   for (auto& t : mesh.triangles) t[0] = t[1];  // 800 repeated-vertex faults
   const MeshCheck check = validate_and_orient(mesh);
   EXPECT_EQ(check.status.fault_count(), 800u);
-  EXPECT_EQ(check.status.faults().size(), Status::kMaxFaults);
-  EXPECT_EQ(check.status.faults()[99].index, 99);
+  ASSERT_EQ(check.status.faults().size(), 800u);
+  for (size_t t = 0; t < 800; ++t) {
+    EXPECT_EQ(check.status.faults()[t].kind, FaultKind::kRepeatedVertex);
+    EXPECT_EQ(check.status.faults()[t].index, static_cast<int64_t>(t));
+  }
 }
 
 }  // namespace

@@ -35,6 +35,8 @@ with grpc.insecure_channel(address) as channel:  # default options: 8 KiB of met
     request.faults_in_response = True
     response = stub.Convert(request, timeout=60)
     assert response.HasField("faults") and response.faults.total == report.total, response.faults.total
-    assert len(response.faults.faults) == 100 and len(response.coordinates) == 0
+    assert len(response.faults.faults) == response.faults.total and len(response.coordinates) == 0
+    zero_area = sorted(f.index for f in response.faults.faults if f.kind == pb2.FAULT_ZERO_AREA)
+    assert zero_area == list(range(n)), "not every triangle named once as zero-area"
 print(f"grpcio, default settings: INVALID_ARGUMENT with {first} of {report.total} faults in the trailers; "
       f"{len(response.faults.faults)} in the response with faults_in_response")

@@ -392,11 +392,13 @@ PY
     expect_rc 3
     expect_stderr "the server rejected the input ([0-9]* faults)"
     expect_stderr "ZERO_AREA at 0: triangle 0: zero area"
-    expect_stderr "more (--all-faults lists up to 100)"
+    expect_stderr "more (--all-faults lists them all)"
     client convert "$work/line.obj" -o "$work/out.obj" --server "$address" --all-faults
     expect_rc 3
-    [ "$(grep -c '^  ZERO_AREA at' "$work/err.txt")" -eq 100 ] || fail "--all-faults did not list 100 faults"
-    expect_stderr "ZERO_AREA at 99: triangle 99: zero area"
+    # every one of the 10 000 triangles, each once
+    [ "$(grep -o '^  ZERO_AREA at [0-9]*:' "$work/err.txt" | sort -u | wc -l)" -eq 10000 ] ||
+      fail "--all-faults did not list the 10000 zero-area triangles"
+    expect_stderr "ZERO_AREA at 9999: triangle 9999: zero area"
     # a grpcio client with default settings
     "$grpc_python" "$here/grpcio_faults.py" "$address" 10000 "$work" || fail "the grpcio client did not get the faults"
     ;;

@@ -6,6 +6,7 @@
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <new>
@@ -239,7 +240,7 @@ TEST(ServerLimits, MessageOverTheSizeLimitIsResourceExhausted) {
 
 // 10 000 zero-area triangles along a line: far more faults than trailers could list. A client with gRPC's default
 // settings (8 KiB of metadata) still gets INVALID_ARGUMENT with the first faults and the total; asking for the
-// faults in the response brings the core's full report (100 listed).
+// faults in the response brings every fault: each of the 10 000 triangles named once as zero-area.
 TEST(ServerFaults, TenThousandFaultsFitTheTrailersAndTheFullReportComesInTheResponse) {
   constexpr uint32_t kFaulty = 10'000;
   v1::ConvertRequest request;
@@ -283,7 +284,15 @@ TEST(ServerFaults, TenThousandFaultsFitTheTrailersAndTheFullReportComesInTheResp
   ASSERT_TRUE(in_response.ok()) << in_response.error_message();
   ASSERT_TRUE(response.has_faults());
   EXPECT_EQ(response.faults().total(), first.total());
-  EXPECT_EQ(response.faults().faults_size(), 100);  // Status::kMaxFaults
+  EXPECT_EQ(response.faults().faults_size(), static_cast<int>(first.total()));
+  std::vector<int> zero_area_hits(kFaulty, 0);
+  for (const v1::Fault& fault : response.faults().faults()) {
+    if (fault.kind() != v1::FAULT_ZERO_AREA) continue;
+    ASSERT_GE(fault.index(), 0);
+    ASSERT_LT(fault.index(), kFaulty);
+    ++zero_area_hits[static_cast<size_t>(fault.index())];
+  }
+  EXPECT_EQ(std::count(zero_area_hits.begin(), zero_area_hits.end(), 1), kFaulty);
   EXPECT_EQ(response.quads_size(), 0);
   for (int i = 0; i < first.faults_size(); ++i) {  // the trailers' faults are the report's first ones
     EXPECT_EQ(response.faults().faults(i).index(), first.faults(i).index());

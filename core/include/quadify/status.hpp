@@ -1,4 +1,4 @@
-// Errors the core reports: a code, a message, and for invalid input every fault found (capped).
+// Errors the core reports: a code, a message, and for invalid input every fault found.
 #pragma once
 
 #include <cstdint>
@@ -42,14 +42,13 @@ struct Fault {
 
 class Status {
  public:
-  static constexpr size_t kMaxFaults = 100;
-
   Status() = default;
   Status(StatusCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
   static Status ok() { return {}; }
   static Status cancelled(std::string why) { return {StatusCode::kCancelled, std::move(why)}; }
-  // An invalid-argument status listing faults; `total` counts all found, `faults` keeps at most kMaxFaults.
+  // An invalid-argument status listing faults; `total` counts all found (at least faults.size(): more when the list
+  // was cut short, as in the gRPC trailers).
   static Status invalid(std::vector<Fault> faults, size_t total);
 
   bool is_ok() const { return code_ == StatusCode::kOk; }
@@ -65,18 +64,18 @@ class Status {
   size_t fault_count_ = 0;
 };
 
-// Collects faults up to Status::kMaxFaults while counting all of them.
+// Collects every fault found. The checks add at most one fault per element (vertex, triangle, edge, sample) and
+// per kind, so the list is bounded by the input's size; whoever shows it chooses how many to show.
 class FaultList {
  public:
   void add(FaultKind kind, int64_t index, std::string message);
-  void append(const FaultList& other);  // other's faults after these, still capped, all counted
-  bool empty() const { return total_ == 0; }
-  size_t total() const { return total_; }
+  void append(const FaultList& other);  // other's faults after these
+  bool empty() const { return faults_.empty(); }
+  size_t total() const { return faults_.size(); }
   Status to_status() const;
 
  private:
   std::vector<Fault> faults_;
-  size_t total_ = 0;
 };
 
 }  // namespace quadify
