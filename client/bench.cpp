@@ -504,7 +504,7 @@ int run_bench(const BenchArgs& args) {
     std::cerr << "quadify: " << error << "\n";
     return kExitUsage;
   }
-  if (!connection->channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
+  if (!wait_connected(*connection->channel, std::chrono::system_clock::now() + std::chrono::seconds(5))) {
     std::cerr << "quadify: cannot reach the server at " << args.connection.server << "\n";
     return kExitUnreachable;
   }

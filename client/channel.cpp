@@ -133,4 +133,13 @@ std::optional<Connection> connect(const ConnectionOptions& options, std::string&
   return connection;
 }
 
+bool wait_connected(grpc::Channel& channel, std::chrono::system_clock::time_point deadline) {
+  for (grpc_connectivity_state state = channel.GetState(/*try_to_connect=*/true); state != GRPC_CHANNEL_READY;
+       state = channel.GetState(/*try_to_connect=*/true)) {
+    if (state == GRPC_CHANNEL_TRANSIENT_FAILURE || state == GRPC_CHANNEL_SHUTDOWN) return false;
+    if (!channel.WaitForStateChange(state, deadline)) return false;
+  }
+  return true;
+}
+
 }  // namespace quadify::client

@@ -4,6 +4,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,5 +50,10 @@ ConnectionOptions with_environment(ConnectionOptions options);
 // the server allows (a 1M-triangle mesh is ~30 MB). nullopt and `error` naming the flag and the file when a file
 // cannot be read or holds nothing usable, or when a certificate lacks its key.
 std::optional<Connection> connect(const ConnectionOptions& options, std::string& error);
+
+// Waits until the channel is connected: true then; false at `deadline` or as soon as the channel fails to connect
+// (nothing listens, a refused handshake; with several addresses, when every one has failed), so that an unreachable
+// server is reported at once rather than after the whole wait.
+bool wait_connected(grpc::Channel& channel, std::chrono::system_clock::time_point deadline);
 
 }  // namespace quadify::client

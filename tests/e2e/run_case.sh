@@ -18,15 +18,25 @@ fail() {
   exit 1
 }
 
+# Stops the server (SIGTERM; SIGKILL after 10 s) and sets $server_rc to its exit status (also when it had exited).
 stop_server() {
-  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null
-    for _ in $(seq 1 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$server_pid" 2>/dev/null
-  fi
+  server_rc=0
+  [ -n "$server_pid" ] || return 0
+  kill -TERM "$server_pid" 2>/dev/null
+  for _ in $(seq 1 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$server_pid" 2>/dev/null
+  wait "$server_pid" 2>/dev/null
+  server_rc=$?
   server_pid=""
 }
 trap stop_server EXIT
+
+# Stops the server and fails unless it exits 0: SIGTERM drains it, so anything else is a crash, a sanitizer report
+# or a hang during the case.
+expect_server_stops() {
+  stop_server
+  [ "$server_rc" -eq 0 ] || fail "the server exited $server_rc on SIGTERM (expected 0)"
+}
 
 # Starts the server on port 0 and sets $address from the port it prints.
 start_server() {
@@ -406,7 +416,7 @@ PY
     start_server
     client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/convert.json"
     expect_rc 0
-    stop_server
+    expect_server_stops
     client metrics "$work/out.obj" --metrics-json "$work/metrics.json"
     expect_rc 0
     # The field-independent figures of the written file equal what the server measured.
@@ -496,7 +506,7 @@ PY
     # Unreadable mesh, unreachable server.
     client bench --server "$address" --duration 1 --mesh "$work/missing.msh"
     expect_rc 3
-    stop_server
+    expect_server_stops
     client bench --server "$address" --duration 1 --mesh "${meshes[0]}"
     expect_rc 4
     expect_stderr "cannot reach the server"
@@ -505,4 +515,5 @@ PY
     fail "unknown case"
     ;;
 esac
+expect_server_stops
 echo "ok [$case_name]"

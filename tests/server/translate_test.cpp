@@ -3,23 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
+#include "requests.hpp"
 
 namespace quadify::server {
 namespace {
-
-v1::ConvertRequest request_for(const TriMesh& mesh) {
-  v1::ConvertRequest request;
-  v1::Mesh& m = *request.mutable_mesh();
-  m.set_dimension(2);
-  for (const Point& p : mesh.vertices) {
-    m.add_coordinates(p.x());
-    m.add_coordinates(p.y());
-  }
-  for (const auto& t : mesh.triangles) {
-    for (const Index v : t) m.add_triangles(v);
-  }
-  return request;
-}
 
 TEST(Translate, ReadsMeshAndDefaults) {
   const TriMesh mesh = testing::structured_grid(3, 2);
