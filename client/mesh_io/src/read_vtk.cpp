@@ -105,7 +105,7 @@ class VtkReader {
       } else if (key == "CELL_DATA" || key == "POINT_DATA") {
         read_attributes(key == "CELL_DATA");
       } else if (key == "FIELD") {
-        read_field(std::nullopt, nullptr);
+        read_field(std::nullopt, false);
       } else if (key == "METADATA") {
         skip_metadata();
       } else {
@@ -159,13 +159,11 @@ class VtkReader {
     c_.check_count(count, binary_ ? type.bytes : 2, what);
   }
 
-  // One value decoded from big-endian binary or ASCII, as double (exact for integers below 2^53).
-  double binary_value(const ValueType& type, std::string_view what) {
+  // A big-endian value at `at` as double (exact for integers below 2^53); NaN and infinities pass through.
+  static double decode(const ValueType& type, const char* at) {
     uint64_t bits = 0;
-    c_.need_bytes(type.bytes, what);
-    const auto* bytes = reinterpret_cast<const unsigned char*>(c_.data().data() + c_.pos());
+    const auto* bytes = reinterpret_cast<const unsigned char*>(at);
     for (size_t i = 0; i < type.bytes; ++i) bits = (bits << 8) | bytes[i];
-    c_.skip_bytes(type.bytes, what);
     if (!type.integer) {
       double value;
       if (type.bytes == 4) {
@@ -176,12 +174,35 @@ class VtkReader {
       } else {
         std::memcpy(&value, &bits, 8);
       }
-      if (!std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
       return value;
     }
     if (!type.is_signed) return static_cast<double>(bits);
     const int shift = 64 - 8 * static_cast<int>(type.bytes);
     return static_cast<double>(static_cast<int64_t>(bits << shift) >> shift);
+  }
+
+  // Up to `count` binary values in a row, decoded in one pass while `accept` takes them; returns how many were
+  // taken. The caller reads the rest value by value (binary_value, integer()), which words the error.
+  template <class Accept, class Store>
+  uint64_t binary_block(const ValueType& type, uint64_t count, Accept accept, Store store) {
+    if (count > c_.remaining() / type.bytes) return 0;
+    const char* at = c_.data().data() + c_.pos();
+    uint64_t i = 0;
+    for (; i < count; ++i) {
+      const double v = decode(type, at + i * type.bytes);
+      if (!accept(v)) break;
+      store(i, v);
+    }
+    return i;
+  }
+
+  // One value decoded from big-endian binary, as double (exact for integers below 2^53); a real must be finite.
+  double binary_value(const ValueType& type, std::string_view what) {
+    c_.need_bytes(type.bytes, what);
+    const double value = decode(type, c_.data().data() + c_.pos());
+    c_.skip_bytes(type.bytes, what);
+    if (!type.integer && !std::isfinite(value)) c_.fail("expected " + std::string(what) + " (a finite number)");
+    return value;
   }
 
   double real(const ValueType& type, std::string_view what) {
@@ -217,7 +238,17 @@ class VtkReader {
     check_array_size(3 * static_cast<uint64_t>(n), type, "point coordinates");
     check_index_range(c_, static_cast<uint64_t>(n), "points");
     m_.vertices.reserve(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) {
+    if (binary_) {  // a block first; from a bad value on, the loop below words the error
+      std::array<double, 3> p;
+      binary_block(
+          type, 3 * static_cast<uint64_t>(n), [](double v) { return std::isfinite(v); },
+          [&](uint64_t i, double v) {
+            p[i % 3] = v;
+            if (i % 3 == 2) m_.vertices.push_back(p);
+          });
+      c_.seek(c_.pos() + 3 * type.bytes * m_.vertices.size());  // past the whole points taken
+    }
+    for (auto i = static_cast<int64_t>(m_.vertices.size()); i < n; ++i) {
       const double x = real(type, "a point coordinate"), y = real(type, "a point coordinate");
       m_.vertices.push_back({x, y, real(type, "a point coordinate")});
     }
@@ -269,7 +300,26 @@ class VtkReader {
     cells.offsets.reserve(static_cast<size_t>(first) + 1);
     cells.connectivity.reserve(static_cast<size_t>(second - first));
     int64_t left = second;
-    for (int64_t i = 0; i < first; ++i) {
+    int64_t i = 0;
+    if (binary_ && c_.remaining() / 4 >= static_cast<uint64_t>(second)) {
+      // A block first, cell by cell; from a bad count or index on, the loop below reads again and words the error.
+      const char* at = c_.data().data() + c_.pos();
+      auto value = [&](int64_t k) { return static_cast<int64_t>(decode(int32, at + 4 * k)); };
+      int64_t taken = 0;
+      for (; i < first; ++i) {
+        const int64_t k = value(taken);
+        if (k < 0 || k > left - 1) break;
+        bool in_range = true;
+        for (int64_t j = 1; j <= k && in_range; ++j) in_range = value(taken + j) >= 0 && value(taken + j) <= point_max;
+        if (!in_range) break;
+        for (int64_t j = 1; j <= k; ++j) cells.connectivity.push_back(value(taken + j));
+        cells.offsets.push_back(static_cast<int64_t>(cells.connectivity.size()));
+        taken += k + 1;
+        left -= k + 1;
+      }
+      c_.seek(c_.pos() + 4 * static_cast<size_t>(taken));
+    }
+    for (; i < first; ++i) {
       const int64_t k = integer(int32, "the number of points of a cell", 0, left - 1);
       left -= k + 1;
       for (int64_t j = 0; j < k; ++j) cells.connectivity.push_back(integer(int32, "a point index", 0, point_max));
@@ -325,7 +375,8 @@ class VtkReader {
         end_keyword_line("SCALARS");
         skip_lookup_table_line();
         array.integer_type = type.integer;
-        read_array(array, count * static_cast<uint64_t>(components), type);
+        read_array(array, count * static_cast<uint64_t>(components), type, static_cast<int>(components));
+        keep(array, cell_data, DataKind::kScalars, static_cast<int>(components));
         if (cell_data && components == 1) cell_arrays_.push_back(std::move(array));
       } else if (key == "COLOR_SCALARS") {
         c_.token("the array name");
@@ -341,11 +392,14 @@ class VtkReader {
         end_keyword_line("LOOKUP_TABLE");
         skip_values(4 * static_cast<uint64_t>(size), binary_ ? ValueType{1, true, false} : ValueType{4});
       } else if (key == "VECTORS" || key == "NORMALS" || key == "TENSORS" || key == "TENSORS6") {
-        c_.token("the array name");
+        NamedArray array{std::string(c_.token("the array name")), false, {}};
         const ValueType type = type_token("the data type");
         end_keyword_line(key);
-        const uint64_t per = key == "TENSORS" ? 9 : key == "TENSORS6" ? 6 : 3;
-        skip_values(per * count, type);
+        const int per = key == "TENSORS" ? 9 : key == "TENSORS6" ? 6 : 3;
+        read_array(array, static_cast<uint64_t>(per) * count, type, per);
+        keep(array, cell_data, key == "TENSORS" ? DataKind::kTensor : key == "TENSORS6" ? DataKind::kTensor6
+                                                                                          : DataKind::kVectors,
+             per);
       } else if (key == "TEXTURE_COORDINATES") {
         c_.token("the array name");
         const int64_t dim = c_.next_int("the texture dimension");
@@ -359,7 +413,7 @@ class VtkReader {
         end_keyword_line(key);
         skip_values(count, type);
       } else if (key == "FIELD") {
-        read_field(count, cell_data ? &cell_arrays_ : nullptr);
+        read_field(count, cell_data);
       } else if (key == "METADATA") {
         skip_metadata();
       } else {
@@ -382,8 +436,9 @@ class VtkReader {
     }
   }
 
-  // FIELD name n, then n arrays "name components tuples type" (tuples must match `expected` when given).
-  void read_field(std::optional<uint64_t> expected, std::vector<NamedArray>* keep) {
+  // FIELD name n, then n arrays "name components tuples type" (tuples must match `expected` when given: the
+  // arrays of POINT_DATA or CELL_DATA, which are kept; the dataset's own FIELD is read past).
+  void read_field(std::optional<uint64_t> expected, bool cell_data) {
     c_.token("the field name");
     const int64_t arrays = c_.next_int("the number of field arrays");
     if (arrays < 0) c_.fail("expected a non-negative number of field arrays");
@@ -403,16 +458,34 @@ class VtkReader {
       array.integer_type = type.integer;
       c_.check_count(static_cast<uint64_t>(components), 1, "components");
       c_.check_count(static_cast<uint64_t>(tuples), 1, "tuples");
-      read_array(array, static_cast<uint64_t>(components) * static_cast<uint64_t>(tuples), type);
-      if (keep && components == 1) keep->push_back(std::move(array));
+      read_array(array, static_cast<uint64_t>(components) * static_cast<uint64_t>(tuples), type,
+                 static_cast<int>(std::min<int64_t>(components, INT32_MAX)));
+      if (expected) keep(array, cell_data, DataKind::kField, static_cast<int>(components));
+      if (expected && cell_data && components == 1) cell_arrays_.push_back(std::move(array));
       skip_metadata_if_next();
     }
   }
 
-  void read_array(NamedArray& array, uint64_t count, const ValueType& type) {
+  // `count` values, `components` a row; an error names the array and the row.
+  void read_array(NamedArray& array, uint64_t count, const ValueType& type, int components) {
     check_array_size(count, type, "data values");
     array.values.resize(count);
-    for (double& v : array.values) v = real(type, "a data value");
+    size_t i = 0;
+    try {
+      for (; i < array.values.size(); ++i) array.values[i] = real(type, "a data value");
+    } catch (ParseError& e) {
+      e.message += " (array " + quoted(array.name) + ", row " + std::to_string(i / static_cast<size_t>(components)) + ")";
+      throw;
+    }
+  }
+
+  // A POINT_DATA or CELL_DATA array for ReadResult::data_arrays (a copy: cell scalars also serve as regions).
+  void keep(const NamedArray& array, bool cell_data, DataKind kind, int components) {
+    RawArray raw;
+    raw.array = {array.name, cell_data ? DataLocation::kTriangle : DataLocation::kVertex, kind, components,
+                 array.values};
+    m_.add_array(std::move(raw));
+    if (cell_data) cell_ids_ = true;
   }
 
   void skip_values(uint64_t count, const ValueType& type) {
@@ -486,6 +559,11 @@ class VtkReader {
   }
 
   void add_cell(const CellArray& cells, size_t i, int64_t type, int32_t region, size_t cell_index) {
+    add_faces(cells, i, type, region, cell_index);
+    if (cell_ids_) m_.triangle_ids.resize(m_.triangles.size(), static_cast<int64_t>(cell_index));
+  }
+
+  void add_faces(const CellArray& cells, size_t i, int64_t type, int32_t region, size_t cell_index) {
     const int64_t* v = cells.connectivity.data() + cells.offsets[i];
     const int64_t k = cells.offsets[i + 1] - cells.offsets[i];
     auto at = [&](int j) { return static_cast<Index>(v[j]); };
@@ -540,6 +618,7 @@ class VtkReader {
   std::vector<int64_t> cell_types_;
   CellArray poly_[4];
   std::vector<NamedArray> cell_arrays_;
+  bool cell_ids_ = false;  // some cell array is kept: each triangle records its cell
 };
 
 }  // namespace
