@@ -50,6 +50,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   switch (status.error_code()) {
     case grpc::StatusCode::OK: {
+      if (response.has_faults()) {  // an invalid request that asked for faults_in_response: every fault, no mesh
+        require(request.faults_in_response(), "faults in the response of a request that did not ask for them");
+        require(response.faults().faults_size() > 0 &&
+                    response.faults().total() == static_cast<uint64_t>(response.faults().faults_size()),
+                "faults_in_response without the full fault list");
+        require(response.quads_size() + response.triangles_size() == 0, "a fault report with a mesh");
+        break;
+      }
       QuadMesh mesh;
       client::Report report;
       std::string error;
