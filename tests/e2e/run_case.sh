@@ -18,15 +18,25 @@ fail() {
   exit 1
 }
 
+# Stops the server (SIGTERM; SIGKILL after 10 s) and sets $server_rc to its exit status (also when it had exited).
 stop_server() {
-  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null
-    for _ in $(seq 1 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL "$server_pid" 2>/dev/null
-  fi
+  server_rc=0
+  [ -n "$server_pid" ] || return 0
+  kill -TERM "$server_pid" 2>/dev/null
+  for _ in $(seq 1 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
+  kill -KILL "$server_pid" 2>/dev/null
+  wait "$server_pid" 2>/dev/null
+  server_rc=$?
   server_pid=""
 }
 trap stop_server EXIT
+
+# Stops the server and fails unless it exits 0: SIGTERM drains it, so anything else is a crash, a sanitizer report
+# or a hang during the case.
+expect_server_stops() {
+  stop_server
+  [ "$server_rc" -eq 0 ] || fail "the server exited $server_rc on SIGTERM (expected 0)"
+}
 
 # Starts the server on port 0 and sets $address from the port it prints.
 start_server() {
@@ -407,11 +417,13 @@ PY
     expect_rc 3
     expect_stderr "the server rejected the input ([0-9]* faults)"
     expect_stderr "ZERO_AREA at 0: triangle 0: zero area"
-    expect_stderr "more (--all-faults lists up to 100)"
+    expect_stderr "more (--all-faults lists them all)"
     client convert "$work/line.obj" -o "$work/out.obj" --server "$address" --all-faults
     expect_rc 3
-    [ "$(grep -c '^  ZERO_AREA at' "$work/err.txt")" -eq 100 ] || fail "--all-faults did not list 100 faults"
-    expect_stderr "ZERO_AREA at 99: triangle 99: zero area"
+    # every one of the 10 000 triangles, each once
+    [ "$(grep -o '^  ZERO_AREA at [0-9]*:' "$work/err.txt" | sort -u | wc -l)" -eq 10000 ] ||
+      fail "--all-faults did not list the 10000 zero-area triangles"
+    expect_stderr "ZERO_AREA at 9999: triangle 9999: zero area"
     # a grpcio client with default settings
     "$grpc_python" "$here/grpcio_faults.py" "$address" 10000 "$work" || fail "the grpcio client did not get the faults"
     ;;
@@ -419,7 +431,7 @@ PY
     start_server
     client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/convert.json"
     expect_rc 0
-    stop_server
+    expect_server_stops
     client metrics "$work/out.obj" --metrics-json "$work/metrics.json"
     expect_rc 0
     # The field-independent figures of the written file equal what the server measured.
@@ -509,7 +521,7 @@ PY
     # Unreadable mesh, unreachable server.
     client bench --server "$address" --duration 1 --mesh "$work/missing.msh"
     expect_rc 3
-    stop_server
+    expect_server_stops
     client bench --server "$address" --duration 1 --mesh "${meshes[0]}"
     expect_rc 4
     expect_stderr "cannot reach the server"
@@ -518,4 +530,5 @@ PY
     fail "unknown case"
     ;;
 esac
+expect_server_stops
 echo "ok [$case_name]"
