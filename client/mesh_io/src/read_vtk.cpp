@@ -306,7 +306,7 @@ class VtkReader {
       const char* at = c_.data().data() + c_.pos();
       auto value = [&](int64_t k) { return static_cast<int64_t>(decode(int32, at + 4 * k)); };
       int64_t taken = 0;
-      for (; i < first; ++i) {
+      for (; i < first && taken < second; ++i) {  // every read below is within the `second` values
         const int64_t k = value(taken);
         if (k < 0 || k > left - 1) break;
         bool in_range = true;
