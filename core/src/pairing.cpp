@@ -35,7 +35,7 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control, int threads) {
+                      std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg) {
   const auto locked = locked_edges(mesh, adjacency);
   const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
@@ -68,7 +68,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
           continue;
         }
-        const SurfaceQuad q = surface_quad(corners3(mesh.vertices, idx));
+        const auto q3 = corners3(mesh.vertices, idx);
+        if (warp_deg(q3) > max_warp_deg) continue;  // the other diagonal's split folds more than a feature edge
+        const SurfaceQuad q = surface_quad(q3);
         const double e_g = geometric_irregularity(q.in_plane);
         if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) continue;
         const double e_d = weight > 0 ? directionality_error(q, field, static_cast<int32_t>(t), nb) : 0.0;

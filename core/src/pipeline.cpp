@@ -129,7 +129,8 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;
-  if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads))
+  if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
+                        options.max_dihedral_deg))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates);

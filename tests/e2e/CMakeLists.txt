@@ -29,6 +29,7 @@ set(e2e_cases
   metrics_degenerate_quads
   metrics_boundary_matches_convert
   bench_mix
+  surfaces
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

@@ -72,6 +72,27 @@ free_port() {
 }
 
 case "$case_name" in
+  surfaces)
+    # Issue 9's figures on every gmsh surface of tests/data/surfaces (repair, the default pairing), unsmoothed,
+    # smoothed and split: check_surface.py measures the outputs against their input on its own.
+    start_server
+    for mesh in "$data"/surfaces/*.msh; do
+      name=$(basename "$mesh" .msh)
+      for variant in plain smooth allquad; do
+        case $variant in
+          plain) extra=() ;;
+          smooth) extra=(--smooth 5) ;;
+          allquad) extra=(--all-quad --smooth 5) ;;
+        esac
+        client convert "$mesh" -o "$work/$name.$variant.vtk" --server "$address" --field direction:1,0.3,0.2 \
+          --metrics-json "$work/$name.$variant.json" "${extra[@]}"
+        expect_rc 0
+        "$grpc_python" "$here/check_surface.py" "$mesh" "$work/$name.$variant.vtk" "$work/$name.$variant.json" ||
+          fail "$name ($variant) misses a surface figure"
+      done
+    done
+    expect_server_stops
+    ;;
   convert_fixture)
     start_server
     client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --metrics-json "$work/m.json" \

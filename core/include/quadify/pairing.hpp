@@ -1,6 +1,7 @@
 // Scoring the quads two adjacent triangles can form (eq. 8) and pairing triangles (Figure 6).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "quadify/control.hpp"
@@ -30,9 +31,11 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.
 // A planar field scores the quad in the plane; a surface field, in the quad's best-fit plane (quality.hpp's
 // SurfaceQuad), with scores rounded to kSurfaceScoreQuantum so that ties stay ties under rigid motions.
+// On a surface a quad warped more than max_warp_deg (warp_deg: either diagonal's split) is no candidate either.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0);
+                      std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
+                      double max_warp_deg = std::numeric_limits<double>::infinity());
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.
