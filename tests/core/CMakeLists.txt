@@ -5,6 +5,7 @@ add_executable(core_tests
   quality_test.cpp
   field_test.cpp
   harmonic_field_test.cpp
+  surface_field_test.cpp
   numerical_test.cpp
   pairing_test.cpp
   pairing_strategy_test.cpp

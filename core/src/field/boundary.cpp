@@ -1,5 +1,7 @@
 #include "quadify/field/boundary.hpp"
 
+#include "surface_geometry.hpp"
+
 namespace quadify {
 FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency) {
   FieldSamples samples;
@@ -13,6 +15,39 @@ FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency
     }
   }
   return samples;
+}
+
+std::vector<uint8_t> surface_constraint_edges(const std::vector<Point3>& vertices,
+                                              const std::vector<std::array<Index, 3>>& triangles,
+                                              const EdgeTopology& topology, double max_dihedral_deg) {
+  std::vector<uint8_t> constrained(topology.edges.size(), 0);
+  const std::vector<Point3> normals = detail::triangle_normals(vertices, triangles);
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    if (topology.edge_face_count[e] == 1) {
+      constrained[e] = 1;
+    } else if (topology.edge_face_count[e] == 2) {
+      const auto [f0, f1] = topology.edge_faces[e];
+      constrained[e] = detail::is_feature_edge(normals[f0], normals[f1], max_dihedral_deg);
+    }
+  }
+  return constrained;
+}
+
+void surface_boundary_samples(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
+                              const TriAdjacency& adjacency, double max_dihedral_deg, std::vector<Point3>& points,
+                              std::vector<Point3>& directions) {
+  const EdgeTopology& topology = adjacency.topology;
+  const std::vector<uint8_t> constrained = surface_constraint_edges(vertices, triangles, topology, max_dihedral_deg);
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t e = topology.edge_of(t, k);
+      if (!constrained[e] || topology.edge_faces[e][0] != static_cast<int32_t>(t)) continue;  // once per edge
+      const Point3& a = vertices[triangles[t][k]];
+      const Point3& b = vertices[triangles[t][(k + 1) % 3]];
+      points.push_back((a + b) / 2);
+      directions.push_back((b - a).normalized());
+    }
+  }
 }
 
 }  // namespace quadify

@@ -8,6 +8,7 @@
 
 #include "grid_cell.hpp"
 #include "parallel.hpp"
+#include "surface_geometry.hpp"
 
 namespace quadify {
 namespace {
@@ -123,6 +124,89 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
                  "field.samples: direction of sample " + std::to_string(k) + " is zero");
     }
   }
+}
+
+Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
+                           const std::vector<Point3>& points, const std::vector<Point3>& directions,
+                           Averaging averaging, std::vector<Point3>& values, const RunControl& control, int threads) {
+  const size_t nv = vertices.size(), ns = points.size();
+  values.assign(nv, Point3::Zero());
+  const std::vector<Point3> normals = detail::vertex_normals(vertices, triangles);
+  double edge_sum = 0;
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) edge_sum += (vertices[t[(k + 1) % 3]] - vertices[t[k]]).norm();
+  const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * static_cast<double>(triangles.size()));
+  // Weights 1/r² in units of the mean edge length squared, so that no mesh scale under- or overflows them.
+  const double unit2 = mean_edge > 0 ? mean_edge * mean_edge : 1.0;
+  const double coincide2 = std::pow(1e-9 * mean_edge, 2);
+  // Structure of arrays for the inner loop.
+  std::vector<double> px(ns), py(ns), pz(ns), dx(ns), dy(ns), dz(ns);
+  for (size_t k = 0; k < ns; ++k) {
+    const Point3 d = directions[k].normalized();
+    px[k] = points[k].x(), py[k] = points[k].y(), pz[k] = points[k].z();
+    dx[k] = d.x(), dy[k] = d.y(), dz[k] = d.z();
+  }
+
+  // Eq. 9's sums at vertex v (Σ w·encoded, Σ w) and the nearest sample's squared distance; with
+  // `coincident_only`, the samples on v alone, each of weight 1.
+  auto average = [&](size_t v, bool coincident_only) {
+    const Point3& g = vertices[v];
+    const auto basis = detail::tangent_basis(normals[v]);
+    const Point3 &e1 = basis[0], &e2 = basis[1];
+    double sx = 0, sy = 0, sz = 0, weight_sum = 0, min_dist2 = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < ns; ++k) {
+      const double rx = g.x() - px[k], ry = g.y() - py[k], rz = g.z() - pz[k];
+      const double dist2 = rx * rx + ry * ry + rz * rz;
+      min_dist2 = std::min(min_dist2, dist2);
+      double w = unit2 / dist2;
+      if (coincident_only) w = dist2 <= coincide2 ? 1.0 : 0.0;
+      if (averaging == Averaging::kPaper) {
+        sx += w * dx[k], sy += w * dy[k], sz += w * dz[k];
+      } else {
+        const double a = dx[k] * e1.x() + dy[k] * e1.y() + dz[k] * e1.z();
+        const double b = dx[k] * e2.x() + dy[k] * e2.y() + dz[k] * e2.z();
+        const double r2 = a * a + b * b;
+        if (!(r2 > 1e-24)) continue;  // perpendicular to the tangent plane: no direction in it
+        const double c2 = (a * a - b * b) / r2, s2 = 2 * a * b / r2;
+        sx += w * (c2 * c2 - s2 * s2), sy += w * (2 * c2 * s2);
+      }
+      weight_sum += w;
+    }
+    return std::make_pair(std::array<double, 4>{sx, sy, sz, weight_sum}, min_dist2);
+  };
+
+  std::atomic<bool> stop{false};
+  const detail::BlockControl block_control(control);
+  constexpr size_t kBlockVertices = 256;
+  const size_t blocks = detail::block_count(nv, kBlockVertices);
+  detail::for_each_block(
+      nv, threads,
+      [&](size_t block, size_t begin, size_t end) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        if (!block_control.keep_going(Stage::kField, block, blocks)) {
+          stop = true;
+          return;
+        }
+        for (size_t v = begin; v < end; ++v) {
+          if (normals[v].squaredNorm() == 0 || ns == 0) continue;  // no triangle (or only degenerate ones)
+          auto [sum, min_dist2] = average(v, false);
+          if (min_dist2 <= coincide2) sum = average(v, true).first;  // eq. 9's singularity: the sample decides
+          const double weight_sum = sum[3];
+          if (!(weight_sum > 0)) continue;
+          if (averaging == Averaging::kPaper) {
+            const Point3 s(sum[0], sum[1], sum[2]);
+            if (s.norm() > 1e-9 * weight_sum) values[v] = s / weight_sum;
+          } else {
+            const Point2 s(sum[0], sum[1]);
+            const Point2 u = decode_direction(s, weight_sum, Averaging::kCross);
+            values[v] =
+                (std::hypot(s.x(), s.y()) / weight_sum) * detail::from_plane(u, detail::tangent_basis(normals[v]));
+          }
+        }
+      },
+      kBlockVertices);
+  if (stop) return Status::cancelled("cancelled while averaging the field samples");
+  return Status::ok();
 }
 
 }  // namespace quadify

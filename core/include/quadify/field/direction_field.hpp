@@ -78,5 +78,8 @@ class DirectionField {
 
 // A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
 Point encode_direction(const Point& unit, Averaging averaging);
+// The unit direction of an encoded value (in kCross the representative with angle in (−π/4, π/4]); zero where
+// |value| is at most 1e-9·scale, `scale` being what |value| would be had nothing cancelled.
+Point decode_direction(const Point& value, double scale, Averaging averaging);
 
 }  // namespace quadify

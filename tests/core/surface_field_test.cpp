@@ -1,0 +1,313 @@
+// Fields on surface meshes: eq. 9 over 3D distance (samples.hpp), the boundary and feature edge samples
+// (boundary.hpp) and the harmonic field with the Levi-Civita connection (surface_harmonic.hpp).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "quadify/field/boundary.hpp"
+#include "quadify/field/harmonic.hpp"
+#include "quadify/field/samples.hpp"
+#include "quadify/field/surface_harmonic.hpp"
+#include "quadify/mesh_io.hpp"
+#include "quadify/validation.hpp"
+#include "surface_meshes.hpp"
+
+namespace quadify {
+namespace {
+
+using testing::Surface;
+
+// How far apart two crosses in the same plane are, in degrees (0 … 45): their angle modulo 90°.
+double cross_gap_degrees(const Point3& a, const Point3& b) {
+  const double angle = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;  // 0 … 180
+  const double d = std::fmod(angle, 90.0);
+  return std::min(d, 90.0 - d);
+}
+
+double vector_gap_degrees(const Point3& a, const Point3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
+}
+
+// A rigid rotation taking +z to a general direction.
+Eigen::Matrix3d some_rotation() {
+  return (Eigen::AngleAxisd(0.7, Point3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.1, Point3::UnitX()))
+      .toRotationMatrix();
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Eq. 9 on surfaces
+
+// The same average written with angles: Σ w (cos nθ, sin nθ) in the tangent plane of normal +z.
+Point3 eq9_by_angles(const Point3& at, const std::vector<Point3>& points, const std::vector<Point3>& directions,
+                     int n) {
+  double sx = 0, sy = 0, sw = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const double w = 1 / (at - points[k]).squaredNorm();
+    const double theta = std::atan2(directions[k].y(), directions[k].x());
+    sx += w * std::cos(n * theta), sy += w * std::sin(n * theta), sw += w;
+  }
+  const double phi = std::atan2(sy, sx) / n;
+  return std::hypot(sx, sy) / sw * Point3(std::cos(phi), std::sin(phi), 0);
+}
+
+TEST(SurfaceSamples, PlanarMeshGetsEq9AtEachVertexOverThreeDimensionalDistance) {
+  const Surface grid = testing::planar_surface(testing::perturbed_grid(6, 5, 0.2, 3));
+  // Samples off the mesh's plane: their 3D distance (not the distance of their projection) weighs them.
+  const std::vector<Point3> points = {{0.5, 0.5, 2}, {5.2, 1, -1}, {3, 4.5, 0.5}};
+  const std::vector<Point3> directions = {{1, 0.2, 0}, {0.3, 1, 0}, {-1, 1, 0}};
+  for (Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+    std::vector<Point3> values;
+    ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, averaging, values).is_ok());
+    ASSERT_EQ(values.size(), grid.vertices.size());
+    for (size_t v = 0; v < grid.vertices.size(); ++v) {
+      const Point3 expected =
+          eq9_by_angles(grid.vertices[v], points, directions, averaging == Averaging::kCross ? 4 : 1);
+      EXPECT_NEAR(values[v].norm(), expected.norm(), 1e-12) << v;
+      if (averaging == Averaging::kCross) {
+        EXPECT_LT(cross_gap_degrees(values[v], expected), 1e-9) << v;
+      } else {
+        EXPECT_LT(vector_gap_degrees(values[v], expected), 1e-9) << v;
+      }
+    }
+  }
+}
+
+TEST(SurfaceSamples, RigidRotationRotatesTheField) {
+  const Surface grid = testing::planar_surface(testing::perturbed_grid(5, 5, 0.2, 7));
+  const std::vector<Point3> points = {{0.5, 0.5, 0}, {4.5, 1, 0}, {2, 4, 0}};
+  const std::vector<Point3> directions = {{1, 0.2, 0}, {0.3, 1, 0}, {-1, 1, 0}};
+  const Eigen::Matrix3d R = some_rotation();
+  Surface turned = grid;
+  for (Point3& p : turned.vertices) p = R * p;
+  std::vector<Point3> turned_points, turned_directions;
+  for (size_t k = 0; k < points.size(); ++k) {
+    turned_points.push_back(R * points[k]);
+    turned_directions.push_back(R * directions[k]);
+  }
+  std::vector<Point3> flat, rotated;
+  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kCross, flat).is_ok());
+  ASSERT_TRUE(samples_at_vertices(turned.vertices, turned.triangles, turned_points, turned_directions,
+                                  Averaging::kCross, rotated)
+                  .is_ok());
+  for (size_t v = 0; v < flat.size(); ++v) {
+    EXPECT_NEAR(rotated[v].norm(), flat[v].norm(), 1e-12);
+    EXPECT_LT(cross_gap_degrees(rotated[v], R * flat[v]), 1e-8) << v;
+    EXPECT_LT(std::abs(rotated[v].dot(R * Point3::UnitZ())), 1e-12) << "tangent to the rotated plane";
+  }
+}
+
+TEST(SurfaceSamples, DirectionsAreProjectedOntoEachVertexsTangentPlane) {
+  // On a cylinder, a sample along the axis and one along the surface normal at its point: the normal one has no
+  // say anywhere near it, so every vertex gets the axial cross.
+  const Surface cylinder = testing::cylinder_patch(12, 6, 2.0, M_PI / 2, 3.0);
+  const std::vector<Point3> points = {{2, 0, 1}, {0, 2, 2}};
+  const std::vector<Point3> directions = {{0, 0, 1}, {0, 1, 0}};  // the second is the normal at its point
+  std::vector<Point3> values;
+  ASSERT_TRUE(samples_at_vertices(cylinder.vertices, cylinder.triangles, points, directions, Averaging::kCross, values)
+                  .is_ok());
+  const Point3 apex(0, 2, 2);
+  size_t checked = 0;
+  for (size_t v = 0; v < values.size(); ++v) {
+    if ((cylinder.vertices[v] - apex).norm() < 1e-9) continue;
+    ASSERT_GT(values[v].norm(), 0) << v;
+    EXPECT_LT(cross_gap_degrees(values[v], Point3::UnitZ()), 1e-6) << v;
+    ++checked;
+  }
+  EXPECT_GT(checked, 80u);
+}
+
+TEST(SurfaceSamples, OppositeVectorsCancelInPaperModeOnly) {
+  const Surface grid = testing::planar_surface(testing::structured_grid(2, 2));
+  const std::vector<Point3> points = {{1, 1, 0}, {1, 1, 0}};
+  const std::vector<Point3> directions = {{1, 0, 0}, {-1, 0, 0}};
+  std::vector<Point3> paper, cross;
+  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kPaper, paper).is_ok());
+  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kCross, cross).is_ok());
+  for (size_t v = 0; v < grid.vertices.size(); ++v) {
+    EXPECT_EQ(paper[v], Point3::Zero()) << v;
+    EXPECT_NEAR(cross[v].norm(), 1, 1e-12) << v;
+    EXPECT_LT(cross_gap_degrees(cross[v], Point3::UnitX()), 1e-9) << v;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Boundary and feature edge samples
+
+TEST(SurfaceBoundarySamples, CreaseEdgesAreSampledWhenSharperThanTheLimit) {
+  const Surface sheet = testing::bent_sheet(6, 4, M_PI / 2);  // bent 90° along x = 3
+  const TriAdjacency adjacency = testing::adjacency_of(sheet);
+  size_t boundary_edges = 0;
+  for (uint8_t count : adjacency.topology.edge_face_count) boundary_edges += count == 1;
+  const size_t crease_edges = 4;  // the crease runs along 4 cell sides
+  for (const auto& [limit, expected] : {std::pair{30.0, boundary_edges + crease_edges}, {100.0, boundary_edges}}) {
+    std::vector<Point3> points, directions;
+    surface_boundary_samples(sheet.vertices, sheet.triangles, adjacency, limit, points, directions);
+    ASSERT_EQ(points.size(), expected) << limit;
+    ASSERT_EQ(directions.size(), expected);
+    size_t on_crease = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      EXPECT_NEAR(directions[k].norm(), 1, 1e-12);
+      if (std::abs(points[k].x() - 3) < 1e-12 && std::abs(points[k].z()) < 1e-12 && points[k].y() > 0 &&
+          points[k].y() < 4) {
+        ++on_crease;
+        EXPECT_LT(cross_gap_degrees(directions[k], Point3::UnitY()), 1e-9);
+      }
+    }
+    EXPECT_EQ(on_crease, limit < 90 ? crease_edges : 0u);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The harmonic field with the Levi-Civita connection
+
+SurfaceHarmonicOptions exact_solve(Averaging averaging) {
+  SurfaceHarmonicOptions options;
+  options.averaging = averaging;
+  options.solver.solver = HarmonicSolver::kCholesky;
+  return options;
+}
+
+// The planar harmonic field's z at every vertex, and the surface field's value encoded the same way: both
+// minimise the same energy with the same constraints, the surface one in per-vertex frames turned back by the
+// connection, so they agree to the rounding of the two exact (Cholesky) solves: 1e-9 allows condition numbers of
+// the cotangent matrices up to about 1e6 at 1e-16 rounding.
+TEST(SurfaceHarmonicField, PlanarMeshAgreesWithThePlanarHarmonicField) {
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  size_t compared = 0;
+  for (const auto& [name, input] : meshes) {
+    TriMesh mesh = input;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok()) << name;
+    const Surface surface = testing::planar_surface(mesh);
+    for (Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+      BoundaryFieldOptions planar_options;
+      planar_options.averaging = averaging;
+      planar_options.solver.solver = HarmonicSolver::kCholesky;
+      DirectionField planar;
+      ASSERT_TRUE(boundary_harmonic_field(mesh, check.adjacency, {}, planar_options, {}, planar).is_ok()) << name;
+      std::vector<Point3> values;
+      const Status status = surface_harmonic_field(surface.vertices, surface.triangles, check.adjacency,
+                                                   mesh.tagged_edges, exact_solve(averaging), {}, values);
+      ASSERT_TRUE(status.is_ok()) << name << ": " << status.message();
+      for (size_t v = 0; v < values.size(); ++v) {
+        const Point expected = planar.encoded_values()[v];
+        const double length = values[v].norm();
+        ASSERT_NEAR(values[v].z(), 0, 1e-12);
+        const Point encoded =
+            length > 0 ? Point(length * encode_direction(Point(values[v].x(), values[v].y()) / length, averaging))
+                       : Point(Point::Zero());
+        ASSERT_NEAR((encoded - expected).norm(), 0, 1e-9) << name << " vertex " << v;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000u);
+}
+
+TEST(SurfaceHarmonicField, RigidRotationRotatesTheField) {
+  TriMesh mesh = testing::perturbed_grid(8, 6, 0.2, 11);
+  MeshCheck check = validate_and_orient(mesh);
+  ASSERT_TRUE(check.status.is_ok());
+  const Surface flat = testing::planar_surface(mesh);
+  Surface turned = flat;
+  const Eigen::Matrix3d R = some_rotation();
+  for (Point3& p : turned.vertices) p = R * p;
+  std::vector<Point3> a, b;
+  ASSERT_TRUE(
+      surface_harmonic_field(flat.vertices, flat.triangles, check.adjacency, {}, exact_solve(Averaging::kCross), {}, a)
+          .is_ok());
+  ASSERT_TRUE(surface_harmonic_field(turned.vertices, turned.triangles, check.adjacency, {},
+                                     exact_solve(Averaging::kCross), {}, b)
+                  .is_ok());
+  for (size_t v = 0; v < a.size(); ++v) {
+    EXPECT_NEAR(a[v].norm(), b[v].norm(), 1e-9);
+    EXPECT_LT(cross_gap_degrees(R * a[v], b[v]), 1e-6) << v;
+  }
+}
+
+// A faceted cylinder is developable (every interior vertex's angles sum to 2π), so the connection turns the
+// tangent planes into one flat strip; the constraints (axial sides, circumferential ends: the same cross) are one
+// constant cross there, and Laplace's solution is that constant: the axial cross at every vertex, to the rounding
+// of the exact solve. The iterative default (relative residual 1e-6) must be within 0.01° of it.
+TEST(SurfaceHarmonicField, CylinderPatchWithAxialSidesIsAxialEverywhere) {
+  const Surface cylinder = testing::cylinder_patch(24, 10, 1.5, 2.0, 4.0);
+  const TriAdjacency adjacency = testing::adjacency_of(cylinder);
+  for (HarmonicSolver solver : {HarmonicSolver::kCholesky, HarmonicSolver::kMultigrid}) {
+    SurfaceHarmonicOptions options = exact_solve(Averaging::kCross);
+    options.solver.solver = solver;
+    std::vector<Point3> values;
+    HarmonicStats stats;
+    const Status status =
+        surface_harmonic_field(cylinder.vertices, cylinder.triangles, adjacency, {}, options, {}, values, &stats);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    EXPECT_EQ(stats.unknowns, 23u * 9u);
+    const double tolerance = solver == HarmonicSolver::kCholesky ? 1e-8 : 1e-2;
+    for (size_t v = 0; v < values.size(); ++v) {
+      const Point3& p = cylinder.vertices[v];
+      const Point3 normal = Point3(p.x(), p.y(), 0).normalized();
+      ASSERT_NEAR(values[v].norm(), 1, tolerance / 10) << v;
+      EXPECT_LT(std::abs(values[v].normalized().dot(normal)), 0.15) << "nearly tangent at " << v;
+      EXPECT_LT(cross_gap_degrees(values[v], Point3::UnitZ()), tolerance) << v;
+    }
+  }
+}
+
+// On a sphere cap, unlike the cylinder, the connection is not flat: the field is not a constant in any frame.
+// Held to the circular boundary (whose tangents are one cross in each vertex's frame only after transport), the
+// field stays of length near 1 and tangent; a check that the curved solve runs and stays tangent.
+TEST(SurfaceHarmonicField, SphereCapFieldIsTangentAndAlignedToTheRim) {
+  const Surface cap = testing::sphere_cap(16, 6, 2.0, 0.8);
+  const TriAdjacency adjacency = testing::adjacency_of(cap);
+  std::vector<Point3> values;
+  ASSERT_TRUE(
+      surface_harmonic_field(cap.vertices, cap.triangles, adjacency, {}, exact_solve(Averaging::kCross), {}, values)
+          .is_ok());
+  const std::vector<uint8_t> rim = boundary_vertices(cap.vertices.size(), adjacency.topology);
+  for (size_t v = 0; v < values.size(); ++v) {
+    const Point3& p = cap.vertices[v];
+    if (values[v].norm() == 0) continue;  // the pole may be singular
+    EXPECT_LT(std::abs(values[v].normalized().dot(p.normalized())), 0.2) << v;
+    if (rim[v]) {
+      const Point3 along_rim = Point3(-p.y(), p.x(), 0).normalized();
+      EXPECT_LT(cross_gap_degrees(values[v], along_rim), 1e-6) << v;
+    }
+  }
+}
+
+TEST(SurfaceHarmonicField, ClosedSurfaceWithoutFeaturesIsANamedFault) {
+  const Surface torus = testing::torus(32, 16, 3.0, 1.0);
+  const TriAdjacency adjacency = testing::adjacency_of(torus);
+  std::vector<Point3> values;
+  const Status status = surface_harmonic_field(torus.vertices, torus.triangles, adjacency, {},
+                                               exact_solve(Averaging::kCross), {}, values);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("triangle 0 has none"), std::string::npos) << status.message();
+  // With a feature limit below its dihedral angles every edge is a feature: nothing left to solve, no fault.
+  SurfaceHarmonicOptions sharp = exact_solve(Averaging::kCross);
+  sharp.max_dihedral_deg = 1;
+  EXPECT_TRUE(surface_harmonic_field(torus.vertices, torus.triangles, adjacency, {}, sharp, {}, values).is_ok());
+}
+
+TEST(SurfaceHarmonicField, CreaseEdgesHoldTheFieldAlongThem) {
+  // A sheet bent 90°: with the limit at 30° the crease is a constraint, so its vertices hold the crease's cross.
+  const Surface sheet = testing::bent_sheet(8, 5, M_PI / 2);
+  const TriAdjacency adjacency = testing::adjacency_of(sheet);
+  std::vector<Point3> values;
+  ASSERT_TRUE(
+      surface_harmonic_field(sheet.vertices, sheet.triangles, adjacency, {}, exact_solve(Averaging::kCross), {}, values)
+          .is_ok());
+  for (size_t v = 0; v < values.size(); ++v) {
+    const Point3& p = sheet.vertices[v];
+    if (std::abs(p.x() - 4) < 1e-12 && std::abs(p.z()) < 1e-12) {
+      EXPECT_NEAR(values[v].norm(), 1, 1e-12) << v;
+      EXPECT_LT(cross_gap_degrees(values[v], Point3::UnitY()), 1e-9) << v;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadify
