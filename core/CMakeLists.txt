@@ -10,6 +10,7 @@ add_library(quadify_core
   src/field/boundary.cpp
   src/field/harmonic.cpp
   src/field/surface_harmonic.cpp
+  src/field/attached.cpp
   src/field/field_options.cpp
   src/numerical/sparse_matrix.cpp
   src/numerical/multigrid.cpp

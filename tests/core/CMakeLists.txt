@@ -6,6 +6,7 @@ add_executable(core_tests
   field_test.cpp
   harmonic_field_test.cpp
   surface_field_test.cpp
+  attached_field_test.cpp
   numerical_test.cpp
   pairing_test.cpp
   pairing_strategy_test.cpp

@@ -1,0 +1,48 @@
+// Fields from earlier analysis results (§6: "automatically generated from previous analytic results"): one value
+// per vertex or per triangle, either a vector or a symmetric tensor whose principal directions are the field.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "quadify/geometry.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify {
+
+struct AttachedField {
+  enum class At { kVertex, kTriangle };
+  enum class Kind {
+    kVector,  // 2 components (x, y; z = 0) or 3 (x, y, z)
+    kTensor,  // symmetric: 3 components (xx, yy, xy; the rest 0) or 6 (xx, yy, zz, yz, xz, xy)
+  };
+  At at = At::kVertex;
+  Kind kind = Kind::kVector;
+  int components = 3;
+  std::vector<double> values;  // `components` numbers per vertex (or triangle), element after element
+  std::string name;            // what messages call it (the array's name in the file), may be empty
+};
+
+// The component counts a kind allows, for messages: "2 or 3", "3 or 6".
+std::string allowed_components(AttachedField::Kind kind);
+
+// Faults of an attached field on a mesh of these sizes: the component count for its kind (kBadOption), the
+// number of values (kBadOption: names the count expected), a value that is not finite (kNonFiniteFieldVector,
+// index: the vertex or triangle, the message naming the component). Added to `faults`.
+void check_attached_field(const AttachedField& field, size_t vertex_count, size_t triangle_count, FaultList& faults);
+
+// The field's value at each vertex (or triangle) as a 3D vector, for a SurfaceField of the same `at`. A vector is
+// taken as it is (the evaluation projects it onto each triangle's plane; zero: no preference). A tensor T is
+// projected onto the tangent plane (the triangle's, or the vertex's area-weighted normal's): the 2 × 2 tensor
+// [e1ᵀTe1, e1ᵀTe2; e2ᵀTe1, e2ᵀTe2]; the field is the unit eigenvector of its larger eigenvalue, a cross (both
+// principal directions; average it as kCross), and zero where the two eigenvalues are equal to 1e-9 of the
+// tensor's size (isotropic in the plane: no preferred direction). Field checked (check_attached_field).
+// Faults (kZeroFieldVector, index -1): every value zero, or (tensors) every element isotropic in its plane.
+// Where only part is so, a warning gives the share.
+Status attached_field_values(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
+                             const AttachedField& field, std::vector<Point3>& values,
+                             std::vector<std::string>& warnings);
+
+}  // namespace quadify
