@@ -194,12 +194,12 @@ TEST(SurfaceHarmonicField, PlanarMeshAgreesWithThePlanarHarmonicField) {
                                                    mesh.tagged_edges, exact_solve(averaging), {}, values);
       ASSERT_TRUE(status.is_ok()) << name << ": " << status.message();
       for (size_t v = 0; v < values.size(); ++v) {
-        const Point expected = planar.encoded_values()[v];
+        const Point2 expected = planar.encoded_values()[v];
         const double length = values[v].norm();
         ASSERT_NEAR(values[v].z(), 0, 1e-12);
-        const Point encoded =
-            length > 0 ? Point(length * encode_direction(Point(values[v].x(), values[v].y()) / length, averaging))
-                       : Point(Point::Zero());
+        const Point2 encoded =
+            length > 0 ? Point2(length * encode_direction(Point2(values[v].x(), values[v].y()) / length, averaging))
+                       : Point2(Point2::Zero());
         ASSERT_NEAR((encoded - expected).norm(), 0, 1e-9) << name << " vertex " << v;
         ++compared;
       }

@@ -17,14 +17,14 @@ struct Surface {
 
 inline Surface planar_surface(const TriMesh& mesh) {
   Surface s;
-  for (const Point& p : mesh.vertices) s.vertices.emplace_back(p.x(), p.y(), 0.0);
+  for (const auto& p : mesh.vertices) s.vertices.emplace_back(p.x(), p.y(), 0.0);
   s.triangles = mesh.triangles;
   return s;
 }
 
 inline TriAdjacency adjacency_of(const Surface& s) {
   TriMesh connectivity;
-  connectivity.vertices.assign(s.vertices.size(), Point::Zero());
+  connectivity.vertices.resize(s.vertices.size());
   connectivity.triangles = s.triangles;
   return build_adjacency(connectivity);
 }

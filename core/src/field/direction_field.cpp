@@ -88,7 +88,7 @@ Point DirectionField::mesh_direction_at(const Point& p) const {
 }
 
 Point encode_direction(const Point& unit, Averaging averaging) { return encode(unit, averaging); }
-Point decode_direction(const Point& value, double scale, Averaging averaging) {
+Point2 decode_direction(const Point2& value, double scale, Averaging averaging) {
   return decode(value, scale, averaging);
 }
 

@@ -80,6 +80,6 @@ class DirectionField {
 Point encode_direction(const Point& unit, Averaging averaging);
 // The unit direction of an encoded value (in kCross the representative with angle in (−π/4, π/4]); zero where
 // |value| is at most 1e-9·scale, `scale` being what |value| would be had nothing cancelled.
-Point decode_direction(const Point& value, double scale, Averaging averaging);
+Point2 decode_direction(const Point2& value, double scale, Averaging averaging);
 
 }  // namespace quadify
