@@ -5,10 +5,12 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "fixtures.hpp"
 #include "quadify/field/boundary.hpp"
+#include "quadify/field/grid.hpp"
 #include "quadify/field/harmonic.hpp"
 #include "quadify/field/samples.hpp"
 #include "quadify/field/surface_harmonic.hpp"
@@ -131,6 +133,49 @@ TEST(SurfaceSamples, OppositeVectorsCancelInPaperModeOnly) {
     EXPECT_EQ(paper[v], Point3::Zero()) << v;
     EXPECT_NEAR(cross[v].norm(), 1, 1e-12) << v;
     EXPECT_LT(cross_gap_degrees(cross[v], Point3::UnitX()), 1e-9) << v;
+  }
+}
+
+// Large meshes average at one vertex per cube and blend; the planar grid of the paper (eq. 5 over a grid of about
+// two mean edge lengths) approximates eq. 9 at the vertices too. On curved boundaries (annulus, plate with a hole;
+// the field turns everywhere) the blend must be about as close to eq. 9 at every vertex as the planar grid is:
+// mean gap at most 1.5 times the grid's, plus 0.05°.
+TEST(SurfaceSamples, CubeBlendForLargeMeshesIsAsCloseToEq9AsThePlanarGrid) {
+  for (const char* name : {"annulus.msh", "plate_hole.msh"}) {
+    const io::ReadResult read = io::read_mesh(testing::data_dir() / name);
+    ASSERT_TRUE(read.ok) << read.error;
+    TriMesh mesh;
+    std::string error;
+    ASSERT_TRUE(io::to_tri_mesh(read.mesh, mesh, error)) << error;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok());
+    const Surface surface = testing::planar_surface(mesh);
+    const FieldSamples planar_samples = boundary_samples(mesh, check.adjacency);
+    std::vector<Point3> points, directions, exact, blended;
+    surface_boundary_samples(surface.vertices, surface.triangles, check.adjacency, 30, points, directions);
+    ASSERT_EQ(points.size(), planar_samples.points.size());
+    ASSERT_TRUE(samples_at_vertices(surface.vertices, surface.triangles, points, directions, Averaging::kCross, exact,
+                                    {}, 0, size_t{1} << 30)
+                    .is_ok());
+    ASSERT_TRUE(samples_at_vertices(surface.vertices, surface.triangles, points, directions, Averaging::kCross, blended,
+                                    {}, 0, 0)
+                    .is_ok());
+    const DirectionField grid = DirectionField::from_samples(planar_samples, choose_grid(mesh), Averaging::kCross);
+    double blend_gap = 0, grid_gap = 0;
+    size_t n = 0;
+    for (size_t v = 0; v < exact.size(); ++v) {
+      if (exact[v].norm() == 0) continue;
+      const Point2 g = grid.direction_at(Point2(surface.vertices[v].x(), surface.vertices[v].y()));
+      blend_gap += cross_gap_degrees(blended[v], exact[v]);
+      grid_gap += cross_gap_degrees(Point3(g.x(), g.y(), 0), exact[v]);
+      ++n;
+    }
+    blend_gap /= n, grid_gap /= n;
+    EXPECT_LE(blend_gap, 1.5 * grid_gap + 0.05) << name << ": grid " << grid_gap << "°";
+    EXPECT_GT(blend_gap, 0) << name << ": the blend was used";
+    RecordProperty(std::string(name) + "_blend_gap_deg", std::to_string(blend_gap));
+    RecordProperty(std::string(name) + "_grid_gap_deg", std::to_string(grid_gap));
+    std::printf("%s: mean gap to eq. 9 at the vertices: blend %.3f°, planar grid %.3f°\n", name, blend_gap, grid_gap);
   }
 }
 

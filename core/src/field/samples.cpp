@@ -126,45 +126,61 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
   }
 }
 
-Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                           const std::vector<Point3>& points, const std::vector<Point3>& directions,
-                           Averaging averaging, std::vector<Point3>& values, const RunControl& control, int threads) {
-  const size_t nv = vertices.size(), ns = points.size();
-  values.assign(nv, Point3::Zero());
-  const std::vector<Point3> normals = detail::vertex_normals(vertices, triangles);
-  double edge_sum = 0;
-  for (const auto& t : triangles)
-    for (int k = 0; k < 3; ++k) edge_sum += (vertices[t[(k + 1) % 3]] - vertices[t[k]]).norm();
-  const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * static_cast<double>(triangles.size()));
-  // Weights 1/r² in units of the mean edge length squared, so that no mesh scale under- or overflows them.
-  const double unit2 = mean_edge > 0 ? mean_edge * mean_edge : 1.0;
-  const double coincide2 = std::pow(1e-9 * mean_edge, 2);
-  // Structure of arrays for the inner loop.
-  std::vector<double> px(ns), py(ns), pz(ns), dx(ns), dy(ns), dz(ns);
-  for (size_t k = 0; k < ns; ++k) {
-    const Point3 d = directions[k].normalized();
-    px[k] = points[k].x(), py[k] = points[k].y(), pz[k] = points[k].z();
-    dx[k] = d.x(), dy[k] = d.y(), dz[k] = d.z();
+namespace {
+
+// Eq. 9 at points of a surface, each with its unit normal (kCross encodes in its tangent plane).
+class SurfaceEq9 {
+ public:
+  SurfaceEq9(const std::vector<Point3>& points, const std::vector<Point3>& directions, Averaging averaging,
+             double mean_edge)
+      : averaging_(averaging),
+        unit2_(mean_edge > 0 ? mean_edge * mean_edge : 1.0),
+        coincide2_(std::pow(1e-9 * mean_edge, 2)) {
+    const size_t ns = points.size();
+    for (auto* a : {&px_, &py_, &pz_, &dx_, &dy_, &dz_}) a->resize(ns);
+    for (size_t k = 0; k < ns; ++k) {
+      const Point3 d = directions[k].normalized();
+      px_[k] = points[k].x(), py_[k] = points[k].y(), pz_[k] = points[k].z();
+      dx_[k] = d.x(), dy_[k] = d.y(), dz_[k] = d.z();
+    }
   }
 
-  // Eq. 9's sums at vertex v (Σ w·encoded, Σ w) and the nearest sample's squared distance; with
-  // `coincident_only`, the samples on v alone, each of weight 1.
-  auto average = [&](size_t v, bool coincident_only) {
-    const Point3& g = vertices[v];
-    const auto basis = detail::tangent_basis(normals[v]);
+  // The averaged direction at g scaled by |Σ w·encoded| / Σ w; zero where nothing is left of it.
+  Point3 at(const Point3& g, const Point3& normal) const {
+    if (normal.squaredNorm() == 0 || px_.empty()) return Point3::Zero();
+    const auto basis = detail::tangent_basis(normal);
+    auto [sum, min_dist2] = sums(g, basis, false);
+    if (min_dist2 <= coincide2_) sum = sums(g, basis, true).first;  // eq. 9's singularity: the sample decides
+    const double weight_sum = sum[3];
+    if (!(weight_sum > 0)) return Point3::Zero();
+    if (averaging_ == Averaging::kPaper) {
+      const Point3 v(sum[0], sum[1], sum[2]);
+      return v.norm() > 1e-9 * weight_sum ? Point3(v / weight_sum) : Point3(Point3::Zero());
+    }
+    const Point2 v(sum[0], sum[1]);
+    return (std::hypot(v.x(), v.y()) / weight_sum) *
+           detail::from_plane(decode_direction(v, weight_sum, Averaging::kCross), basis);
+  }
+
+ private:
+  // Eq. 9's sums at g (Σ w·encoded, Σ w) and the nearest sample's squared distance; with `coincident_only`, the
+  // samples on g alone, each of weight 1. Weights 1/r² in units of the mean edge length squared, so that no mesh
+  // scale under- or overflows them.
+  std::pair<std::array<double, 4>, double> sums(const Point3& g, const std::array<Point3, 2>& basis,
+                                                bool coincident_only) const {
     const Point3 &e1 = basis[0], &e2 = basis[1];
     double sx = 0, sy = 0, sz = 0, weight_sum = 0, min_dist2 = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < ns; ++k) {
-      const double rx = g.x() - px[k], ry = g.y() - py[k], rz = g.z() - pz[k];
+    for (size_t k = 0; k < px_.size(); ++k) {
+      const double rx = g.x() - px_[k], ry = g.y() - py_[k], rz = g.z() - pz_[k];
       const double dist2 = rx * rx + ry * ry + rz * rz;
       min_dist2 = std::min(min_dist2, dist2);
-      double w = unit2 / dist2;
-      if (coincident_only) w = dist2 <= coincide2 ? 1.0 : 0.0;
-      if (averaging == Averaging::kPaper) {
-        sx += w * dx[k], sy += w * dy[k], sz += w * dz[k];
+      double w = unit2_ / dist2;
+      if (coincident_only) w = dist2 <= coincide2_ ? 1.0 : 0.0;
+      if (averaging_ == Averaging::kPaper) {
+        sx += w * dx_[k], sy += w * dy_[k], sz += w * dz_[k];
       } else {
-        const double a = dx[k] * e1.x() + dy[k] * e1.y() + dz[k] * e1.z();
-        const double b = dx[k] * e2.x() + dy[k] * e2.y() + dz[k] * e2.z();
+        const double a = dx_[k] * e1.x() + dy_[k] * e1.y() + dz_[k] * e1.z();
+        const double b = dx_[k] * e2.x() + dy_[k] * e2.y() + dz_[k] * e2.z();
         const double r2 = a * a + b * b;
         if (!(r2 > 1e-24)) continue;  // perpendicular to the tangent plane: no direction in it
         const double c2 = (a * a - b * b) / r2, s2 = 2 * a * b / r2;
@@ -172,40 +188,182 @@ Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vecto
       }
       weight_sum += w;
     }
-    return std::make_pair(std::array<double, 4>{sx, sy, sz, weight_sum}, min_dist2);
-  };
+    return {{sx, sy, sz, weight_sum}, min_dist2};
+  }
 
+  Averaging averaging_;
+  double unit2_, coincide2_;
+  std::vector<double> px_, py_, pz_, dx_, dy_, dz_;  // structure of arrays for the inner loop
+};
+
+// Vertices bucketed into cubes of side `cell` (cells sorted by key, each with its vertices).
+struct CubeCells {
+  std::vector<uint64_t> keys;      // sorted, one per occupied cube
+  std::vector<uint32_t> start;     // keys.size() + 1 offsets into `vertices`
+  std::vector<uint32_t> vertices;  // grouped by cube
+  Point3 origin = Point3::Zero();
+  double cell = 1;
+
+  std::array<int64_t, 3> coordinates(const Point3& p) const {
+    std::array<int64_t, 3> c;
+    for (int a = 0; a < 3; ++a) c[a] = static_cast<int64_t>(std::floor((p[a] - origin[a]) / cell));
+    return c;
+  }
+  static uint64_t key(const std::array<int64_t, 3>& c) {
+    return (static_cast<uint64_t>(c[0]) << 42) | (static_cast<uint64_t>(c[1]) << 21) | static_cast<uint64_t>(c[2]);
+  }
+  int64_t find(const std::array<int64_t, 3>& c) const {
+    for (int64_t x : c)
+      if (x < 0 || x >= (1 << 21)) return -1;
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key(c));
+    return it != keys.end() && *it == key(c) ? it - keys.begin() : -1;
+  }
+};
+
+CubeCells cube_cells(const std::vector<Point3>& vertices, const std::vector<uint8_t>& used, double cell,
+                     const Point3& origin) {
+  CubeCells cells;
+  cells.origin = origin;
+  cells.cell = cell;
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  for (size_t v = 0; v < vertices.size(); ++v)
+    if (used[v]) keyed.emplace_back(CubeCells::key(cells.coordinates(vertices[v])), static_cast<uint32_t>(v));
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t k = 0; k < keyed.size(); ++k) {
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) {
+      cells.keys.push_back(keyed[k].first);
+      cells.start.push_back(static_cast<uint32_t>(k));
+    }
+    cells.vertices.push_back(keyed[k].second);
+  }
+  cells.start.push_back(static_cast<uint32_t>(keyed.size()));
+  return cells;
+}
+
+}  // namespace
+
+Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
+                           const std::vector<Point3>& points, const std::vector<Point3>& directions,
+                           Averaging averaging, std::vector<Point3>& values, const RunControl& control, int threads,
+                           size_t exact_vertex_limit) {
+  const size_t nv = vertices.size();
+  values.assign(nv, Point3::Zero());
+  const std::vector<Point3> normals = detail::vertex_normals(vertices, triangles);
+  std::vector<uint8_t> used(nv, 0);
+  double edge_sum = 0;
+  BoundingBox<Point3> box;
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      edge_sum += (vertices[t[(k + 1) % 3]] - vertices[t[k]]).norm();
+      used[t[k]] = 1;
+      box.add(vertices[t[k]]);
+    }
+  }
+  const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * static_cast<double>(triangles.size()));
+  const SurfaceEq9 eq9(points, directions, averaging, mean_edge);
+  const size_t used_count = static_cast<size_t>(std::count(used.begin(), used.end(), 1));
+
+  // Eq. 9 at `at[i]` with normal `normal_of[i]` for every i, in blocks over the threads.
+  auto evaluate = [&](size_t n, auto&& point_of, auto&& normal_of, std::vector<Point3>& out) {
+    out.assign(n, Point3::Zero());
+    std::atomic<bool> stop{false};
+    const detail::BlockControl block_control(control);
+    constexpr size_t kBlockPoints = 256;
+    const size_t blocks = detail::block_count(n, kBlockPoints);
+    detail::for_each_block(
+        n, threads,
+        [&](size_t block, size_t begin, size_t end) {
+          if (stop.load(std::memory_order_relaxed)) return;
+          if (!block_control.keep_going(Stage::kField, block, blocks)) {
+            stop = true;
+            return;
+          }
+          for (size_t i = begin; i < end; ++i) out[i] = eq9.at(point_of(i), normal_of(i));
+        },
+        kBlockPoints);
+    return !stop.load();
+  };
+  auto cancelled = [] { return Status::cancelled("cancelled while averaging the field samples"); };
+
+  if (used_count <= exact_vertex_limit) {
+    if (!evaluate(
+            nv, [&](size_t v) { return vertices[v]; }, [&](size_t v) { return used[v] ? normals[v] : Point3::Zero(); },
+            values))
+      return cancelled();
+    return Status::ok();
+  }
+
+  // Large meshes: eq. 9 at one vertex per cube (about as many cubes as a planar grid has points: sides of two
+  // mean edge lengths, at most 128 along the box's longest axis), the vertex nearest the mean of the cube's
+  // vertices; every vertex then blends the cubes around it with tent weights Π (1 − |Δ|/side) per axis, each
+  // cube's vector projected onto the vertex's tangent plane and encoded there (kCross).
+  const double longest = box.size().maxCoeff();
+  const double cell = std::max({2 * mean_edge, longest / 127.0, 1e-300});
+  const CubeCells cells = cube_cells(vertices, used, cell, box.lo);
+  const size_t nc = cells.keys.size();
+  std::vector<uint32_t> representative(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    Point3 mean = Point3::Zero();
+    for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) mean += vertices[cells.vertices[k]];
+    mean /= static_cast<double>(cells.start[c + 1] - cells.start[c]);
+    double best = std::numeric_limits<double>::infinity();
+    for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
+      const double d2 = (vertices[cells.vertices[k]] - mean).squaredNorm();
+      if (d2 < best) best = d2, representative[c] = cells.vertices[k];
+    }
+  }
+  std::vector<Point3> at_cells;
+  if (!evaluate(
+          nc, [&](size_t c) { return vertices[representative[c]]; },
+          [&](size_t c) { return normals[representative[c]]; }, at_cells))
+    return cancelled();
   std::atomic<bool> stop{false};
   const detail::BlockControl block_control(control);
-  constexpr size_t kBlockVertices = 256;
-  const size_t blocks = detail::block_count(nv, kBlockVertices);
-  detail::for_each_block(
-      nv, threads,
-      [&](size_t block, size_t begin, size_t end) {
-        if (stop.load(std::memory_order_relaxed)) return;
-        if (!block_control.keep_going(Stage::kField, block, blocks)) {
-          stop = true;
-          return;
-        }
-        for (size_t v = begin; v < end; ++v) {
-          if (normals[v].squaredNorm() == 0 || ns == 0) continue;  // no triangle (or only degenerate ones)
-          auto [sum, min_dist2] = average(v, false);
-          if (min_dist2 <= coincide2) sum = average(v, true).first;  // eq. 9's singularity: the sample decides
-          const double weight_sum = sum[3];
-          if (!(weight_sum > 0)) continue;
-          if (averaging == Averaging::kPaper) {
-            const Point3 s(sum[0], sum[1], sum[2]);
-            if (s.norm() > 1e-9 * weight_sum) values[v] = s / weight_sum;
-          } else {
-            const Point2 s(sum[0], sum[1]);
-            const Point2 u = decode_direction(s, weight_sum, Averaging::kCross);
-            values[v] =
-                (std::hypot(s.x(), s.y()) / weight_sum) * detail::from_plane(u, detail::tangent_basis(normals[v]));
+  const size_t blocks = detail::block_count(nv);
+  detail::for_each_block(nv, threads, [&](size_t block, size_t begin, size_t end) {
+    if (stop.load(std::memory_order_relaxed)) return;
+    if (!block_control.keep_going(Stage::kField, block, blocks)) {
+      stop = true;
+      return;
+    }
+    for (size_t v = begin; v < end; ++v) {
+      if (!used[v] || normals[v].squaredNorm() == 0) continue;
+      const auto basis = detail::tangent_basis(normals[v]);
+      const auto home = cells.coordinates(vertices[v]);
+      Point2 encoded = Point2::Zero();
+      Point3 plain = Point3::Zero();
+      double weight_sum = 0;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int64_t c = cells.find({home[0] + dx, home[1] + dy, home[2] + dz});
+            if (c < 0) continue;
+            const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() / cell;
+            const double w =
+                std::max(0.0, 1 - offset.x()) * std::max(0.0, 1 - offset.y()) * std::max(0.0, 1 - offset.z());
+            if (!(w > 0)) continue;
+            weight_sum += w;
+            const Point3& value = at_cells[c];
+            if (averaging == Averaging::kPaper) {
+              plain += w * value;
+              continue;
+            }
+            const Point2 in_plane = detail::in_plane(value, basis);
+            const double length = in_plane.norm();
+            if (length > 0) encoded += w * value.norm() * encode_direction(in_plane / length, Averaging::kCross);
           }
-        }
-      },
-      kBlockVertices);
-  if (stop) return Status::cancelled("cancelled while averaging the field samples");
+      if (!(weight_sum > 0)) continue;
+      if (averaging == Averaging::kPaper) {
+        values[v] = plain / weight_sum;
+      } else {
+        const double length = encoded.norm();
+        if (length > 1e-9 * weight_sum)
+          values[v] =
+              (length / weight_sum) * detail::from_plane(decode_direction(encoded, weight_sum, averaging), basis);
+      }
+    }
+  });
+  if (stop) return cancelled();
   return Status::ok();
 }
 

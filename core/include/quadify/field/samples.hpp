@@ -21,11 +21,14 @@ void check_samples(const FieldSamples& samples, FaultList& faults);
 // so a direction is first projected onto that plane (one perpendicular to it has no say there); kPaper sums the
 // 3D vectors as they are. Each value is the averaged direction scaled by |Σ w·encoded| / Σ w (1 where the
 // samples agree, towards 0 where they cancel; zero below 1e-9), a vector of the vertex's tangent plane in kCross.
-// Vertices of no triangle get zero. Samples checked (check_samples). Runs on up to `threads` threads (0: all
-// cores); the values do not depend on it. Returns ok or kCancelled (`values` then unspecified).
+// Vertices of no triangle get zero. Meshes of more than `exact_vertex_limit` used vertices get eq. 9 at one vertex
+// per cube of about two mean edge lengths (at most 128 along the longest axis, as the planar grid), blended at
+// every vertex from the cubes around it (samples.cpp says how): eq. 9 costs vertices × samples, and that bounds
+// the vertices. Samples checked (check_samples). Runs on up to `threads` threads (0: all cores); the values do not
+// depend on it. Returns ok or kCancelled (`values` then unspecified).
 Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
                            const std::vector<Point3>& points, const std::vector<Point3>& directions,
                            Averaging averaging, std::vector<Point3>& values, const RunControl& control = {},
-                           int threads = 0);
+                           int threads = 0, size_t exact_vertex_limit = size_t{1} << 15);
 
 }  // namespace quadify
