@@ -394,6 +394,7 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
     }
     case FieldSource::kBoundary:
     case FieldSource::kBoundaryIdw:
+    case FieldSource::kAttached:  // not made from a FieldSpec
       break;
   }
   // §4.4 on the mesh's own boundary: one sample per boundary side, along the side as its face runs.

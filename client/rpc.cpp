@@ -66,6 +66,18 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       }
       break;
     }
+    case FieldSource::kAttached: {
+      const AttachedField& a = fo.attached;
+      v1::AttachedField& attached = *field.mutable_attached();
+      attached.set_location(a.at == AttachedField::At::kTriangle ? v1::AttachedField::LOCATION_TRIANGLE
+                                                                 : v1::AttachedField::LOCATION_VERTEX);
+      attached.set_kind(a.kind == AttachedField::Kind::kTensor ? v1::AttachedField::KIND_TENSOR
+                                                               : v1::AttachedField::KIND_VECTOR);
+      attached.set_components(static_cast<uint32_t>(a.components));
+      attached.mutable_values()->Add(a.values.begin(), a.values.end());
+      attached.set_name(a.name);
+      break;
+    }
   }
 
   v1::Options& o = *request.mutable_options();

@@ -158,6 +158,38 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
       read_points(grid.directions(), out.grid.directions);
       break;
     }
+    case v1::Field::kAttached: {
+      const v1::AttachedField& attached = in.attached();
+      out.source = FieldSource::kAttached;
+      switch (attached.location()) {
+        case v1::AttachedField::LOCATION_UNSPECIFIED:
+        case v1::AttachedField::LOCATION_VERTEX:
+          out.attached.at = AttachedField::At::kVertex;
+          break;
+        case v1::AttachedField::LOCATION_TRIANGLE:
+          out.attached.at = AttachedField::At::kTriangle;
+          break;
+        default:
+          add_fault(faults, v1::FAULT_BAD_OPTION, -1,
+                    "field.attached.location has unknown value " + std::to_string(attached.location()));
+      }
+      switch (attached.kind()) {
+        case v1::AttachedField::KIND_UNSPECIFIED:
+        case v1::AttachedField::KIND_VECTOR:
+          out.attached.kind = AttachedField::Kind::kVector;
+          break;
+        case v1::AttachedField::KIND_TENSOR:
+          out.attached.kind = AttachedField::Kind::kTensor;
+          break;
+        default:
+          add_fault(faults, v1::FAULT_BAD_OPTION, -1,
+                    "field.attached.kind has unknown value " + std::to_string(attached.kind()));
+      }
+      out.attached.components = to_int(attached.components());
+      out.attached.values.assign(attached.values().begin(), attached.values().end());
+      out.attached.name = attached.name();
+      break;
+    }
   }
 }
 

@@ -15,12 +15,13 @@ constexpr std::array<OptionName<Averaging>, 2> kAveraging{{
     {"paper", Averaging::kPaper},
 }};
 
-constexpr std::array<OptionName<FieldSource>, 5> kFieldSource{{
+constexpr std::array<OptionName<FieldSource>, 6> kFieldSource{{
     {"boundary", FieldSource::kBoundary},
     {"samples", FieldSource::kSamples},
     {"grid", FieldSource::kGrid},
     {"boundary-idw", FieldSource::kBoundaryIdw},
     {"boundary-laplace", FieldSource::kBoundaryLaplace},
+    {"attached", FieldSource::kAttached},
 }};
 
 constexpr std::array<OptionName<numerical::LinearSolver>, 4> kLinearSolver{{

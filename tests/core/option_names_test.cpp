@@ -31,7 +31,7 @@ TEST(OptionNames, EveryTableIsConsistent) {
   expect_consistent_table<PairingStrategy>(3);
   expect_consistent_table<SmoothingMethod>(2);
   expect_consistent_table<Averaging>(2);
-  expect_consistent_table<FieldSource>(5);
+  expect_consistent_table<FieldSource>(6);
   expect_consistent_table<numerical::LinearSolver>(4);
 }
 
@@ -44,6 +44,7 @@ TEST(OptionNames, TheNamesTheClientAndTheDocumentationUse) {
   EXPECT_EQ(parse_option<Averaging>("cross"), Averaging::kCross);
   EXPECT_EQ(parse_option<Averaging>("paper"), Averaging::kPaper);
   EXPECT_EQ(parse_option<FieldSource>("boundary-laplace"), FieldSource::kBoundaryLaplace);
+  EXPECT_EQ(parse_option<FieldSource>("attached"), FieldSource::kAttached);
   EXPECT_EQ(parse_option<PairingStrategy>("Greedy"), std::nullopt);  // exact names only
 }
 

@@ -40,6 +40,8 @@ Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const Fie
       if (!status.is_ok()) return status;
       break;
     }
+    case FieldSource::kAttached:  // a surface field (attached.hpp); the pipeline's surface field stage builds it
+      return {StatusCode::kUnimplemented, "field: an attached field is a surface field, not a planar grid field"};
   }
   if (control.cancelled && control.cancelled()) return Status::cancelled("cancelled while building the field");
   return Status::ok();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "quadify/control.hpp"
+#include "quadify/field/attached.hpp"
 #include "quadify/field/direction_field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/status.hpp"
@@ -14,6 +15,7 @@ enum class FieldSource {
   kGrid,             // a user grid, eq. 5 only
   kBoundaryIdw,      // §4.4 samples on the domain boundary, averaged by eq. 9
   kBoundaryLaplace,  // harmonic field held to the boundary tangents (harmonic.hpp); samples, if any, pull it
+  kAttached,         // values from an earlier analysis, per vertex or triangle (attached.hpp)
 };
 
 struct FieldOptions {
@@ -21,6 +23,7 @@ struct FieldOptions {
   Averaging averaging = Averaging::kCross;
   FieldSamples samples;                // kSamples; kBoundaryLaplace: optional soft constraints
   DirectionGrid grid;                  // kGrid
+  AttachedField attached;              // kAttached
   int max_grid_points_per_axis = 128;  // resolution of the grid built from samples (2 … 4096)
   int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
 };
