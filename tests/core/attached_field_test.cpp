@@ -15,7 +15,7 @@
 namespace quadify {
 namespace {
 
-using testing::Surface;
+using Surface = TriMesh;
 
 double cross_gap_degrees(const Point3& a, const Point3& b) {
   const double angle = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
@@ -42,14 +42,14 @@ Point3 unit_normal(const Surface& s, size_t t) {
 }
 
 TEST(AttachedField, VectorsAreTakenAsGiven) {
-  const Surface grid = testing::planar_surface(testing::structured_grid(2, 1));  // 6 vertices, 4 triangles
+  const Surface grid = testing::structured_grid(2, 1);  // 6 vertices, 4 triangles
   AttachedField field;
   field.at = AttachedField::At::kTriangle;
   field.components = 2;
   field.values = {1, 0, 0, 2, -1, 1, 3, 4};
   std::vector<Point3> values;
   std::vector<std::string> warnings;
-  ASSERT_TRUE(attached_field_values(grid.vertices, grid.triangles, field, values, warnings).is_ok());
+  ASSERT_TRUE(attached_field_values(grid, field, values, warnings).is_ok());
   ASSERT_EQ(values.size(), 4u);
   EXPECT_EQ(values[1], Point3(0, 2, 0));
   EXPECT_EQ(values[3], Point3(3, 4, 0));
@@ -58,14 +58,14 @@ TEST(AttachedField, VectorsAreTakenAsGiven) {
   field.components = 3;
   field.values.assign(18, 0.0);
   field.values[3 * 5 + 2] = 7;  // vertex 5: (0, 0, 7); the others zero
-  ASSERT_TRUE(attached_field_values(grid.vertices, grid.triangles, field, values, warnings).is_ok());
+  ASSERT_TRUE(attached_field_values(grid, field, values, warnings).is_ok());
   EXPECT_EQ(values[5], Point3(0, 0, 7));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("5 of 6 vertex values (83.3%) are zero"), std::string::npos) << warnings[0];
 }
 
 TEST(AttachedField, PlanarTensorGivesItsPrincipalDirection) {
-  const Surface grid = testing::planar_surface(testing::perturbed_grid(4, 4, 0.2, 5));
+  const Surface grid = testing::perturbed_grid(4, 4, 0.2, 5);
   AttachedField field;
   field.at = AttachedField::At::kTriangle;
   field.kind = AttachedField::Kind::kTensor;
@@ -75,7 +75,7 @@ TEST(AttachedField, PlanarTensorGivesItsPrincipalDirection) {
   for (size_t k = 0; k < 3 * grid.triangles.size(); ++k) field.values.push_back(uniform(random));
   std::vector<Point3> values;
   std::vector<std::string> warnings;
-  ASSERT_TRUE(attached_field_values(grid.vertices, grid.triangles, field, values, warnings).is_ok());
+  ASSERT_TRUE(attached_field_values(grid, field, values, warnings).is_ok());
   for (size_t t = 0; t < grid.triangles.size(); ++t) {
     const double* c = &field.values[3 * t];
     Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
@@ -99,7 +99,7 @@ TEST(AttachedField, SpaceTensorIsProjectedOntoEachTangentPlane) {
     for (size_t k = 0; k < 6 * n; ++k) field.values.push_back(uniform(random));
     std::vector<Point3> values;
     std::vector<std::string> warnings;
-    ASSERT_TRUE(attached_field_values(cylinder.vertices, cylinder.triangles, field, values, warnings).is_ok());
+    ASSERT_TRUE(attached_field_values(cylinder, field, values, warnings).is_ok());
     // Vertex normals by area weighting, here computed from the triangles' unit normals and areas.
     std::vector<Point3> vertex_normal(cylinder.vertices.size(), Point3::Zero());
     for (size_t t = 0; t < cylinder.triangles.size(); ++t) {
@@ -123,7 +123,7 @@ TEST(AttachedField, SpaceTensorIsProjectedOntoEachTangentPlane) {
 }
 
 TEST(AttachedField, IsotropicAndZeroTensorsAreNoDirection) {
-  const Surface grid = testing::planar_surface(testing::structured_grid(2, 2));  // 8 triangles
+  const Surface grid = testing::structured_grid(2, 2);  // 8 triangles
   AttachedField field;
   field.at = AttachedField::At::kTriangle;
   field.kind = AttachedField::Kind::kTensor;
@@ -131,7 +131,7 @@ TEST(AttachedField, IsotropicAndZeroTensorsAreNoDirection) {
   field.values.assign(6 * 8, 0.0);
   std::vector<Point3> values;
   std::vector<std::string> warnings;
-  Status status = attached_field_values(grid.vertices, grid.triangles, field, values, warnings);
+  Status status = attached_field_values(grid, field, values, warnings);
   ASSERT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(status.faults().at(0).kind, FaultKind::kZeroFieldVector);
   EXPECT_NE(status.message().find("every triangle's value is zero"), std::string::npos) << status.message();
@@ -141,7 +141,7 @@ TEST(AttachedField, IsotropicAndZeroTensorsAreNoDirection) {
     field.values[6 * t + 0] = field.values[6 * t + 1] = 2;
     field.values[6 * t + 2] = 9, field.values[6 * t + 3] = 1, field.values[6 * t + 4] = -1;
   }
-  status = attached_field_values(grid.vertices, grid.triangles, field, values, warnings);
+  status = attached_field_values(grid, field, values, warnings);
   ASSERT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(status.message().find("isotropic in the surface's tangent plane at every triangle"), std::string::npos)
       << status.message();
@@ -149,7 +149,7 @@ TEST(AttachedField, IsotropicAndZeroTensorsAreNoDirection) {
   field.values[6 * 3 + 5] = 1;                              // triangle 3: xy shear, principal directions at ±45°
   for (int c = 0; c < 6; ++c) field.values[6 * 6 + c] = 0;  // triangle 6: zero
   warnings.clear();
-  ASSERT_TRUE(attached_field_values(grid.vertices, grid.triangles, field, values, warnings).is_ok());
+  ASSERT_TRUE(attached_field_values(grid, field, values, warnings).is_ok());
   EXPECT_LT(cross_gap_degrees(values[3], Point3(1, 1, 0)), 1e-9);
   for (size_t t : {0u, 6u}) EXPECT_EQ(values[t], Point3::Zero());
   ASSERT_EQ(warnings.size(), 2u);
@@ -158,11 +158,11 @@ TEST(AttachedField, IsotropicAndZeroTensorsAreNoDirection) {
 }
 
 TEST(AttachedField, ShapeAndValueFaultsNameTheProblem) {
-  const Surface grid = testing::planar_surface(testing::structured_grid(2, 1));  // 6 vertices, 4 triangles
+  const Surface grid = testing::structured_grid(2, 1);  // 6 vertices, 4 triangles
   auto message_of = [&](const AttachedField& field) {
     std::vector<Point3> values;
     std::vector<std::string> warnings;
-    const Status status = attached_field_values(grid.vertices, grid.triangles, field, values, warnings);
+    const Status status = attached_field_values(grid, field, values, warnings);
     EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
     return status.message();
   };

@@ -21,7 +21,7 @@
 namespace quadify {
 namespace {
 
-using testing::Surface;
+using Surface = TriMesh;
 
 // How far apart two crosses in the same plane are, in degrees (0 … 45): their angle modulo 90°.
 double cross_gap_degrees(const Point3& a, const Point3& b) {
@@ -57,13 +57,13 @@ Point3 eq9_by_angles(const Point3& at, const std::vector<Point3>& points, const 
 }
 
 TEST(SurfaceSamples, PlanarMeshGetsEq9AtEachVertexOverThreeDimensionalDistance) {
-  const Surface grid = testing::planar_surface(testing::perturbed_grid(6, 5, 0.2, 3));
+  const Surface grid = testing::perturbed_grid(6, 5, 0.2, 3);
   // Samples off the mesh's plane: their 3D distance (not the distance of their projection) weighs them.
   const std::vector<Point3> points = {{0.5, 0.5, 2}, {5.2, 1, -1}, {3, 4.5, 0.5}};
   const std::vector<Point3> directions = {{1, 0.2, 0}, {0.3, 1, 0}, {-1, 1, 0}};
   for (Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
     std::vector<Point3> values;
-    ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, averaging, values).is_ok());
+    ASSERT_TRUE(samples_at_vertices(grid, points, directions, averaging, values).is_ok());
     ASSERT_EQ(values.size(), grid.vertices.size());
     for (size_t v = 0; v < grid.vertices.size(); ++v) {
       const Point3 expected =
@@ -79,7 +79,7 @@ TEST(SurfaceSamples, PlanarMeshGetsEq9AtEachVertexOverThreeDimensionalDistance) 
 }
 
 TEST(SurfaceSamples, RigidRotationRotatesTheField) {
-  const Surface grid = testing::planar_surface(testing::perturbed_grid(5, 5, 0.2, 7));
+  const Surface grid = testing::perturbed_grid(5, 5, 0.2, 7);
   const std::vector<Point3> points = {{0.5, 0.5, 0}, {4.5, 1, 0}, {2, 4, 0}};
   const std::vector<Point3> directions = {{1, 0.2, 0}, {0.3, 1, 0}, {-1, 1, 0}};
   const Eigen::Matrix3d R = some_rotation();
@@ -91,10 +91,8 @@ TEST(SurfaceSamples, RigidRotationRotatesTheField) {
     turned_directions.push_back(R * directions[k]);
   }
   std::vector<Point3> flat, rotated;
-  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kCross, flat).is_ok());
-  ASSERT_TRUE(samples_at_vertices(turned.vertices, turned.triangles, turned_points, turned_directions,
-                                  Averaging::kCross, rotated)
-                  .is_ok());
+  ASSERT_TRUE(samples_at_vertices(grid, points, directions, Averaging::kCross, flat).is_ok());
+  ASSERT_TRUE(samples_at_vertices(turned, turned_points, turned_directions, Averaging::kCross, rotated).is_ok());
   for (size_t v = 0; v < flat.size(); ++v) {
     EXPECT_NEAR(rotated[v].norm(), flat[v].norm(), 1e-12);
     EXPECT_LT(cross_gap_degrees(rotated[v], R * flat[v]), 1e-8) << v;
@@ -109,8 +107,7 @@ TEST(SurfaceSamples, DirectionsAreProjectedOntoEachVertexsTangentPlane) {
   const std::vector<Point3> points = {{2, 0, 1}, {0, 2, 2}};
   const std::vector<Point3> directions = {{0, 0, 1}, {0, 1, 0}};  // the second is the normal at its point
   std::vector<Point3> values;
-  ASSERT_TRUE(samples_at_vertices(cylinder.vertices, cylinder.triangles, points, directions, Averaging::kCross, values)
-                  .is_ok());
+  ASSERT_TRUE(samples_at_vertices(cylinder, points, directions, Averaging::kCross, values).is_ok());
   const Point3 apex(0, 2, 2);
   size_t checked = 0;
   for (size_t v = 0; v < values.size(); ++v) {
@@ -123,12 +120,12 @@ TEST(SurfaceSamples, DirectionsAreProjectedOntoEachVertexsTangentPlane) {
 }
 
 TEST(SurfaceSamples, OppositeVectorsCancelInPaperModeOnly) {
-  const Surface grid = testing::planar_surface(testing::structured_grid(2, 2));
+  const Surface grid = testing::structured_grid(2, 2);
   const std::vector<Point3> points = {{1, 1, 0}, {1, 1, 0}};
   const std::vector<Point3> directions = {{1, 0, 0}, {-1, 0, 0}};
   std::vector<Point3> paper, cross;
-  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kPaper, paper).is_ok());
-  ASSERT_TRUE(samples_at_vertices(grid.vertices, grid.triangles, points, directions, Averaging::kCross, cross).is_ok());
+  ASSERT_TRUE(samples_at_vertices(grid, points, directions, Averaging::kPaper, paper).is_ok());
+  ASSERT_TRUE(samples_at_vertices(grid, points, directions, Averaging::kCross, cross).is_ok());
   for (size_t v = 0; v < grid.vertices.size(); ++v) {
     EXPECT_EQ(paper[v], Point3::Zero()) << v;
     EXPECT_NEAR(cross[v].norm(), 1, 1e-12) << v;
@@ -149,17 +146,14 @@ TEST(SurfaceSamples, CubeBlendForLargeMeshesIsAsCloseToEq9AsThePlanarGrid) {
     ASSERT_TRUE(io::to_tri_mesh(read.mesh, mesh, error)) << error;
     MeshCheck check = validate_and_orient(mesh);
     ASSERT_TRUE(check.status.is_ok());
-    const Surface surface = testing::planar_surface(mesh);
+    const Surface surface = mesh;
     const FieldSamples planar_samples = boundary_samples(mesh, check.adjacency);
     std::vector<Point3> points, directions, exact, blended;
-    surface_boundary_samples(surface.vertices, surface.triangles, check.adjacency, 30, points, directions);
+    surface_boundary_samples(surface, check.adjacency, 30, points, directions);
     ASSERT_EQ(points.size(), planar_samples.points.size());
-    ASSERT_TRUE(samples_at_vertices(surface.vertices, surface.triangles, points, directions, Averaging::kCross, exact,
-                                    {}, 0, size_t{1} << 30)
-                    .is_ok());
-    ASSERT_TRUE(samples_at_vertices(surface.vertices, surface.triangles, points, directions, Averaging::kCross, blended,
-                                    {}, 0, 0)
-                    .is_ok());
+    ASSERT_TRUE(
+        samples_at_vertices(surface, points, directions, Averaging::kCross, exact, {}, 0, size_t{1} << 30).is_ok());
+    ASSERT_TRUE(samples_at_vertices(surface, points, directions, Averaging::kCross, blended, {}, 0, 0).is_ok());
     const DirectionField grid = DirectionField::from_samples(planar_samples, choose_grid(mesh), Averaging::kCross);
     double blend_gap = 0, grid_gap = 0;
     size_t n = 0;
@@ -190,7 +184,7 @@ TEST(SurfaceBoundarySamples, CreaseEdgesAreSampledWhenSharperThanTheLimit) {
   const size_t crease_edges = 4;  // the crease runs along 4 cell sides
   for (const auto& [limit, expected] : {std::pair{30.0, boundary_edges + crease_edges}, {100.0, boundary_edges}}) {
     std::vector<Point3> points, directions;
-    surface_boundary_samples(sheet.vertices, sheet.triangles, adjacency, limit, points, directions);
+    surface_boundary_samples(sheet, adjacency, limit, points, directions);
     ASSERT_EQ(points.size(), expected) << limit;
     ASSERT_EQ(directions.size(), expected);
     size_t on_crease = 0;
@@ -227,7 +221,7 @@ TEST(SurfaceHarmonicField, PlanarMeshAgreesWithThePlanarHarmonicField) {
     TriMesh mesh = input;
     MeshCheck check = validate_and_orient(mesh);
     ASSERT_TRUE(check.status.is_ok()) << name;
-    const Surface surface = testing::planar_surface(mesh);
+    const Surface surface = mesh;
     for (Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
       BoundaryFieldOptions planar_options;
       planar_options.averaging = averaging;
@@ -235,8 +229,7 @@ TEST(SurfaceHarmonicField, PlanarMeshAgreesWithThePlanarHarmonicField) {
       DirectionField planar;
       ASSERT_TRUE(boundary_harmonic_field(mesh, check.adjacency, {}, planar_options, {}, planar).is_ok()) << name;
       std::vector<Point3> values;
-      const Status status = surface_harmonic_field(surface.vertices, surface.triangles, check.adjacency,
-                                                   mesh.tagged_edges, exact_solve(averaging), {}, values);
+      const Status status = surface_harmonic_field(surface, check.adjacency, exact_solve(averaging), {}, values);
       ASSERT_TRUE(status.is_ok()) << name << ": " << status.message();
       for (size_t v = 0; v < values.size(); ++v) {
         const Point2 expected = planar.encoded_values()[v];
@@ -257,17 +250,13 @@ TEST(SurfaceHarmonicField, RigidRotationRotatesTheField) {
   TriMesh mesh = testing::perturbed_grid(8, 6, 0.2, 11);
   MeshCheck check = validate_and_orient(mesh);
   ASSERT_TRUE(check.status.is_ok());
-  const Surface flat = testing::planar_surface(mesh);
+  const Surface flat = mesh;
   Surface turned = flat;
   const Eigen::Matrix3d R = some_rotation();
   for (Point3& p : turned.vertices) p = R * p;
   std::vector<Point3> a, b;
-  ASSERT_TRUE(
-      surface_harmonic_field(flat.vertices, flat.triangles, check.adjacency, {}, exact_solve(Averaging::kCross), {}, a)
-          .is_ok());
-  ASSERT_TRUE(surface_harmonic_field(turned.vertices, turned.triangles, check.adjacency, {},
-                                     exact_solve(Averaging::kCross), {}, b)
-                  .is_ok());
+  ASSERT_TRUE(surface_harmonic_field(flat, check.adjacency, exact_solve(Averaging::kCross), {}, a).is_ok());
+  ASSERT_TRUE(surface_harmonic_field(turned, check.adjacency, exact_solve(Averaging::kCross), {}, b).is_ok());
   for (size_t v = 0; v < a.size(); ++v) {
     EXPECT_NEAR(a[v].norm(), b[v].norm(), 1e-9);
     EXPECT_LT(cross_gap_degrees(R * a[v], b[v]), 1e-6) << v;
@@ -286,8 +275,7 @@ TEST(SurfaceHarmonicField, CylinderPatchWithAxialSidesIsAxialEverywhere) {
     options.solver.solver = solver;
     std::vector<Point3> values;
     HarmonicStats stats;
-    const Status status =
-        surface_harmonic_field(cylinder.vertices, cylinder.triangles, adjacency, {}, options, {}, values, &stats);
+    const Status status = surface_harmonic_field(cylinder, adjacency, options, {}, values, &stats);
     ASSERT_TRUE(status.is_ok()) << status.message();
     EXPECT_EQ(stats.unknowns, 23u * 9u);
     const double tolerance = solver == HarmonicSolver::kCholesky ? 1e-8 : 1e-2;
@@ -308,9 +296,7 @@ TEST(SurfaceHarmonicField, SphereCapFieldIsTangentAndAlignedToTheRim) {
   const Surface cap = testing::sphere_cap(16, 6, 2.0, 0.8);
   const TriAdjacency adjacency = testing::adjacency_of(cap);
   std::vector<Point3> values;
-  ASSERT_TRUE(
-      surface_harmonic_field(cap.vertices, cap.triangles, adjacency, {}, exact_solve(Averaging::kCross), {}, values)
-          .is_ok());
+  ASSERT_TRUE(surface_harmonic_field(cap, adjacency, exact_solve(Averaging::kCross), {}, values).is_ok());
   const std::vector<uint8_t> rim = boundary_vertices(cap.vertices.size(), adjacency.topology);
   for (size_t v = 0; v < values.size(); ++v) {
     const Point3& p = cap.vertices[v];
@@ -327,14 +313,13 @@ TEST(SurfaceHarmonicField, ClosedSurfaceWithoutFeaturesIsANamedFault) {
   const Surface torus = testing::torus(32, 16, 3.0, 1.0);
   const TriAdjacency adjacency = testing::adjacency_of(torus);
   std::vector<Point3> values;
-  const Status status = surface_harmonic_field(torus.vertices, torus.triangles, adjacency, {},
-                                               exact_solve(Averaging::kCross), {}, values);
+  const Status status = surface_harmonic_field(torus, adjacency, exact_solve(Averaging::kCross), {}, values);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(status.message().find("triangle 0 has none"), std::string::npos) << status.message();
   // With a feature limit below its dihedral angles every edge is a feature: nothing left to solve, no fault.
   SurfaceHarmonicOptions sharp = exact_solve(Averaging::kCross);
   sharp.max_dihedral_deg = 1;
-  EXPECT_TRUE(surface_harmonic_field(torus.vertices, torus.triangles, adjacency, {}, sharp, {}, values).is_ok());
+  EXPECT_TRUE(surface_harmonic_field(torus, adjacency, sharp, {}, values).is_ok());
 }
 
 TEST(SurfaceHarmonicField, CreaseEdgesHoldTheFieldAlongThem) {
@@ -342,9 +327,7 @@ TEST(SurfaceHarmonicField, CreaseEdgesHoldTheFieldAlongThem) {
   const Surface sheet = testing::bent_sheet(8, 5, M_PI / 2);
   const TriAdjacency adjacency = testing::adjacency_of(sheet);
   std::vector<Point3> values;
-  ASSERT_TRUE(
-      surface_harmonic_field(sheet.vertices, sheet.triangles, adjacency, {}, exact_solve(Averaging::kCross), {}, values)
-          .is_ok());
+  ASSERT_TRUE(surface_harmonic_field(sheet, adjacency, exact_solve(Averaging::kCross), {}, values).is_ok());
   for (size_t v = 0; v < values.size(); ++v) {
     const Point3& p = sheet.vertices[v];
     if (std::abs(p.x() - 4) < 1e-12 && std::abs(p.z()) < 1e-12) {

@@ -1,5 +1,5 @@
 // Small surface meshes made by formula for the surface field tests: a faceted cylinder patch, a sphere cap, a
-// torus, a sheet bent along a crease. (Plain arrays of 3D vertices until TriMesh carries them.)
+// torus, a sheet bent along a crease.
 #pragma once
 
 #include <array>
@@ -10,24 +10,9 @@
 
 namespace quadify::testing {
 
-struct Surface {
-  std::vector<Point3> vertices;
-  std::vector<std::array<Index, 3>> triangles;
-};
+using Surface = TriMesh;
 
-inline Surface planar_surface(const TriMesh& mesh) {
-  Surface s;
-  for (const auto& p : mesh.vertices) s.vertices.emplace_back(p.x(), p.y(), 0.0);
-  s.triangles = mesh.triangles;
-  return s;
-}
-
-inline TriAdjacency adjacency_of(const Surface& s) {
-  TriMesh connectivity;
-  connectivity.vertices.resize(s.vertices.size());
-  connectivity.triangles = s.triangles;
-  return build_adjacency(connectivity);
-}
+inline TriAdjacency adjacency_of(const TriMesh& s) { return build_adjacency(s); }
 
 // A (nu + 1) × (nv + 1) grid of points f(i, j), each cell cut into two triangles counter-clockwise in (i, j);
 // `wrap_u`, `wrap_v`: the last row or column is the first again.

@@ -77,9 +77,10 @@ void check_attached_field(const AttachedField& field, size_t vertex_count, size_
   }
 }
 
-Status attached_field_values(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                             const AttachedField& field, std::vector<Point3>& values,
+Status attached_field_values(const TriMesh& mesh, const AttachedField& field, std::vector<Point3>& values,
                              std::vector<std::string>& warnings) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   FaultList faults;
   check_attached_field(field, vertices.size(), triangles.size(), faults);
   if (!faults.empty()) return faults.to_status();

@@ -17,9 +17,10 @@ FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency
   return samples;
 }
 
-std::vector<uint8_t> surface_constraint_edges(const std::vector<Point3>& vertices,
-                                              const std::vector<std::array<Index, 3>>& triangles,
-                                              const EdgeTopology& topology, double max_dihedral_deg) {
+std::vector<uint8_t> surface_constraint_edges(const TriMesh& mesh, const EdgeTopology& topology,
+                                              double max_dihedral_deg) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   std::vector<uint8_t> constrained(topology.edges.size(), 0);
   const std::vector<Point3> normals = detail::triangle_normals(vertices, triangles);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
@@ -33,11 +34,12 @@ std::vector<uint8_t> surface_constraint_edges(const std::vector<Point3>& vertice
   return constrained;
 }
 
-void surface_boundary_samples(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                              const TriAdjacency& adjacency, double max_dihedral_deg, std::vector<Point3>& points,
-                              std::vector<Point3>& directions) {
+void surface_boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency, double max_dihedral_deg,
+                              std::vector<Point3>& points, std::vector<Point3>& directions) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const EdgeTopology& topology = adjacency.topology;
-  const std::vector<uint8_t> constrained = surface_constraint_edges(vertices, triangles, topology, max_dihedral_deg);
+  const std::vector<uint8_t> constrained = surface_constraint_edges(mesh, topology, max_dihedral_deg);
   for (size_t t = 0; t < triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int32_t e = topology.edge_of(t, k);

@@ -242,10 +242,11 @@ CubeCells cube_cells(const std::vector<Point3>& vertices, const std::vector<uint
 
 }  // namespace
 
-Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                           const std::vector<Point3>& points, const std::vector<Point3>& directions,
-                           Averaging averaging, std::vector<Point3>& values, const RunControl& control, int threads,
-                           size_t exact_vertex_limit) {
+Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& points,
+                           const std::vector<Point3>& directions, Averaging averaging, std::vector<Point3>& values,
+                           const RunControl& control, int threads, size_t exact_vertex_limit) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const size_t nv = vertices.size();
   values.assign(nv, Point3::Zero());
   const std::vector<Point3> normals = detail::vertex_normals(vertices, triangles);

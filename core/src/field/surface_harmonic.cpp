@@ -41,8 +41,10 @@ double corner_angle(const Point3& at, const Point3& b, const Point3& c) {
 // The corner of triangle t at vertex v (0, 1 or 2), or -1.
 int corner_of(const std::array<Index, 3>& t, Index v) { return t[0] == v ? 0 : t[1] == v ? 1 : t[2] == v ? 2 : -1; }
 
-TangentSpaces tangent_spaces(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                             const TriAdjacency& adjacency, const std::vector<std::vector<uint32_t>>& corners_of) {
+TangentSpaces tangent_spaces(const TriMesh& mesh, const TriAdjacency& adjacency,
+                             const std::vector<std::vector<uint32_t>>& corners_of) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const size_t nt = triangles.size(), nv = vertices.size();
   TangentSpaces s;
   s.corner_angle.resize(3 * nt);
@@ -117,9 +119,10 @@ TangentSpaces tangent_spaces(const std::vector<Point3>& vertices, const std::vec
 
 // The direction at angle φ of vertex v's space as a vector in the plane of the triangle whose corner at v spans φ
 // (or comes nearest to it), turned from that corner's outgoing side by the corner's unscaled angle.
-Point3 to_vector(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                 const std::vector<Point3>& normals, const TangentSpaces& s, const std::vector<uint32_t>& corners,
-                 Index v, double phi, int n) {
+Point3 to_vector(const TriMesh& mesh, const std::vector<Point3>& normals, const TangentSpaces& s,
+                 const std::vector<uint32_t>& corners, Index v, double phi, int n) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   double best_miss = std::numeric_limits<double>::infinity();
   uint32_t best_corner = corners.front();
   double best_offset = 0;
@@ -150,10 +153,11 @@ Point3 to_vector(const std::vector<Point3>& vertices, const std::vector<std::arr
 
 }  // namespace
 
-Status surface_harmonic_field(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                              const TriAdjacency& adjacency, const std::vector<TaggedEdge>& tagged_edges,
-                              const SurfaceHarmonicOptions& options, const RunControl& control,
-                              std::vector<Point3>& values, HarmonicStats* stats) {
+Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency, const SurfaceHarmonicOptions& options,
+                              const RunControl& control, std::vector<Point3>& values, HarmonicStats* stats) {
+  const std::vector<Point3>& vertices = mesh.vertices;
+  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
+  const std::vector<TaggedEdge>& tagged_edges = mesh.tagged_edges;
   constexpr size_t kSteps = 4;
   const size_t nv = vertices.size(), nt = triangles.size();
   const EdgeTopology& topology = adjacency.topology;
@@ -164,7 +168,7 @@ Status surface_harmonic_field(const std::vector<Point3>& vertices, const std::ve
   std::vector<std::vector<uint32_t>> corners_of(nv);
   for (size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) corners_of[triangles[t][k]].push_back(static_cast<uint32_t>(3 * t + k));
-  const TangentSpaces spaces = tangent_spaces(vertices, triangles, adjacency, corners_of);
+  const TangentSpaces spaces = tangent_spaces(mesh, adjacency, corners_of);
   const std::vector<Point3> normals = detail::triangle_normals(vertices, triangles);
 
   // Per edge: its vertices a → b as its first triangle runs them, the angles θ_ab, θ_ba and the cotangent weight.
@@ -188,7 +192,7 @@ Status surface_harmonic_field(const std::vector<Point3>& vertices, const std::ve
   if (!control.keep_going(Stage::kField, 1, kSteps)) return cancelled_status();
 
   // The constraints: z at a vertex of a held edge is the normalised sum of its held edges' tangents.
-  std::vector<uint8_t> held = surface_constraint_edges(vertices, triangles, topology, options.max_dihedral_deg);
+  std::vector<uint8_t> held = surface_constraint_edges(mesh, topology, options.max_dihedral_deg);
   std::vector<Complex> sum(nv, 0.0);
   std::vector<uint8_t> fixed(nv, 0);
   auto hold = [&](size_t e, bool reversed) {
@@ -319,7 +323,7 @@ Status surface_harmonic_field(const std::vector<Point3>& vertices, const std::ve
   for (size_t v = 0; v < nv; ++v) {
     const double length = std::abs(z[v]);
     if (corners_of[v].empty() || !(length > 1e-9)) continue;
-    values[v] = length * to_vector(vertices, triangles, normals, spaces, corners_of[v], static_cast<Index>(v),
+    values[v] = length * to_vector(mesh, normals, spaces, corners_of[v], static_cast<Index>(v),
                                    std::arg(z[v]) / power, power);
   }
   control.keep_going(Stage::kField, kSteps, kSteps);

@@ -41,8 +41,7 @@ void check_attached_field(const AttachedField& field, size_t vertex_count, size_
 // tensor's size (isotropic in the plane: no preferred direction). Field checked (check_attached_field).
 // Faults (kZeroFieldVector, index -1): every value zero, or (tensors) every element isotropic in its plane.
 // Where only part is so, a warning gives the share.
-Status attached_field_values(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                             const AttachedField& field, std::vector<Point3>& values,
+Status attached_field_values(const TriMesh& mesh, const AttachedField& field, std::vector<Point3>& values,
                              std::vector<std::string>& warnings);
 
 }  // namespace quadify

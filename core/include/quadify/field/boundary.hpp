@@ -16,14 +16,12 @@ FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency
 // §4.4 on a surface: one sample at the midpoint of each boundary edge and of each feature edge (an interior edge
 // whose two triangles' normals differ by more than max_dihedral_deg), along the edge as its first triangle
 // runs it. Appended to `points` and `directions`.
-void surface_boundary_samples(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                              const TriAdjacency& adjacency, double max_dihedral_deg, std::vector<Point3>& points,
-                              std::vector<Point3>& directions);
+void surface_boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency, double max_dihedral_deg,
+                              std::vector<Point3>& points, std::vector<Point3>& directions);
 
 // Which edges of the topology constrain a surface field: boundary edges (one triangle) and feature edges (two
 // triangles whose normals differ by more than max_dihedral_deg). One flag per edge.
-std::vector<uint8_t> surface_constraint_edges(const std::vector<Point3>& vertices,
-                                              const std::vector<std::array<Index, 3>>& triangles,
-                                              const EdgeTopology& topology, double max_dihedral_deg);
+std::vector<uint8_t> surface_constraint_edges(const TriMesh& mesh, const EdgeTopology& topology,
+                                              double max_dihedral_deg);
 
 }  // namespace quadify

@@ -26,9 +26,9 @@ void check_samples(const FieldSamples& samples, FaultList& faults);
 // every vertex from the cubes around it (samples.cpp says how): eq. 9 costs vertices × samples, and that bounds
 // the vertices. Samples checked (check_samples). Runs on up to `threads` threads (0: all cores); the values do not
 // depend on it. Returns ok or kCancelled (`values` then unspecified).
-Status samples_at_vertices(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                           const std::vector<Point3>& points, const std::vector<Point3>& directions,
-                           Averaging averaging, std::vector<Point3>& values, const RunControl& control = {},
-                           int threads = 0, size_t exact_vertex_limit = size_t{1} << 15);
+Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& points,
+                           const std::vector<Point3>& directions, Averaging averaging, std::vector<Point3>& values,
+                           const RunControl& control = {}, int threads = 0,
+                           size_t exact_vertex_limit = size_t{1} << 15);
 
 }  // namespace quadify

@@ -35,9 +35,7 @@ struct SurfaceHarmonicOptions {
 // evaluation interpolates); zero for vertices of no triangle. Triangles consistently oriented (validated);
 // `adjacency` the mesh's. Every connected part needs a constraint edge, else kInvalidArgument naming a triangle of
 // the part. Returns ok, that fault, kCancelled, or kInternal when the solve fails (`values` then unspecified).
-Status surface_harmonic_field(const std::vector<Point3>& vertices, const std::vector<std::array<Index, 3>>& triangles,
-                              const TriAdjacency& adjacency, const std::vector<TaggedEdge>& tagged_edges,
-                              const SurfaceHarmonicOptions& options, const RunControl& control,
-                              std::vector<Point3>& values, HarmonicStats* stats = nullptr);
+Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency, const SurfaceHarmonicOptions& options,
+                              const RunControl& control, std::vector<Point3>& values, HarmonicStats* stats = nullptr);
 
 }  // namespace quadify
