@@ -4,8 +4,8 @@
 Usage: interop_read.py WRITE_SAMPLE MESH_DUMP WORK_DIR
 gmsh meshes a 3 x 2 rectangle in two physical surfaces (left: triangles, region 1; right: recombined quads,
 region 2) with a physical line (tag 5) along the bottom, and writes .msh 4.1 and 2.2 (ASCII and binary) and
-.vtk (ASCII and binary). meshio reads gmsh's .msh and writes .msh 4.1/2.2 (ASCII and binary), .vtk (legacy
-4.2 and 5.1 layouts, ASCII and binary), .obj and .off. Triangle's .node/.ele pair has no writer in either peer,
+.vtk and .stl (ASCII and binary). meshio reads gmsh's .msh and writes .msh 4.1/2.2 (ASCII and binary), .vtk
+(legacy 4.2 and 5.1 layouts, ASCII and binary), .obj, .off and .stl (ASCII and binary). Triangle's .node/.ele pair has no writer in either peer,
 so a few lines below write it (0- and 1-based) from meshio's triangles.
 Not covered by a peer: gmsh writes neither .obj nor .off; meshio's .off writer keeps triangles only (it drops
 quads with a warning), so quads in .off are covered by the unit tests alone.
@@ -124,6 +124,12 @@ for binary in (0, 1):
     gmsh.option.setNumber("Mesh.Binary", binary)
     gmsh.write(path)
     gmsh_files[path] = False  # gmsh's .vtk holds no physical tags
+stl_files = []
+for binary in (0, 1):  # STL holds triangles only, in single precision: compared with meshio's reading below
+    path = os.path.join(work, f"gmsh_{'binary' if binary else 'ascii'}.stl")
+    gmsh.option.setNumber("Mesh.Binary", binary)
+    gmsh.write(path)
+    stl_files.append(path)
 gmsh.finalize()
 
 for path, has_tags in gmsh_files.items():
@@ -162,6 +168,76 @@ for name, write_args, kept in meshio_files:
     if got:
         check.compare(f"ours reads meshio's {name}", got, meshio_reference(base, **kept),
                       regions=kept.get("regions", True), edges=kept.get("edges", True))
+
+# ---- STL: gmsh's (quads written as two triangles) and meshio's, against meshio's reading of the same file ----
+for binary in (False, True):
+    path = os.path.join(work, f"meshio_{'binary' if binary else 'ascii'}.stl")
+    meshio.write(path, triangles_only, file_format="stl", binary=binary)
+    stl_files.append(path)
+for path in stl_files:
+    got, notes = ours(path)
+    if got:
+        theirs = meshio.read(path)
+        check.compare(f"ours reads {os.path.basename(path)}", got,
+                      meshio_reference(theirs, regions=False, edges=False), regions=False, edges=False)
+        corners = 3 * sum(len(b.data) for b in theirs.cells if b.type == "triangle")
+        check.equal(f"ours welds {os.path.basename(path)}", any(
+            n.startswith(f"welded {corners} facet corners into {len(got.vertices)} vertices") for n in notes), True)
+
+# ---- analysis results: gmsh views written as $NodeData (a vector) and $ElementData (a 9-component tensor) ----
+gmsh.initialize(readConfigFiles=False)
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.model.add("results")
+gmsh.model.occ.addRectangle(0, 0, 0, 2, 1)
+gmsh.model.occ.synchronize()
+gmsh.option.setNumber("Mesh.MeshSizeMax", 0.25)
+gmsh.model.mesh.generate(2)
+node_tags, node_xyz, _ = gmsh.model.mesh.getNodes()
+node_at = {int(t): (node_xyz[3 * k], node_xyz[3 * k + 1]) for k, t in enumerate(node_tags)}
+types, element_tags, element_nodes = gmsh.model.mesh.getElements(2)
+triangle_tags = [int(t) for t in element_tags[list(types).index(2)]]
+triangle_nodes = element_nodes[list(types).index(2)]
+centroid = {t: tuple(sum(node_at[int(triangle_nodes[3 * e + k])][c] for k in range(3)) / 3 for c in (0, 1))
+            for e, t in enumerate(triangle_tags)}
+
+
+def displacement(x, y):
+    return [x + 2 * y, x * y, 1.0]
+
+
+def stress(x, y):
+    return [x, y, 0.0, y, 2.0, 0.0, 0.0, 0.0, 1.0]
+
+
+views = [gmsh.view.add("displacement"), gmsh.view.add("stress")]
+gmsh.view.addModelData(views[0], 0, "results", "NodeData", list(node_at), [displacement(*p) for p in node_at.values()])
+gmsh.view.addModelData(views[1], 0, "results", "ElementData", triangle_tags, [stress(*centroid[t]) for t in triangle_tags])
+result_files = []
+for binary in (0, 1):
+    path = os.path.join(work, f"gmsh_results_{'binary' if binary else 'ascii'}.msh")
+    gmsh.option.setNumber("Mesh.Binary", binary)
+    gmsh.option.setNumber("PostProcessing.SaveMesh", 0)
+    gmsh.write(path)
+    for view in views:
+        gmsh.view.write(view, path, append=True)
+    result_files.append(path)
+gmsh.finalize()
+for path in result_files:
+    got, _ = ours(path)
+    if not got:
+        continue
+    name = os.path.basename(path)
+    location, components, rows = got.arrays.get("displacement", (None, 0, []))
+    check.equal(f"{name}: displacement is a 3-vector per vertex", (location, components, len(rows)),
+                ("vertex", 3, len(got.coordinates)))
+    check.equal(f"{name}: displacement values at our vertices", [[round(v, 9) for v in r] for r in rows],
+                [[round(v, 9) for v in displacement(x, y)] for x, y in got.coordinates])
+    location, components, rows = got.arrays.get("stress", (None, 0, []))
+    check.equal(f"{name}: stress is a 9-tensor per triangle", (location, components, len(rows)),
+                ("triangle", 9, len(got.triangle_corners)))
+    check.equal(f"{name}: stress values at our triangles", [[round(v, 9) for v in r] for r in rows],
+                [[round(v, 9) for v in stress(sum(c[0] for c in t) / 3, sum(c[1] for c in t) / 3)]
+                 for t in got.triangle_corners])
 
 # ---- Triangle's .node/.ele, written here per https://www.cs.cmu.edu/~quake/triangle.node.html ----
 triangles = [(cells, base.cell_data["gmsh:physical"][b]) for b, cells in enumerate(
