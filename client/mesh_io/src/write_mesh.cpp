@@ -15,7 +15,7 @@ namespace {
 using detail::Output;
 
 // A vertex as the files hold it: x, y, z.
-std::array<double, 3> xyz(const Point& p) { return {p.x(), p.y(), 0.0}; }
+std::array<double, 3> xyz(const Point3& p) { return {p.x(), p.y(), p.z()}; }
 
 // Index ranges and region list lengths; the message names the first fault.
 std::string check_mesh(const QuadMesh& mesh) {
