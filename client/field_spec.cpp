@@ -155,6 +155,7 @@ bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std:
 bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error) {
   out = {};
   size_t line_number = 0;
+  size_t columns = 0;  // 4 or 6, from the first sample line
   bool seen_data = false;
   for (const std::string_view raw_line : split(text, '\n')) {
     ++line_number;
@@ -170,20 +171,31 @@ bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamp
       continue;
     }
     seen_data = true;
-    if (fields.size() != 4 || values.size() != 4) {
-      error = name + ":" + std::to_string(line_number) +
-              ": expected four finite numbers x,y,dx,dy separated by commas, got '" + std::string(line) + "'";
+    // The first sample line says whether the file is planar (x,y,dx,dy) or in space (x,y,z,dx,dy,dz).
+    if (columns == 0 && fields.size() == values.size() && (values.size() == 4 || values.size() == 6))
+      columns = values.size();
+    if (columns == 0 || fields.size() != columns || values.size() != columns) {
+      error = name + ":" + std::to_string(line_number) + ": expected " +
+              (columns == 6   ? "six finite numbers x,y,z,dx,dy,dz"
+               : columns == 4 ? "four finite numbers x,y,dx,dy"
+                              : "four finite numbers x,y,dx,dy or six x,y,z,dx,dy,dz") +
+              " separated by commas" + (columns != 0 ? " (as the file's first sample line)" : "") + ", got '" +
+              std::string(line) + "'";
       return false;
     }
-    if (values[2] == 0 && values[3] == 0) {
-      error = name + ":" + std::to_string(line_number) + ": the direction (dx, dy) is zero";
+    const bool space = columns == 6;
+    const double dx = values[space ? 3 : 2], dy = values[space ? 4 : 3], dz = space ? values[5] : 0.0;
+    if (dx == 0 && dy == 0 && dz == 0) {
+      error = name + ":" + std::to_string(line_number) + ": the direction " + (space ? "(dx, dy, dz)" : "(dx, dy)") +
+              " is zero";
       return false;
     }
     out.points.emplace_back(values[0], values[1]);
-    out.directions.emplace_back(values[2], values[3]);
+    out.directions.emplace_back(dx, dy);
+    if (space) out.z.push_back({values[2], dz});
   }
   if (out.points.empty()) {
-    error = name + ": no samples (expected lines x,y,dx,dy)";
+    error = name + ": no samples (expected lines x,y,dx,dy or x,y,z,dx,dy,dz)";
     return false;
   }
   return true;

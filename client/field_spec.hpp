@@ -19,7 +19,7 @@ enum class FieldKind {
   kUniform,   // `uniform:DEG`: one direction, DEG degrees counter-clockwise from +x
   kCircular,  // `circular:CX,CY`: tangent to the circles about (CX, CY)
   kRadial,    // `radial:CX,CY`: along the rays from (CX, CY)
-  kSamples,   // `samples:FILE.csv`: lines x,y,dx,dy
+  kSamples,   // `samples:FILE.csv`: lines x,y,dx,dy or x,y,z,dx,dy,dz
 };
 
 struct FieldSpec {
@@ -34,8 +34,9 @@ struct FieldSpec {
 // nullopt with `error` naming the problem when `text` is not a SPEC.
 std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error);
 
-// Reads `x,y,dx,dy` lines ('#' comments, blank lines and one header line allowed); false with `error`
-// "FILE:LINE: …" on the first bad line, a zero direction or an empty file.
+// Reads `x,y,dx,dy` lines, or `x,y,z,dx,dy,dz` lines (samples in space, for surface meshes; the first sample line
+// decides for the file), '#' comments, blank lines and one header line allowed; false with `error` "FILE:LINE: …"
+// on the first bad line, a zero direction or an empty file.
 bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std::string& error);
 // The same for a file's text already in memory; `name` stands for the file in messages.
 bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error);

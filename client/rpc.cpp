@@ -42,11 +42,15 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       break;
     case FieldSource::kSamples: {
       v1::FieldSamples& samples = *field.mutable_samples();
+      const bool space = !fo.samples.z.empty();
+      if (space) samples.set_dimension(3);
       for (size_t i = 0; i < fo.samples.points.size(); ++i) {
         samples.add_points(fo.samples.points[i].x());
         samples.add_points(fo.samples.points[i].y());
+        if (space) samples.add_points(fo.samples.z[i][0]);
         samples.add_directions(fo.samples.directions[i].x());
         samples.add_directions(fo.samples.directions[i].y());
+        if (space) samples.add_directions(fo.samples.z[i][1]);
       }
       samples.set_max_samples_per_cell(static_cast<uint32_t>(fo.max_samples_per_cell));
       break;

@@ -123,14 +123,24 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
     case v1::Field::kSamples: {
       const v1::FieldSamples& samples = in.samples();
       out.source = FieldSource::kSamples;
-      if (samples.points_size() % 2 != 0 || samples.directions_size() != samples.points_size()) {
-        malformed(faults, "field.samples has " + std::to_string(samples.points_size()) + " point values and " +
-                              std::to_string(samples.directions_size()) +
-                              " direction values; expected the same even number");
+      const int dimension = samples.dimension() == 0 ? 2 : static_cast<int>(std::min(samples.dimension(), 4u));
+      if (dimension != 2 && dimension != 3) {
+        malformed(faults, "field.samples.dimension is " + std::to_string(samples.dimension()) + "; expected 2 or 3");
         return;
       }
-      read_points(samples.points(), out.samples.points);
-      read_points(samples.directions(), out.samples.directions);
+      if (samples.points_size() % dimension != 0 || samples.directions_size() != samples.points_size()) {
+        malformed(faults, "field.samples has " + std::to_string(samples.points_size()) + " point values and " +
+                              std::to_string(samples.directions_size()) +
+                              " direction values; expected the same multiple of " + std::to_string(dimension));
+        return;
+      }
+      const size_t n = static_cast<size_t>(samples.points_size() / dimension);
+      for (size_t k = 0; k < n; ++k) {
+        const int at = static_cast<int>(k) * dimension;
+        out.samples.points.emplace_back(samples.points(at), samples.points(at + 1));
+        out.samples.directions.emplace_back(samples.directions(at), samples.directions(at + 1));
+        if (dimension == 3) out.samples.z.push_back({samples.points(at + 2), samples.directions(at + 2)});
+      }
       out.max_samples_per_cell = to_int(samples.max_samples_per_cell());
       break;
     }

@@ -76,6 +76,24 @@ TEST(SamplesCsv, ReadsHeaderCommentsAndData) {
   EXPECT_EQ(samples.directions[1], Point2(0, -1));
 }
 
+TEST(SamplesCsv, ReadsSamplesInSpace) {
+  const auto path = write_file("space.csv", "x,y,z,dx,dy,dz\n0,0,1,1,0,0\n1.5,2,-3,0,0,2\n");
+  FieldSamples samples;
+  std::string error;
+  ASSERT_TRUE(read_samples_csv(path, samples, error)) << error;
+  ASSERT_EQ(samples.points.size(), 2u);
+  EXPECT_EQ(samples.point3(1), Point3(1.5, 2, -3));
+  EXPECT_EQ(samples.direction3(1), Point3(0, 0, 2));  // along z only: a direction on a surface, not zero
+  EXPECT_EQ(samples.direction3(0), Point3(1, 0, 0));
+  // The first sample line decides: a four-column line in a six-column file is named.
+  EXPECT_FALSE(read_samples_csv(write_file("mixed.csv", "0,0,1,1,0,0\n1,1,1,0\n"), samples, error));
+  EXPECT_NE(error.find("mixed.csv:2: expected six finite numbers x,y,z,dx,dy,dz"), std::string::npos) << error;
+  EXPECT_FALSE(read_samples_csv(write_file("zero3.csv", "0,0,1,0,0,0\n"), samples, error));
+  EXPECT_NE(error.find("zero3.csv:1: the direction (dx, dy, dz) is zero"), std::string::npos) << error;
+  EXPECT_FALSE(read_samples_csv(write_file("five.csv", "0,0,1,1,0\n"), samples, error));
+  EXPECT_NE(error.find("five.csv:1: expected four finite numbers x,y,dx,dy or six"), std::string::npos) << error;
+}
+
 TEST(SamplesCsv, NamesTheBadLine) {
   FieldSamples samples;
   std::string error;

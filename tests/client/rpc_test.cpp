@@ -49,6 +49,47 @@ TEST(RpcRoundTrip, RequestCarriesTheMeshExactly) {
   }
 }
 
+TEST(RpcRoundTrip, SamplesInSpaceAndAttachedFieldsArriveExactly) {
+  const TriMesh mesh = testing::structured_grid(2, 1);  // 6 vertices, 4 triangles
+  ConvertOptions options;
+  options.field.source = FieldSource::kSamples;
+  options.field.samples.points = {{0.5, 0.25}, {1, 2}};
+  options.field.samples.directions = {{1, 0}, {0, 0}};
+  options.field.samples.z = {{3, 0}, {-1, 2}};  // the second direction is along z
+  server::CoreRequest out;
+  v1::FaultReport faults;
+  server::from_proto(make_request(mesh, options), out, faults);
+  ASSERT_EQ(faults.total(), 0u);
+  EXPECT_EQ(out.options.field.source, FieldSource::kSamples);
+  EXPECT_EQ(out.options.field.samples.points, options.field.samples.points);
+  EXPECT_EQ(out.options.field.samples.directions, options.field.samples.directions);
+  EXPECT_EQ(out.options.field.samples.z, options.field.samples.z);
+
+  for (const auto at : {AttachedField::At::kVertex, AttachedField::At::kTriangle}) {
+    for (const auto kind : {AttachedField::Kind::kVector, AttachedField::Kind::kTensor}) {
+      options.field = {};
+      options.field.source = FieldSource::kAttached;
+      AttachedField& attached = options.field.attached;
+      attached.at = at;
+      attached.kind = kind;
+      attached.components = kind == AttachedField::Kind::kVector ? 2 : 6;
+      attached.name = "stress";
+      const size_t n = at == AttachedField::At::kVertex ? 6 : 4;
+      for (size_t k = 0; k < n * attached.components; ++k) attached.values.push_back(0.5 * k - 1);
+      server::CoreRequest attached_out;
+      server::from_proto(make_request(mesh, options), attached_out, faults);
+      ASSERT_EQ(faults.total(), 0u);
+      const AttachedField& got = attached_out.options.field.attached;
+      EXPECT_EQ(attached_out.options.field.source, FieldSource::kAttached);
+      EXPECT_EQ(got.at, at);
+      EXPECT_EQ(got.kind, kind);
+      EXPECT_EQ(got.components, attached.components);
+      EXPECT_EQ(got.values, attached.values);
+      EXPECT_EQ(got.name, "stress");
+    }
+  }
+}
+
 TEST(RpcRoundTrip, ResponseCarriesTheQuadMeshExactly) {
   ConvertOptions options;
   options.field.source = FieldSource::kGrid;

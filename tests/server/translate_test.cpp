@@ -82,6 +82,15 @@ TEST(Translate, ShapeFaultsAreNamed) {
          g.add_directions(1.0);
        },
        v1::FAULT_MALFORMED_REQUEST, -1},
+      {"samples dimension", [](v1::ConvertRequest& r) { r.mutable_field()->mutable_samples()->set_dimension(4); },
+       v1::FAULT_MALFORMED_REQUEST, -1},
+      {"samples of 3 components",
+       [](v1::ConvertRequest& r) {
+         v1::FieldSamples& s = *r.mutable_field()->mutable_samples();
+         s.set_dimension(3);
+         for (int k = 0; k < 4; ++k) s.add_points(1.0), s.add_directions(1.0);
+       },
+       v1::FAULT_MALFORMED_REQUEST, -1},
       {"samples length",
        [](v1::ConvertRequest& r) {
          r.mutable_field()->mutable_samples()->add_points(1.0);

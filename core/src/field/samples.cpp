@@ -11,11 +11,6 @@
 #include "surface_geometry.hpp"
 
 namespace quadify {
-namespace {
-
-bool usable_vector(const Point2& d) { return d.allFinite() && d.squaredNorm() > 0; }
-
-}  // namespace
 
 DirectionField DirectionField::from_samples(const FieldSamples& samples, const GridSpec& spec, Averaging averaging,
                                             int max_per_cell, const RunControl& control, int threads) {
@@ -103,23 +98,25 @@ DirectionField DirectionField::from_samples(const FieldSamples& samples, const G
 }
 
 void check_samples(const FieldSamples& samples, FaultList& faults) {
-  if (samples.points.size() != samples.directions.size()) {
+  if (samples.points.size() != samples.directions.size() ||
+      (!samples.z.empty() && samples.z.size() != samples.points.size())) {
     faults.add(FaultKind::kBadOption, -1,
                "field.samples: " + std::to_string(samples.points.size()) + " points but " +
-                   std::to_string(samples.directions.size()) + " directions");
+                   std::to_string(samples.directions.size()) + " directions" +
+                   (samples.z.empty() ? "" : " and " + std::to_string(samples.z.size()) + " z values"));
     return;
   }
   if (samples.points.empty()) faults.add(FaultKind::kBadOption, -1, "field.samples: no samples given");
   for (size_t k = 0; k < samples.points.size(); ++k) {
-    if (!samples.points[k].allFinite()) {
+    if (!samples.point3(k).allFinite()) {
       faults.add(FaultKind::kNonFiniteSamplePoint, static_cast<int64_t>(k),
                  "field.samples: point of sample " + std::to_string(k) + " is not finite");
     }
-    const Point2& d = samples.directions[k];
+    const Point3 d = samples.direction3(k);
     if (!d.allFinite()) {
       faults.add(FaultKind::kNonFiniteFieldVector, static_cast<int64_t>(k),
                  "field.samples: direction of sample " + std::to_string(k) + " is not finite");
-    } else if (!usable_vector(d)) {
+    } else if (!(d.squaredNorm() > 0)) {
       faults.add(FaultKind::kZeroFieldVector, static_cast<int64_t>(k),
                  "field.samples: direction of sample " + std::to_string(k) + " is zero");
     }

@@ -4,6 +4,7 @@
 // harmonic.hpp; which one a conversion uses: field_options.hpp.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -29,9 +30,15 @@ struct DirectionGrid {
   std::vector<Point2> directions;  // nx·ny vectors, nonzero and finite
 };
 
+// Samples in the plane, or in space when `z` is set (one z per point and per direction: 3D samples for a surface
+// mesh). A planar mesh reads them at (x, y).
 struct FieldSamples {
   std::vector<Point2> points;
-  std::vector<Point2> directions;  // one nonzero vector per point
+  std::vector<Point2> directions;        // one nonzero vector per point
+  std::vector<std::array<double, 2>> z;  // empty (planar samples), or per sample: z of the point, z of the direction
+
+  Point3 point3(size_t k) const { return {points[k].x(), points[k].y(), z.empty() ? 0.0 : z[k][0]}; }
+  Point3 direction3(size_t k) const { return {directions[k].x(), directions[k].y(), z.empty() ? 0.0 : z[k][1]}; }
 };
 
 class DirectionField {
