@@ -9,6 +9,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(quadify_client_lib
   field_spec.cpp
+  attached_source.cpp
   report.cpp
   svg.cpp
   channel.cpp

@@ -68,11 +68,12 @@ BatchRow convert_one(const std::string& input, const std::filesystem::path& outp
   const Outcome outcome = [&]() -> Outcome {
     TriMesh mesh;
     std::vector<std::string> notes;
-    const Outcome read = read_input(input, mesh, notes);
+    std::vector<io::DataArray> arrays;
+    const Outcome read = read_input(input, mesh, notes, &arrays);
     for (const std::string& note : notes) warnings.push_back("note: " + note);
     if (!read.ok()) return read;
     ConvertOptions options;
-    if (Outcome made = make_options(settings, spec, mesh, options, warnings); !made.ok()) return made;
+    if (Outcome made = make_options(settings, spec, mesh, options, warnings, arrays); !made.ok()) return made;
     v1::ConvertResponse response;
     v1::ConvertRequest request = make_request(mesh, options);
     request.set_faults_in_response(settings.all_faults);

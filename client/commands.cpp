@@ -59,7 +59,8 @@ int run_convert(const ConvertArgs& args) {
   Stopwatch clock;
   TriMesh mesh;
   std::vector<std::string> notes;
-  const Outcome read = read_input(args.input, mesh, notes);
+  std::vector<io::DataArray> arrays;
+  const Outcome read = read_input(args.input, mesh, notes, &arrays);
   for (const std::string& note : notes) std::cerr << "quadify: note: " << args.input << ": " << note << "\n";
   if (!read.ok()) return complain(read);
 
@@ -67,7 +68,7 @@ int run_convert(const ConvertArgs& args) {
   client_ms.emplace_back("read", clock.lap());
   ConvertOptions options;
   std::vector<std::string> warnings;
-  if (Outcome made = make_options(args, spec, mesh, options, warnings); !made.ok()) return complain(made);
+  if (Outcome made = make_options(args, spec, mesh, options, warnings, arrays); !made.ok()) return complain(made);
   for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << warning << "\n";
 
   client_ms.emplace_back("field", clock.lap());

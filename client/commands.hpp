@@ -21,6 +21,7 @@ enum ExitCode : int {
 struct ConvertSettings {
   ConnectionOptions connection;
   std::string field = "boundary";
+  std::string field_file;  // --field-file: the data array of point-data:/cell-data: comes from this file
   double weight = 0.5;
   std::string pairing = std::string(option_name(kDefaultPairing));
   double repair_max_cost = 0;  // 0: the core's default

@@ -31,17 +31,51 @@ Outcome parse_field(const std::string& text, FieldSpec& spec) {
   return {};
 }
 
-Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes) {
+Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes,
+                   std::vector<io::DataArray>* arrays) {
   io::ReadResult input = io::read_mesh(path);
   if (!input.ok) return {kExitBadInput, input.error};
   notes.insert(notes.end(), input.notes.begin(), input.notes.end());
+  if (arrays) *arrays = std::move(input.data_arrays);
   std::string error;
   if (!io::to_tri_mesh(input.mesh, mesh, error)) return {kExitBadInput, path.string() + ": " + error};
   return {};
 }
 
+// The attached field of a point-data:/cell-data: spec, from the input's arrays or those of --field-file.
+Outcome make_attached_field(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
+                            const std::vector<io::DataArray>& input_arrays, FieldOptions& field) {
+  field = {};
+  field.source = FieldSource::kAttached;
+  field.averaging = averaging_of(settings.averaging);
+  std::string file = "the input";
+  io::ReadResult other;
+  const std::vector<io::DataArray>* arrays = &input_arrays;
+  if (!settings.field_file.empty()) {
+    file = settings.field_file;
+    other = io::read_mesh(settings.field_file);
+    if (!other.ok) return {kExitBadInput, "--field-file: " + other.error};
+    TriMesh other_mesh;
+    std::string error;
+    if (!io::to_tri_mesh(other.mesh, other_mesh, error)) return {kExitBadInput, file + ": " + error};
+    if (other_mesh.vertices.size() != mesh.vertices.size() || other_mesh.triangles.size() != mesh.triangles.size()) {
+      return {kExitBadInput, "--field-file " + file + " has " + std::to_string(other_mesh.vertices.size()) +
+                                 " vertices and " + std::to_string(other_mesh.triangles.size()) +
+                                 " triangles, the input " + std::to_string(mesh.vertices.size()) + " and " +
+                                 std::to_string(mesh.triangles.size()) + ": it must be the same mesh"};
+    }
+    arrays = &other.data_arrays;
+  }
+  const Status status =
+      attached_from_arrays(*arrays, spec.attached, file, mesh.vertices.size(), mesh.triangles.size(), field.attached);
+  if (!status.is_ok())
+    return {kExitBadInput, "--field: " + (status.faults().empty() ? status.message() : status.faults()[0].message)};
+  return {};
+}
+
 Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
-                     ConvertOptions& options, std::vector<std::string>& warnings) {
+                     ConvertOptions& options, std::vector<std::string>& warnings,
+                     const std::vector<io::DataArray>& input_arrays) {
   options = {};
   options.weight = settings.weight;
   options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(kDefaultPairing);
@@ -50,6 +84,8 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
   options.smoothing_iterations = settings.smooth;
   options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);
   std::string error;
+  if (spec.kind == FieldKind::kAttached) return make_attached_field(settings, spec, mesh, input_arrays, options.field);
+  if (!settings.field_file.empty()) return {kExitUsage, "--field-file needs --field point-data:NAME or cell-data:NAME"};
   if (!make_field_options(spec, mesh, averaging_of(settings.averaging), options.field, warnings, error)) {
     return {kExitBadInput, error};
   }

@@ -28,13 +28,17 @@ Outcome check_output_path(const std::filesystem::path& output, bool binary);
 // kExitUsage when `text` is not a field SPEC.
 Outcome parse_field(const std::string& text, FieldSpec& spec);
 
-// The triangles of a mesh file; what the reader skipped goes to `notes`.
-Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes);
+// The triangles of a mesh file; what the reader skipped goes to `notes`; its data arrays to `arrays` if given.
+Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector<std::string>& notes,
+                   std::vector<io::DataArray>* arrays = nullptr);
 
 // The core options `settings` ask for, with the field built from `spec` for `mesh`; warnings about the field (an
-// analytic grid that misses its tolerance) go to `warnings`.
+// analytic grid that misses its tolerance) go to `warnings`. A data array field (point-data:/cell-data:) comes
+// from `input_arrays` (the input file's), or from settings.field_file, which must hold a mesh of the same vertex
+// and triangle counts.
 Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
-                     ConvertOptions& options, std::vector<std::string>& warnings);
+                     ConvertOptions& options, std::vector<std::string>& warnings,
+                     const std::vector<io::DataArray>& input_arrays = {});
 
 // One Convert call on a stub of connection.channel, carrying the connection's token, bounded by
 // settings.timeout_seconds. The faults of a rejected mesh fail it with kExitBadInput, whether they came in the

@@ -84,8 +84,10 @@ DirectionGrid sample_grid(const FieldSpec& spec, const GridSpec& grid_spec) {
 }  // namespace
 
 std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error) {
-  const std::string usage = "expected uniform:DEG, circular:CX,CY, radial:CX,CY, samples:FILE.csv or boundary; got '" +
-                            std::string(text) + "'";
+  const std::string usage =
+      "expected uniform:DEG, circular:CX,CY, radial:CX,CY, samples:FILE.csv, point-data:NAME, cell-data:NAME or "
+      "boundary; got '" +
+      std::string(text) + "'";
   FieldSpec spec;
   const size_t colon = text.find(':');
   const std::string_view name = text.substr(0, colon);
@@ -123,6 +125,24 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
     }
     spec.kind = name == "circular" ? FieldKind::kCircular : FieldKind::kRadial;
     spec.center = Point2(*cx, *cy);
+    return spec;
+  }
+  if (name == "point-data" || name == "cell-data") {
+    spec.kind = FieldKind::kAttached;
+    spec.attached.location = name == "point-data" ? io::DataLocation::kVertex : io::DataLocation::kTriangle;
+    std::string_view array = args;
+    if (const size_t last = array.rfind(':'); last != std::string_view::npos) {
+      const std::string_view suffix = array.substr(last + 1);
+      if (suffix == "vector" || suffix == "tensor") {
+        spec.attached.kind = suffix == "vector" ? AttachedField::Kind::kVector : AttachedField::Kind::kTensor;
+        array = array.substr(0, last);
+      }
+    }
+    if (array.empty()) {
+      error = "field '" + std::string(name) + ":NAME[:vector|:tensor]' needs the name of a data array";
+      return std::nullopt;
+    }
+    spec.attached.name = std::string(array);
     return spec;
   }
   if (name == "samples") {
@@ -219,6 +239,7 @@ Point2 analytic_direction(const FieldSpec& spec, const Point2& p) {
     }
     case FieldKind::kBoundary:
     case FieldKind::kSamples:
+    case FieldKind::kAttached:
       break;
   }
   return Point2::Zero();
@@ -327,6 +348,9 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
     case FieldKind::kSamples:
       out.source = FieldSource::kSamples;
       return read_samples_csv(spec.samples, out.samples, error);
+    case FieldKind::kAttached:  // needs the file's data arrays: make_options (conversion.hpp) reads them
+      error = "field '" + spec.attached.name + "': a data array field needs the file it comes from";
+      return false;
     case FieldKind::kUniform:
     case FieldKind::kCircular:
     case FieldKind::kRadial: {

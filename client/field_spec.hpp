@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "attached_source.hpp"
 #include "quadify/field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/pipeline.hpp"
@@ -20,6 +21,7 @@ enum class FieldKind {
   kCircular,  // `circular:CX,CY`: tangent to the circles about (CX, CY)
   kRadial,    // `radial:CX,CY`: along the rays from (CX, CY)
   kSamples,   // `samples:FILE.csv`: lines x,y,dx,dy or x,y,z,dx,dy,dz
+  kAttached,  // `point-data:NAME[:vector|:tensor]`, `cell-data:NAME[…]`: a data array of the input (or --field-file)
 };
 
 struct FieldSpec {
@@ -27,6 +29,7 @@ struct FieldSpec {
   double degrees = 0;              // kUniform
   Point2 center = Point2::Zero();  // kCircular, kRadial
   std::filesystem::path samples;   // kSamples
+  AttachedSpec attached;           // kAttached
   FieldSource boundary =
       FieldSource::kBoundary;  // kBoundary: kBoundary (recommended), kBoundaryIdw or kBoundaryLaplace
 };

@@ -18,8 +18,11 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   add_connection_options(command, settings.connection);
   command
       .add_option("--field", settings.field,
-                  "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy) | boundary")
+                  "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy or x,y,z,dx,dy,dz) | "
+                  "point-data:NAME[:vector|:tensor] | cell-data:NAME[…] (a data array of the input) | boundary")
       ->capture_default_str();
+  command.add_option("--field-file", settings.field_file,
+                     "take point-data:/cell-data: from FILE (an earlier result on the same mesh) instead of the input");
   command.add_option("--weight", settings.weight, "a of eq. 8: 0 shape only … 1 field only")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -73,7 +76,8 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand("convert", "convert a triangle mesh file to a quad mesh file");
-  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")->required();
+  convert_cmd->add_option("INPUT", convert.input, "triangle mesh: .msh, .vtk, .obj, .off, .stl, .node/.ele")
+      ->required();
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
