@@ -2,6 +2,7 @@
 # translation against the server's (which is why the server library is linked).
 add_executable(client_tests
   field_spec_test.cpp
+  attached_source_test.cpp
   report_test.cpp
   svg_test.cpp
   rpc_test.cpp
