@@ -82,8 +82,8 @@ int run_convert(const ConvertArgs& args) {
   if (!connection) return complain({kExitUsage, error});
   const auto& channel = connection->channel;
   const double connect_s = args.timeout_seconds > 0 ? std::min(args.timeout_seconds, 5.0) : 5.0;
-  channel->WaitForConnected(
-      std::chrono::system_clock::now() +
+  wait_connected(
+      *channel, std::chrono::system_clock::now() +
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(connect_s)));
   client_ms.emplace_back("connect", clock.lap());
   auto stub = v1::MeshConverter::NewStub(channel);
@@ -108,6 +108,7 @@ int run_convert(const ConvertArgs& args) {
   if (!args.svg.empty()) {
     SvgOptions svg;
     svg.title = std::filesystem::path(args.input).filename().string() + "\nfield " + args.field;
+    svg.view = parse_view(args.view).value_or(SvgView::kNormal);  // the name was checked on the command line
     const DirectionField field = build_field(mesh, options.field);
     if (const std::string svg_error = write_svg(args.svg, result, field, report.metrics, svg); !svg_error.empty()) {
       std::cerr << "quadify: " << svg_error << "\n";

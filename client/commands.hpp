@@ -25,6 +25,7 @@ struct ConvertSettings {
   double weight = 0.5;
   std::string pairing = std::string(option_name(kDefaultPairing));
   double repair_max_cost = 0;  // 0: the core's default
+  double max_dihedral = 30;    // degrees: surfaces' feature edges
   bool all_quad = false;
   int smooth = 0;
   std::string smoothing = "guarded";
@@ -37,6 +38,7 @@ struct ConvertSettings {
 struct ConvertArgs : ConvertSettings {
   std::string input, output;
   std::string metrics_json, svg;
+  std::string view = "normal";  // the SVG's view: normal, x, y, z or iso
 };
 int run_convert(const ConvertArgs& args);
 

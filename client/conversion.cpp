@@ -80,6 +80,7 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
   options.weight = settings.weight;
   options.pairing = parse_option<PairingStrategy>(settings.pairing).value_or(kDefaultPairing);
   if (settings.repair_max_cost > 0) options.repair_max_path_cost = settings.repair_max_cost;
+  options.max_dihedral_deg = settings.max_dihedral;
   options.all_quad = settings.all_quad;
   options.smoothing_iterations = settings.smooth;
   options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);
@@ -130,7 +131,7 @@ std::string describe_faults(const v1::FaultReport& faults, bool complete) {
   for (const v1::Fault& fault : faults.faults()) message += "\n  " + describe(fault);
   if (faults.total() > static_cast<uint64_t>(faults.faults_size())) {
     message += "\n  … and " + std::to_string(faults.total() - static_cast<uint64_t>(faults.faults_size())) + " more";
-    if (!complete) message += " (--all-faults lists up to 100)";
+    if (!complete) message += " (--all-faults lists them all)";
   }
   return message;
 }

@@ -18,8 +18,9 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   add_connection_options(command, settings.connection);
   command
       .add_option("--field", settings.field,
-                  "uniform:DEG | circular:CX,CY | radial:CX,CY | samples:FILE.csv (x,y,dx,dy or x,y,z,dx,dy,dz) | "
-                  "point-data:NAME[:vector|:tensor] | cell-data:NAME[…] (a data array of the input) | boundary")
+                  "uniform:DEG | direction:DX,DY,DZ (3D, projected onto the surface) | circular:CX,CY | radial:CX,CY | "
+                  "samples:FILE.csv (x,y,dx,dy or x,y,z,dx,dy,dz) | point-data:NAME[:vector|:tensor] | "
+                  "cell-data:NAME[…] (a data array of the input) | boundary")
       ->capture_default_str();
   command.add_option("--field-file", settings.field_file,
                      "take point-data:/cell-data: from FILE (an earlier result on the same mesh) instead of the input");
@@ -43,6 +44,12 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
             return end != text.c_str() && *end == '\0' && c > 0 ? std::string() : "must be > 0 or inf, got " + text;
           },
           "C > 0 or inf"));
+  command
+      .add_option("--max-dihedral", settings.max_dihedral,
+                  "surfaces: never pair two triangles whose normals differ by more than DEG degrees; their edge is "
+                  "a feature edge, kept with tag 2147483647")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
   command.add_flag("--all-quad", settings.all_quad, "split into quads only (Figure 2)");
   command.add_option("--smooth", settings.smooth, "smoothing iterations (boundary nodes stay)")
       ->check(CLI::Range(0, 10000))
@@ -58,9 +65,10 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
       ->capture_default_str();
   command.add_option("--timeout", settings.timeout_seconds, "give up after SECONDS (default: no deadline)")
       ->check(CLI::PositiveNumber);
-  command.add_flag("--binary", settings.binary, "write binary .msh (4.1) or .vtk (legacy): smaller, faster");
+  command.add_flag("--binary", settings.binary,
+                   "write binary .msh (4.1) or .vtk (legacy): faster to write and to read");
   command.add_flag("--all-faults", settings.all_faults,
-                   "when the server rejects a mesh, list up to 100 of its faults (default: the first few)");
+                   "when the server rejects a mesh, list every one of its faults (default: the first few)");
 }
 
 }  // namespace
@@ -82,6 +90,12 @@ int main(int argc, char** argv) {
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
   convert_cmd->add_option("--svg", convert.svg, "draw OUTPUT: quads shaded by e_g, triangles, field, legend");
+  convert_cmd
+      ->add_option("--view", convert.view,
+                   "the SVG's orthographic view of a surface: normal (along its mean normal; a planar mesh from +z), "
+                   "x, y, z (from that axis) or iso (from 1,1,1); faces are drawn back to front")
+      ->check(CLI::IsMember({"normal", "x", "y", "z", "iso"}))
+      ->capture_default_str();
 
   BatchArgs batch;
   CLI::App* batch_cmd = app.add_subcommand(

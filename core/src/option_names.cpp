@@ -15,13 +15,14 @@ constexpr std::array<OptionName<Averaging>, 2> kAveraging{{
     {"paper", Averaging::kPaper},
 }};
 
-constexpr std::array<OptionName<FieldSource>, 6> kFieldSource{{
+constexpr std::array<OptionName<FieldSource>, 7> kFieldSource{{
     {"boundary", FieldSource::kBoundary},
     {"samples", FieldSource::kSamples},
     {"grid", FieldSource::kGrid},
     {"boundary-idw", FieldSource::kBoundaryIdw},
     {"boundary-laplace", FieldSource::kBoundaryLaplace},
     {"attached", FieldSource::kAttached},
+    {"direction", FieldSource::kDirection},
 }};
 
 constexpr std::array<OptionName<numerical::LinearSolver>, 4> kLinearSolver{{

@@ -1,5 +1,5 @@
 // Reads a mesh with quadify_mesh_io and prints it as plain text for the interop scripts:
-//   vertices N / x y ... / triangles N regions R / a b c [region] ... / quads N regions R / ... /
+//   dimension D / vertices N / x y z ... / triangles N regions R / a b c [region] ... / quads N regions R / ... /
 //   tagged_edges N / a b tag ... / notes N / text ... / arrays N / name vertex|triangle components rows / values ...
 // On a read error it prints "error <message>" and exits 1.
 #include <cstdio>
@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   }
   const quadify::QuadMesh& m = read.mesh;
   const bool regions = !m.triangle_regions.empty() || !m.quad_regions.empty();
+  std::printf("dimension %d\n", read.dimension);
   std::printf("vertices %zu\n", m.vertices.size());
-  for (const auto& p : m.vertices) std::printf("%.17g %.17g\n", p.x(), p.y());
+  for (const auto& p : m.vertices) std::printf("%.17g %.17g %.17g\n", p.x(), p.y(), p.z());
   std::printf("triangles %zu regions %d\n", m.triangles.size(), regions ? 1 : 0);
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     std::printf("%u %u %u %d\n", m.triangles[t][0], m.triangles[t][1], m.triangles[t][2],
@@ -37,8 +38,8 @@ int main(int argc, char** argv) {
   std::printf("arrays %zu\n", read.data_arrays.size());
   for (const auto& a : read.data_arrays) {
     const size_t rows = a.values.size() / static_cast<size_t>(a.components);
-    std::printf("%s %s %d %zu\n", a.name.c_str(), a.location == quadify::io::DataLocation::kVertex ? "vertex" : "triangle",
-                a.components, rows);
+    std::printf("%s %s %d %zu\n", a.name.c_str(),
+                a.location == quadify::io::DataLocation::kVertex ? "vertex" : "triangle", a.components, rows);
     for (size_t r = 0; r < rows; ++r) {
       for (int k = 0; k < a.components; ++k) std::printf(k ? " %.17g" : "%.17g", a.values[r * a.components + k]);
       std::printf("\n");

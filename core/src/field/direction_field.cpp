@@ -92,4 +92,6 @@ Point2 decode_direction(const Point2& value, double scale, Averaging averaging) 
   return decode(value, scale, averaging);
 }
 
+Point2 decode_direction(const Point2& value, Averaging averaging) { return decode(value, 1.0, averaging); }
+
 }  // namespace quadify

@@ -88,5 +88,8 @@ Point2 encode_direction(const Point2& unit, Averaging averaging);
 // The unit direction of an encoded value (in kCross the representative with angle in (−π/4, π/4]); zero where
 // |value| is at most 1e-9·scale, `scale` being what |value| would be had nothing cancelled.
 Point2 decode_direction(const Point2& value, double scale, Averaging averaging);
+// The unit direction of an encoded value (a sum of encode_direction's of total weight about 1); zero where
+// |value| is at most 1e-9.
+Point2 decode_direction(const Point2& value, Averaging averaging);
 
 }  // namespace quadify
