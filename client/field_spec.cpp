@@ -85,7 +85,8 @@ DirectionGrid sample_grid(const FieldSpec& spec, const GridSpec& grid_spec) {
 
 std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& error) {
   const std::string usage =
-      "expected uniform:DEG, direction:DX,DY,DZ, circular:CX,CY, radial:CX,CY, samples:FILE.csv or boundary; got '" +
+      "expected uniform:DEG, direction:DX,DY,DZ, circular:CX,CY, radial:CX,CY, samples:FILE.csv, point-data:NAME, "
+      "cell-data:NAME or boundary; got '" +
       std::string(text) + "'";
   FieldSpec spec;
   const size_t colon = text.find(':');
@@ -143,6 +144,24 @@ std::optional<FieldSpec> parse_field_spec(std::string_view text, std::string& er
     spec.center = Point2(*cx, *cy);
     return spec;
   }
+  if (name == "point-data" || name == "cell-data") {
+    spec.kind = FieldKind::kAttached;
+    spec.attached.location = name == "point-data" ? io::DataLocation::kVertex : io::DataLocation::kTriangle;
+    std::string_view array = args;
+    if (const size_t last = array.rfind(':'); last != std::string_view::npos) {
+      const std::string_view suffix = array.substr(last + 1);
+      if (suffix == "vector" || suffix == "tensor") {
+        spec.attached.kind = suffix == "vector" ? AttachedField::Kind::kVector : AttachedField::Kind::kTensor;
+        array = array.substr(0, last);
+      }
+    }
+    if (array.empty()) {
+      error = "field '" + std::string(name) + ":NAME[:vector|:tensor]' needs the name of a data array";
+      return std::nullopt;
+    }
+    spec.attached.name = std::string(array);
+    return spec;
+  }
   if (name == "samples") {
     if (trim(args).empty()) {
       error = "field 'samples:FILE.csv' needs a file name";
@@ -173,6 +192,7 @@ bool read_samples_csv(const std::filesystem::path& path, FieldSamples& out, std:
 bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamples& out, std::string& error) {
   out = {};
   size_t line_number = 0;
+  size_t columns = 0;  // 4 or 6, from the first sample line
   bool seen_data = false;
   for (const std::string_view raw_line : split(text, '\n')) {
     ++line_number;
@@ -188,20 +208,31 @@ bool parse_samples_csv(std::string_view text, const std::string& name, FieldSamp
       continue;
     }
     seen_data = true;
-    if (fields.size() != 4 || values.size() != 4) {
-      error = name + ":" + std::to_string(line_number) +
-              ": expected four finite numbers x,y,dx,dy separated by commas, got '" + std::string(line) + "'";
+    // The first sample line says whether the file is planar (x,y,dx,dy) or in space (x,y,z,dx,dy,dz).
+    if (columns == 0 && fields.size() == values.size() && (values.size() == 4 || values.size() == 6))
+      columns = values.size();
+    if (columns == 0 || fields.size() != columns || values.size() != columns) {
+      error = name + ":" + std::to_string(line_number) + ": expected " +
+              (columns == 6   ? "six finite numbers x,y,z,dx,dy,dz"
+               : columns == 4 ? "four finite numbers x,y,dx,dy"
+                              : "four finite numbers x,y,dx,dy or six x,y,z,dx,dy,dz") +
+              " separated by commas" + (columns != 0 ? " (as the file's first sample line)" : "") + ", got '" +
+              std::string(line) + "'";
       return false;
     }
-    if (values[2] == 0 && values[3] == 0) {
-      error = name + ":" + std::to_string(line_number) + ": the direction (dx, dy) is zero";
+    const bool space = columns == 6;
+    const double dx = values[space ? 3 : 2], dy = values[space ? 4 : 3], dz = space ? values[5] : 0.0;
+    if (dx == 0 && dy == 0 && dz == 0) {
+      error = name + ":" + std::to_string(line_number) + ": the direction " + (space ? "(dx, dy, dz)" : "(dx, dy)") +
+              " is zero";
       return false;
     }
     out.points.emplace_back(values[0], values[1]);
-    out.directions.emplace_back(values[2], values[3]);
+    out.directions.emplace_back(dx, dy);
+    if (space) out.z.push_back({values[2], dz});
   }
   if (out.points.empty()) {
-    error = name + ": no samples (expected lines x,y,dx,dy)";
+    error = name + ": no samples (expected lines x,y,dx,dy or x,y,z,dx,dy,dz)";
     return false;
   }
   return true;
@@ -225,6 +256,7 @@ Point2 analytic_direction(const FieldSpec& spec, const Point2& p) {
     }
     case FieldKind::kBoundary:
     case FieldKind::kSamples:
+    case FieldKind::kAttached:
     case FieldKind::kDirection:
       break;
   }
@@ -338,6 +370,9 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
       out.source = FieldSource::kDirection;
       out.direction = spec.direction;
       return true;
+    case FieldKind::kAttached:  // needs the file's data arrays: make_options (conversion.hpp) reads them
+      error = "field '" + spec.attached.name + "': a data array field needs the file it comes from";
+      return false;
     case FieldKind::kUniform:
     case FieldKind::kCircular:
     case FieldKind::kRadial: {
@@ -425,6 +460,7 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
     }
     case FieldSource::kBoundary:
     case FieldSource::kBoundaryIdw:
+    case FieldSource::kAttached:  // not made from a FieldSpec
       break;
   }
   // §4.4 on the mesh's own boundary: one sample per boundary side, along the side as its face runs.

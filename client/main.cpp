@@ -19,8 +19,11 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command
       .add_option("--field", settings.field,
                   "uniform:DEG | direction:DX,DY,DZ (3D, projected onto the surface) | circular:CX,CY | radial:CX,CY | "
-                  "samples:FILE.csv (x,y,dx,dy) | boundary")
+                  "samples:FILE.csv (x,y,dx,dy or x,y,z,dx,dy,dz) | point-data:NAME[:vector|:tensor] | "
+                  "cell-data:NAME[…] (a data array of the input) | boundary")
       ->capture_default_str();
+  command.add_option("--field-file", settings.field_file,
+                     "take point-data:/cell-data: from FILE (an earlier result on the same mesh) instead of the input");
   command.add_option("--weight", settings.weight, "a of eq. 8: 0 shape only … 1 field only")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();

@@ -48,11 +48,15 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
       break;
     case FieldSource::kSamples: {
       v1::FieldSamples& samples = *field.mutable_samples();
+      const bool space = !fo.samples.z.empty();
+      if (space) samples.set_dimension(3);
       for (size_t i = 0; i < fo.samples.points.size(); ++i) {
         samples.add_points(fo.samples.points[i].x());
         samples.add_points(fo.samples.points[i].y());
+        if (space) samples.add_points(fo.samples.z[i][0]);
         samples.add_directions(fo.samples.directions[i].x());
         samples.add_directions(fo.samples.directions[i].y());
+        if (space) samples.add_directions(fo.samples.z[i][1]);
       }
       samples.set_max_samples_per_cell(static_cast<uint32_t>(fo.max_samples_per_cell));
       break;
@@ -70,6 +74,18 @@ v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& optio
         grid.mutable_directions()->AddAlreadyReserved(d.x());
         grid.mutable_directions()->AddAlreadyReserved(d.y());
       }
+      break;
+    }
+    case FieldSource::kAttached: {
+      const AttachedField& a = fo.attached;
+      v1::AttachedField& attached = *field.mutable_attached();
+      attached.set_location(a.at == AttachedField::At::kTriangle ? v1::AttachedField::LOCATION_TRIANGLE
+                                                                 : v1::AttachedField::LOCATION_VERTEX);
+      attached.set_kind(a.kind == AttachedField::Kind::kTensor ? v1::AttachedField::KIND_TENSOR
+                                                               : v1::AttachedField::KIND_VECTOR);
+      attached.set_components(static_cast<uint32_t>(a.components));
+      attached.mutable_values()->Add(a.values.begin(), a.values.end());
+      attached.set_name(a.name);
       break;
     }
     case FieldSource::kDirection: {

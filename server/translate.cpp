@@ -111,14 +111,24 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
     case v1::Field::kSamples: {
       const v1::FieldSamples& samples = in.samples();
       out.source = FieldSource::kSamples;
-      if (samples.points_size() % 2 != 0 || samples.directions_size() != samples.points_size()) {
-        malformed(faults, "field.samples has " + std::to_string(samples.points_size()) + " point values and " +
-                              std::to_string(samples.directions_size()) +
-                              " direction values; expected the same even number");
+      const int dimension = samples.dimension() == 0 ? 2 : static_cast<int>(std::min(samples.dimension(), 4u));
+      if (dimension != 2 && dimension != 3) {
+        malformed(faults, "field.samples.dimension is " + std::to_string(samples.dimension()) + "; expected 2 or 3");
         return;
       }
-      read_points(samples.points(), out.samples.points);
-      read_points(samples.directions(), out.samples.directions);
+      if (samples.points_size() % dimension != 0 || samples.directions_size() != samples.points_size()) {
+        malformed(faults, "field.samples has " + std::to_string(samples.points_size()) + " point values and " +
+                              std::to_string(samples.directions_size()) +
+                              " direction values; expected the same multiple of " + std::to_string(dimension));
+        return;
+      }
+      const size_t n = static_cast<size_t>(samples.points_size() / dimension);
+      for (size_t k = 0; k < n; ++k) {
+        const int at = static_cast<int>(k) * dimension;
+        out.samples.points.emplace_back(samples.points(at), samples.points(at + 1));
+        out.samples.directions.emplace_back(samples.directions(at), samples.directions(at + 1));
+        if (dimension == 3) out.samples.z.push_back({samples.points(at + 2), samples.directions(at + 2)});
+      }
       out.max_samples_per_cell = to_int(samples.max_samples_per_cell());
       break;
     }
@@ -137,6 +147,38 @@ void read_field(const v1::Field& in, FieldOptions& out, v1::FaultReport& faults)
       out.grid.spec.nx = to_int(grid.nx());
       out.grid.spec.ny = to_int(grid.ny());
       read_points(grid.directions(), out.grid.directions);
+      break;
+    }
+    case v1::Field::kAttached: {
+      const v1::AttachedField& attached = in.attached();
+      out.source = FieldSource::kAttached;
+      switch (attached.location()) {
+        case v1::AttachedField::LOCATION_UNSPECIFIED:
+        case v1::AttachedField::LOCATION_VERTEX:
+          out.attached.at = AttachedField::At::kVertex;
+          break;
+        case v1::AttachedField::LOCATION_TRIANGLE:
+          out.attached.at = AttachedField::At::kTriangle;
+          break;
+        default:
+          add_fault(faults, v1::FAULT_BAD_OPTION, -1,
+                    "field.attached.location has unknown value " + std::to_string(attached.location()));
+      }
+      switch (attached.kind()) {
+        case v1::AttachedField::KIND_UNSPECIFIED:
+        case v1::AttachedField::KIND_VECTOR:
+          out.attached.kind = AttachedField::Kind::kVector;
+          break;
+        case v1::AttachedField::KIND_TENSOR:
+          out.attached.kind = AttachedField::Kind::kTensor;
+          break;
+        default:
+          add_fault(faults, v1::FAULT_BAD_OPTION, -1,
+                    "field.attached.kind has unknown value " + std::to_string(attached.kind()));
+      }
+      out.attached.components = to_int(attached.components());
+      out.attached.values.assign(attached.values().begin(), attached.values().end());
+      out.attached.name = attached.name();
       break;
     }
     case v1::Field::kUniform:
