@@ -122,7 +122,8 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   clock.lap(Stage::kValidate);
 
   MeshField field;
-  const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field);
+  const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field,
+                                          {options.max_dihedral_deg, &result.warnings});
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
   const FieldView field_view(field, mesh);

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "fixtures.hpp"
+#include "quadify/field/field_options.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/surface.hpp"
@@ -235,12 +236,19 @@ TEST(SurfaceQuality, WarpAndAspectRatioAgainstHandValues) {
   EXPECT_NEAR(m.max_aspect_ratio, std::sqrt(2.0), 1e-15);
 }
 
-TEST(SurfaceCylinder, NoElementHasAScaledJacobianAtOrBelowZero) {
+// A third of a cylinder of radius 4 about z, made from a perturbed grid; its boundary runs along the axis and
+// along circles about it.
+TriMesh cylinder_third() {
   TriMesh patch = testing::perturbed_grid(16, 12, 0.25, 5);
-  for (Point3& p : patch.vertices) {  // a third of a cylinder of radius 4, axis z
+  for (Point3& p : patch.vertices) {
     const double angle = p.x() / 16 * 2 * std::numbers::pi / 3;
     p = Point3(4 * std::cos(angle), 4 * std::sin(angle), p.y() * 0.7);
   }
+  return patch;
+}
+
+TEST(SurfaceCylinder, NoElementHasAScaledJacobianAtOrBelowZero) {
+  const TriMesh patch = cylinder_third();
   for (const PairingStrategy pairing :
        {PairingStrategy::kGreedy, PairingStrategy::kOptimal, PairingStrategy::kRepair}) {
     ConvertOptions options;
@@ -259,11 +267,37 @@ TEST(SurfaceCylinder, NoElementHasAScaledJacobianAtOrBelowZero) {
 
 TEST(SurfaceField, APlanarOnlySourceOnASurfaceIsANamedFault) {
   TriMesh ring = strip(12, false);
-  ConvertOptions options;  // the boundary field: planar only today
+  ConvertOptions options;
+  options.field.source = FieldSource::kGrid;  // a grid lives in the plane
+  options.field.grid.spec.nx = options.field.grid.spec.ny = 2;
+  options.field.grid.directions.assign(4, Point2(1, 0));
   const ConvertResult r = convert(ring, options);
   ASSERT_FALSE(r.status.is_ok());
   ASSERT_FALSE(r.status.faults().empty());
   EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kPlanarFieldOnSurface);
+}
+
+TEST(SurfaceField, ACylinderPatchConvertsWithTheDefaultBoundaryField) {
+  const TriMesh patch = cylinder_third();
+  // The §4.4 field from its boundary: every boundary tangent is along z or along a circle about z, both stay so
+  // when projected onto any tangent plane of the cylinder, so the cross is along the axis everywhere.
+  MeshField field;
+  const FieldOptions fo;  // kBoundary
+  ASSERT_TRUE(build_field(patch, build_adjacency(patch), fo, {}, 1, field).is_ok());
+  ASSERT_TRUE(std::holds_alternative<SurfaceField>(field));
+  const FieldView view(field, patch);
+  for (size_t t = 0; t < patch.triangles.size(); ++t) {
+    const auto& tri = patch.triangles[t];
+    const Point3 c = (patch.vertices[tri[0]] + patch.vertices[tri[1]] + patch.vertices[tri[2]]) / 3;
+    const Point3 d = view.direction(t, c);
+    ASSERT_NEAR(d.norm(), 1.0, 1e-9) << "triangle " << t;
+    const double off_axis = std::min(std::fabs(d.z()), std::sqrt(1 - std::min(1.0, d.z() * d.z())));
+    EXPECT_LT(off_axis, std::sin(5 * std::numbers::pi / 180)) << "triangle " << t;  // within 5° of z or ⊥ z
+  }
+  const ConvertResult r = convert(patch, ConvertOptions{});
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  EXPECT_GT(r.mesh.quads.size(), patch.triangles.size() / 3);
+  EXPECT_EQ(r.metrics.inverted_elements, 0u);
 }
 
 TEST(SurfaceFrame, APlaneAtOneZIsReadInXyExactly) {

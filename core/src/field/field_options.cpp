@@ -6,6 +6,7 @@
 #include "quadify/field/grid.hpp"
 #include "quadify/field/harmonic.hpp"
 #include "quadify/field/samples.hpp"
+#include "quadify/field/surface_harmonic.hpp"
 #include "quadify/option_names.hpp"
 
 namespace quadify {
@@ -30,28 +31,83 @@ Status planar_direction_field(const Point3& direction, Averaging averaging, Dire
   return Status::ok();
 }
 
-Status surface_field(const TriMesh& mesh, const FieldOptions& fo, SurfaceField& out) {
-  if (is_planar_only(fo.source)) {
-    FaultList faults;
-    faults.add(FaultKind::kPlanarFieldOnSurface, -1,
-               "field: the " + std::string(option_name(fo.source)) +
-                   " field exists only for planar meshes (one z for all vertices); this mesh is a surface in 3D: "
-                   "give a uniform direction (x, y, z)");
-    return faults.to_status();
+Status planar_field_on_surface(FieldSource source, const std::string& why) {
+  FaultList faults;
+  faults.add(FaultKind::kPlanarFieldOnSurface, -1,
+             "field: the " + std::string(option_name(source)) + " field " + why +
+                 "; this mesh is a surface in 3D (its vertices are not all at one z)");
+  return faults.to_status();
+}
+
+// Eq. 9 at the vertices of a surface (samples.hpp) from `points` and `directions`.
+Status surface_samples_field(const TriMesh& mesh, const std::vector<Point3>& points,
+                             const std::vector<Point3>& directions, const FieldOptions& fo, const RunControl& control,
+                             int threads, SurfaceField& out) {
+  out = {SurfaceField::At::kVertex, fo.averaging, {}};
+  return samples_at_vertices(mesh, points, directions, fo.averaging, out.values, control, threads);
+}
+
+Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
+                     const SurfaceFieldContext& context, const RunControl& control, int threads, SurfaceField& out) {
+  switch (fo.source) {
+    case FieldSource::kDirection:
+      out = {SurfaceField::At::kTriangle, fo.averaging, std::vector<Point3>(mesh.triangles.size(), fo.direction)};
+      return Status::ok();
+    case FieldSource::kGrid:
+      return planar_field_on_surface(fo.source, "is a grid in the plane");
+    case FieldSource::kSamples: {
+      if (fo.samples.z.empty() && !fo.samples.points.empty()) {
+        return planar_field_on_surface(fo.source, "has samples without z (give lines x,y,z,dx,dy,dz)");
+      }
+      std::vector<Point3> points, directions;
+      for (size_t k = 0; k < fo.samples.points.size(); ++k) {
+        points.push_back(fo.samples.point3(k));
+        directions.push_back(fo.samples.direction3(k));
+      }
+      return surface_samples_field(mesh, points, directions, fo, control, threads, out);
+    }
+    case FieldSource::kBoundary:
+    case FieldSource::kBoundaryIdw: {
+      std::vector<Point3> points, directions;
+      surface_boundary_samples(mesh, adjacency, context.max_dihedral_deg, points, directions);
+      if (points.empty()) {
+        FaultList faults;
+        faults.add(FaultKind::kBadOption, -1,
+                   "field: the " + std::string(option_name(fo.source)) +
+                       " field needs boundary or feature edges, and this closed smooth surface has none (give a "
+                       "direction, samples or an attached field)");
+        return faults.to_status();
+      }
+      return surface_samples_field(mesh, points, directions, fo, control, threads, out);
+    }
+    case FieldSource::kBoundaryLaplace: {
+      SurfaceHarmonicOptions harmonic;
+      harmonic.averaging = fo.averaging;
+      harmonic.max_dihedral_deg = context.max_dihedral_deg;
+      out = {SurfaceField::At::kVertex, fo.averaging, {}};
+      return surface_harmonic_field(mesh, adjacency, harmonic, control, out.values);
+    }
+    case FieldSource::kAttached: {
+      out = {fo.attached.at == AttachedField::At::kTriangle ? SurfaceField::At::kTriangle : SurfaceField::At::kVertex,
+             fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging,
+             {}};
+      std::vector<std::string> ignored;
+      return attached_field_values(mesh, fo.attached, out.values,
+                                   context.warnings != nullptr ? *context.warnings : ignored);
+    }
   }
-  out = {SurfaceField::At::kTriangle, fo.averaging, std::vector<Point3>(mesh.triangles.size(), fo.direction)};
-  return Status::ok();
+  return {StatusCode::kInternal, "field: unknown source"};
 }
 
 }  // namespace
 
-bool is_planar_only(FieldSource source) { return source != FieldSource::kDirection; }
+bool is_planar_only(FieldSource source) { return source == FieldSource::kGrid; }
 
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
-                   const RunControl& control, int threads, MeshField& out) {
+                   const RunControl& control, int threads, MeshField& out, const SurfaceFieldContext& context) {
   if (!is_planar(mesh.vertices)) {
     SurfaceField field;
-    const Status status = surface_field(mesh, fo, field);
+    const Status status = surface_field(mesh, adjacency, fo, context, control, threads, field);
     if (status.is_ok()) out = std::move(field);
     return status;
   }
@@ -98,8 +154,8 @@ Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const Fie
       if (!status.is_ok()) return status;
       break;
     }
-    case FieldSource::kAttached:  // a surface field (attached.hpp); the pipeline's surface field stage builds it
-      return {StatusCode::kUnimplemented, "field: an attached field is a surface field, not a planar grid field"};
+    case FieldSource::kAttached:  // on a planar mesh as on a surface: values at vertices or triangles, not a grid
+      return {StatusCode::kUnimplemented, "field: an attached field on a planar mesh is read as a surface field"};
   }
   if (control.cancelled && control.cancelled()) return Status::cancelled("cancelled while building the field");
   return Status::ok();

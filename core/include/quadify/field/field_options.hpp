@@ -34,11 +34,18 @@ struct FieldOptions {
   int max_samples_per_cell = 0;        // §4.4 remedy for clustered samples (0: use all)
 };
 
+// What a surface's field needs beyond the field options: the feature angle (Options.max_dihedral_deg) and where
+// warnings go (an attached field's share of zero values; null: dropped).
+struct SurfaceFieldContext {
+  double max_dihedral_deg = 30;
+  std::vector<std::string>* warnings = nullptr;
+};
+
 // The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
 // that need the same field, e.g. to draw it): a DirectionField on a planar mesh (is_planar), a SurfaceField on
 // any other. Option faults are not checked here: see check_field_options.
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
-                   const RunControl& control, int threads, MeshField& out);
+                   const RunControl& control, int threads, MeshField& out, const SurfaceFieldContext& context = {});
 // The same on a planar mesh, for callers that read the field in the plane (a surface: kPlanarFieldOnSurface).
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
                    const RunControl& control, int threads, DirectionField& out);
