@@ -128,7 +128,9 @@ TEST(SmoothingOnSurface, VerticesStayOnTheInputSurfaceAndNoFaceFolds) {
     const std::vector<uint8_t> boundary = boundary_vertices(mesh.vertices.size(), topo);
     for (size_t v = 0; v < mesh.vertices.size(); ++v) {
       EXPECT_LE(distance_to_surface(input, mesh.vertices[v]), 1e-9) << "vertex " << v;  // the size is ~1.5
-      if (boundary[v]) EXPECT_EQ(mesh.vertices[v], before.vertices[v]) << "boundary vertex " << v;
+      if (boundary[v]) {
+        EXPECT_EQ(mesh.vertices[v], before.vertices[v]) << "boundary vertex " << v;
+      }
       moved = std::max(moved, (mesh.vertices[v] - before.vertices[v]).norm());
     }
     EXPECT_GT(moved, 1e-3);  // it did smooth
