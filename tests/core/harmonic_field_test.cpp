@@ -122,7 +122,7 @@ TEST(HarmonicSolve, SoftConstraintAtAVertexPullsItsValueByTheExpectedAmount) {
 
 TEST(HarmonicSolve, UnusedVerticesAndMeshesWithoutInteriorVertices) {
   TriMesh mesh = testing::structured_grid(1, 1);  // two triangles, all four vertices on the boundary
-  mesh.vertices.emplace_back(7, 7);               // used by no triangle
+  mesh.vertices.emplace_back(7, 7, 0);            // used by no triangle
   const TriAdjacency adjacency = build_adjacency(mesh);
   std::vector<uint8_t> fixed = boundary_vertices(mesh.vertices.size(), adjacency.topology);
   std::vector<Point2> values(mesh.vertices.size(), Point2(0.5, 0.5));

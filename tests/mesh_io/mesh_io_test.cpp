@@ -40,7 +40,7 @@ TEST(ReadMesh, TriangleNumberingKeepsTheFileOrder) {
 
 TEST(ToTriMesh, CopiesTrianglesRegionsAndTaggedEdges) {
   QuadMesh m;
-  m.vertices = {{0, 0}, {1, 0}, {0, 1}};
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   m.triangles = {{0, 1, 2}};
   m.triangle_regions = {4};
   m.tagged_edges = {{0, 1, 2}};
@@ -57,7 +57,7 @@ TEST(ToTriMesh, CopiesTrianglesRegionsAndTaggedEdges) {
 
 TEST(ToTriMesh, RefusesQuads) {
   QuadMesh m;
-  m.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   m.quads = {{0, 1, 2, 3}};
   TriMesh tri;
   std::string error;
