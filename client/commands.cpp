@@ -82,9 +82,9 @@ int run_convert(const ConvertArgs& args) {
   if (!connection) return complain({kExitUsage, error});
   const auto& channel = connection->channel;
   const double connect_s = args.timeout_seconds > 0 ? std::min(args.timeout_seconds, 5.0) : 5.0;
-  wait_connected(
-      *channel, std::chrono::system_clock::now() +
-      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(connect_s)));
+  wait_connected(*channel,
+                 std::chrono::system_clock::now() + std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                                        std::chrono::duration<double>(connect_s)));
   client_ms.emplace_back("connect", clock.lap());
   auto stub = v1::MeshConverter::NewStub(channel);
   v1::ConvertResponse response;

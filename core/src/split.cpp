@@ -14,7 +14,8 @@ Point3 nearest_on_sources(const TriMesh& surface, const Point3& p, const std::ar
   for (int32_t s : sources) {
     if (s == kNone) continue;
     const auto& t = surface.triangles[s];
-    const Point3 q = closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]], surface.vertices[t[2]]);
+    const Point3 q =
+        closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]], surface.vertices[t[2]]);
     if ((q - p).squaredNorm() < best_d2) {
       best_d2 = (q - p).squaredNorm();
       best = q;

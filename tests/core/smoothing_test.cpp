@@ -95,10 +95,9 @@ TriMesh wrapped_grid(int n, double amplitude, uint32_t seed, double bend_at = -1
 double distance_to_surface(const TriMesh& surface, const Point3& p) {  // brute force over every triangle
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : surface.triangles)
-    best = std::min(best, (closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]],
-                                                     surface.vertices[t[2]]) -
-                           p)
-                              .norm());
+    best = std::min(
+        best, (closest_point_on_triangle(p, surface.vertices[t[0]], surface.vertices[t[1]], surface.vertices[t[2]]) - p)
+                  .norm());
   return best;
 }
 
@@ -138,8 +137,8 @@ TEST(SmoothingOnSurface, VerticesStayOnTheInputSurfaceAndNoFaceFolds) {
       // No face folds: each corner turns the same way about the face's source normal (computed here anew).
       for (size_t q = 0; q < mesh.quads.size(); ++q) {
         const auto& src = input.triangles[mesh.quad_sources[q][0]];
-        const Point3 n = (input.vertices[src[1]] - input.vertices[src[0]])
-                             .cross(input.vertices[src[2]] - input.vertices[src[0]]);
+        const Point3 n =
+            (input.vertices[src[1]] - input.vertices[src[0]]).cross(input.vertices[src[2]] - input.vertices[src[0]]);
         for (int k = 0; k < 4; ++k) {
           const Point3& a = mesh.vertices[mesh.quads[q][k]];
           const Point3 next = mesh.vertices[mesh.quads[q][(k + 1) % 4]] - a,

@@ -323,8 +323,8 @@ Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency
   for (size_t v = 0; v < nv; ++v) {
     const double length = std::abs(z[v]);
     if (corners_of[v].empty() || !(length > 1e-9)) continue;
-    values[v] = length * to_vector(mesh, normals, spaces, corners_of[v], static_cast<Index>(v),
-                                   std::arg(z[v]) / power, power);
+    values[v] =
+        length * to_vector(mesh, normals, spaces, corners_of[v], static_cast<Index>(v), std::arg(z[v]) / power, power);
   }
   control.keep_going(Stage::kField, kSteps, kSteps);
   return Status::ok();
