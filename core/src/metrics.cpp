@@ -32,17 +32,18 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
     for (size_t i = begin; i < end; ++i) {
       const auto& idx = mesh.quads[i];
       const auto q3 = corners3(V, idx);
+      // The field on the quad's source triangles (a surface field: none, not measured; a grid needs none).
+      const auto source = i < mesh.quad_sources.size() ? mesh.quad_sources[i] : std::array<int32_t, 2>{kNone, kNone};
       double e_g, e_d, sj;
       if (planar) {
         const Quad q = corners(V, idx);
         e_g = geometric_irregularity(q);
-        const Point2 centroid = quad_centroid(q);
-        e_d = centroid.allFinite() ? directionality_error(q, field.planar().direction_at(centroid))
-                                   : std::numeric_limits<double>::quiet_NaN();
+        e_d = quad_centroid(q).allFinite() && (field.is_grid() || source[0] != kNone)
+                  ? directionality_error(q, field.in_plane(q, source[0], source[1]))
+                  : std::numeric_limits<double>::quiet_NaN();
         sj = scaled_jacobian(q);
-      } else {  // in the quad's best-fit plane, the field on its source triangles (none: not measured)
+      } else {  // in the quad's best-fit plane
         const SurfaceQuad q = surface_quad(q3);
-        const auto source = i < mesh.quad_sources.size() ? mesh.quad_sources[i] : std::array<int32_t, 2>{kNone, kNone};
         e_g = geometric_irregularity(q.in_plane);
         e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])
                                  : std::numeric_limits<double>::quiet_NaN();

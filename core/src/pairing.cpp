@@ -64,7 +64,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           const Quad q = corners(mesh.vertices, idx);
           const double e_g = geometric_irregularity(q);
           if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
-          const double e_d = weight > 0 ? directionality_error(q, field.planar().direction_at(quad_centroid(q))) : 0.0;
+          const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, static_cast<int32_t>(t), nb)) : 0.0;
           local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
           continue;
         }

@@ -84,12 +84,9 @@ SurfaceQuad surface_quad(const std::array<Point3, 4>& corners) {
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1) {  // eq. 7
   const Quad& p = q.in_plane;
   const Point2 centroid = quad_centroid(p);
-  if (field.is_planar()) return directionality_error(p, field.planar().direction_at(centroid));
-  // The side of the diagonal q1–q3 the centroid is on: q0's is t0's.
-  const Point2 diagonal = p[3] - p[1];
-  const bool on_t0 = t1 == kNone || (cross(diagonal, centroid - p[1]) > 0) == (cross(diagonal, p[0] - p[1]) > 0);
+  if (field.is_planar()) return directionality_error(p, field.in_plane(p, t0, t1));
   const Point3 at = q.frame.origin + q.frame.to_space(centroid);
-  const Point3 d = field.direction(static_cast<size_t>(on_t0 ? t0 : t1), at);
+  const Point3 d = field.direction(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at);
   const Point2 tangent = q.frame.tangent(d);
   const double length = tangent.norm();
   return directionality_error(p, length > 0 ? Point2(tangent / length) : Point2::Zero());

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
 #include "surface_meshes.hpp"
 
 namespace quadify {
@@ -57,9 +58,9 @@ TEST(AttachedField, VectorsAreTakenAsGiven) {
   field.at = AttachedField::At::kVertex;
   field.components = 3;
   field.values.assign(18, 0.0);
-  field.values[3 * 5 + 2] = 7;  // vertex 5: (0, 0, 7); the others zero
+  field.values[3 * 5 + 0] = 1, field.values[3 * 5 + 2] = 7;  // vertex 5: (1, 0, 7); the others zero
   ASSERT_TRUE(attached_field_values(grid, field, values, warnings).is_ok());
-  EXPECT_EQ(values[5], Point3(0, 0, 7));
+  EXPECT_EQ(values[5], Point3(1, 0, 7));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("5 of 6 vertex values (83.3%) are zero"), std::string::npos) << warnings[0];
 }
@@ -184,6 +185,141 @@ TEST(AttachedField, ShapeAndValueFaultsNameTheProblem) {
   field.values[3 * 2 + 1] = std::numeric_limits<double>::quiet_NaN();
   const std::string nan = message_of(field);
   EXPECT_NE(nan.find("component 1 at triangle 2 is not finite"), std::string::npos) << nan;
+}
+
+
+// ---------------------------------------------------------------------------------------------------------------
+// Attached fields on planar meshes: read in the plane by the planar stages
+
+// R(θ) diag(major, minor) R(θ)ᵀ as (xx, yy, xy): principal directions θ (the larger value) and θ + 90°, by hand.
+std::array<double, 3> rotated_diagonal(double degrees, double major, double minor) {
+  const double c = std::cos(degrees * M_PI / 180), s = std::sin(degrees * M_PI / 180);
+  return {major * c * c + minor * s * s, major * s * s + minor * c * c, (major - minor) * c * s};
+}
+
+// The tensor above at every vertex or triangle, scaled by a positive factor that varies over the mesh (the
+// directions do not): as 3 components, or as 6 with out-of-plane parts the plane z = const does not see.
+AttachedField rotated_tensor_field(const TriMesh& mesh, AttachedField::At at, int components, double degrees) {
+  AttachedField field;
+  field.at = at;
+  field.kind = AttachedField::Kind::kTensor;
+  field.components = components;
+  const size_t n = at == AttachedField::At::kVertex ? mesh.vertices.size() : mesh.triangles.size();
+  for (size_t k = 0; k < n; ++k) {
+    const double scale = 1 + 0.5 * std::sin(0.7 * static_cast<double>(k));
+    const auto [xx, yy, xy] = rotated_diagonal(degrees, 3 * scale, -1 * scale);
+    if (components == 3) {
+      field.values.insert(field.values.end(), {xx, yy, xy});
+    } else {  // xx, yy, zz, yz, xz, xy
+      field.values.insert(field.values.end(), {xx, yy, 7 * scale, 0.25 * scale, -0.5 * scale, xy});
+    }
+  }
+  return field;
+}
+
+TEST(AttachedFieldOnAPlanarMesh, ARotatedTensorGivesThePairsAndFiguresOfTheUniformField) {
+  constexpr double kDegrees = 25;
+  for (const testing::NamedMesh& named : testing::irregular_meshes()) {
+    ConvertOptions uniform;
+    uniform.field.source = FieldSource::kGrid;
+    uniform.field.grid = testing::uniform_grid(kDegrees);
+    const ConvertResult expected = convert(named.mesh, uniform);
+    ASSERT_TRUE(expected.status.is_ok()) << named.name << ": " << expected.status.message();
+    ASSERT_GT(expected.mesh.quads.size(), 0u);
+    for (const AttachedField::At at : {AttachedField::At::kVertex, AttachedField::At::kTriangle}) {
+      for (const int components : {3, 6}) {
+        SCOPED_TRACE(named.name + (at == AttachedField::At::kVertex ? " per vertex, " : " per triangle, ") +
+                     std::to_string(components) + " components");
+        ConvertOptions attached;
+        attached.field.source = FieldSource::kAttached;
+        attached.field.attached = rotated_tensor_field(named.mesh, at, components, kDegrees);
+        const ConvertResult got = convert(named.mesh, attached);
+        ASSERT_TRUE(got.status.is_ok()) << got.status.message();
+        EXPECT_EQ(got.mesh.quads, expected.mesh.quads);
+        EXPECT_EQ(got.mesh.triangles, expected.mesh.triangles);
+        EXPECT_EQ(got.metrics.mean_e_g, expected.metrics.mean_e_g);
+        EXPECT_NEAR(got.metrics.mean_e_d, expected.metrics.mean_e_d, 1e-9);
+        EXPECT_EQ(got.metrics.unmeasured_elements, 0u);
+      }
+    }
+  }
+}
+
+TEST(AttachedFieldOnAPlanarMesh, VectorsAndTheMinorPrincipalDirectionGiveTheSameCross) {
+  // A cross has four arms: vectors at θ + 90° and a tensor whose larger value is at θ + 90° pair as θ does.
+  const TriMesh mesh = testing::perturbed_grid(12, 9, 0.2, 11);
+  ConvertOptions uniform;
+  uniform.field.source = FieldSource::kGrid;
+  uniform.field.grid = testing::uniform_grid(-40);
+  const ConvertResult expected = convert(mesh, uniform);
+  ASSERT_TRUE(expected.status.is_ok());
+  ConvertOptions vectors;
+  vectors.field.source = FieldSource::kAttached;
+  vectors.field.attached.at = AttachedField::At::kTriangle;
+  vectors.field.attached.components = 2;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const double length = 1 + static_cast<double>(t % 5);
+    vectors.field.attached.values.push_back(length * std::cos(50 * M_PI / 180));
+    vectors.field.attached.values.push_back(length * std::sin(50 * M_PI / 180));
+  }
+  ConvertOptions minor;
+  minor.field.source = FieldSource::kAttached;
+  minor.field.attached = rotated_tensor_field(mesh, AttachedField::At::kVertex, 3, 50);
+  for (const ConvertOptions* options : {&vectors, &minor}) {
+    const ConvertResult got = convert(mesh, *options);
+    ASSERT_TRUE(got.status.is_ok()) << got.status.message();
+    EXPECT_EQ(got.mesh.quads, expected.mesh.quads);
+    EXPECT_NEAR(got.metrics.mean_e_d, expected.metrics.mean_e_d, 1e-9);
+  }
+}
+
+TEST(AttachedFieldOnAPlanarMesh, BadValuesAreNamedFaults) {
+  const TriMesh mesh = testing::perturbed_grid(4, 3, 0.2, 2);  // 20 vertices, 24 triangles
+  auto fault_of = [&](const AttachedField& field) {
+    ConvertOptions options;
+    options.field.source = FieldSource::kAttached;
+    options.field.attached = field;
+    const ConvertResult r = convert(mesh, options);
+    EXPECT_EQ(r.status.code(), StatusCode::kInvalidArgument);
+    return r.status.faults().empty() ? Fault{} : r.status.faults()[0];
+  };
+  AttachedField tensor = rotated_tensor_field(mesh, AttachedField::At::kTriangle, 3, 10);
+  tensor.name = "sigma";
+  tensor.components = 4;  // 72 values: 18 rows of 4
+  Fault f = fault_of(tensor);
+  EXPECT_EQ(f.kind, FaultKind::kBadOption);
+  EXPECT_NE(f.message.find("attached field 'sigma': a tensor has 3 or 6 components, got 4"), std::string::npos)
+      << f.message;
+  tensor.components = 3;
+  tensor.values.resize(3 * 20);  // a row per vertex, read as per triangle
+  f = fault_of(tensor);
+  EXPECT_NE(f.message.find("60 values for 24 triangles × 3 components (expected 72)"), std::string::npos) << f.message;
+  tensor = rotated_tensor_field(mesh, AttachedField::At::kVertex, 3, 10);
+  tensor.values[3 * 7 + 2] = std::numeric_limits<double>::quiet_NaN();
+  f = fault_of(tensor);
+  EXPECT_EQ(f.kind, FaultKind::kNonFiniteFieldVector);
+  EXPECT_EQ(f.index, 7);
+  EXPECT_NE(f.message.find("component 2 at vertex 7 is not finite"), std::string::npos) << f.message;
+  std::fill(tensor.values.begin(), tensor.values.end(), 0.0);
+  f = fault_of(tensor);
+  EXPECT_EQ(f.kind, FaultKind::kZeroFieldVector);
+  EXPECT_NE(f.message.find("every vertex's value is zero"), std::string::npos) << f.message;
+  for (size_t v = 0; v < 20; ++v) tensor.values[3 * v] = tensor.values[3 * v + 1] = 2;  // xx = yy: isotropic
+  f = fault_of(tensor);
+  EXPECT_EQ(f.kind, FaultKind::kZeroFieldVector);
+  EXPECT_NE(f.message.find("isotropic in the surface's tangent plane at every vertex"), std::string::npos) << f.message;
+  AttachedField vector;
+  vector.at = AttachedField::At::kTriangle;
+  vector.components = 3;
+  for (size_t t = 0; t < 24; ++t) vector.values.insert(vector.values.end(), {0.0, 0.0, t % 2 ? 1.0 : -3.0});
+  f = fault_of(vector);  // along z: normal to the plane of the mesh
+  EXPECT_EQ(f.kind, FaultKind::kZeroFieldVector);
+  EXPECT_NE(f.message.find("every nonzero vector is normal to the surface"), std::string::npos) << f.message;
+  vector.components = 1;
+  vector.values.resize(24);
+  f = fault_of(vector);
+  EXPECT_EQ(f.kind, FaultKind::kBadOption);
+  EXPECT_NE(f.message.find("a vector has 2 or 3 components, got 1"), std::string::npos) << f.message;
 }
 
 }  // namespace

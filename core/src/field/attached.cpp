@@ -88,16 +88,22 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
   const size_t elements = at_vertex ? vertices.size() : triangles.size();
   const std::string label = field_label(field);
   values.assign(elements, Point3::Zero());
-  size_t zero = 0, isotropic = 0;
+  size_t zero = 0, isotropic = 0, normal = 0;  // isotropic: tensors; normal: vectors with no tangent part
+  const std::vector<Point3> normals =
+      at_vertex ? detail::vertex_normals(vertices, triangles) : detail::triangle_normals(vertices, triangles);
   if (field.kind == AttachedField::Kind::kVector) {
     for (size_t k = 0; k < elements; ++k) {
       const double* c = field.values.data() + k * static_cast<size_t>(field.components);
       values[k] = Point3(c[0], c[1], field.components == 3 ? c[2] : 0.0);
-      zero += values[k].squaredNorm() == 0;
+      const double length = values[k].norm();
+      if (length == 0) {
+        ++zero;
+      } else if (normals[k].squaredNorm() > 0 &&
+                 !((values[k] - values[k].dot(normals[k]) * normals[k]).norm() > 1e-9 * length)) {
+        ++normal;
+      }
     }
   } else {
-    const std::vector<Point3> normals =
-        at_vertex ? detail::vertex_normals(vertices, triangles) : detail::triangle_normals(vertices, triangles);
     for (size_t k = 0; k < elements; ++k) {
       const Eigen::Matrix3d T = tensor_at(field, k);
       const double size = T.norm();
@@ -124,6 +130,12 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
                label + ": every " + word + "'s value is zero: the field prefers no direction anywhere");
     return faults.to_status();
   }
+  if (zero + normal == elements) {
+    faults.add(FaultKind::kZeroFieldVector, -1,
+               label + ": every nonzero vector is normal to the surface at its " + word +
+                   ": it has no direction in the tangent plane anywhere");
+    return faults.to_status();
+  }
   if (zero + isotropic == elements) {
     faults.add(FaultKind::kZeroFieldVector, -1,
                label + ": the tensor is isotropic in the surface's tangent plane at every " + word +
@@ -133,6 +145,11 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
   if (zero > 0) {
     warnings.push_back(label + ": " + std::to_string(zero) + " of " + std::to_string(elements) + " " + word +
                        " values (" + percent(zero, elements) + ") are zero and give no direction");
+  }
+  if (normal > 0) {
+    warnings.push_back(label + ": " + std::to_string(normal) + " of " + std::to_string(elements) + " " + word +
+                       " vectors (" + percent(normal, elements) +
+                       ") are normal to the surface and give no direction in it");
   }
   if (isotropic > 0) {
     warnings.push_back(label + ": " + std::to_string(isotropic) + " of " + std::to_string(elements) + " " + word +

@@ -105,7 +105,9 @@ bool is_planar_only(FieldSource source) { return source == FieldSource::kGrid; }
 
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& fo,
                    const RunControl& control, int threads, MeshField& out, const SurfaceFieldContext& context) {
-  if (!is_planar(mesh.vertices)) {
+  // Values at the vertices or triangles (an attached field) are a surface field on a planar mesh too: the stages
+  // read it in the plane there (FieldView).
+  if (!is_planar(mesh.vertices) || fo.source == FieldSource::kAttached) {
     SurfaceField field;
     const Status status = surface_field(mesh, adjacency, fo, context, control, threads, field);
     if (status.is_ok()) out = std::move(field);
@@ -154,8 +156,8 @@ Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const Fie
       if (!status.is_ok()) return status;
       break;
     }
-    case FieldSource::kAttached:  // on a planar mesh as on a surface: values at vertices or triangles, not a grid
-      return {StatusCode::kUnimplemented, "field: an attached field on a planar mesh is read as a surface field"};
+    case FieldSource::kAttached:  // values at the vertices or triangles, not a field of the plane: a MeshField
+      return {StatusCode::kUnimplemented, "field: an attached field is read on the mesh (a MeshField), not as a grid"};
   }
   if (control.cancelled && control.cancelled()) return Status::cancelled("cancelled while building the field");
   return Status::ok();

@@ -28,9 +28,28 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
   return d.squaredNorm() > 0 ? frame.to_space(d) : Point3::Zero();
 }
 
+FieldView::FieldView(const MeshField& field, const TriMesh& mesh)
+    : grid_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
+  in_plane_ = grid_ != nullptr || quadify::is_planar(mesh.vertices);
+}
+
+int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1) {
+  if (t1 == kNone) return t0;
+  const Point2 diagonal = q[3] - q[1];
+  return (cross(diagonal, p - q[1]) > 0) == (cross(diagonal, q[0] - q[1]) > 0) ? t0 : t1;
+}
+
+Point2 FieldView::in_plane(const Quad& q, int32_t t0, int32_t t1) const {
+  const Point2 centroid = quad_centroid(q);
+  if (grid_ != nullptr) return grid_->direction_at(centroid);
+  if (t0 == kNone || !centroid.allFinite()) return Point2::Zero();
+  const int32_t t = source_triangle_at(q, centroid, t0, t1);
+  return xy(direction(static_cast<size_t>(t), Point3(centroid.x(), centroid.y(), mesh_->vertices[0].z())));
+}
+
 Point3 FieldView::direction(size_t t, const Point3& p) const {
-  if (is_planar()) {
-    const Point2 d = planar().direction_at(xy(p));
+  if (grid_ != nullptr) {
+    const Point2 d = grid_->direction_at(xy(p));
     return {d.x(), d.y(), 0};
   }
   const auto& tri = mesh_->triangles[t];

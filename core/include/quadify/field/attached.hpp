@@ -39,8 +39,9 @@ void check_attached_field(const AttachedField& field, size_t vertex_count, size_
 // [e1ᵀTe1, e1ᵀTe2; e2ᵀTe1, e2ᵀTe2]; the field is the unit eigenvector of its larger eigenvalue, a cross (both
 // principal directions; average it as kCross), and zero where the two eigenvalues are equal to 1e-9 of the
 // tensor's size (isotropic in the plane: no preferred direction). Field checked (check_attached_field).
-// Faults (kZeroFieldVector, index -1): every value zero, or (tensors) every element isotropic in its plane.
-// Where only part is so, a warning gives the share.
+// Faults (kZeroFieldVector, index -1): every value zero, or every nonzero vector normal to the surface (its tangent
+// part under 1e-9 of its length; on a planar mesh: along z), or every tensor isotropic in its plane. Where only
+// part is so, a warning gives the share.
 Status attached_field_values(const TriMesh& mesh, const AttachedField& field, std::vector<Point3>& values,
                              std::vector<std::string>& warnings);
 

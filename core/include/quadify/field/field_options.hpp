@@ -43,10 +43,12 @@ struct SurfaceFieldContext {
 
 // The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
 // that need the same field, e.g. to draw it): a DirectionField on a planar mesh (is_planar), a SurfaceField on
-// any other. Option faults are not checked here: see check_field_options.
+// any other, and for an attached field on any mesh (its values stay at the vertices or triangles; a planar mesh
+// reads them in the plane). Option faults are not checked here: see check_field_options.
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
                    const RunControl& control, int threads, MeshField& out, const SurfaceFieldContext& context = {});
-// The same on a planar mesh, for callers that read the field in the plane (a surface: kPlanarFieldOnSurface).
+// The same on a planar mesh, for callers that read the field in the plane (a surface: kPlanarFieldOnSurface; an
+// attached field, which is no grid: kUnimplemented).
 Status build_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldOptions& options,
                    const RunControl& control, int threads, DirectionField& out);
 

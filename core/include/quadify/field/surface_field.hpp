@@ -31,22 +31,33 @@ using MeshField = std::variant<DirectionField, SurfaceField>;
 // How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it.
 class FieldView {
  public:
-  FieldView(const DirectionField& planar) : planar_(&planar) {}  // NOLINT: a planar field is a view of itself
-  FieldView(const MeshField& field, const TriMesh& mesh)
-      : planar_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {}
+  FieldView(const DirectionField& planar) : grid_(&planar), in_plane_(true) {}  // NOLINT: a grid is a view of itself
+  // A planar mesh (is_planar) is read in the plane whatever the field: a grid, or values on its vertices or triangles.
+  FieldView(const MeshField& field, const TriMesh& mesh);
 
-  bool is_planar() const { return planar_ != nullptr; }
-  const DirectionField& planar() const { return *planar_; }  // is_planar() only
-  Averaging averaging() const { return is_planar() ? planar_->averaging() : surface_->averaging; }
+  // Whether the stages read the mesh in the plane (x, y): a planar field, or a surface field on a planar mesh.
+  bool is_planar() const { return in_plane_; }
+  bool is_grid() const { return grid_ != nullptr; }  // a planar field of its own, read at any (x, y)
+  Averaging averaging() const { return grid_ != nullptr ? grid_->averaging() : surface_->averaging; }
+
+  // Eq. 7's direction for a quad q in the plane (x, y) made of triangles t0 (q0's side of the diagonal q1–q3) and
+  // t1 (kNone: a quad of t0 alone; both kNone: no source): a grid read at q's centroid, values read there on the
+  // triangle the centroid lies in (zero without a source). is_planar() only.
+  Point2 in_plane(const Quad& q, int32_t t0, int32_t t1) const;
 
   // The unit tangent direction on triangle t at p (a point of it, or near it: read at p's projection onto t's
-  // plane, clamped to t); zero where the field has none. A planar field is read at (x, y).
+  // plane, clamped to t); zero where the field has none. A grid is read at (x, y).
   Point3 direction(size_t t, const Point3& p) const;
 
  private:
-  const DirectionField* planar_ = nullptr;
+  const DirectionField* grid_ = nullptr;
   const SurfaceField* surface_ = nullptr;
-  const TriMesh* mesh_ = nullptr;  // the surface's
+  const TriMesh* mesh_ = nullptr;  // the surface field's
+  bool in_plane_ = false;
 };
+
+// The one of a quad's two source triangles (t0 holds q0's side of the diagonal q1–q3; t1 kNone: t0 alone) that
+// the point p of its plane lies in, its corners `q` in that plane.
+int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1);
 
 }  // namespace quadify
