@@ -30,6 +30,7 @@ set(e2e_cases
   metrics_boundary_matches_convert
   bench_mix
   surfaces
+  attached_fields
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}
@@ -38,6 +39,8 @@ foreach(case ${e2e_cases})
       ${CMAKE_CURRENT_BINARY_DIR}/work)
   set_tests_properties(e2e.${case} PROPERTIES TIMEOUT 120 ENVIRONMENT "PYTHON3=${PYTHON3_PROGRAM}")
 endforeach()
+# Five surfaces × two fields × three variants, each checked by brute-force closest points: about a minute alone.
+set_tests_properties(e2e.surfaces PROPERTIES TIMEOUT 300)
 
 # The client library's unit tests live in tests/client (the client module's mirror).
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../client ${CMAKE_CURRENT_BINARY_DIR}/../client)

@@ -74,23 +74,69 @@ free_port() {
 case "$case_name" in
   surfaces)
     # Issue 9's figures on every gmsh surface of tests/data/surfaces (repair, the default pairing), unsmoothed,
-    # smoothed and split: check_surface.py measures the outputs against their input on its own.
+    # smoothed and split, with a constant direction and with the default (boundary and feature edge) field:
+    # check_surface.py measures the outputs against their input on its own.
     start_server
     for mesh in "$data"/surfaces/*.msh; do
       name=$(basename "$mesh" .msh)
-      for variant in plain smooth allquad; do
-        case $variant in
-          plain) extra=() ;;
-          smooth) extra=(--smooth 5) ;;
-          allquad) extra=(--all-quad --smooth 5) ;;
+      for field in direction default; do
+        case $field in
+          direction) field_option=(--field direction:1,0.3,0.2) ;;
+          default) field_option=() ;;
         esac
-        client convert "$mesh" -o "$work/$name.$variant.vtk" --server "$address" --field direction:1,0.3,0.2 \
-          --metrics-json "$work/$name.$variant.json" "${extra[@]}"
-        expect_rc 0
-        "$grpc_python" "$here/check_surface.py" "$mesh" "$work/$name.$variant.vtk" "$work/$name.$variant.json" ||
-          fail "$name ($variant) misses a surface figure"
+        for variant in plain smooth allquad; do
+          case $variant in
+            plain) extra=() ;;
+            smooth) extra=(--smooth 5) ;;
+            allquad) extra=(--all-quad --smooth 5) ;;
+          esac
+          out="$work/$name.$field.$variant"
+          client convert "$mesh" -o "$out.vtk" --server "$address" "${field_option[@]}" --metrics-json "$out.json" \
+            "${extra[@]}"
+          expect_rc 0
+          "$grpc_python" "$here/check_surface.py" "$mesh" "$out.vtk" "$out.json" ||
+            fail "$name ($field field, $variant) misses a surface figure"
+        done
       done
     done
+    expect_server_stops
+    ;;
+  attached_fields)
+    # An analysis result on a planar mesh (attach_field.py: tensors whose principal directions are 25° and 115°
+    # everywhere, and vectors at 115°) pairs as the uniform field at 25° does, read from the input's point data,
+    # its cell data, or another file on the same mesh (--field-file); bad arrays are named.
+    "$grpc_python" "$here/attach_field.py" "$data/plate_hole.msh" "$work/plate.vtk" --degrees 25 \
+      --plain "$work/plain.vtk" 2>/dev/null || fail "attach_field.py failed"
+    start_server
+    client convert "$work/plain.vtk" -o "$work/uniform.obj" --server "$address" --field uniform:25 \
+      --metrics-json "$work/uniform.json"
+    expect_rc 0
+    for run in point-data:stress:tensor cell-data:sigma cell-data:flow file; do
+      if [ "$run" = file ]; then
+        client convert "$work/plain.vtk" -o "$work/$run.obj" --server "$address" --field point-data:stress:tensor \
+          --field-file "$work/plate.vtk" --metrics-json "$work/$run.json"
+      else
+        client convert "$work/plate.vtk" -o "$work/$run.obj" --server "$address" --field "$run" \
+          --metrics-json "$work/$run.json"
+      fi
+      expect_rc 0
+      cmp -s "$work/uniform.obj" "$work/$run.obj" || fail "$run: the quads differ from the uniform field's"
+      "$python" - "$work/uniform.json" "$work/$run.json" <<'PY' || fail "$run: the figures differ from the uniform field's"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+bad = [(k, a[k], b[k]) for k in ("e_g", "e_d", "e_t", "min_scaled_jacobian") if abs(a[k] - b[k]) > 1e-9]
+sys.exit(print("uniform vs attached:", bad) or 1 if bad else 0)
+PY
+    done
+    client convert "$work/plate.vtk" -o "$work/bad.obj" --server "$address" --field cell-data:nope
+    expect_rc 3
+    expect_stderr "has no cell-data array 'nope'; it has 'sigma', 'flow'"
+    client convert "$work/plate.vtk" -o "$work/bad.obj" --server "$address" --field point-data:zero:tensor
+    expect_rc 3
+    expect_stderr "every vertex's value is zero"
+    client convert "$work/plate.vtk" -o "$work/bad.obj" --server "$address" --field cell-data:sigma:vector
+    expect_rc 3
+    expect_stderr "6 components; a vector field needs 2 or 3"
     expect_server_stops
     ;;
   convert_fixture)
