@@ -122,33 +122,69 @@ int run_convert(const ConvertArgs& args) {
 int run_metrics(const MetricsArgs& args) {
   FieldSpec spec;
   if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
+  if (!args.field_file.empty() && spec.kind != FieldKind::kAttached) {
+    return complain({kExitUsage, "--field-file needs --field point-data:NAME or cell-data:NAME"});
+  }
   io::ReadResult input;
   if (!read_or_complain(args.mesh, input)) return kExitBadInput;
-  if (input.mesh.quads.empty() && input.mesh.triangles.empty()) {
+  QuadMesh& mesh = input.mesh;
+  if (mesh.quads.empty() && mesh.triangles.empty()) {
     std::cerr << "quadify: " << args.mesh << ": the mesh has no elements\n";
     return kExitBadInput;
   }
   // Every finite coordinate reads, but a mesh wider than the largest double cannot be measured: the fields' grids
   // and the scores subtract coordinates. Said here rather than measured as NaN or left to a grid of infinite cells.
-  Point2 lo = Point2::Constant(INFINITY), hi = Point2::Constant(-INFINITY);
-  for (const Point3& p : input.mesh.vertices) {
-    lo = lo.cwiseMin(xy(p));
-    hi = hi.cwiseMax(xy(p));
+  Point3 lo = Point3::Constant(INFINITY), hi = Point3::Constant(-INFINITY);
+  for (const Point3& p : mesh.vertices) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
   if (!(hi - lo).allFinite()) {
     std::cerr << "quadify: " << args.mesh << ": the coordinates span more than a double can hold (from (" << lo.x()
-              << ", " << lo.y() << ") to (" << hi.x() << ", " << hi.y() << ")); scale the mesh down\n";
+              << ", " << lo.y() << ", " << lo.z() << ") to (" << hi.x() << ", " << hi.y() << ", " << hi.z()
+              << ")); scale the mesh down\n";
     return kExitBadInput;
   }
   const auto start = std::chrono::steady_clock::now();
-  DirectionField field;
-  std::string error;
+  const Averaging averaging = averaging_of(args.averaging);
   Report report;
-  if (!build_field_for_mesh(input.mesh, spec, averaging_of(args.averaging), field, error, &report.warnings)) {
-    std::cerr << "quadify: " << error << "\n";
-    return kExitBadInput;
+  if (is_planar(mesh.vertices) && spec.kind != FieldKind::kAttached) {  // a field of the plane, read at (x, y)
+    DirectionField field;
+    std::string error;
+    if (!build_field_for_mesh(mesh, spec, averaging, field, error, &report.warnings)) {
+      std::cerr << "quadify: " << error << "\n";
+      return kExitBadInput;
+    }
+    report.metrics = compute_metrics(mesh, field);
+  } else {  // a field on the mesh's triangles (each quad cut in two), read on each quad's two as convert reads it
+    const TriMesh cut = cut_into_triangles(mesh);
+    FieldOptions options;
+    if (spec.kind == FieldKind::kAttached) {
+      // Cell data has a row per triangle of the file; a file with quads has none for them.
+      if (spec.attached.location == io::DataLocation::kTriangle && !mesh.quads.empty()) {
+        std::cerr << "quadify: --field " << args.field << ": cell data is read per triangle, and " << args.mesh
+                  << " has quads; give the field per vertex (point-data:)\n";
+        return kExitUsage;
+      }
+      if (Outcome made = make_attached_field(spec.attached, args.field_file, averaging, mesh.vertices.size(),
+                                             mesh.triangles.size(), input.data_arrays, options);
+          !made.ok())
+        return complain(made);
+    } else if (std::string error; !make_field_options(spec, cut, averaging, options, report.warnings, error)) {
+      std::cerr << "quadify: " << error << "\n";
+      return kExitBadInput;
+    }
+    MeshField field;
+    const Status built =
+        build_field_on_cut(cut, mesh.triangles.size(), options, args.max_dihedral, field, report.warnings);
+    if (!built.is_ok()) {
+      std::cerr << "quadify: --field " << args.field << ": "
+                << (built.faults().empty() ? built.message() : built.faults()[0].message) << "\n";
+      return kExitBadInput;
+    }
+    set_cut_sources(mesh);
+    report.metrics = compute_metrics(mesh, FieldView(field, cut));
   }
-  report.metrics = compute_metrics(input.mesh, field);
   report.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   report.timings_ms.emplace_back("metrics", report.total_ms);
   if (const size_t unmeasured = report.metrics.unmeasured_elements; unmeasured > 0) {

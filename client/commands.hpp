@@ -45,6 +45,8 @@ int run_convert(const ConvertArgs& args);
 struct MetricsArgs {
   std::string mesh;
   std::string field = "boundary";
+  std::string field_file;    // as ConvertSettings::field_file: point-data:/cell-data: from this file
+  double max_dihedral = 30;  // degrees: a surface's feature edges, for its boundary field
   std::string averaging = "cross";
   std::string metrics_json;
 };

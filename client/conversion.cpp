@@ -42,32 +42,32 @@ Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector
   return {};
 }
 
-// The attached field of a point-data:/cell-data: spec, from the input's arrays or those of --field-file.
-Outcome make_attached_field(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
-                            const std::vector<io::DataArray>& input_arrays, FieldOptions& field) {
+Outcome make_attached_field(const AttachedSpec& spec, const std::string& field_file, Averaging averaging,
+                            size_t vertex_count, size_t triangle_count, const std::vector<io::DataArray>& input_arrays,
+                            FieldOptions& field) {
   field = {};
   field.source = FieldSource::kAttached;
-  field.averaging = averaging_of(settings.averaging);
+  field.averaging = averaging;
   std::string file = "the input";
   io::ReadResult other;
   const std::vector<io::DataArray>* arrays = &input_arrays;
-  if (!settings.field_file.empty()) {
-    file = settings.field_file;
-    other = io::read_mesh(settings.field_file);
+  if (!field_file.empty()) {
+    file = field_file;
+    other = io::read_mesh(field_file);
     if (!other.ok) return {kExitBadInput, "--field-file: " + other.error};
-    TriMesh other_mesh;
-    std::string error;
-    if (!io::to_tri_mesh(other.mesh, other_mesh, error)) return {kExitBadInput, file + ": " + error};
-    if (other_mesh.vertices.size() != mesh.vertices.size() || other_mesh.triangles.size() != mesh.triangles.size()) {
-      return {kExitBadInput, "--field-file " + file + " has " + std::to_string(other_mesh.vertices.size()) +
-                                 " vertices and " + std::to_string(other_mesh.triangles.size()) +
-                                 " triangles, the input " + std::to_string(mesh.vertices.size()) + " and " +
-                                 std::to_string(mesh.triangles.size()) + ": it must be the same mesh"};
+    // Rows are per vertex or per triangle: the counts of the array's kind must be the input's.
+    const size_t vertices = other.mesh.vertices.size(), triangles = other.mesh.triangles.size();
+    const bool per_triangle = spec.location == io::DataLocation::kTriangle;
+    if (vertices != vertex_count || (per_triangle && triangles != triangle_count)) {
+      return {kExitBadInput, "--field-file " + file + " has " + std::to_string(vertices) + " vertices" +
+                                 (per_triangle ? " and " + std::to_string(triangles) + " triangles" : "") +
+                                 ", the input " + std::to_string(vertex_count) +
+                                 (per_triangle ? " and " + std::to_string(triangle_count) : "") +
+                                 ": it must be the same mesh"};
     }
     arrays = &other.data_arrays;
   }
-  const Status status =
-      attached_from_arrays(*arrays, spec.attached, file, mesh.vertices.size(), mesh.triangles.size(), field.attached);
+  const Status status = attached_from_arrays(*arrays, spec, file, vertex_count, triangle_count, field.attached);
   if (!status.is_ok())
     return {kExitBadInput, "--field: " + (status.faults().empty() ? status.message() : status.faults()[0].message)};
   return {};
@@ -85,7 +85,10 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
   options.smoothing_iterations = settings.smooth;
   options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);
   std::string error;
-  if (spec.kind == FieldKind::kAttached) return make_attached_field(settings, spec, mesh, input_arrays, options.field);
+  if (spec.kind == FieldKind::kAttached) {
+    return make_attached_field(spec.attached, settings.field_file, averaging_of(settings.averaging),
+                               mesh.vertices.size(), mesh.triangles.size(), input_arrays, options.field);
+  }
   if (!settings.field_file.empty()) return {kExitUsage, "--field-file needs --field point-data:NAME or cell-data:NAME"};
   if (!make_field_options(spec, mesh, averaging_of(settings.averaging), options.field, warnings, error)) {
     return {kExitBadInput, error};

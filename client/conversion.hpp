@@ -34,11 +34,17 @@ Outcome read_input(const std::filesystem::path& path, TriMesh& mesh, std::vector
 
 // The core options `settings` ask for, with the field built from `spec` for `mesh`; warnings about the field (an
 // analytic grid that misses its tolerance) go to `warnings`. A data array field (point-data:/cell-data:) comes
-// from `input_arrays` (the input file's), or from settings.field_file, which must hold a mesh of the same vertex
-// and triangle counts.
+// as make_attached_field reads it.
 Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, const TriMesh& mesh,
                      ConvertOptions& options, std::vector<std::string>& warnings,
                      const std::vector<io::DataArray>& input_arrays = {});
+
+// The attached field of a point-data:/cell-data: spec on a mesh of these counts: the array from `input_arrays`
+// (the input file's), or from `field_file` when given, whose mesh must have the same vertex count (and, for
+// cell-data, the same triangle count).
+Outcome make_attached_field(const AttachedSpec& spec, const std::string& field_file, Averaging averaging,
+                            size_t vertex_count, size_t triangle_count, const std::vector<io::DataArray>& input_arrays,
+                            FieldOptions& field);
 
 // One Convert call on a stub of connection.channel, carrying the connection's token, bounded by
 // settings.timeout_seconds. The faults of a rejected mesh fail it with kExitBadInput, whether they came in the

@@ -395,19 +395,69 @@ DirectionField build_field(const TriMesh& mesh, const FieldOptions& options) {
   return field;
 }
 
+namespace {
+
+// The first fault of validating cut_into_triangles' mesh, at the element of the file it falls in: the cut triangles
+// are the mesh's `triangles` triangles, then two per quad.
+std::string first_cut_fault(const Status& status, size_t triangles) {
+  if (status.faults().empty()) return status.message();
+  const Fault& fault = status.faults().front();
+  const size_t t = static_cast<size_t>(std::max<int64_t>(fault.index, 0));
+  return std::string(fault_kind_name(fault.kind)) +
+         (fault.index < 0   ? std::string()
+          : t < triangles ? " at triangle " + std::to_string(t)
+                          : " at quad " + std::to_string((t - triangles) / 2));
+}
+
+}  // namespace
+
+TriMesh cut_into_triangles(const QuadMesh& mesh) {
+  TriMesh triangles;
+  triangles.vertices = mesh.vertices;
+  triangles.triangles = mesh.triangles;
+  triangles.triangles.reserve(mesh.triangles.size() + 2 * mesh.quads.size());
+  for (const auto& q : mesh.quads) {
+    triangles.triangles.push_back({q[0], q[1], q[3]});
+    triangles.triangles.push_back({q[1], q[2], q[3]});
+  }
+  return triangles;
+}
+
+void set_cut_sources(QuadMesh& mesh) {
+  const auto nt = static_cast<int32_t>(mesh.triangles.size());
+  mesh.triangle_sources.resize(mesh.triangles.size());
+  for (int32_t t = 0; t < nt; ++t) mesh.triangle_sources[t] = t;
+  mesh.quad_sources.resize(mesh.quads.size());
+  for (size_t q = 0; q < mesh.quads.size(); ++q) {
+    const auto first = static_cast<int32_t>(nt + 2 * q);
+    mesh.quad_sources[q] = {first, first + 1};
+  }
+}
+
+Status build_field_on_cut(const TriMesh& cut, size_t triangle_count, const FieldOptions& options,
+                          double max_dihedral_deg, MeshField& out, std::vector<std::string>& warnings) {
+  const bool needs_edges = options.source == FieldSource::kBoundary || options.source == FieldSource::kBoundaryIdw ||
+                           options.source == FieldSource::kBoundaryLaplace;
+  if (!needs_edges) return quadify::build_field(cut, TriAdjacency{}, options, {}, 0, out, {max_dihedral_deg, &warnings});
+  TriMesh oriented = cut;  // boundary and feature edges come from the adjacency validation builds
+  MeshCheck check = validate_and_orient(oriented);
+  if (!check.status.is_ok()) {
+    return {StatusCode::kInvalidArgument,
+            "the boundary field is built from the boundary and feature edges of the mesh's triangles (each quad cut "
+            "along a diagonal), which do not form a valid mesh here (" +
+                first_cut_fault(check.status, triangle_count) +
+                "); give a field that needs none (direction:, samples:, point-data:)"};
+  }
+  return quadify::build_field(oriented, check.adjacency, options, {}, 0, out, {max_dihedral_deg, &warnings});
+}
+
 bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging averaging, DirectionField& out,
                           std::string& error, std::vector<std::string>* notes) {
   // The triangles of the mesh give grids their extent and cell size (two mean edge lengths, choose_grid). Each
   // quad is cut along q1–q3, the side its two source triangles shared (QuadMesh), so that for a converted mesh
   // without split or smoothing these are the input's triangles and the grid is the one the conversion used; the
   // other diagonal is longer, and the wider cells it gave made e_d differ by a few percent.
-  TriMesh triangles;
-  triangles.vertices = mesh.vertices;
-  triangles.triangles = mesh.triangles;
-  for (const auto& q : mesh.quads) {
-    triangles.triangles.push_back({q[0], q[1], q[3]});
-    triangles.triangles.push_back({q[1], q[2], q[3]});
-  }
+  const TriMesh triangles = cut_into_triangles(mesh);
   FieldOptions options;
   std::vector<std::string> field_notes;
   if (!make_field_options(spec, triangles, averaging, options, field_notes, error)) return false;
@@ -427,20 +477,10 @@ bool build_field_for_mesh(const QuadMesh& mesh, const FieldSpec& spec, Averaging
       TriMesh oriented = triangles;
       const MeshCheck check = validate_and_orient(oriented);
       if (!check.status.is_ok()) {
-        // The cut triangles are the mesh's triangles, then two per quad: name the element of the file.
-        std::string where = check.status.message();
-        if (!check.status.faults().empty()) {
-          const Fault& fault = check.status.faults().front();
-          const size_t t = static_cast<size_t>(std::max<int64_t>(fault.index, 0));
-          where = std::string(fault_kind_name(fault.kind)) +
-                  (fault.index < 0             ? std::string()
-                   : t < mesh.triangles.size() ? " at triangle " + std::to_string(t)
-                                               : " at quad " + std::to_string((t - mesh.triangles.size()) / 2));
-        }
         error =
             "boundary:laplace solves on the mesh's triangles (each quad cut along a diagonal), which do not form "
             "a valid mesh here (" +
-            where + "); --field boundary needs no valid triangulation";
+            first_cut_fault(check.status, mesh.triangles.size()) + "); --field boundary needs no valid triangulation";
         return false;
       }
       const Status status = quadify::build_field(oriented, check.adjacency, options, {}, 0, out);

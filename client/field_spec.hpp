@@ -75,6 +75,17 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
 // The field the core builds from `options` for a valid triangle mesh (used for pictures).
 DirectionField build_field(const TriMesh& mesh, const FieldOptions& options);
 
+// A finished mesh as triangles, for the fields that live on them: its triangles, then each quad cut along q1–q3
+// into (q0, q1, q3) and (q1, q2, q3) (for a conversion's output without split or smoothing, the input's triangles).
+TriMesh cut_into_triangles(const QuadMesh& mesh);
+// Sets the mesh's quad_sources and triangle_sources to those triangles (what compute_metrics reads a field on).
+void set_cut_sources(QuadMesh& mesh);
+// The field of `options` on `cut` (cut_into_triangles of a mesh with `triangle_count` triangles) as the pipeline's
+// field stage builds it: for a surface in space, and for an attached field on any mesh. Boundary fields need the
+// cut triangles to be a valid mesh (the fault is named at the element of the file); the others do not.
+Status build_field_on_cut(const TriMesh& cut, size_t triangle_count, const FieldOptions& options,
+                          double max_dihedral_deg, MeshField& out, std::vector<std::string>& warnings);
+
 // The field for a finished mesh of quads and triangles (counter-clockwise): boundary samples from its boundary
 // edges, or the spec's samples or grid, whatever the elements' shapes. Grids are sized from the mesh's triangles,
 // each quad cut along q1–q3: for a converted mesh without split or smoothing, the conversion's own field. False

@@ -119,8 +119,16 @@ int main(int argc, char** argv) {
       ->add_option(
           "--field", metrics.field,
           "the field e_d is measured against (SPEC as for convert). boundary: from MESH's own boundary "
-          "sides, on a grid sized from MESH's triangles with each quad cut between its second and fourth corners; for "
-          "convert's output without --all-quad that is the field convert measured with")
+          "sides (and a surface's feature edges), on MESH's triangles with each quad cut between its second and "
+          "fourth corners; for convert's output without --all-quad that is the field convert measured with. "
+          "point-data:NAME[:vector|:tensor] reads MESH's (or --field-file's) array; cell-data: a triangle mesh's")
+      ->capture_default_str();
+  metrics_cmd->add_option("--field-file", metrics.field_file,
+                          "take point-data:/cell-data: from FILE (e.g. the conversion's input) instead of MESH");
+  metrics_cmd
+      ->add_option("--max-dihedral", metrics.max_dihedral,
+                   "surfaces: the feature angle of the boundary field, in degrees (as for convert)")
+      ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   metrics_cmd->add_option("--averaging", metrics.averaging, "cross or paper")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::Averaging>()))

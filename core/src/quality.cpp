@@ -86,7 +86,7 @@ double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_
   const Point2 centroid = quad_centroid(p);
   if (field.is_planar()) return directionality_error(p, field.in_plane(p, t0, t1));
   const Point3 at = q.frame.origin + q.frame.to_space(centroid);
-  const Point3 d = field.direction(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at);
+  const Point3 d = field.direction_onto(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at, q.frame.n);
   const Point2 tangent = q.frame.tangent(d);
   const double length = tangent.norm();
   return directionality_error(p, length > 0 ? Point2(tangent / length) : Point2::Zero());

@@ -92,6 +92,14 @@ bool is_planar(const std::vector<Point3>& vertices) {
   return std::all_of(vertices.begin(), vertices.end(), [&](const Point3& p) { return p.z() == vertices[0].z(); });
 }
 
+Point3 rotate_onto(const Point3& v, const Point3& from, const Point3& to) {
+  const Point3 a = from.dot(to) < 0 ? Point3(-from) : from;  // a plane's normal has either sign
+  const Point3 w = a.cross(to);                            // sin θ times the axis
+  if (w.squaredNorm() == 0) return v;
+  // Rodrigues with cos θ = a · to ≥ 0: R v = v + w × v + w × (w × v) / (1 + cos θ).
+  return v + w.cross(v) + w.cross(w.cross(v)) / (1 + a.dot(to));
+}
+
 double angle_between_deg(const Point3& n0, const Point3& n1) {
   // atan2 of |n0 × n1| and n0 · n1: accurate at small angles, where acos of the dot product is not.
   return std::atan2(n0.cross(n1).norm(), n0.dot(n1)) * 180 / std::numbers::pi;

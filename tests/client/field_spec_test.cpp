@@ -8,6 +8,7 @@
 #include <random>
 
 #include "fixtures.hpp"
+#include "quadify/mesh_io.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/quality.hpp"
 
@@ -284,6 +285,42 @@ TEST(FieldForMesh, BoundaryFieldOfAConvertedMeshIsTheConversionsOwn) {
       const Metrics metrics = compute_metrics(result.mesh, field);
       EXPECT_NEAR(metrics.mean_e_d, result.metrics.mean_e_d, 1e-12) << name;
       EXPECT_NEAR(metrics.mean_e_g, result.metrics.mean_e_g, 1e-12) << name;
+    }
+  }
+}
+
+
+// `quadify metrics` on a surface: the field built on the output's own triangles (each quad cut along q1–q3) is the
+// conversion's, so a conversion's output without split or smoothing measures as the conversion measured it.
+TEST(FieldOnCut, ASurfaceOutputMeasuresAsItsConversionDid) {
+  for (const char* name : {"hood", "saddle", "bent_sheet"}) {
+    io::ReadResult read = io::read_mesh(testing::data_dir() / "surfaces" / (std::string(name) + ".msh"));
+    ASSERT_TRUE(read.ok) << read.error;
+    TriMesh input;
+    std::string error;
+    ASSERT_TRUE(io::to_tri_mesh(read.mesh, input, error)) << error;
+    for (const FieldSource source : {FieldSource::kDirection, FieldSource::kBoundary, FieldSource::kBoundaryLaplace}) {
+      SCOPED_TRACE(std::string(name) + " source " + std::to_string(static_cast<int>(source)));
+      ConvertOptions options;
+      options.field.source = source;
+      options.field.direction = Point3(1, 0.3, 0.2);
+      const ConvertResult converted = convert(input, options);
+      ASSERT_TRUE(converted.status.is_ok()) << converted.status.message();
+      QuadMesh output = converted.mesh;  // as a file holds it: no sources
+      output.quad_sources.clear();
+      output.triangle_sources.clear();
+      output.tagged_edges.clear();
+      const TriMesh cut = cut_into_triangles(output);
+      MeshField field;
+      std::vector<std::string> warnings;
+      ASSERT_TRUE(build_field_on_cut(cut, output.triangles.size(), options.field, 30, field, warnings).is_ok());
+      set_cut_sources(output);
+      const Metrics m = compute_metrics(output, FieldView(field, cut));
+      // The harmonic field is a CG solve to a tolerance, on triangles numbered otherwise here: close, not equal.
+      EXPECT_NEAR(m.mean_e_d, converted.metrics.mean_e_d, source == FieldSource::kBoundaryLaplace ? 1e-4 : 1e-12);
+      EXPECT_EQ(m.mean_e_g, converted.metrics.mean_e_g);
+      EXPECT_EQ(m.max_warp_deg, converted.metrics.max_warp_deg);
+      EXPECT_EQ(m.unmeasured_elements, 0u);
     }
   }
 }

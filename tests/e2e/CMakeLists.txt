@@ -31,6 +31,7 @@ set(e2e_cases
   bench_mix
   surfaces
   attached_fields
+  metrics_surface
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

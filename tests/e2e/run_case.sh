@@ -532,6 +532,37 @@ sys.exit(print("convert vs metrics:", bad) or 1 if bad else 0)
 PY
     done
     ;;
+  metrics_surface)
+    # A curved surface's output measured by `quadify metrics` (its own triangles, each quad cut along q1–q3, carry
+    # the field) as the server measured it while converting: a constant direction, the default boundary field, and
+    # a tensor attached per vertex (attach_field.py) read from the output or from the input with --field-file.
+    "$grpc_python" "$here/attach_field.py" "$data/surfaces/hood.msh" "$work/hood.vtk" 2>/dev/null ||
+      fail "attach_field.py failed"
+    start_server
+    for field in direction:1,0.3,0.2 boundary point-data:stress:tensor; do
+      client convert "$work/hood.vtk" -o "$work/out.vtk" --server "$address" --field "$field" \
+        --metrics-json "$work/convert.json"
+      expect_rc 0
+      client metrics "$work/out.vtk" --field "$field" --metrics-json "$work/metrics.json" \
+        $([ "${field%%:*}" = point-data ] && echo --field-file "$work/hood.vtk")
+      expect_rc 0
+      "$python" - "$work/convert.json" "$work/metrics.json" <<'PY' || fail "$field: metrics and convert differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+keys = ("e_d", "e_g", "max_e_g", "e_t", "min_scaled_jacobian", "max_warp_deg", "max_aspect_ratio")
+bad = [(k, a[k], b[k]) for k in keys if abs(a[k] - b[k]) > 1e-12 * max(1.0, abs(a[k]))]
+bad += [(k, a[k], b[k]) for k in ("quads", "triangles", "vertices") if a[k] != b[k]]
+sys.exit(print("convert vs metrics:", bad) or 1 if bad else 0)
+PY
+    done
+    expect_server_stops
+    client metrics "$work/out.vtk" --field cell-data:sigma --field-file "$work/hood.vtk"
+    expect_rc 2
+    expect_stderr "cell data is read per triangle"
+    client metrics "$work/out.vtk" --field uniform:30
+    expect_rc 3
+    expect_stderr "is a grid in the plane"
+    ;;
   metrics_degenerate_quads)
     # An inverted and a zero-area quad take nothing away from the field: e_d is eq. 7 on every quad, computed
     # here by hand at 30° (edges along an axis give cos 30°, the bow tie's sides (±1, ±1)/√2 give cos 15°).

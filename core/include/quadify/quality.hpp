@@ -33,8 +33,9 @@ struct SurfaceQuad {
 SurfaceQuad surface_quad(const std::array<Point3, 4>& corners);
 
 // Eq. 7 for a quad made of the triangles t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone:
-// a quad of t0 alone): the field read at the quad's centroid on the one of them the centroid lies in, projected
-// onto the quad's plane. A planar field is read at the centroid's (x, y) as directionality_error does.
+// a quad of t0 alone): the field read at the quad's centroid on the one of them the centroid lies in, carried onto
+// the quad's plane by the rotation between the normals (FieldView::direction_onto: the figure does not depend on
+// which arm of a cross the triangle's frame decodes). A mesh read in the plane is read at the centroid's (x, y).
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1);
 
 // Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.

@@ -76,6 +76,11 @@ std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::
 // Whether every vertex has the same z: the planar case, which every stage reads in (x, y) as before.
 bool is_planar(const std::vector<Point3>& vertices);
 
+// A tangent vector v of the plane with unit normal `from`, carried onto the plane with unit normal `to` by the
+// smallest rotation taking ±from (the sign nearer `to`) to `to`: lengths and angles kept, so the four arms of a cross
+// stay a cross (a projection would not). v itself when the normals agree.
+Point3 rotate_onto(const Point3& v, const Point3& from, const Point3& to);
+
 // The angle in degrees between two unit normals (0 for a zero normal).
 double angle_between_deg(const Point3& n0, const Point3& n1);
 

@@ -47,7 +47,12 @@ Point2 FieldView::in_plane(const Quad& q, int32_t t0, int32_t t1) const {
   return xy(direction(static_cast<size_t>(t), Point3(centroid.x(), centroid.y(), mesh_->vertices[0].z())));
 }
 
-Point3 FieldView::direction(size_t t, const Point3& p) const {
+Point3 FieldView::direction(size_t t, const Point3& p) const { return direction(t, p, nullptr); }
+Point3 FieldView::direction_onto(size_t t, const Point3& p, const Point3& normal) const {
+  return direction(t, p, &normal);
+}
+
+Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const {
   if (grid_ != nullptr) {
     const Point2 d = grid_->direction_at(xy(p));
     return {d.x(), d.y(), 0};
@@ -64,7 +69,8 @@ Point3 FieldView::direction(size_t t, const Point3& p) const {
     for (double& x : l) sum += (x = std::max(x, 0.0));  // clamped to the triangle
     for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
   }
-  return surface_direction(*surface_, *mesh_, t, frame, l);
+  const Point3 d = surface_direction(*surface_, *mesh_, t, frame, l);
+  return onto != nullptr ? rotate_onto(d, frame.n, *onto) : d;
 }
 
 }  // namespace quadify

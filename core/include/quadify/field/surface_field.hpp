@@ -48,8 +48,13 @@ class FieldView {
   // The unit tangent direction on triangle t at p (a point of it, or near it: read at p's projection onto t's
   // plane, clamped to t); zero where the field has none. A grid is read at (x, y).
   Point3 direction(size_t t, const Point3& p) const;
+  // The same carried onto the plane with unit normal `normal` (rotate_onto from t's normal): what eq. 7 reads for a
+  // quad, the same whichever arm of a cross the field gives on t.
+  Point3 direction_onto(size_t t, const Point3& p, const Point3& normal) const;
 
  private:
+  Point3 direction(size_t t, const Point3& p, const Point3* onto) const;
+
   const DirectionField* grid_ = nullptr;
   const SurfaceField* surface_ = nullptr;
   const TriMesh* mesh_ = nullptr;  // the surface field's
