@@ -997,8 +997,14 @@ def write_doc(args, results, skipped, started, wall_s, path):
               f"{fmt(r['e_d'])} | {fmt(r['e_t'])} | {fmt(r['min_sj'])} | {r['ms']:.1f} |")
         w("")
     os.makedirs(os.path.dirname(path), exist_ok=True)
+    # Sections other scripts write (from their marker on, e.g. bench/tensor_vs_samples.py's) are kept.
+    kept = ""
+    if os.path.exists(path):
+        old = open(path).read()
+        marker = old.find("\n<!-- From here on:")
+        kept = old[marker:] if marker >= 0 else ""
     with open(path, "w") as f:
-        f.write("\n".join(out))
+        f.write("\n".join(out) + kept)
     return sections
 
 

@@ -32,6 +32,7 @@ set(e2e_cases
   surfaces
   attached_fields
   metrics_surface
+  tensor_vs_samples
 )
 foreach(case ${e2e_cases})
   add_test(NAME e2e.${case}

@@ -532,6 +532,16 @@ sys.exit(print("convert vs metrics:", bad) or 1 if bad else 0)
 PY
     done
     ;;
+  tensor_vs_samples)
+    # Issue 9's figure on plate_hole with Kirsch's stress (bench/tensor_vs_samples.py): with the pairing following
+    # the field alone (greedy, a = 1) the tensor attached gives an e_d against the tensor at most that of its
+    # principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on the analytic tensor. (At
+    # a = 0.5, or with repair, it does not hold on every mesh: docs/QUALITY.md has the table.)
+    "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
+      --mesh "$data/plate_hole.msh" --pairing greedy --weight 1 --work "$work" --check >"$work/out.txt" 2>&1 ||
+      fail "tensor vs samples: $(cat "$work/out.txt")"
+    grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
+    ;;
   metrics_surface)
     # A curved surface's output measured by `quadify metrics` (its own triangles, each quad cut along q1–q3, carry
     # the field) as the server measured it while converting: a constant direction, the default boundary field, and
