@@ -403,10 +403,10 @@ std::string first_cut_fault(const Status& status, size_t triangles) {
   if (status.faults().empty()) return status.message();
   const Fault& fault = status.faults().front();
   const size_t t = static_cast<size_t>(std::max<int64_t>(fault.index, 0));
-  return std::string(fault_kind_name(fault.kind)) +
-         (fault.index < 0   ? std::string()
-          : t < triangles ? " at triangle " + std::to_string(t)
-                          : " at quad " + std::to_string((t - triangles) / 2));
+  return std::string(fault_kind_name(fault.kind)) + (fault.index < 0 ? std::string()
+                                                     : t < triangles
+                                                         ? " at triangle " + std::to_string(t)
+                                                         : " at quad " + std::to_string((t - triangles) / 2));
 }
 
 }  // namespace
@@ -438,7 +438,8 @@ Status build_field_on_cut(const TriMesh& cut, size_t triangle_count, const Field
                           double max_dihedral_deg, MeshField& out, std::vector<std::string>& warnings) {
   const bool needs_edges = options.source == FieldSource::kBoundary || options.source == FieldSource::kBoundaryIdw ||
                            options.source == FieldSource::kBoundaryLaplace;
-  if (!needs_edges) return quadify::build_field(cut, TriAdjacency{}, options, {}, 0, out, {max_dihedral_deg, &warnings});
+  if (!needs_edges)
+    return quadify::build_field(cut, TriAdjacency{}, options, {}, 0, out, {max_dihedral_deg, &warnings});
   TriMesh oriented = cut;  // boundary and feature edges come from the adjacency validation builds
   MeshCheck check = validate_and_orient(oriented);
   if (!check.status.is_ok()) {

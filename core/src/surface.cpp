@@ -22,6 +22,11 @@ TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Po
   return f;
 }
 
+TangentFrame tangent_frame(const Point3& normal) {
+  const bool nearest_x = std::abs(normal.x()) > std::abs(normal.y()) && std::abs(normal.x()) > std::abs(normal.z());
+  return frame_of_plane(Point3::Zero(), normal, nearest_x ? Point3::UnitY() : Point3::UnitX());
+}
+
 Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c) {
   return polygon_normal(std::array<Point3, 3>{a, b, c});
 }
@@ -94,7 +99,7 @@ bool is_planar(const std::vector<Point3>& vertices) {
 
 Point3 rotate_onto(const Point3& v, const Point3& from, const Point3& to) {
   const Point3 a = from.dot(to) < 0 ? Point3(-from) : from;  // a plane's normal has either sign
-  const Point3 w = a.cross(to);                            // sin θ times the axis
+  const Point3 w = a.cross(to);                              // sin θ times the axis
   if (w.squaredNorm() == 0) return v;
   // Rodrigues with cos θ = a · to ≥ 0: R v = v + w × v + w × (w × v) / (1 + cos θ).
   return v + w.cross(v) + w.cross(w.cross(v)) / (1 + a.dot(to));

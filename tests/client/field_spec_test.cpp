@@ -289,7 +289,6 @@ TEST(FieldForMesh, BoundaryFieldOfAConvertedMeshIsTheConversionsOwn) {
   }
 }
 
-
 // `quadify metrics` on a surface: the field built on the output's own triangles (each quad cut along q1–q3) is the
 // conversion's, so a conversion's output without split or smoothing measures as the conversion measured it.
 TEST(FieldOnCut, ASurfaceOutputMeasuresAsItsConversionDid) {

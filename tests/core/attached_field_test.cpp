@@ -187,7 +187,6 @@ TEST(AttachedField, ShapeAndValueFaultsNameTheProblem) {
   EXPECT_NE(nan.find("component 1 at triangle 2 is not finite"), std::string::npos) << nan;
 }
 
-
 // ---------------------------------------------------------------------------------------------------------------
 // Attached fields on planar meshes: read in the plane by the planar stages
 

@@ -24,6 +24,9 @@ struct TaggedEdge {
 // pipeline adds to the tagged edges: a positive tag, so that every format can carry it.
 constexpr int32_t kFeatureEdgeTag = 2147483647;
 
+// Where a field's values on a mesh live: one per vertex, or one per triangle.
+enum class ValuesAt { kVertex, kTriangle };
+
 // The input: vertices, triangles as vertex-index triples, optional region per triangle, optional tagged edges.
 struct TriMesh {
   std::vector<Point3> vertices;  // a planar stage reads (x, y) only (xy())

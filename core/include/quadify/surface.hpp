@@ -33,6 +33,11 @@ struct TangentFrame {
 // zero, along the coordinate axis least aligned with the normal).
 TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Point3& along);
 
+// The frame at the origin with unit normal `normal`, e1 along the coordinate axis least aligned with it (x unless
+// the normal is nearest x, then y), made orthogonal to it: a tangent basis where no element gives a first side.
+// For ±z, e1 is x exactly.
+TangentFrame tangent_frame(const Point3& normal);
+
 // The unit normal of (a, b, c), counter-clockwise seen from its tip; zero for a degenerate triangle.
 Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
 // The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "surface_geometry.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 namespace {
@@ -89,8 +89,7 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
   const std::string label = field_label(field);
   values.assign(elements, Point3::Zero());
   size_t zero = 0, isotropic = 0, normal = 0;  // isotropic: tensors; normal: vectors with no tangent part
-  const std::vector<Point3> normals =
-      at_vertex ? detail::vertex_normals(vertices, triangles) : detail::triangle_normals(vertices, triangles);
+  const std::vector<Point3> normals = at_vertex ? vertex_normals(mesh) : triangle_normals(mesh);
   if (field.kind == AttachedField::Kind::kVector) {
     for (size_t k = 0; k < elements; ++k) {
       const double* c = field.values.data() + k * static_cast<size_t>(field.components);
@@ -112,8 +111,8 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
         continue;
       }
       if (normals[k].squaredNorm() == 0) continue;  // a vertex of no triangle, or a degenerate triangle
-      const auto basis = detail::tangent_basis(normals[k]);
-      const double a = basis[0].dot(T * basis[0]), b = basis[0].dot(T * basis[1]), d = basis[1].dot(T * basis[1]);
+      const TangentFrame frame = tangent_frame(normals[k]);
+      const double a = frame.e1.dot(T * frame.e1), b = frame.e1.dot(T * frame.e2), d = frame.e2.dot(T * frame.e2);
       // Eigenvalues (a + d)/2 ± r; the larger one's eigenvector at angle φ = ½ atan2(2b, a − d).
       const double r = std::hypot((a - d) / 2, b);
       if (!(r > 1e-9 * size)) {
@@ -121,7 +120,7 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
         continue;
       }
       const double phi = 0.5 * std::atan2(2 * b, a - d);
-      values[k] = detail::from_plane(Point2(std::cos(phi), std::sin(phi)), basis);
+      values[k] = frame.to_space(Point2(std::cos(phi), std::sin(phi)));
     }
   }
   const char* word = element_word(field.at);

@@ -1,6 +1,6 @@
 #include "quadify/field/boundary.hpp"
 
-#include "surface_geometry.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency) {
@@ -22,13 +22,13 @@ std::vector<uint8_t> surface_constraint_edges(const TriMesh& mesh, const EdgeTop
   const std::vector<Point3>& vertices = mesh.vertices;
   const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   std::vector<uint8_t> constrained(topology.edges.size(), 0);
-  const std::vector<Point3> normals = detail::triangle_normals(vertices, triangles);
+  const std::vector<Point3> normals = triangle_normals(mesh);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
     if (topology.edge_face_count[e] == 1) {
       constrained[e] = 1;
     } else if (topology.edge_face_count[e] == 2) {
       const auto [f0, f1] = topology.edge_faces[e];
-      constrained[e] = detail::is_feature_edge(normals[f0], normals[f1], max_dihedral_deg);
+      constrained[e] = angle_between_deg(normals[f0], normals[f1]) > max_dihedral_deg;
     }
   }
   return constrained;

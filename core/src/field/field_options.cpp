@@ -88,9 +88,7 @@ Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const F
       return surface_harmonic_field(mesh, adjacency, harmonic, control, out.values);
     }
     case FieldSource::kAttached: {
-      out = {fo.attached.at == AttachedField::At::kTriangle ? SurfaceField::At::kTriangle : SurfaceField::At::kVertex,
-             fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging,
-             {}};
+      out = {fo.attached.at, fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging, {}};
       std::vector<std::string> ignored;
       return attached_field_values(mesh, fo.attached, out.values,
                                    context.warnings != nullptr ? *context.warnings : ignored);

@@ -8,7 +8,7 @@
 
 #include "grid_cell.hpp"
 #include "parallel.hpp"
-#include "surface_geometry.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 
@@ -145,9 +145,9 @@ class SurfaceEq9 {
   // The averaged direction at g scaled by |Σ w·encoded| / Σ w; zero where nothing is left of it.
   Point3 at(const Point3& g, const Point3& normal) const {
     if (normal.squaredNorm() == 0 || px_.empty()) return Point3::Zero();
-    const auto basis = detail::tangent_basis(normal);
-    auto [sum, min_dist2] = sums(g, basis, false);
-    if (min_dist2 <= coincide2_) sum = sums(g, basis, true).first;  // eq. 9's singularity: the sample decides
+    const TangentFrame frame = tangent_frame(normal);
+    auto [sum, min_dist2] = sums(g, frame, false);
+    if (min_dist2 <= coincide2_) sum = sums(g, frame, true).first;  // eq. 9's singularity: the sample decides
     const double weight_sum = sum[3];
     if (!(weight_sum > 0)) return Point3::Zero();
     if (averaging_ == Averaging::kPaper) {
@@ -155,17 +155,16 @@ class SurfaceEq9 {
       return v.norm() > 1e-9 * weight_sum ? Point3(v / weight_sum) : Point3(Point3::Zero());
     }
     const Point2 v(sum[0], sum[1]);
-    return (std::hypot(v.x(), v.y()) / weight_sum) *
-           detail::from_plane(decode_direction(v, weight_sum, Averaging::kCross), basis);
+    return (std::hypot(v.x(), v.y()) / weight_sum) * frame.to_space(decode_direction(v, weight_sum, Averaging::kCross));
   }
 
  private:
   // Eq. 9's sums at g (Σ w·encoded, Σ w) and the nearest sample's squared distance; with `coincident_only`, the
   // samples on g alone, each of weight 1. Weights 1/r² in units of the mean edge length squared, so that no mesh
   // scale under- or overflows them.
-  std::pair<std::array<double, 4>, double> sums(const Point3& g, const std::array<Point3, 2>& basis,
+  std::pair<std::array<double, 4>, double> sums(const Point3& g, const TangentFrame& frame,
                                                 bool coincident_only) const {
-    const Point3 &e1 = basis[0], &e2 = basis[1];
+    const Point3 &e1 = frame.e1, &e2 = frame.e2;
     double sx = 0, sy = 0, sz = 0, weight_sum = 0, min_dist2 = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < px_.size(); ++k) {
       const double rx = g.x() - px_[k], ry = g.y() - py_[k], rz = g.z() - pz_[k];
@@ -246,7 +245,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const size_t nv = vertices.size();
   values.assign(nv, Point3::Zero());
-  const std::vector<Point3> normals = detail::vertex_normals(vertices, triangles);
+  const std::vector<Point3> normals = vertex_normals(mesh);
   std::vector<uint8_t> used(nv, 0);
   double edge_sum = 0;
   BoundingBox<Point3> box;
@@ -326,7 +325,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
     }
     for (size_t v = begin; v < end; ++v) {
       if (!used[v] || normals[v].squaredNorm() == 0) continue;
-      const auto basis = detail::tangent_basis(normals[v]);
+      const TangentFrame frame = tangent_frame(normals[v]);
       const auto home = cells.coordinates(vertices[v]);
       Point2 encoded = Point2::Zero();
       Point3 plain = Point3::Zero();
@@ -346,7 +345,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
               plain += w * value;
               continue;
             }
-            const Point2 in_plane = detail::in_plane(value, basis);
+            const Point2 in_plane = frame.tangent(value);
             const double length = in_plane.norm();
             if (length > 0) encoded += w * value.norm() * encode_direction(in_plane / length, Averaging::kCross);
           }
@@ -356,8 +355,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
       } else {
         const double length = encoded.norm();
         if (length > 1e-9 * weight_sum)
-          values[v] =
-              (length / weight_sum) * detail::from_plane(decode_direction(encoded, weight_sum, averaging), basis);
+          values[v] = (length / weight_sum) * frame.to_space(decode_direction(encoded, weight_sum, averaging));
       }
     }
   });

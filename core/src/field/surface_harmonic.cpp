@@ -9,7 +9,7 @@
 #include "quadify/field/boundary.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/numerical/linear_solve.hpp"
-#include "surface_geometry.hpp"
+#include "quadify/surface.hpp"
 
 namespace quadify {
 namespace {
@@ -169,7 +169,7 @@ Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency
   for (size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) corners_of[triangles[t][k]].push_back(static_cast<uint32_t>(3 * t + k));
   const TangentSpaces spaces = tangent_spaces(mesh, adjacency, corners_of);
-  const std::vector<Point3> normals = detail::triangle_normals(vertices, triangles);
+  const std::vector<Point3> normals = triangle_normals(mesh);
 
   // Per edge: its vertices a → b as its first triangle runs them, the angles θ_ab, θ_ba and the cotangent weight.
   const size_t ne = topology.edges.size();

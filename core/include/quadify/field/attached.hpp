@@ -13,7 +13,7 @@
 namespace quadify {
 
 struct AttachedField {
-  enum class At { kVertex, kTriangle };
+  using At = ValuesAt;
   enum class Kind {
     kVector,  // 2 components (x, y; z = 0) or 3 (x, y, z)
     kTensor,  // symmetric: 3 components (xx, yy, xy; the rest 0) or 6 (xx, yy, zz, yz, xz, xy)

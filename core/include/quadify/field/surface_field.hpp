@@ -13,7 +13,7 @@ namespace quadify {
 // A direction field on a surface mesh: 3D vectors at its vertices or at its triangles (need not be unit or
 // tangent; zero: no preference), averaged as plain vectors or as 4-fold crosses.
 struct SurfaceField {
-  enum class At { kVertex, kTriangle };
+  using At = ValuesAt;
   At at = At::kTriangle;
   Averaging averaging = Averaging::kCross;
   std::vector<Point3> values;
