@@ -31,3 +31,8 @@ target_link_libraries(target_bound PRIVATE quadify_client_lib)
 # Reads and writes of one mesh file, timed (docs/PERFORMANCE.md, "Mesh files at disk speed").
 add_executable(mesh_io_bench mesh_io_bench.cpp)
 target_link_libraries(mesh_io_bench PRIVATE quadify_mesh_io)
+
+# The burst of bench/admission_burst.py from C++ threads (--cpp-client): the client-side refusal latency without
+# the Python client's own per-call cost.
+add_executable(burst_client burst_client.cpp)
+target_link_libraries(burst_client PRIVATE quadify_proto)

@@ -10,15 +10,17 @@ Three fresh servers, each with --threads T --max-queue Q:
 A refusal's latency is measured by the client (send to status) and by the server (its log line's ms=).
 
 usage: admission_burst.py SERVER_BIN [--requests N] [--grid G] [--threads T] [--max-queue Q] [--json FILE]
-       [--refusal-ms MS] [--probe-ms MS] [--no-unbounded]
-The memory budget is the reference's peak (what the admitted requests need) plus the bytes of every request in
-transit and its connection's buffers (256 KiB allowed each): gRPC holds a request until all of it is in; a refused
-one is freed at once and never converted.
-Refusal latency: the server's own (its log line's ms=, from the handler's start), the burst's as the client sees
-it (send to status, including the upload competing with every other request), and that of probes: single
-requests on a warm channel while the admitted ones still run.
-Exit 1 when a request ends with another status, the server takes longer than --refusal-ms to refuse (or a probe
-longer than --probe-ms), or the burst's peak memory passes the budget.
+       [--refusal-ms MS] [--probe-ms MS] [--client-ms MS] [--cpp-client BURST_CLIENT_BIN] [--no-unbounded]
+The server decides on a call when its metadata arrives, before reading the request, so a refused request is never
+received: the memory budget is the reference's peak (what the admitted requests need) plus each connection's
+buffers (256 KiB allowed each), with nothing for the refused requests' bytes.
+Refusal latency: the server's own (its log line's ms=, from the call's arrival), the burst's as the client sees
+it (send to status), and that of probes: single requests on a warm channel while the admitted ones still run. The
+burst's client is Python (64 threads of one interpreter) or, with --cpp-client, bench/burst_client (C++ threads);
+on a 2-core machine either shares the cores with the admitted conversions.
+Exit 1 when a request ends with another status, the server takes longer than --refusal-ms to refuse (a probe
+longer than --probe-ms, a burst refusal as the client sees it longer than --client-ms), or the burst's peak memory
+passes the budget.
 """
 import argparse
 import json
@@ -76,9 +78,15 @@ class Server:
         self.err.close()
 
 
-def burst(address, payload, count, with_probes):
+def burst(address, payload, count, with_probes, cpp_client=None, work=None):
     """count concurrent calls, each on its own channel, released together; [(code, client_ms)] per call."""
     results = [None] * count
+    cpp_run = None
+    if cpp_client:
+        request_path = os.path.join(work, "request.bin")
+        with open(request_path, "wb") as out:
+            out.write(payload)
+        count = 0  # no Python callers: the C++ client makes the burst, the probes below run beside it
     channels = [grpc.insecure_channel(address, options=[("grpc.max_send_message_length", -1),
                                                         ("grpc.max_receive_message_length", -1)])
                 for _ in range(count)]
@@ -118,22 +126,53 @@ def burst(address, payload, count, with_probes):
     threads = [threading.Thread(target=one, args=(k,)) for k in range(count)]
     if with_probes:
         threads.append(threading.Thread(target=probe))
+    if cpp_client:
+        cpp_run = subprocess.Popen([cpp_client, address, request_path, str(len(results))], stdout=subprocess.PIPE,
+                                   text=True)
     for t in threads:
         t.start()
     for t in threads:
         t.join()
+    if cpp_run:
+        out, _ = cpp_run.communicate(timeout=900)
+        if cpp_run.returncode != 0:
+            sys.exit(f"{cpp_client} failed with exit {cpp_run.returncode}")
+        results = [tuple(r) for r in json.loads(out)["results"]]
     for channel in channels + [probe_channel]:
         channel.close()
     return results, probes
 
 
-def run(binary, work, payload, count, threads, max_queue, with_probes=False):
+def run(binary, work, payload, count, threads, max_queue, with_probes=False, cpp_client=None):
     server = Server(binary, work, "--threads", str(threads), "--max-queue", str(max_queue))
     try:
         idle = server.peak_kib()
-        results, probes = burst(server.address, payload, count, with_probes)
+        results, probes = burst(server.address, payload, count, with_probes, cpp_client, work)
         return {"idle_kib": idle, "peak_kib": server.peak_kib(), "results": results, "probes": probes,
                 "server_refusal_ms": server.server_ms("RESOURCE_EXHAUSTED")}
+    finally:
+        server.stop()
+
+
+def control(binary, work, payload, tiny_payload, count, threads, max_queue, cpp_client=None):
+    """The burst's refusals without their uploads: threads + max_queue requests of `payload` are admitted first
+    (their own channels), then the other count − admitted arrive together as `tiny_payload`, all refused.
+    Against the burst it separates what the refusal costs from what sending a large request costs the client."""
+    server = Server(binary, work, "--threads", str(threads), "--max-queue", str(max_queue))
+    try:
+        admitted = threads + max_queue
+        channels = [grpc.insecure_channel(address, options=[("grpc.max_send_message_length", -1),
+                                                            ("grpc.max_receive_message_length", -1),
+                                                            ("grpc.use_local_subchannel_pool", 1)])
+                    for address in [server.address] * admitted]
+        calls = [channel.unary_unary(METHOD).future(payload, timeout=600) for channel in channels]
+        time.sleep(0.3)  # the admitted requests are in (their uploads take tens of milliseconds)
+        results, _ = burst(server.address, tiny_payload, count - admitted, False, cpp_client, work)
+        for call in calls:
+            call.exception()
+        for channel in channels:
+            channel.close()
+        return results
     finally:
         server.stop()
 
@@ -168,6 +207,10 @@ def main():
     parser.add_argument("--refusal-ms", type=float, default=50, help="bound on the server's refusal time; 0: none")
     parser.add_argument("--probe-ms", type=float, default=0,
                         help="bound on a probe's refusal as the client sees it (upload included); 0: none")
+    parser.add_argument("--client-ms", type=float, default=0,
+                        help="bound on a burst refusal as the client sees it (send to status); 0: none")
+    parser.add_argument("--cpp-client", help="bench/burst_client: make the burst from C++ threads")
+    parser.add_argument("--no-control", action="store_true", help="skip the burst of refusals without uploads")
     parser.add_argument("--no-unbounded", action="store_true", help="skip the comparison without admission")
     parser.add_argument("--json")
     args = parser.parse_args()
@@ -179,9 +222,20 @@ def main():
           f"each) against --threads {args.threads} --max-queue {args.max_queue}")
     admitted = args.threads + args.max_queue
     reference = run(args.server_bin, work, payload, admitted, args.threads, args.max_queue)
-    burst_run = run(args.server_bin, work, payload, args.requests, args.threads, args.max_queue, with_probes=True)
+    burst_run = run(args.server_bin, work, payload, args.requests, args.threads, args.max_queue, with_probes=True,
+                    cpp_client=args.cpp_client)
     ref_codes, _, _ = summary("reference", reference)
     codes, refused, probed = summary("burst", burst_run)
+    control_results = None
+    if not args.no_control:
+        tiny = grid_request(pb2, 3).SerializeToString()
+        control_results = control(args.server_bin, work, payload, tiny, args.requests, args.threads, args.max_queue,
+                                  args.cpp_client)
+        tiny_refused = sorted(ms for code, ms in control_results if code == "RESOURCE_EXHAUSTED")
+        if tiny_refused:
+            print(f"control   the burst's other {len(control_results)} requests sent as 18 triangles "
+                  f"({len(tiny)} bytes) while {admitted} large ones are admitted: {len(tiny_refused)} refused, "
+                  f"client max {tiny_refused[-1]:.1f} ms, median {tiny_refused[len(tiny_refused) // 2]:.1f} ms")
     unbounded = None
     if not args.no_unbounded:
         unbounded = run(args.server_bin, work, payload, args.requests, args.threads, args.requests)
@@ -203,19 +257,20 @@ def main():
         problems.append(f"the server took {server_max:.1f} ms > {args.refusal_ms} ms to refuse")
     if args.probe_ms > 0 and probed and probed[-1] > args.probe_ms:
         problems.append(f"a probe's refusal took {probed[-1]:.1f} ms > {args.probe_ms} ms (client side)")
-    # The budget: what the admitted requests need (the reference's peak) plus the bytes of every request in
-    # transit, which gRPC holds until the whole message is in; a refused request never costs a conversion.
-    # Each request comes on its own connection, whose buffers cost about 256 KiB besides the message.
-    budget_kib = reference["peak_kib"] + args.requests * (len(payload) / 1024 + 256)
-    print(f"budget    {budget_kib / 1024:.0f} MiB = reference peak + {args.requests} requests in transit "
-          f"({len(payload) / 2**20:.2f} MiB + 256 KiB of connection buffers each)")
+    if args.client_ms > 0 and refused and refused[-1] > args.client_ms:
+        problems.append(f"a burst refusal took {refused[-1]:.1f} ms > {args.client_ms} ms (client side)")
+    # The budget: what the admitted requests need (the reference's peak) plus each connection's buffers (about
+    # 256 KiB). A refused request is refused before it is read, so its bytes cost nothing.
+    budget_kib = reference["peak_kib"] + args.requests * 256
+    print(f"budget    {budget_kib / 1024:.0f} MiB = reference peak + {args.requests} connections' buffers "
+          f"(256 KiB each); refused requests are never read")
     if burst_run["peak_kib"] > budget_kib:
         problems.append(f"burst peak {burst_run['peak_kib']} KiB > budget {budget_kib:.0f} KiB")
     if args.json:
         with open(args.json, "w") as out:
             json.dump({"requests": args.requests, "triangles": 2 * args.grid ** 2, "threads": args.threads,
                        "max_queue": args.max_queue, "reference": reference, "burst": burst_run,
-                       "unbounded": unbounded, "budget_kib": budget_kib, "problems": problems}, out, indent=1)
+                       "unbounded": unbounded, "control": control_results, "budget_kib": budget_kib, "problems": problems}, out, indent=1)
     for problem in problems:
         print("FAIL: " + problem)
     sys.exit(1 if problems else 0)

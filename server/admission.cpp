@@ -2,7 +2,20 @@
 
 namespace quadify::server {
 
-std::optional<Refusal> Admission::admit(uint64_t triangles) {
+std::optional<Refusal> Admission::admit_call() {
+  std::lock_guard lock(mutex_);
+  if (draining_) return Refusal{Refusal::Reason::kShuttingDown, "server shutting down"};
+  // A call waits behind calls_ − workers others; it may wait behind at most max_queue.
+  if (calls_ >= limits_.workers + limits_.max_queue) {
+    return Refusal{Refusal::Reason::kBusy, "server busy: " + std::to_string(calls_) + " requests in flight (" +
+                                               std::to_string(limits_.workers) + " workers, --max-queue " +
+                                               std::to_string(limits_.max_queue) + "); retry later"};
+  }
+  ++calls_;
+  return std::nullopt;
+}
+
+std::optional<Refusal> Admission::admit_triangles(uint64_t triangles) {
   using Reason = Refusal::Reason;
   const std::string limit_of_one = " triangles; this server accepts at most ";
   if (triangles > limits_.max_triangles) {
@@ -15,21 +28,22 @@ std::optional<Refusal> Admission::admit(uint64_t triangles) {
                                           " in flight at once (--max-inflight-triangles)"};
   }
   std::lock_guard lock(mutex_);
-  if (draining_) return Refusal{Reason::kShuttingDown, "server shutting down"};
-  // A call waits behind calls_ − workers others; it may wait behind at most max_queue.
-  if (calls_ >= limits_.workers + limits_.max_queue) {
-    return Refusal{Reason::kBusy, "server busy: " + std::to_string(calls_) + " requests in flight (" +
-                                      std::to_string(limits_.workers) + " workers, --max-queue " +
-                                      std::to_string(limits_.max_queue) + "); retry later"};
-  }
   if (limits_.max_inflight_triangles > 0 && triangles_ + triangles > limits_.max_inflight_triangles) {
     return Refusal{Reason::kBusy, "server busy: " + std::to_string(triangles_) +
                                       " triangles in flight, this request's " + std::to_string(triangles) +
                                       " would pass --max-inflight-triangles " +
                                       std::to_string(limits_.max_inflight_triangles) + "; retry later"};
   }
-  ++calls_;
   triangles_ += triangles;
+  return std::nullopt;
+}
+
+std::optional<Refusal> Admission::admit(uint64_t triangles) {
+  if (auto refusal = admit_call()) return refusal;
+  if (auto refusal = admit_triangles(triangles)) {
+    release(0);
+    return refusal;
+  }
   return std::nullopt;
 }
 

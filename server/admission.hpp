@@ -32,9 +32,14 @@ class Admission {
  public:
   explicit Admission(AdmissionLimits limits) : limits_(limits) {}
 
-  // Takes a place for a call of `triangles` triangles, or says why not.
-  std::optional<Refusal> admit(uint64_t triangles);
-  void release(uint64_t triangles);  // the call admitted with `triangles` is done
+  // A call is admitted in two steps. admit_call() takes a place the moment the call arrives, before its request is
+  // read (so that a busy server refuses a large upload at once, not after receiving it); admit_triangles() then
+  // weighs the request, once read, against --max-triangles and the triangle budget. A call refused at the second
+  // step keeps its place until release(0).
+  std::optional<Refusal> admit_call();
+  std::optional<Refusal> admit_triangles(uint64_t triangles);
+  std::optional<Refusal> admit(uint64_t triangles);  // both steps at once (a refusal takes no place)
+  void release(uint64_t triangles);                  // the call, admitted with `triangles` (0: not weighed), is done
 
   // From now on every call is refused ("shutting down"); returns once every admitted call was released.
   void drain();

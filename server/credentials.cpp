@@ -35,10 +35,10 @@ std::shared_ptr<grpc::ServerCredentials> tls_credentials(const SecurityOptions& 
 
 }  // namespace
 
-std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityOptions& options, std::string& error) {
+std::optional<ServerSecurity> make_server_security(const SecurityOptions& options, std::string& error) {
   if (!options.tls_client_ca.empty() && !uses_tls(options)) {
     error = "--tls-client-ca needs --tls-cert and --tls-key (client certificates are checked over TLS only)";
-    return nullptr;
+    return std::nullopt;
   }
   std::optional<std::vector<std::string>> tokens;
   if (!options.auth_token_file.empty()) {
@@ -46,10 +46,10 @@ std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityO
       error =
           "--auth-token-file over plaintext would send tokens in the clear: add --tls-cert and --tls-key, or "
           "--allow-insecure-tokens for loopback tests";
-      return nullptr;
+      return std::nullopt;
     }
     tokens = read_token_file(options.auth_token_file, error);
-    if (!tokens) return nullptr;
+    if (!tokens) return std::nullopt;
   }
 
   std::shared_ptr<grpc::ServerCredentials> credentials;
@@ -62,9 +62,13 @@ std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityO
   } else {
     credentials = grpc::InsecureServerCredentials();
   }
-  if (credentials && tokens)
-    credentials->SetAuthMetadataProcessor(std::make_shared<TokenAuthProcessor>(TokenSet(*tokens)));
-  return credentials;
+  if (!credentials) return std::nullopt;
+  ServerSecurity security{credentials, nullptr};
+  if (tokens) {
+    security.tokens = std::make_shared<const TokenSet>(*tokens);
+    credentials->SetAuthMetadataProcessor(std::make_shared<TokenAuthProcessor>(security.tokens));
+  }
+  return security;
 }
 
 std::string describe_security(const SecurityOptions& options) {

@@ -6,7 +6,10 @@
 #include <grpcpp/security/server_credentials.h>
 
 #include <memory>
+#include <optional>
 #include <string>
+
+#include "token_auth.hpp"
 
 namespace quadify::server {
 
@@ -18,9 +21,16 @@ struct SecurityOptions {
   bool allow_insecure_tokens = false;  // tokens over plaintext (loopback clients only); refused otherwise
 };
 
-// The credentials of the listening port, the token check attached; nullptr and `error` naming the file or flag at
-// fault when a file is missing, unreadable, malformed, or the key does not belong to the certificate.
-std::shared_ptr<grpc::ServerCredentials> make_server_credentials(const SecurityOptions& options, std::string& error);
+// What start-up makes of SecurityOptions: the port's credentials (the token gate attached when tokens are required)
+// and the accepted tokens, which the Convert handler checks itself (see TokenAuthProcessor).
+struct ServerSecurity {
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  std::shared_ptr<const TokenSet> tokens;  // nullptr: no token required
+};
+
+// nullopt and `error` naming the file or flag at fault when a file is missing, unreadable, malformed, or the key
+// does not belong to the certificate.
+std::optional<ServerSecurity> make_server_security(const SecurityOptions& options, std::string& error);
 
 // One line for the start-up log: "plaintext", "TLS", "mTLS", each with ", tokens" when they are required.
 std::string describe_security(const SecurityOptions& options);

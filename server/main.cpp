@@ -39,6 +39,12 @@ int main(int argc, char** argv) {
                  "triangles converting and queued at once, a memory budget; a request over it is refused at once "
                  "(default: no budget)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--worker-nice", options.worker_nice,
+                 "run conversions this much lower in scheduling priority (nice) than the threads that answer "
+                 "health checks, refuse calls and read requests, so those stay prompt while every core converts "
+                 "(0: same priority)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
   quadify::server::SecurityOptions& security = options.security;
   app.add_option("--tls-cert", security.tls_cert, "PEM certificate chain: serve TLS only (needs --tls-key)");
   app.add_option("--tls-key", security.tls_key, "PEM private key of --tls-cert");

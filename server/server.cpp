@@ -38,15 +38,17 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   config.core_threads = options.core_threads;
   config.max_queue = options.max_queue != 0 ? options.max_queue : 2 * config.worker_threads;
   config.max_inflight_triangles = options.max_inflight_triangles;
+  config.worker_nice = options.worker_nice;
 
-  const std::shared_ptr<grpc::ServerCredentials> credentials = make_server_credentials(options.security, error);
-  if (!credentials) return nullptr;
+  const std::optional<ServerSecurity> security = make_server_security(options.security, error);
+  if (!security) return nullptr;
+  config.tokens = security->tokens;
 
   std::unique_ptr<QuadifyServer> server(new QuadifyServer());
   server->service_ = std::make_unique<ConverterService>(config, std::move(run));
 
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, credentials, &server->port_);
+  builder.AddListeningPort(options.listen, security->credentials, &server->port_);
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);  // a port in use is an error, not a shared port
   add_connection_arguments(options, builder);
   const int max_bytes = static_cast<int>(std::min<size_t>(options.max_message_bytes, INT32_MAX));
@@ -62,9 +64,10 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   health->SetServingStatus("", true);
   health->SetServingStatus(v1::MeshConverter::service_full_name(), true);
   spdlog::info(
-      "listening on port {} ({}; {} workers, queue {}, max {} triangles, {} in flight, max message {} MiB)",
-      server->port_, describe_security(options.security), config.worker_threads, config.max_queue, config.max_triangles,
-      config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any", max_bytes >> 20);
+      "listening on port {} ({}; {} workers at nice +{}, queue {}, max {} triangles, {} in flight, max message {} MiB)",
+      server->port_, describe_security(options.security), config.worker_threads, config.worker_nice, config.max_queue,
+      config.max_triangles, config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any",
+      max_bytes >> 20);
   return server;
 }
 

@@ -7,6 +7,7 @@
 #include <exception>
 #include <functional>
 #include <new>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -52,8 +53,9 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   return status;
 }
 
-// One line per request, key=value, on one line even when the error lists many faults.
-void log_request(const std::string& id, const std::string& peer, const v1::ConvertRequest& request,
+// One line per request, key=value, on one line even when the error lists many faults. A call refused before its
+// request was read (`request` nullptr) logs triangles_in=-.
+void log_request(const std::string& id, const std::string& peer, const v1::ConvertRequest* request,
                  const v1::ConvertResponse& response, double ms, const grpc::Status& status) {
   std::string error;
   if (!status.ok()) {
@@ -65,8 +67,9 @@ void log_request(const std::string& id, const std::string& peer, const v1::Conve
   }
   const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
   if (response.has_faults()) error = " faults_in_response=" + std::to_string(response.faults().total());
+  const std::string triangles_in = request != nullptr ? std::to_string(request->mesh().triangles_size() / 3) : "-";
   spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
-              peer, request.mesh().triangles_size() / 3, response.quads_size() / 4, response.triangles_size() / 3, ms,
+              peer, triangles_in, response.quads_size() / 4, response.triangles_size() / 3, ms,
               code_name(status.error_code()), error);
 }
 
@@ -93,21 +96,6 @@ grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertRespon
 
 namespace {
 
-// A reactor that says when gRPC is done with the call (the status sent, or the call cancelled), so that the
-// call's place is released only when nothing of it is left.
-class ConvertReactor final : public grpc::ServerUnaryReactor {
- public:
-  explicit ConvertReactor(std::function<void()> on_done) : on_done_(std::move(on_done)) {}
-  void OnDone() override {
-    if (on_done_) on_done_();
-    delete this;
-  }
-  void OnCancel() override {}  // the worker polls IsCancelled()
-
- private:
-  std::function<void()> on_done_;
-};
-
 AdmissionLimits admission_limits(const ServiceConfig& config) {
   AdmissionLimits limits;
   limits.workers = std::max<size_t>(config.worker_threads, 1);
@@ -117,55 +105,119 @@ AdmissionLimits admission_limits(const ServiceConfig& config) {
   return limits;
 }
 
+grpc::Status refusal_status(const Refusal& refusal) {
+  const auto code = refusal.reason == Refusal::Reason::kShuttingDown ? grpc::StatusCode::UNAVAILABLE
+                                                                     : grpc::StatusCode::RESOURCE_EXHAUSTED;
+  return {code, refusal.message};
+}
+
 }  // namespace
 
-ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)
-    : config_(config), run_(std::move(run)), admission_(admission_limits(config)), workers_(config.worker_threads) {}
-
-grpc::ServerUnaryReactor* ConverterService::Convert(grpc::CallbackServerContext* context,
-                                                    const v1::ConvertRequest* request, v1::ConvertResponse* response) {
-  const std::string id = std::to_string(next_id_.fetch_add(1));
-  const auto start = std::chrono::steady_clock::now();
-  auto finish = [context, request, response, id, start](grpc::ServerUnaryReactor* reactor, grpc::Status status) {
-    if (status.ok()) response->set_request_id(id);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    try {
-      log_request(id, context->peer(), *request, *response, ms, status);
-    } catch (...) {  // a log line is never worth a call
+// One Convert call. Its constructor runs when the call's metadata has arrived: the token and the call's place are
+// checked there, and only an admitted call reads its request (OnReadDone), is weighed, and goes to a worker. The
+// call's place is given back in OnDone, when gRPC is done with the call (status sent, or the call cancelled).
+class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertRequest, v1::ConvertResponse> {
+ public:
+  Call(ConverterService& service, grpc::CallbackServerContext* context)
+      : service_(service),
+        context_(context),
+        id_(std::to_string(service.next_id_.fetch_add(1))),
+        start_(std::chrono::steady_clock::now()) {
+    if (auto refused = token_refusal()) {
+      finish(*std::move(refused));
+    } else if (const auto refusal = service_.admission_.admit_call()) {
+      finish(refusal_status(*refusal));
+    } else {
+      admitted_ = true;
+      StartRead(&request_);
     }
-    reactor->Finish(status);
-  };
-
-  // Refused before it takes any place: over a limit, or the server is busy or stopping.
-  const uint64_t triangles = static_cast<uint64_t>(request->mesh().triangles_size()) / 3;
-  if (const auto refusal = admission_.admit(triangles)) {
-    auto* reactor = new ConvertReactor(nullptr);
-    const auto code = refusal->reason == Refusal::Reason::kShuttingDown ? grpc::StatusCode::UNAVAILABLE
-                                                                        : grpc::StatusCode::RESOURCE_EXHAUSTED;
-    finish(reactor, grpc::Status(code, refusal->message));
-    return reactor;
   }
-  auto* reactor = new ConvertReactor([this, triangles] { admission_.release(triangles); });
-  workers_.submit([this, context, request, response, reactor, id, finish] {
-    spdlog::debug("convert id={} started peer={} triangles_in={}", id, context->peer(),
-                  request->mesh().triangles_size() / 3);
-    const auto deadline = context->deadline();
+
+  void OnReadDone(bool ok) override {
+    if (!ok) {  // cancelled, over the message limit (gRPC has said so), or a half-close without a request
+      return finish({grpc::StatusCode::INVALID_ARGUMENT, "the call ended without a ConvertRequest"});
+    }
+    read_ = true;
+    const uint64_t triangles = static_cast<uint64_t>(request_.mesh().triangles_size()) / 3;
+    if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
+    triangles_ = triangles;
+    service_.workers_.submit([this] { finish(run()); });
+  }
+
+  void OnWriteDone(bool) override {}
+  void OnCancel() override {}  // the worker polls IsCancelled()
+  void OnDone() override {
+    if (admitted_) service_.admission_.release(triangles_);
+    delete this;
+  }
+
+ private:
+  // With tokens required: UNAUTHENTICATED unless the call carries an accepted one, logged with the peer's address.
+  std::optional<grpc::Status> token_refusal() const {
+    if (!service_.config_.tokens) return std::nullopt;
+    const auto& metadata = context_->client_metadata();
+    const auto it = metadata.find("authorization");
+    std::string why;
+    auto refused = service_.config_.tokens->refusal(it != metadata.end() ? &it->second : nullptr, why);
+    if (refused) {
+      const auto auth = context_->auth_context();
+      spdlog::warn("unauthenticated call method={} peer={} {}: {}", TokenAuthProcessor::kSelfCheckedMethod,
+                   context_->peer(), auth ? describe_peer(*auth) : "unknown", why);
+    }
+    return refused;
+  }
+
+  // On a worker: the conversion, unless the call waited past its deadline or was cancelled while queued.
+  grpc::Status run() {
+    spdlog::debug("convert id={} started peer={} triangles_in={}", id_, context_->peer(), triangles_);
+    const auto deadline = context_->deadline();
     CallState call;
     call.deadline_passed = [deadline] { return std::chrono::system_clock::now() >= deadline; };
-    call.cancelled = [context, deadline_passed = call.deadline_passed] {
-      return context->IsCancelled() || deadline_passed();
+    call.cancelled = [this, deadline_passed = call.deadline_passed] {
+      return context_->IsCancelled() || deadline_passed();
     };
-    grpc::Status status;
-    if (call.cancelled()) {  // waited in the queue past its deadline, or the client gave up: never started
-      status = call.deadline_passed()
-                   ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded while queued")
-                   : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled while queued");
-    } else {
-      status = handle_convert(*request, *response, config_, call, run_);
+    if (call.cancelled()) {  // never started
+      return call.deadline_passed()
+                 ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded while queued")
+                 : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled while queued");
     }
-    finish(reactor, status);
-  });
-  return reactor;
+    return handle_convert(request_, response_, service_.config_, call, service_.run_);
+  }
+
+  // Logs the call and ends it: OK with the response (a unary caller needs exactly one), anything else without.
+  void finish(grpc::Status status) {
+    if (status.ok()) response_.set_request_id(id_);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+    try {
+      log_request(id_, context_->peer(), read_ ? &request_ : nullptr, response_, ms, status);
+    } catch (...) {  // a log line is never worth a call
+    }
+    if (status.ok()) {
+      StartWriteAndFinish(&response_, grpc::WriteOptions(), status);
+    } else {
+      Finish(status);
+    }
+  }
+
+  ConverterService& service_;
+  grpc::CallbackServerContext* const context_;
+  const std::string id_;
+  const std::chrono::steady_clock::time_point start_;
+  v1::ConvertRequest request_;
+  v1::ConvertResponse response_;
+  bool admitted_ = false;   // holds a place in admission_
+  bool read_ = false;       // request_ was read
+  uint64_t triangles_ = 0;  // weighed into admission_'s budget
+};
+
+ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)
+    : config_(std::move(config)),
+      run_(std::move(run)),
+      admission_(admission_limits(config_)),
+      workers_(config_.worker_threads, config_.worker_nice) {
+  // Method 0 is Convert; streamed, its handler starts at the call's metadata (see the class comment).
+  MarkMethodStreamed(0, new grpc::internal::CallbackBidiHandler<v1::ConvertRequest, v1::ConvertResponse>(
+                            [this](grpc::CallbackServerContext* context) { return new Call(*this, context); }));
 }
 
 }  // namespace quadify::server

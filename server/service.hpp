@@ -1,23 +1,28 @@
-// The MeshConverter service: validates the request's size, runs the core on a worker thread, answers.
+// The MeshConverter service: checks the caller's token and admits or refuses each call the moment it arrives,
+// before its request is read; then weighs the request, runs the core on a worker thread, answers.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 
 #include "admission.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/v1/quadify.grpc.pb.h"
+#include "token_auth.hpp"
 #include "worker_pool.hpp"
 
 namespace quadify::server {
 
 struct ServiceConfig {
   size_t worker_threads = 1;
-  uint64_t max_triangles = 5'000'000;   // more → RESOURCE_EXHAUSTED
-  int core_threads = 0;                 // threads one conversion may use (0: all cores)
-  size_t max_queue = 2;                 // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
-  uint64_t max_inflight_triangles = 0;  // triangles running and waiting at once; 0: no budget
+  uint64_t max_triangles = 5'000'000;      // more → RESOURCE_EXHAUSTED
+  int core_threads = 0;                    // threads one conversion may use (0: all cores)
+  size_t max_queue = 2;                    // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
+  uint64_t max_inflight_triangles = 0;     // triangles running and waiting at once; 0: no budget
+  int worker_nice = 10;                    // the workers run this much lower than gRPC's threads (WorkerPool)
+  std::shared_ptr<const TokenSet> tokens;  // the bearer tokens a call must carry; nullptr: none
 };
 
 // What a call can tell the handler about itself while the core runs.
@@ -36,20 +41,23 @@ grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertRespon
                             const ServiceConfig& config, const CallState& call,
                             const ConvertFunction& run = &quadify::convert);
 
+// Convert is unary on the wire, but its handler is registered as a (one read, one write) stream, as gRPC's
+// "streamed unary" methods are: gRPC then starts it when the call's metadata arrives instead of after the whole
+// request. A call without an accepted token (UNAUTHENTICATED) or one the server is too busy for (RESOURCE_EXHAUSTED)
+// is refused before a byte of its request is read, so a refused client learns it at once instead of after its
+// upload, and a burst of large requests costs no memory. An admitted call reads its request, is weighed against
+// the triangle limits, and runs on a worker unless its deadline passed or its client cancelled while it waited.
 class ConverterService final : public v1::MeshConverter::CallbackService {
  public:
   explicit ConverterService(ServiceConfig config, ConvertFunction run = &quadify::convert);
-
-  // Admits the call or refuses it at once (see Admission); an admitted call runs on a worker unless its deadline
-  // passed or its client cancelled while it waited.
-  grpc::ServerUnaryReactor* Convert(grpc::CallbackServerContext* context, const v1::ConvertRequest* request,
-                                    v1::ConvertResponse* response) override;
 
   // Refuses every new call (UNAVAILABLE) and returns once every admitted call has been answered.
   void drain() { admission_.drain(); }
   size_t in_flight() const { return admission_.in_flight(); }  // admitted calls not yet answered
 
  private:
+  class Call;  // one Convert call, from its metadata to its status
+
   ServiceConfig config_;
   ConvertFunction run_;
   std::atomic<uint64_t> next_id_{1};

@@ -30,8 +30,10 @@ std::array<unsigned char, 32> digest_of(std::string_view text) {
 
 std::string_view view(const grpc::string_ref& ref) { return {ref.data(), ref.size()}; }
 
+}  // namespace
+
 // Who called, as far as the transport knows: the client certificate's names under mTLS, and the transport.
-std::string peer_of(const grpc::AuthContext& context) {
+std::string describe_peer(const grpc::AuthContext& context) {
   std::string peer;
   auto add = [&peer](std::string_view label, const grpc::string_ref& value) {
     if (!peer.empty()) peer.push_back(' ');
@@ -42,8 +44,6 @@ std::string peer_of(const grpc::AuthContext& context) {
     add("transport=", type);
   return peer.empty() ? "unknown" : peer;
 }
-
-}  // namespace
 
 std::optional<std::vector<std::string>> read_token_file(const std::string& path, std::string& error) {
   std::ifstream in(path);
@@ -81,27 +81,34 @@ bool TokenSet::accepts(std::string_view token) const {
   return accepted;
 }
 
+std::optional<grpc::Status> TokenSet::refusal(const grpc::string_ref* authorization, std::string& why) const {
+  if (authorization != nullptr) {
+    const std::string_view value = view(*authorization);
+    if (value.substr(0, kBearer.size()) == kBearer && accepts(value.substr(kBearer.size()))) return std::nullopt;
+    why = "a token this server does not accept";
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "the bearer token is not accepted");
+  }
+  why = "no bearer token";
+  return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                      "no bearer token: send the metadata 'authorization: Bearer TOKEN'");
+}
+
 grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata, grpc::AuthContext* context,
                                          OutputMetadata* consumed_auth_metadata, OutputMetadata*) {
   std::string_view path;
   if (const auto it = auth_metadata.find(":path"); it != auth_metadata.end()) path = view(it->second);
-  if (path.substr(0, kHealthPrefix.size()) == kHealthPrefix) return grpc::Status::OK;  // probes need no token
+  if (path.substr(0, kHealthPrefix.size()) == kHealthPrefix || path == kSelfCheckedMethod) return grpc::Status::OK;
 
   const auto it = auth_metadata.find("authorization");
-  if (it != auth_metadata.end()) {
-    const std::string_view value = view(it->second);
-    if (value.substr(0, kBearer.size()) == kBearer && tokens_.accepts(value.substr(kBearer.size()))) {
-      consumed_auth_metadata->insert({std::string(it->first.data(), it->first.size()), std::string(value)});
-      return grpc::Status::OK;
-    }
+  std::string why;
+  const auto refused = tokens_->refusal(it != auth_metadata.end() ? &it->second : nullptr, why);
+  if (!refused) {
+    consumed_auth_metadata->insert({std::string(it->first.data(), it->first.size()), std::string(view(it->second))});
+    return grpc::Status::OK;
   }
-  const bool missing = it == auth_metadata.end();
   spdlog::warn("unauthenticated call method={} peer={}: {}", path.empty() ? "?" : std::string(path),
-               context != nullptr ? peer_of(*context) : "unknown",
-               missing ? "no bearer token" : "a token this server does not accept");
-  return {grpc::StatusCode::UNAUTHENTICATED, missing
-                                                 ? "no bearer token: send the metadata 'authorization: Bearer TOKEN'"
-                                                 : "the bearer token is not accepted"};
+               context != nullptr ? describe_peer(*context) : "unknown", why);
+  return *refused;
 }
 
 }  // namespace quadify::server

@@ -1,10 +1,17 @@
 #include "worker_pool.hpp"
 
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 namespace quadify::server {
 
-WorkerPool::WorkerPool(size_t threads) {
+WorkerPool::WorkerPool(size_t threads, int nice) : nice_(std::clamp(nice, 0, 19)) {
   threads = std::max<size_t>(threads, 1);
   threads_.reserve(threads);
   for (size_t i = 0; i < threads; ++i) threads_.emplace_back([this] { run(); });
@@ -27,7 +34,18 @@ void WorkerPool::submit(std::function<void()> job) {
   ready_.notify_one();
 }
 
+void WorkerPool::lower_priority() const {
+  if (nice_ == 0) return;
+  // On Linux the nice value belongs to the thread, not the process: this thread's, named by its id.
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int current = getpriority(PRIO_PROCESS, tid);
+  if (errno == 0 && setpriority(PRIO_PROCESS, tid, std::min(current + nice_, 19)) == 0) return;
+  spdlog::warn("cannot lower a worker thread's priority by {}: {}", nice_, std::strerror(errno));
+}
+
 void WorkerPool::run() {
+  lower_priority();
   for (;;) {
     std::function<void()> job;
     {

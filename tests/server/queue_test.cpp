@@ -1,5 +1,6 @@
 // The service under load, with conversions the test holds at a gate: who waits, who is refused at once and why,
 // a deadline that passes while queued, and a drain that answers every admitted call.
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -139,6 +140,40 @@ TEST_F(QueueTest, CallBeyondTheQueueIsRefusedAtOnceAsBusy) {
 }
 
 // Over --max-triangles is refused without waiting for the busy worker.
+// The refusal comes from the call's metadata alone: this call opens Convert and never sends its request. A server
+// that read the request before deciding (as gRPC does for a unary handler) would wait for it until the deadline,
+// and a large upload would be received in full only to be refused.
+TEST_F(QueueTest, BusyServerRefusesBeforeTheRequestIsSent) {
+  start(1, 1);
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  auto queued = call_async(kSmall);
+  wait_in_flight(2);
+
+  grpc::CompletionQueue queue;
+  grpc::GenericStub generic(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto stream = generic.PrepareCall(&context, "/quadify.v1.MeshConverter/Convert", &queue);
+  void* tag = nullptr;
+  bool ok = false;
+  stream->StartCall(reinterpret_cast<void*>(1));
+  ASSERT_TRUE(queue.Next(&tag, &ok));
+  grpc::Status status;
+  stream->Finish(&status, reinterpret_cast<void*>(2));
+  ASSERT_TRUE(queue.Next(&tag, &ok));
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
+  EXPECT_EQ(status.error_message().rfind("server busy", 0), 0u) << status.error_message();
+  EXPECT_NE(log().find("triangles_in=- "), std::string::npos) << "logged as refused unread: " << log();
+  queue.Shutdown();
+  while (queue.Next(&tag, &ok)) {
+  }
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+  EXPECT_TRUE(queued.get().ok());
+}
+
 TEST_F(QueueTest, TooManyTrianglesIsRefusedBeforeQueueing) {
   start(1, 4);
   auto running = call_async(kSmall);

@@ -184,9 +184,11 @@ TEST_F(SecurityTest, ConvertAndReflectionNeedAnAcceptedTokenHealthDoesNot) {
   EXPECT_TRUE(convert(credentials, "beta-token").ok());
   EXPECT_EQ(convert(credentials, "# accepted tokens").error_code(), grpc::StatusCode::UNAUTHENTICATED);
 
-  // Refusals are logged with the method and who called, never with what was presented.
+  // Refusals are logged with the method and who called (for Convert, the address and port too), never with what was
+  // presented.
   const std::string text = log();
-  EXPECT_NE(text.find("unauthenticated call method=/quadify.v1.MeshConverter/Convert peer="), std::string::npos)
+  EXPECT_NE(text.find("unauthenticated call method=/quadify.v1.MeshConverter/Convert peer=ipv4:127.0.0.1:"),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find("identity=quadify-test-client"), std::string::npos) << text;
   EXPECT_NE(text.find("method=/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo"), std::string::npos)

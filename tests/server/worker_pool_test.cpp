@@ -4,6 +4,9 @@
 #include "worker_pool.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <mutex>
@@ -48,6 +51,27 @@ TEST(WorkerPool, ZeroThreadsMeansOne) {
   pool.submit([&] { ++ran; });
   while (ran.load() == 0) std::this_thread::yield();
   EXPECT_EQ(ran.load(), 1);
+}
+
+int nice_of_this_thread() { return getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))); }
+
+// The pool's threads run `nice` lower than the thread that made the pool, and so do the threads a job starts (the
+// core's parallel stages); the rest of the process keeps its priority.
+TEST(WorkerPool, ThreadsRunAtTheLowerPriorityAndPassItOnTheCallerKeepsItsOwn) {
+  const int caller = nice_of_this_thread();
+  ASSERT_LE(caller, 12) << "the test needs room for +7";
+  int in_job = -100, in_child = -100;
+  {
+    WorkerPool pool(1, 7);
+    pool.submit([&] {
+      in_job = nice_of_this_thread();
+      std::thread child([&] { in_child = nice_of_this_thread(); });
+      child.join();
+    });
+  }
+  EXPECT_EQ(in_job, caller + 7);
+  EXPECT_EQ(in_child, caller + 7);
+  EXPECT_EQ(nice_of_this_thread(), caller);
 }
 
 }  // namespace
