@@ -134,8 +134,10 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
   }
 
   void OnReadDone(bool ok) override {
-    if (!ok) {  // cancelled, over the message limit (gRPC has said so), or a half-close without a request
-      return finish({grpc::StatusCode::INVALID_ARGUMENT, "the call ended without a ConvertRequest"});
+    if (!ok) {  // the client half-closed without a request, or gRPC ended the call and answered it already
+      return finish({grpc::StatusCode::INVALID_ARGUMENT,
+                     "no ConvertRequest read: the call ended without one, was cancelled, or its request passed "
+                     "--max-message-mb"});
     }
     read_ = true;
     const uint64_t triangles = static_cast<uint64_t>(request_.mesh().triangles_size()) / 3;
