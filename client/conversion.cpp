@@ -1,6 +1,7 @@
 #include "conversion.hpp"
 
 #include <chrono>
+#include <cstdio>
 
 #include "quadify/mesh_io.hpp"
 #include "quadify/option_names.hpp"
@@ -100,9 +101,22 @@ void set_timeout(grpc::ClientContext& context, double seconds) {
       std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(seconds)));
 }
 
+Outcome check_request_size(size_t bytes, uint64_t triangles, size_t limit) {
+  if (bytes <= limit) return {};
+  char size[32];
+  std::snprintf(size, sizeof size, "%.2f GiB", static_cast<double>(bytes) / (1u << 30));
+  return {kExitBadInput, "the request for " + std::to_string(triangles) + " triangles would be " + size +
+                             ", and a gRPC message must stay under 2 GiB (about 100 million triangles): split the "
+                             "mesh and convert the parts"};
+}
+
 Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
                      const v1::ConvertRequest& request, const ConvertSettings& settings,
                      v1::ConvertResponse& response) {
+  const uint64_t triangles = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
+  if (Outcome too_large = check_request_size(request.ByteSizeLong(), triangles); !too_large.ok()) {
+    return too_large;
+  }
   grpc::ClientContext context;
   set_timeout(context, settings.timeout_seconds);
   connection.prepare(context);
@@ -146,6 +160,10 @@ Outcome rpc_failure(const grpc::Status& status, const std::string& server) {
     }
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
       if (status.error_message().rfind("server busy", 0) == 0) return {kExitUnreachable, status.error_message()};
+      if (status.error_message().find("larger than max") != std::string::npos) {
+        return {kExitBadInput, "the input is too large for the server: " + status.error_message() +
+                                   " bytes (the server's --max-message-mb)"};
+      }
       return {kExitBadInput, "the input is too large for the server: " + status.error_message()};
     case grpc::StatusCode::UNAUTHENTICATED:
       return {kExitFailure, "the server at " + server + " refused the call: " + status.error_message() +

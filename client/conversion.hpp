@@ -40,9 +40,13 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
                      ConvertOptions& options, std::vector<std::string>& warnings,
                      const std::vector<io::DataArray>& input_arrays = {});
 
+// Whether a request of `bytes` bytes for `triangles` triangles can be sent at all: protobuf and gRPC carry a message
+// of less than 2 GiB (`limit`), about 100 million triangles. kExitBadInput saying so, before anything is sent.
+Outcome check_request_size(size_t bytes, uint64_t triangles, size_t limit = size_t{INT32_MAX});
+
 // One Convert call on a stub of connection.channel, carrying the connection's token, bounded by
-// settings.timeout_seconds. The faults of a rejected mesh fail it with kExitBadInput, whether they came in the
-// status or (settings.all_faults) in the response.
+// settings.timeout_seconds, after check_request_size. The faults of a rejected mesh fail it with kExitBadInput, whether
+// they came in the status or (settings.all_faults) in the response.
 Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
                      const v1::ConvertRequest& request, const ConvertSettings& settings, v1::ConvertResponse& response);
 

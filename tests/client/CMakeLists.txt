@@ -9,6 +9,7 @@ add_executable(client_tests
   bench_test.cpp
   channel_test.cpp
   batch_test.cpp
+  conversion_test.cpp
 )
 target_link_libraries(client_tests PRIVATE quadify_client_lib quadify_server_lib quadify_test_fixtures GTest::gtest_main)
 target_compile_definitions(client_tests PRIVATE QUADIFY_TEST_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}")
