@@ -309,6 +309,7 @@ class MshReader {
   // the tags, then x, y, z of each node.
   void read_node_block_binary(std::vector<int64_t>& tags) {
     const size_t n = tags.size();
+    if (n == 0) return;  // an empty block (and memcpy must not see the empty vector's null data())
     c_.need_bytes(8 * n, "the node tags of the block");
     std::memcpy(tags.data(), c_.data().data() + c_.pos(), 8 * n);
     c_.skip_bytes(8 * n, "the node tags of the block");
