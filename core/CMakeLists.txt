@@ -23,7 +23,7 @@ add_library(quadify_core
   src/pairing_strategy.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
-  src/repair/z_order.cpp
+  src/spatial_order.cpp
   src/matching.cpp
   src/split.cpp
   src/smoothing.cpp

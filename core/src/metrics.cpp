@@ -4,19 +4,22 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <span>
 
 #include "parallel.hpp"
 #include "quadify/quality.hpp"
 
 namespace quadify {
-Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads) {
+Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads,
+                        std::span<const uint32_t> quad_position) {
   Metrics m;
   m.quads = mesh.quads.size();
   m.triangles = mesh.triangles.size();
   m.vertices = mesh.vertices.size();
   const auto& V = mesh.vertices;
 
-  // Eqs. 10 and 11, summed per fixed block and then in block order: the same figures for any thread count.
+  // Eqs. 10 and 11, summed per fixed block of quad_position and then in block order: the same figures for any
+  // thread count, and for any numbering of the same quads given their positions.
   // Degenerate quads have finite scores by definition (e_g and e_d score a zero side 1, the Jacobian 0). A score
   // that is not a finite number means the quad cannot be measured at all (finite corners whose differences
   // overflow, or no finite direction at its centroid): such a quad is left out of the sums, the maximum and the
@@ -26,8 +29,10 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
     size_t inverted = 0, unmeasured = 0;
   };
   const bool planar = field.is_planar();
-  std::vector<Sums> blocks(detail::block_count(mesh.quads.size()));
-  detail::for_each_block(mesh.quads.size(), threads, [&](size_t b, size_t begin, size_t end) {
+  const size_t nq = mesh.quads.size();
+  std::vector<Sums> blocks(detail::block_count(nq));
+  std::vector<double> quad_e_g(nq), quad_e_d(nq);  // by position; NaN: not measured
+  detail::for_each_block(nq, threads, [&](size_t b, size_t begin, size_t end) {
     Sums& s = blocks[b];
     for (size_t i = begin; i < end; ++i) {
       const auto& idx = mesh.quads[i];
@@ -48,18 +53,27 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
                                  : std::numeric_limits<double>::quiet_NaN();
         sj = surface_scaled_jacobian(q3);
       }
+      const size_t at = quad_position.empty() ? i : quad_position[i];
       if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {
         ++s.unmeasured;
+        quad_e_g[at] = std::numeric_limits<double>::quiet_NaN();
         continue;
       }
-      s.e_g += e_g;
+      quad_e_g[at] = e_g;
+      quad_e_d[at] = e_d;
       s.max_e_g = std::max(s.max_e_g, e_g);
-      s.e_d += e_d;
       s.min_sj = std::min(s.min_sj, sj);
       s.inverted += sj <= 0 ? 1 : 0;
       // A side of length 0 has an infinite aspect ratio: left out of the maximum (the Jacobian shows it).
       if (const double warp = warp_deg(q3); std::isfinite(warp)) s.max_warp = std::max(s.max_warp, warp);
       if (const double aspect = aspect_ratio(q3); std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
+    }
+  });
+  detail::for_each_block(nq, threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t p = begin; p < end; ++p) {
+      if (std::isnan(quad_e_g[p])) continue;
+      blocks[b].e_g += quad_e_g[p];
+      blocks[b].e_d += quad_e_d[p];
     }
   });
   double sum_g = 0, sum_d = 0;

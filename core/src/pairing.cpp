@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "radix_sort.hpp"
 #include "quadify/pairing_strategy.hpp"
 
 namespace quadify {
@@ -35,7 +36,9 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg) {
+                      std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
+                      std::span<const Index> input_triangle) {
+  const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
@@ -56,7 +59,8 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
       const size_t first = local.size();
       for (int k = 0; k < 3; ++k) {
         const int32_t nb = adjacency.neighbor[t][k];
-        if (nb <= static_cast<int32_t>(t)) continue;  // boundary, or scored from the smaller triangle
+        // A boundary, or scored from the triangle first in the input's numbering.
+        if (nb == kNone || id(nb) < id(static_cast<int32_t>(t))) continue;
         if (locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
@@ -78,8 +82,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
             std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
         local.push_back({score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
-      // Candidates of one triangle by neighbour index, so that the order is (t0, t1) throughout.
-      std::sort(local.begin() + first, local.end(), [](const Candidate& x, const Candidate& y) { return x.t1 < y.t1; });
+      // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
+      std::sort(local.begin() + first, local.end(),
+                [&](const Candidate& x, const Candidate& y) { return id(x.t1) < id(y.t1); });
     }
     ++blocks_done;
   });
@@ -87,34 +92,39 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   size_t total = 0;
   for (const auto& b : per_block) total += b.size();
   out.clear();
-  out.reserve(total);
-  for (auto& b : per_block) {
-    out.insert(out.end(), b.begin(), b.end());
-    b = {};
+  if (input_triangle.empty()) {
+    out.reserve(total);
+    for (auto& b : per_block) {
+      out.insert(out.end(), b.begin(), b.end());
+      b = {};
+    }
+    return true;
   }
+  // In the input's triangle order: a counting sort on the input id of t0 (each triangle's candidates stay together,
+  // by neighbour).
+  std::vector<uint32_t> start(n + 1, 0);
+  for (const auto& b : per_block)
+    for (const Candidate& c : b) ++start[input_triangle[c.t0] + 1];
+  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  out.resize(total);
+  detail::for_each_block(per_block.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t b = begin; b < end; ++b) {
+      const auto& block = per_block[b];
+      for (size_t i = 0; i < block.size();) {
+        uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
+        for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
+      }
+    }
+  }, 1);
   return true;
 }
 
 void sort_candidates(std::vector<Candidate>& candidates) {
-  // Stable LSD radix sort on the score's order-preserving bit pattern, 16 bits a pass; passes where every
-  // key has the same digit are skipped. Stability keeps the (t0, t1) order among equal scores.
-  auto key = [](double score) {
-    const uint64_t bits = std::bit_cast<uint64_t>(score);
+  // On the score's order-preserving bit pattern; stability keeps the (t0, t1) order among equal scores.
+  detail::stable_radix_sort(candidates, [](const Candidate& c) {
+    const uint64_t bits = std::bit_cast<uint64_t>(c.score);
     return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
-  };
-  const size_t n = candidates.size();
-  std::vector<Candidate> buffer(n);
-  std::vector<uint32_t> count(1u << 16);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = 16 * pass;
-    std::fill(count.begin(), count.end(), 0u);
-    for (const Candidate& c : candidates) ++count[(key(c.score) >> shift) & 0xFFFF];
-    if (n == 0 || count[(key(candidates[0].score) >> shift) & 0xFFFF] == n) continue;
-    uint32_t sum = 0;
-    for (uint32_t& c : count) sum += std::exchange(c, sum);
-    for (const Candidate& c : candidates) buffer[count[(key(c.score) >> shift) & 0xFFFF]++] = c;
-    candidates.swap(buffer);
-  }
+  });
 }
 
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {
@@ -133,7 +143,9 @@ PairingResult greedy_strategy(const PairingInput& input) {
   return {pair_greedy(input.mesh.triangles.size(), input.sorted), true, {}};  // only candidates, by construction
 }
 
-QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing) {
+QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
+                  std::span<const Index> input_triangle) {
+  const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   QuadMesh out;
   out.vertices = mesh.vertices;
   out.tagged_edges = mesh.tagged_edges;
@@ -151,7 +163,7 @@ QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pair
       if (has_regions) out.triangle_regions.push_back(mesh.regions[t]);
       continue;
     }
-    if (m < static_cast<int32_t>(t)) continue;
+    if (id(m) < id(static_cast<int32_t>(t))) continue;
     int side = 0;
     while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
     out.quads.push_back(quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m)));

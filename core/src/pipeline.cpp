@@ -8,6 +8,7 @@
 #include <string>
 
 #include "parallel.hpp"
+#include "spatial_order.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
@@ -89,7 +90,14 @@ size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, bo
   return dropped;
 }
 
-ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+// Whether the field of these options is read point by point in the plane, whatever the mesh's numbering (then it is
+// built on the mesh in spatial order; any other is built on the input's numbering, which its sums follow).
+bool field_reads_points_only(const FieldOptions& field) {
+  return field.source == FieldSource::kGrid || field.source == FieldSource::kSamples ||
+         field.source == FieldSource::kDirection;
+}
+
+ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult result;
   StageClock clock(result);
   auto stop = [&](Status status) {
@@ -103,7 +111,21 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
 
   FaultList option_faults;
   check_options(options, option_faults);
+  // A planar mesh runs every stage in spatial order (spatial_order.hpp) and is put back in the input's numbering
+  // at the end: the same result, with neighbours close in memory. (A surface runs in the input's numbering.)
+  const bool ordered = detail::can_order(input, options.threads) && is_planar(input.vertices);
+  detail::SpatialOrder order;
+  TriMesh renumbered_mesh;
+  if (ordered) {
+    order = detail::spatial_order(input, options.threads);
+    renumbered_mesh = detail::renumbered(input, order, options.threads);
+  }
+  TriMesh& mesh = ordered ? renumbered_mesh : input;
+  const std::span<const Index> input_triangle = order.triangles.input;
   MeshCheck check = validate_and_orient(mesh, control, options.threads);
+  if (ordered && !check.status.is_ok() && check.status.code() != StatusCode::kCancelled) {
+    check = validate_and_orient(input, control, options.threads);  // its faults, named in the input's numbering
+  }
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
   if (check.reoriented > 0) {
@@ -114,6 +136,7 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   if (check.unused_vertices > 0) {
     result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
   }
+  if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
   const TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   if (!check.planar) {                                        // feature edges are kept as tagged edges are
     const auto features = feature_edges(adjacency, triangle_normals(mesh), options.max_dihedral_deg);
@@ -122,8 +145,21 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   clock.lap(Stage::kValidate);
 
   MeshField field;
-  const Status field_status = build_field(mesh, adjacency, options.field, control, options.threads, field,
-                                          {options.max_dihedral_deg, &result.warnings});
+  const SurfaceFieldContext field_context{options.max_dihedral_deg, &result.warnings};
+  Status field_status;
+  if (ordered && !field_reads_points_only(options.field)) {
+    // The input's own numbering (the vertices lent for the while): a planar field, read by point afterwards.
+    TriMesh in_input_order;
+    in_input_order.vertices = std::move(input.vertices);
+    in_input_order.triangles = detail::input_triangles(mesh, order, options.threads);
+    in_input_order.regions = input.regions;
+    in_input_order.tagged_edges = input.tagged_edges;
+    field_status = build_field(in_input_order, build_adjacency(in_input_order), options.field, control,
+                               options.threads, field, field_context);
+    input.vertices = std::move(in_input_order.vertices);
+  } else {
+    field_status = build_field(mesh, adjacency, options.field, control, options.threads, field, field_context);
+  }
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
   const FieldView field_view(field, mesh);
@@ -131,15 +167,15 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
 
   std::vector<Candidate> candidates;
   if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
-                        options.max_dihedral_deg))
+                        options.max_dihedral_deg, input_triangle))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
   const PairingStrategyInfo* strategy = find_pairing_strategy(options.pairing);  // check_options: never null
-  PairingResult paired =
-      strategy->run({mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads});
+  PairingResult paired = strategy->run(
+      {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
   Pairing& pairing = paired.pairing;
@@ -154,10 +190,18 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
   }
   clock.lap(Stage::kPairing);
 
-  result.mesh = assemble(mesh, adjacency, pairing);
+  QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle);
+  std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
+  if (ordered) {
+    result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
+                                             options.threads, quad_position);
+  } else {
+    result.mesh = std::move(dominant);
+  }
   clock.lap(Stage::kAssembly);
   // A mesh off the plane: new and moved vertices are kept on the input triangles.
   const bool on_surface = !check.planar;
+  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   if (options.all_quad) {
     result.mesh = split_to_all_quads(result.mesh, on_surface ? &mesh : nullptr);
     if (control.cancelled && control.cancelled()) return cancelled(Stage::kSplit);
@@ -175,7 +219,10 @@ ConvertResult run(TriMesh mesh, const ConvertOptions& options, const RunControl&
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }
-  result.metrics = compute_metrics(result.mesh, field_view, options.threads);
+  // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
+  result.metrics = ordered && !post_processed
+                       ? compute_metrics(dominant, field_view, options.threads, quad_position)
+                       : compute_metrics(result.mesh, field_view, options.threads);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;

@@ -10,7 +10,7 @@
 #include "quadify/pairing_strategy.hpp"
 #include "repair/blossom_forest.hpp"
 #include "repair/candidate_graph.hpp"
-#include "repair/z_order.hpp"
+#include "spatial_order.hpp"
 
 namespace quadify {
 
@@ -96,10 +96,18 @@ RepairLimits RepairLimits::unbounded() {
 }
 
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
-                       Pairing greedy, const RunControl& control, const RepairLimits& limits, int threads) {
+                       Pairing greedy, const RunControl& control, const RepairLimits& limits, int threads,
+                       bool in_spatial_order) {
   const size_t n = greedy.mate.size();
   if (2 * greedy.pairs == n) return greedy;  // nothing left over: skip building the search's arrays
-  const std::vector<Index> order = z_order(mesh, threads);
+  if (in_spatial_order) {
+    const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, {}, threads);
+    repair(graph, greedy, control, limits);
+    return greedy;
+  }
+  // The searches step from a triangle to its neighbours: on a mesh in file order nearly every step would miss the
+  // cache, so they run in the spatial order the pipeline gives its meshes (the same result as through it).
+  const std::vector<Index> order = detail::triangle_order(mesh, threads);
   std::vector<Index> rank(n);
   auto blocks = [&](auto&& body) {
     detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
@@ -128,7 +136,7 @@ PairingResult repair_strategy(const PairingInput& input) {
   Pairing greedy = pair_greedy(input.mesh.triangles.size(), input.sorted);
   result.candidate_mates = greedy.mate;  // the pairs it starts from: candidates, so the pipeline skips them
   result.pairing = repair_pairing(input.mesh, input.adjacency, input.sorted, std::move(greedy), input.control, limits,
-                                  input.threads);
+                                  input.threads, !input.input_triangle.empty());
   return result;
 }
 

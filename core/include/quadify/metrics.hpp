@@ -1,6 +1,9 @@
 // The quality figures of §5 (eqs. 10–12) and the FEM validity measure.
 #pragma once
 
+#include <cstdint>
+#include <span>
+
 #include "quadify/field/direction_field.hpp"
 #include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
@@ -31,6 +34,9 @@ struct Metrics {
 // A planar field measures in the plane (x, y); a surface field, each quad in its best-fit plane (quality.hpp's
 // SurfaceQuad) with the field on the quad's source triangles (a quad with none is not measured) and each triangle
 // in its own plane. Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
-Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0);
+// `quad_position` (empty: the mesh's order) is each quad's place in the order the means are summed in: the figures
+// of a renumbered mesh given the positions of its quads in the original are the original's, bit for bit.
+Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0,
+                        std::span<const uint32_t> quad_position = {});
 
 }  // namespace quadify

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "quadify/control.hpp"
@@ -17,7 +18,8 @@ enum class PairingStrategy { kGreedy, kRepair, kOptimal };
 // targets in docs/QUALITY.md). kGreedy is the paper's method.
 constexpr PairingStrategy kDefaultPairing = PairingStrategy::kRepair;
 
-// A quad that triangles t0 < t1 can form, with its score e = (1 − a)·e_g + a·e_d.
+// A quad that triangles t0 and t1 can form (t0 first in the input's numbering), with its score
+// e = (1 − a)·e_g + a·e_d.
 struct Candidate {
   double score;
   Index t0, t1;
@@ -33,9 +35,13 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 // SurfaceQuad), with scores rounded to kSurfaceScoreQuantum so that ties stay ties under rigid motions.
 // On a surface a quad warped more than max_warp_deg (warp_deg: either diagonal's split) is no candidate either.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
+// `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 and
+// the order are then the input's, and each quad is formed from t0, so that the candidates and their scores are the
+// ones the input itself would give (renumbered).
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
-                      double max_warp_deg = std::numeric_limits<double>::infinity());
+                      double max_warp_deg = std::numeric_limits<double>::infinity(),
+                      std::span<const Index> input_triangle = {});
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.
@@ -54,7 +60,9 @@ struct Pairing {
 // Figure 6: take candidates in order, keep one whenever both triangles are still unpaired.
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted);
 
-// The quad-dominant mesh of a pairing: quads in the order of their smaller triangle, then the leftovers.
-QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing);
+// The quad-dominant mesh of a pairing: quads formed from their triangle first in the input's numbering
+// (`input_triangle` as for score_candidates), in the order of that triangle in `mesh`, then the leftovers.
+QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
+                  std::span<const Index> input_triangle = {});
 
 }  // namespace quadify

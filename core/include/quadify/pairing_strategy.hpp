@@ -21,6 +21,9 @@ struct PairingInput {
   double repair_max_path_cost = 2.0;  // ConvertOptions::repair_max_path_cost
   const RunControl& control;
   int threads = 0;
+  // Empty: the mesh is numbered as the input. Else the pipeline put it in spatial order (the core's Z order) and
+  // triangle t is input triangle input_triangle[t]: a strategy whose result depends on numbering reads the input's.
+  std::span<const Index> input_triangle = {};
 };
 
 // What it gives back. The pipeline checks every pair that is not known to be a candidate (so that no strategy

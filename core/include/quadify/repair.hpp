@@ -34,11 +34,13 @@ struct RepairLimits {
 // over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
 // `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality.
-// The searches are sequential; building their graph (the triangles renumbered in Z order) runs on up to
-// `threads` threads (0: all cores). Deterministic, and the same for any thread count. If `control` asks to stop,
-// returns the (valid) pairing reached so far; the caller checks `control.cancelled`.
+// The searches run in the core's spatial order of the triangles (a Z curve; the pipeline's meshes are in it
+// already: `in_spatial_order`, else repair renumbers the triangles itself, with the same result). They are
+// sequential; building their graph runs on up to `threads` threads (0: all cores). Deterministic, and the same for
+// any thread count. If `control` asks to stop, returns the (valid) pairing reached so far; the caller checks
+// `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
                        Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {},
-                       int threads = 0);
+                       int threads = 0, bool in_spatial_order = false);
 
 }  // namespace quadify

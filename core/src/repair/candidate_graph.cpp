@@ -7,11 +7,10 @@
 
 namespace quadify::repair_detail {
 
-// The candidate graph in the new numbering (rank[old] = new). Built in parallel blocks: each candidate writes
-// its own two sides, so blocks never write the same record field.
 CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacency,
-                               const std::vector<Candidate>& candidates, const std::vector<Index>& rank, int threads) {
+                               const std::vector<Candidate>& candidates, std::span<const Index> rank_of, int threads) {
   const size_t n = adjacency.neighbor.size();
+  const auto rank = [&](Index t) { return rank_of.empty() ? t : rank_of[t]; };
   CandidateGraph g;
   g.sides.assign(n, Sides{{kNone, kNone, kNone}, {0, 0, 0}});
   g.boundary.assign(n, 0);
@@ -24,8 +23,8 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
       for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
         for (int k = 0; k < 3; ++k) {
           if (adjacency.neighbor[t][k] != static_cast<int32_t>(other)) continue;
-          g.sides[rank[t]].to[k] = static_cast<int32_t>(rank[other]);
-          g.sides[rank[t]].score[k] = static_cast<float>(c.score);
+          g.sides[rank(t)].to[k] = static_cast<int32_t>(rank(other));
+          g.sides[rank(t)].score[k] = static_cast<float>(c.score);
         }
       }
       lo = std::min(lo, c.score);
@@ -44,7 +43,7 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
   detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       for (int32_t nb : adjacency.neighbor[t]) {
-        if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[rank[t]] = 1;
+        if (nb == kNone || (has_regions && mesh.regions[t] != mesh.regions[nb])) g.boundary[rank(t)] = 1;
       }
     }
   });

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "quadify/mesh.hpp"
@@ -35,9 +36,9 @@ struct CandidateGraph {
   }
 };
 
-// The candidate graph in the new numbering (rank[old] = new). Built in parallel blocks: each candidate writes
-// its own two sides, so blocks never write the same record field.
+// The candidate graph in the new numbering (rank[old] = new; empty: the mesh's own). Built in parallel blocks: each
+// candidate writes its own two sides, so blocks never write the same record field.
 CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacency,
-                               const std::vector<Candidate>& candidates, const std::vector<Index>& rank, int threads);
+                               const std::vector<Candidate>& candidates, std::span<const Index> rank, int threads);
 
 }  // namespace quadify::repair_detail

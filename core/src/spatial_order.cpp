@@ -1,0 +1,257 @@
+#include "spatial_order.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <limits>
+
+#include "parallel.hpp"
+#include "quadify/surface.hpp"
+#include "radix_sort.hpp"
+
+namespace quadify::detail {
+namespace {
+
+constexpr size_t kMaxTriangles = size_t{1} << 29;  // validation's limit: face·4 + side fits in 32 bits
+
+// x's low 24 bits to the even bits of the result (a 2D Morton code's x part).
+uint64_t spread2(uint64_t x) {
+  x &= 0xFFFFFF;
+  x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
+  x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
+  x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
+  x = (x | (x << 2)) & 0x3333333333333333ull;
+  return (x | (x << 1)) & 0x5555555555555555ull;
+}
+
+// x's low 16 bits to every third bit of the result (a 3D Morton code's x part).
+uint64_t spread3(uint64_t x) {
+  x &= 0xFFFF;
+  x = (x | (x << 32)) & 0x001F00000000FFFFull;
+  x = (x | (x << 16)) & 0x001F0000FF0000FFull;
+  x = (x | (x << 8)) & 0x100F00F00F00F00Full;
+  x = (x | (x << 4)) & 0x10C30C30C30C30C3ull;
+  return (x | (x << 2)) & 0x1249249249249249ull;
+}
+
+using Cell = std::array<uint32_t, 3>;
+
+// Every vertex's cell of the bounding box, 2^24 an axis in the plane (z is 0) and 2^16 in space.
+struct Quantized {
+  std::vector<Cell> cells;
+  bool planar = true;
+
+  uint64_t code(const Cell& c) const {
+    return planar ? spread2(c[0]) | (spread2(c[1]) << 1) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
+  }
+};
+
+Quantized quantize(const std::vector<Point3>& vertices, int threads) {
+  Quantized q;
+  q.planar = is_planar(vertices);
+  const int axes = q.planar ? 2 : 3;
+  const double top = q.planar ? double((1 << 24) - 1) : double((1 << 16) - 1);
+  const size_t n = vertices.size();
+  std::vector<std::pair<Point3, Point3>> boxes(block_count(n));
+  for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    Point3 lo = vertices[begin], hi = lo;
+    for (size_t v = begin + 1; v < end; ++v) {
+      lo = lo.cwiseMin(vertices[v]);
+      hi = hi.cwiseMax(vertices[v]);
+    }
+    boxes[b] = {lo, hi};
+  });
+  Point3 lo = boxes[0].first, hi = boxes[0].second;
+  for (const auto& [block_lo, block_hi] : boxes) {
+    lo = lo.cwiseMin(block_lo);
+    hi = hi.cwiseMax(block_hi);
+  }
+  Point3 scale;
+  for (int k = 0; k < 3; ++k) scale[k] = top / std::max(hi[k] - lo[k], std::numeric_limits<double>::min());
+  q.cells.resize(n);
+  for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      Cell& c = q.cells[v];
+      c = {0, 0, 0};
+      for (int k = 0; k < axes; ++k) c[k] = static_cast<uint32_t>(std::clamp((vertices[v][k] - lo[k]) * scale[k], 0.0, top));
+    }
+  });
+  return q;
+}
+
+struct Keyed {
+  uint64_t code;
+  Index id;
+};
+
+// The ids by code, ties in id order, as a Renumbering.
+Renumbering by_code(std::vector<Keyed> keyed, int threads) {
+  stable_radix_sort(keyed, [](const Keyed& k) { return k.code; }, 48);
+  Renumbering r;
+  const size_t n = keyed.size();
+  r.input.resize(n);
+  r.rank.resize(n);
+  for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      r.input[i] = keyed[i].id;
+      r.rank[keyed[i].id] = static_cast<Index>(i);
+    }
+  });
+  return r;
+}
+
+std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int threads) {
+  std::vector<Keyed> keyed(mesh.triangles.size());
+  for_each_block(keyed.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[t];
+      Cell centroid;
+      for (int k = 0; k < 3; ++k) {
+        const uint64_t sum = uint64_t{q.cells[tri[0]][k]} + q.cells[tri[1]][k] + q.cells[tri[2]][k];
+        centroid[k] = static_cast<uint32_t>(sum / 3);
+      }
+      keyed[t] = {q.code(centroid), static_cast<Index>(t)};
+    }
+  });
+  return keyed;
+}
+
+}  // namespace
+
+bool can_order(const TriMesh& mesh, int threads) {
+  const size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  if (nv == 0 || nt == 0 || nt > kMaxTriangles || nv > size_t(std::numeric_limits<int32_t>::max())) return false;
+  std::atomic<bool> usable{true};
+  for_each_block(nv, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v)
+      if (!mesh.vertices[v].allFinite()) usable = false;
+  });
+  for_each_block(nt, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)
+      for (Index v : mesh.triangles[t])
+        if (v >= nv) usable = false;
+  });
+  for (const TaggedEdge& e : mesh.tagged_edges)
+    if (e.v0 >= nv || e.v1 >= nv) return false;
+  return usable;
+}
+
+SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
+  const Quantized q = quantize(mesh.vertices, threads);
+  std::vector<Keyed> vertex_keys(mesh.vertices.size());
+  for_each_block(vertex_keys.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) vertex_keys[v] = {q.code(q.cells[v]), static_cast<Index>(v)};
+  });
+  SpatialOrder order;
+  order.vertices = by_code(std::move(vertex_keys), threads);
+  order.triangles = by_code(triangle_codes(mesh, q, threads), threads);
+  return order;
+}
+
+std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
+  return by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), threads).input;
+}
+
+TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) {
+  const auto& vertex_input = order.vertices.input;
+  const auto& vertex_rank = order.vertices.rank;
+  const auto& triangle_input = order.triangles.input;
+  TriMesh out;
+  out.vertices.resize(mesh.vertices.size());
+  for_each_block(out.vertices.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) out.vertices[v] = mesh.vertices[vertex_input[v]];
+  });
+  out.triangles.resize(mesh.triangles.size());
+  const bool has_regions = mesh.regions.size() == mesh.triangles.size();
+  if (has_regions) out.regions.resize(mesh.regions.size());
+  for_each_block(out.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[triangle_input[t]];
+      out.triangles[t] = {vertex_rank[tri[0]], vertex_rank[tri[1]], vertex_rank[tri[2]]};
+      if (has_regions) out.regions[t] = mesh.regions[triangle_input[t]];
+    }
+  });
+  if (!has_regions) out.regions = mesh.regions;  // a list of the wrong length: validation names it
+  out.tagged_edges = mesh.tagged_edges;
+  for (TaggedEdge& e : out.tagged_edges) e = {vertex_rank[e.v0], vertex_rank[e.v1], e.tag};
+  return out;
+}
+
+std::vector<std::array<Index, 3>> input_triangles(const TriMesh& mesh, const SpatialOrder& order, int threads) {
+  const auto& vertex_input = order.vertices.input;
+  std::vector<std::array<Index, 3>> out(mesh.triangles.size());
+  for_each_block(out.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[t];
+      out[order.triangles.input[t]] = {vertex_input[tri[0]], vertex_input[tri[1]], vertex_input[tri[2]]};
+    }
+  });
+  return out;
+}
+
+QuadMesh to_input_numbering(const QuadMesh& ordered, const SpatialOrder& order, std::vector<Point3> vertices,
+                            std::vector<TaggedEdge> tagged_edges, int threads, std::vector<uint32_t>& quad_position) {
+  const auto& vertex_input = order.vertices.input;
+  const auto& triangle_input = order.triangles.input;
+  const size_t n = triangle_input.size(), nq = ordered.quads.size(), nt = ordered.triangles.size();
+  constexpr uint32_t kEmpty = std::numeric_limits<uint32_t>::max();
+  // slot[input triangle]: the quad it is the first source of (q), or its leftover triangle (nq + j).
+  std::vector<uint32_t> slot(n, kEmpty);
+  for_each_block(nq, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t q = begin; q < end; ++q) slot[triangle_input[ordered.quad_sources[q][0]]] = static_cast<uint32_t>(q);
+  });
+  for_each_block(nt, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j)
+      slot[triangle_input[ordered.triangle_sources[j]]] = static_cast<uint32_t>(nq + j);
+  });
+  // Where each block of input triangles starts writing its quads and triangles.
+  std::vector<std::array<size_t, 2>> start(block_count(n) + 1, {0, 0});
+  for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    size_t quads = 0, triangles = 0;
+    for (size_t i = begin; i < end; ++i) {
+      quads += slot[i] < nq;
+      triangles += slot[i] >= nq && slot[i] != kEmpty;
+    }
+    start[b + 1] = {quads, triangles};
+  });
+  for (size_t b = 1; b < start.size(); ++b) start[b] = {start[b][0] + start[b - 1][0], start[b][1] + start[b - 1][1]};
+
+  QuadMesh out;
+  out.vertices = std::move(vertices);
+  out.tagged_edges = std::move(tagged_edges);
+  out.quads.resize(nq);
+  out.quad_sources.resize(nq);
+  out.triangles.resize(nt);
+  out.triangle_sources.resize(nt);
+  const bool has_regions = !ordered.quad_regions.empty() || !ordered.triangle_regions.empty();
+  if (has_regions) {
+    out.quad_regions.resize(nq);
+    out.triangle_regions.resize(nt);
+  }
+  quad_position.resize(nq);
+  auto input_source = [&](int32_t t) { return t == kNone ? kNone : static_cast<int32_t>(triangle_input[t]); };
+  for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    auto [p, r] = start[b];
+    for (size_t i = begin; i < end; ++i) {
+      const uint32_t s = slot[i];
+      if (s == kEmpty) continue;
+      if (s < nq) {
+        const auto& quad = ordered.quads[s];
+        out.quads[p] = {vertex_input[quad[0]], vertex_input[quad[1]], vertex_input[quad[2]], vertex_input[quad[3]]};
+        out.quad_sources[p] = {input_source(ordered.quad_sources[s][0]), input_source(ordered.quad_sources[s][1])};
+        if (has_regions) out.quad_regions[p] = ordered.quad_regions[s];
+        quad_position[s] = static_cast<uint32_t>(p++);
+      } else {
+        const size_t j = s - nq;
+        const auto& tri = ordered.triangles[j];
+        out.triangles[r] = {vertex_input[tri[0]], vertex_input[tri[1]], vertex_input[tri[2]]};
+        out.triangle_sources[r] = input_source(ordered.triangle_sources[j]);
+        if (has_regions) out.triangle_regions[r] = ordered.triangle_regions[j];
+        ++r;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace quadify::detail

@@ -1,0 +1,49 @@
+// Internal: a mesh's vertices and triangles renumbered along a Z (Morton) curve, so that the elements a stage
+// visits one after another, and the neighbours it reads, sit close in memory. gmsh numbers a Delaunay mesh in no
+// spatial order (the median index gap between neighbouring triangles is 156k at 1M): in file order nearly every
+// step from a triangle to its neighbours or its vertices misses the cache.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "quadify/mesh.hpp"
+
+namespace quadify::detail {
+
+// A permutation of elements: new element i is input element input[i], and rank[input[i]] == i.
+struct Renumbering {
+  std::vector<Index> input;
+  std::vector<Index> rank;
+};
+
+struct SpatialOrder {
+  Renumbering vertices, triangles;
+};
+
+// Whether the mesh can be put in spatial order before validation: it has vertices and triangles, every index is
+// in range and every coordinate finite (validation names the faults of any other mesh, in the input's numbering).
+bool can_order(const TriMesh& mesh, int threads);
+
+// Vertices in Z order of their coordinates, triangles in Z order of their centroids, ties in input order.
+// Coordinates are quantized (24 bits an axis in the plane, 16 in space) in the mesh's bounding box, and a
+// triangle's centroid is the mean of its quantized corners: the order does not depend on how a triangle's corners
+// are listed, nor on the input's numbering except among ties. Expects can_order(mesh).
+SpatialOrder spatial_order(const TriMesh& mesh, int threads);
+// The triangles alone, as spatial_order orders them (repair's searches, on a mesh not already in that order).
+std::vector<Index> triangle_order(const TriMesh& mesh, int threads);
+
+// The mesh in that order: triangles by new vertex ids, regions and tagged edges carried along (the tagged edges
+// keep their own order).
+TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads);
+// The triangles of `mesh` (in spatial order) put back in the input's numbering, corners as they are.
+std::vector<std::array<Index, 3>> input_triangles(const TriMesh& mesh, const SpatialOrder& order, int threads);
+
+// A QuadMesh assembled on the renumbered mesh, in the input's numbering: corners are input vertices, sources input
+// triangles, quads in order of their first source and leftover triangles in order of theirs (as assemble()
+// numbers them on the input). `vertices` and `tagged_edges` are the input's. quad_position[q] is the new index of
+// quad q of `ordered`.
+QuadMesh to_input_numbering(const QuadMesh& ordered, const SpatialOrder& order, std::vector<Point3> vertices,
+                            std::vector<TaggedEdge> tagged_edges, int threads, std::vector<uint32_t>& quad_position);
+
+}  // namespace quadify::detail
