@@ -1,0 +1,149 @@
+// The pipeline runs a planar mesh in spatial order (core/src/spatial_order.*) and maps the result back: a mesh
+// whose vertices and triangles are numbered differently gives the same result, in its own numbering.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
+
+namespace quadify {
+namespace {
+
+// `mesh` with its vertices and triangles permuted at random: new vertex i is vertex vertex_input[i] of the
+// original, new triangle t is triangle triangle_input[t] (corners in the same order).
+struct Shuffled {
+  TriMesh mesh;
+  std::vector<Index> vertex_input, triangle_input;
+};
+
+Shuffled shuffled(const TriMesh& mesh, uint32_t seed) {
+  std::mt19937 rng(seed);
+  Shuffled s;
+  s.vertex_input.resize(mesh.vertices.size());
+  s.triangle_input.resize(mesh.triangles.size());
+  std::iota(s.vertex_input.begin(), s.vertex_input.end(), Index{0});
+  std::iota(s.triangle_input.begin(), s.triangle_input.end(), Index{0});
+  std::shuffle(s.vertex_input.begin(), s.vertex_input.end(), rng);
+  std::shuffle(s.triangle_input.begin(), s.triangle_input.end(), rng);
+  std::vector<Index> vertex_rank(mesh.vertices.size());
+  for (size_t i = 0; i < s.vertex_input.size(); ++i) vertex_rank[s.vertex_input[i]] = static_cast<Index>(i);
+  for (Index v : s.vertex_input) s.mesh.vertices.push_back(mesh.vertices[v]);
+  for (Index t : s.triangle_input) {
+    const auto& tri = mesh.triangles[t];
+    s.mesh.triangles.push_back({vertex_rank[tri[0]], vertex_rank[tri[1]], vertex_rank[tri[2]]});
+    if (!mesh.regions.empty()) s.mesh.regions.push_back(mesh.regions[t]);
+  }
+  for (const TaggedEdge& e : mesh.tagged_edges) s.mesh.tagged_edges.push_back({vertex_rank[e.v0], vertex_rank[e.v1], e.tag});
+  return s;
+}
+
+// A result by what it is, not how it is numbered: each element keyed by its source triangles, with its corners
+// (as vertex ids of one numbering) from its smallest corner on, and its region.
+struct Canonical {
+  std::map<std::array<int32_t, 2>, std::pair<std::vector<Index>, int32_t>> elements;
+  std::set<std::array<int64_t, 3>> tagged_edges;
+  bool operator==(const Canonical&) const = default;
+};
+
+// `vertex`, `triangle`: the result's vertex and triangle ids to the ones compared (identity: empty).
+Canonical canonical(const QuadMesh& m, const std::vector<Index>& vertex, const std::vector<Index>& triangle) {
+  auto v_id = [&](Index v) { return vertex.empty() ? v : vertex[v]; };
+  auto t_id = [&](int32_t t) { return t == kNone || triangle.empty() ? t : static_cast<int32_t>(triangle[t]); };
+  auto element = [&](std::vector<Index> corners) {
+    for (Index& c : corners) c = v_id(c);
+    std::rotate(corners.begin(), std::min_element(corners.begin(), corners.end()), corners.end());
+    return corners;
+  };
+  Canonical c;
+  for (size_t q = 0; q < m.quads.size(); ++q) {
+    std::array<int32_t, 2> key{t_id(m.quad_sources[q][0]), t_id(m.quad_sources[q][1])};
+    std::sort(key.begin(), key.end());
+    c.elements[key] = {element({m.quads[q].begin(), m.quads[q].end()}), m.quad_regions.empty() ? -1 : m.quad_regions[q]};
+  }
+  for (size_t t = 0; t < m.triangles.size(); ++t) {
+    c.elements[{kNone, t_id(m.triangle_sources[t])}] = {element({m.triangles[t].begin(), m.triangles[t].end()}),
+                                                        m.triangle_regions.empty() ? -1 : m.triangle_regions[t]};
+  }
+  for (const TaggedEdge& e : m.tagged_edges)
+    c.tagged_edges.insert({std::min(v_id(e.v0), v_id(e.v1)), std::max(v_id(e.v0), v_id(e.v1)), e.tag});
+  return c;
+}
+
+std::vector<testing::NamedMesh> fixtures() {
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  testing::NamedMesh tagged{"perturbed_20x20_tagged", testing::perturbed_grid(20, 20, 0.2, 7)};
+  for (Index i = 0; i < 20; ++i) tagged.mesh.tagged_edges.push_back({10 * 21 + i, 10 * 21 + i + 1, 5});
+  meshes.push_back(std::move(tagged));
+  return meshes;
+}
+
+TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairing) {
+  const auto meshes = fixtures();
+  size_t gmsh_made = 0;
+  for (const auto& m : meshes) gmsh_made += m.name.ends_with(".msh");
+  ASSERT_GE(gmsh_made, 5u) << "the gmsh-made fixtures in tests/data were not read";
+  for (const auto& [name, mesh] : meshes) {
+    const Shuffled s = shuffled(mesh, 12);
+    for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kRepair, PairingStrategy::kOptimal}) {
+      for (const FieldSource source : {FieldSource::kGrid, FieldSource::kBoundary}) {
+        const std::string what = name + " pairing " + std::to_string(static_cast<int>(pairing)) + " field " +
+                                 std::to_string(static_cast<int>(source));
+        ConvertOptions options;
+        options.pairing = pairing;
+        options.field.source = source;
+        options.field.grid = testing::uniform_grid(30);
+        const ConvertResult a = convert(mesh, options);
+        const ConvertResult b = convert(s.mesh, options);
+        ASSERT_TRUE(a.status.is_ok() && b.status.is_ok()) << what << ": " << a.status.message() << b.status.message();
+        ASSERT_GT(a.mesh.quads.size(), 0u) << what;
+        // The same elements from the same source triangles with the same corners, regions and tagged edges.
+        EXPECT_TRUE(canonical(a.mesh, {}, {}) == canonical(b.mesh, s.vertex_input, s.triangle_input)) << what;
+        // The shuffled run's vertices are its input's, in its input's order.
+        ASSERT_EQ(b.mesh.vertices.size(), s.mesh.vertices.size()) << what;
+        EXPECT_TRUE(std::equal(b.mesh.vertices.begin(), b.mesh.vertices.end(), s.mesh.vertices.begin())) << what;
+        // Figures: sums in another order may differ in the last bits only.
+        const Metrics &x = a.metrics, &y = b.metrics;
+        EXPECT_EQ(x.quads, y.quads) << what;
+        EXPECT_EQ(x.triangles, y.triangles) << what;
+        EXPECT_NEAR(x.mean_e_g, y.mean_e_g, 1e-12) << what;
+        EXPECT_NEAR(x.mean_e_d, y.mean_e_d, 1e-12) << what;
+        EXPECT_DOUBLE_EQ(x.e_t, y.e_t) << what;
+        EXPECT_NEAR(x.min_scaled_jacobian, y.min_scaled_jacobian, 1e-12) << what;
+        EXPECT_EQ(a.warnings, b.warnings) << what;
+      }
+    }
+  }
+}
+
+TEST(SpatialOrder, FaultsNameTheInputsElementsHoweverItIsNumbered) {
+  const TriMesh grid = testing::perturbed_grid(30, 30, 0.2, 4);  // 1800 triangles, several blocks of the sorts
+  TriMesh repeated_vertex = grid, repeated_triangle = grid;
+  repeated_vertex.triangles[777][2] = repeated_vertex.triangles[777][0];
+  repeated_triangle.triangles.push_back(grid.triangles[1233]);  // triangle 1800 repeats triangle 1233
+  for (const uint32_t seed : {0u, 1u, 2u}) {
+    for (const bool vertex_fault : {true, false}) {
+      const TriMesh& mesh = vertex_fault ? repeated_vertex : repeated_triangle;
+      const Shuffled s = seed == 0 ? Shuffled{mesh, {}, {}} : shuffled(mesh, seed);
+      std::vector<Index> rank(mesh.triangles.size());  // input triangle → its id in s.mesh
+      for (size_t t = 0; t < rank.size(); ++t) rank[seed == 0 ? t : s.triangle_input[t]] = static_cast<Index>(t);
+      const ConvertResult r = convert(s.mesh, {});
+      ASSERT_EQ(r.status.code(), StatusCode::kInvalidArgument) << seed;
+      ASSERT_EQ(r.status.faults().size(), 1u) << seed << ": " << r.status.message();
+      const Fault& f = r.status.faults()[0];
+      const Index at = vertex_fault ? rank[777] : std::max(rank[1233], rank[1800]);  // a repeat names the later one
+      EXPECT_EQ(f.kind, vertex_fault ? FaultKind::kRepeatedVertex : FaultKind::kDuplicateTriangle) << seed;
+      EXPECT_EQ(f.index, at) << seed;
+      EXPECT_EQ(f.message.rfind("triangle " + std::to_string(at), 0), 0u) << seed << ": " << f.message;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadify
