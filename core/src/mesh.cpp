@@ -2,94 +2,147 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
+
+#include "parallel.hpp"
 
 namespace quadify {
 namespace {
 
-// A face side a→b; edges are matched by bucketing sides under their smaller vertex (counting sort),
-// then by the larger vertex within each bucket. O(n) for bounded vertex degree.
+// A face side a→b; edges are matched by bucketing sides under their smaller vertex (counting sort), then by the
+// larger vertex within each bucket. O(n) for bounded vertex degree. In parallel: sides are first split by fixed
+// ranges of their smaller vertex (fixed whatever the thread count), each range then matched on its own; edges are
+// numbered by (smaller, larger) vertex as a serial pass would number them.
 struct Side {
-  Index hi;
+  Index lo, hi;
   uint32_t face_side;  // face·4 + k
 };
 
-template <typename SideCount, typename Corner>
-EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_count, Corner corner) {
-  std::vector<uint32_t> start(vertex_count + 1, 0);
-  for (size_t f = 0; f < face_count; ++f) {
-    const int n = side_count(f);
-    for (int k = 0; k < n; ++k) {
-      const Index a = corner(f, k), b = corner(f, (k + 1) % n);
-      ++start[std::min(a, b) + 1];
-    }
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<Side> sides(start.back());
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (size_t f = 0; f < face_count; ++f) {
-    const int n = side_count(f);
-    for (int k = 0; k < n; ++k) {
-      const Index a = corner(f, k), b = corner(f, (k + 1) % n);
-      sides[fill[std::min(a, b)]++] = {std::max(a, b), static_cast<uint32_t>(f * 4 + k)};
-    }
-  }
-  fill.clear();
-  fill.shrink_to_fit();
+constexpr size_t kVertexRange = size_t{1} << 14;
 
-  EdgeTopology topo;
-  topo.edges.reserve(sides.size() / 2 + 16);
-  topo.edge_faces.reserve(sides.size() / 2 + 16);
-  topo.edge_face_count.reserve(sides.size() / 2 + 16);
-  topo.side_edge.assign(face_count * 4, kNone);
-  for (size_t lo = 0; lo < vertex_count; ++lo) {
-    const auto first = sides.begin() + start[lo], last = sides.begin() + start[lo + 1];
-    if (first == last) continue;
-    std::sort(first, last,
-              [](const Side& x, const Side& y) { return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side; });
-    for (auto it = first; it != last;) {
-      auto run = it;
-      while (run != last && run->hi == it->hi) ++run;
-      const auto id = static_cast<int32_t>(topo.edges.size());
-      topo.edges.push_back({static_cast<Index>(lo), it->hi});
-      std::array<int32_t, 2> faces{kNone, kNone};
-      int count = 0;
-      for (auto s = it; s != run; ++s, ++count) {
-        if (count < 2) faces[count] = static_cast<int32_t>(s->face_side / 4);
-        topo.side_edge[s->face_side] = id;
+template <typename SideCount, typename Corner>
+EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_count, Corner corner, int threads) {
+  const size_t ranges = std::max<size_t>(1, detail::block_count(vertex_count, kVertexRange));
+  const size_t face_blocks = detail::block_count(face_count);
+  auto for_each_side = [&](size_t begin, size_t end, auto&& fn) {
+    for (size_t f = begin; f < end; ++f) {
+      const int n = side_count(f);
+      for (int k = 0; k < n; ++k) {
+        const Index a = corner(f, k), b = corner(f, (k + 1) % n);
+        fn(Side{std::min(a, b), std::max(a, b), static_cast<uint32_t>(f * 4 + k)});
       }
-      topo.edge_faces.push_back(faces);
-      topo.edge_face_count.push_back(static_cast<uint8_t>(std::min(count, 255)));
-      it = run;
     }
+  };
+  // Sides per (face block, vertex range); then where each face block writes each range's sides, range by range.
+  std::vector<uint32_t> at(face_blocks * ranges, 0);
+  detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
+    for_each_side(begin, end, [&](const Side& s) { ++at[b * ranges + s.lo / kVertexRange]; });
+  });
+  std::vector<uint32_t> range_start(ranges + 1, 0);
+  for (size_t r = 0; r < ranges; ++r) {
+    uint32_t sum = range_start[r];
+    for (size_t b = 0; b < face_blocks; ++b) sum += std::exchange(at[b * ranges + r], sum);
+    range_start[r + 1] = sum;
   }
+  std::vector<Side> sides(range_start[ranges]);
+  detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
+    for_each_side(begin, end, [&](const Side& s) { sides[at[b * ranges + s.lo / kVertexRange]++] = s; });
+  });
+  at = {};
+
+  // Each range: sides by smaller vertex, then by (larger vertex, face side); its edges in that order.
+  struct RangeEdges {
+    std::vector<std::array<Index, 2>> edges;
+    std::vector<uint32_t> first_side;  // into the range's sorted sides, one past the end last
+  };
+  std::vector<RangeEdges> per_range(ranges);
+  std::vector<Side> sorted(sides.size());
+  detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
+    std::vector<uint32_t> count(kVertexRange + 1);
+    for (size_t r = r_begin; r < r_end; ++r) {
+      const uint32_t begin = range_start[r], end = range_start[r + 1];
+      const size_t base = r * kVertexRange;
+      std::fill(count.begin(), count.end(), 0u);
+      for (uint32_t i = begin; i < end; ++i) ++count[sides[i].lo - base + 1];
+      for (size_t v = 0; v < kVertexRange; ++v) count[v + 1] += count[v];
+      for (uint32_t i = begin; i < end; ++i) sorted[begin + count[sides[i].lo - base]++] = sides[i];
+      RangeEdges& out = per_range[r];
+      out.edges.reserve((end - begin) / 2 + 16);
+      out.first_side.reserve((end - begin) / 2 + 16);
+      for (uint32_t i = begin; i < end;) {
+        uint32_t bucket_end = i;
+        while (bucket_end < end && sorted[bucket_end].lo == sorted[i].lo) ++bucket_end;
+        std::sort(sorted.begin() + i, sorted.begin() + bucket_end, [](const Side& x, const Side& y) {
+          return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side;
+        });
+        for (uint32_t j = i; j < bucket_end; ++j) {
+          if (j > i && sorted[j].hi == sorted[j - 1].hi) continue;
+          out.edges.push_back({sorted[j].lo, sorted[j].hi});
+          out.first_side.push_back(j - begin);
+        }
+        i = bucket_end;
+      }
+      out.first_side.push_back(end - begin);
+    }
+  }, 1);
+  sides = {};
+
+  std::vector<size_t> edge_start(ranges + 1, 0);
+  for (size_t r = 0; r < ranges; ++r) edge_start[r + 1] = edge_start[r] + per_range[r].edges.size();
+  EdgeTopology topo;
+  const size_t edge_count = edge_start[ranges];
+  topo.edges.resize(edge_count);
+  topo.edge_faces.resize(edge_count);
+  topo.edge_face_count.resize(edge_count);
+  topo.side_edge.assign(face_count * 4, kNone);
+  detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
+    for (size_t r = r_begin; r < r_end; ++r) {
+      const RangeEdges& in = per_range[r];
+      const Side* range_sides = sorted.data() + range_start[r];
+      for (size_t e = 0; e < in.edges.size(); ++e) {
+        const auto id = static_cast<int32_t>(edge_start[r] + e);
+        topo.edges[id] = in.edges[e];
+        std::array<int32_t, 2> faces{kNone, kNone};
+        int count = 0;
+        for (uint32_t j = in.first_side[e]; j < in.first_side[e + 1]; ++j, ++count) {
+          if (count < 2) faces[count] = static_cast<int32_t>(range_sides[j].face_side / 4);
+          topo.side_edge[range_sides[j].face_side] = id;
+        }
+        topo.edge_faces[id] = faces;
+        topo.edge_face_count[id] = static_cast<uint8_t>(std::min(count, 255));
+      }
+    }
+  }, 1);
   return topo;
 }
 
 }  // namespace
 
-TriAdjacency build_adjacency(const TriMesh& mesh) {
+TriAdjacency build_adjacency(const TriMesh& mesh, int threads) {
   const auto& T = mesh.triangles;
   TriAdjacency adj;
   adj.topology = match_sides(
-      mesh.vertices.size(), T.size(), [](size_t) { return 3; }, [&](size_t f, int k) { return T[f][k]; });
+      mesh.vertices.size(), T.size(), [](size_t) { return 3; }, [&](size_t f, int k) { return T[f][k]; }, threads);
   adj.neighbor.resize(T.size());
-  for (size_t t = 0; t < T.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const auto e = static_cast<size_t>(adj.topology.edge_of(t, k));
-      const auto& faces = adj.topology.edge_faces[e];
-      const bool manifold = adj.topology.edge_face_count[e] == 2;
-      adj.neighbor[t][k] = !manifold ? kNone : (faces[0] == static_cast<int32_t>(t) ? faces[1] : faces[0]);
+  detail::for_each_block(T.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const auto e = static_cast<size_t>(adj.topology.edge_of(t, k));
+        const auto& faces = adj.topology.edge_faces[e];
+        const bool manifold = adj.topology.edge_face_count[e] == 2;
+        adj.neighbor[t][k] = !manifold ? kNone : (faces[0] == static_cast<int32_t>(t) ? faces[1] : faces[0]);
+      }
     }
-  }
+  });
   return adj;
 }
 
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,
-                                 const std::vector<std::array<Index, 3>>& triangles) {
+                                 const std::vector<std::array<Index, 3>>& triangles, int threads) {
   const size_t nq = quads.size();
   return match_sides(
       vertex_count, nq + triangles.size(), [nq](size_t f) { return f < nq ? 4 : 3; },
-      [&](size_t f, int k) { return f < nq ? quads[f][k] : triangles[f - nq][k]; });
+      [&](size_t f, int k) { return f < nq ? quads[f][k] : triangles[f - nq][k]; }, threads);
 }
 
 int32_t find_edge(const EdgeTopology& topology, Index a, Index b) {

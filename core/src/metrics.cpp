@@ -111,7 +111,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   }
 
   // Eq. 12: dv is the number of nodes sharing an element edge with the node.
-  const EdgeTopology topo = build_edge_topology(V.size(), mesh.quads, mesh.triangles);
+  const EdgeTopology topo = build_edge_topology(V.size(), mesh.quads, mesh.triangles, threads);
   std::vector<uint32_t> degree(V.size(), 0);
   for (const auto& e : topo.edges) {
     ++degree[e[0]];

@@ -154,7 +154,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
     in_input_order.triangles = detail::input_triangles(mesh, order, options.threads);
     in_input_order.regions = input.regions;
     in_input_order.tagged_edges = input.tagged_edges;
-    field_status = build_field(in_input_order, build_adjacency(in_input_order), options.field, control,
+    field_status = build_field(in_input_order, build_adjacency(in_input_order, options.threads), options.field, control,
                                options.threads, field, field_context);
     input.vertices = std::move(in_input_order.vertices);
   } else {

@@ -269,10 +269,10 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     std::vector<uint32_t> original(mesh.triangles.size());
     std::iota(original.begin(), original.end(), 0u);
     if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
-      check.adjacency = build_adjacency(mesh);
+      check.adjacency = build_adjacency(mesh, threads);
       if (!check.planar && faults.empty()) {
         check.reoriented = orient_components(mesh, check.adjacency, faults);
-        if (check.reoriented > 0) check.adjacency = build_adjacency(mesh);
+        if (check.reoriented > 0) check.adjacency = build_adjacency(mesh, threads);
       }
       check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control);
       check_tagged_edges(mesh, &check.adjacency.topology, faults);
@@ -285,7 +285,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
         unique.triangles.push_back(mesh.triangles[t]);
         original.push_back(static_cast<uint32_t>(t));
       }
-      const TriAdjacency adjacency = build_adjacency(unique);
+      const TriAdjacency adjacency = build_adjacency(unique, threads);
       check_topology(unique, adjacency.topology, original, check.planar, faults, control);
       check_tagged_edges(mesh, &adjacency.topology, faults);
     }

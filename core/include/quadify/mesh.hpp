@@ -64,12 +64,13 @@ struct TriAdjacency {
   EdgeTopology topology;
 };
 
-// Builds the adjacency in O(n) from edges bucketed by their smaller vertex. Assumes validated input.
-TriAdjacency build_adjacency(const TriMesh& mesh);
+// Builds the adjacency in O(n) from edges bucketed by their smaller vertex. Assumes validated input (indices in
+// range). Runs on up to `threads` threads (0: all cores); the result does not depend on it.
+TriAdjacency build_adjacency(const TriMesh& mesh, int threads = 0);
 
-// Edges of a mixed mesh; faces are the quads followed by the triangles.
+// Edges of a mixed mesh; faces are the quads followed by the triangles. Threads as for build_adjacency.
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,
-                                 const std::vector<std::array<Index, 3>>& triangles);
+                                 const std::vector<std::array<Index, 3>>& triangles, int threads = 0);
 
 // The id of edge {a, b}, or kNone (binary search: edges are sorted by (smaller, larger) vertex).
 int32_t find_edge(const EdgeTopology& topology, Index a, Index b);
