@@ -50,29 +50,31 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   });
   at = {};
 
-  // Each range: sides by smaller vertex, then by (larger vertex, face side); its edges in that order.
+  // Each range, in place: sides by smaller vertex, then by (larger vertex, face side); its edges in that order.
   struct RangeEdges {
     std::vector<std::array<Index, 2>> edges;
     std::vector<uint32_t> first_side;  // into the range's sorted sides, one past the end last
   };
   std::vector<RangeEdges> per_range(ranges);
-  std::vector<Side> sorted(sides.size());
   detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
     std::vector<uint32_t> count(kVertexRange + 1);
+    std::vector<Side> scratch;
     for (size_t r = r_begin; r < r_end; ++r) {
       const uint32_t begin = range_start[r], end = range_start[r + 1];
       const size_t base = r * kVertexRange;
+      scratch.assign(sides.begin() + begin, sides.begin() + end);
       std::fill(count.begin(), count.end(), 0u);
-      for (uint32_t i = begin; i < end; ++i) ++count[sides[i].lo - base + 1];
+      for (const Side& side : scratch) ++count[side.lo - base + 1];
       for (size_t v = 0; v < kVertexRange; ++v) count[v + 1] += count[v];
-      for (uint32_t i = begin; i < end; ++i) sorted[begin + count[sides[i].lo - base]++] = sides[i];
+      const auto sorted = sides.begin();
+      for (const Side& side : scratch) sorted[begin + count[side.lo - base]++] = side;
       RangeEdges& out = per_range[r];
       out.edges.reserve((end - begin) / 2 + 16);
       out.first_side.reserve((end - begin) / 2 + 16);
       for (uint32_t i = begin; i < end;) {
         uint32_t bucket_end = i;
         while (bucket_end < end && sorted[bucket_end].lo == sorted[i].lo) ++bucket_end;
-        std::sort(sorted.begin() + i, sorted.begin() + bucket_end, [](const Side& x, const Side& y) {
+        std::sort(sorted + i, sorted + bucket_end, [](const Side& x, const Side& y) {
           return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side;
         });
         for (uint32_t j = i; j < bucket_end; ++j) {
@@ -85,7 +87,6 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
       out.first_side.push_back(end - begin);
     }
   }, 1);
-  sides = {};
 
   std::vector<size_t> edge_start(ranges + 1, 0);
   for (size_t r = 0; r < ranges; ++r) edge_start[r + 1] = edge_start[r] + per_range[r].edges.size();
@@ -98,7 +99,7 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
     for (size_t r = r_begin; r < r_end; ++r) {
       const RangeEdges& in = per_range[r];
-      const Side* range_sides = sorted.data() + range_start[r];
+      const Side* range_sides = sides.data() + range_start[r];
       for (size_t e = 0; e < in.edges.size(); ++e) {
         const auto id = static_cast<int32_t>(edge_start[r] + e);
         topo.edges[id] = in.edges[e];

@@ -14,10 +14,9 @@ namespace {
 
 constexpr size_t kMaxTriangles = size_t{1} << 29;  // validation's limit: face·4 + side fits in 32 bits
 
-// x's low 24 bits to the even bits of the result (a 2D Morton code's x part).
+// x's low 16 bits to the even bits of the result (a 2D Morton code's x part).
 uint64_t spread2(uint64_t x) {
-  x &= 0xFFFFFF;
-  x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
+  x &= 0xFFFF;
   x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
   x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
   x = (x | (x << 2)) & 0x3333333333333333ull;
@@ -36,7 +35,10 @@ uint64_t spread3(uint64_t x) {
 
 using Cell = std::array<uint32_t, 3>;
 
-// Every vertex's cell of the bounding box, 2^24 an axis in the plane (z is 0) and 2^16 in space.
+// The Morton code's bits: 16 an axis.
+int q_bits(const TriMesh& mesh) { return is_planar(mesh.vertices) ? 32 : 48; }
+
+// Every vertex's cell of the bounding box, 2^16 an axis (in the plane, z is 0).
 struct Quantized {
   std::vector<Cell> cells;
   bool planar = true;
@@ -50,7 +52,7 @@ Quantized quantize(const std::vector<Point3>& vertices, int threads) {
   Quantized q;
   q.planar = is_planar(vertices);
   const int axes = q.planar ? 2 : 3;
-  const double top = q.planar ? double((1 << 24) - 1) : double((1 << 16) - 1);
+  const double top = double((1 << 16) - 1);
   const size_t n = vertices.size();
   std::vector<std::pair<Point3, Point3>> boxes(block_count(n));
   for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
@@ -84,9 +86,9 @@ struct Keyed {
   Index id;
 };
 
-// The ids by code, ties in id order, as a Renumbering.
-Renumbering by_code(std::vector<Keyed> keyed, int threads) {
-  stable_radix_sort(keyed, [](const Keyed& k) { return k.code; }, 48);
+// The ids by code (of `bits` bits), ties in id order, as a Renumbering.
+Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
+  stable_radix_sort(keyed, [](const Keyed& k) { return k.code; }, bits);
   Renumbering r;
   const size_t n = keyed.size();
   r.input.resize(n);
@@ -137,19 +139,29 @@ bool can_order(const TriMesh& mesh, int threads) {
 }
 
 SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
-  const Quantized q = quantize(mesh.vertices, threads);
-  std::vector<Keyed> vertex_keys(mesh.vertices.size());
-  for_each_block(vertex_keys.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t v = begin; v < end; ++v) vertex_keys[v] = {q.code(q.cells[v]), static_cast<Index>(v)};
-  });
   SpatialOrder order;
-  order.vertices = by_code(std::move(vertex_keys), threads);
-  order.triangles = by_code(triangle_codes(mesh, q, threads), threads);
+  order.triangles = by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), q_bits(mesh), threads);
+  // Vertices in the order the ordered triangles first reach them (then those of no triangle, in input order): one
+  // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles.
+  const size_t nv = mesh.vertices.size();
+  constexpr Index kUnset = std::numeric_limits<Index>::max();
+  Renumbering& v = order.vertices;
+  v.rank.assign(nv, kUnset);
+  Index next = 0;
+  for (Index t : order.triangles.input)
+    for (Index c : mesh.triangles[t])
+      if (v.rank[c] == kUnset) v.rank[c] = next++;
+  for (Index& r : v.rank)
+    if (r == kUnset) r = next++;
+  v.input.resize(nv);
+  for_each_block(nv, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) v.input[v.rank[i]] = static_cast<Index>(i);
+  });
   return order;
 }
 
 std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
-  return by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), threads).input;
+  return by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), q_bits(mesh), threads).input;
 }
 
 TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) {

@@ -25,12 +25,13 @@ struct SpatialOrder {
 // in range and every coordinate finite (validation names the faults of any other mesh, in the input's numbering).
 bool can_order(const TriMesh& mesh, int threads);
 
-// Vertices in Z order of their coordinates, triangles in Z order of their centroids, ties in input order.
-// Coordinates are quantized (24 bits an axis in the plane, 16 in space) in the mesh's bounding box, and a
-// triangle's centroid is the mean of its quantized corners: the order does not depend on how a triangle's corners
-// are listed, nor on the input's numbering except among ties. Expects can_order(mesh).
+// Triangles in Z order of their centroids, ties in input order; vertices in the order those triangles first use
+// them (then the unused ones, in input order). Coordinates are quantized to 2^16 cells an axis of the mesh's
+// bounding box, and a triangle's centroid is the mean of its quantized corners: the triangles' order does not
+// depend on how their corners are listed, nor on the input's numbering except among ties. Expects can_order(mesh).
 SpatialOrder spatial_order(const TriMesh& mesh, int threads);
-// The triangles alone, as spatial_order orders them (repair's searches, on a mesh not already in that order).
+// The triangles alone, as spatial_order orders them (repair's searches, on a mesh not already in that order);
+// the same order of any mesh whose triangles and coordinates are the same.
 std::vector<Index> triangle_order(const TriMesh& mesh, int threads);
 
 // The mesh in that order: triangles by new vertex ids, regions and tagged edges carried along (the tagged edges
