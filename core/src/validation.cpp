@@ -98,6 +98,25 @@ std::vector<uint8_t> find_duplicates(const TriMesh& mesh, FaultList& faults) {
   return duplicate;
 }
 
+// Whether some triangles may repeat another's vertices. A repeat shares all three sides with its twin: either one of
+// them is shared by three triangles or more, or the twin is its neighbour across all three. Where neither is
+// seen there is no repeat, and find_duplicates need not run.
+bool may_have_repeats(const TriAdjacency& adjacency, int threads) {
+  std::atomic<bool> may{false};
+  detail::for_each_block(adjacency.neighbor.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& nb = adjacency.neighbor[t];
+      if ((nb[0] != kNone && (nb[0] == nb[1] || nb[0] == nb[2])) || (nb[1] != kNone && nb[1] == nb[2])) may = true;
+    }
+  });
+  const auto& count = adjacency.topology.edge_face_count;
+  detail::for_each_block(count.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t e = begin; e < end; ++e)
+      if (count[e] > 2) may = true;
+  });
+  return may;
+}
+
 // Whether triangle t runs along its side from lo to hi (as opposed to hi to lo).
 bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
   for (int k = 0; k < 3; ++k)
@@ -157,28 +176,43 @@ size_t orient_components(TriMesh& mesh, const TriAdjacency& adjacency, FaultList
 // `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed). A fold
 // (two triangles running a shared edge the same way) is a fault of planar meshes only: a surface's orientation
 // is made consistent by orient_components.
-void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
-                    FaultList& faults, const RunControl& control) {
-  for (size_t e = 0; e < topo.edges.size(); ++e) {
-    if (e % RunControl::kPollInterval == 0 && !control.keep_going(Stage::kValidate, e, topo.edges.size())) return;
-    const int count = topo.edge_face_count[e];
-    if (count < 2) continue;
-    const auto [lo, hi] = topo.edges[e];
-    const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
-    const size_t t0 = original[f0], t1 = original[f1];
-    const bool folded =
-        planar && count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
-    if (count <= 2 && !folded) continue;
-    const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
-    if (count > 2) {
-      faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(t0),
-                 edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(t0) + ", " + tri_name(t1) +
-                     ", ...)");
-    } else {
-      faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(t1),
-                 tri_name(t1) + " folds over " + tri_name(t0) + " across " + edge);
-    }
+// One edge's fault, if any: shared by more than two triangles, or a fold.
+void check_edge(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
+                size_t e, FaultList& faults) {
+  const int count = topo.edge_face_count[e];
+  if (count < 2) return;
+  const auto [lo, hi] = topo.edges[e];
+  const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
+  const size_t t0 = original[f0], t1 = original[f1];
+  const bool folded =
+      planar && count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
+  if (count <= 2 && !folded) return;
+  const std::string edge = "edge (" + std::to_string(lo) + ", " + std::to_string(hi) + ")";
+  if (count > 2) {
+    faults.add(FaultKind::kNonManifoldEdge, static_cast<int64_t>(t0),
+               edge + " is shared by " + std::to_string(count) + " triangles (" + tri_name(t0) + ", " + tri_name(t1) +
+                   ", ...)");
+  } else {
+    faults.add(FaultKind::kOverlappingTriangles, static_cast<int64_t>(t1),
+               tri_name(t1) + " folds over " + tri_name(t0) + " across " + edge);
   }
+}
+
+// Every edge's fault, in fixed blocks of edges on up to `threads` threads, listed in edge order.
+void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
+                    FaultList& faults, const RunControl& control, int threads) {
+  std::vector<FaultList> per_block(detail::block_count(topo.edges.size()));
+  const detail::BlockControl block_control(control);
+  std::atomic<bool> stop{false};
+  detail::for_each_block(topo.edges.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    if (stop.load(std::memory_order_relaxed) ||
+        !block_control.keep_going(Stage::kValidate, begin, topo.edges.size())) {
+      stop = true;
+      return;
+    }
+    for (size_t e = begin; e < end; ++e) check_edge(mesh, topo, original, planar, e, per_block[b]);
+  });
+  for (const FaultList& block : per_block) faults.append(block);
 }
 
 void check_tagged_edges(const TriMesh& mesh, const EdgeTopology* topo, FaultList& faults) {
@@ -265,16 +299,18 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
   }
 
   if (indices_usable) {
-    const std::vector<uint8_t> duplicate = find_duplicates(mesh, faults);
+    TriAdjacency adjacency = build_adjacency(mesh, threads);
+    const std::vector<uint8_t> duplicate =
+        may_have_repeats(adjacency, threads) ? find_duplicates(mesh, faults) : std::vector<uint8_t>{};
     std::vector<uint32_t> original(mesh.triangles.size());
     std::iota(original.begin(), original.end(), 0u);
     if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
-      check.adjacency = build_adjacency(mesh, threads);
+      check.adjacency = std::move(adjacency);
       if (!check.planar && faults.empty()) {
         check.reoriented = orient_components(mesh, check.adjacency, faults);
         if (check.reoriented > 0) check.adjacency = build_adjacency(mesh, threads);
       }
-      check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control);
+      check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control, threads);
       check_tagged_edges(mesh, &check.adjacency.topology, faults);
     } else {  // check the rest of the topology as if the repeats were not there
       TriMesh unique;
@@ -286,7 +322,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
         original.push_back(static_cast<uint32_t>(t));
       }
       const TriAdjacency adjacency = build_adjacency(unique, threads);
-      check_topology(unique, adjacency.topology, original, check.planar, faults, control);
+      check_topology(unique, adjacency.topology, original, check.planar, faults, control, threads);
       check_tagged_edges(mesh, &adjacency.topology, faults);
     }
   } else {
