@@ -56,37 +56,40 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
     std::vector<uint32_t> first_side;  // into the range's sorted sides, one past the end last
   };
   std::vector<RangeEdges> per_range(ranges);
-  detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
-    std::vector<uint32_t> count(kVertexRange + 1);
-    std::vector<Side> scratch;
-    for (size_t r = r_begin; r < r_end; ++r) {
-      const uint32_t begin = range_start[r], end = range_start[r + 1];
-      const size_t base = r * kVertexRange;
-      scratch.assign(sides.begin() + begin, sides.begin() + end);
-      std::fill(count.begin(), count.end(), 0u);
-      for (const Side& side : scratch) ++count[side.lo - base + 1];
-      for (size_t v = 0; v < kVertexRange; ++v) count[v + 1] += count[v];
-      const auto sorted = sides.begin();
-      for (const Side& side : scratch) sorted[begin + count[side.lo - base]++] = side;
-      RangeEdges& out = per_range[r];
-      out.edges.reserve((end - begin) / 2 + 16);
-      out.first_side.reserve((end - begin) / 2 + 16);
-      for (uint32_t i = begin; i < end;) {
-        uint32_t bucket_end = i;
-        while (bucket_end < end && sorted[bucket_end].lo == sorted[i].lo) ++bucket_end;
-        std::sort(sorted + i, sorted + bucket_end, [](const Side& x, const Side& y) {
-          return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side;
-        });
-        for (uint32_t j = i; j < bucket_end; ++j) {
-          if (j > i && sorted[j].hi == sorted[j - 1].hi) continue;
-          out.edges.push_back({sorted[j].lo, sorted[j].hi});
-          out.first_side.push_back(j - begin);
+  detail::for_each_block(
+      ranges, threads,
+      [&](size_t, size_t r_begin, size_t r_end) {
+        std::vector<uint32_t> count(kVertexRange + 1);
+        std::vector<Side> scratch;
+        for (size_t r = r_begin; r < r_end; ++r) {
+          const uint32_t begin = range_start[r], end = range_start[r + 1];
+          const size_t base = r * kVertexRange;
+          scratch.assign(sides.begin() + begin, sides.begin() + end);
+          std::fill(count.begin(), count.end(), 0u);
+          for (const Side& side : scratch) ++count[side.lo - base + 1];
+          for (size_t v = 0; v < kVertexRange; ++v) count[v + 1] += count[v];
+          const auto sorted = sides.begin();
+          for (const Side& side : scratch) sorted[begin + count[side.lo - base]++] = side;
+          RangeEdges& out = per_range[r];
+          out.edges.reserve((end - begin) / 2 + 16);
+          out.first_side.reserve((end - begin) / 2 + 16);
+          for (uint32_t i = begin; i < end;) {
+            uint32_t bucket_end = i;
+            while (bucket_end < end && sorted[bucket_end].lo == sorted[i].lo) ++bucket_end;
+            std::sort(sorted + i, sorted + bucket_end, [](const Side& x, const Side& y) {
+              return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side;
+            });
+            for (uint32_t j = i; j < bucket_end; ++j) {
+              if (j > i && sorted[j].hi == sorted[j - 1].hi) continue;
+              out.edges.push_back({sorted[j].lo, sorted[j].hi});
+              out.first_side.push_back(j - begin);
+            }
+            i = bucket_end;
+          }
+          out.first_side.push_back(end - begin);
         }
-        i = bucket_end;
-      }
-      out.first_side.push_back(end - begin);
-    }
-  }, 1);
+      },
+      1);
 
   std::vector<size_t> edge_start(ranges + 1, 0);
   for (size_t r = 0; r < ranges; ++r) edge_start[r + 1] = edge_start[r] + per_range[r].edges.size();
@@ -96,24 +99,27 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   topo.edge_faces.resize(edge_count);
   topo.edge_face_count.resize(edge_count);
   topo.side_edge.assign(face_count * 4, kNone);
-  detail::for_each_block(ranges, threads, [&](size_t, size_t r_begin, size_t r_end) {
-    for (size_t r = r_begin; r < r_end; ++r) {
-      const RangeEdges& in = per_range[r];
-      const Side* range_sides = sides.data() + range_start[r];
-      for (size_t e = 0; e < in.edges.size(); ++e) {
-        const auto id = static_cast<int32_t>(edge_start[r] + e);
-        topo.edges[id] = in.edges[e];
-        std::array<int32_t, 2> faces{kNone, kNone};
-        int count = 0;
-        for (uint32_t j = in.first_side[e]; j < in.first_side[e + 1]; ++j, ++count) {
-          if (count < 2) faces[count] = static_cast<int32_t>(range_sides[j].face_side / 4);
-          topo.side_edge[range_sides[j].face_side] = id;
+  detail::for_each_block(
+      ranges, threads,
+      [&](size_t, size_t r_begin, size_t r_end) {
+        for (size_t r = r_begin; r < r_end; ++r) {
+          const RangeEdges& in = per_range[r];
+          const Side* range_sides = sides.data() + range_start[r];
+          for (size_t e = 0; e < in.edges.size(); ++e) {
+            const auto id = static_cast<int32_t>(edge_start[r] + e);
+            topo.edges[id] = in.edges[e];
+            std::array<int32_t, 2> faces{kNone, kNone};
+            int count = 0;
+            for (uint32_t j = in.first_side[e]; j < in.first_side[e + 1]; ++j, ++count) {
+              if (count < 2) faces[count] = static_cast<int32_t>(range_sides[j].face_side / 4);
+              topo.side_edge[range_sides[j].face_side] = id;
+            }
+            topo.edge_faces[id] = faces;
+            topo.edge_face_count[id] = static_cast<uint8_t>(std::min(count, 255));
+          }
         }
-        topo.edge_faces[id] = faces;
-        topo.edge_face_count[id] = static_cast<uint8_t>(std::min(count, 255));
-      }
-    }
-  }, 1);
+      },
+      1);
   return topo;
 }
 

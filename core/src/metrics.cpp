@@ -1,6 +1,7 @@
 #include "quadify/metrics.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -91,18 +92,29 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   }
   const size_t measured_quads = m.quads - unmeasured_quads;
   m.unmeasured_elements = unmeasured_quads;
-  for (const auto& t : mesh.triangles) {
-    const auto p = corners3(V, t);
-    const TangentFrame frame = planar ? TangentFrame{} : triangle_frame(p[0], p[1], p[2]);  // its own normal
-    const double sj = triangle_scaled_jacobian(frame.to_plane(p[0]), frame.to_plane(p[1]), frame.to_plane(p[2]));
-    const double aspect = aspect_ratio(p);
-    if (!std::isfinite(sj)) {
-      ++m.unmeasured_elements;
-    } else {
-      m.inverted_elements += sj <= 0;
-      m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, sj);
-      if (std::isfinite(aspect)) m.max_aspect_ratio = std::max(m.max_aspect_ratio, aspect);
+  // The leftover triangles: minima, maxima and counts, the same in any order.
+  std::vector<Sums> triangle_blocks(detail::block_count(mesh.triangles.size()));
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    Sums& s = triangle_blocks[b];
+    for (size_t i = begin; i < end; ++i) {
+      const auto p = corners3(V, mesh.triangles[i]);
+      const TangentFrame frame = planar ? TangentFrame{} : triangle_frame(p[0], p[1], p[2]);  // its own normal
+      const double sj = triangle_scaled_jacobian(frame.to_plane(p[0]), frame.to_plane(p[1]), frame.to_plane(p[2]));
+      const double aspect = aspect_ratio(p);
+      if (!std::isfinite(sj)) {
+        ++s.unmeasured;
+      } else {
+        s.inverted += sj <= 0;
+        s.min_sj = std::min(s.min_sj, sj);
+        if (std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
+      }
     }
+  });
+  for (const Sums& s : triangle_blocks) {
+    m.unmeasured_elements += s.unmeasured;
+    m.inverted_elements += s.inverted;
+    m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, s.min_sj);
+    m.max_aspect_ratio = std::max(m.max_aspect_ratio, s.max_aspect);
   }
   if (m.min_scaled_jacobian > 1.0) m.min_scaled_jacobian = 1.0;  // no element measured
   if (measured_quads > 0) {
@@ -113,24 +125,43 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   // Eq. 12: dv is the number of nodes sharing an element edge with the node.
   const EdgeTopology topo = build_edge_topology(V.size(), mesh.quads, mesh.triangles, threads);
   std::vector<uint32_t> degree(V.size(), 0);
-  for (const auto& e : topo.edges) {
-    ++degree[e[0]];
-    ++degree[e[1]];
-  }
-  const auto on_boundary = boundary_vertices(V.size(), topo);
-  double sum_all = 0, sum_interior = 0;
-  size_t nodes = 0, interior = 0;
-  for (size_t v = 0; v < V.size(); ++v) {
-    if (degree[v] == 0) continue;  // not part of any element
-    const int dv = static_cast<int>(degree[v]);
-    const int D = on_boundary[v] ? 2 : 4;
-    sum_all += std::abs(dv - D);
-    ++nodes;
-    if (!on_boundary[v]) {
-      sum_interior += std::abs(dv - 4);
-      ++interior;
+  std::vector<uint8_t> on_boundary(V.size(), 0);  // on an edge of one face
+  detail::for_each_block(topo.edges.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t e = begin; e < end; ++e) {
+      for (Index v : topo.edges[e]) {
+        std::atomic_ref<uint32_t>(degree[v]).fetch_add(1, std::memory_order_relaxed);
+        if (topo.edge_face_count[e] == 1) std::atomic_ref<uint8_t>(on_boundary[v]).store(1, std::memory_order_relaxed);
+      }
     }
+  });
+  // Sums of integers: exact in any order.
+  struct Counts {
+    size_t all = 0, interior_sum = 0, nodes = 0, interior = 0;
+  };
+  std::vector<Counts> vertex_blocks(detail::block_count(V.size()));
+  detail::for_each_block(V.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    Counts& c = vertex_blocks[b];
+    for (size_t v = begin; v < end; ++v) {
+      if (degree[v] == 0) continue;  // not part of any element
+      const int dv = static_cast<int>(degree[v]);
+      const int D = on_boundary[v] ? 2 : 4;
+      c.all += static_cast<size_t>(std::abs(dv - D));
+      ++c.nodes;
+      if (!on_boundary[v]) {
+        c.interior_sum += static_cast<size_t>(std::abs(dv - 4));
+        ++c.interior;
+      }
+    }
+  });
+  Counts total;
+  for (const Counts& c : vertex_blocks) {
+    total.all += c.all;
+    total.interior_sum += c.interior_sum;
+    total.nodes += c.nodes;
+    total.interior += c.interior;
   }
+  const double sum_all = static_cast<double>(total.all), sum_interior = static_cast<double>(total.interior_sum);
+  const size_t nodes = total.nodes, interior = total.interior;
   m.e_t = nodes ? sum_all / static_cast<double>(nodes) : 0.0;
   m.e_t_interior = interior ? sum_interior / static_cast<double>(interior) : 0.0;
   return m;

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "parallel.hpp"
-#include "radix_sort.hpp"
 #include "quadify/pairing_strategy.hpp"
+#include "radix_sort.hpp"
 
 namespace quadify {
 namespace {
@@ -102,20 +102,28 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   }
   // In the input's triangle order: a counting sort on the input id of t0 (each triangle's candidates stay together,
   // by neighbour).
-  std::vector<uint32_t> start(n + 1, 0);
-  for (const auto& b : per_block)
-    for (const Candidate& c : b) ++start[input_triangle[c.t0] + 1];
+  std::vector<uint32_t> start(n + 1, 0);  // each entry is counted by the one block that holds its triangle
+  detail::for_each_block(
+      per_block.size(), threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t b = begin; b < end; ++b)
+          for (const Candidate& c : per_block[b]) ++start[input_triangle[c.t0] + 1];
+      },
+      1);
   for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
   out.resize(total);
-  detail::for_each_block(per_block.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t b = begin; b < end; ++b) {
-      const auto& block = per_block[b];
-      for (size_t i = 0; i < block.size();) {
-        uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
-        for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
-      }
-    }
-  }, 1);
+  detail::for_each_block(
+      per_block.size(), threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t b = begin; b < end; ++b) {
+          const auto& block = per_block[b];
+          for (size_t i = 0; i < block.size();) {
+            uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
+            for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
+          }
+        }
+      },
+      1);
   return true;
 }
 
@@ -144,32 +152,58 @@ PairingResult greedy_strategy(const PairingInput& input) {
 }
 
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
-                  std::span<const Index> input_triangle) {
+                  std::span<const Index> input_triangle, int threads) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
+  const size_t n = mesh.triangles.size();
+  // Triangle t makes a quad (it is its pair's first in the input's numbering), a leftover, or nothing.
+  const auto makes_quad = [&](size_t t) {
+    const int32_t m = pairing.mate[t];
+    return m != kNone && id(static_cast<int32_t>(t)) < id(m);
+  };
+  // Where each fixed block of triangles writes its quads and leftovers: as a serial pass would place them.
+  std::vector<std::array<size_t, 2>> start(detail::block_count(n) + 1, {0, 0});
+  detail::for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    size_t quads = 0, leftovers = 0;
+    for (size_t t = begin; t < end; ++t) {
+      quads += makes_quad(t);
+      leftovers += pairing.mate[t] == kNone;
+    }
+    start[b + 1] = {quads, leftovers};
+  });
+  for (size_t b = 1; b < start.size(); ++b) start[b] = {start[b][0] + start[b - 1][0], start[b][1] + start[b - 1][1]};
+
   QuadMesh out;
   out.vertices = mesh.vertices;
   out.tagged_edges = mesh.tagged_edges;
   const bool has_regions = !mesh.regions.empty();
-  out.quads.reserve(pairing.pairs);
-  out.quad_sources.reserve(pairing.pairs);
-  const size_t leftovers = mesh.triangles.size() - 2 * pairing.pairs;
-  out.triangles.reserve(leftovers);
-  out.triangle_sources.reserve(leftovers);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const int32_t m = pairing.mate[t];
-    if (m == kNone) {
-      out.triangles.push_back(mesh.triangles[t]);
-      out.triangle_sources.push_back(static_cast<int32_t>(t));
-      if (has_regions) out.triangle_regions.push_back(mesh.regions[t]);
-      continue;
-    }
-    if (id(m) < id(static_cast<int32_t>(t))) continue;
-    int side = 0;
-    while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
-    out.quads.push_back(quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m)));
-    out.quad_sources.push_back({static_cast<int32_t>(t), m});
-    if (has_regions) out.quad_regions.push_back(mesh.regions[t]);
+  const auto [nq, nt] = start.back();
+  out.quads.resize(nq);
+  out.quad_sources.resize(nq);
+  out.triangles.resize(nt);
+  out.triangle_sources.resize(nt);
+  if (has_regions) {
+    out.quad_regions.resize(nq);
+    out.triangle_regions.resize(nt);
   }
+  detail::for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    auto [q, r] = start[b];
+    for (size_t t = begin; t < end; ++t) {
+      const int32_t m = pairing.mate[t];
+      if (m == kNone) {
+        out.triangles[r] = mesh.triangles[t];
+        out.triangle_sources[r] = static_cast<int32_t>(t);
+        if (has_regions) out.triangle_regions[r] = mesh.regions[t];
+        ++r;
+      } else if (makes_quad(t)) {
+        int side = 0;
+        while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
+        out.quads[q] = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
+        out.quad_sources[q] = {static_cast<int32_t>(t), m};
+        if (has_regions) out.quad_regions[q] = mesh.regions[t];
+        ++q;
+      }
+    }
+  });
   return out;
 }
 

@@ -8,12 +8,12 @@
 #include <string>
 
 #include "parallel.hpp"
-#include "spatial_order.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
+#include "spatial_order.hpp"
 
 namespace quadify {
 namespace {
@@ -190,7 +190,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   clock.lap(Stage::kPairing);
 
-  QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle);
+  QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle, options.threads);
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
@@ -203,7 +203,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   const bool on_surface = !check.planar;
   const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   if (options.all_quad) {
-    result.mesh = split_to_all_quads(result.mesh, on_surface ? &mesh : nullptr);
+    result.mesh = split_to_all_quads(result.mesh, on_surface ? &mesh : nullptr, options.threads);
     if (control.cancelled && control.cancelled()) return cancelled(Stage::kSplit);
     clock.lap(Stage::kSplit);
   }
@@ -220,9 +220,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
     clock.lap(Stage::kSmoothing);
   }
   // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
-  result.metrics = ordered && !post_processed
-                       ? compute_metrics(dominant, field_view, options.threads, quad_position)
-                       : compute_metrics(result.mesh, field_view, options.threads);
+  result.metrics = ordered && !post_processed ? compute_metrics(dominant, field_view, options.threads, quad_position)
+                                              : compute_metrics(result.mesh, field_view, options.threads);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;

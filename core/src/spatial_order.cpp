@@ -75,7 +75,8 @@ Quantized quantize(const std::vector<Point3>& vertices, int threads) {
     for (size_t v = begin; v < end; ++v) {
       Cell& c = q.cells[v];
       c = {0, 0, 0};
-      for (int k = 0; k < axes; ++k) c[k] = static_cast<uint32_t>(std::clamp((vertices[v][k] - lo[k]) * scale[k], 0.0, top));
+      for (int k = 0; k < axes; ++k)
+        c[k] = static_cast<uint32_t>(std::clamp((vertices[v][k] - lo[k]) * scale[k], 0.0, top));
     }
   });
   return q;
@@ -88,7 +89,8 @@ struct Keyed {
 
 // The ids by code (of `bits` bits), ties in id order, as a Renumbering.
 Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
-  stable_radix_sort(keyed, [](const Keyed& k) { return k.code; }, bits);
+  stable_radix_sort(
+      keyed, [](const Keyed& k) { return k.code; }, bits);
   Renumbering r;
   const size_t n = keyed.size();
   r.input.resize(n);

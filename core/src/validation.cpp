@@ -205,8 +205,7 @@ void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::ve
   const detail::BlockControl block_control(control);
   std::atomic<bool> stop{false};
   detail::for_each_block(topo.edges.size(), threads, [&](size_t b, size_t begin, size_t end) {
-    if (stop.load(std::memory_order_relaxed) ||
-        !block_control.keep_going(Stage::kValidate, begin, topo.edges.size())) {
+    if (stop.load(std::memory_order_relaxed) || !block_control.keep_going(Stage::kValidate, begin, topo.edges.size())) {
       stop = true;
       return;
     }
@@ -251,11 +250,17 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
 
   check.planar = is_planar(mesh.vertices);
   std::vector<uint8_t> finite(mesh.vertices.size());
-  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    finite[v] = mesh.vertices[v].allFinite();
-    if (!finite[v])
-      faults.add(FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(v), vertex_name(v) + ": non-finite coordinate");
-  }
+  std::vector<FaultList> vertex_faults(detail::block_count(finite.size()));
+  detail::for_each_block(finite.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      finite[v] = mesh.vertices[v].allFinite();
+      if (!finite[v]) {
+        vertex_faults[b].add(FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(v),
+                             vertex_name(v) + ": non-finite coordinate");
+      }
+    }
+  });
+  for (const FaultList& block : vertex_faults) faults.append(block);
 
   // Per-triangle checks in fixed blocks; faults are merged in block order, as a serial loop would list them.
   struct BlockResult {
@@ -287,10 +292,12 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     indices_usable &= r.indices_usable;
   }
   std::vector<uint8_t> used(mesh.vertices.size(), 0);
-  for (const auto& t : mesh.triangles)
-    for (Index v : t)
-      if (v < used.size()) used[v] = 1;
-  for (uint8_t u : used) check.unused_vertices += u ? 0 : 1;
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)
+      for (Index v : mesh.triangles[t])
+        if (v < used.size()) std::atomic_ref<uint8_t>(used[v]).store(1, std::memory_order_relaxed);
+  });
+  check.unused_vertices = static_cast<size_t>(std::count(used.begin(), used.end(), 0));
 
   if (!mesh.regions.empty() && mesh.regions.size() != mesh.triangles.size()) {
     faults.add(FaultKind::kBadRegion, -1,

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <set>
 #include <thread>
@@ -294,6 +295,80 @@ TEST(Pipeline, GuardedSmoothingNeverInvertsAnElementAndNeverLowersTheWorst) {
       EXPECT_GE(smoothed.metrics.min_scaled_jacobian, raw.metrics.min_scaled_jacobian) << name;
       const double area = testing::area(mesh);
       EXPECT_NEAR(testing::area(smoothed.mesh), area, 1e-9 * area) << name;  // boundary nodes stay
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadify
+
+namespace quadify {
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Every stage in fixed blocks: the whole result, bit for bit, whatever the thread count. The mesh has several
+// blocks of triangles (32k) and of vertices in the adjacency's vertex ranges (16k), regions and a tagged line.
+TEST(Pipeline, EveryStageGivesTheSameBitsOnOneTwoOrThreeThreads) {
+  TriMesh mesh = testing::perturbed_grid(200, 200, 0.2, 21);  // 80,000 triangles, 40,401 vertices
+  ASSERT_GT(mesh.triangles.size(), 2u << 15);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) mesh.regions.push_back(t < 50000 ? 1 : 2);
+  for (Index i = 0; i < 200; ++i) mesh.tagged_edges.push_back({120 * 201 + i, 120 * 201 + i + 1, 9});
+  for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kRepair}) {
+    for (const bool all_quad : {false, true}) {
+      ConvertOptions options = with_grid(30, 0.5);
+      options.pairing = pairing;
+      options.all_quad = all_quad;
+      options.threads = 1;
+      const ConvertResult one = convert(mesh, options);
+      ASSERT_TRUE(one.status.is_ok()) << one.status.message();
+      for (const int threads : {2, 3}) {
+        options.threads = threads;
+        const ConvertResult r = convert(mesh, options);
+        const std::string what = std::to_string(threads) + " threads, pairing " +
+                                 std::to_string(static_cast<int>(pairing)) + (all_quad ? ", all-quad" : "");
+        ASSERT_TRUE(r.status.is_ok()) << what;
+        EXPECT_EQ(r.mesh.quads, one.mesh.quads) << what;
+        EXPECT_EQ(r.mesh.triangles, one.mesh.triangles) << what;
+        EXPECT_EQ(r.mesh.quad_sources, one.mesh.quad_sources) << what;
+        EXPECT_EQ(r.mesh.triangle_sources, one.mesh.triangle_sources) << what;
+        EXPECT_EQ(r.mesh.quad_regions, one.mesh.quad_regions) << what;
+        EXPECT_EQ(r.mesh.tagged_edges.size(), one.mesh.tagged_edges.size()) << what;
+        ASSERT_EQ(r.mesh.vertices.size(), one.mesh.vertices.size()) << what;
+        EXPECT_EQ(
+            std::memcmp(r.mesh.vertices.data(), one.mesh.vertices.data(), one.mesh.vertices.size() * sizeof(Point3)), 0)
+            << what;
+        const Metrics &x = r.metrics, &y = one.metrics;
+        EXPECT_TRUE(same_bits(x.mean_e_g, y.mean_e_g) && same_bits(x.mean_e_d, y.mean_e_d) && same_bits(x.e_t, y.e_t) &&
+                    same_bits(x.e_t_interior, y.e_t_interior) && same_bits(x.max_e_g, y.max_e_g) &&
+                    same_bits(x.min_scaled_jacobian, y.min_scaled_jacobian) &&
+                    same_bits(x.max_warp_deg, y.max_warp_deg) && same_bits(x.max_aspect_ratio, y.max_aspect_ratio))
+            << what;
+        EXPECT_EQ(r.warnings, one.warnings) << what;
+      }
+    }
+  }
+}
+
+// Faults found in blocks are listed as a serial pass lists them, on any thread count.
+TEST(Pipeline, FaultsAreTheSameListOnOneTwoOrThreeThreads) {
+  TriMesh mesh = testing::perturbed_grid(200, 200, 0.2, 22);
+  for (size_t t = 1000; t < mesh.triangles.size(); t += 9000) mesh.triangles.push_back(mesh.triangles[t]);  // repeats
+  std::swap(mesh.triangles[70000][0], mesh.triangles[70000][1]);  // a fold in the last block (a clockwise turn)
+  mesh.vertices[40000].x() = std::numeric_limits<double>::quiet_NaN();
+  ConvertOptions options;
+  options.threads = 1;
+  const ConvertResult one = convert(mesh, options);
+  ASSERT_EQ(one.status.code(), StatusCode::kInvalidArgument);
+  ASSERT_GE(one.status.faults().size(), 10u) << one.status.message();
+  for (const int threads : {2, 3}) {
+    options.threads = threads;
+    const ConvertResult r = convert(mesh, options);
+    ASSERT_EQ(r.status.faults().size(), one.status.faults().size()) << threads;
+    for (size_t i = 0; i < r.status.faults().size(); ++i) {
+      EXPECT_EQ(r.status.faults()[i].kind, one.status.faults()[i].kind) << threads << " fault " << i;
+      EXPECT_EQ(r.status.faults()[i].index, one.status.faults()[i].index) << threads << " fault " << i;
+      EXPECT_EQ(r.status.faults()[i].message, one.status.faults()[i].message) << threads << " fault " << i;
     }
   }
 }

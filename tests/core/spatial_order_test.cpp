@@ -40,7 +40,8 @@ Shuffled shuffled(const TriMesh& mesh, uint32_t seed) {
     s.mesh.triangles.push_back({vertex_rank[tri[0]], vertex_rank[tri[1]], vertex_rank[tri[2]]});
     if (!mesh.regions.empty()) s.mesh.regions.push_back(mesh.regions[t]);
   }
-  for (const TaggedEdge& e : mesh.tagged_edges) s.mesh.tagged_edges.push_back({vertex_rank[e.v0], vertex_rank[e.v1], e.tag});
+  for (const TaggedEdge& e : mesh.tagged_edges)
+    s.mesh.tagged_edges.push_back({vertex_rank[e.v0], vertex_rank[e.v1], e.tag});
   return s;
 }
 
@@ -65,7 +66,8 @@ Canonical canonical(const QuadMesh& m, const std::vector<Index>& vertex, const s
   for (size_t q = 0; q < m.quads.size(); ++q) {
     std::array<int32_t, 2> key{t_id(m.quad_sources[q][0]), t_id(m.quad_sources[q][1])};
     std::sort(key.begin(), key.end());
-    c.elements[key] = {element({m.quads[q].begin(), m.quads[q].end()}), m.quad_regions.empty() ? -1 : m.quad_regions[q]};
+    c.elements[key] = {element({m.quads[q].begin(), m.quads[q].end()}),
+                       m.quad_regions.empty() ? -1 : m.quad_regions[q]};
   }
   for (size_t t = 0; t < m.triangles.size(); ++t) {
     c.elements[{kNone, t_id(m.triangle_sources[t])}] = {element({m.triangles[t].begin(), m.triangles[t].end()}),
@@ -91,7 +93,8 @@ TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairin
   ASSERT_GE(gmsh_made, 5u) << "the gmsh-made fixtures in tests/data were not read";
   for (const auto& [name, mesh] : meshes) {
     const Shuffled s = shuffled(mesh, 12);
-    for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kRepair, PairingStrategy::kOptimal}) {
+    for (const PairingStrategy pairing :
+         {PairingStrategy::kGreedy, PairingStrategy::kRepair, PairingStrategy::kOptimal}) {
       for (const FieldSource source : {FieldSource::kGrid, FieldSource::kBoundary}) {
         const std::string what = name + " pairing " + std::to_string(static_cast<int>(pairing)) + " field " +
                                  std::to_string(static_cast<int>(source));

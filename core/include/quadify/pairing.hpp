@@ -62,7 +62,8 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
 
 // The quad-dominant mesh of a pairing: quads formed from their triangle first in the input's numbering
 // (`input_triangle` as for score_candidates), in the order of that triangle in `mesh`, then the leftovers.
+// Runs on up to `threads` threads (0: all cores); the result does not depend on it.
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
-                  std::span<const Index> input_triangle = {});
+                  std::span<const Index> input_triangle = {}, int threads = 0);
 
 }  // namespace quadify

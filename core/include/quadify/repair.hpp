@@ -40,7 +40,7 @@ struct RepairLimits {
 // any thread count. If `control` asks to stop, returns the (valid) pairing reached so far; the caller checks
 // `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
-                       Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {},
-                       int threads = 0, bool in_spatial_order = false);
+                       Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {}, int threads = 0,
+                       bool in_spatial_order = false);
 
 }  // namespace quadify

@@ -10,6 +10,7 @@ namespace quadify {
 // With `surface` (the input of a mesh off the plane, which the sources name): a quad's centre is the point of its
 // source triangles nearest to its corners' mean, so that every new vertex lies on the input surface (midpoints of
 // the sides lie on input edges already, a leftover triangle's centroid on it).
-QuadMesh split_to_all_quads(const QuadMesh& mesh, const TriMesh* surface = nullptr);
+// Runs on up to `threads` threads (0: all cores); the result does not depend on it.
+QuadMesh split_to_all_quads(const QuadMesh& mesh, const TriMesh* surface = nullptr, int threads = 0);
 
 }  // namespace quadify
