@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "parallel.hpp"
-#include "quadify/surface.hpp"
 #include "radix_sort.hpp"
 
 namespace quadify::detail {
@@ -35,31 +34,106 @@ uint64_t spread3(uint64_t x) {
 
 using Cell = std::array<uint32_t, 3>;
 
-// The Morton code's bits: 16 an axis.
-int q_bits(const TriMesh& mesh) { return is_planar(mesh.vertices) ? 32 : 48; }
-
-// Every vertex's cell of the bounding box, 2^16 an axis (in the plane, z is 0).
+// Every vertex's cell, 2^16 an axis of the larger side of the mesh's box in its own frame (cubic cells).
 struct Quantized {
   std::vector<Cell> cells;
-  bool planar = true;
+  bool flat = true;  // every third coordinate in cell 0 (a planar mesh, moved or not): a 2D code
+  int bits() const { return flat ? 32 : 48; }
 
   uint64_t code(const Cell& c) const {
-    return planar ? spread2(c[0]) | (spread2(c[1]) << 1) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
+    return flat ? spread2(c[0]) | (spread2(c[1]) << 1) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
   }
 };
 
-Quantized quantize(const std::vector<Point3>& vertices, int threads) {
-  Quantized q;
-  q.planar = is_planar(vertices);
-  const int axes = q.planar ? 2 : 3;
-  const double top = double((1 << 16) - 1);
-  const size_t n = vertices.size();
+// The lowest vertex index whose value is within a relative 1e-9 of the largest (so that a value a rotation
+// changes in its last bits does not change the choice among ties).
+Index farthest(const std::vector<double>& value, int threads) {
+  std::vector<double> block_max(block_count(value.size()), 0);
+  for_each_block(value.size(), threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) block_max[b] = std::max(block_max[b], value[v]);
+  });
+  const double top = *std::max_element(block_max.begin(), block_max.end());
+  const double bar = top * (1 - 1e-9);
+  for (size_t v = 0; v < value.size(); ++v)
+    if (value[v] >= bar) return static_cast<Index>(v);
+  return 0;
+}
+
+// The mesh's own frame (rows e1, e2, n) at the vertices' mean: n normal to the mesh's mean plane (its triangles'
+// area vectors summed), e1 towards the vertex farthest from the mean within that plane, e2 towards the vertex
+// farthest from the e1 line, n = e1 × e2. A rigid motion moves the frame with the mesh, and neither the triangles'
+// orientation nor their order changes it, so the Z order of a moved copy is the original's (issue 9). A surface with
+// no mean plane (closed, say) keeps the coordinate axes.
+struct Frame {
+  Point3 origin;
+  Eigen::Matrix3d rows = Eigen::Matrix3d::Identity();
+};
+
+Frame mesh_frame(const TriMesh& mesh, int threads) {
+  const auto& V = mesh.vertices;
+  const size_t nv = V.size(), nt = mesh.triangles.size();
+  Frame f;
+  std::vector<Point3> sums(block_count(nv), Point3::Zero());
+  for_each_block(nv, threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) sums[b] += V[v];
+  });
+  f.origin = Point3::Zero();
+  for (const Point3& s : sums) f.origin += s;
+  f.origin /= static_cast<double>(nv);
+  std::vector<std::pair<Point3, double>> areas(block_count(nt), {Point3::Zero(), 0.0});
+  for_each_block(nt, threads, [&](size_t b, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Point3 a = (V[tri[1]] - V[tri[0]]).cross(V[tri[2]] - V[tri[0]]);
+      areas[b].first += a;
+      areas[b].second += a.norm();
+    }
+  });
+  Point3 normal = Point3::Zero();
+  double total = 0;
+  for (const auto& [a, norm] : areas) {
+    normal += a;
+    total += norm;
+  }
+  if (!(normal.norm() > 1e-6 * total)) return f;  // no mean plane: the coordinate axes
+  normal.normalize();
+  std::vector<double> value(nv);
+  auto in_plane = [&](size_t v) {
+    const Point3 d = V[v] - f.origin;
+    return Point3(d - d.dot(normal) * normal);
+  };
+  for_each_block(nv, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) value[v] = in_plane(v).squaredNorm();
+  });
+  const Point3 e1 = in_plane(farthest(value, threads)).normalized();
+  if (!e1.allFinite()) return f;
+  for_each_block(nv, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      const Point3 d = in_plane(v);
+      value[v] = (d - d.dot(e1) * e1).squaredNorm();
+    }
+  });
+  const Point3 d2 = in_plane(farthest(value, threads));
+  const Point3 e2 = (d2 - d2.dot(e1) * e1).normalized();
+  if (!e2.allFinite()) return f;
+  f.rows.row(0) = e1.transpose();
+  f.rows.row(1) = e2.transpose();
+  f.rows.row(2) = e1.cross(e2).transpose();
+  return f;
+}
+
+Quantized quantize(const TriMesh& mesh, int threads) {
+  const Frame frame = mesh_frame(mesh, threads);
+  const auto& V = mesh.vertices;
+  const size_t n = V.size();
+  std::vector<Point3> local(n);
   std::vector<std::pair<Point3, Point3>> boxes(block_count(n));
   for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
-    Point3 lo = vertices[begin], hi = lo;
-    for (size_t v = begin + 1; v < end; ++v) {
-      lo = lo.cwiseMin(vertices[v]);
-      hi = hi.cwiseMax(vertices[v]);
+    Point3 lo = Point3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (size_t v = begin; v < end; ++v) {
+      local[v] = frame.rows * (V[v] - frame.origin);
+      lo = lo.cwiseMin(local[v]);
+      hi = hi.cwiseMax(local[v]);
     }
     boxes[b] = {lo, hi};
   });
@@ -68,17 +142,19 @@ Quantized quantize(const std::vector<Point3>& vertices, int threads) {
     lo = lo.cwiseMin(block_lo);
     hi = hi.cwiseMax(block_hi);
   }
-  Point3 scale;
-  for (int k = 0; k < 3; ++k) scale[k] = top / std::max(hi[k] - lo[k], std::numeric_limits<double>::min());
+  const double top = double((1 << 16) - 1);
+  const double scale = top / std::max((hi - lo).maxCoeff(), std::numeric_limits<double>::min());
+  Quantized q;
   q.cells.resize(n);
+  std::atomic<bool> flat{true};
   for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t v = begin; v < end; ++v) {
       Cell& c = q.cells[v];
-      c = {0, 0, 0};
-      for (int k = 0; k < axes; ++k)
-        c[k] = static_cast<uint32_t>(std::clamp((vertices[v][k] - lo[k]) * scale[k], 0.0, top));
+      for (int k = 0; k < 3; ++k) c[k] = static_cast<uint32_t>(std::clamp((local[v][k] - lo[k]) * scale, 0.0, top));
+      if (c[2] != 0) flat = false;
     }
   });
+  q.flat = flat;
   return q;
 }
 
@@ -142,7 +218,8 @@ bool can_order(const TriMesh& mesh, int threads) {
 
 SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
   SpatialOrder order;
-  order.triangles = by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), q_bits(mesh), threads);
+  const Quantized q = quantize(mesh, threads);
+  order.triangles = by_code(triangle_codes(mesh, q, threads), q.bits(), threads);
   // Vertices in the order the ordered triangles first reach them (then those of no triangle, in input order): one
   // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles.
   const size_t nv = mesh.vertices.size();
@@ -163,7 +240,8 @@ SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
 }
 
 std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
-  return by_code(triangle_codes(mesh, quantize(mesh.vertices, threads), threads), q_bits(mesh), threads).input;
+  const Quantized q = quantize(mesh, threads);
+  return by_code(triangle_codes(mesh, q, threads), q.bits(), threads).input;
 }
 
 TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) {

@@ -26,9 +26,11 @@ struct SpatialOrder {
 bool can_order(const TriMesh& mesh, int threads);
 
 // Triangles in Z order of their centroids, ties in input order; vertices in the order those triangles first use
-// them (then the unused ones, in input order). Coordinates are quantized to 2^16 cells an axis of the mesh's
-// bounding box, and a triangle's centroid is the mean of its quantized corners: the triangles' order does not
-// depend on how their corners are listed, nor on the input's numbering except among ties. Expects can_order(mesh).
+// them (then the unused ones, in input order). Coordinates are taken in the mesh's own frame (its mean plane, and
+// the directions to its farthest vertices: a rigidly moved copy has the same order) and quantized to 2^16 cubic
+// cells along the box's longest side; a triangle's centroid is the mean of its quantized corners. The triangles'
+// order does not depend on how their corners are listed or oriented, nor on the input's numbering except among
+// ties. Expects can_order(mesh).
 SpatialOrder spatial_order(const TriMesh& mesh, int threads);
 // The triangles alone, as spatial_order orders them (repair's searches, on a mesh not already in that order);
 // the same order of any mesh whose triangles and coordinates are the same.

@@ -33,10 +33,11 @@ std::vector<testing::NamedMesh> golden_fixtures() {  // the meshes of regression
 
 // A planar mesh moved rigidly into space, with its uniform field turned with it, gives the same pairs and figures:
 // the planar run reads (x, y), the moved one goes the surface path (frames, best-fit planes, the field projected).
-// (Not repair: it searches in the Z order of the triangles' (x, y), which a rotation changes; see the next test.)
+// Repair too: it searches in the Z order of the mesh's own frame, which moves with the mesh.
 TEST(SurfaceRigidMotion, EveryGoldenFixtureGivesThePlanarPairsAndFigures) {
   const Point3 d(std::cos(0.4), std::sin(0.4), 0);
-  for (const PairingStrategy pairing : {PairingStrategy::kGreedy, PairingStrategy::kOptimal}) {
+  for (const PairingStrategy pairing :
+       {PairingStrategy::kGreedy, PairingStrategy::kRepair, PairingStrategy::kOptimal}) {
     for (const auto& [name, mesh] : golden_fixtures()) {
       SCOPED_TRACE(name + " pairing " + std::to_string(static_cast<int>(pairing)));
       ConvertOptions options;
