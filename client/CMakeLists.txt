@@ -22,7 +22,7 @@ add_library(quadify_client_lib
 )
 target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_client_lib
-  PUBLIC quadify_core quadify_mesh_io quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json
+  PUBLIC quadify_core quadify_mesh_io quadify_wire quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11)
 
 add_executable(quadify main.cpp)

@@ -75,7 +75,7 @@ BatchRow convert_one(const std::string& input, const std::filesystem::path& outp
     ConvertOptions options;
     if (Outcome made = make_options(settings, spec, mesh, options, warnings, arrays); !made.ok()) return made;
     v1::ConvertResponse response;
-    v1::ConvertRequest request = make_request(mesh, options);
+    v1::ConvertRequest request = wire::to_proto(mesh, options);
     request.set_faults_in_response(settings.all_faults);
     if (Outcome called = call_convert(connection, stub, request, settings, response); !called.ok()) {
       return called;

@@ -76,7 +76,7 @@ bool prepare_target(const std::string& file, const BenchArgs& args, const FieldS
     return false;
   }
   for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << file << ": " << warning << "\n";
-  v1::ConvertRequest request = make_request(mesh, options);
+  v1::ConvertRequest request = wire::to_proto(mesh, options);
   request.set_faults_in_response(args.all_faults);
   target.file = file;
   target.triangles = mesh.triangles.size();

@@ -72,7 +72,7 @@ int run_convert(const ConvertArgs& args) {
   for (const std::string& warning : warnings) std::cerr << "quadify: warning: " << warning << "\n";
 
   client_ms.emplace_back("field", clock.lap());
-  v1::ConvertRequest request = make_request(mesh, options);
+  v1::ConvertRequest request = wire::to_proto(mesh, options);
   request.set_faults_in_response(args.all_faults);
   client_ms.emplace_back("request", clock.lap());
   // Connect first (bounded by the timeout, at most 5 s here), so that "rpc" times the call alone; a failed

@@ -113,8 +113,10 @@ Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterf
 }
 
 Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report) {
-  std::string error;
-  if (!read_response(response, mesh, report, error)) return {kExitFailure, error};
+  ConvertResult result;
+  if (const Status read = wire::from_proto(response, result); !read.is_ok()) return {kExitFailure, read.message()};
+  mesh = std::move(result.mesh);
+  report = report_of(result);
   return {};
 }
 

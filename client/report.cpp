@@ -5,6 +5,16 @@
 
 namespace quadify::client {
 
+Report report_of(const ConvertResult& result) {
+  Report report;
+  report.metrics = result.metrics;
+  for (size_t s = 0; s < kStageCount; ++s)
+    report.timings_ms.emplace_back(std::string(stage_name(static_cast<Stage>(s))), result.stage_ms[s]);
+  report.total_ms = result.total_ms;
+  report.warnings = result.warnings;
+  return report;
+}
+
 nlohmann::json to_json(const Report& report) {
   const Metrics& m = report.metrics;
   nlohmann::json timings = nlohmann::json::object();

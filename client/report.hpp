@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "quadify/metrics.hpp"
+#include "quadify/pipeline.hpp"
 
 namespace quadify::client {
 
@@ -21,6 +22,9 @@ struct Report {
   // call's wall time, so rpc − total is what the wire and both ends' encoding and decoding cost.
   std::vector<std::pair<std::string, double>> client_ms;
 };
+
+// A conversion's metrics, warnings and timings (every stage, in pipeline order).
+Report report_of(const ConvertResult& result);
 
 // Keys: quads, triangles, vertices, e_g, e_d, e_t, e_t_interior, max_e_g, min_scaled_jacobian,
 // inverted_elements, unmeasured_elements, timings_ms {stage…, total}, warnings, and for convert client_ms {read, field,

@@ -1,4 +1,5 @@
-// The client's side of quadify.v1: requests from core types, meshes from responses, faults from statuses.
+// The client's side of quadify.v1 beyond the wire library (quadify/wire/convert.hpp: requests from core types,
+// results from responses): a plaintext channel, faults from statuses.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -6,20 +7,14 @@
 #include <memory>
 #include <string>
 
-#include "quadify/pipeline.hpp"
 #include "quadify/v1/quadify.pb.h"
-#include "report.hpp"
+#include "quadify/wire/convert.hpp"
 
 namespace quadify::client {
 
 // A plaintext channel to `target` (host:port or a gRPC target URI such as dns:///host:port or ipv4:a:p,b:p),
 // made by connect() (channel.hpp) with no TLS and no token.
 std::shared_ptr<grpc::Channel> make_channel(const std::string& target);
-
-v1::ConvertRequest make_request(const TriMesh& mesh, const ConvertOptions& options);
-
-// The response's mesh and report; false with `error` when the response is inconsistent (lengths, indices).
-bool read_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report, std::string& error);
 
 // The faults an INVALID_ARGUMENT status carries in its details; false if it carries none.
 bool faults_of(const grpc::Status& status, v1::FaultReport& faults);

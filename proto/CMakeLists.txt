@@ -38,3 +38,9 @@ target_link_libraries(quadify_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Generated code is not ours to make warning-clean.
 target_compile_options(quadify_proto PRIVATE -w)
 set_target_properties(quadify_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# quadify_wire: the messages <-> core types, both ways, written once (include/quadify/wire): the server reads requests
+# and writes responses with it, the client the other way round. No channel or server code.
+add_library(quadify_wire wire/convert.cpp wire/faults.cpp)
+target_link_libraries(quadify_wire PUBLIC quadify_core quadify_proto)
+set_target_properties(quadify_wire PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,4 +1,4 @@
-# quadify_server_lib: the MeshConverter service (translation, status mapping, worker pool); quadify-server: flags.
+# quadify_server_lib: the MeshConverter service (status mapping, worker pool; the translation is quadify_wire's); quadify-server: flags.
 find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -6,7 +6,6 @@ find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # checks the PEM files before gRPC sees them; hashes tokens
 
 add_library(quadify_server_lib
-  translate.cpp
   status_mapping.cpp
   worker_pool.cpp
   admission.cpp
@@ -18,7 +17,7 @@ add_library(quadify_server_lib
 )
 target_include_directories(quadify_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_server_lib
-  PUBLIC quadify_core quadify_proto gRPC::grpc++ spdlog::spdlog Threads::Threads
+  PUBLIC quadify_core quadify_wire quadify_proto gRPC::grpc++ spdlog::spdlog Threads::Threads
   PRIVATE gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto)
 
 add_executable(quadify-server main.cpp)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "translate.hpp"
+#include "quadify/wire/faults.hpp"
 
 namespace quadify::server {
 namespace {
@@ -56,17 +56,11 @@ grpc::Status invalid_argument(const v1::FaultReport& report) {
       break;
     }
   }
-  v1::RpcStatus details;
-  details.set_code(grpc::StatusCode::INVALID_ARGUMENT);
-  details.set_message(total);
-  v1::RpcAny* any = details.add_details();
-  any->set_type_url(kFaultReportTypeUrl);
-  any->set_value(first.SerializeAsString());
-  return {grpc::StatusCode::INVALID_ARGUMENT, message, details.SerializeAsString()};
+  return {grpc::StatusCode::INVALID_ARGUMENT, message, wire::fault_details(total, first)};
 }
 
 v1::FaultReport fault_report(const Status& status) {
-  v1::FaultReport report = to_proto(status);
+  v1::FaultReport report = wire::to_proto(status);
   if (report.total() == 0) {  // an invalid status without faults still names its problem
     report.set_total(1);
     report.add_faults()->set_message(status.message());

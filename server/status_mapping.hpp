@@ -10,9 +10,6 @@
 
 namespace quadify::server {
 
-// Type URL of the FaultReport inside the status details (a google.rpc.Status, grpc-status-details-bin).
-inline constexpr char kFaultReportTypeUrl[] = "type.googleapis.com/quadify.v1.FaultReport";
-
 // kInvalidArgument → INVALID_ARGUMENT (faults listed in the message and the details), kResourceExhausted →
 // RESOURCE_EXHAUSTED, kCancelled → DEADLINE_EXCEEDED if the call's deadline has passed else CANCELLED,
 // kUnimplemented → UNIMPLEMENTED, kInternal → INTERNAL.

@@ -32,6 +32,16 @@ constexpr std::array<OptionName<numerical::LinearSolver>, 4> kLinearSolver{{
     {"cg-diagonal", numerical::LinearSolver::kConjugateGradientDiagonal},
 }};
 
+constexpr std::array<OptionName<AttachedField::At>, 2> kAttachedAt{{
+    {"vertex", AttachedField::At::kVertex},
+    {"triangle", AttachedField::At::kTriangle},
+}};
+
+constexpr std::array<OptionName<AttachedField::Kind>, 2> kAttachedKind{{
+    {"vector", AttachedField::Kind::kVector},
+    {"tensor", AttachedField::Kind::kTensor},
+}};
+
 }  // namespace
 
 // option_names<PairingStrategy>() is defined in pairing_strategy.cpp, beside the strategy table it reads.
@@ -74,6 +84,24 @@ std::span<const OptionName<numerical::LinearSolver>> option_names() {
 template <>
 std::string_view option_title<numerical::LinearSolver>() {
   return "solver";
+}
+
+template <>
+std::span<const OptionName<AttachedField::At>> option_names() {
+  return kAttachedAt;
+}
+template <>
+std::string_view option_title<AttachedField::At>() {
+  return "attached field location";
+}
+
+template <>
+std::span<const OptionName<AttachedField::Kind>> option_names() {
+  return kAttachedKind;
+}
+template <>
+std::string_view option_title<AttachedField::Kind>() {
+  return "attached field kind";
 }
 
 }  // namespace quadify

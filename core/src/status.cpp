@@ -1,52 +1,47 @@
 #include "quadify/status.hpp"
 
 #include <algorithm>
+#include <array>
+
+#include "quadify/option_names.hpp"
 
 namespace quadify {
+namespace {
 
-std::string_view fault_kind_name(FaultKind kind) {
-  switch (kind) {
-    case FaultKind::kEmptyMesh:
-      return "empty_mesh";
-    case FaultKind::kNonFiniteCoordinate:
-      return "non_finite_coordinate";
-    case FaultKind::kIndexOutOfRange:
-      return "index_out_of_range";
-    case FaultKind::kRepeatedVertex:
-      return "repeated_vertex";
-    case FaultKind::kZeroArea:
-      return "zero_area";
-    case FaultKind::kDuplicateTriangle:
-      return "duplicate_triangle";
-    case FaultKind::kNonManifoldEdge:
-      return "non_manifold_edge";
-    case FaultKind::kOverlappingTriangles:
-      return "overlapping_triangles";
-    case FaultKind::kBadWeight:
-      return "bad_weight";
-    case FaultKind::kNonFiniteFieldVector:
-      return "non_finite_field_vector";
-    case FaultKind::kZeroFieldVector:
-      return "zero_field_vector";
-    case FaultKind::kNonFiniteSamplePoint:
-      return "non_finite_sample_point";
-    case FaultKind::kMalformedGrid:
-      return "malformed_grid";
-    case FaultKind::kBadOption:
-      return "bad_option";
-    case FaultKind::kBadRegion:
-      return "bad_region";
-    case FaultKind::kBadConstrainedEdge:
-      return "bad_constrained_edge";
-    case FaultKind::kCoordinateRange:
-      return "coordinate_range";
-    case FaultKind::kNonOrientable:
-      return "non_orientable";
-    case FaultKind::kPlanarFieldOnSurface:
-      return "planar_field_on_surface";
-  }
-  return "unknown";
+constexpr std::array<OptionName<FaultKind>, 19> kFaultKinds{{
+    {"empty_mesh", FaultKind::kEmptyMesh},
+    {"non_finite_coordinate", FaultKind::kNonFiniteCoordinate},
+    {"index_out_of_range", FaultKind::kIndexOutOfRange},
+    {"repeated_vertex", FaultKind::kRepeatedVertex},
+    {"zero_area", FaultKind::kZeroArea},
+    {"duplicate_triangle", FaultKind::kDuplicateTriangle},
+    {"non_manifold_edge", FaultKind::kNonManifoldEdge},
+    {"overlapping_triangles", FaultKind::kOverlappingTriangles},
+    {"bad_weight", FaultKind::kBadWeight},
+    {"non_finite_field_vector", FaultKind::kNonFiniteFieldVector},
+    {"zero_field_vector", FaultKind::kZeroFieldVector},
+    {"non_finite_sample_point", FaultKind::kNonFiniteSamplePoint},
+    {"malformed_grid", FaultKind::kMalformedGrid},
+    {"bad_option", FaultKind::kBadOption},
+    {"bad_region", FaultKind::kBadRegion},
+    {"bad_constrained_edge", FaultKind::kBadConstrainedEdge},
+    {"coordinate_range", FaultKind::kCoordinateRange},
+    {"non_orientable", FaultKind::kNonOrientable},
+    {"planar_field_on_surface", FaultKind::kPlanarFieldOnSurface},
+}};
+
+}  // namespace
+
+template <>
+std::span<const OptionName<FaultKind>> option_names() {
+  return kFaultKinds;
 }
+template <>
+std::string_view option_title<FaultKind>() {
+  return "fault kind";
+}
+
+std::string_view fault_kind_name(FaultKind kind) { return option_name(kind); }
 
 Status Status::invalid(std::vector<Fault> faults, size_t total) {
   Status status(StatusCode::kInvalidArgument, "");

@@ -1,11 +1,10 @@
-# Unit tests of the client library: field SPECs, analytic grids, samples files, reports, SVG, and the RPC's
-# translation against the server's (which is why the server library is linked).
+# Unit tests of the client library: field SPECs, analytic grids, samples files, reports, SVG, the load generator
+# against an in-process server (which is why the server library is linked). The translation's are in tests/wire.
 add_executable(client_tests
   field_spec_test.cpp
   attached_source_test.cpp
   report_test.cpp
   svg_test.cpp
-  rpc_test.cpp
   bench_test.cpp
   channel_test.cpp
   batch_test.cpp

@@ -26,7 +26,7 @@ v1::ConvertRequest valid_request(const TriMesh& mesh) {
   ConvertOptions options;
   options.field.source = FieldSource::kGrid;
   options.field.grid = testing::uniform_grid(30);
-  return make_request(mesh, options);
+  return wire::to_proto(mesh, options);
 }
 
 grpc::Status with_fault(v1::FaultKind kind) {

@@ -58,11 +58,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         require(response.quads_size() + response.triangles_size() == 0, "a fault report with a mesh");
         break;
       }
-      QuadMesh mesh;
-      client::Report report;
-      std::string error;
-      require(client::read_response(response, mesh, report, error), "an OK response the client cannot read: " + error);
-      require(mesh.quads.size() + mesh.triangles.size() > 0, "an OK response without elements");
+      ConvertResult result;
+      const Status read = wire::from_proto(response, result);
+      require(read.is_ok(), "an OK response the client cannot read: " + read.message());
+      require(result.mesh.quads.size() + result.mesh.triangles.size() > 0, "an OK response without elements");
       break;
     }
     case grpc::StatusCode::INVALID_ARGUMENT: {

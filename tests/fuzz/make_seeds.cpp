@@ -106,9 +106,7 @@ void request_seeds(const fs::path& out) {
   const fs::path dir = out / "fuzz_convert_request";
   TriMesh mesh = testing::perturbed_grid(3, 3, 0.2, 7);
   ConvertOptions options;
-  auto add = [&](const std::string& name) {
-    write(dir, name, client::make_request(mesh, options).SerializeAsString());
-  };
+  auto add = [&](const std::string& name) { write(dir, name, wire::to_proto(mesh, options).SerializeAsString()); };
   add("greedy_boundary");
   options.pairing = PairingStrategy::kRepair;
   options.all_quad = true;
@@ -138,7 +136,7 @@ void request_seeds(const fs::path& out) {
   for (size_t t = 0; t < mesh.regions.size() / 2; ++t) mesh.regions[t] = 2;
   mesh.tagged_edges = {{0, 1, 3}, {1, 2, 3}};
   add("regions_tagged_edges");
-  v1::ConvertRequest planar = client::make_request(testing::structured_grid(2, 1), options);
+  v1::ConvertRequest planar = wire::to_proto(testing::structured_grid(2, 1), options);
   v1::Mesh& m = *planar.mutable_mesh();
   m.set_dimension(3);
   m.clear_coordinates();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "quadify/wire/faults.hpp"
+
 namespace quadify::server {
 namespace {
 
@@ -29,7 +31,7 @@ TEST(StatusMapping, InvalidArgumentCarriesEveryFault) {
   ASSERT_TRUE(details.ParseFromString(mapped.error_details()));
   EXPECT_EQ(details.code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
   ASSERT_EQ(details.details_size(), 1);
-  EXPECT_EQ(details.details(0).type_url(), kFaultReportTypeUrl);
+  EXPECT_EQ(details.details(0).type_url(), wire::kFaultReportTypeUrl);
   v1::FaultReport report;
   ASSERT_TRUE(report.ParseFromString(details.details(0).value()));
   EXPECT_EQ(report.total(), 2u);

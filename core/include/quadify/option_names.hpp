@@ -49,6 +49,19 @@ template <>
 std::span<const OptionName<numerical::LinearSolver>> option_names();
 template <>
 std::string_view option_title<numerical::LinearSolver>();
+template <>
+std::span<const OptionName<AttachedField::At>> option_names();
+template <>
+std::string_view option_title<AttachedField::At>();
+template <>
+std::span<const OptionName<AttachedField::Kind>> option_names();
+template <>
+std::string_view option_title<AttachedField::Kind>();
+// Defined in status.cpp, beside fault_kind_name().
+template <>
+std::span<const OptionName<FaultKind>> option_names();
+template <>
+std::string_view option_title<FaultKind>();
 
 // The value of a name, or nothing.
 template <typename Enum>

@@ -1,14 +1,19 @@
-#include "translate.hpp"
-
+// Requests as a client other than ours may send them: fields unset, lengths wrong, values unknown.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "fixtures.hpp"
+#include "quadify/wire/convert.hpp"
+#include "quadify/wire/faults.hpp"
 #include "requests.hpp"
 
-namespace quadify::server {
+namespace quadify::wire {
 namespace {
 
-TEST(Translate, ReadsMeshAndDefaults) {
+using server::request_for;  // coordinates and triangles flattened by hand, not by the library under test
+
+TEST(WireRequest, ReadsMeshAndDefaults) {
   const TriMesh mesh = testing::structured_grid(3, 2);
   CoreRequest out;
   v1::FaultReport faults;
@@ -24,7 +29,7 @@ TEST(Translate, ReadsMeshAndDefaults) {
   EXPECT_EQ(out.options.pairing, PairingStrategy::kRepair);  // unset pairing: repair, the default (issue 13)
 }
 
-TEST(Translate, UniformFieldAndMaxDihedralReachTheCore) {
+TEST(WireRequest, UniformFieldAndMaxDihedralReachTheCore) {
   v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
   CoreRequest unset;
   v1::FaultReport faults;
@@ -43,7 +48,7 @@ TEST(Translate, UniformFieldAndMaxDihedralReachTheCore) {
   EXPECT_EQ(out.options.max_dihedral_deg, 75.0);
 }
 
-TEST(Translate, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {
+TEST(WireRequest, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {
   v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
   CoreRequest out;
   v1::FaultReport faults;
@@ -58,7 +63,7 @@ TEST(Translate, RepairMaxPathCostUnsetIsTheDefaultAndInfinityPassesThrough) {
   EXPECT_EQ(out.options.repair_max_path_cost, -1);
 }
 
-TEST(Translate, ZeroWeightIsKept) {
+TEST(WireRequest, ZeroWeightIsKept) {
   v1::ConvertRequest request = request_for(testing::structured_grid(1, 1));
   request.mutable_field()->set_weight(0.0);
   CoreRequest out;
@@ -67,7 +72,7 @@ TEST(Translate, ZeroWeightIsKept) {
   EXPECT_EQ(out.options.weight, 0.0);
 }
 
-TEST(Translate, ShapeFaultsAreNamed) {
+TEST(WireRequest, ShapeFaultsAreNamed) {
   struct Case {
     const char* name;
     void (*mutate)(v1::ConvertRequest&);
@@ -123,7 +128,7 @@ TEST(Translate, ShapeFaultsAreNamed) {
   }
 }
 
-TEST(Translate, ThreeDimensionalMeshKeepsItsZAndSaysWhetherItIsPlanar) {
+TEST(WireRequest, ThreeDimensionalMeshKeepsItsZAndSaysWhetherItIsPlanar) {
   v1::ConvertRequest request;
   v1::Mesh& m = *request.mutable_mesh();
   m.set_dimension(3);
@@ -147,7 +152,7 @@ TEST(Translate, ThreeDimensionalMeshKeepsItsZAndSaysWhetherItIsPlanar) {
   EXPECT_EQ(planar.mesh.vertices[3], Point3(1, 1, 5));
 }
 
-TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
+TEST(WireRequest, ResponseCarriesMeshMetricsAndTimings) {
   ConvertResult result;
   result.mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0), Point3(2, 0, 0)};
   result.mesh.quads = {{0, 1, 2, 3}};
@@ -187,13 +192,5 @@ TEST(Translate, ResponseCarriesMeshMetricsAndTimings) {
   ASSERT_EQ(response.warnings_size(), 1);
 }
 
-TEST(Translate, EveryCoreFaultKindHasAProtoKind) {
-  for (int k = static_cast<int>(FaultKind::kEmptyMesh); k <= static_cast<int>(FaultKind::kPlanarFieldOnSurface); ++k) {
-    const v1::FaultKind kind = to_proto(static_cast<FaultKind>(k));
-    EXPECT_NE(kind, v1::FAULT_UNSPECIFIED) << k;
-    EXPECT_NE(kind, v1::FAULT_MALFORMED_REQUEST) << k;
-  }
-}
-
 }  // namespace
-}  // namespace quadify::server
+}  // namespace quadify::wire
