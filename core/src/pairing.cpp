@@ -4,6 +4,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "parallel.hpp"
@@ -39,6 +40,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   const auto locked = locked_edges(mesh, adjacency);
   const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
+  const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
   std::atomic<bool> stop{false};
@@ -69,7 +71,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           continue;
         }
         const auto q3 = corners3(mesh.vertices, idx);
-        if (warp_deg(q3) > max_warp_deg) continue;  // the other diagonal's split folds more than a feature edge
+        if (warp_exceeds(q3, cos_max_warp)) continue;  // the other diagonal's split folds more than a feature edge
         const SurfaceQuad q = surface_quad(q3);
         const double e_g = geometric_irregularity(q.in_plane);
         if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) continue;

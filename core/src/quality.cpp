@@ -115,4 +115,14 @@ double warp_deg(const std::array<Point3, 4>& q) {
   return worst;
 }
 
+bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp) {
+  for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
+    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+    const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);  // triangle_normal's, before normalising
+    const double lengths = std::sqrt(u.squaredNorm() * v.squaredNorm());
+    if (lengths > 0 && u.dot(v) < cos_max_warp * lengths) return true;
+  }
+  return false;
+}
+
 }  // namespace quadify

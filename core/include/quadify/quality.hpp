@@ -41,6 +41,9 @@ double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_
 double surface_scaled_jacobian(const std::array<Point3, 4>& q);
 // The largest angle in degrees between the two triangles of either diagonal split of a quad: 0 when planar.
 double warp_deg(const std::array<Point3, 4>& q);
+// warp_deg(q) > the angle whose cosine is `cos_max_warp`, without the angles (scoring's test of every candidate): the
+// cosine of each split's two unnormalised normals against it. A degenerate split does not warp, as in warp_deg.
+bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp);
 // Longest over shortest side: 1 for a square or an equilateral triangle; +inf with a side of length 0.
 template <size_t N>
 double aspect_ratio(const std::array<Point3, N>& p) {
