@@ -31,3 +31,12 @@ target_link_libraries(target_bound PRIVATE quadify_client_lib)
 # Reads and writes of one mesh file, timed (docs/PERFORMANCE.md, "Mesh files at disk speed").
 add_executable(mesh_io_bench mesh_io_bench.cpp)
 target_link_libraries(mesh_io_bench PRIVATE quadify_mesh_io)
+
+# Issue 9's figures on curved surfaces (scripts/make-surface-meshes), measured apart from the core's metrics
+# (docs/QUALITY.md, "Curved surfaces").
+add_executable(surface_quality surface_quality.cpp)
+target_link_libraries(surface_quality PRIVATE quadify_core quadify_mesh_io)
+
+# A mesh converted flat and bent (cylinder, saddle) with the same numbering (docs/PERFORMANCE.md).
+add_executable(curved_speed curved_speed.cpp)
+target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)

@@ -996,10 +996,28 @@ def write_doc(args, results, skipped, started, wall_s, path):
               f"{'yes' if r['smoothed'] else 'no'} | {r['quads']} | {fmt(r['left_pct'], 3)} | {fmt(r['e_g'])} | "
               f"{fmt(r['e_d'])} | {fmt(r['e_t'])} | {fmt(r['min_sj'])} | {r['ms']:.1f} |")
         w("")
+    out += kept_sections(path)
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
         f.write("\n".join(out))
     return sections
+
+
+KEPT_SECTIONS = ("## Curved surfaces",)  # written by other benches into the same file (bench/surface_quality.cpp)
+
+
+def kept_sections(path):
+    """The sections of the existing report that another bench wrote (KEPT_SECTIONS), as lines, to write back."""
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        text = f.read()
+    kept = []
+    for title in KEPT_SECTIONS:
+        match = re.search(r"^" + re.escape(title) + r".*?(?=^## |\Z)", text, re.M | re.S)
+        if match:
+            kept += [""] + match.group(0).rstrip("\n").split("\n") + [""]
+    return kept
 
 
 def main():

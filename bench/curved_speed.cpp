@@ -1,0 +1,102 @@
+// Issue 9's speed figure: one mesh's connectivity and numbering converted flat and bent (a cylinder, a saddle), runs
+// interleaved (flat, cylinder, saddle, flat, …) so that the machine's noise falls on all three alike; the median of
+// each core stage and of the whole conversion, and each shape's total over the flat one's.
+// Usage: curved_speed [TRIANGLES] [RUNS] [greedy|repair|optimal] [direction|boundary]
+//   (defaults 1000000, 5, repair, direction: one constant direction (cos 30°, sin 30°, 0), projected on a surface)
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "quadify/option_names.hpp"
+#include "quadify/pipeline.hpp"
+
+namespace {
+
+using namespace quadify;
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// (x, y) of the flat sheet wrapped isometrically a quarter turn around a cylinder along y.
+TriMesh cylinder(TriMesh mesh, double width) {
+  const double radius = width / (M_PI / 2);
+  for (Point3& p : mesh.vertices) {
+    const double angle = p.x() / radius;
+    p = Point3(radius * std::sin(angle), p.y(), radius * (1 - std::cos(angle)));
+  }
+  return mesh;
+}
+
+// z = h·(u² − v²) over the sheet, u and v in [−1, 1], h a quarter of the width.
+TriMesh saddle(TriMesh mesh, double width) {
+  for (Point3& p : mesh.vertices) {
+    const double u = 2 * p.x() / width - 1, v = 2 * p.y() / width - 1;
+    p.z() = 0.25 * width * (u * u - v * v);
+  }
+  return mesh;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long triangles = argc > 1 ? std::atol(argv[1]) : 1'000'000;
+  const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+  ConvertOptions options;
+  if (argc > 3 && !parse_option(argv[3], options.pairing).is_ok()) {
+    std::fprintf(stderr, "pairing: %s\n", parse_option(argv[3], options.pairing).message().c_str());
+    return 2;
+  }
+  const std::string field = argc > 4 ? argv[4] : "direction";
+  if (field == "direction") {
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = Point3(std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  } else if (field != "boundary") {
+    std::fprintf(stderr, "field: direction or boundary\n");
+    return 2;
+  }
+  const int side = static_cast<int>(std::lround(std::sqrt(triangles / 2.0)));
+  const TriMesh flat = testing::perturbed_grid(side, side, 0.2, 1);
+  const double width = side;  // perturbed_grid: unit cells
+  const std::array<TriMesh, 3> meshes{flat, cylinder(flat, width), saddle(flat, width)};
+  const std::array<const char*, 3> names{"flat", "cylinder", "saddle"};
+
+  std::array<std::vector<double>, 3> totals;
+  std::array<std::array<std::vector<double>, kStageCount>, 3> stages;
+  std::array<ConvertResult, 3> last;
+  for (int run = 0; run < runs; ++run) {
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      ConvertResult r = convert(meshes[m], options);
+      if (!r.status.is_ok()) {
+        std::fprintf(stderr, "%s: %s\n", names[m], r.status.message().c_str());
+        return 1;
+      }
+      totals[m].push_back(r.total_ms);
+      for (size_t s = 0; s < kStageCount; ++s) stages[m][s].push_back(r.stage_ms[s]);
+      last[m] = std::move(r);
+    }
+  }
+  std::printf("%zu triangles, pairing %s, field %s, %d interleaved runs each, medians in ms\n\n", flat.triangles.size(),
+              std::string(option_name(options.pairing)).c_str(), field.c_str(), runs);
+  std::printf("| stage | flat | cylinder | saddle |\n|---|---:|---:|---:|\n");
+  for (size_t s = 0; s < kStageCount; ++s) {
+    if (median(stages[0][s]) == 0 && median(stages[1][s]) == 0) continue;
+    std::printf("| %s | %.0f | %.0f | %.0f |\n", std::string(stage_name(static_cast<Stage>(s))).c_str(),
+                median(stages[0][s]), median(stages[1][s]), median(stages[2][s]));
+  }
+  std::printf("| **total** | **%.0f** | **%.0f** | **%.0f** |\n", median(totals[0]), median(totals[1]),
+              median(totals[2]));
+  std::printf("| total / flat | 1 | %.2f | %.2f |\n", median(totals[1]) / median(totals[0]),
+              median(totals[2]) / median(totals[0]));
+  std::printf("| quads (left) | %zu (%zu) | %zu (%zu) | %zu (%zu) |\n", last[0].metrics.quads,
+              last[0].metrics.triangles, last[1].metrics.quads, last[1].metrics.triangles, last[2].metrics.quads,
+              last[2].metrics.triangles);
+  return 0;
+}
