@@ -40,3 +40,8 @@ target_link_libraries(surface_quality PRIVATE quadify_core quadify_mesh_io)
 # A mesh converted flat and bent (cylinder, saddle) with the same numbering (docs/PERFORMANCE.md).
 add_executable(curved_speed curved_speed.cpp)
 target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)
+
+# The burst of bench/admission_burst.py from C++ threads (--cpp-client): the client-side refusal latency without
+# the Python client's own per-call cost.
+add_executable(burst_client burst_client.cpp)
+target_link_libraries(burst_client PRIVATE quadify_proto)
