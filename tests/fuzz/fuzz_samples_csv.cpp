@@ -1,4 +1,4 @@
-// libFuzzer target: the samples CSV of `--field samples:FILE.csv` (lines x,y,dx,dy).
+// libFuzzer target: the samples CSV of `--field samples:FILE.csv` (lines x,y,dx,dy, or x,y,z,dx,dy,dz on surfaces).
 #include <cmath>
 
 #include "field_spec.hpp"
@@ -14,8 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   require(!samples.points.empty() && samples.points.size() == samples.directions.size(), "samples without pairs");
   for (size_t i = 0; i < samples.points.size(); ++i) {
-    require(samples.points[i].allFinite() && samples.directions[i].allFinite(), "a non-finite sample");
-    require(samples.directions[i] != quadify::Point2::Zero(), "a zero direction");
+    require(samples.point3(i).allFinite() && samples.direction3(i).allFinite(), "a non-finite sample");
+    // In space a direction may lie along z alone: (0, 0, 1) is a direction, (0, 0, 0) is not.
+    require(samples.direction3(i) != quadify::Point3::Zero(), "a zero direction");
   }
   return 0;
 }
