@@ -4,10 +4,12 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 #include "parallel.hpp"
 #include "quadify/pairing_strategy.hpp"
+#include "radix_sort.hpp"
 
 namespace quadify {
 namespace {
@@ -35,10 +37,13 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
-                      std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg) {
+                      std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
+                      std::span<const Index> input_triangle) {
+  const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
+  const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
   std::atomic<bool> stop{false};
@@ -56,7 +61,8 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
       const size_t first = local.size();
       for (int k = 0; k < 3; ++k) {
         const int32_t nb = adjacency.neighbor[t][k];
-        if (nb <= static_cast<int32_t>(t)) continue;  // boundary, or scored from the smaller triangle
+        // A boundary, or scored from the triangle first in the input's numbering.
+        if (nb == kNone || id(nb) < id(static_cast<int32_t>(t))) continue;
         if (locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
@@ -69,7 +75,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           continue;
         }
         const auto q3 = corners3(mesh.vertices, idx);
-        if (warp_deg(q3) > max_warp_deg) continue;  // the other diagonal's split folds more than a feature edge
+        if (warp_exceeds(q3, cos_max_warp)) continue;  // the other diagonal's split folds more than a feature edge
         const SurfaceQuad q = surface_quad(q3);
         const double e_g = geometric_irregularity(q.in_plane);
         if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) continue;
@@ -78,8 +84,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
             std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
         local.push_back({score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
-      // Candidates of one triangle by neighbour index, so that the order is (t0, t1) throughout.
-      std::sort(local.begin() + first, local.end(), [](const Candidate& x, const Candidate& y) { return x.t1 < y.t1; });
+      // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
+      std::sort(local.begin() + first, local.end(),
+                [&](const Candidate& x, const Candidate& y) { return id(x.t1) < id(y.t1); });
     }
     ++blocks_done;
   });
@@ -87,34 +94,47 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   size_t total = 0;
   for (const auto& b : per_block) total += b.size();
   out.clear();
-  out.reserve(total);
-  for (auto& b : per_block) {
-    out.insert(out.end(), b.begin(), b.end());
-    b = {};
+  if (input_triangle.empty()) {
+    out.reserve(total);
+    for (auto& b : per_block) {
+      out.insert(out.end(), b.begin(), b.end());
+      b = {};
+    }
+    return true;
   }
+  // In the input's triangle order: a counting sort on the input id of t0 (each triangle's candidates stay together,
+  // by neighbour).
+  std::vector<uint32_t> start(n + 1, 0);  // each entry is counted by the one block that holds its triangle
+  detail::for_each_block(
+      per_block.size(), threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t b = begin; b < end; ++b)
+          for (const Candidate& c : per_block[b]) ++start[input_triangle[c.t0] + 1];
+      },
+      1);
+  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  out.resize(total);
+  detail::for_each_block(
+      per_block.size(), threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t b = begin; b < end; ++b) {
+          const auto& block = per_block[b];
+          for (size_t i = 0; i < block.size();) {
+            uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
+            for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
+          }
+        }
+      },
+      1);
   return true;
 }
 
 void sort_candidates(std::vector<Candidate>& candidates) {
-  // Stable LSD radix sort on the score's order-preserving bit pattern, 16 bits a pass; passes where every
-  // key has the same digit are skipped. Stability keeps the (t0, t1) order among equal scores.
-  auto key = [](double score) {
-    const uint64_t bits = std::bit_cast<uint64_t>(score);
+  // On the score's order-preserving bit pattern; stability keeps the (t0, t1) order among equal scores.
+  detail::stable_radix_sort(candidates, [](const Candidate& c) {
+    const uint64_t bits = std::bit_cast<uint64_t>(c.score);
     return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
-  };
-  const size_t n = candidates.size();
-  std::vector<Candidate> buffer(n);
-  std::vector<uint32_t> count(1u << 16);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = 16 * pass;
-    std::fill(count.begin(), count.end(), 0u);
-    for (const Candidate& c : candidates) ++count[(key(c.score) >> shift) & 0xFFFF];
-    if (n == 0 || count[(key(candidates[0].score) >> shift) & 0xFFFF] == n) continue;
-    uint32_t sum = 0;
-    for (uint32_t& c : count) sum += std::exchange(c, sum);
-    for (const Candidate& c : candidates) buffer[count[(key(c.score) >> shift) & 0xFFFF]++] = c;
-    candidates.swap(buffer);
-  }
+  });
 }
 
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {
@@ -133,31 +153,59 @@ PairingResult greedy_strategy(const PairingInput& input) {
   return {pair_greedy(input.mesh.triangles.size(), input.sorted), true, {}};  // only candidates, by construction
 }
 
-QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing) {
+QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
+                  std::span<const Index> input_triangle, int threads) {
+  const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
+  const size_t n = mesh.triangles.size();
+  // Triangle t makes a quad (it is its pair's first in the input's numbering), a leftover, or nothing.
+  const auto makes_quad = [&](size_t t) {
+    const int32_t m = pairing.mate[t];
+    return m != kNone && id(static_cast<int32_t>(t)) < id(m);
+  };
+  // Where each fixed block of triangles writes its quads and leftovers: as a serial pass would place them.
+  std::vector<std::array<size_t, 2>> start(detail::block_count(n) + 1, {0, 0});
+  detail::for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    size_t quads = 0, leftovers = 0;
+    for (size_t t = begin; t < end; ++t) {
+      quads += makes_quad(t);
+      leftovers += pairing.mate[t] == kNone;
+    }
+    start[b + 1] = {quads, leftovers};
+  });
+  for (size_t b = 1; b < start.size(); ++b) start[b] = {start[b][0] + start[b - 1][0], start[b][1] + start[b - 1][1]};
+
   QuadMesh out;
   out.vertices = mesh.vertices;
   out.tagged_edges = mesh.tagged_edges;
   const bool has_regions = !mesh.regions.empty();
-  out.quads.reserve(pairing.pairs);
-  out.quad_sources.reserve(pairing.pairs);
-  const size_t leftovers = mesh.triangles.size() - 2 * pairing.pairs;
-  out.triangles.reserve(leftovers);
-  out.triangle_sources.reserve(leftovers);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const int32_t m = pairing.mate[t];
-    if (m == kNone) {
-      out.triangles.push_back(mesh.triangles[t]);
-      out.triangle_sources.push_back(static_cast<int32_t>(t));
-      if (has_regions) out.triangle_regions.push_back(mesh.regions[t]);
-      continue;
-    }
-    if (m < static_cast<int32_t>(t)) continue;
-    int side = 0;
-    while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
-    out.quads.push_back(quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m)));
-    out.quad_sources.push_back({static_cast<int32_t>(t), m});
-    if (has_regions) out.quad_regions.push_back(mesh.regions[t]);
+  const auto [nq, nt] = start.back();
+  out.quads.resize(nq);
+  out.quad_sources.resize(nq);
+  out.triangles.resize(nt);
+  out.triangle_sources.resize(nt);
+  if (has_regions) {
+    out.quad_regions.resize(nq);
+    out.triangle_regions.resize(nt);
   }
+  detail::for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    auto [q, r] = start[b];
+    for (size_t t = begin; t < end; ++t) {
+      const int32_t m = pairing.mate[t];
+      if (m == kNone) {
+        out.triangles[r] = mesh.triangles[t];
+        out.triangle_sources[r] = static_cast<int32_t>(t);
+        if (has_regions) out.triangle_regions[r] = mesh.regions[t];
+        ++r;
+      } else if (makes_quad(t)) {
+        int side = 0;
+        while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
+        out.quads[q] = quad_of(mesh, static_cast<Index>(t), side, static_cast<Index>(m));
+        out.quad_sources[q] = {static_cast<int32_t>(t), m};
+        if (has_regions) out.quad_regions[q] = mesh.regions[t];
+        ++q;
+      }
+    }
+  });
   return out;
 }
 
