@@ -112,8 +112,10 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   FaultList option_faults;
   check_options(options, option_faults);
   // A planar mesh runs every stage in spatial order (spatial_order.hpp) and is put back in the input's numbering
-  // at the end: the same result, with neighbours close in memory. (A surface runs in the input's numbering.)
-  const bool ordered = detail::can_order(input, options.threads) && is_planar(input.vertices);
+  // at the end: the same result, with neighbours close in memory. (A surface runs in the input's numbering, and so
+  // does an attached field, whose values the stages read by the input's vertex and triangle indices.)
+  const bool ordered = detail::can_order(input, options.threads) && is_planar(input.vertices) &&
+                       options.field.source != FieldSource::kAttached;
   detail::SpatialOrder order;
   TriMesh renumbered_mesh;
   if (ordered) {

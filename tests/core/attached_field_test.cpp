@@ -10,6 +10,7 @@
 #include <random>
 
 #include "fixtures.hpp"
+#include "quadify/metrics.hpp"
 #include "quadify/pipeline.hpp"
 #include "surface_meshes.hpp"
 
@@ -269,6 +270,30 @@ TEST(AttachedFieldOnAPlanarMesh, VectorsAndTheMinorPrincipalDirectionGiveTheSame
     ASSERT_TRUE(got.status.is_ok()) << got.status.message();
     EXPECT_EQ(got.mesh.quads, expected.mesh.quads);
     EXPECT_NEAR(got.metrics.mean_e_d, expected.metrics.mean_e_d, 1e-9);
+  }
+}
+
+TEST(AttachedFieldOnAPlanarMesh, ValuesAreReadByTheInputsNumbering) {
+  // Directions that turn over the mesh (per vertex and per triangle): the conversion's e_d equals the output
+  // measured here against the same field built on the input as given, so no stage read a value by another index.
+  const TriMesh mesh = testing::perturbed_grid(20, 14, 0.2, 7);
+  for (const AttachedField::At at : {AttachedField::At::kVertex, AttachedField::At::kTriangle}) {
+    ConvertOptions options;
+    options.field.source = FieldSource::kAttached;
+    options.field.attached.at = at;
+    options.field.attached.components = 2;
+    const size_t n = at == AttachedField::At::kVertex ? mesh.vertices.size() : mesh.triangles.size();
+    for (size_t k = 0; k < n; ++k) {
+      const double angle = 0.37 * static_cast<double>(k);
+      options.field.attached.values.insert(options.field.attached.values.end(), {std::cos(angle), std::sin(angle)});
+    }
+    const ConvertResult r = convert(mesh, options);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    MeshField field;
+    ASSERT_TRUE(build_field(mesh, build_adjacency(mesh), options.field, {}, 1, field).is_ok());
+    const Metrics m = compute_metrics(r.mesh, FieldView(field, mesh));
+    EXPECT_GT(r.metrics.mean_e_d, 0.05);
+    EXPECT_NEAR(r.metrics.mean_e_d, m.mean_e_d, 1e-12);
   }
 }
 

@@ -19,8 +19,6 @@ FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency
 
 std::vector<uint8_t> surface_constraint_edges(const TriMesh& mesh, const EdgeTopology& topology,
                                               double max_dihedral_deg) {
-  const std::vector<Point3>& vertices = mesh.vertices;
-  const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   std::vector<uint8_t> constrained(topology.edges.size(), 0);
   const std::vector<Point3> normals = triangle_normals(mesh);
   for (size_t e = 0; e < topology.edges.size(); ++e) {
