@@ -12,8 +12,8 @@
 #include <utility>
 
 #include "quadify/pipeline.hpp"
+#include "quadify/wire/convert.hpp"
 #include "status_mapping.hpp"
-#include "translate.hpp"
 
 namespace quadify::server {
 namespace {
@@ -35,9 +35,9 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
                                                       " triangles; this server accepts at most " +
                                                       std::to_string(config.max_triangles) + " per request"};
   }
-  CoreRequest core_request;
+  wire::CoreRequest core_request;
   v1::FaultReport faults;
-  from_proto(request, core_request, faults);
+  wire::from_proto(request, core_request, faults);
   if (faults.total() > 0) return refuse_invalid(request, std::move(faults), response);
 
   core_request.options.threads = config.core_threads;
@@ -49,7 +49,7 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
     return refuse_invalid(request, fault_report(result.status), response);
   }
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
-  if (status.ok()) to_proto(result, core_request, response);
+  if (status.ok()) wire::to_proto(result, core_request, response);
   return status;
 }
 
