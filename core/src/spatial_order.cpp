@@ -150,7 +150,12 @@ Quantized quantize(const TriMesh& mesh, int threads) {
   for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t v = begin; v < end; ++v) {
       Cell& c = q.cells[v];
-      for (int k = 0; k < 3; ++k) c[k] = static_cast<uint32_t>(std::clamp((local[v][k] - lo[k]) * scale, 0.0, top));
+      for (int k = 0; k < 3; ++k) {
+        // NaN when the box's extent overflows a double (finite corners near ±1.8e308; validation refuses them
+        // later): cell 0, never a NaN cast to an integer.
+        const double t = (local[v][k] - lo[k]) * scale;
+        c[k] = t > 0 ? static_cast<uint32_t>(std::min(t, top)) : 0;
+      }
       if (c[2] != 0) flat = false;
     }
   });
