@@ -162,7 +162,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
-  const FieldView field_view(field, mesh);
+  const FieldView field_view(field, mesh, options.threads);
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;
