@@ -15,6 +15,12 @@ Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging aver
   return encode_direction(tangent / length, averaging);
 }
 
+// The triangle's frame: the plane its field is read in.
+TangentFrame frame_of(const TriMesh& mesh, size_t t) {
+  const auto& tri = mesh.triangles[t];
+  return triangle_frame(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+}
+
 }  // namespace
 
 Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
@@ -32,26 +38,11 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 
 FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
     : planar_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
-  if (is_planar()) return;
-  const size_t n = mesh.triangles.size();
-  const bool per_triangle = surface_->at == SurfaceField::At::kTriangle;
-  if (per_triangle) {
-    triangle_direction_.resize(n);
-  } else {
-    triangles_.resize(n);
-  }
-  detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t) {
-      const auto& tri = mesh.triangles[t];
-      const Point3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-      const TangentFrame frame = triangle_frame(a, b, c);
-      if (per_triangle) {  // the barycentric coordinates are not read
-        triangle_direction_[t] = surface_direction(*surface_, mesh, t, frame, {});
-        continue;
-      }
-      const Point2 pa = frame.to_plane(a), pb = frame.to_plane(b), pc = frame.to_plane(c);
-      triangles_[t] = {frame, {pa, pb, pc}, cross(pb - pa, pc - pa)};
-    }
+  if (is_planar() || surface_->at != SurfaceField::At::kTriangle) return;
+  triangle_direction_.resize(mesh.triangles.size());
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)  // a field per triangle does not read the barycentric coordinates
+      triangle_direction_[t] = surface_direction(*surface_, mesh, t, frame_of(mesh, t), {});
   });
 }
 
@@ -61,16 +52,19 @@ Point3 FieldView::direction(size_t t, const Point3& p) const {
     return {d.x(), d.y(), 0};
   }
   if (surface_->at == SurfaceField::At::kTriangle) return triangle_direction_[t];
-  const TriangleInFrame& seen = triangles_[t];
-  const auto& [pa, pb, pc] = seen.corners;
+  const auto& tri = mesh_->triangles[t];
+  const TangentFrame frame = frame_of(*mesh_, t);
+  const Point2 pa = frame.to_plane(mesh_->vertices[tri[0]]), pb = frame.to_plane(mesh_->vertices[tri[1]]),
+               pc = frame.to_plane(mesh_->vertices[tri[2]]);
+  const double twice_area = cross(pb - pa, pc - pa);
   std::array<double, 3> l = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-  if (seen.twice_area != 0) {
-    l = barycentric(seen.frame.to_plane(p), pa, pb, pc, seen.twice_area);
+  if (twice_area != 0) {
+    l = barycentric(frame.to_plane(p), pa, pb, pc, twice_area);
     double sum = 0;
     for (double& x : l) sum += (x = std::max(x, 0.0));  // clamped to the triangle
     for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
   }
-  return surface_direction(*surface_, *mesh_, t, seen.frame, l);
+  return surface_direction(*surface_, *mesh_, t, frame, l);
 }
 
 }  // namespace quadify

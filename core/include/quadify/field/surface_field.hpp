@@ -28,9 +28,8 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 // What the field stage yields: a planar field (a planar mesh and the planar sources) or a field on the surface.
 using MeshField = std::variant<DirectionField, SurfaceField>;
 
-// How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. On a
-// surface it computes once (on `threads` threads) what every read of a triangle needs: for a field per triangle
-// its direction there, for a field per vertex the triangle's frame and its corners in it.
+// How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. A field
+// per triangle on a surface is decoded once here (on `threads` threads), its direction on each triangle kept.
 class FieldView {
  public:
   FieldView(const DirectionField& planar) : planar_(&planar) {}  // NOLINT: a planar field is a view of itself
@@ -45,18 +44,10 @@ class FieldView {
   Point3 direction(size_t t, const Point3& p) const;
 
  private:
-  // A triangle as a read at a point of it sees it: its frame, its corners in the frame, twice its signed area there.
-  struct TriangleInFrame {
-    TangentFrame frame;
-    std::array<Point2, 3> corners;
-    double twice_area = 0;
-  };
-
   const DirectionField* planar_ = nullptr;
   const SurfaceField* surface_ = nullptr;
-  const TriMesh* mesh_ = nullptr;          // the surface's
-  std::vector<Point3> triangle_direction_;  // a field per triangle: its direction on each (read anywhere on it)
-  std::vector<TriangleInFrame> triangles_;  // a field per vertex: each triangle in its frame
+  const TriMesh* mesh_ = nullptr;           // the surface's
+  std::vector<Point3> triangle_direction_;  // a field per triangle: its direction on each (the same anywhere on it)
 };
 
 }  // namespace quadify
