@@ -52,7 +52,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
         e_g = geometric_irregularity(q.in_plane);
         e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])
                                  : std::numeric_limits<double>::quiet_NaN();
-        sj = surface_scaled_jacobian(q3);
+        sj = surface_scaled_jacobian(q3, q.frame.n);  // the frame's normal is the quad's
       }
       const size_t at = quad_position.empty() ? i : quad_position[i];
       if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {

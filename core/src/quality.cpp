@@ -95,8 +95,9 @@ double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_
   return directionality_error(p, length > 0 ? Point2(tangent / length) : Point2::Zero());
 }
 
-double surface_scaled_jacobian(const std::array<Point3, 4>& q) {
-  const Point3 n = polygon_normal(q);
+double surface_scaled_jacobian(const std::array<Point3, 4>& q) { return surface_scaled_jacobian(q, polygon_normal(q)); }
+
+double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n) {
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
     const Point3 to_next = q[(k + 1) % 4] - q[k], to_prev = q[(k + 3) % 4] - q[k];

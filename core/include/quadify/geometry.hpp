@@ -49,6 +49,13 @@ double cross_norm(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) 
   }
 }
 
+// |v| as std::hypot gives it to a few ulps, at sqrt's cost where v's squared length is a normal double (hypot's
+// own range guard, for a v so large or small that its squares overflow or underflow, only there).
+inline double length_fast(const Point2& v) {
+  const double squared = v.squaredNorm();
+  return std::isnormal(squared) ? std::sqrt(squared) : std::hypot(v.x(), v.y());
+}
+
 // u turned +90° about the normal: (−u.y, u.x) in the plane (normal +z), normal × u in space.
 inline Point2 turn_left(const Point2& u) { return {-u.y(), u.x()}; }
 inline Point3 turn_left(const Point3& u, const Point3& normal) { return normal.cross(u); }

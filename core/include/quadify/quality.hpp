@@ -39,6 +39,8 @@ double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_
 
 // Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.
 double surface_scaled_jacobian(const std::array<Point3, 4>& q);
+// The same with the quad's normal given (a SurfaceQuad's frame.n: polygon_normal(q), or +z for a quad at one z).
+double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n);
 // The largest angle in degrees between the two triangles of either diagonal split of a quad: 0 when planar.
 double warp_deg(const std::array<Point3, 4>& q);
 // warp_deg(q) > the angle whose cosine is `cos_max_warp`, without the angles (scoring's test of every candidate): the

@@ -14,12 +14,15 @@ Point2 encode_cross(const Point2& unit) {
   return {c2 * c2 - s2 * s2, 2 * c2 * s2};
 }
 
-// Half of the angle of a nonzero vector, as a unit vector with angle in (−π/2, π/2]. (hypot, not norm(): a
-// value of 1e-180 squares to zero.)
+// |v| by hypot: a value of 1e-180 squares to zero. The planar path's, bit for bit.
+double length_hypot(const Point2& v) { return std::hypot(v.x(), v.y()); }
+
+// Half of the angle of a nonzero vector, as a unit vector with angle in (−π/2, π/2].
+template <double (*length)(const Point2&)>
 Point2 half_angle(const Point2& v) {
-  const Point2 u = v / std::hypot(v.x(), v.y());
+  const Point2 u = v / length(v);
   const Point2 bisector(1 + u.x(), u.y());
-  const double n = std::hypot(bisector.x(), bisector.y());
+  const double n = length(bisector);
   return n > 1e-12 ? Point2(bisector / n) : Point2(0, 1);
 }
 
@@ -28,10 +31,11 @@ Point2 encode(const Point2& unit, Averaging averaging) {
 }
 
 // `scale` is what |value| would be without cancellation; a value far below it has no direction.
+template <double (*length)(const Point2&) = length_hypot>
 Point2 decode(const Point2& value, double scale, Averaging averaging) {
-  const double n = std::hypot(value.x(), value.y());
+  const double n = length(value);
   if (!(n > 1e-9 * scale) || n == 0) return Point2::Zero();
-  return averaging == Averaging::kCross ? half_angle(half_angle(value)) : Point2(value / n);
+  return averaging == Averaging::kCross ? half_angle<length>(half_angle<length>(value)) : Point2(value / n);
 }
 
 }  // namespace
@@ -93,5 +97,9 @@ Point2 decode_direction(const Point2& value, double scale, Averaging averaging) 
 }
 
 Point2 decode_direction(const Point2& value, Averaging averaging) { return decode(value, 1.0, averaging); }
+
+Point2 decode_direction_fast(const Point2& value, Averaging averaging) {
+  return decode<length_fast>(value, 1.0, averaging);
+}
 
 }  // namespace quadify

@@ -10,7 +10,7 @@ namespace {
 // A value as t's frame encodes it: its tangent part, unit, encoded; zero for a value with no tangent part.
 Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging averaging) {
   const Point2 tangent = frame.tangent(value);
-  const double length = std::hypot(tangent.x(), tangent.y());
+  const double length = length_fast(tangent);
   if (!(length > 1e-12 * value.norm()) || !std::isfinite(length)) return Point2::Zero();
   return encode_direction(tangent / length, averaging);
 }
@@ -32,7 +32,7 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) value += barycentric[k] * encoded_in(frame, field.values[tri[k]], field.averaging);
   }
-  const Point2 d = decode_direction(value, field.averaging);
+  const Point2 d = decode_direction_fast(value, field.averaging);
   return d.squaredNorm() > 0 ? frame.to_space(d) : Point3::Zero();
 }
 

@@ -91,5 +91,7 @@ Point2 decode_direction(const Point2& value, double scale, Averaging averaging);
 // The unit direction of an encoded value (a sum of encode_direction's of total weight about 1); zero where
 // |value| is at most 1e-9.
 Point2 decode_direction(const Point2& value, Averaging averaging);
+// The same to a few ulps, with length_fast for hypot (the surface path's; the planar path stays on hypot, bit for bit).
+Point2 decode_direction_fast(const Point2& value, Averaging averaging);
 
 }  // namespace quadify
