@@ -1003,7 +1003,8 @@ def write_doc(args, results, skipped, started, wall_s, path):
     return sections
 
 
-KEPT_SECTIONS = ("## Curved surfaces",)  # written by other benches into the same file (bench/surface_quality.cpp)
+# Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py).
+KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples")
 
 
 def kept_sections(path):

@@ -33,6 +33,11 @@ struct TangentFrame {
 // zero, along the coordinate axis least aligned with the normal).
 TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Point3& along);
 
+// The frame at the origin with unit normal `normal`, e1 along the coordinate axis least aligned with it (x unless
+// the normal is nearest x, then y), made orthogonal to it: a tangent basis where no element gives a first side.
+// For ±z, e1 is x exactly.
+TangentFrame tangent_frame(const Point3& normal);
+
 // The unit normal of (a, b, c), counter-clockwise seen from its tip; zero for a degenerate triangle.
 Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
 // The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.
@@ -75,6 +80,11 @@ std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::
 
 // Whether every vertex has the same z: the planar case, which every stage reads in (x, y) as before.
 bool is_planar(const std::vector<Point3>& vertices);
+
+// A tangent vector v of the plane with unit normal `from`, carried onto the plane with unit normal `to` by the
+// smallest rotation taking ±from (the sign nearer `to`) to `to`: lengths and angles kept, so the four arms of a cross
+// stay a cross (a projection would not). v itself when the normals agree.
+Point3 rotate_onto(const Point3& v, const Point3& from, const Point3& to);
 
 // The angle in degrees between two unit normals (0 for a zero normal).
 double angle_between_deg(const Point3& n0, const Point3& n1);

@@ -15,12 +15,6 @@ Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging aver
   return encode_direction(tangent / length, averaging);
 }
 
-// The triangle's frame: the plane its field is read in.
-TangentFrame frame_of(const TriMesh& mesh, size_t t) {
-  const auto& tri = mesh.triangles[t];
-  return triangle_frame(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
-}
-
 }  // namespace
 
 Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
@@ -37,25 +31,51 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 }
 
 FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
-    : planar_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
-  if (is_planar() || surface_->at != SurfaceField::At::kTriangle) return;
-  triangle_direction_.resize(mesh.triangles.size());
+    : grid_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
+  in_plane_ = grid_ != nullptr || quadify::is_planar(mesh.vertices);
+  if (surface_ == nullptr || surface_->at != SurfaceField::At::kTriangle) return;
+  on_triangle_.resize(mesh.triangles.size());
   detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t)  // a field per triangle does not read the barycentric coordinates
-      triangle_direction_[t] = surface_direction(*surface_, mesh, t, frame_of(mesh, t), {});
+    for (size_t t = begin; t < end; ++t) {  // a field per triangle does not read the barycentric coordinates
+      const auto& tri = mesh.triangles[t];
+      const TangentFrame frame = triangle_frame(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+      on_triangle_[t] = {surface_direction(*surface_, mesh, t, frame, {}), frame.n};
+    }
   });
 }
 
-Point3 FieldView::direction(size_t t, const Point3& p) const {
-  if (is_planar()) {
-    const Point2 d = planar().direction_at(xy(p));
+int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1) {
+  if (t1 == kNone) return t0;
+  const Point2 diagonal = q[3] - q[1];
+  return (cross(diagonal, p - q[1]) > 0) == (cross(diagonal, q[0] - q[1]) > 0) ? t0 : t1;
+}
+
+Point2 FieldView::in_plane(const Quad& q, int32_t t0, int32_t t1) const {
+  const Point2 centroid = quad_centroid(q);
+  if (grid_ != nullptr) return grid_->direction_at(centroid);
+  if (t0 == kNone || !centroid.allFinite()) return Point2::Zero();
+  const int32_t t = source_triangle_at(q, centroid, t0, t1);
+  return xy(direction(static_cast<size_t>(t), Point3(centroid.x(), centroid.y(), mesh_->vertices[0].z())));
+}
+
+Point3 FieldView::direction(size_t t, const Point3& p) const { return direction(t, p, nullptr); }
+Point3 FieldView::direction_onto(size_t t, const Point3& p, const Point3& normal) const {
+  return direction(t, p, &normal);
+}
+
+Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const {
+  if (grid_ != nullptr) {
+    const Point2 d = grid_->direction_at(xy(p));
     return {d.x(), d.y(), 0};
   }
-  if (surface_->at == SurfaceField::At::kTriangle) return triangle_direction_[t];
+  if (surface_->at == SurfaceField::At::kTriangle) {
+    const OnTriangle& on = on_triangle_[t];
+    return onto != nullptr ? rotate_onto(on.direction, on.normal, *onto) : on.direction;
+  }
   const auto& tri = mesh_->triangles[t];
-  const TangentFrame frame = frame_of(*mesh_, t);
-  const Point2 pa = frame.to_plane(mesh_->vertices[tri[0]]), pb = frame.to_plane(mesh_->vertices[tri[1]]),
-               pc = frame.to_plane(mesh_->vertices[tri[2]]);
+  const Point3 &a = mesh_->vertices[tri[0]], &b = mesh_->vertices[tri[1]], &c = mesh_->vertices[tri[2]];
+  const TangentFrame frame = triangle_frame(a, b, c);
+  const Point2 pa = frame.to_plane(a), pb = frame.to_plane(b), pc = frame.to_plane(c);
   const double twice_area = cross(pb - pa, pc - pa);
   std::array<double, 3> l = {1.0 / 3, 1.0 / 3, 1.0 / 3};
   if (twice_area != 0) {
@@ -64,7 +84,8 @@ Point3 FieldView::direction(size_t t, const Point3& p) const {
     for (double& x : l) sum += (x = std::max(x, 0.0));  // clamped to the triangle
     for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
   }
-  return surface_direction(*surface_, *mesh_, t, frame, l);
+  const Point3 d = surface_direction(*surface_, *mesh_, t, frame, l);
+  return onto != nullptr ? rotate_onto(d, frame.n, *onto) : d;
 }
 
 }  // namespace quadify

@@ -13,7 +13,7 @@ namespace quadify {
 // A direction field on a surface mesh: 3D vectors at its vertices or at its triangles (need not be unit or
 // tangent; zero: no preference), averaged as plain vectors or as 4-fold crosses.
 struct SurfaceField {
-  enum class At { kVertex, kTriangle };
+  using At = ValuesAt;
   At at = At::kTriangle;
   Averaging averaging = Averaging::kCross;
   std::vector<Point3> values;
@@ -29,25 +29,47 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 using MeshField = std::variant<DirectionField, SurfaceField>;
 
 // How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. A field
-// per triangle on a surface is decoded once here (on `threads` threads), its direction on each triangle kept.
+// per triangle is decoded once here (on `threads` threads), its direction on each triangle kept.
 class FieldView {
  public:
-  FieldView(const DirectionField& planar) : planar_(&planar) {}  // NOLINT: a planar field is a view of itself
+  FieldView(const DirectionField& planar) : grid_(&planar), in_plane_(true) {}  // NOLINT: a grid is a view of itself
+  // A planar mesh (is_planar) is read in the plane whatever the field: a grid, or values on its vertices or triangles.
   FieldView(const MeshField& field, const TriMesh& mesh, int threads = 1);
 
-  bool is_planar() const { return planar_ != nullptr; }
-  const DirectionField& planar() const { return *planar_; }  // is_planar() only
-  Averaging averaging() const { return is_planar() ? planar_->averaging() : surface_->averaging; }
+  // Whether the stages read the mesh in the plane (x, y): a planar field, or a surface field on a planar mesh.
+  bool is_planar() const { return in_plane_; }
+  bool is_grid() const { return grid_ != nullptr; }  // a planar field of its own, read at any (x, y)
+  Averaging averaging() const { return grid_ != nullptr ? grid_->averaging() : surface_->averaging; }
+
+  // Eq. 7's direction for a quad q in the plane (x, y) made of triangles t0 (q0's side of the diagonal q1–q3) and
+  // t1 (kNone: a quad of t0 alone; both kNone: no source): a grid read at q's centroid, values read there on the
+  // triangle the centroid lies in (zero without a source). is_planar() only.
+  Point2 in_plane(const Quad& q, int32_t t0, int32_t t1) const;
 
   // The unit tangent direction on triangle t at p (a point of it, or near it: read at p's projection onto t's
-  // plane, clamped to t); zero where the field has none. A planar field is read at (x, y).
+  // plane, clamped to t); zero where the field has none. A grid is read at (x, y).
   Point3 direction(size_t t, const Point3& p) const;
+  // The same carried onto the plane with unit normal `normal` (rotate_onto from t's normal): what eq. 7 reads for a
+  // quad, the same whichever arm of a cross the field gives on t.
+  Point3 direction_onto(size_t t, const Point3& p, const Point3& normal) const;
 
  private:
-  const DirectionField* planar_ = nullptr;
+  Point3 direction(size_t t, const Point3& p, const Point3* onto) const;
+
+  // A field per triangle on triangle t: its direction (the same anywhere on t) and t's frame normal.
+  struct OnTriangle {
+    Point3 direction, normal;
+  };
+
+  const DirectionField* grid_ = nullptr;
   const SurfaceField* surface_ = nullptr;
-  const TriMesh* mesh_ = nullptr;           // the surface's
-  std::vector<Point3> triangle_direction_;  // a field per triangle: its direction on each (the same anywhere on it)
+  const TriMesh* mesh_ = nullptr;  // the surface field's
+  bool in_plane_ = false;
+  std::vector<OnTriangle> on_triangle_;  // a field per triangle, computed once
 };
+
+// The one of a quad's two source triangles (t0 holds q0's side of the diagonal q1–q3; t1 kNone: t0 alone) that
+// the point p of its plane lies in, its corners `q` in that plane.
+int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1);
 
 }  // namespace quadify
