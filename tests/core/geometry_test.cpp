@@ -17,6 +17,16 @@ Point3 moved(const Point2& p) {
   return R * Point3(p.x(), p.y(), 0) + Point3(5, -2, 7);
 }
 
+TEST(Geometry, LengthFastIsHypotToAnUlpAndKeepsHypotsRange) {
+  // Where the squares are normal doubles: sqrt of the squared length, within an ulp or so of hypot.
+  for (const Point2& v : {Point2(3, 4), Point2(1e-3, -2e-4), Point2(-1e100, 3e99), Point2(0.6, 0), Point2(1e-150, 1)})
+    EXPECT_NEAR(length_fast(v), std::hypot(v.x(), v.y()), 4e-16 * std::hypot(v.x(), v.y())) << v.transpose();
+  // Where they overflow or underflow, hypot itself: sqrt of the squares would give infinity or zero.
+  for (const Point2& v : {Point2(1e200, -1e200), Point2(3e-200, 4e-200), Point2(1e-160, 0)})
+    EXPECT_EQ(length_fast(v), std::hypot(v.x(), v.y())) << v.transpose();
+  EXPECT_EQ(length_fast(Point2(0, 0)), 0.0);
+}
+
 TEST(Geometry, CircumradiusOfEquilateralTriangleIsSideOverRootThree) {
   EXPECT_NEAR(circumradius(Point2(0, 0), Point2(1, 0), Point2(0.5, std::sqrt(3.0) / 2)), 1 / std::sqrt(3.0), 1e-15);
   EXPECT_TRUE(std::isinf(circumradius(Point2(0, 0), Point2(1, 0), Point2(2, 0))));

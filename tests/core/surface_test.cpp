@@ -311,5 +311,27 @@ TEST(SurfaceFrame, APlaneAtOneZIsReadInXyExactly) {
   EXPECT_NEAR(g.n.z(), -1.0, 1e-15);
 }
 
+TEST(SurfaceField, AFieldPerTriangleIsReadAsItsFrameDecodesItAnywhereOnTheTriangle) {
+  // FieldView keeps a field per triangle decoded once: each read equals surface_direction in the triangle's own
+  // frame, bit for bit, at any point and onto any normal (rotate_onto from the frame's normal).
+  const TriMesh patch = cylinder_third();
+  SurfaceField surface{SurfaceField::At::kTriangle, Averaging::kCross, {}};
+  for (size_t t = 0; t < patch.triangles.size(); ++t)
+    surface.values.push_back(Point3(std::cos(0.1 * t), std::sin(0.1 * t), 0.3 * std::sin(0.07 * t)) * (1 + t % 5));
+  const MeshField field = surface;
+  const FieldView view(field, patch, 2);
+  const Point3 normal = Point3(0.2, -0.3, 1).normalized();
+  for (size_t t = 0; t < patch.triangles.size(); ++t) {
+    const auto p = corners3(patch.vertices, patch.triangles[t]);
+    const TangentFrame frame = triangle_frame(p[0], p[1], p[2]);
+    const Point3 expected = surface_direction(surface, patch, t, frame, {1.0 / 3, 1.0 / 3, 1.0 / 3});
+    ASSERT_NEAR(expected.norm(), 1.0, 1e-12) << "triangle " << t;
+    for (const Point3& at : {Point3((p[0] + p[1] + p[2]) / 3), p[1], Point3(p[2] + frame.n)}) {
+      EXPECT_EQ(view.direction(t, at), expected) << "triangle " << t;
+      EXPECT_EQ(view.direction_onto(t, at, normal), rotate_onto(expected, frame.n, normal)) << "triangle " << t;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace quadify
