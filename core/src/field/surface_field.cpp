@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "../parallel.hpp"
+
 namespace quadify {
 namespace {
 
 // A value as t's frame encodes it: its tangent part, unit, encoded; zero for a value with no tangent part.
 Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging averaging) {
   const Point2 tangent = frame.tangent(value);
-  const double length = std::hypot(tangent.x(), tangent.y());
+  const double length = length_fast(tangent);
   if (!(length > 1e-12 * value.norm()) || !std::isfinite(length)) return Point2::Zero();
   return encode_direction(tangent / length, averaging);
 }
@@ -24,13 +26,22 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) value += barycentric[k] * encoded_in(frame, field.values[tri[k]], field.averaging);
   }
-  const Point2 d = decode_direction(value, field.averaging);
+  const Point2 d = decode_direction_fast(value, field.averaging);
   return d.squaredNorm() > 0 ? frame.to_space(d) : Point3::Zero();
 }
 
-FieldView::FieldView(const MeshField& field, const TriMesh& mesh)
+FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
     : grid_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
   in_plane_ = grid_ != nullptr || quadify::is_planar(mesh.vertices);
+  if (surface_ == nullptr || surface_->at != SurfaceField::At::kTriangle) return;
+  on_triangle_.resize(mesh.triangles.size());
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {  // a field per triangle does not read the barycentric coordinates
+      const auto& tri = mesh.triangles[t];
+      const TangentFrame frame = triangle_frame(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+      on_triangle_[t] = {surface_direction(*surface_, mesh, t, frame, {}), frame.n};
+    }
+  });
 }
 
 int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1) {
@@ -56,6 +67,10 @@ Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const
   if (grid_ != nullptr) {
     const Point2 d = grid_->direction_at(xy(p));
     return {d.x(), d.y(), 0};
+  }
+  if (surface_->at == SurfaceField::At::kTriangle) {
+    const OnTriangle& on = on_triangle_[t];
+    return onto != nullptr ? rotate_onto(on.direction, on.normal, *onto) : on.direction;
   }
   const auto& tri = mesh_->triangles[t];
   const Point3 &a = mesh_->vertices[tri[0]], &b = mesh_->vertices[tri[1]], &c = mesh_->vertices[tri[2]];

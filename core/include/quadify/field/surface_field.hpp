@@ -28,12 +28,13 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 // What the field stage yields: a planar field (a planar mesh and the planar sources) or a field on the surface.
 using MeshField = std::variant<DirectionField, SurfaceField>;
 
-// How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it.
+// How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. A field
+// per triangle is decoded once here (on `threads` threads), its direction on each triangle kept.
 class FieldView {
  public:
   FieldView(const DirectionField& planar) : grid_(&planar), in_plane_(true) {}  // NOLINT: a grid is a view of itself
   // A planar mesh (is_planar) is read in the plane whatever the field: a grid, or values on its vertices or triangles.
-  FieldView(const MeshField& field, const TriMesh& mesh);
+  FieldView(const MeshField& field, const TriMesh& mesh, int threads = 1);
 
   // Whether the stages read the mesh in the plane (x, y): a planar field, or a surface field on a planar mesh.
   bool is_planar() const { return in_plane_; }
@@ -55,10 +56,16 @@ class FieldView {
  private:
   Point3 direction(size_t t, const Point3& p, const Point3* onto) const;
 
+  // A field per triangle on triangle t: its direction (the same anywhere on t) and t's frame normal.
+  struct OnTriangle {
+    Point3 direction, normal;
+  };
+
   const DirectionField* grid_ = nullptr;
   const SurfaceField* surface_ = nullptr;
   const TriMesh* mesh_ = nullptr;  // the surface field's
   bool in_plane_ = false;
+  std::vector<OnTriangle> on_triangle_;  // a field per triangle, computed once
 };
 
 // The one of a quad's two source triangles (t0 holds q0's side of the diagonal q1–q3; t1 kNone: t0 alone) that
