@@ -124,6 +124,7 @@ struct Tally {
 // Shared by the clients and read by the progress line.
 struct LiveCounts {
   std::atomic<uint64_t> requests{0}, not_ok{0}, unexpected{0};
+  std::atomic<uint64_t> malformed_drawn{0};  // malformed requests so far, all clients: the next variant's turn
 };
 
 // ---- one client ----
@@ -197,8 +198,8 @@ Tally run_client(const ClientPlan& plan, grpc::GenericStub& stub, LiveCounts& li
     const grpc::ByteBuffer* request = &target.valid;
     v1::FaultKind fault = v1::FAULT_UNSPECIFIED;
     if (request_class == RequestClass::kMalformed) {
-      const PreparedMalformed& bad =
-          target.malformed[std::uniform_int_distribution<size_t>(0, target.malformed.size() - 1)(random)];
+      // The variants take turns across all clients, so that any 9 malformed requests cover all 9 ways.
+      const PreparedMalformed& bad = target.malformed[live.malformed_drawn.fetch_add(1) % target.malformed.size()];
       request = &bad.request;
       fault = bad.fault;
       ++tally.malformed_sent[bad.name];

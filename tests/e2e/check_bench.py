@@ -25,7 +25,9 @@ for name, c in classes.items():
 check(report["expected"] + report["unexpected"] == requests, "expected + unexpected != requests")
 check(report["unexpected"] == 0, f"unexpected statuses: {report['unexpected_examples']}")
 check(sum(report["malformed_sent"].values()) == classes["malformed"]["requests"], "malformed variants do not add up")
-check(len(report["malformed_sent"]) == variants, f"not every malformed variant was sent: {report['malformed_sent']}")
+# The variants take turns (quadify bench), so n malformed requests cover min(n, variants) of them.
+check(len(report["malformed_sent"]) == min(variants, classes["malformed"]["requests"]),
+      f"the malformed variants did not take turns: {report['malformed_sent']}")
 # Each class drew the status it is there to provoke.
 check(classes["valid"]["expected"].get("OK", 0) > 0, "no valid request converted")
 check(classes["malformed"]["expected"].get("INVALID_ARGUMENT", 0) > 0, "no malformed request refused")
