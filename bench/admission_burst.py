@@ -137,7 +137,8 @@ def burst(address, payload, count, with_probes, cpp_client=None, work=None):
         out, _ = cpp_run.communicate(timeout=900)
         if cpp_run.returncode != 0:
             sys.exit(f"{cpp_client} failed with exit {cpp_run.returncode}")
-        results = [tuple(r) for r in json.loads(out)["results"]]
+        names = {code.value[0]: code.name for code in grpc.StatusCode}
+        results = [(names.get(code, str(code)), ms) for code, ms in json.loads(out)["results"]]
     for channel in channels + [probe_channel]:
         channel.close()
     return results, probes

@@ -1,7 +1,8 @@
 // A burst of concurrent Convert calls from one C++ process, for bench/admission_burst.py: COUNT threads, each with its
 // own connection, released together, each sending the same serialized ConvertRequest once (as bytes, serialized
 // once up front, as the Python client of the script sends them). Prints one JSON object:
-// {"results": [[STATUS_NAME, MS], ...]}, MS from the call's start to its status, as the client sees it.
+// {"results": [[STATUS_CODE, MS], ...]}: gRPC's numeric status code, and MS from the call's start to its status, as
+// the client sees it (the script names the codes with grpcio's own table).
 // usage: burst_client HOST:PORT REQUEST_FILE COUNT
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
@@ -16,27 +17,6 @@
 #include <vector>
 
 #include "quadify/v1/quadify.grpc.pb.h"
-
-namespace {
-
-const char* code_name(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    default:
-      return "OTHER";
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 4) {
@@ -96,7 +76,7 @@ int main(int argc, char** argv) {
   for (auto& thread : threads) thread.join();
   std::printf("{\"results\": [");
   for (int k = 0; k < count; ++k) {
-    std::printf("%s[\"%s\", %.3f]", k ? ", " : "", code_name(results[k].first), results[k].second);
+    std::printf("%s[%d, %.3f]", k ? ", " : "", static_cast<int>(results[k].first), results[k].second);
   }
   std::printf("]}\n");
   return 0;
