@@ -141,7 +141,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
   const TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   if (!check.planar) {                                        // feature edges are kept as tagged edges are
-    const auto features = feature_edges(adjacency, triangle_normals(mesh), options.max_dihedral_deg);
+    const auto features =
+        feature_edges(adjacency, triangle_normals(mesh, options.threads), options.max_dihedral_deg, options.threads);
     mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
   }
   clock.lap(Stage::kValidate);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "parallel.hpp"
+
 namespace quadify {
 
 TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Point3& along) {
@@ -12,12 +14,14 @@ TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Po
   f.origin = origin;
   f.n = normal;
   Point3 e1 = along - along.dot(normal) * normal;
-  if (!(e1.norm() > 1e-12 * along.norm())) {
+  const double length = e1.norm();
+  if (length > 1e-12 * along.norm()) {
+    f.e1 = e1 / length;  // normalized(), its length computed once
+  } else {
     Eigen::Index axis = 0;
     normal.cwiseAbs().minCoeff(&axis);
-    e1 = Point3::Unit(axis) - normal[axis] * normal;
+    f.e1 = (Point3::Unit(axis) - normal[axis] * normal).normalized();
   }
-  f.e1 = e1.normalized();
   f.e2 = normal.cross(f.e1);
   return f;
 }
@@ -57,12 +61,14 @@ TangentFrame quad_frame(const std::array<Point3, 4>& q) {
   return frame_of_plane((q[0] + q[1] + q[2] + q[3]) / 4, polygon_normal(q), q[1] - q[0]);
 }
 
-std::vector<Point3> triangle_normals(const TriMesh& mesh) {
+std::vector<Point3> triangle_normals(const TriMesh& mesh, int threads) {
   std::vector<Point3> normals(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    normals[t] = triangle_normal(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
-  }
+  detail::for_each_block(normals.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const auto& tri = mesh.triangles[t];
+      normals[t] = triangle_normal(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+    }
+  });
   return normals;
 }
 
@@ -80,16 +86,30 @@ std::vector<Point3> vertex_normals(const TriMesh& mesh) {
   return sum;
 }
 
+std::vector<uint8_t> feature_edge_flags(const EdgeTopology& topology, const std::vector<Point3>& normals,
+                                        double max_dihedral_deg, int threads) {
+  // Unit normals whose dot product clears the limit's cosine by 1e-6 are less than the limit apart, whatever the
+  // rounding of either (a few ulps): only the others need their angle (atan2). Zero normals have angle 0.
+  const double clear = std::cos(max_dihedral_deg * std::numbers::pi / 180) + 1e-6;
+  std::vector<uint8_t> feature(topology.edges.size(), 0);
+  detail::for_each_block(feature.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t e = begin; e < end; ++e) {
+      const auto [f0, f1] = topology.edge_faces[e];
+      if (topology.edge_face_count[e] != 2 || f1 == kNone) continue;
+      const Point3 &n0 = normals[f0], &n1 = normals[f1];
+      feature[e] = n0.dot(n1) < clear && angle_between_deg(n0, n1) > max_dihedral_deg;
+    }
+  });
+  return feature;
+}
+
 std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::vector<Point3>& normals,
-                                      double max_dihedral_deg) {
+                                      double max_dihedral_deg, int threads) {
   const EdgeTopology& topology = adjacency.topology;
+  const std::vector<uint8_t> feature = feature_edge_flags(topology, normals, max_dihedral_deg, threads);
   std::vector<TaggedEdge> features;
-  for (size_t e = 0; e < topology.edges.size(); ++e) {
-    const auto [f0, f1] = topology.edge_faces[e];
-    if (topology.edge_face_count[e] != 2 || f1 == kNone) continue;
-    if (angle_between_deg(normals[f0], normals[f1]) > max_dihedral_deg)
-      features.push_back({topology.edges[e][0], topology.edges[e][1], kFeatureEdgeTag});
-  }
+  for (size_t e = 0; e < feature.size(); ++e)
+    if (feature[e]) features.push_back({topology.edges[e][0], topology.edges[e][1], kFeatureEdgeTag});
   return features;
 }
 

@@ -43,8 +43,16 @@ Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
 // The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.
 template <size_t N>
 Point3 polygon_normal(const std::array<Point3, N>& p) {
-  Point3 sum = Point3::Zero();
-  for (size_t k = 0; k < N; ++k) sum += (p[k] - p[0]).cross(p[(k + 1) % N] - p[0]);  // relative: keeps precision
+  // Σ (p_k − p_0) × (p_k+1 − p_0), relative to p_0 to keep precision, summed in scalars: the same arithmetic as
+  // Point3's cross and +=, which the compiler kept in memory between the terms (five times slower).
+  double x = 0, y = 0, z = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const Point3 u = p[k] - p[0], v = p[(k + 1) % N] - p[0];
+    x += u.y() * v.z() - u.z() * v.y();
+    y += u.z() * v.x() - u.x() * v.z();
+    z += u.x() * v.y() - u.y() * v.x();
+  }
+  const Point3 sum(x, y, z);
   const double length = sum.norm();
   return length > 0 ? Point3(sum / length) : Point3::Zero();
 }
@@ -68,15 +76,18 @@ std::array<Point2, N> in_frame(const TangentFrame& frame, const std::array<Point
   return out;
 }
 
-// Per triangle: its unit normal (zero where degenerate).
-std::vector<Point3> triangle_normals(const TriMesh& mesh);
+// Per triangle: its unit normal (zero where degenerate). On up to `threads` threads (0: all cores).
+std::vector<Point3> triangle_normals(const TriMesh& mesh, int threads = 1);
 // Per vertex: the area-weighted mean of the normals of its triangles, unit (zero for a vertex of none).
 std::vector<Point3> vertex_normals(const TriMesh& mesh);
 
-// The interior edges of a surface whose two triangles' normals (triangle_normals) differ by more than
-// max_dihedral_deg, tagged kFeatureEdgeTag, in edge order.
+// Per edge of the topology: 1 for an interior edge of a surface (two triangles) whose triangles' normals
+// (triangle_normals) differ by more than max_dihedral_deg (angle_between_deg), else 0. On up to `threads` threads.
+std::vector<uint8_t> feature_edge_flags(const EdgeTopology& topology, const std::vector<Point3>& normals,
+                                        double max_dihedral_deg, int threads = 1);
+// Those edges, tagged kFeatureEdgeTag, in edge order.
 std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::vector<Point3>& normals,
-                                      double max_dihedral_deg);
+                                      double max_dihedral_deg, int threads = 1);
 
 // Whether every vertex has the same z: the planar case, which every stage reads in (x, y) as before.
 bool is_planar(const std::vector<Point3>& vertices);

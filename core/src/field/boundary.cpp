@@ -18,26 +18,19 @@ FieldSamples boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency
 }
 
 std::vector<uint8_t> surface_constraint_edges(const TriMesh& mesh, const EdgeTopology& topology,
-                                              double max_dihedral_deg) {
-  std::vector<uint8_t> constrained(topology.edges.size(), 0);
-  const std::vector<Point3> normals = triangle_normals(mesh);
-  for (size_t e = 0; e < topology.edges.size(); ++e) {
-    if (topology.edge_face_count[e] == 1) {
-      constrained[e] = 1;
-    } else if (topology.edge_face_count[e] == 2) {
-      const auto [f0, f1] = topology.edge_faces[e];
-      constrained[e] = angle_between_deg(normals[f0], normals[f1]) > max_dihedral_deg;
-    }
-  }
+                                              double max_dihedral_deg, int threads) {
+  std::vector<uint8_t> constrained =
+      feature_edge_flags(topology, triangle_normals(mesh, threads), max_dihedral_deg, threads);
+  for (size_t e = 0; e < topology.edges.size(); ++e) constrained[e] |= topology.edge_face_count[e] == 1;
   return constrained;
 }
 
 void surface_boundary_samples(const TriMesh& mesh, const TriAdjacency& adjacency, double max_dihedral_deg,
-                              std::vector<Point3>& points, std::vector<Point3>& directions) {
+                              std::vector<Point3>& points, std::vector<Point3>& directions, int threads) {
   const std::vector<Point3>& vertices = mesh.vertices;
   const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const EdgeTopology& topology = adjacency.topology;
-  const std::vector<uint8_t> constrained = surface_constraint_edges(mesh, topology, max_dihedral_deg);
+  const std::vector<uint8_t> constrained = surface_constraint_edges(mesh, topology, max_dihedral_deg, threads);
   for (size_t t = 0; t < triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int32_t e = topology.edge_of(t, k);

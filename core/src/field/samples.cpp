@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 
 #include "grid_cell.hpp"
@@ -128,6 +129,10 @@ namespace {
 // Eq. 9 at points of a surface, each with its unit normal (kCross encodes in its tangent plane).
 class SurfaceEq9 {
  public:
+  // Points evaluated together (at_many): each point's sums are those it gets alone, bit for bit; the lanes share
+  // the loop over the samples, which then runs on vector registers.
+  static constexpr size_t kLanes = 4;
+
   SurfaceEq9(const std::vector<Point3>& points, const std::vector<Point3>& directions, Averaging averaging,
              double mean_edge)
       : averaging_(averaging),
@@ -144,10 +149,57 @@ class SurfaceEq9 {
 
   // The averaged direction at g scaled by |Σ w·encoded| / Σ w; zero where nothing is left of it.
   Point3 at(const Point3& g, const Point3& normal) const {
-    if (normal.squaredNorm() == 0 || px_.empty()) return Point3::Zero();
-    const TangentFrame frame = tangent_frame(normal);
-    auto [sum, min_dist2] = sums(g, frame, false);
-    if (min_dist2 <= coincide2_) sum = sums(g, frame, true).first;  // eq. 9's singularity: the sample decides
+    Point3 out;
+    at_many(&g, &normal, 1, &out);
+    return out;
+  }
+
+  // at(g[i], normal[i]) into out[i] for i < n.
+  void at_many(const Point3* g, const Point3* normal, size_t n, Point3* out) const {
+    for (size_t first = 0; first < n; first += kLanes) {
+      const size_t lanes = std::min(kLanes, n - first);
+      std::array<Point3, kLanes> points;
+      std::array<TangentFrame, kLanes> frames;
+      for (size_t j = 0; j < kLanes; ++j) {  // the spare lanes repeat the last point
+        const size_t i = first + std::min(j, lanes - 1);
+        points[j] = g[i];
+        frames[j] = normal[i].squaredNorm() == 0 ? TangentFrame{} : tangent_frame(normal[i]);
+      }
+      const Sums all = averaging_ == Averaging::kPaper ? sums<Averaging::kPaper>(points, frames, false)
+                                                       : sums<Averaging::kCross>(points, frames, false);
+      for (size_t j = 0; j < lanes; ++j) {
+        const size_t i = first + j;
+        if (normal[i].squaredNorm() == 0 || px_.empty()) {
+          out[i] = Point3::Zero();
+          continue;
+        }
+        std::array<double, 4> sum = {all.x[j], all.y[j], all.z[j], all.weight[j]};
+        if (all.min_dist2[j] <= coincide2_) {  // eq. 9's singularity: the samples on the point decide
+          const std::array<Point3, kLanes> alone = make_array(points[j]);
+          const std::array<TangentFrame, kLanes> frame = make_array(frames[j]);
+          const Sums coincident = averaging_ == Averaging::kPaper ? sums<Averaging::kPaper>(alone, frame, true)
+                                                                  : sums<Averaging::kCross>(alone, frame, true);
+          sum = {coincident.x[0], coincident.y[0], coincident.z[0], coincident.weight[0]};
+        }
+        out[i] = direction(sum, frames[j]);
+      }
+    }
+  }
+
+ private:
+  using Lanes = Eigen::Array<double, kLanes, 1>;
+  struct Sums {
+    Lanes x, y, z, weight, min_dist2;  // Σ w·encoded, Σ w, and the nearest sample's squared distance
+  };
+
+  template <typename T>
+  static std::array<T, kLanes> make_array(const T& value) {
+    std::array<T, kLanes> a;
+    a.fill(value);
+    return a;
+  }
+
+  Point3 direction(const std::array<double, 4>& sum, const TangentFrame& frame) const {
     const double weight_sum = sum[3];
     if (!(weight_sum > 0)) return Point3::Zero();
     if (averaging_ == Averaging::kPaper) {
@@ -158,33 +210,42 @@ class SurfaceEq9 {
     return (std::hypot(v.x(), v.y()) / weight_sum) * frame.to_space(decode_direction(v, weight_sum, Averaging::kCross));
   }
 
- private:
-  // Eq. 9's sums at g (Σ w·encoded, Σ w) and the nearest sample's squared distance; with `coincident_only`, the
-  // samples on g alone, each of weight 1. Weights 1/r² in units of the mean edge length squared, so that no mesh
-  // scale under- or overflows them.
-  std::pair<std::array<double, 4>, double> sums(const Point3& g, const TangentFrame& frame,
-                                                bool coincident_only) const {
-    const Point3 &e1 = frame.e1, &e2 = frame.e2;
-    double sx = 0, sy = 0, sz = 0, weight_sum = 0, min_dist2 = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < px_.size(); ++k) {
-      const double rx = g.x() - px_[k], ry = g.y() - py_[k], rz = g.z() - pz_[k];
-      const double dist2 = rx * rx + ry * ry + rz * rz;
-      min_dist2 = std::min(min_dist2, dist2);
-      double w = unit2_ / dist2;
-      if (coincident_only) w = dist2 <= coincide2_ ? 1.0 : 0.0;
-      if (averaging_ == Averaging::kPaper) {
-        sx += w * dx_[k], sy += w * dy_[k], sz += w * dz_[k];
-      } else {
-        const double a = dx_[k] * e1.x() + dy_[k] * e1.y() + dz_[k] * e1.z();
-        const double b = dx_[k] * e2.x() + dy_[k] * e2.y() + dz_[k] * e2.z();
-        const double r2 = a * a + b * b;
-        if (!(r2 > 1e-24)) continue;  // perpendicular to the tangent plane: no direction in it
-        const double c2 = (a * a - b * b) / r2, s2 = 2 * a * b / r2;
-        sx += w * (c2 * c2 - s2 * s2), sy += w * (2 * c2 * s2);
-      }
-      weight_sum += w;
+  // Eq. 9's sums at each point g (in its frame) and the nearest sample's squared distance; with `coincident_only`,
+  // the samples on g alone, each of weight 1. Weights 1/r² in units of the mean edge length squared, so that no mesh
+  // scale under- or overflows them. Each lane's arithmetic is a lone point's, in the samples' order.
+  template <Averaging averaging>
+  Sums sums(const std::array<Point3, kLanes>& g, const std::array<TangentFrame, kLanes>& frame,
+            bool coincident_only) const {
+    Lanes gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
+    for (size_t j = 0; j < kLanes; ++j) {
+      gx[j] = g[j].x(), gy[j] = g[j].y(), gz[j] = g[j].z();
+      e1x[j] = frame[j].e1.x(), e1y[j] = frame[j].e1.y(), e1z[j] = frame[j].e1.z();
+      e2x[j] = frame[j].e2.x(), e2y[j] = frame[j].e2.y(), e2z[j] = frame[j].e2.z();
     }
-    return {{sx, sy, sz, weight_sum}, min_dist2};
+    Sums s{Lanes::Zero(), Lanes::Zero(), Lanes::Zero(), Lanes::Zero(),
+           Lanes::Constant(std::numeric_limits<double>::infinity())};
+    for (size_t k = 0; k < px_.size(); ++k) {
+      const Lanes rx = gx - px_[k], ry = gy - py_[k], rz = gz - pz_[k];
+      const Lanes dist2 = rx * rx + ry * ry + rz * rz;
+      s.min_dist2 = (dist2 < s.min_dist2).select(dist2, s.min_dist2);  // std::min's choice
+      const Lanes w =
+          coincident_only ? Lanes((dist2 <= coincide2_).select(Lanes::Ones(), Lanes::Zero())) : Lanes(unit2_ / dist2);
+      if constexpr (averaging == Averaging::kPaper) {
+        s.x += w * dx_[k], s.y += w * dy_[k], s.z += w * dz_[k];
+        s.weight += w;
+      } else {
+        const Lanes a = dx_[k] * e1x + dy_[k] * e1y + dz_[k] * e1z;
+        const Lanes b = dx_[k] * e2x + dy_[k] * e2y + dz_[k] * e2z;
+        const Lanes r2 = a * a + b * b;
+        const Lanes c2 = (a * a - b * b) / r2, s2 = 2 * a * b / r2;
+        // A direction perpendicular to the tangent plane has no say in it (adding +0 leaves a sum as it is).
+        const auto tangent = r2 > 1e-24;
+        s.x += tangent.select(w * (c2 * c2 - s2 * s2), Lanes::Zero());
+        s.y += tangent.select(w * (2 * c2 * s2), Lanes::Zero());
+        s.weight += tangent.select(w, Lanes::Zero());
+      }
+    }
+    return s;
   }
 
   Averaging averaging_;
@@ -275,7 +336,9 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
             stop = true;
             return;
           }
-          for (size_t i = begin; i < end; ++i) out[i] = eq9.at(point_of(i), normal_of(i));
+          std::array<Point3, kBlockPoints> points, point_normals;
+          for (size_t i = begin; i < end; ++i) points[i - begin] = point_of(i), point_normals[i - begin] = normal_of(i);
+          eq9.at_many(points.data(), point_normals.data(), end - begin, out.data() + begin);
         },
         kBlockPoints);
     return !stop.load();
@@ -314,51 +377,60 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
           nc, [&](size_t c) { return vertices[representative[c]]; },
           [&](size_t c) { return normals[representative[c]]; }, at_cells))
     return cancelled();
+  // Vertex v's value from the cubes `around` it: tent weights, each cube's vector encoded in v's tangent plane.
+  auto blend = [&](uint32_t v, std::span<const int64_t> around) -> Point3 {
+    const TangentFrame frame = tangent_frame(normals[v]);
+    Point2 encoded = Point2::Zero();
+    Point3 plain = Point3::Zero();
+    double weight_sum = 0;
+    for (const int64_t c : around) {
+      const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() / cell;
+      const double w = std::max(0.0, 1 - offset.x()) * std::max(0.0, 1 - offset.y()) * std::max(0.0, 1 - offset.z());
+      if (!(w > 0)) continue;
+      weight_sum += w;
+      const Point3& value = at_cells[c];
+      if (averaging == Averaging::kPaper) {
+        plain += w * value;
+        continue;
+      }
+      const Point2 in_plane = frame.tangent(value);
+      const double length = in_plane.norm();
+      if (length > 0) encoded += w * value.norm() * encode_direction(in_plane / length, Averaging::kCross);
+    }
+    if (!(weight_sum > 0)) return Point3::Zero();
+    if (averaging == Averaging::kPaper) return plain / weight_sum;
+    const double length = encoded.norm();
+    if (!(length > 1e-9 * weight_sum)) return Point3::Zero();
+    return (length / weight_sum) * frame.to_space(decode_direction(encoded, weight_sum, averaging));
+  };
+  // Cube by cube, so that the cubes around a vertex's own are looked up once for all of its vertices.
   std::atomic<bool> stop{false};
   const detail::BlockControl block_control(control);
-  const size_t blocks = detail::block_count(nv);
-  detail::for_each_block(nv, threads, [&](size_t block, size_t begin, size_t end) {
-    if (stop.load(std::memory_order_relaxed)) return;
-    if (!block_control.keep_going(Stage::kField, block, blocks)) {
-      stop = true;
-      return;
-    }
-    for (size_t v = begin; v < end; ++v) {
-      if (!used[v] || normals[v].squaredNorm() == 0) continue;
-      const TangentFrame frame = tangent_frame(normals[v]);
-      const auto home = cells.coordinates(vertices[v]);
-      Point2 encoded = Point2::Zero();
-      Point3 plain = Point3::Zero();
-      double weight_sum = 0;
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int64_t c = cells.find({home[0] + dx, home[1] + dy, home[2] + dz});
-            if (c < 0) continue;
-            const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() / cell;
-            const double w =
-                std::max(0.0, 1 - offset.x()) * std::max(0.0, 1 - offset.y()) * std::max(0.0, 1 - offset.z());
-            if (!(w > 0)) continue;
-            weight_sum += w;
-            const Point3& value = at_cells[c];
-            if (averaging == Averaging::kPaper) {
-              plain += w * value;
-              continue;
-            }
-            const Point2 in_plane = frame.tangent(value);
-            const double length = in_plane.norm();
-            if (length > 0) encoded += w * value.norm() * encode_direction(in_plane / length, Averaging::kCross);
+  constexpr size_t kBlockCubes = 64;
+  const size_t blocks = detail::block_count(nc, kBlockCubes);
+  detail::for_each_block(
+      nc, threads,
+      [&](size_t block, size_t begin, size_t end) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        if (!block_control.keep_going(Stage::kField, block, blocks)) {
+          stop = true;
+          return;
+        }
+        for (size_t home = begin; home < end; ++home) {
+          const auto at = cells.coordinates(vertices[cells.vertices[cells.start[home]]]);  // the cube's, as its key's
+          std::array<int64_t, 27> around;  // the cubes around (and with) `home` that hold vertices, in dz, dy, dx order
+          size_t count = 0;
+          for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx)
+                if (const int64_t c = cells.find({at[0] + dx, at[1] + dy, at[2] + dz}); c >= 0) around[count++] = c;
+          for (uint32_t k = cells.start[home]; k < cells.start[home + 1]; ++k) {
+            const uint32_t v = cells.vertices[k];
+            if (normals[v].squaredNorm() != 0) values[v] = blend(v, std::span<const int64_t>(around.data(), count));
           }
-      if (!(weight_sum > 0)) continue;
-      if (averaging == Averaging::kPaper) {
-        values[v] = plain / weight_sum;
-      } else {
-        const double length = encoded.norm();
-        if (length > 1e-9 * weight_sum)
-          values[v] = (length / weight_sum) * frame.to_space(decode_direction(encoded, weight_sum, averaging));
-      }
-    }
-  });
+        }
+      },
+      kBlockCubes);
   if (stop) return cancelled();
   return Status::ok();
 }
