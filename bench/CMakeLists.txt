@@ -45,3 +45,6 @@ target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)
 # the Python client's own per-call cost.
 add_executable(burst_client burst_client.cpp)
 target_link_libraries(burst_client PRIVATE quadify_proto)
+
+add_executable(heap_by_stage heap_by_stage.cpp)
+target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)

@@ -20,15 +20,15 @@ namespace {
 
 // INVALID_ARGUMENT with the first faults in the trailers, or, if the request asked for it, OK with every fault in
 // the response.
-grpc::Status refuse_invalid(const v1::ConvertRequest& request, v1::FaultReport faults, v1::ConvertResponse& response) {
-  if (!request.faults_in_response()) return invalid_argument(faults);
+grpc::Status refuse_invalid(bool faults_in_response, v1::FaultReport faults, v1::ConvertResponse& response) {
+  if (!faults_in_response) return invalid_argument(faults);
   response.Clear();
   *response.mutable_faults() = std::move(faults);
   return grpc::Status::OK;
 }
 
-grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                                const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
+grpc::Status convert_translated(v1::ConvertRequest& request, v1::ConvertResponse& response, const ServiceConfig& config,
+                                const CallState& call, const ConvertFunction& run) {
   const uint64_t triangle_count = static_cast<uint64_t>(request.mesh().triangles_size()) / 3;
   if (triangle_count > config.max_triangles) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the mesh has " + std::to_string(triangle_count) +
@@ -38,7 +38,9 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   wire::CoreRequest core_request;
   v1::FaultReport faults;
   wire::from_proto(request, core_request, faults);
-  if (faults.total() > 0) return refuse_invalid(request, std::move(faults), response);
+  const bool faults_in_response = request.faults_in_response();
+  request.Clear();  // the core has its own copy: a large request is not held twice while it converts
+  if (faults.total() > 0) return refuse_invalid(faults_in_response, std::move(faults), response);
 
   core_request.options.threads = config.core_threads;
   RunControl control;
@@ -46,7 +48,7 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
   ConvertResult result = run(std::move(core_request.mesh), core_request.options, control);
   const bool deadline_passed = call.deadline_passed && call.deadline_passed();
   if (result.status.code() == StatusCode::kInvalidArgument) {
-    return refuse_invalid(request, fault_report(result.status), response);
+    return refuse_invalid(faults_in_response, fault_report(result.status), response);
   }
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
   if (status.ok()) wire::to_proto(result, core_request, response);
@@ -54,8 +56,8 @@ grpc::Status convert_translated(const v1::ConvertRequest& request, v1::ConvertRe
 }
 
 // One line per request, key=value, on one line even when the error lists many faults. A call refused before its
-// request was read (`request` nullptr) logs triangles_in=-.
-void log_request(const std::string& id, const std::string& peer, const v1::ConvertRequest* request,
+// request was read (`triangles_in` empty) logs triangles_in=-.
+void log_request(const std::string& id, const std::string& peer, std::optional<uint64_t> triangles_in,
                  const v1::ConvertResponse& response, double ms, const grpc::Status& status) {
   std::string error;
   if (!status.ok()) {
@@ -67,16 +69,15 @@ void log_request(const std::string& id, const std::string& peer, const v1::Conve
   }
   const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
   if (response.has_faults()) error = " faults_in_response=" + std::to_string(response.faults().total());
-  const std::string triangles_in = request != nullptr ? std::to_string(request->mesh().triangles_size() / 3) : "-";
   spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
-              peer, triangles_in, response.quads_size() / 4, response.triangles_size() / 3, ms,
-              code_name(status.error_code()), error);
+              peer, triangles_in ? std::to_string(*triangles_in) : "-", response.quads_size() / 4,
+              response.triangles_size() / 3, ms, code_name(status.error_code()), error);
 }
 
 }  // namespace
 
-grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                            const ServiceConfig& config, const CallState& call, const ConvertFunction& run) {
+grpc::Status handle_convert(v1::ConvertRequest&& request, v1::ConvertResponse& response, const ServiceConfig& config,
+                            const CallState& call, const ConvertFunction& run) {
   try {
     return convert_translated(request, response, config, call, run);
   } catch (const std::bad_alloc&) {
@@ -139,8 +140,8 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
                      "no ConvertRequest read: the call ended without one, was cancelled, or its request passed "
                      "--max-message-mb"});
     }
-    read_ = true;
     const uint64_t triangles = static_cast<uint64_t>(request_.mesh().triangles_size()) / 3;
+    triangles_read_ = triangles;
     if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
     triangles_ = triangles;
     service_.workers_.submit([this] { finish(run()); });
@@ -183,7 +184,7 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
                  ? grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded while queued")
                  : grpc::Status(grpc::StatusCode::CANCELLED, "cancelled while queued");
     }
-    return handle_convert(request_, response_, service_.config_, call, service_.run_);
+    return handle_convert(std::move(request_), response_, service_.config_, call, service_.run_);
   }
 
   // Logs the call and ends it: OK with the response (a unary caller needs exactly one), anything else without.
@@ -191,7 +192,7 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     if (status.ok()) response_.set_request_id(id_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
     try {
-      log_request(id_, context_->peer(), read_ ? &request_ : nullptr, response_, ms, status);
+      log_request(id_, context_->peer(), triangles_read_, response_, ms, status);
     } catch (...) {  // a log line is never worth a call
     }
     if (status.ok()) {
@@ -207,9 +208,9 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
   const std::chrono::steady_clock::time_point start_;
   v1::ConvertRequest request_;
   v1::ConvertResponse response_;
-  bool admitted_ = false;   // holds a place in admission_
-  bool read_ = false;       // request_ was read
-  uint64_t triangles_ = 0;  // weighed into admission_'s budget
+  bool admitted_ = false;                   // holds a place in admission_
+  std::optional<uint64_t> triangles_read_;  // the request's, once read (the request is released once translated)
+  uint64_t triangles_ = 0;                  // weighed into admission_'s budget
 };
 
 ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)

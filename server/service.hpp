@@ -36,10 +36,10 @@ struct CallState {
 using ConvertFunction = std::function<ConvertResult(TriMesh, const ConvertOptions&, const RunControl&)>;
 
 // One Convert call without gRPC's context: translation, size limit, core, mapping. Never throws: std::bad_alloc
-// becomes RESOURCE_EXHAUSTED, any other exception INTERNAL, each with a log line.
-grpc::Status handle_convert(const v1::ConvertRequest& request, v1::ConvertResponse& response,
-                            const ServiceConfig& config, const CallState& call,
-                            const ConvertFunction& run = &quadify::convert);
+// becomes RESOURCE_EXHAUSTED, any other exception INTERNAL, each with a log line. The request is consumed: it is
+// released once translated, so that a large one is not held twice (proto and core copy) while it converts.
+grpc::Status handle_convert(v1::ConvertRequest&& request, v1::ConvertResponse& response, const ServiceConfig& config,
+                            const CallState& call, const ConvertFunction& run = &quadify::convert);
 
 // Convert is unary on the wire, but its handler is registered as a (one read, one write) stream, as gRPC's
 // "streamed unary" methods are: gRPC then starts it when the call's metadata arrives instead of after the whole

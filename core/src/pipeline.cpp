@@ -139,8 +139,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
     result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
   }
   if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
-  const TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
-  if (!check.planar) {                                        // feature edges are kept as tagged edges are
+  TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
+  if (!check.planar) {                                  // feature edges are kept as tagged edges are
     const auto features = feature_edges(adjacency, triangle_normals(mesh), options.max_dihedral_deg);
     mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
   }
@@ -192,18 +192,21 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   clock.lap(Stage::kPairing);
 
+  const bool on_surface = !check.planar;
+  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle, options.threads);
+  paired = {};
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
                                              options.threads, quad_position);
+    order = {};                         // input_triangle is not read after this
+    if (post_processed) dominant = {};  // the metrics measure the result then
   } else {
     result.mesh = std::move(dominant);
   }
   clock.lap(Stage::kAssembly);
   // A mesh off the plane: new and moved vertices are kept on the input triangles.
-  const bool on_surface = !check.planar;
-  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   if (options.all_quad) {
     result.mesh = split_to_all_quads(result.mesh, on_surface ? &mesh : nullptr, options.threads);
     if (control.cancelled && control.cancelled()) return cancelled(Stage::kSplit);
@@ -221,6 +224,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }
+  adjacency = {};  // the metrics build the result's own edges: the peak is lower without the input's
   // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
   result.metrics = ordered && !post_processed ? compute_metrics(dominant, field_view, options.threads, quad_position)
                                               : compute_metrics(result.mesh, field_view, options.threads);

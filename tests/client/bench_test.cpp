@@ -19,7 +19,7 @@ grpc::Status serve(const v1::ConvertRequest& request, v1::ConvertResponse& respo
   server::CallState call;
   call.cancelled = [] { return false; };
   call.deadline_passed = [] { return false; };
-  return server::handle_convert(request, response, config, call);
+  return server::handle_convert(v1::ConvertRequest(request), response, config, call);
 }
 
 v1::ConvertRequest valid_request(const TriMesh& mesh) {

@@ -46,12 +46,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   call.cancelled = [] { return false; };
   call.deadline_passed = [] { return false; };
   v1::ConvertResponse response;
-  const grpc::Status status = server::handle_convert(request, response, config, call);
+  const bool faults_in_response = request.faults_in_response();
+  const grpc::Status status = server::handle_convert(std::move(request), response, config, call);
 
   switch (status.error_code()) {
     case grpc::StatusCode::OK: {
       if (response.has_faults()) {  // an invalid request that asked for faults_in_response: every fault, no mesh
-        require(request.faults_in_response(), "faults in the response of a request that did not ask for them");
+        require(faults_in_response, "faults in the response of a request that did not ask for them");
         require(response.faults().faults_size() > 0 &&
                     response.faults().total() == static_cast<uint64_t>(response.faults().faults_size()),
                 "faults_in_response without the full fault list");

@@ -422,9 +422,11 @@ TEST(HandleConvert, CancellationStopsTheCore) {
   const v1::ConvertRequest request = request_for(testing::structured_grid(4, 4));
   v1::ConvertResponse response;
   CallState cancelled_by_client{[] { return true; }, [] { return false; }};
-  EXPECT_EQ(handle_convert(request, response, config, cancelled_by_client).error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_EQ(handle_convert(v1::ConvertRequest(request), response, config, cancelled_by_client).error_code(),
+            grpc::StatusCode::CANCELLED);
   CallState deadline{[] { return true; }, [] { return true; }};
-  EXPECT_EQ(handle_convert(request, response, config, deadline).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_EQ(handle_convert(v1::ConvertRequest(request), response, config, deadline).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_EQ(response.quads_size(), 0);
 }
 
@@ -441,7 +443,7 @@ TEST(HandleConvert, ThreeDimensionalPlanarMeshComesBackInItsPlane) {
     for (const Index v : t) request.mutable_mesh()->add_triangles(v);
   }
   v1::ConvertResponse response;
-  ASSERT_TRUE(handle_convert(request, response, ServiceConfig{}, CallState{}).ok());
+  ASSERT_TRUE(handle_convert(std::move(request), response, ServiceConfig{}, CallState{}).ok());
   EXPECT_EQ(response.dimension(), 3u);
   ASSERT_EQ(response.coordinates_size() % 3, 0);
   for (int v = 0; v < response.coordinates_size() / 3; ++v) EXPECT_EQ(response.coordinates(3 * v + 2), 2.5);
