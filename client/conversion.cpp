@@ -169,6 +169,7 @@ Outcome rpc_failure(const grpc::Status& status, const std::string& server) {
         return {kExitBadInput, "the input is too large for the server: " + status.error_message() +
                                    " bytes (the server's --max-message-mb)"};
       }
+      if (status.error_message().rfind("the response", 0) == 0) return {kExitBadInput, status.error_message()};
       return {kExitBadInput, "the input is too large for the server: " + status.error_message()};
     case grpc::StatusCode::UNAUTHENTICATED:
       return {kExitFailure, "the server at " + server + " refused the call: " + status.error_message() +

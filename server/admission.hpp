@@ -10,11 +10,15 @@
 
 namespace quadify::server {
 
+// The largest request a server accepts unless told otherwise (--max-triangles): about 3.7 GB of server memory at
+// 230 bytes a triangle (docs/PERFORMANCE.md), and a request and a response of about 280 MB each (17 bytes a triangle).
+constexpr uint64_t kDefaultMaxTriangles = 16'000'000;
+
 struct AdmissionLimits {
-  size_t workers = 1;                   // calls that run at once
-  size_t max_queue = 2;                 // calls that may wait behind the running ones
-  uint64_t max_triangles = 5'000'000;   // one request
-  uint64_t max_inflight_triangles = 0;  // running and waiting together (a memory budget); 0: no budget
+  size_t workers = 1;                             // calls that run at once
+  size_t max_queue = 2;                           // calls that may wait behind the running ones
+  uint64_t max_triangles = kDefaultMaxTriangles;  // one request
+  uint64_t max_inflight_triangles = 0;            // running and waiting together (a memory budget); 0: no budget
 };
 
 // Why a call was not admitted, and the message its client sees.

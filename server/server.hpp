@@ -15,8 +15,8 @@ namespace quadify::server {
 struct ServerOptions {
   std::string listen = "127.0.0.1:50051";  // host:port; port 0 picks a free one
   size_t worker_threads = 0;               // 0: one per core
-  size_t max_message_bytes = 512u << 20;   // both directions; a 1M-triangle request and reply are ~30 MB each
-  uint64_t max_triangles = 5'000'000;
+  size_t max_message_bytes = 512u << 20;   // both directions; a 1M-triangle request and reply are ~17 MB each
+  uint64_t max_triangles = kDefaultMaxTriangles;
   int core_threads = 0;                 // threads one conversion may use; 0: all cores
   size_t max_queue = 0;                 // calls that may wait for a worker; 0: twice the workers
   uint64_t max_inflight_triangles = 0;  // triangles running and queued at once; 0: no budget

@@ -51,7 +51,19 @@ grpc::Status convert_translated(v1::ConvertRequest& request, v1::ConvertResponse
     return refuse_invalid(faults_in_response, fault_report(result.status), response);
   }
   grpc::Status status = to_grpc_status(result.status, deadline_passed);
-  if (status.ok()) wire::to_proto(result, core_request, response);
+  if (!status.ok()) return status;
+  wire::to_proto(result, core_request, response);
+  // gRPC would fail the call with "Sent message larger than max", which the client would take for its request's.
+  // The call adds its request id after this (kResponseReserve).
+  if (const size_t bytes = response.ByteSizeLong(); bytes + kResponseReserve > config.max_response_bytes) {
+    const size_t quads = static_cast<size_t>(response.quads_size()) / 4;
+    response.Clear();
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "the response (" + std::to_string(quads) + " quads) would be " + std::to_string(bytes >> 20) +
+                " MiB, over this server's message limit of " + std::to_string(config.max_response_bytes >> 20) +
+                " MiB (--max-message-mb; gRPC's own is 2 GiB): convert the mesh in parts" +
+                (core_request.options.all_quad ? ", or without all_quad (it makes four times the quads)" : "")};
+  }
   return status;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <climits>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,13 +18,17 @@ namespace quadify::server {
 
 struct ServiceConfig {
   size_t worker_threads = 1;
-  uint64_t max_triangles = 5'000'000;      // more → RESOURCE_EXHAUSTED
+  uint64_t max_triangles = kDefaultMaxTriangles;  // more → RESOURCE_EXHAUSTED
+  size_t max_response_bytes = INT32_MAX;   // a larger response → RESOURCE_EXHAUSTED (gRPC's limit, at most 2 GiB)
   int core_threads = 0;                    // threads one conversion may use (0: all cores)
   size_t max_queue = 2;                    // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
   uint64_t max_inflight_triangles = 0;     // triangles running and waiting at once; 0: no budget
   int worker_nice = 10;                    // the workers run this much lower than gRPC's threads (WorkerPool)
   std::shared_ptr<const TokenSet> tokens;  // the bearer tokens a call must carry; nullptr: none
 };
+
+// Bytes of a response left for what the call adds after handle_convert (its request id).
+constexpr size_t kResponseReserve = 256;
 
 // What a call can tell the handler about itself while the core runs.
 struct CallState {

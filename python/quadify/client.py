@@ -233,6 +233,10 @@ class Client:
                     smoothing=_choice("smoothing", smoothing, _SMOOTHINGS),
                     repair_max_path_cost=float(repair_max_path_cost)),
                 faults_in_response=bool(all_faults)))
+        if len(request) > _MAX_MESSAGE_BYTES:
+            raise ValueError(f"the request for {len(triangles)} triangles would be {len(request) / 2**30:.2f} GiB, and "
+                             "a gRPC message must stay under 2 GiB (about 100 million triangles): split the mesh and "
+                             "convert the parts")
         encoded = time.perf_counter()
         try:
             response = self._convert(request, timeout=self.timeout if timeout is ... else timeout,
@@ -286,6 +290,9 @@ def _field_message(field, points, weight, averaging, max_grid_points_per_axis):
 
 
 _MESH_FIELDS = pb.Mesh.DESCRIPTOR.fields_by_name
+
+
+_MAX_MESSAGE_BYTES = 2**31 - 1  # protobuf's and gRPC's limit on one message, as the C++ client's check_request_size
 
 
 def _encode_request(points, triangles, regions, tagged_edges, tagged_edge_tags, rest):

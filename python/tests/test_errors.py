@@ -113,3 +113,15 @@ def test_unknown_option_names_list_the_choices(client):
         client.convert(*grid_mesh(2, 2), pairing="best")
     with pytest.raises(ValueError, match="boundary method"):
         client.convert(*grid_mesh(2, 2), field=quadify.Boundary("harmonic"))
+
+
+def test_a_request_over_the_message_limit_is_refused_before_sending_naming_its_size(server, client, monkeypatch):
+    points, triangles = grid_mesh(3, 3)
+    import quadify.client as module
+    monkeypatch.setattr(module, "_MAX_MESSAGE_BYTES", 100)  # the 2 GiB limit, scaled down to this small mesh
+    before = server.finished_requests()
+    with pytest.raises(ValueError, match=r"the request for 18 triangles would be .* GiB.*under 2 GiB"):
+        client.convert(points, triangles)
+    assert server.finished_requests() == before  # refused before it was sent
+    monkeypatch.setattr(module, "_MAX_MESSAGE_BYTES", 2**31 - 1)
+    assert len(client.convert(points, triangles).quads) == 9

@@ -430,6 +430,28 @@ TEST(HandleConvert, CancellationStopsTheCore) {
   EXPECT_EQ(response.quads_size(), 0);
 }
 
+// gRPC would fail a response over its send limit with "Sent message larger than max" and the client would blame
+// its request: the handler measures the response and refuses it, naming it, at the first byte too many.
+TEST(HandleConvert, AResponseOverTheMessageLimitIsRefusedNamingTheResponse) {
+  const v1::ConvertRequest request = request_for(testing::structured_grid(6, 6));
+  v1::ConvertResponse unlimited;
+  ASSERT_TRUE(handle_convert(v1::ConvertRequest(request), unlimited, ServiceConfig{}, CallState{}).ok());
+  const size_t bytes = unlimited.ByteSizeLong();  // the same conversion's response, measured by protobuf
+
+  ServiceConfig config;
+  config.max_response_bytes = bytes + kResponseReserve;
+  v1::ConvertResponse fits;
+  EXPECT_TRUE(handle_convert(v1::ConvertRequest(request), fits, config, CallState{}).ok());
+  EXPECT_EQ(fits.quads_size(), unlimited.quads_size());
+
+  config.max_response_bytes = bytes + kResponseReserve - 1;
+  v1::ConvertResponse refused;
+  const grpc::Status status = handle_convert(v1::ConvertRequest(request), refused, config, CallState{});
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(status.error_message().rfind("the response (36 quads)", 0), 0u) << status.error_message();
+  EXPECT_EQ(refused.quads_size(), 0);  // nothing half-sent
+}
+
 TEST(HandleConvert, ThreeDimensionalPlanarMeshComesBackInItsPlane) {
   const TriMesh mesh = testing::structured_grid(2, 2);
   v1::ConvertRequest request;
