@@ -40,6 +40,7 @@ target_link_libraries(surface_quality PRIVATE quadify_core quadify_mesh_io)
 # A mesh converted flat and bent (cylinder, saddle) with the same numbering (docs/PERFORMANCE.md).
 add_executable(curved_speed curved_speed.cpp)
 target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)
+target_include_directories(curved_speed PRIVATE ${PROJECT_SOURCE_DIR}/proto/include)  # process_memory.hpp alone
 
 # The burst of bench/admission_burst.py from C++ threads (--cpp-client): the client-side refusal latency without
 # the Python client's own per-call cost.

@@ -1,8 +1,11 @@
 // Issue 9's speed figure: one mesh's connectivity and numbering converted flat and bent (a cylinder, a saddle), runs
 // interleaved (flat, cylinder, saddle, flat, …) so that the machine's noise falls on all three alike; the median of
 // each core stage and of the whole conversion, and each shape's total over the flat one's.
-// Usage: curved_speed [TRIANGLES] [RUNS] [greedy|repair|optimal] [direction|boundary]
-//   (defaults 1000000, 5, repair, direction: one constant direction (cos 30°, sin 30°, 0), projected on a surface)
+// Usage: curved_speed [TRIANGLES] [RUNS] [greedy|repair|optimal] [direction|boundary] [reuse|fresh]
+//   (defaults 1000000, 5, repair, direction: one constant direction (cos 30°, sin 30°, 0), projected on a surface;
+//   reuse: the memory settings quadify-server and quadify run with (process_memory.hpp: freed memory is kept and
+//   reused, huge pages), so that the runs after the first page-fault nothing in; fresh: glibc's defaults, every
+//   large array mapped afresh and page-faulted in by each conversion)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +17,7 @@
 #include "fixtures.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pipeline.hpp"
+#include "quadify/process_memory.hpp"
 
 namespace {
 
@@ -47,6 +51,13 @@ TriMesh saddle(TriMesh mesh, double width) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string memory = argc > 5 ? argv[5] : "reuse";
+  if (memory == "reuse") {
+    proto::tune_process_memory(argv);
+  } else if (memory != "fresh") {
+    std::fprintf(stderr, "memory: reuse or fresh\n");
+    return 2;
+  }
   const long triangles = argc > 1 ? std::atol(argv[1]) : 1'000'000;
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
   ConvertOptions options;
@@ -83,8 +94,9 @@ int main(int argc, char** argv) {
       last[m] = std::move(r);
     }
   }
-  std::printf("%zu triangles, pairing %s, field %s, %d interleaved runs each, medians in ms\n\n", flat.triangles.size(),
-              std::string(option_name(options.pairing)).c_str(), field.c_str(), runs);
+  std::printf("%zu triangles, pairing %s, field %s, memory %s, %d interleaved runs each, medians in ms\n\n",
+              flat.triangles.size(), std::string(option_name(options.pairing)).c_str(), field.c_str(), memory.c_str(),
+              runs);
   std::printf("| stage | flat | cylinder | saddle |\n|---|---:|---:|---:|\n");
   for (size_t s = 0; s < kStageCount; ++s) {
     if (median(stages[0][s]) == 0 && median(stages[1][s]) == 0) continue;
