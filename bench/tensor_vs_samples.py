@@ -10,9 +10,10 @@ measured against the tensor's principal directions two ways:
   metrics:  `quadify metrics OUT --field point-data:stress:tensor --field-file INPUT.vtk` (the tensor on the input's
             vertices, read on each quad's two source triangles, as convert reads it);
   analytic: eq. 7 computed here, in numpy, with the direction of the analytic tensor at each quad's area centroid.
-usage: tensor_vs_samples.py --build BUILD [--mesh MESH.msh] [--center CX,CY] [--radius A] [--weight A]
-                            [--pairing P] [--work DIR] [--check]
---check exits 1 unless the attached tensor's e_d is at most the samples' by both measures."""
+usage: tensor_vs_samples.py --build BUILD [--mesh MESH.msh | --plate-triangles N] [--center CX,CY] [--radius A]
+                            [--weight A] [--pairing P] [--work DIR] [--check]
+--plate-triangles N meshes examples/plate_with_hole.geo with gmsh at the element size that gives about N triangles
+(instead of --mesh). --check exits 1 unless the attached tensor's e_d is at most the samples' by both measures."""
 import argparse
 import json
 import os
@@ -81,10 +82,29 @@ def analytic_e_d(path, center, a):
     return float(eq7(q, d).mean()), len(quads)
 
 
+def plate_mesh(triangles, work):
+    """examples/plate_with_hole.geo meshed by gmsh with about `triangles` triangles (the .geo's 0.09 gives ~2200)."""
+    import gmsh
+    path = os.path.join(work, f"plate_{triangles}.msh")
+    gmsh.initialize()
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.open(os.path.join(ROOT, "examples", "plate_with_hole.geo"))
+        size = 0.09 * (2199 / triangles) ** 0.5
+        gmsh.option.setNumber("Mesh.MeshSizeMin", size)
+        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+        gmsh.model.mesh.generate(2)
+        gmsh.write(path)
+    finally:
+        gmsh.finalize()
+    return path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--mesh", default=os.path.join(ROOT, "tests", "data", "plate_hole.msh"))
+    ap.add_argument("--plate-triangles", type=int, help="mesh the plate with gmsh instead (about N triangles)")
     ap.add_argument("--center", default="1.4,1")
     ap.add_argument("--radius", type=float, default=0.5)
     ap.add_argument("--work")
@@ -95,6 +115,8 @@ def main():
     center = np.array([float(v) for v in args.center.split(",")])
     work = args.work or tempfile.mkdtemp(prefix="tensor_vs_samples.")
     os.makedirs(work, exist_ok=True)
+    if args.plate_triangles:
+        args.mesh = plate_mesh(args.plate_triangles, work)
     client = os.path.join(args.build, "client", "quadify")
     server_bin = os.path.join(args.build, "server", "quadify-server")
 
@@ -134,7 +156,9 @@ def main():
         server.terminate()
         server.wait(timeout=10)
 
-    print(f"mesh {os.path.relpath(args.mesh, ROOT)}: {len(points)} vertices, {len(tris)} triangles; Kirsch about "
+    label = (f"examples/plate_with_hole.geo by gmsh (--plate-triangles {args.plate_triangles})"
+             if args.plate_triangles else os.path.relpath(args.mesh, ROOT))
+    print(f"mesh {label}: {len(points)} vertices, {len(tris)} triangles; Kirsch about "
           f"({center[0]:g}, {center[1]:g}), a = {args.radius:g}; --pairing {args.pairing} --weight {args.weight}")
     print("| field sent | quads | triangles | e_g | e_d (quadify metrics, tensor) | e_d (numpy, analytic tensor) |")
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
@@ -144,8 +168,8 @@ def main():
               f"{r['e_d_analytic']:.4f} |")
     t, s = results["tensor"], results["samples"]
     ok = t["e_d_metrics"] <= s["e_d_metrics"] and t["e_d_analytic"] <= s["e_d_analytic"]
-    print(f"tensor e_d <= samples e_d: {'PASS' if ok else 'FAIL'} (metrics {t['e_d_metrics']:.4f} vs "
-          f"{s['e_d_metrics']:.4f}, analytic {t['e_d_analytic']:.4f} vs {s['e_d_analytic']:.4f})")
+    print(f"tensor e_d <= samples e_d: {'PASS' if ok else 'FAIL'} (metrics {t['e_d_metrics']:.5f} vs "
+          f"{s['e_d_metrics']:.5f}, analytic {t['e_d_analytic']:.5f} vs {s['e_d_analytic']:.5f})")
     return 0 if ok or not args.check else 1
 
 

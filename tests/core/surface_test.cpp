@@ -231,7 +231,7 @@ TEST(SurfaceQuality, WarpAndAspectRatioAgainstHandValues) {
   triangles.vertices = mesh.vertices;
   triangles.triangles = {{0, 1, 3}, {1, 2, 3}};
   const MeshField field =
-      SurfaceField{SurfaceField::At::kTriangle, Averaging::kCross, {Point3(1, 0, 0), Point3(1, 0, 0)}};
+      SurfaceField{SurfaceField::At::kTriangle, Averaging::kCross, {Point3(1, 0, 0), Point3(1, 0, 0)}, {}};
   const Metrics m = compute_metrics(mesh, FieldView(field, triangles));
   EXPECT_NEAR(m.max_warp_deg, 60.0, 1e-12);
   EXPECT_NEAR(m.max_aspect_ratio, std::sqrt(2.0), 1e-15);
@@ -315,7 +315,7 @@ TEST(SurfaceField, AFieldPerTriangleIsReadAsItsFrameDecodesItAnywhereOnTheTriang
   // FieldView keeps a field per triangle decoded once: each read equals surface_direction in the triangle's own
   // frame, bit for bit, at any point and onto any normal (rotate_onto from the frame's normal).
   const TriMesh patch = cylinder_third();
-  SurfaceField surface{SurfaceField::At::kTriangle, Averaging::kCross, {}};
+  SurfaceField surface{SurfaceField::At::kTriangle, Averaging::kCross, {}, {}};
   for (size_t t = 0; t < patch.triangles.size(); ++t)
     surface.values.push_back(Point3(std::cos(0.1 * t), std::sin(0.1 * t), 0.3 * std::sin(0.07 * t)) * (1 + t % 5));
   const MeshField field = surface;

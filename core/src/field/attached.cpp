@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "quadify/surface.hpp"
 
 namespace quadify {
 namespace {
@@ -77,6 +76,22 @@ void check_attached_field(const AttachedField& field, size_t vertex_count, size_
   }
 }
 
+std::vector<Eigen::Matrix3d> attached_tensors(const AttachedField& field) {
+  const size_t elements = field.values.size() / static_cast<size_t>(field.components);
+  std::vector<Eigen::Matrix3d> tensors(elements);
+  for (size_t k = 0; k < elements; ++k) tensors[k] = tensor_at(field, k);
+  return tensors;
+}
+
+Point3 principal_direction(const Eigen::Matrix3d& T, const TangentFrame& frame, double size) {
+  const double a = frame.e1.dot(T * frame.e1), b = frame.e1.dot(T * frame.e2), d = frame.e2.dot(T * frame.e2);
+  // Eigenvalues (a + d)/2 ± r; the larger one's eigenvector at angle φ = ½ atan2(2b, a − d).
+  const double r = std::hypot((a - d) / 2, b);
+  if (!(r > 1e-9 * size)) return Point3::Zero();
+  const double phi = 0.5 * std::atan2(2 * b, a - d);
+  return frame.to_space(Point2(std::cos(phi), std::sin(phi)));
+}
+
 Status attached_field_values(const TriMesh& mesh, const AttachedField& field, std::vector<Point3>& values,
                              std::vector<std::string>& warnings) {
   const std::vector<Point3>& vertices = mesh.vertices;
@@ -111,16 +126,8 @@ Status attached_field_values(const TriMesh& mesh, const AttachedField& field, st
         continue;
       }
       if (normals[k].squaredNorm() == 0) continue;  // a vertex of no triangle, or a degenerate triangle
-      const TangentFrame frame = tangent_frame(normals[k]);
-      const double a = frame.e1.dot(T * frame.e1), b = frame.e1.dot(T * frame.e2), d = frame.e2.dot(T * frame.e2);
-      // Eigenvalues (a + d)/2 ± r; the larger one's eigenvector at angle φ = ½ atan2(2b, a − d).
-      const double r = std::hypot((a - d) / 2, b);
-      if (!(r > 1e-9 * size)) {
-        ++isotropic;
-        continue;
-      }
-      const double phi = 0.5 * std::atan2(2 * b, a - d);
-      values[k] = frame.to_space(Point2(std::cos(phi), std::sin(phi)));
+      values[k] = principal_direction(T, tangent_frame(normals[k]), size);
+      if (values[k].squaredNorm() == 0) ++isotropic;
     }
   }
   const char* word = element_word(field.at);

@@ -43,7 +43,7 @@ Status planar_field_on_surface(FieldSource source, const std::string& why) {
 Status surface_samples_field(const TriMesh& mesh, const std::vector<Point3>& points,
                              const std::vector<Point3>& directions, const FieldOptions& fo, const RunControl& control,
                              int threads, SurfaceField& out) {
-  out = {SurfaceField::At::kVertex, fo.averaging, {}};
+  out = {SurfaceField::At::kVertex, fo.averaging, {}, {}};
   return samples_at_vertices(mesh, points, directions, fo.averaging, out.values, control, threads);
 }
 
@@ -51,7 +51,7 @@ Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const F
                      const SurfaceFieldContext& context, const RunControl& control, int threads, SurfaceField& out) {
   switch (fo.source) {
     case FieldSource::kDirection:
-      out = {SurfaceField::At::kTriangle, fo.averaging, std::vector<Point3>(mesh.triangles.size(), fo.direction)};
+      out = {SurfaceField::At::kTriangle, fo.averaging, std::vector<Point3>(mesh.triangles.size(), fo.direction), {}};
       return Status::ok();
     case FieldSource::kGrid:
       return planar_field_on_surface(fo.source, "is a grid in the plane");
@@ -84,14 +84,18 @@ Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const F
       SurfaceHarmonicOptions harmonic;
       harmonic.averaging = fo.averaging;
       harmonic.max_dihedral_deg = context.max_dihedral_deg;
-      out = {SurfaceField::At::kVertex, fo.averaging, {}};
+      out = {SurfaceField::At::kVertex, fo.averaging, {}, {}};
       return surface_harmonic_field(mesh, adjacency, harmonic, control, out.values);
     }
     case FieldSource::kAttached: {
-      out = {fo.attached.at, fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging, {}};
+      out = {fo.attached.at, fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging, {}, {}};
       std::vector<std::string> ignored;
-      return attached_field_values(mesh, fo.attached, out.values,
-                                   context.warnings != nullptr ? *context.warnings : ignored);
+      const Status status = attached_field_values(mesh, fo.attached, out.values,
+                                                  context.warnings != nullptr ? *context.warnings : ignored);
+      if (status.is_ok() && fo.attached.kind == AttachedField::Kind::kTensor && out.at == SurfaceField::At::kVertex) {
+        out.tensors = attached_tensors(fo.attached);  // interpolated as tensors between vertices
+      }
+      return status;
     }
   }
   return {StatusCode::kInternal, "field: unknown source"};

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "../parallel.hpp"
+#include "quadify/field/attached.hpp"
 
 namespace quadify {
 namespace {
@@ -19,6 +20,16 @@ Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging aver
 
 Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
                          const std::array<double, 3>& barycentric) {
+  if (!field.tensors.empty()) {  // per vertex (FieldView checks)
+    const auto& tri = mesh.triangles[t];
+    Eigen::Matrix3d T = Eigen::Matrix3d::Zero();
+    double size = 0;
+    for (int k = 0; k < 3; ++k) {
+      T += barycentric[k] * field.tensors[tri[k]];
+      size += barycentric[k] * field.tensors[tri[k]].norm();
+    }
+    return principal_direction(T, frame, size);
+  }
   Point2 value = Point2::Zero();
   if (field.at == SurfaceField::At::kTriangle) {
     value = encoded_in(frame, field.values[t], field.averaging);

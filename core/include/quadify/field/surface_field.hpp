@@ -11,17 +11,23 @@
 namespace quadify {
 
 // A direction field on a surface mesh: 3D vectors at its vertices or at its triangles (need not be unit or
-// tangent; zero: no preference), averaged as plain vectors or as 4-fold crosses.
+// tangent; zero: no preference), averaged as plain vectors or as 4-fold crosses; or, per vertex, the principal
+// directions of a symmetric tensor field (an analysis result, attached.hpp).
 struct SurfaceField {
   using At = ValuesAt;
   At at = At::kTriangle;
   Averaging averaging = Averaging::kCross;
   std::vector<Point3> values;
+  // Empty, or (kVertex only) a symmetric tensor per vertex, `values` then holding its principal directions: the
+  // field between vertices is the principal direction of the tensor interpolated there (exact for a linear tensor).
+  std::vector<Eigen::Matrix3d> tensors;
 };
 
 // The unit tangent direction of `field` on triangle t of `mesh` (whose frame is `frame`) at its point with
 // barycentric coordinates `barycentric`: the values projected onto t's plane, encoded in t's frame
 // ((cos 4θ, sin 4θ) for crosses), interpolated barycentrically for kVertex, decoded; zero where there is none.
+// With tensors: the barycentric mean of the corners' tensors, its principal_direction in t's plane (zero where that
+// is isotropic to 1e-9 of the corners' mean tensor norm).
 Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
                          const std::array<double, 3>& barycentric);
 
