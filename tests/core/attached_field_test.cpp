@@ -346,5 +346,86 @@ TEST(AttachedFieldOnAPlanarMesh, BadValuesAreNamedFaults) {
   EXPECT_NE(f.message.find("a vector has 2 or 3 components, got 1"), std::string::npos) << f.message;
 }
 
+// A symmetric tensor field linear in space, T(p) = T0 + Σ p_i T_i, as an attached field of 6 components per vertex.
+struct LinearTensor {
+  Eigen::Matrix3d T0, Tx, Ty, Tz;
+  Eigen::Matrix3d at(const Point3& p) const { return T0 + p.x() * Tx + p.y() * Ty + p.z() * Tz; }
+};
+
+LinearTensor random_linear_tensor(uint32_t seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  auto symmetric = [&] {
+    Eigen::Matrix3d A;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) A(i, j) = uniform(random);
+    return Eigen::Matrix3d(A + A.transpose());
+  };
+  return {symmetric(), symmetric(), symmetric(), symmetric()};
+}
+
+AttachedField per_vertex(const TriMesh& mesh, const LinearTensor& tensor) {
+  AttachedField field;
+  field.at = AttachedField::At::kVertex;
+  field.kind = AttachedField::Kind::kTensor;
+  field.components = 6;
+  for (const Point3& p : mesh.vertices) {
+    const Eigen::Matrix3d T = tensor.at(p);
+    field.values.insert(field.values.end(), {T(0, 0), T(1, 1), T(2, 2), T(1, 2), T(0, 2), T(0, 1)});
+  }
+  return field;
+}
+
+// The vertices' principal directions averaged as crosses (cos 4θ, sin 4θ) in t's plane: what a field interpolating
+// directions instead of tensors would read, computed here to show that the meshes below tell the two apart.
+Point3 cross_mean_of_corners(const TriMesh& mesh, size_t t, const std::array<double, 3>& l, const LinearTensor& T) {
+  const auto& tri = mesh.triangles[t];
+  const Point3 n = unit_normal(mesh, t);
+  const Point3 e1 = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]]).normalized(), e2 = n.cross(e1);
+  Point2 sum = Point2::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Point3 d = principal_by_eigensolver(T.at(mesh.vertices[tri[k]]), n);
+    const double theta = std::atan2(d.dot(e2), d.dot(e1));
+    sum += l[k] * Point2(std::cos(4 * theta), std::sin(4 * theta));
+  }
+  const double theta = std::atan2(sum.y(), sum.x()) / 4;
+  return std::cos(theta) * e1 + std::sin(theta) * e2;
+}
+
+TEST(AttachedTensorBetweenVertices, ALinearTensorFieldIsReproducedExactlyInsideEachTriangle) {
+  // The field inside a triangle is the principal direction (in its plane) of the tensor interpolated there, which
+  // for a linear tensor field is the field's own tensor at that point: checked against an eigensolver of T(p)
+  // projected onto the triangle's plane, on a planar mesh (read in the plane) and on a cylinder patch.
+  const std::array<std::array<double, 3>, 4> points = {{{0.2, 0.3, 0.5}, {0.6, 0.2, 0.2}, {0.1, 0.1, 0.8}, {1, 0, 0}}};
+  const std::vector<std::pair<const char*, TriMesh>> meshes = {
+      {"perturbed grid", testing::perturbed_grid(8, 6, 0.25, 5)},
+      {"cylinder patch", testing::cylinder_patch(10, 4, 2.0, 2.0, 3.0)}};
+  for (const auto& [name, mesh] : meshes) {
+    const LinearTensor tensor = random_linear_tensor(11);
+    FieldOptions options;
+    options.source = FieldSource::kAttached;
+    options.attached = per_vertex(mesh, tensor);
+    MeshField field;
+    ASSERT_TRUE(build_field(mesh, build_adjacency(mesh), options, {}, 1, field).is_ok()) << name;
+    const FieldView view(field, mesh);
+    double worst = 0, worst_cross_mean = 0;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      for (const auto& l : points) {
+        const Point3 p = l[0] * mesh.vertices[tri[0]] + l[1] * mesh.vertices[tri[1]] + l[2] * mesh.vertices[tri[2]];
+        const Point3 expected = principal_by_eigensolver(tensor.at(p), unit_normal(mesh, t));
+        const Point3 got = view.direction(t, p);
+        ASSERT_NEAR(got.norm(), 1, 1e-12) << name << " triangle " << t;
+        EXPECT_NEAR(got.dot(unit_normal(mesh, t)), 0, 1e-12) << name << " triangle " << t;
+        worst = std::max(worst, cross_gap_degrees(got, expected));
+        worst_cross_mean =
+            std::max(worst_cross_mean, cross_gap_degrees(cross_mean_of_corners(mesh, t, l, tensor), expected));
+      }
+    }
+    EXPECT_LT(worst, 1e-7) << name;
+    EXPECT_GT(worst_cross_mean, 1.0) << name << ": the corners' directions averaged would not be told apart";
+  }
+}
+
 }  // namespace
 }  // namespace quadify

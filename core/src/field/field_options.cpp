@@ -88,11 +88,12 @@ Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const F
       return surface_harmonic_field(mesh, adjacency, harmonic, control, out.values);
     }
     case FieldSource::kAttached: {
-      out = {fo.attached.at, fo.attached.kind == AttachedField::Kind::kTensor ? Averaging::kCross : fo.averaging, {}, {}};
+      const bool tensor = fo.attached.kind == AttachedField::Kind::kTensor;
+      out = {fo.attached.at, tensor ? Averaging::kCross : fo.averaging, {}, {}};
       std::vector<std::string> ignored;
       const Status status = attached_field_values(mesh, fo.attached, out.values,
                                                   context.warnings != nullptr ? *context.warnings : ignored);
-      if (status.is_ok() && fo.attached.kind == AttachedField::Kind::kTensor && out.at == SurfaceField::At::kVertex) {
+      if (status.is_ok() && tensor && out.at == SurfaceField::At::kVertex) {
         out.tensors = attached_tensors(fo.attached);  // interpolated as tensors between vertices
       }
       return status;

@@ -46,10 +46,10 @@ Point3 principal_direction(const Eigen::Matrix3d& T, const TangentFrame& frame, 
 // taken as it is (the evaluation projects it onto each triangle's plane; zero: no preference). A tensor T is
 // projected onto the tangent plane (the triangle's, or the vertex's area-weighted normal's): its principal_direction
 // (size: T's norm), a cross (both principal directions; average it as kCross), zero where isotropic in the plane.
-// (A SurfaceField per vertex from a tensor interpolates the tensors themselves between vertices: surface_field.hpp.) Field checked (check_attached_field).
-// Faults (kZeroFieldVector, index -1): every value zero, or every nonzero vector normal to the surface (its tangent
-// part under 1e-9 of its length; on a planar mesh: along z), or every tensor isotropic in its plane. Where only
-// part is so, a warning gives the share.
+// (A SurfaceField per vertex from a tensor interpolates the tensors themselves between vertices: surface_field.hpp.)
+// Field checked (check_attached_field). Faults (kZeroFieldVector, index -1): every value zero, or every nonzero vector
+// normal to the surface (its tangent part under 1e-9 of its length; on a planar mesh: along z), or every tensor
+// isotropic in its plane. Where only part is so, a warning gives the share.
 Status attached_field_values(const TriMesh& mesh, const AttachedField& field, std::vector<Point3>& values,
                              std::vector<std::string>& warnings);
 
