@@ -533,14 +533,20 @@ PY
     done
     ;;
   tensor_vs_samples)
-    # Issue 9's figure on plate_hole with Kirsch's stress (bench/tensor_vs_samples.py): with the pairing following
-    # the field alone (greedy, a = 1) the tensor attached gives an e_d against the tensor at most that of its
-    # principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on the analytic tensor. (At
-    # a = 0.5, or with repair, it does not hold on every mesh: docs/QUALITY.md has the table.)
-    "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
-      --mesh "$data/plate_hole.msh" --pairing greedy --weight 1 --work "$work" --check >"$work/out.txt" 2>&1 ||
-      fail "tensor vs samples: $(cat "$work/out.txt")"
-    grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
+    # Issue 9's figure with Kirsch's stress (bench/tensor_vs_samples.py): the tensor attached gives an e_d against
+    # the tensor at most that of its principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on
+    # the analytic tensor, on the three small plates, where it holds for a reason: with --pairing optimal --weight 1
+    # by construction (both pairings have the most quads, and the tensor's is the one of least e_d as metrics reads
+    # it), with greedy a = 1 in every run of docs/QUALITY.md's scatter (both fields turned by up to 0.02°). Where it
+    # does not hold (a = 0.5, repair) QUALITY.md says why.
+    for mesh in "$data/plate_hole.msh" "$data/plate_hole_delaunay.msh" "$here/../../examples/plate_with_hole.msh"; do
+      for pairing in optimal greedy; do
+        "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
+          --mesh "$mesh" --pairing "$pairing" --weight 1 --work "$work" --check >"$work/out.txt" 2>&1 ||
+          fail "tensor vs samples, $(basename "$mesh") $pairing: $(cat "$work/out.txt")"
+        grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
+      done
+    done
     ;;
   metrics_surface)
     # A curved surface's output measured by `quadify metrics` (its own triangles, each quad cut along q1–q3, carry
