@@ -535,17 +535,19 @@ PY
   tensor_vs_samples)
     # Issue 9's figure with Kirsch's stress (bench/tensor_vs_samples.py): the tensor attached gives an e_d against
     # the tensor at most that of its principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on
-    # the analytic tensor, on the three small plates, where it holds for a reason: with --pairing optimal --weight 1
-    # by construction (both pairings have the most quads, and the tensor's is the one of least e_d as metrics reads
-    # it), with greedy a = 1 in every run of docs/QUALITY.md's scatter (both fields turned by up to 0.02°). Where it
-    # does not hold (a = 0.5, repair) QUALITY.md says why.
-    for mesh in "$data/plate_hole.msh" "$data/plate_hole_delaunay.msh" "$here/../../examples/plate_with_hole.msh"; do
-      for pairing in optimal greedy; do
-        "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
-          --mesh "$mesh" --pairing "$pairing" --weight 1 --work "$work" --check >"$work/out.txt" 2>&1 ||
-          fail "tensor vs samples, $(basename "$mesh") $pairing: $(cat "$work/out.txt")"
-        grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
-      done
+    # the analytic tensor. Every run of the small plates where docs/QUALITY.md's table has it hold (each held in all
+    # 11 runs with both fields turned by up to 0.02°; optimal a = 1 holds by construction). The 5 runs where it does
+    # not hold (a = 0.5 or repair, the pairing's scatter) are explained there; a change to a pairing that flips a
+    # run here is a change of that figure: remeasure with --table and say so.
+    plate_hole=$data/plate_hole.msh delaunay=$data/plate_hole_delaunay.msh example=$here/../../examples/plate_with_hole.msh
+    for run in "$plate_hole greedy 0.5" "$plate_hole greedy 1" "$plate_hole repair 1" "$plate_hole optimal 0.5" \
+      "$plate_hole optimal 1" "$example greedy 0.5" "$example greedy 1" "$example repair 0.5" "$example optimal 1" \
+      "$delaunay greedy 1" "$delaunay repair 0.5" "$delaunay repair 1" "$delaunay optimal 0.5" "$delaunay optimal 1"; do
+      read -r mesh pairing weight <<<"$run"
+      "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
+        --mesh "$mesh" --pairing "$pairing" --weight "$weight" --work "$work" --check >"$work/out.txt" 2>&1 ||
+        fail "tensor vs samples, $(basename "$mesh") $pairing a = $weight: $(cat "$work/out.txt")"
+      grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
     done
     ;;
   metrics_surface)
