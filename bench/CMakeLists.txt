@@ -45,3 +45,7 @@ target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)
 # the Python client's own per-call cost.
 add_executable(burst_client burst_client.cpp)
 target_link_libraries(burst_client PRIVATE quadify_proto)
+
+# The core's CPU per conversion and per triangle over many conversions of one mesh in one process (issue 12 item 4).
+add_executable(request_cost request_cost.cpp)
+target_link_libraries(request_cost PRIVATE quadify_client_lib)

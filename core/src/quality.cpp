@@ -11,6 +11,7 @@ constexpr double kSqrt2 = 1.4142135623730951;
 
 }  // namespace
 
+
 double geometric_irregularity(const Quad& q) {  // eq. 6
   // Everything from the four edges: lengths, unit left normals, and the lines' offsets relative to q[0].
   Point2 e[4], n[4];
@@ -104,7 +105,29 @@ double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n) 
   return worst;
 }
 
+namespace {
+
+// Whether q's corners are at one z and its four split triangles all turn the same way by more than rounding can
+// blur: then every normal is exactly (±0, ±0, s) for one sign s, and warp_deg is exactly 0 (atan2(0, 1)).
+bool flat_and_consistently_turning(const std::array<Point3, 4>& q) {
+  if (q[1].z() != q[0].z() || q[2].z() != q[0].z() || q[3].z() != q[0].z()) return false;
+  int positive = 0;
+  for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg below
+    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+    const Point2 ab = xy(Point3(b - a)), ac = xy(Point3(c - a)), ad = xy(Point3(d - a));
+    for (const double z : {cross(ab, ac), cross(ac, ad)}) {
+      // |z| squared is a normal double, so the normal's length is |z| and its z is ±1 exactly.
+      if (!(std::abs(z) > 1e-150 && std::abs(z) < 1e150)) return false;
+      positive += z > 0;
+    }
+  }
+  return positive == 0 || positive == 4;
+}
+
+}  // namespace
+
 double warp_deg(const std::array<Point3, 4>& q) {
+  if (flat_and_consistently_turning(q)) return 0;  // the planar path's every quad, without four normals
   double worst = 0;
   for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3
     const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];

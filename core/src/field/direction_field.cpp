@@ -1,6 +1,9 @@
 #include "quadify/field/direction_field.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <utility>
 
 #include "grid_cell.hpp"
@@ -17,10 +20,11 @@ Point2 encode_cross(const Point2& unit) {
 // |v| by hypot: a value of 1e-180 squares to zero. The planar path's, bit for bit.
 double length_hypot(const Point2& v) { return std::hypot(v.x(), v.y()); }
 
-// Half of the angle of a nonzero vector, as a unit vector with angle in (−π/2, π/2].
+// Half of the angle of a nonzero vector v of length `v_length` (length(v), which the caller has), as a unit vector
+// with angle in (−π/2, π/2].
 template <double (*length)(const Point2&)>
-Point2 half_angle(const Point2& v) {
-  const Point2 u = v / length(v);
+Point2 half_angle(const Point2& v, double v_length) {
+  const Point2 u = v / v_length;
   const Point2 bisector(1 + u.x(), u.y());
   const double n = length(bisector);
   return n > 1e-12 ? Point2(bisector / n) : Point2(0, 1);
@@ -35,7 +39,9 @@ template <double (*length)(const Point2&) = length_hypot>
 Point2 decode(const Point2& value, double scale, Averaging averaging) {
   const double n = length(value);
   if (!(n > 1e-9 * scale) || n == 0) return Point2::Zero();
-  return averaging == Averaging::kCross ? half_angle<length>(half_angle<length>(value)) : Point2(value / n);
+  if (averaging == Averaging::kPaper) return value / n;
+  const Point2 half = half_angle<length>(value, n);
+  return half_angle<length>(half, length(half));
 }
 
 }  // namespace
@@ -47,7 +53,32 @@ DirectionField DirectionField::from_grid(const DirectionGrid& grid, Averaging av
   field.values_.reserve(grid.directions.size());
   for (const Point2& d : grid.directions) field.values_.push_back(encode(d.normalized(), averaging));
   field.weights_.assign(field.values_.size(), 1.0);
+  field.remember_uniform();
   return field;
+}
+
+// Near a uniform grid's value v, decode() is a function of d's bit pattern alone: every entry is decode() of the very
+// doubles that read it, so a hit gives what decoding d would (the threshold passes for all of them: |v| is far
+// above 1e-9 and the weights are 1, so that a scale within ulps of 1 cannot change it).
+void DirectionField::remember_uniform() {
+  near_uniform_.clear();
+  if (values_.empty() || mesh_) return;
+  const Point2 v = values_[0];
+  for (size_t k = 0; k < values_.size(); ++k) {
+    if (std::bit_cast<uint64_t>(values_[k].x()) != std::bit_cast<uint64_t>(v.x()) ||
+        std::bit_cast<uint64_t>(values_[k].y()) != std::bit_cast<uint64_t>(v.y()) || weights_[k] != 1.0)
+      return;
+  }
+  if (!(length_hypot(v) > 1e-6)) return;
+  near_uniform_value_ = v;
+  near_uniform_.resize(kNearUniformSide * kNearUniformSide);
+  for (int dy = -kNearUniformUlps; dy <= kNearUniformUlps; ++dy) {
+    for (int dx = -kNearUniformUlps; dx <= kNearUniformUlps; ++dx) {
+      const Point2 d(std::bit_cast<double>(std::bit_cast<int64_t>(v.x()) + dx),
+                     std::bit_cast<double>(std::bit_cast<int64_t>(v.y()) + dy));
+      near_uniform_[(dy + kNearUniformUlps) * kNearUniformSide + dx + kNearUniformUlps] = decode(d, 1.0, averaging_);
+    }
+  }
 }
 
 Point2 DirectionField::direction_at(const Point2& p) const {  // eq. 5
@@ -63,6 +94,12 @@ Point2 DirectionField::direction_at(const Point2& p) const {  // eq. 5
   const Point2& d11 = values_[(j + 1) * nx + i + 1];
   const double w00 = (1 - s) * (1 - t), w01 = (1 - s) * t, w10 = s * (1 - t), w11 = s * t;
   const Point2 d = w00 * d00 + w01 * d01 + w10 * d10 + w11 * d11;
+  if (!near_uniform_.empty()) {  // the interpolated value is v to a few ulps: decoded once (remember_uniform)
+    const int64_t dx = std::bit_cast<int64_t>(d.x()) - std::bit_cast<int64_t>(near_uniform_value_.x());
+    const int64_t dy = std::bit_cast<int64_t>(d.y()) - std::bit_cast<int64_t>(near_uniform_value_.y());
+    if (std::abs(dx) <= kNearUniformUlps && std::abs(dy) <= kNearUniformUlps)
+      return near_uniform_[(dy + kNearUniformUlps) * kNearUniformSide + dx + kNearUniformUlps];
+  }
   const double scale = w00 * weights_[j * nx + i] + w01 * weights_[(j + 1) * nx + i] + w10 * weights_[j * nx + i + 1] +
                        w11 * weights_[(j + 1) * nx + i + 1];
   return decode(d, scale, averaging_);

@@ -75,12 +75,21 @@ class DirectionField {
 
  private:
   Point2 mesh_direction_at(const Point2& p) const;
+  void remember_uniform();  // fills near_uniform_ if every grid value is the same
+
+  // A grid whose values are all one v (a uniform field) interpolates to v within a few ulps (four weighted terms,
+  // each rounded: 3 ulps at most over a million random points). near_uniform_ holds the decoded direction of every
+  // value within kNearUniformUlps ulps of v in x and in y, row by row in y; empty for any other field. A value
+  // farther off is decoded as any other.
+  static constexpr int kNearUniformUlps = 3, kNearUniformSide = 2 * kNearUniformUlps + 1;
 
   std::shared_ptr<const TriangleLocator> mesh_;  // mesh fields only; immutable, so copies share it
   GridSpec spec_;
   Averaging averaging_ = Averaging::kCross;
   std::vector<Point2> values_;
   std::vector<double> weights_;  // per grid point, |value| had no sample cancelled another (grid fields)
+  Point2 near_uniform_value_ = Point2::Zero();
+  std::vector<Point2> near_uniform_;
 };
 
 // A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
