@@ -59,15 +59,17 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   detail::for_each_block(
       ranges, threads,
       [&](size_t, size_t r_begin, size_t r_end) {
-        std::vector<uint32_t> count(kVertexRange + 1);
+        std::vector<uint32_t> count;
         std::vector<Side> scratch;
         for (size_t r = r_begin; r < r_end; ++r) {
           const uint32_t begin = range_start[r], end = range_start[r + 1];
           const size_t base = r * kVertexRange;
+          // The range's own vertices only: a small mesh's one range counts its few vertices, not 2^14.
+          const size_t span = std::min(kVertexRange, std::max(vertex_count, base + 1) - base);
           scratch.assign(sides.begin() + begin, sides.begin() + end);
-          std::fill(count.begin(), count.end(), 0u);
+          count.assign(span + 1, 0u);
           for (const Side& side : scratch) ++count[side.lo - base + 1];
-          for (size_t v = 0; v < kVertexRange; ++v) count[v + 1] += count[v];
+          for (size_t v = 0; v < span; ++v) count[v + 1] += count[v];
           const auto sorted = sides.begin();
           for (const Side& side : scratch) sorted[begin + count[side.lo - base]++] = side;
           RangeEdges& out = per_range[r];
