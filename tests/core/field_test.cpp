@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 #include "fixtures.hpp"
 #include "quadify/validation.hpp"
@@ -60,6 +64,33 @@ TEST(GridField, NonFinitePointHasNoDirection) {
     EXPECT_EQ(field.direction_at(p), Point2::Zero()) << p.transpose();
   // A finite point far outside still reads the nearest cell.
   EXPECT_NEAR(field.direction_at(Point2(1e300, -1e300)).x(), 1.0, 1e-15);
+}
+
+// A grid of one value decodes the values near it once (direction_field.hpp, near_uniform_): every point must
+// still read what decoding its own interpolated value gives, bit for bit. The test interpolates eq. 5 itself and
+// decodes with the public decode_direction, at points inside the grid's one cell (where the weights round) and
+// outside it, in both averagings and at several angles.
+TEST(GridField, AUniformGridReadsWhatDecodingEachPointsValueGivesBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const auto same_bits = [](double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); };
+  for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+    for (const double degrees : {0.0, 30.0, 45.0, 100.0, -170.0}) {
+      const Point2 d = at_degrees(degrees);
+      const DirectionField field = DirectionField::from_grid(two_by_two(d, d, d, d), averaging);
+      const Point2 v = encode_direction(d.normalized(), averaging);  // what the grid holds at each point
+      for (int k = 0; k < 20000; ++k) {
+        const double x = k % 10 == 0 ? 4 * unit(rng) - 2 : unit(rng), y = k % 10 == 0 ? 4 * unit(rng) - 2 : unit(rng);
+        const double s = std::clamp(x, 0.0, 1.0), t = std::clamp(y, 0.0, 1.0);
+        const double w00 = (1 - s) * (1 - t), w01 = (1 - s) * t, w10 = s * (1 - t), w11 = s * t;
+        const Point2 value = w00 * v + w01 * v + w10 * v + w11 * v;
+        const Point2 expected = decode_direction(value, w00 + w01 + w10 + w11, averaging);
+        const Point2 got = field.direction_at(Point2(x, y));
+        ASSERT_TRUE(same_bits(got.x(), expected.x()) && same_bits(got.y(), expected.y()))
+            << degrees << "° at (" << x << ", " << y << "): " << got.transpose() << " against " << expected.transpose();
+      }
+    }
+  }
 }
 
 TEST(SampleField, InverseSquareWeightsOfEquationNine) {

@@ -23,7 +23,12 @@ TEST(Adjacency, MatchesThePapersFigureOneExample) {
 }
 
 TEST(Adjacency, AgreesWithABruteForceMapOnIrregularMeshes) {
-  for (const auto& [name, mesh] : testing::irregular_meshes()) {
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  // Sides are matched per range of 2^14 vertices, each counting only its own: one mesh with a second, partial
+  // range, and one whose vertex count is a whole number of ranges.
+  meshes.push_back({"perturbed_130x130", testing::perturbed_grid(130, 130, 0.2, 5)});  // 17161 vertices
+  meshes.push_back({"perturbed_127x127", testing::perturbed_grid(127, 127, 0.2, 6)});  // 16384 vertices
+  for (const auto& [name, mesh] : meshes) {
     std::map<std::pair<Index, Index>, std::vector<int32_t>> by_edge;  // the second method
     for (size_t t = 0; t < mesh.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "fixtures.hpp"
@@ -113,6 +115,30 @@ TEST(Pairing, CandidatesAreSortedWithDeterministicTies) {
     const Candidate &x = p.candidates[k - 1], &y = p.candidates[k];
     ASSERT_TRUE(x.score < y.score || (x.score == y.score && (x.t0 < y.t0 || (x.t0 == y.t0 && x.t1 < y.t1))));
     ASSERT_LT(y.t0, y.t1);
+  }
+}
+
+// sort_candidates against std::stable_sort on the score, below and above 2^16 candidates (the radix sort's digits
+// are 8 bits below, 16 above): few distinct scores (many ties, kept in the given order), negative and positive ones.
+TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySize) {
+  std::mt19937 rng(3);
+  for (const size_t n : {size_t{2}, size_t{300}, size_t{65535}, size_t{65536}, size_t{200000}}) {
+    std::uniform_int_distribution<int> level(-40, 40);
+    std::vector<Candidate> candidates(n);
+    for (size_t i = 0; i < n; ++i) {
+      const int l = level(rng);
+      candidates[i] = {l == 0 ? 0.0 : std::ldexp(1.0 + std::abs(l) / 64.0, l % 9) * (l < 0 ? -1 : 1),
+                       static_cast<Index>(i), static_cast<Index>(i + 1)};
+    }
+    std::vector<Candidate> expected = candidates;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+    sort_candidates(candidates);
+    ASSERT_EQ(candidates.size(), expected.size());
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(candidates[i].score, expected[i].score) << n << " candidates, at " << i;
+      ASSERT_EQ(candidates[i].t0, expected[i].t0) << n << " candidates, at " << i;
+    }
   }
 }
 

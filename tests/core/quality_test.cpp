@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "quadify/surface.hpp"
 
 namespace quadify {
 namespace {
@@ -73,6 +79,40 @@ TEST(ScaledJacobian, RectangleParallelogramAndInvertedQuad) {
   EXPECT_LT(scaled_jacobian({Point2(0, 0), Point2(2, 1), Point2(0, 2), Point2(1.5, 1)}), 0.0);  // reflex corner
   EXPECT_NEAR(triangle_scaled_jacobian(Point2(0, 0), Point2(1, 0), Point2(0.5, std::sqrt(3.0) / 2)), 1.0, 1e-15);
   EXPECT_LT(triangle_scaled_jacobian(Point2(0, 0), Point2(0, 1), Point2(1, 0)), 0.0);
+}
+
+// warp_deg skips the four normals for a quad at one z whose split triangles all turn one way (quality.cpp): the
+// same bits as the long way (the angle between each split's two triangle normals), on random quads at one z
+// (convex, reflex, bow ties, repeated and collinear corners, tiny and huge coordinates) and off it.
+TEST(WarpDeg, AQuadAtOneZGivesWhatItsSplitsNormalsGiveBitForBit) {
+  const auto long_way = [](const std::array<Point3, 4>& q) {
+    double worst = 0;
+    for (int k = 0; k < 2; ++k) {
+      const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+      worst = std::max(worst, angle_between_deg(triangle_normal(a, b, c), triangle_normal(a, c, d)));
+    }
+    return worst;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> small(-2, 2);
+  size_t zero = 0, folded = 0;
+  for (int i = 0; i < 50000; ++i) {
+    const double scale = std::array<double, 5>{1.0, 1e-155, 1e-100, 1e100, 1e155}[i % 5];
+    const double z = i % 7 == 0 ? 0.0 : 3.5;
+    std::array<Point3, 4> q;
+    for (Point3& p : q) {  // lattice points now and then: collinear and repeated corners
+      p = i % 3 == 0 ? Point3(small(rng), small(rng), z) : Point3(unit(rng), unit(rng), z);
+      p.head<2>() *= scale;
+    }
+    if (i % 11 == 0) q[2].z() += 1e-3 * scale;  // off the plane: the long way, always
+    const double expected = long_way(q), got = warp_deg(q);
+    ASSERT_EQ(std::bit_cast<uint64_t>(got), std::bit_cast<uint64_t>(expected)) << i << ": " << got << " against " << expected;
+    zero += got == 0;
+    folded += got == 180;
+  }
+  EXPECT_GT(zero, 10000u);  // both kinds were met
+  EXPECT_GT(folded, 1000u);
 }
 
 }  // namespace
