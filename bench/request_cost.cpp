@@ -76,10 +76,11 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu = cpu_seconds() - cpu_start;
   const double n = static_cast<double>(conversions), triangles = static_cast<double>(mesh.triangles.size());
-  std::printf("%s: %zu triangles, field %s, %s, threads %d, %ld conversions: CPU %.3f ms per conversion "
-              "(%.1f ns per triangle), wall %.3f ms per conversion\n",
-              argv[1], mesh.triangles.size(), spec_text.c_str(), pairing.c_str(), threads, conversions,
-              1e3 * cpu / n, 1e9 * cpu / (n * triangles), 1e3 * wall / n);
+  std::printf(
+      "%s: %zu triangles, field %s, %s, threads %d, %ld conversions: CPU %.3f ms per conversion "
+      "(%.1f ns per triangle), wall %.3f ms per conversion\n",
+      argv[1], mesh.triangles.size(), spec_text.c_str(), pairing.c_str(), threads, conversions, 1e3 * cpu / n,
+      1e9 * cpu / (n * triangles), 1e3 * wall / n);
   std::printf("  mean stage ms:");
   for (size_t s = 0; s < kStageCount; ++s)
     if (stage_ms[s] > 0) std::printf(" %s %.4f", stage_name(static_cast<Stage>(s)).data(), stage_ms[s] / n);

@@ -24,7 +24,7 @@ void for_each_block(size_t n, int threads, Fn&& fn, size_t block_size = kBlock) 
   const size_t blocks = block_count(n, block_size);
   // One block runs on the caller without asking how many cores there are: glibc reads that from /sys (three system
   // calls), which a small mesh's few dozen loops would pay on every conversion.
-  size_t workers = blocks <= 1 ? 1
+  size_t workers = blocks <= 1   ? 1
                    : threads > 0 ? static_cast<size_t>(threads)
                                  : std::max(1u, std::thread::hardware_concurrency());
   workers = std::min(workers, blocks);

@@ -11,7 +11,6 @@ constexpr double kSqrt2 = 1.4142135623730951;
 
 }  // namespace
 
-
 double geometric_irregularity(const Quad& q) {  // eq. 6
   // Everything from the four edges: lengths, unit left normals, and the lines' offsets relative to q[0].
   Point2 e[4], n[4];

@@ -107,7 +107,8 @@ TEST(WarpDeg, AQuadAtOneZGivesWhatItsSplitsNormalsGiveBitForBit) {
     }
     if (i % 11 == 0) q[2].z() += 1e-3 * scale;  // off the plane: the long way, always
     const double expected = long_way(q), got = warp_deg(q);
-    ASSERT_EQ(std::bit_cast<uint64_t>(got), std::bit_cast<uint64_t>(expected)) << i << ": " << got << " against " << expected;
+    ASSERT_EQ(std::bit_cast<uint64_t>(got), std::bit_cast<uint64_t>(expected))
+        << i << ": " << got << " against " << expected;
     zero += got == 0;
     folded += got == 180;
   }
