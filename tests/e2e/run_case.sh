@@ -533,14 +533,22 @@ PY
     done
     ;;
   tensor_vs_samples)
-    # Issue 9's figure on plate_hole with Kirsch's stress (bench/tensor_vs_samples.py): with the pairing following
-    # the field alone (greedy, a = 1) the tensor attached gives an e_d against the tensor at most that of its
-    # principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on the analytic tensor. (At
-    # a = 0.5, or with repair, it does not hold on every mesh: docs/QUALITY.md has the table.)
-    "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
-      --mesh "$data/plate_hole.msh" --pairing greedy --weight 1 --work "$work" --check >"$work/out.txt" 2>&1 ||
-      fail "tensor vs samples: $(cat "$work/out.txt")"
-    grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
+    # Issue 9's figure with Kirsch's stress (bench/tensor_vs_samples.py): the tensor attached gives an e_d against
+    # the tensor at most that of its principal directions sent as samples, by quadify metrics and by numpy's eq. 7 on
+    # the analytic tensor. Every run of the small plates where docs/QUALITY.md's table has it hold (each held in all
+    # 11 runs with both fields turned by up to 0.02°; optimal a = 1 holds by construction). The 5 runs where it does
+    # not hold (a = 0.5 or repair, the pairing's scatter) are explained there; a change to a pairing that flips a
+    # run here is a change of that figure: remeasure with --table and say so.
+    plate_hole=$data/plate_hole.msh delaunay=$data/plate_hole_delaunay.msh example=$here/../../examples/plate_with_hole.msh
+    for run in "$plate_hole greedy 0.5" "$plate_hole greedy 1" "$plate_hole repair 1" "$plate_hole optimal 0.5" \
+      "$plate_hole optimal 1" "$example greedy 0.5" "$example greedy 1" "$example repair 0.5" "$example optimal 1" \
+      "$delaunay greedy 1" "$delaunay repair 0.5" "$delaunay repair 1" "$delaunay optimal 0.5" "$delaunay optimal 1"; do
+      read -r mesh pairing weight <<<"$run"
+      "$grpc_python" "$here/../../bench/tensor_vs_samples.py" --build "$(dirname "$(dirname "$client_bin")")" \
+        --mesh "$mesh" --pairing "$pairing" --weight "$weight" --work "$work" --check >"$work/out.txt" 2>&1 ||
+        fail "tensor vs samples, $(basename "$mesh") $pairing a = $weight: $(cat "$work/out.txt")"
+      grep -q "PASS" "$work/out.txt" || fail "no verdict: $(cat "$work/out.txt")"
+    done
     ;;
   metrics_surface)
     # A curved surface's output measured by `quadify metrics` (its own triangles, each quad cut along q1–q3, carry
