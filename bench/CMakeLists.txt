@@ -49,3 +49,7 @@ target_link_libraries(burst_client PRIVATE quadify_proto)
 
 add_executable(heap_by_stage heap_by_stage.cpp)
 target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)
+
+# The core's CPU per conversion and per triangle over many conversions of one mesh in one process (issue 12 item 4).
+add_executable(request_cost request_cost.cpp)
+target_link_libraries(request_cost PRIVATE quadify_client_lib)
