@@ -129,8 +129,8 @@ namespace {
 // Eq. 9 at points of a surface, each with its unit normal (kCross encodes in its tangent plane).
 class SurfaceEq9 {
  public:
-  // Points evaluated together (at_many): each point's sums are those it gets alone, bit for bit; the lanes share
-  // the loop over the samples, which then runs on vector registers.
+  // Points evaluated together: each point's sums are those it would get alone, bit for bit; the lanes share the
+  // loop over the samples, which then runs on vector registers.
   static constexpr size_t kLanes = 4;
 
   SurfaceEq9(const std::vector<Point3>& points, const std::vector<Point3>& directions, Averaging averaging,
@@ -147,14 +147,8 @@ class SurfaceEq9 {
     }
   }
 
-  // The averaged direction at g scaled by |Σ w·encoded| / Σ w; zero where nothing is left of it.
-  Point3 at(const Point3& g, const Point3& normal) const {
-    Point3 out;
-    at_many(&g, &normal, 1, &out);
-    return out;
-  }
-
-  // at(g[i], normal[i]) into out[i] for i < n.
+  // The averaged direction at each point g[i] (unit normal normal[i]) scaled by |Σ w·encoded| / Σ w, into out[i]
+  // for i < n; zero where nothing is left of it.
   void at_many(const Point3* g, const Point3* normal, size_t n, Point3* out) const {
     for (size_t first = 0; first < n; first += kLanes) {
       const size_t lanes = std::min(kLanes, n - first);
