@@ -13,9 +13,7 @@
 #include <string>
 #include <utility>
 
-#include "field_spec.hpp"
-#include "quadify/mesh_io.hpp"
-#include "quadify/pipeline.hpp"
+#include "mesh_case.hpp"
 
 namespace {
 
@@ -57,21 +55,8 @@ int main(int argc, char** argv) {
   const std::string spec_text = argc > 2 ? argv[2] : "boundary";
   const std::string pairing = argc > 3 ? argv[3] : "repair";
   TriMesh mesh;
-  std::string error;
-  {
-    io::ReadResult read = io::read_mesh(argv[1]);
-    if (!read.ok || !io::to_tri_mesh(read.mesh, mesh, error)) {
-      std::fprintf(stderr, "%s\n", read.ok ? error.c_str() : read.error.c_str());
-      return 3;
-    }
-  }
-  const auto spec = client::parse_field_spec(spec_text, error);
   ConvertOptions options;
-  std::vector<std::string> notes;
-  if (!spec || !client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
-  }
+  if (const int failed = bench::load_mesh_case(argv[1], spec_text, mesh, options.field)) return failed;
   if (const char* threads = std::getenv("QUADIFY_THREADS")) options.threads = std::atoi(threads);
   options.pairing = pairing == "optimal"  ? PairingStrategy::kOptimal
                     : pairing == "greedy" ? PairingStrategy::kGreedy

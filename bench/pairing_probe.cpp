@@ -9,9 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "field_spec.hpp"
-#include "quadify/mesh_io.hpp"
-#include "quadify/pipeline.hpp"
+#include "mesh_case.hpp"
 
 using namespace quadify;
 
@@ -23,33 +21,14 @@ int main(int argc, char** argv) {
   const std::string spec_text = argc > 2 ? argv[2] : "boundary";
   const double weight = argc > 3 ? std::stod(argv[3]) : 0.5;
   const std::string strategies = argc > 4 ? argv[4] : "greedy,repair";
-  io::ReadResult read = io::read_mesh(argv[1]);
-  if (!read.ok) {
-    std::fprintf(stderr, "%s\n", read.error.c_str());
-    return 3;
-  }
   TriMesh mesh;
-  std::string error;
-  if (!io::to_tri_mesh(read.mesh, mesh, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 3;
-  }
-  const auto spec = client::parse_field_spec(spec_text, error);
-  if (!spec) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
-  }
   ConvertOptions options;
+  if (const int failed = bench::load_mesh_case(argv[1], spec_text, mesh, options.field)) return failed;
   options.weight = weight;
   if (const char* threads = std::getenv("QUADIFY_THREADS")) options.threads = std::atoi(threads);
   if (const char* smooth = std::getenv("QUADIFY_SMOOTH")) options.smoothing_iterations = std::atoi(smooth);
   if (const char* method = std::getenv("QUADIFY_SMOOTHING"))
     options.smoothing = std::string(method) == "laplacian" ? SmoothingMethod::kLaplacian : SmoothingMethod::kGuarded;
-  std::vector<std::string> notes;
-  if (!client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 3;
-  }
   std::printf("%s: %zu triangles, field %s, a = %g\n", argv[1], mesh.triangles.size(), spec_text.c_str(), weight);
   std::printf("%-8s %8s %8s %8s %8s %8s %10s %10s\n", "pairing", "left", "left%", "e_g", "e_d", "min_sj", "pair_ms",
               "total_ms");

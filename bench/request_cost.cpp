@@ -10,10 +10,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "field_spec.hpp"
-#include "quadify/mesh_io.hpp"
+#include "mesh_case.hpp"
 #include "quadify/option_names.hpp"
-#include "quadify/pipeline.hpp"
 
 using namespace quadify;
 
@@ -37,19 +35,9 @@ int main(int argc, char** argv) {
   const std::string pairing = argc > 3 ? argv[3] : "repair";
   const int threads = argc > 4 ? std::atoi(argv[4]) : 1;
   const long conversions = argc > 5 ? std::atol(argv[5]) : 1000;
-  io::ReadResult read = io::read_mesh(argv[1]);
   TriMesh mesh;
-  std::string error;
-  if (!read.ok || !io::to_tri_mesh(read.mesh, mesh, error)) {
-    std::fprintf(stderr, "%s\n", read.ok ? error.c_str() : read.error.c_str());
-    return 3;
-  }
-  const auto spec = client::parse_field_spec(spec_text, error);
-  if (!spec) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
-  }
   ConvertOptions options;
+  if (const int failed = bench::load_mesh_case(argv[1], spec_text, mesh, options.field)) return failed;
   options.threads = threads;
   const auto strategy = parse_option<PairingStrategy>(pairing);
   if (!strategy) {
@@ -57,11 +45,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.pairing = *strategy;
-  std::vector<std::string> notes;
-  if (!client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 3;
-  }
   if (const ConvertResult warm = convert(mesh, options); !warm.status.is_ok()) {
     std::fprintf(stderr, "%s\n", warm.status.message().c_str());
     return 3;

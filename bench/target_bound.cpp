@@ -23,9 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "field_spec.hpp"
 #include "lemon_matching.hpp"
-#include "quadify/mesh_io.hpp"
+#include "mesh_case.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/validation.hpp"
@@ -90,20 +89,9 @@ int main(int argc, char** argv) {
   const auto started = std::chrono::steady_clock::now();
   const double G = max_pairs_only ? 0 : std::stod(argv[3]), D = max_pairs_only ? 0 : std::stod(argv[4]),
                m = max_pairs_only ? 0 : std::stod(argv[5]);
-  io::ReadResult read = io::read_mesh(argv[1]);
   TriMesh mesh;
-  std::string error;
-  if (!read.ok || !io::to_tri_mesh(read.mesh, mesh, error)) {
-    std::fprintf(stderr, "%s\n", read.ok ? error.c_str() : read.error.c_str());
-    return 3;
-  }
-  const auto spec = client::parse_field_spec(argv[2], error);
   ConvertOptions options;
-  std::vector<std::string> notes;
-  if (!spec || !client::make_field_options(*spec, mesh, Averaging::kCross, options.field, notes, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return 2;
-  }
+  if (const int failed = bench::load_mesh_case(argv[1], argv[2], mesh, options.field)) return failed;
   MeshCheck check = validate_and_orient(mesh);
   if (!check.status.is_ok()) {
     std::fprintf(stderr, "%s\n", check.status.message().c_str());
