@@ -129,12 +129,15 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   return true;
 }
 
-void sort_candidates(std::vector<Candidate>& candidates) {
+void sort_candidates(std::vector<Candidate>& candidates, int threads) {
   // On the score's order-preserving bit pattern; stability keeps the (t0, t1) order among equal scores.
-  detail::stable_radix_sort(candidates, [](const Candidate& c) {
-    const uint64_t bits = std::bit_cast<uint64_t>(c.score);
-    return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
-  });
+  detail::stable_radix_sort(
+      candidates,
+      [](const Candidate& c) {
+        const uint64_t bits = std::bit_cast<uint64_t>(c.score);
+        return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
+      },
+      64, threads);
 }
 
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {

@@ -173,7 +173,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
                         options.max_dihedral_deg, input_triangle))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
-  sort_candidates(candidates);
+  sort_candidates(candidates, options.threads);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
   const PairingStrategyInfo* strategy = find_pairing_strategy(options.pairing);  // check_options: never null

@@ -171,7 +171,7 @@ struct Keyed {
 // The ids by code (of `bits` bits), ties in id order, as a Renumbering.
 Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
   stable_radix_sort(
-      keyed, [](const Keyed& k) { return k.code; }, bits);
+      keyed, [](const Keyed& k) { return k.code; }, bits, threads);
   Renumbering r;
   const size_t n = keyed.size();
   r.input.resize(n);

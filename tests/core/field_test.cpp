@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "quadify/validation.hpp"
@@ -75,8 +78,14 @@ TEST(GridField, AUniformGridReadsWhatDecodingEachPointsValueGivesBitForBit) {
   std::uniform_real_distribution<double> unit(0, 1);
   const auto same_bits = [](double a, double b) { return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b); };
   for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
-    for (const double degrees : {0.0, 30.0, 45.0, 100.0, -170.0}) {
-      const Point2 d = at_degrees(degrees);
+    // Also signed zeros: the bit patterns next to -0.0 wrap (a NaN's on one side), which the lookup must survive.
+    std::vector<std::pair<std::string, Point2>> directions;
+    for (const double degrees : {0.0, 30.0, 45.0, 100.0, -170.0})
+      directions.emplace_back(std::to_string(degrees) + "°", at_degrees(degrees));
+    for (const Point2& d : {Point2(-0.0, 1.0), Point2(-1.0, -0.0), Point2(0.0, -1.0)}) {
+      directions.emplace_back("(" + std::to_string(d.x()) + ", " + std::to_string(d.y()) + ")", d);
+    }
+    for (const auto& [degrees, d] : directions) {
       const DirectionField field = DirectionField::from_grid(two_by_two(d, d, d, d), averaging);
       const Point2 v = encode_direction(d.normalized(), averaging);  // what the grid holds at each point
       for (int k = 0; k < 20000; ++k) {

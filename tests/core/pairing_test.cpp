@@ -119,10 +119,12 @@ TEST(Pairing, CandidatesAreSortedWithDeterministicTies) {
 }
 
 // sort_candidates against std::stable_sort on the score, below and above 2^16 candidates (the radix sort's digits
-// are 8 bits below, 16 above): few distinct scores (many ties, kept in the given order), negative and positive ones.
-TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySize) {
+// are 8 bits below, 16 above), on 1 to 3 threads (200k and 500k are sorted in 3 and 7 slices' worth, cut where the
+// thread count says): few distinct scores (many ties, kept in the given order), negative and positive ones.
+TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySizeOnAnyThreadCount) {
   std::mt19937 rng(3);
-  for (const size_t n : {size_t{2}, size_t{300}, size_t{65535}, size_t{65536}, size_t{200000}}) {
+  for (const auto& [n, threads] : std::vector<std::pair<size_t, int>>{
+           {2, 1}, {300, 2}, {65535, 1}, {65536, 1}, {200000, 1}, {200000, 2}, {500000, 3}}) {
     std::uniform_int_distribution<int> level(-40, 40);
     std::vector<Candidate> candidates(n);
     for (size_t i = 0; i < n; ++i) {
@@ -133,11 +135,11 @@ TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySize) {
     std::vector<Candidate> expected = candidates;
     std::stable_sort(expected.begin(), expected.end(),
                      [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
-    sort_candidates(candidates);
+    sort_candidates(candidates, threads);
     ASSERT_EQ(candidates.size(), expected.size());
     for (size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(candidates[i].score, expected[i].score) << n << " candidates, at " << i;
-      ASSERT_EQ(candidates[i].t0, expected[i].t0) << n << " candidates, at " << i;
+      ASSERT_EQ(candidates[i].score, expected[i].score) << n << " candidates on " << threads << " threads, at " << i;
+      ASSERT_EQ(candidates[i].t0, expected[i].t0) << n << " candidates on " << threads << " threads, at " << i;
     }
   }
 }

@@ -48,8 +48,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
 constexpr double kSurfaceScoreQuantum = 0x1p-40;
 
 // Sorts by score ascending, ties by (t0, t1): the same order on every machine. Expects the (t0, t1) order
-// score_candidates makes (a stable radix sort on the score's bits keeps it for ties).
-void sort_candidates(std::vector<Candidate>& candidates);
+// score_candidates makes (a stable radix sort on the score's bits keeps it for ties). Runs on up to `threads`
+// threads (0: all cores); the order does not depend on it.
+void sort_candidates(std::vector<Candidate>& candidates, int threads = 1);
 
 // mate[t] is the triangle t is paired with, or kNone.
 struct Pairing {

@@ -74,8 +74,10 @@ void DirectionField::remember_uniform() {
   near_uniform_.resize(kNearUniformSide * kNearUniformSide);
   for (int dy = -kNearUniformUlps; dy <= kNearUniformUlps; ++dy) {
     for (int dx = -kNearUniformUlps; dx <= kNearUniformUlps; ++dx) {
-      const Point2 d(std::bit_cast<double>(std::bit_cast<int64_t>(v.x()) + dx),
-                     std::bit_cast<double>(std::bit_cast<int64_t>(v.y()) + dy));
+      // Bit patterns step with wrap-around (unsigned): at -0.0 a step down is a NaN's pattern, which no finite
+      // interpolation gives; the entry is still decode() of the very bits that would read it.
+      const Point2 d(std::bit_cast<double>(std::bit_cast<uint64_t>(v.x()) + static_cast<uint64_t>(dx)),
+                     std::bit_cast<double>(std::bit_cast<uint64_t>(v.y()) + static_cast<uint64_t>(dy)));
       near_uniform_[(dy + kNearUniformUlps) * kNearUniformSide + dx + kNearUniformUlps] = decode(d, 1.0, averaging_);
     }
   }
@@ -95,10 +97,13 @@ Point2 DirectionField::direction_at(const Point2& p) const {  // eq. 5
   const double w00 = (1 - s) * (1 - t), w01 = (1 - s) * t, w10 = s * (1 - t), w11 = s * t;
   const Point2 d = w00 * d00 + w01 * d01 + w10 * d10 + w11 * d11;
   if (!near_uniform_.empty()) {  // the interpolated value is v to a few ulps: decoded once (remember_uniform)
-    const int64_t dx = std::bit_cast<int64_t>(d.x()) - std::bit_cast<int64_t>(near_uniform_value_.x());
-    const int64_t dy = std::bit_cast<int64_t>(d.y()) - std::bit_cast<int64_t>(near_uniform_value_.y());
-    if (std::abs(dx) <= kNearUniformUlps && std::abs(dy) <= kNearUniformUlps)
-      return near_uniform_[(dy + kNearUniformUlps) * kNearUniformSide + dx + kNearUniformUlps];
+    // Offsets in ulps, shifted to [0, 2·kNearUniformUlps] when near; unsigned, so that far ones wrap, never overflow.
+    constexpr uint64_t kSpan = 2 * kNearUniformUlps;
+    const uint64_t dx =
+        std::bit_cast<uint64_t>(d.x()) - std::bit_cast<uint64_t>(near_uniform_value_.x()) + kNearUniformUlps;
+    const uint64_t dy =
+        std::bit_cast<uint64_t>(d.y()) - std::bit_cast<uint64_t>(near_uniform_value_.y()) + kNearUniformUlps;
+    if (dx <= kSpan && dy <= kSpan) return near_uniform_[dy * kNearUniformSide + dx];
   }
   const double scale = w00 * weights_[j * nx + i] + w01 * weights_[(j + 1) * nx + i] + w10 * weights_[j * nx + i + 1] +
                        w11 * weights_[(j + 1) * nx + i + 1];
