@@ -1,7 +1,8 @@
 // Where a conversion's memory goes: the live heap (bytes allocated with new and not yet deleted) at its peak in
 // each stage of the core, for one mesh file. Global operator new/delete are replaced to count live bytes; the
 // stage is the last one the core reported through RunControl::progress (a stage that allocates before its first
-// report is counted in the stage before it, so read the table as "by the time this stage reported").
+// report is counted in the stage before it, so read the table as "by the time this stage reported"). Aligned new
+// (over-aligned types) is not counted; the core has none of its large arrays so.
 // Run: build/bench/heap_by_stage MESH [FIELD_SPEC] [greedy|repair|optimal]   (QUADIFY_THREADS as pairing_probe)
 #include <malloc.h>
 
@@ -14,6 +15,7 @@
 #include <utility>
 
 #include "mesh_case.hpp"
+#include "quadify/option_names.hpp"
 
 namespace {
 
@@ -58,9 +60,12 @@ int main(int argc, char** argv) {
   ConvertOptions options;
   if (const int failed = bench::load_mesh_case(argv[1], spec_text, mesh, options.field)) return failed;
   if (const char* threads = std::getenv("QUADIFY_THREADS")) options.threads = std::atoi(threads);
-  options.pairing = pairing == "optimal"  ? PairingStrategy::kOptimal
-                    : pairing == "greedy" ? PairingStrategy::kGreedy
-                                          : PairingStrategy::kRepair;
+  const auto strategy = parse_option<PairingStrategy>(pairing);
+  if (!strategy) {
+    std::fprintf(stderr, "unknown pairing '%s'\n", pairing.c_str());
+    return 2;
+  }
+  options.pairing = *strategy;
   const double n = static_cast<double>(mesh.triangles.size());
   const long long before = live.load();
 
