@@ -1,0 +1,51 @@
+// Before scoring, the input triangulation itself may be changed so that its triangles pair into field-aligned quads
+// (issue 13): the paper's Table 2 shows that the triangulation, not the pairing, limits the quads' quality.
+//   kFlip    flips interior edges, keeping every vertex where it is (flip.cpp);
+//   kRemesh  places new interior vertices along the field and triangulates them (planar meshes; remesh.cpp).
+// Both keep every boundary vertex and edge, tagged edge, feature edge and region border of the input, so that the
+// result still conforms to its neighbouring parts. The pipeline then converts the result as it would an input; the
+// element sources refer to its triangles, which the result carries (ConvertResult::retriangulated).
+#pragma once
+
+#include <cstddef>
+
+#include "quadify/control.hpp"
+#include "quadify/field/surface_field.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify {
+
+enum class Retriangulation { kNone, kFlip, kRemesh };
+
+// What the pipeline's retriangulation gives the conversion besides the mesh.
+struct RetriangulationStats {
+  size_t edges_flipped = 0;   // kFlip: flips made (an edge flipped twice counts twice)
+  size_t vertices_added = 0;  // kRemesh: interior vertices placed
+};
+
+// What both retriangulations read besides the mesh and the field.
+struct RetriangulationContext {
+  double weight = 0.5;            // a of eq. 8: how the quads a flip makes possible are scored
+  double max_dihedral_deg = 30;   // a surface's edges sharper than this are feature edges: never flipped
+  int threads = 0;                // 0: all cores; the result does not depend on it
+  const RunControl* control = nullptr;  // cancellation; null: none
+};
+
+// Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles
+// pair into quads better aligned with `field` (read as the pipeline reads it). Never flips a boundary edge, a tagged
+// edge, a feature edge or a region border, and never makes an inverted or degenerate triangle. Vertices, regions
+// (per triangle, carried with it) and tagged edges stay as they are; triangles are renumbered as it pleases.
+// Returns kOk with stats.edges_flipped set, or kCancelled.
+Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+                         const RetriangulationContext& context, RetriangulationStats& stats);
+
+// A new triangulation of a validated planar mesh (`adjacency` is its own): every boundary vertex and edge, tagged
+// edge and region border of the input kept exactly (the same coordinates, bit for bit, as the first vertices of
+// `out`, in the input's order of those vertices), new interior vertices placed along `field` at the input's local
+// edge length, each region triangulated inside its own border (constrained Delaunay, robust predicates).
+// Returns kOk with stats.vertices_added set, kCancelled, or kInvalidArgument naming what cannot be remeshed.
+Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+                          const RetriangulationContext& context, TriMesh& out, RetriangulationStats& stats);
+
+}  // namespace quadify
