@@ -31,6 +31,8 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
+  src/retriangulate/predicates.cpp
+  src/retriangulate/cdt.cpp
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)
@@ -42,3 +44,5 @@ target_include_directories(quadify_lemon_matching SYSTEM PRIVATE ${LEMON_INCLUDE
 set_target_properties(quadify_lemon_matching PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
 target_sources(quadify_core PRIVATE $<TARGET_OBJECTS:quadify_lemon_matching>)
 set_target_properties(quadify_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The exact predicates' expansion arithmetic needs every product and sum rounded on its own (no fused multiply-add).
+set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

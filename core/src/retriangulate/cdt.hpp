@@ -1,0 +1,35 @@
+// Internal: the constrained Delaunay triangulation of points in the plane with segments that must be sides of it
+// (issue 13: remesh triangulates its new points inside the input's kept boundary). Our own code: CGAL's 2D
+// triangulations are GPL-3.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/geometry.hpp"
+#include "quadify/mesh.hpp"
+#include "quadify/status.hpp"
+
+namespace quadify::detail {
+
+struct Triangulation {
+  std::vector<std::array<Index, 3>> triangles;      // counter-clockwise, indices into the input points
+  std::vector<std::array<int32_t, 3>> neighbor;     // across side (k, k+1); kNone on the hull
+  std::vector<std::array<uint8_t, 3>> constrained;  // side (k, k+1) lies on a segment (1) or not (0)
+};
+
+// The constrained Delaunay triangulation of the convex hull of `points` (all distinct, finite, not all on one line)
+// with every segment (a pair of point indices) a union of triangle sides: each triangle's circumcircle holds no
+// point strictly inside that the triangle sees past no segment. Points inserted in Hilbert order (Bowyer–Watson,
+// walking from the last triangle made, exact predicates), then each segment recovered by flipping the edges it
+// crosses (Sloan 1993) and the Delaunay property restored around it by Lawson flips that never cross a segment.
+// Segments may share endpoints and repeat. Returns kInvalidArgument naming the fault (a point: its index; a segment:
+// its index) for a non-finite or repeated point, all points on one line, a segment out of range or of one point, a
+// segment through a third point, or two segments that cross; kCancelled when `control` asks (polled).
+Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
+                            const RunControl* control, Triangulation& out);
+
+}  // namespace quadify::detail
