@@ -53,3 +53,8 @@ target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)
 # The core's CPU per conversion and per triangle over many conversions of one mesh in one process (issue 12 item 4).
 add_executable(request_cost request_cost.cpp)
 target_link_libraries(request_cost PRIVATE quadify_client_lib)
+
+# The constrained Delaunay triangulation that remesh uses, on about 500k points (docs/PERFORMANCE.md).
+add_executable(cdt_bench cdt_bench.cpp)
+target_include_directories(cdt_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(cdt_bench PRIVATE quadify_core benchmark::benchmark)

@@ -166,6 +166,24 @@ TEST(Predicates, IncircleOnGridPointsShiftedOffTheIntegers) {
   }
 }
 
+// d = (i·u, j·u) with u = 2^-60, against the circle through (1, 0), (1, 1), (0, 1) (and the origin): the
+// differences 1 − i·u round, so neither the filter nor exact differences decide and the full expansion does. d is
+// inside iff x + y > x² + y²: for |i|, |j| <= 8 the sign of i + j, and outside when i + j = 0 (except d = 0).
+TEST(Predicates, IncircleExactWhereTheDifferencesRound) {
+  const double u = std::ldexp(1.0, -60);
+  const Point2 a(1, 0), b(1, 1), c(0, 1);
+  int naive_wrong = 0;
+  for (int i = -8; i <= 8; ++i)
+    for (int j = -8; j <= 8; ++j) {
+      const Point2 d(i * u, j * u);
+      const int expected = i + j != 0 ? sign(double(i + j)) : (i == 0 ? 0 : -1);
+      ASSERT_EQ(sign(incircle(a, b, c, d)), expected) << i << ", " << j;
+      ASSERT_EQ(sign(incircle_exact(a, b, c, d)), expected) << i << ", " << j;
+      naive_wrong += sign(naive_incircle(a, b, c, d)) != expected;
+    }
+  EXPECT_GT(naive_wrong, 100);
+}
+
 // ------------------------------------------------------------------------------------------------------------
 // The triangulation
 

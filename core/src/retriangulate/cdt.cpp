@@ -137,14 +137,16 @@ bool Builder::in_conflict(int32_t t, const Point2& q) const {
 // Visibility walk from `start` (a real triangle) to the real triangle holding q, or to a ghost whose hull side q
 // sees. Terminates in a Delaunay triangulation whatever the sides' order.
 int32_t Builder::locate(const Point2& q, int32_t start) const {
-  int32_t t = start;
+  int32_t t = start, from = kNone;
   int offset = 0;
   for (;;) {
     const auto& v = v_[t];
     int k = 0;
     for (; k < 3; ++k) {
       const int side = (k + offset) % 3;
+      if (n_[t][side] == from) continue;  // q is on t's side of the side just crossed
       if (orient2d(p_[v[side]], p_[v[next(side)]], q) < 0) {
+        from = t;
         t = n_[t][side];
         break;
       }

@@ -22,6 +22,14 @@ inline void two_sum(double a, double b, double& x, double& y) {
   const double a_virtual = x - b_virtual;
   y = (a - a_virtual) + (b - b_virtual);
 }
+// x + y == a − b exactly.
+inline void two_diff(double a, double b, double& x, double& y) { two_sum(a, -b, x, y); }
+// a − b, and whether it is exact.
+inline bool exact_difference(double a, double b, double& x) {
+  double y;
+  two_diff(a, b, x, y);
+  return y == 0.0;
+}
 // As two_sum, for |a| >= |b|.
 inline void fast_two_sum(double a, double b, double& x, double& y) {
   x = a + b;
@@ -138,8 +146,9 @@ Expansion<2 * N> scaled(const Expansion<N>& e, double b) {
   return h;
 }
 
-// lift · orientation with lift = x² + y² of the point (x, y), exactly.
-Expansion<96> lifted(const Expansion<12>& orientation, double x, double y) {
+// (x² + y²) · e, exactly.
+template <int N>
+Expansion<8 * N> lifted(const Expansion<N>& orientation, double x, double y) {
   return sum(scaled(scaled(orientation, x), x), scaled(scaled(orientation, y), y));
 }
 
@@ -169,6 +178,12 @@ double orient2d(const Point2& a, const Point2& b, const Point2& c) {
   }
   const double bound = kOrientBound * det_sum;
   if (det >= bound || -det >= bound) return det;
+  // Where the differences to c are exact (nearby points, by Sterbenz's lemma), the determinant of the differences
+  // is, in exact arithmetic, the one of the points.
+  double acx, acy, bcx, bcy;
+  if (exact_difference(a.x(), c.x(), acx) && exact_difference(a.y(), c.y(), acy) &&
+      exact_difference(b.x(), c.x(), bcx) && exact_difference(b.y(), c.y(), bcy))
+    return cross_difference(acx, bcy, acy, bcx).sign();
   return orient2d_exact(a, b, c);
 }
 
@@ -207,6 +222,15 @@ double incircle(const Point2& a, const Point2& b, const Point2& c, const Point2&
                            (std::abs(adxbdy) + std::abs(bdxady)) * c_lift;
   const double bound = kIncircleBound * permanent;
   if (det > bound || -det > bound) return det;
+  // Where the differences to d are exact (Shewchuk's stage B without its tails: the case of nearby points), the
+  // filter's formula in exact arithmetic: 96 components instead of 384.
+  double ax, ay, bx, by, cx, cy;
+  if (exact_difference(a.x(), d.x(), ax) && exact_difference(a.y(), d.y(), ay) && exact_difference(b.x(), d.x(), bx) &&
+      exact_difference(b.y(), d.y(), by) && exact_difference(c.x(), d.x(), cx) && exact_difference(c.y(), d.y(), cy)) {
+    const auto bc = cross_difference(bx, cy, cx, by), ca = cross_difference(cx, ay, ax, cy);
+    const auto ab = cross_difference(ax, by, bx, ay);
+    return sum(sum(lifted(bc, ax, ay), lifted(ca, bx, by)), lifted(ab, cx, cy)).sign();
+  }
   return incircle_exact(a, b, c, d);
 }
 
