@@ -57,4 +57,10 @@ target_link_libraries(request_cost PRIVATE quadify_client_lib)
 # The constrained Delaunay triangulation that remesh uses, on about 500k points (docs/PERFORMANCE.md).
 add_executable(cdt_bench cdt_bench.cpp)
 target_include_directories(cdt_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(cdt_bench PRIVATE quadify_core benchmark::benchmark)
+target_link_libraries(cdt_bench PRIVATE quadify_test_fixtures benchmark::benchmark)
+# CGAL (GPL-3) for the side-by-side comparison only, when installed (scripts/debian-packages.txt, [compare]).
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  target_compile_definitions(cdt_bench PRIVATE QUADIFY_BENCH_CGAL)
+  target_link_libraries(cdt_bench PRIVATE CGAL::CGAL)
+endif()

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "point_sets.hpp"
 #include "retriangulate/cdt.hpp"
 #include "retriangulate/predicates.hpp"
 
@@ -315,13 +316,7 @@ Triangulation triangulate(const std::vector<Point2>& points, const std::vector<S
   return tri;
 }
 
-std::vector<Point2> random_points(size_t n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Point2> points(n);
-  for (auto& p : points) p = Point2(u(rng), u(rng));
-  return points;
-}
+std::vector<Point2> random_points(size_t n, uint32_t seed) { return testing::random_point_set(n, seed).points; }
 
 std::vector<Point2> grid_points(int nx, int ny, uint32_t seed) {
   std::vector<Point2> points;
@@ -455,6 +450,15 @@ TEST(ConstrainedDelaunay, SegmentsOnGridPoints) {
     const std::vector<Segment> segments = random_segments(points, 25, 0.1 * (1 + seed), seed);
     ASSERT_GE(segments.size(), 10u);
     expect_constrained_delaunay(points, segments, triangulate(points, segments));
+  }
+}
+
+// What remesh gives it: a square's boundary points joined by segments around a lattice turned by the field's
+// angle (at 0° cocircular and collinear points by the thousand, at other angles nearly so once rounded).
+TEST(ConstrainedDelaunay, TurnedLatticeInsideASegmentBoundary) {
+  for (double degrees : {0.0, 30.0, 45.0, 10.0}) {
+    const testing::PointSet set = testing::turned_lattice_in_square(4000, degrees);
+    expect_constrained_delaunay(set.points, set.segments, triangulate(set.points, set.segments));
   }
 }
 
