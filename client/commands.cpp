@@ -53,6 +53,11 @@ bool read_or_complain(const std::string& path, io::ReadResult& result) {
 
 int run_convert(const ConvertArgs& args) {
   if (Outcome checked = check_output_path(args.output, args.binary); !checked.ok()) return complain(checked);
+  if (!args.retriangulated.empty()) {
+    if (args.retriangulate == "none")
+      return complain({kExitUsage, "--write-retriangulated needs --retriangulate flip or remesh"});
+    if (Outcome checked = check_output_path(args.retriangulated, args.binary); !checked.ok()) return complain(checked);
+  }
   FieldSpec spec;
   if (Outcome parsed = parse_field(args.field, spec); !parsed.ok()) return complain(parsed);
 
@@ -93,10 +98,22 @@ int run_convert(const ConvertArgs& args) {
 
   QuadMesh result;
   Report report;
-  if (Outcome decoded = decode_response(response, result, report); !decoded.ok()) return complain(decoded);
+  TriMesh retriangulated;
+  if (Outcome decoded = decode_response(response, result, report, &retriangulated); !decoded.ok())
+    return complain(decoded);
+  if (options.retriangulate != Retriangulation::kNone) report.retriangulate = args.retriangulate;
   client_ms.emplace_back("response", clock.lap());
   for (const std::string& warning : report.warnings) std::cerr << "quadify: warning: " << warning << "\n";
   if (Outcome written = write_output(args.output, result, args.binary); !written.ok()) return complain(written);
+  if (!args.retriangulated.empty()) {
+    QuadMesh triangulation;
+    triangulation.vertices = std::move(retriangulated.vertices);
+    triangulation.triangles = std::move(retriangulated.triangles);
+    triangulation.triangle_regions = std::move(retriangulated.regions);
+    triangulation.tagged_edges = std::move(retriangulated.tagged_edges);
+    if (Outcome written = write_output(args.retriangulated, triangulation, args.binary); !written.ok())
+      return complain(written);
+  }
   client_ms.emplace_back("write", clock.lap());
   report.client_ms = std::move(client_ms);
   if (!args.metrics_json.empty()) {

@@ -30,14 +30,16 @@ struct ConvertSettings {
   int smooth = 0;
   std::string smoothing = "guarded";
   std::string averaging = "cross";
-  double timeout_seconds = 0;  // 0: no deadline
-  bool all_faults = false;     // ask for the server's full fault report, not the first faults only
-  bool binary = false;         // write binary .msh / .vtk
+  std::string retriangulate = "none";  // none, flip or remesh (issue 13)
+  double timeout_seconds = 0;          // 0: no deadline
+  bool all_faults = false;             // ask for the server's full fault report, not the first faults only
+  bool binary = false;                 // write binary .msh / .vtk
 };
 
 struct ConvertArgs : ConvertSettings {
   std::string input, output;
   std::string metrics_json, svg;
+  std::string retriangulated;   // --write-retriangulated: the triangulation that was converted (with --retriangulate)
   std::string view = "normal";  // the SVG's view: normal, x, y, z or iso
 };
 int run_convert(const ConvertArgs& args);

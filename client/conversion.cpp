@@ -85,6 +85,7 @@ Outcome make_options(const ConvertSettings& settings, const FieldSpec& spec, con
   options.all_quad = settings.all_quad;
   options.smoothing_iterations = settings.smooth;
   options.smoothing = parse_option<SmoothingMethod>(settings.smoothing).value_or(SmoothingMethod::kGuarded);
+  options.retriangulate = parse_option<Retriangulation>(settings.retriangulate).value_or(Retriangulation::kNone);
   std::string error;
   if (spec.kind == FieldKind::kAttached) {
     return make_attached_field(spec.attached, settings.field_file, averaging_of(settings.averaging),
@@ -129,11 +130,12 @@ Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterf
   return {};
 }
 
-Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report) {
+Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report, TriMesh* retriangulated) {
   ConvertResult result;
   if (const Status read = wire::from_proto(response, result); !read.is_ok()) return {kExitFailure, read.message()};
   mesh = std::move(result.mesh);
   report = report_of(result);
+  if (retriangulated) *retriangulated = std::move(result.retriangulated);
   return {};
 }
 

@@ -56,8 +56,10 @@ Outcome check_request_size(size_t bytes, uint64_t triangles, size_t limit = size
 Outcome call_convert(const Connection& connection, v1::MeshConverter::StubInterface& stub,
                      const v1::ConvertRequest& request, const ConvertSettings& settings, v1::ConvertResponse& response);
 
-// The response's mesh and report (kExitFailure when the response is inconsistent).
-Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report);
+// The response's mesh and report (kExitFailure when the response is inconsistent); `retriangulated`, if given, gets
+// the triangulation that was converted (empty without a retriangulation).
+Outcome decode_response(const v1::ConvertResponse& response, QuadMesh& mesh, Report& report,
+                        TriMesh* retriangulated = nullptr);
 
 // The mesh written to OUTPUT in the format its extension names, binary when asked.
 Outcome write_output(const std::filesystem::path& output, const QuadMesh& mesh, bool binary);

@@ -60,6 +60,13 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
                   "laplacian (the paper's plain smoothing)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::SmoothingMethod>()))
       ->capture_default_str();
+  command
+      .add_option("--retriangulate", settings.retriangulate,
+                  "before pairing: flip (flip interior edges toward field-aligned quads; every vertex stays) or remesh "
+                  "(new interior vertices along the field; planar meshes); boundary, tagged edges and region borders "
+                  "are kept")
+      ->check(CLI::IsMember(quadify::option_name_list<quadify::Retriangulation>()))
+      ->capture_default_str();
   command.add_option("--averaging", settings.averaging, "field averaging: cross (4-fold) or paper (plain vectors)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::Averaging>()))
       ->capture_default_str();
@@ -89,6 +96,9 @@ int main(int argc, char** argv) {
   convert_cmd->add_option("-o,--output", convert.output, "quad mesh to write: .msh, .vtk or .obj")->required();
   add_convert_settings(*convert_cmd, convert);
   convert_cmd->add_option("--metrics-json", convert.metrics_json, "write the metrics of OUTPUT as one JSON object");
+  convert_cmd->add_option("--write-retriangulated", convert.retriangulated,
+                          "with --retriangulate: write the triangulation that was converted (its triangles are the "
+                          "sources of OUTPUT's elements)");
   convert_cmd->add_option("--svg", convert.svg, "draw OUTPUT: quads shaded by e_g, triangles, field, legend");
   convert_cmd
       ->add_option("--view", convert.view,

@@ -12,6 +12,7 @@ Report report_of(const ConvertResult& result) {
     report.timings_ms.emplace_back(std::string(stage_name(static_cast<Stage>(s))), result.stage_ms[s]);
   report.total_ms = result.total_ms;
   report.warnings = result.warnings;
+  report.retriangulation = result.retriangulation;
   return report;
 }
 
@@ -37,6 +38,11 @@ nlohmann::json to_json(const Report& report) {
       {"timings_ms", timings},
       {"warnings", report.warnings},
   };
+  if (!report.retriangulate.empty()) {
+    json["retriangulate"] = {{"method", report.retriangulate},
+                             {"edges_flipped", report.retriangulation.edges_flipped},
+                             {"vertices_added", report.retriangulation.vertices_added}};
+  }
   if (!report.client_ms.empty()) {
     nlohmann::json client = nlohmann::json::object();
     for (const auto& [stage, ms] : report.client_ms) client[stage] = ms;
@@ -53,7 +59,12 @@ std::string summary_line(const Report& report) {
                 "min scaled Jacobian %.4f, inverted %zu | %.1f ms",
                 m.quads, m.triangles, m.vertices, m.mean_e_g, m.max_e_g, m.mean_e_d, m.e_t, m.min_scaled_jacobian,
                 m.inverted_elements, report.total_ms);
-  return line;
+  std::string text = line;
+  if (!report.retriangulate.empty()) {
+    text += " | " + report.retriangulate + ": " + std::to_string(report.retriangulation.edges_flipped) +
+            " edges flipped, " + std::to_string(report.retriangulation.vertices_added) + " vertices placed";
+  }
+  return text;
 }
 
 std::string write_json(const std::filesystem::path& path, const nlohmann::json& json) {

@@ -18,6 +18,9 @@ struct Report {
   std::vector<std::pair<std::string, double>> timings_ms;  // per stage, in order; "total" is added last
   double total_ms = 0;
   std::vector<std::string> warnings;
+  // With a retriangulation (issue 13): its name and counts; empty name: none.
+  std::string retriangulate;
+  RetriangulationStats retriangulation;
   // convert only: the client's own stages (read, field, request, connect, rpc, response, write), in order. "rpc" is the
   // call's wall time, so rpc − total is what the wire and both ends' encoding and decoding cost.
   std::vector<std::pair<std::string, double>> client_ms;
@@ -27,7 +30,8 @@ struct Report {
 Report report_of(const ConvertResult& result);
 
 // Keys: quads, triangles, vertices, e_g, e_d, e_t, e_t_interior, max_e_g, min_scaled_jacobian,
-// inverted_elements, unmeasured_elements, timings_ms {stage…, total}, warnings, and for convert client_ms {read, field,
+// inverted_elements, unmeasured_elements, timings_ms {stage…, total}, warnings, retriangulate {method, edges_flipped,
+// vertices_added} (with one), and for convert client_ms {read, field,
 // request, connect, rpc, response, write}.
 nlohmann::json to_json(const Report& report);
 // "quads 980, triangles 12, vertices 1010 | e_g 0.142 (max 0.611) e_d 0.083 e_t 0.051 | min scaled Jacobian 0.43 | 12.3

@@ -42,6 +42,12 @@ constexpr std::array<OptionName<AttachedField::Kind>, 2> kAttachedKind{{
     {"tensor", AttachedField::Kind::kTensor},
 }};
 
+constexpr std::array<OptionName<Retriangulation>, 3> kRetriangulation{{
+    {"none", Retriangulation::kNone},
+    {"flip", Retriangulation::kFlip},
+    {"remesh", Retriangulation::kRemesh},
+}};
+
 }  // namespace
 
 // option_names<PairingStrategy>() is defined in pairing_strategy.cpp, beside the strategy table it reads.
@@ -57,6 +63,15 @@ std::span<const OptionName<SmoothingMethod>> option_names() {
 template <>
 std::string_view option_title<SmoothingMethod>() {
   return "smoothing";
+}
+
+template <>
+std::span<const OptionName<Retriangulation>> option_names() {
+  return kRetriangulation;
+}
+template <>
+std::string_view option_title<Retriangulation>() {
+  return "retriangulate";
 }
 
 template <>

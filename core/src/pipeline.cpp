@@ -8,6 +8,7 @@
 #include <string>
 
 #include "parallel.hpp"
+#include "quadify/option_names.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
@@ -245,6 +246,69 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   return stop(Status::ok());
 }
 
+// Issue 13: validates the input and builds its field, changes its triangulation (flip or remesh), and converts the
+// result as an input of its own; the result carries the triangulation that was converted and both passes' times.
+ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, const RunControl& control) {
+  ConvertResult first;
+  StageClock clock(first);
+  auto stop = [&](Status status) {
+    first.status = std::move(status);
+    clock.finish();
+    return std::move(first);
+  };
+  FaultList option_faults;
+  check_options(options, option_faults);
+  MeshCheck check = validate_and_orient(input, control, options.threads);
+  if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
+  if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
+  if (options.retriangulate == Retriangulation::kRemesh && !check.planar) {
+    return stop(Status::invalid(
+        {{FaultKind::kBadOption, -1, "retriangulate: remesh places vertices in the plane: planar meshes only"}}, 1));
+  }
+  clock.lap(Stage::kValidate);
+
+  MeshField field;
+  const Status field_status = build_field(input, check.adjacency, options.field, control, options.threads, field,
+                                          {options.max_dihedral_deg, &first.warnings});
+  if (!field_status.is_ok()) return stop(field_status);
+  clock.lap(Stage::kField);
+
+  const RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
+  TriMesh retriangulated;
+  Status status;
+  if (options.retriangulate == Retriangulation::kFlip) {
+    status = flip_toward_field(input, check.adjacency, FieldView(field, input, options.threads), context,
+                               first.retriangulation);
+    retriangulated = std::move(input);
+  } else {
+    status = remesh_along_field(input, check.adjacency, FieldView(field, input, options.threads), context,
+                                retriangulated, first.retriangulation);
+    input = {};
+  }
+  check.adjacency = {};
+  field = {};
+  if (!status.is_ok()) return stop(status);
+  clock.lap(Stage::kRetriangulate);
+
+  ConvertOptions rest = options;
+  rest.retriangulate = Retriangulation::kNone;
+  ConvertResult result = run(retriangulated, rest, control);
+  if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
+      result.status.code() != StatusCode::kResourceExhausted) {
+    result.status = {StatusCode::kInternal,
+                     "the retriangulated mesh could not be converted (a bug: please report the "
+                     "input): " +
+                         result.status.message()};
+  }
+  for (size_t s = 0; s < kStageCount; ++s) result.stage_ms[s] += first.stage_ms[s];
+  clock.finish();
+  result.total_ms += first.total_ms;
+  result.warnings.insert(result.warnings.begin(), first.warnings.begin(), first.warnings.end());
+  result.retriangulated = std::move(retriangulated);
+  result.retriangulation = first.retriangulation;
+  return result;
+}
+
 }  // namespace
 
 std::string_view stage_name(Stage stage) {
@@ -255,6 +319,8 @@ std::string_view stage_name(Stage stage) {
       return "adjacency";
     case Stage::kField:
       return "field";
+    case Stage::kRetriangulate:
+      return "retriangulate";
     case Stage::kScoring:
       return "scoring";
     case Stage::kSorting:
@@ -298,10 +364,25 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
     faults.add(FaultKind::kBadOption, -1, "threads: must be in [0, 256], got " + std::to_string(options.threads));
   }
   check_field_options(options.field, faults);
+  if (!parse_option<Retriangulation>(option_name(options.retriangulate))) {
+    faults.add(FaultKind::kBadOption, -1,
+               "retriangulate: no value " + std::to_string(static_cast<int>(options.retriangulate)));
+  } else if (options.retriangulate != Retriangulation::kNone && options.field.source == FieldSource::kAttached &&
+             (options.retriangulate == Retriangulation::kRemesh ||
+              options.field.attached.at == AttachedField::At::kTriangle)) {
+    faults.add(
+        FaultKind::kBadOption, -1,
+        "retriangulate: an attached field per " +
+            std::string(options.field.attached.at == AttachedField::At::kTriangle ? "triangle" : "vertex") +
+            " cannot follow the " +
+            (options.retriangulate == Retriangulation::kRemesh ? "vertices remesh places" : "triangles a flip makes") +
+            (options.retriangulate == Retriangulation::kFlip ? "; attach it per vertex" : ""));
+  }
 }
 
 ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
   try {
+    if (options.retriangulate != Retriangulation::kNone) return run_retriangulated(std::move(mesh), options, control);
     return run(std::move(mesh), options, control);
   } catch (const std::bad_alloc&) {
     ConvertResult result;

@@ -101,16 +101,22 @@ void read_enum(ProtoEnum value, std::string_view what, Enum& out, v1::FaultRepor
                 std::string(option_title<Enum>()) + " is one of " + proto_enum_names_text<Enum, ProtoEnum>());
 }
 
+// `plane_z`: a planar mesh's z, written exactly for every vertex (3D only); null: each vertex's own.
+void write_mesh(const TriMesh& mesh, int dimension, const double* plane_z, v1::Mesh& out) {
+  out.set_dimension(static_cast<uint32_t>(dimension));
+  auto& coordinates = *out.mutable_coordinates();
+  proto::append_points(mesh.vertices, dimension, coordinates);
+  if (dimension == 3 && plane_z)
+    for (int i = 2; i < coordinates.size(); i += 3) coordinates[i] = *plane_z;
+  proto::append_packed(mesh.triangles, *out.mutable_triangles());
+  out.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
+  append_tagged_edges(mesh.tagged_edges, *out.mutable_tagged_edges(), *out.mutable_tagged_edge_tags());
+}
 void write_mesh(const TriMesh& mesh, v1::Mesh& out) {
   // 2D unless some z is not 0: a surface, or a planar mesh off the plane z = 0, whose z comes back exactly.
   const bool in_xy_plane =
       std::all_of(mesh.vertices.begin(), mesh.vertices.end(), [](const Point3& p) { return p.z() == 0; });
-  const int dimension = in_xy_plane ? 2 : 3;
-  out.set_dimension(static_cast<uint32_t>(dimension));
-  proto::append_points(mesh.vertices, dimension, *out.mutable_coordinates());
-  proto::append_packed(mesh.triangles, *out.mutable_triangles());
-  out.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
-  append_tagged_edges(mesh.tagged_edges, *out.mutable_tagged_edges(), *out.mutable_tagged_edge_tags());
+  write_mesh(mesh, in_xy_plane ? 2 : 3, nullptr, out);
 }
 
 void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
@@ -290,11 +296,13 @@ void write_options(const ConvertOptions& in, v1::Options& out) {
   out.set_max_dihedral_deg(in.max_dihedral_deg);
   out.set_smoothing_iterations(static_cast<uint32_t>(in.smoothing_iterations));
   out.set_smoothing(to_proto_enum<v1::SmoothingMethod>(in.smoothing));
+  out.set_retriangulate(to_proto_enum<v1::Retriangulation>(in.retriangulate));
 }
 
 void read_options(const v1::Options& in, ConvertOptions& out, v1::FaultReport& faults) {
   read_enum(in.pairing(), "options.pairing", out.pairing, faults);
   read_enum(in.smoothing(), "options.smoothing", out.smoothing, faults);
+  read_enum(in.retriangulate(), "options.retriangulate", out.retriangulate, faults);
   out.all_quad = in.all_quad();
   out.smoothing_iterations = to_int(in.smoothing_iterations());
   if (in.repair_max_path_cost() != 0) out.repair_max_path_cost = in.repair_max_path_cost();  // 0: the default
@@ -379,6 +387,13 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
   }
   response.set_total_ms(result.total_ms);
   for (const std::string& warning : result.warnings) response.add_warnings(warning);
+  if (!result.retriangulated.triangles.empty()) {
+    v1::Retriangulated& retriangulated = *response.mutable_retriangulated();
+    retriangulated.set_edges_flipped(result.retriangulation.edges_flipped);
+    retriangulated.set_vertices_added(result.retriangulation.vertices_added);
+    write_mesh(result.retriangulated, request.dimension, request.planar ? &request.plane_z : nullptr,
+               *retriangulated.mutable_mesh());
+  }
 }
 
 Status from_proto(const v1::ConvertResponse& response, ConvertResult& out) {
@@ -417,10 +432,24 @@ Status from_proto(const v1::ConvertResponse& response, ConvertResult& out) {
     else if (out_of_range(response.tagged_edges()))
       error = "a tagged edge's vertex index is out of range";
   }
+  CoreRequest retriangulated;
+  if (error.empty() && response.has_retriangulated()) {
+    v1::FaultReport faults;
+    read_mesh(response.retriangulated().mesh(), retriangulated, faults);
+    const size_t count = retriangulated.mesh.vertices.size();
+    if (faults.faults_size() > 0)
+      error = "retriangulated." + faults.faults(0).message();
+    else if (std::any_of(response.retriangulated().mesh().triangles().begin(),
+                         response.retriangulated().mesh().triangles().end(), [&](uint32_t v) { return v >= count; }))
+      error = "a retriangulated triangle's vertex index is out of range";
+  }
   if (!error.empty()) {
     out = {};
     return malformed_response(error);
   }
+  out.retriangulated = std::move(retriangulated.mesh);
+  out.retriangulation.edges_flipped = response.retriangulated().edges_flipped();
+  out.retriangulation.vertices_added = response.retriangulated().vertices_added();
   proto::assign_packed(response.quads(), mesh.quads);
   proto::assign_packed(response.quad_sources(), mesh.quad_sources);
   proto::assign_packed(response.triangles(), mesh.triangles);

@@ -20,7 +20,7 @@ except ImportError as error:  # pragma: no cover - a setup problem, not a code p
         "quadify's generated protobuf modules are missing: build the project (cmake --build build) and put "
         "build/python on PYTHONPATH beside python/") from error
 
-from .client import (BatchItem, Client, ConvertResult, DEFAULT_TARGET, MAX_ATTEMPTS, default_target,
+from .client import (BatchItem, Client, ConvertResult, DEFAULT_TARGET, MAX_ATTEMPTS, Retriangulated, default_target,
                      service_config, shuffled_target)
 from .errors import ConversionError, Fault
 from .fields import Boundary, Grid, Samples, Uniform
@@ -28,5 +28,6 @@ from .meshio_io import convert_meshio
 
 __all__ = [
     "BatchItem", "Boundary", "Client", "ConversionError", "ConvertResult", "DEFAULT_TARGET", "Fault", "Grid",
-    "MAX_ATTEMPTS", "Samples", "Uniform", "convert_meshio", "default_target", "service_config", "shuffled_target",
+    "MAX_ATTEMPTS", "Retriangulated", "Samples", "Uniform", "convert_meshio", "default_target", "service_config",
+    "shuffled_target",
 ]

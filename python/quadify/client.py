@@ -45,6 +45,7 @@ def _enum_table(enum, prefix):
 _PAIRINGS = _enum_table(pb.PairingStrategy, "PAIRING_")
 _SMOOTHINGS = _enum_table(pb.SmoothingMethod, "SMOOTHING_")
 _AVERAGINGS = _enum_table(pb.Averaging, "AVERAGING_")
+_RETRIANGULATIONS = _enum_table(pb.Retriangulation, "RETRIANGULATION_")
 
 
 def default_target():
@@ -105,6 +106,21 @@ class ConvertResult:
     warnings: List[str]
     request_id: str
     client_ms: Dict[str, float] = dataclass_field(default_factory=dict)  # request, rpc, response
+    # With retriangulate: the triangulation that was converted (the element sources index its triangles).
+    retriangulated: Optional["Retriangulated"] = None
+
+
+@dataclass
+class Retriangulated:
+    """The triangulation a retriangulate="flip" or "remesh" conversion paired: vertices (V, 2) or (V, 3) (the first
+    of the result's vertices, before smoothing moved any), counter-clockwise triangles (T, 3), regions (T,) or
+    None, and how many edges were flipped and interior vertices placed."""
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    regions: Optional[np.ndarray]
+    edges_flipped: int
+    vertices_added: int
 
 
 @dataclass
@@ -205,7 +221,8 @@ class Client:
 
     def convert(self, points, triangles, *, field=None, weight=None, averaging=None, max_grid_points_per_axis=0,
                 pairing=None, repair_max_path_cost=0.0, all_quad=False, smoothing_iterations=0, smoothing=None,
-                regions=None, tagged_edges=None, tagged_edge_tags=None, all_faults=True, timeout=...):
+                regions=None, tagged_edges=None, tagged_edge_tags=None, retriangulate=None, all_faults=True,
+                timeout=...):
         """Converts one triangle mesh: `points` (V, 2), or (V, 3) with one z for all; `triangles` (T, 3) vertex
         indices, either orientation. Returns a ConvertResult; raises ConversionError when the server says no,
         and ValueError for arrays of the wrong shape (before anything is sent).
@@ -215,7 +232,9 @@ class Client:
         pairing "repair" (default), "greedy" (the paper) or "optimal"; repair_max_path_cost (repair only; 0: 2.0,
         math.inf: no bound); all_quad; smoothing_iterations and smoothing "guarded" (default) or "laplacian";
         regions: one id per triangle; tagged_edges (E, 2) mesh edges kept in the output, with tagged_edge_tags
-        (E,); timeout in seconds (default: the client's). all_faults: the server answers an invalid request with its
+        (E,); retriangulate "none" (default), "flip" (interior edges flipped toward field-aligned quads, every vertex
+        kept) or "remesh" (new interior vertices along the field; planar meshes), the converted triangulation in
+        ConvertResult.retriangulated; timeout in seconds (default: the client's). all_faults: the server answers an invalid request with its
         full fault report in the response (faults_in_response; every fault) rather than with the first faults
         that fit in the status trailers; either way it is a ConversionError INVALID_ARGUMENT."""
         started = time.perf_counter()
@@ -231,7 +250,8 @@ class Client:
                     all_quad=bool(all_quad),
                     smoothing_iterations=int(smoothing_iterations),
                     smoothing=_choice("smoothing", smoothing, _SMOOTHINGS),
-                    repair_max_path_cost=float(repair_max_path_cost)),
+                    repair_max_path_cost=float(repair_max_path_cost),
+                    retriangulate=_choice("retriangulate", retriangulate, _RETRIANGULATIONS)),
                 faults_in_response=bool(all_faults)))
         if len(request) > _MAX_MESSAGE_BYTES:
             raise ValueError(f"the request for {len(triangles)} triangles would be {len(request) / 2**30:.2f} GiB, and "
@@ -386,6 +406,21 @@ def _decode_response(data, with_regions):
         quad_regions, triangle_regions = arrays["quad_regions"], arrays["triangle_regions"]
         if len(quad_regions) != quad_count or len(triangle_regions) != triangle_count:
             raise _malformed("the regions do not match the elements")
+    retriangulated = None
+    if message.HasField("retriangulated"):
+        mesh = message.retriangulated.mesh
+        mesh_dimension = mesh.dimension or 2
+        mesh_points = np.asarray(mesh.coordinates, dtype=np.float64)
+        mesh_triangles = np.asarray(mesh.triangles, dtype=np.uint32)
+        if mesh_dimension not in (2, 3) or len(mesh_points) % mesh_dimension or len(mesh_triangles) % 3:
+            raise _malformed("the retriangulated mesh's array lengths do not fit")
+        if len(mesh_triangles) and int(mesh_triangles.max()) >= len(mesh_points) // mesh_dimension:
+            raise _malformed("a vertex index of the retriangulated triangles is out of range")
+        retriangulated = Retriangulated(
+            vertices=mesh_points.reshape(-1, mesh_dimension), triangles=mesh_triangles.reshape(-1, 3),
+            regions=np.asarray(mesh.regions, dtype=np.int32) if len(mesh.regions) else None,
+            edges_flipped=message.retriangulated.edges_flipped,
+            vertices_added=message.retriangulated.vertices_added)
     return ConvertResult(
         vertices=coordinates.reshape(vertex_count, dimension),
         quads=quads.reshape(quad_count, 4),
@@ -401,6 +436,7 @@ def _decode_response(data, with_regions):
         total_ms=message.total_ms,
         warnings=list(message.warnings),
         request_id=message.request_id,
+        retriangulated=retriangulated,
     )
 
 

@@ -18,6 +18,7 @@ add_executable(core_tests
   smoothing_test.cpp
   metrics_test.cpp
   pipeline_test.cpp
+  retriangulate_test.cpp
   spatial_order_test.cpp
   regression_test.cpp
   robustness_test.cpp

@@ -83,7 +83,7 @@ TEST_F(ServiceTest, ConvertsAGridKeepingAreaAndUsingEveryTriangleOnce) {
   used.erase(-1);
   ASSERT_EQ(used.size(), mesh.triangles.size());
   for (int32_t t = 0; t < static_cast<int32_t>(mesh.triangles.size()); ++t) EXPECT_EQ(used.count(t), 1u) << t;
-  EXPECT_EQ(response.stage_timings_size(), 10);
+  EXPECT_EQ(response.stage_timings_size(), static_cast<int>(kStageCount));
   EXPECT_FALSE(response.request_id().empty());
 }
 

@@ -39,6 +39,7 @@ TEST(WireEnums, EveryOptionEnumMapsOneToOne) {
   expect_one_to_one<PairingStrategy, v1::PairingStrategy>();
   expect_one_to_one<SmoothingMethod, v1::SmoothingMethod>();
   expect_one_to_one<Averaging, v1::Averaging>();
+  expect_one_to_one<Retriangulation, v1::Retriangulation>();
   expect_one_to_one<AttachedField::At, v1::AttachedField::Location>();
   expect_one_to_one<AttachedField::Kind, v1::AttachedField::Kind>();
 }

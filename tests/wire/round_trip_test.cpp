@@ -43,6 +43,7 @@ void expect_same_options(const ConvertOptions& a, const ConvertOptions& b) {
   EXPECT_EQ(a.all_quad, b.all_quad);
   EXPECT_EQ(a.smoothing_iterations, b.smoothing_iterations);
   EXPECT_EQ(a.smoothing, b.smoothing);
+  EXPECT_EQ(a.retriangulate, b.retriangulate);
   EXPECT_EQ(a.max_dihedral_deg, b.max_dihedral_deg);
   EXPECT_EQ(a.field.source, b.field.source);
   EXPECT_EQ(a.field.averaging, b.field.averaging);
@@ -148,8 +149,11 @@ TEST(WireRoundTrip, ResponseCarriesTheQuadMeshExactly) {
     for (const int dimension : {2, 3}) {
       SCOPED_TRACE(std::to_string(dimension) + (all_quad ? "D, all quad" : "D"));
       options.all_quad = all_quad;
-      const ConvertResult result = convert(mesh_with_everything(), options);
+      ConvertResult result = convert(mesh_with_everything(), options);
       ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+      // What a retriangulation would carry (the wire does not look at what it is): a mesh of its own, and counts.
+      result.retriangulated = mesh_with_everything();
+      result.retriangulation = {.edges_flipped = 12, .vertices_added = 34};
       ASSERT_FALSE(result.mesh.quads.empty());
       ASSERT_EQ(result.mesh.triangles.empty(), all_quad);
       CoreRequest request;
@@ -177,6 +181,14 @@ TEST(WireRoundTrip, ResponseCarriesTheQuadMeshExactly) {
       EXPECT_EQ(back.stage_ms, result.stage_ms);
       EXPECT_EQ(back.total_ms, result.total_ms);
       EXPECT_EQ(back.warnings, result.warnings);
+      std::vector<Point3> retriangulated_in_plane = result.retriangulated.vertices;
+      for (Point3& p : retriangulated_in_plane) p.z() = dimension == 3 ? request.plane_z : 0.0;
+      EXPECT_EQ(back.retriangulated.vertices, retriangulated_in_plane);
+      EXPECT_EQ(back.retriangulated.triangles, result.retriangulated.triangles);
+      EXPECT_EQ(back.retriangulated.regions, result.retriangulated.regions);
+      expect_same_edges(back.retriangulated.tagged_edges, result.retriangulated.tagged_edges);
+      EXPECT_EQ(back.retriangulation.edges_flipped, 12u);
+      EXPECT_EQ(back.retriangulation.vertices_added, 34u);
     }
   }
 }
@@ -186,6 +198,8 @@ TEST(WireRoundTrip, InconsistentResponsesAreRejected) {
   result.mesh.vertices = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
   result.mesh.quads = {{0, 1, 2, 3}};
   result.mesh.quad_sources = {{0, 1}};
+  result.retriangulated.vertices = result.mesh.vertices;
+  result.retriangulated.triangles = {{0, 1, 3}, {1, 2, 3}};
   v1::ConvertResponse good;
   to_proto(result, CoreRequest{}, good);
   struct Case {
@@ -200,6 +214,10 @@ TEST(WireRoundTrip, InconsistentResponsesAreRejected) {
       {"regions for some quads", [](v1::ConvertResponse& r) { r.add_quad_regions(1), r.add_quad_regions(2); }},
       {"tags for some tagged edges", [](v1::ConvertResponse& r) { r.add_tagged_edge_tags(1); }},
       {"tagged edge out of range", [](v1::ConvertResponse& r) { r.add_tagged_edges(0), r.add_tagged_edges(9); }},
+      {"retriangulated index out of range",
+       [](v1::ConvertResponse& r) { r.mutable_retriangulated()->mutable_mesh()->set_triangles(0, 4); }},
+      {"retriangulated partial triangle",
+       [](v1::ConvertResponse& r) { r.mutable_retriangulated()->mutable_mesh()->add_triangles(0); }},
   };
   for (const Case& c : cases) {
     v1::ConvertResponse response = good;
@@ -232,6 +250,8 @@ TEST(WireRoundTrip, EveryValueOfEveryOptionCrosses) {
   for (const auto& entry : option_names<PairingStrategy>()) options.pairing = entry.value, crosses(entry.name.data());
   for (const auto& entry : option_names<SmoothingMethod>()) options.smoothing = entry.value, crosses(entry.name.data());
   for (const auto& entry : option_names<Averaging>()) options.field.averaging = entry.value, crosses(entry.name.data());
+  for (const auto& entry : option_names<Retriangulation>())
+    options.retriangulate = entry.value, crosses(entry.name.data());
   // The field sources whose data is a value or nothing (samples, grid and attached fields: the tests above).
   for (const FieldSource source :
        {FieldSource::kBoundary, FieldSource::kBoundaryIdw, FieldSource::kBoundaryLaplace, FieldSource::kDirection}) {

@@ -11,6 +11,7 @@ enum class Stage {
   kValidate,   // includes building the adjacency, which validation needs
   kAdjacency,  // the adjacency alone, where it is built apart from validation (reported as 0 by convert)
   kField,
+  kRetriangulate,  // issue 13's flip or remesh (retriangulate.hpp); 0 when not asked for
   kScoring,
   kSorting,
   kPairing,
@@ -19,7 +20,7 @@ enum class Stage {
   kSmoothing,
   kMetrics,
 };
-constexpr size_t kStageCount = 10;
+constexpr size_t kStageCount = 11;
 std::string_view stage_name(Stage stage);
 
 struct RunControl {

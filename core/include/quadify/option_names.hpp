@@ -11,6 +11,7 @@
 #include "quadify/field/field_options.hpp"
 #include "quadify/numerical/linear_solve.hpp"
 #include "quadify/pairing.hpp"
+#include "quadify/retriangulate.hpp"
 #include "quadify/smoothing.hpp"
 #include "quadify/status.hpp"
 
@@ -57,6 +58,10 @@ template <>
 std::span<const OptionName<AttachedField::Kind>> option_names();
 template <>
 std::string_view option_title<AttachedField::Kind>();
+template <>
+std::span<const OptionName<Retriangulation>> option_names();
+template <>
+std::string_view option_title<Retriangulation>();
 // Defined in status.cpp, beside fault_kind_name().
 template <>
 std::span<const OptionName<FaultKind>> option_names();

@@ -13,6 +13,7 @@
 #include "quadify/metrics.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/repair.hpp"
+#include "quadify/retriangulate.hpp"
 #include "quadify/smoothing.hpp"
 #include "quadify/status.hpp"
 
@@ -31,6 +32,9 @@ struct ConvertOptions {
   // A surface's pair whose two triangles' normals differ by more than this (degrees, in [0, 180]) is no candidate:
   // its edge is a feature edge, added to the tagged edges with kFeatureEdgeTag. Planar meshes have none.
   double max_dihedral_deg = 30;
+  // Changes the input triangulation before scoring (retriangulate.hpp). An attached field per triangle cannot
+  // follow the new triangles (nor one per vertex the new vertices of kRemesh): such a request is refused.
+  Retriangulation retriangulate = Retriangulation::kNone;
   int threads = 0;  // 0: all cores; the result does not depend on it
 };
 
@@ -39,6 +43,11 @@ struct ConvertResult {
   QuadMesh mesh;
   Metrics metrics;
   std::vector<std::string> warnings;
+  // With ConvertOptions::retriangulate: the triangulation that was converted (the element sources index its
+  // triangles; its vertices are the first of mesh.vertices, before any smoothing moved them), and its counts.
+  // Empty otherwise.
+  TriMesh retriangulated;
+  RetriangulationStats retriangulation;
   std::array<double, kStageCount> stage_ms{};  // indexed by Stage
   double total_ms = 0;
 };

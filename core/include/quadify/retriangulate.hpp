@@ -26,9 +26,9 @@ struct RetriangulationStats {
 
 // What both retriangulations read besides the mesh and the field.
 struct RetriangulationContext {
-  double weight = 0.5;            // a of eq. 8: how the quads a flip makes possible are scored
-  double max_dihedral_deg = 30;   // a surface's edges sharper than this are feature edges: never flipped
-  int threads = 0;                // 0: all cores; the result does not depend on it
+  double weight = 0.5;                  // a of eq. 8: how the quads a flip makes possible are scored
+  double max_dihedral_deg = 30;         // a surface's edges sharper than this are feature edges: never flipped
+  int threads = 0;                      // 0: all cores; the result does not depend on it
   const RunControl* control = nullptr;  // cancellation; null: none
 };
 
