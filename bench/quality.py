@@ -14,7 +14,12 @@
 3. Recombines the very same triangles with gmsh (Mesh.RecombinationAlgorithm 0 simple, 1 blossom;
    gmsh.model.mesh.recombine()), times it, checks the vertices are untouched, writes the result and measures it
    with the same `quadify metrics`.
-4. Writes the machine, the command, one table per mesh and the targets of issue 4, evaluated from the numbers.
+4. Issue 13: converts with `--retriangulate flip` and `--retriangulate remesh` (then repair) too, checks on the
+   written triangulation (`--write-retriangulated`, read with meshio) what they kept of the input, and regenerates
+   each geometry with gmsh's own quad pipeline (Mesh.Algorithm 8 + blossom) for comparison (`--retriangulations`,
+   `--quadmesh-max`).
+5. Writes the machine, the command, one table per mesh and the targets of issues 4 and 13, evaluated from the
+   numbers.
 
 Every figure in the tables comes from `quadify metrics`; quadify's time is `timings_ms.total` of the convert
 JSON (the core's whole conversion), gmsh's is the wall time of recombine() alone. gmsh runs in child processes
@@ -58,6 +63,12 @@ PAIRINGS = ["greedy", "repair", "optimal", "repair inf"]
 PAIRING_FLAGS = {"greedy": ["--pairing", "greedy"], "repair": ["--pairing", "repair"],
                  "optimal": ["--pairing", "optimal"], "repair inf": ["--pairing", "repair", "--repair-max-cost", "inf"]}
 SMOOTH = 5
+# Issue 13: the input triangulation changed before repair pairs it (method -> convert flags). Their smoothed rows add
+# SMOOTHED_EXTRA: remesh's is the paper's mesh 1B recipe, all-quad split and smoothing.
+RETRIANGULATIONS = {"flip": ["--pairing", "repair", "--retriangulate", "flip"],
+                    "remesh": ["--pairing", "repair", "--retriangulate", "remesh"]}
+SMOOTHED_EXTRA = {"remesh": ["--all-quad"]}
+GMSH_QUAD = "gmsh alg8 blossom"  # gmsh's own field-aligned quad mesher, regenerated from the geometry
 GMSH_TOPOLOGY_PASSES = 0  # Mesh.RecombineOptimizeTopology for recombine()
 
 
@@ -215,6 +226,30 @@ def child_generate(name, target, out):
         json.dump(info, f, indent=1)
 
 
+def child_quadmesh(name, scale, out):
+    """gmsh's own quad pipeline on MESHES[name]'s geometry at the size `scale` of its triangle mesh: Mesh.Algorithm 8
+    (Frontal-Delaunay for quads) with blossom recombination; writes out (+ out.json with the time of generate(2))."""
+    geometry = MESHES[name][0]
+    gmsh = gmsh_start(name)
+    gmsh.option.setNumber("Mesh.Algorithm", 8)
+    gmsh.option.setNumber("Mesh.RecombineAll", 1)
+    gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 1)
+    gmsh.option.setNumber("Mesh.CrossFieldClosestPoint", 0)  # gmsh 4.8 crashes in algorithm 8 without it
+    build_geometry(gmsh, geometry, scale)
+    t0 = time.perf_counter()
+    gmsh.model.mesh.generate(2)
+    ms = (time.perf_counter() - t0) * 1000.0
+    types, etags, _ = gmsh.model.mesh.getElements(2)
+    counts = {gmsh.model.mesh.getElementProperties(t)[0]: len(g) for t, g in zip(types, etags)}
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    gmsh.write(out)
+    gmsh.finalize()
+    info = {"ms": ms, "scale": scale, "quads": counts.get("Quadrilateral 4", 0), "triangles": counts.get("Triangle 3", 0),
+            "vertices": len(tags)}
+    with open(out + ".json", "w") as f:
+        json.dump(info, f, indent=1)
+
+
 def child_recombine(src, algorithm, out):
     """gmsh's recombination of the triangles in src: time of recombine(), vertex check, out (+ out.json)."""
     import gmsh
@@ -353,8 +388,125 @@ def recombine(args, mesh_path, algorithm):
     return out, read_json(out + ".json")
 
 
+def quadmesh(args, name, info, mesh_path):
+    out = mesh_path[:-4] + "_gmshalg8.msh"
+    if args.fresh_gmsh or not (os.path.exists(out) and os.path.exists(out + ".json")):
+        run([sys.executable, os.path.abspath(__file__), "_quadmesh", name, repr(info["scale"]), out],
+            args.gmsh_timeout, f"gmsh algorithm 8 + blossom on {name}'s geometry")
+    return out, read_json(out + ".json")
+
+
+def boundary_edges(triangles):
+    """The (smaller, larger) vertex pairs of the edges that one triangle uses, as an (E, 2) array."""
+    import numpy as np
+    t = np.asarray(triangles, dtype=np.int64)
+    e = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+    pairs, counts = np.unique(e, axis=0, return_counts=True)
+    return pairs[counts == 1]
+
+
+def kept_check(input_path, retriangulated_path, method):
+    """What the retriangulation kept of the input, checked on the files: flip — the very same vertices (coordinates
+    exactly, in order) and triangle count; remesh — the input's boundary vertices, exactly and in order, as the first
+    vertices; both — every boundary edge, compared by its two points' coordinates."""
+    import meshio
+    import numpy as np
+    a, b = meshio.read(input_path), meshio.read(retriangulated_path)
+    pa, pb = a.points[:, :2], b.points[:, :2]
+    ta, tb = a.cells_dict["triangle"], b.cells_dict["triangle"]
+    ea, eb = boundary_edges(ta), boundary_edges(tb)
+
+    def by_coordinates(points, edges):
+        return {frozenset((tuple(points[i]), tuple(points[j]))) for i, j in edges}
+
+    boundary = np.unique(ea)
+    if method == "flip":
+        vertices = pa.shape == pb.shape and bool(np.array_equal(pa, pb)) and len(ta) == len(tb)
+    else:
+        vertices = len(pb) >= len(boundary) and bool(np.array_equal(pa[boundary], pb[:len(boundary)]))
+    return {"vertices": vertices, "boundary_edges": by_coordinates(pa, ea) == by_coordinates(pb, eb),
+            "input_boundary_edges": int(len(ea)), "triangles": int(len(tb)), "vertices_out": int(len(pb))}
+
+
 def log(msg):
     print(msg, flush=True)
+
+
+def convert_row(args, quadify, server, label, path, stem, spec, method, flags, smooth, tris_in, skipped, time_twice,
+                kept_of=None):
+    """One quadify conversion of `path` (flags, smoothing) and `quadify metrics` of its output: the row, or None
+    when it failed (said in `skipped`). time_twice: convert again and keep the faster time. kept_of: the input, to
+    check what the retriangulation kept of it (unsmoothed rows; the row's "kept")."""
+    fname = spec.split(":")[0]
+    convert_timeout = args.convert_timeout * max(1.0, tris_in / 100000)
+    out = stem + f"_{method.replace(' ', '_')}_{fname}_s{smooth}.msh"
+    cj, mj = out[:-4] + "_convert.json", out[:-4] + "_metrics.json"
+    retriangulated = out[:-4] + "_retriangulated.msh" if kept_of and smooth == 0 else None
+    extra = (SMOOTHED_EXTRA.get(method, []) if smooth else []) + (
+        ["--write-retriangulated", retriangulated] if retriangulated else [])
+    cmd = [quadify, "convert", path, "-o", out, "--server", server.address, "--field", spec,
+           "--weight", "0.5"] + flags + ["--smooth", str(smooth), "--metrics-json", cj,
+           "--timeout", f"{convert_timeout:.0f}"] + (args.smoothing_flag if smooth else []) + extra
+    kept = None
+    try:
+        for attempt in (1, 2):  # once more if the server had gone (crashed, or stopped from outside)
+            try:
+                run(cmd[:cmd.index("--server") + 1] + [server.address] + cmd[cmd.index("--server") + 2:],
+                    convert_timeout + 30, f"{label} convert")
+                break
+            except Failure as e:
+                if server.proc.poll() is None or attempt == 2:
+                    raise
+                note = (f"{label} {fname}: {method} smooth {smooth}: quadify-server exited with status "
+                        f"{server.proc.returncode} during the request (see {server.log_path}); "
+                        f"restarted and retried. The first attempt: {e}")
+                skipped.append(note)
+                log(f"  RETRY {note}")
+                server.restart()
+        conv = read_json(cj)
+        m = metrics(quadify, out, spec, mj, args.metrics_timeout * max(1.0, tris_in / 100000))
+        if retriangulated:
+            kept = kept_check(kept_of, retriangulated, method)
+    except Failure as e:
+        msg = f"{label} {fname}: {method} smooth {smooth} failed: {e}"
+        if server.proc.poll() is not None:
+            msg += (f"\n  quadify-server exited with status {server.proc.returncode} "
+                    f"(log {server.log_path}); restarted")
+            server.restart()
+        skipped.append(msg)
+        log(f"  FAILED {msg}")
+        return None
+    finally:
+        for f in (out, retriangulated):
+            if f and tris_in > args.keep_max and os.path.exists(f):
+                os.remove(f)
+    if (m["quads"], m["triangles"]) != (conv["quads"], conv["triangles"]):
+        skipped.append(f"{label} {fname} {method}: convert reported {conv['quads']} quads "
+                       f"{conv['triangles']} triangles, metrics of the file {m['quads']}/{m['triangles']}")
+    ms = conv["timings_ms"]["total"]
+    if time_twice:
+        # The time targets at 1M are judged on these: a second conversion, the faster kept, so that one slow run on
+        # this shared VM does not decide it.
+        again, again_json = out[:-4] + "_again.msh", cj[:-5] + "_again.json"
+        try:
+            cmd2 = [again if a == out else again_json if a == cj else a for a in cmd]
+            if retriangulated:
+                del cmd2[cmd2.index("--write-retriangulated"):cmd2.index("--write-retriangulated") + 2]
+            cmd2[cmd2.index("--server") + 1] = server.address
+            run(cmd2, convert_timeout + 30, f"{label} convert again")
+            ms = min(ms, read_json(again_json)["timings_ms"]["total"])
+        except Failure as e:
+            skipped.append(f"{label} {fname}: {method} smooth {smooth}: the timing rerun failed: {e}")
+        finally:
+            if os.path.exists(again):
+                os.remove(again)
+    r = row(method, spec, smooth > 0, m, tris_in, ms)
+    if kept is not None:
+        r["kept"] = kept
+    if "retriangulate" in conv:
+        r["retriangulate"] = conv["retriangulate"]
+        r["retriangulate_ms"] = conv["timings_ms"].get("retriangulate", 0.0)
+    return r
 
 
 def measure_mesh(args, quadify, server, name, size, skipped):
@@ -367,7 +519,7 @@ def measure_mesh(args, quadify, server, name, size, skipped):
     stem = os.path.join(out_dir, os.path.basename(path)[:-4])
     rows, gmsh_info = [], {}
     label = f"{name} {size_label(size)}"
-    convert_timeout = args.convert_timeout * max(1.0, tris_in / 100000)
+    quad_info = None
     for alg, method, limit in [(0, "gmsh simple", args.simple_max), (1, "gmsh blossom", args.blossom_max)]:
         if size > limit:
             skipped.append(f"{label}: {method} not run (nominal size above {size_label(limit)})")
@@ -393,62 +545,35 @@ def measure_mesh(args, quadify, server, name, size, skipped):
                                    f"{size_label(args.optimal_max)}; see the note above)")
                 continue
             for smooth in (0,) if pairing == "repair inf" else (0, SMOOTH):
-                out = stem + f"_{pairing.replace(' ', '_')}_{fname}_s{smooth}.msh"
-                cj, mj = out[:-4] + "_convert.json", out[:-4] + "_metrics.json"
-                cmd = [quadify, "convert", path, "-o", out, "--server", server.address, "--field", spec,
-                       "--weight", "0.5"] + PAIRING_FLAGS[pairing] + ["--smooth", str(smooth), "--metrics-json", cj,
-                       "--timeout", f"{convert_timeout:.0f}"] + (args.smoothing_flag if smooth else [])
-                try:
-                    for attempt in (1, 2):  # once more if the server had gone (crashed, or stopped from outside)
-                        try:
-                            run(cmd[:cmd.index("--server") + 1] + [server.address] + cmd[cmd.index("--server") + 2:],
-                                convert_timeout + 30, f"{label} convert")
-                            break
-                        except Failure as e:
-                            if server.proc.poll() is None or attempt == 2:
-                                raise
-                            note = (f"{label} {fname}: {pairing} smooth {smooth}: quadify-server exited with status "
-                                    f"{server.proc.returncode} during the request (see {server.log_path}); "
-                                    f"restarted and retried. The first attempt: {e}")
-                            skipped.append(note)
-                            log(f"  RETRY {note}")
-                            server.restart()
-                    conv = read_json(cj)
-                    m = metrics(quadify, out, spec, mj, args.metrics_timeout * max(1.0, tris_in / 100000))
-                except Failure as e:
-                    msg = f"{label} {fname}: {pairing} smooth {smooth} failed: {e}"
-                    if server.proc.poll() is not None:
-                        msg += (f"\n  quadify-server exited with status {server.proc.returncode} "
-                                f"(log {server.log_path}); restarted")
-                        server.restart()
-                    skipped.append(msg)
-                    log(f"  FAILED {msg}")
-                    continue
-                finally:
-                    if tris_in > args.keep_max and os.path.exists(out):
-                        os.remove(out)
-                if (m["quads"], m["triangles"]) != (conv["quads"], conv["triangles"]):
-                    skipped.append(f"{label} {fname} {pairing}: convert reported {conv['quads']} quads "
-                                   f"{conv['triangles']} triangles, metrics of the file {m['quads']}/{m['triangles']}")
-                ms = conv["timings_ms"]["total"]
-                if size >= args.time_twice_from and pairing in ("greedy", "repair"):
-                    # The repair-to-greedy time target is judged on these: a second conversion, the faster kept,
-                    # so that one slow run on this shared VM does not decide it.
-                    again, again_json = out[:-4] + "_again.msh", cj[:-5] + "_again.json"
-                    try:
-                        cmd2 = [again if a == out else again_json if a == cj else a for a in cmd]
-                        cmd2[cmd2.index("--server") + 1] = server.address
-                        run(cmd2, convert_timeout + 30, f"{label} convert again")
-                        ms = min(ms, read_json(again_json)["timings_ms"]["total"])
-                    except Failure as e:
-                        skipped.append(f"{label} {fname}: {pairing} smooth {smooth}: the timing rerun failed: {e}")
-                    finally:
-                        if os.path.exists(again):
-                            os.remove(again)
-                rows.append(row(pairing, spec, smooth > 0, m, tris_in, ms))
+                r = convert_row(args, quadify, server, label, path, stem, spec, pairing, PAIRING_FLAGS[pairing],
+                                smooth, tris_in, skipped, size >= args.time_twice_from and pairing in ("greedy", "repair"))
+                if r:
+                    rows.append(r)
+        for method, flags in RETRIANGULATIONS.items():
+            if method not in args.retriangulations:
+                continue
+            for smooth in (0, SMOOTH):
+                r = convert_row(args, quadify, server, label, path, stem, spec, method, flags, smooth, tris_in,
+                                skipped, size >= args.time_twice_from and method == "flip", kept_of=path)
+                if r:
+                    rows.append(r)
         log(f"  {label}: {spec} done")
+    if "remesh" in args.retriangulations and size <= args.quadmesh_max:
+        try:
+            out, qinfo = quadmesh(args, name, info, path)
+            for spec in fields:
+                m = metrics(quadify, out, spec, stem + f"_gmshalg8_{spec.split(':')[0]}.json",
+                            args.metrics_timeout * max(1.0, tris_in / 100000))
+                rows.append(row(GMSH_QUAD, spec, False, m, 2 * qinfo["quads"] + qinfo["triangles"], qinfo["ms"]))
+            quad_info = qinfo
+            log(f"  {label}: {GMSH_QUAD} {qinfo['ms']:.0f} ms, {qinfo['quads']} quads")
+        except Failure as e:
+            skipped.append(f"{label}: {GMSH_QUAD} failed: {e}")
+    elif "remesh" in args.retriangulations:
+        skipped.append(f"{label}: {GMSH_QUAD} not run (nominal size above --quadmesh-max "
+                       f"{size_label(args.quadmesh_max)})")
     return {"name": name, "size": size, "path": path, "info": info, "fields": fields, "rows": rows,
-            "gmsh": gmsh_info}
+            "gmsh": gmsh_info, "gmsh_quad": quad_info}
 
 
 # ---------------------------------------------------------------------------------------------- the report
@@ -792,6 +917,133 @@ def evaluate(results):
     return sections
 
 
+def evaluate_retriangulation(results):
+    """The targets of issue 13 (flip and remesh before repair): a list of (title, [lines], [oks])."""
+    sections = []
+    rows_of = lambda res, method: [r for r in res["rows"] if r["method"] == method]
+
+    # flip against blossom on the same input and field
+    def flip_vs_blossom(res, spec, f, b):
+        if b["note"]:
+            return True, f"{spec.split(':')[0]} n/a ({b['note']})"
+        ok = f["e_d"] <= 0.60 * b["e_d"] and f["e_g"] <= b["e_g"]
+        return ok, (f"{spec.split(':')[0]} e_d {fmt(f['e_d'])} vs {fmt(b['e_d'])} "
+                    f"({100 * (1 - f['e_d'] / b['e_d']):.0f} % below), e_g {fmt(f['e_g'])} vs {fmt(b['e_g'])}")
+
+    lines, oks = per_field(results, ("flip", "gmsh blossom"), flip_vs_blossom)
+    sections.append(("flip + repair: mean e_d at least 40 % below gmsh blossom's and mean e_g no worse than "
+                     "blossom's (same input and field, unsmoothed)", lines, oks))
+
+    # flip: leftovers, kept vertices and boundary, no inverted element
+    lines, oks = [], []
+    for res in results:
+        label, runs = f"{res['name']} {size_label(res['size'])}", rows_of(res, "flip")
+        if not runs:
+            continue
+        worst = max(runs, key=lambda r: r["left_pct"])
+        kept = [r["kept"] for r in runs if "kept" in r]
+        vertices_ok = bool(kept) and all(k["vertices"] and k["boundary_edges"] for k in kept)
+        sj_ok = all(r["min_sj"] > 0 and r["inverted"] == 0 for r in runs)
+        flips = [r["retriangulate"]["edges_flipped"] for r in runs if "retriangulate" in r and not r["smoothed"]]
+        ok = worst["left_pct"] <= 0.5 and vertices_ok and sj_ok
+        oks.append(ok)
+        lines.append(f"- {label}: {verdict(ok)} — worst {fmt(worst['left_pct'], 3)} % left ({worst['field']}"
+                     f"{', smoothed' if worst['smoothed'] else ''}); vertices and {kept[0]['input_boundary_edges'] if kept else '?'} "
+                     f"boundary edges unchanged in {sum(k['vertices'] and k['boundary_edges'] for k in kept)} of "
+                     f"{len(kept)} checked; lowest scaled Jacobian {fmt(min(r['min_sj'] for r in runs))}"
+                     f"{'; ' + ', '.join(map(str, flips)) + ' edges flipped' if flips else ''}")
+    sections.append(("flip + repair: at most 0.5 % triangles left, every input vertex and boundary edge unchanged "
+                     "(checked on the written triangulation), no scaled Jacobian ≤ 0", lines, oks))
+
+    # flip at 1M within 2x repair's time
+    lines, oks = [], []
+    for res in results:
+        if res["size"] < 1000000:
+            continue
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            f, r = find(res["rows"], "flip", spec), find(res["rows"], "repair", spec)
+            if not (f and r):
+                continue
+            ok = f["ms"] <= 2 * r["ms"]
+            mesh_ok &= ok
+            parts.append(f"{spec.split(':')[0]} {f['ms']:.0f} vs {r['ms']:.0f} ms (×{f['ms'] / r['ms']:.2f}; the "
+                         f"flips {f.get('retriangulate_ms', 0):.0f} ms){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    if not lines:
+        lines.append("- n/a: no mesh of 1M triangles in this run")
+    sections.append(("flip + repair at 1M triangles within 2 × repair's time (timings_ms.total, the faster of two)",
+                     lines, oks))
+
+    # remesh with the boundary field
+    lines, oks = [], []
+    for res in results:
+        plain, smoothed = find(res["rows"], "remesh", "boundary"), find(res["rows"], "remesh", "boundary", True)
+        if not plain:
+            continue
+        ok = plain["e_g"] <= 0.10 and plain["e_d"] <= 0.06
+        text = f"repair e_g {fmt(plain['e_g'])}, e_d {fmt(plain['e_d'])}{'' if ok else ' ✗'}"
+        if smoothed:
+            ok_s = smoothed["e_g"] <= 0.05 and smoothed["e_d"] <= 0.05
+            text += (f"; --all-quad --smooth {SMOOTH}: e_g {fmt(smoothed['e_g'])}, e_d {fmt(smoothed['e_d'])}"
+                     f"{'' if ok_s else ' ✗'}")
+            ok &= ok_s
+        oks.append(ok)
+        lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(ok)} — {text}")
+    sections.append(("remesh + repair with the boundary field: mean e_g ≤ 0.10 and e_d ≤ 0.06; with --all-quad "
+                     f"--smooth {SMOOTH}, e_g ≤ 0.05 and e_d ≤ 0.05 (the paper's 1B: 0.029, 0.034)", lines, oks))
+
+    # remesh against gmsh's own quad mesher, with user fields that are not the boundary's
+    lines, oks, side = [], [], []
+    for res in results:
+        parts, mesh_ok, judged = [], True, False
+        for spec in res["fields"]:
+            ours, theirs = find(res["rows"], "remesh", spec), find(res["rows"], GMSH_QUAD, spec)
+            if not (ours and theirs):
+                continue
+            name = spec.split(":")[0]
+            text = (f"{name} e_d {fmt(ours['e_d'])} vs {fmt(theirs['e_d'])}, e_g {fmt(ours['e_g'])} vs "
+                    f"{fmt(theirs['e_g'])}")
+            if spec == "boundary":
+                side.append(f"- {res['name']} {size_label(res['size'])}: {text} ({theirs['quads']} quads and "
+                            f"{theirs['triangles']} triangles against our {ours['quads']} and {ours['triangles']})")
+                continue
+            judged = True
+            ok = ours["e_d"] <= 0.70 * theirs["e_d"] and ours["e_g"] <= 1.5 * theirs["e_g"]
+            mesh_ok &= ok
+            parts.append(text + ("" if ok else " ✗"))
+        if judged:
+            oks.append(mesh_ok)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    if side:
+        lines += ["", f"With the boundary field, side by side (not a target; gmsh may re-discretize the boundary, we "
+                      f"may not):"] + side
+    sections.append((f"remesh + repair against {GMSH_QUAD} regenerated from the same geometry, fields uniform:30 and "
+                     "circular: mean e_d at least 30 % below its, mean e_g at most 1.5 × its (unsmoothed)", lines, oks))
+
+    # remesh keeps the boundary, and its time at 1M
+    lines, oks = [], []
+    for res in results:
+        runs = rows_of(res, "remesh")
+        if not runs:
+            continue
+        kept = [r["kept"] for r in runs if "kept" in r]
+        ok = bool(kept) and all(k["vertices"] and k["boundary_edges"] for k in kept)
+        text = (f"boundary vertices and {kept[0]['input_boundary_edges'] if kept else '?'} boundary edges identical "
+                f"in {sum(k['vertices'] and k['boundary_edges'] for k in kept)} of {len(kept)} checked")
+        if res["size"] >= 1000000:
+            slowest = max(r["ms"] for r in runs if not r["smoothed"])
+            ok &= slowest <= 3000
+            text += f"; slowest unsmoothed conversion {slowest:.0f} ms (≤ 3000){'' if slowest <= 3000 else ' ✗'}"
+        oks.append(ok)
+        lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(ok)} — {text}")
+    sections.append(("remesh: the input's boundary vertices (exactly, first) and boundary edges kept; 1M triangles "
+                     "in ≤ 3 s", lines, oks))
+    return sections
+
+
 SUSPECT = set()  # (mesh label, method, field, smoothed) whose metrics e_d is 0 while convert's is not
 
 
@@ -966,6 +1218,22 @@ def write_doc(args, results, skipped, started, wall_s, path):
         w(f"### {title}: {summary}\n")
         out.extend(lines)
         w("")
+    w("## Targets of issue 13: retriangulation before repair\n")
+    w(f"- `flip`: `--pairing repair --retriangulate flip` (smoothed rows: `--smooth {SMOOTH}`); `remesh`: "
+      f"`--pairing repair --retriangulate remesh` (smoothed rows: `--all-quad --smooth {SMOOTH}`, the paper's mesh 1B "
+      "recipe). Each unsmoothed conversion also writes the triangulation it paired (`--write-retriangulated`), "
+      "which the script compares with the input (vertices, boundary edges) with meshio.")
+    w(f"- `{GMSH_QUAD}`: gmsh's own quad pipeline regenerated from the same geometry at the same size parameter as "
+      "the triangle mesh (`Mesh.Algorithm` 8, `Mesh.RecombineAll` 1, `Mesh.RecombinationAlgorithm` 1, "
+      "`Mesh.CrossFieldClosestPoint` 0, without which gmsh 4.8 crashes in algorithm 8), up to "
+      f"{size_label(getattr(args, 'quadmesh_max', 100000))}; its time is generate(2)'s wall time. It follows the "
+      "boundary's cross field only, and may re-discretize the boundary.\n")
+    for title, lines, oks in evaluate_retriangulation(results):
+        summary = "no figures" if not oks else (f"PASS on all {len(oks)}" if all(oks) else
+                                                f"FAIL on {oks.count(False)} of {len(oks)}")
+        w(f"### {title}: {summary}\n")
+        out.extend(lines)
+        w("")
     w("## Convert and metrics disagree\n")
     w("The script compares every quadify row's `quadify metrics` figures with the metrics `quadify convert` "
       "returned for the same output and field spec, and lists those that differ by more than 1 % (+ 1e-4; counts "
@@ -1025,6 +1293,9 @@ def main():
     if len(sys.argv) > 1 and sys.argv[1] == "_generate":
         child_generate(sys.argv[2], int(sys.argv[3]), sys.argv[4])
         return 0
+    if len(sys.argv) > 1 and sys.argv[1] == "_quadmesh":
+        child_quadmesh(sys.argv[2], float(sys.argv[3]), sys.argv[4])
+        return 0
     if len(sys.argv) > 1 and sys.argv[1] == "_recombine":
         child_recombine(sys.argv[2], int(sys.argv[3]), sys.argv[4])
         return 0
@@ -1038,6 +1309,10 @@ def main():
     ap.add_argument("--big", default=",".join(BIG_MESHES), help="meshes also made at sizes above 20k")
     ap.add_argument("--blossom-max", type=parse_size, default=100000, help="largest size for gmsh blossom")
     ap.add_argument("--simple-max", type=parse_size, default=1000000, help="largest size for gmsh simple")
+    ap.add_argument("--retriangulations", default=",".join(RETRIANGULATIONS),
+                    help="issue 13's methods to run (flip, remesh; empty: none)")
+    ap.add_argument("--quadmesh-max", type=parse_size, default=100000,
+                    help=f"largest size for {GMSH_QUAD} (gmsh's own quad mesher, with remesh)")
     ap.add_argument("--optimal-max", type=parse_size, default=100000,
                     help="largest size for --pairing optimal (at 0.9M quadify-server crashed after 99 s)")
     ap.add_argument("--time-twice-from", type=parse_size, default=1000000,
@@ -1053,6 +1328,10 @@ def main():
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "QUALITY.md"), help="where to write the report")
     args = ap.parse_args()
     args.command = shlex.join(["bench/quality.py"] + sys.argv[1:])
+    args.retriangulations = [m for m in args.retriangulations.split(",") if m]
+    for m in args.retriangulations:
+        if m not in RETRIANGULATIONS:
+            ap.error(f"unknown retriangulation {m}; known: {', '.join(RETRIANGULATIONS)}")
     sizes = [2000, 15000] if args.quick else sorted(parse_size(s) for s in args.sizes.split(","))
     names = [n for n in args.meshes.split(",") if n]
     big = set(args.big.split(","))
@@ -1077,6 +1356,7 @@ def main():
         for key in ("command", "build", "gmsh_version", "optimal_max", "blossom_max", "simple_max",
                     "smoothing_flag"):
             setattr(args, key, meta[key])
+        args.quadmesh_max = meta.get("quadmesh_max", args.quadmesh_max)
         args.git_head = meta["git_head"]
         if args.bounds:
             compute_bounds(argparse.Namespace(build=cli_build, optimal_max=meta["optimal_max"]), saved["results"])
@@ -1116,7 +1396,7 @@ def main():
     meta = {"command": args.command, "started": started.isoformat(), "wall_s": wall, "build": args.build,
             "gmsh_version": args.gmsh_version, "git_head": args.git_head, "optimal_max": args.optimal_max,
             "blossom_max": args.blossom_max, "simple_max": args.simple_max,
-            "smoothing_flag": args.smoothing_flag}
+            "smoothing_flag": args.smoothing_flag, "quadmesh_max": args.quadmesh_max}
     with open(os.path.join(args.work, "results.json"), "w") as f:
         json.dump({"meta": meta, "results": results, "skipped": skipped}, f, indent=1)
     sections = write_doc(args, results, skipped, started, wall, args.doc)
