@@ -31,7 +31,7 @@ add_custom_target(quadify_python ALL DEPENDS ${stubs})
 if(QUADIFY_BUILD_TESTS)
   # pytest against real quadify-server processes (started on port 0 by the fixtures) and the real CLI to compare
   # with; one ctest test per file, so that they run in parallel.
-  set(python_tests wire convert errors fields cli_parity many meshio channel tls)
+  set(python_tests wire convert errors fields cli_parity many meshio channel tls retriangulate)
   foreach(name ${python_tests})
     add_test(NAME python.${name}
       COMMAND ${QUADIFY_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${name}.py)
