@@ -31,6 +31,8 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
+  src/retriangulate/flip_pending.cpp
+  src/retriangulate/remesh_pending.cpp
   src/retriangulate/predicates.cpp
   src/retriangulate/cdt.cpp
 )
