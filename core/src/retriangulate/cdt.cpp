@@ -77,7 +77,7 @@ class Builder {
 
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
-  void emit(Triangulation& out) const;
+  void emit(Triangulation& out);  // moves the triangles out
 
  private:
   bool is_ghost(int32_t t) const { return v_[t][0] == ghost_ || v_[t][1] == ghost_ || v_[t][2] == ghost_; }
@@ -87,7 +87,6 @@ class Builder {
   int32_t add_triangle(Index a, Index b, Index c) {
     v_.push_back({a, b, c});
     n_.push_back({kNone, kNone, kNone});
-    segment_.push_back({kNone, kNone, kNone});
     mark_.push_back(0);
     return static_cast<int32_t>(v_.size() - 1);
   }
@@ -107,7 +106,7 @@ class Builder {
   const RunControl* control_;
   std::vector<std::array<Index, 3>> v_;
   std::vector<std::array<int32_t, 3>> n_;
-  std::vector<std::array<int32_t, 3>> segment_;  // the segment a side lies on, or kNone
+  std::vector<std::array<int32_t, 3>> segment_;  // the segment a side lies on, or kNone (once segments come)
   std::vector<uint32_t> mark_;                   // cavity stamps
   uint32_t stamp_ = 0;
   int32_t last_ = 0;
@@ -234,7 +233,7 @@ Status Builder::triangulate() {
   if (third == n) return Status(StatusCode::kInvalidArgument, "all points lie on one line: no triangle");
   const Index c = order[third];
   const Index first[3] = {a, o > 0 ? b : c, o > 0 ? c : b};
-  v_.reserve(2 * n + 8), n_.reserve(2 * n + 8), segment_.reserve(2 * n + 8), mark_.reserve(2 * n + 8);
+  v_.reserve(2 * n + 8), n_.reserve(2 * n + 8), mark_.reserve(2 * n + 8);  // 2n − 2 with the ghosts
   const int32_t t = add_triangle(first[0], first[1], first[2]);
   for (int k = 0; k < 3; ++k) {  // the ghost on side k: (second, first, ghost)
     const int32_t g = add_triangle(first[next(k)], first[k], ghost_);
@@ -391,6 +390,7 @@ Status Builder::insert_segments(std::span<const std::array<Index, 2>> segments) 
       return segment_fault(s, "segment " + std::to_string(s) + " joins point " + std::to_string(a) + " to itself");
   }
   if (segments.empty()) return Status::ok();
+  segment_.assign(v_.size(), {kNone, kNone, kNone});
   vertex_triangle_.assign(n + 1, kNone);
   for (size_t t = 0; t < v_.size(); ++t)
     for (Index v : v_[t]) vertex_triangle_[v] = static_cast<int32_t>(t);
@@ -402,21 +402,25 @@ Status Builder::insert_segments(std::span<const std::array<Index, 2>> segments) 
   return Status::ok();
 }
 
-void Builder::emit(Triangulation& out) const {
+void Builder::emit(Triangulation& out) {
   std::vector<int32_t> id(v_.size(), kNone);
   int32_t count = 0;
   for (size_t t = 0; t < v_.size(); ++t)
     if (!is_ghost(static_cast<int32_t>(t))) id[t] = count++;
-  out.triangles.resize(count), out.neighbor.resize(count), out.constrained.resize(count);
+  // In place: id[t] <= t, so each triangle moves down onto one already read.
+  out.constrained.assign(count, {0, 0, 0});
   for (size_t t = 0; t < v_.size(); ++t) {
-    if (id[t] == kNone) continue;
     const int32_t o = id[t];
-    out.triangles[o] = v_[t];
+    if (o == kNone) continue;
+    v_[o] = v_[t];
     for (int k = 0; k < 3; ++k) {
-      out.neighbor[o][k] = id[n_[t][k]];
-      out.constrained[o][k] = segment_[t][k] != kNone ? 1 : 0;
+      n_[o][k] = id[n_[t][k]];
+      if (!segment_.empty()) out.constrained[o][k] = segment_[t][k] != kNone ? 1 : 0;
     }
   }
+  v_.resize(count), n_.resize(count);
+  out.triangles = std::move(v_);
+  out.neighbor = std::move(n_);
 }
 
 }  // namespace
