@@ -482,6 +482,38 @@ TEST(ConstrainedDelaunay, LongSegmentAcrossManyEdges) {
   expect_constrained_delaunay(points, {{a, b}}, triangulate(points, {{a, b}}));
 }
 
+// A fine lattice near the origin (spacing 0.001: coordinates with full mantissas) inside a ring of points 1000
+// away: the differences between them round in double, so the predicates fall through to the full expansion.
+TEST(ConstrainedDelaunay, MixedScales) {
+  std::vector<Point2> points;
+  for (int j = -10; j <= 10; ++j)
+    for (int i = -10; i <= 10; ++i) points.emplace_back(i * 0.001, j * 0.001);
+  for (int k = 0; k < 24; ++k) points.emplace_back(1000 * std::cos(k * M_PI / 12), 1000 * std::sin(k * M_PI / 12));
+  const std::vector<Segment> segments = random_segments(points, 30, 2000, 5);
+  expect_constrained_delaunay(points, {}, triangulate(points));
+  expect_constrained_delaunay(points, segments, triangulate(points, segments));
+}
+
+// Scaling by a power of two changes no predicate's sign, so the triangulation of a scaled copy is the same one,
+// even where the predicates' degree-4 products would overflow (2^400: products of 2^1600) or underflow (2^-400).
+TEST(ConstrainedDelaunay, PointsScaledFarOutOfRangeGiveTheSameTriangulation) {
+  testing::PointSet set = testing::turned_lattice_in_square(2000, 30);
+  const std::vector<Point2> grid = grid_points(9, 7, 4);
+  set.points.insert(set.points.end(), grid.begin(), grid.end());  // cocircular points too (0.1 from 0.4 on)
+  for (size_t i = set.points.size() - grid.size(); i < set.points.size(); ++i)
+    set.points[i] = set.points[i] * 0.5 + Point2(0.26, 0.27);
+  const Triangulation reference = triangulate(set.points, set.segments);
+  expect_constrained_delaunay(set.points, set.segments, reference);
+  for (int exponent : {400, -400, 900, -900}) {
+    std::vector<Point2> scaled = set.points;
+    for (Point2& p : scaled) p = Point2(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent));
+    const Triangulation tri = triangulate(scaled, set.segments);
+    EXPECT_EQ(tri.triangles, reference.triangles) << "2^" << exponent;
+    EXPECT_EQ(tri.neighbor, reference.neighbor) << "2^" << exponent;
+    EXPECT_EQ(tri.constrained, reference.constrained) << "2^" << exponent;
+  }
+}
+
 TEST(ConstrainedDelaunay, Errors) {
   const std::vector<Point2> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
   Triangulation tri;

@@ -73,7 +73,7 @@ bool strictly_between(const Point2& a, const Point2& b, const Point2& q) {
 class Builder {
  public:
   Builder(std::span<const Point2> points, const RunControl* control)
-      : p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
+      : input_(points), p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
 
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
@@ -92,6 +92,7 @@ class Builder {
   }
   void link(int32_t t, int k, int32_t u, int j) { n_[t][k] = u, n_[u][j] = t; }
 
+  void scale_into_range();
   bool in_conflict(int32_t t, const Point2& q) const;
   int32_t locate(const Point2& q, int32_t start) const;
   Status insert_point(Index i);
@@ -101,7 +102,9 @@ class Builder {
   void restore_delaunay(std::vector<std::array<Index, 2>>& stack);
   Status insert_segment(size_t s, Index a, Index b);
 
-  std::span<const Point2> p_;
+  std::span<const Point2> input_;  // as given: named in messages
+  std::span<const Point2> p_;      // the input, or scaled_: what the predicates read
+  std::vector<Point2> scaled_;
   Index ghost_;
   const RunControl* control_;
   std::vector<std::array<Index, 3>> v_;
@@ -164,7 +167,7 @@ Status Builder::insert_point(Index i) {
       if (p_[v] == q)
         return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(v, i)) + " and " +
                                                         std::to_string(std::max(v, i)) + " are the same point " +
-                                                        point_text(p_, i));
+                                                        point_text(input_, i));
   }
   // The cavity: the triangles whose circumcircle holds q strictly (a connected star around q).
   ++stamp_;
@@ -211,21 +214,38 @@ Status Builder::insert_point(Index i) {
   return Status::ok();
 }
 
+// The predicates' products are of degree 4 in the coordinates: beyond about 2^255 they overflow, and below about
+// 2^-220 their error terms underflow. Points that large or that small (validation lets a mesh's edges range from
+// 1e-100 to 1e100) are scaled by a power of two so that the largest coordinate is about 1: exact, and the same
+// sign for every predicate. (Coordinates 2^-800 times smaller than the largest may then round to subnormals: a
+// move of 2^-1074 at most, the only inexact step.)
+void Builder::scale_into_range() {
+  double largest = 0;
+  for (const Point2& q : p_) largest = std::max({largest, std::abs(q.x()), std::abs(q.y())});
+  if (largest == 0 || (largest >= 0x1p-200 && largest <= 0x1p200)) return;
+  const int exponent = std::ilogb(largest);
+  scaled_.resize(p_.size());
+  for (size_t i = 0; i < p_.size(); ++i)
+    scaled_[i] = Point2(std::ldexp(p_[i].x(), -exponent), std::ldexp(p_[i].y(), -exponent));
+  p_ = scaled_;
+}
+
 Status Builder::triangulate() {
   const size_t n = p_.size();
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
       return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
-                               "point " + point_text(p_, Index(i)) + " is not finite"}},
+                               "point " + point_text(input_, Index(i)) + " is not finite"}},
                              1);
   if (n < 3) return Status(StatusCode::kInvalidArgument, "fewer than 3 points: nothing to triangulate");
+  scale_into_range();
   const std::vector<Index> order = hilbert_order(p_);
   // The first triangle: the first two points and the first point after them off their line.
   const Index a = order[0], b = order[1];
   if (p_[a] == p_[b])
     return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(a, b)) + " and " +
                                                     std::to_string(std::max(a, b)) + " are the same point " +
-                                                    point_text(p_, a));
+                                                    point_text(input_, a));
   size_t third = 2;
   double o = 0;
   for (; third < n; ++third)
@@ -316,7 +336,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
         for (Index z : {x, y}) {
           if ((z == x ? ox : oy) == 0 && strictly_between(pa, pb, p_[z]))
             return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " +
-                                        std::to_string(b) + ") passes through point " + point_text(p_, z));
+                                        std::to_string(b) + ") passes through point " + point_text(input_, z));
         }
         if (ox < 0 && oy > 0) {
           leaves = true;
@@ -339,7 +359,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
         const double oz = orient2d(pa, pb, p_[z]);
         if (oz == 0)
           return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " + std::to_string(b) +
-                                      ") passes through point " + point_text(p_, z));
+                                      ") passes through point " + point_text(input_, z));
         (oz < 0 ? x : y) = z;
         t = u;
       }
@@ -354,6 +374,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
     const auto [x, y] = queue.front();
     queue.pop_front();
     const auto [t, k] = find_edge(x, y);
+    if (t == kNone) return Status(StatusCode::kInternal, "segment " + std::to_string(s) + ": a crossed side vanished");
     const int32_t u = n_[t][k];
     const Index c = v_[t][prev(k)], d = v_[u][prev(side_to(u, t))];
     const double ox = orient2d(p_[c], p_[d], p_[x]), oy = orient2d(p_[c], p_[d], p_[y]);
