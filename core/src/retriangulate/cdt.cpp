@@ -26,18 +26,17 @@ Status segment_fault(size_t segment, std::string message) {
   return Status::invalid({{FaultKind::kBadConstrainedEdge, static_cast<int64_t>(segment), std::move(message)}}, 1);
 }
 
-// The index along a Hilbert curve of the cell (x, y) of a 2^16 × 2^16 grid.
+constexpr int kHilbertLevels = 12;  // a 4096 × 4096 grid: under one point a cell up to millions of points
+
+// The index along a Hilbert curve of the cell (x, y) of the grid. Each level's quadrant is read in the frame the
+// levels above turned it into: coordinates swapped, and both flipped (the two commute, so a frame is two bits).
 uint32_t hilbert_index(uint32_t x, uint32_t y) {
-  constexpr uint32_t kSide = 1u << 16;
-  uint32_t d = 0;
-  for (uint32_t s = kSide / 2; s > 0; s /= 2) {
-    const uint32_t rx = (x & s) ? 1 : 0;
-    const uint32_t ry = (y & s) ? 1 : 0;
-    d += s * s * ((3 * rx) ^ ry);
-    if (ry == 0) {  // the quadrant's curve, rotated
-      if (rx == 1) x = kSide - 1 - x, y = kSide - 1 - y;
-      std::swap(x, y);
-    }
+  uint32_t d = 0, swap = 0, flip = 0;
+  for (int level = kHilbertLevels - 1; level >= 0; --level) {
+    const uint32_t bx = (x >> level) & 1, by = (y >> level) & 1;
+    const uint32_t rx = (swap ? by : bx) ^ flip, ry = (swap ? bx : by) ^ flip;
+    d = (d << 2) | ((3 * rx) ^ ry);
+    if (ry == 0) flip ^= rx, swap ^= 1;
   }
   return d;
 }
@@ -50,15 +49,16 @@ std::vector<Index> hilbert_order(std::span<const Point2> points) {
     y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
   }
   const double extent = std::max(x1 - x0, y1 - y0);
-  const double scale = extent > 0 ? 65535.0 / extent : 0.0;
+  constexpr double kLast = (1 << kHilbertLevels) - 1;
+  const double scale = extent > 0 ? kLast / extent : 0.0;
   std::vector<uint64_t> keyed(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
-    const auto x = static_cast<uint32_t>(std::clamp((points[i].x() - x0) * scale, 0.0, 65535.0));
-    const auto y = static_cast<uint32_t>(std::clamp((points[i].y() - y0) * scale, 0.0, 65535.0));
+    const auto x = static_cast<uint32_t>(std::clamp((points[i].x() - x0) * scale, 0.0, kLast));
+    const auto y = static_cast<uint32_t>(std::clamp((points[i].y() - y0) * scale, 0.0, kLast));
     keyed[i] = (uint64_t{hilbert_index(x, y)} << 32) | i;
   }
   stable_radix_sort(
-      keyed, [](uint64_t k) { return k >> 32; }, 32, 1);
+      keyed, [](uint64_t k) { return k >> 32; }, 2 * kHilbertLevels, 1);
   std::vector<Index> order(points.size());
   for (size_t i = 0; i < points.size(); ++i) order[i] = static_cast<Index>(keyed[i] & 0xffffffffu);
   return order;
