@@ -26,7 +26,7 @@ Status segment_fault(size_t segment, std::string message) {
   return Status::invalid({{FaultKind::kBadConstrainedEdge, static_cast<int64_t>(segment), std::move(message)}}, 1);
 }
 
-constexpr int kHilbertLevels = 12;  // a 4096 × 4096 grid: under one point a cell up to millions of points
+constexpr int kHilbertLevels = 12;  // a 4096 × 4096 grid: more cells than points up to 16M points
 
 // The index along a Hilbert curve of the cell (x, y) of the grid. Each level's quadrant is read in the frame the
 // levels above turned it into: coordinates swapped, and both flipped (the two commute, so a frame is two bits).
@@ -107,8 +107,8 @@ class Builder {
   std::vector<Point2> scaled_;
   Index ghost_;
   const RunControl* control_;
-  std::vector<std::array<Index, 3>> v_;
-  std::vector<std::array<int32_t, 3>> n_;
+  std::vector<std::array<Index, 3>> v_;          // corners, counter-clockwise; a ghost has ghost_ as one
+  std::vector<std::array<int32_t, 3>> n_;        // the triangle across side (k, k+1)
   std::vector<std::array<int32_t, 3>> segment_;  // the segment a side lies on, or kNone (once segments come)
   std::vector<uint32_t> mark_;                   // cavity stamps
   uint32_t stamp_ = 0;
@@ -393,6 +393,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
       touched.push_back({c, d});
   }
   const auto [t, k] = find_edge(a, b);
+  if (t == kNone) return Status(StatusCode::kInternal, "segment " + std::to_string(s) + " not recovered");
   segment_[t][k] = static_cast<int32_t>(s);
   const int32_t u = n_[t][k];
   segment_[u][side_to(u, t)] = static_cast<int32_t>(s);

@@ -26,6 +26,7 @@ struct Triangulation {
 // point strictly inside that the triangle sees past no segment. Points inserted in Hilbert order (Bowyer–Watson,
 // walking from the last triangle made, exact predicates), then each segment recovered by flipping the edges it
 // crosses (Sloan 1993) and the Delaunay property restored around it by Lawson flips that never cross a segment.
+// Exact for coordinates of any magnitude (beyond 2^±200 they are scaled by a power of two first).
 // Segments may share endpoints and repeat. Returns kInvalidArgument naming the fault (a point: its index; a segment:
 // its index) for a non-finite or repeated point, all points on one line, a segment out of range or of one point, a
 // segment through a third point, or two segments that cross; kCancelled when `control` asks (polled).
