@@ -654,6 +654,28 @@ def per_field(results, methods, judge):
     return lines, oks
 
 
+def time_at_1m(results, method, base, factor, smoothings, extra=lambda row: ""):
+    """Per 1M mesh: `method`'s time at most `factor` × `base`'s, each field and smoothing (lines, oks)."""
+    lines, oks = [], []
+    for res in results:
+        if res["size"] < 1000000:
+            continue
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            for sm in smoothings:
+                a, b = find(res["rows"], method, spec, sm), find(res["rows"], base, spec, sm)
+                if not (a and b):
+                    continue
+                ok = a["ms"] <= factor * b["ms"]
+                mesh_ok &= ok
+                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {a['ms']:.0f} vs {b['ms']:.0f} ms "
+                             f"(×{a['ms'] / b['ms']:.2f}{extra(a)}){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    return lines or ["- n/a: no mesh of 1M triangles in this run"], oks
+
+
 def evaluate(results):
     """The targets of issue 4: a list of (title, [lines]) with PASS/FAIL and the figures."""
     sections = []
@@ -856,27 +878,8 @@ def evaluate(results):
         lines, oks)
 
     # 5a repair time vs greedy at 1M
-    lines, oks = [], []
-    for res in results:
-        if res["size"] < 1000000:
-            continue
-        label = f"{res['name']} {size_label(res['size'])}"
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            for sm in (False, True):
-                g, r = find(res["rows"], "greedy", spec, sm), find(res["rows"], "repair", spec, sm)
-                if not (g and r):
-                    continue
-                ok = r["ms"] <= 1.5 * g["ms"]
-                mesh_ok &= ok
-                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {r['ms']:.0f} vs {g['ms']:.0f} ms "
-                             f"(×{r['ms'] / g['ms']:.2f}){'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
-    if not lines:
-        lines.append("- n/a: no mesh of 1M triangles in this run")
-    else:
+    lines, oks = time_at_1m(results, "repair", "greedy", 1.5, (False, True))
+    if oks:
         lines.append("- Each time is the faster of two conversions through the server (`--time-twice-from`), while the "
                      "machine may be shared (see the date line); `docs/PERFORMANCE.md` has best-of-three runs of the "
                      "core alone on a quiet machine.")
@@ -956,24 +959,8 @@ def evaluate_retriangulation(results):
                      "(checked on the written triangulation), no scaled Jacobian ≤ 0", lines, oks))
 
     # flip at 1M within 2x repair's time
-    lines, oks = [], []
-    for res in results:
-        if res["size"] < 1000000:
-            continue
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            f, r = find(res["rows"], "flip", spec), find(res["rows"], "repair", spec)
-            if not (f and r):
-                continue
-            ok = f["ms"] <= 2 * r["ms"]
-            mesh_ok &= ok
-            parts.append(f"{spec.split(':')[0]} {f['ms']:.0f} vs {r['ms']:.0f} ms (×{f['ms'] / r['ms']:.2f}; the "
-                         f"flips {f.get('retriangulate_ms', 0):.0f} ms){'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
-    if not lines:
-        lines.append("- n/a: no mesh of 1M triangles in this run")
+    lines, oks = time_at_1m(results, "flip", "repair", 2.0, (False,),
+                            lambda f: f"; the flips {f.get('retriangulate_ms', 0):.0f} ms")
     sections.append(("flip + repair at 1M triangles within 2 × repair's time (timings_ms.total, the faster of two)",
                      lines, oks))
 

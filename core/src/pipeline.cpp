@@ -30,6 +30,12 @@ class StageClock {
     lap_ = t;
   }
   void finish() { result_.total_ms = ms(start_, now()); }
+  // The result, ended with `status` and the total time.
+  ConvertResult stop(Status status) {
+    result_.status = std::move(status);
+    finish();
+    return std::move(result_);
+  }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -101,11 +107,7 @@ bool field_reads_points_only(const FieldOptions& field) {
 ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult result;
   StageClock clock(result);
-  auto stop = [&](Status status) {
-    result.status = std::move(status);
-    clock.finish();
-    return std::move(result);
-  };
+  auto stop = [&](Status status) { return clock.stop(std::move(status)); };
   auto cancelled = [&](Stage stage) {
     return stop(Status::cancelled("cancelled during " + std::string(stage_name(stage))));
   };
@@ -251,11 +253,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult first;
   StageClock clock(first);
-  auto stop = [&](Status status) {
-    first.status = std::move(status);
-    clock.finish();
-    return std::move(first);
-  };
+  auto stop = [&](Status status) { return clock.stop(std::move(status)); };
   FaultList option_faults;
   check_options(options, option_faults);
   MeshCheck check = validate_and_orient(input, control, options.threads);
