@@ -184,10 +184,9 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
       {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
-  Pairing& pairing = paired.pairing;
   const size_t dropped = paired.all_candidates
                              ? 0
-                             : drop_invalid_pairs(mesh, adjacency, check.planar, pairing, options.threads,
+                             : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads,
                                                   paired.candidate_mates.empty() ? nullptr : &paired.candidate_mates);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
@@ -198,7 +197,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 
   const bool on_surface = !check.planar;
   const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
-  QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle, options.threads);
+  QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
   paired = {};
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
