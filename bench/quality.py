@@ -1034,6 +1034,23 @@ def evaluate_retriangulation(results):
 SUSPECT = set()  # (mesh label, method, field, smoothed) whose metrics e_d is 0 while convert's is not
 
 
+def bound_run(args, cmd, what):
+    """target_bound's JSON for cmd and the commit it was computed at: from WORK/bounds when an earlier run computed
+    the very same command (same mesh file, field and ceilings; unless --fresh-bounds), else computed now and kept."""
+    import hashlib
+    key = hashlib.sha1(json.dumps(cmd[1:]).encode()).hexdigest()[:16]
+    path = os.path.join(args.work, "bounds", key + ".json")
+    if not getattr(args, "fresh_bounds", False) and os.path.exists(path):
+        kept = read_json(path)
+        if kept.get("cmd") == cmd[1:]:
+            return kept["out"], kept["git_head"]
+    out, head = json.loads(run(cmd, 3600, what).stdout), git_head()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump({"cmd": cmd[1:], "out": out, "git_head": head}, f)
+    return out, head
+
+
 def compute_bounds(args, results):
     """bench/target_bound for the analytic fields of every mesh gmsh blossom ran on (targets 1c and 1d)."""
     binary = os.path.join(args.build, "bench", "target_bound")
@@ -1043,8 +1060,8 @@ def compute_bounds(args, results):
     for res in results:
         tris = res["info"]["triangles"]
         if res["size"] <= args.optimal_max:
-            res["max_pairs"] = json.loads(run([binary, res["path"], res["fields"][0], "--max-pairs"], 3600,
-                                              f"target_bound --max-pairs {res['name']}").stdout)["max_pairs"]
+            res["max_pairs"] = bound_run(args, [binary, res["path"], res["fields"][0], "--max-pairs"],
+                                         f"target_bound --max-pairs {res['name']}")[0]["max_pairs"]
         min_quads = -(-(tris - int(0.005 * tris)) // 2)
         res["bounds"] = {}
         for spec in res["fields"]:
@@ -1056,17 +1073,16 @@ def compute_bounds(args, results):
             r = find(res["rows"], "repair", spec)
             check = None
             if r:
-                check = json.loads(run([binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
-                                        "1"], 3600, f"target_bound self-check {res['name']} {spec}").stdout)["bound"]
+                check = bound_run(args, [binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
+                                         "1"], f"target_bound self-check {res['name']} {spec}")[0]["bound"]
             for key, ceiling in BOUND_CEILINGS.items():
                 cmd = [binary, res["path"], spec, repr(1.05 * b["e_g"]), repr(ceiling(b, g)), str(min_quads),
                        "9" if tris <= 20000 else "3"]
-                out = run(cmd, 3600, f"target_bound {res['name']} {spec}").stdout
-                log(f"  bound {key} {res['name']} {size_label(res['size'])} {spec}: {out.strip()}")
-                bound = json.loads(out)
+                bound, head = bound_run(args, cmd, f"target_bound {res['name']} {spec}")
+                log(f"  bound {key} {res['name']} {size_label(res['size'])} {spec}: {json.dumps(bound)}")
                 if check is not None:
                     bound["self_check"] = check
-                bound["git_head"] = git_head()
+                bound["git_head"] = head
                 res["bounds"].setdefault(key, {})[spec] = bound
 
 
@@ -1306,6 +1322,8 @@ def main():
                     help="from this size, greedy and repair convert twice and the faster time is kept")
     ap.add_argument("--keep-max", type=parse_size, default=20000, help="delete quadify outputs above this size")
     ap.add_argument("--fresh-gmsh", action="store_true", help="redo gmsh recombinations even if cached")
+    ap.add_argument("--fresh-bounds", action="store_true",
+                    help="recompute every target_bound (else one kept from an earlier run of the same command is used)")
     ap.add_argument("--convert-timeout", type=float, default=40, help="seconds per convert per 100k triangles")
     ap.add_argument("--metrics-timeout", type=float, default=60, help="seconds per metrics per 100k triangles")
     ap.add_argument("--gmsh-timeout", type=float, default=900, help="seconds per gmsh child")
