@@ -285,11 +285,13 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
   check.adjacency = {};
   field = {};
   if (!status.is_ok()) return stop(status);
+  TriMesh second_input = retriangulated;  // the result keeps the triangulation, the second pass consumes its copy
   clock.lap(Stage::kRetriangulate);
+  clock.finish();  // the first pass's total; the second pass times itself
 
   ConvertOptions rest = options;
   rest.retriangulate = Retriangulation::kNone;
-  ConvertResult result = run(retriangulated, rest, control);
+  ConvertResult result = run(std::move(second_input), rest, control);
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,
@@ -298,7 +300,6 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
                          result.status.message()};
   }
   for (size_t s = 0; s < kStageCount; ++s) result.stage_ms[s] += first.stage_ms[s];
-  clock.finish();
   result.total_ms += first.total_ms;
   result.warnings.insert(result.warnings.begin(), first.warnings.begin(), first.warnings.end());
   result.retriangulated = std::move(retriangulated);
