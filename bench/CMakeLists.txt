@@ -53,3 +53,7 @@ target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)
 # The core's CPU per conversion and per triangle over many conversions of one mesh in one process (issue 12 item 4).
 add_executable(request_cost request_cost.cpp)
 target_link_libraries(request_cost PRIVATE quadify_client_lib)
+
+# Repair before and after flip_toward_field on one mesh and field, side by side (docs/QUALITY.md, issue 13 item 2).
+add_executable(flip_probe flip_probe.cpp)
+target_link_libraries(flip_probe PRIVATE quadify_client_lib)

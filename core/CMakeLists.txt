@@ -21,6 +21,7 @@ add_library(quadify_core
   src/quality.cpp
   src/pairing.cpp
   src/pairing_strategy.cpp
+  src/retriangulate/flip.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
   src/spatial_order.cpp

@@ -36,12 +36,28 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
   return {apex, from, other, to};
 }
 
+std::optional<double> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
+                                 int32_t t1, double cos_max_warp) {
+  if (field.is_planar()) {
+    const Quad q = {xy(q3[0]), xy(q3[1]), xy(q3[2]), xy(q3[3])};
+    const double e_g = geometric_irregularity(q);
+    if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
+    const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
+    return (1 - weight) * e_g + weight * e_d;  // eq. 8
+  }
+  if (warp_exceeds(q3, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
+  const SurfaceQuad q = surface_quad(q3);
+  const double e_g = geometric_irregularity(q.in_plane);
+  if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
+  const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
+  return std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+}
+
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
                       std::span<const Index> input_triangle) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
-  const bool planar = field.is_planar();
   const bool has_regions = !mesh.regions.empty();
   const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
@@ -66,23 +82,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         if (locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-        if (planar) {
-          const Quad q = corners(mesh.vertices, idx);
-          const double e_g = geometric_irregularity(q);
-          if (e_g >= 1.0 && !is_strictly_convex(q)) continue;  // a non-convex quad is never formed
-          const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, static_cast<int32_t>(t), nb)) : 0.0;
-          local.push_back({(1 - weight) * e_g + weight * e_d, static_cast<Index>(t), static_cast<Index>(nb)});  // eq. 8
-          continue;
-        }
-        const auto q3 = corners3(mesh.vertices, idx);
-        if (warp_exceeds(q3, cos_max_warp)) continue;  // the other diagonal's split folds more than a feature edge
-        const SurfaceQuad q = surface_quad(q3);
-        const double e_g = geometric_irregularity(q.in_plane);
-        if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) continue;
-        const double e_d = weight > 0 ? directionality_error(q, field, static_cast<int32_t>(t), nb) : 0.0;
-        const double score =
-            std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
-        local.push_back({score, static_cast<Index>(t), static_cast<Index>(nb)});
+        const auto score =
+            quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
+        if (score) local.push_back({*score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
       // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
       std::sort(local.begin() + first, local.end(),

@@ -1,0 +1,287 @@
+// Flipping interior edges so that each triangle is as near as it can be to half of a field-aligned square
+// (issue 13 item 2; retriangulate.hpp).
+//
+// The cost of a triangle is eq. 8's score of the parallelogram it makes with its own copy turned 180° about the
+// midpoint of its longest side: the quad it would form with an ideal partner across that side. A half-square whose
+// legs follow the field's two arms costs 0 (its parallelogram is an aligned square); an equilateral triangle costs
+// what the 60° rhombus does. An interior edge is flipped where that lowers the cost of its two triangles by more
+// than kMinGain: the sum over the mesh falls with every flip, so the flips end (a triangulation is never met twice).
+// A flip's gain reads its two triangles alone, so flips of distinct triangles are independent: each pass scores
+// every edge whose triangles changed in the last one (on a few threads), then flips the best of them that share no
+// triangle, best first. Ties by (triangle, side): the result does not depend on the thread count.
+//
+// Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
+// whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
+// for sure (certain_orientation) or whose new triangles would have a corner sine below kMinSine. On a surface, only
+// a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
+// that exists already.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include "parallel.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/retriangulate.hpp"
+#include "quadify/surface.hpp"
+
+namespace quadify {
+namespace {
+
+constexpr double kMinGain = 1e-9;           // a flip lowers its two triangles' cost by more than this
+constexpr double kMinSine = 1e-3;           // every corner of a new triangle is wider than about 0.06°
+constexpr double kMaxSurfaceWarpDeg = 5;    // a surface's quad folds at most this much along either diagonal
+constexpr size_t kMaxPasses = 1000;         // a guard only: the cost falls with every flip
+constexpr double kNoScore = 1.0;            // a triangle whose parallelogram cannot be scored (eq. 8's worst)
+
+uint64_t edge_key(Index u, Index v) {
+  return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u);
+}
+
+int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
+  for (int s = 0; s < 3; ++s)
+    if (neighbor[s] == t) return s;
+  return -1;
+}
+
+// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the costs
+// of the two triangles it makes.
+struct Flip {
+  double gain;
+  Index t;
+  int side;
+  double cost_t, cost_m;  // of (c, a, d), which takes t's place, and of (d, b, c), which takes the neighbour's
+};
+
+class Flipper {
+ public:
+  Flipper(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+          const RetriangulationContext& context)
+      : vertices_(mesh.vertices),
+        regions_(mesh.regions),
+        field_(field),
+        weight_(context.weight),
+        planar_(field.is_planar()),
+        cos_max_warp_(std::cos(std::min(kMaxSurfaceWarpDeg, context.max_dihedral_deg) * std::numbers::pi / 180)),
+        triangles_(mesh.triangles),
+        neighbor_(adjacency.neighbor),
+        origin_(mesh.triangles.size()),
+        cost_(mesh.triangles.size()) {
+    for (size_t t = 0; t < origin_.size(); ++t) origin_[t] = static_cast<int32_t>(t);
+    for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
+    if (!planar_) {
+      for (const TaggedEdge& e : feature_edges(adjacency, triangle_normals(mesh, context.threads),
+                                               context.max_dihedral_deg, context.threads))
+        locked_.push_back(edge_key(e.v0, e.v1));
+    }
+    std::sort(locked_.begin(), locked_.end());
+  }
+
+  std::vector<std::array<Index, 3>>& triangles() { return triangles_; }
+  const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
+  size_t size() const { return triangles_.size(); }
+
+  void cost_all(int threads) {
+    detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t) cost_[t] = cost(triangles_[t], origin_[t]);
+    });
+  }
+
+  // The flip of side k of t, if it is allowed and gains more than kMinGain.
+  std::optional<Flip> evaluate(Index t, int k) const {
+    const int32_t m = neighbor_[t][k];
+    const auto& T = triangles_[t];
+    const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3];
+    if (is_locked(t, m, a, b)) return std::nullopt;
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
+    if (j < 0) return std::nullopt;
+    const Index d = triangles_[m][(j + 2) % 3];
+    if (d == c || !flippable(a, b, c, d)) return std::nullopt;
+    const double cost_t = cost({c, a, d}, origin_[t]), cost_m = cost({d, b, c}, origin_[m]);
+    const double gain = cost_[t] + cost_[m] - (cost_t + cost_m);
+    if (!(gain > kMinGain)) return std::nullopt;
+    return Flip{gain, t, k, cost_t, cost_m};
+  }
+
+  // The triangles a flip changes: t and its neighbour.
+  std::array<Index, 2> flipped_pair(const Flip& f) const {
+    return {f.t, static_cast<Index>(neighbor_[f.t][f.side])};
+  }
+
+  // Makes the flip unless (on a surface) its new edge exists already; false then.
+  bool apply(const Flip& f) {
+    const Index t = f.t;
+    const int k = f.side;
+    const auto m = static_cast<Index>(neighbor_[t][k]);
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
+    const auto T = triangles_[t], M = triangles_[m];
+    const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3], d = M[(j + 2) % 3];
+    if (!planar_ && edge_exists(t, c, d)) return false;
+    const int32_t n_bc = neighbor_[t][(k + 1) % 3], n_ca = neighbor_[t][(k + 2) % 3];
+    const int32_t n_ad = neighbor_[m][(j + 1) % 3], n_db = neighbor_[m][(j + 2) % 3];
+    triangles_[t] = {c, a, d};  // sides (c, a), (a, d), (d, c)
+    triangles_[m] = {d, b, c};  // sides (d, b), (b, c), (c, d)
+    neighbor_[t] = {n_ca, n_ad, static_cast<int32_t>(m)};
+    neighbor_[m] = {n_db, n_bc, static_cast<int32_t>(t)};
+    repoint(n_ad, m, t);
+    repoint(n_bc, t, m);
+    cost_[t] = f.cost_t;
+    cost_[m] = f.cost_m;
+    return true;
+  }
+
+ private:
+  // Eq. 8's score of the parallelogram of a triangle and its copy turned about its longest side's midpoint.
+  double cost(const std::array<Index, 3>& tri, int32_t origin) const {
+    const Point3 p[3] = {vertices_[tri[0]], vertices_[tri[1]], vertices_[tri[2]]};
+    int longest = 0;  // side (longest, longest + 1); ties: the first
+    double longest_length = -1;
+    for (int s = 0; s < 3; ++s) {
+      const double length = (planar_ ? Point3(p[(s + 1) % 3] - p[s]).head<2>().squaredNorm()
+                                     : Point3(p[(s + 1) % 3] - p[s]).squaredNorm());
+      if (length > longest_length) longest_length = length, longest = s;
+    }
+    const Point3 &from = p[longest], &to = p[(longest + 1) % 3], &apex = p[(longest + 2) % 3];
+    const Point3 mirrored = from + to - apex;
+    // (apex, from, mirrored, to): the triangle is (q0, q1, q3), its copy (q1, q2, q3).
+    const auto score = quad_score({apex, from, mirrored, to}, field_, weight_, origin, kNone, -2.0);
+    return score ? *score : kNoScore;
+  }
+
+  bool is_locked(Index t, int32_t m, Index a, Index b) const {
+    if (m == kNone) return true;
+    if (!regions_.empty() && regions_[t] != regions_[m]) return true;
+    return std::binary_search(locked_.begin(), locked_.end(), edge_key(a, b));
+  }
+
+  // Whether the quad (c, a, d, b) of t = (a, b, c) and its neighbour (b, a, d) may be cut along c–d instead: strictly
+  // convex for sure (the four corner triangles turn left beyond doubt), its new triangles' every corner sine at least
+  // kMinSine; on a surface, read in its best-fit plane, nearly flat, and the new triangles facing the old ones' way.
+  bool flippable(Index a, Index b, Index c, Index d) const {
+    const std::array<Point3, 4> q3 = {vertices_[c], vertices_[a], vertices_[d], vertices_[b]};
+    Quad q;
+    if (planar_) {
+      for (int i = 0; i < 4; ++i) q[i] = xy(q3[i]);
+    } else {
+      if (warp_exceeds(q3, cos_max_warp_)) return false;
+      q = in_frame(quad_frame(q3), q3);
+    }
+    for (int i = 0; i < 4; ++i)
+      if (certain_orientation(q[i], q[(i + 1) % 4], q[(i + 2) % 4]) <= 0) return false;
+    // New triangles (c, a, d) = (q0, q1, q2) and (d, b, c) = (q2, q3, q0).
+    for (int base : {0, 2}) {
+      const Point2 &u = q[base], &v = q[base + 1], &w = q[(base + 2) % 4];
+      const Point2 corner[3] = {u, v, w};
+      for (int i = 0; i < 3; ++i) {
+        const Point2 next = corner[(i + 1) % 3] - corner[i], prev = corner[(i + 2) % 3] - corner[i];
+        if (!(cross(next, prev) >= kMinSine * next.norm() * prev.norm())) return false;
+      }
+    }
+    if (!planar_) {
+      const Point3 n_old = triangle_normal(q3[1], q3[3], q3[0]) + triangle_normal(q3[3], q3[1], q3[2]);
+      if (!(triangle_normal(q3[0], q3[1], q3[2]).dot(n_old) > 0) ||
+          !(triangle_normal(q3[2], q3[3], q3[0]).dot(n_old) > 0))
+        return false;
+    }
+    return true;
+  }
+
+  // Whether edge c–d exists: a walk around c's triangles from t (which holds c) both ways.
+  bool edge_exists(Index t, Index c, Index d) const {
+    for (int direction = 0; direction < 2; ++direction) {
+      int32_t at = static_cast<int32_t>(t);
+      for (size_t steps = 0; at != kNone && steps < triangles_.size(); ++steps) {
+        const auto& tri = triangles_[at];
+        int i = 0;
+        while (tri[i] != c) ++i;
+        if (tri[(i + 1) % 3] == d || tri[(i + 2) % 3] == d) return true;
+        // Counter-clockwise about c: across side (i + 2) = (prev, c); clockwise: across side i = (c, next).
+        at = neighbor_[at][direction == 0 ? (i + 2) % 3 : i];
+        if (at == static_cast<int32_t>(t)) return false;  // all the way round
+      }
+    }
+    return false;
+  }
+
+  void repoint(int32_t neighbour, Index from, Index to) {
+    if (neighbour == kNone) return;
+    const int s = side_of(neighbor_[neighbour], static_cast<int32_t>(from));
+    neighbor_[neighbour][s] = static_cast<int32_t>(to);
+  }
+
+  const std::vector<Point3>& vertices_;
+  const std::vector<int32_t>& regions_;
+  const FieldView& field_;
+  const double weight_;
+  const bool planar_;
+  const double cos_max_warp_;
+  std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
+  std::vector<std::array<int32_t, 3>> neighbor_;
+  std::vector<int32_t> origin_;  // the input triangle whose field values a triangle reads (the one it replaced)
+  std::vector<double> cost_;
+  std::vector<uint64_t> locked_;  // sorted edge keys never flipped
+};
+
+}  // namespace
+
+Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+                         const RetriangulationContext& context, RetriangulationStats& stats) {
+  stats.edges_flipped = 0;
+  const RunControl no_control;
+  const RunControl& control = context.control != nullptr ? *context.control : no_control;
+  const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
+  const size_t n = mesh.triangles.size();
+  Flipper flipper(mesh, adjacency, field, context);
+  flipper.cost_all(context.threads);
+  std::vector<uint8_t> dirty(n, 1);     // triangles whose edges are scored in the next pass
+  std::vector<uint32_t> taken(n, 0);    // the pass that last flipped a triangle (+1)
+  std::vector<std::vector<Flip>> per_block(detail::block_count(n));
+  std::vector<Flip> flips;
+  for (size_t pass = 0; pass < kMaxPasses; ++pass) {
+    if (cancelled()) return Status::cancelled("cancelled while flipping edges");
+    std::atomic<bool> stop{false};
+    const auto& neighbor = flipper.neighbors();
+    detail::for_each_block(n, context.threads, [&](size_t block, size_t begin, size_t end) {
+      auto& local = per_block[block];
+      local.clear();
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (cancelled()) {
+        stop = true;
+        return;
+      }
+      for (size_t t = begin; t < end; ++t) {
+        for (int k = 0; k < 3; ++k) {
+          const int32_t m = neighbor[t][k];
+          if (m == kNone || static_cast<size_t>(m) < t || !(dirty[t] || dirty[m])) continue;
+          if (const auto f = flipper.evaluate(static_cast<Index>(t), k)) local.push_back(*f);
+        }
+      }
+    });
+    if (stop) return Status::cancelled("cancelled while flipping edges");
+    flips.clear();
+    for (const auto& local : per_block) flips.insert(flips.end(), local.begin(), local.end());
+    if (flips.empty()) break;
+    std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {
+      if (x.gain != y.gain) return x.gain > y.gain;
+      return x.t != y.t ? x.t < y.t : x.side < y.side;
+    });
+    std::fill(dirty.begin(), dirty.end(), 0);
+    const auto stamp = static_cast<uint32_t>(pass + 1);
+    size_t made = 0;
+    for (const Flip& f : flips) {
+      const auto [t, m] = flipper.flipped_pair(f);
+      if (taken[t] == stamp || taken[m] == stamp) continue;  // a better flip changed one of its triangles
+      taken[t] = taken[m] = stamp;
+      if (!flipper.apply(f)) continue;
+      dirty[t] = dirty[m] = 1;
+      ++made;
+    }
+    stats.edges_flipped += made;
+    if (made == 0) break;
+  }
+  mesh.triangles = std::move(flipper.triangles());
+  return Status::ok();
+}
+
+}  // namespace quadify
