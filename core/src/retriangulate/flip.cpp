@@ -33,7 +33,7 @@ constexpr double kMinGain = 1e-9;           // a flip lowers its two triangles' 
 constexpr double kMinSine = 1e-3;           // every corner of a new triangle is wider than about 0.06°
 constexpr double kMaxSurfaceWarpDeg = 5;    // a surface's quad folds at most this much along either diagonal
 constexpr size_t kMaxPasses = 1000;         // a guard only: the cost falls with every flip
-constexpr double kNoScore = 1.0;            // a triangle whose parallelogram cannot be scored (eq. 8's worst)
+constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
 uint64_t edge_key(Index u, Index v) {
   return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u);
@@ -45,13 +45,14 @@ int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
   return -1;
 }
 
-// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the costs
-// of the two triangles it makes.
+// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the scores
+// of the five quads it makes possible: across the new edge c–d, and across the four sides of its quad, in the order
+// (c, a), (a, d), (d, b), (b, c).
 struct Flip {
   double gain;
   Index t;
   int side;
-  double cost_t, cost_m;  // of (c, a, d), which takes t's place, and of (d, b, c), which takes the neighbour's
+  std::array<double, 5> scores;
 };
 
 class Flipper {
@@ -64,10 +65,12 @@ class Flipper {
         weight_(context.weight),
         planar_(field.is_planar()),
         cos_max_warp_(std::cos(std::min(kMaxSurfaceWarpDeg, context.max_dihedral_deg) * std::numbers::pi / 180)),
+        cos_candidate_warp_(context.max_dihedral_deg >= 180 ? -2.0
+                                                            : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
         triangles_(mesh.triangles),
         neighbor_(adjacency.neighbor),
         origin_(mesh.triangles.size()),
-        cost_(mesh.triangles.size()) {
+        score_(mesh.triangles.size()) {
     for (size_t t = 0; t < origin_.size(); ++t) origin_[t] = static_cast<int32_t>(t);
     for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
     if (!planar_) {
@@ -82,9 +85,23 @@ class Flipper {
   const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
   size_t size() const { return triangles_.size(); }
 
-  void cost_all(int threads) {
+  // Every side's score, each scored once from its triangle numbered lower.
+  void score_all(int threads) {
     detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t t = begin; t < end; ++t) cost_[t] = cost(triangles_[t], origin_[t]);
+      for (size_t t = begin; t < end; ++t)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t m = neighbor_[t][s];
+          if (m == kNone || static_cast<size_t>(m) > t)
+            score_[t][s] = score_across(triangles_[t], s, static_cast<Index>(t), m);
+        }
+    });
+    detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t m = neighbor_[t][s];
+          if (m != kNone && static_cast<size_t>(m) < t)
+            score_[t][s] = score_[m][side_of(neighbor_[m], static_cast<int32_t>(t))];
+        }
     });
   }
 
@@ -98,15 +115,44 @@ class Flipper {
     if (j < 0) return std::nullopt;
     const Index d = triangles_[m][(j + 2) % 3];
     if (d == c || !flippable(a, b, c, d)) return std::nullopt;
-    const double cost_t = cost({c, a, d}, origin_[t]), cost_m = cost({d, b, c}, origin_[m]);
-    const double gain = cost_[t] + cost_[m] - (cost_t + cost_m);
-    if (!(gain > kMinGain)) return std::nullopt;
-    return Flip{gain, t, k, cost_t, cost_m};
+    const std::array<int32_t, 4> outer = {neighbor_[t][(k + 2) % 3], neighbor_[m][(j + 1) % 3],
+                                          neighbor_[m][(j + 2) % 3], neighbor_[t][(k + 1) % 3]};
+    for (int i = 0; i < 4; ++i)  // distinct (always so in the plane)
+      for (int i2 = 0; i2 < i; ++i2)
+        if (outer[i] != kNone && outer[i] == outer[i2]) return std::nullopt;
+    const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};  // sides (c, a), (a, d), (d, c) and (d, b), (b, c), (c, d)
+    Flip f{0, t, k, {}};
+    f.scores[0] = score_across(new_t, 2, t, m, &new_m);
+    f.scores[1] = score_across(new_t, 0, t, outer[0]);
+    f.scores[2] = score_across(new_t, 1, t, outer[1]);
+    f.scores[3] = score_across(new_m, 0, static_cast<Index>(m), outer[2]);
+    f.scores[4] = score_across(new_m, 1, static_cast<Index>(m), outer[3]);
+    double before = value(t) + value(static_cast<Index>(m)), after = 0;
+    after += std::min({f.scores[0], f.scores[1], f.scores[2]});
+    after += std::min({f.scores[0], f.scores[3], f.scores[4]});
+    const std::array<Index, 4> facing = {t, static_cast<Index>(m), static_cast<Index>(m), t};
+    for (int i = 0; i < 4; ++i) {
+      if (outer[i] == kNone) continue;
+      const auto o = static_cast<Index>(outer[i]);
+      before += value(o);
+      const int s = side_of(neighbor_[o], static_cast<int32_t>(facing[i]));
+      double v = f.scores[i + 1];
+      for (int s2 = 0; s2 < 3; ++s2)
+        if (s2 != s) v = std::min(v, score_[o][s2]);
+      after += v;
+    }
+    f.gain = before - after;
+    if (!(f.gain > kMinGain)) return std::nullopt;
+    return f;
   }
 
-  // The triangles a flip changes: t and its neighbour.
-  std::array<Index, 2> flipped_pair(const Flip& f) const {
-    return {f.t, static_cast<Index>(neighbor_[f.t][f.side])};
+  // The triangles whose scores a flip reads and changes: t, its neighbour across the edge, and theirs.
+  std::array<int32_t, 6> reach(const Flip& f) const {
+    const auto m = static_cast<Index>(neighbor_[f.t][f.side]);
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(f.t));
+    return {static_cast<int32_t>(f.t),       static_cast<int32_t>(m),
+            neighbor_[f.t][(f.side + 1) % 3], neighbor_[f.t][(f.side + 2) % 3],
+            neighbor_[m][(j + 1) % 3],        neighbor_[m][(j + 2) % 3]};
   }
 
   // Makes the flip unless (on a surface) its new edge exists already; false then.
@@ -124,29 +170,32 @@ class Flipper {
     triangles_[m] = {d, b, c};  // sides (d, b), (b, c), (c, d)
     neighbor_[t] = {n_ca, n_ad, static_cast<int32_t>(m)};
     neighbor_[m] = {n_db, n_bc, static_cast<int32_t>(t)};
-    repoint(n_ad, m, t);
-    repoint(n_bc, t, m);
-    cost_[t] = f.cost_t;
-    cost_[m] = f.cost_m;
+    score_[t] = {f.scores[1], f.scores[2], f.scores[0]};
+    score_[m] = {f.scores[3], f.scores[4], f.scores[0]};
+    repoint(n_ca, t, t, f.scores[1]);
+    repoint(n_ad, m, t, f.scores[2]);
+    repoint(n_db, m, m, f.scores[3]);
+    repoint(n_bc, t, m, f.scores[4]);
     return true;
   }
 
  private:
-  // Eq. 8's score of the parallelogram of a triangle and its copy turned about its longest side's midpoint.
-  double cost(const std::array<Index, 3>& tri, int32_t origin) const {
-    const Point3 p[3] = {vertices_[tri[0]], vertices_[tri[1]], vertices_[tri[2]]};
-    int longest = 0;  // side (longest, longest + 1); ties: the first
-    double longest_length = -1;
-    for (int s = 0; s < 3; ++s) {
-      const double length = (planar_ ? Point3(p[(s + 1) % 3] - p[s]).head<2>().squaredNorm()
-                                     : Point3(p[(s + 1) % 3] - p[s]).squaredNorm());
-      if (length > longest_length) longest_length = length, longest = s;
-    }
-    const Point3 &from = p[longest], &to = p[(longest + 1) % 3], &apex = p[(longest + 2) % 3];
-    const Point3 mirrored = from + to - apex;
-    // (apex, from, mirrored, to): the triangle is (q0, q1, q3), its copy (q1, q2, q3).
-    const auto score = quad_score({apex, from, mirrored, to}, field_, weight_, origin, kNone, -2.0);
-    return score ? *score : kNoScore;
+  // The best quad a triangle can form: the least of its sides' scores.
+  double value(Index t) const { return std::min({score_[t][0], score_[t][1], score_[t][2]}); }
+
+  // Eq. 8's score of the quad of triangle `tri` (numbered t) and its neighbour m across side s (kNoQuad: none can
+  // form there). `m_triangle`: m's corners, where m is not (yet) the mesh's.
+  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m,
+                      const std::array<Index, 3>* m_triangle = nullptr) const {
+    const Index from = tri[s], to = tri[(s + 1) % 3], apex = tri[(s + 2) % 3];
+    if (is_locked(t, m, from, to)) return kNoQuad;
+    const auto& other_triangle = m_triangle != nullptr ? *m_triangle : triangles_[m];
+    Index other = other_triangle[0];
+    for (Index v : other_triangle)
+      if (v != from && v != to) other = v;
+    const auto score = quad_score({vertices_[apex], vertices_[from], vertices_[other], vertices_[to]}, field_, weight_,
+                                  origin_[t], origin_[m], cos_candidate_warp_);
+    return score ? *score : kNoQuad;
   }
 
   bool is_locked(Index t, int32_t m, Index a, Index b) const {
@@ -204,10 +253,12 @@ class Flipper {
     return false;
   }
 
-  void repoint(int32_t neighbour, Index from, Index to) {
+  // Neighbour `neighbour` of `from` now faces `to` across that side, whose quad scores `score`.
+  void repoint(int32_t neighbour, Index from, Index to, double score) {
     if (neighbour == kNone) return;
     const int s = side_of(neighbor_[neighbour], static_cast<int32_t>(from));
     neighbor_[neighbour][s] = static_cast<int32_t>(to);
+    score_[neighbour][s] = score;
   }
 
   const std::vector<Point3>& vertices_;
@@ -215,11 +266,12 @@ class Flipper {
   const FieldView& field_;
   const double weight_;
   const bool planar_;
-  const double cos_max_warp_;
+  const double cos_max_warp_;        // a flip's quad folds less than this
+  const double cos_candidate_warp_;  // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
   std::vector<std::array<int32_t, 3>> neighbor_;
   std::vector<int32_t> origin_;  // the input triangle whose field values a triangle reads (the one it replaced)
-  std::vector<double> cost_;
+  std::vector<std::array<double, 3>> score_;  // of the quad across each side
   std::vector<uint64_t> locked_;  // sorted edge keys never flipped
 };
 
@@ -233,7 +285,7 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
   const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
   const size_t n = mesh.triangles.size();
   Flipper flipper(mesh, adjacency, field, context);
-  flipper.cost_all(context.threads);
+  flipper.score_all(context.threads);
   std::vector<uint8_t> dirty(n, 1);     // triangles whose edges are scored in the next pass
   std::vector<uint32_t> taken(n, 0);    // the pass that last flipped a triangle (+1)
   std::vector<std::vector<Flip>> per_block(detail::block_count(n));
@@ -270,11 +322,19 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
     const auto stamp = static_cast<uint32_t>(pass + 1);
     size_t made = 0;
     for (const Flip& f : flips) {
-      const auto [t, m] = flipper.flipped_pair(f);
-      if (taken[t] == stamp || taken[m] == stamp) continue;  // a better flip changed one of its triangles
-      taken[t] = taken[m] = stamp;
+      const auto reach = flipper.reach(f);
+      // A better flip changed one of the triangles this one reads (and so its gain).
+      if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; }))
+        continue;
+      for (const int32_t x : reach)
+        if (x != kNone) taken[x] = stamp;
       if (!flipper.apply(f)) continue;
-      dirty[t] = dirty[m] = 1;
+      for (const int32_t x : reach) {  // the edges whose gain it changed: those of these triangles and their neighbours
+        if (x == kNone) continue;
+        dirty[x] = 1;
+        for (const int32_t y : flipper.neighbors()[x])
+          if (y != kNone) dirty[y] = 1;
+      }
       ++made;
     }
     stats.edges_flipped += made;
