@@ -1,7 +1,8 @@
 // Repair on a mesh as it is against repair on the same mesh after flip_toward_field (issue 13 item 2), side by side in
 // one process: the figures of docs/QUALITY.md's "Flipping toward the field" before the pipeline ran the flips itself.
 //
-// Run: build/bench/flip_probe MESH FIELD_SPEC [WEIGHT]
+// Run: build/bench/flip_probe MESH FIELD_SPEC [WEIGHT [FLIP_WEIGHT]]  (WEIGHT: a of eq. 8 for the conversions, 0.5;
+// FLIP_WEIGHT: the a the flips score quads with, WEIGHT unless given)
 // Prints one JSON object: the flips made and their time, and for each of `repair` and `flip+repair` the quads,
 // triangles left, mean e_g and e_d, the smallest scaled Jacobian and the conversion's time (ms, the core's own).
 #include <chrono>
@@ -31,7 +32,7 @@ void print_row(const char* name, const ConvertResult& r, bool last) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: flip_probe MESH FIELD_SPEC [WEIGHT]\n");
+    std::fprintf(stderr, "usage: flip_probe MESH FIELD_SPEC [WEIGHT [FLIP_WEIGHT]]\n");
     return 2;
   }
   TriMesh mesh;
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
   TriMesh flipped = mesh;
   RetriangulationStats stats;
   RetriangulationContext context;
-  context.weight = options.weight;
+  context.weight = argc > 4 ? std::atof(argv[4]) : options.weight;
   const auto start = std::chrono::steady_clock::now();
   const Status flip_status = flip_toward_field(flipped, check.adjacency, view, context, stats);
   const double flip_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -120,9 +120,10 @@ class Flipper {
     for (int i = 0; i < 4; ++i)  // distinct (always so in the plane)
       for (int i2 = 0; i2 < i; ++i2)
         if (outer[i] != kNone && outer[i] == outer[i2]) return std::nullopt;
-    const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};  // sides (c, a), (a, d), (d, c) and (d, b), (b, c), (c, d)
+    // The new triangles, with sides (c, a), (a, d), (d, c) and (d, b), (b, c), (c, d).
+    const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};
     Flip f{0, t, k, {}};
-    f.scores[0] = score_across(new_t, 2, t, m, &new_m);
+    f.scores[0] = score_[t][k];  // the same quad, cut the other way
     f.scores[1] = score_across(new_t, 0, t, outer[0]);
     f.scores[2] = score_across(new_t, 1, t, outer[1]);
     f.scores[3] = score_across(new_m, 0, static_cast<Index>(m), outer[2]);
@@ -183,15 +184,13 @@ class Flipper {
   // The best quad a triangle can form: the least of its sides' scores.
   double value(Index t) const { return std::min({score_[t][0], score_[t][1], score_[t][2]}); }
 
-  // Eq. 8's score of the quad of triangle `tri` (numbered t) and its neighbour m across side s (kNoQuad: none can
-  // form there). `m_triangle`: m's corners, where m is not (yet) the mesh's.
-  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m,
-                      const std::array<Index, 3>* m_triangle = nullptr) const {
+  // Eq. 8's score of the quad of triangle `tri` (t's corners, now or after a flip) and t's neighbour m across side s
+  // (kNoQuad: none can form there).
+  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
     const Index from = tri[s], to = tri[(s + 1) % 3], apex = tri[(s + 2) % 3];
     if (is_locked(t, m, from, to)) return kNoQuad;
-    const auto& other_triangle = m_triangle != nullptr ? *m_triangle : triangles_[m];
-    Index other = other_triangle[0];
-    for (Index v : other_triangle)
+    Index other = triangles_[m][0];
+    for (Index v : triangles_[m])
       if (v != from && v != to) other = v;
     const auto score = quad_score({vertices_[apex], vertices_[from], vertices_[other], vertices_[to]}, field_, weight_,
                                   origin_[t], origin_[m], cos_candidate_warp_);
@@ -322,6 +321,8 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
     const auto stamp = static_cast<uint32_t>(pass + 1);
     size_t made = 0;
     for (const Flip& f : flips) {
+      // Its triangles as they were when it was scored, unless a flip of this pass changed one of them.
+      if (taken[f.t] == stamp || taken[flipper.neighbors()[f.t][f.side]] == stamp) continue;
       const auto reach = flipper.reach(f);
       // A better flip changed one of the triangles this one reads (and so its gain).
       if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; }))
