@@ -10,6 +10,7 @@ add_executable(core_tests
   numerical_test.cpp
   pairing_test.cpp
   pairing_strategy_test.cpp
+  flip_test.cpp
   option_names_test.cpp
   repair_test.cpp
   matching_test.cpp

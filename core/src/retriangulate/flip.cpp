@@ -29,15 +29,13 @@
 namespace quadify {
 namespace {
 
-constexpr double kMinGain = 1e-9;           // a flip lowers its two triangles' cost by more than this
-constexpr double kMinSine = 1e-3;           // every corner of a new triangle is wider than about 0.06°
-constexpr double kMaxSurfaceWarpDeg = 5;    // a surface's quad folds at most this much along either diagonal
-constexpr size_t kMaxPasses = 1000;         // a guard only: the cost falls with every flip
+constexpr double kMinGain = 1e-9;         // a flip lowers its two triangles' cost by more than this
+constexpr double kMinSine = 1e-3;         // every corner of a new triangle is wider than about 0.06°
+constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
+constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
 constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
-uint64_t edge_key(Index u, Index v) {
-  return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u);
-}
+uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
 
 int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
   for (int s = 0; s < 3; ++s)
@@ -65,8 +63,8 @@ class Flipper {
         weight_(context.weight),
         planar_(field.is_planar()),
         cos_max_warp_(std::cos(std::min(kMaxSurfaceWarpDeg, context.max_dihedral_deg) * std::numbers::pi / 180)),
-        cos_candidate_warp_(context.max_dihedral_deg >= 180 ? -2.0
-                                                            : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
+        cos_candidate_warp_(
+            context.max_dihedral_deg >= 180 ? -2.0 : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
         triangles_(mesh.triangles),
         neighbor_(adjacency.neighbor),
         origin_(mesh.triangles.size()),
@@ -74,8 +72,8 @@ class Flipper {
     for (size_t t = 0; t < origin_.size(); ++t) origin_[t] = static_cast<int32_t>(t);
     for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
     if (!planar_) {
-      for (const TaggedEdge& e : feature_edges(adjacency, triangle_normals(mesh, context.threads),
-                                               context.max_dihedral_deg, context.threads))
+      for (const TaggedEdge& e :
+           feature_edges(adjacency, triangle_normals(mesh, context.threads), context.max_dihedral_deg, context.threads))
         locked_.push_back(edge_key(e.v0, e.v1));
     }
     std::sort(locked_.begin(), locked_.end());
@@ -151,9 +149,8 @@ class Flipper {
   std::array<int32_t, 6> reach(const Flip& f) const {
     const auto m = static_cast<Index>(neighbor_[f.t][f.side]);
     const int j = side_of(neighbor_[m], static_cast<int32_t>(f.t));
-    return {static_cast<int32_t>(f.t),       static_cast<int32_t>(m),
-            neighbor_[f.t][(f.side + 1) % 3], neighbor_[f.t][(f.side + 2) % 3],
-            neighbor_[m][(j + 1) % 3],        neighbor_[m][(j + 2) % 3]};
+    return {static_cast<int32_t>(f.t),        static_cast<int32_t>(m),   neighbor_[f.t][(f.side + 1) % 3],
+            neighbor_[f.t][(f.side + 2) % 3], neighbor_[m][(j + 1) % 3], neighbor_[m][(j + 2) % 3]};
   }
 
   // Makes the flip unless (on a surface) its new edge exists already; false then.
@@ -265,13 +262,13 @@ class Flipper {
   const FieldView& field_;
   const double weight_;
   const bool planar_;
-  const double cos_max_warp_;        // a flip's quad folds less than this
-  const double cos_candidate_warp_;  // a quad folding more is no candidate (score_candidates' max_warp_deg)
+  const double cos_max_warp_;                    // a flip's quad folds less than this
+  const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
   std::vector<std::array<int32_t, 3>> neighbor_;
   std::vector<int32_t> origin_;  // the input triangle whose field values a triangle reads (the one it replaced)
   std::vector<std::array<double, 3>> score_;  // of the quad across each side
-  std::vector<uint64_t> locked_;  // sorted edge keys never flipped
+  std::vector<uint64_t> locked_;              // sorted edge keys never flipped
 };
 
 }  // namespace
@@ -285,8 +282,8 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
   const size_t n = mesh.triangles.size();
   Flipper flipper(mesh, adjacency, field, context);
   flipper.score_all(context.threads);
-  std::vector<uint8_t> dirty(n, 1);     // triangles whose edges are scored in the next pass
-  std::vector<uint32_t> taken(n, 0);    // the pass that last flipped a triangle (+1)
+  std::vector<uint8_t> dirty(n, 1);   // triangles whose edges are scored in the next pass
+  std::vector<uint32_t> taken(n, 0);  // the pass that last flipped a triangle (+1)
   std::vector<std::vector<Flip>> per_block(detail::block_count(n));
   std::vector<Flip> flips;
   for (size_t pass = 0; pass < kMaxPasses; ++pass) {
@@ -325,8 +322,7 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
       if (taken[f.t] == stamp || taken[flipper.neighbors()[f.t][f.side]] == stamp) continue;
       const auto reach = flipper.reach(f);
       // A better flip changed one of the triangles this one reads (and so its gain).
-      if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; }))
-        continue;
+      if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; })) continue;
       for (const int32_t x : reach)
         if (x != kNone) taken[x] = stamp;
       if (!flipper.apply(f)) continue;
