@@ -32,7 +32,6 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
-  src/retriangulate/flip_pending.cpp
   src/retriangulate/remesh_pending.cpp
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
