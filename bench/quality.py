@@ -1258,8 +1258,9 @@ def write_doc(args, results, skipped, started, wall_s, path):
     return sections
 
 
-# Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py).
-KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples")
+# Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py, bench/flip_probe).
+KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples",
+                 "## Flipping toward the field")
 
 
 def kept_sections(path):

@@ -1,20 +1,24 @@
-// Flipping interior edges so that each triangle is as near as it can be to half of a field-aligned square
-// (issue 13 item 2; retriangulate.hpp).
+// Flipping interior edges so that the triangles can form better quads (issue 13 item 2; retriangulate.hpp).
 //
-// The cost of a triangle is eq. 8's score of the parallelogram it makes with its own copy turned 180° about the
-// midpoint of its longest side: the quad it would form with an ideal partner across that side. A half-square whose
-// legs follow the field's two arms costs 0 (its parallelogram is an aligned square); an equilateral triangle costs
-// what the 60° rhombus does. An interior edge is flipped where that lowers the cost of its two triangles by more
-// than kMinGain: the sum over the mesh falls with every flip, so the flips end (a triangulation is never met twice).
-// A flip's gain reads its two triangles alone, so flips of distinct triangles are independent: each pass scores
-// every edge whose triangles changed in the last one (on a few threads), then flips the best of them that share no
-// triangle, best first. Ties by (triangle, side): the result does not depend on the thread count.
+// A triangle's value is the least eq. 8 score of the quads it can form with its neighbours (kNoQuad without one):
+// what the pairing could give it at best. A flip of edge a–b, shared by t = (a, b, c) and m = (b, a, d), keeps the
+// quad of t and m (cut along c–d instead) but changes the four quads across the quad's sides, so it changes the
+// values of t, m and their four outer neighbours, and reads nothing further: its gain is the fall of those six
+// values. An edge is flipped where that gain exceeds kMinGain, so the sum over the mesh falls with every flip and the
+// flips end (no triangulation is met twice). Criteria by the field's frame alone (each triangle toward half of an
+// aligned square) did worse on gmsh's meshes: docs/QUALITY.md, "Flipping toward the field".
+//
+// Passes: each scores every edge whose gain may have changed (both triangles within two steps of a flip of the last
+// pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
+// of this pass already touched (its gain would be stale). Ties by (triangle, side): the result does not depend on the
+// thread count. The mesh is written once at the end, so a cancelled run leaves it as it was.
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
 // for sure (certain_orientation) or whose new triangles would have a corner sine below kMinSine. On a surface, only
 // a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
-// that exists already.
+// that exists already. The field is read on the input triangle each triangle replaced (the field may be a view of
+// the input's triangles, which stay as they were until the end).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
