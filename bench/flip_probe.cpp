@@ -4,7 +4,7 @@
 // Run: build/bench/flip_probe MESH FIELD_SPEC [WEIGHT]  (WEIGHT: a of eq. 8, 0.5)
 // Prints one JSON object: the flips made and their time (the retriangulate stage), and for each of `repair` and
 // `flip+repair` the quads, triangles left, mean e_g and e_d, the smallest scaled Jacobian, the elements with one
-// ≤ 0 and the conversion's time (timings total, ms).
+// ≤ 0, the conversion's time (timings total, ms) and its stages' (both passes' summed for flip+repair).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,9 +20,12 @@ void print_row(const char* name, const ConvertResult& r, bool last) {
   const Metrics& m = r.metrics;
   std::printf(
       "  \"%s\": {\"quads\": %zu, \"triangles\": %zu, \"e_g\": %.4f, \"e_d\": %.4f, \"min_sj\": %.4f, "
-      "\"inverted\": %zu, \"ms\": %.1f}%s\n",
-      name, m.quads, m.triangles, m.mean_e_g, m.mean_e_d, m.min_scaled_jacobian, m.inverted_elements, r.total_ms,
-      last ? "" : ",");
+      "\"inverted\": %zu, \"ms\": %.1f, \"stage_ms\": {",
+      name, m.quads, m.triangles, m.mean_e_g, m.mean_e_d, m.min_scaled_jacobian, m.inverted_elements, r.total_ms);
+  for (size_t s = 0; s < kStageCount; ++s)
+    std::printf("%s\"%s\": %.1f", s > 0 ? ", " : "", std::string(stage_name(static_cast<Stage>(s))).c_str(),
+                r.stage_ms[s]);
+  std::printf("}}%s\n", last ? "" : ",");
 }
 
 }  // namespace
