@@ -21,6 +21,7 @@ add_library(quadify_core
   src/quality.cpp
   src/pairing.cpp
   src/pairing_strategy.cpp
+  src/retriangulate/flip.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
   src/spatial_order.cpp
@@ -31,7 +32,6 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
-  src/retriangulate/flip_pending.cpp
   src/retriangulate/remesh_pending.cpp
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
