@@ -64,3 +64,7 @@ if(CGAL_FOUND)
   target_compile_definitions(cdt_bench PRIVATE QUADIFY_BENCH_CGAL)
   target_link_libraries(cdt_bench PRIVATE CGAL::CGAL)
 endif()
+
+# Repair before and after flip_toward_field on one mesh and field, side by side (docs/QUALITY.md, issue 13 item 2).
+add_executable(flip_probe flip_probe.cpp)
+target_link_libraries(flip_probe PRIVATE quadify_client_lib)

@@ -654,6 +654,28 @@ def per_field(results, methods, judge):
     return lines, oks
 
 
+def time_at_1m(results, method, base, factor, smoothings, extra=lambda row: ""):
+    """Per 1M mesh: `method`'s time at most `factor` × `base`'s, each field and smoothing (lines, oks)."""
+    lines, oks = [], []
+    for res in results:
+        if res["size"] < 1000000:
+            continue
+        parts, mesh_ok = [], True
+        for spec in res["fields"]:
+            for sm in smoothings:
+                a, b = find(res["rows"], method, spec, sm), find(res["rows"], base, spec, sm)
+                if not (a and b):
+                    continue
+                ok = a["ms"] <= factor * b["ms"]
+                mesh_ok &= ok
+                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {a['ms']:.0f} vs {b['ms']:.0f} ms "
+                             f"(×{a['ms'] / b['ms']:.2f}{extra(a)}){'' if ok else ' ✗'}")
+        if parts:
+            oks.append(mesh_ok)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
+    return lines or ["- n/a: no mesh of 1M triangles in this run"], oks
+
+
 def evaluate(results):
     """The targets of issue 4: a list of (title, [lines]) with PASS/FAIL and the figures."""
     sections = []
@@ -856,27 +878,8 @@ def evaluate(results):
         lines, oks)
 
     # 5a repair time vs greedy at 1M
-    lines, oks = [], []
-    for res in results:
-        if res["size"] < 1000000:
-            continue
-        label = f"{res['name']} {size_label(res['size'])}"
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            for sm in (False, True):
-                g, r = find(res["rows"], "greedy", spec, sm), find(res["rows"], "repair", spec, sm)
-                if not (g and r):
-                    continue
-                ok = r["ms"] <= 1.5 * g["ms"]
-                mesh_ok &= ok
-                parts.append(f"{spec.split(':')[0]}{'/s' if sm else ''} {r['ms']:.0f} vs {g['ms']:.0f} ms "
-                             f"(×{r['ms'] / g['ms']:.2f}){'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {label}: {verdict(mesh_ok)} — " + "; ".join(parts))
-    if not lines:
-        lines.append("- n/a: no mesh of 1M triangles in this run")
-    else:
+    lines, oks = time_at_1m(results, "repair", "greedy", 1.5, (False, True))
+    if oks:
         lines.append("- Each time is the faster of two conversions through the server (`--time-twice-from`), while the "
                      "machine may be shared (see the date line); `docs/PERFORMANCE.md` has best-of-three runs of the "
                      "core alone on a quiet machine.")
@@ -956,24 +959,8 @@ def evaluate_retriangulation(results):
                      "(checked on the written triangulation), no scaled Jacobian ≤ 0", lines, oks))
 
     # flip at 1M within 2x repair's time
-    lines, oks = [], []
-    for res in results:
-        if res["size"] < 1000000:
-            continue
-        parts, mesh_ok = [], True
-        for spec in res["fields"]:
-            f, r = find(res["rows"], "flip", spec), find(res["rows"], "repair", spec)
-            if not (f and r):
-                continue
-            ok = f["ms"] <= 2 * r["ms"]
-            mesh_ok &= ok
-            parts.append(f"{spec.split(':')[0]} {f['ms']:.0f} vs {r['ms']:.0f} ms (×{f['ms'] / r['ms']:.2f}; the "
-                         f"flips {f.get('retriangulate_ms', 0):.0f} ms){'' if ok else ' ✗'}")
-        if parts:
-            oks.append(mesh_ok)
-            lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
-    if not lines:
-        lines.append("- n/a: no mesh of 1M triangles in this run")
+    lines, oks = time_at_1m(results, "flip", "repair", 2.0, (False,),
+                            lambda f: f"; the flips {f.get('retriangulate_ms', 0):.0f} ms")
     sections.append(("flip + repair at 1M triangles within 2 × repair's time (timings_ms.total, the faster of two)",
                      lines, oks))
 
@@ -1047,6 +1034,23 @@ def evaluate_retriangulation(results):
 SUSPECT = set()  # (mesh label, method, field, smoothed) whose metrics e_d is 0 while convert's is not
 
 
+def bound_run(args, cmd, what):
+    """target_bound's JSON for cmd and the commit it was computed at: from WORK/bounds when an earlier run computed
+    the very same command (same mesh file, field and ceilings; unless --fresh-bounds), else computed now and kept."""
+    import hashlib
+    key = hashlib.sha1(json.dumps(cmd[1:]).encode()).hexdigest()[:16]
+    path = os.path.join(args.work, "bounds", key + ".json")
+    if not getattr(args, "fresh_bounds", False) and os.path.exists(path):
+        kept = read_json(path)
+        if kept.get("cmd") == cmd[1:]:
+            return kept["out"], kept["git_head"]
+    out, head = json.loads(run(cmd, 3600, what).stdout), git_head()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump({"cmd": cmd[1:], "out": out, "git_head": head}, f)
+    return out, head
+
+
 def compute_bounds(args, results):
     """bench/target_bound for the analytic fields of every mesh gmsh blossom ran on (targets 1c and 1d)."""
     binary = os.path.join(args.build, "bench", "target_bound")
@@ -1056,8 +1060,8 @@ def compute_bounds(args, results):
     for res in results:
         tris = res["info"]["triangles"]
         if res["size"] <= args.optimal_max:
-            res["max_pairs"] = json.loads(run([binary, res["path"], res["fields"][0], "--max-pairs"], 3600,
-                                              f"target_bound --max-pairs {res['name']}").stdout)["max_pairs"]
+            res["max_pairs"] = bound_run(args, [binary, res["path"], res["fields"][0], "--max-pairs"],
+                                         f"target_bound --max-pairs {res['name']}")[0]["max_pairs"]
         min_quads = -(-(tris - int(0.005 * tris)) // 2)
         res["bounds"] = {}
         for spec in res["fields"]:
@@ -1069,17 +1073,16 @@ def compute_bounds(args, results):
             r = find(res["rows"], "repair", spec)
             check = None
             if r:
-                check = json.loads(run([binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
-                                        "1"], 3600, f"target_bound self-check {res['name']} {spec}").stdout)["bound"]
+                check = bound_run(args, [binary, res["path"], spec, repr(r["e_g"]), repr(r["e_d"]), str(r["quads"]),
+                                         "1"], f"target_bound self-check {res['name']} {spec}")[0]["bound"]
             for key, ceiling in BOUND_CEILINGS.items():
                 cmd = [binary, res["path"], spec, repr(1.05 * b["e_g"]), repr(ceiling(b, g)), str(min_quads),
                        "9" if tris <= 20000 else "3"]
-                out = run(cmd, 3600, f"target_bound {res['name']} {spec}").stdout
-                log(f"  bound {key} {res['name']} {size_label(res['size'])} {spec}: {out.strip()}")
-                bound = json.loads(out)
+                bound, head = bound_run(args, cmd, f"target_bound {res['name']} {spec}")
+                log(f"  bound {key} {res['name']} {size_label(res['size'])} {spec}: {json.dumps(bound)}")
                 if check is not None:
                     bound["self_check"] = check
-                bound["git_head"] = git_head()
+                bound["git_head"] = head
                 res["bounds"].setdefault(key, {})[spec] = bound
 
 
@@ -1271,8 +1274,9 @@ def write_doc(args, results, skipped, started, wall_s, path):
     return sections
 
 
-# Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py).
-KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples")
+# Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py, bench/flip_probe).
+KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples",
+                 "## Flipping toward the field")
 
 
 def kept_sections(path):
@@ -1319,6 +1323,8 @@ def main():
                     help="from this size, greedy and repair convert twice and the faster time is kept")
     ap.add_argument("--keep-max", type=parse_size, default=20000, help="delete quadify outputs above this size")
     ap.add_argument("--fresh-gmsh", action="store_true", help="redo gmsh recombinations even if cached")
+    ap.add_argument("--fresh-bounds", action="store_true",
+                    help="recompute every target_bound (else one kept from an earlier run of the same command is used)")
     ap.add_argument("--convert-timeout", type=float, default=40, help="seconds per convert per 100k triangles")
     ap.add_argument("--metrics-timeout", type=float, default=60, help="seconds per metrics per 100k triangles")
     ap.add_argument("--gmsh-timeout", type=float, default=900, help="seconds per gmsh child")

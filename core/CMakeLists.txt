@@ -21,6 +21,7 @@ add_library(quadify_core
   src/quality.cpp
   src/pairing.cpp
   src/pairing_strategy.cpp
+  src/retriangulate/flip.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
   src/spatial_order.cpp
@@ -31,7 +32,6 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
-  src/retriangulate/flip_pending.cpp
   src/retriangulate/remesh_pending.cpp
   src/retriangulate/predicates.cpp
   src/retriangulate/cdt.cpp

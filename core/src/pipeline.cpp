@@ -30,6 +30,12 @@ class StageClock {
     lap_ = t;
   }
   void finish() { result_.total_ms = ms(start_, now()); }
+  // The result, ended with `status` and the total time.
+  ConvertResult stop(Status status) {
+    result_.status = std::move(status);
+    finish();
+    return std::move(result_);
+  }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -101,11 +107,7 @@ bool field_reads_points_only(const FieldOptions& field) {
 ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult result;
   StageClock clock(result);
-  auto stop = [&](Status status) {
-    result.status = std::move(status);
-    clock.finish();
-    return std::move(result);
-  };
+  auto stop = [&](Status status) { return clock.stop(std::move(status)); };
   auto cancelled = [&](Stage stage) {
     return stop(Status::cancelled("cancelled during " + std::string(stage_name(stage))));
   };
@@ -182,10 +184,9 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
       {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   candidates = {};
-  Pairing& pairing = paired.pairing;
   const size_t dropped = paired.all_candidates
                              ? 0
-                             : drop_invalid_pairs(mesh, adjacency, check.planar, pairing, options.threads,
+                             : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads,
                                                   paired.candidate_mates.empty() ? nullptr : &paired.candidate_mates);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
@@ -196,7 +197,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 
   const bool on_surface = !check.planar;
   const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
-  QuadMesh dominant = assemble(mesh, adjacency, pairing, input_triangle, options.threads);
+  QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
   paired = {};
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
@@ -251,11 +252,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult first;
   StageClock clock(first);
-  auto stop = [&](Status status) {
-    first.status = std::move(status);
-    clock.finish();
-    return std::move(first);
-  };
+  auto stop = [&](Status status) { return clock.stop(std::move(status)); };
   FaultList option_faults;
   check_options(options, option_faults);
   MeshCheck check = validate_and_orient(input, control, options.threads);
@@ -288,11 +285,13 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
   check.adjacency = {};
   field = {};
   if (!status.is_ok()) return stop(status);
+  TriMesh second_input = retriangulated;  // the result keeps the triangulation, the second pass consumes its copy
   clock.lap(Stage::kRetriangulate);
+  clock.finish();  // the first pass's total; the second pass times itself
 
   ConvertOptions rest = options;
   rest.retriangulate = Retriangulation::kNone;
-  ConvertResult result = run(retriangulated, rest, control);
+  ConvertResult result = run(std::move(second_input), rest, control);
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,
@@ -301,7 +300,6 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
                          result.status.message()};
   }
   for (size_t s = 0; s < kStageCount; ++s) result.stage_ms[s] += first.stage_ms[s];
-  clock.finish();
   result.total_ms += first.total_ms;
   result.warnings.insert(result.warnings.begin(), first.warnings.begin(), first.warnings.end());
   result.retriangulated = std::move(retriangulated);

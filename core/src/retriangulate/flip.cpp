@@ -1,0 +1,348 @@
+// Flipping interior edges so that the triangles can form better quads (issue 13 item 2; retriangulate.hpp).
+//
+// A triangle's value is the least eq. 8 score of the quads it can form with its neighbours (kNoQuad without one):
+// what the pairing could give it at best. A flip of edge a–b, shared by t = (a, b, c) and m = (b, a, d), keeps the
+// quad of t and m (cut along c–d instead) but changes the four quads across the quad's sides, so it changes the
+// values of t, m and their four outer neighbours, and reads nothing further: its gain is the fall of those six
+// values. An edge is flipped where that gain exceeds kMinGain, so the sum over the mesh falls with every flip and the
+// flips end (no triangulation is met twice). Criteria by the field's frame alone (each triangle toward half of an
+// aligned square) did worse on gmsh's meshes: docs/QUALITY.md, "Flipping toward the field".
+//
+// Passes: each scores every edge whose gain may have changed (both triangles within two steps of a flip of the last
+// pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
+// of this pass already touched (its gain would be stale). Ties by (triangle, side): the result does not depend on the
+// thread count. The mesh is written once at the end, so a cancelled run leaves it as it was.
+//
+// Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
+// whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
+// for sure (certain_orientation) or whose new triangles would have a corner sine below kMinSine. On a surface, only
+// a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
+// that exists already. The field is read on the input triangle each triangle replaced (the field may be a view of
+// the input's triangles, which stay as they were until the end).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+#include "parallel.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/retriangulate.hpp"
+#include "quadify/surface.hpp"
+
+namespace quadify {
+namespace {
+
+constexpr double kMinGain = 1e-9;         // a flip lowers its two triangles' cost by more than this
+constexpr double kMinSine = 1e-3;         // every corner of a new triangle is wider than about 0.06°
+constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
+constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
+constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
+
+uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
+
+int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
+  for (int s = 0; s < 3; ++s)
+    if (neighbor[s] == t) return s;
+  return -1;
+}
+
+// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the scores
+// of the five quads it makes possible: across the new edge c–d, and across the four sides of its quad, in the order
+// (c, a), (a, d), (d, b), (b, c).
+struct Flip {
+  double gain;
+  Index t;
+  int side;
+  std::array<double, 5> scores;
+};
+
+class Flipper {
+ public:
+  Flipper(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+          const RetriangulationContext& context)
+      : vertices_(mesh.vertices),
+        regions_(mesh.regions),
+        field_(field),
+        weight_(context.weight),
+        planar_(field.is_planar()),
+        cos_max_warp_(std::cos(std::min(kMaxSurfaceWarpDeg, context.max_dihedral_deg) * std::numbers::pi / 180)),
+        cos_candidate_warp_(
+            context.max_dihedral_deg >= 180 ? -2.0 : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
+        triangles_(mesh.triangles),
+        neighbor_(adjacency.neighbor),
+        origin_(mesh.triangles.size()),
+        score_(mesh.triangles.size()) {
+    for (size_t t = 0; t < origin_.size(); ++t) origin_[t] = static_cast<int32_t>(t);
+    for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
+    if (!planar_) {
+      for (const TaggedEdge& e :
+           feature_edges(adjacency, triangle_normals(mesh, context.threads), context.max_dihedral_deg, context.threads))
+        locked_.push_back(edge_key(e.v0, e.v1));
+    }
+    std::sort(locked_.begin(), locked_.end());
+  }
+
+  std::vector<std::array<Index, 3>>& triangles() { return triangles_; }
+  const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
+  size_t size() const { return triangles_.size(); }
+
+  // Every side's score, each scored once from its triangle numbered lower.
+  void score_all(int threads) {
+    detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t m = neighbor_[t][s];
+          if (m == kNone || static_cast<size_t>(m) > t)
+            score_[t][s] = score_across(triangles_[t], s, static_cast<Index>(t), m);
+        }
+    });
+    detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t)
+        for (int s = 0; s < 3; ++s) {
+          const int32_t m = neighbor_[t][s];
+          if (m != kNone && static_cast<size_t>(m) < t)
+            score_[t][s] = score_[m][side_of(neighbor_[m], static_cast<int32_t>(t))];
+        }
+    });
+  }
+
+  // The flip of side k of t, if it is allowed and gains more than kMinGain.
+  std::optional<Flip> evaluate(Index t, int k) const {
+    const int32_t m = neighbor_[t][k];
+    const auto& T = triangles_[t];
+    const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3];
+    if (is_locked(t, m, a, b)) return std::nullopt;
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
+    if (j < 0) return std::nullopt;
+    const Index d = triangles_[m][(j + 2) % 3];
+    if (d == c || !flippable(a, b, c, d)) return std::nullopt;
+    const std::array<int32_t, 4> outer = {neighbor_[t][(k + 2) % 3], neighbor_[m][(j + 1) % 3],
+                                          neighbor_[m][(j + 2) % 3], neighbor_[t][(k + 1) % 3]};
+    for (int i = 0; i < 4; ++i)  // distinct (always so in the plane)
+      for (int i2 = 0; i2 < i; ++i2)
+        if (outer[i] != kNone && outer[i] == outer[i2]) return std::nullopt;
+    // The new triangles, with sides (c, a), (a, d), (d, c) and (d, b), (b, c), (c, d).
+    const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};
+    Flip f{0, t, k, {}};
+    f.scores[0] = score_[t][k];  // the same quad, cut the other way
+    f.scores[1] = score_across(new_t, 0, t, outer[0]);
+    f.scores[2] = score_across(new_t, 1, t, outer[1]);
+    f.scores[3] = score_across(new_m, 0, static_cast<Index>(m), outer[2]);
+    f.scores[4] = score_across(new_m, 1, static_cast<Index>(m), outer[3]);
+    double before = value(t) + value(static_cast<Index>(m)), after = 0;
+    after += std::min({f.scores[0], f.scores[1], f.scores[2]});
+    after += std::min({f.scores[0], f.scores[3], f.scores[4]});
+    const std::array<Index, 4> facing = {t, static_cast<Index>(m), static_cast<Index>(m), t};
+    for (int i = 0; i < 4; ++i) {
+      if (outer[i] == kNone) continue;
+      const auto o = static_cast<Index>(outer[i]);
+      before += value(o);
+      const int s = side_of(neighbor_[o], static_cast<int32_t>(facing[i]));
+      double v = f.scores[i + 1];
+      for (int s2 = 0; s2 < 3; ++s2)
+        if (s2 != s) v = std::min(v, score_[o][s2]);
+      after += v;
+    }
+    f.gain = before - after;
+    if (!(f.gain > kMinGain)) return std::nullopt;
+    return f;
+  }
+
+  // The triangles whose scores a flip reads and changes: t, its neighbour across the edge, and theirs.
+  std::array<int32_t, 6> reach(const Flip& f) const {
+    const auto m = static_cast<Index>(neighbor_[f.t][f.side]);
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(f.t));
+    return {static_cast<int32_t>(f.t),        static_cast<int32_t>(m),   neighbor_[f.t][(f.side + 1) % 3],
+            neighbor_[f.t][(f.side + 2) % 3], neighbor_[m][(j + 1) % 3], neighbor_[m][(j + 2) % 3]};
+  }
+
+  // Makes the flip unless (on a surface) its new edge exists already; false then.
+  bool apply(const Flip& f) {
+    const Index t = f.t;
+    const int k = f.side;
+    const auto m = static_cast<Index>(neighbor_[t][k]);
+    const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
+    const auto T = triangles_[t], M = triangles_[m];
+    const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3], d = M[(j + 2) % 3];
+    if (!planar_ && edge_exists(t, c, d)) return false;
+    const int32_t n_bc = neighbor_[t][(k + 1) % 3], n_ca = neighbor_[t][(k + 2) % 3];
+    const int32_t n_ad = neighbor_[m][(j + 1) % 3], n_db = neighbor_[m][(j + 2) % 3];
+    triangles_[t] = {c, a, d};  // sides (c, a), (a, d), (d, c)
+    triangles_[m] = {d, b, c};  // sides (d, b), (b, c), (c, d)
+    neighbor_[t] = {n_ca, n_ad, static_cast<int32_t>(m)};
+    neighbor_[m] = {n_db, n_bc, static_cast<int32_t>(t)};
+    score_[t] = {f.scores[1], f.scores[2], f.scores[0]};
+    score_[m] = {f.scores[3], f.scores[4], f.scores[0]};
+    repoint(n_ca, t, t, f.scores[1]);
+    repoint(n_ad, m, t, f.scores[2]);
+    repoint(n_db, m, m, f.scores[3]);
+    repoint(n_bc, t, m, f.scores[4]);
+    return true;
+  }
+
+ private:
+  // The best quad a triangle can form: the least of its sides' scores.
+  double value(Index t) const { return std::min({score_[t][0], score_[t][1], score_[t][2]}); }
+
+  // Eq. 8's score of the quad of triangle `tri` (t's corners, now or after a flip) and t's neighbour m across side s
+  // (kNoQuad: none can form there).
+  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
+    const Index from = tri[s], to = tri[(s + 1) % 3], apex = tri[(s + 2) % 3];
+    if (is_locked(t, m, from, to)) return kNoQuad;
+    Index other = triangles_[m][0];
+    for (Index v : triangles_[m])
+      if (v != from && v != to) other = v;
+    const auto score = quad_score({vertices_[apex], vertices_[from], vertices_[other], vertices_[to]}, field_, weight_,
+                                  origin_[t], origin_[m], cos_candidate_warp_);
+    return score ? *score : kNoQuad;
+  }
+
+  bool is_locked(Index t, int32_t m, Index a, Index b) const {
+    if (m == kNone) return true;
+    if (!regions_.empty() && regions_[t] != regions_[m]) return true;
+    return std::binary_search(locked_.begin(), locked_.end(), edge_key(a, b));
+  }
+
+  // Whether the quad (c, a, d, b) of t = (a, b, c) and its neighbour (b, a, d) may be cut along c–d instead: strictly
+  // convex for sure (the four corner triangles turn left beyond doubt), its new triangles' every corner sine at least
+  // kMinSine; on a surface, read in its best-fit plane, nearly flat, and the new triangles facing the old ones' way.
+  bool flippable(Index a, Index b, Index c, Index d) const {
+    const std::array<Point3, 4> q3 = {vertices_[c], vertices_[a], vertices_[d], vertices_[b]};
+    Quad q;
+    if (planar_) {
+      for (int i = 0; i < 4; ++i) q[i] = xy(q3[i]);
+    } else {
+      if (warp_exceeds(q3, cos_max_warp_)) return false;
+      q = in_frame(quad_frame(q3), q3);
+    }
+    for (int i = 0; i < 4; ++i)
+      if (certain_orientation(q[i], q[(i + 1) % 4], q[(i + 2) % 4]) <= 0) return false;
+    // New triangles (c, a, d) = (q0, q1, q2) and (d, b, c) = (q2, q3, q0).
+    for (int base : {0, 2}) {
+      const Point2 &u = q[base], &v = q[base + 1], &w = q[(base + 2) % 4];
+      const Point2 corner[3] = {u, v, w};
+      for (int i = 0; i < 3; ++i) {
+        const Point2 next = corner[(i + 1) % 3] - corner[i], prev = corner[(i + 2) % 3] - corner[i];
+        if (!(cross(next, prev) >= kMinSine * next.norm() * prev.norm())) return false;
+      }
+    }
+    if (!planar_) {
+      const Point3 n_old = triangle_normal(q3[1], q3[3], q3[0]) + triangle_normal(q3[3], q3[1], q3[2]);
+      if (!(triangle_normal(q3[0], q3[1], q3[2]).dot(n_old) > 0) ||
+          !(triangle_normal(q3[2], q3[3], q3[0]).dot(n_old) > 0))
+        return false;
+    }
+    return true;
+  }
+
+  // Whether edge c–d exists: a walk around c's triangles from t (which holds c) both ways.
+  bool edge_exists(Index t, Index c, Index d) const {
+    for (int direction = 0; direction < 2; ++direction) {
+      int32_t at = static_cast<int32_t>(t);
+      for (size_t steps = 0; at != kNone && steps < triangles_.size(); ++steps) {
+        const auto& tri = triangles_[at];
+        int i = 0;
+        while (tri[i] != c) ++i;
+        if (tri[(i + 1) % 3] == d || tri[(i + 2) % 3] == d) return true;
+        // Counter-clockwise about c: across side (i + 2) = (prev, c); clockwise: across side i = (c, next).
+        at = neighbor_[at][direction == 0 ? (i + 2) % 3 : i];
+        if (at == static_cast<int32_t>(t)) return false;  // all the way round
+      }
+    }
+    return false;
+  }
+
+  // Neighbour `neighbour` of `from` now faces `to` across that side, whose quad scores `score`.
+  void repoint(int32_t neighbour, Index from, Index to, double score) {
+    if (neighbour == kNone) return;
+    const int s = side_of(neighbor_[neighbour], static_cast<int32_t>(from));
+    neighbor_[neighbour][s] = static_cast<int32_t>(to);
+    score_[neighbour][s] = score;
+  }
+
+  const std::vector<Point3>& vertices_;
+  const std::vector<int32_t>& regions_;
+  const FieldView& field_;
+  const double weight_;
+  const bool planar_;
+  const double cos_max_warp_;                    // a flip's quad folds less than this
+  const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
+  std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
+  std::vector<std::array<int32_t, 3>> neighbor_;
+  std::vector<int32_t> origin_;  // the input triangle whose field values a triangle reads (the one it replaced)
+  std::vector<std::array<double, 3>> score_;  // of the quad across each side
+  std::vector<uint64_t> locked_;              // sorted edge keys never flipped
+};
+
+}  // namespace
+
+Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+                         const RetriangulationContext& context, RetriangulationStats& stats) {
+  stats.edges_flipped = 0;
+  const RunControl no_control;
+  const RunControl& control = context.control != nullptr ? *context.control : no_control;
+  const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
+  const size_t n = mesh.triangles.size();
+  Flipper flipper(mesh, adjacency, field, context);
+  flipper.score_all(context.threads);
+  std::vector<uint8_t> dirty(n, 1);   // triangles whose edges are scored in the next pass
+  std::vector<uint32_t> taken(n, 0);  // the pass that last flipped a triangle (+1)
+  std::vector<std::vector<Flip>> per_block(detail::block_count(n));
+  std::vector<Flip> flips;
+  for (size_t pass = 0; pass < kMaxPasses; ++pass) {
+    if (cancelled()) return Status::cancelled("cancelled while flipping edges");
+    std::atomic<bool> stop{false};
+    const auto& neighbor = flipper.neighbors();
+    detail::for_each_block(n, context.threads, [&](size_t block, size_t begin, size_t end) {
+      auto& local = per_block[block];
+      local.clear();
+      if (stop.load(std::memory_order_relaxed)) return;
+      if (cancelled()) {
+        stop = true;
+        return;
+      }
+      for (size_t t = begin; t < end; ++t) {
+        for (int k = 0; k < 3; ++k) {
+          const int32_t m = neighbor[t][k];
+          if (m == kNone || static_cast<size_t>(m) < t || !(dirty[t] || dirty[m])) continue;
+          if (const auto f = flipper.evaluate(static_cast<Index>(t), k)) local.push_back(*f);
+        }
+      }
+    });
+    if (stop) return Status::cancelled("cancelled while flipping edges");
+    flips.clear();
+    for (const auto& local : per_block) flips.insert(flips.end(), local.begin(), local.end());
+    if (flips.empty()) break;
+    std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {
+      if (x.gain != y.gain) return x.gain > y.gain;
+      return x.t != y.t ? x.t < y.t : x.side < y.side;
+    });
+    std::fill(dirty.begin(), dirty.end(), 0);
+    const auto stamp = static_cast<uint32_t>(pass + 1);
+    size_t made = 0;
+    for (const Flip& f : flips) {
+      // Its triangles as they were when it was scored, unless a flip of this pass changed one of them.
+      if (taken[f.t] == stamp || taken[flipper.neighbors()[f.t][f.side]] == stamp) continue;
+      const auto reach = flipper.reach(f);
+      // A better flip changed one of the triangles this one reads (and so its gain).
+      if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; })) continue;
+      for (const int32_t x : reach)
+        if (x != kNone) taken[x] = stamp;
+      if (!flipper.apply(f)) continue;
+      for (const int32_t x : reach) {  // the edges whose gain it changed: those of these triangles and their neighbours
+        if (x == kNone) continue;
+        dirty[x] = 1;
+        for (const int32_t y : flipper.neighbors()[x])
+          if (y != kNone) dirty[y] = 1;
+      }
+      ++made;
+    }
+    stats.edges_flipped += made;
+    if (made == 0) break;
+  }
+  mesh.triangles = std::move(flipper.triangles());
+  return Status::ok();
+}
+
+}  // namespace quadify
