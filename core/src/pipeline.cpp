@@ -104,7 +104,10 @@ bool field_reads_points_only(const FieldOptions& field) {
          field.source == FieldSource::kDirection;
 }
 
-ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control) {
+// `planar_field`: a field of the plane already built for this domain (a retriangulation's first pass), read by point
+// instead of building the options' field again; null: built here.
+ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control,
+                  const DirectionField* planar_field = nullptr) {
   ConvertResult result;
   StageClock clock(result);
   auto stop = [&](Status status) { return clock.stop(std::move(status)); };
@@ -153,7 +156,9 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   MeshField field;
   const SurfaceFieldContext field_context{options.max_dihedral_deg, &result.warnings};
   Status field_status;
-  if (ordered && !field_reads_points_only(options.field)) {
+  if (planar_field && check.planar) {
+    field = *planar_field;
+  } else if (ordered && !field_reads_points_only(options.field)) {
     // The input's own numbering (the vertices lent for the while): a planar field, read by point afterwards.
     TriMesh in_input_order;
     in_input_order.vertices = std::move(input.vertices);
@@ -283,7 +288,10 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
     input = {};
   }
   check.adjacency = {};
-  field = {};
+  // A field of the plane is read by point: the second pass reads it as built here, on the user's own mesh. (A field
+  // on a surface's triangles or vertices is built again on the new triangulation.)
+  const DirectionField* planar_field = std::get_if<DirectionField>(&field);
+  if (!planar_field) field = {};
   if (!status.is_ok()) return stop(status);
   TriMesh second_input = retriangulated;  // the result keeps the triangulation, the second pass consumes its copy
   clock.lap(Stage::kRetriangulate);
@@ -291,7 +299,7 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
 
   ConvertOptions rest = options;
   rest.retriangulate = Retriangulation::kNone;
-  ConvertResult result = run(std::move(second_input), rest, control);
+  ConvertResult result = run(std::move(second_input), rest, control, planar_field);
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,

@@ -22,6 +22,28 @@ def _boundary_edges(points, triangles):
     return {frozenset((tuple(points[a]), tuple(points[b]))) for a, b in pairs[counts == 1]}
 
 
+@pytest.mark.parametrize("method", ["flip"])
+def test_the_sources_index_the_returned_triangulation(client, plate, method):
+    points, triangles = plate
+    result = client.convert(points, triangles, field=quadify.Uniform(30), retriangulate=method)
+    paired = result.retriangulated
+    assert paired is not None
+    if method == "flip":
+        np.testing.assert_array_equal(paired.vertices, points)  # every vertex where it was
+        assert len(paired.triangles) == len(triangles) and paired.edges_flipped > 0
+    else:
+        assert paired.vertices_added > 0
+    np.testing.assert_array_equal(result.vertices, paired.vertices)  # no split, no smoothing
+    sources = np.concatenate([result.quad_sources.ravel(), result.triangle_sources])
+    np.testing.assert_array_equal(np.sort(sources), np.arange(len(paired.triangles)))
+    for quad, (a, b) in zip(result.quads, result.quad_sources):
+        assert set(quad.tolist()) == set(paired.triangles[a].tolist()) | set(paired.triangles[b].tolist())
+    areas = polygon_areas(paired.vertices, paired.triangles)
+    assert (areas > 0).all()
+    assert areas.sum() == pytest.approx(np.abs(polygon_areas(points, triangles)).sum(), rel=1e-12)
+    assert _boundary_edges(paired.vertices, paired.triangles) == _boundary_edges(points, triangles)
+
+
 def test_without_retriangulation_none_comes_back(client, plate):
     points, triangles = plate
     assert client.convert(points, triangles).retriangulated is None

@@ -2,7 +2,11 @@
 // remesh make is tested in flip_test.cpp and remesh_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <set>
 #include <string>
+#include <utility>
 
 #include "fixtures.hpp"
 #include "quadify/option_names.hpp"
@@ -94,6 +98,103 @@ TEST(Retriangulate, MeshFaultsAreReportedBeforeAnyRetriangulation) {
     EXPECT_EQ(result.status.faults()[0].kind, FaultKind::kRepeatedVertex);
     EXPECT_EQ(result.status.faults()[0].index, 4);
     EXPECT_TRUE(result.retriangulated.triangles.empty());
+  }
+}
+
+// What the conversion makes of a retriangulation, whatever it is: the result carries the triangulation it paired,
+// whose triangles the element sources index (each source once; a quad's corners are its two sources' corners, cut
+// along q1–q3), covering the input's area region by region, with the input's boundary kept.
+TEST(Retriangulate, TheElementSourcesIndexTheTriangulationThatWasPaired) {
+  TriMesh mesh = testing::perturbed_grid(14, 10, 0.2, 5);
+  mesh.regions.resize(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {  // two regions: left and right of x = 7
+    const auto& tri = mesh.triangles[t];
+    const double cx = (mesh.vertices[tri[0]].x() + mesh.vertices[tri[1]].x() + mesh.vertices[tri[2]].x()) / 3;
+    mesh.regions[t] = cx < 7 ? 1 : 2;
+  }
+  const auto region_area = [](const TriMesh& m, int32_t region) {
+    double sum = 0;
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+      if (m.regions[t] != region) continue;
+      const auto& tri = m.triangles[t];
+      sum += triangle_signed_area(m.vertices[tri[0]].head<2>(), m.vertices[tri[1]].head<2>(),
+                                  m.vertices[tri[2]].head<2>());
+    }
+    return sum;
+  };
+  for (const Retriangulation method : {Retriangulation::kFlip}) {
+    SCOPED_TRACE(std::string(option_name(method)));
+    ConvertOptions options;
+    options.retriangulate = method;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = Point3(std::cos(0.5), std::sin(0.5), 0);
+    const ConvertResult result = convert(mesh, options);
+    ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+    const TriMesh& paired = result.retriangulated;
+    ASSERT_FALSE(paired.triangles.empty());
+    ASSERT_EQ(paired.regions.size(), paired.triangles.size());
+    if (method == Retriangulation::kFlip) {
+      EXPECT_EQ(paired.vertices, mesh.vertices);
+      EXPECT_EQ(paired.triangles.size(), mesh.triangles.size());
+      EXPECT_GT(result.retriangulation.edges_flipped, 0u);
+    } else {
+      EXPECT_GT(result.retriangulation.vertices_added, 0u);
+    }
+    // The output's vertices are the paired triangulation's (no split, no smoothing).
+    ASSERT_EQ(result.mesh.vertices, paired.vertices);
+    std::vector<int> used(paired.triangles.size(), 0);
+    const auto corners_of = [&](int32_t t) {
+      const auto& tri = paired.triangles[static_cast<size_t>(t)];
+      return std::set<Index>(tri.begin(), tri.end());
+    };
+    for (size_t q = 0; q < result.mesh.quads.size(); ++q) {
+      const auto& quad = result.mesh.quads[q];
+      const auto [a, b] = result.mesh.quad_sources[q];
+      ASSERT_GE(a, 0);
+      ASSERT_GE(b, 0);
+      ++used[a], ++used[b];
+      EXPECT_EQ(corners_of(a), (std::set<Index>{quad[0], quad[1], quad[3]})) << "quad " << q;
+      EXPECT_EQ(corners_of(b), (std::set<Index>{quad[1], quad[2], quad[3]})) << "quad " << q;
+      EXPECT_EQ(paired.regions[a], result.mesh.quad_regions[q]);
+      EXPECT_EQ(paired.regions[b], result.mesh.quad_regions[q]);
+    }
+    for (size_t t = 0; t < result.mesh.triangles.size(); ++t) {
+      const int32_t s = result.mesh.triangle_sources[t];
+      ++used[s];
+      const auto& tri = result.mesh.triangles[t];
+      EXPECT_EQ(corners_of(s), (std::set<Index>(tri.begin(), tri.end())));
+    }
+    EXPECT_EQ(std::count(used.begin(), used.end(), 1), static_cast<long>(used.size()));  // each source once
+    for (const int32_t region : {1, 2}) {
+      const double expected = region_area(mesh, region);
+      EXPECT_NEAR(region_area(paired, region), expected, 1e-11 * expected) << "region " << region;
+    }
+    // Every boundary edge of the input (by its end points' coordinates) is one of the paired triangulation's.
+    const auto boundary_of = [](const TriMesh& m) {
+      const TriAdjacency adjacency = build_adjacency(m);
+      std::set<std::pair<std::array<double, 2>, std::array<double, 2>>> edges;
+      for (size_t t = 0; t < m.triangles.size(); ++t) {
+        for (int k = 0; k < 3; ++k) {
+          if (adjacency.neighbor[t][k] != kNone) continue;
+          const Point3 &p = m.vertices[m.triangles[t][k]], &r = m.vertices[m.triangles[t][(k + 1) % 3]];
+          std::array<double, 2> a{p.x(), p.y()}, b{r.x(), r.y()};
+          edges.insert(std::minmax(a, b));
+        }
+      }
+      return edges;
+    };
+    EXPECT_EQ(boundary_of(paired), boundary_of(mesh));
+  }
+}
+
+TEST(Retriangulate, ACancelledRetriangulationSaysSo) {
+  for (const Retriangulation method : {Retriangulation::kFlip}) {
+    ConvertOptions options;
+    options.retriangulate = method;
+    RunControl control;
+    control.cancelled = [] { return true; };
+    const ConvertResult result = convert(testing::perturbed_grid(20, 20, 0.2, 9), options, control);
+    EXPECT_EQ(result.status.code(), StatusCode::kCancelled) << option_name(method);
   }
 }
 
