@@ -23,6 +23,8 @@ add_library(quadify_core
   src/pairing_strategy.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
+  src/retriangulate/point_placement.cpp
+  src/retriangulate/remesh.cpp
   src/spatial_order.cpp
   src/matching.cpp
   src/split.cpp

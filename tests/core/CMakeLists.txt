@@ -22,6 +22,7 @@ add_executable(core_tests
   regression_test.cpp
   robustness_test.cpp
   surface_test.cpp
+  remesh_test.cpp
 )
 target_link_libraries(core_tests PRIVATE quadify_core quadify_test_fixtures GTest::gtest_main)
 

@@ -1,0 +1,255 @@
+#include "retriangulate/point_placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include "quadify/geometry.hpp"
+
+namespace quadify::detail {
+namespace {
+
+constexpr double kSpacing = 0.7;            // no two points nearer than this·h in the field's L∞ metric
+constexpr double kSegmentClearance = 0.5;   // no new point nearer than this·h to a kept segment
+constexpr double kAlignedDegrees = 10;      // a kept edge within this of the field's cross runs along it
+constexpr int kSizeSmoothing = 3;           // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr double kInsideTolerance = 1e-12;  // barycentric slack of "inside a triangle of the input"
+
+// A uniform grid of square cells over a box: which points and segments lie near a point.
+class CellGrid {
+ public:
+  CellGrid(const BoundingBox<Point2>& box, double cell, size_t max_cells) : origin_(box.lo) {
+    const Point2 size = box.size().cwiseMax(Point2::Constant(1e-300));
+    cell = std::max(cell, std::sqrt(size.x() * size.y() / static_cast<double>(std::max<size_t>(max_cells, 1))));
+    nx_ = static_cast<int>(std::clamp(std::ceil(size.x() / cell), 1.0, 65536.0));
+    ny_ = static_cast<int>(std::clamp(std::ceil(size.y() / cell), 1.0, 65536.0));
+    inverse_ = Point2(nx_ / size.x(), ny_ / size.y());
+  }
+  size_t cells() const { return static_cast<size_t>(nx_) * ny_; }
+  size_t cell_of(const Point2& p) const { return static_cast<size_t>(row(p.y())) * nx_ + column(p.x()); }
+  // fn(cell) for every cell that the box [lo, hi] overlaps.
+  template <typename Fn>
+  void for_cells(const Point2& lo, const Point2& hi, Fn&& fn) const {
+    const int i0 = column(lo.x()), i1 = column(hi.x()), j0 = row(lo.y()), j1 = row(hi.y());
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) fn(static_cast<size_t>(j) * nx_ + i);
+  }
+
+ private:
+  static int clamp_cell(double u, int count) {
+    return static_cast<int>(std::clamp(u == u ? std::floor(u) : 0.0, 0.0, static_cast<double>(count - 1)));
+  }
+  int column(double x) const { return clamp_cell((x - origin_.x()) * inverse_.x(), nx_); }
+  int row(double y) const { return clamp_cell((y - origin_.y()) * inverse_.y(), ny_); }
+
+  Point2 origin_;
+  Point2 inverse_;
+  int nx_ = 1, ny_ = 1;
+};
+
+// The field's frame and the target edge length at a point of the domain.
+struct Site {
+  Point2 u = Point2::UnitX();  // the field's direction (one arm of its cross); v = turn_left(u)
+  double h = 0;
+};
+
+class Placement {
+ public:
+  Placement(const PlacementInput& input, std::vector<Point2>& placed)
+      : in_(input),
+        placed_(placed),
+        h_at_vertex_(vertex_edge_lengths(input.mesh)),
+        z_(input.mesh.vertices.empty() ? 0.0 : input.mesh.vertices.front().z()),
+        grid_(domain_box(input.mesh), cell_size(h_at_vertex_), 4 * input.mesh.vertices.size() + 16) {
+    point_head_.assign(grid_.cells(), kNone);
+    index_segments();
+    for (int pass = 0; pass < kSizeSmoothing; ++pass) {  // each vertex: the mean of it and its neighbours
+      std::vector<double> sum(h_at_vertex_), count(h_at_vertex_.size(), 1.0);
+      for (const auto& e : input.topology->edges) {
+        sum[e[0]] += h_at_vertex_[e[1]], sum[e[1]] += h_at_vertex_[e[0]];
+        count[e[0]] += 1, count[e[1]] += 1;
+      }
+      for (size_t v = 0; v < sum.size(); ++v) h_at_vertex_[v] = sum[v] / count[v];
+    }
+  }
+
+  bool run() {
+    std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
+    for (Index k : in_.kept) {
+      is_kept[k] = 1;
+      const Point2 p = xy(in_.mesh.vertices[k]);
+      Site site;
+      if (!site_at(p, Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
+      add_point(p, site);
+    }
+    // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
+    std::vector<std::vector<Index>> incident(in_.mesh.vertices.size());
+    for (const auto& s : in_.segments) {
+      incident[s[0]].push_back(s[1]);
+      incident[s[1]].push_back(s[0]);
+    }
+    const double aligned = std::cos(kAlignedDegrees * std::numbers::pi / 180);
+    for (size_t k = 0; k < in_.kept.size(); ++k) {
+      const Point2 p = points_[k];
+      const Point2 u = sites_[k].u, v = turn_left(u);
+      bool along = !incident[in_.kept[k]].empty();
+      for (Index other : incident[in_.kept[k]]) {
+        const Point2 d = (xy(in_.mesh.vertices[other]) - p).normalized();
+        along = along && std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= aligned;
+      }
+      if (along) front_.push_back(static_cast<uint32_t>(k));
+    }
+    if (!advance()) return false;
+    // Every input vertex no front reached (another part of the domain, a gap between fronts) seeds a front.
+    for (size_t i = 0; i < in_.mesh.vertices.size(); ++i) {
+      if (is_kept[i]) continue;
+      const Point2 p = xy(in_.mesh.vertices[i]);
+      Site site;
+      if (!accept(p, Point2::UnitX(), site)) continue;
+      front_.push_back(add_point(p, site));
+      if (!advance()) return false;
+    }
+    placed_.assign(points_.begin() + static_cast<std::ptrdiff_t>(in_.kept.size()), points_.end());
+    return true;
+  }
+
+ private:
+  static BoundingBox<Point2> domain_box(const TriMesh& mesh) {
+    BoundingBox<Point2> box;
+    for (const auto& t : mesh.triangles)
+      for (Index v : t) box.add(xy(mesh.vertices[v]));
+    return box;
+  }
+  // A tenth of the vertices have a target length below this; cells of kSpacing times it hold a few points each.
+  static double cell_size(std::vector<double> h) {
+    if (h.empty()) return 1;
+    auto low = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 10);
+    std::nth_element(h.begin(), low, h.end());
+    return kSpacing * *low;
+  }
+
+  void index_segments() {
+    const auto& V = in_.mesh.vertices;
+    auto for_segment_cells = [&](const std::array<Index, 2>& s, auto&& fn) {
+      const Point2 a = xy(V[s[0]]), b = xy(V[s[1]]);
+      grid_.for_cells(a.cwiseMin(b), a.cwiseMax(b), fn);
+    };
+    segment_start_.assign(grid_.cells() + 1, 0);
+    for (const auto& s : in_.segments) for_segment_cells(s, [&](size_t c) { ++segment_start_[c + 1]; });
+    for (size_t c = 0; c < grid_.cells(); ++c) segment_start_[c + 1] += segment_start_[c];
+    segment_in_cell_.resize(segment_start_.back());
+    std::vector<uint32_t> fill(segment_start_.begin(), segment_start_.end() - 1);
+    for (size_t k = 0; k < in_.segments.size(); ++k)
+      for_segment_cells(in_.segments[k], [&](size_t c) { segment_in_cell_[fill[c]++] = static_cast<uint32_t>(k); });
+  }
+
+  // The field and the target length at p, if p lies in a triangle of the input; `fallback` where the field is zero.
+  bool site_at(const Point2& p, const Point2& fallback, Site& site) const {
+    const TriangleLocator::Location at = in_.locator.locate(p);
+    if (at.triangle == kNone) return false;
+    const auto& tri = in_.mesh.triangles[static_cast<size_t>(at.triangle)];
+    const auto& V = in_.mesh.vertices;
+    const Point2 a = xy(V[tri[0]]), b = xy(V[tri[1]]), c = xy(V[tri[2]]);
+    const double twice_area = cross(b - a, c - a);
+    if (twice_area == 0) return false;
+    const auto l = barycentric(p, a, b, c, twice_area);
+    if (!(l[0] >= -kInsideTolerance && l[1] >= -kInsideTolerance && l[2] >= -kInsideTolerance)) return false;
+    site.h = 0;
+    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * h_at_vertex_[tri[k]];
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(at.triangle), Point3(p.x(), p.y(), z_)));
+    const double length = d.norm();
+    site.u = length > 0 ? Point2(d / length) : fallback;
+    return site.h > 0;
+  }
+
+  // Whether p may be a new point: inside the domain, clear of the kept segments and of every point.
+  bool accept(const Point2& p, const Point2& fallback, Site& site) const {
+    if (!p.allFinite() || !site_at(p, fallback, site)) return false;
+    const auto& V = in_.mesh.vertices;
+    const double clearance = kSegmentClearance * site.h;
+    const Point2 reach = Point2::Constant(clearance);
+    bool clear = true;
+    grid_.for_cells(p - reach, p + reach, [&](size_t c) {
+      for (uint32_t k = segment_start_[c]; clear && k < segment_start_[c + 1]; ++k) {
+        const auto& s = in_.segments[segment_in_cell_[k]];
+        clear = segment_distance2(p, xy(V[s[0]]), xy(V[s[1]])).first >= clearance * clearance;
+      }
+    });
+    if (!clear) return false;
+    const double r = kSpacing * site.h;
+    const Point2 u = site.u, v = turn_left(u), box = Point2::Constant(r * std::numbers::sqrt2);
+    grid_.for_cells(p - box, p + box, [&](size_t c) {
+      for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)]) {
+        const Point2 d = points_[static_cast<size_t>(q)] - p;
+        clear = std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= r;
+      }
+    });
+    return clear;
+  }
+
+  uint32_t add_point(const Point2& p, const Site& site) {
+    const auto id = static_cast<uint32_t>(points_.size());
+    points_.push_back(p);
+    sites_.push_back(site);
+    const size_t c = grid_.cell_of(p);
+    point_next_.push_back(point_head_[c]);
+    point_head_[c] = static_cast<int32_t>(id);
+    return id;
+  }
+
+  // Steps the front until it is empty: from each point, h along ±u and ±v.
+  bool advance() {
+    while (!front_.empty()) {
+      if (++steps_ % RunControl::kPollInterval == 0 && in_.control != nullptr && in_.control->cancelled &&
+          in_.control->cancelled())
+        return false;
+      const uint32_t from = front_.front();
+      front_.pop_front();
+      const Point2 p = points_[from];
+      const Site here = sites_[from];
+      const Point2 u = here.u, v = turn_left(u);
+      for (const Point2& step : {u, v, Point2(-u), Point2(-v)}) {
+        const Point2 candidate = p + here.h * step;
+        Site site;
+        if (accept(candidate, u, site)) front_.push_back(add_point(candidate, site));
+      }
+    }
+    return true;
+  }
+
+  const PlacementInput& in_;
+  std::vector<Point2>& placed_;
+  std::vector<double> h_at_vertex_;
+  double z_;
+  CellGrid grid_;
+  std::vector<uint32_t> segment_start_, segment_in_cell_;
+  std::vector<Point2> points_;  // the kept vertices (in_.kept's order), then the new points
+  std::vector<Site> sites_;
+  std::vector<int32_t> point_head_, point_next_;  // points per cell, as linked lists
+  std::deque<uint32_t> front_;
+  size_t steps_ = 0;
+};
+
+}  // namespace
+
+std::vector<double> vertex_edge_lengths(const TriMesh& mesh) {
+  std::vector<double> sum(mesh.vertices.size(), 0.0);
+  std::vector<uint32_t> count(mesh.vertices.size(), 0);
+  for (const auto& t : mesh.triangles) {
+    const auto [a, b, c] = corners(mesh.vertices, t);
+    const double leg = std::sqrt(std::abs(cross(b - a, c - a)));  // the right isosceles triangle's of this area
+    for (Index v : t) {
+      sum[v] += leg;
+      ++count[v];
+    }
+  }
+  for (size_t v = 0; v < sum.size(); ++v) sum[v] = count[v] > 0 ? sum[v] / count[v] : 0.0;
+  return sum;
+}
+
+bool place_points_along_field(const PlacementInput& input, std::vector<Point2>& points) {
+  return Placement(input, points).run();
+}
+
+}  // namespace quadify::detail

@@ -1,0 +1,42 @@
+// Internal: new interior points of a planar domain placed along a direction field, for remesh_along_field
+// (remesh.cpp). A frontal lattice in the field's L∞ metric (Remacle et al., IJNME 2013; the square packing of the
+// paper's ref. [23] without its relaxation): points step h along the field's cross directions ±u, ±v from the
+// points already placed, a candidate kept when it lies inside the domain, at least kSegmentClearance·h from every
+// kept segment and at least kSpacing·h (L∞ in the field's frame there) from every other point.
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "quadify/control.hpp"
+#include "quadify/field/surface_field.hpp"
+#include "quadify/field/triangle_locator.hpp"
+#include "quadify/mesh.hpp"
+
+namespace quadify::detail {
+
+// What the placement reads: the input (planar, validated), a locator of it, the field as the pipeline reads it, the
+// input's vertices that are kept and the kept edges between them (input numbering).
+struct PlacementInput {
+  const TriMesh& mesh;
+  const TriangleLocator& locator;
+  const EdgeTopology* topology;
+  const FieldView& field;
+  std::span<const Index> kept;                   // the kept vertices, each once
+  std::span<const std::array<Index, 2>> segments;  // kept edges (boundary, tagged, region border)
+  const RunControl* control = nullptr;
+};
+
+// The target edge length at each input vertex: the mean over its triangles of the leg of a right isosceles triangle
+// of the same area (so that a square lattice of that side has as many vertices as the input has there: 1 on a grid
+// of unit squares, 0.93·L on equilateral triangles of side L).
+std::vector<double> vertex_edge_lengths(const TriMesh& mesh);
+
+// New points, none of them a kept vertex (the target length: vertex_edge_lengths, averaged with the neighbours' a
+// few times, interpolated on the input's triangles), in the order placed (deterministic). Seeds: the kept vertices whose kept
+// edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
+// still be accepted, that vertex (a domain or a gap no front reached). False: cancelled.
+bool place_points_along_field(const PlacementInput& input, std::vector<Point2>& points);
+
+}  // namespace quadify::detail

@@ -1,0 +1,158 @@
+// remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
+// new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
+// (cdt.hpp), and its triangles inside the domain, each with the region it lies in.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "quadify/field/triangle_locator.hpp"
+#include "quadify/geometry.hpp"
+#include "quadify/retriangulate.hpp"
+#include "quadify/surface.hpp"
+#include "retriangulate/cdt.hpp"
+#include "retriangulate/point_placement.hpp"
+
+namespace quadify {
+namespace {
+
+constexpr std::string_view kWhat = "retriangulate remesh: ";
+
+Status remesh_fault(FaultKind kind, int64_t index, std::string message) {
+  return Status::invalid({Fault{kind, index, std::string(kWhat) + std::move(message)}}, 1);
+}
+
+bool cancelled(const RunControl* control) { return control != nullptr && control->cancelled && control->cancelled(); }
+
+// The input's edges that the remesh keeps: boundary edges, region borders and tagged edges (edge ids, ascending).
+Status kept_edges(const TriMesh& mesh, const EdgeTopology& topology, std::vector<int32_t>& edges) {
+  std::vector<uint8_t> keep(topology.edges.size(), 0);
+  for (size_t e = 0; e < topology.edges.size(); ++e) {
+    const auto faces = topology.edge_faces[e];
+    keep[e] = topology.edge_face_count[e] == 1 ||
+              (!mesh.regions.empty() && faces[1] != kNone &&
+               mesh.regions[static_cast<size_t>(faces[0])] != mesh.regions[static_cast<size_t>(faces[1])]);
+  }
+  for (size_t k = 0; k < mesh.tagged_edges.size(); ++k) {
+    const TaggedEdge& tagged = mesh.tagged_edges[k];
+    const int32_t e = find_edge(topology, tagged.v0, tagged.v1);
+    if (e == kNone) {
+      return remesh_fault(FaultKind::kBadConstrainedEdge, static_cast<int64_t>(k),
+                          "tagged edge " + std::to_string(k) + " (" + std::to_string(tagged.v0) + ", " +
+                              std::to_string(tagged.v1) + ") is not an edge of the mesh");
+    }
+    keep[static_cast<size_t>(e)] = 1;
+  }
+  edges.clear();
+  for (size_t e = 0; e < keep.size(); ++e)
+    if (keep[e]) edges.push_back(static_cast<int32_t>(e));
+  return Status::ok();
+}
+
+// Labels the triangles of `cdt` by the input triangle they lie in: the pieces its segments cut it into (flood fill
+// across unconstrained sides) lie each inside one region of the input or outside it, decided by locating the
+// centroid of each piece's largest triangle. Per triangle: the input triangle, or kNone outside.
+std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, const std::vector<Point2>& points,
+                                              const TriangleLocator& locator) {
+  const size_t n = cdt.triangles.size();
+  std::vector<int32_t> piece(n, kNone), located(n, kNone);
+  std::vector<uint32_t> stack, members;
+  const auto& V = locator.mesh().vertices;
+  const auto& T = locator.mesh().triangles;
+  for (size_t seed = 0; seed < n; ++seed) {
+    if (piece[seed] != kNone) continue;
+    members.clear();
+    stack.assign(1, static_cast<uint32_t>(seed));
+    piece[seed] = static_cast<int32_t>(seed);
+    size_t largest = seed;
+    double largest_area = -1;
+    while (!stack.empty()) {
+      const uint32_t t = stack.back();
+      stack.pop_back();
+      members.push_back(t);
+      const auto [a, b, c] = corners(points, cdt.triangles[t]);
+      const double area = triangle_signed_area(a, b, c);
+      if (area > largest_area) largest_area = area, largest = t;
+      for (int k = 0; k < 3; ++k) {
+        const int32_t across = cdt.neighbor[t][k];
+        if (across == kNone || cdt.constrained[t][k] || piece[static_cast<size_t>(across)] != kNone) continue;
+        piece[static_cast<size_t>(across)] = static_cast<int32_t>(seed);
+        stack.push_back(static_cast<uint32_t>(across));
+      }
+    }
+    const auto [a, b, c] = corners(points, cdt.triangles[largest]);
+    const Point2 centroid = (a + b + c) / 3;
+    const TriangleLocator::Location at = locator.locate(centroid);
+    int32_t inside = kNone;
+    if (at.triangle != kNone) {
+      const auto [p, q, r] = corners(V, T[static_cast<size_t>(at.triangle)]);
+      const auto l = barycentric(centroid, p, q, r, cross(q - p, r - p));
+      if (l[0] >= 0 && l[1] >= 0 && l[2] >= 0) inside = at.triangle;
+    }
+    for (uint32_t t : members) located[t] = inside;
+  }
+  return located;
+}
+
+}  // namespace
+
+Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+                          const RetriangulationContext& context, TriMesh& out, RetriangulationStats& stats) {
+  if (!is_planar(mesh.vertices) || !field.is_planar())
+    return remesh_fault(FaultKind::kBadOption, -1, "planar meshes only");
+  const EdgeTopology& topology = adjacency.topology;
+  std::vector<int32_t> edges;
+  if (Status status = kept_edges(mesh, topology, edges); !status.is_ok()) return status;
+
+  // The kept vertices, in the input's order, become out's first vertices.
+  std::vector<int32_t> kept_index(mesh.vertices.size(), kNone);
+  for (int32_t e : edges)
+    for (Index v : topology.edges[static_cast<size_t>(e)]) kept_index[v] = 0;
+  std::vector<Index> kept;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (kept_index[v] == kNone) continue;
+    kept_index[v] = static_cast<int32_t>(kept.size());
+    kept.push_back(static_cast<Index>(v));
+  }
+  std::vector<std::array<Index, 2>> input_segments, segments;
+  for (int32_t e : edges) {
+    const auto& ends = topology.edges[static_cast<size_t>(e)];
+    input_segments.push_back(ends);
+    segments.push_back({static_cast<Index>(kept_index[ends[0]]), static_cast<Index>(kept_index[ends[1]])});
+  }
+
+  const TriangleLocator locator(mesh);
+  std::vector<Point2> placed;
+  if (!detail::place_points_along_field({mesh, locator, &topology, field, kept, input_segments, context.control},
+                                        placed))
+    return Status::cancelled("cancelled while placing the remesh's points");
+
+  std::vector<Point2> points;
+  points.reserve(kept.size() + placed.size());
+  for (Index v : kept) points.push_back(xy(mesh.vertices[v]));
+  points.insert(points.end(), placed.begin(), placed.end());
+  detail::Triangulation cdt;
+  if (Status status = detail::constrained_delaunay(points, segments, context.control, cdt); !status.is_ok()) {
+    if (status.code() == StatusCode::kCancelled) return status;
+    return Status(StatusCode::kInternal, std::string(kWhat) + "the triangulation failed: " + status.message());
+  }
+  if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
+
+  const std::vector<int32_t> source = input_triangle_of_pieces(cdt, points, locator);
+  out = {};
+  out.vertices.reserve(points.size());
+  for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
+  const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
+  for (const Point2& p : placed) out.vertices.emplace_back(p.x(), p.y(), z);
+  for (size_t t = 0; t < cdt.triangles.size(); ++t) {
+    if (source[t] == kNone) continue;
+    out.triangles.push_back(cdt.triangles[t]);
+    if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
+  }
+  for (const TaggedEdge& tagged : mesh.tagged_edges)
+    out.tagged_edges.push_back(
+        {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
+  stats.vertices_added = placed.size();
+  return Status::ok();
+}
+
+}  // namespace quadify

@@ -1,0 +1,255 @@
+// remesh_along_field (core/src/retriangulate/remesh.cpp): what it keeps of the input, the triangulation it makes, and
+// where it places the new points, each checked against what the test computes from the input by itself.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <numbers>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "quadify/geometry.hpp"
+#include "quadify/retriangulate.hpp"
+
+namespace quadify {
+namespace {
+
+using testing::structured_grid;
+using testing::uniform_field;
+
+using Edge = std::pair<Index, Index>;
+Edge undirected(Index a, Index b) { return a < b ? Edge{a, b} : Edge{b, a}; }
+
+// How many triangles use each edge, counted here from the triangles alone.
+std::map<Edge, std::vector<size_t>> edge_triangles(const TriMesh& mesh) {
+  std::map<Edge, std::vector<size_t>> out;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) out[undirected(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3])].push_back(t);
+  return out;
+}
+
+// The edges the remesh must keep: used by one triangle, between two regions, or tagged.
+std::set<Edge> edges_to_keep(const TriMesh& mesh) {
+  std::set<Edge> keep;
+  for (const auto& [edge, triangles] : edge_triangles(mesh)) {
+    if (triangles.size() == 1 ||
+        (!mesh.regions.empty() && mesh.regions[triangles[0]] != mesh.regions[triangles[1]]))
+      keep.insert(edge);
+  }
+  for (const TaggedEdge& e : mesh.tagged_edges) keep.insert(undirected(e.v0, e.v1));
+  return keep;
+}
+
+// The kept edges' vertices in the input's order: what out's first vertices must be.
+std::vector<Index> vertices_to_keep(const TriMesh& mesh) {
+  std::set<Index> kept;
+  for (const auto& [a, b] : edges_to_keep(mesh)) kept.insert({a, b});
+  return {kept.begin(), kept.end()};
+}
+
+struct Remeshed {
+  Status status;
+  TriMesh out;
+  RetriangulationStats stats;
+};
+
+Remeshed remesh(const TriMesh& mesh, const FieldView& field, const RunControl* control = nullptr) {
+  Remeshed r;
+  RetriangulationContext context;
+  context.control = control;
+  r.status = remesh_along_field(mesh, build_adjacency(mesh), field, context, r.out, r.stats);
+  return r;
+}
+
+bool same_bits(const Point3& a, const Point3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
+
+double signed_area(const TriMesh& mesh, size_t t) {
+  const auto [a, b, c] = corners(mesh.vertices, mesh.triangles[t]);
+  return triangle_signed_area(a, b, c);
+}
+
+// A grid of unit squares in two regions (x below and above nx/2), with a tagged interior edge in each.
+TriMesh two_region_grid(int nx, int ny) {
+  TriMesh mesh = structured_grid(nx, ny);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    double x = 0;
+    for (Index v : mesh.triangles[t]) x += mesh.vertices[v].x() / 3;
+    mesh.regions.push_back(x < nx / 2 ? 4 : 9);
+  }
+  auto vertex = [&](int i, int j) { return static_cast<Index>(j * (nx + 1) + i); };
+  mesh.tagged_edges.push_back({vertex(2, 3), vertex(2, 4), 7});  // a vertical side of a square, in region 4
+  mesh.tagged_edges.push_back({vertex(nx - 3, 2), vertex(nx - 2, 2), 8});  // a horizontal side, in region 9
+  return mesh;
+}
+
+// The meshes every invariant is checked on, and the fields.
+std::vector<testing::NamedMesh> planar_meshes() {
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  std::erase_if(meshes, [](const testing::NamedMesh& m) {
+    for (const Point3& p : m.mesh.vertices)
+      if (p.z() != m.mesh.vertices.front().z()) return true;
+    return false;
+  });
+  meshes.push_back({"two_region_grid", two_region_grid(12, 10)});
+  return meshes;
+}
+
+TEST(Remesh, KeepsTheBoundaryVerticesFirstInTheInputsOrderBitForBit) {
+  for (const auto& [name, mesh] : planar_meshes()) {
+    for (double degrees : {0.0, 30.0}) {
+      SCOPED_TRACE(name + " at " + std::to_string(degrees));
+      const DirectionField field = uniform_field(degrees);
+      const Remeshed r = remesh(mesh, field);
+      ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+      const std::vector<Index> kept = vertices_to_keep(mesh);
+      ASSERT_GE(r.out.vertices.size(), kept.size());
+      for (size_t k = 0; k < kept.size(); ++k) ASSERT_TRUE(same_bits(r.out.vertices[k], mesh.vertices[kept[k]])) << k;
+      EXPECT_EQ(r.stats.vertices_added, r.out.vertices.size() - kept.size());
+    }
+  }
+}
+
+TEST(Remesh, KeepsEveryBoundaryTaggedAndRegionBorderEdge) {
+  for (const auto& [name, mesh] : planar_meshes()) {
+    SCOPED_TRACE(name);
+    const DirectionField field = uniform_field(30);
+    const Remeshed r = remesh(mesh, field);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    const std::vector<Index> kept = vertices_to_keep(mesh);
+    std::map<Index, Index> renumbered;
+    for (size_t k = 0; k < kept.size(); ++k) renumbered[kept[k]] = static_cast<Index>(k);
+    const auto out_edges = edge_triangles(r.out);
+    for (const auto& [a, b] : edges_to_keep(mesh)) {
+      const Edge e = undirected(renumbered.at(a), renumbered.at(b));
+      ASSERT_TRUE(out_edges.count(e)) << "input edge " << a << "-" << b;
+      // A boundary edge stays a boundary edge (one triangle), an interior one stays interior (two).
+      EXPECT_EQ(out_edges.at(e).size(), edge_triangles(mesh).at(undirected(a, b)).size());
+    }
+    ASSERT_EQ(r.out.tagged_edges.size(), mesh.tagged_edges.size());
+    for (size_t k = 0; k < mesh.tagged_edges.size(); ++k) {
+      EXPECT_EQ(r.out.tagged_edges[k].v0, renumbered.at(mesh.tagged_edges[k].v0));
+      EXPECT_EQ(r.out.tagged_edges[k].v1, renumbered.at(mesh.tagged_edges[k].v1));
+      EXPECT_EQ(r.out.tagged_edges[k].tag, mesh.tagged_edges[k].tag);
+    }
+  }
+}
+
+TEST(Remesh, TrianglesAreCounterClockwiseAndCoverEachRegionsArea) {
+  for (const auto& [name, mesh] : planar_meshes()) {
+    SCOPED_TRACE(name);
+    const DirectionField field = uniform_field(30);
+    const Remeshed r = remesh(mesh, field);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    ASSERT_EQ(r.out.regions.size(), mesh.regions.empty() ? 0 : r.out.triangles.size());
+    std::map<int32_t, double> input_area, output_area;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+      input_area[mesh.regions.empty() ? 0 : mesh.regions[t]] += std::abs(signed_area(mesh, t));
+    std::vector<uint8_t> used(r.out.vertices.size(), 0);
+    for (size_t t = 0; t < r.out.triangles.size(); ++t) {
+      const double area = signed_area(r.out, t);
+      ASSERT_GT(area, 0) << "triangle " << t;
+      output_area[r.out.regions.empty() ? 0 : r.out.regions[t]] += area;
+      for (Index v : r.out.triangles[t]) used[v] = 1;
+    }
+    ASSERT_EQ(output_area.size(), input_area.size());
+    for (const auto& [region, area] : input_area) EXPECT_NEAR(output_area[region], area, 1e-12 * area) << region;
+    for (size_t v = 0; v < used.size(); ++v) EXPECT_TRUE(used[v]) << "vertex " << v << " is in no triangle";
+    // Every edge is used by one or two triangles (a manifold triangulation).
+    for (const auto& [edge, triangles] : edge_triangles(r.out)) ASSERT_LE(triangles.size(), 2u);
+  }
+}
+
+// A field at 0° on a grid of unit squares: the boundary vertices step one unit along the axes, so the new points are
+// exactly the grid's interior vertices.
+TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
+  const int n = 12;
+  const TriMesh mesh = structured_grid(n, n);
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  const size_t kept = 4 * n;
+  ASSERT_EQ(r.out.vertices.size(), kept + (n - 1) * (n - 1));
+  std::set<std::pair<int, int>> nodes;
+  for (size_t v = kept; v < r.out.vertices.size(); ++v) {
+    const Point3& p = r.out.vertices[v];
+    const double i = std::round(p.x()), j = std::round(p.y());
+    EXPECT_NEAR(p.x(), i, 1e-9);
+    EXPECT_NEAR(p.y(), j, 1e-9);
+    EXPECT_EQ(p.z(), 0.0);
+    EXPECT_TRUE(i >= 1 && i <= n - 1 && j >= 1 && j <= n - 1) << p.transpose();
+    nodes.insert({static_cast<int>(i), static_cast<int>(j)});
+  }
+  EXPECT_EQ(nodes.size(), static_cast<size_t>((n - 1) * (n - 1)));
+  // Two right triangles per unit square.
+  EXPECT_EQ(r.out.triangles.size(), static_cast<size_t>(2 * n * n));
+}
+
+// A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
+// points are the nodes of one lattice of unit spacing turned 30°, every node there present.
+TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) {
+  const int n = 30;
+  const TriMesh mesh = structured_grid(n, n);
+  const DirectionField field = uniform_field(30);
+  const Remeshed r = remesh(mesh, field);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  const size_t kept = 4 * n;
+  const double angle = 30 * std::numbers::pi / 180;
+  const Point2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  const double margin = 2.5;
+  auto deep = [&](const Point2& p) { return p.minCoeff() >= margin && p.maxCoeff() <= n - margin; };
+  // The lattice's origin: any deep point (the lattice is the same from each of its nodes).
+  Point2 origin = Point2::Constant(std::nan(""));
+  std::set<std::pair<long, long>> nodes;
+  for (size_t k = kept; k < r.out.vertices.size(); ++k) {
+    const Point2 p = xy(r.out.vertices[k]);
+    if (!deep(p)) continue;
+    if (std::isnan(origin.x())) origin = p;
+    const double a = (p - origin).dot(u), b = (p - origin).dot(v);
+    ASSERT_NEAR(a, std::round(a), 1e-6) << p.transpose();
+    ASSERT_NEAR(b, std::round(b), 1e-6) << p.transpose();
+    nodes.insert({std::lround(a), std::lround(b)});
+  }
+  ASSERT_FALSE(std::isnan(origin.x()));
+  size_t expected = 0;
+  for (long a = -2 * n; a <= 2 * n; ++a)
+    for (long b = -2 * n; b <= 2 * n; ++b) {
+      const Point2 p = origin + a * u + b * v;
+      if (deep(p) && std::min({p.x() - margin, p.y() - margin, n - margin - p.x(), n - margin - p.y()}) > 1e-6) {
+        ++expected;
+        EXPECT_TRUE(nodes.count({a, b})) << "no point at " << p.transpose();
+      }
+    }
+  EXPECT_GT(expected, 300u);
+}
+
+TEST(Remesh, RefusesASurface) {
+  TriMesh mesh = structured_grid(4, 4);
+  mesh.vertices[7].z() = 0.5;
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  EXPECT_EQ(r.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status.message().find("retriangulate remesh: planar meshes only"), std::string::npos)
+      << r.status.message();
+}
+
+TEST(Remesh, StopsWhenCancelled) {
+  const TriMesh mesh = structured_grid(200, 200);
+  const DirectionField field = uniform_field(30);
+  std::atomic<int> asked{0};
+  RunControl control;
+  control.cancelled = [&] {
+    ++asked;
+    return true;
+  };
+  const Remeshed r = remesh(mesh, field, &control);
+  EXPECT_EQ(r.status.code(), StatusCode::kCancelled) << r.status.message();
+  EXPECT_GT(asked.load(), 0);
+}
+
+}  // namespace
+}  // namespace quadify
