@@ -37,8 +37,7 @@ std::map<Edge, std::vector<size_t>> edge_triangles(const TriMesh& mesh) {
 std::set<Edge> edges_to_keep(const TriMesh& mesh) {
   std::set<Edge> keep;
   for (const auto& [edge, triangles] : edge_triangles(mesh)) {
-    if (triangles.size() == 1 ||
-        (!mesh.regions.empty() && mesh.regions[triangles[0]] != mesh.regions[triangles[1]]))
+    if (triangles.size() == 1 || (!mesh.regions.empty() && mesh.regions[triangles[0]] != mesh.regions[triangles[1]]))
       keep.insert(edge);
   }
   for (const TaggedEdge& e : mesh.tagged_edges) keep.insert(undirected(e.v0, e.v1));
@@ -82,7 +81,7 @@ TriMesh two_region_grid(int nx, int ny) {
     mesh.regions.push_back(x < nx / 2 ? 4 : 9);
   }
   auto vertex = [&](int i, int j) { return static_cast<Index>(j * (nx + 1) + i); };
-  mesh.tagged_edges.push_back({vertex(2, 3), vertex(2, 4), 7});  // a vertical side of a square, in region 4
+  mesh.tagged_edges.push_back({vertex(2, 3), vertex(2, 4), 7});            // a vertical side of a square, in region 4
   mesh.tagged_edges.push_back({vertex(nx - 3, 2), vertex(nx - 2, 2), 8});  // a horizontal side, in region 9
   return mesh;
 }
@@ -190,9 +189,11 @@ TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
 }
 
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
-// points are the nodes of one lattice of unit spacing turned 30°, every node there present.
+// points are the nodes of one lattice of unit spacing turned 30°, every node there present. (The relaxation moves
+// the points near the boundary, and through them, one ring of neighbours a pass, those up to 8 rings further in:
+// the margin is beyond that.)
 TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) {
-  const int n = 30;
+  const int n = 40;
   const TriMesh mesh = structured_grid(n, n);
   const DirectionField field = uniform_field(30);
   const Remeshed r = remesh(mesh, field);
@@ -200,7 +201,7 @@ TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) 
   const size_t kept = 4 * n;
   const double angle = 30 * std::numbers::pi / 180;
   const Point2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
-  const double margin = 2.5;
+  const double margin = 11;
   auto deep = [&](const Point2& p) { return p.minCoeff() >= margin && p.maxCoeff() <= n - margin; };
   // The lattice's origin: any deep point (the lattice is the same from each of its nodes).
   Point2 origin = Point2::Constant(std::nan(""));
@@ -225,6 +226,31 @@ TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) 
       }
     }
   EXPECT_GT(expected, 300u);
+}
+
+// On a grid of unit squares the target length is 1 everywhere: no new point comes nearer than half of it to the
+// boundary, nor (in the field's L∞ metric) than half of it to another point, after the relaxation too.
+TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
+  const int n = 20;
+  const TriMesh mesh = structured_grid(n, n);
+  for (double degrees : {30.0, 0.0, 12.0}) {
+    SCOPED_TRACE(degrees);
+    const DirectionField field = uniform_field(degrees);
+    const Remeshed r = remesh(mesh, field);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    const double angle = degrees * std::numbers::pi / 180;
+    const Point2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+    const size_t kept = 4 * n;
+    ASSERT_GT(r.out.vertices.size(), kept + 200);
+    for (size_t a = kept; a < r.out.vertices.size(); ++a) {
+      const Point2 p = xy(r.out.vertices[a]);
+      EXPECT_GE(std::min({p.x(), p.y(), n - p.x(), n - p.y()}), 0.5 - 1e-12) << p.transpose();
+      for (size_t b = kept; b < a; ++b) {
+        const Point2 d = xy(r.out.vertices[b]) - p;
+        ASSERT_GE(std::max(std::abs(d.dot(u)), std::abs(d.dot(v))), 0.5 - 1e-12) << a << " " << b;
+      }
+    }
+  }
 }
 
 TEST(Remesh, RefusesASurface) {

@@ -5,16 +5,22 @@
 #include <deque>
 #include <numbers>
 
+#include "parallel.hpp"
 #include "quadify/geometry.hpp"
 
 namespace quadify::detail {
 namespace {
 
-constexpr double kSpacing = 0.7;            // no two points nearer than this·h in the field's L∞ metric
-constexpr double kSegmentClearance = 0.5;   // no new point nearer than this·h to a kept segment
-constexpr double kAlignedDegrees = 10;      // a kept edge within this of the field's cross runs along it
-constexpr int kSizeSmoothing = 3;           // passes of neighbour averaging of the target length (a smooth lattice)
-constexpr double kInsideTolerance = 1e-12;  // barycentric slack of "inside a triangle of the input"
+constexpr double kSpacing = 0.7;           // no two points nearer than this·h in the field's L∞ metric
+constexpr double kSegmentClearance = 0.5;  // no new point nearer than this·h to a kept segment
+constexpr double kAlignedDegrees = 10;     // a kept edge within this of the field's cross runs along it
+constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
+constexpr double kRelaxStep = 0.8;
+constexpr double kRelaxedSpacing = 0.5;       // relax() drops a point nearer than this·h (L∞) to one before it
+constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located          //
+                                              // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 
 // A uniform grid of square cells over a box: which points and segments lie near a point.
 class CellGrid {
@@ -54,11 +60,12 @@ struct Site {
   double h = 0;
 };
 
-class Placement {
+}  // namespace
+
+class PointPlacement::Impl {
  public:
-  Placement(const PlacementInput& input, std::vector<Point2>& placed)
+  explicit Impl(const PlacementInput& input)
       : in_(input),
-        placed_(placed),
         h_at_vertex_(vertex_edge_lengths(input.mesh)),
         z_(input.mesh.vertices.empty() ? 0.0 : input.mesh.vertices.front().z()),
         grid_(domain_box(input.mesh), cell_size(h_at_vertex_), 4 * input.mesh.vertices.size() + 16) {
@@ -105,12 +112,81 @@ class Placement {
     for (size_t i = 0; i < in_.mesh.vertices.size(); ++i) {
       if (is_kept[i]) continue;
       const Point2 p = xy(in_.mesh.vertices[i]);
-      Site site;
-      if (!accept(p, Point2::UnitX(), site)) continue;
+      Site site;  // a point nearer than the spacing in any frame: seen before locating
+      if (near_a_point(p, kPreliminarySpacing * kSpacing * h_at_vertex_[i]) || !accept(p, Point2::UnitX(), site))
+        continue;
       front_.push_back(add_point(p, site));
       if (!advance()) return false;
     }
-    placed_.assign(points_.begin() + static_cast<std::ptrdiff_t>(in_.kept.size()), points_.end());
+    return true;
+  }
+
+  std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
+
+  // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
+  // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
+  // p = q − h·(i·u + j·v), weighted 1/(i² + j²). A move that leaves the domain or nears a segment is not made.
+  // Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
+  bool relax(std::span<const std::array<Index, 3>> triangles) {
+    const size_t kept = in_.kept.size(), n = points_.size();
+    std::vector<Point2> at(points_);
+    const std::vector<Site> site(sites_);
+    // Each new point's neighbours, once each.
+    std::vector<uint32_t> start(n + 1, 0), neighbour(6 * triangles.size()), end(n);
+    for (const auto& t : triangles)
+      for (Index v : t) start[v + 1] += 2;
+    for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::copy(start.begin(), start.end() - 1, end.begin());
+    for (const auto& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        neighbour[end[t[k]]++] = t[(k + 1) % 3];
+        neighbour[end[t[k]]++] = t[(k + 2) % 3];
+      }
+    for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+      for (size_t p = kept + begin; p < kept + stop; ++p) {
+        std::sort(neighbour.begin() + start[p], neighbour.begin() + end[p]);
+        end[p] = static_cast<uint32_t>(std::unique(neighbour.begin() + start[p], neighbour.begin() + end[p]) -
+                                       neighbour.begin());
+      }
+    });
+    // The frame and length stay those where each point was placed: a move is short (at most half the segment
+    // clearance, so that no point crosses a segment: each was placed at least the clearance from all).
+    std::vector<Point2> next(at);
+    for (int pass = 0; pass < kRelaxPasses; ++pass) {
+      if (cancelled()) return false;
+      for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+        for (size_t p = kept + begin; p < kept + stop; ++p) {
+          const Point2 u = site[p].u, v = turn_left(u);
+          const double h = site[p].h;
+          Point2 sum = Point2::Zero();
+          double weight = 0;
+          for (uint32_t k = start[p]; k < end[p]; ++k) {
+            const Point2 q = at[neighbour[k]], d = q - at[p];
+            const double i = std::clamp(std::floor(d.dot(u) / h + 0.5), -1.0, 1.0);
+            const double j = std::clamp(std::floor(d.dot(v) / h + 0.5), -1.0, 1.0);
+            if (i == 0 && j == 0) continue;
+            const double w = 1 / (i * i + j * j);
+            sum += w * (q - h * (i * u + j * v));
+            weight += w;
+          }
+          if (weight == 0) continue;
+          Point2 move = kRelaxStep * (sum / weight - at[p]);
+          const double longest = 0.5 * kSegmentClearance * h, length = move.norm();
+          if (length > longest) move *= longest / length;
+          const Point2 moved = at[p] + move;
+          next[p] = clear_of_segments(moved, h) ? moved : at[p];
+        }
+      });
+      at.swap(next);
+      std::copy(at.begin() + static_cast<std::ptrdiff_t>(kept), at.end(),
+                next.begin() + static_cast<std::ptrdiff_t>(kept));
+    }
+    points_.clear();
+    sites_.clear();
+    point_next_.clear();
+    std::fill(point_head_.begin(), point_head_.end(), kNone);
+    for (size_t p = 0; p < n; ++p)
+      if (p < kept || clear_of_points(at[p], site[p], kRelaxedSpacing)) add_point(at[p], site[p]);
     return true;
   }
 
@@ -163,11 +239,15 @@ class Placement {
     return site.h > 0;
   }
 
-  // Whether p may be a new point: inside the domain, clear of the kept segments and of every point.
-  bool accept(const Point2& p, const Point2& fallback, Site& site) const {
-    if (!p.allFinite() || !site_at(p, fallback, site)) return false;
+  // Whether p may be a new point: inside the domain, clear of the kept segments and of every point (L∞ spacing·h).
+  bool accept(const Point2& p, const Point2& fallback, Site& site, double spacing = kSpacing) const {
+    return p.allFinite() && site_at(p, fallback, site) && clear_of_segments(p, site.h) &&
+           clear_of_points(p, site, spacing);
+  }
+
+  bool clear_of_segments(const Point2& p, double h) const {
     const auto& V = in_.mesh.vertices;
-    const double clearance = kSegmentClearance * site.h;
+    const double clearance = kSegmentClearance * h;
     const Point2 reach = Point2::Constant(clearance);
     bool clear = true;
     grid_.for_cells(p - reach, p + reach, [&](size_t c) {
@@ -176,9 +256,24 @@ class Placement {
         clear = segment_distance2(p, xy(V[s[0]]), xy(V[s[1]])).first >= clearance * clearance;
       }
     });
-    if (!clear) return false;
-    const double r = kSpacing * site.h;
+    return clear;
+  }
+
+  // Whether a point lies within `radius` of p (Euclidean: inside the L∞ ball of that radius in every frame).
+  bool near_a_point(const Point2& p, double radius) const {
+    const Point2 box = Point2::Constant(radius);
+    bool near = false;
+    grid_.for_cells(p - box, p + box, [&](size_t c) {
+      for (int32_t q = point_head_[c]; !near && q != kNone; q = point_next_[static_cast<size_t>(q)])
+        near = (points_[static_cast<size_t>(q)] - p).squaredNorm() < radius * radius;
+    });
+    return near;
+  }
+
+  bool clear_of_points(const Point2& p, const Site& site, double spacing) const {
+    const double r = spacing * site.h;
     const Point2 u = site.u, v = turn_left(u), box = Point2::Constant(r * std::numbers::sqrt2);
+    bool clear = true;
     grid_.for_cells(p - box, p + box, [&](size_t c) {
       for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)]) {
         const Point2 d = points_[static_cast<size_t>(q)] - p;
@@ -198,12 +293,12 @@ class Placement {
     return id;
   }
 
+  bool cancelled() const { return in_.control != nullptr && in_.control->cancelled && in_.control->cancelled(); }
+
   // Steps the front until it is empty: from each point, h along ±u and ±v.
   bool advance() {
     while (!front_.empty()) {
-      if (++steps_ % RunControl::kPollInterval == 0 && in_.control != nullptr && in_.control->cancelled &&
-          in_.control->cancelled())
-        return false;
+      if (++steps_ % RunControl::kPollInterval == 0 && cancelled()) return false;
       const uint32_t from = front_.front();
       front_.pop_front();
       const Point2 p = points_[from];
@@ -212,14 +307,15 @@ class Placement {
       for (const Point2& step : {u, v, Point2(-u), Point2(-v)}) {
         const Point2 candidate = p + here.h * step;
         Site site;
-        if (accept(candidate, u, site)) front_.push_back(add_point(candidate, site));
+        // Most candidates fall near a point already placed: that is seen in this point's frame without locating.
+        if (clear_of_points(candidate, here, kPreliminarySpacing * kSpacing) && accept(candidate, u, site))
+          front_.push_back(add_point(candidate, site));
       }
     }
     return true;
   }
 
   const PlacementInput& in_;
-  std::vector<Point2>& placed_;
   std::vector<double> h_at_vertex_;
   double z_;
   CellGrid grid_;
@@ -230,8 +326,6 @@ class Placement {
   std::deque<uint32_t> front_;
   size_t steps_ = 0;
 };
-
-}  // namespace
 
 std::vector<double> vertex_edge_lengths(const TriMesh& mesh) {
   std::vector<double> sum(mesh.vertices.size(), 0.0);
@@ -248,8 +342,10 @@ std::vector<double> vertex_edge_lengths(const TriMesh& mesh) {
   return sum;
 }
 
-bool place_points_along_field(const PlacementInput& input, std::vector<Point2>& points) {
-  return Placement(input, points).run();
-}
+PointPlacement::PointPlacement(const PlacementInput& input) : impl_(std::make_unique<Impl>(input)) {}
+PointPlacement::~PointPlacement() = default;
+bool PointPlacement::place() { return impl_->run(); }
+bool PointPlacement::relax(std::span<const std::array<Index, 3>> triangles) { return impl_->relax(triangles); }
+std::span<const Point2> PointPlacement::points() const { return impl_->placed(); }
 
 }  // namespace quadify::detail

@@ -2,10 +2,12 @@
 // (remesh.cpp). A frontal lattice in the field's L∞ metric (Remacle et al., IJNME 2013; the square packing of the
 // paper's ref. [23] without its relaxation): points step h along the field's cross directions ±u, ±v from the
 // points already placed, a candidate kept when it lies inside the domain, at least kSegmentClearance·h from every
-// kept segment and at least kSpacing·h (L∞ in the field's frame there) from every other point.
+// kept segment and at least kSpacing·h (L∞ in the field's frame there) from every other point; then relaxed toward
+// the lattice their neighbours in a triangulation of them say they lie on (where fronts meet, and where h changes).
 #pragma once
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -23,9 +25,10 @@ struct PlacementInput {
   const TriangleLocator& locator;
   const EdgeTopology* topology;
   const FieldView& field;
-  std::span<const Index> kept;                   // the kept vertices, each once
+  std::span<const Index> kept;                     // the kept vertices, each once
   std::span<const std::array<Index, 2>> segments;  // kept edges (boundary, tagged, region border)
   const RunControl* control = nullptr;
+  int threads = 0;  // 0: all cores; the points do not depend on it
 };
 
 // The target edge length at each input vertex: the mean over its triangles of the leg of a right isosceles triangle
@@ -33,10 +36,26 @@ struct PlacementInput {
 // of unit squares, 0.93·L on equilateral triangles of side L).
 std::vector<double> vertex_edge_lengths(const TriMesh& mesh);
 
-// New points, none of them a kept vertex (the target length: vertex_edge_lengths, averaged with the neighbours' a
-// few times, interpolated on the input's triangles), in the order placed (deterministic). Seeds: the kept vertices whose kept
-// edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
-// still be accepted, that vertex (a domain or a gap no front reached). False: cancelled.
-bool place_points_along_field(const PlacementInput& input, std::vector<Point2>& points);
+// New points of the domain, none of them a kept vertex, in a deterministic order.
+class PointPlacement {
+ public:
+  explicit PointPlacement(const PlacementInput& input);  // the input must outlive it
+  ~PointPlacement();
+
+  // Places the points: the target length is vertex_edge_lengths averaged with the neighbours' a few times and
+  // interpolated on the input's triangles. Seeds: the kept vertices whose kept edges all run along the field
+  // (within kAlignedDegrees), stepped from first; then, while some input vertex could still be accepted, that
+  // vertex (a part of the domain or a gap no front reached). False: cancelled.
+  bool place();
+  // Moves each point toward where its neighbours in `triangles` (a triangulation of the kept vertices, in
+  // input.kept's order, then points()) say the field's lattice puts it, a few times; then drops the points that came
+  // too near another. False: cancelled.
+  bool relax(std::span<const std::array<Index, 3>> triangles);
+  std::span<const Point2> points() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace quadify::detail

@@ -1,6 +1,7 @@
 // remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
 // new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
-// (cdt.hpp), and its triangles inside the domain, each with the region it lies in.
+// (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
+// region it lies in.
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -121,20 +122,25 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   }
 
   const TriangleLocator locator(mesh);
-  std::vector<Point2> placed;
-  if (!detail::place_points_along_field({mesh, locator, &topology, field, kept, input_segments, context.control},
-                                        placed))
-    return Status::cancelled("cancelled while placing the remesh's points");
-
+  const detail::PlacementInput placement_input{mesh, locator,        &topology,       field,
+                                               kept, input_segments, context.control, context.threads};
+  detail::PointPlacement placement(placement_input);
   std::vector<Point2> points;
-  points.reserve(kept.size() + placed.size());
-  for (Index v : kept) points.push_back(xy(mesh.vertices[v]));
-  points.insert(points.end(), placed.begin(), placed.end());
   detail::Triangulation cdt;
-  if (Status status = detail::constrained_delaunay(points, segments, context.control, cdt); !status.is_ok()) {
-    if (status.code() == StatusCode::kCancelled) return status;
+  auto triangulate = [&] {
+    points.assign(kept.size() + placement.points().size(), Point2::Zero());
+    for (size_t k = 0; k < kept.size(); ++k) points[k] = xy(mesh.vertices[kept[k]]);
+    std::copy(placement.points().begin(), placement.points().end(),
+              points.begin() + static_cast<std::ptrdiff_t>(kept.size()));
+    Status status = detail::constrained_delaunay(points, segments, context.control, cdt);
+    if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
     return Status(StatusCode::kInternal, std::string(kWhat) + "the triangulation failed: " + status.message());
-  }
+  };
+  if (!placement.place()) return Status::cancelled("cancelled while placing the remesh's points");
+  if (Status status = triangulate(); !status.is_ok()) return status;
+  // The lattice relaxed on the first triangulation's neighbours, then triangulated anew.
+  if (!placement.relax(cdt.triangles)) return Status::cancelled("cancelled while relaxing the remesh's points");
+  if (Status status = triangulate(); !status.is_ok()) return status;
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
 
   const std::vector<int32_t> source = input_triangle_of_pieces(cdt, points, locator);
@@ -142,7 +148,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   out.vertices.reserve(points.size());
   for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
   const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
-  for (const Point2& p : placed) out.vertices.emplace_back(p.x(), p.y(), z);
+  for (const Point2& p : placement.points()) out.vertices.emplace_back(p.x(), p.y(), z);
   for (size_t t = 0; t < cdt.triangles.size(); ++t) {
     if (source[t] == kNone) continue;
     out.triangles.push_back(cdt.triangles[t]);
@@ -151,7 +157,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   for (const TaggedEdge& tagged : mesh.tagged_edges)
     out.tagged_edges.push_back(
         {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
-  stats.vertices_added = placed.size();
+  stats.vertices_added = placement.points().size();
   return Status::ok();
 }
 
