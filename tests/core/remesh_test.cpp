@@ -277,5 +277,21 @@ TEST(Remesh, StopsWhenCancelled) {
   EXPECT_GT(asked.load(), 0);
 }
 
+TEST(Remesh, ReportsItsProgressAsTheRetriangulateStage) {
+  const TriMesh mesh = structured_grid(200, 200);
+  const DirectionField field = uniform_field(30);
+  std::vector<std::pair<Stage, double>> reports;
+  RunControl control;
+  control.progress = [&](Stage stage, double fraction) { reports.emplace_back(stage, fraction); };
+  const Remeshed r = remesh(mesh, field, &control);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  ASSERT_FALSE(reports.empty());
+  for (size_t k = 0; k < reports.size(); ++k) {
+    EXPECT_EQ(reports[k].first, Stage::kRetriangulate);
+    EXPECT_GE(reports[k].second, k == 0 ? 0.0 : reports[k - 1].second);
+    EXPECT_LE(reports[k].second, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace quadify

@@ -298,7 +298,11 @@ class PointPlacement::Impl {
   // Steps the front until it is empty: from each point, h along ±u and ±v.
   bool advance() {
     while (!front_.empty()) {
-      if (++steps_ % RunControl::kPollInterval == 0 && cancelled()) return false;
+      // Progress: the points placed of about as many as the input has vertices (the target length keeps the count).
+      const size_t about = in_.mesh.vertices.size();
+      if (++steps_ % RunControl::kPollInterval == 0 && in_.control != nullptr &&
+          !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
+        return false;
       const uint32_t from = front_.front();
       front_.pop_front();
       const Point2 p = points_[from];
