@@ -21,6 +21,7 @@ constexpr double kRelaxedSpacing = 0.5;       // relax() drops a point nearer th
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located          //
                                               // passes of neighbour averaging of the target length (a smooth lattice)
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
+constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 
 // A uniform grid of square cells over a box: which points and segments lie near a point.
 class CellGrid {
@@ -58,6 +59,7 @@ class CellGrid {
 struct Site {
   Point2 u = Point2::UnitX();  // the field's direction (one arm of its cross); v = turn_left(u)
   double h = 0;
+  int32_t triangle = kNone;  // the input triangle it lies in: where the walk to a point stepped from it starts
 };
 
 }  // namespace
@@ -71,9 +73,12 @@ class PointPlacement::Impl {
         grid_(domain_box(input.mesh), cell_size(h_at_vertex_), 4 * input.mesh.vertices.size() + 16) {
     point_head_.assign(grid_.cells(), kNone);
     index_segments();
+    vertex_triangle_.assign(input.mesh.vertices.size(), kNone);
+    for (size_t t = 0; t < input.mesh.triangles.size(); ++t)
+      for (Index v : input.mesh.triangles[t]) vertex_triangle_[v] = static_cast<int32_t>(t);
     for (int pass = 0; pass < kSizeSmoothing; ++pass) {  // each vertex: the mean of it and its neighbours
       std::vector<double> sum(h_at_vertex_), count(h_at_vertex_.size(), 1.0);
-      for (const auto& e : input.topology->edges) {
+      for (const auto& e : input.adjacency.topology.edges) {
         sum[e[0]] += h_at_vertex_[e[1]], sum[e[1]] += h_at_vertex_[e[0]];
         count[e[0]] += 1, count[e[1]] += 1;
       }
@@ -87,7 +92,7 @@ class PointPlacement::Impl {
       is_kept[k] = 1;
       const Point2 p = xy(in_.mesh.vertices[k]);
       Site site;
-      if (!site_at(p, Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
+      if (!site_at(p, vertex_triangle_[k], Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
       add_point(p, site);
     }
     // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
@@ -113,7 +118,8 @@ class PointPlacement::Impl {
       if (is_kept[i]) continue;
       const Point2 p = xy(in_.mesh.vertices[i]);
       Site site;  // a point nearer than the spacing in any frame: seen before locating
-      if (near_a_point(p, kPreliminarySpacing * kSpacing * h_at_vertex_[i]) || !accept(p, Point2::UnitX(), site))
+      if (near_a_point(p, kPreliminarySpacing * kSpacing * h_at_vertex_[i]) ||
+          !accept(p, vertex_triangle_[i], Point2::UnitX(), site))
         continue;
       front_.push_back(add_point(p, site));
       if (!advance()) return false;
@@ -220,29 +226,40 @@ class PointPlacement::Impl {
       for_segment_cells(in_.segments[k], [&](size_t c) { segment_in_cell_[fill[c]++] = static_cast<uint32_t>(k); });
   }
 
-  // The field and the target length at p, if p lies in a triangle of the input; `fallback` where the field is zero.
-  bool site_at(const Point2& p, const Point2& fallback, Site& site) const {
-    const TriangleLocator::Location at = in_.locator.locate(p);
-    if (at.triangle == kNone) return false;
-    const auto& tri = in_.mesh.triangles[static_cast<size_t>(at.triangle)];
+  // The input triangle containing p (its barycentrics in `l`), walked to from triangle `t` across the side opposite
+  // the most negative barycentric; kNone where the walk leaves the mesh (p outside it, or past a concave boundary
+  // between: no candidate of a step of h that the clearance would keep) or takes too long.
+  int32_t walk(const Point2& p, int32_t t, std::array<double, 3>& l) const {
     const auto& V = in_.mesh.vertices;
-    const Point2 a = xy(V[tri[0]]), b = xy(V[tri[1]]), c = xy(V[tri[2]]);
-    const double twice_area = cross(b - a, c - a);
-    if (twice_area == 0) return false;
-    const auto l = barycentric(p, a, b, c, twice_area);
-    if (!(l[0] >= -kInsideTolerance && l[1] >= -kInsideTolerance && l[2] >= -kInsideTolerance)) return false;
+    for (int step = 0; step < kMaxWalk && t != kNone; ++step) {
+      const auto [a, b, c] = corners(V, in_.mesh.triangles[static_cast<size_t>(t)]);
+      l = barycentric(p, a, b, c, cross(b - a, c - a));
+      const int worst = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+      if (l[worst] >= -kInsideTolerance) return t;
+      t = in_.adjacency.neighbor[static_cast<size_t>(t)][(worst + 1) % 3];  // the side opposite corner `worst`
+    }
+    return kNone;
+  }
+
+  // The field and the target length at p, if p lies in a triangle of the input (walked to from `start`); `fallback`
+  // where the field is zero.
+  bool site_at(const Point2& p, int32_t start, const Point2& fallback, Site& site) const {
+    std::array<double, 3> l{};
+    const int32_t t = p.allFinite() ? walk(p, start, l) : kNone;
+    if (t == kNone) return false;
+    const auto& tri = in_.mesh.triangles[static_cast<size_t>(t)];
     site.h = 0;
     for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * h_at_vertex_[tri[k]];
-    const Point2 d = xy(in_.field.direction(static_cast<size_t>(at.triangle), Point3(p.x(), p.y(), z_)));
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(t), Point3(p.x(), p.y(), z_)));
     const double length = d.norm();
     site.u = length > 0 ? Point2(d / length) : fallback;
+    site.triangle = t;
     return site.h > 0;
   }
 
   // Whether p may be a new point: inside the domain, clear of the kept segments and of every point (L∞ spacing·h).
-  bool accept(const Point2& p, const Point2& fallback, Site& site, double spacing = kSpacing) const {
-    return p.allFinite() && site_at(p, fallback, site) && clear_of_segments(p, site.h) &&
-           clear_of_points(p, site, spacing);
+  bool accept(const Point2& p, int32_t start, const Point2& fallback, Site& site, double spacing = kSpacing) const {
+    return site_at(p, start, fallback, site) && clear_of_segments(p, site.h) && clear_of_points(p, site, spacing);
   }
 
   bool clear_of_segments(const Point2& p, double h) const {
@@ -312,7 +329,8 @@ class PointPlacement::Impl {
         const Point2 candidate = p + here.h * step;
         Site site;
         // Most candidates fall near a point already placed: that is seen in this point's frame without locating.
-        if (clear_of_points(candidate, here, kPreliminarySpacing * kSpacing) && accept(candidate, u, site))
+        if (clear_of_points(candidate, here, kPreliminarySpacing * kSpacing) &&
+            accept(candidate, here.triangle, u, site))
           front_.push_back(add_point(candidate, site));
       }
     }
@@ -321,6 +339,7 @@ class PointPlacement::Impl {
 
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
+  std::vector<int32_t> vertex_triangle_;  // a triangle of each input vertex
   double z_;
   CellGrid grid_;
   std::vector<uint32_t> segment_start_, segment_in_cell_;

@@ -13,17 +13,15 @@
 
 #include "quadify/control.hpp"
 #include "quadify/field/surface_field.hpp"
-#include "quadify/field/triangle_locator.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::detail {
 
-// What the placement reads: the input (planar, validated), a locator of it, the field as the pipeline reads it, the
+// What the placement reads: the input (planar, validated) and its adjacency, the field as the pipeline reads it, the
 // input's vertices that are kept and the kept edges between them (input numbering).
 struct PlacementInput {
   const TriMesh& mesh;
-  const TriangleLocator& locator;
-  const EdgeTopology* topology;
+  const TriAdjacency& adjacency;
   const FieldView& field;
   std::span<const Index> kept;                     // the kept vertices, each once
   std::span<const std::array<Index, 2>> segments;  // kept edges (boundary, tagged, region border)

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "quadify/field/triangle_locator.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
 #include "retriangulate/cdt.hpp"
 #include "retriangulate/point_placement.hpp"
+#include "retriangulate/predicates.hpp"
 
 namespace quadify {
 namespace {
@@ -49,45 +49,53 @@ Status kept_edges(const TriMesh& mesh, const EdgeTopology& topology, std::vector
   return Status::ok();
 }
 
-// Labels the triangles of `cdt` by the input triangle they lie in: the pieces its segments cut it into (flood fill
-// across unconstrained sides) lie each inside one region of the input or outside it, decided by locating the
-// centroid of each piece's largest triangle. Per triangle: the input triangle, or kNone outside.
-std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, const std::vector<Point2>& points,
-                                              const TriangleLocator& locator) {
+// Labels the triangles of `cdt` by the input triangle they lie in. The segments cut the triangulation into pieces
+// (flood fill across unconstrained sides), each inside one region of the input or outside it: a piece lies on the
+// side of its first constrained side (a, b) where the triangle of the piece is, which is the side of the input
+// triangle on edge (kept[a], kept[b]) that lies to the left of a → b (the triangle's side is a → b counter-clockwise),
+// if there is one (none: outside, across a boundary edge). Per triangle: the input triangle, or kNone outside.
+std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, const TriMesh& mesh,
+                                              const EdgeTopology& topology, std::span<const Index> kept) {
   const size_t n = cdt.triangles.size();
-  std::vector<int32_t> piece(n, kNone), located(n, kNone);
+  std::vector<int32_t> located(n, kNone);
+  std::vector<uint8_t> seen(n, 0);
   std::vector<uint32_t> stack, members;
-  const auto& V = locator.mesh().vertices;
-  const auto& T = locator.mesh().triangles;
+  // The input triangle left of a → b (kept numbering), or kNone.
+  auto left_of = [&](Index a, Index b) {
+    const Index A = kept[a], B = kept[b];
+    const int32_t e = find_edge(topology, A, B);
+    if (e == kNone) return kNone;
+    for (int32_t f : topology.edge_faces[static_cast<size_t>(e)]) {
+      if (f == kNone) continue;
+      const auto& tri = mesh.triangles[static_cast<size_t>(f)];
+      Index third = tri[0];
+      for (Index v : tri)
+        if (v != A && v != B) third = v;
+      if (detail::orient2d(xy(mesh.vertices[A]), xy(mesh.vertices[B]), xy(mesh.vertices[third])) > 0) return f;
+    }
+    return kNone;
+  };
   for (size_t seed = 0; seed < n; ++seed) {
-    if (piece[seed] != kNone) continue;
+    if (seen[seed]) continue;
     members.clear();
     stack.assign(1, static_cast<uint32_t>(seed));
-    piece[seed] = static_cast<int32_t>(seed);
-    size_t largest = seed;
-    double largest_area = -1;
+    seen[seed] = 1;
+    int32_t inside = kNone;
+    bool decided = false;
     while (!stack.empty()) {
       const uint32_t t = stack.back();
       stack.pop_back();
       members.push_back(t);
-      const auto [a, b, c] = corners(points, cdt.triangles[t]);
-      const double area = triangle_signed_area(a, b, c);
-      if (area > largest_area) largest_area = area, largest = t;
       for (int k = 0; k < 3; ++k) {
+        if (cdt.constrained[t][k]) {
+          if (!decided) inside = left_of(cdt.triangles[t][k], cdt.triangles[t][(k + 1) % 3]), decided = true;
+          continue;
+        }
         const int32_t across = cdt.neighbor[t][k];
-        if (across == kNone || cdt.constrained[t][k] || piece[static_cast<size_t>(across)] != kNone) continue;
-        piece[static_cast<size_t>(across)] = static_cast<int32_t>(seed);
+        if (across == kNone || seen[static_cast<size_t>(across)]) continue;
+        seen[static_cast<size_t>(across)] = 1;
         stack.push_back(static_cast<uint32_t>(across));
       }
-    }
-    const auto [a, b, c] = corners(points, cdt.triangles[largest]);
-    const Point2 centroid = (a + b + c) / 3;
-    const TriangleLocator::Location at = locator.locate(centroid);
-    int32_t inside = kNone;
-    if (at.triangle != kNone) {
-      const auto [p, q, r] = corners(V, T[static_cast<size_t>(at.triangle)]);
-      const auto l = barycentric(centroid, p, q, r, cross(q - p, r - p));
-      if (l[0] >= 0 && l[1] >= 0 && l[2] >= 0) inside = at.triangle;
     }
     for (uint32_t t : members) located[t] = inside;
   }
@@ -121,9 +129,8 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     segments.push_back({static_cast<Index>(kept_index[ends[0]]), static_cast<Index>(kept_index[ends[1]])});
   }
 
-  const TriangleLocator locator(mesh);
-  const detail::PlacementInput placement_input{mesh, locator,        &topology,       field,
-                                               kept, input_segments, context.control, context.threads};
+  const detail::PlacementInput placement_input{mesh,           adjacency,       field,          kept,
+                                               input_segments, context.control, context.threads};
   detail::PointPlacement placement(placement_input);
   std::vector<Point2> points;
   detail::Triangulation cdt;
@@ -143,7 +150,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   if (Status status = triangulate(); !status.is_ok()) return status;
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
 
-  const std::vector<int32_t> source = input_triangle_of_pieces(cdt, points, locator);
+  const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
   out = {};
   out.vertices.reserve(points.size());
   for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
