@@ -86,6 +86,16 @@ TriMesh two_region_grid(int nx, int ny) {
   return mesh;
 }
 
+// Two grids apart (a domain of two parts): each needs its own seed.
+TriMesh two_parts() {
+  TriMesh mesh = structured_grid(8, 6);
+  const TriMesh other = structured_grid(5, 7, 0.5);
+  const auto offset = static_cast<Index>(mesh.vertices.size());
+  for (const Point3& p : other.vertices) mesh.vertices.emplace_back(p.x() + 12, p.y() + 1, p.z());
+  for (const auto& t : other.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return mesh;
+}
+
 // The meshes every invariant is checked on, and the fields.
 std::vector<testing::NamedMesh> planar_meshes() {
   std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
@@ -95,6 +105,7 @@ std::vector<testing::NamedMesh> planar_meshes() {
     return false;
   });
   meshes.push_back({"two_region_grid", two_region_grid(12, 10)});
+  meshes.push_back({"two_parts", two_parts()});
   return meshes;
 }
 
@@ -251,6 +262,20 @@ TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
       }
     }
   }
+}
+
+// A domain of two parts, apart: no front from one reaches the other, yet both get their lattice (0°: the grids'
+// interior vertices, 7·5 in the unit grid and 4·6 in the grid of half units).
+TEST(Remesh, EveryPartOfTheDomainGetsItsPoints) {
+  const TriMesh mesh = two_parts();
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  const size_t kept = vertices_to_keep(mesh).size();
+  size_t first = 0, second = 0;
+  for (size_t v = kept; v < r.out.vertices.size(); ++v) ++(r.out.vertices[v].x() < 10 ? first : second);
+  EXPECT_EQ(first, 7u * 5u);
+  EXPECT_EQ(second, 4u * 6u);
 }
 
 TEST(Remesh, RefusesASurface) {
