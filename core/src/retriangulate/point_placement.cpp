@@ -17,7 +17,8 @@ constexpr double kAlignedDegrees = 10;     // a kept edge within this of the fie
 constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
 constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
 constexpr double kRelaxStep = 0.8;
-constexpr double kRelaxedSpacing = 0.5;       // relax() drops a point nearer than this·h (L∞) to one before it
+constexpr double kKeptWeight = 10;       // a kept vertex's say in relax(), against 1 of a new point: the boundary layer
+constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than this·h (L∞) to one before it
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located          //
                                               // passes of neighbour averaging of the target length (a smooth lattice)
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
@@ -131,8 +132,8 @@ class PointPlacement::Impl {
 
   // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
   // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
-  // p = q − h·(i·u + j·v), weighted 1/(i² + j²). A move that leaves the domain or nears a segment is not made.
-  // Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
+  // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)). A move that leaves the domain or
+  // nears a segment is not made. Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
   bool relax(std::span<const std::array<Index, 3>> triangles) {
     const size_t kept = in_.kept.size(), n = points_.size();
     std::vector<Point2> at(points_);
@@ -171,7 +172,7 @@ class PointPlacement::Impl {
             const double i = std::clamp(std::floor(d.dot(u) / h + 0.5), -1.0, 1.0);
             const double j = std::clamp(std::floor(d.dot(v) / h + 0.5), -1.0, 1.0);
             if (i == 0 && j == 0) continue;
-            const double w = 1 / (i * i + j * j);
+            const double w = (neighbour[k] < kept ? kKeptWeight : 1.0) / (i * i + j * j);
             sum += w * (q - h * (i * u + j * v));
             weight += w;
           }
