@@ -278,6 +278,18 @@ TEST(Remesh, EveryPartOfTheDomainGetsItsPoints) {
   EXPECT_EQ(second, 4u * 6u);
 }
 
+// Two squares whose corners meet at (1, 1) as two vertices: a triangulation cannot hold both; the error names them.
+TEST(Remesh, RefusesABoundaryThatTouchesItself) {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {1, 2, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  EXPECT_EQ(r.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status.message().find("boundary vertices 2 and 4 are at the same point"), std::string::npos)
+      << r.status.message();
+}
+
 TEST(Remesh, RefusesASurface) {
   TriMesh mesh = structured_grid(4, 4);
   mesh.vertices[7].z() = 0.5;

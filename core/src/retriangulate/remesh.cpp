@@ -129,6 +129,18 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     segments.push_back({static_cast<Index>(kept_index[ends[0]]), static_cast<Index>(kept_index[ends[1]])});
   }
 
+  // Two kept vertices at one point (boundaries that touch there) cannot both be vertices of one triangulation.
+  std::vector<Index> by_position(kept);
+  auto position = [&](Index v) { return std::pair(mesh.vertices[v].x(), mesh.vertices[v].y()); };
+  std::sort(by_position.begin(), by_position.end(),
+            [&](Index a, Index b) { return std::pair(position(a), a) < std::pair(position(b), b); });
+  for (size_t k = 1; k < by_position.size(); ++k) {
+    if (position(by_position[k - 1]) != position(by_position[k])) continue;
+    return remesh_fault(FaultKind::kBadOption, by_position[k],
+                        "boundary vertices " + std::to_string(by_position[k - 1]) + " and " +
+                            std::to_string(by_position[k]) + " are at the same point: the boundary touches itself");
+  }
+
   const detail::PlacementInput placement_input{mesh,           adjacency,       field,          kept,
                                                input_segments, context.control, context.threads};
   detail::PointPlacement placement(placement_input);
