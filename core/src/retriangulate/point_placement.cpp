@@ -19,8 +19,7 @@ constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRe
 constexpr double kRelaxStep = 0.8;
 constexpr double kKeptWeight = 10;       // a kept vertex's say in relax(), against 1 of a new point: the boundary layer
 constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than this·h (L∞) to one before it
-constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located          //
-                                              // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 
@@ -69,7 +68,7 @@ class PointPlacement::Impl {
  public:
   explicit Impl(const PlacementInput& input)
       : in_(input),
-        h_at_vertex_(vertex_edge_lengths(input.mesh)),
+        h_at_vertex_(vertex_target_lengths(input.mesh)),
         z_(input.mesh.vertices.empty() ? 0.0 : input.mesh.vertices.front().z()),
         grid_(domain_box(input.mesh), cell_size(h_at_vertex_), 4 * input.mesh.vertices.size() + 16) {
     point_head_.assign(grid_.cells(), kNone);
@@ -156,8 +155,9 @@ class PointPlacement::Impl {
                                        neighbour.begin());
       }
     });
-    // The frame and length stay those where each point was placed: a move is short (at most half the segment
-    // clearance, so that no point crosses a segment: each was placed at least the clearance from all).
+    // The frame and length stay those where each point was placed (and its triangle, no longer read): a move is
+    // short (at most half the segment clearance, so that no point crosses a segment: each stays at least the
+    // clearance from all).
     std::vector<Point2> next(at);
     for (int pass = 0; pass < kRelaxPasses; ++pass) {
       if (cancelled()) return false;
@@ -351,7 +351,7 @@ class PointPlacement::Impl {
   size_t steps_ = 0;
 };
 
-std::vector<double> vertex_edge_lengths(const TriMesh& mesh) {
+std::vector<double> vertex_target_lengths(const TriMesh& mesh) {
   std::vector<double> sum(mesh.vertices.size(), 0.0);
   std::vector<uint32_t> count(mesh.vertices.size(), 0);
   for (const auto& t : mesh.triangles) {

@@ -32,7 +32,7 @@ struct PlacementInput {
 // The target edge length at each input vertex: the mean over its triangles of the leg of a right isosceles triangle
 // of the same area (so that a square lattice of that side has as many vertices as the input has there: 1 on a grid
 // of unit squares, 0.93·L on equilateral triangles of side L).
-std::vector<double> vertex_edge_lengths(const TriMesh& mesh);
+std::vector<double> vertex_target_lengths(const TriMesh& mesh);
 
 // New points of the domain, none of them a kept vertex, in a deterministic order.
 class PointPlacement {
@@ -40,7 +40,7 @@ class PointPlacement {
   explicit PointPlacement(const PlacementInput& input);  // the input must outlive it
   ~PointPlacement();
 
-  // Places the points: the target length is vertex_edge_lengths averaged with the neighbours' a few times and
+  // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times and
   // interpolated on the input's triangles. Seeds: the kept vertices whose kept edges all run along the field
   // (within kAlignedDegrees), stepped from first; then, while some input vertex could still be accepted, that
   // vertex (a part of the domain or a gap no front reached). False: cancelled.
