@@ -290,7 +290,8 @@ class PointPlacement::Impl {
 
   bool clear_of_points(const Point2& p, const Site& site, double spacing) const {
     const double r = spacing * site.h;
-    const Point2 u = site.u, v = turn_left(u), box = Point2::Constant(r * std::numbers::sqrt2);
+    const Point2 u = site.u, v = turn_left(u);
+    const Point2 box = Point2::Constant(r * (std::abs(u.x()) + std::abs(u.y())));  // the turned square's box
     bool clear = true;
     grid_.for_cells(p - box, p + box, [&](size_t c) {
       for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)]) {
