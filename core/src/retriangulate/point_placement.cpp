@@ -169,11 +169,12 @@ class PointPlacement::Impl {
           double weight = 0;
           for (uint32_t k = start[p]; k < end[p]; ++k) {
             const Point2 q = at[neighbour[k]], d = q - at[p];
-            const double i = std::clamp(std::floor(d.dot(u) / h + 0.5), -1.0, 1.0);
-            const double j = std::clamp(std::floor(d.dot(v) / h + 0.5), -1.0, 1.0);
+            const double hq = 0.5 * (h + site[neighbour[k]].h);  // the side's length: the mean of its ends'
+            const double i = std::clamp(std::floor(d.dot(u) / hq + 0.5), -1.0, 1.0);
+            const double j = std::clamp(std::floor(d.dot(v) / hq + 0.5), -1.0, 1.0);
             if (i == 0 && j == 0) continue;
             const double w = (neighbour[k] < kept ? kKeptWeight : 1.0) / (i * i + j * j);
-            sum += w * (q - h * (i * u + j * v));
+            sum += w * (q - hq * (i * u + j * v));
             weight += w;
           }
           if (weight == 0) continue;
