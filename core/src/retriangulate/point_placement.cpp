@@ -358,7 +358,9 @@ std::vector<double> vertex_target_lengths(const TriMesh& mesh) {
   std::vector<uint32_t> count(mesh.vertices.size(), 0);
   for (const auto& t : mesh.triangles) {
     const auto [a, b, c] = corners(mesh.vertices, t);
-    const double leg = std::sqrt(std::abs(cross(b - a, c - a)));  // the right isosceles triangle's of this area
+    std::array<double, 3> side = {(b - a).norm(), (c - b).norm(), (a - c).norm()};
+    std::sort(side.begin(), side.end());
+    const double leg = 0.5 * (side[0] + side[1]);
     for (Index v : t) {
       sum[v] += leg;
       ++count[v];

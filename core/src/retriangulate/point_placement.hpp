@@ -29,9 +29,9 @@ struct PlacementInput {
   int threads = 0;  // 0: all cores; the points do not depend on it
 };
 
-// The target edge length at each input vertex: the mean over its triangles of the leg of a right isosceles triangle
-// of the same area (so that a square lattice of that side has as many vertices as the input has there: 1 on a grid
-// of unit squares, 0.93·L on equilateral triangles of side L).
+// The target edge length at each input vertex: the mean over its triangles of the mean of their two shorter sides
+// (the legs of a right triangle, the side of an equilateral one: the spacing of the input's boundary vertices,
+// which the lattice grown from them keeps; 1 on a grid of unit squares cut by diagonals).
 std::vector<double> vertex_target_lengths(const TriMesh& mesh);
 
 // New points of the domain, none of them a kept vertex, in a deterministic order.
