@@ -314,6 +314,27 @@ TEST(Remesh, StopsWhenCancelled) {
   EXPECT_GT(asked.load(), 0);
 }
 
+TEST(Remesh, IsTheSameForAnyThreadCount) {
+  const TriMesh mesh = testing::perturbed_grid(200, 190, 0.2, 7);  // over 32768 new points: relax() runs in 2 blocks
+  const DirectionField field = uniform_field(20);
+  std::vector<TriMesh> outs;
+  for (int threads : {1, 2, 3}) {
+    RetriangulationContext context;
+    context.threads = threads;
+    TriMesh out;
+    RetriangulationStats stats;
+    ASSERT_TRUE(remesh_along_field(mesh, build_adjacency(mesh), field, context, out, stats).is_ok());
+    ASSERT_GT(stats.vertices_added, 32768u);
+    outs.push_back(std::move(out));
+  }
+  for (size_t k = 1; k < outs.size(); ++k) {
+    ASSERT_EQ(outs[k].vertices.size(), outs[0].vertices.size());
+    for (size_t v = 0; v < outs[0].vertices.size(); ++v)
+      ASSERT_TRUE(same_bits(outs[k].vertices[v], outs[0].vertices[v]));
+    EXPECT_EQ(outs[k].triangles, outs[0].triangles);
+  }
+}
+
 TEST(Remesh, ReportsItsProgressAsTheRetriangulateStage) {
   const TriMesh mesh = structured_grid(200, 200);
   const DirectionField field = uniform_field(30);
