@@ -21,6 +21,7 @@ add_library(quadify_core
   src/quality.cpp
   src/pairing.cpp
   src/pairing_strategy.cpp
+  src/retriangulate/flip.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
   src/retriangulate/point_placement.cpp
@@ -35,7 +36,6 @@ add_library(quadify_core
   src/option_names.cpp
   src/retriangulate/predicates.cpp
   src/retriangulate/cdt.cpp
-  src/retriangulate/flip_pending.cpp
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)
