@@ -24,6 +24,8 @@ add_library(quadify_core
   src/retriangulate/flip.cpp
   src/repair.cpp
   src/repair/candidate_graph.cpp
+  src/retriangulate/point_placement.cpp
+  src/retriangulate/remesh.cpp
   src/spatial_order.cpp
   src/matching.cpp
   src/split.cpp
@@ -32,7 +34,6 @@ add_library(quadify_core
   src/metrics.cpp
   src/pipeline.cpp
   src/option_names.cpp
-  src/retriangulate/remesh_pending.cpp
   src/retriangulate/predicates.cpp
   src/retriangulate/cdt.cpp
 )

@@ -25,6 +25,7 @@ add_executable(core_tests
   robustness_test.cpp
   surface_test.cpp
   cdt_test.cpp
+  remesh_test.cpp
 )
 # cdt_test reads the core's internal headers (retriangulate/).
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

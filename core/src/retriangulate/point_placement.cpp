@@ -1,0 +1,379 @@
+#include "retriangulate/point_placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include "parallel.hpp"
+#include "quadify/geometry.hpp"
+
+namespace quadify::detail {
+namespace {
+
+constexpr double kSpacing = 0.7;           // no two points nearer than this·h in the field's L∞ metric
+constexpr double kSegmentClearance = 0.5;  // no new point nearer than this·h to a kept segment
+constexpr double kAlignedDegrees = 10;     // a kept edge within this of the field's cross runs along it
+constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
+constexpr double kRelaxStep = 0.8;
+constexpr double kKeptWeight = 10;       // a kept vertex's say in relax(), against 1 of a new point: the boundary layer
+constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than this·h (L∞) to one before it
+constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
+constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
+constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
+
+// A uniform grid of square cells over a box: which points and segments lie near a point.
+class CellGrid {
+ public:
+  CellGrid(const BoundingBox<Point2>& box, double cell, size_t max_cells) : origin_(box.lo) {
+    const Point2 size = box.size().cwiseMax(Point2::Constant(1e-300));
+    cell = std::max(cell, std::sqrt(size.x() * size.y() / static_cast<double>(std::max<size_t>(max_cells, 1))));
+    nx_ = static_cast<int>(std::clamp(std::ceil(size.x() / cell), 1.0, 65536.0));
+    ny_ = static_cast<int>(std::clamp(std::ceil(size.y() / cell), 1.0, 65536.0));
+    inverse_ = Point2(nx_ / size.x(), ny_ / size.y());
+  }
+  size_t cells() const { return static_cast<size_t>(nx_) * ny_; }
+  size_t cell_of(const Point2& p) const { return static_cast<size_t>(row(p.y())) * nx_ + column(p.x()); }
+  // fn(cell) for every cell that the box [lo, hi] overlaps.
+  template <typename Fn>
+  void for_cells(const Point2& lo, const Point2& hi, Fn&& fn) const {
+    const int i0 = column(lo.x()), i1 = column(hi.x()), j0 = row(lo.y()), j1 = row(hi.y());
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) fn(static_cast<size_t>(j) * nx_ + i);
+  }
+
+ private:
+  static int clamp_cell(double u, int count) {
+    return static_cast<int>(std::clamp(u == u ? std::floor(u) : 0.0, 0.0, static_cast<double>(count - 1)));
+  }
+  int column(double x) const { return clamp_cell((x - origin_.x()) * inverse_.x(), nx_); }
+  int row(double y) const { return clamp_cell((y - origin_.y()) * inverse_.y(), ny_); }
+
+  Point2 origin_;
+  Point2 inverse_;
+  int nx_ = 1, ny_ = 1;
+};
+
+// The field's frame and the target edge length at a point of the domain.
+struct Site {
+  Point2 u = Point2::UnitX();  // the field's direction (one arm of its cross); v = turn_left(u)
+  double h = 0;
+  int32_t triangle = kNone;  // the input triangle it lies in: where the walk to a point stepped from it starts
+};
+
+}  // namespace
+
+class PointPlacement::Impl {
+ public:
+  explicit Impl(const PlacementInput& input)
+      : in_(input),
+        h_at_vertex_(vertex_target_lengths(input.mesh)),
+        z_(input.mesh.vertices.empty() ? 0.0 : input.mesh.vertices.front().z()),
+        grid_(domain_box(input.mesh), cell_size(h_at_vertex_), 4 * input.mesh.vertices.size() + 16) {
+    point_head_.assign(grid_.cells(), kNone);
+    index_segments();
+    vertex_triangle_.assign(input.mesh.vertices.size(), kNone);
+    for (size_t t = 0; t < input.mesh.triangles.size(); ++t)
+      for (Index v : input.mesh.triangles[t]) vertex_triangle_[v] = static_cast<int32_t>(t);
+    for (int pass = 0; pass < kSizeSmoothing; ++pass) {  // each vertex: the mean of it and its neighbours
+      std::vector<double> sum(h_at_vertex_), count(h_at_vertex_.size(), 1.0);
+      for (const auto& e : input.adjacency.topology.edges) {
+        sum[e[0]] += h_at_vertex_[e[1]], sum[e[1]] += h_at_vertex_[e[0]];
+        count[e[0]] += 1, count[e[1]] += 1;
+      }
+      for (size_t v = 0; v < sum.size(); ++v) h_at_vertex_[v] = sum[v] / count[v];
+    }
+  }
+
+  bool run() {
+    std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
+    for (Index k : in_.kept) {
+      is_kept[k] = 1;
+      const Point2 p = xy(in_.mesh.vertices[k]);
+      Site site;
+      if (!site_at(p, vertex_triangle_[k], Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
+      add_point(p, site);
+    }
+    // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
+    std::vector<std::vector<Index>> incident(in_.mesh.vertices.size());
+    for (const auto& s : in_.segments) {
+      incident[s[0]].push_back(s[1]);
+      incident[s[1]].push_back(s[0]);
+    }
+    const double aligned = std::cos(kAlignedDegrees * std::numbers::pi / 180);
+    for (size_t k = 0; k < in_.kept.size(); ++k) {
+      const Point2 p = points_[k];
+      const Point2 u = sites_[k].u, v = turn_left(u);
+      bool along = !incident[in_.kept[k]].empty();
+      for (Index other : incident[in_.kept[k]]) {
+        const Point2 d = (xy(in_.mesh.vertices[other]) - p).normalized();
+        along = along && std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= aligned;
+      }
+      if (along) front_.push_back(static_cast<uint32_t>(k));
+    }
+    if (!advance()) return false;
+    // Every input vertex no front reached (another part of the domain, a gap between fronts) seeds a front.
+    for (size_t i = 0; i < in_.mesh.vertices.size(); ++i) {
+      if (is_kept[i]) continue;
+      const Point2 p = xy(in_.mesh.vertices[i]);
+      Site site;  // a point nearer than the spacing in any frame: seen before locating
+      if (near_a_point(p, kPreliminarySpacing * kSpacing * h_at_vertex_[i]) ||
+          !accept(p, vertex_triangle_[i], Point2::UnitX(), site))
+        continue;
+      front_.push_back(add_point(p, site));
+      if (!advance()) return false;
+    }
+    return true;
+  }
+
+  std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
+
+  // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
+  // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
+  // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)). A move that leaves the domain or
+  // nears a segment is not made. Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
+  bool relax(std::span<const std::array<Index, 3>> triangles) {
+    const size_t kept = in_.kept.size(), n = points_.size();
+    std::vector<Point2> at(points_);
+    const std::vector<Site> site(sites_);
+    // Each new point's neighbours, once each.
+    std::vector<uint32_t> start(n + 1, 0), neighbour(6 * triangles.size()), end(n);
+    for (const auto& t : triangles)
+      for (Index v : t) start[v + 1] += 2;
+    for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::copy(start.begin(), start.end() - 1, end.begin());
+    for (const auto& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        neighbour[end[t[k]]++] = t[(k + 1) % 3];
+        neighbour[end[t[k]]++] = t[(k + 2) % 3];
+      }
+    for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+      for (size_t p = kept + begin; p < kept + stop; ++p) {
+        std::sort(neighbour.begin() + start[p], neighbour.begin() + end[p]);
+        end[p] = static_cast<uint32_t>(std::unique(neighbour.begin() + start[p], neighbour.begin() + end[p]) -
+                                       neighbour.begin());
+      }
+    });
+    // The frame and length stay those where each point was placed (and its triangle, no longer read): a move is
+    // short (at most half the segment clearance, so that no point crosses a segment: each stays at least the
+    // clearance from all).
+    std::vector<Point2> next(at);
+    for (int pass = 0; pass < kRelaxPasses; ++pass) {
+      if (cancelled()) return false;
+      for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+        for (size_t p = kept + begin; p < kept + stop; ++p) {
+          const Point2 u = site[p].u, v = turn_left(u);
+          const double h = site[p].h;
+          Point2 sum = Point2::Zero();
+          double weight = 0;
+          for (uint32_t k = start[p]; k < end[p]; ++k) {
+            const Point2 q = at[neighbour[k]], d = q - at[p];
+            const double hq = 0.5 * (h + site[neighbour[k]].h);  // the side's length: the mean of its ends'
+            const double i = std::clamp(std::floor(d.dot(u) / hq + 0.5), -1.0, 1.0);
+            const double j = std::clamp(std::floor(d.dot(v) / hq + 0.5), -1.0, 1.0);
+            if (i == 0 && j == 0) continue;
+            const double w = (neighbour[k] < kept ? kKeptWeight : 1.0) / (i * i + j * j);
+            sum += w * (q - hq * (i * u + j * v));
+            weight += w;
+          }
+          if (weight == 0) continue;
+          Point2 move = kRelaxStep * (sum / weight - at[p]);
+          const double longest = 0.5 * kSegmentClearance * h, length = move.norm();
+          if (length > longest) move *= longest / length;
+          const Point2 moved = at[p] + move;
+          next[p] = clear_of_segments(moved, h) ? moved : at[p];
+        }
+      });
+      at.swap(next);
+      std::copy(at.begin() + static_cast<std::ptrdiff_t>(kept), at.end(),
+                next.begin() + static_cast<std::ptrdiff_t>(kept));
+    }
+    points_.clear();
+    sites_.clear();
+    point_next_.clear();
+    std::fill(point_head_.begin(), point_head_.end(), kNone);
+    for (size_t p = 0; p < n; ++p)
+      if (p < kept || clear_of_points(at[p], site[p], kRelaxedSpacing)) add_point(at[p], site[p]);
+    return true;
+  }
+
+ private:
+  static BoundingBox<Point2> domain_box(const TriMesh& mesh) {
+    BoundingBox<Point2> box;
+    for (const auto& t : mesh.triangles)
+      for (Index v : t) box.add(xy(mesh.vertices[v]));
+    return box;
+  }
+  // A tenth of the vertices have a target length below this; cells of kSpacing times it hold a few points each.
+  static double cell_size(std::vector<double> h) {
+    if (h.empty()) return 1;
+    auto low = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 10);
+    std::nth_element(h.begin(), low, h.end());
+    return kSpacing * *low;
+  }
+
+  void index_segments() {
+    const auto& V = in_.mesh.vertices;
+    auto for_segment_cells = [&](const std::array<Index, 2>& s, auto&& fn) {
+      const Point2 a = xy(V[s[0]]), b = xy(V[s[1]]);
+      grid_.for_cells(a.cwiseMin(b), a.cwiseMax(b), fn);
+    };
+    segment_start_.assign(grid_.cells() + 1, 0);
+    for (const auto& s : in_.segments) for_segment_cells(s, [&](size_t c) { ++segment_start_[c + 1]; });
+    for (size_t c = 0; c < grid_.cells(); ++c) segment_start_[c + 1] += segment_start_[c];
+    segment_in_cell_.resize(segment_start_.back());
+    std::vector<uint32_t> fill(segment_start_.begin(), segment_start_.end() - 1);
+    for (size_t k = 0; k < in_.segments.size(); ++k)
+      for_segment_cells(in_.segments[k], [&](size_t c) { segment_in_cell_[fill[c]++] = static_cast<uint32_t>(k); });
+  }
+
+  // The input triangle containing p (its barycentrics in `l`), walked to from triangle `t` across the side opposite
+  // the most negative barycentric; kNone where the walk leaves the mesh (p outside it, or past a concave boundary
+  // between: no candidate of a step of h that the clearance would keep) or takes too long.
+  int32_t walk(const Point2& p, int32_t t, std::array<double, 3>& l) const {
+    const auto& V = in_.mesh.vertices;
+    for (int step = 0; step < kMaxWalk && t != kNone; ++step) {
+      const auto [a, b, c] = corners(V, in_.mesh.triangles[static_cast<size_t>(t)]);
+      l = barycentric(p, a, b, c, cross(b - a, c - a));
+      const int worst = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+      if (l[worst] >= -kInsideTolerance) return t;
+      t = in_.adjacency.neighbor[static_cast<size_t>(t)][(worst + 1) % 3];  // the side opposite corner `worst`
+    }
+    return kNone;
+  }
+
+  // The field and the target length at p, if p lies in a triangle of the input (walked to from `start`); `fallback`
+  // where the field is zero.
+  bool site_at(const Point2& p, int32_t start, const Point2& fallback, Site& site) const {
+    std::array<double, 3> l{};
+    const int32_t t = p.allFinite() ? walk(p, start, l) : kNone;
+    if (t == kNone) return false;
+    const auto& tri = in_.mesh.triangles[static_cast<size_t>(t)];
+    site.h = 0;
+    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * h_at_vertex_[tri[k]];
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(t), Point3(p.x(), p.y(), z_)));
+    const double length = d.norm();
+    site.u = length > 0 ? Point2(d / length) : fallback;
+    site.triangle = t;
+    return site.h > 0;
+  }
+
+  // Whether p may be a new point: inside the domain, clear of the kept segments and of every point (L∞ spacing·h).
+  bool accept(const Point2& p, int32_t start, const Point2& fallback, Site& site, double spacing = kSpacing) const {
+    return site_at(p, start, fallback, site) && clear_of_segments(p, site.h) && clear_of_points(p, site, spacing);
+  }
+
+  bool clear_of_segments(const Point2& p, double h) const {
+    const auto& V = in_.mesh.vertices;
+    const double clearance = kSegmentClearance * h;
+    const Point2 reach = Point2::Constant(clearance);
+    bool clear = true;
+    grid_.for_cells(p - reach, p + reach, [&](size_t c) {
+      for (uint32_t k = segment_start_[c]; clear && k < segment_start_[c + 1]; ++k) {
+        const auto& s = in_.segments[segment_in_cell_[k]];
+        clear = segment_distance2(p, xy(V[s[0]]), xy(V[s[1]])).first >= clearance * clearance;
+      }
+    });
+    return clear;
+  }
+
+  // Whether a point lies within `radius` of p (Euclidean: inside the L∞ ball of that radius in every frame).
+  bool near_a_point(const Point2& p, double radius) const {
+    const Point2 box = Point2::Constant(radius);
+    bool near = false;
+    grid_.for_cells(p - box, p + box, [&](size_t c) {
+      for (int32_t q = point_head_[c]; !near && q != kNone; q = point_next_[static_cast<size_t>(q)])
+        near = (points_[static_cast<size_t>(q)] - p).squaredNorm() < radius * radius;
+    });
+    return near;
+  }
+
+  bool clear_of_points(const Point2& p, const Site& site, double spacing) const {
+    const double r = spacing * site.h;
+    const Point2 u = site.u, v = turn_left(u);
+    const Point2 box = Point2::Constant(r * (std::abs(u.x()) + std::abs(u.y())));  // the turned square's box
+    bool clear = true;
+    grid_.for_cells(p - box, p + box, [&](size_t c) {
+      for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)]) {
+        const Point2 d = points_[static_cast<size_t>(q)] - p;
+        clear = std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= r;
+      }
+    });
+    return clear;
+  }
+
+  uint32_t add_point(const Point2& p, const Site& site) {
+    const auto id = static_cast<uint32_t>(points_.size());
+    points_.push_back(p);
+    sites_.push_back(site);
+    const size_t c = grid_.cell_of(p);
+    point_next_.push_back(point_head_[c]);
+    point_head_[c] = static_cast<int32_t>(id);
+    return id;
+  }
+
+  bool cancelled() const { return in_.control != nullptr && in_.control->cancelled && in_.control->cancelled(); }
+
+  // Steps the front until it is empty: from each point, h along ±u and ±v.
+  bool advance() {
+    while (!front_.empty()) {
+      // Progress: the points placed of about as many as the input has vertices (the target length keeps the count).
+      const size_t about = in_.mesh.vertices.size();
+      if (++steps_ % RunControl::kPollInterval == 0 && in_.control != nullptr &&
+          !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
+        return false;
+      const uint32_t from = front_.front();
+      front_.pop_front();
+      const Point2 p = points_[from];
+      const Site here = sites_[from];
+      const Point2 u = here.u, v = turn_left(u);
+      for (const Point2& step : {u, v, Point2(-u), Point2(-v)}) {
+        const Point2 candidate = p + here.h * step;
+        Site site;
+        // Most candidates fall near a point already placed: that is seen in this point's frame without locating.
+        if (clear_of_points(candidate, here, kPreliminarySpacing * kSpacing) &&
+            accept(candidate, here.triangle, u, site))
+          front_.push_back(add_point(candidate, site));
+      }
+    }
+    return true;
+  }
+
+  const PlacementInput& in_;
+  std::vector<double> h_at_vertex_;
+  std::vector<int32_t> vertex_triangle_;  // a triangle of each input vertex
+  double z_;
+  CellGrid grid_;
+  std::vector<uint32_t> segment_start_, segment_in_cell_;
+  std::vector<Point2> points_;  // the kept vertices (in_.kept's order), then the new points
+  std::vector<Site> sites_;
+  std::vector<int32_t> point_head_, point_next_;  // points per cell, as linked lists
+  std::deque<uint32_t> front_;
+  size_t steps_ = 0;
+};
+
+std::vector<double> vertex_target_lengths(const TriMesh& mesh) {
+  std::vector<double> sum(mesh.vertices.size(), 0.0);
+  std::vector<uint32_t> count(mesh.vertices.size(), 0);
+  for (const auto& t : mesh.triangles) {
+    const auto [a, b, c] = corners(mesh.vertices, t);
+    std::array<double, 3> side = {(b - a).norm(), (c - b).norm(), (a - c).norm()};
+    std::sort(side.begin(), side.end());
+    const double leg = 0.5 * (side[0] + side[1]);
+    for (Index v : t) {
+      sum[v] += leg;
+      ++count[v];
+    }
+  }
+  for (size_t v = 0; v < sum.size(); ++v) sum[v] = count[v] > 0 ? sum[v] / count[v] : 0.0;
+  return sum;
+}
+
+PointPlacement::PointPlacement(const PlacementInput& input) : impl_(std::make_unique<Impl>(input)) {}
+PointPlacement::~PointPlacement() = default;
+bool PointPlacement::place() { return impl_->run(); }
+bool PointPlacement::relax(std::span<const std::array<Index, 3>> triangles) { return impl_->relax(triangles); }
+std::span<const Point2> PointPlacement::points() const { return impl_->placed(); }
+
+}  // namespace quadify::detail
