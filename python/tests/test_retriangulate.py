@@ -22,7 +22,7 @@ def _boundary_edges(points, triangles):
     return {frozenset((tuple(points[a]), tuple(points[b]))) for a, b in pairs[counts == 1]}
 
 
-@pytest.mark.parametrize("method", ["flip"])
+@pytest.mark.parametrize("method", ["flip", "remesh"])
 def test_the_sources_index_the_returned_triangulation(client, plate, method):
     points, triangles = plate
     result = client.convert(points, triangles, field=quadify.Uniform(30), retriangulate=method)

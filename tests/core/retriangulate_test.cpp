@@ -122,7 +122,7 @@ TEST(Retriangulate, TheElementSourcesIndexTheTriangulationThatWasPaired) {
     }
     return sum;
   };
-  for (const Retriangulation method : {Retriangulation::kFlip}) {
+  for (const Retriangulation method : {Retriangulation::kFlip, Retriangulation::kRemesh}) {
     SCOPED_TRACE(std::string(option_name(method)));
     ConvertOptions options;
     options.retriangulate = method;
@@ -188,7 +188,7 @@ TEST(Retriangulate, TheElementSourcesIndexTheTriangulationThatWasPaired) {
 }
 
 TEST(Retriangulate, ACancelledRetriangulationSaysSo) {
-  for (const Retriangulation method : {Retriangulation::kFlip}) {
+  for (const Retriangulation method : {Retriangulation::kFlip, Retriangulation::kRemesh}) {
     ConvertOptions options;
     options.retriangulate = method;
     RunControl control;
