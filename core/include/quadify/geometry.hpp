@@ -88,16 +88,6 @@ inline int orientation(const Point2& a, const Point2& b, const Point2& c) {
   return (twice_area > 0) - (twice_area < 0);
 }
 
-// The orientation predicate where floating point is sure of it: +1 or −1 where the sign of the determinant of
-// (a − c, b − c), computed in doubles, is certain (Shewchuk's error bound A for orient2d), 0 where rounding could
-// have given it (collinear, or too nearly so to tell). A 0 is never taken for a turn either way.
-inline int certain_orientation(const Point2& a, const Point2& b, const Point2& c) {
-  constexpr double kErrorBoundA = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
-  const double left = (a.x() - c.x()) * (b.y() - c.y()), right = (a.y() - c.y()) * (b.x() - c.x());
-  const double det = left - right, bound = kErrorBoundA * (std::abs(left) + std::abs(right));
-  return (det > bound) - (det < -bound);
-}
-
 // The circumradius from the three side lengths and twice the area (abc / 4·area); +inf for zero area.
 inline double circumradius_from_sides(double a, double b, double c, double twice_area) {
   return twice_area == 0 ? std::numeric_limits<double>::infinity() : a * b * c / (2 * std::abs(twice_area));

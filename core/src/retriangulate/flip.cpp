@@ -15,7 +15,7 @@
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
-// for sure (certain_orientation) or whose new triangles would have a corner sine below kMinSine. On a surface, only
+// (exact orient2d, predicates.hpp) or whose new triangles would have a corner sine below kMinSine. On a surface, only
 // a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
 // that exists already. The field is read on the input triangle each triangle replaced (the field may be a view of
 // the input's triangles, which stay as they were until the end).
@@ -26,6 +26,7 @@
 #include <optional>
 
 #include "parallel.hpp"
+#include "predicates.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
@@ -217,7 +218,7 @@ class Flipper {
       q = in_frame(quad_frame(q3), q3);
     }
     for (int i = 0; i < 4; ++i)
-      if (certain_orientation(q[i], q[(i + 1) % 4], q[(i + 2) % 4]) <= 0) return false;
+      if (detail::orient2d(q[i], q[(i + 1) % 4], q[(i + 2) % 4]) <= 0) return false;
     // New triangles (c, a, d) = (q0, q1, q2) and (d, b, c) = (q2, q3, q0).
     for (int base : {0, 2}) {
       const Point2 &u = q[base], &v = q[base + 1], &w = q[(base + 2) % 4];
