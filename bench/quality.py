@@ -637,18 +637,21 @@ def bound_lines(results, key):
 
 def per_field(results, methods, judge):
     """One line per mesh: judge(res, spec, *rows) → (ok, text) for each field with an unsmoothed row of every
-    method; the mesh passes if every field does."""
+    method (ok None: not judged, n/a); the mesh passes if every judged field does."""
     lines, oks = [], []
     for res in results:
-        parts, mesh_ok = [], True
+        parts, mesh_ok, judged = [], True, False
         for spec in res["fields"]:
             rows = [find(res["rows"], m, spec) for m in methods]
             if not all(rows):
                 continue
             ok, text = judge(res, spec, *rows)
-            mesh_ok &= ok
-            parts.append(text + ("" if ok else " ✗"))
-        if parts:
+            judged |= ok is not None
+            mesh_ok &= ok is not False
+            parts.append(text + (" ✗" if ok is False else ""))
+        if parts and not judged:  # every field n/a (the judge's None)
+            lines.append(f"- {res['name']} {size_label(res['size'])}: n/a — " + "; ".join(parts))
+        elif parts:
             oks.append(mesh_ok)
             lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(mesh_ok)} — " + "; ".join(parts))
     return lines, oks
@@ -928,7 +931,7 @@ def evaluate_retriangulation(results):
     # flip against blossom on the same input and field
     def flip_vs_blossom(res, spec, f, b):
         if b["note"]:
-            return True, f"{spec.split(':')[0]} n/a ({b['note']})"
+            return None, f"{spec.split(':')[0]} n/a ({b['note']})"
         ok = f["e_d"] <= 0.60 * b["e_d"] and f["e_g"] <= b["e_g"]
         return ok, (f"{spec.split(':')[0]} e_d {fmt(f['e_d'])} vs {fmt(b['e_d'])} "
                     f"({100 * (1 - f['e_d'] / b['e_d']):.0f} % below), e_g {fmt(f['e_g'])} vs {fmt(b['e_g'])}")
@@ -1276,7 +1279,7 @@ def write_doc(args, results, skipped, started, wall_s, path):
 
 # Written by other benches into the same file (bench/surface_quality.cpp, bench/tensor_vs_samples.py, bench/flip_probe).
 KEPT_SECTIONS = ("## Curved surfaces", "## Tensor attached vs the same directions as samples",
-                 "## Flipping toward the field")
+                 "## Flipping toward the field", "## Remeshing along the field")
 
 
 def kept_sections(path):
