@@ -303,8 +303,8 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,
-                     "the retriangulated mesh could not be converted (a bug: please report the "
-                     "input): " +
+                     "the retriangulated mesh could not be converted (a bug: please report "
+                     "the input): " +
                          result.status.message()};
   }
   for (size_t s = 0; s < kStageCount; ++s) result.stage_ms[s] += first.stage_ms[s];
