@@ -421,15 +421,15 @@ Status from_proto(const v1::ConvertResponse& response, ConvertResult& out) {
   if (error.empty())
     error = read_tagged_edges(response.tagged_edges(), response.tagged_edge_tags(), "", mesh.tagged_edges);
   const size_t vertex_count = mesh.vertices.size();
-  const auto out_of_range = [&](const RepeatedField<uint32_t>& indices) {
-    return std::any_of(indices.begin(), indices.end(), [&](uint32_t v) { return v >= vertex_count; });
+  const auto out_of_range = [](const RepeatedField<uint32_t>& indices, size_t count) {
+    return std::any_of(indices.begin(), indices.end(), [&](uint32_t v) { return v >= count; });
   };
   if (error.empty()) {
-    if (out_of_range(response.quads()))
+    if (out_of_range(response.quads(), vertex_count))
       error = "a quad's vertex index is out of range";
-    else if (out_of_range(response.triangles()))
+    else if (out_of_range(response.triangles(), vertex_count))
       error = "a triangle's vertex index is out of range";
-    else if (out_of_range(response.tagged_edges()))
+    else if (out_of_range(response.tagged_edges(), vertex_count))
       error = "a tagged edge's vertex index is out of range";
   }
   CoreRequest retriangulated;
@@ -439,8 +439,7 @@ Status from_proto(const v1::ConvertResponse& response, ConvertResult& out) {
     const size_t count = retriangulated.mesh.vertices.size();
     if (faults.faults_size() > 0)
       error = "retriangulated." + faults.faults(0).message();
-    else if (std::any_of(response.retriangulated().mesh().triangles().begin(),
-                         response.retriangulated().mesh().triangles().end(), [&](uint32_t v) { return v >= count; }))
+    else if (out_of_range(response.retriangulated().mesh().triangles(), count))
       error = "a retriangulated triangle's vertex index is out of range";
   }
   if (!error.empty()) {
