@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <string>
@@ -126,13 +127,110 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
 
 namespace {
 
+// ---------------------------------------------------------------------------------------------------------------
+// Eq. 9's inner loop: kLanes points of a surface against every sample, on the widest vector registers the CPU has.
+// The loop is written once (eq9_sums) and compiled three times: for AVX-512, for AVX2 and for the x86-64 baseline.
+// None of them fuses a multiply and an add (no target here enables FMA), and every operation is IEEE-rounded lane
+// by lane in the samples' order, so that each point's sums are the same bits on every CPU and lane width.
+
+constexpr size_t kLanes = 8;
+using LaneValues = std::array<double, kLanes>;
+
+// The samples as the loop reads them (structure of arrays: unit directions) and eq. 9's constants.
+struct SampleArrays {
+  const double *px, *py, *pz, *dx, *dy, *dz;
+  size_t count;
+  double inverse_unit2, unit2, coincide2;
+};
+// The points (g) and their tangent frames (e1, e2), one lane each.
+struct LanePoints {
+  LaneValues gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
+};
+// Per lane: Σ w·encoded, Σ w, and the nearest sample's squared distance.
+struct LaneSums {
+  LaneValues x, y, z, weight, min_dist2;
+};
+
+template <size_t W>
+struct Wide {
+  typedef double V __attribute__((vector_size(8 * W)));
+};
+
+// Eq. 9's sums at each lane's point (in its frame); with `coincident_only`, the samples on it alone, each of weight
+// 1. Weights 1/r² in units of the mean edge length squared (unit2), so that no mesh scale under- or overflows them.
+// W lanes at a time.
+template <Averaging averaging, size_t W>
+[[gnu::always_inline]] inline void eq9_sums(const SampleArrays& s, const LanePoints& g, bool coincident_only,
+                                            LaneSums& out) {
+  using V = typename Wide<W>::V;
+  const V zero = {}, one = zero + 1;
+  for (size_t first = 0; first < kLanes; first += W) {
+    V gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;  // lanes first, …, first + W − 1
+    std::memcpy(&gx, &g.gx[first], sizeof(V)), std::memcpy(&gy, &g.gy[first], sizeof(V));
+    std::memcpy(&gz, &g.gz[first], sizeof(V));
+    std::memcpy(&e1x, &g.e1x[first], sizeof(V)), std::memcpy(&e1y, &g.e1y[first], sizeof(V));
+    std::memcpy(&e1z, &g.e1z[first], sizeof(V));
+    std::memcpy(&e2x, &g.e2x[first], sizeof(V)), std::memcpy(&e2y, &g.e2y[first], sizeof(V));
+    std::memcpy(&e2z, &g.e2z[first], sizeof(V));
+    V x = zero, y = zero, z = zero, weight = zero, min_dist2 = zero + std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < s.count; ++k) {
+      const V rx = gx - s.px[k], ry = gy - s.py[k], rz = gz - s.pz[k];
+      const V dist2 = rx * rx + ry * ry + rz * rz;
+      min_dist2 = dist2 < min_dist2 ? dist2 : min_dist2;  // std::min's choice
+      if constexpr (averaging == Averaging::kPaper) {
+        const V w = coincident_only ? (dist2 <= s.coincide2 ? one : zero) : s.unit2 / dist2;
+        x += w * s.dx[k], y += w * s.dy[k], z += w * s.dz[k];
+        weight += w;
+      } else {
+        // The direction's tangent part (a, b) of squared length r2 has the cross (p² − q², 2pq) / r2² with
+        // (p, q) = (a² − b², 2ab): its weight 1/r² and the division by r2² in one quotient.
+        const V a = s.dx[k] * e1x + s.dy[k] * e1y + s.dz[k] * e1z;
+        const V b = s.dx[k] * e2x + s.dy[k] * e2y + s.dz[k] * e2z;
+        const V r2 = a * a + b * b, r4 = r2 * r2;
+        const V p = a * a - b * b, q = 2 * a * b;
+        const V w_over_r4 =
+            coincident_only ? (dist2 <= s.coincide2 ? one : zero) / r4 : 1.0 / (dist2 * s.inverse_unit2 * r4);
+        // A direction perpendicular to the tangent plane has no say in it (adding +0 leaves a sum as it is).
+        const auto tangent = r2 > 1e-24;
+        x += tangent ? w_over_r4 * (p * p - q * q) : zero;
+        y += tangent ? w_over_r4 * (2 * p * q) : zero;
+        weight += tangent ? w_over_r4 * r4 : zero;
+      }
+    }
+    std::memcpy(&out.x[first], &x, sizeof(V)), std::memcpy(&out.y[first], &y, sizeof(V));
+    std::memcpy(&out.z[first], &z, sizeof(V)), std::memcpy(&out.weight[first], &weight, sizeof(V));
+    std::memcpy(&out.min_dist2[first], &min_dist2, sizeof(V));
+  }
+}
+
+template <Averaging averaging>
+[[gnu::target("avx512f")]] void eq9_sums_avx512(const SampleArrays& s, const LanePoints& g, bool coincident_only,
+                                                LaneSums& out) {
+  eq9_sums<averaging, 8>(s, g, coincident_only, out);
+}
+template <Averaging averaging>
+[[gnu::target("avx2")]] void eq9_sums_avx2(const SampleArrays& s, const LanePoints& g, bool coincident_only,
+                                           LaneSums& out) {
+  eq9_sums<averaging, 4>(s, g, coincident_only, out);
+}
+template <Averaging averaging>
+void eq9_sums_baseline(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
+  eq9_sums<averaging, 4>(s, g, coincident_only, out);
+}
+
+// The widest of the three the CPU runs.
+template <Averaging averaging>
+void eq9_sums_dispatch(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
+  static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
+  if (width == 8) return eq9_sums_avx512<averaging>(s, g, coincident_only, out);
+  if (width == 4) return eq9_sums_avx2<averaging>(s, g, coincident_only, out);
+  eq9_sums_baseline<averaging>(s, g, coincident_only, out);
+}
+
 // Eq. 9 at points of a surface, each with its unit normal (kCross encodes in its tangent plane).
 class SurfaceEq9 {
  public:
-  // Points evaluated together: each point's sums are those it would get alone, bit for bit; the lanes share the
-  // loop over the samples, which then runs on vector registers.
-  static constexpr size_t kLanes = 4;
-
+  // Points evaluated together, kLanes at a time: each point's sums are those it would get alone, bit for bit.
   SurfaceEq9(const std::vector<Point3>& points, const std::vector<Point3>& directions, Averaging averaging,
              double mean_edge)
       : averaging_(averaging),
@@ -152,15 +250,15 @@ class SurfaceEq9 {
   void at_many(const Point3* g, const Point3* normal, size_t n, Point3* out) const {
     for (size_t first = 0; first < n; first += kLanes) {
       const size_t lanes = std::min(kLanes, n - first);
-      std::array<Point3, kLanes> points;
+      LanePoints points;
       std::array<TangentFrame, kLanes> frames;
       for (size_t j = 0; j < kLanes; ++j) {  // the spare lanes repeat the last point
         const size_t i = first + std::min(j, lanes - 1);
-        points[j] = g[i];
         frames[j] = normal[i].squaredNorm() == 0 ? TangentFrame{} : tangent_frame(normal[i]);
+        set_lane(points, j, g[i], frames[j]);
       }
-      const Sums all = averaging_ == Averaging::kPaper ? sums<Averaging::kPaper>(points, frames, false)
-                                                       : sums<Averaging::kCross>(points, frames, false);
+      LaneSums all;
+      sums(points, false, all);
       for (size_t j = 0; j < lanes; ++j) {
         const size_t i = first + j;
         if (normal[i].squaredNorm() == 0 || px_.empty()) {
@@ -169,10 +267,10 @@ class SurfaceEq9 {
         }
         std::array<double, 4> sum = {all.x[j], all.y[j], all.z[j], all.weight[j]};
         if (all.min_dist2[j] <= coincide2_) {  // eq. 9's singularity: the samples on the point decide
-          const std::array<Point3, kLanes> alone = make_array(points[j]);
-          const std::array<TangentFrame, kLanes> frame = make_array(frames[j]);
-          const Sums coincident = averaging_ == Averaging::kPaper ? sums<Averaging::kPaper>(alone, frame, true)
-                                                                  : sums<Averaging::kCross>(alone, frame, true);
+          LanePoints alone;
+          for (size_t l = 0; l < kLanes; ++l) set_lane(alone, l, g[i], frames[j]);
+          LaneSums coincident;
+          sums(alone, true, coincident);
           sum = {coincident.x[0], coincident.y[0], coincident.z[0], coincident.weight[0]};
         }
         out[i] = direction(sum, frames[j]);
@@ -181,16 +279,19 @@ class SurfaceEq9 {
   }
 
  private:
-  using Lanes = Eigen::Array<double, kLanes, 1>;
-  struct Sums {
-    Lanes x, y, z, weight, min_dist2;  // Σ w·encoded, Σ w, and the nearest sample's squared distance
-  };
+  static void set_lane(LanePoints& lanes, size_t j, const Point3& g, const TangentFrame& frame) {
+    lanes.gx[j] = g.x(), lanes.gy[j] = g.y(), lanes.gz[j] = g.z();
+    lanes.e1x[j] = frame.e1.x(), lanes.e1y[j] = frame.e1.y(), lanes.e1z[j] = frame.e1.z();
+    lanes.e2x[j] = frame.e2.x(), lanes.e2y[j] = frame.e2.y(), lanes.e2z[j] = frame.e2.z();
+  }
 
-  template <typename T>
-  static std::array<T, kLanes> make_array(const T& value) {
-    std::array<T, kLanes> a;
-    a.fill(value);
-    return a;
+  void sums(const LanePoints& points, bool coincident_only, LaneSums& out) const {
+    const SampleArrays samples{px_.data(), py_.data(), pz_.data(), dx_.data(), dy_.data(),
+                               dz_.data(), px_.size(), 1 / unit2_, unit2_,     coincide2_};
+    if (averaging_ == Averaging::kPaper)
+      eq9_sums_dispatch<Averaging::kPaper>(samples, points, coincident_only, out);
+    else
+      eq9_sums_dispatch<Averaging::kCross>(samples, points, coincident_only, out);
   }
 
   Point3 direction(const std::array<double, 4>& sum, const TangentFrame& frame) const {
@@ -202,44 +303,6 @@ class SurfaceEq9 {
     }
     const Point2 v(sum[0], sum[1]);
     return (std::hypot(v.x(), v.y()) / weight_sum) * frame.to_space(decode_direction(v, weight_sum, Averaging::kCross));
-  }
-
-  // Eq. 9's sums at each point g (in its frame) and the nearest sample's squared distance; with `coincident_only`,
-  // the samples on g alone, each of weight 1. Weights 1/r² in units of the mean edge length squared, so that no mesh
-  // scale under- or overflows them. Each lane's arithmetic is a lone point's, in the samples' order.
-  template <Averaging averaging>
-  Sums sums(const std::array<Point3, kLanes>& g, const std::array<TangentFrame, kLanes>& frame,
-            bool coincident_only) const {
-    Lanes gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
-    for (size_t j = 0; j < kLanes; ++j) {
-      gx[j] = g[j].x(), gy[j] = g[j].y(), gz[j] = g[j].z();
-      e1x[j] = frame[j].e1.x(), e1y[j] = frame[j].e1.y(), e1z[j] = frame[j].e1.z();
-      e2x[j] = frame[j].e2.x(), e2y[j] = frame[j].e2.y(), e2z[j] = frame[j].e2.z();
-    }
-    Sums s{Lanes::Zero(), Lanes::Zero(), Lanes::Zero(), Lanes::Zero(),
-           Lanes::Constant(std::numeric_limits<double>::infinity())};
-    for (size_t k = 0; k < px_.size(); ++k) {
-      const Lanes rx = gx - px_[k], ry = gy - py_[k], rz = gz - pz_[k];
-      const Lanes dist2 = rx * rx + ry * ry + rz * rz;
-      s.min_dist2 = (dist2 < s.min_dist2).select(dist2, s.min_dist2);  // std::min's choice
-      const Lanes w =
-          coincident_only ? Lanes((dist2 <= coincide2_).select(Lanes::Ones(), Lanes::Zero())) : Lanes(unit2_ / dist2);
-      if constexpr (averaging == Averaging::kPaper) {
-        s.x += w * dx_[k], s.y += w * dy_[k], s.z += w * dz_[k];
-        s.weight += w;
-      } else {
-        const Lanes a = dx_[k] * e1x + dy_[k] * e1y + dz_[k] * e1z;
-        const Lanes b = dx_[k] * e2x + dy_[k] * e2y + dz_[k] * e2z;
-        const Lanes r2 = a * a + b * b;
-        const Lanes c2 = (a * a - b * b) / r2, s2 = 2 * a * b / r2;
-        // A direction perpendicular to the tangent plane has no say in it (adding +0 leaves a sum as it is).
-        const auto tangent = r2 > 1e-24;
-        s.x += tangent.select(w * (c2 * c2 - s2 * s2), Lanes::Zero());
-        s.y += tangent.select(w * (2 * c2 * s2), Lanes::Zero());
-        s.weight += tangent.select(w, Lanes::Zero());
-      }
-    }
-    return s;
   }
 
   Averaging averaging_;
@@ -371,6 +434,11 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
           nc, [&](size_t c) { return vertices[representative[c]]; },
           [&](size_t c) { return normals[representative[c]]; }, at_cells))
     return cancelled();
+  std::vector<double> at_cells_length(nc), at_cells_length2(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    at_cells_length2[c] = at_cells[c].squaredNorm();
+    at_cells_length[c] = std::sqrt(at_cells_length2[c]);
+  }
   // Vertex v's value from the cubes `around` it: tent weights, each cube's vector encoded in v's tangent plane.
   auto blend = [&](uint32_t v, std::span<const int64_t> around) -> Point3 {
     const TangentFrame frame = tangent_frame(normals[v]);
@@ -387,9 +455,14 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
         plain += w * value;
         continue;
       }
+      // The cross of the tangent part (a, b) of squared length l2, (p² − q², 2pq) / l2² with (p, q) = (a² − b², 2ab),
+      // weighted by w·|value|: one quotient. A part below 1e-12 of |value| (a value about normal to v's plane) has
+      // no direction there to speak of, and no say.
       const Point2 in_plane = frame.tangent(value);
-      const double length = in_plane.norm();
-      if (length > 0) encoded += w * value.norm() * encode_direction(in_plane / length, Averaging::kCross);
+      const double l2 = in_plane.squaredNorm();
+      if (!(l2 > 1e-24 * at_cells_length2[c])) continue;
+      const double p = in_plane.x() * in_plane.x() - in_plane.y() * in_plane.y(), q = 2 * in_plane.x() * in_plane.y();
+      encoded += (w * at_cells_length[c] / (l2 * l2)) * Point2(p * p - q * q, 2 * p * q);
     }
     if (!(weight_sum > 0)) return Point3::Zero();
     if (averaging == Averaging::kPaper) return plain / weight_sum;
