@@ -7,6 +7,7 @@
 //   warp     largest angle between the two triangles of either diagonal split of a quad (≤ max_dihedral_deg)
 //   dist     smoothed runs: largest distance of an output vertex to the input triangles, over the bounding-box
 //            diagonal (≤ 1e-9)
+//   e_d      the core's mean e_d (eq. 11, its metrics: no target; to compare changes of the field or the scoring)
 // Usage: surface_quality [--smooth N] [--max-dihedral DEG] [--threads N] FILE.msh...   (a Markdown table on stdout)
 #include <algorithm>
 #include <array>
@@ -202,8 +203,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: surface_quality [--smooth N] [--max-dihedral DEG] [--threads N] FILE.msh...\n");
     return 2;
   }
-  std::printf("| mesh | triangles | run | quads | left | span | min SJ | flips | warp° | dist/size | s | ok |\n");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| mesh | triangles | run | quads | left | span | min SJ | flips | warp° | dist/size | e_d | s | ok |\n");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   bool all_ok = true;
   for (const std::string& file : files) {
     const io::ReadResult read = io::read_mesh(file);
@@ -258,9 +259,9 @@ int main(int argc, char** argv) {
       all_ok = all_ok && ok;
       char dist[32] = "–";
       if (f.max_distance >= 0) std::snprintf(dist, sizeof dist, "%.1e", f.max_distance);
-      std::printf("| %s | %zu | %s | %zu | %.3f %% | %zu | %.3f | %zu | %.2f | %s | %.2f | %s |\n", name.c_str(),
+      std::printf("| %s | %zu | %s | %zu | %.3f %% | %zu | %.3f | %zu | %.2f | %s | %.4f | %.2f | %s |\n", name.c_str(),
                   mesh.triangles.size(), run.name, f.quads, left, f.spans, f.min_sj, f.flips, f.max_warp, dist,
-                  f.seconds, ok ? "yes" : "**no**");
+                  r.metrics.mean_e_d, f.seconds, ok ? "yes" : "**no**");
       std::fflush(stdout);
     }
   }
