@@ -78,6 +78,62 @@ TEST(SurfaceSamples, PlanarMeshGetsEq9AtEachVertexOverThreeDimensionalDistance) 
   }
 }
 
+TEST(SurfaceSamples, CurvedMeshGetsEq9InEachVertexsTangentPlane) {
+  // On a cylinder patch, by angles: at each vertex its area-weighted normal (the sum of its triangles' cross
+  // products), any tangent basis, each sample direction's angle θ there (a direction normal to the plane left
+  // out), Σ w (cos 4θ, sin 4θ) with w = 1/r² (r the 3D distance), its angle over 4 and length over Σ w.
+  const Surface cylinder = testing::cylinder_patch(9, 7, 2.0, M_PI / 2, 3.0);
+  const std::vector<Point3> points = {{2, 0, 0.5}, {0, 2, 2.5}, {1.5, 1.5, 1.2}, {-0.3, 0.4, 3.5}, {0, 2, 1}};
+  const std::vector<Point3> directions = {{0, 0, 1}, {1, 0, 1}, {1, -1, 0.3}, {0.2, 0.7, -1}, {0, 1, 0}};
+  std::vector<Point3> values;
+  ASSERT_TRUE(samples_at_vertices(cylinder, points, directions, Averaging::kCross, values).is_ok());
+  std::vector<Point3> normals(cylinder.vertices.size(), Point3::Zero());
+  for (const auto& tri : cylinder.triangles) {
+    const auto& V = cylinder.vertices;
+    for (Index v : tri) normals[v] += (V[tri[1]] - V[tri[0]]).cross(V[tri[2]] - V[tri[0]]);
+  }
+  for (size_t v = 0; v < values.size(); ++v) {
+    const Point3 n = normals[v].normalized();
+    const Point3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    double sx = 0, sy = 0, sw = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Point3 d = directions[k].normalized();
+      if (std::hypot(d.dot(e1), d.dot(e2)) < 1e-12) continue;
+      const double w = 1 / (cylinder.vertices[v] - points[k]).squaredNorm();
+      const double theta = std::atan2(d.dot(e2), d.dot(e1));
+      sx += w * std::cos(4 * theta), sy += w * std::sin(4 * theta), sw += w;
+    }
+    const double phi = std::atan2(sy, sx) / 4;
+    const Point3 expected = std::hypot(sx, sy) / sw * (std::cos(phi) * e1 + std::sin(phi) * e2);
+    EXPECT_NEAR(values[v].norm(), expected.norm(), 1e-12) << v;
+    EXPECT_LT(cross_gap_degrees(values[v], expected), 1e-9) << v;
+    EXPECT_LT(std::abs(values[v].dot(n)), 1e-12) << v << ": tangent";
+  }
+}
+
+TEST(SurfaceSamples, EachVertexGetsTheSameBitsWhateverItsNumber) {
+  // Eq. 9 runs several vertices side by side on vector lanes: a vertex's value must not depend on which vertices
+  // share its lanes. The same surface with its vertices renumbered (the triangles' order kept, so that normals and
+  // the mean edge sum alike) gives every vertex the same bits.
+  const Surface cylinder = testing::cylinder_patch(13, 11, 2.0, M_PI / 2, 3.0);
+  Surface renumbered = cylinder;
+  const size_t nv = cylinder.vertices.size();
+  std::vector<Index> new_index(nv);
+  for (size_t v = 0; v < nv; ++v) new_index[v] = static_cast<Index>((v * 37 + 11) % nv);  // 37 is prime to nv
+  ASSERT_NE(nv % 37, 0u);
+  for (size_t v = 0; v < nv; ++v) renumbered.vertices[new_index[v]] = cylinder.vertices[v];
+  for (auto& tri : renumbered.triangles)
+    for (Index& v : tri) v = new_index[v];
+  std::vector<Point3> points, directions;
+  surface_boundary_samples(cylinder, build_adjacency(cylinder), 30, points, directions);
+  for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+    std::vector<Point3> values, renumbered_values;
+    ASSERT_TRUE(samples_at_vertices(cylinder, points, directions, averaging, values, {}, 1).is_ok());
+    ASSERT_TRUE(samples_at_vertices(renumbered, points, directions, averaging, renumbered_values, {}, 2).is_ok());
+    for (size_t v = 0; v < nv; ++v) ASSERT_EQ(renumbered_values[new_index[v]], values[v]) << v;
+  }
+}
+
 TEST(SurfaceSamples, RigidRotationRotatesTheField) {
   const Surface grid = testing::perturbed_grid(5, 5, 0.2, 7);
   const std::vector<Point3> points = {{0.5, 0.5, 0}, {4.5, 1, 0}, {2, 4, 0}};
