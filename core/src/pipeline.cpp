@@ -174,15 +174,12 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
   const FieldView field_view(field, mesh, options.threads);
-  // Scoring reads a field per vertex on a surface once per triangle; the metrics read it where they measure.
-  std::optional<FieldView> scoring_view = field_view.per_triangle(options.threads);
   clock.lap(Stage::kField);
 
   std::vector<Candidate> candidates;
-  if (!score_candidates(mesh, adjacency, *scoring_view, options.weight, candidates, control, options.threads,
+  if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
                         options.max_dihedral_deg, input_triangle))
     return cancelled(Stage::kScoring);
-  scoring_view.reset();
   clock.lap(Stage::kScoring);
   sort_candidates(candidates, options.threads);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);

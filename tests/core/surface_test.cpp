@@ -341,61 +341,42 @@ double gap_in_plane_deg(const Point3& a, const Point3& b, Averaging averaging) {
   return std::min(d, 90.0 - d);
 }
 
-TEST(SurfaceField, AFieldPerVertexReadPerTriangleIsItsInterpolationAtTheCentroid) {
-  // per_triangle() reads a field per vertex once per triangle. Expected, by angles: each corner's value projected
-  // onto the triangle's plane, its angle θ_k there (atan2 against the first side), the mean of (cos nθ_k, sin nθ_k)
-  // (n = 4 for crosses, 1 for vectors) and its angle over n, carried into space. Within 1e-9° of it, anywhere on
-  // the triangle and onto any normal (rotated as direction_onto rotates), and within 1e-9° of the exact view read
-  // at the centroid; away from the centroid the exact view differs (the field varies over a triangle here).
+TEST(SurfaceField, AFieldPerVertexIsReadAsItsInterpolationInTheTrianglesPlane) {
+  // Expected, by angles: each corner's value projected onto the triangle's plane, its angle θ_k there (atan2
+  // against the first side), Σ λ_k (cos nθ_k, sin nθ_k) with the point's barycentric coordinates λ (n = 4 for
+  // crosses, 1 for vectors) and its angle over n, carried into space; onto another normal, rotated as
+  // direction_onto rotates. Within 1e-9° at the centroid, a corner and the middle of a side.
   const TriMesh patch = cylinder_third();
   for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
     SurfaceField surface{SurfaceField::At::kVertex, averaging, {}, {}};
     for (size_t v = 0; v < patch.vertices.size(); ++v)
       surface.values.push_back(Point3(std::cos(0.3 * v), std::sin(0.3 * v), 0.4 * std::sin(0.11 * v)) * (1 + v % 3));
     const MeshField field = surface;
-    const FieldView exact(field, patch);
-    const FieldView per_triangle = exact.per_triangle(2);
+    const FieldView view(field, patch);
     const double n = averaging == Averaging::kCross ? 4 : 1;
     const Point3 other_normal = Point3(0.2, -0.3, 1).normalized();
-    size_t differs_off_centroid = 0;
     for (size_t t = 0; t < patch.triangles.size(); ++t) {
       const auto p = corners3(patch.vertices, patch.triangles[t]);
       const Point3 normal = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
       const Point3 e1 = (p[1] - p[0]).normalized(), e2 = normal.cross(e1);
-      double c = 0, s = 0;
-      for (int k = 0; k < 3; ++k) {
-        const Point3& value = surface.values[patch.triangles[t][k]];
-        const double theta = std::atan2(value.dot(e2), value.dot(e1));
-        c += std::cos(n * theta) / 3, s += std::sin(n * theta) / 3;
-      }
-      const double phi = std::atan2(s, c) / n;
-      const Point3 expected = std::cos(phi) * e1 + std::sin(phi) * e2;
-      const Point3 centroid = (p[0] + p[1] + p[2]) / 3;
-      for (const Point3& at : {centroid, p[1], Point3(0.5 * (p[0] + p[2]))}) {
-        const Point3 d = per_triangle.direction(t, at);
+      const std::array<std::array<double, 3>, 3> at_points = {{{1.0 / 3, 1.0 / 3, 1.0 / 3}, {0, 1, 0}, {0.5, 0, 0.5}}};
+      for (const auto& l : at_points) {
+        double c = 0, s = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Point3& value = surface.values[patch.triangles[t][k]];
+          const double theta = std::atan2(value.dot(e2), value.dot(e1));
+          c += l[k] * std::cos(n * theta), s += l[k] * std::sin(n * theta);
+        }
+        const double phi = std::atan2(s, c) / n;
+        const Point3 expected = std::cos(phi) * e1 + std::sin(phi) * e2;
+        const Point3 at = l[0] * p[0] + l[1] * p[1] + l[2] * p[2];
+        const Point3 d = view.direction(t, at);
         ASSERT_NEAR(d.norm(), 1.0, 1e-12) << "triangle " << t;
         EXPECT_LT(gap_in_plane_deg(d, expected, averaging), 1e-9) << "triangle " << t;
-        const Point3 onto = per_triangle.direction_onto(t, at, other_normal);
+        const Point3 onto = view.direction_onto(t, at, other_normal);
         EXPECT_LT(gap_in_plane_deg(onto, rotate_onto(expected, normal, other_normal), averaging), 1e-9);
       }
-      EXPECT_LT(gap_in_plane_deg(exact.direction(t, centroid), expected, averaging), 1e-9) << "triangle " << t;
-      differs_off_centroid += gap_in_plane_deg(exact.direction(t, p[1]), expected, averaging) > 1e-3;
     }
-    EXPECT_GT(differs_off_centroid, patch.triangles.size() / 2) << "the exact view reads at the point";
-  }
-}
-
-TEST(SurfaceField, PerTriangleLeavesOtherViewsAsTheyAre) {
-  // A planar mesh keeps its reads in the plane (bit for bit): per_triangle() gives the same directions.
-  const TriMesh grid = testing::perturbed_grid(4, 4, 0.2, 5);
-  SurfaceField surface{SurfaceField::At::kVertex, Averaging::kCross, {}, {}};
-  for (size_t v = 0; v < grid.vertices.size(); ++v) surface.values.push_back(Point3(std::cos(v), std::sin(v), 0));
-  const MeshField field = surface;
-  const FieldView view(field, grid);
-  const FieldView same = view.per_triangle(2);
-  for (size_t t = 0; t < grid.triangles.size(); ++t) {
-    const auto p = corners3(grid.vertices, grid.triangles[t]);
-    EXPECT_EQ(same.direction(t, p[1]), view.direction(t, p[1])) << "triangle " << t;
   }
 }
 

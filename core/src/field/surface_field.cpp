@@ -53,28 +53,15 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
     : grid_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
   in_plane_ = grid_ != nullptr || quadify::is_planar(mesh.vertices);
-  if (surface_ != nullptr && surface_->at == SurfaceField::At::kTriangle)
-    on_triangle_ = on_triangles(*surface_, mesh, threads);
-}
-
-FieldView FieldView::per_triangle(int threads) const {
-  FieldView view = *this;
-  if (surface_ != nullptr && surface_->at == SurfaceField::At::kVertex && !in_plane_)
-    view.on_triangle_ = on_triangles(*surface_, *mesh_, threads);
-  return view;
-}
-
-std::shared_ptr<const std::vector<FieldView::OnTriangle>> FieldView::on_triangles(const SurfaceField& field,
-                                                                                  const TriMesh& mesh, int threads) {
-  auto out = std::make_shared<std::vector<OnTriangle>>(mesh.triangles.size());
+  if (surface_ == nullptr || surface_->at != SurfaceField::At::kTriangle) return;
+  on_triangle_.resize(mesh.triangles.size());
   detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {  // a field per triangle does not read the barycentric coordinates
       const auto& tri = mesh.triangles[t];
       const TangentFrame frame = triangle_frame(mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
-      (*out)[t] = {surface_direction(field, mesh, t, frame, {1.0 / 3, 1.0 / 3, 1.0 / 3}), frame.n};
+      on_triangle_[t] = {surface_direction(*surface_, mesh, t, frame, {}), frame.n};
     }
   });
-  return out;
 }
 
 int32_t source_triangle_at(const Quad& q, const Point2& p, int32_t t0, int32_t t1) {
@@ -101,8 +88,8 @@ Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const
     const Point2 d = grid_->direction_at(xy(p));
     return {d.x(), d.y(), 0};
   }
-  if (on_triangle_ != nullptr) {
-    const OnTriangle& on = (*on_triangle_)[t];
+  if (surface_->at == SurfaceField::At::kTriangle) {
+    const OnTriangle& on = on_triangle_[t];
     return onto != nullptr ? rotate_onto(on.direction, on.normal, *onto) : on.direction;
   }
   const auto& tri = mesh_->triangles[t];

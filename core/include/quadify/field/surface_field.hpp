@@ -1,7 +1,6 @@
 // Direction fields on surface meshes, and the one field type every stage reads (planar or on a surface).
 #pragma once
 
-#include <memory>
 #include <variant>
 #include <vector>
 
@@ -36,19 +35,12 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 using MeshField = std::variant<DirectionField, SurfaceField>;
 
 // How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. A field
-// per triangle is decoded once here (on `threads` threads), its direction on each triangle kept (shared by copies).
+// per triangle is decoded once here (on `threads` threads), its direction on each triangle kept.
 class FieldView {
  public:
   FieldView(const DirectionField& planar) : grid_(&planar), in_plane_(true) {}  // NOLINT: a grid is a view of itself
   // A planar mesh (is_planar) is read in the plane whatever the field: a grid, or values on its vertices or triangles.
   FieldView(const MeshField& field, const TriMesh& mesh, int threads = 1);
-
-  // This view, but a field per vertex on a surface is read once per triangle: at its centroid (surface_direction
-  // with barycentric coordinates 1/3), decoded on `threads` threads, whatever point of the triangle is asked for.
-  // What scoring reads: one value per candidate, not three corners encoded in the triangle's frame at each. The
-  // field then changes by its variation over a third of a triangle; other views (a grid, a field per triangle, a
-  // planar mesh) are returned as they are.
-  FieldView per_triangle(int threads = 1) const;
 
   // Whether the stages read the mesh in the plane (x, y): a planar field, or a surface field on a planar mesh.
   bool is_planar() const { return in_plane_; }
@@ -74,15 +66,12 @@ class FieldView {
   struct OnTriangle {
     Point3 direction, normal;
   };
-  // The field on every triangle at its centroid.
-  static std::shared_ptr<const std::vector<OnTriangle>> on_triangles(const SurfaceField& field, const TriMesh& mesh,
-                                                                     int threads);
 
   const DirectionField* grid_ = nullptr;
   const SurfaceField* surface_ = nullptr;
   const TriMesh* mesh_ = nullptr;  // the surface field's
   bool in_plane_ = false;
-  std::shared_ptr<const std::vector<OnTriangle>> on_triangle_;  // a field per triangle, or one read per triangle
+  std::vector<OnTriangle> on_triangle_;  // a field per triangle, computed once
 };
 
 // The one of a quad's two source triangles (t0 holds q0's side of the diagonal q1–q3; t1 kNone: t0 alone) that
