@@ -14,9 +14,9 @@ TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Po
   f.origin = origin;
   f.n = normal;
   Point3 e1 = along - along.dot(normal) * normal;
-  const double length = e1.norm();
-  if (length > 1e-12 * along.norm()) {
-    f.e1 = e1 / length;  // normalized(), its length computed once
+  const double length2 = e1.squaredNorm();
+  if (length2 > 1e-24 * along.squaredNorm()) {  // |e1| > 1e-12·|along|, without the square roots
+    f.e1 = e1 / std::sqrt(length2);             // normalized(), its length computed once
   } else {
     Eigen::Index axis = 0;
     normal.cwiseAbs().minCoeff(&axis);

@@ -439,6 +439,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
     at_cells_length2[c] = at_cells[c].squaredNorm();
     at_cells_length[c] = std::sqrt(at_cells_length2[c]);
   }
+  const double inverse_cell = 1 / cell;
   // Vertex v's value from the cubes `around` it: tent weights, each cube's vector encoded in v's tangent plane.
   auto blend = [&](uint32_t v, std::span<const int64_t> around) -> Point3 {
     const TangentFrame frame = tangent_frame(normals[v]);
@@ -446,7 +447,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
     Point3 plain = Point3::Zero();
     double weight_sum = 0;
     for (const int64_t c : around) {
-      const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() / cell;
+      const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() * inverse_cell;
       const double w = std::max(0.0, 1 - offset.x()) * std::max(0.0, 1 - offset.y()) * std::max(0.0, 1 - offset.z());
       if (!(w > 0)) continue;
       weight_sum += w;
@@ -466,9 +467,10 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
     }
     if (!(weight_sum > 0)) return Point3::Zero();
     if (averaging == Averaging::kPaper) return plain / weight_sum;
-    const double length = encoded.norm();
-    if (!(length > 1e-9 * weight_sum)) return Point3::Zero();
-    return (length / weight_sum) * frame.to_space(decode_direction(encoded, weight_sum, averaging));
+    const Point2 mean = encoded / weight_sum;  // decode_direction_fast: zero where |mean| ≤ 1e-9, as here
+    const double length = length_fast(mean);
+    if (!(length > 1e-9)) return Point3::Zero();
+    return length * frame.to_space(decode_direction_fast(mean, averaging));
   };
   // Cube by cube, so that the cubes around a vertex's own are looked up once for all of its vertices.
   std::atomic<bool> stop{false};
