@@ -101,13 +101,18 @@ void read_enum(ProtoEnum value, std::string_view what, Enum& out, v1::FaultRepor
                 std::string(option_title<Enum>()) + " is one of " + proto_enum_names_text<Enum, ProtoEnum>());
 }
 
-// `plane_z`: a planar mesh's z, written exactly for every vertex (3D only); null: each vertex's own.
-void write_mesh(const TriMesh& mesh, int dimension, const double* plane_z, v1::Mesh& out) {
-  out.set_dimension(static_cast<uint32_t>(dimension));
-  auto& coordinates = *out.mutable_coordinates();
-  proto::append_points(mesh.vertices, dimension, coordinates);
+// `plane_z`: a planar mesh's z, written exactly for every vertex (3D only; the split's and smoothing's new vertices
+// average z, which rounds); null: each vertex's own.
+void append_coordinates(const std::vector<Point3>& vertices, int dimension, const double* plane_z,
+                        google::protobuf::RepeatedField<double>& coordinates) {
+  proto::append_points(vertices, dimension, coordinates);
   if (dimension == 3 && plane_z)
     for (int i = 2; i < coordinates.size(); i += 3) coordinates[i] = *plane_z;
+}
+
+void write_mesh(const TriMesh& mesh, int dimension, const double* plane_z, v1::Mesh& out) {
+  out.set_dimension(static_cast<uint32_t>(dimension));
+  append_coordinates(mesh.vertices, dimension, plane_z, *out.mutable_coordinates());
   proto::append_packed(mesh.triangles, *out.mutable_triangles());
   out.mutable_regions()->Add(mesh.regions.begin(), mesh.regions.end());
   append_tagged_edges(mesh.tagged_edges, *out.mutable_tagged_edges(), *out.mutable_tagged_edge_tags());
@@ -365,13 +370,9 @@ Metrics from_proto(const v1::Metrics& m) {
 
 void to_proto(const ConvertResult& result, const CoreRequest& request, v1::ConvertResponse& response) {
   const QuadMesh& mesh = result.mesh;
+  const double* plane_z = request.planar ? &request.plane_z : nullptr;
   response.set_dimension(static_cast<uint32_t>(request.dimension));
-  auto& coordinates = *response.mutable_coordinates();
-  proto::append_points(mesh.vertices, request.dimension, coordinates);
-  if (request.dimension == 3 && request.planar) {
-    // A planar mesh's own plane exactly (the split's and smoothing's new vertices average z, which rounds).
-    for (int i = 2; i < coordinates.size(); i += 3) coordinates[i] = request.plane_z;
-  }
+  append_coordinates(mesh.vertices, request.dimension, plane_z, *response.mutable_coordinates());
   proto::append_packed(mesh.quads, *response.mutable_quads());
   proto::append_packed(mesh.triangles, *response.mutable_triangles());
   proto::append_packed(mesh.quad_sources, *response.mutable_quad_sources());
@@ -391,8 +392,7 @@ void to_proto(const ConvertResult& result, const CoreRequest& request, v1::Conve
     v1::Retriangulated& retriangulated = *response.mutable_retriangulated();
     retriangulated.set_edges_flipped(result.retriangulation.edges_flipped);
     retriangulated.set_vertices_added(result.retriangulation.vertices_added);
-    write_mesh(result.retriangulated, request.dimension, request.planar ? &request.plane_z : nullptr,
-               *retriangulated.mutable_mesh());
+    write_mesh(result.retriangulated, request.dimension, plane_z, *retriangulated.mutable_mesh());
   }
 }
 
