@@ -136,6 +136,16 @@ void request_seeds(const fs::path& out) {
   for (size_t t = 0; t < mesh.regions.size() / 2; ++t) mesh.regions[t] = 2;
   mesh.tagged_edges = {{0, 1, 3}, {1, 2, 3}};
   add("regions_tagged_edges");
+  // Issue 13's retriangulations, on the regions and tagged edges they must keep.
+  options.retriangulate = Retriangulation::kFlip;
+  add("flip_regions_tagged_edges");
+  options.retriangulate = Retriangulation::kRemesh;
+  add("remesh_regions_tagged_edges");
+  options.field.source = FieldSource::kGrid;
+  options.field.grid = testing::uniform_grid(30);
+  options.pairing = PairingStrategy::kGreedy;
+  add("remesh_grid_greedy");
+  options = {};
   v1::ConvertRequest planar = wire::to_proto(testing::structured_grid(2, 1), options);
   v1::Mesh& m = *planar.mutable_mesh();
   m.set_dimension(3);
