@@ -1,21 +1,28 @@
 // Issue 9's speed figure: one mesh's connectivity and numbering converted flat and bent (a cylinder, a saddle), runs
 // interleaved (flat, cylinder, saddle, flat, …) so that the machine's noise falls on all three alike; the median of
 // each core stage and of the whole conversion, and each shape's total over the flat one's.
-// Usage: curved_speed [TRIANGLES] [RUNS] [greedy|repair|optimal] [direction|boundary] [reuse|fresh]
+// Usage: curved_speed [TRIANGLES] [RUNS] [greedy|repair|optimal] [direction|boundary] [reuse|fresh] [cpu]
 //   (defaults 1000000, 5, repair, direction: one constant direction (cos 30°, sin 30°, 0), projected on a surface;
 //   reuse: the memory settings quadify-server and quadify run with (process_memory.hpp: freed memory is kept and
 //   reused, huge pages), so that the runs after the first page-fault nothing in; fresh: glibc's defaults, every
-//   large array mapped afresh and page-faulted in by each conversion)
+//   large array mapped afresh and page-faulted in by each conversion); cpu: instead of the pipeline, the field and
+//   scoring stages alone (build_field, FieldView, score_candidates on each shape as given, the flat one in the grid's
+//   numbering), timed in the process's CPU time (all threads), the least of the runs: steadier than wall time on a
+//   loaded machine)
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "fixtures.hpp"
+#include "quadify/field/field_options.hpp"
 #include "quadify/option_names.hpp"
+#include "quadify/pairing.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/process_memory.hpp"
 
@@ -48,6 +55,45 @@ TriMesh saddle(TriMesh mesh, double width) {
   return mesh;
 }
 
+// The process's CPU time in ms (all its threads).
+double cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// The field and scoring stages alone on each mesh, `runs` times interleaved: the least CPU time of each.
+int field_and_scoring_cpu(const std::array<TriMesh, 3>& meshes, const std::array<const char*, 3>& names,
+                          const ConvertOptions& options, int runs) {
+  std::array<std::array<double, 2>, 3> best;
+  for (auto& b : best) b.fill(std::numeric_limits<double>::infinity());
+  for (int run = 0; run < runs; ++run) {
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      const TriAdjacency adjacency = build_adjacency(meshes[m], options.threads);
+      MeshField field;
+      const double start = cpu_ms();
+      const Status status = build_field(meshes[m], adjacency, options.field, {}, options.threads, field);
+      const FieldView view(field, meshes[m], options.threads);
+      const double built = cpu_ms();
+      std::vector<Candidate> candidates;
+      score_candidates(meshes[m], adjacency, view, options.weight, candidates, {}, options.threads,
+                       options.max_dihedral_deg);
+      const double scored = cpu_ms();
+      if (!status.is_ok()) {
+        std::fprintf(stderr, "%s: %s\n", names[m], status.message().c_str());
+        return 1;
+      }
+      best[m] = {std::min(best[m][0], built - start), std::min(best[m][1], scored - built)};
+    }
+  }
+  std::printf("%zu triangles, field %s, %d interleaved runs each, least CPU ms (all threads)\n\n",
+              meshes[0].triangles.size(), std::string(option_name(options.field.source)).c_str(), runs);
+  std::printf("| stage | %s | %s | %s |\n|---|---:|---:|---:|\n", names[0], names[1], names[2]);
+  std::printf("| field | %.0f | %.0f | %.0f |\n", best[0][0], best[1][0], best[2][0]);
+  std::printf("| scoring | %.0f | %.0f | %.0f |\n", best[0][1], best[1][1], best[2][1]);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +124,13 @@ int main(int argc, char** argv) {
   const double width = side;  // perturbed_grid: unit cells
   const std::array<TriMesh, 3> meshes{flat, cylinder(flat, width), saddle(flat, width)};
   const std::array<const char*, 3> names{"flat", "cylinder", "saddle"};
+  if (argc > 6) {
+    if (std::string(argv[6]) != "cpu") {
+      std::fprintf(stderr, "sixth argument: cpu or nothing\n");
+      return 2;
+    }
+    return field_and_scoring_cpu(meshes, names, options, runs);
+  }
 
   std::array<std::vector<double>, 3> totals;
   std::array<std::array<std::vector<double>, kStageCount>, 3> stages;
