@@ -204,6 +204,11 @@ template <Averaging averaging, size_t W>
 }
 
 template <Averaging averaging>
+void eq9_sums_baseline(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
+  eq9_sums<averaging, 4>(s, g, coincident_only, out);
+}
+#if defined(__x86_64__)
+template <Averaging averaging>
 [[gnu::target("avx512f")]] void eq9_sums_avx512(const SampleArrays& s, const LanePoints& g, bool coincident_only,
                                                 LaneSums& out) {
   eq9_sums<averaging, 8>(s, g, coincident_only, out);
@@ -213,17 +218,16 @@ template <Averaging averaging>
                                            LaneSums& out) {
   eq9_sums<averaging, 4>(s, g, coincident_only, out);
 }
-template <Averaging averaging>
-void eq9_sums_baseline(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
-  eq9_sums<averaging, 4>(s, g, coincident_only, out);
-}
+#endif
 
-// The widest of the three the CPU runs.
+// The widest of the three the CPU runs (another architecture: the baseline's code, as its compiler vectorises it).
 template <Averaging averaging>
 void eq9_sums_dispatch(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
+#if defined(__x86_64__)
   static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
   if (width == 8) return eq9_sums_avx512<averaging>(s, g, coincident_only, out);
   if (width == 4) return eq9_sums_avx2<averaging>(s, g, coincident_only, out);
+#endif
   eq9_sums_baseline<averaging>(s, g, coincident_only, out);
 }
 

@@ -24,8 +24,8 @@ void check_samples(const FieldSamples& samples, FaultList& faults);
 // Vertices of no triangle get zero. Meshes of more than `exact_vertex_limit` used vertices get eq. 9 at one vertex
 // per cube of about two mean edge lengths (at most 128 along the longest axis, as the planar grid), blended at
 // every vertex from the cubes around it (samples.cpp says how): eq. 9 costs vertices × samples, and that bounds
-// the vertices. Samples checked (check_samples). Runs on up to `threads` threads (0: all cores); the values do not
-// depend on it. Returns ok or kCancelled (`values` then unspecified).
+// the vertices. Samples checked (check_samples). Runs on up to `threads` threads (0: all cores) and on the CPU's
+// widest vector registers; the values depend on neither. Returns ok or kCancelled (`values` then unspecified).
 Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& points,
                            const std::vector<Point3>& directions, Averaging averaging, std::vector<Point3>& values,
                            const RunControl& control = {}, int threads = 0,
