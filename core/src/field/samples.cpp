@@ -130,8 +130,9 @@ namespace {
 // ---------------------------------------------------------------------------------------------------------------
 // Eq. 9's inner loop: kLanes points of a surface against every sample, on the widest vector registers the CPU has.
 // The loop is written once (eq9_sums) and compiled three times: for AVX-512, for AVX2 and for the x86-64 baseline.
-// None of them fuses a multiply and an add (no target here enables FMA), and every operation is IEEE-rounded lane
-// by lane in the samples' order, so that each point's sums are the same bits on every CPU and lane width.
+// None of them fuses a multiply and an add (this file is compiled with -ffp-contract=off: AVX-512 has fused
+// multiply-adds), and every operation is IEEE-rounded lane by lane in the samples' order, so that each point's sums
+// are the same bits on every CPU and lane width.
 
 constexpr size_t kLanes = 8;
 using LaneValues = std::array<double, kLanes>;
