@@ -15,6 +15,7 @@
 #include "quadify/field/samples.hpp"
 #include "quadify/field/surface_harmonic.hpp"
 #include "quadify/mesh_io.hpp"
+#include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
 #include "surface_meshes.hpp"
 
@@ -108,6 +109,42 @@ TEST(SurfaceSamples, CurvedMeshGetsEq9InEachVertexsTangentPlane) {
     EXPECT_NEAR(values[v].norm(), expected.norm(), 1e-12) << v;
     EXPECT_LT(cross_gap_degrees(values[v], expected), 1e-9) << v;
     EXPECT_LT(std::abs(values[v].dot(n)), 1e-12) << v << ": tangent";
+  }
+}
+
+TEST(SurfaceSamples, EachVertexGetsTheBitsOfPlainScalarArithmetic) {
+  // The vector loop (AVX-512, AVX2 or the baseline, whichever this CPU runs) against the same formula written with
+  // scalars in the samples' order: the cross of (a, b) as (p² − q², 2pq) / r2² with (p, q) = (a² − b², 2ab), weighed
+  // by 1/r² in units of the mean edge squared, in one quotient. Bit for bit: no lane width or fused multiply-add may
+  // change a value.
+  Surface saddle = testing::perturbed_grid(11, 9, 0.2, 5);
+  for (Point3& p : saddle.vertices) p.z() = 0.08 * (p.x() * p.x() - p.y() * p.y());
+  std::vector<Point3> points, directions;
+  surface_boundary_samples(saddle, build_adjacency(saddle), 30, points, directions);
+  std::vector<Point3> values;
+  ASSERT_TRUE(samples_at_vertices(saddle, points, directions, Averaging::kCross, values).is_ok());
+  const std::vector<Point3> normals = vertex_normals(saddle);
+  double edge_sum = 0;
+  for (const auto& t : saddle.triangles)
+    for (int k = 0; k < 3; ++k) edge_sum += (saddle.vertices[t[(k + 1) % 3]] - saddle.vertices[t[k]]).norm();
+  const double mean_edge = edge_sum / (3.0 * static_cast<double>(saddle.triangles.size()));
+  const double inverse_unit2 = 1 / (mean_edge * mean_edge);
+  for (size_t v = 0; v < values.size(); ++v) {
+    const TangentFrame frame = tangent_frame(normals[v]);
+    double sx = 0, sy = 0, sw = 0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Point3 d = directions[k].normalized(), r = saddle.vertices[v] - points[k];
+      const double dist2 = r.x() * r.x() + r.y() * r.y() + r.z() * r.z();
+      const double a = d.x() * frame.e1.x() + d.y() * frame.e1.y() + d.z() * frame.e1.z();
+      const double b = d.x() * frame.e2.x() + d.y() * frame.e2.y() + d.z() * frame.e2.z();
+      const double r2 = a * a + b * b, r4 = r2 * r2, p = a * a - b * b, q = 2 * a * b;
+      if (!(r2 > 1e-24)) continue;
+      const double w_over_r4 = 1.0 / (dist2 * inverse_unit2 * r4);
+      sx += w_over_r4 * (p * p - q * q), sy += w_over_r4 * (2 * p * q), sw += w_over_r4 * r4;
+    }
+    const Point3 expected =
+        (std::hypot(sx, sy) / sw) * frame.to_space(decode_direction(Point2(sx, sy), sw, Averaging::kCross));
+    ASSERT_EQ(values[v], expected) << "vertex " << v;
   }
 }
 
