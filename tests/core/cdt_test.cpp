@@ -529,10 +529,12 @@ TEST(ConstrainedDelaunay, Errors) {
   std::vector<Segment> cross = {{0, 2}, {3, 1}};
   status = constrained_delaunay(quad, cross, nullptr, tri);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(status.message().find("segments 0 and 1 cross"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("segment 0 (0, 2) and segment 1 (3, 1) cross"), std::string::npos)
+      << status.message();
   std::vector<Segment> cross_long = {{4, 5}, {0, 2}};
   status = constrained_delaunay(quad, cross_long, nullptr, tri);
-  EXPECT_NE(status.message().find("segments 0 and 1 cross"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("segment 0 (4, 5) and segment 1 (0, 2) cross"), std::string::npos)
+      << status.message();
   // A collinear overlap: 0-2 contains 1.
   const std::vector<Point2> line = {{0, 0}, {1, 0}, {2, 0}, {1, 1}};
   std::vector<Segment> overlap = {{0, 1}, {0, 2}};
@@ -559,6 +561,32 @@ TEST(ConstrainedDelaunay, Errors) {
   status = constrained_delaunay(std::vector<Point2>{{0, 0}, {1, 1}, {2, 2}, {3, 3}}, {}, nullptr, tri);
   EXPECT_NE(status.message().find("one line"), std::string::npos);
   EXPECT_TRUE(tri.triangles.empty());
+}
+
+// A caller that triangulates some of its vertices gets its own vertex numbers in the messages; the faults' indices
+// stay the segments'.
+TEST(ConstrainedDelaunay, ErrorsNameThePointsByTheCallersNumbers) {
+  const std::vector<Point2> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
+  const std::vector<Index> names = {10, 11, 12, 13, 14};
+  Triangulation tri;
+  Status status = constrained_delaunay(square, std::vector<Segment>{{1, 3}, {0, 2}}, nullptr, tri, names);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  // 1-3 goes in first and passes through the centre, caller's point 14.
+  EXPECT_NE(status.message().find("segment 0 (11, 13) passes through point 14 (0.500000, 0.500000)"), std::string::npos)
+      << status.message();
+  ASSERT_EQ(status.faults().size(), 1u);
+  EXPECT_EQ(status.faults()[0].index, 0);
+  const std::vector<Point2> quad = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  status = constrained_delaunay(quad, std::vector<Segment>{{0, 2}, {3, 1}}, nullptr, tri, {{7, 5, 3, 1}});
+  EXPECT_NE(status.message().find("segment 0 (7, 3) and segment 1 (1, 5) cross"), std::string::npos)
+      << status.message();
+  std::vector<Point2> duplicate = quad;
+  duplicate.push_back(quad[2]);
+  status = constrained_delaunay(duplicate, {}, nullptr, tri, {{7, 5, 3, 1, 9}});
+  EXPECT_NE(status.message().find("points 3 and 9 are the same"), std::string::npos) << status.message();
+  // One name per point, or none.
+  status = constrained_delaunay(quad, {}, nullptr, tri, {{7, 5}});
+  EXPECT_EQ(status.code(), StatusCode::kInternal);
 }
 
 TEST(ConstrainedDelaunay, Cancelled) {

@@ -18,9 +18,8 @@ namespace {
 inline int next(int k) { return k == 2 ? 0 : k + 1; }
 inline int prev(int k) { return k == 0 ? 2 : k - 1; }
 
-std::string point_text(std::span<const Point2> points, Index i) {
-  return std::to_string(i) + " (" + std::to_string(points[i].x()) + ", " + std::to_string(points[i].y()) + ")";
-}
+// What messages call point i: the caller's number for it (cdt.hpp's `names`), else i.
+std::string point_name(std::span<const Index> names, Index i) { return std::to_string(names.empty() ? i : names[i]); }
 
 Status segment_fault(size_t segment, std::string message) {
   return Status::invalid({{FaultKind::kBadConstrainedEdge, static_cast<int64_t>(segment), std::move(message)}}, 1);
@@ -72,8 +71,8 @@ bool strictly_between(const Point2& a, const Point2& b, const Point2& q) {
 
 class Builder {
  public:
-  Builder(std::span<const Point2> points, const RunControl* control)
-      : input_(points), p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
+  Builder(std::span<const Point2> points, std::span<const Index> names, const RunControl* control)
+      : input_(points), names_(names), p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
 
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
@@ -101,9 +100,20 @@ class Builder {
   void flip(int32_t t, int k);
   void restore_delaunay(std::vector<std::array<Index, 2>>& stack);
   Status insert_segment(size_t s, Index a, Index b);
+  // "12 (x, y)": a point as messages name it, at its coordinates as given.
+  std::string point_text(Index i) const {
+    return point_name(names_, i) + " (" + std::to_string(input_[i].x()) + ", " + std::to_string(input_[i].y()) + ")";
+  }
+  // "segment 3 (12, 40)": a segment by its index here and its ends as messages name them.
+  std::string segment_text(size_t s) const {
+    return "segment " + std::to_string(s) + " (" + point_name(names_, segments_[s][0]) + ", " +
+           point_name(names_, segments_[s][1]) + ")";
+  }
 
   std::span<const Point2> input_;  // as given: named in messages
-  std::span<const Point2> p_;      // the input, or scaled_: what the predicates read
+  std::span<const Index> names_;   // the caller's numbers of the points, for messages (empty: their indices)
+  std::span<const std::array<Index, 2>> segments_;
+  std::span<const Point2> p_;  // the input, or scaled_: what the predicates read
   std::vector<Point2> scaled_;
   Index ghost_;
   const RunControl* control_;
@@ -165,9 +175,9 @@ Status Builder::insert_point(Index i) {
   if (!is_ghost(found)) {
     for (Index v : v_[found])
       if (p_[v] == q)
-        return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(v, i)) + " and " +
-                                                        std::to_string(std::max(v, i)) + " are the same point " +
-                                                        point_text(input_, i));
+        return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(v, i)) + " and " +
+                                                        point_name(names_, std::max(v, i)) + " are the same point " +
+                                                        point_text(i));
   }
   // The cavity: the triangles whose circumcircle holds q strictly (a connected star around q).
   ++stamp_;
@@ -235,7 +245,7 @@ Status Builder::triangulate() {
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
       return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
-                               "point " + point_text(input_, Index(i)) + " is not finite"}},
+                               "point " + point_text(Index(i)) + " is not finite"}},
                              1);
   if (n < 3) return Status(StatusCode::kInvalidArgument, "fewer than 3 points: nothing to triangulate");
   scale_into_range();
@@ -243,9 +253,9 @@ Status Builder::triangulate() {
   // The first triangle: the first two points and the first point after them off their line.
   const Index a = order[0], b = order[1];
   if (p_[a] == p_[b])
-    return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(a, b)) + " and " +
-                                                    std::to_string(std::max(a, b)) + " are the same point " +
-                                                    point_text(input_, a));
+    return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(a, b)) + " and " +
+                                                    point_name(names_, std::max(a, b)) + " are the same point " +
+                                                    point_text(a));
   size_t third = 2;
   double o = 0;
   for (; third < n; ++third)
@@ -335,8 +345,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
         const double ox = orient2d(pa, pb, p_[x]), oy = orient2d(pa, pb, p_[y]);
         for (Index z : {x, y}) {
           if ((z == x ? ox : oy) == 0 && strictly_between(pa, pb, p_[z]))
-            return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " +
-                                        std::to_string(b) + ") passes through point " + point_text(input_, z));
+            return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
         }
         if (ox < 0 && oy > 0) {
           leaves = true;
@@ -350,16 +359,13 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
       for (;;) {
         const int k = corner_of(t, x);  // side x → y
         if (segment_[t][k] != kNone)
-          return segment_fault(s,
-                               "segments " + std::to_string(segment_[t][k]) + " and " + std::to_string(s) + " cross");
+          return segment_fault(s, segment_text(segment_[t][k]) + " and " + segment_text(s) + " cross");
         crossed.push_back({x, y});
         const int32_t u = n_[t][k];
         const Index z = v_[u][prev(side_to(u, t))];
         if (z == b) break;
         const double oz = orient2d(pa, pb, p_[z]);
-        if (oz == 0)
-          return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " + std::to_string(b) +
-                                      ") passes through point " + point_text(input_, z));
+        if (oz == 0) return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
         (oz < 0 ? x : y) = z;
         t = u;
       }
@@ -412,6 +418,7 @@ Status Builder::insert_segments(std::span<const std::array<Index, 2>> segments) 
       return segment_fault(s, "segment " + std::to_string(s) + " joins point " + std::to_string(a) + " to itself");
   }
   if (segments.empty()) return Status::ok();
+  segments_ = segments;
   segment_.assign(v_.size(), {kNone, kNone, kNone});
   vertex_triangle_.assign(n + 1, kNone);
   for (size_t t = 0; t < v_.size(); ++t)
@@ -448,9 +455,12 @@ void Builder::emit(Triangulation& out) {
 }  // namespace
 
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
-                            const RunControl* control, Triangulation& out) {
+                            const RunControl* control, Triangulation& out, std::span<const Index> names) {
   out = {};
-  Builder builder(points, control);
+  if (!names.empty() && names.size() != points.size())
+    return Status(StatusCode::kInternal, "constrained_delaunay: " + std::to_string(names.size()) + " names for " +
+                                             std::to_string(points.size()) + " points");
+  Builder builder(points, names, control);
   Status status = builder.triangulate();
   if (status.is_ok()) status = builder.insert_segments(segments);
   if (status.is_ok()) builder.emit(out);

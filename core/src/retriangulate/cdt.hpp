@@ -28,9 +28,11 @@ struct Triangulation {
 // crosses (Sloan 1993) and the Delaunay property restored around it by Lawson flips that never cross a segment.
 // Exact for coordinates of any magnitude (beyond 2^±200 they are scaled by a power of two first).
 // Segments may share endpoints and repeat. Returns kInvalidArgument naming the fault (a point: its index; a segment:
-// its index) for a non-finite or repeated point, all points on one line, a segment out of range or of one point, a
-// segment through a third point, or two segments that cross; kCancelled when `control` asks (polled).
+// its index and its ends) for a non-finite or repeated point, all points on one line, a segment out of range or of
+// one point, a segment through a third point, or two segments that cross; kCancelled when `control` asks (polled).
+// `names`, when given (one per point), are the caller's numbers of the points: the messages name points by them,
+// so that a caller triangulating a subset of its vertices reports its own vertex ids.
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
-                            const RunControl* control, Triangulation& out);
+                            const RunControl* control, Triangulation& out, std::span<const Index> names = {});
 
 }  // namespace quadify::detail

@@ -102,6 +102,29 @@ std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, 
   return located;
 }
 
+// The fault in the outline the kept edges draw, if any: the constrained triangulation of the kept vertices and edges
+// alone (a few thousand at 1M triangles), so that the full one, with the placed points, fails only on our own fault.
+Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<int32_t>& edges,
+                     const std::vector<Index>& kept, const std::vector<std::array<Index, 2>>& segments,
+                     const RunControl* control) {
+  std::vector<Point2> points(kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) points[k] = xy(mesh.vertices[kept[k]]);
+  detail::Triangulation outline;
+  Status status = detail::constrained_delaunay(points, segments, control, outline, kept);
+  if (status.code() != StatusCode::kInvalidArgument) return status;
+  int64_t triangle = -1;
+  std::string what = status.message();
+  if (!status.faults().empty()) {
+    const Fault& fault = status.faults()[0];
+    what = fault.message;
+    if (fault.index >= 0 && static_cast<size_t>(fault.index) < edges.size())
+      triangle = topology.edge_faces[static_cast<size_t>(edges[static_cast<size_t>(fault.index)])][0];
+  }
+  // Short: the gRPC trailers keep 200 characters of a fault's message.
+  return remesh_fault(FaultKind::kOverlappingTriangles, triangle,
+                      what + ": kept edges (input vertex numbers) may not cross or touch other vertices");
+}
+
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -140,6 +163,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
                         "boundary vertices " + std::to_string(by_position[k - 1]) + " and " +
                             std::to_string(by_position[k]) + " are at the same point: the boundary touches itself");
   }
+
+  // The kept edges alone must triangulate: a kept edge through another kept vertex (a T-junction: the mesh does not
+  // conform there) or two that cross (the mesh overlaps itself) is the input's fault, named in its vertex numbers.
+  if (Status status = outline_fault(mesh, topology, edges, kept, segments, context.control); !status.is_ok())
+    return status;
 
   const detail::PlacementInput placement_input{mesh,           adjacency,       field,          kept,
                                                input_segments, context.control, context.threads};

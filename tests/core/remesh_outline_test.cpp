@@ -1,0 +1,78 @@
+// What remesh makes of an input whose kept edges (boundary, region borders, tagged edges) cannot all be kept as they
+// are: a T-junction (the mesh does not conform) or two boundary edges that cross (the mesh overlaps itself). Both are
+// the user's input, so both are named faults in the input's own vertex numbers, never an internal error; the same
+// meshes convert without remesh, and with flip, which keeps every edge it does not flip.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "quadify/pipeline.hpp"
+
+namespace quadify {
+namespace {
+
+// Two unit squares side by side, the right one split at the middle of the shared side, (1, 0.5), vertex 4, which the
+// left square's side 1–2 passes through: a T-junction. Vertices 5 and 6 are the right square's far corners.
+TriMesh t_junction() {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 0.5, 0}, {2, 0, 0}, {2, 1, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 5, 4}, {4, 5, 6}, {4, 6, 2}};
+  return mesh;
+}
+
+// Two squares that share no vertex and overlap: each is a valid mesh, together they cover some area twice. The
+// second square's lower side, 4–5 at y = 0.5, crosses the first square's right side, 1–2 at x = 1.
+TriMesh overlapping_squares() {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0},     {1, 0, 0},     {1, 1, 0},     {0, 1, 0},
+                   {0.5, 0.5, 0}, {1.5, 0.5, 0}, {1.5, 1.5, 0}, {0.5, 1.5, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  return mesh;
+}
+
+ConvertResult convert_with(const TriMesh& mesh, Retriangulation method) {
+  ConvertOptions options;
+  options.retriangulate = method;
+  return convert(mesh, options);
+}
+
+TEST(RemeshOutline, ATJunctionIsTheInputsFaultNamedByItsVertices) {
+  const ConvertResult result = convert_with(t_junction(), Retriangulation::kRemesh);
+  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
+  ASSERT_EQ(result.status.faults().size(), 1u);
+  const Fault& fault = result.status.faults()[0];
+  EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
+  // Triangle 0 is the only one on the edge 1–2 that passes through vertex 4.
+  EXPECT_EQ(fault.index, 0);
+  EXPECT_NE(fault.message.find("(1, 2) passes through point 4 (1.000000, 0.500000)"), std::string::npos)
+      << fault.message;
+  EXPECT_LE(fault.message.size(), 200u) << "the gRPC trailers keep 200 characters of a fault's message";
+  EXPECT_TRUE(result.retriangulated.triangles.empty());
+}
+
+TEST(RemeshOutline, CrossingBoundaryEdgesAreTheInputsFaultNamedByTheirVertices) {
+  const ConvertResult result = convert_with(overlapping_squares(), Retriangulation::kRemesh);
+  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
+  ASSERT_EQ(result.status.faults().size(), 1u);
+  const Fault& fault = result.status.faults()[0];
+  EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
+  // The two sides that cross, in either order, each by its input vertices; the fault's triangle is on one of them.
+  const bool right_side = fault.message.find("(1, 2)") != std::string::npos;
+  const bool lower_side = fault.message.find("(4, 5)") != std::string::npos;
+  EXPECT_TRUE(right_side && lower_side) << fault.message;
+  EXPECT_NE(fault.message.find("cross"), std::string::npos) << fault.message;
+  EXPECT_TRUE(fault.index == 0 || fault.index == 2) << fault.index;
+}
+
+TEST(RemeshOutline, TheSameInputsConvertWithoutRemesh) {
+  for (const TriMesh& mesh : {t_junction(), overlapping_squares()}) {
+    for (const Retriangulation method : {Retriangulation::kNone, Retriangulation::kFlip}) {
+      const ConvertResult result = convert_with(mesh, method);
+      EXPECT_TRUE(result.status.is_ok()) << result.status.message();
+      EXPECT_EQ(2 * result.mesh.quads.size() + result.mesh.triangles.size(), mesh.triangles.size());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadify
