@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <random>
@@ -572,7 +573,7 @@ TEST(ConstrainedDelaunay, ErrorsNameThePointsByTheCallersNumbers) {
   Status status = constrained_delaunay(square, std::vector<Segment>{{1, 3}, {0, 2}}, nullptr, tri, names);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   // 1-3 goes in first and passes through the centre, caller's point 14.
-  EXPECT_NE(status.message().find("segment 0 (11, 13) passes through point 14 (0.500000, 0.500000)"), std::string::npos)
+  EXPECT_NE(status.message().find("segment 0 (11, 13) passes through point 14 (0.5, 0.5)"), std::string::npos)
       << status.message();
   ASSERT_EQ(status.faults().size(), 1u);
   EXPECT_EQ(status.faults()[0].index, 0);
@@ -587,6 +588,38 @@ TEST(ConstrainedDelaunay, ErrorsNameThePointsByTheCallersNumbers) {
   // One name per point, or none.
   status = constrained_delaunay(quad, {}, nullptr, tri, {{7, 5}});
   EXPECT_EQ(status.code(), StatusCode::kInternal);
+}
+
+// Exact predicates on doubles cannot resolve a coordinate far nearer 0 than the largest (their products would
+// underflow): such a point is refused by name. At the bound itself they are still exact: a point 2^-150 of the
+// largest above the square's lower side 0-1 lies inside (4 triangles, 0-1 a side), the same distance below it is a
+// hull vertex (3 triangles, 0-1 no side).
+TEST(ConstrainedDelaunay, ACoordinateTooNearZeroIsRefusedByName) {
+  auto printed = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return std::string(text);
+  };
+  std::vector<Point2> points = {{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1e-320}};
+  Triangulation tri;
+  Status status = constrained_delaunay(points, {}, nullptr, tri);
+  ASSERT_EQ(status.code(), StatusCode::kInvalidArgument);
+  ASSERT_EQ(status.faults().size(), 1u);
+  EXPECT_EQ(status.faults()[0].kind, FaultKind::kCoordinateRange);
+  EXPECT_EQ(status.faults()[0].index, 4);
+  EXPECT_NE(status.message().find("point 4 (1, " + printed(1e-320) + ") has a coordinate " + printed(1e-320)),
+            std::string::npos)
+      << status.message();
+  for (const double side : {1.0, -1.0}) {
+    points[4].y() = side * std::ldexp(2.0, -150);  // the largest is 2
+    status = constrained_delaunay(points, {}, nullptr, tri);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    bool side_01 = false;
+    for (const auto& t : tri.triangles)
+      for (int k = 0; k < 3; ++k) side_01 = side_01 || (t[k] == 0 && t[(k + 1) % 3] == 1);
+    EXPECT_EQ(side_01, side > 0) << side;
+    EXPECT_EQ(tri.triangles.size(), side > 0 ? 4u : 3u) << side;
+  }
 }
 
 TEST(ConstrainedDelaunay, Cancelled) {

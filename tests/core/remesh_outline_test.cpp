@@ -4,6 +4,7 @@
 // meshes convert without remesh, and with flip, which keeps every edge it does not flip.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "quadify/pipeline.hpp"
@@ -44,8 +45,7 @@ TEST(RemeshOutline, ATJunctionIsTheInputsFaultNamedByItsVertices) {
   EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
   // Triangle 0 is the only one on the edge 1–2 that passes through vertex 4.
   EXPECT_EQ(fault.index, 0);
-  EXPECT_NE(fault.message.find("(1, 2) passes through point 4 (1.000000, 0.500000)"), std::string::npos)
-      << fault.message;
+  EXPECT_NE(fault.message.find("(1, 2) passes through point 4 (1, 0.5)"), std::string::npos) << fault.message;
   EXPECT_LE(fault.message.size(), 200u) << "the gRPC trailers keep 200 characters of a fault's message";
   EXPECT_TRUE(result.retriangulated.triangles.empty());
 }
@@ -62,6 +62,27 @@ TEST(RemeshOutline, CrossingBoundaryEdgesAreTheInputsFaultNamedByTheirVertices) 
   EXPECT_TRUE(right_side && lower_side) << fault.message;
   EXPECT_NE(fault.message.find("cross"), std::string::npos) << fault.message;
   EXPECT_TRUE(fault.index == 0 || fault.index == 2) << fault.index;
+}
+
+// A boundary vertex a denormal away from the line of its neighbours: exact predicates cannot place it beside the
+// mesh's unit coordinates, so remesh names it (the pairing, which needs no exact predicate, converts it).
+TEST(RemeshOutline, ABoundaryCoordinateTooNearZeroIsNamed) {
+  TriMesh mesh = t_junction();
+  mesh.vertices[4] = {1, 0.5, 0};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 5, 6}, {1, 6, 2}};
+  mesh.vertices[5].y() = 1e-320;  // (2, 1e-320): vertex 4 is now unused, which validation allows
+  mesh.vertices.pop_back();
+  mesh.vertices.push_back({2, 1, 0});
+  const ConvertResult result = convert_with(mesh, Retriangulation::kRemesh);
+  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
+  ASSERT_EQ(result.status.faults().size(), 1u);
+  const Fault& fault = result.status.faults()[0];
+  EXPECT_EQ(fault.kind, FaultKind::kCoordinateRange);
+  EXPECT_EQ(fault.index, 2) << "the first triangle of vertex 5";
+  char y[32];
+  std::snprintf(y, sizeof y, "%.9g", 1e-320);
+  EXPECT_NE(fault.message.find("point 5 (2, " + std::string(y) + ")"), std::string::npos) << fault.message;
+  EXPECT_TRUE(convert_with(mesh, Retriangulation::kNone).status.is_ok());
 }
 
 TEST(RemeshOutline, TheSameInputsConvertWithoutRemesh) {

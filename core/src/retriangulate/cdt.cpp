@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <string>
 
@@ -18,6 +19,13 @@ namespace {
 inline int next(int k) { return k == 2 ? 0 : k + 1; }
 inline int prev(int k) { return k == 0 ? 2 : k - 1; }
 
+// A coordinate in messages: 9 significant digits, so that 1e-320 does not read as 0.
+std::string number_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", x);
+  return text;
+}
+
 // What messages call point i: the caller's number for it (cdt.hpp's `names`), else i.
 std::string point_name(std::span<const Index> names, Index i) { return std::to_string(names.empty() ? i : names[i]); }
 
@@ -25,7 +33,8 @@ Status segment_fault(size_t segment, std::string message) {
   return Status::invalid({{FaultKind::kBadConstrainedEdge, static_cast<int64_t>(segment), std::move(message)}}, 1);
 }
 
-constexpr int kHilbertLevels = 12;  // a 4096 × 4096 grid: more cells than points up to 16M points
+constexpr int kLeastCoordinateExponent = 150;  // a nonzero coordinate is at least 2^-150 of the largest
+constexpr int kHilbertLevels = 12;             // a 4096 × 4096 grid: more cells than points up to 16M points
 
 // The index along a Hilbert curve of the cell (x, y) of the grid. Each level's quadrant is read in the frame the
 // levels above turned it into: coordinates swapped, and both flipped (the two commute, so a frame is two bits).
@@ -91,7 +100,7 @@ class Builder {
   }
   void link(int32_t t, int k, int32_t u, int j) { n_[t][k] = u, n_[u][j] = t; }
 
-  void scale_into_range();
+  Status scale_into_range();
   bool in_conflict(int32_t t, const Point2& q) const;
   int32_t locate(const Point2& q, int32_t start) const;
   Status insert_point(Index i);
@@ -102,7 +111,7 @@ class Builder {
   Status insert_segment(size_t s, Index a, Index b);
   // "12 (x, y)": a point as messages name it, at its coordinates as given.
   std::string point_text(Index i) const {
-    return point_name(names_, i) + " (" + std::to_string(input_[i].x()) + ", " + std::to_string(input_[i].y()) + ")";
+    return point_name(names_, i) + " (" + number_text(input_[i].x()) + ", " + number_text(input_[i].y()) + ")";
   }
   // "segment 3 (12, 40)": a segment by its index here and its ends as messages name them.
   std::string segment_text(size_t s) const {
@@ -229,15 +238,33 @@ Status Builder::insert_point(Index i) {
 // 1e-100 to 1e100) are scaled by a power of two so that the largest coordinate is about 1: exact, and the same
 // sign for every predicate. (Coordinates 2^-800 times smaller than the largest may then round to subnormals: a
 // move of 2^-1074 at most, the only inexact step.)
-void Builder::scale_into_range() {
+Status Builder::scale_into_range() {
   double largest = 0;
   for (const Point2& q : p_) largest = std::max({largest, std::abs(q.x()), std::abs(q.y())});
-  if (largest == 0 || (largest >= 0x1p-200 && largest <= 0x1p200)) return;
+  if (largest == 0) return Status::ok();
+  // The predicates are exact while no product of differences underflows: incircle multiplies four, whose
+  // expansions carry parts some 2^-106 below them. With the largest coordinate in [1, 2) and every other either 0
+  // or at least 2^-150, a difference of two distinct coordinates is at least 2^-202, and those products stay
+  // above 2^-1022 with bits to spare. A coordinate nearer 0 than that is the input's to round.
+  const double least = std::ldexp(largest, -kLeastCoordinateExponent);
+  for (size_t i = 0; i < p_.size(); ++i) {
+    for (const double c : {p_[i].x(), p_[i].y()})
+      if (c != 0 && std::abs(c) < least)
+        return Status::invalid({{FaultKind::kCoordinateRange, static_cast<int64_t>(i),
+                                 "point " + point_text(Index(i)) + " has a coordinate " + number_text(c) +
+                                     " nearer 0 than 2^-" + std::to_string(kLeastCoordinateExponent) +
+                                     " of the largest, which exact predicates cannot resolve: round it to 0"}},
+                               1);
+  }
   const int exponent = std::ilogb(largest);
+  if (exponent == 0) return Status::ok();
+  // Exact: no scaled coordinate overflows (the largest lands in [1, 2)) or leaves the normal range (the least
+  // lands at 2^-150 or above).
   scaled_.resize(p_.size());
   for (size_t i = 0; i < p_.size(); ++i)
     scaled_[i] = Point2(std::ldexp(p_[i].x(), -exponent), std::ldexp(p_[i].y(), -exponent));
   p_ = scaled_;
+  return Status::ok();
 }
 
 Status Builder::triangulate() {
@@ -248,7 +275,7 @@ Status Builder::triangulate() {
                                "point " + point_text(Index(i)) + " is not finite"}},
                              1);
   if (n < 3) return Status(StatusCode::kInvalidArgument, "fewer than 3 points: nothing to triangulate");
-  scale_into_range();
+  if (Status status = scale_into_range(); !status.is_ok()) return status;
   const std::vector<Index> order = hilbert_order(p_);
   // The first triangle: the first two points and the first point after them off their line.
   const Index a = order[0], b = order[1];

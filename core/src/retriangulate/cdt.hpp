@@ -26,7 +26,9 @@ struct Triangulation {
 // point strictly inside that the triangle sees past no segment. Points inserted in Hilbert order (Bowyer–Watson,
 // walking from the last triangle made, exact predicates), then each segment recovered by flipping the edges it
 // crosses (Sloan 1993) and the Delaunay property restored around it by Lawson flips that never cross a segment.
-// Exact for coordinates of any magnitude (beyond 2^±200 they are scaled by a power of two first).
+// Exact for coordinates of any magnitude (scaled by a power of two so that the largest is in [1, 2)); a nonzero
+// coordinate nearer 0 than 2^-150 of the largest (kCoordinateRange, naming the point) is refused, since exact
+// arithmetic on doubles cannot resolve it beside the largest.
 // Segments may share endpoints and repeat. Returns kInvalidArgument naming the fault (a point: its index; a segment:
 // its index and its ends) for a non-finite or repeated point, all points on one line, a segment out of range or of
 // one point, a segment through a third point, or two segments that cross; kCancelled when `control` asks (polled).

@@ -104,6 +104,7 @@ std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, 
 
 // The fault in the outline the kept edges draw, if any: the constrained triangulation of the kept vertices and edges
 // alone (a few thousand at 1M triangles), so that the full one, with the placed points, fails only on our own fault.
+// Faults are the input's, in its numbers: an edge's at a triangle on it, a vertex's at a triangle of the vertex.
 Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<int32_t>& edges,
                      const std::vector<Index>& kept, const std::vector<std::array<Index, 2>>& segments,
                      const RunControl* control) {
@@ -111,18 +112,24 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
   for (size_t k = 0; k < kept.size(); ++k) points[k] = xy(mesh.vertices[kept[k]]);
   detail::Triangulation outline;
   Status status = detail::constrained_delaunay(points, segments, control, outline, kept);
-  if (status.code() != StatusCode::kInvalidArgument) return status;
-  int64_t triangle = -1;
-  std::string what = status.message();
-  if (!status.faults().empty()) {
-    const Fault& fault = status.faults()[0];
-    what = fault.message;
-    if (fault.index >= 0 && static_cast<size_t>(fault.index) < edges.size())
-      triangle = topology.edge_faces[static_cast<size_t>(edges[static_cast<size_t>(fault.index)])][0];
+  if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
+  if (status.code() != StatusCode::kInvalidArgument || status.faults().empty())
+    return Status(StatusCode::kInternal, std::string(kWhat) + "the outline did not triangulate: " + status.message());
+  const Fault& fault = status.faults()[0];
+  const auto index = static_cast<size_t>(fault.index);
+  if (fault.kind == FaultKind::kBadConstrainedEdge && fault.index >= 0 && index < edges.size()) {
+    // Short: the gRPC trailers keep 200 characters of a fault's message.
+    return remesh_fault(FaultKind::kOverlappingTriangles, topology.edge_faces[static_cast<size_t>(edges[index])][0],
+                        fault.message + ": kept edges (input vertex numbers) may not cross or touch other vertices");
   }
-  // Short: the gRPC trailers keep 200 characters of a fault's message.
-  return remesh_fault(FaultKind::kOverlappingTriangles, triangle,
-                      what + ": kept edges (input vertex numbers) may not cross or touch other vertices");
+  int64_t triangle = -1;
+  if (fault.index >= 0 && index < kept.size()) {
+    const Index vertex = kept[index];
+    for (size_t t = 0; t < mesh.triangles.size() && triangle < 0; ++t)
+      for (Index v : mesh.triangles[t])
+        if (v == vertex) triangle = static_cast<int64_t>(t);
+  }
+  return remesh_fault(fault.kind, triangle, fault.message);
 }
 
 }  // namespace
