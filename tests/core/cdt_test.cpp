@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <random>
@@ -529,10 +530,12 @@ TEST(ConstrainedDelaunay, Errors) {
   std::vector<Segment> cross = {{0, 2}, {3, 1}};
   status = constrained_delaunay(quad, cross, nullptr, tri);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(status.message().find("segments 0 and 1 cross"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("segment 0 (0, 2) and segment 1 (3, 1) cross"), std::string::npos)
+      << status.message();
   std::vector<Segment> cross_long = {{4, 5}, {0, 2}};
   status = constrained_delaunay(quad, cross_long, nullptr, tri);
-  EXPECT_NE(status.message().find("segments 0 and 1 cross"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("segment 0 (4, 5) and segment 1 (0, 2) cross"), std::string::npos)
+      << status.message();
   // A collinear overlap: 0-2 contains 1.
   const std::vector<Point2> line = {{0, 0}, {1, 0}, {2, 0}, {1, 1}};
   std::vector<Segment> overlap = {{0, 1}, {0, 2}};
@@ -559,6 +562,64 @@ TEST(ConstrainedDelaunay, Errors) {
   status = constrained_delaunay(std::vector<Point2>{{0, 0}, {1, 1}, {2, 2}, {3, 3}}, {}, nullptr, tri);
   EXPECT_NE(status.message().find("one line"), std::string::npos);
   EXPECT_TRUE(tri.triangles.empty());
+}
+
+// A caller that triangulates some of its vertices gets its own vertex numbers in the messages; the faults' indices
+// stay the segments'.
+TEST(ConstrainedDelaunay, ErrorsNameThePointsByTheCallersNumbers) {
+  const std::vector<Point2> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
+  const std::vector<Index> names = {10, 11, 12, 13, 14};
+  Triangulation tri;
+  Status status = constrained_delaunay(square, std::vector<Segment>{{1, 3}, {0, 2}}, nullptr, tri, names);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  // 1-3 goes in first and passes through the centre, caller's point 14.
+  EXPECT_NE(status.message().find("segment 0 (11, 13) passes through point 14 (0.5, 0.5)"), std::string::npos)
+      << status.message();
+  ASSERT_EQ(status.faults().size(), 1u);
+  EXPECT_EQ(status.faults()[0].index, 0);
+  const std::vector<Point2> quad = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  status = constrained_delaunay(quad, std::vector<Segment>{{0, 2}, {3, 1}}, nullptr, tri, {{7, 5, 3, 1}});
+  EXPECT_NE(status.message().find("segment 0 (7, 3) and segment 1 (1, 5) cross"), std::string::npos)
+      << status.message();
+  std::vector<Point2> duplicate = quad;
+  duplicate.push_back(quad[2]);
+  status = constrained_delaunay(duplicate, {}, nullptr, tri, {{7, 5, 3, 1, 9}});
+  EXPECT_NE(status.message().find("points 3 and 9 are the same"), std::string::npos) << status.message();
+  // One name per point, or none.
+  status = constrained_delaunay(quad, {}, nullptr, tri, {{7, 5}});
+  EXPECT_EQ(status.code(), StatusCode::kInternal);
+}
+
+// Exact predicates on doubles cannot resolve a coordinate far nearer 0 than the largest (their products would
+// underflow): such a point is refused by name. At the bound itself they are still exact: a point 2^-150 of the
+// largest above the square's lower side 0-1 lies inside (4 triangles, 0-1 a side), the same distance below it is a
+// hull vertex (3 triangles, 0-1 no side).
+TEST(ConstrainedDelaunay, ACoordinateTooNearZeroIsRefusedByName) {
+  auto printed = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", x);
+    return std::string(text);
+  };
+  std::vector<Point2> points = {{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1e-320}};
+  Triangulation tri;
+  Status status = constrained_delaunay(points, {}, nullptr, tri);
+  ASSERT_EQ(status.code(), StatusCode::kInvalidArgument);
+  ASSERT_EQ(status.faults().size(), 1u);
+  EXPECT_EQ(status.faults()[0].kind, FaultKind::kCoordinateRange);
+  EXPECT_EQ(status.faults()[0].index, 4);
+  EXPECT_NE(status.message().find("point 4 (1, " + printed(1e-320) + ") has a coordinate " + printed(1e-320)),
+            std::string::npos)
+      << status.message();
+  for (const double side : {1.0, -1.0}) {
+    points[4].y() = side * std::ldexp(2.0, -150);  // the largest is 2
+    status = constrained_delaunay(points, {}, nullptr, tri);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    bool side_01 = false;
+    for (const auto& t : tri.triangles)
+      for (int k = 0; k < 3; ++k) side_01 = side_01 || (t[k] == 0 && t[(k + 1) % 3] == 1);
+    EXPECT_EQ(side_01, side > 0) << side;
+    EXPECT_EQ(tri.triangles.size(), side > 0 ? 4u : 3u) << side;
+  }
 }
 
 TEST(ConstrainedDelaunay, Cancelled) {

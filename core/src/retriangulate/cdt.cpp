@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <string>
 
@@ -18,15 +19,22 @@ namespace {
 inline int next(int k) { return k == 2 ? 0 : k + 1; }
 inline int prev(int k) { return k == 0 ? 2 : k - 1; }
 
-std::string point_text(std::span<const Point2> points, Index i) {
-  return std::to_string(i) + " (" + std::to_string(points[i].x()) + ", " + std::to_string(points[i].y()) + ")";
+// A coordinate in messages: 9 significant digits, so that 1e-320 does not read as 0.
+std::string number_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", x);
+  return text;
 }
+
+// What messages call point i: the caller's number for it (cdt.hpp's `names`), else i.
+std::string point_name(std::span<const Index> names, Index i) { return std::to_string(names.empty() ? i : names[i]); }
 
 Status segment_fault(size_t segment, std::string message) {
   return Status::invalid({{FaultKind::kBadConstrainedEdge, static_cast<int64_t>(segment), std::move(message)}}, 1);
 }
 
-constexpr int kHilbertLevels = 12;  // a 4096 × 4096 grid: more cells than points up to 16M points
+constexpr int kLeastCoordinateExponent = 150;  // a nonzero coordinate is at least 2^-150 of the largest
+constexpr int kHilbertLevels = 12;             // a 4096 × 4096 grid: more cells than points up to 16M points
 
 // The index along a Hilbert curve of the cell (x, y) of the grid. Each level's quadrant is read in the frame the
 // levels above turned it into: coordinates swapped, and both flipped (the two commute, so a frame is two bits).
@@ -72,8 +80,8 @@ bool strictly_between(const Point2& a, const Point2& b, const Point2& q) {
 
 class Builder {
  public:
-  Builder(std::span<const Point2> points, const RunControl* control)
-      : input_(points), p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
+  Builder(std::span<const Point2> points, std::span<const Index> names, const RunControl* control)
+      : input_(points), names_(names), p_(points), ghost_(static_cast<Index>(points.size())), control_(control) {}
 
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
@@ -92,7 +100,7 @@ class Builder {
   }
   void link(int32_t t, int k, int32_t u, int j) { n_[t][k] = u, n_[u][j] = t; }
 
-  void scale_into_range();
+  Status scale_into_range();
   bool in_conflict(int32_t t, const Point2& q) const;
   int32_t locate(const Point2& q, int32_t start) const;
   Status insert_point(Index i);
@@ -101,9 +109,20 @@ class Builder {
   void flip(int32_t t, int k);
   void restore_delaunay(std::vector<std::array<Index, 2>>& stack);
   Status insert_segment(size_t s, Index a, Index b);
+  // "12 (x, y)": a point as messages name it, at its coordinates as given.
+  std::string point_text(Index i) const {
+    return point_name(names_, i) + " (" + number_text(input_[i].x()) + ", " + number_text(input_[i].y()) + ")";
+  }
+  // "segment 3 (12, 40)": a segment by its index here and its ends as messages name them.
+  std::string segment_text(size_t s) const {
+    return "segment " + std::to_string(s) + " (" + point_name(names_, segments_[s][0]) + ", " +
+           point_name(names_, segments_[s][1]) + ")";
+  }
 
   std::span<const Point2> input_;  // as given: named in messages
-  std::span<const Point2> p_;      // the input, or scaled_: what the predicates read
+  std::span<const Index> names_;   // the caller's numbers of the points, for messages (empty: their indices)
+  std::span<const std::array<Index, 2>> segments_;
+  std::span<const Point2> p_;  // the input, or scaled_: what the predicates read
   std::vector<Point2> scaled_;
   Index ghost_;
   const RunControl* control_;
@@ -165,9 +184,9 @@ Status Builder::insert_point(Index i) {
   if (!is_ghost(found)) {
     for (Index v : v_[found])
       if (p_[v] == q)
-        return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(v, i)) + " and " +
-                                                        std::to_string(std::max(v, i)) + " are the same point " +
-                                                        point_text(input_, i));
+        return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(v, i)) + " and " +
+                                                        point_name(names_, std::max(v, i)) + " are the same point " +
+                                                        point_text(i));
   }
   // The cavity: the triangles whose circumcircle holds q strictly (a connected star around q).
   ++stamp_;
@@ -219,15 +238,33 @@ Status Builder::insert_point(Index i) {
 // 1e-100 to 1e100) are scaled by a power of two so that the largest coordinate is about 1: exact, and the same
 // sign for every predicate. (Coordinates 2^-800 times smaller than the largest may then round to subnormals: a
 // move of 2^-1074 at most, the only inexact step.)
-void Builder::scale_into_range() {
+Status Builder::scale_into_range() {
   double largest = 0;
   for (const Point2& q : p_) largest = std::max({largest, std::abs(q.x()), std::abs(q.y())});
-  if (largest == 0 || (largest >= 0x1p-200 && largest <= 0x1p200)) return;
+  if (largest == 0) return Status::ok();
+  // The predicates are exact while no product of differences underflows: incircle multiplies four, whose
+  // expansions carry parts some 2^-106 below them. With the largest coordinate in [1, 2) and every other either 0
+  // or at least 2^-150, a difference of two distinct coordinates is at least 2^-202, and those products stay
+  // above 2^-1022 with bits to spare. A coordinate nearer 0 than that is the input's to round.
+  const double least = std::ldexp(largest, -kLeastCoordinateExponent);
+  for (size_t i = 0; i < p_.size(); ++i) {
+    for (const double c : {p_[i].x(), p_[i].y()})
+      if (c != 0 && std::abs(c) < least)
+        return Status::invalid({{FaultKind::kCoordinateRange, static_cast<int64_t>(i),
+                                 "point " + point_text(Index(i)) + " has a coordinate " + number_text(c) +
+                                     " nearer 0 than 2^-" + std::to_string(kLeastCoordinateExponent) +
+                                     " of the largest, which exact predicates cannot resolve: round it to 0"}},
+                               1);
+  }
   const int exponent = std::ilogb(largest);
+  if (exponent == 0) return Status::ok();
+  // Exact: no scaled coordinate overflows (the largest lands in [1, 2)) or leaves the normal range (the least
+  // lands at 2^-150 or above).
   scaled_.resize(p_.size());
   for (size_t i = 0; i < p_.size(); ++i)
     scaled_[i] = Point2(std::ldexp(p_[i].x(), -exponent), std::ldexp(p_[i].y(), -exponent));
   p_ = scaled_;
+  return Status::ok();
 }
 
 Status Builder::triangulate() {
@@ -235,17 +272,17 @@ Status Builder::triangulate() {
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
       return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
-                               "point " + point_text(input_, Index(i)) + " is not finite"}},
+                               "point " + point_text(Index(i)) + " is not finite"}},
                              1);
   if (n < 3) return Status(StatusCode::kInvalidArgument, "fewer than 3 points: nothing to triangulate");
-  scale_into_range();
+  if (Status status = scale_into_range(); !status.is_ok()) return status;
   const std::vector<Index> order = hilbert_order(p_);
   // The first triangle: the first two points and the first point after them off their line.
   const Index a = order[0], b = order[1];
   if (p_[a] == p_[b])
-    return Status(StatusCode::kInvalidArgument, "points " + std::to_string(std::min(a, b)) + " and " +
-                                                    std::to_string(std::max(a, b)) + " are the same point " +
-                                                    point_text(input_, a));
+    return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(a, b)) + " and " +
+                                                    point_name(names_, std::max(a, b)) + " are the same point " +
+                                                    point_text(a));
   size_t third = 2;
   double o = 0;
   for (; third < n; ++third)
@@ -335,8 +372,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
         const double ox = orient2d(pa, pb, p_[x]), oy = orient2d(pa, pb, p_[y]);
         for (Index z : {x, y}) {
           if ((z == x ? ox : oy) == 0 && strictly_between(pa, pb, p_[z]))
-            return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " +
-                                        std::to_string(b) + ") passes through point " + point_text(input_, z));
+            return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
         }
         if (ox < 0 && oy > 0) {
           leaves = true;
@@ -350,16 +386,13 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
       for (;;) {
         const int k = corner_of(t, x);  // side x → y
         if (segment_[t][k] != kNone)
-          return segment_fault(s,
-                               "segments " + std::to_string(segment_[t][k]) + " and " + std::to_string(s) + " cross");
+          return segment_fault(s, segment_text(segment_[t][k]) + " and " + segment_text(s) + " cross");
         crossed.push_back({x, y});
         const int32_t u = n_[t][k];
         const Index z = v_[u][prev(side_to(u, t))];
         if (z == b) break;
         const double oz = orient2d(pa, pb, p_[z]);
-        if (oz == 0)
-          return segment_fault(s, "segment " + std::to_string(s) + " (" + std::to_string(a) + ", " + std::to_string(b) +
-                                      ") passes through point " + point_text(input_, z));
+        if (oz == 0) return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
         (oz < 0 ? x : y) = z;
         t = u;
       }
@@ -412,6 +445,7 @@ Status Builder::insert_segments(std::span<const std::array<Index, 2>> segments) 
       return segment_fault(s, "segment " + std::to_string(s) + " joins point " + std::to_string(a) + " to itself");
   }
   if (segments.empty()) return Status::ok();
+  segments_ = segments;
   segment_.assign(v_.size(), {kNone, kNone, kNone});
   vertex_triangle_.assign(n + 1, kNone);
   for (size_t t = 0; t < v_.size(); ++t)
@@ -448,9 +482,12 @@ void Builder::emit(Triangulation& out) {
 }  // namespace
 
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
-                            const RunControl* control, Triangulation& out) {
+                            const RunControl* control, Triangulation& out, std::span<const Index> names) {
   out = {};
-  Builder builder(points, control);
+  if (!names.empty() && names.size() != points.size())
+    return Status(StatusCode::kInternal, "constrained_delaunay: " + std::to_string(names.size()) + " names for " +
+                                             std::to_string(points.size()) + " points");
+  Builder builder(points, names, control);
   Status status = builder.triangulate();
   if (status.is_ok()) status = builder.insert_segments(segments);
   if (status.is_ok()) builder.emit(out);

@@ -102,6 +102,36 @@ std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, 
   return located;
 }
 
+// The fault in the outline the kept edges draw, if any: the constrained triangulation of the kept vertices and edges
+// alone (a few thousand at 1M triangles), so that the full one, with the placed points, fails only on our own fault.
+// Faults are the input's, in its numbers: an edge's at a triangle on it, a vertex's at a triangle of the vertex.
+Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const std::vector<int32_t>& edges,
+                     const std::vector<Index>& kept, const std::vector<std::array<Index, 2>>& segments,
+                     const RunControl* control) {
+  std::vector<Point2> points(kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) points[k] = xy(mesh.vertices[kept[k]]);
+  detail::Triangulation outline;
+  Status status = detail::constrained_delaunay(points, segments, control, outline, kept);
+  if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
+  if (status.code() != StatusCode::kInvalidArgument || status.faults().empty())
+    return Status(StatusCode::kInternal, std::string(kWhat) + "the outline did not triangulate: " + status.message());
+  const Fault& fault = status.faults()[0];
+  const auto index = static_cast<size_t>(fault.index);
+  if (fault.kind == FaultKind::kBadConstrainedEdge && fault.index >= 0 && index < edges.size()) {
+    // Short: the gRPC trailers keep 200 characters of a fault's message.
+    return remesh_fault(FaultKind::kOverlappingTriangles, topology.edge_faces[static_cast<size_t>(edges[index])][0],
+                        fault.message + ": kept edges (input vertex numbers) may not cross or touch other vertices");
+  }
+  int64_t triangle = -1;
+  if (fault.index >= 0 && index < kept.size()) {
+    const Index vertex = kept[index];
+    for (size_t t = 0; t < mesh.triangles.size() && triangle < 0; ++t)
+      for (Index v : mesh.triangles[t])
+        if (v == vertex) triangle = static_cast<int64_t>(t);
+  }
+  return remesh_fault(fault.kind, triangle, fault.message);
+}
+
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -140,6 +170,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
                         "boundary vertices " + std::to_string(by_position[k - 1]) + " and " +
                             std::to_string(by_position[k]) + " are at the same point: the boundary touches itself");
   }
+
+  // The kept edges alone must triangulate: a kept edge through another kept vertex (a T-junction: the mesh does not
+  // conform there) or two that cross (the mesh overlaps itself) is the input's fault, named in its vertex numbers.
+  if (Status status = outline_fault(mesh, topology, edges, kept, segments, context.control); !status.is_ok())
+    return status;
 
   const detail::PlacementInput placement_input{mesh,           adjacency,       field,          kept,
                                                input_segments, context.control, context.threads};
