@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Remesh's boundary strip (issue 13): greedy's leftovers on the remeshed triangulation, and what repair and the
+paper's mesh 1B recipe make of it, on bench/quality.py's cached gmsh meshes.
+
+  bench/remesh_strip.py [--build build] [--meshes DIR] [--sizes 1k,10k] [--fields uniform:30,circular,boundary]
+                        [--json OUT.json] [--markdown]
+
+For every mesh NAME_SIZE.msh in DIR (made by bench/quality.py; its .msh.json gives the bounding box, whose centre
+is circular's) and field, against a quadify-server it starts on a free loopback port:
+  1. `convert --pairing repair --retriangulate remesh --write-retriangulated RT`  -> repair's e_g, e_d, triangles;
+  2. `convert RT --pairing greedy`                                                -> greedy's leftovers on RT;
+  3. `convert --pairing repair --retriangulate remesh --all-quad --smooth 5`      -> e_g, e_d.
+The figures are the convert's own metrics (--metrics-json). Prints one row per mesh and field, and the means.
+"""
+import argparse
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+NAMES = ["plate_hole_frontal", "plate_hole_delaunay", "l_shape_frontal", "l_shape_odd", "annulus_frontal",
+         "graded_square_frontal", "graded_square_delaunay", "airfoil_frontal", "airfoil_delaunay"]
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def convert(quadify, server, source, out, spec, extra, tmp):
+    metrics = os.path.join(tmp, "m.json")
+    cmd = [quadify, "convert", source, "-o", out, "--server", server, "--field", spec, "--metrics-json", metrics]
+    done = subprocess.run(cmd + extra, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd + extra)}: {done.stderr.strip()}")
+    with open(metrics) as f:
+        return json.load(f)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--build", default=os.path.join(ROOT, "build"))
+    p.add_argument("--meshes", default=os.path.join(ROOT, "build", "quality", "meshes"))
+    p.add_argument("--sizes", default="1k,10k")
+    p.add_argument("--fields", default="uniform:30,circular,boundary")
+    p.add_argument("--names", default=",".join(NAMES))
+    p.add_argument("--json", help="write the rows here")
+    p.add_argument("--markdown", action="store_true", help="print a markdown table")
+    args = p.parse_args()
+    quadify = os.path.join(args.build, "client", "quadify")
+    port = free_port()
+    server = subprocess.Popen([os.path.join(args.build, "server", "quadify-server"), "--listen", f"127.0.0.1:{port}"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    address = f"127.0.0.1:{port}"
+    rows = []
+    try:
+        time.sleep(0.5)
+        with tempfile.TemporaryDirectory() as tmp:
+            for size in args.sizes.split(","):
+                for name in args.names.split(","):
+                    path = os.path.join(args.meshes, f"{name}_{size}.msh")
+                    with open(path + ".json") as f:
+                        x0, y0, x1, y1 = json.load(f)["bbox"]
+                    for field in args.fields.split(","):
+                        spec = f"circular:{(x0 + x1) / 2:g},{(y0 + y1) / 2:g}" if field == "circular" else field
+                        rt, out = os.path.join(tmp, "rt.msh"), os.path.join(tmp, "out.msh")
+                        remesh = ["--pairing", "repair", "--retriangulate", "remesh"]
+                        r = convert(quadify, address, path, out, spec, remesh + ["--write-retriangulated", rt], tmp)
+                        g = convert(quadify, address, rt, out, spec, ["--pairing", "greedy"], tmp)
+                        s = convert(quadify, address, path, out, spec, remesh + ["--all-quad", "--smooth", "5"], tmp)
+                        tris = 2 * g["quads"] + g["triangles"]
+                        rows.append({"mesh": f"{name} {size}", "field": field, "triangulation": tris,
+                                     "greedy_left": g["triangles"], "greedy_e_g": g["e_g"], "greedy_e_d": g["e_d"],
+                                     "repair_left": r["triangles"], "repair_e_g": r["e_g"], "repair_e_d": r["e_d"],
+                                     "smooth_e_g": s["e_g"], "smooth_e_d": s["e_d"],
+                                     "remesh_ms": r["timings_ms"].get("retriangulate", 0.0)})
+                        x = rows[-1]
+                        print(f"{x['mesh']:28} {field:10} tris {tris:6} greedy left {x['greedy_left']:4} "
+                              f"({100 * x['greedy_left'] / tris:4.2f} %) | repair left {x['repair_left']:3} "
+                              f"e_g {x['repair_e_g']:.4f} e_d {x['repair_e_d']:.4f} | all-quad+smooth e_g "
+                              f"{x['smooth_e_g']:.4f} e_d {x['smooth_e_d']:.4f}", flush=True)
+    finally:
+        server.terminate()
+        server.wait()
+    for field in args.fields.split(","):
+        sel = [x for x in rows if x["field"] == field]
+        if not sel:
+            continue
+        mean = {k: sum(x[k] for x in sel) / len(sel) for k in sel[0] if isinstance(sel[0][k], float)}
+        left = sum(x["greedy_left"] for x in sel) / sum(x["triangulation"] for x in sel)
+        met = sum(1 for x in sel if x["repair_e_g"] <= 0.10 and x["repair_e_d"] <= 0.06 and x["smooth_e_g"] <= 0.05
+                  and x["smooth_e_d"] <= 0.05)
+        print(f"mean {field:10}: greedy left {100 * left:.2f} % of triangles | repair e_g {mean['repair_e_g']:.4f} "
+              f"e_d {mean['repair_e_d']:.4f} | all-quad+smooth e_g {mean['smooth_e_g']:.4f} e_d "
+              f"{mean['smooth_e_d']:.4f} | boundary-field target met on {met} of {len(sel)}")
+    if args.markdown:
+        print("\n| mesh | field | greedy left | repair e_g | repair e_d | all-quad+smooth 5 e_g | e_d |")
+        print("|---|---|---:|---:|---:|---:|---:|")
+        for x in rows:
+            print(f"| {x['mesh']} | {x['field']} | {x['greedy_left']} ({100 * x['greedy_left'] / x['triangulation']:.2f} %)"
+                  f" | {x['repair_e_g']:.4f} | {x['repair_e_d']:.4f} | {x['smooth_e_g']:.4f} | {x['smooth_e_d']:.4f} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
