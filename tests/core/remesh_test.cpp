@@ -14,6 +14,7 @@
 
 #include "fixtures.hpp"
 #include "quadify/geometry.hpp"
+#include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
 
 namespace quadify {
@@ -197,6 +198,36 @@ TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
   EXPECT_EQ(nodes.size(), static_cast<size_t>((n - 1) * (n - 1)));
   // Two right triangles per unit square.
   EXPECT_EQ(r.out.triangles.size(), static_cast<size_t>(2 * n * n));
+}
+
+// The boundary strip (issue 13): where the field follows the domain's sides, the lattice grown from the boundary fills
+// the strip beside it too, so that the paper's greedy pairing (run here on the remeshed triangles by itself) leaves
+// no triangle and makes only squares along the field (every kept candidate scores 0 at a = 0.5).
+TEST(Remesh, GreedyLeavesNoTriangleWhereTheFieldFollowsTheSides) {
+  struct Case {
+    const char* name;
+    TriMesh mesh;
+  };
+  const Case cases[] = {{"square 12", structured_grid(12, 12)},
+                        {"rectangle 15 x 9", structured_grid(15, 9)},
+                        {"half cells 10 x 7", structured_grid(10, 7, 0.5)}};
+  for (const Case& c : cases) {
+    for (double degrees : {0.0, 90.0}) {
+      SCOPED_TRACE(std::string(c.name) + " at " + std::to_string(degrees));
+      const DirectionField field = uniform_field(degrees);
+      const Remeshed r = remesh(c.mesh, field);
+      ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+      std::vector<Candidate> candidates;
+      ASSERT_TRUE(score_candidates(r.out, build_adjacency(r.out), FieldView(field), 0.5, candidates));
+      sort_candidates(candidates);
+      const Pairing pairing = pair_greedy(r.out.triangles.size(), candidates);
+      EXPECT_EQ(r.out.triangles.size() - 2 * pairing.pairs, 0u);
+      for (const Candidate& k : candidates) {
+        if (pairing.mate[k.t0] != static_cast<int32_t>(k.t1)) continue;
+        EXPECT_NEAR(k.score, 0.0, 1e-9) << k.t0 << " " << k.t1;
+      }
+    }
+  }
 }
 
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
