@@ -270,9 +270,8 @@ TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) 
   EXPECT_GT(expected, 300u);
 }
 
-// On a grid of unit squares the target length is 1 everywhere: no new point comes nearer than 0.4 of it to the
-// boundary, nor (in the field's L∞ metric) than 0.4 of it to another point, after the relaxation and the leftover
-// pairs' points too (the lattice alone keeps half of it).
+// On a grid of unit squares the target length is 1 everywhere: no new point comes nearer than half of it to the
+// boundary, nor (in the field's L∞ metric) than half of it to another point, after the relaxation too.
 TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
   const int n = 20;
   const TriMesh mesh = structured_grid(n, n);
@@ -287,10 +286,10 @@ TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
     ASSERT_GT(r.out.vertices.size(), kept + 200);
     for (size_t a = kept; a < r.out.vertices.size(); ++a) {
       const Point2 p = xy(r.out.vertices[a]);
-      EXPECT_GE(std::min({p.x(), p.y(), n - p.x(), n - p.y()}), 0.4 - 1e-12) << p.transpose();
+      EXPECT_GE(std::min({p.x(), p.y(), n - p.x(), n - p.y()}), 0.5 - 1e-12) << p.transpose();
       for (size_t b = kept; b < a; ++b) {
         const Point2 d = xy(r.out.vertices[b]) - p;
-        ASSERT_GE(std::max(std::abs(d.dot(u)), std::abs(d.dot(v))), 0.4 - 1e-12) << a << " " << b;
+        ASSERT_GE(std::max(std::abs(d.dot(u)), std::abs(d.dot(v))), 0.5 - 1e-12) << a << " " << b;
       }
     }
   }

@@ -129,18 +129,6 @@ class PointPlacement::Impl {
 
   std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
 
-  Point2 direction_of(Index point) const { return sites_[point].u; }
-
-  bool insert_pair(const Point2& p, Index near_p, const Point2& q, Index near_q, double clearance, double spacing) {
-    Site a, b;
-    if (!fits(p, near_p, clearance, spacing, a) || !fits(q, near_q, clearance, spacing, b)) return false;
-    const Point2 d = q - p, v = turn_left(a.u);
-    if (std::max(std::abs(d.dot(a.u)), std::abs(d.dot(v))) < spacing * a.h) return false;
-    add_point(p, a);
-    add_point(q, b);
-    return true;
-  }
-
   // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
   // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
   // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)). A move that leaves the domain or
@@ -223,14 +211,6 @@ class PointPlacement::Impl {
     auto low = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 10);
     std::nth_element(h.begin(), low, h.end());
     return kSpacing * *low;
-  }
-
-  // Whether p may be added (insert_pair), its site in `site`.
-  bool fits(const Point2& p, Index near, double clearance, double spacing, Site& site) const {
-    const int32_t t = sites_[near].triangle;
-    const int32_t start = t != kNone || near >= in_.kept.size() ? t : vertex_triangle_[in_.kept[near]];
-    return site_at(p, start, Point2::UnitX(), site) && clear_of_points(p, site, spacing) &&
-           clear_of_segments(p, site.h * clearance / kSegmentClearance);
   }
 
   void index_segments() {
@@ -395,10 +375,5 @@ PointPlacement::~PointPlacement() = default;
 bool PointPlacement::place() { return impl_->run(); }
 bool PointPlacement::relax(std::span<const std::array<Index, 3>> triangles) { return impl_->relax(triangles); }
 std::span<const Point2> PointPlacement::points() const { return impl_->placed(); }
-Point2 PointPlacement::direction_of(Index point) const { return impl_->direction_of(point); }
-bool PointPlacement::insert_pair(const Point2& p, Index near_p, const Point2& q, Index near_q, double clearance,
-                                 double spacing) {
-  return impl_->insert_pair(p, near_p, q, near_q, clearance, spacing);
-}
 
 }  // namespace quadify::detail

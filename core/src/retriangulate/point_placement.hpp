@@ -50,13 +50,6 @@ class PointPlacement {
   // too near another. False: cancelled.
   bool relax(std::span<const std::array<Index, 3>> triangles);
   std::span<const Point2> points() const;
-  // The field's direction (one arm of its cross, unit) where point `point` was placed (the kept vertices in
-  // input.kept's order, then points()).
-  Point2 direction_of(Index point) const;
-  // Adds p and q as new points, both or neither: each inside the domain (walked to from where the points `near_p`,
-  // `near_q` were located), at least `clearance`·h from every kept segment and `spacing`·h (L∞ in the field's frame)
-  // from every point and from the other. Whether it did.
-  bool insert_pair(const Point2& p, Index near_p, const Point2& q, Index near_q, double clearance, double spacing);
 
  private:
   class Impl;

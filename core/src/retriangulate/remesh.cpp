@@ -1,15 +1,12 @@
 // remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
 // new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
 // (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
-// region it lies in. Then the boundary strip's and the seams' leftovers: where greedy's pairing of the result leaves
-// two triangles t and s on either side of one of its quads, two points turn the hexagon into four quads (the 1:3
-// transition of a seam where one front has twice the other's columns), and the points are triangulated once more.
+// region it lies in.
 #include <algorithm>
 #include <string>
 #include <vector>
 
 #include "quadify/geometry.hpp"
-#include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
 #include "retriangulate/cdt.hpp"
@@ -20,7 +17,6 @@ namespace quadify {
 namespace {
 
 constexpr std::string_view kWhat = "retriangulate remesh: ";
-constexpr double kBridgeSpacing = 0.4;  // a leftover pair's two points: this·h from every point and segment (L∞)
 
 Status remesh_fault(FaultKind kind, int64_t index, std::string message) {
   return Status::invalid({Fault{kind, index, std::string(kWhat) + std::move(message)}}, 1);
@@ -106,70 +102,6 @@ std::vector<int32_t> input_triangle_of_pieces(const detail::Triangulation& cdt, 
   return located;
 }
 
-// Greedy's pairing (Figure 6, eq. 8 at context.weight) of the remeshed triangles `mesh`, the field read at each of
-// its vertices where the placement put it.
-Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const detail::PointPlacement& placement,
-                       const RetriangulationContext& context) {
-  SurfaceField sampled;
-  sampled.at = ValuesAt::kVertex;
-  sampled.values.resize(mesh.vertices.size());
-  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Point2 u = placement.direction_of(static_cast<Index>(v));
-    sampled.values[v] = Point3(u.x(), u.y(), 0);
-  }
-  const MeshField field = std::move(sampled);
-  const FieldView view(field, mesh, context.threads);
-  std::vector<Candidate> candidates;
-  score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads);
-  sort_candidates(candidates, context.threads);
-  return pair_greedy(mesh.triangles.size(), candidates);
-}
-
-// Where greedy leaves two triangles t and s beside one quad Q = a + b (t across a side of a, s across the opposite
-// side of Q, of b), adds two points: c1 halfway from the middle of t's side to Q's centre, c2 likewise on s's side.
-// Triangulated, the hexagon t + Q + s then holds four quads: t + c1, s + c2, and Q cut in two by c1–c2. How many
-// pairs it added.
-size_t bridge_leftover_pairs(const TriMesh& mesh, const RetriangulationContext& context,
-                             detail::PointPlacement& placement) {
-  const TriAdjacency adjacency = build_adjacency(mesh, context.threads);
-  const std::vector<int32_t> mate = greedy_pairing(mesh, adjacency, placement, context).mate;
-  std::vector<uint8_t> used(mesh.triangles.size(), 0);
-  auto at = [&](Index v) { return xy(mesh.vertices[v]); };
-  size_t added = 0;
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    for (int k = 0; k < 3 && mate[t] == kNone && !used[t]; ++k) {
-      const int32_t a = adjacency.neighbor[t][k];
-      if (a == kNone || mate[static_cast<size_t>(a)] == kNone) continue;
-      const int32_t b = mate[static_cast<size_t>(a)];
-      for (int j = 0; j < 3; ++j) {
-        const int32_t s = adjacency.neighbor[static_cast<size_t>(b)][j];
-        if (s == kNone || s == a || static_cast<size_t>(s) == t || mate[static_cast<size_t>(s)] != kNone ||
-            used[static_cast<size_t>(s)])
-          continue;
-        int side_of_a = 0, side_of_s = 0;  // a's side toward b, s's side toward b
-        for (int m = 0; m < 3; ++m) {
-          if (adjacency.neighbor[static_cast<size_t>(a)][m] == b) side_of_a = m;
-          if (adjacency.neighbor[static_cast<size_t>(s)][m] == b) side_of_s = m;
-        }
-        const std::array<Index, 4> q = quad_of(mesh, static_cast<Index>(a), side_of_a, static_cast<Index>(b));
-        const auto& T = mesh.triangles[t];
-        const auto& S = mesh.triangles[static_cast<size_t>(s)];
-        const Index t0 = T[k], t1 = T[(k + 1) % 3], s0 = S[side_of_s], s1 = S[(side_of_s + 1) % 3];
-        int first = -1;  // Q's corners q[first + 1], q[first] are t's side (t0, t1)
-        for (int m = 0; m < 4; ++m)
-          if (q[m] == t1 && q[(m + 1) % 4] == t0) first = m;
-        if (first < 0 || q[(first + 2) % 4] != s1 || q[(first + 3) % 4] != s0) continue;  // not opposite sides
-        const Point2 centre = 0.25 * (at(q[0]) + at(q[1]) + at(q[2]) + at(q[3]));
-        const Point2 c1 = 0.5 * (0.5 * (at(t0) + at(t1)) + centre), c2 = 0.5 * (0.5 * (at(s0) + at(s1)) + centre);
-        used[t] = used[static_cast<size_t>(s)] = 1;
-        added += placement.insert_pair(c1, t0, c2, s0, kBridgeSpacing, kBridgeSpacing);
-        break;
-      }
-    }
-  }
-  return added;
-}
-
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -230,29 +162,20 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   if (Status status = triangulate(); !status.is_ok()) return status;
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
 
-  // The triangles inside the domain, each with its region, and the tagged edges in out's numbering.
-  auto assemble_out = [&] {
-    const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
-    out = {};
-    out.vertices.reserve(points.size());
-    for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
-    const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
-    for (const Point2& p : placement.points()) out.vertices.emplace_back(p.x(), p.y(), z);
-    for (size_t t = 0; t < cdt.triangles.size(); ++t) {
-      if (source[t] == kNone) continue;
-      out.triangles.push_back(cdt.triangles[t]);
-      if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
-    }
-    for (const TaggedEdge& tagged : mesh.tagged_edges)
-      out.tagged_edges.push_back(
-          {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
-  };
-  assemble_out();
-  if (bridge_leftover_pairs(out, context, placement) > 0) {
-    if (Status status = triangulate(); !status.is_ok()) return status;
-    if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
-    assemble_out();
+  const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
+  out = {};
+  out.vertices.reserve(points.size());
+  for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
+  const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
+  for (const Point2& p : placement.points()) out.vertices.emplace_back(p.x(), p.y(), z);
+  for (size_t t = 0; t < cdt.triangles.size(); ++t) {
+    if (source[t] == kNone) continue;
+    out.triangles.push_back(cdt.triangles[t]);
+    if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
   }
+  for (const TaggedEdge& tagged : mesh.tagged_edges)
+    out.tagged_edges.push_back(
+        {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
   stats.vertices_added = placement.points().size();
   return Status::ok();
 }
