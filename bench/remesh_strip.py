@@ -54,6 +54,12 @@ def main():
     p.add_argument("--markdown", action="store_true", help="print a markdown table")
     args = p.parse_args()
     quadify = os.path.join(args.build, "client", "quadify")
+    for size in args.sizes.split(","):
+        for name in args.names.split(","):
+            path = os.path.join(args.meshes, f"{name}_{size}.msh")
+            if not os.path.exists(path + ".json"):
+                sys.exit(f"remesh_strip.py: no {path} (or its .json): bench/quality.py --sizes {size} makes and caches "
+                         f"it under WORK/meshes (default build/quality/meshes); or pass --meshes DIR")
     port = free_port()
     server = subprocess.Popen([os.path.join(args.build, "server", "quadify-server"), "--listen", f"127.0.0.1:{port}"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -98,7 +104,8 @@ def main():
                   and x["smooth_e_d"] <= 0.05)
         print(f"mean {field:10}: greedy left {100 * left:.2f} % of triangles | repair e_g {mean['repair_e_g']:.4f} "
               f"e_d {mean['repair_e_d']:.4f} | all-quad+smooth e_g {mean['smooth_e_g']:.4f} e_d "
-              f"{mean['smooth_e_d']:.4f} | boundary-field target met on {met} of {len(sel)}")
+              f"{mean['smooth_e_d']:.4f}" + (f" | issue 13's boundary-field target met on {met} of {len(sel)}"
+                                             if field == "boundary" else ""))
     if args.markdown:
         print("\n| mesh | field | greedy left | repair e_g | repair e_d | all-quad+smooth 5 e_g | e_d |")
         print("|---|---|---:|---:|---:|---:|---:|")
