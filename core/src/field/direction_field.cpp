@@ -12,10 +12,7 @@ namespace quadify {
 namespace {
 
 // (cos θ, sin θ) → (cos 4θ, sin 4θ) without trigonometry.
-Point2 encode_cross(const Point2& unit) {
-  const double c2 = unit.x() * unit.x() - unit.y() * unit.y(), s2 = 2 * unit.x() * unit.y();
-  return {c2 * c2 - s2 * s2, 2 * c2 * s2};
-}
+Point2 encode_cross(const Point2& unit) { return cross_times_length4(unit); }
 
 // |v| by hypot: a value of 1e-180 squares to zero. The planar path's, bit for bit.
 double length_hypot(const Point2& v) { return std::hypot(v.x(), v.y()); }

@@ -184,7 +184,8 @@ template <Averaging averaging, size_t W>
         weight += w;
       } else {
         // The direction's tangent part (a, b) of squared length r2 has the cross (p² − q², 2pq) / r2² with
-        // (p, q) = (a² − b², 2ab): its weight 1/r² and the division by r2² in one quotient.
+        // (p, q) = (a² − b², 2ab) (cross_times_length4 on lanes): its weight 1/r² and the division by r2² in one
+        // quotient.
         const V a = s.dx[k] * e1x + s.dy[k] * e1y + s.dz[k] * e1z;
         const V b = s.dx[k] * e2x + s.dy[k] * e2y + s.dz[k] * e2z;
         const V r2 = a * a + b * b, r4 = r2 * r2;
@@ -461,14 +462,12 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
         plain += w * value;
         continue;
       }
-      // The cross of the tangent part (a, b) of squared length l2, (p² − q², 2pq) / l2² with (p, q) = (a² − b², 2ab),
-      // weighted by w·|value|: one quotient. A part below 1e-12 of |value| (a value about normal to v's plane) has
-      // no direction there to speak of, and no say.
+      // The cross of the tangent part (squared length l2) weighted by w·|value|: one quotient. A part below 1e-12 of
+      // |value| (a value about normal to v's plane) has no direction there to speak of, and no say.
       const Point2 in_plane = frame.tangent(value);
       const double l2 = in_plane.squaredNorm();
       if (!(l2 > 1e-24 * at_cells_length2[c])) continue;
-      const double p = in_plane.x() * in_plane.x() - in_plane.y() * in_plane.y(), q = 2 * in_plane.x() * in_plane.y();
-      encoded += (w * at_cells_length[c] / (l2 * l2)) * Point2(p * p - q * q, 2 * p * q);
+      encoded += (w * at_cells_length[c] / (l2 * l2)) * cross_times_length4(in_plane);
     }
     if (!(weight_sum > 0)) return Point3::Zero();
     if (averaging == Averaging::kPaper) return plain / weight_sum;

@@ -12,13 +12,9 @@ namespace {
 Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging averaging) {
   const Point2 tangent = frame.tangent(value);
   if (averaging == Averaging::kCross && !frame.is_xy) {
-    // Off the plane: the unit tangent's cross is (p² − q², 2pq) / l2² with (p, q) = (a² − b², 2ab) for the tangent
-    // part (a, b) of squared length l2, one quotient and no square root (the plane keeps its bits, below).
+    // Off the plane: the unit tangent's cross by one quotient and no square root (the plane keeps its bits, below).
     const double l2 = tangent.squaredNorm(), l4 = l2 * l2;
-    if (std::isnormal(l4) && l2 > 1e-24 * value.squaredNorm()) {
-      const double p = tangent.x() * tangent.x() - tangent.y() * tangent.y(), q = 2 * tangent.x() * tangent.y();
-      return Point2(p * p - q * q, 2 * p * q) / l4;
-    }
+    if (std::isnormal(l4) && l2 > 1e-24 * value.squaredNorm()) return cross_times_length4(tangent) / l4;
   }
   const double length = length_fast(tangent);
   if (!(length > 1e-12 * value.norm()) || !std::isfinite(length)) return Point2::Zero();

@@ -94,6 +94,13 @@ class DirectionField {
 
 // A unit vector as a field stores it: (cos 4θ, sin 4θ) in kCross, itself in kPaper.
 Point2 encode_direction(const Point2& unit, Averaging averaging);
+// (p² − q², 2pq) with (p, q) = (x² − y², 2xy) for v = (x, y) = |v|·(cos θ, sin θ): |v|⁴·(cos 4θ, sin 4θ), the cross
+// of v's direction before the division by |v|⁴ (which the surface's reads fold into their weights: one quotient and
+// no square root). For a unit v, encode_direction's kCross value, bit for bit.
+inline Point2 cross_times_length4(const Point2& v) {
+  const double p = v.x() * v.x() - v.y() * v.y(), q = 2 * v.x() * v.y();
+  return {p * p - q * q, 2 * p * q};
+}
 // The unit direction of an encoded value (in kCross the representative with angle in (−π/4, π/4]); zero where
 // |value| is at most 1e-9·scale, `scale` being what |value| would be had nothing cancelled.
 Point2 decode_direction(const Point2& value, double scale, Averaging averaging);
