@@ -26,7 +26,8 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   // overflow, or no finite direction at its centroid): such a quad is left out of the sums, the maximum and the
   // minimum and counted instead, so that it neither makes a mean NaN (which JSON cannot carry) nor passes unseen.
   struct Sums {
-    double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2, max_warp = 0, max_aspect = 0;
+    double e_g = 0, e_d = 0, max_e_g = 0, min_sj = 2, max_aspect = 0;
+    WarpMaximum warp;
     size_t inverted = 0, unmeasured = 0;
   };
   const bool planar = field.is_planar();
@@ -67,7 +68,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       s.min_sj = std::min(s.min_sj, sj);
       s.inverted += sj <= 0 ? 1 : 0;
       // A side of length 0 has an infinite aspect ratio: left out of the maximum (the Jacobian shows it).
-      if (const double warp = warp_deg(q3); std::isfinite(warp)) s.max_warp = std::max(s.max_warp, warp);
+      s.warp.add(q3);
       if (const double aspect = aspect_ratio(q3); std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
     }
   });
@@ -87,7 +88,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
     m.max_e_g = std::max(m.max_e_g, s.max_e_g);
     m.min_scaled_jacobian = std::min(m.min_scaled_jacobian, s.min_sj);
     m.inverted_elements += s.inverted;
-    m.max_warp_deg = std::max(m.max_warp_deg, s.max_warp);
+    m.max_warp_deg = std::max(m.max_warp_deg, s.warp.value());
     m.max_aspect_ratio = std::max(m.max_aspect_ratio, s.max_aspect);
     unmeasured_quads += s.unmeasured;
   }

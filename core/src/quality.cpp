@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace quadify {
 namespace {
@@ -143,6 +144,30 @@ bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp) {
     if (lengths > 0 && u.dot(v) < cos_max_warp * lengths) return true;
   }
   return false;
+}
+
+void WarpMaximum::add(const std::array<Point3, 4>& q) {
+  if (cos_bar_ <= 1) {
+    // Both warp_deg and these cosines start from the same unnormalised normals u and v: the cosine here is within a
+    // few ulps of the cosine of their angle, which warp_deg's atan2 of the normalised normals gives within a few ulps
+    // of a radian. The bar is 1e-12 above the cosine of the maximum less 1e-9 rad: a quad whose split cosines are all
+    // above it has a smaller warp_deg. Squared lengths far from under- and overflow only (else the long way).
+    constexpr double kSmallest = 1e-280, kLargest = 1e280;
+    bool below = false;
+    for (int k = 0; k < 2 && !below; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
+      const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+      const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);
+      const double uu = u.squaredNorm(), vv = v.squaredNorm();
+      below = !(uu >= kSmallest && uu <= kLargest && vv >= kSmallest && vv <= kLargest) ||
+              u.dot(v) < cos_bar_ * std::sqrt(uu * vv);
+    }
+    if (!below) return;
+  }
+  const double warp = warp_deg(q);
+  if (!(warp > max_deg_)) return;  // not more, or not a number
+  max_deg_ = warp;
+  const double bar = std::cos(std::max(0.0, max_deg_ * std::numbers::pi / 180 - 1e-9)) + 1e-12;
+  cos_bar_ = bar <= 1 ? bar : 2;
 }
 
 }  // namespace quadify

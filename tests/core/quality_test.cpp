@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "quadify/surface.hpp"
 
@@ -114,6 +115,55 @@ TEST(WarpDeg, AQuadAtOneZGivesWhatItsSplitsNormalsGiveBitForBit) {
   }
   EXPECT_GT(zero, 10000u);  // both kinds were met
   EXPECT_GT(folded, 1000u);
+}
+
+// WarpMaximum skips warp_deg for quads that cannot raise the maximum: it must give the largest finite warp_deg bit
+// for bit. Quads off the plane with warps from 0 to 180° (random, in rising and in falling order, so that the
+// maximum is raised often or set early), near-ties (the worst quad again with each coordinate a few ulps off, whose
+// warp_deg differs from it in the last bits: a bar without a margin would skip one that is larger), degenerate
+// splits, tiny and huge coordinates, and NaN corners (left out, as the metrics leave them).
+TEST(WarpMaximum, GivesTheLargestFiniteWarpBitForBit) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> ulps(-4, 4);
+  auto random_quad = [&](double lift, double scale) {
+    std::array<Point3, 4> q = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
+    for (Point3& p : q) p = (p + 0.3 * Point3(unit(rng), unit(rng), lift * unit(rng))) * scale;
+    return q;
+  };
+  auto nudged = [&](std::array<Point3, 4> q) {
+    for (Point3& p : q)
+      for (int k = 0; k < 3; ++k) {
+        auto bits = std::bit_cast<int64_t>(p[k]);
+        p[k] = std::bit_cast<double>(bits + ulps(rng));
+      }
+    return q;
+  };
+  size_t differing_ties = 0;  // near-ties whose warp differs from the maximum: the case a margin is for
+  for (int trial = 0; trial < 60; ++trial) {
+    const double scale = std::array<double, 4>{1.0, 1e-120, 1e120, 3e-145}[trial % 4];
+    std::vector<std::array<Point3, 4>> quads;
+    for (int i = 0; i < 2000; ++i) quads.push_back(random_quad(trial % 5 == 0 ? 4.0 : 0.02 * (trial % 7), scale));
+    const auto by_warp = [](const auto& x, const auto& y) { return warp_deg(x) < warp_deg(y); };
+    if (trial % 3 == 1) std::sort(quads.begin(), quads.end(), by_warp);
+    if (trial % 3 == 2) std::sort(quads.rbegin(), quads.rend(), by_warp);
+    const auto worst = *std::max_element(quads.begin(), quads.end(), by_warp);
+    for (int i = 0; i < 200; ++i) quads.push_back(nudged(worst));
+    quads.push_back({worst[0], worst[0], worst[2], worst[3]});  // a repeated corner: a degenerate split
+    if (trial % 10 == 0) quads.push_back({worst[0], worst[1], Point3(NAN, 0, 0), worst[3]});
+    WarpMaximum warp;
+    double expected = 0;
+    for (const auto& q : quads) {
+      warp.add(q);
+      const double w = warp_deg(q);
+      if (std::isfinite(w)) expected = std::max(expected, w);
+    }
+    for (size_t i = quads.size() - 202; i < quads.size() - 2; ++i)
+      differing_ties += warp_deg(quads[i]) != warp_deg(worst);
+    ASSERT_EQ(std::bit_cast<uint64_t>(warp.value()), std::bit_cast<uint64_t>(expected))
+        << "trial " << trial << ": " << warp.value() << " against " << expected;
+  }
+  EXPECT_GT(differing_ties, 1000u);  // near-ties were met
 }
 
 }  // namespace

@@ -47,6 +47,18 @@ double warp_deg(const std::array<Point3, 4>& q);
 // warp_deg(q) > the angle whose cosine is `cos_max_warp`, without the angles (scoring's test of every candidate): the
 // cosine of each split's two unnormalised normals against it. A degenerate split does not warp, as in warp_deg.
 bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp);
+// The largest finite warp_deg of the quads added, bit for bit, computing warp_deg only for a quad that may exceed the
+// maximum so far: one whose split cosines (warp_exceeds' unnormalised normals) all clear that maximum's cosine by
+// far more than rounding can blur cannot, and most quads of a surface are far flatter than its worst (the metrics).
+class WarpMaximum {
+ public:
+  void add(const std::array<Point3, 4>& q);
+  double value() const { return max_deg_; }
+
+ private:
+  double max_deg_ = 0;
+  double cos_bar_ = 2;  // a quad whose split cosines are all at least this does not exceed max_deg_ (> 1: none)
+};
 // Longest over shortest side: 1 for a square or an equilateral triangle; +inf with a side of length 0.
 template <size_t N>
 double aspect_ratio(const std::array<Point3, N>& p) {
