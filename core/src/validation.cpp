@@ -124,6 +124,23 @@ bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
   return false;
 }
 
+// Whether every triangle's neighbours run their shared sides the other way: then orient_components, which walks the
+// same test, would turn nothing and name nothing. Most surfaces come consistently oriented, and this check runs
+// in parallel where the walk cannot.
+bool consistently_oriented(const TriMesh& mesh, const TriAdjacency& adjacency, int threads) {
+  std::atomic<bool> consistent{true};
+  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end && consistent.load(std::memory_order_relaxed); ++t) {
+      const auto& tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t nb = adjacency.neighbor[t][k];
+        if (nb != kNone && runs_forward(mesh.triangles[nb], tri[k], tri[(k + 1) % 3])) consistent = false;
+      }
+    }
+  });
+  return consistent;
+}
+
 // A surface's orientation, made consistent per connected component by a walk over the adjacency: each component
 // keeps the orientation most of its triangles have (ties: its first triangle's). A component on which no
 // orientation is consistent (a Möbius strip) is a fault, named at the triangle where the walk closes on itself.
@@ -313,7 +330,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     std::iota(original.begin(), original.end(), 0u);
     if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
       check.adjacency = std::move(adjacency);
-      if (!check.planar && faults.empty()) {
+      if (!check.planar && faults.empty() && !consistently_oriented(mesh, check.adjacency, threads)) {
         check.reoriented = orient_components(mesh, check.adjacency, faults);
         if (check.reoriented > 0) check.adjacency = build_adjacency(mesh, threads);
       }

@@ -213,6 +213,30 @@ TEST(SurfaceOrientation, AMobiusStripIsNamedAndARingIsOriented) {
   EXPECT_EQ(interior, 2 * 24u);  // a diagonal and a rung per segment
 }
 
+// Validation skips the orientation walk for a surface whose every neighbour already runs its shared side the other
+// way (a check in parallel blocks): a consistent sheet is left as given, and one triangle turned anywhere (the first,
+// one in a later block, the last) is found and turned back, on 1 to 3 threads.
+TEST(SurfaceOrientation, OneTriangleTurnedAnywhereIsFoundOnEveryThreadCount) {
+  TriMesh sheet = testing::perturbed_grid(150, 150, 0.2, 3);  // 45,000 triangles: two blocks
+  for (Point3& p : sheet.vertices) p.z() = 0.01 * (p.x() * p.x() - p.y() * p.y());
+  for (int threads = 1; threads <= 3; ++threads) {
+    TriMesh given = sheet;
+    const MeshCheck consistent = validate_and_orient(given, {}, threads);
+    ASSERT_TRUE(consistent.status.is_ok()) << consistent.status.message();
+    EXPECT_FALSE(consistent.planar);
+    EXPECT_EQ(consistent.reoriented, 0u);
+    EXPECT_EQ(given.triangles, sheet.triangles);
+    for (const size_t t : {size_t{0}, size_t{40000}, sheet.triangles.size() - 1}) {
+      TriMesh one_turned = sheet;
+      std::swap(one_turned.triangles[t][1], one_turned.triangles[t][2]);
+      const MeshCheck check = validate_and_orient(one_turned, {}, threads);
+      ASSERT_TRUE(check.status.is_ok()) << check.status.message();
+      EXPECT_EQ(check.reoriented, 1u) << "triangle " << t << ", " << threads << " threads";
+      EXPECT_EQ(one_turned.triangles, sheet.triangles) << "triangle " << t << ", " << threads << " threads";
+    }
+  }
+}
+
 TEST(SurfaceQuality, WarpAndAspectRatioAgainstHandValues) {
   // (0,0,0) (1,0,0) (1,1,1) (0,1,0): the split along q0–q2 has normals (0,−1,1) and (−1,0,1), 60° apart; the one
   // along q1–q3 has (−1,−1,1) and (0,0,1), acos(1/√3) ≈ 54.7° apart.
