@@ -42,6 +42,11 @@ add_executable(curved_speed curved_speed.cpp)
 target_link_libraries(curved_speed PRIVATE quadify_core quadify_test_fixtures)
 target_include_directories(curved_speed PRIVATE ${PROJECT_SOURCE_DIR}/proto/include)  # process_memory.hpp alone
 
+# The stages of that figure a surface changes (validation, metrics, repair), one at a time on one thread.
+add_executable(surface_stages surface_stages.cpp)
+target_link_libraries(surface_stages PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
+target_include_directories(surface_stages PRIVATE ${PROJECT_SOURCE_DIR}/proto/include)  # process_memory.hpp alone
+
 # The burst of bench/admission_burst.py from C++ threads (--cpp-client): the client-side refusal latency without
 # the Python client's own per-call cost.
 add_executable(burst_client burst_client.cpp)

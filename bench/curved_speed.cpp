@@ -14,10 +14,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
+#include "curved_shapes.hpp"
 #include "fixtures.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pipeline.hpp"
@@ -31,25 +31,6 @@ double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-// (x, y) of the flat sheet wrapped isometrically a quarter turn around a cylinder along y.
-TriMesh cylinder(TriMesh mesh, double width) {
-  const double radius = width / (M_PI / 2);
-  for (Point3& p : mesh.vertices) {
-    const double angle = p.x() / radius;
-    p = Point3(radius * std::sin(angle), p.y(), radius * (1 - std::cos(angle)));
-  }
-  return mesh;
-}
-
-// z = h·(u² − v²) over the sheet, u and v in [−1, 1], h a quarter of the width.
-TriMesh saddle(TriMesh mesh, double width) {
-  for (Point3& p : mesh.vertices) {
-    const double u = 2 * p.x() / width - 1, v = 2 * p.y() / width - 1;
-    p.z() = 0.25 * width * (u * u - v * v);
-  }
-  return mesh;
 }
 
 // FNV-1a over the bytes of the output mesh and of every metric.
@@ -115,7 +96,7 @@ int main(int argc, char** argv) {
   const int side = static_cast<int>(std::lround(std::sqrt(triangles / 2.0)));
   const TriMesh flat = testing::perturbed_grid(side, side, 0.2, 1);
   const double width = side;  // perturbed_grid: unit cells
-  const std::array<TriMesh, 3> meshes{flat, cylinder(flat, width), saddle(flat, width)};
+  const std::array<TriMesh, 3> meshes{flat, bench::cylinder(flat, width), bench::saddle(flat, width)};
   const std::array<const char*, 3> names{"flat", "cylinder", "saddle"};
 
   std::array<std::vector<double>, 3> totals;
