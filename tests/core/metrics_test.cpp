@@ -2,9 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
+#include "quadify/quality.hpp"
+#include "quadify/surface.hpp"
+#include "quadify/validation.hpp"
 
 namespace quadify {
 namespace {
@@ -90,6 +96,38 @@ TEST(Metrics, NoElementMeasuredLeavesZeroMeansAndSaysSo) {
   EXPECT_EQ(metrics.unmeasured_elements, 1u);
   EXPECT_EQ(metrics.mean_e_d, 0.0);
   EXPECT_EQ(metrics.mean_e_g, 0.0);
+}
+
+// The metrics' max_warp_deg (WarpMaximum per block, which skips warp_deg where a quad cannot raise the maximum) is
+// the largest finite warp_deg over the quads, bit for bit, on a saddle's quad-dominant mesh (quads of every warp up
+// to the feature angle) on 1 to 3 threads.
+TEST(Metrics, MaxWarpIsTheLargestWarpOfAnyQuadOnEveryThreadCount) {
+  TriMesh saddle = testing::perturbed_grid(120, 120, 0.2, 7);  // 28,800 triangles
+  for (Point3& p : saddle.vertices) {
+    const double u = p.x() / 60 - 1, v = p.y() / 60 - 1;
+    p.z() = 30 * (u * u - v * v);
+  }
+  ConvertOptions options;
+  options.pairing = PairingStrategy::kGreedy;
+  const ConvertResult r = convert(saddle, options);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  double expected = 0;
+  for (const auto& quad : r.mesh.quads) {
+    const double w = warp_deg(corners3(r.mesh.vertices, quad));
+    if (std::isfinite(w)) expected = std::max(expected, w);
+  }
+  EXPECT_GT(expected, 1.0);  // a surface's quads, not a plane's
+  EXPECT_EQ(std::bit_cast<uint64_t>(r.metrics.max_warp_deg), std::bit_cast<uint64_t>(expected));
+  MeshField field;
+  TriMesh checked = saddle;
+  MeshCheck check = validate_and_orient(checked);
+  ASSERT_TRUE(build_field(checked, check.adjacency, options.field, {}, 1, field).is_ok());
+  const FieldView view(field, checked);
+  for (int threads = 1; threads <= 3; ++threads) {
+    EXPECT_EQ(std::bit_cast<uint64_t>(compute_metrics(r.mesh, view, threads).max_warp_deg),
+              std::bit_cast<uint64_t>(expected))
+        << threads << " threads";
+  }
 }
 
 }  // namespace
