@@ -6,6 +6,7 @@
 #include <new>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "parallel.hpp"
 #include "quadify/option_names.hpp"
@@ -104,6 +105,38 @@ bool field_reads_points_only(const FieldOptions& field) {
          field.source == FieldSource::kDirection;
 }
 
+// What validation fixed or noticed in a mesh it accepts, as the result's warnings.
+void add_validation_warnings(const MeshCheck& check, std::vector<std::string>& warnings) {
+  if (check.reoriented > 0) {
+    warnings.push_back(std::to_string(check.reoriented) +
+                       (check.planar ? " clockwise triangles were reoriented"
+                                     : " triangles were reoriented to agree with their neighbours"));
+  }
+  if (check.unused_vertices > 0) {
+    warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
+  }
+}
+
+// Issue 13's kFlip, as a stage of run(): flips the validated mesh's interior edges in place (in whatever numbering
+// run() gives it), then rebuilds what the later stages read of it: its adjacency and, unless the field is one of
+// the plane (read by point, whatever the triangles), the field on the new triangles. The flipped mesh needs no
+// second validation: a flip keeps every vertex, boundary edge and orientation, and makes no degenerate triangle.
+Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, const ConvertOptions& options,
+                  const RunControl& control, StageClock& clock, ConvertResult& result) {
+  const RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
+  Status status =
+      flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context, result.retriangulation);
+  if (!status.is_ok()) return status;
+  clock.lap(Stage::kRetriangulate);
+  adjacency = build_adjacency(mesh, options.threads);
+  clock.lap(Stage::kAdjacency);
+  if (std::holds_alternative<DirectionField>(field)) return Status::ok();
+  status = build_field(mesh, adjacency, options.field, control, options.threads, field,
+                       {options.max_dihedral_deg, &result.warnings});
+  if (status.code() == StatusCode::kCancelled) return Status::cancelled("cancelled during field");
+  return status;
+}
+
 // `planar_field`: a field of the plane already built for this domain (a retriangulation's first pass), read by point
 // instead of building the options' field again; null: built here.
 ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control,
@@ -136,17 +169,11 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
-  if (check.reoriented > 0) {
-    result.warnings.push_back(std::to_string(check.reoriented) +
-                              (check.planar ? " clockwise triangles were reoriented"
-                                            : " triangles were reoriented to agree with their neighbours"));
-  }
-  if (check.unused_vertices > 0) {
-    result.warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
-  }
+  add_validation_warnings(check, result.warnings);
   if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
   TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
-  if (!check.planar) {                                  // feature edges are kept as tagged edges are
+  const size_t input_tagged_edges = mesh.tagged_edges.size();
+  if (!check.planar) {  // feature edges are kept as tagged edges are
     const auto features =
         feature_edges(adjacency, triangle_normals(mesh, options.threads), options.max_dihedral_deg, options.threads);
     mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
@@ -173,6 +200,19 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
+  if (options.retriangulate == Retriangulation::kFlip) {
+    clock.lap(Stage::kField);
+    if (Status status = flip_stage(mesh, adjacency, field, options, control, clock, result); !status.is_ok())
+      return stop(std::move(status));
+    // The triangulation converted, in the input's numbering: the input's vertices and tagged edges (not the
+    // features added above), the flipped triangles each in the slot of the input triangle whose place it took.
+    result.retriangulated.vertices = ordered ? input.vertices : mesh.vertices;
+    result.retriangulated.triangles = ordered ? detail::input_triangles(mesh, order, options.threads) : mesh.triangles;
+    result.retriangulated.regions = ordered ? input.regions : mesh.regions;
+    const std::vector<TaggedEdge>& tagged = ordered ? input.tagged_edges : mesh.tagged_edges;
+    result.retriangulated.tagged_edges.assign(tagged.begin(),
+                                              tagged.begin() + static_cast<std::ptrdiff_t>(input_tagged_edges));
+  }
   const FieldView field_view(field, mesh, options.threads);
   clock.lap(Stage::kField);
 
@@ -252,9 +292,10 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   return stop(Status::ok());
 }
 
-// Issue 13: validates the input and builds its field, changes its triangulation (flip or remesh), and converts the
-// result as an input of its own; the result carries the triangulation that was converted and both passes' times.
-ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, const RunControl& control) {
+// Issue 13's kRemesh: validates the input and builds its field, remeshes it, and converts the result as an input of
+// its own; the result carries the triangulation that was converted, both passes' times and the input's warnings.
+// (kFlip is a stage of run().)
+ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const RunControl& control) {
   ConvertResult first;
   StageClock clock(first);
   auto stop = [&](Status status) { return clock.stop(std::move(status)); };
@@ -263,10 +304,11 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
   MeshCheck check = validate_and_orient(input, control, options.threads);
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
-  if (options.retriangulate == Retriangulation::kRemesh && !check.planar) {
+  if (!check.planar) {
     return stop(Status::invalid(
         {{FaultKind::kBadOption, -1, "retriangulate: remesh places vertices in the plane: planar meshes only"}}, 1));
   }
+  add_validation_warnings(check, first.warnings);
   clock.lap(Stage::kValidate);
 
   MeshField field;
@@ -277,22 +319,13 @@ ConvertResult run_retriangulated(TriMesh input, const ConvertOptions& options, c
 
   const RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
   TriMesh retriangulated;
-  Status status;
-  if (options.retriangulate == Retriangulation::kFlip) {
-    status = flip_toward_field(input, check.adjacency, FieldView(field, input, options.threads), context,
-                               first.retriangulation);
-    retriangulated = std::move(input);
-  } else {
-    status = remesh_along_field(input, check.adjacency, FieldView(field, input, options.threads), context,
-                                retriangulated, first.retriangulation);
-    input = {};
-  }
+  const Status status = remesh_along_field(input, check.adjacency, FieldView(field, input, options.threads), context,
+                                           retriangulated, first.retriangulation);
+  input = {};
   check.adjacency = {};
-  // A field of the plane is read by point: the second pass reads it as built here, on the user's own mesh. (A field
-  // on a surface's triangles or vertices is built again on the new triangulation.)
-  const DirectionField* planar_field = std::get_if<DirectionField>(&field);
-  if (!planar_field) field = {};
   if (!status.is_ok()) return stop(status);
+  // The field of the plane is read by point: the second pass reads it as built here, on the user's own mesh.
+  const DirectionField* planar_field = std::get_if<DirectionField>(&field);
   TriMesh second_input = retriangulated;  // the result keeps the triangulation, the second pass consumes its copy
   clock.lap(Stage::kRetriangulate);
   clock.finish();  // the first pass's total; the second pass times itself
@@ -388,7 +421,7 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
 
 ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
   try {
-    if (options.retriangulate != Retriangulation::kNone) return run_retriangulated(std::move(mesh), options, control);
+    if (options.retriangulate == Retriangulation::kRemesh) return run_remeshed(std::move(mesh), options, control);
     return run(std::move(mesh), options, control);
   } catch (const std::bad_alloc&) {
     ConvertResult result;
