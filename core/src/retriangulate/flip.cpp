@@ -10,18 +10,22 @@
 //
 // Passes: each scores every edge whose gain may have changed (both triangles within two steps of a flip of the last
 // pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
-// of this pass already touched (its gain would be stale). Ties by (triangle, side): the result does not depend on the
+// of this pass already touched (its gain would be stale). Most edges of a good mesh cannot gain: a flip gains only if
+// one of its four new quads scores below a value of the triangles beside it, and a cheap exact lower bound of eq. 6
+// (score_bound) shows that none does for nearly all of them (97–99.99 % of the edges of gmsh's 1M meshes, the first
+// pass), so they are never scored in full. Ties by (triangle, side): the result does not depend on the
 // thread count. The mesh is written once at the end, so a cancelled run leaves it as it was.
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
 // (exact orient2d, predicates.hpp) or whose new triangles would have a corner sine below kMinSine. On a surface, only
 // a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
-// that exists already. The field is read on the input triangle each triangle replaced (the field may be a view of
-// the input's triangles, which stay as they were until the end).
+// that exists already. The field is read on the input triangle each triangle replaced, the one in its slot (the
+// field may be a view of the input's triangles, which stay as they were until the end).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -38,6 +42,7 @@ constexpr double kMinGain = 1e-9;         // a flip lowers its two triangles' co
 constexpr double kMinSine = 1e-3;         // every corner of a new triangle is wider than about 0.06°
 constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
 constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
+constexpr double kBoundMargin = 1e-12;    // score_bound's, below eq. 8's score
 constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
 uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
@@ -72,9 +77,7 @@ class Flipper {
             context.max_dihedral_deg >= 180 ? -2.0 : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
         triangles_(mesh.triangles),
         neighbor_(adjacency.neighbor),
-        origin_(mesh.triangles.size()),
         score_(mesh.triangles.size()) {
-    for (size_t t = 0; t < origin_.size(); ++t) origin_[t] = static_cast<int32_t>(t);
     for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
     if (!planar_) {
       for (const TaggedEdge& e :
@@ -117,7 +120,7 @@ class Flipper {
     const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
     if (j < 0) return std::nullopt;
     const Index d = triangles_[m][(j + 2) % 3];
-    if (d == c || !flippable(a, b, c, d)) return std::nullopt;
+    if (d == c) return std::nullopt;
     const std::array<int32_t, 4> outer = {neighbor_[t][(k + 2) % 3], neighbor_[m][(j + 1) % 3],
                                           neighbor_[m][(j + 2) % 3], neighbor_[t][(k + 1) % 3]};
     for (int i = 0; i < 4; ++i)  // distinct (always so in the plane)
@@ -127,10 +130,27 @@ class Flipper {
     const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};
     Flip f{0, t, k, {}};
     f.scores[0] = score_[t][k];  // the same quad, cut the other way
-    f.scores[1] = score_across(new_t, 0, t, outer[0]);
-    f.scores[2] = score_across(new_t, 1, t, outer[1]);
-    f.scores[3] = score_across(new_m, 0, static_cast<Index>(m), outer[2]);
-    f.scores[4] = score_across(new_m, 1, static_cast<Index>(m), outer[3]);
+    // The quads across the four other sides, new_t's two and new_m's: scored where score_bound cannot show that the
+    // quad scores at least `below` (no_gain_from), and then only if one of them scores less.
+    std::array<bool, 4> scored{};
+    const auto score_side = [&](int i) {
+      f.scores[i + 1] = score_across(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : static_cast<Index>(m), outer[i]);
+      scored[i] = true;
+    };
+    if (planar_) {
+      bool may_gain = false;
+      for (int i = 0; i < 4; ++i) {
+        if (outer[i] == kNone) continue;  // a boundary side: no quad across it, before or after
+        const double below = no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
+        if (score_bound(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : static_cast<Index>(m), outer[i]) >= below) continue;
+        score_side(i);
+        may_gain = may_gain || f.scores[i + 1] < below;
+      }
+      if (!may_gain) return std::nullopt;
+    }
+    if (!flippable(a, b, c, d)) return std::nullopt;
+    for (int i = 0; i < 4; ++i)
+      if (!scored[i]) score_side(i);
     double before = value(t) + value(static_cast<Index>(m)), after = 0;
     after += std::min({f.scores[0], f.scores[1], f.scores[2]});
     after += std::min({f.scores[0], f.scores[3], f.scores[4]});
@@ -186,18 +206,67 @@ class Flipper {
   // The best quad a triangle can form: the least of its sides' scores.
   double value(Index t) const { return std::min({score_[t][0], score_[t][1], score_[t][2]}); }
 
-  // Eq. 8's score of the quad of triangle `tri` (t's corners, now or after a flip) and t's neighbour m across side s
-  // (kNoQuad: none can form there).
-  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
+  // The quad of triangle `tri` (t's corners, now or after a flip) and t's neighbour m across side s, counter-clockwise
+  // from tri's corner facing that side: (apex, from, other, to). Empty where no quad can form there.
+  std::optional<std::array<Point3, 4>> quad_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
     const Index from = tri[s], to = tri[(s + 1) % 3], apex = tri[(s + 2) % 3];
-    if (is_locked(t, m, from, to)) return kNoQuad;
+    if (is_locked(t, m, from, to)) return std::nullopt;
     Index other = triangles_[m][0];
     for (Index v : triangles_[m])
       if (v != from && v != to) other = v;
-    const auto score = quad_score({vertices_[apex], vertices_[from], vertices_[other], vertices_[to]}, field_, weight_,
-                                  origin_[t], origin_[m], cos_candidate_warp_);
+    return std::array<Point3, 4>{vertices_[apex], vertices_[from], vertices_[other], vertices_[to]};
+  }
+
+  // Eq. 8's score of that quad (kNoQuad: none can form there).
+  double score_across(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
+    const auto q = quad_across(tri, s, t, m);
+    if (!q) return kNoQuad;
+    const auto score = quad_score(*q, field_, weight_, static_cast<int32_t>(t), m, cos_candidate_warp_);
     return score ? *score : kNoQuad;
   }
+
+  // At most score_across's value, and cheaper (planar only): kNoQuad where the quad has a corner that does not turn
+  // left (eq. 6 and 8 reject it), else (1 − a) times a lower bound of its eq. 6 irregularity (eq. 7's term is ≥ 0).
+  // Eq. 6 is 1 − √2 r / R, with R the largest circumradius of the quad's four corner triangles and r the least radius
+  // of the circles tangent to three consecutive sides (those inside). Half of each bounds it: r of the two runs of
+  // sides through the apex q0, and R of the two corner triangles on the diagonal q0–q2, where eq. 6 finds its extremes
+  // on nearly all of a flip's quads. They are computed as geometric_irregularity computes them (quality.cpp), the
+  // same operations on the same values, so that the bound holds in floating point too (rounding is monotone);
+  // kBoundMargin below it covers a compiler that fuses a multiply-add in one place and not in the other.
+  // flip_test.cpp checks that it never skips a flip the full evaluation makes.
+  double score_bound(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
+    const auto q3 = quad_across(tri, s, t, m);
+    if (!q3) return kNoQuad;
+    const Quad q = {xy((*q3)[0]), xy((*q3)[1]), xy((*q3)[2]), xy((*q3)[3])};
+    Point2 e[4], n[4];
+    double len[4], offset[4];
+    for (int i = 0; i < 4; ++i) e[i] = q[(i + 1) % 4] - q[i];
+    for (int i = 0; i < 4; ++i)
+      if (!(cross(e[i], e[(i + 1) % 4]) > 0)) return kNoQuad;
+    for (int i = 0; i < 4; ++i) {
+      len[i] = e[i].norm();
+      n[i] = turn_left(e[i] / len[i]);
+      offset[i] = n[i].dot(q[i] - q[0]);
+    }
+    double r = std::numeric_limits<double>::infinity();
+    for (const int i : {2, 3}) {
+      const double ri = tangent_radius_of_lines(n[i], n[(i + 1) % 4], n[(i + 2) % 4], offset[i], offset[(i + 1) % 4],
+                                                offset[(i + 2) % 4]);
+      if (ri > 0) r = std::min(r, ri);
+    }
+    const double diagonal = (q[2] - q[0]).norm();
+    double R = 0;
+    for (const int i : {0, 2})
+      R = std::max(R, circumradius_from_sides(len[i], len[(i + 1) % 4], diagonal, cross(e[i], e[(i + 1) % 4])));
+    if (!std::isfinite(r) || !std::isfinite(R)) return 0;  // no bound: eq. 6 may skip these circles, or return 1
+    return (1 - weight_) * std::clamp(1.0 - std::numbers::sqrt2 * r / R, 0.0, 1.0) - kBoundMargin;
+  }
+
+  // A flip gains only if one of the four quads across its sides scores below the value of the triangle on either side
+  // of it: the new triangle's old one (t or m, whose quad across the flipped edge the new one keeps) or the outer one.
+  // Where none does, each of the six values after it is at least what it was, and so is their sum (rounded as
+  // evaluate rounds it).
+  double no_gain_from(Index old_triangle, Index outer) const { return std::max(value(old_triangle), value(outer)); }
 
   bool is_locked(Index t, int32_t m, Index a, Index b) const {
     if (m == kNone) return true;
@@ -271,7 +340,6 @@ class Flipper {
   const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
   std::vector<std::array<int32_t, 3>> neighbor_;
-  std::vector<int32_t> origin_;  // the input triangle whose field values a triangle reads (the one it replaced)
   std::vector<std::array<double, 3>> score_;  // of the quad across each side
   std::vector<uint64_t> locked_;              // sorted edge keys never flipped
 };
