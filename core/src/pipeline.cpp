@@ -128,6 +128,7 @@ Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, cons
       flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context, result.retriangulation);
   if (!status.is_ok()) return status;
   clock.lap(Stage::kRetriangulate);
+  if (result.retriangulation.edges_flipped == 0) return Status::ok();  // the mesh, its adjacency and field as they were
   adjacency = build_adjacency(mesh, options.threads);
   clock.lap(Stage::kAdjacency);
   if (std::holds_alternative<DirectionField>(field)) return Status::ok();

@@ -241,6 +241,49 @@ TEST(FlipTowardField, NoSingleFlipOfTheResultLowersTheSum) {
   }
 }
 
+// A field turning about a centre: the direction at p is perpendicular to p − centre (a 16 × 16 grid over [0, 40]²).
+DirectionField circular_field(const Point2& centre) {
+  DirectionGrid grid;
+  grid.spec = {Point2(0, 0), Point2(40.0 / 15, 40.0 / 15), 16, 16};
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const Point2 p = grid.spec.origin + Point2(i * grid.spec.spacing.x(), j * grid.spec.spacing.y());
+      const Point2 r = p - centre;
+      grid.directions.push_back(r.norm() > 0 ? Point2(-r.y(), r.x()) : Point2(1, 0));
+    }
+  return DirectionField::from_grid(grid, Averaging::kCross);
+}
+
+// The pre-test (RetriangulationContext::bound_flips) only skips edges whose flip cannot gain: with it and without it
+// (every edge scored in full) the flips are the same, triangle for triangle, on every mesh, field and weight.
+TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
+  auto meshes = meshes_with_constraints();
+  meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
+  std::vector<std::pair<std::string, DirectionField>> fields;
+  fields.emplace_back("uniform 0°", uniform_field(0));
+  fields.emplace_back("uniform 30°", uniform_field(30));
+  fields.emplace_back("circular", circular_field(Point2(5, 4)));
+  size_t flips = 0;
+  for (const auto& [name, mesh] : meshes) {
+    for (const auto& [field_name, field] : fields) {
+      for (const double weight : {0.0, 0.5, 0.9}) {
+        const std::string label = name + ", " + field_name + ", a = " + std::to_string(weight);
+        RetriangulationContext context;
+        context.weight = weight;
+        context.bound_flips = false;
+        const Flipped full = flip(mesh, field, context);
+        context.bound_flips = true;
+        const Flipped bounded = flip(mesh, field, context);
+        ASSERT_TRUE(full.status.is_ok() && bounded.status.is_ok()) << label;
+        EXPECT_EQ(bounded.stats.edges_flipped, full.stats.edges_flipped) << label;
+        EXPECT_EQ(bounded.mesh.triangles, full.mesh.triangles) << label;
+        flips += full.stats.edges_flipped;
+      }
+    }
+  }
+  EXPECT_GT(flips, 1000u);  // the comparisons saw flips
+}
+
 TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {
   auto meshes = oriented_meshes();
   meshes.push_back({"perturbed_190x190 (three blocks of triangles)", perturbed_grid(190, 190, 0.2, 11)});

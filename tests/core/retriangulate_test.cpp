@@ -9,8 +9,11 @@
 #include <utility>
 
 #include "fixtures.hpp"
+#include "quadify/field/field_options.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pipeline.hpp"
+#include "quadify/retriangulate.hpp"
+#include "quadify/validation.hpp"
 #include "surface_meshes.hpp"
 
 namespace quadify {
@@ -184,6 +187,87 @@ TEST(Retriangulate, TheElementSourcesIndexTheTriangulationThatWasPaired) {
       return edges;
     };
     EXPECT_EQ(boundary_of(paired), boundary_of(mesh));
+  }
+}
+
+// What validation fixed or noticed in the input is reported whatever the retriangulation: a clockwise triangle
+// (reoriented) and a vertex of no triangle give the same warnings with flip and remesh as without.
+TEST(Retriangulate, TheInputsValidationWarningsAreKept) {
+  TriMesh mesh = testing::perturbed_grid(12, 10, 0.2, 3);
+  std::swap(mesh.triangles[17][1], mesh.triangles[17][2]);  // clockwise
+  mesh.vertices.push_back({50, 50, 0});                     // used by no triangle
+  ConvertOptions options;
+  options.field.source = FieldSource::kDirection;
+  options.field.direction = Point3(std::cos(0.5), std::sin(0.5), 0);
+  const ConvertResult plain = convert(mesh, options);
+  ASSERT_TRUE(plain.status.is_ok()) << plain.status.message();
+  const std::vector<std::string> expected = {"1 clockwise triangles were reoriented",
+                                             "1 vertices are used by no triangle"};
+  ASSERT_EQ(plain.warnings, expected);
+  for (const Retriangulation method : {Retriangulation::kFlip, Retriangulation::kRemesh}) {
+    SCOPED_TRACE(std::string(option_name(method)));
+    options.retriangulate = method;
+    const ConvertResult result = convert(mesh, options);
+    ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+    EXPECT_EQ(result.warnings, expected);
+  }
+}
+
+// The flip stage needs no second validation: converting with retriangulate = flip gives what validating the input,
+// flipping it (flip_toward_field, in the input's numbering) and converting the flipped mesh as an input gives, element
+// for element, planar (in spatial order inside) and on a surface (a tilted sheet: the field built again on the new
+// triangles). Greedy pairing: repair's searches run in the spatial order of the mesh they are given, which for the
+// flip stage is the input's (a flipped triangle keeps its slot) and for the flipped mesh as an input its own, so its
+// choices among equal paths may differ.
+TEST(Retriangulate, FlippingInThePipelineGivesWhatConvertingTheFlippedMeshGives) {
+  TriMesh sheet = testing::perturbed_grid(14, 11, 0.2, 9);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.6, Point3(1, 2, 0).normalized()).matrix();
+  for (Point3& p : sheet.vertices) p = turn * p;
+  struct Case {
+    std::string name;
+    TriMesh mesh;
+    Point3 direction;
+  };
+  const Case cases[] = {
+      {"perturbed_40x30", testing::perturbed_grid(40, 30, 0.22, 13), Point3(std::cos(0.5), std::sin(0.5), 0)},
+      {"tilted sheet", sheet, turn * Point3(std::cos(0.4), std::sin(0.4), 0)},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ConvertOptions options;
+    options.weight = 0.8;
+    options.pairing = PairingStrategy::kGreedy;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = c.direction;
+    options.retriangulate = Retriangulation::kFlip;
+    const ConvertResult result = convert(c.mesh, options);
+    ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+
+    TriMesh flipped = c.mesh;
+    MeshCheck check = validate_and_orient(flipped);
+    ASSERT_TRUE(check.status.is_ok());
+    MeshField field;
+    ASSERT_TRUE(build_field(flipped, check.adjacency, options.field, {}, 0, field).is_ok());
+    RetriangulationStats stats;
+    ASSERT_TRUE(flip_toward_field(flipped, check.adjacency, FieldView(field, flipped),
+                                  {options.weight, options.max_dihedral_deg, 0, nullptr}, stats)
+                    .is_ok());
+    ASSERT_GT(stats.edges_flipped, 0u);
+    options.retriangulate = Retriangulation::kNone;
+    const ConvertResult reference = convert(flipped, options);
+    ASSERT_TRUE(reference.status.is_ok()) << reference.status.message();
+
+    EXPECT_EQ(result.retriangulation.edges_flipped, stats.edges_flipped);
+    EXPECT_EQ(result.retriangulated.triangles, flipped.triangles);
+    EXPECT_EQ(result.retriangulated.vertices, flipped.vertices);
+    EXPECT_EQ(result.mesh.vertices, reference.mesh.vertices);
+    EXPECT_EQ(result.mesh.quads, reference.mesh.quads);
+    EXPECT_EQ(result.mesh.triangles, reference.mesh.triangles);
+    EXPECT_EQ(result.mesh.quad_sources, reference.mesh.quad_sources);
+    EXPECT_EQ(result.mesh.triangle_sources, reference.mesh.triangle_sources);
+    EXPECT_EQ(result.metrics.mean_e_g, reference.metrics.mean_e_g);
+    EXPECT_EQ(result.metrics.mean_e_d, reference.metrics.mean_e_d);
+    EXPECT_EQ(result.warnings, reference.warnings);
   }
 }
 

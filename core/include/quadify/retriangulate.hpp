@@ -30,6 +30,9 @@ struct RetriangulationContext {
   double max_dihedral_deg = 30;         // a surface's edges sharper than this are feature edges: never flipped
   int threads = 0;                      // 0: all cores; the result does not depend on it
   const RunControl* control = nullptr;  // cancellation; null: none
+  // kFlip: skip the edges whose flip a lower bound of eq. 8 shows cannot gain (flip.cpp); false scores every edge in
+  // full, for tests: the flips are the same.
+  bool bound_flips = true;
 };
 
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles

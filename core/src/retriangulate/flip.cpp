@@ -72,6 +72,7 @@ class Flipper {
         field_(field),
         weight_(context.weight),
         planar_(field.is_planar()),
+        bounded_(planar_ && context.bound_flips),
         cos_max_warp_(std::cos(std::min(kMaxSurfaceWarpDeg, context.max_dihedral_deg) * std::numbers::pi / 180)),
         cos_candidate_warp_(
             context.max_dihedral_deg >= 180 ? -2.0 : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
@@ -137,7 +138,7 @@ class Flipper {
       f.scores[i + 1] = score_across(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : static_cast<Index>(m), outer[i]);
       scored[i] = true;
     };
-    if (planar_) {
+    if (bounded_) {
       bool may_gain = false;
       for (int i = 0; i < 4; ++i) {
         if (outer[i] == kNone) continue;  // a boundary side: no quad across it, before or after
@@ -336,6 +337,7 @@ class Flipper {
   const FieldView& field_;
   const double weight_;
   const bool planar_;
+  const bool bounded_;                           // score_bound first (planar only)
   const double cos_max_warp_;                    // a flip's quad folds less than this
   const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
