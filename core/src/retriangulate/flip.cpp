@@ -12,9 +12,9 @@
 // pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
 // of this pass already touched (its gain would be stale). Most edges of a good mesh cannot gain: a flip gains only if
 // one of its four new quads scores below a value of the triangles beside it, and a cheap exact lower bound of eq. 6
-// (score_bound) shows that none does for nearly all of them (97–99.99 % of the edges of gmsh's 1M meshes, the first
-// pass), so they are never scored in full. Ties by (triangle, side): the result does not depend on the
-// thread count. The mesh is written once at the end, so a cancelled run leaves it as it was.
+// (score_bound) shows that none does for nearly all of them (docs/PERFORMANCE.md), so they are never scored in
+// full. Ties by (triangle, side): the result does not depend on the thread count. The mesh is written once at the end,
+// so a cancelled run leaves it as it was.
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
