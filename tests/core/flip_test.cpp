@@ -94,7 +94,9 @@ void expect_kept(const TriMesh& in, const Flipped& out, const std::string& name)
   // A flip changes one diagonal: the edges not in the input are at most the flips (an edge flipped twice, or
   // flipped back, counts twice but changes at most one).
   EXPECT_LE(new_edges, out.stats.edges_flipped) << name;
-  if (out.stats.edges_flipped > 0) EXPECT_GT(new_edges, 0u) << name;
+  if (out.stats.edges_flipped > 0) {
+    EXPECT_GT(new_edges, 0u) << name;
+  }
   for (const auto& [e, faces] : before) {
     const bool boundary = faces.size() == 1, border = faces.size() == 2 && faces[0] != faces[1];
     if (!boundary && !border) continue;
@@ -109,7 +111,9 @@ void expect_kept(const TriMesh& in, const Flipped& out, const std::string& name)
     const auto& tri = mesh.triangles[t];
     EXPECT_GT(orientation(xy(mesh.vertices[tri[0]]), xy(mesh.vertices[tri[1]]), xy(mesh.vertices[tri[2]])), 0)
         << name << ": triangle " << t << " is not counter-clockwise";
-    if (!old_triangles.count(tri)) EXPECT_GE(smallest_corner_sine(mesh, tri), 1e-3) << name << ": new triangle " << t;
+    if (!old_triangles.count(tri)) {
+      EXPECT_GE(smallest_corner_sine(mesh, tri), 1e-3) << name << ": new triangle " << t;
+    }
   }
   EXPECT_NEAR(area(mesh), area(in), 1e-12 * area(in)) << name;
   TriMesh check = mesh;  // an independent validity check: manifold, consistently oriented, nothing to fix

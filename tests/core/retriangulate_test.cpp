@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -280,6 +281,42 @@ TEST(Retriangulate, ACancelledRetriangulationSaysSo) {
     const ConvertResult result = convert(testing::perturbed_grid(20, 20, 0.2, 9), options, control);
     EXPECT_EQ(result.status.code(), StatusCode::kCancelled) << option_name(method);
   }
+}
+
+// fuzz_convert_request's find (kept in tests/data/fuzz-regressions): a planar mesh whose triangles (12, 5, 9) and
+// (6, 10, 13) reach across others, which validation (it looks at folds across shared edges) lets through. A flip
+// there made edge 9-12, which the mesh already had: three triangles on one edge, and an internal error from the
+// second validation. No flip may make an edge that exists; the mesh converts, every edge on at most two triangles.
+TEST(Retriangulate, NoFlipMakesAnEdgeThatExistsAlready) {
+  TriMesh mesh;
+  mesh.vertices = {{0, 3e-241, 0},
+                   {1, 0, 0},
+                   {2, 0, 0},
+                   {3, 0, 0},
+                   {0, 1, 0},
+                   {0.8305233164690435, 0.890935629978776, 0},
+                   {2.111967518273741, 0.9275888910517096, 0},
+                   {3.000000000018531, 1, 0},
+                   {0, 2, 0},
+                   {0.9753636899404228, 2.1912891584448517, 0},
+                   {2.0893860719166697, 1.9822339630685746, 0},
+                   {3, 2, 0},
+                   {0, 3, 0},
+                   {1, 3, 0},
+                   {2, 2.0000000596046448, 0},
+                   {3, 3, 0}};
+  mesh.triangles = {{0, 1, 4},  {1, 5, 4},   {1, 2, 6},   {1, 6, 5},   {2, 3, 6},    {3, 7, 6},
+                    {12, 5, 9}, {4, 9, 8},   {5, 6, 9},   {6, 10, 13}, {6, 7, 11},   {6, 11, 10},
+                    {8, 9, 13}, {8, 13, 12}, {9, 10, 14}, {9, 14, 13}, {10, 11, 15}, {10, 15, 14}};
+  ConvertOptions options;
+  options.retriangulate = Retriangulation::kFlip;
+  const ConvertResult result = convert(mesh, options);
+  ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+  std::map<std::pair<Index, Index>, int> uses;
+  for (const auto& t : result.retriangulated.triangles)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  for (const auto& [edge, count] : uses) EXPECT_LE(count, 2) << edge.first << "-" << edge.second;
+  EXPECT_EQ(result.retriangulated.triangles.size(), mesh.triangles.size());
 }
 
 }  // namespace

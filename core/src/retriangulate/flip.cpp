@@ -19,9 +19,11 @@
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
 // (exact orient2d, predicates.hpp) or whose new triangles would have a corner sine below kMinSine. On a surface, only
-// a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane, and never into an edge
-// that exists already. The field is read on the input triangle each triangle replaced, the one in its slot (the
-// field may be a view of the input's triangles, which stay as they were until the end).
+// a nearly flat quad (warped at most kMaxSurfaceWarpDeg) is flipped, in its best-fit plane. No flip makes an edge
+// that exists already: on a surface it can, and in the plane on an input that overlaps itself away from its shared
+// edges (which validation does not look for), where it would make an edge of three triangles. The field is read on the
+// input triangle each triangle replaced, the one in its slot (the field may be a view of the input's triangles, which
+// stay as they were until the end).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -86,6 +88,7 @@ class Flipper {
         locked_.push_back(edge_key(e.v0, e.v1));
     }
     std::sort(locked_.begin(), locked_.end());
+    mark_single_fans(context.threads);
   }
 
   std::vector<std::array<Index, 3>>& triangles() { return triangles_; }
@@ -179,7 +182,7 @@ class Flipper {
             neighbor_[f.t][(f.side + 2) % 3], neighbor_[m][(j + 1) % 3], neighbor_[m][(j + 2) % 3]};
   }
 
-  // Makes the flip unless (on a surface) its new edge exists already; false then.
+  // Makes the flip unless its new edge exists already; false then.
   bool apply(const Flip& f) {
     const Index t = f.t;
     const int k = f.side;
@@ -187,7 +190,8 @@ class Flipper {
     const int j = side_of(neighbor_[m], static_cast<int32_t>(t));
     const auto T = triangles_[t], M = triangles_[m];
     const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3], d = M[(j + 2) % 3];
-    if (!planar_ && edge_exists(t, c, d)) return false;
+    // A walk around c (or d) meets every edge it has only if its triangles form one fan.
+    if (one_fan_[c] ? edge_exists(t, c, d) : !one_fan_[d] || edge_exists(m, d, c)) return false;
     const int32_t n_bc = neighbor_[t][(k + 1) % 3], n_ca = neighbor_[t][(k + 2) % 3];
     const int32_t n_ad = neighbor_[m][(j + 1) % 3], n_db = neighbor_[m][(j + 2) % 3];
     triangles_[t] = {c, a, d};  // sides (c, a), (a, d), (d, c)
@@ -307,6 +311,42 @@ class Flipper {
     return true;
   }
 
+  // one_fan_[v]: whether v's triangles form one fan, joined across shared sides (what the walks of edge_exists see).
+  // Validation does not ask it of a planar mesh: an input that overlaps itself away from its shared edges can join
+  // two fans at one vertex. A flip keeps it (its new edge is new, so each corner's fan stays one).
+  void mark_single_fans(int threads) {
+    const size_t n = vertices_.size();
+    std::vector<uint32_t> count(n, 0);
+    std::vector<int32_t> first(n, kNone);
+    for (size_t t = 0; t < triangles_.size(); ++t)
+      for (Index v : triangles_[t]) {
+        ++count[v];
+        if (first[v] == kNone) first[v] = static_cast<int32_t>(t);
+      }
+    one_fan_.assign(n, 1);
+    detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t v = begin; v < end; ++v)
+        if (first[v] != kNone) one_fan_[v] = fan_size(first[v], static_cast<Index>(v)) == count[v];
+    });
+  }
+
+  // How many triangles a walk around v from t (which holds v) visits, both ways.
+  size_t fan_size(int32_t t, Index v) const {
+    size_t visited = 1;
+    for (int direction = 0; direction < 2; ++direction) {
+      int32_t at = t;
+      for (size_t steps = 0; steps < triangles_.size(); ++steps) {
+        const auto& tri = triangles_[at];
+        const int i = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+        at = neighbor_[at][direction == 0 ? (i + 2) % 3 : i];
+        if (at == kNone) break;
+        if (at == t) return visited;  // all the way round: a closed fan
+        ++visited;
+      }
+    }
+    return visited;
+  }
+
   // Whether edge c–d exists: a walk around c's triangles from t (which holds c) both ways.
   bool edge_exists(Index t, Index c, Index d) const {
     for (int direction = 0; direction < 2; ++direction) {
@@ -336,6 +376,7 @@ class Flipper {
   const std::vector<int32_t>& regions_;
   const FieldView& field_;
   const double weight_;
+  std::vector<uint8_t> one_fan_;
   const bool planar_;
   const bool bounded_;                           // score_bound first (planar only)
   const double cos_max_warp_;                    // a flip's quad folds less than this
