@@ -94,7 +94,9 @@ void expect_kept(const TriMesh& in, const Flipped& out, const std::string& name)
   // A flip changes one diagonal: the edges not in the input are at most the flips (an edge flipped twice, or
   // flipped back, counts twice but changes at most one).
   EXPECT_LE(new_edges, out.stats.edges_flipped) << name;
-  if (out.stats.edges_flipped > 0) EXPECT_GT(new_edges, 0u) << name;
+  if (out.stats.edges_flipped > 0) {
+    EXPECT_GT(new_edges, 0u) << name;
+  }
   for (const auto& [e, faces] : before) {
     const bool boundary = faces.size() == 1, border = faces.size() == 2 && faces[0] != faces[1];
     if (!boundary && !border) continue;
@@ -109,7 +111,9 @@ void expect_kept(const TriMesh& in, const Flipped& out, const std::string& name)
     const auto& tri = mesh.triangles[t];
     EXPECT_GT(orientation(xy(mesh.vertices[tri[0]]), xy(mesh.vertices[tri[1]]), xy(mesh.vertices[tri[2]])), 0)
         << name << ": triangle " << t << " is not counter-clockwise";
-    if (!old_triangles.count(tri)) EXPECT_GE(smallest_corner_sine(mesh, tri), 1e-3) << name << ": new triangle " << t;
+    if (!old_triangles.count(tri)) {
+      EXPECT_GE(smallest_corner_sine(mesh, tri), 1e-3) << name << ": new triangle " << t;
+    }
   }
   EXPECT_NEAR(area(mesh), area(in), 1e-12 * area(in)) << name;
   TriMesh check = mesh;  // an independent validity check: manifold, consistently oriented, nothing to fix
@@ -239,6 +243,49 @@ TEST(FlipTowardField, NoSingleFlipOfTheResultLowersTheSum) {
     }
     EXPECT_GT(checked, 0u) << name;
   }
+}
+
+// A field turning about a centre: the direction at p is perpendicular to p − centre (a 16 × 16 grid over [0, 40]²).
+DirectionField circular_field(const Point2& centre) {
+  DirectionGrid grid;
+  grid.spec = {Point2(0, 0), Point2(40.0 / 15, 40.0 / 15), 16, 16};
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const Point2 p = grid.spec.origin + Point2(i * grid.spec.spacing.x(), j * grid.spec.spacing.y());
+      const Point2 r = p - centre;
+      grid.directions.push_back(r.norm() > 0 ? Point2(-r.y(), r.x()) : Point2(1, 0));
+    }
+  return DirectionField::from_grid(grid, Averaging::kCross);
+}
+
+// The pre-test (RetriangulationContext::bound_flips) only skips edges whose flip cannot gain: with it and without it
+// (every edge scored in full) the flips are the same, triangle for triangle, on every mesh, field and weight.
+TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
+  auto meshes = meshes_with_constraints();
+  meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
+  std::vector<std::pair<std::string, DirectionField>> fields;
+  fields.emplace_back("uniform 0°", uniform_field(0));
+  fields.emplace_back("uniform 30°", uniform_field(30));
+  fields.emplace_back("circular", circular_field(Point2(5, 4)));
+  size_t flips = 0;
+  for (const auto& [name, mesh] : meshes) {
+    for (const auto& [field_name, field] : fields) {
+      for (const double weight : {0.0, 0.5, 0.9}) {
+        const std::string label = name + ", " + field_name + ", a = " + std::to_string(weight);
+        RetriangulationContext context;
+        context.weight = weight;
+        context.bound_flips = false;
+        const Flipped full = flip(mesh, field, context);
+        context.bound_flips = true;
+        const Flipped bounded = flip(mesh, field, context);
+        ASSERT_TRUE(full.status.is_ok() && bounded.status.is_ok()) << label;
+        EXPECT_EQ(bounded.stats.edges_flipped, full.stats.edges_flipped) << label;
+        EXPECT_EQ(bounded.mesh.triangles, full.mesh.triangles) << label;
+        flips += full.stats.edges_flipped;
+      }
+    }
+  }
+  EXPECT_GT(flips, 1000u);  // the comparisons saw flips
 }
 
 TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {

@@ -4,13 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
 
 #include "fixtures.hpp"
+#include "quadify/field/field_options.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pipeline.hpp"
+#include "quadify/retriangulate.hpp"
+#include "quadify/validation.hpp"
 #include "surface_meshes.hpp"
 
 namespace quadify {
@@ -187,6 +191,87 @@ TEST(Retriangulate, TheElementSourcesIndexTheTriangulationThatWasPaired) {
   }
 }
 
+// What validation fixed or noticed in the input is reported whatever the retriangulation: a clockwise triangle
+// (reoriented) and a vertex of no triangle give the same warnings with flip and remesh as without.
+TEST(Retriangulate, TheInputsValidationWarningsAreKept) {
+  TriMesh mesh = testing::perturbed_grid(12, 10, 0.2, 3);
+  std::swap(mesh.triangles[17][1], mesh.triangles[17][2]);  // clockwise
+  mesh.vertices.push_back({50, 50, 0});                     // used by no triangle
+  ConvertOptions options;
+  options.field.source = FieldSource::kDirection;
+  options.field.direction = Point3(std::cos(0.5), std::sin(0.5), 0);
+  const ConvertResult plain = convert(mesh, options);
+  ASSERT_TRUE(plain.status.is_ok()) << plain.status.message();
+  const std::vector<std::string> expected = {"1 clockwise triangles were reoriented",
+                                             "1 vertices are used by no triangle"};
+  ASSERT_EQ(plain.warnings, expected);
+  for (const Retriangulation method : {Retriangulation::kFlip, Retriangulation::kRemesh}) {
+    SCOPED_TRACE(std::string(option_name(method)));
+    options.retriangulate = method;
+    const ConvertResult result = convert(mesh, options);
+    ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+    EXPECT_EQ(result.warnings, expected);
+  }
+}
+
+// The flip stage needs no second validation: converting with retriangulate = flip gives what validating the input,
+// flipping it (flip_toward_field, in the input's numbering) and converting the flipped mesh as an input gives, element
+// for element, planar (in spatial order inside) and on a surface (a tilted sheet: the field built again on the new
+// triangles). Greedy pairing: repair's searches run in the spatial order of the mesh they are given, which for the
+// flip stage is the input's (a flipped triangle keeps its slot) and for the flipped mesh as an input its own, so its
+// choices among equal paths may differ.
+TEST(Retriangulate, FlippingInThePipelineGivesWhatConvertingTheFlippedMeshGives) {
+  TriMesh sheet = testing::perturbed_grid(14, 11, 0.2, 9);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.6, Point3(1, 2, 0).normalized()).matrix();
+  for (Point3& p : sheet.vertices) p = turn * p;
+  struct Case {
+    std::string name;
+    TriMesh mesh;
+    Point3 direction;
+  };
+  const Case cases[] = {
+      {"perturbed_40x30", testing::perturbed_grid(40, 30, 0.22, 13), Point3(std::cos(0.5), std::sin(0.5), 0)},
+      {"tilted sheet", sheet, turn * Point3(std::cos(0.4), std::sin(0.4), 0)},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ConvertOptions options;
+    options.weight = 0.8;
+    options.pairing = PairingStrategy::kGreedy;
+    options.field.source = FieldSource::kDirection;
+    options.field.direction = c.direction;
+    options.retriangulate = Retriangulation::kFlip;
+    const ConvertResult result = convert(c.mesh, options);
+    ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+
+    TriMesh flipped = c.mesh;
+    MeshCheck check = validate_and_orient(flipped);
+    ASSERT_TRUE(check.status.is_ok());
+    MeshField field;
+    ASSERT_TRUE(build_field(flipped, check.adjacency, options.field, {}, 0, field).is_ok());
+    RetriangulationStats stats;
+    ASSERT_TRUE(flip_toward_field(flipped, check.adjacency, FieldView(field, flipped),
+                                  {options.weight, options.max_dihedral_deg, 0, nullptr}, stats)
+                    .is_ok());
+    ASSERT_GT(stats.edges_flipped, 0u);
+    options.retriangulate = Retriangulation::kNone;
+    const ConvertResult reference = convert(flipped, options);
+    ASSERT_TRUE(reference.status.is_ok()) << reference.status.message();
+
+    EXPECT_EQ(result.retriangulation.edges_flipped, stats.edges_flipped);
+    EXPECT_EQ(result.retriangulated.triangles, flipped.triangles);
+    EXPECT_EQ(result.retriangulated.vertices, flipped.vertices);
+    EXPECT_EQ(result.mesh.vertices, reference.mesh.vertices);
+    EXPECT_EQ(result.mesh.quads, reference.mesh.quads);
+    EXPECT_EQ(result.mesh.triangles, reference.mesh.triangles);
+    EXPECT_EQ(result.mesh.quad_sources, reference.mesh.quad_sources);
+    EXPECT_EQ(result.mesh.triangle_sources, reference.mesh.triangle_sources);
+    EXPECT_EQ(result.metrics.mean_e_g, reference.metrics.mean_e_g);
+    EXPECT_EQ(result.metrics.mean_e_d, reference.metrics.mean_e_d);
+    EXPECT_EQ(result.warnings, reference.warnings);
+  }
+}
+
 TEST(Retriangulate, ACancelledRetriangulationSaysSo) {
   for (const Retriangulation method : {Retriangulation::kFlip, Retriangulation::kRemesh}) {
     ConvertOptions options;
@@ -196,6 +281,42 @@ TEST(Retriangulate, ACancelledRetriangulationSaysSo) {
     const ConvertResult result = convert(testing::perturbed_grid(20, 20, 0.2, 9), options, control);
     EXPECT_EQ(result.status.code(), StatusCode::kCancelled) << option_name(method);
   }
+}
+
+// fuzz_convert_request's find (kept in tests/data/fuzz-regressions): a planar mesh whose triangles (12, 5, 9) and
+// (6, 10, 13) reach across others, which validation (it looks at folds across shared edges) lets through. A flip
+// there made edge 9-12, which the mesh already had: three triangles on one edge, and an internal error from the
+// second validation. No flip may make an edge that exists; the mesh converts, every edge on at most two triangles.
+TEST(Retriangulate, NoFlipMakesAnEdgeThatExistsAlready) {
+  TriMesh mesh;
+  mesh.vertices = {{0, 3e-241, 0},
+                   {1, 0, 0},
+                   {2, 0, 0},
+                   {3, 0, 0},
+                   {0, 1, 0},
+                   {0.8305233164690435, 0.890935629978776, 0},
+                   {2.111967518273741, 0.9275888910517096, 0},
+                   {3.000000000018531, 1, 0},
+                   {0, 2, 0},
+                   {0.9753636899404228, 2.1912891584448517, 0},
+                   {2.0893860719166697, 1.9822339630685746, 0},
+                   {3, 2, 0},
+                   {0, 3, 0},
+                   {1, 3, 0},
+                   {2, 2.0000000596046448, 0},
+                   {3, 3, 0}};
+  mesh.triangles = {{0, 1, 4},  {1, 5, 4},   {1, 2, 6},   {1, 6, 5},   {2, 3, 6},    {3, 7, 6},
+                    {12, 5, 9}, {4, 9, 8},   {5, 6, 9},   {6, 10, 13}, {6, 7, 11},   {6, 11, 10},
+                    {8, 9, 13}, {8, 13, 12}, {9, 10, 14}, {9, 14, 13}, {10, 11, 15}, {10, 15, 14}};
+  ConvertOptions options;
+  options.retriangulate = Retriangulation::kFlip;
+  const ConvertResult result = convert(mesh, options);
+  ASSERT_TRUE(result.status.is_ok()) << result.status.message();
+  std::map<std::pair<Index, Index>, int> uses;
+  for (const auto& t : result.retriangulated.triangles)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  for (const auto& [edge, count] : uses) EXPECT_LE(count, 2) << edge.first << "-" << edge.second;
+  EXPECT_EQ(result.retriangulated.triangles.size(), mesh.triangles.size());
 }
 
 }  // namespace
