@@ -31,6 +31,15 @@ TriMesh overlapping_squares() {
   return mesh;
 }
 
+// A unit square lying inside a 3 × 3 one, the two sharing no vertex and no edge: no boundary edge crosses another,
+// but the unit square's area is covered twice.
+TriMesh square_in_a_square() {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {3, 0, 0}, {3, 3, 0}, {0, 3, 0}, {1, 1, 0}, {2, 1, 0}, {2, 2, 0}, {1, 2, 0}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  return mesh;
+}
+
 ConvertResult convert_with(const TriMesh& mesh, Retriangulation method) {
   ConvertOptions options;
   options.retriangulate = method;
@@ -85,8 +94,19 @@ TEST(RemeshOutline, ABoundaryCoordinateTooNearZeroIsNamed) {
   EXPECT_TRUE(convert_with(mesh, Retriangulation::kNone).status.is_ok());
 }
 
+TEST(RemeshOutline, AnInputCoveringSomeAreaTwiceIsNamed) {
+  const ConvertResult result = convert_with(square_in_a_square(), Retriangulation::kRemesh);
+  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
+  ASSERT_EQ(result.status.faults().size(), 1u);
+  const Fault& fault = result.status.faults()[0];
+  EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
+  // 9 + 1 by the input's triangles, 9 by the outline.
+  EXPECT_NE(fault.message.find("the input's triangles cover 10, its outline encloses 9"), std::string::npos)
+      << fault.message;
+}
+
 TEST(RemeshOutline, TheSameInputsConvertWithoutRemesh) {
-  for (const TriMesh& mesh : {t_junction(), overlapping_squares()}) {
+  for (const TriMesh& mesh : {t_junction(), overlapping_squares(), square_in_a_square()}) {
     for (const Retriangulation method : {Retriangulation::kNone, Retriangulation::kFlip}) {
       const ConvertResult result = convert_with(mesh, method);
       EXPECT_TRUE(result.status.is_ok()) << result.status.message();
