@@ -1,8 +1,12 @@
 // Surfaces (issue 9): rigid motions, creases, orientation, the shell checks, a cylinder patch.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
 
 #include "fixtures.hpp"
 #include "quadify/field/field_options.hpp"
@@ -333,6 +337,62 @@ TEST(SurfaceFrame, APlaneAtOneZIsReadInXyExactly) {
   const TangentFrame g = triangle_frame(Point3(0, 0, 1), Point3(0, 1, 1), Point3(1, 0, 1));  // facing −z
   EXPECT_FALSE(g.is_xy);
   EXPECT_NEAR(g.n.z(), -1.0, 1e-15);
+}
+
+// Newell's sum with every term, the first and last (p_0 − p_0 = 0 a factor) included: what polygon_normal's bits must
+// be.
+template <size_t N>
+Point3 newell_with_every_term(const std::array<Point3, N>& p) {
+  double x = 0, y = 0, z = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const Point3 u = p[k] - p[0], v = p[(k + 1) % N] - p[0];
+    x += u.y() * v.z() - u.z() * v.y();
+    y += u.z() * v.x() - u.x() * v.z();
+    z += u.x() * v.y() - u.y() * v.x();
+  }
+  const Point3 sum(x, y, z);
+  const double length = sum.norm();
+  return length > 0 ? Point3(sum / length) : Point3::Zero();
+}
+
+template <size_t N>
+void expect_newell_bits(const std::array<Point3, N>& p) {
+  const Point3 fast = polygon_normal(p), full = newell_with_every_term(p);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(std::bit_cast<uint64_t>(fast[i]), std::bit_cast<uint64_t>(full[i]))
+        << N << " corners, component " << i << ": " << fast.transpose() << " against " << full.transpose()
+        << ", first corner " << p[0].transpose() << ", second " << p[1].transpose();
+  }
+}
+
+template <size_t N>
+void expect_newell_bits_on_random_polygons(std::mt19937_64& rng) {
+  // Small integers and signed zeros make many exactly zero terms of either sign (a −0 first term sums to +0, not −0).
+  const double coordinates[] = {-2.0, -1.0, -0.0, 0.0, 1.0, 3.0};
+  std::uniform_int_distribution<int> pick(0, 5);
+  std::uniform_real_distribution<double> real(-1, 1);
+  const double specials[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(), 1e300, 1e-300};
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::array<Point3, N> p;
+    for (auto& c : p) {
+      for (int i = 0; i < 3; ++i) c[i] = trial % 2 ? coordinates[pick(rng)] : real(rng) * std::pow(10.0, pick(rng) - 2);
+    }
+    if (trial % 7 == 0) p[trial % N][trial % 3] = specials[(trial / 7) % 5];  // a huge, tiny or non-finite corner
+    if (trial % 11 == 0) p[(trial + 1) % N] = p[trial % N];                   // two corners coincide
+    expect_newell_bits(p);
+  }
+}
+
+TEST(SurfaceNormal, NewellsNormalSkipsItsZeroTermsBitForBit) {
+  std::mt19937_64 rng(9);
+  expect_newell_bits_on_random_polygons<3>(rng);
+  expect_newell_bits_on_random_polygons<4>(rng);
+  expect_newell_bits_on_random_polygons<5>(rng);
+  // By hand: the triangle (0,0,0), (1,0,0), (0,1,0) faces +z, and corners (0,0,0), (0,0,0), (0,0,1) none.
+  EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(1, 0, 0), Point3(0, 1, 0)), Point3(0, 0, 1));
+  EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(0, 0, 0), Point3(0, 0, 1)), Point3::Zero());
+  EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(1, 0, 0), Point3(0, 1, std::nan(""))), Point3::Zero());
 }
 
 TEST(SurfaceField, AFieldPerTriangleIsReadAsItsFrameDecodesItAnywhereOnTheTriangle) {

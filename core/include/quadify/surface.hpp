@@ -43,11 +43,17 @@ Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
 // The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.
 template <size_t N>
 Point3 polygon_normal(const std::array<Point3, N>& p) {
+  static_assert(N >= 3);
   // Σ (p_k − p_0) × (p_k+1 − p_0), relative to p_0 to keep precision, summed in scalars: the same arithmetic as
-  // Point3's cross and +=, which the compiler kept in memory between the terms (five times slower).
+  // Point3's cross and +=, which the compiler kept in memory between the terms (five times slower). The first and
+  // last terms have the factor p_0 − p_0 = 0: with finite corners each is ±0, which leaves a sum begun at +0 as it is
+  // (no partial sum is −0), so they are not computed; the bits are those of the whole sum. Where p_0, p_1 − p_0 or
+  // p_N−1 − p_0 is not finite those terms are NaN, and so is the sum: zero, as here.
+  const Point3 first = p[1] - p[0], last = p[N - 1] - p[0];
+  if (!(p[0].allFinite() && first.allFinite() && last.allFinite())) return Point3::Zero();
   double x = 0, y = 0, z = 0;
-  for (size_t k = 0; k < N; ++k) {
-    const Point3 u = p[k] - p[0], v = p[(k + 1) % N] - p[0];
+  for (size_t k = 1; k + 1 < N; ++k) {
+    const Point3 u = p[k] - p[0], v = p[k + 1] - p[0];
     x += u.y() * v.z() - u.z() * v.y();
     y += u.z() * v.x() - u.x() * v.z();
     z += u.x() * v.y() - u.y() * v.x();
