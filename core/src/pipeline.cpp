@@ -174,15 +174,18 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
   TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   const size_t input_tagged_edges = mesh.tagged_edges.size();
-  if (!check.planar) {  // feature edges are kept as tagged edges are
-    const auto features =
-        feature_edges(adjacency, triangle_normals(mesh, options.threads), options.max_dihedral_deg, options.threads);
+  std::vector<uint8_t> feature_flags;  // a surface's, per edge of the adjacency's topology (the field reads them too)
+  if (!check.planar) {                 // feature edges are kept as tagged edges are
+    feature_flags = feature_edge_flags(adjacency.topology, triangle_normals(mesh, options.threads),
+                                       options.max_dihedral_deg, options.threads);
+    const auto features = feature_edges(adjacency.topology, feature_flags);
     mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
   }
   clock.lap(Stage::kValidate);
 
   MeshField field;
-  const SurfaceFieldContext field_context{options.max_dihedral_deg, &result.warnings};
+  const SurfaceFieldContext field_context{options.max_dihedral_deg, &result.warnings,
+                                          check.planar ? nullptr : &feature_flags};
   Status field_status;
   if (planar_field && check.planar) {
     field = *planar_field;

@@ -105,11 +105,13 @@ std::vector<uint8_t> feature_edge_flags(const EdgeTopology& topology, const std:
 
 std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::vector<Point3>& normals,
                                       double max_dihedral_deg, int threads) {
-  const EdgeTopology& topology = adjacency.topology;
-  const std::vector<uint8_t> feature = feature_edge_flags(topology, normals, max_dihedral_deg, threads);
+  return feature_edges(adjacency.topology, feature_edge_flags(adjacency.topology, normals, max_dihedral_deg, threads));
+}
+
+std::vector<TaggedEdge> feature_edges(const EdgeTopology& topology, const std::vector<uint8_t>& flags) {
   std::vector<TaggedEdge> features;
-  for (size_t e = 0; e < feature.size(); ++e)
-    if (feature[e]) features.push_back({topology.edges[e][0], topology.edges[e][1], kFeatureEdgeTag});
+  for (size_t e = 0; e < flags.size(); ++e)
+    if (flags[e]) features.push_back({topology.edges[e][0], topology.edges[e][1], kFeatureEdgeTag});
   return features;
 }
 

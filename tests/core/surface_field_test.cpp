@@ -293,6 +293,29 @@ TEST(SurfaceBoundarySamples, CreaseEdgesAreSampledWhenSharperThanTheLimit) {
   }
 }
 
+TEST(SurfaceBoundarySamples, FeatureFlagsGivenAreReadInsteadOfComputedAgain) {
+  // The pipeline passes the feature edges it tagged: the same samples, bit for bit, as when they are computed here;
+  // and they are read, not recomputed (flags that name no feature leave the boundary's samples alone).
+  const Surface sheet = testing::bent_sheet(6, 4, M_PI / 2);
+  const TriAdjacency adjacency = testing::adjacency_of(sheet);
+  const std::vector<uint8_t> flags = feature_edge_flags(adjacency.topology, triangle_normals(sheet), 30);
+  std::vector<Point3> points, directions, given_points, given_directions;
+  surface_boundary_samples(sheet, adjacency, 30, points, directions);
+  surface_boundary_samples(sheet, adjacency, 30, given_points, given_directions, 2, &flags);
+  ASSERT_EQ(given_points.size(), points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    EXPECT_EQ(given_points[k], points[k]) << k;
+    EXPECT_EQ(given_directions[k], directions[k]) << k;
+  }
+  size_t boundary_edges = 0;
+  for (uint8_t count : adjacency.topology.edge_face_count) boundary_edges += count == 1;
+  const std::vector<uint8_t> none(flags.size(), 0);
+  std::vector<Point3> boundary_points, boundary_directions;
+  surface_boundary_samples(sheet, adjacency, 30, boundary_points, boundary_directions, 1, &none);
+  EXPECT_EQ(points.size(), boundary_edges + 4);  // and the crease's 4 cell sides
+  EXPECT_EQ(boundary_points.size(), boundary_edges);
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // The harmonic field with the Levi-Civita connection
 

@@ -94,6 +94,8 @@ std::vector<uint8_t> feature_edge_flags(const EdgeTopology& topology, const std:
 // Those edges, tagged kFeatureEdgeTag, in edge order.
 std::vector<TaggedEdge> feature_edges(const TriAdjacency& adjacency, const std::vector<Point3>& normals,
                                       double max_dihedral_deg, int threads = 1);
+// The edges flagged (feature_edge_flags' flags of `topology`), tagged kFeatureEdgeTag, in edge order.
+std::vector<TaggedEdge> feature_edges(const EdgeTopology& topology, const std::vector<uint8_t>& flags);
 
 // Whether every vertex has the same z: the planar case, which every stage reads in (x, y) as before.
 bool is_planar(const std::vector<Point3>& vertices);

@@ -69,7 +69,8 @@ Status surface_field(const TriMesh& mesh, const TriAdjacency& adjacency, const F
     case FieldSource::kBoundary:
     case FieldSource::kBoundaryIdw: {
       std::vector<Point3> points, directions;
-      surface_boundary_samples(mesh, adjacency, context.max_dihedral_deg, points, directions, threads);
+      surface_boundary_samples(mesh, adjacency, context.max_dihedral_deg, points, directions, threads,
+                               context.feature_edges);
       if (points.empty()) {
         FaultList faults;
         faults.add(FaultKind::kBadOption, -1,

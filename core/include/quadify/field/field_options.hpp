@@ -39,6 +39,9 @@ struct FieldOptions {
 struct SurfaceFieldContext {
   double max_dihedral_deg = 30;
   std::vector<std::string>* warnings = nullptr;
+  // The mesh's feature edges at max_dihedral_deg (feature_edge_flags, one flag per edge of the adjacency's topology)
+  // if the caller has them; null: computed where a field needs them.
+  const std::vector<uint8_t>* feature_edges = nullptr;
 };
 
 // The direction field the options describe, on a validated mesh (the pipeline's field stage, for callers
