@@ -148,6 +148,27 @@ TEST(SurfaceSamples, EachVertexGetsTheBitsOfPlainScalarArithmetic) {
   }
 }
 
+TEST(SurfaceSamples, TheCubeBlendGivesTheSameBitsOnAnyThreadCount) {
+  // A saddle of two blocks of triangles and more (the sides' lengths are taken on the threads, their sum, the mean
+  // edge that sizes the cubes, in the triangles' order): the same bits on 1, 2 and 3 threads, exact or blended.
+  Surface saddle = testing::perturbed_grid(130, 128, 0.2, 3);
+  ASSERT_GT(saddle.triangles.size(), size_t{1} << 15);  // kBlock: two blocks
+  for (Point3& p : saddle.vertices) p.z() = 0.004 * (p.x() * p.x() - p.y() * p.y());
+  std::vector<Point3> points, directions;
+  surface_boundary_samples(saddle, build_adjacency(saddle), 30, points, directions);
+  for (const size_t exact_limit : {size_t{0}, size_t{1} << 20}) {
+    std::vector<Point3> one;
+    ASSERT_TRUE(samples_at_vertices(saddle, points, directions, Averaging::kCross, one, {}, 1, exact_limit).is_ok());
+    for (const int threads : {2, 3}) {
+      std::vector<Point3> more;
+      ASSERT_TRUE(
+          samples_at_vertices(saddle, points, directions, Averaging::kCross, more, {}, threads, exact_limit).is_ok());
+      ASSERT_EQ(more.size(), one.size());
+      for (size_t v = 0; v < one.size(); ++v) ASSERT_EQ(more[v], one[v]) << "vertex " << v << ", threads " << threads;
+    }
+  }
+}
+
 TEST(SurfaceSamples, EachVertexGetsTheSameBitsWhateverItsNumber) {
   // Eq. 9 runs several vertices side by side on vector lanes: a vertex's value must not depend on which vertices
   // share its lanes. The same surface with its vertices renumbered (the triangles' order kept, so that normals and

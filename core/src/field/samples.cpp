@@ -370,14 +370,21 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   const size_t nv = vertices.size();
   values.assign(nv, Point3::Zero());
   const std::vector<Point3> normals = vertex_normals(mesh);
+  // The sides' lengths (the square roots) on the threads; their sum, in the triangles' order as before, here.
+  std::vector<double> side_length(3 * triangles.size());
+  detail::for_each_block(triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)
+      for (int k = 0; k < 3; ++k)
+        side_length[3 * t + k] = (vertices[triangles[t][(k + 1) % 3]] - vertices[triangles[t][k]]).norm();
+  });
   std::vector<uint8_t> used(nv, 0);
   double edge_sum = 0;
   BoundingBox<Point3> box;
-  for (const auto& t : triangles) {
+  for (size_t t = 0; t < triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
-      edge_sum += (vertices[t[(k + 1) % 3]] - vertices[t[k]]).norm();
-      used[t[k]] = 1;
-      box.add(vertices[t[k]]);
+      edge_sum += side_length[3 * t + k];
+      used[triangles[t][k]] = 1;
+      box.add(vertices[triangles[t][k]]);
     }
   }
   const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * static_cast<double>(triangles.size()));
