@@ -11,6 +11,7 @@
 #include "grid_cell.hpp"
 #include "parallel.hpp"
 #include "quadify/surface.hpp"
+#include "radix_sort.hpp"
 
 namespace quadify {
 
@@ -341,14 +342,17 @@ struct CubeCells {
 };
 
 CubeCells cube_cells(const std::vector<Point3>& vertices, const std::vector<uint8_t>& used, double cell,
-                     const Point3& origin) {
+                     const Point3& origin, int threads) {
   CubeCells cells;
   cells.origin = origin;
   cells.cell = cell;
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
   for (size_t v = 0; v < vertices.size(); ++v)
     if (used[v]) keyed.emplace_back(CubeCells::key(cells.coordinates(vertices[v])), static_cast<uint32_t>(v));
-  std::sort(keyed.begin(), keyed.end());
+  // By cube, each cube's vertices in increasing order: keyed is built in vertex order, so the stable sort by cube
+  // alone gives the order of sorting the pairs (on the threads).
+  detail::stable_radix_sort(
+      keyed, [](const std::pair<uint64_t, uint32_t>& k) { return k.first; }, 63, threads);
   for (size_t k = 0; k < keyed.size(); ++k) {
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
       cells.keys.push_back(keyed[k].first);
@@ -429,7 +433,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   // cube's vector projected onto the vertex's tangent plane and encoded there (kCross).
   const double longest = box.size().maxCoeff();
   const double cell = std::max({2 * mean_edge, longest / 127.0, 1e-300});
-  const CubeCells cells = cube_cells(vertices, used, cell, box.lo);
+  const CubeCells cells = cube_cells(vertices, used, cell, box.lo, threads);
   const size_t nc = cells.keys.size();
   std::vector<uint32_t> representative(nc);
   for (size_t c = 0; c < nc; ++c) {
