@@ -3,6 +3,7 @@ add_library(quadify_core
   src/status.cpp
   src/mesh.cpp
   src/validation.cpp
+  src/planar_overlap.cpp
   src/field/direction_field.cpp
   src/field/triangle_locator.cpp
   src/field/grid.cpp

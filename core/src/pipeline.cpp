@@ -5,6 +5,7 @@
 #include <exception>
 #include <new>
 #include <optional>
+#include <span>
 #include <string>
 #include <variant>
 
@@ -106,7 +107,10 @@ bool field_reads_points_only(const FieldOptions& field) {
 }
 
 // What validation fixed or noticed in a mesh it accepts, as the result's warnings.
-void add_validation_warnings(const MeshCheck& check, std::vector<std::string>& warnings) {
+// `input_vertex[v]`: the input's number of vertex v of the validated mesh (empty: the same).
+void add_validation_warnings(const MeshCheck& check, std::span<const Index> input_vertex,
+                             std::vector<std::string>& warnings) {
+  const auto id = [&](Index v) { return std::to_string(input_vertex.empty() ? v : input_vertex[v]); };
   if (check.reoriented > 0) {
     warnings.push_back(std::to_string(check.reoriented) +
                        (check.planar ? " clockwise triangles were reoriented"
@@ -115,6 +119,12 @@ void add_validation_warnings(const MeshCheck& check, std::vector<std::string>& w
   if (check.unused_vertices > 0) {
     warnings.push_back(std::to_string(check.unused_vertices) + " vertices are used by no triangle");
   }
+  if (check.t_junction) {
+    const TJunction& t = *check.t_junction;
+    warnings.push_back("vertex " + id(t.vertex) + " lies inside boundary edge (" + id(t.from) + ", " + id(t.to) +
+                       "): the mesh does not conform there (a T-junction), and was not checked for overlaps");
+  }
+  if (!check.overlap_unchecked.empty()) warnings.push_back(check.overlap_unchecked);
 }
 
 // Issue 13's kFlip, as a stage of run(): flips the validated mesh's interior edges in place (in whatever numbering
@@ -170,7 +180,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
-  add_validation_warnings(check, result.warnings);
+  add_validation_warnings(check, order.vertices.input, result.warnings);
   if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
   TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   const size_t input_tagged_edges = mesh.tagged_edges.size();
@@ -309,7 +319,7 @@ ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const R
     return stop(Status::invalid(
         {{FaultKind::kBadOption, -1, "retriangulate: remesh places vertices in the plane: planar meshes only"}}, 1));
   }
-  add_validation_warnings(check, first.warnings);
+  add_validation_warnings(check, {}, first.warnings);
   clock.lap(Stage::kValidate);
 
   MeshField field;

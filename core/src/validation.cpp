@@ -8,6 +8,7 @@
 #include <string>
 
 #include "parallel.hpp"
+#include "planar_overlap.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/surface.hpp"
 
@@ -336,6 +337,16 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
       }
       check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control, threads);
       check_tagged_edges(mesh, &check.adjacency.topology, faults);
+      if (check.planar && faults.empty()) {  // sound across every shared edge: now away from them
+        detail::OverlapCheck overlap = detail::check_planar_overlap(mesh, check.adjacency.topology, control);
+        if (overlap.cancelled) {
+          check.status = Status::cancelled("cancelled during validation");
+          return check;
+        }
+        faults.append(overlap.faults);
+        check.t_junction = overlap.t_junction;
+        check.overlap_unchecked = std::move(overlap.skipped);
+      }
     } else {  // check the rest of the topology as if the repeats were not there
       TriMesh unique;
       unique.vertices = mesh.vertices;

@@ -27,6 +27,7 @@ add_executable(core_tests
   cdt_test.cpp
   remesh_test.cpp
   remesh_outline_test.cpp
+  planar_overlap_test.cpp
 )
 # cdt_test reads the core's internal headers (retriangulate/).
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

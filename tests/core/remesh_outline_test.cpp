@@ -1,7 +1,8 @@
 // What remesh makes of an input whose kept edges (boundary, region borders, tagged edges) cannot all be kept as they
 // are: a T-junction (the mesh does not conform) or two boundary edges that cross (the mesh overlaps itself). Both are
-// the user's input, so both are named faults in the input's own vertex numbers, never an internal error; the same
-// meshes convert without remesh, and with flip, which keeps every edge it does not flip.
+// the user's input, so both are named faults in the input's own vertex numbers, never an internal error. The
+// T-junction converts without remesh, and with flip, which keeps every edge it does not flip; an overlap converts
+// with no method.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -59,18 +60,17 @@ TEST(RemeshOutline, ATJunctionIsTheInputsFaultNamedByItsVertices) {
   EXPECT_TRUE(result.retriangulated.triangles.empty());
 }
 
-TEST(RemeshOutline, CrossingBoundaryEdgesAreTheInputsFaultNamedByTheirVertices) {
-  const ConvertResult result = convert_with(overlapping_squares(), Retriangulation::kRemesh);
-  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
-  ASSERT_EQ(result.status.faults().size(), 1u);
-  const Fault& fault = result.status.faults()[0];
-  EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
-  // The two sides that cross, in either order, each by its input vertices; the fault's triangle is on one of them.
-  const bool right_side = fault.message.find("(1, 2)") != std::string::npos;
-  const bool lower_side = fault.message.find("(4, 5)") != std::string::npos;
-  EXPECT_TRUE(right_side && lower_side) << fault.message;
-  EXPECT_NE(fault.message.find("cross"), std::string::npos) << fault.message;
-  EXPECT_TRUE(fault.index == 0 || fault.index == 2) << fault.index;
+// Validation names them (planar_overlap_test.cpp) before any retriangulation, remesh or not.
+TEST(RemeshOutline, AnOverlappingInputIsNamedWhateverTheMethod) {
+  for (const Retriangulation method : {Retriangulation::kNone, Retriangulation::kFlip, Retriangulation::kRemesh}) {
+    for (const TriMesh& mesh : {overlapping_squares(), square_in_a_square()}) {
+      const ConvertResult result = convert_with(mesh, method);
+      ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
+      ASSERT_EQ(result.status.faults().size(), 1u);
+      EXPECT_EQ(result.status.faults()[0].kind, FaultKind::kOverlappingTriangles);
+      EXPECT_TRUE(result.retriangulated.triangles.empty());
+    }
+  }
 }
 
 // A boundary vertex a denormal away from the line of its neighbours: exact predicates cannot place it beside the
@@ -94,24 +94,11 @@ TEST(RemeshOutline, ABoundaryCoordinateTooNearZeroIsNamed) {
   EXPECT_TRUE(convert_with(mesh, Retriangulation::kNone).status.is_ok());
 }
 
-TEST(RemeshOutline, AnInputCoveringSomeAreaTwiceIsNamed) {
-  const ConvertResult result = convert_with(square_in_a_square(), Retriangulation::kRemesh);
-  ASSERT_EQ(result.status.code(), StatusCode::kInvalidArgument) << result.status.message();
-  ASSERT_EQ(result.status.faults().size(), 1u);
-  const Fault& fault = result.status.faults()[0];
-  EXPECT_EQ(fault.kind, FaultKind::kOverlappingTriangles);
-  // 9 + 1 by the input's triangles, 9 by the outline.
-  EXPECT_NE(fault.message.find("the input's triangles cover 10, its outline encloses 9"), std::string::npos)
-      << fault.message;
-}
-
-TEST(RemeshOutline, TheSameInputsConvertWithoutRemesh) {
-  for (const TriMesh& mesh : {t_junction(), overlapping_squares(), square_in_a_square()}) {
-    for (const Retriangulation method : {Retriangulation::kNone, Retriangulation::kFlip}) {
-      const ConvertResult result = convert_with(mesh, method);
-      EXPECT_TRUE(result.status.is_ok()) << result.status.message();
-      EXPECT_EQ(2 * result.mesh.quads.size() + result.mesh.triangles.size(), mesh.triangles.size());
-    }
+TEST(RemeshOutline, TheTJunctionConvertsWithoutRemesh) {
+  for (const Retriangulation method : {Retriangulation::kNone, Retriangulation::kFlip}) {
+    const ConvertResult result = convert_with(t_junction(), method);
+    EXPECT_TRUE(result.status.is_ok()) << result.status.message();
+    EXPECT_EQ(2 * result.mesh.quads.size() + result.mesh.triangles.size(), t_junction().triangles.size());
   }
 }
 

@@ -20,7 +20,7 @@ enum class FaultKind {
   kZeroArea,              // index: triangle
   kDuplicateTriangle,     // index: the later of the two triangles
   kNonManifoldEdge,       // index: the first triangle on the edge (the message names the edge)
-  kOverlappingTriangles,  // index: triangle that folds over its neighbour across a shared edge
+  kOverlappingTriangles,  // index: triangle that folds over its neighbour across a shared edge, or overlaps others
   kBadWeight,             // index: -1
   kNonFiniteFieldVector,  // index: sample or grid point
   kZeroFieldVector,       // index: sample or grid point

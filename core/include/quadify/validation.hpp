@@ -1,6 +1,7 @@
 // Input validation: every fault of a mesh or option set, found before any work is done.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,11 @@ constexpr double kZeroAreaTolerance = 1e-12;
 constexpr double kMinEdgeLength = 1e-100;
 constexpr double kMaxEdgeLength = 1e100;
 
+// A vertex inside an edge of the boundary (the mesh does not conform there: the edge's triangle meets two).
+struct TJunction {
+  Index vertex, from, to;  // the edge from → to
+};
+
 struct MeshCheck {
   Status status;
   TriAdjacency adjacency;  // built on the way, valid when status is ok
@@ -26,6 +32,10 @@ struct MeshCheck {
   // component's majority.
   size_t reoriented = 0;
   size_t unused_vertices = 0;  // vertices no triangle uses (kept, but reported)
+  // Planar: why the mesh could not be checked for overlaps away from its shared edges, if it could not (reported
+  // as a warning): a T-junction on its boundary, or another reason.
+  std::optional<TJunction> t_junction;
+  std::string overlap_unchecked;
 };
 
 // Checks the mesh for every fault of FaultKind and orients its triangles in place (planar: counter-clockwise; a

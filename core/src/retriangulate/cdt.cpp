@@ -86,6 +86,7 @@ class Builder {
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
   void emit(Triangulation& out);  // moves the triangles out
+  const std::optional<SegmentConflict>& conflict() const { return conflict_; }
 
  private:
   bool is_ghost(int32_t t) const { return v_[t][0] == ghost_ || v_[t][1] == ghost_ || v_[t][2] == ghost_; }
@@ -114,11 +115,21 @@ class Builder {
     return point_name(names_, i) + " (" + number_text(input_[i].x()) + ", " + number_text(input_[i].y()) + ")";
   }
   // "segment 3 (12, 40)": a segment by its index here and its ends as messages name them.
+  // The fault of segment s through point z, or across the earlier segment `crossed`.
+  Status through_point(size_t s, Index z) {
+    conflict_ = SegmentConflict{s, -1, static_cast<int64_t>(z)};
+    return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
+  }
+  Status crossing(size_t s, size_t crossed) {
+    conflict_ = SegmentConflict{s, static_cast<int64_t>(crossed), -1};
+    return segment_fault(s, segment_text(crossed) + " and " + segment_text(s) + " cross");
+  }
   std::string segment_text(size_t s) const {
     return "segment " + std::to_string(s) + " (" + point_name(names_, segments_[s][0]) + ", " +
            point_name(names_, segments_[s][1]) + ")";
   }
 
+  std::optional<SegmentConflict> conflict_;
   std::span<const Point2> input_;  // as given: named in messages
   std::span<const Index> names_;   // the caller's numbers of the points, for messages (empty: their indices)
   std::span<const std::array<Index, 2>> segments_;
@@ -371,8 +382,7 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
         if (x == b || y == b) break;  // already a side
         const double ox = orient2d(pa, pb, p_[x]), oy = orient2d(pa, pb, p_[y]);
         for (Index z : {x, y}) {
-          if ((z == x ? ox : oy) == 0 && strictly_between(pa, pb, p_[z]))
-            return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
+          if ((z == x ? ox : oy) == 0 && strictly_between(pa, pb, p_[z])) return through_point(s, z);
         }
         if (ox < 0 && oy > 0) {
           leaves = true;
@@ -385,14 +395,13 @@ Status Builder::insert_segment(size_t s, Index a, Index b) {
       // Walk across the sides the segment crosses to b.
       for (;;) {
         const int k = corner_of(t, x);  // side x → y
-        if (segment_[t][k] != kNone)
-          return segment_fault(s, segment_text(segment_[t][k]) + " and " + segment_text(s) + " cross");
+        if (segment_[t][k] != kNone) return crossing(s, static_cast<size_t>(segment_[t][k]));
         crossed.push_back({x, y});
         const int32_t u = n_[t][k];
         const Index z = v_[u][prev(side_to(u, t))];
         if (z == b) break;
         const double oz = orient2d(pa, pb, p_[z]);
-        if (oz == 0) return segment_fault(s, segment_text(s) + " passes through point " + point_text(z));
+        if (oz == 0) return through_point(s, z);
         (oz < 0 ? x : y) = z;
         t = u;
       }
@@ -490,7 +499,10 @@ Status constrained_delaunay(std::span<const Point2> points, std::span<const std:
   Builder builder(points, names, control);
   Status status = builder.triangulate();
   if (status.is_ok()) status = builder.insert_segments(segments);
-  if (status.is_ok()) builder.emit(out);
+  if (status.is_ok())
+    builder.emit(out);
+  else
+    out.conflict = builder.conflict();
   return status;
 }
 

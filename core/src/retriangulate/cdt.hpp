@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -15,10 +16,19 @@
 
 namespace quadify::detail {
 
+// Why a segment could not be made a side: it passes through a point, or it crosses an earlier segment.
+struct SegmentConflict {
+  size_t segment = 0;
+  int64_t crosses = -1;  // the earlier segment it crosses, or -1
+  int64_t through = -1;  // the point strictly inside it, or -1
+};
+
 struct Triangulation {
   std::vector<std::array<Index, 3>> triangles;      // counter-clockwise, indices into the input points
   std::vector<std::array<int32_t, 3>> neighbor;     // across side (k, k+1); kNone on the hull
   std::vector<std::array<uint8_t, 3>> constrained;  // side (k, k+1) lies on a segment (1) or not (0)
+  std::optional<SegmentConflict> conflict;          // set, and nothing else, when a segment through a point or
+                                                    // two that cross were the fault
 };
 
 // The constrained Delaunay triangulation of the convex hull of `points` (all distinct, finite, not all on one line)

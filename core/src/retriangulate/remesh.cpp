@@ -3,7 +3,6 @@
 // (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
 // region it lies in.
 #include <algorithm>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -133,25 +132,6 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
   return remesh_fault(fault.kind, triangle, fault.message);
 }
 
-// An input that overlaps itself away from its shared edges (validation looks only across them) covers some of its
-// area twice: its triangles' areas add up to more than the triangulation of its outline covers. The remesh cannot
-// keep such an input (it triangulates each point once), so it names it. Rounding of the two sums is far below 1e-6.
-Status overlap_fault(const TriMesh& mesh, const TriMesh& out) {
-  auto covered = [](const TriMesh& m) {
-    double area = 0;
-    for (const auto& t : m.triangles)
-      area += std::abs(triangle_signed_area(xy(m.vertices[t[0]]), xy(m.vertices[t[1]]), xy(m.vertices[t[2]])));
-    return area;
-  };
-  const double input = covered(mesh), outline = covered(out);
-  if (!(outline < input * (1 - 1e-6))) return Status::ok();
-  char text[160];
-  std::snprintf(text, sizeof text,
-                "the input's triangles cover %.9g, its outline encloses %.9g: the mesh overlaps itself", input,
-                outline);
-  return remesh_fault(FaultKind::kOverlappingTriangles, -1, text);
-}
-
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -192,7 +172,9 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   }
 
   // The kept edges alone must triangulate: a kept edge through another kept vertex (a T-junction: the mesh does not
-  // conform there) or two that cross (the mesh overlaps itself) is the input's fault, named in its vertex numbers.
+  // conform there, which validation lets pass with a warning) or two that cross (a tagged edge or region border
+  // across another) is the input's fault, named in its vertex numbers. Validation has refused any input that overlaps
+  // itself, so the triangles inside the kept edges cover what the input's did.
   if (Status status = outline_fault(mesh, topology, edges, kept, segments, context.control); !status.is_ok())
     return status;
 
@@ -228,7 +210,6 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     out.triangles.push_back(cdt.triangles[t]);
     if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
   }
-  if (Status status = overlap_fault(mesh, out); !status.is_ok()) return status;
   for (const TaggedEdge& tagged : mesh.tagged_edges)
     out.tagged_edges.push_back(
         {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
