@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "prefetch.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "radix_sort.hpp"
 
@@ -110,8 +111,14 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   detail::for_each_block(
       per_block.size(), threads,
       [&](size_t, size_t begin, size_t end) {
-        for (size_t b = begin; b < end; ++b)
-          for (const Candidate& c : per_block[b]) ++start[input_triangle[c.t0] + 1];
+        for (size_t b = begin; b < end; ++b) {
+          const auto& block = per_block[b];
+          for (size_t i = 0; i < block.size(); ++i) {
+            if (i + detail::kPrefetchAhead < block.size())
+              detail::prefetch(&start[input_triangle[block[i + detail::kPrefetchAhead].t0] + 1]);
+            ++start[input_triangle[block[i].t0] + 1];
+          }
+        }
       },
       1);
   for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
@@ -122,6 +129,11 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         for (size_t b = begin; b < end; ++b) {
           const auto& block = per_block[b];
           for (size_t i = 0; i < block.size();) {
+            if (i + detail::kPrefetchAhead < block.size()) {  // where the run ahead goes, out of order
+              const Index ahead = input_triangle[block[i + detail::kPrefetchAhead].t0];
+              detail::prefetch(&start[ahead]);
+              detail::prefetch(&out[start[ahead]]);
+            }
             uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
             for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
           }
@@ -145,7 +157,12 @@ void sort_candidates(std::vector<Candidate>& candidates, int threads) {
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {
   Pairing pairing;
   pairing.mate.assign(triangle_count, kNone);
-  for (const Candidate& c : sorted) {  // Figure 6: both triangles must still be unpaired
+  for (size_t i = 0; i < sorted.size(); ++i) {         // Figure 6: both triangles must still be unpaired
+    if (i + detail::kPrefetchAhead < sorted.size()) {  // in score order, the triangles are reached out of order
+      detail::prefetch(&pairing.mate[sorted[i + detail::kPrefetchAhead].t0]);
+      detail::prefetch(&pairing.mate[sorted[i + detail::kPrefetchAhead].t1]);
+    }
+    const Candidate& c = sorted[i];
     if (pairing.mate[c.t0] != kNone || pairing.mate[c.t1] != kNone) continue;
     pairing.mate[c.t0] = static_cast<int32_t>(c.t1);
     pairing.mate[c.t1] = static_cast<int32_t>(c.t0);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "parallel.hpp"
+#include "prefetch.hpp"
 #include "radix_sort.hpp"
 
 namespace quadify::detail {
@@ -83,6 +84,8 @@ Frame mesh_frame(const TriMesh& mesh, int threads) {
   std::vector<std::pair<Point3, double>> areas(block_count(nt), {Point3::Zero(), 0.0});
   for_each_block(nt, threads, [&](size_t b, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
+      if (t + kPrefetchAhead < end)
+        for (Index c : mesh.triangles[t + kPrefetchAhead]) prefetch(&V[c]);
       const auto& tri = mesh.triangles[t];
       const Point3 a = (V[tri[1]] - V[tri[0]]).cross(V[tri[2]] - V[tri[0]]);
       areas[b].first += a;
@@ -189,6 +192,8 @@ std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int t
   std::vector<Keyed> keyed(mesh.triangles.size());
   for_each_block(keyed.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
+      if (t + kPrefetchAhead < end)
+        for (Index c : mesh.triangles[t + kPrefetchAhead]) prefetch(&q.cells[c]);
       const auto& tri = mesh.triangles[t];
       Cell centroid;
       for (int k = 0; k < 3; ++k) {
@@ -226,15 +231,19 @@ SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
   const Quantized q = quantize(mesh, threads);
   order.triangles = by_code(triangle_codes(mesh, q, threads), q.bits(), threads);
   // Vertices in the order the ordered triangles first reach them (then those of no triangle, in input order): one
-  // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles.
+  // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles. The
+  // pass is serial and reads the input's triangles out of order: each is fetched a few steps ahead.
   const size_t nv = mesh.vertices.size();
   constexpr Index kUnset = std::numeric_limits<Index>::max();
   Renumbering& v = order.vertices;
   v.rank.assign(nv, kUnset);
   Index next = 0;
-  for (Index t : order.triangles.input)
-    for (Index c : mesh.triangles[t])
+  const std::vector<Index>& by_order = order.triangles.input;
+  for (size_t i = 0; i < by_order.size(); ++i) {
+    if (i + kPrefetchAhead < by_order.size()) prefetch(&mesh.triangles[by_order[i + kPrefetchAhead]]);
+    for (Index c : mesh.triangles[by_order[i]])
       if (v.rank[c] == kUnset) v.rank[c] = next++;
+  }
   for (Index& r : v.rank)
     if (r == kUnset) r = next++;
   v.input.resize(nv);
@@ -263,6 +272,7 @@ TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) 
   if (has_regions) out.regions.resize(mesh.regions.size());
   for_each_block(out.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
+      if (t + kPrefetchAhead < end) prefetch(&mesh.triangles[triangle_input[t + kPrefetchAhead]]);
       const auto& tri = mesh.triangles[triangle_input[t]];
       out.triangles[t] = {vertex_rank[tri[0]], vertex_rank[tri[1]], vertex_rank[tri[2]]};
       if (has_regions) out.regions[t] = mesh.regions[triangle_input[t]];
@@ -330,6 +340,15 @@ QuadMesh to_input_numbering(const QuadMesh& ordered, const SpatialOrder& order, 
   for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
     auto [p, r] = start[b];
     for (size_t i = begin; i < end; ++i) {
+      if (i + kPrefetchAhead < end) {  // the element the input triangle ahead made, read out of order
+        const uint32_t ahead = slot[i + kPrefetchAhead];
+        if (ahead < nq) {
+          prefetch(&ordered.quads[ahead]);
+          prefetch(&ordered.quad_sources[ahead]);
+        } else if (ahead != kEmpty) {
+          prefetch(&ordered.triangles[ahead - nq]);
+        }
+      }
       const uint32_t s = slot[i];
       if (s == kEmpty) continue;
       if (s < nq) {

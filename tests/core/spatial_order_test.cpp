@@ -12,6 +12,7 @@
 
 #include "fixtures.hpp"
 #include "quadify/pipeline.hpp"
+#include "spatial_order.hpp"
 
 namespace quadify {
 namespace {
@@ -84,6 +85,35 @@ std::vector<testing::NamedMesh> fixtures() {
   for (Index i = 0; i < 20; ++i) tagged.mesh.tagged_edges.push_back({10 * 21 + i, 10 * 21 + i + 1, 5});
   meshes.push_back(std::move(tagged));
   return meshes;
+}
+
+// The vertices come in the order the ordered triangles first use them, then the unused ones in input order: what a
+// serial walk over the triangles gives, whatever the thread count (the order is found in parallel blocks), on a
+// shuffled mesh of several blocks with unused vertices at both ends and in the middle.
+TEST(SpatialOrder, VerticesInOrderOfFirstUseOnAnyThreadCount) {
+  Shuffled s = shuffled(testing::perturbed_grid(150, 150, 0.2, 5), 11);  // 45,000 triangles: two blocks and a part
+  TriMesh& mesh = s.mesh;
+  for (const int part : {0, 1, 2}) {  // an unused vertex inserted first, in the middle, last: the ids above shift
+    const auto at = static_cast<Index>(mesh.vertices.size() * part / 2);
+    mesh.vertices.insert(mesh.vertices.begin() + at, Point3(0.5, 0.5, 0));
+    for (auto& tri : mesh.triangles)
+      for (Index& v : tri) v += v >= at;
+  }
+  for (const int threads : {1, 2, 3}) {
+    const detail::SpatialOrder order = detail::spatial_order(mesh, threads);
+    std::vector<Index> expected;  // the serial walk
+    std::vector<uint8_t> seen(mesh.vertices.size(), 0);
+    for (const Index t : order.triangles.input)
+      for (const Index v : mesh.triangles[t])
+        if (!seen[v]++) expected.push_back(v);
+    ASSERT_EQ(expected.size(), mesh.vertices.size() - 3);
+    for (Index v = 0; v < mesh.vertices.size(); ++v)
+      if (!seen[v]) expected.push_back(v);
+    ASSERT_EQ(expected.size(), mesh.vertices.size());
+    EXPECT_EQ(order.vertices.input, expected) << threads << " threads";
+    for (size_t i = 0; i < expected.size(); ++i)
+      ASSERT_EQ(order.vertices.rank[order.vertices.input[i]], i) << threads << " threads";
+  }
 }
 
 TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairing) {

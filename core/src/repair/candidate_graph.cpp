@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "prefetch.hpp"
 
 namespace quadify::repair_detail {
 
@@ -19,6 +20,13 @@ CandidateGraph candidate_graph(const TriMesh& mesh, const TriAdjacency& adjacenc
   detail::for_each_block(candidates.size(), threads, [&](size_t b, size_t begin, size_t end) {
     auto& [lo, hi] = range[b];
     for (size_t i = begin; i < end; ++i) {
+      if (i + detail::kPrefetchAhead < end) {  // candidates in score order reach their triangles out of order
+        const Candidate& ahead = candidates[i + detail::kPrefetchAhead];
+        for (const Index t : {ahead.t0, ahead.t1}) {
+          detail::prefetch(&adjacency.neighbor[t]);
+          detail::prefetch(&g.sides[rank(t)]);
+        }
+      }
       const Candidate& c = candidates[i];
       for (const auto& [t, other] : {std::pair{c.t0, c.t1}, std::pair{c.t1, c.t0}}) {
         for (int k = 0; k < 3; ++k) {
