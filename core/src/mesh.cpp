@@ -78,9 +78,15 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
           for (uint32_t i = begin; i < end;) {
             uint32_t bucket_end = i;
             while (bucket_end < end && sorted[bucket_end].lo == sorted[i].lo) ++bucket_end;
-            std::sort(sorted + i, sorted + bucket_end, [](const Side& x, const Side& y) {
-              return x.hi != y.hi ? x.hi < y.hi : x.face_side < y.face_side;
-            });
+            // By (larger vertex, face side), one 64-bit key: a vertex's sides are a handful (about six on a
+            // triangle mesh), which an insertion sort orders with the fewest steps.
+            const auto key = [](const Side& x) { return uint64_t{x.hi} << 32 | x.face_side; };
+            for (uint32_t j = i + 1; j < bucket_end; ++j) {
+              const Side side = sorted[j];
+              uint32_t at = j;
+              for (; at > i && key(sorted[at - 1]) > key(side); --at) sorted[at] = sorted[at - 1];
+              sorted[at] = side;
+            }
             for (uint32_t j = i; j < bucket_end; ++j) {
               if (j > i && sorted[j].hi == sorted[j - 1].hi) continue;
               out.edges.push_back({sorted[j].lo, sorted[j].hi});

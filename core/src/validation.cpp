@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <string>
 
 #include "parallel.hpp"
@@ -117,11 +118,10 @@ bool may_have_repeats(const TriAdjacency& adjacency, int threads) {
   return may;
 }
 
-// Whether triangle t runs along its side from lo to hi (as opposed to hi to lo).
+// Whether triangle t runs along its side from lo to hi (as opposed to hi to lo). Without branches: which corner is lo
+// is anyone's guess, and the check runs on every edge.
 bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
-  for (int k = 0; k < 3; ++k)
-    if (tri[k] == lo && tri[(k + 1) % 3] == hi) return true;
-  return false;
+  return ((tri[0] == lo) & (tri[1] == hi)) | ((tri[1] == lo) & (tri[2] == hi)) | ((tri[2] == lo) & (tri[0] == hi));
 }
 
 // Whether every triangle's neighbours run their shared sides the other way: then orient_components, which walks the
@@ -190,17 +190,18 @@ size_t orient_components(TriMesh& mesh, const TriAdjacency& adjacency, FaultList
   return turned;
 }
 
-// `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed). A fold
+// `original[t]` is the input index of triangle t of `mesh` (which may have had its duplicates removed; empty: t
+// itself). A fold
 // (two triangles running a shared edge the same way) is a fault of planar meshes only: a surface's orientation
 // is made consistent by orient_components.
 // One edge's fault, if any: shared by more than two triangles, or a fold.
-void check_edge(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
+void check_edge(const TriMesh& mesh, const EdgeTopology& topo, std::span<const uint32_t> original, bool planar,
                 size_t e, FaultList& faults) {
   const int count = topo.edge_face_count[e];
   if (count < 2) return;
   const auto [lo, hi] = topo.edges[e];
   const auto f0 = static_cast<size_t>(topo.edge_faces[e][0]), f1 = static_cast<size_t>(topo.edge_faces[e][1]);
-  const size_t t0 = original[f0], t1 = original[f1];
+  const size_t t0 = original.empty() ? f0 : original[f0], t1 = original.empty() ? f1 : original[f1];
   const bool folded =
       planar && count == 2 && runs_forward(mesh.triangles[f0], lo, hi) == runs_forward(mesh.triangles[f1], lo, hi);
   if (count <= 2 && !folded) return;
@@ -216,7 +217,7 @@ void check_edge(const TriMesh& mesh, const EdgeTopology& topo, const std::vector
 }
 
 // Every edge's fault, in fixed blocks of edges on up to `threads` threads, listed in edge order.
-void check_topology(const TriMesh& mesh, const EdgeTopology& topo, const std::vector<uint32_t>& original, bool planar,
+void check_topology(const TriMesh& mesh, const EdgeTopology& topo, std::span<const uint32_t> original, bool planar,
                     FaultList& faults, const RunControl& control, int threads) {
   std::vector<FaultList> per_block(detail::block_count(topo.edges.size()));
   const detail::BlockControl block_control(control);
@@ -286,6 +287,7 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     bool indices_usable = true;
   };
   std::vector<BlockResult> blocks(detail::block_count(mesh.triangles.size()));
+  std::vector<uint8_t> used(mesh.vertices.size(), 0);  // by some triangle (marked on the way)
   std::atomic<bool> stop{false};
   const detail::BlockControl block_control(control);
   detail::for_each_block(mesh.triangles.size(), threads, [&](size_t b, size_t begin, size_t end) {
@@ -295,8 +297,11 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
       return;
     }
     BlockResult& r = blocks[b];
-    for (size_t t = begin; t < end; ++t)
+    for (size_t t = begin; t < end; ++t) {
       r.indices_usable &= check_triangle(mesh, t, finite, check.planar, r.faults, r.reoriented);
+      for (Index v : mesh.triangles[t])
+        if (v < used.size()) std::atomic_ref<uint8_t>(used[v]).store(1, std::memory_order_relaxed);
+    }
   });
   if (stop) {
     check.status = Status::cancelled("cancelled during validation");
@@ -308,12 +313,6 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     check.reoriented += r.reoriented;
     indices_usable &= r.indices_usable;
   }
-  std::vector<uint8_t> used(mesh.vertices.size(), 0);
-  detail::for_each_block(mesh.triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t)
-      for (Index v : mesh.triangles[t])
-        if (v < used.size()) std::atomic_ref<uint8_t>(used[v]).store(1, std::memory_order_relaxed);
-  });
   check.unused_vertices = static_cast<size_t>(std::count(used.begin(), used.end(), 0));
 
   if (!mesh.regions.empty() && mesh.regions.size() != mesh.triangles.size()) {
@@ -326,20 +325,18 @@ MeshCheck validate_and_orient(TriMesh& mesh, const RunControl& control, int thre
     TriAdjacency adjacency = build_adjacency(mesh, threads);
     const std::vector<uint8_t> duplicate =
         may_have_repeats(adjacency, threads) ? find_duplicates(mesh, faults) : std::vector<uint8_t>{};
-    std::vector<uint32_t> original(mesh.triangles.size());
-    std::iota(original.begin(), original.end(), 0u);
     if (std::find(duplicate.begin(), duplicate.end(), 1) == duplicate.end()) {
       check.adjacency = std::move(adjacency);
       if (!check.planar && faults.empty() && !consistently_oriented(mesh, check.adjacency, threads)) {
         check.reoriented = orient_components(mesh, check.adjacency, faults);
         if (check.reoriented > 0) check.adjacency = build_adjacency(mesh, threads);
       }
-      check_topology(mesh, check.adjacency.topology, original, check.planar, faults, control, threads);
+      check_topology(mesh, check.adjacency.topology, {}, check.planar, faults, control, threads);
       check_tagged_edges(mesh, &check.adjacency.topology, faults);
     } else {  // check the rest of the topology as if the repeats were not there
       TriMesh unique;
       unique.vertices = mesh.vertices;
-      original.clear();
+      std::vector<uint32_t> original;
       for (size_t t = 0; t < mesh.triangles.size(); ++t) {
         if (duplicate[t]) continue;
         unique.triangles.push_back(mesh.triangles[t]);
