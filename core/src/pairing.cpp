@@ -15,8 +15,9 @@
 namespace quadify {
 namespace {
 
-// Whether pairing may remove the edge between triangles t and its neighbour across side k.
+// Per edge, whether pairing must keep it (a tagged edge); empty where no edge is tagged.
 std::vector<uint8_t> locked_edges(const TriMesh& mesh, const TriAdjacency& adjacency) {
+  if (mesh.tagged_edges.empty()) return {};
   std::vector<uint8_t> locked(adjacency.topology.edges.size(), 0);
   for (const auto& te : mesh.tagged_edges) {
     const int32_t e = find_edge(adjacency.topology, te.v0, te.v1);
@@ -75,21 +76,29 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     std::vector<Candidate>& local = per_block[block];
     local.reserve((end - begin) * 3 / 2 + 4);
     for (size_t t = begin; t < end; ++t) {
-      const size_t first = local.size();
+      // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
+      // neighbour's input id: t's candidates in (t0, t1) order, as the order is throughout.
+      std::array<std::pair<Index, int>, 3> sides;  // (id of the neighbour, side)
+      int count = 0;
       for (int k = 0; k < 3; ++k) {
         const int32_t nb = adjacency.neighbor[t][k];
-        // A boundary, or scored from the triangle first in the input's numbering.
-        if (nb == kNone || id(nb) < id(static_cast<int32_t>(t))) continue;
-        if (locked[adjacency.topology.edge_of(t, k)]) continue;
+        if (nb != kNone && id(nb) > id(static_cast<int32_t>(t))) sides[count++] = {id(nb), k};
+      }
+      if (count > 1 && sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
+      if (count > 2 && sides[2].first < sides[1].first) {
+        std::swap(sides[1], sides[2]);
+        if (sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
+      }
+      for (int i = 0; i < count; ++i) {
+        const int k = sides[i].second;
+        const int32_t nb = adjacency.neighbor[t][k];
+        if (!locked.empty() && locked[adjacency.topology.edge_of(t, k)]) continue;
         if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
         const auto score =
             quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
         if (score) local.push_back({*score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
-      // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
-      std::sort(local.begin() + first, local.end(),
-                [&](const Candidate& x, const Candidate& y) { return id(x.t1) < id(y.t1); });
     }
     ++blocks_done;
   });
