@@ -6,11 +6,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "field/grid_cell.hpp"
 #include "fixtures.hpp"
 #include "quadify/validation.hpp"
 
@@ -29,6 +31,50 @@ DirectionGrid two_by_two(Point2 d00, Point2 d10, Point2 d01, Point2 d11) {
   grid.spec = {Point2(0, 0), Point2(1, 1), 2, 2};
   grid.directions = {d00, d10, d01, d11};  // row by row: (0,0), (1,0), then (0,1), (1,1)
   return grid;
+}
+
+// grid_cell finds the cell without std::floor: the same cell and parameter, bit for bit, as floor(u) clamped to
+// [0, n − 2] gives, for ratios below, inside, on the lines of and beyond grids of 2, 3 and 100 points, signed zeros,
+// infinities and NaN.
+TEST(GridField, CellIsTheClampedFloorOfTheRatio) {
+  const auto reference = [](double p, double origin, double spacing, int n) {
+    const double ratio = (p - origin) / spacing;
+    const double u = std::isnan(ratio) ? 0.0 : ratio;
+    const int i = static_cast<int>(std::clamp(std::floor(u), 0.0, static_cast<double>(n - 2)));
+    return std::pair<int, double>{i, std::clamp(u - i, 0.0, 1.0)};
+  };
+  std::vector<double> points = {-0.0,
+                                0.0,
+                                -1e-300,
+                                1e-300,
+                                0.5,
+                                1.0,
+                                1.5,
+                                2.0,
+                                97.0,
+                                98.0,
+                                98.5,
+                                99.0,
+                                150.0,
+                                -3.5,
+                                std::nextafter(1.0, 0.0),
+                                std::nextafter(98.0, 0.0),
+                                std::nextafter(98.0, 200.0),
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN(),
+                                1e300,
+                                -1e300};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> anywhere(-10, 110);
+  for (int k = 0; k < 10000; ++k) points.push_back(anywhere(rng));
+  for (const int n : {2, 3, 100})
+    for (const double p : points) {
+      const auto [i, s] = detail::grid_cell(p, 0.0, 1.0, n);
+      const auto [ri, rs] = reference(p, 0.0, 1.0, n);
+      EXPECT_EQ(i, ri) << p << " on " << n << " points";
+      EXPECT_EQ(std::bit_cast<uint64_t>(s), std::bit_cast<uint64_t>(rs)) << p << " on " << n << " points";
+    }
 }
 
 TEST(GridField, BilinearInterpolationInPaperMode) {
