@@ -2,7 +2,9 @@
 // strategies by hand on gmsh meshes. Prints, per strategy, triangles left, mean e_g and e_d, the minimum scaled
 // Jacobian, and the pairing stage's and the whole conversion's time, then each stage's time.
 // QUADIFY_THREADS sets the core's thread count (default: all cores); QUADIFY_SMOOTH=N smooths N iterations,
-// QUADIFY_SMOOTHING=laplacian|guarded (default guarded) says how.
+// QUADIFY_SMOOTHING=laplacian|guarded (default guarded) says how. QUADIFY_SERVER_MEMORY=1 runs with the memory settings
+// of quadify-server (process_memory.hpp: freed memory kept for reuse, huge pages), so that the conversions after the
+// first are timed as a warm server runs them; without it, each conversion pays for fresh pages again.
 // Run: build/bench/pairing_probe MESH [FIELD_SPEC] [WEIGHT] [STRATEGIES, e.g. greedy,repair,optimal]
 #include <cstdio>
 #include <cstdlib>
@@ -10,10 +12,13 @@
 #include <string>
 
 #include "mesh_case.hpp"
+#include "quadify/process_memory.hpp"
 
 using namespace quadify;
 
 int main(int argc, char** argv) {
+  if (const char* server = std::getenv("QUADIFY_SERVER_MEMORY"); server && std::string(server) == "1")
+    quadify::proto::tune_process_memory(argv);
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s MESH [FIELD_SPEC] [WEIGHT] [greedy,repair,optimal]\n", argv[0]);
     return 2;
