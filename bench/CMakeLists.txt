@@ -22,6 +22,11 @@ target_link_libraries(make_mesh PRIVATE quadify_test_fixtures quadify_mesh_io)
 add_executable(pairing_probe pairing_probe.cpp)
 target_link_libraries(pairing_probe PRIVATE quadify_client_lib)
 
+# The CPU time of the planar pipeline's first stages taken apart (docs/PERFORMANCE.md, issue 12's core figures).
+add_executable(stage_cpu stage_cpu.cpp)
+target_include_directories(stage_cpu PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(stage_cpu PRIVATE quadify_client_lib)
+
 # A Lagrangian lower bound (LEMON's weighted blossom, reached through the core's internal wrapper) on what any
 # pairing can reach: proves or fails to prove issue 4's e_g/e_d ceilings unreachable (bench/quality.py).
 add_executable(target_bound target_bound.cpp)
