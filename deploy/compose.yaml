@@ -19,6 +19,7 @@ x-quadify: &quadify
     - --max-inflight-triangles=4000000
     - --max-connection-age=300
     - --max-connection-age-grace=150
+    - --prefault-mb=256
     - --log-level=info
   cpus: 2
   mem_limit: 1g

@@ -14,6 +14,7 @@ add_library(quadify_server_lib
   credentials.cpp
   service.cpp
   server.cpp
+  warm_up.cpp
 )
 target_include_directories(quadify_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_server_lib

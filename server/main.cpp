@@ -3,12 +3,15 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <thread>
 
 #include "quadify/process_memory.hpp"
 #include "server.hpp"
+#include "warm_up.hpp"
 
 int main(int argc, char** argv) {
   quadify::proto::tune_process_memory(argv);
@@ -69,6 +72,12 @@ int main(int argc, char** argv) {
                  "seconds calls on an aged connection may still run")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  size_t prefault_mb = quadify::server::kDefaultPrefaultMb;
+  app.add_option("--prefault-mb", prefault_mb,
+                 "MiB of heap to fault in before health reports SERVING, so that requests up to about that size do not "
+                 "pay for fresh pages (resident from the start; 0: off, SERVING at once)")
+      ->check(CLI::Range(size_t{0}, size_t{1} << 20))
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
@@ -86,12 +95,27 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  quadify::server::WarmUpFunction warm_up;
+  if (prefault_mb > 0) {
+    warm_up = [bytes = prefault_mb << 20] {
+      const auto start = std::chrono::steady_clock::now();
+      const bool touched = quadify::server::prefault_heap(bytes, std::max(1u, std::thread::hardware_concurrency()));
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      if (touched) {
+        spdlog::info("warmed up: {} MiB of heap faulted in, {:.0f} ms; resident {} MiB; SERVING", bytes >> 20, ms,
+                     quadify::server::resident_bytes() >> 20);
+      } else {
+        spdlog::warn("warm-up: cannot allocate {} MiB (--prefault-mb); SERVING without it", bytes >> 20);
+      }
+    };
+  }
   std::string error;
-  auto server = quadify::server::QuadifyServer::start(options, error);
+  auto server = quadify::server::QuadifyServer::start(options, error, &quadify::convert, std::move(warm_up));
   if (!server) {
     spdlog::critical("{}", error);
     return 1;
   }
+  server->wait_until_serving();  // health is NOT_SERVING until then; scripts that wait for the line below get SERVING
   // Scripts read the bound port from this line (useful with --listen HOST:0).
   std::printf("quadify-server listening on port %d\n", server->port());
   std::fflush(stdout);

@@ -27,7 +27,7 @@ void add_connection_arguments(const ServerOptions& options, grpc::ServerBuilder&
 }  // namespace
 
 std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options, std::string& error,
-                                                    ConvertFunction run) {
+                                                    ConvertFunction run, WarmUpFunction warm_up) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
@@ -61,9 +61,17 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
     error = "cannot listen on " + options.listen + " (address in use, or not host:port?)";
     return nullptr;  // the destructor shuts down a server that started on port 0
   }
-  grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
-  health->SetServingStatus("", true);
-  health->SetServingStatus(v1::MeshConverter::service_full_name(), true);
+  if (warm_up) {
+    server->set_serving(false);  // gRPC's default health service answers SERVING for "" until told otherwise
+    // After Shutdown() the health service ignores SetServingStatus: a server stopped while warming up stays
+    // NOT_SERVING.
+    server->warm_up_ = std::thread([raw = server.get(), warm_up = std::move(warm_up)] {
+      warm_up();
+      raw->set_serving(true);
+    });
+  } else {
+    server->set_serving(true);
+  }
   spdlog::info(
       "listening on port {} ({}; {} workers at nice +{}, queue {}, max {} triangles, {} in flight, max message {} MiB)",
       server->port_, describe_security(options.security), config.worker_threads, config.worker_nice, config.max_queue,
@@ -72,10 +80,21 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   return server;
 }
 
+void QuadifyServer::set_serving(bool serving) {
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  health->SetServingStatus("", serving);
+  health->SetServingStatus(v1::MeshConverter::service_full_name(), serving);
+}
+
+void QuadifyServer::wait_until_serving() {
+  if (warm_up_.joinable()) warm_up_.join();
+}
+
 void QuadifyServer::shutdown() {
   if (stopped_ || !server_) return;
   stopped_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
+  wait_until_serving();                          // a warm-up is bounded: let it end
   service_->drain();                             // admitted conversions finish and are answered
   // Nothing of value is left: without a deadline, Shutdown would wait seconds for idle clients to hang up.
   server_->Shutdown(std::chrono::system_clock::now());

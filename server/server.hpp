@@ -4,8 +4,10 @@
 #include <grpcpp/server.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "credentials.hpp"
 #include "service.hpp"
@@ -31,14 +33,21 @@ struct ServerOptions {
   double max_connection_age_grace_s = 300;  // calls still running on an aged connection get this long
 };
 
+// What the server does after it starts listening and before it reports SERVING (warm_up.hpp has quadify-server's).
+using WarmUpFunction = std::function<void()>;
+
 class QuadifyServer {
  public:
   // Starts listening; nullptr and `error` set if the address cannot be bound or a security file is refused.
-  // `run` is the conversion (tests pass one they can hold).
+  // `run` is the conversion (tests pass one they can hold). With a `warm_up`, health answers NOT_SERVING (for the
+  // server and the service) while it runs on a thread of its own, then SERVING; calls that arrive meanwhile are
+  // served. Without one the server is SERVING at once.
   static std::unique_ptr<QuadifyServer> start(const ServerOptions& options, std::string& error,
-                                              ConvertFunction run = &quadify::convert);
+                                              ConvertFunction run = &quadify::convert, WarmUpFunction warm_up = {});
   ~QuadifyServer();
 
+  // Returns once the warm-up is done and health reports SERVING (at once without a warm-up, or after shutdown).
+  void wait_until_serving();
   int port() const { return port_; }
   size_t in_flight() const { return service_->in_flight(); }  // Convert calls admitted and not yet answered
   // Health turns NOT_SERVING, new Convert calls are refused (UNAVAILABLE), admitted ones finish and are answered;
@@ -47,9 +56,11 @@ class QuadifyServer {
 
  private:
   QuadifyServer() = default;
+  void set_serving(bool serving);
 
   std::unique_ptr<ConverterService> service_;
   std::unique_ptr<grpc::Server> server_;  // declared after the service: destroyed before it
+  std::thread warm_up_;                   // joined by wait_until_serving and shutdown
   int port_ = 0;
   bool stopped_ = false;
 };

@@ -56,6 +56,8 @@ spec:
             - --max-connection-age=300
             # calls on an aged connection may run this long: at least the longest conversion
             - --max-connection-age-grace=150
+            # fault in the heap one 1M-triangle call needs before reporting SERVING (README, "Start-up and readiness")
+            - --prefault-mb=256
             - --log-level=info
           ports:
             - name: grpc
@@ -69,11 +71,14 @@ spec:
               cpu: "2"
               memory: 1Gi
           # Kubernetes' own gRPC probes (grpc.health.v1, plaintext). Ready means the converter serves; the server
-          # answers health on gRPC's threads, so a long conversion does not fail the liveness probe.
+          # answers health on gRPC's threads, so a long conversion does not fail the liveness probe. Both names answer
+          # NOT_SERVING until the warm-up (--prefault-mb) is done, a fraction of a second after start: the first
+          # probe, a second in, finds the pod warm, and the Service sends it calls only then.
           readinessProbe:
             grpc:
               port: 50051
               service: quadify.v1.MeshConverter
+            initialDelaySeconds: 1
             periodSeconds: 5
             failureThreshold: 2
             timeoutSeconds: 5

@@ -185,6 +185,9 @@ def check_deployment(deployment):
     largest = int(values["--max-triangles"])
     worst = 240 * min(admitted, threads * largest) + 50 * max(0, admitted - threads * largest) + 64 * 2**20
     assert worst <= memory["limits"], f"the worst admitted load needs about {worst} bytes, the limit is {memory}"
+    # the warm-up's pages are resident from the start (conversions reuse them): they fit in the limit too
+    prefault = int(values["--prefault-mb"]) * 2**20 + 64 * 2**20
+    assert prefault <= memory["limits"], f"--prefault-mb needs about {prefault} bytes resident, the limit is {memory}"
     # drain: the grace period outlasts the calls an aged connection may still run
     grace = pod["terminationGracePeriodSeconds"]
     assert grace > int(values["--max-connection-age-grace"]) >= 120, (grace, values["--max-connection-age-grace"])

@@ -6,6 +6,7 @@ add_executable(server_tests
   worker_pool_test.cpp
   queue_test.cpp
   security_test.cpp
+  warm_up_test.cpp
 )
 target_link_libraries(server_tests PRIVATE quadify_server_lib quadify_test_fixtures GTest::gtest_main)
 gtest_discover_tests(server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

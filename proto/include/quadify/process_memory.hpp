@@ -18,14 +18,20 @@ namespace quadify::proto {
 //  - huge pages for malloc (glibc.malloc.hugetlb=1), which glibc reads only at start-up: when GLIBC_TUNABLES is
 //    unset the process runs itself again with it set (same pid, same arguments). Setting GLIBC_TUNABLES to
 //    anything, even empty, keeps the process as started. With transparent huge pages off it changes nothing.
+// The first of the two (no huge pages, no exec): what quadify-server's warm-up relies on, and its test sets.
 // Must run before any thread starts.
+inline void keep_freed_memory() {
+  mallopt(M_ARENA_MAX, 1);
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+}
+
+// Both. Must run before any thread starts.
 inline void tune_process_memory(char** argv) {
   if (std::getenv("GLIBC_TUNABLES") == nullptr && setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) == 0) {
     execv("/proc/self/exe", argv);  // returns only on failure: then carry on without huge pages
   }
-  mallopt(M_ARENA_MAX, 1);
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, -1);
+  keep_freed_memory();
 }
 
 }  // namespace quadify::proto
