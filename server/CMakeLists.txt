@@ -22,4 +22,4 @@ target_link_libraries(quadify_server_lib
   PRIVATE gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto)
 
 add_executable(quadify-server main.cpp)
-target_link_libraries(quadify-server PRIVATE quadify_server_lib CLI11::CLI11)
+target_link_libraries(quadify-server PRIVATE quadify_server_lib CLI11::CLI11 absl::synchronization)

@@ -1,4 +1,5 @@
 // quadify-server: the MeshConverter gRPC service. Stops gracefully on SIGINT or SIGTERM.
+#include <absl/synchronization/mutex.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,9 @@
 
 int main(int argc, char** argv) {
   quadify::proto::tune_process_memory(argv);
+  // Debian's abseil checks every Mutex acquisition against a lock-order graph (a debug aid on by default in its
+  // build): gRPC takes several locks per call, and the graph showed in the server's profile under small requests.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   quadify::server::ServerOptions options;
   size_t max_message_mb = options.max_message_bytes >> 20;
   std::string log_level = "info";

@@ -36,7 +36,9 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
       options.worker_threads != 0 ? options.worker_threads : std::max(1u, std::thread::hardware_concurrency());
   config.max_triangles = options.max_triangles;
   config.max_response_bytes = std::min<size_t>(options.max_message_bytes, INT32_MAX);
-  config.core_threads = options.core_threads;
+  // 0 (all cores) resolved once here: the core would ask glibc, which reads /sys (three system calls), on every call.
+  config.core_threads = options.core_threads != 0 ? options.core_threads
+                                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   config.max_queue = options.max_queue != 0 ? options.max_queue : 2 * config.worker_threads;
   config.max_inflight_triangles = options.max_inflight_triangles;
   config.worker_nice = options.worker_nice;

@@ -69,8 +69,10 @@ grpc::Status convert_translated(v1::ConvertRequest& request, v1::ConvertResponse
 
 // One line per request, key=value, on one line even when the error lists many faults. A call refused before its
 // request was read (`triangles_in` empty) logs triangles_in=-.
-void log_request(const std::string& id, const std::string& peer, std::optional<uint64_t> triangles_in,
+void log_request(const std::string& id, const grpc::CallbackServerContext& context, std::optional<uint64_t> triangles_in,
                  const v1::ConvertResponse& response, double ms, const grpc::Status& status) {
+  const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
+  if (!spdlog::should_log(level)) return;
   std::string error;
   if (!status.ok()) {
     error = status.error_message().substr(0, 300);
@@ -79,10 +81,9 @@ void log_request(const std::string& id, const std::string& peer, std::optional<u
     }
     error = " error=\"" + error + "\"";
   }
-  const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
   if (response.has_faults()) error = " faults_in_response=" + std::to_string(response.faults().total());
   spdlog::log(level, "convert id={} peer={} triangles_in={} quads_out={} triangles_out={} ms={:.1f} status={}{}", id,
-              peer, triangles_in ? std::to_string(*triangles_in) : "-", response.quads_size() / 4,
+              context.peer(), triangles_in ? std::to_string(*triangles_in) : "-", response.quads_size() / 4,
               response.triangles_size() / 3, ms, code_name(status.error_code()), error);
 }
 
@@ -184,7 +185,9 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
 
   // On a worker: the conversion, unless the call waited past its deadline or was cancelled while queued.
   grpc::Status run() {
-    spdlog::debug("convert id={} started peer={} triangles_in={}", id_, context_->peer(), triangles_);
+    if (spdlog::should_log(spdlog::level::debug)) {  // peer() builds a string: not for a line nobody reads
+      spdlog::debug("convert id={} started peer={} triangles_in={}", id_, context_->peer(), triangles_);
+    }
     const auto deadline = context_->deadline();
     CallState call;
     call.deadline_passed = [deadline] { return std::chrono::system_clock::now() >= deadline; };
@@ -204,7 +207,7 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     if (status.ok()) response_.set_request_id(id_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
     try {
-      log_request(id_, context_->peer(), triangles_read_, response_, ms, status);
+      log_request(id_, *context_, triangles_read_, response_, ms, status);
     } catch (...) {  // a log line is never worth a call
     }
     if (status.ok()) {
