@@ -271,12 +271,21 @@ double direction_error_degrees(const Point2& a, const Point2& b, Averaging avera
   return std::min(angle, period - angle);
 }
 
-std::vector<Point2> field_check_points(const TriMesh& mesh) {
+namespace {
+
+std::vector<Point2> finite_vertices(const TriMesh& mesh, size_t reserve) {
   std::vector<Point2> points;
-  points.reserve(mesh.vertices.size() + 4 * mesh.triangles.size());
+  points.reserve(reserve);
   for (const Point3& v : mesh.vertices) {
     if (v.allFinite()) points.push_back(xy(v));
   }
+  return points;
+}
+
+}  // namespace
+
+std::vector<Point2> field_check_points(const TriMesh& mesh) {
+  std::vector<Point2> points = finite_vertices(mesh, mesh.vertices.size() + 4 * mesh.triangles.size());
   const size_t n = mesh.vertices.size();
   for (const auto& t : mesh.triangles) {
     if (t[0] >= n || t[1] >= n || t[2] >= n) continue;
@@ -376,7 +385,12 @@ bool make_field_options(const FieldSpec& spec, const TriMesh& mesh, Averaging av
     case FieldKind::kUniform:
     case FieldKind::kCircular:
     case FieldKind::kRadial: {
-      AnalyticGrid grid = analytic_grid(spec, field_check_points(mesh), averaging);
+      // A uniform field's grid needs only the box of the check points, which the finite vertices span (the others
+      // are means of them): not four points a triangle gathered (72 MB and about 40 ms for 1M triangles).
+      AnalyticGrid grid = analytic_grid(
+          spec,
+          spec.kind == FieldKind::kUniform ? finite_vertices(mesh, mesh.vertices.size()) : field_check_points(mesh),
+          averaging);
       if (grid.warning) notes.push_back(*grid.warning);
       out.source = FieldSource::kGrid;
       out.grid = std::move(grid.grid);

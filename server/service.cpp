@@ -69,8 +69,9 @@ grpc::Status convert_translated(v1::ConvertRequest& request, v1::ConvertResponse
 
 // One line per request, key=value, on one line even when the error lists many faults. A call refused before its
 // request was read (`triangles_in` empty) logs triangles_in=-.
-void log_request(const std::string& id, const grpc::CallbackServerContext& context, std::optional<uint64_t> triangles_in,
-                 const v1::ConvertResponse& response, double ms, const grpc::Status& status) {
+void log_request(const std::string& id, const grpc::CallbackServerContext& context,
+                 std::optional<uint64_t> triangles_in, const v1::ConvertResponse& response, double ms,
+                 const grpc::Status& status) {
   const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::info;
   if (!spdlog::should_log(level)) return;
   std::string error;
