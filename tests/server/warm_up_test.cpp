@@ -21,6 +21,15 @@
 #include "requests.hpp"
 #include "server.hpp"
 
+// Sanitizers bring their own allocator (a freed block waits in a quarantine), which mallopt does not reach.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define QUADIFY_OWN_ALLOCATOR 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define QUADIFY_OWN_ALLOCATOR 1
+#endif
+#endif
+
 namespace quadify::server {
 namespace {
 
@@ -40,6 +49,9 @@ long faults_touching(size_t bytes, char*& block) {
 }
 
 TEST(PrefaultHeap, LaterAllocationsReuseItsPagesAndFreshOnesFault) {
+#ifdef QUADIFY_OWN_ALLOCATOR
+  GTEST_SKIP() << "a sanitizer's allocator does not reuse freed memory as glibc's does";
+#endif
   proto::keep_freed_memory();  // what quadify-server sets first thing (the test process has no other use for the
                                // default)
   constexpr size_t kMiB = size_t{1} << 20;
