@@ -36,21 +36,22 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
   return {apex, from, other, to};
 }
 
-std::optional<double> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
-                                 int32_t t1, double cos_max_warp) {
+std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
+                                    int32_t t1, double cos_max_warp) {
   if (field.is_planar()) {
     const Quad q = {xy(q3[0]), xy(q3[1]), xy(q3[2]), xy(q3[3])};
     const double e_g = geometric_irregularity(q);
     if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
     const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
-    return (1 - weight) * e_g + weight * e_d;  // eq. 8
+    return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
   if (warp_exceeds(q3, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
   const SurfaceQuad q = surface_quad(q3);
   const double e_g = geometric_irregularity(q.in_plane);
   if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
   const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
-  return std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+  return QuadScore{std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum, e_g,
+                   e_d};
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
@@ -84,7 +85,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
         const auto score =
             quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
-        if (score) local.push_back({*score, static_cast<Index>(t), static_cast<Index>(nb)});
+        if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
       }
       // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
       std::sort(local.begin() + first, local.end(),

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "fixtures.hpp"
+#include "quadify/field/field_options.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/validation.hpp"
 
@@ -171,6 +172,48 @@ TEST(Pairing, QuadOfStartsAtTheApexAndRunsCounterClockwise) {
   // Side 2 of triangle 0 runs 2 → 0; its apex is 1; the neighbour's other vertex is 3.
   const auto q = quad_of(mesh, 0, 2, 1);
   EXPECT_EQ(q, (std::array<Index, 4>{1, 2, 3, 0}));
+}
+
+// quad_score's e_g and e_d are eq. 6 and eq. 7 of the quad as quality.hpp computes them (a grid field read at the
+// centroid, a surface in its best-fit plane), and its score eq. 8 of them; e_d is not computed at a = 0.
+TEST(Pairing, QuadScoreGivesTheEquationSixAndSevenTermsOfItsScore) {
+  const std::array<Point3, 4> flat = {Point3(0, 0, 0), Point3(2, 0.1, 0), Point3(2.2, 1.3, 0), Point3(-0.1, 1, 0)};
+  const DirectionField field = testing::uniform_field(20);
+  const Quad q = {xy(flat[0]), xy(flat[1]), xy(flat[2]), xy(flat[3])};
+  const double e_g = geometric_irregularity(q), e_d = directionality_error(q, field.direction_at(quad_centroid(q)));
+  ASSERT_GT(e_g, 0.01);
+  ASSERT_GT(e_d, 0.01);
+  for (const double a : {0.25, 1.0}) {
+    const auto s = quad_score(flat, field, a, 0, 1, -2.0);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_EQ(s->e_g, e_g);
+    EXPECT_EQ(s->e_d, e_d);
+    EXPECT_EQ(s->score, (1 - a) * e_g + a * e_d);
+  }
+  const auto geometric = quad_score(flat, field, 0.0, 0, 1, -2.0);
+  ASSERT_TRUE(geometric.has_value());
+  EXPECT_EQ(geometric->e_g, e_g);
+  EXPECT_EQ(geometric->e_d, 0.0);
+  // Off the plane: the same quad tilted about the x axis, read in its best-fit plane.
+  TriMesh sheet;
+  sheet.vertices = {Point3(0, 0, 0), Point3(2, 0.1, 0.05), Point3(2.2, 1.3, 1), Point3(-0.1, 1, 0.7)};
+  sheet.triangles = {{0, 1, 3}, {1, 2, 3}};
+  MeshCheck check = validate_and_orient(sheet);
+  ASSERT_TRUE(check.status.is_ok()) << check.status.message();
+  MeshField surface_field;
+  FieldOptions options;
+  options.source = FieldSource::kDirection;
+  options.direction = Point3(1, 0.2, 0.1);
+  ASSERT_TRUE(build_field(sheet, check.adjacency, options, {}, 1, surface_field).is_ok());
+  const FieldView view(surface_field, sheet);
+  const std::array<Point3, 4> tilted = corners3(sheet.vertices, std::array<Index, 4>{0, 1, 2, 3});
+  const SurfaceQuad sq = surface_quad(tilted);
+  const auto s = quad_score(tilted, view, 0.5, 0, 1, -2.0);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->e_g, geometric_irregularity(sq.in_plane));
+  EXPECT_EQ(s->e_d, directionality_error(sq, view, 0, 1));
+  EXPECT_GT(s->e_d, 0.0);
+  EXPECT_EQ(s->score, std::round((0.5 * s->e_g + 0.5 * s->e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum);
 }
 
 TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {

@@ -30,13 +30,20 @@ struct Candidate {
 // vertex of t opposite the shared side.
 std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
 
+// Eq. 8's score of a quad and the two figures it is made of: e_g (eq. 6) and e_d (eq. 7), as the metrics compute
+// them for the same quad (e_d is computed only for a > 0: with a = 0 it is 0 here).
+struct QuadScore {
+  double score;  // e = (1 − a)·e_g + a·e_d (a surface's rounded to kSurfaceScoreQuantum)
+  double e_g, e_d;
+};
+
 // Eq. 8's score e = (1 − a)·e_g + a·e_d of the quad with corners `q` (counter-clockwise) made of the triangles
 // t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone: a quad of t0 alone), which the field is read
 // on; nullopt where it is no candidate: not strictly convex, or (on a surface) warped beyond the angle whose cosine
 // is `cos_max_warp` (warp_exceeds). A planar field reads q's (x, y); a surface field, q in its best-fit plane, the
 // score rounded to kSurfaceScoreQuantum. What score_candidates gives each pair.
-std::optional<double> quad_score(const std::array<Point3, 4>& q, const FieldView& field, double weight, int32_t t0,
-                                 int32_t t1, double cos_max_warp);
+std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldView& field, double weight, int32_t t0,
+                                    int32_t t1, double cos_max_warp);
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.

@@ -227,7 +227,7 @@ class Flipper {
     const auto q = quad_across(tri, s, t, m);
     if (!q) return kNoQuad;
     const auto score = quad_score(*q, field_, weight_, static_cast<int32_t>(t), m, cos_candidate_warp_);
-    return score ? *score : kNoQuad;
+    return score ? score->score : kNoQuad;
   }
 
   // At most score_across's value, and cheaper (planar only): kNoQuad where the quad has a corner that does not turn
