@@ -1,7 +1,8 @@
 // The stages of issue 9's speed figure that differ between a surface and a planar mesh of the same numbering
 // (curved_speed's flat sheet and saddle), one at a time on one thread, so that CPU time is the stage's work.
 // Run: build/bench/surface_stages --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
-//   (args: triangles, shape 0 flat / 1 saddle, field 0 direction (cos 30°, sin 30°, 0) / 1 boundary). With the
+//   (args: triangles, shape 0 flat / 1 saddle, field 0 direction (cos 30°, sin 30°, 0) / 1 boundary, and for
+//   scoring and the metrics whether scoring keeps the candidates' e_g and e_d for the metrics). With the
 //   memory settings quadify-server and quadify run with (process_memory.hpp), as curved_speed's `reuse`: the
 //   stages' arrays are not page-faulted in afresh by every iteration.
 #include <benchmark/benchmark.h>
@@ -34,6 +35,7 @@ struct Prepared {
   std::vector<Candidate> sorted;
   Pairing greedy;
   QuadMesh dominant;
+  std::vector<QuadFigures> scored;  // of dominant's quads, kept by scoring (the pipeline's metrics read them)
 };
 
 const Prepared& prepared(int64_t triangles, bool curved, bool boundary_field) {
@@ -59,10 +61,12 @@ const Prepared& prepared(int64_t triangles, bool curved, bool boundary_field) {
   }
   if (!build_field(p.mesh, p.adjacency, options, {}, 1, p.field).is_ok()) std::abort();
   p.view = std::make_unique<FieldView>(p.field, p.mesh, 1);
-  score_candidates(p.mesh, p.adjacency, *p.view, 0.5, p.sorted, {}, 1, 30);
+  std::vector<QuadFigures> by_edge;
+  score_candidates(p.mesh, p.adjacency, *p.view, 0.5, p.sorted, {}, 1, 30, {}, &by_edge);
   sort_candidates(p.sorted);
   p.greedy = pair_greedy(p.mesh.triangles.size(), p.sorted);
   p.dominant = assemble(p.mesh, p.adjacency, p.greedy, {}, 1);
+  p.scored = quad_figures(p.dominant, p.adjacency, by_edge, 1);
   return p;
 }
 
@@ -81,9 +85,25 @@ void BM_Validate(benchmark::State& state) {
   label(state);
 }
 
+// Scoring with and without keeping each candidate's e_g and e_d for the metrics (figures 1 / 0).
+void BM_Scoring(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0), state.range(1), state.range(2));
+  std::vector<Candidate> candidates;
+  std::vector<QuadFigures> by_edge;
+  for (auto _ : state) {
+    score_candidates(p.mesh, p.adjacency, *p.view, 0.5, candidates, {}, 1, 30, {}, state.range(3) ? &by_edge : nullptr);
+    benchmark::DoNotOptimize(candidates.data());
+  }
+  label(state);
+}
+
+// The metrics computing every figure (scored 0), and taking the quads' e_g and e_d from scoring (scored 1: the
+// pipeline's path for the quads it scored).
 void BM_Metrics(benchmark::State& state) {
   const Prepared& p = prepared(state.range(0), state.range(1), state.range(2));
-  for (auto _ : state) benchmark::DoNotOptimize(compute_metrics(p.dominant, *p.view, 1));
+  const std::span<const QuadFigures> scored =
+      state.range(3) ? std::span<const QuadFigures>(p.scored) : std::span<const QuadFigures>();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_metrics(p.dominant, *p.view, 1, {}, scored));
   label(state);
 }
 
@@ -101,7 +121,12 @@ void BM_Repair(benchmark::State& state) {
       ->ArgNames({"triangles", "saddle", "boundary"}) \
       ->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Validate)->Args({1'000'000, 0, 0})->Args({1'000'000, 1, 0})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Metrics) CASES;
+#define CASES_WITH_FIGURES                                       \
+  ->ArgsProduct({{1'000'000}, {0, 1}, {0, 1}, {0, 1}})           \
+      ->ArgNames({"triangles", "saddle", "boundary", "figures"}) \
+      ->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Scoring) CASES_WITH_FIGURES;
+BENCHMARK(BM_Metrics) CASES_WITH_FIGURES;
 BENCHMARK(BM_Repair) CASES;
 
 }  // namespace

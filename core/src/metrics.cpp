@@ -12,7 +12,7 @@
 
 namespace quadify {
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads,
-                        std::span<const uint32_t> quad_position) {
+                        std::span<const uint32_t> quad_position, std::span<const QuadFigures> scored) {
   Metrics m;
   m.quads = mesh.quads.size();
   m.triangles = mesh.triangles.size();
@@ -41,15 +41,22 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       const auto q3 = corners3(V, idx);
       // The field on the quad's source triangles (a surface field: none, not measured; a grid needs none).
       const auto source = i < mesh.quad_sources.size() ? mesh.quad_sources[i] : std::array<int32_t, 2>{kNone, kNone};
+      // Scoring's figures of this quad, if it kept them: the ones computed below, bit for bit.
+      const bool carried = i < scored.size() && !std::isnan(scored[i].e_g);
       double e_g, e_d, sj;
       if (planar) {
         const Quad q = corners(V, idx);
-        e_g = geometric_irregularity(q);
-        e_d = quad_centroid(q).allFinite() && (field.is_grid() || source[0] != kNone)
-                  ? directionality_error(q, field.in_plane(q, source[0], source[1]))
-                  : std::numeric_limits<double>::quiet_NaN();
+        const bool has_direction = quad_centroid(q).allFinite() && (field.is_grid() || source[0] != kNone);
+        e_g = carried ? scored[i].e_g : geometric_irregularity(q);
+        e_d = !has_direction ? std::numeric_limits<double>::quiet_NaN()
+              : carried      ? scored[i].e_d
+                             : directionality_error(q, field.in_plane(q, source[0], source[1]));
         sj = scaled_jacobian(q);
-      } else {  // in the quad's best-fit plane
+      } else if (carried) {
+        e_g = scored[i].e_g;
+        e_d = scored[i].e_d;
+        sj = surface_scaled_jacobian(q3, quad_normal(q3));  // the normal of the frame scoring read it in
+      } else {                                              // in the quad's best-fit plane
         const SurfaceQuad q = surface_quad(q3);
         e_g = geometric_irregularity(q.in_plane);
         e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])

@@ -10,6 +10,7 @@
 #include "parallel.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "radix_sort.hpp"
+#include "release.hpp"
 
 namespace quadify {
 namespace {
@@ -56,12 +57,17 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
-                      std::span<const Index> input_triangle) {
+                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
   const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
+  if (figures) {  // every interior edge is written below (by its first triangle); a boundary edge never read
+    figures->clear();
+    figures->resize(adjacency.topology.edges.size());
+  }
+  constexpr QuadFigures kNoCandidate = {std::numeric_limits<double>::quiet_NaN(), 0.0};
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
   std::atomic<bool> stop{false};
   std::atomic<size_t> blocks_done{0};
@@ -80,12 +86,16 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         const int32_t nb = adjacency.neighbor[t][k];
         // A boundary, or scored from the triangle first in the input's numbering.
         if (nb == kNone || id(nb) < id(static_cast<int32_t>(t))) continue;
-        if (locked[adjacency.topology.edge_of(t, k)]) continue;
-        if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
+        const auto edge = static_cast<size_t>(adjacency.topology.edge_of(t, k));
+        if (locked[edge] || (has_regions && mesh.regions[t] != mesh.regions[nb])) {
+          if (figures) (*figures)[edge] = kNoCandidate;
+          continue;
+        }
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
         const auto score =
             quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
         if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
+        if (figures) (*figures)[edge] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
       }
       // Candidates of one triangle by neighbour, so that the order is (t0, t1) throughout.
       std::sort(local.begin() + first, local.end(),
@@ -101,7 +111,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     out.reserve(total);
     for (auto& b : per_block) {
       out.insert(out.end(), b.begin(), b.end());
-      b = {};
+      detail::release(b);
     }
     return true;
   }
@@ -210,6 +220,21 @@ QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pair
         if (has_regions) out.quad_regions[q] = mesh.regions[t];
         ++q;
       }
+    }
+  });
+  return out;
+}
+
+std::vector<QuadFigures> quad_figures(const QuadMesh& assembled, const TriAdjacency& adjacency,
+                                      const std::vector<QuadFigures>& by_edge, int threads) {
+  std::vector<QuadFigures> out(assembled.quads.size());
+  detail::for_each_block(out.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const auto [t, m] = assembled.quad_sources[i];  // t: the triangle the quad was formed (and scored) from
+      int side = 0;
+      while (side < 3 && adjacency.neighbor[t][side] != m) ++side;  // assemble's side
+      out[i] = side < 3 ? by_edge[static_cast<size_t>(adjacency.topology.edge_of(static_cast<size_t>(t), side))]
+                        : QuadFigures{std::numeric_limits<double>::quiet_NaN(), 0.0};
     }
   });
   return out;

@@ -15,6 +15,7 @@
 #include "quadify/split.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
+#include "release.hpp"
 #include "spatial_order.hpp"
 
 namespace quadify {
@@ -171,7 +172,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
   add_validation_warnings(check, result.warnings);
-  if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
+  if (ordered)
+    detail::release(input.triangles);  // the renumbered mesh has them (oriented); the rest is kept for the output
   TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   const size_t input_tagged_edges = mesh.tagged_edges.size();
   if (!check.planar) {  // feature edges are kept as tagged edges are
@@ -217,9 +219,14 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   const FieldView field_view(field, mesh, options.threads);
   clock.lap(Stage::kField);
 
+  // The metrics take each quad's e_g and e_d from scoring when the quads they measure are the ones scored (no
+  // split or smoothing after assembly) and scoring computed both (a > 0).
+  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
+  const bool keep_figures = !post_processed && options.weight > 0;
+  std::vector<QuadFigures> figures_by_edge;
   std::vector<Candidate> candidates;
   if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
-                        options.max_dihedral_deg, input_triangle))
+                        options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates, options.threads);
@@ -229,7 +236,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   PairingResult paired = strategy->run(
       {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
-  candidates = {};
+  detail::release(candidates);
   const size_t dropped = paired.all_candidates
                              ? 0
                              : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads,
@@ -242,9 +249,13 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   clock.lap(Stage::kPairing);
 
   const bool on_surface = !check.planar;
-  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
   paired = {};
+  std::vector<QuadFigures> scored;  // of dominant's quads
+  if (keep_figures) {
+    scored = quad_figures(dominant, adjacency, figures_by_edge, options.threads);
+    detail::release(figures_by_edge);
+  }
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
@@ -275,8 +286,9 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   adjacency = {};  // the metrics build the result's own edges: the peak is lower without the input's
   // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
-  result.metrics = ordered && !post_processed ? compute_metrics(dominant, field_view, options.threads, quad_position)
-                                              : compute_metrics(result.mesh, field_view, options.threads);
+  result.metrics = ordered && !post_processed
+                       ? compute_metrics(dominant, field_view, options.threads, quad_position, scored)
+                       : compute_metrics(result.mesh, field_view, options.threads, {}, scored);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;

@@ -61,6 +61,10 @@ TangentFrame quad_frame(const std::array<Point3, 4>& q) {
   return frame_of_plane((q[0] + q[1] + q[2] + q[3]) / 4, polygon_normal(q), q[1] - q[0]);
 }
 
+Point3 quad_normal(const std::array<Point3, 4>& q) {
+  return in_xy_plane_facing_up(q) ? Point3(Point3::UnitZ()) : polygon_normal(q);
+}
+
 std::vector<Point3> triangle_normals(const TriMesh& mesh, int threads) {
   std::vector<Point3> normals(mesh.triangles.size());
   detail::for_each_block(normals.size(), threads, [&](size_t, size_t begin, size_t end) {

@@ -7,10 +7,13 @@
 #include <cstdint>
 
 #include "fixtures.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/pairing_strategy.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
+#include "surface_meshes.hpp"
 
 namespace quadify {
 namespace {
@@ -127,6 +130,149 @@ TEST(Metrics, MaxWarpIsTheLargestWarpOfAnyQuadOnEveryThreadCount) {
     EXPECT_EQ(std::bit_cast<uint64_t>(compute_metrics(r.mesh, view, threads).max_warp_deg),
               std::bit_cast<uint64_t>(expected))
         << threads << " threads";
+  }
+}
+
+// Every figure of two Metrics, bit for bit.
+void expect_same_metrics(const Metrics& a, const Metrics& b, const std::string& label) {
+  const auto bits = [](double x) { return std::bit_cast<uint64_t>(x); };
+  EXPECT_EQ(a.quads, b.quads) << label;
+  EXPECT_EQ(a.triangles, b.triangles) << label;
+  EXPECT_EQ(a.vertices, b.vertices) << label;
+  EXPECT_EQ(bits(a.mean_e_g), bits(b.mean_e_g)) << label;
+  EXPECT_EQ(bits(a.mean_e_d), bits(b.mean_e_d)) << label;
+  EXPECT_EQ(bits(a.e_t), bits(b.e_t)) << label;
+  EXPECT_EQ(bits(a.e_t_interior), bits(b.e_t_interior)) << label;
+  EXPECT_EQ(bits(a.max_e_g), bits(b.max_e_g)) << label;
+  EXPECT_EQ(bits(a.min_scaled_jacobian), bits(b.min_scaled_jacobian)) << label;
+  EXPECT_EQ(a.inverted_elements, b.inverted_elements) << label;
+  EXPECT_EQ(a.unmeasured_elements, b.unmeasured_elements) << label;
+  EXPECT_EQ(bits(a.max_warp_deg), bits(b.max_warp_deg)) << label;
+  EXPECT_EQ(bits(a.max_aspect_ratio), bits(b.max_aspect_ratio)) << label;
+}
+
+struct FieldCase {
+  std::string name;
+  TriMesh mesh;
+  FieldOptions field;
+};
+
+// Planar meshes (the perturbed grids and gmsh meshes of the fixtures) with a uniform and the boundary field, and
+// surfaces (a saddle, a cylinder patch, a sphere cap, a sheet bent along a crease) with a direction and the boundary
+// field.
+std::vector<FieldCase> planar_and_surface_cases() {
+  FieldOptions uniform, boundary, direction;
+  uniform.source = FieldSource::kGrid;
+  uniform.grid = testing::uniform_grid(30);
+  direction.source = FieldSource::kDirection;
+  direction.direction = Point3(std::cos(0.5), std::sin(0.5), 0.2);
+  std::vector<FieldCase> cases;
+  for (const auto& [name, mesh] : testing::irregular_meshes()) {
+    cases.push_back({name + ", uniform", mesh, uniform});
+    cases.push_back({name + ", boundary", mesh, boundary});
+  }
+  TriMesh saddle = testing::perturbed_grid(30, 30, 0.2, 5);
+  for (Point3& p : saddle.vertices) {
+    const double u = p.x() / 15 - 1, v = p.y() / 15 - 1;
+    p.z() = 7.5 * (u * u - v * v);
+  }
+  const std::vector<std::pair<std::string, TriMesh>> surfaces = {
+      {"saddle", saddle},
+      {"cylinder", testing::cylinder_patch(24, 10, 3, 2.5, 4)},
+      {"sphere cap", testing::sphere_cap(24, 8, 2, 1.2)},
+      {"bent sheet", testing::bent_sheet(12, 8, M_PI / 2)}};
+  for (const auto& [name, mesh] : surfaces) {
+    cases.push_back({name + ", direction", mesh, direction});
+    cases.push_back({name + ", boundary", mesh, boundary});
+  }
+  return cases;
+}
+
+// The e_g and e_d scoring keeps for the metrics (score_candidates' figures, picked per quad by quad_figures) are
+// the ones the metrics compute for the quads assembly forms, bit for bit, with all three pairings on planar and
+// surface meshes; and the metrics given them are the metrics computing them, except when one figure is off.
+TEST(Metrics, FiguresKeptByScoringAreTheOnesTheMetricsCompute) {
+  for (const FieldCase& c : planar_and_surface_cases()) {
+    TriMesh mesh = c.mesh;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok()) << c.name << ": " << check.status.message();
+    if (!check.planar) {
+      const auto features = feature_edges(check.adjacency, triangle_normals(mesh), 30);
+      mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
+    }
+    MeshField field;
+    ASSERT_TRUE(build_field(mesh, check.adjacency, c.field, {}, 1, field).is_ok()) << c.name;
+    const FieldView view(field, mesh);
+    std::vector<Candidate> sorted;
+    std::vector<QuadFigures> by_edge;
+    ASSERT_TRUE(score_candidates(mesh, check.adjacency, view, 0.5, sorted, {}, 2, 30, {}, &by_edge));
+    sort_candidates(sorted);
+    for (const PairingStrategyInfo& strategy : pairing_strategies()) {
+      const std::string label = c.name + ", " + std::string(strategy.name);
+      const RunControl control;
+      const Pairing pairing = strategy.run({mesh, check.adjacency, sorted, 2.0, control, 2}).pairing;
+      const QuadMesh quads = assemble(mesh, check.adjacency, pairing, {}, 2);
+      ASSERT_GT(quads.quads.size(), 10u) << label;
+      const std::vector<QuadFigures> scored = quad_figures(quads, check.adjacency, by_edge, 2);
+      ASSERT_EQ(scored.size(), quads.quads.size()) << label;
+      // Each quad's figures computed again, as the metrics compute them: planar in (x, y), a surface's quad in its
+      // best-fit plane.
+      for (size_t i = 0; i < quads.quads.size(); ++i) {
+        const auto q3 = corners3(quads.vertices, quads.quads[i]);
+        const auto [t0, t1] = quads.quad_sources[i];
+        double e_g, e_d;
+        if (check.planar) {
+          const Quad q = corners(quads.vertices, quads.quads[i]);
+          e_g = geometric_irregularity(q);
+          e_d = directionality_error(q, view.in_plane(q, t0, t1));
+        } else {
+          const SurfaceQuad q = surface_quad(q3);
+          e_g = geometric_irregularity(q.in_plane);
+          e_d = directionality_error(q, view, t0, t1);
+        }
+        ASSERT_EQ(std::bit_cast<uint64_t>(scored[i].e_g), std::bit_cast<uint64_t>(e_g)) << label << " quad " << i;
+        ASSERT_EQ(std::bit_cast<uint64_t>(scored[i].e_d), std::bit_cast<uint64_t>(e_d)) << label << " quad " << i;
+      }
+      const Metrics computed = compute_metrics(quads, view, 2);
+      expect_same_metrics(compute_metrics(quads, view, 2, {}, scored), computed, label);
+      // The metrics do read them: one quad's e_g or e_d off by a thousandth moves the mean.
+      std::vector<QuadFigures> off = scored;
+      off[off.size() / 2].e_g += 1e-3;
+      EXPECT_NE(compute_metrics(quads, view, 2, {}, off).mean_e_g, computed.mean_e_g) << label;
+      off = scored;
+      off[off.size() / 3].e_d += 1e-3;
+      EXPECT_NE(compute_metrics(quads, view, 2, {}, off).mean_e_d, computed.mean_e_d) << label;
+    }
+  }
+}
+
+// A conversion's metrics (taken from scoring where nothing changes the quads after it) are the ones computed afresh
+// from its result, bit for bit, on planar meshes (converted in spatial order) and surfaces, with every pairing, and
+// with the split and smoothing (which measure the result).
+TEST(Metrics, AConversionsMetricsAreTheMetricsOfItsResult) {
+  for (const FieldCase& c : planar_and_surface_cases()) {
+    for (const PairingStrategyInfo& strategy : pairing_strategies()) {
+      for (const int post : {0, 1, 2}) {  // none, the all-quad split, smoothing
+        ConvertOptions options;
+        options.field = c.field;
+        options.pairing = strategy.strategy;
+        options.threads = 2;
+        options.all_quad = post == 1;
+        options.smoothing_iterations = post == 2 ? 3 : 0;
+        const std::string label = c.name + ", " + std::string(strategy.name) + ", post " + std::to_string(post);
+        const ConvertResult r = convert(c.mesh, options);
+        ASSERT_TRUE(r.status.is_ok()) << label << ": " << r.status.message();
+        TriMesh checked = c.mesh;
+        MeshCheck check = validate_and_orient(checked);
+        if (!check.planar) {
+          const auto features = feature_edges(check.adjacency, triangle_normals(checked), options.max_dihedral_deg);
+          checked.tagged_edges.insert(checked.tagged_edges.end(), features.begin(), features.end());
+        }
+        MeshField field;
+        ASSERT_TRUE(build_field(checked, check.adjacency, options.field, {}, 1, field).is_ok()) << label;
+        expect_same_metrics(r.metrics, compute_metrics(r.mesh, FieldView(field, checked), 1), label);
+      }
+    }
   }
 }
 

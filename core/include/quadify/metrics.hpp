@@ -7,6 +7,7 @@
 #include "quadify/field/direction_field.hpp"
 #include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
+#include "quadify/quality.hpp"
 
 namespace quadify {
 
@@ -36,7 +37,9 @@ struct Metrics {
 // in its own plane. Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
 // `quad_position` (empty: the mesh's order) is each quad's place in the order the means are summed in: the figures
 // of a renumbered mesh given the positions of its quads in the original are the original's, bit for bit.
+// `scored` (empty: computed here) is each quad's e_g and e_d as scoring computed them for it (pairing.hpp's
+// quad_figures: the same bits), NaN e_g where not: those are computed here.
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0,
-                        std::span<const uint32_t> quad_position = {});
+                        std::span<const uint32_t> quad_position = {}, std::span<const QuadFigures> scored = {});
 
 }  // namespace quadify

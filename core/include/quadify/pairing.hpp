@@ -54,10 +54,13 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldV
 // `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 and
 // the order are then the input's, and each quad is formed from t0, so that the candidates and their scores are the
 // ones the input itself would give (renumbered).
+// `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
+// (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
+// has it). Read only through quad_figures.
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
                       double max_warp_deg = std::numeric_limits<double>::infinity(),
-                      std::span<const Index> input_triangle = {});
+                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr);
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.
@@ -82,5 +85,13 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it.
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
                   std::span<const Index> input_triangle = {}, int threads = 0);
+
+// The figures scoring kept (score_candidates' `figures`, on the same mesh and adjacency) of each quad of `assembled`
+// (assemble's), in its order: the bits compute_metrics would compute, since assembly forms each quad with quad_of
+// from the triangle and side scoring formed it from (with a > 0: scoring computes no e_d at a = 0). e_g is NaN for a
+// quad that was no candidate (a strategy's pair drop_invalid_pairs keeps); the metrics compute its figures.
+// Runs on up to `threads` threads (0: all cores).
+std::vector<QuadFigures> quad_figures(const QuadMesh& assembled, const TriAdjacency& adjacency,
+                                      const std::vector<QuadFigures>& by_edge, int threads = 0);
 
 }  // namespace quadify

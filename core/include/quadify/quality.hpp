@@ -12,6 +12,11 @@
 
 namespace quadify {
 
+// Eq. 6 and 7 of one quad, as scoring computed them (pairing.hpp's QuadScore) for the metrics to average.
+struct QuadFigures {
+  double e_g, e_d;
+};
+
 // Eq. 6: 1 − √2·r/R; 0 for a square, 1 for a non-convex or degenerate quad.
 double geometric_irregularity(const Quad& q);
 // Eq. 7 with d a unit vector (N × d is d turned +90°); 0 for edges along d or N × d, 1 at 45°.

@@ -61,6 +61,8 @@ Point3 polygon_normal(const std::array<Point3, N>& p) {
 // corners' mean): the plane itself (is_xy) for corners at one z whose normal is +z.
 TangentFrame triangle_frame(const Point3& a, const Point3& b, const Point3& c);
 TangentFrame quad_frame(const std::array<Point3, 4>& q);
+// quad_frame(q).n without the frame's tangents.
+Point3 quad_normal(const std::array<Point3, 4>& q);
 
 // The corners of an element in space, and in a frame.
 template <typename Index, size_t N>
