@@ -2,7 +2,8 @@
 // (curved_speed's flat sheet and saddle), one at a time on one thread, so that CPU time is the stage's work.
 // Run: build/bench/surface_stages --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //   (args: triangles, shape 0 flat / 1 saddle, field 0 direction (cos 30°, sin 30°, 0) / 1 boundary, and for
-//   scoring and the metrics whether scoring keeps the candidates' e_g and e_d for the metrics). With the
+//   scoring whether it keeps the candidates' e_g and e_d for the metrics, for the metrics what they take from
+//   scoring and pairing). With the
 //   memory settings quadify-server and quadify run with (process_memory.hpp), as curved_speed's `reuse`: the
 //   stages' arrays are not page-faulted in afresh by every iteration.
 #include <benchmark/benchmark.h>
@@ -97,13 +98,20 @@ void BM_Scoring(benchmark::State& state) {
   label(state);
 }
 
-// The metrics computing every figure (scored 0), and taking the quads' e_g and e_d from scoring (scored 1: the
-// pipeline's path for the quads it scored).
+// The metrics computing every figure (known 0); taking the quads' e_g and e_d from scoring (known 1); and also the
+// node degrees from the pairing (known 2, paired_node_degrees timed with them: the pipeline's path for the quads it
+// scored).
 void BM_Metrics(benchmark::State& state) {
   const Prepared& p = prepared(state.range(0), state.range(1), state.range(2));
-  const std::span<const QuadFigures> scored =
-      state.range(3) ? std::span<const QuadFigures>(p.scored) : std::span<const QuadFigures>();
-  for (auto _ : state) benchmark::DoNotOptimize(compute_metrics(p.dominant, *p.view, 1, {}, scored));
+  for (auto _ : state) {
+    if (state.range(3) == 2) {
+      const NodeDegrees degrees = paired_node_degrees(p.mesh, p.adjacency, p.greedy.mate);
+      benchmark::DoNotOptimize(compute_metrics(p.dominant, *p.view, 1, {}, {p.scored, &degrees}));
+    } else {
+      const FromPairing known{state.range(3) ? std::span<const QuadFigures>(p.scored) : std::span<const QuadFigures>()};
+      benchmark::DoNotOptimize(compute_metrics(p.dominant, *p.view, 1, {}, known));
+    }
+  }
   label(state);
 }
 
@@ -126,7 +134,10 @@ BENCHMARK(BM_Validate)->Args({1'000'000, 0, 0})->Args({1'000'000, 1, 0})->Unit(b
       ->ArgNames({"triangles", "saddle", "boundary", "figures"}) \
       ->Unit(benchmark::kMillisecond)
 BENCHMARK(BM_Scoring) CASES_WITH_FIGURES;
-BENCHMARK(BM_Metrics) CASES_WITH_FIGURES;
+BENCHMARK(BM_Metrics)
+    ->ArgsProduct({{1'000'000}, {0, 1}, {0, 1}, {0, 1, 2}})
+    ->ArgNames({"triangles", "saddle", "boundary", "known"})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Repair) CASES;
 
 }  // namespace

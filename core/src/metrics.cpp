@@ -11,8 +11,46 @@
 #include "quadify/quality.hpp"
 
 namespace quadify {
+namespace {
+
+// Eq. 12's node figures of a mesh's edges (build_edge_topology).
+NodeDegrees node_degrees(size_t vertex_count, const EdgeTopology& topo, int threads) {
+  NodeDegrees nodes{std::vector<uint32_t>(vertex_count, 0), std::vector<uint8_t>(vertex_count, 0)};
+  detail::for_each_block(topo.edges.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t e = begin; e < end; ++e) {
+      for (Index v : topo.edges[e]) {
+        std::atomic_ref<uint32_t>(nodes.degree[v]).fetch_add(1, std::memory_order_relaxed);
+        if (topo.edge_face_count[e] == 1)
+          std::atomic_ref<uint8_t>(nodes.on_boundary[v]).store(1, std::memory_order_relaxed);
+      }
+    }
+  });
+  return nodes;
+}
+
+}  // namespace
+
+NodeDegrees paired_node_degrees(const TriMesh& mesh, const TriAdjacency& adjacency, std::span<const int32_t> mate) {
+  // One pass in triangle order, each edge counted from the triangle with the larger id beside it (or its only one).
+  // Serial: plain increments in spatial order cost less than atomic ones on every core.
+  NodeDegrees nodes{std::vector<uint32_t>(mesh.vertices.size(), 0), std::vector<uint8_t>(mesh.vertices.size(), 0)};
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t nb = adjacency.neighbor[t][k];
+      if (nb > static_cast<int32_t>(t) || (nb != kNone && mate[t] == nb)) continue;  // counted there, or a diagonal
+      const Index a = tri[k], b = tri[(k + 1) % 3];
+      ++nodes.degree[a];
+      ++nodes.degree[b];
+      if (nb == kNone) nodes.on_boundary[a] = nodes.on_boundary[b] = 1;
+    }
+  }
+  return nodes;
+}
+
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads,
-                        std::span<const uint32_t> quad_position, std::span<const QuadFigures> scored) {
+                        std::span<const uint32_t> quad_position, const FromPairing& known) {
+  const std::span<const QuadFigures> scored = known.figures;
   Metrics m;
   m.quads = mesh.quads.size();
   m.triangles = mesh.triangles.size();
@@ -132,17 +170,12 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   }
 
   // Eq. 12: dv is the number of nodes sharing an element edge with the node.
-  const EdgeTopology topo = build_edge_topology(V.size(), mesh.quads, mesh.triangles, threads);
-  std::vector<uint32_t> degree(V.size(), 0);
-  std::vector<uint8_t> on_boundary(V.size(), 0);  // on an edge of one face
-  detail::for_each_block(topo.edges.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t e = begin; e < end; ++e) {
-      for (Index v : topo.edges[e]) {
-        std::atomic_ref<uint32_t>(degree[v]).fetch_add(1, std::memory_order_relaxed);
-        if (topo.edge_face_count[e] == 1) std::atomic_ref<uint8_t>(on_boundary[v]).store(1, std::memory_order_relaxed);
-      }
-    }
-  });
+  const NodeDegrees built =
+      known.degrees
+          ? NodeDegrees{}
+          : node_degrees(V.size(), build_edge_topology(V.size(), mesh.quads, mesh.triangles, threads), threads);
+  const std::vector<uint32_t>& degree = known.degrees ? known.degrees->degree : built.degree;
+  const std::vector<uint8_t>& on_boundary = known.degrees ? known.degrees->on_boundary : built.on_boundary;
   // Sums of integers: exact in any order.
   struct Counts {
     size_t all = 0, interior_sum = 0, nodes = 0, interior = 0;

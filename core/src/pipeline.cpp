@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "parallel.hpp"
+#include "quadify/metrics.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
@@ -250,12 +251,14 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 
   const bool on_surface = !check.planar;
   QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
-  paired = {};
   std::vector<QuadFigures> scored;  // of dominant's quads
+  NodeDegrees node_degrees;         // of dominant
+  if (!post_processed) node_degrees = paired_node_degrees(mesh, adjacency, paired.pairing.mate);
   if (keep_figures) {
     scored = quad_figures(dominant, adjacency, figures_by_edge, options.threads);
     detail::release(figures_by_edge);
   }
+  paired = {};
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
@@ -286,9 +289,10 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   adjacency = {};  // the metrics build the result's own edges: the peak is lower without the input's
   // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
+  const FromPairing known{scored, post_processed ? nullptr : &node_degrees};
   result.metrics = ordered && !post_processed
-                       ? compute_metrics(dominant, field_view, options.threads, quad_position, scored)
-                       : compute_metrics(result.mesh, field_view, options.threads, {}, scored);
+                       ? compute_metrics(dominant, field_view, options.threads, quad_position, known)
+                       : compute_metrics(result.mesh, field_view, options.threads, {}, known);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;

@@ -56,11 +56,18 @@ double directionality_error(const Quad& q, const Point2& d) {  // eq. 7
 }
 
 double scaled_jacobian(const Quad& q) {
+  // signed_sine(q_k+1 − q_k, q_k−1 − q_k) at each corner k, each side's length computed once for its two corners:
+  // q_k−1 − q_k is exactly −(q_k − q_k−1), so the products are the same bits.
+  Point2 side[4];
+  double length[4];
+  for (int k = 0; k < 4; ++k) {
+    side[k] = q[(k + 1) % 4] - q[k];
+    length[k] = side[k].norm();
+  }
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
-    const Point2 to_next = q[(k + 1) % 4] - q[k];
-    const Point2 to_prev = q[(k + 3) % 4] - q[k];
-    worst = std::min(worst, signed_sine(to_next, to_prev));
+    const double lengths = length[k] * length[(k + 3) % 4];
+    worst = std::min(worst, lengths > 0 ? cross(side[k], Point2(-side[(k + 3) % 4])) / lengths : 0.0);
   }
   return worst;
 }
@@ -96,11 +103,18 @@ double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_
 double surface_scaled_jacobian(const std::array<Point3, 4>& q) { return surface_scaled_jacobian(q, polygon_normal(q)); }
 
 double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n) {
+  // Each side's length computed once for its two corners, as in scaled_jacobian: the same bits.
+  Point3 side[4];
+  double length[4];
+  for (int k = 0; k < 4; ++k) {
+    side[k] = q[(k + 1) % 4] - q[k];
+    length[k] = side[k].norm();
+  }
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
-    const Point3 to_next = q[(k + 1) % 4] - q[k], to_prev = q[(k + 3) % 4] - q[k];
-    const double lengths = to_next.norm() * to_prev.norm();
-    worst = std::min(worst, lengths > 0 ? to_next.cross(to_prev).dot(n) / lengths : 0.0);
+    const Point3 to_prev = -side[(k + 3) % 4];  // q_k−1 − q_k, exactly
+    const double lengths = length[k] * length[(k + 3) % 4];
+    worst = std::min(worst, lengths > 0 ? side[k].cross(to_prev).dot(n) / lengths : 0.0);
   }
   return worst;
 }

@@ -190,7 +190,8 @@ std::vector<FieldCase> planar_and_surface_cases() {
 
 // The e_g and e_d scoring keeps for the metrics (score_candidates' figures, picked per quad by quad_figures) are
 // the ones the metrics compute for the quads assembly forms, bit for bit, with all three pairings on planar and
-// surface meshes; and the metrics given them are the metrics computing them, except when one figure is off.
+// surface meshes, and the node degrees from the pairing are the quad mesh's own; the metrics given them are the
+// metrics computing them, except when one figure or degree is off.
 TEST(Metrics, FiguresKeptByScoringAreTheOnesTheMetricsCompute) {
   for (const FieldCase& c : planar_and_surface_cases()) {
     TriMesh mesh = c.mesh;
@@ -233,15 +234,34 @@ TEST(Metrics, FiguresKeptByScoringAreTheOnesTheMetricsCompute) {
         ASSERT_EQ(std::bit_cast<uint64_t>(scored[i].e_g), std::bit_cast<uint64_t>(e_g)) << label << " quad " << i;
         ASSERT_EQ(std::bit_cast<uint64_t>(scored[i].e_d), std::bit_cast<uint64_t>(e_d)) << label << " quad " << i;
       }
+      // The node degrees from the pairing are those of the quad mesh's own edges, counted here from its topology.
+      const NodeDegrees degrees = paired_node_degrees(mesh, check.adjacency, pairing.mate);
+      const EdgeTopology topology = build_edge_topology(quads.vertices.size(), quads.quads, quads.triangles);
+      std::vector<uint32_t> degree(quads.vertices.size(), 0);
+      std::vector<uint8_t> on_boundary(quads.vertices.size(), 0);
+      for (size_t e = 0; e < topology.edges.size(); ++e) {
+        for (const Index v : topology.edges[e]) {
+          ++degree[v];
+          on_boundary[v] |= topology.edge_face_count[e] == 1;
+        }
+      }
+      EXPECT_EQ(degrees.degree, degree) << label;
+      EXPECT_EQ(degrees.on_boundary, on_boundary) << label;
       const Metrics computed = compute_metrics(quads, view, 2);
-      expect_same_metrics(compute_metrics(quads, view, 2, {}, scored), computed, label);
+      expect_same_metrics(compute_metrics(quads, view, 2, {}, {scored}), computed, label);
+      expect_same_metrics(compute_metrics(quads, view, 2, {}, {scored, &degrees}), computed, label);
+      expect_same_metrics(compute_metrics(quads, view, 2, {}, {{}, &degrees}), computed, label);
+      // And read: one node's degree one more moves e_t.
+      NodeDegrees one_more = degrees;
+      ++one_more.degree[quads.quads[quads.quads.size() / 2][0]];
+      EXPECT_NE(compute_metrics(quads, view, 2, {}, {scored, &one_more}).e_t, computed.e_t) << label;
       // The metrics do read them: one quad's e_g or e_d off by a thousandth moves the mean.
       std::vector<QuadFigures> off = scored;
       off[off.size() / 2].e_g += 1e-3;
-      EXPECT_NE(compute_metrics(quads, view, 2, {}, off).mean_e_g, computed.mean_e_g) << label;
+      EXPECT_NE(compute_metrics(quads, view, 2, {}, {off}).mean_e_g, computed.mean_e_g) << label;
       off = scored;
       off[off.size() / 3].e_d += 1e-3;
-      EXPECT_NE(compute_metrics(quads, view, 2, {}, off).mean_e_d, computed.mean_e_d) << label;
+      EXPECT_NE(compute_metrics(quads, view, 2, {}, {off}).mean_e_d, computed.mean_e_d) << label;
     }
   }
 }

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "quadify/field/direction_field.hpp"
 #include "quadify/field/surface_field.hpp"
@@ -32,14 +33,31 @@ struct Metrics {
   double max_aspect_ratio = 0;  // 0 if no element was measured
 };
 
+// Eq. 12's node figures of a mesh: per vertex, how many nodes share an element edge with it (0: in no element), and
+// whether it lies on an edge of one face.
+struct NodeDegrees {
+  std::vector<uint32_t> degree;
+  std::vector<uint8_t> on_boundary;
+};
+
+// Those of the quad-dominant mesh that pairing `mate` (pairing.hpp's Pairing::mate) makes of a validated `mesh`:
+// the edges of its triangles less each pair's shared side (a boundary edge stays one), without that mesh's edges.
+NodeDegrees paired_node_degrees(const TriMesh& mesh, const TriAdjacency& adjacency, std::span<const int32_t> mate);
+
+// What the metrics of a quad-dominant mesh can take from the stages that made it, when nothing changed it since;
+// each part may be left empty.
+struct FromPairing {
+  std::span<const QuadFigures> figures;  // each quad's e_g and e_d (pairing.hpp's quad_figures); NaN e_g: computed
+  const NodeDegrees* degrees = nullptr;  // paired_node_degrees of the mesh the quads were assembled from
+};
+
 // A planar field measures in the plane (x, y); a surface field, each quad in its best-fit plane (quality.hpp's
 // SurfaceQuad) with the field on the quad's source triangles (a quad with none is not measured) and each triangle
 // in its own plane. Runs on up to `threads` threads (0: all cores); the figures do not depend on it.
 // `quad_position` (empty: the mesh's order) is each quad's place in the order the means are summed in: the figures
 // of a renumbered mesh given the positions of its quads in the original are the original's, bit for bit.
-// `scored` (empty: computed here) is each quad's e_g and e_d as scoring computed them for it (pairing.hpp's
-// quad_figures: the same bits), NaN e_g where not: those are computed here.
+// `known` gives what scoring and pairing already computed: the same bits as computing it here.
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0,
-                        std::span<const uint32_t> quad_position = {}, std::span<const QuadFigures> scored = {});
+                        std::span<const uint32_t> quad_position = {}, const FromPairing& known = {});
 
 }  // namespace quadify
