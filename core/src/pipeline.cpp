@@ -261,6 +261,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 
   const bool on_surface = !check.planar;
   QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
+  clock.lap(Stage::kAssembly);
+  // What the metrics take from scoring and pairing, gathered while the pairing is at hand (and timed as theirs).
   std::vector<QuadFigures> scored;  // of dominant's quads
   NodeDegrees node_degrees;         // of dominant
   if (!post_processed) node_degrees = paired_node_degrees(mesh, adjacency, paired.pairing.mate);
@@ -269,6 +271,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
     detail::release(figures_by_edge);
   }
   paired = {};
+  clock.lap(Stage::kMetrics);
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
