@@ -14,6 +14,7 @@ add_library(quadify_server_lib
   credentials.cpp
   service.cpp
   server.cpp
+  warm_up.cpp
 )
 target_include_directories(quadify_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadify_server_lib
@@ -21,4 +22,4 @@ target_link_libraries(quadify_server_lib
   PRIVATE gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto)
 
 add_executable(quadify-server main.cpp)
-target_link_libraries(quadify-server PRIVATE quadify_server_lib CLI11::CLI11)
+target_link_libraries(quadify-server PRIVATE quadify_server_lib CLI11::CLI11 absl::synchronization)

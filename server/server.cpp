@@ -27,7 +27,7 @@ void add_connection_arguments(const ServerOptions& options, grpc::ServerBuilder&
 }  // namespace
 
 std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options, std::string& error,
-                                                    ConvertFunction run) {
+                                                    ConvertFunction run, WarmUpFunction warm_up) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
@@ -36,7 +36,9 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
       options.worker_threads != 0 ? options.worker_threads : std::max(1u, std::thread::hardware_concurrency());
   config.max_triangles = options.max_triangles;
   config.max_response_bytes = std::min<size_t>(options.max_message_bytes, INT32_MAX);
-  config.core_threads = options.core_threads;
+  // 0 (all cores) resolved once here: the core would ask glibc, which reads /sys (three system calls), on every call.
+  config.core_threads = options.core_threads != 0 ? options.core_threads
+                                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   config.max_queue = options.max_queue != 0 ? options.max_queue : 2 * config.worker_threads;
   config.max_inflight_triangles = options.max_inflight_triangles;
   config.worker_nice = options.worker_nice;
@@ -61,9 +63,17 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
     error = "cannot listen on " + options.listen + " (address in use, or not host:port?)";
     return nullptr;  // the destructor shuts down a server that started on port 0
   }
-  grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
-  health->SetServingStatus("", true);
-  health->SetServingStatus(v1::MeshConverter::service_full_name(), true);
+  if (warm_up) {
+    server->set_serving(false);  // gRPC's default health service answers SERVING for "" until told otherwise
+    // After Shutdown() the health service ignores SetServingStatus: a server stopped while warming up stays
+    // NOT_SERVING.
+    server->warm_up_ = std::thread([raw = server.get(), warm_up = std::move(warm_up)] {
+      warm_up();
+      raw->set_serving(true);
+    });
+  } else {
+    server->set_serving(true);
+  }
   spdlog::info(
       "listening on port {} ({}; {} workers at nice +{}, queue {}, max {} triangles, {} in flight, max message {} MiB)",
       server->port_, describe_security(options.security), config.worker_threads, config.worker_nice, config.max_queue,
@@ -72,10 +82,21 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   return server;
 }
 
+void QuadifyServer::set_serving(bool serving) {
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  health->SetServingStatus("", serving);
+  health->SetServingStatus(v1::MeshConverter::service_full_name(), serving);
+}
+
+void QuadifyServer::wait_until_serving() {
+  if (warm_up_.joinable()) warm_up_.join();
+}
+
 void QuadifyServer::shutdown() {
   if (stopped_ || !server_) return;
   stopped_ = true;
   server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
+  wait_until_serving();                          // a warm-up is bounded: let it end
   service_->drain();                             // admitted conversions finish and are answered
   // Nothing of value is left: without a deadline, Shutdown would wait seconds for idle clients to hang up.
   server_->Shutdown(std::chrono::system_clock::now());
