@@ -11,6 +11,7 @@
 #include "prefetch.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "radix_sort.hpp"
+#include "release.hpp"
 
 namespace quadify {
 namespace {
@@ -38,31 +39,37 @@ std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neigh
   return {apex, from, other, to};
 }
 
-std::optional<double> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
-                                 int32_t t1, double cos_max_warp) {
+std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
+                                    int32_t t1, double cos_max_warp) {
   if (field.is_planar()) {
     const Quad q = {xy(q3[0]), xy(q3[1]), xy(q3[2]), xy(q3[3])};
     const double e_g = geometric_irregularity(q);
     if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
     const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
-    return (1 - weight) * e_g + weight * e_d;  // eq. 8
+    return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
   if (warp_exceeds(q3, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
   const SurfaceQuad q = surface_quad(q3);
   const double e_g = geometric_irregularity(q.in_plane);
   if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
   const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
-  return std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+  return QuadScore{std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum, e_g,
+                   e_d};
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
-                      std::span<const Index> input_triangle) {
+                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
   const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
+  if (figures) {  // every interior edge is written below (by its first triangle); a boundary edge never read
+    figures->clear();
+    figures->resize(adjacency.topology.edges.size());
+  }
+  constexpr QuadFigures kNoCandidate = {std::numeric_limits<double>::quiet_NaN(), 0.0};
   std::vector<std::vector<Candidate>> per_block(detail::block_count(n));
   std::atomic<bool> stop{false};
   std::atomic<size_t> blocks_done{0};
@@ -92,12 +99,16 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
       for (int i = 0; i < count; ++i) {
         const int k = sides[i].second;
         const int32_t nb = adjacency.neighbor[t][k];
-        if (!locked.empty() && locked[adjacency.topology.edge_of(t, k)]) continue;
-        if (has_regions && mesh.regions[t] != mesh.regions[nb]) continue;
+        const auto edge = [&] { return static_cast<size_t>(adjacency.topology.edge_of(t, k)); };
+        if ((!locked.empty() && locked[edge()]) || (has_regions && mesh.regions[t] != mesh.regions[nb])) {
+          if (figures) (*figures)[edge()] = kNoCandidate;
+          continue;
+        }
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
         const auto score =
             quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
-        if (score) local.push_back({*score, static_cast<Index>(t), static_cast<Index>(nb)});
+        if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
+        if (figures) (*figures)[edge()] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
       }
     }
     ++blocks_done;
@@ -110,7 +121,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     out.reserve(total);
     for (auto& b : per_block) {
       out.insert(out.end(), b.begin(), b.end());
-      b = {};
+      detail::release(b);
     }
     return true;
   }
@@ -235,6 +246,21 @@ QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pair
         if (has_regions) out.quad_regions[q] = mesh.regions[t];
         ++q;
       }
+    }
+  });
+  return out;
+}
+
+std::vector<QuadFigures> quad_figures(const QuadMesh& assembled, const TriAdjacency& adjacency,
+                                      const std::vector<QuadFigures>& by_edge, int threads) {
+  std::vector<QuadFigures> out(assembled.quads.size());
+  detail::for_each_block(out.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const auto [t, m] = assembled.quad_sources[i];  // t: the triangle the quad was formed (and scored) from
+      int side = 0;
+      while (side < 3 && adjacency.neighbor[t][side] != m) ++side;  // assemble's side
+      out[i] = side < 3 ? by_edge[static_cast<size_t>(adjacency.topology.edge_of(static_cast<size_t>(t), side))]
+                        : QuadFigures{std::numeric_limits<double>::quiet_NaN(), 0.0};
     }
   });
   return out;

@@ -10,12 +10,14 @@
 #include <variant>
 
 #include "parallel.hpp"
+#include "quadify/metrics.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
+#include "release.hpp"
 #include "spatial_order.hpp"
 
 namespace quadify {
@@ -181,7 +183,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   if (check.status.code() == StatusCode::kCancelled) return stop(check.status);
   if (!check.status.is_ok() || !option_faults.empty()) return stop(merge(check.status, option_faults));
   add_validation_warnings(check, order.vertices.input, result.warnings);
-  if (ordered) input.triangles = {};  // the renumbered mesh has them (oriented); the rest is kept for the output
+  if (ordered)
+    detail::release(input.triangles);  // the renumbered mesh has them (oriented); the rest is kept for the output
   TriAdjacency adjacency = std::move(check.adjacency);  // validation built it on the way
   const size_t input_tagged_edges = mesh.tagged_edges.size();
   std::vector<uint8_t> feature_flags;  // a surface's, per edge of the adjacency's topology (the field reads them too)
@@ -230,9 +233,14 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   const FieldView field_view(field, mesh, options.threads);
   clock.lap(Stage::kField);
 
+  // The metrics take each quad's e_g and e_d from scoring when the quads they measure are the ones scored (no
+  // split or smoothing after assembly) and scoring computed both (a > 0).
+  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
+  const bool keep_figures = !post_processed && options.weight > 0;
+  std::vector<QuadFigures> figures_by_edge;
   std::vector<Candidate> candidates;
   if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
-                        options.max_dihedral_deg, input_triangle))
+                        options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates, options.threads);
@@ -242,7 +250,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   PairingResult paired = strategy->run(
       {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
-  candidates = {};
+  detail::release(candidates);
   const size_t dropped = paired.all_candidates
                              ? 0
                              : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads,
@@ -255,9 +263,18 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   clock.lap(Stage::kPairing);
 
   const bool on_surface = !check.planar;
-  const bool post_processed = options.all_quad || options.smoothing_iterations > 0;
   QuadMesh dominant = assemble(mesh, adjacency, paired.pairing, input_triangle, options.threads);
+  clock.lap(Stage::kAssembly);
+  // What the metrics take from scoring and pairing, gathered while the pairing is at hand (and timed as theirs).
+  std::vector<QuadFigures> scored;  // of dominant's quads
+  NodeDegrees node_degrees;         // of dominant
+  if (!post_processed) node_degrees = paired_node_degrees(mesh, adjacency, paired.pairing.mate);
+  if (keep_figures) {
+    scored = quad_figures(dominant, adjacency, figures_by_edge, options.threads);
+    detail::release(figures_by_edge);
+  }
   paired = {};
+  clock.lap(Stage::kMetrics);
   std::vector<uint32_t> quad_position;  // of the renumbered mesh's quads in the result
   if (ordered) {
     result.mesh = detail::to_input_numbering(dominant, order, std::move(input.vertices), std::move(input.tagged_edges),
@@ -288,8 +305,10 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   adjacency = {};  // the metrics build the result's own edges: the peak is lower without the input's
   // Unchanged since assembly, the quads are measured in spatial order, their means summed in the result's order.
-  result.metrics = ordered && !post_processed ? compute_metrics(dominant, field_view, options.threads, quad_position)
-                                              : compute_metrics(result.mesh, field_view, options.threads);
+  const FromPairing known{scored, post_processed ? nullptr : &node_degrees};
+  result.metrics = ordered && !post_processed
+                       ? compute_metrics(dominant, field_view, options.threads, quad_position, known)
+                       : compute_metrics(result.mesh, field_view, options.threads, {}, known);
   clock.lap(Stage::kMetrics);
   if (result.metrics.inverted_elements > 0) {
     const bool plain_smoothing = options.smoothing_iterations > 0 && options.smoothing == SmoothingMethod::kLaplacian;

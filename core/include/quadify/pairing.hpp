@@ -30,13 +30,20 @@ struct Candidate {
 // vertex of t opposite the shared side.
 std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
 
+// Eq. 8's score of a quad and the two figures it is made of: e_g (eq. 6) and e_d (eq. 7), as the metrics compute
+// them for the same quad (e_d is computed only for a > 0: with a = 0 it is 0 here).
+struct QuadScore {
+  double score;  // e = (1 − a)·e_g + a·e_d (a surface's rounded to kSurfaceScoreQuantum)
+  double e_g, e_d;
+};
+
 // Eq. 8's score e = (1 − a)·e_g + a·e_d of the quad with corners `q` (counter-clockwise) made of the triangles
 // t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone: a quad of t0 alone), which the field is read
 // on; nullopt where it is no candidate: not strictly convex, or (on a surface) warped beyond the angle whose cosine
 // is `cos_max_warp` (warp_exceeds). A planar field reads q's (x, y); a surface field, q in its best-fit plane, the
 // score rounded to kSurfaceScoreQuantum. What score_candidates gives each pair.
-std::optional<double> quad_score(const std::array<Point3, 4>& q, const FieldView& field, double weight, int32_t t0,
-                                 int32_t t1, double cos_max_warp);
+std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldView& field, double weight, int32_t t0,
+                                    int32_t t1, double cos_max_warp);
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.
@@ -47,10 +54,13 @@ std::optional<double> quad_score(const std::array<Point3, 4>& q, const FieldView
 // `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 and
 // the order are then the input's, and each quad is formed from t0, so that the candidates and their scores are the
 // ones the input itself would give (renumbered).
+// `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
+// (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
+// has it). Read only through quad_figures.
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
                       double max_warp_deg = std::numeric_limits<double>::infinity(),
-                      std::span<const Index> input_triangle = {});
+                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr);
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.
@@ -75,5 +85,13 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it.
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,
                   std::span<const Index> input_triangle = {}, int threads = 0);
+
+// The figures scoring kept (score_candidates' `figures`, on the same mesh and adjacency) of each quad of `assembled`
+// (assemble's), in its order: the bits compute_metrics would compute, since assembly forms each quad with quad_of
+// from the triangle and side scoring formed it from (with a > 0: scoring computes no e_d at a = 0). e_g is NaN for a
+// quad that was no candidate (a strategy's pair drop_invalid_pairs keeps); the metrics compute its figures.
+// Runs on up to `threads` threads (0: all cores).
+std::vector<QuadFigures> quad_figures(const QuadMesh& assembled, const TriAdjacency& adjacency,
+                                      const std::vector<QuadFigures>& by_edge, int threads = 0);
 
 }  // namespace quadify
