@@ -7,6 +7,7 @@
 
 #include "quadify/geometry.hpp"
 #include "retriangulate/cdt.hpp"
+#include "triangle_side.hpp"
 
 namespace quadify::detail {
 namespace {
@@ -26,10 +27,9 @@ std::vector<BoundaryEdge> boundary_edges(const TriMesh& mesh, const EdgeTopology
     if (topology.edge_face_count[e] != 1) continue;
     const int32_t face = topology.edge_faces[e][0];
     const auto [lo, hi] = topology.edges[e];
-    const auto& tri = mesh.triangles[static_cast<size_t>(face)];
-    bool forward = false;
-    for (int k = 0; k < 3; ++k) forward |= tri[k] == lo && tri[(k + 1) % 3] == hi;
-    boundary.push_back(forward ? BoundaryEdge{lo, hi, 0, 0, face} : BoundaryEdge{hi, lo, 0, 0, face});
+    boundary.push_back(runs_forward(mesh.triangles[static_cast<size_t>(face)], lo, hi)
+                           ? BoundaryEdge{lo, hi, 0, 0, face}
+                           : BoundaryEdge{hi, lo, 0, 0, face});
   }
   return boundary;
 }

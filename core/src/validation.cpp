@@ -12,9 +12,12 @@
 #include "planar_overlap.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/surface.hpp"
+#include "triangle_side.hpp"
 
 namespace quadify {
 namespace {
+
+using detail::runs_forward;
 
 constexpr size_t kMaxTriangles = size_t{1} << 29;  // face·4 + side must fit in 32 bits
 
@@ -117,12 +120,6 @@ bool may_have_repeats(const TriAdjacency& adjacency, int threads) {
       if (count[e] > 2) may = true;
   });
   return may;
-}
-
-// Whether triangle t runs along its side from lo to hi (as opposed to hi to lo). Without branches: which corner is lo
-// is anyone's guess, and the check runs on every edge.
-bool runs_forward(const std::array<Index, 3>& tri, Index lo, Index hi) {
-  return ((tri[0] == lo) & (tri[1] == hi)) | ((tri[1] == lo) & (tri[2] == hi)) | ((tri[2] == lo) & (tri[0] == hi));
 }
 
 // Whether every triangle's neighbours run their shared sides the other way: then orient_components, which walks the
