@@ -82,6 +82,8 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       // Scoring's figures of this quad, if it kept them: the ones computed below, bit for bit.
       const bool carried = i < scored.size() && !std::isnan(scored[i].e_g);
       double e_g, e_d, sj;
+      QuadSplits splits;  // a surface quad's, for its normal and its warp
+      if (!planar) splits = quad_splits(q3);
       if (planar) {
         const Quad q = corners(V, idx);
         const bool has_direction = quad_centroid(q).allFinite() && (field.is_grid() || source[0] != kNone);
@@ -93,9 +95,9 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       } else if (carried) {
         e_g = scored[i].e_g;
         e_d = scored[i].e_d;
-        sj = surface_scaled_jacobian(q3, quad_normal(q3));  // the normal of the frame scoring read it in
-      } else {                                              // in the quad's best-fit plane
-        const SurfaceQuad q = surface_quad(q3);
+        sj = surface_scaled_jacobian(q3, quad_normal(q3, splits));  // the normal of the frame scoring read it in
+      } else {                                                      // in the quad's best-fit plane
+        const SurfaceQuad q = surface_quad(q3, splits);
         e_g = geometric_irregularity(q.in_plane);
         e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])
                                  : std::numeric_limits<double>::quiet_NaN();
@@ -113,7 +115,11 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       s.min_sj = std::min(s.min_sj, sj);
       s.inverted += sj <= 0 ? 1 : 0;
       // A side of length 0 has an infinite aspect ratio: left out of the maximum (the Jacobian shows it).
-      s.warp.add(q3);
+      if (planar) {
+        s.warp.add(q3);
+      } else {
+        s.warp.add(q3, splits);
+      }
       if (const double aspect = aspect_ratio(q3); std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
     }
   });

@@ -48,8 +48,9 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
     const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
     return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
-  if (warp_exceeds(q3, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
-  const SurfaceQuad q = surface_quad(q3);
+  const QuadSplits splits = quad_splits(q3);  // the warp test's normals; the first split's make the quad's normal
+  if (warp_exceeds(splits, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
+  const SurfaceQuad q = surface_quad(q3, splits);
   const double e_g = geometric_irregularity(q.in_plane);
   if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
   const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;

@@ -83,8 +83,10 @@ double triangle_scaled_jacobian(const Point2& a, const Point2& b, const Point2& 
   return worst * 2 / std::sqrt(3.0);  // sin 60° → 1
 }
 
-SurfaceQuad surface_quad(const std::array<Point3, 4>& corners) {
-  SurfaceQuad q{corners, quad_frame(corners), {}};
+SurfaceQuad surface_quad(const std::array<Point3, 4>& corners) { return surface_quad(corners, quad_splits(corners)); }
+
+SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits& splits) {
+  SurfaceQuad q{corners, quad_frame(corners, splits), {}};
   q.in_plane = in_frame(q.frame, corners);
   return q;
 }
@@ -150,33 +152,65 @@ double warp_deg(const std::array<Point3, 4>& q) {
   return worst;
 }
 
+namespace {
+
+// dot < c·√product, exactly as that expression rounds, mostly without the square root: where the product and c² times
+// it are far from under- and overflow and their squares differ by more than 1e-10 of them (each rounding moves them
+// by about 1e-16), the order of dot² and c²·product is the order of |dot| and the rounded |c·√product|, and a dot of
+// the other sign than c (or zero) is decided by the signs; only the others take the root.
+bool below_c_root(double dot, double c, double product) {
+  if (product >= 1e-280 && product <= 1e280 && std::abs(c) >= 1e-10 && std::abs(c) <= 4 && std::isfinite(dot)) {
+    if (c > 0 && !(dot > 0)) return true;  // c·√product is positive, normal
+    if (c < 0 && !(dot < 0)) return false;
+    const double dot2 = dot * dot, bar2 = c * c * product;
+    if (dot2 < bar2 * (1 - 1e-10)) return c > 0;  // |dot| well below |c·√product|
+    if (dot2 > bar2 * (1 + 1e-10)) return c < 0;  // well above
+  }
+  return dot < c * std::sqrt(product);
+}
+
+}  // namespace
+
 bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp) {
+  return warp_exceeds(quad_splits(q), cos_max_warp);
+}
+
+bool warp_exceeds(const QuadSplits& splits, double cos_max_warp) {
   for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
-    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
-    const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);  // triangle_normal's, before normalising
-    const double lengths = std::sqrt(u.squaredNorm() * v.squaredNorm());
-    if (lengths > 0 && u.dot(v) < cos_max_warp * lengths) return true;
+    const Point3 &u = splits.u[k], &v = splits.v[k];  // triangle_normal's, before normalising
+    const double product = u.squaredNorm() * v.squaredNorm();  // √product > 0: both normals nonzero
+    if (product > 0 && below_c_root(u.dot(v), cos_max_warp, product)) return true;
+  }
+  return false;
+}
+
+// Both warp_deg and these cosines start from the same unnormalised normals u and v: the cosine here is within a few
+// ulps of the cosine of their angle, which warp_deg's atan2 of the normalised normals gives within a few ulps of a
+// radian. The bar is 1e-12 above the cosine of the maximum less 1e-9 rad: a quad whose split cosines are all above it
+// has a smaller warp_deg. Squared lengths far from under- and overflow only (else the long way).
+bool WarpMaximum::may_exceed(const QuadSplits& splits) const {
+  constexpr double kSmallest = 1e-280, kLargest = 1e280;
+  for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
+    const Point3 &u = splits.u[k], &v = splits.v[k];
+    const double uu = u.squaredNorm(), vv = v.squaredNorm();
+    if (!(uu >= kSmallest && uu <= kLargest && vv >= kSmallest && vv <= kLargest) ||
+        below_c_root(u.dot(v), cos_bar_, uu * vv))
+      return true;
   }
   return false;
 }
 
 void WarpMaximum::add(const std::array<Point3, 4>& q) {
-  if (cos_bar_ <= 1) {
-    // Both warp_deg and these cosines start from the same unnormalised normals u and v: the cosine here is within a
-    // few ulps of the cosine of their angle, which warp_deg's atan2 of the normalised normals gives within a few ulps
-    // of a radian. The bar is 1e-12 above the cosine of the maximum less 1e-9 rad: a quad whose split cosines are all
-    // above it has a smaller warp_deg. Squared lengths far from under- and overflow only (else the long way).
-    constexpr double kSmallest = 1e-280, kLargest = 1e280;
-    bool below = false;
-    for (int k = 0; k < 2 && !below; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
-      const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
-      const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);
-      const double uu = u.squaredNorm(), vv = v.squaredNorm();
-      below = !(uu >= kSmallest && uu <= kLargest && vv >= kSmallest && vv <= kLargest) ||
-              u.dot(v) < cos_bar_ * std::sqrt(uu * vv);
-    }
-    if (!below) return;
-  }
+  if (cos_bar_ <= 1 && !may_exceed(quad_splits(q))) return;
+  add_warp(q);
+}
+
+void WarpMaximum::add(const std::array<Point3, 4>& q, const QuadSplits& splits) {
+  if (cos_bar_ <= 1 && !may_exceed(splits)) return;
+  add_warp(q);
+}
+
+void WarpMaximum::add_warp(const std::array<Point3, 4>& q) {
   const double warp = warp_deg(q);
   if (!(warp > max_deg_)) return;  // not more, or not a number
   max_deg_ = warp;

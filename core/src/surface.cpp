@@ -35,12 +35,26 @@ Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c) {
   return polygon_normal(std::array<Point3, 3>{a, b, c});
 }
 
-// Corners at one z facing +z: the frame of the plane z = const itself (reads (x, y) exactly).
+// Corners at one z: the frame of the plane z = const itself (reads (x, y) exactly) if their normal faces +z.
 template <size_t N>
-bool in_xy_plane_facing_up(const std::array<Point3, N>& p) {
+bool at_one_z(const std::array<Point3, N>& p) {
   for (const Point3& c : p)
     if (c.z() != p[0].z()) return false;
-  return polygon_normal(p).z() > 0;
+  return true;
+}
+template <size_t N>
+bool in_xy_plane_facing_up(const std::array<Point3, N>& p) {
+  return at_one_z(p) && polygon_normal(p).z() > 0;
+}
+
+// The xy frame at q's z for a quad in the plane facing +z (its Newell normal `normal`), else its best-fit frame.
+TangentFrame quad_frame_with_normal(const std::array<Point3, 4>& q, const Point3& normal) {
+  if (at_one_z(q) && normal.z() > 0) {
+    TangentFrame f;
+    f.origin = Point3(0, 0, q[0].z());
+    return f;
+  }
+  return frame_of_plane((q[0] + q[1] + q[2] + q[3]) / 4, normal, q[1] - q[0]);
 }
 
 TangentFrame triangle_frame(const Point3& a, const Point3& b, const Point3& c) {
@@ -52,17 +66,34 @@ TangentFrame triangle_frame(const Point3& a, const Point3& b, const Point3& c) {
   return frame_of_plane(a, triangle_normal(a, b, c), b - a);
 }
 
-TangentFrame quad_frame(const std::array<Point3, 4>& q) {
-  if (in_xy_plane_facing_up(q)) {
-    TangentFrame f;
-    f.origin = Point3(0, 0, q[0].z());
-    return f;
+QuadSplits quad_splits(const std::array<Point3, 4>& q) {
+  QuadSplits s;
+  for (int k = 0; k < 2; ++k) {  // along q0–q2, then along q1–q3
+    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+    s.u[k] = (b - a).cross(c - a);
+    s.v[k] = (c - a).cross(d - a);
   }
-  return frame_of_plane((q[0] + q[1] + q[2] + q[3]) / 4, polygon_normal(q), q[1] - q[0]);
+  return s;
+}
+
+Point3 polygon_normal(const std::array<Point3, 4>& q, const QuadSplits& splits) {
+  // polygon_normal<4>'s terms are (q1 − q0) × (q2 − q0) = u[0] and (q2 − q0) × (q3 − q0) = v[0], the same expressions
+  // (Eigen's cross is its scalar formula), summed from +0 as it sums them; the same finiteness guard.
+  if (!(q[0].allFinite() && Point3(q[1] - q[0]).allFinite() && Point3(q[3] - q[0]).allFinite())) return Point3::Zero();
+  return detail::unit_or_zero((Point3::Zero() + splits.u[0]) + splits.v[0]);
+}
+
+TangentFrame quad_frame(const std::array<Point3, 4>& q) { return quad_frame_with_normal(q, polygon_normal(q)); }
+TangentFrame quad_frame(const std::array<Point3, 4>& q, const QuadSplits& splits) {
+  return quad_frame_with_normal(q, polygon_normal(q, splits));
 }
 
 Point3 quad_normal(const std::array<Point3, 4>& q) {
   return in_xy_plane_facing_up(q) ? Point3(Point3::UnitZ()) : polygon_normal(q);
+}
+Point3 quad_normal(const std::array<Point3, 4>& q, const QuadSplits& splits) {
+  const Point3 normal = polygon_normal(q, splits);
+  return at_one_z(q) && normal.z() > 0 ? Point3(Point3::UnitZ()) : normal;
 }
 
 std::vector<Point3> triangle_normals(const TriMesh& mesh, int threads) {

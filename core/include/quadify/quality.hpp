@@ -36,6 +36,8 @@ struct SurfaceQuad {
   Quad in_plane;       // the corners in the frame: what the planar measures read
 };
 SurfaceQuad surface_quad(const std::array<Point3, 4>& corners);
+// The same with the corners' splits given (quad_splits(corners)): the same quad, its normal read from them.
+SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits& splits);
 
 // Eq. 7 for a quad made of the triangles t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone:
 // a quad of t0 alone): the field read at the quad's centroid on the one of them the centroid lies in, carried onto
@@ -52,15 +54,21 @@ double warp_deg(const std::array<Point3, 4>& q);
 // warp_deg(q) > the angle whose cosine is `cos_max_warp`, without the angles (scoring's test of every candidate): the
 // cosine of each split's two unnormalised normals against it. A degenerate split does not warp, as in warp_deg.
 bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp);
+// The same from q's splits (quad_splits(q)).
+bool warp_exceeds(const QuadSplits& splits, double cos_max_warp);
 // The largest finite warp_deg of the quads added, bit for bit, computing warp_deg only for a quad that may exceed the
 // maximum so far: one whose split cosines (warp_exceeds' unnormalised normals) all clear that maximum's cosine by
 // far more than rounding can blur cannot, and most quads of a surface are far flatter than its worst (the metrics).
 class WarpMaximum {
  public:
   void add(const std::array<Point3, 4>& q);
+  // The same with q's splits given (quad_splits(q)).
+  void add(const std::array<Point3, 4>& q, const QuadSplits& splits);
   double value() const { return max_deg_; }
 
  private:
+  bool may_exceed(const QuadSplits& splits) const;
+  void add_warp(const std::array<Point3, 4>& q);
   double max_deg_ = 0;
   double cos_bar_ = 2;  // a quad whose split cosines are all at least this does not exceed max_deg_ (> 1: none)
 };

@@ -38,6 +38,14 @@ TangentFrame frame_of_plane(const Point3& origin, const Point3& normal, const Po
 // For ±z, e1 is x exactly.
 TangentFrame tangent_frame(const Point3& normal);
 
+namespace detail {
+// v / |v|, or zero where |v| is not positive: polygon_normal's last step.
+inline Point3 unit_or_zero(const Point3& v) {
+  const double length = v.norm();
+  return length > 0 ? Point3(v / length) : Point3::Zero();
+}
+}  // namespace detail
+
 // The unit normal of (a, b, c), counter-clockwise seen from its tip; zero for a degenerate triangle.
 Point3 triangle_normal(const Point3& a, const Point3& b, const Point3& c);
 // The unit normal of a polygon's best-fit plane (Newell's: the sum of its corners' cross products); zero if none.
@@ -58,17 +66,28 @@ Point3 polygon_normal(const std::array<Point3, N>& p) {
     y += u.z() * v.x() - u.x() * v.z();
     z += u.x() * v.y() - u.y() * v.x();
   }
-  const Point3 sum(x, y, z);
-  const double length = sum.norm();
-  return length > 0 ? Point3(sum / length) : Point3::Zero();
+  return detail::unit_or_zero(Point3(x, y, z));
 }
 
+// The unnormalised normals of a quad's two diagonal splits, split k (k = 0 along q0–q2, 1 along q1–q3) with a = q_k,
+// b, c, d the corners after it: u[k] = (b − a) × (c − a) and v[k] = (c − a) × (d − a). What the warp measures compare
+// (quality.hpp), and the first split's are the two terms of the quad's Newell sum: computed once for all of them.
+struct QuadSplits {
+  std::array<Point3, 2> u, v;
+};
+QuadSplits quad_splits(const std::array<Point3, 4>& q);
+// polygon_normal(q), bit for bit, from q's splits: its sum Σ (p_k − p_0) × (p_k+1 − p_0) is (0 + u[0]) + v[0].
+Point3 polygon_normal(const std::array<Point3, 4>& q, const QuadSplits& splits);
+
 // The frame of a triangle (e1 along its first side) and of a quad's best-fit plane (e1 along q0→q1, origin at the
-// corners' mean): the plane itself (is_xy) for corners at one z whose normal is +z.
+// corners' mean): the plane itself (is_xy) for corners at one z whose normal is +z. The quad's with its splits given
+// (quad_splits(q)) reads its normal from them: the same frame.
 TangentFrame triangle_frame(const Point3& a, const Point3& b, const Point3& c);
 TangentFrame quad_frame(const std::array<Point3, 4>& q);
+TangentFrame quad_frame(const std::array<Point3, 4>& q, const QuadSplits& splits);
 // quad_frame(q).n without the frame's tangents.
 Point3 quad_normal(const std::array<Point3, 4>& q);
+Point3 quad_normal(const std::array<Point3, 4>& q, const QuadSplits& splits);
 
 // The corners of an element in space, and in a frame.
 template <typename Index, size_t N>
