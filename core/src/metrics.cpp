@@ -82,8 +82,12 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       // Scoring's figures of this quad, if it kept them: the ones computed below, bit for bit.
       const bool carried = i < scored.size() && !std::isnan(scored[i].e_g);
       double e_g, e_d, sj;
-      QuadSplits splits;  // a surface quad's, for its normal and its warp
-      if (!planar) splits = quad_splits(q3);
+      QuadSplits splits;           // a surface quad's, for its normal and its warp
+      QuadSidesOf<Point3> sides;   // and its sides, for the Jacobian and the aspect ratio
+      if (!planar) {
+        splits = quad_splits(q3);
+        sides = quad_sides(q3);
+      }
       if (planar) {
         const Quad q = corners(V, idx);
         const bool has_direction = quad_centroid(q).allFinite() && (field.is_grid() || source[0] != kNone);
@@ -95,13 +99,13 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       } else if (carried) {
         e_g = scored[i].e_g;
         e_d = scored[i].e_d;
-        sj = surface_scaled_jacobian(q3, quad_normal(q3, splits));  // the normal of the frame scoring read it in
-      } else {                                                      // in the quad's best-fit plane
+        sj = surface_scaled_jacobian(sides, quad_normal(q3, splits));  // the normal of the frame scoring read it in
+      } else {                                                         // in the quad's best-fit plane
         const SurfaceQuad q = surface_quad(q3, splits);
         e_g = geometric_irregularity(q.in_plane);
         e_d = source[0] != kNone ? directionality_error(q, field, source[0], source[1])
                                  : std::numeric_limits<double>::quiet_NaN();
-        sj = surface_scaled_jacobian(q3, q.frame.n);  // the frame's normal is the quad's
+        sj = surface_scaled_jacobian(sides, q.frame.n);  // the frame's normal is the quad's
       }
       const size_t at = quad_position.empty() ? i : quad_position[i];
       if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {
@@ -120,7 +124,8 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       } else {
         s.warp.add(q3, splits);
       }
-      if (const double aspect = aspect_ratio(q3); std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
+      const double aspect = planar ? aspect_ratio(q3) : aspect_ratio(sides.length);  // the same lengths
+      if (std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);
     }
   });
   detail::for_each_block(nq, threads, [&](size_t b, size_t begin, size_t end) {

@@ -27,6 +27,44 @@ std::vector<uint8_t> locked_edges(const TriMesh& mesh, const TriAdjacency& adjac
   return locked;
 }
 
+double surface_score(double e_g, double e_d, double weight) {  // eq. 8, rounded to the quantum
+  return std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+}
+
+// A quad on a surface being scored (score_surface_quads).
+struct SurfaceCandidate {
+  SurfaceQuad quad;  // its corners given; the rest once scored
+  int32_t t0, t1;
+  bool is_candidate = false;
+  double e_g = 0, e_d = 0;
+  FieldView::Read read;
+};
+
+// quad_score's surface branch for every quad of `quads`, in steps each taken for all of them before the next: a quad's
+// scoring is one long chain of dependent divisions and square roots (its frame, the source triangle's, the field's
+// decode, eq. 7), and the CPU overlaps the chains of many quads only where their steps are short and side by side.
+// Each quad's figures are those it gets alone.
+void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight,
+                         double cos_max_warp) {
+  for (SurfaceCandidate& c : quads) {
+    const QuadSplits splits = quad_splits(c.quad.corners);  // the warp test's normals; the first make the quad's
+    c.is_candidate = !warp_exceeds(splits, cos_max_warp);   // the other diagonal's split folds more than a feature
+    if (c.is_candidate) c.quad = surface_quad(c.quad.corners, splits);
+  }
+  for (SurfaceCandidate& c : quads) {
+    if (!c.is_candidate) continue;
+    c.e_g = geometric_irregularity(c.quad.in_plane);
+    c.is_candidate = !(c.e_g >= 1.0 && !is_strictly_convex(c.quad.in_plane));
+  }
+  if (!(weight > 0)) return;  // e_d 0
+  for (SurfaceCandidate& c : quads)
+    if (c.is_candidate) begin_directionality(c.quad, field, c.t0, c.t1, c.read);
+  for (SurfaceCandidate& c : quads)
+    if (c.is_candidate) field.decode(c.read);
+  for (SurfaceCandidate& c : quads)
+    if (c.is_candidate) c.e_d = end_directionality(c.quad, field, c.read);
+}
+
 }  // namespace
 
 std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour) {
@@ -48,14 +86,13 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
     const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
     return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
-  const QuadSplits splits = quad_splits(q3);  // the warp test's normals; the first split's make the quad's normal
-  if (warp_exceeds(splits, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
-  const SurfaceQuad q = surface_quad(q3, splits);
-  const double e_g = geometric_irregularity(q.in_plane);
-  if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
-  const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
-  return QuadScore{std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum, e_g,
-                   e_d};
+  SurfaceCandidate c;
+  c.quad.corners = q3;
+  c.t0 = t0;
+  c.t1 = t1;
+  score_surface_quads({&c, 1}, field, weight, cos_max_warp);
+  if (!c.is_candidate) return std::nullopt;
+  return QuadScore{surface_score(c.e_g, c.e_d, weight), c.e_g, c.e_d};
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
@@ -83,6 +120,25 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     }
     std::vector<Candidate>& local = per_block[block];
     local.reserve((end - begin) * 3 / 2 + 4);
+    // A surface's candidates are scored a few dozen at a time (score_surface_quads), in order, with their edges.
+    constexpr size_t kSurfaceChunk = 48;
+    std::vector<SurfaceCandidate> surface;
+    std::vector<size_t> surface_edge;
+    const auto score_surface = [&] {
+      score_surface_quads(surface, field, weight, cos_max_warp);
+      for (size_t i = 0; i < surface.size(); ++i) {
+        const SurfaceCandidate& c = surface[i];
+        if (c.is_candidate)
+          local.push_back({surface_score(c.e_g, c.e_d, weight), static_cast<Index>(c.t0), static_cast<Index>(c.t1)});
+        if (figures) (*figures)[surface_edge[i]] = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
+      }
+      surface.clear();
+      surface_edge.clear();
+    };
+    if (!field.is_planar()) {
+      surface.reserve(kSurfaceChunk + 3);
+      surface_edge.reserve(kSurfaceChunk + 3);
+    }
     for (size_t t = begin; t < end; ++t) {
       // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
       // neighbour's input id: t's candidates in (t0, t1) order, as the order is throughout.
@@ -106,11 +162,20 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           continue;
         }
         const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
+        if (!field.is_planar()) {
+          SurfaceCandidate& c = surface.emplace_back();
+          c.quad.corners = corners3(mesh.vertices, idx);
+          c.t0 = static_cast<int32_t>(t);
+          c.t1 = nb;
+          surface_edge.push_back(figures ? edge() : 0);
+          continue;
+        }
         const auto score =
             quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
         if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
         if (figures) (*figures)[edge()] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
       }
+      if (surface.size() >= kSurfaceChunk || (t + 1 == end && !surface.empty())) score_surface();
     }
     ++blocks_done;
   });

@@ -58,12 +58,7 @@ double directionality_error(const Quad& q, const Point2& d) {  // eq. 7
 double scaled_jacobian(const Quad& q) {
   // signed_sine(q_k+1 − q_k, q_k−1 − q_k) at each corner k, each side's length computed once for its two corners:
   // q_k−1 − q_k is exactly −(q_k − q_k−1), so the products are the same bits.
-  Point2 side[4];
-  double length[4];
-  for (int k = 0; k < 4; ++k) {
-    side[k] = q[(k + 1) % 4] - q[k];
-    length[k] = side[k].norm();
-  }
+  const auto [side, length] = quad_sides(q);
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
     const double lengths = length[k] * length[(k + 3) % 4];
@@ -92,26 +87,37 @@ SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits&
 }
 
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1) {  // eq. 7
-  const Quad& p = q.in_plane;
+  if (field.is_planar()) return directionality_error(q.in_plane, field.in_plane(q.in_plane, t0, t1));
+  FieldView::Read read;
+  begin_directionality(q, field, t0, t1, read);
+  field.decode(read);
+  return end_directionality(q, field, read);
+}
+
+void begin_directionality(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1,
+                          FieldView::Read& read) {
+  const Quad& p = q.in_plane;  // read at the centroid, on the source triangle it lies in
   const Point2 centroid = quad_centroid(p);
-  if (field.is_planar()) return directionality_error(p, field.in_plane(p, t0, t1));
   const Point3 at = q.frame.origin + q.frame.to_space(centroid);
-  const Point3 d = field.direction_onto(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at, q.frame.n);
+  field.begin_read(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at, read);
+}
+
+double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read) {
+  const Point3 d = field.direction_onto(read, q.frame.n);
   const Point2 tangent = q.frame.tangent(d);
   const double length = tangent.norm();
-  return directionality_error(p, length > 0 ? Point2(tangent / length) : Point2::Zero());
+  return directionality_error(q.in_plane, length > 0 ? Point2(tangent / length) : Point2::Zero());
 }
 
 double surface_scaled_jacobian(const std::array<Point3, 4>& q) { return surface_scaled_jacobian(q, polygon_normal(q)); }
 
 double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n) {
+  return surface_scaled_jacobian(quad_sides(q), n);
+}
+
+double surface_scaled_jacobian(const QuadSidesOf<Point3>& sides, const Point3& n) {
   // Each side's length computed once for its two corners, as in scaled_jacobian: the same bits.
-  Point3 side[4];
-  double length[4];
-  for (int k = 0; k < 4; ++k) {
-    side[k] = q[(k + 1) % 4] - q[k];
-    length[k] = side[k].norm();
-  }
+  const auto& [side, length] = sides;
   double worst = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 4; ++k) {
     const Point3 to_prev = -side[(k + 3) % 4];  // q_k−1 − q_k, exactly

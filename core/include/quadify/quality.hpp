@@ -17,6 +17,23 @@ struct QuadFigures {
   double e_g, e_d;
 };
 
+// A quad's sides q_k+1 − q_k and their lengths (in the plane or in space): what the Jacobians and the aspect ratio
+// both read, computed once for both where they measure the same quad.
+template <typename P>
+struct QuadSidesOf {
+  std::array<P, 4> side;
+  std::array<double, 4> length;
+};
+template <typename P>
+QuadSidesOf<P> quad_sides(const std::array<P, 4>& q) {
+  QuadSidesOf<P> s;
+  for (int k = 0; k < 4; ++k) {
+    s.side[k] = q[(k + 1) % 4] - q[k];
+    s.length[k] = s.side[k].norm();
+  }
+  return s;
+}
+
 // Eq. 6: 1 − √2·r/R; 0 for a square, 1 for a non-convex or degenerate quad.
 double geometric_irregularity(const Quad& q);
 // Eq. 7 with d a unit vector (N × d is d turned +90°); 0 for edges along d or N × d, 1 at 45°.
@@ -44,11 +61,18 @@ SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits&
 // the quad's plane by the rotation between the normals (FieldView::direction_onto: the figure does not depend on
 // which arm of a cross the triangle's frame decodes). A mesh read in the plane is read at the centroid's (x, y).
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1);
+// That figure in steps (the field's read in between: FieldView::decode), for many quads in turn as FieldView's steps
+// are taken; the same bits. A surface read only (!field.is_planar()).
+void begin_directionality(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1,
+                          FieldView::Read& read);
+double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read);
 
 // Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.
 double surface_scaled_jacobian(const std::array<Point3, 4>& q);
 // The same with the quad's normal given (a SurfaceQuad's frame.n: polygon_normal(q), or +z for a quad at one z).
 double surface_scaled_jacobian(const std::array<Point3, 4>& q, const Point3& n);
+// The same with q's sides given (quad_sides(q)).
+double surface_scaled_jacobian(const QuadSidesOf<Point3>& sides, const Point3& n);
 // The largest angle in degrees between the two triangles of either diagonal split of a quad: 0 when planar.
 double warp_deg(const std::array<Point3, 4>& q);
 // warp_deg(q) > the angle whose cosine is `cos_max_warp`, without the angles (scoring's test of every candidate): the
@@ -72,16 +96,22 @@ class WarpMaximum {
   double max_deg_ = 0;
   double cos_bar_ = 2;  // a quad whose split cosines are all at least this does not exceed max_deg_ (> 1: none)
 };
-// Longest over shortest side: 1 for a square or an equilateral triangle; +inf with a side of length 0.
+// Longest over shortest side: 1 for a square or an equilateral triangle; +inf with a side of length 0. From the
+// sides' lengths (side k from p_k to p_k+1), or from the corners.
 template <size_t N>
-double aspect_ratio(const std::array<Point3, N>& p) {
+double aspect_ratio(const std::array<double, N>& side_length) {
   double shortest = std::numeric_limits<double>::infinity(), longest = 0;
-  for (size_t k = 0; k < N; ++k) {
-    const double length = (p[(k + 1) % N] - p[k]).norm();
+  for (const double length : side_length) {
     shortest = std::min(shortest, length);
     longest = std::max(longest, length);
   }
   return shortest > 0 ? longest / shortest : std::numeric_limits<double>::infinity();
+}
+template <size_t N>
+double aspect_ratio(const std::array<Point3, N>& p) {
+  std::array<double, N> length;
+  for (size_t k = 0; k < N; ++k) length[k] = (p[(k + 1) % N] - p[k]).norm();
+  return aspect_ratio(length);
 }
 
 }  // namespace quadify

@@ -23,6 +23,25 @@ Point2 encoded_in(const TangentFrame& frame, const Point3& value, Averaging aver
 
 }  // namespace
 
+namespace {
+
+// The encoded value of a field per vertex (no tensors) on triangle t at barycentric coordinates `barycentric`, in t's
+// frame; and that value decoded, in space: surface_direction's two halves.
+Point2 blend_at_vertices(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
+                         const std::array<double, 3>& barycentric) {
+  const auto& tri = mesh.triangles[t];
+  Point2 value = Point2::Zero();
+  for (int k = 0; k < 3; ++k) value += barycentric[k] * encoded_in(frame, field.values[tri[k]], field.averaging);
+  return value;
+}
+
+Point3 decoded_in(const TangentFrame& frame, const Point2& value, Averaging averaging) {
+  const Point2 d = decode_direction_fast(value, averaging);
+  return d.squaredNorm() > 0 ? frame.to_space(d) : Point3::Zero();
+}
+
+}  // namespace
+
 Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t t, const TangentFrame& frame,
                          const std::array<double, 3>& barycentric) {
   if (!field.tensors.empty()) {  // per vertex (FieldView checks)
@@ -35,15 +54,9 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
     }
     return principal_direction(T, frame, size);
   }
-  Point2 value = Point2::Zero();
-  if (field.at == SurfaceField::At::kTriangle) {
-    value = encoded_in(frame, field.values[t], field.averaging);
-  } else {
-    const auto& tri = mesh.triangles[t];
-    for (int k = 0; k < 3; ++k) value += barycentric[k] * encoded_in(frame, field.values[tri[k]], field.averaging);
-  }
-  const Point2 d = decode_direction_fast(value, field.averaging);
-  return d.squaredNorm() > 0 ? frame.to_space(d) : Point3::Zero();
+  const Point2 value = field.at == SurfaceField::At::kTriangle ? encoded_in(frame, field.values[t], field.averaging)
+                                                               : blend_at_vertices(field, mesh, t, frame, barycentric);
+  return decoded_in(frame, value, field.averaging);
 }
 
 FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
@@ -80,17 +93,31 @@ Point3 FieldView::direction_onto(size_t t, const Point3& p, const Point3& normal
 }
 
 Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const {
+  Read read;
+  begin_read(t, p, read);
+  decode(read);
+  return onto != nullptr ? direction_onto(read, *onto) : read.direction;
+}
+
+void FieldView::begin_read(size_t t, const Point3& p, Read& read) const {
+  read.encoded_only = false;
   if (grid_ != nullptr) {
     const Point2 d = grid_->direction_at(xy(p));
-    return {d.x(), d.y(), 0};
+    read.direction = {d.x(), d.y(), 0};
+    read.normal = Point3::UnitZ();  // a planar mesh's: a grid's direction is not carried onto another plane
+    return;
   }
   if (surface_->at == SurfaceField::At::kTriangle) {
     const OnTriangle& on = on_triangle_[t];
-    return onto != nullptr ? rotate_onto(on.direction, on.normal, *onto) : on.direction;
+    read.direction = on.direction;
+    read.normal = on.normal;
+    return;
   }
   const auto& tri = mesh_->triangles[t];
   const Point3 &a = mesh_->vertices[tri[0]], &b = mesh_->vertices[tri[1]], &c = mesh_->vertices[tri[2]];
-  const TangentFrame frame = triangle_frame(a, b, c);
+  read.frame = triangle_frame(a, b, c);
+  const TangentFrame& frame = read.frame;
+  read.normal = frame.n;
   const Point2 pa = frame.to_plane(a), pb = frame.to_plane(b), pc = frame.to_plane(c);
   const double twice_area = cross(pb - pa, pc - pa);
   std::array<double, 3> l = {1.0 / 3, 1.0 / 3, 1.0 / 3};
@@ -100,8 +127,23 @@ Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const
     for (double& x : l) sum += (x = std::max(x, 0.0));  // clamped to the triangle
     for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
   }
-  const Point3 d = surface_direction(*surface_, *mesh_, t, frame, l);
-  return onto != nullptr ? rotate_onto(d, frame.n, *onto) : d;
+  if (!surface_->tensors.empty()) {
+    read.direction = surface_direction(*surface_, *mesh_, t, frame, l);
+    return;
+  }
+  read.encoded = blend_at_vertices(*surface_, *mesh_, t, frame, l);
+  read.encoded_only = true;
+}
+
+void FieldView::decode(Read& read) const {
+  if (!read.encoded_only) return;
+  read.direction = decoded_in(read.frame, read.encoded, surface_->averaging);
+  read.encoded_only = false;
+}
+
+Point3 FieldView::direction_onto(const Read& read, const Point3& normal) const {
+  if (grid_ != nullptr) return read.direction;  // read in the plane
+  return rotate_onto(read.direction, read.normal, normal);
 }
 
 }  // namespace quadify

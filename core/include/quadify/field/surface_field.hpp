@@ -59,6 +59,20 @@ class FieldView {
   // quad, the same whichever arm of a cross the field gives on t.
   Point3 direction_onto(size_t t, const Point3& p, const Point3& normal) const;
 
+  // direction_onto in three steps, for many reads in turn: each step taken for all of them before the next, so that
+  // their long chains of dependent divisions and square roots overlap (one read's chain leaves the CPU idle). The
+  // same bits as direction_onto. begin_read: t's frame and, for values per vertex, their blend at p, still encoded
+  // (every other field: the direction itself); decode: that blend decoded; direction_onto: carried onto `normal`.
+  struct Read {
+    Point2 encoded = Point2::Zero();  // values per vertex: the blend in `frame`, until decoded
+    Point3 direction = Point3::Zero(), normal = Point3::UnitZ();  // on t, in t's plane (normal): once decoded
+    TangentFrame frame;
+    bool encoded_only = false;
+  };
+  void begin_read(size_t t, const Point3& p, Read& read) const;
+  void decode(Read& read) const;
+  Point3 direction_onto(const Read& read, const Point3& normal) const;
+
  private:
   Point3 direction(size_t t, const Point3& p, const Point3* onto) const;
 
