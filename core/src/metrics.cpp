@@ -82,8 +82,8 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       // Scoring's figures of this quad, if it kept them: the ones computed below, bit for bit.
       const bool carried = i < scored.size() && !std::isnan(scored[i].e_g);
       double e_g, e_d, sj;
-      QuadSplits splits;           // a surface quad's, for its normal and its warp
-      QuadSidesOf<Point3> sides;   // and its sides, for the Jacobian and the aspect ratio
+      QuadSplits splits;          // a surface quad's, for its normal and its warp
+      QuadSidesOf<Point3> sides;  // and its sides, for the Jacobian and the aspect ratio
       if (!planar) {
         splits = quad_splits(q3);
         sides = quad_sides(q3);

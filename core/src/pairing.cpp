@@ -34,9 +34,11 @@ double surface_score(double e_g, double e_d, double weight) {  // eq. 8, rounded
 // A quad on a surface being scored (score_surface_quads).
 struct SurfaceCandidate {
   SurfaceQuad quad;  // its corners given; the rest once scored
+  QuadSplits splits;
   int32_t t0, t1;
   bool is_candidate = false;
   double e_g = 0, e_d = 0;
+  FieldPoint point;
   FieldView::Read read;
 };
 
@@ -47,10 +49,11 @@ struct SurfaceCandidate {
 void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight,
                          double cos_max_warp) {
   for (SurfaceCandidate& c : quads) {
-    const QuadSplits splits = quad_splits(c.quad.corners);  // the warp test's normals; the first make the quad's
-    c.is_candidate = !warp_exceeds(splits, cos_max_warp);   // the other diagonal's split folds more than a feature
-    if (c.is_candidate) c.quad = surface_quad(c.quad.corners, splits);
+    c.splits = quad_splits(c.quad.corners);                  // the warp test's normals; the first make the quad's
+    c.is_candidate = !warp_exceeds(c.splits, cos_max_warp);  // the other diagonal's split folds more than a feature
   }
+  for (SurfaceCandidate& c : quads)
+    if (c.is_candidate) c.quad = surface_quad(c.quad.corners, c.splits);
   for (SurfaceCandidate& c : quads) {
     if (!c.is_candidate) continue;
     c.e_g = geometric_irregularity(c.quad.in_plane);
@@ -58,9 +61,15 @@ void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& fie
   }
   if (!(weight > 0)) return;  // e_d 0
   for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) begin_directionality(c.quad, field, c.t0, c.t1, c.read);
+    if (c.is_candidate) c.point = directionality_point(c.quad, c.t0, c.t1);
   for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) field.decode(c.read);
+    if (c.is_candidate) field.begin_read(c.point.triangle, c.point.at, c.read);
+  if (field.reads_in_steps()) {
+    for (SurfaceCandidate& c : quads)
+      if (c.is_candidate) field.blend(c.read);
+    for (SurfaceCandidate& c : quads)
+      if (c.is_candidate) field.decode(c.read);
+  }
   for (SurfaceCandidate& c : quads)
     if (c.is_candidate) c.e_d = end_directionality(c.quad, field, c.read);
 }

@@ -88,18 +88,18 @@ SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits&
 
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1) {  // eq. 7
   if (field.is_planar()) return directionality_error(q.in_plane, field.in_plane(q.in_plane, t0, t1));
+  const FieldPoint point = directionality_point(q, t0, t1);
   FieldView::Read read;
-  begin_directionality(q, field, t0, t1, read);
+  field.begin_read(point.triangle, point.at, read);
+  field.blend(read);
   field.decode(read);
   return end_directionality(q, field, read);
 }
 
-void begin_directionality(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1,
-                          FieldView::Read& read) {
-  const Quad& p = q.in_plane;  // read at the centroid, on the source triangle it lies in
-  const Point2 centroid = quad_centroid(p);
-  const Point3 at = q.frame.origin + q.frame.to_space(centroid);
-  field.begin_read(static_cast<size_t>(source_triangle_at(p, centroid, t0, t1)), at, read);
+FieldPoint directionality_point(const SurfaceQuad& q, int32_t t0, int32_t t1) {
+  const Point2 centroid = quad_centroid(q.in_plane);
+  return {static_cast<size_t>(source_triangle_at(q.in_plane, centroid, t0, t1)),
+          q.frame.origin + q.frame.to_space(centroid)};
 }
 
 double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read) {
@@ -182,7 +182,7 @@ bool warp_exceeds(const std::array<Point3, 4>& q, double cos_max_warp) {
 }
 
 bool warp_exceeds(const QuadSplits& splits, double cos_max_warp) {
-  for (int k = 0; k < 2; ++k) {  // the splits along q0–q2 and along q1–q3, as warp_deg
+  for (int k = 0; k < 2; ++k) {                       // the splits along q0–q2 and along q1–q3, as warp_deg
     const Point3 &u = splits.u[k], &v = splits.v[k];  // triangle_normal's, before normalising
     const double product = u.squaredNorm() * v.squaredNorm();  // √product > 0: both normals nonzero
     if (product > 0 && below_c_root(u.dot(v), cos_max_warp, product)) return true;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <set>
@@ -10,7 +11,9 @@
 #include "fixtures.hpp"
 #include "quadify/field/field_options.hpp"
 #include "quadify/metrics.hpp"
+#include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
+#include "surface_meshes.hpp"
 
 namespace quadify {
 namespace {
@@ -214,6 +217,82 @@ TEST(Pairing, QuadScoreGivesTheEquationSixAndSevenTermsOfItsScore) {
   EXPECT_EQ(s->e_d, directionality_error(sq, view, 0, 1));
   EXPECT_GT(s->e_d, 0.0);
   EXPECT_EQ(s->score, std::round((0.5 * s->e_g + 0.5 * s->e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum);
+}
+
+// A surface's candidates are scored a chunk at a time, each step for the whole chunk before the next: every one must
+// get the score and figures quad_score gives its quad alone, in (t0, t1) order, and the pairs left out must be those
+// quad_score refuses (warped or not strictly convex) or that cross a feature edge. On surfaces of many chunks with a
+// field per vertex (the boundary field) and per triangle (a direction), at a warp limit that refuses some quads.
+TEST(Pairing, ASurfacesCandidatesScoredInChunksScoreAsEachAlone) {
+  TriMesh saddle = testing::perturbed_grid(30, 30, 0.2, 5);
+  for (Point3& p : saddle.vertices) {
+    const double u = p.x() / 15 - 1, v = p.y() / 15 - 1;
+    p.z() = 7.5 * (u * u - v * v);
+  }
+  const std::vector<std::pair<std::string, TriMesh>> surfaces = {
+      {"saddle", saddle},
+      {"cylinder", testing::cylinder_patch(24, 10, 3, 2.5, 4)},
+      {"sphere cap", testing::sphere_cap(24, 8, 2, 1.2)},
+      {"bent sheet", testing::bent_sheet(12, 8, M_PI / 2)}};
+  FieldOptions boundary, direction;
+  direction.source = FieldSource::kDirection;
+  direction.direction = Point3(std::cos(0.5), std::sin(0.5), 0.2);
+  size_t refused = 0, scored = 0;
+  for (const auto& [name, surface] : surfaces) {
+    TriMesh mesh = surface;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok()) << name << ": " << check.status.message();
+    const auto features = feature_edges(check.adjacency, triangle_normals(mesh), 30);
+    mesh.tagged_edges.insert(mesh.tagged_edges.end(), features.begin(), features.end());
+    std::set<std::pair<Index, Index>> kept;
+    for (const TaggedEdge& e : mesh.tagged_edges) kept.insert(std::minmax(e.v0, e.v1));
+    for (const FieldOptions& options : {boundary, direction}) {
+      MeshField field;
+      ASSERT_TRUE(build_field(mesh, check.adjacency, options, {}, 1, field).is_ok()) << name;
+      const FieldView view(field, mesh);
+      for (const double max_warp : {30.0, 8.0}) {
+        std::vector<Candidate> candidates;
+        std::vector<QuadFigures> figures;
+        ASSERT_TRUE(score_candidates(mesh, check.adjacency, view, 0.5, candidates, {}, 2, max_warp, {}, &figures));
+        const double cos_max_warp = std::cos(max_warp * M_PI / 180);
+        size_t next = 0;
+        for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+          std::vector<std::pair<int32_t, int>> sides;  // (neighbour, side), neighbours after t in order
+          for (int k = 0; k < 3; ++k) {
+            const int32_t nb = check.adjacency.neighbor[t][k];
+            if (nb != kNone && nb > static_cast<int32_t>(t)) sides.push_back({nb, k});
+          }
+          std::sort(sides.begin(), sides.end());
+          for (const auto& [nb, k] : sides) {
+            const auto& tri = mesh.triangles[t];
+            const size_t edge = static_cast<size_t>(check.adjacency.topology.edge_of(t, k));
+            const auto alone =
+                kept.count(std::minmax(tri[k], tri[(k + 1) % 3]))
+                    ? std::nullopt
+                    : quad_score(
+                          corners3(mesh.vertices, quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb))),
+                          view, 0.5, static_cast<int32_t>(t), nb, cos_max_warp);
+            if (!alone) {
+              EXPECT_TRUE(std::isnan(figures[edge].e_g)) << name << ", triangle " << t << ", side " << k;
+              ++refused;
+              continue;
+            }
+            ASSERT_LT(next, candidates.size()) << name;
+            const Candidate& c = candidates[next++];
+            ASSERT_EQ(c.t0, t) << name;
+            ASSERT_EQ(c.t1, static_cast<Index>(nb)) << name;
+            EXPECT_EQ(std::bit_cast<uint64_t>(c.score), std::bit_cast<uint64_t>(alone->score)) << name << ", " << t;
+            EXPECT_EQ(std::bit_cast<uint64_t>(figures[edge].e_g), std::bit_cast<uint64_t>(alone->e_g)) << name;
+            EXPECT_EQ(std::bit_cast<uint64_t>(figures[edge].e_d), std::bit_cast<uint64_t>(alone->e_d)) << name;
+            ++scored;
+          }
+        }
+        EXPECT_EQ(next, candidates.size()) << name;
+      }
+    }
+  }
+  EXPECT_GT(scored, 10000u);
+  EXPECT_GT(refused, 100u);
 }
 
 TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {

@@ -151,10 +151,11 @@ TEST(WarpMaximum, GivesTheLargestFiniteWarpBitForBit) {
     for (int i = 0; i < 200; ++i) quads.push_back(nudged(worst));
     quads.push_back({worst[0], worst[0], worst[2], worst[3]});  // a repeated corner: a degenerate split
     if (trial % 10 == 0) quads.push_back({worst[0], worst[1], Point3(NAN, 0, 0), worst[3]});
-    WarpMaximum warp;
+    WarpMaximum warp, given_splits;  // the second told each quad's splits, as the metrics tell it
     double expected = 0;
     for (const auto& q : quads) {
       warp.add(q);
+      given_splits.add(q, quad_splits(q));
       const double w = warp_deg(q);
       if (std::isfinite(w)) expected = std::max(expected, w);
     }
@@ -162,8 +163,58 @@ TEST(WarpMaximum, GivesTheLargestFiniteWarpBitForBit) {
       differing_ties += warp_deg(quads[i]) != warp_deg(worst);
     ASSERT_EQ(std::bit_cast<uint64_t>(warp.value()), std::bit_cast<uint64_t>(expected))
         << "trial " << trial << ": " << warp.value() << " against " << expected;
+    ASSERT_EQ(std::bit_cast<uint64_t>(given_splits.value()), std::bit_cast<uint64_t>(expected)) << "trial " << trial;
   }
   EXPECT_GT(differing_ties, 1000u);  // near-ties were met
+}
+
+// warp_exceeds as it was written: each split's cosine against the bar with the square root of the squared lengths.
+bool warp_exceeds_by_roots(const std::array<Point3, 4>& q, double cos_max_warp) {
+  for (int k = 0; k < 2; ++k) {
+    const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+    const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);
+    const double lengths = std::sqrt(u.squaredNorm() * v.squaredNorm());
+    if (lengths > 0 && u.dot(v) < cos_max_warp * lengths) return true;
+  }
+  return false;
+}
+
+// warp_exceeds compares squares where they decide and takes the root only near the bar: it must decide every quad as
+// the root does. Random quads of every warp at five scales (squared lengths near under- and overflow too), bars of
+// both signs, tiny, large and NaN, and bars at each quad's own split cosine a few ulps either way, where the squares
+// alone (without a margin) decide some quads the other way.
+TEST(WarpExceeds, DecidesEveryQuadAsTheSquareRootDoes) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> ulps(-4, 4);
+  size_t exceeding = 0, not_exceeding = 0, at_the_bar = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    const double scale = std::array<double, 5>{1.0, 1e-120, 1e120, 3e-145, 1e-75}[trial % 5];
+    const double lift = std::array<double, 4>{0.01, 0.3, 2.0, 0.0}[trial % 4];
+    std::array<Point3, 4> q = {Point3(0, 0, 0), Point3(1, 0, 0), Point3(1, 1, 0), Point3(0, 1, 0)};
+    for (Point3& p : q) p = (p + 0.4 * Point3(unit(rng), unit(rng), lift * unit(rng))) * scale;
+    if (trial % 97 == 0) q[2] = q[1];  // a degenerate split
+    double bar = std::array<double, 10>{
+        std::cos(M_PI / 6), unit(rng), 0.0, 1e-11, -1e-11, 1e-10, -0.5, -2.0, 1.0, 4.5}[trial % 10];
+    if (trial % 3 == 0) {  // the quad's own cosine of one split, nudged
+      const int k = trial % 2;
+      const Point3 &a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+      const Point3 u = (b - a).cross(c - a), v = (c - a).cross(d - a);
+      const double cosine = u.dot(v) / std::sqrt(u.squaredNorm() * v.squaredNorm());
+      if (std::isfinite(cosine)) {
+        bar = std::bit_cast<double>(std::bit_cast<int64_t>(cosine) + ulps(rng));
+        ++at_the_bar;
+      }
+    }
+    if (trial % 1001 == 0) bar = std::nan("");
+    const bool expected = warp_exceeds_by_roots(q, bar);
+    ASSERT_EQ(warp_exceeds(q, bar), expected) << "trial " << trial << ", bar " << bar;
+    ASSERT_EQ(warp_exceeds(quad_splits(q), bar), expected) << "trial " << trial;
+    (expected ? exceeding : not_exceeding) += 1;
+  }
+  EXPECT_GT(exceeding, 10000u);  // both answers, and many bars at a quad's own cosine, were met
+  EXPECT_GT(not_exceeding, 20000u);
+  EXPECT_GT(at_the_bar, 10000u);
 }
 
 }  // namespace

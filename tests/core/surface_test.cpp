@@ -365,8 +365,10 @@ void expect_newell_bits(const std::array<Point3, N>& p) {
   }
 }
 
-template <size_t N>
-void expect_newell_bits_on_random_polygons(std::mt19937_64& rng) {
+// Polygons of small signed integers and signed zeros, and of random reals over five decades, with huge, tiny and
+// non-finite corners and coincident ones, each given to `check`.
+template <size_t N, typename Check>
+void for_random_polygons(std::mt19937_64& rng, Check check) {
   // Small integers and signed zeros make many exactly zero terms of either sign (a −0 first term sums to +0, not −0).
   const double coordinates[] = {-2.0, -1.0, -0.0, 0.0, 1.0, 3.0};
   std::uniform_int_distribution<int> pick(0, 5);
@@ -380,7 +382,20 @@ void expect_newell_bits_on_random_polygons(std::mt19937_64& rng) {
     }
     if (trial % 7 == 0) p[trial % N][trial % 3] = specials[(trial / 7) % 5];  // a huge, tiny or non-finite corner
     if (trial % 11 == 0) p[(trial + 1) % N] = p[trial % N];                   // two corners coincide
-    expect_newell_bits(p);
+    check(p);
+  }
+}
+
+template <size_t N>
+void expect_newell_bits_on_random_polygons(std::mt19937_64& rng) {
+  for_random_polygons<N>(rng, [](const std::array<Point3, N>& p) { expect_newell_bits(p); });
+}
+
+void expect_same_bits(const Point3& a, const Point3& b, const char* what, const std::array<Point3, 4>& q) {
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_EQ(std::bit_cast<uint64_t>(a[i]), std::bit_cast<uint64_t>(b[i]))
+        << what << ", component " << i << ": " << a.transpose() << " against " << b.transpose() << ", corners "
+        << q[0].transpose() << " / " << q[1].transpose() << " / " << q[2].transpose() << " / " << q[3].transpose();
   }
 }
 
@@ -393,6 +408,31 @@ TEST(SurfaceNormal, NewellsNormalSkipsItsZeroTermsBitForBit) {
   EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(1, 0, 0), Point3(0, 1, 0)), Point3(0, 0, 1));
   EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(0, 0, 0), Point3(0, 0, 1)), Point3::Zero());
   EXPECT_EQ(triangle_normal(Point3(0, 0, 0), Point3(1, 0, 0), Point3(0, 1, std::nan(""))), Point3::Zero());
+}
+
+// A quad's normal and frame from its splits (scoring and the metrics read them so, beside the warp test) are Newell's
+// whole sum and the frame built on it, bit for bit: (0 + u[0]) + v[0] is the sum's own order (a sum u[0] + v[0], not
+// begun at +0, keeps a −0 the full sum does not). Planar quads at one z facing +z keep the plane's own frame.
+TEST(SurfaceNormal, AQuadsSplitsGiveItsNewellNormalAndFrameBitForBit) {
+  std::mt19937_64 rng(12);
+  const auto check = [](const std::array<Point3, 4>& q) {
+    const QuadSplits splits = quad_splits(q);
+    expect_same_bits(polygon_normal(q, splits), newell_with_every_term(q), "normal", q);
+    expect_same_bits(quad_normal(q, splits), quad_normal(q), "quad_normal", q);
+    const TangentFrame with = quad_frame(q, splits), without = quad_frame(q);
+    ASSERT_EQ(with.is_xy, without.is_xy);
+    expect_same_bits(with.origin, without.origin, "origin", q);
+    expect_same_bits(with.n, without.n, "frame normal", q);
+    expect_same_bits(with.e1, without.e1, "e1", q);
+    expect_same_bits(with.e2, without.e2, "e2", q);
+  };
+  for_random_polygons<4>(rng, check);
+  // By hand: the unit square at z = 2 facing +z has the plane's frame; turned over, Newell's −z and its own frame.
+  const std::array<Point3, 4> square = {Point3(0, 0, 2), Point3(1, 0, 2), Point3(1, 1, 2), Point3(0, 1, 2)};
+  EXPECT_TRUE(quad_frame(square, quad_splits(square)).is_xy);
+  const std::array<Point3, 4> turned = {square[0], square[3], square[2], square[1]};
+  EXPECT_FALSE(quad_frame(turned, quad_splits(turned)).is_xy);
+  EXPECT_EQ(polygon_normal(turned, quad_splits(turned)), Point3(0, 0, -1));
 }
 
 TEST(SurfaceField, AFieldPerTriangleIsReadAsItsFrameDecodesItAnywhereOnTheTriangle) {

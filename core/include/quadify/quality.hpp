@@ -61,10 +61,14 @@ SurfaceQuad surface_quad(const std::array<Point3, 4>& corners, const QuadSplits&
 // the quad's plane by the rotation between the normals (FieldView::direction_onto: the figure does not depend on
 // which arm of a cross the triangle's frame decodes). A mesh read in the plane is read at the centroid's (x, y).
 double directionality_error(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1);
-// That figure in steps (the field's read in between: FieldView::decode), for many quads in turn as FieldView's steps
-// are taken; the same bits. A surface read only (!field.is_planar()).
-void begin_directionality(const SurfaceQuad& q, const FieldView& field, int32_t t0, int32_t t1,
-                          FieldView::Read& read);
+// That figure in steps, for many quads in turn as FieldView's steps are taken (the same bits; a surface read only,
+// !field.is_planar()): where eq. 7 reads the field (the quad's centroid, on the source triangle it lies in), the
+// field's read there (FieldView::begin_read, blend, decode), and eq. 7 of what it read.
+struct FieldPoint {
+  size_t triangle;
+  Point3 at;
+};
+FieldPoint directionality_point(const SurfaceQuad& q, int32_t t0, int32_t t1);
 double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read);
 
 // Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.

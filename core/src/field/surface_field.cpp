@@ -95,12 +95,13 @@ Point3 FieldView::direction_onto(size_t t, const Point3& p, const Point3& normal
 Point3 FieldView::direction(size_t t, const Point3& p, const Point3* onto) const {
   Read read;
   begin_read(t, p, read);
+  blend(read);
   decode(read);
   return onto != nullptr ? direction_onto(read, *onto) : read.direction;
 }
 
 void FieldView::begin_read(size_t t, const Point3& p, Read& read) const {
-  read.encoded_only = false;
+  read.next = Read::Step::kDone;
   if (grid_ != nullptr) {
     const Point2 d = grid_->direction_at(xy(p));
     read.direction = {d.x(), d.y(), 0};
@@ -114,31 +115,40 @@ void FieldView::begin_read(size_t t, const Point3& p, Read& read) const {
     return;
   }
   const auto& tri = mesh_->triangles[t];
-  const Point3 &a = mesh_->vertices[tri[0]], &b = mesh_->vertices[tri[1]], &c = mesh_->vertices[tri[2]];
-  read.frame = triangle_frame(a, b, c);
+  read.t = t;
+  read.at = p;
+  read.frame = triangle_frame(mesh_->vertices[tri[0]], mesh_->vertices[tri[1]], mesh_->vertices[tri[2]]);
+  read.normal = read.frame.n;
+  read.next = Read::Step::kBlend;
+}
+
+void FieldView::blend(Read& read) const {
+  if (read.next != Read::Step::kBlend) return;
   const TangentFrame& frame = read.frame;
-  read.normal = frame.n;
+  const auto& tri = mesh_->triangles[read.t];
+  const Point3 &a = mesh_->vertices[tri[0]], &b = mesh_->vertices[tri[1]], &c = mesh_->vertices[tri[2]];
   const Point2 pa = frame.to_plane(a), pb = frame.to_plane(b), pc = frame.to_plane(c);
   const double twice_area = cross(pb - pa, pc - pa);
   std::array<double, 3> l = {1.0 / 3, 1.0 / 3, 1.0 / 3};
   if (twice_area != 0) {
-    l = barycentric(frame.to_plane(p), pa, pb, pc, twice_area);
+    l = barycentric(frame.to_plane(read.at), pa, pb, pc, twice_area);
     double sum = 0;
     for (double& x : l) sum += (x = std::max(x, 0.0));  // clamped to the triangle
     for (double& x : l) x = sum > 0 ? x / sum : 1.0 / 3;
   }
   if (!surface_->tensors.empty()) {
-    read.direction = surface_direction(*surface_, *mesh_, t, frame, l);
+    read.direction = surface_direction(*surface_, *mesh_, read.t, frame, l);
+    read.next = Read::Step::kDone;
     return;
   }
-  read.encoded = blend_at_vertices(*surface_, *mesh_, t, frame, l);
-  read.encoded_only = true;
+  read.encoded = blend_at_vertices(*surface_, *mesh_, read.t, frame, l);
+  read.next = Read::Step::kDecode;
 }
 
 void FieldView::decode(Read& read) const {
-  if (!read.encoded_only) return;
+  if (read.next != Read::Step::kDecode) return;
   read.direction = decoded_in(read.frame, read.encoded, surface_->averaging);
-  read.encoded_only = false;
+  read.next = Read::Step::kDone;
 }
 
 Point3 FieldView::direction_onto(const Read& read, const Point3& normal) const {

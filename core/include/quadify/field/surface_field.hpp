@@ -59,17 +59,23 @@ class FieldView {
   // quad, the same whichever arm of a cross the field gives on t.
   Point3 direction_onto(size_t t, const Point3& p, const Point3& normal) const;
 
-  // direction_onto in three steps, for many reads in turn: each step taken for all of them before the next, so that
+  // direction_onto in four steps, for many reads in turn: each step taken for all of them before the next, so that
   // their long chains of dependent divisions and square roots overlap (one read's chain leaves the CPU idle). The
-  // same bits as direction_onto. begin_read: t's frame and, for values per vertex, their blend at p, still encoded
-  // (every other field: the direction itself); decode: that blend decoded; direction_onto: carried onto `normal`.
+  // same bits as direction_onto. begin_read: for values per vertex, t's frame (every other field: the direction
+  // itself); blend: the values' blend at p in that frame, still encoded; decode: that blend decoded; direction_onto:
+  // carried onto `normal`.
   struct Read {
+    size_t t = 0;
+    Point3 at = Point3::Zero();       // p
     Point2 encoded = Point2::Zero();  // values per vertex: the blend in `frame`, until decoded
     Point3 direction = Point3::Zero(), normal = Point3::UnitZ();  // on t, in t's plane (normal): once decoded
     TangentFrame frame;
-    bool encoded_only = false;
+    enum class Step : uint8_t { kDone, kBlend, kDecode } next = Step::kDone;
   };
   void begin_read(size_t t, const Point3& p, Read& read) const;
+  // Whether begin_read leaves blend and decode anything to do (a field of values per vertex on a surface).
+  bool reads_in_steps() const { return surface_ != nullptr && surface_->at == SurfaceField::At::kVertex; }
+  void blend(Read& read) const;
   void decode(Read& read) const;
   Point3 direction_onto(const Read& read, const Point3& normal) const;
 
