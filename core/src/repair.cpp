@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "parallel.hpp"
@@ -18,19 +19,18 @@ namespace {
 
 using namespace repair_detail;
 
-// repair_pairing on the renumbered graph; `pairing` in the same numbering.
-void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits) {
+// repair_pairing through `graph` (built from `pairing`, greedy's), which it updates.
+void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits,
+            int threads) {
   const size_t n = pairing.mate.size();
   size_t budget = std::isfinite(limits.augment_budget)
                       ? static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor
                       : SIZE_MAX;
 
   // Augmenting paths from all leftovers at once, in rounds of phases.
-  std::vector<Index> leftovers;
-  for (size_t t = 0; t < n; ++t)
-    if (pairing.mate[t] == kNone) leftovers.push_back(static_cast<Index>(t));
+  std::vector<Index> leftovers = graph.leftovers();
   {
-    BlossomForest forest(graph, pairing, limits.max_path_cost);
+    BlossomForest forest(graph, limits.max_path_cost, threads);
     bool stopped = false;
     auto keep_going = [&] {
       stopped = stopped || !control.keep_going(Stage::kPairing, pairing.pairs, n / 2);
@@ -66,7 +66,7 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
       round(budget, (leftovers.size() - target + 1) / 2, false);
     }
     if (stopped) {
-      forest.write(pairing);
+      forest.write(pairing, threads);
       return;
     }
     // Then each triangle still left over (the odd one of a region, or one no cheap path reached) moves to the
@@ -81,7 +81,7 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
                               settled);
       budget -= std::min(budget, settled);
     }
-    forest.write(pairing);
+    forest.write(pairing, threads);
   }
 }
 
@@ -99,32 +99,26 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
                        Pairing greedy, const RunControl& control, const RepairLimits& limits, int threads,
                        bool in_spatial_order) {
   const size_t n = greedy.mate.size();
-  if (2 * greedy.pairs == n) return greedy;  // nothing left over: skip building the search's arrays
-  if (in_spatial_order) {
-    const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, {}, threads);
-    repair(graph, greedy, control, limits);
-    return greedy;
-  }
-  // The searches step from a triangle to its neighbours: on a mesh in file order nearly every step would miss the
-  // cache, so they run in the spatial order the pipeline gives its meshes (the same result as through it).
-  const std::vector<Index> order = detail::triangle_order(mesh, threads);
-  std::vector<Index> rank(n);
-  auto blocks = [&](auto&& body) {
+  const size_t left = n - 2 * greedy.pairs;
+  if (left == 0) return greedy;  // nothing left over: skip building the search's arrays
+  // The graph reads greedy's pairs from `greedy` until the forest writes its own there, at the end.
+  const std::span<const int32_t> mate = greedy.mate;
+  // A mesh not in spatial order is sorted into it when greedy leaves many triangles: the searches then reach much
+  // of the mesh, one neighbour after another. With few, they reach little, and its own order costs less than the
+  // sort (on the 1M saddle, 0.6% left: ~13k triangles scanned); the roots and ties still go in Z order, by code.
+  const bool sort = !in_spatial_order && static_cast<double>(left) > limits.sort_leftovers * static_cast<double>(n);
+  std::vector<Index> rank;
+  if (sort) {
+    const std::vector<Index> order = detail::triangle_order(mesh, threads);
+    rank.resize(n);
     detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) body(i);
+      for (size_t i = begin; i < end; ++i) rank[order[i]] = static_cast<Index>(i);
     });
-  };
-  blocks([&](size_t i) { rank[order[i]] = static_cast<Index>(i); });
-  const CandidateGraph graph = candidate_graph(mesh, adjacency, candidates, rank, threads);
-  Pairing local{std::vector<int32_t>(n, kNone), greedy.pairs};
-  blocks([&](size_t t) {
-    if (greedy.mate[t] != kNone) local.mate[rank[t]] = static_cast<int32_t>(rank[greedy.mate[t]]);
-  });
-  repair(graph, local, control, limits);
-  blocks([&](size_t i) {
-    greedy.mate[order[i]] = local.mate[i] == kNone ? kNone : static_cast<int32_t>(order[local.mate[i]]);
-  });
-  greedy.pairs = local.pairs;
+  }
+  std::optional<detail::TriangleCodes> codes;
+  if (!in_spatial_order && !sort) codes.emplace(mesh, threads);
+  const CandidateGraph graph(mesh, adjacency, candidates, mate, std::move(rank), codes ? &*codes : nullptr, threads);
+  repair(graph, greedy, control, limits, threads);
   return greedy;
 }
 

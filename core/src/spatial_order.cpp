@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <memory>
 
 #include "parallel.hpp"
 #include "prefetch.hpp"
@@ -188,19 +189,23 @@ Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
   return r;
 }
 
+// A triangle's code: that of the mean of its quantized corners.
+uint64_t centroid_code(const Quantized& q, const std::array<Index, 3>& tri) {
+  Cell centroid;
+  for (int k = 0; k < 3; ++k) {
+    const uint64_t sum = uint64_t{q.cells[tri[0]][k]} + q.cells[tri[1]][k] + q.cells[tri[2]][k];
+    centroid[k] = static_cast<uint32_t>(sum / 3);
+  }
+  return q.code(centroid);
+}
+
 std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int threads) {
   std::vector<Keyed> keyed(mesh.triangles.size());
   for_each_block(keyed.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       if (t + kPrefetchAhead < end)
         for (Index c : mesh.triangles[t + kPrefetchAhead]) prefetch(&q.cells[c]);
-      const auto& tri = mesh.triangles[t];
-      Cell centroid;
-      for (int k = 0; k < 3; ++k) {
-        const uint64_t sum = uint64_t{q.cells[tri[0]][k]} + q.cells[tri[1]][k] + q.cells[tri[2]][k];
-        centroid[k] = static_cast<uint32_t>(sum / 3);
-      }
-      keyed[t] = {q.code(centroid), static_cast<Index>(t)};
+      keyed[t] = {centroid_code(q, mesh.triangles[t]), static_cast<Index>(t)};
     }
   });
   return keyed;
@@ -257,6 +262,15 @@ std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
   const Quantized q = quantize(mesh, threads);
   return by_code(triangle_codes(mesh, q, threads), q.bits(), threads).input;
 }
+
+struct TriangleCodes::Quantized : detail::Quantized {};
+
+TriangleCodes::TriangleCodes(const TriMesh& mesh, int threads)
+    : mesh_(mesh), q_(std::make_unique<Quantized>(Quantized{quantize(mesh, threads)})) {}
+
+TriangleCodes::~TriangleCodes() = default;
+
+uint64_t TriangleCodes::operator()(Index t) const { return centroid_code(*q_, mesh_.triangles[t]); }
 
 TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) {
   const auto& vertex_input = order.vertices.input;

@@ -4,6 +4,8 @@
 // step from a triangle to its neighbours or its vertices misses the cache.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -35,6 +37,19 @@ SpatialOrder spatial_order(const TriMesh& mesh, int threads);
 // The triangles alone, as spatial_order orders them (repair's searches, on a mesh not already in that order);
 // the same order of any mesh whose triangles and coordinates are the same.
 std::vector<Index> triangle_order(const TriMesh& mesh, int threads);
+// The Z code triangle_order sorts by, one triangle at a time: triangle_order is the triangles by (code, index).
+// For a pass that orders only the few triangles it reaches (repair's search near greedy's leftovers).
+class TriangleCodes {
+ public:
+  TriangleCodes(const TriMesh& mesh, int threads);  // quantizes the mesh's vertices, as triangle_order does
+  ~TriangleCodes();
+  uint64_t operator()(Index t) const;
+
+ private:
+  struct Quantized;
+  const TriMesh& mesh_;
+  std::unique_ptr<const Quantized> q_;
+};
 
 // The mesh in that order: triangles by new vertex ids, regions and tagged edges carried along (the tagged edges
 // keep their own order).

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <numeric>
+#include <random>
 
 #include "fixtures.hpp"
 #include "max_cardinality.hpp"
@@ -180,6 +183,50 @@ TEST(Repair, DearerPathsUntilAtMostTheLeftoverTargetStays) {
     EXPECT_LE(n - 2 * repaired.pairs, std::max({target, fewest, size_t{1}}))
         << named.name << ", greedy left " << n - 2 * greedy.pairs;
   }
+}
+
+// `mesh` with its triangles in a random order (a mesh as gmsh numbers it: no spatial order).
+TriMesh shuffled_triangles(const TriMesh& mesh, uint32_t seed) {
+  std::vector<Index> order(mesh.triangles.size());
+  std::iota(order.begin(), order.end(), Index{0});
+  std::mt19937 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  TriMesh out = mesh;
+  for (size_t i = 0; i < order.size(); ++i) {
+    out.triangles[i] = mesh.triangles[order[i]];
+    if (!mesh.regions.empty()) out.regions[i] = mesh.regions[order[i]];
+  }
+  return out;
+}
+
+TEST(Repair, TheSamePairsSearchedInTheMeshsOwnNumberingAsSortedIntoZOrder) {
+  // A mesh not in spatial order is searched in its own numbering when greedy leaves few triangles, else renumbered
+  // into Z order (RepairLimits::sort_leftovers): two ways to one result, compared here on shuffled meshes with each
+  // kind of bound (the default; no bound, through blossoms; a tight one, whose second round and moves to the
+  // boundary run). An odd grid keeps a triangle to move.
+  std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
+  TriMesh odd = testing::perturbed_grid(40, 30, 0.25, 9);
+  odd.triangles.erase(odd.triangles.begin() + 700);
+  meshes.push_back({"perturbed_40x30_odd", odd});
+  RepairLimits tight;
+  tight.max_path_cost = 1e-3;
+  size_t differs_from_greedy = 0;
+  for (const auto& named : meshes) {
+    const auto s = scored(shuffled_triangles(named.mesh, 17));
+    const size_t n = s.mesh.triangles.size();
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    for (RepairLimits limits : {RepairLimits{}, RepairLimits::unbounded(), tight}) {
+      limits.sort_leftovers = 0;  // always sorted
+      const Pairing sorted = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+      limits.sort_leftovers = 1;  // never
+      const Pairing own = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+      expect_valid(own, s.sorted, named.name);
+      EXPECT_EQ(own.pairs, sorted.pairs) << named.name;
+      EXPECT_EQ(own.mate, sorted.mate) << named.name << ", max path cost " << limits.max_path_cost;
+      differs_from_greedy += own.mate != greedy.mate;
+    }
+  }
+  EXPECT_GT(differs_from_greedy, meshes.size());  // the searches had work to do
 }
 
 TEST(Repair, AStopRequestReturnsAValidPairing) {

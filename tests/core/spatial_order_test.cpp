@@ -116,6 +116,23 @@ TEST(SpatialOrder, VerticesInOrderOfFirstUseOnAnyThreadCount) {
   }
 }
 
+// TriangleCodes gives each triangle the code triangle_order sorts by: sorting by (code, index) is that order, on a
+// shuffled planar mesh and on the same mesh bent into a saddle (3D codes).
+TEST(SpatialOrder, TriangleCodesSortAsTriangleOrder) {
+  TriMesh mesh = shuffled(testing::perturbed_grid(60, 40, 0.2, 3), 5).mesh;
+  for (const bool bent : {false, true}) {
+    if (bent)
+      for (Point3& p : mesh.vertices) p.z() = 0.02 * (p.x() - 30) * (p.y() - 20);
+    const detail::TriangleCodes codes(mesh, 2);
+    std::vector<std::pair<uint64_t, Index>> keyed;
+    for (Index t = 0; t < mesh.triangles.size(); ++t) keyed.push_back({codes(t), t});
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<Index> by_codes;
+    for (const auto& [code, t] : keyed) by_codes.push_back(t);
+    EXPECT_EQ(by_codes, detail::triangle_order(mesh, 1)) << (bent ? "saddle" : "planar");
+  }
+}
+
 TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairing) {
   const auto meshes = fixtures();
   size_t gmsh_made = 0;

@@ -20,6 +20,9 @@ struct RepairLimits {
   size_t budget_floor = 1 << 15;      // … plus this many (small meshes run every phase)
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
+  // A mesh not in spatial order is sorted into it for the searches when greedy leaves more than this fraction of its
+  // triangles (else they run in its own order). The pairs are the same either way.
+  double sort_leftovers = 1.0 / 64;
 
   // No cost bound and no search budget (augment_budget +∞, phases without limit): the result has maximum
   // cardinality, as many quads as `--pairing optimal`, at the price of the long paths to the last leftovers
@@ -34,11 +37,12 @@ struct RepairLimits {
 // over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
 // `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality.
-// The searches run in the core's spatial order of the triangles (a Z curve; the pipeline's meshes are in it
-// already: `in_spatial_order`, else repair renumbers the triangles itself, with the same result). They are
-// sequential; building their graph runs on up to `threads` threads (0: all cores). Deterministic, and the same for
-// any thread count. If `control` asks to stop, returns the (valid) pairing reached so far; the caller checks
-// `control.cancelled`.
+// The searches take their roots and break their ties in the core's spatial order of the triangles (a Z curve), and
+// run in it: the pipeline's planar meshes are in it already (`in_spatial_order`); another mesh is renumbered into it
+// when greedy leaves many triangles (RepairLimits::sort_leftovers), else searched in its own numbering, with the
+// same result. They are sequential; building their graph runs on up to `threads` threads (0: all cores). Deterministic,
+// and the same for any thread count. If `control` asks to stop, returns the (valid) pairing reached so far; the caller
+// checks `control.cancelled`.
 Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
                        Pairing greedy, const RunControl& control = {}, const RepairLimits& limits = {}, int threads = 0,
                        bool in_spatial_order = false);

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "bucket_queue.hpp"
 #include "candidate_graph.hpp"
+#include "parallel.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/repair.hpp"
 
@@ -49,22 +51,31 @@ namespace quadify::repair_detail {
 
 class BlossomForest {
  public:
-  BlossomForest(const CandidateGraph& graph, const Pairing& pairing, double max_path_cost)
-      : g_(graph), max_path_cost_(max_path_cost), node_(pairing.mate.size()) {
-    for (size_t t = 0; t < node_.size(); ++t) {
-      Node& d = node_[t];
-      d.mate = pairing.mate[t];
-      d.base = static_cast<int32_t>(t);
-      if (d.mate != kNone) d.mate_score = static_cast<float>(g_.score(static_cast<int32_t>(t), d.mate));
-    }
+  // Every node as greedy left it (the records are written in parallel blocks, each its own).
+  BlossomForest(const CandidateGraph& graph, double max_path_cost, int threads)
+      : g_(graph), max_path_cost_(max_path_cost), node_(graph.size()) {
+    detail::for_each_block(node_.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const auto t = static_cast<int32_t>(i);
+        Node& d = node_[t];
+        d.mate = g_.first_mate(t);
+        d.base = t;
+        if (d.mate != kNone) d.mate_score = static_cast<float>(g_.score(t, d.mate));
+      }
+    });
   }
 
   bool paired(Index t) const { return node_[t].mate != kNone; }
   void set_max_path_cost(double cost) { max_path_cost_ = cost; }
 
-  // Writes the pairing reached into `out` (which started as the one given to the constructor).
-  void write(Pairing& out) const {
-    for (size_t t = 0; t < node_.size(); ++t) out.mate[t] = node_[t].mate;
+  // Writes the pairing reached into `out` (greedy's, by triangle, which the graph was built from).
+  void write(Pairing& out, int threads) const {
+    detail::for_each_block(node_.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const int32_t m = node_[i].mate;
+        out.mate[g_.triangle(static_cast<int32_t>(i))] = m == kNone ? kNone : static_cast<int32_t>(g_.triangle(m));
+      }
+    });
     out.pairs += augmented_;
   }
 
@@ -77,7 +88,7 @@ class BlossomForest {
   bool move_to_boundary(int32_t u, size_t limit, size_t& settled) {
     const float shift = static_cast<float>(g_.shift);
     int32_t found = kNone;
-    push_move({0, u, kNone});
+    push_move({0, u, kNone, g_.order_key(u), g_.order_key(kNone)});
     while (!heap_.empty() && settled < limit) {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
       const MoveEntry e = heap_.back();
@@ -98,7 +109,8 @@ class BlossomForest {
         const int32_t ym = node_[y].mate;
         if (ym == kNone || ym == e.node || node_[ym].outer) continue;
         const float key = e.key + sides.score[k] - node_[y].mate_score + shift;
-        if (node_[ym].tree == kNone || key < node_[ym].key) push_move({key, ym, e.node});
+        if (node_[ym].tree == kNone || key < node_[ym].key)
+          push_move({key, ym, e.node, g_.order_key(ym), g_.order_key(e.node)});
       }
     }
     if (found != kNone) {  // every pair on the way turns, and `found` is left over instead of u
@@ -272,10 +284,11 @@ class BlossomForest {
     float key;  // shifted cost
     int32_t node;
     int32_t from;
+    std::pair<uint64_t, Index> node_order, from_order;  // ties in the Z order of node, then of from
     bool operator>(const MoveEntry& o) const {
       if (key != o.key) return key > o.key;
-      if (node != o.node) return node > o.node;
-      return from > o.from;
+      if (node_order != o.node_order) return node_order > o.node_order;
+      return from_order > o.from_order;
     }
   };
 
