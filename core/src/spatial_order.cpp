@@ -42,7 +42,7 @@ struct Quantized {
   bool flat = true;  // every third coordinate in cell 0 (a planar mesh, moved or not): a 2D code
   int bits() const { return flat ? 32 : 48; }
 
-  uint64_t code(const Cell& c) const {
+  static uint64_t code(const Cell& c, bool flat) {
     return flat ? spread2(c[0]) | (spread2(c[1]) << 1) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
   }
 };
@@ -126,18 +126,40 @@ Frame mesh_frame(const TriMesh& mesh, int threads) {
   return f;
 }
 
-Quantized quantize(const TriMesh& mesh, int threads) {
-  const Frame frame = mesh_frame(mesh, threads);
+// The cells: 2^16 an axis of the larger side of the mesh's box in its own frame (cubic cells).
+struct Grid {
+  Frame frame;
+  Point3 lo;
+  double scale = 1;
+  bool flat = true;  // as Quantized::flat
+
+  Point3 local(const Point3& p) const { return frame.rows * (p - frame.origin); }
+  Cell cell(const Point3& p) const {
+    const Point3 l = local(p);
+    Cell c;
+    for (int k = 0; k < 3; ++k) {
+      // NaN when the box's extent overflows a double (finite corners near ±1.8e308; validation refuses them
+      // later): cell 0, never a NaN cast to an integer.
+      const double t = (l[k] - lo[k]) * scale;
+      c[k] = t > 0 ? static_cast<uint32_t>(std::min(t, kTop)) : 0;
+    }
+    return c;
+  }
+  static constexpr double kTop = double((1 << 16) - 1);
+};
+
+Grid grid(const TriMesh& mesh, int threads) {
+  Grid g;
+  g.frame = mesh_frame(mesh, threads);
   const auto& V = mesh.vertices;
   const size_t n = V.size();
-  std::vector<Point3> local(n);
   std::vector<std::pair<Point3, Point3>> boxes(block_count(n));
   for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
     Point3 lo = Point3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (size_t v = begin; v < end; ++v) {
-      local[v] = frame.rows * (V[v] - frame.origin);
-      lo = lo.cwiseMin(local[v]);
-      hi = hi.cwiseMax(local[v]);
+      const Point3 l = g.local(V[v]);
+      lo = lo.cwiseMin(l);
+      hi = hi.cwiseMax(l);
     }
     boxes[b] = {lo, hi};
   });
@@ -146,24 +168,21 @@ Quantized quantize(const TriMesh& mesh, int threads) {
     lo = lo.cwiseMin(block_lo);
     hi = hi.cwiseMax(block_hi);
   }
-  const double top = double((1 << 16) - 1);
-  const double scale = top / std::max((hi - lo).maxCoeff(), std::numeric_limits<double>::min());
+  g.lo = lo;
+  g.scale = Grid::kTop / std::max((hi - lo).maxCoeff(), std::numeric_limits<double>::min());
+  // Every vertex's third cell is 0 when the highest one's is (cell() is monotone in the coordinate).
+  g.flat = !((hi[2] - lo[2]) * g.scale >= 1);
+  return g;
+}
+
+Quantized quantize(const TriMesh& mesh, int threads) {
+  const Grid g = grid(mesh, threads);
   Quantized q;
-  q.cells.resize(n);
-  std::atomic<bool> flat{true};
-  for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t v = begin; v < end; ++v) {
-      Cell& c = q.cells[v];
-      for (int k = 0; k < 3; ++k) {
-        // NaN when the box's extent overflows a double (finite corners near ±1.8e308; validation refuses them
-        // later): cell 0, never a NaN cast to an integer.
-        const double t = (local[v][k] - lo[k]) * scale;
-        c[k] = t > 0 ? static_cast<uint32_t>(std::min(t, top)) : 0;
-      }
-      if (c[2] != 0) flat = false;
-    }
+  q.cells.resize(mesh.vertices.size());
+  for_each_block(q.cells.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) q.cells[v] = g.cell(mesh.vertices[v]);
   });
-  q.flat = flat;
+  q.flat = g.flat;
   return q;
 }
 
@@ -190,13 +209,13 @@ Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
 }
 
 // A triangle's code: that of the mean of its quantized corners.
-uint64_t centroid_code(const Quantized& q, const std::array<Index, 3>& tri) {
+uint64_t centroid_code(const std::array<Cell, 3>& corners, bool flat) {
   Cell centroid;
   for (int k = 0; k < 3; ++k) {
-    const uint64_t sum = uint64_t{q.cells[tri[0]][k]} + q.cells[tri[1]][k] + q.cells[tri[2]][k];
+    const uint64_t sum = uint64_t{corners[0][k]} + corners[1][k] + corners[2][k];
     centroid[k] = static_cast<uint32_t>(sum / 3);
   }
-  return q.code(centroid);
+  return Quantized::code(centroid, flat);
 }
 
 std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int threads) {
@@ -205,7 +224,8 @@ std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int t
     for (size_t t = begin; t < end; ++t) {
       if (t + kPrefetchAhead < end)
         for (Index c : mesh.triangles[t + kPrefetchAhead]) prefetch(&q.cells[c]);
-      keyed[t] = {centroid_code(q, mesh.triangles[t]), static_cast<Index>(t)};
+      const auto& tri = mesh.triangles[t];
+      keyed[t] = {centroid_code({q.cells[tri[0]], q.cells[tri[1]], q.cells[tri[2]]}, q.flat), static_cast<Index>(t)};
     }
   });
   return keyed;
@@ -263,14 +283,18 @@ std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
   return by_code(triangle_codes(mesh, q, threads), q.bits(), threads).input;
 }
 
-struct TriangleCodes::Quantized : detail::Quantized {};
+struct TriangleCodes::Grid : detail::Grid {};
 
 TriangleCodes::TriangleCodes(const TriMesh& mesh, int threads)
-    : mesh_(mesh), q_(std::make_unique<Quantized>(Quantized{quantize(mesh, threads)})) {}
+    : mesh_(mesh), grid_(std::make_unique<Grid>(Grid{grid(mesh, threads)})) {}
 
 TriangleCodes::~TriangleCodes() = default;
 
-uint64_t TriangleCodes::operator()(Index t) const { return centroid_code(*q_, mesh_.triangles[t]); }
+uint64_t TriangleCodes::operator()(Index t) const {
+  const auto& tri = mesh_.triangles[t];
+  const auto& V = mesh_.vertices;
+  return centroid_code({grid_->cell(V[tri[0]]), grid_->cell(V[tri[1]]), grid_->cell(V[tri[2]])}, grid_->flat);
+}
 
 TriMesh renumbered(const TriMesh& mesh, const SpatialOrder& order, int threads) {
   const auto& vertex_input = order.vertices.input;

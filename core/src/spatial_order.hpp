@@ -41,14 +41,14 @@ std::vector<Index> triangle_order(const TriMesh& mesh, int threads);
 // For a pass that orders only the few triangles it reaches (repair's search near greedy's leftovers).
 class TriangleCodes {
  public:
-  TriangleCodes(const TriMesh& mesh, int threads);  // quantizes the mesh's vertices, as triangle_order does
+  TriangleCodes(const TriMesh& mesh, int threads);  // the mesh's frame and box (a vertex's cell is found on demand)
   ~TriangleCodes();
   uint64_t operator()(Index t) const;
 
  private:
-  struct Quantized;
+  struct Grid;
   const TriMesh& mesh_;
-  std::unique_ptr<const Quantized> q_;
+  std::unique_ptr<const Grid> grid_;
 };
 
 // The mesh in that order: triangles by new vertex ids, regions and tagged edges carried along (the tagged edges
