@@ -11,6 +11,7 @@
 #include "bucket_queue.hpp"
 #include "candidate_graph.hpp"
 #include "parallel.hpp"
+#include "prefetch.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/repair.hpp"
 
@@ -186,6 +187,7 @@ class BlossomForest {
     const float shift = static_cast<float>(g_.shift);
     Entry e;
     while (result.augmented < max_paths && queue_.pop(e)) {
+      prefetch_ahead();
       if (++pops % RunControl::kPollInterval == 0 && !keep_going()) {
         result.stopped = true;
         break;
@@ -256,6 +258,21 @@ class BlossomForest {
       }
     }
   }
+
+  // The queue's next entries are scanned soon (most are scans), and a scan reads its triangle's sides, then the records
+  // of the neighbours they name: the sides of the entry two on, and the neighbours of the one after (whose sides
+  // came one pop earlier), are asked for now. Most pops miss the cache otherwise (perf on 1M gmsh meshes: the
+  // loads of a scanned triangle's sides and of its neighbours' records took a third of the search).
+  void prefetch_ahead() const {
+    if (const Entry* far = queue_.peek(kAhead)) detail::prefetch(&g_.sides[far->node]);
+    if (const Entry* near = queue_.peek(kAhead / 2)) {
+      const Sides& sides = g_.sides[near->node];
+      detail::prefetch(&node_[near->node]);
+      for (const int32_t y : sides.to)
+        if (y != kNone) detail::prefetch(&node_[y]);
+    }
+  }
+  static constexpr size_t kAhead = 8;
 
   // A triangle's search state and its pair, in one 32-byte record: a scan reads the records of the triangle
   // and of its three neighbours, one cache line each. The state of a triangle whose tree is retired is stale

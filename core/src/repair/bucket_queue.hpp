@@ -34,6 +34,14 @@ class BucketQueue {
     buckets_[b].push_back(item);
   }
 
+  // The entry `ahead` places after the next one pop() returns, if it is in the same bucket (nullptr otherwise): what
+  // the search will read soon, for prefetching.
+  const T* peek(size_t ahead) const {
+    if (current_ >= used_) return nullptr;
+    const std::vector<T>& bucket = buckets_[current_];
+    return head_ + ahead < bucket.size() ? &bucket[head_ + ahead] : nullptr;
+  }
+
   bool pop(T& out) {
     for (; current_ < used_; ++current_, head_ = 0) {
       std::vector<T>& bucket = buckets_[current_];
