@@ -28,6 +28,7 @@ std::optional<Refusal> Admission::admit_triangles(uint64_t triangles) {
                                           " in flight at once (--max-inflight-triangles)"};
   }
   std::lock_guard lock(mutex_);
+  if (closed_) return Refusal{Reason::kShuttingDown, "server shutting down"};
   if (limits_.max_inflight_triangles > 0 && triangles_ + triangles > limits_.max_inflight_triangles) {
     return Refusal{Reason::kBusy, "server busy: " + std::to_string(triangles_) +
                                       " triangles in flight, this request's " + std::to_string(triangles) +
@@ -35,6 +36,7 @@ std::optional<Refusal> Admission::admit_triangles(uint64_t triangles) {
                                       std::to_string(limits_.max_inflight_triangles) + "; retry later"};
   }
   triangles_ += triangles;
+  ++converting_;
   return std::nullopt;
 }
 
@@ -56,10 +58,29 @@ void Admission::release(uint64_t triangles) {
   released_.notify_all();
 }
 
-void Admission::drain() {
+void Admission::converted() {
+  {
+    std::lock_guard lock(mutex_);
+    --converting_;
+  }
+  released_.notify_all();
+}
+
+size_t Admission::drain(std::chrono::steady_clock::duration grace) {
   std::unique_lock lock(mutex_);
   draining_ = true;
-  released_.wait(lock, [this] { return calls_ == 0; });
+  // A conversion takes what the core takes; a peer gets `grace` from the moment no conversion runs.
+  auto give_up = std::chrono::steady_clock::now() + grace;
+  while (calls_ > 0) {
+    if (converting_ > 0) {
+      released_.wait(lock);
+      give_up = std::chrono::steady_clock::now() + grace;
+    } else if (released_.wait_until(lock, give_up) == std::cv_status::timeout && converting_ == 0) {
+      break;
+    }
+  }
+  closed_ = true;
+  return calls_;
 }
 
 size_t Admission::in_flight() const {

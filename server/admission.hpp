@@ -2,6 +2,7 @@
 // at once (RESOURCE_EXHAUSTED "server busy") instead of queueing until memory or deadlines run out.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -38,15 +39,19 @@ class Admission {
 
   // A call is admitted in two steps. admit_call() takes a place the moment the call arrives, before its request is
   // read (so that a busy server refuses a large upload at once, not after receiving it); admit_triangles() then
-  // weighs the request, once read, against --max-triangles and the triangle budget. A call refused at the second
-  // step keeps its place until release(0).
+  // weighs the request, once read, against --max-triangles and the triangle budget; the call then converts until
+  // converted(). A call refused at the second step keeps its place until release(0).
   std::optional<Refusal> admit_call();
   std::optional<Refusal> admit_triangles(uint64_t triangles);
   std::optional<Refusal> admit(uint64_t triangles);  // both steps at once (a refusal takes no place)
+  void converted();                                  // an admit_triangles()'d call's conversion ended
   void release(uint64_t triangles);                  // the call, admitted with `triangles` (0: not weighed), is done
 
-  // From now on every call is refused ("shutting down"); returns once every admitted call was released.
-  void drain();
+  // From now on every new call is refused ("shutting down"). Returns once every admitted call was released, or
+  // once no conversion has run for `grace`: the calls left then wait only on their peers (a request not sent yet,
+  // an answer not read), and from then on a request that arrives is refused rather than converted. Returns how many
+  // calls are left.
+  size_t drain(std::chrono::steady_clock::duration grace);
 
   size_t in_flight() const;
   const AdmissionLimits& limits() const { return limits_; }
@@ -56,8 +61,10 @@ class Admission {
   mutable std::mutex mutex_;
   std::condition_variable released_;
   size_t calls_ = 0;
+  size_t converting_ = 0;  // of calls_, those weighed and not yet converted
   uint64_t triangles_ = 0;
   bool draining_ = false;
+  bool closed_ = false;  // drain() returned: not even an admitted call converts any more
 };
 
 }  // namespace quadify::server

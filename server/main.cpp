@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
                  "seconds calls on an aged connection may still run")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--shutdown-grace", options.shutdown_grace_s,
+                 "on SIGTERM, seconds a client may still take to send a request it began or to read its answer, "
+                 "once every admitted conversion has finished")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   size_t prefault_mb = quadify::server::kDefaultPrefaultMb;
   app.add_option("--prefault-mb", prefault_mb,
                  "MiB of heap to fault in before health reports SERVING, so that requests up to about that size do not "

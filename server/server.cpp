@@ -49,6 +49,8 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
 
   std::unique_ptr<QuadifyServer> server(new QuadifyServer());
   server->service_ = std::make_unique<ConverterService>(config, std::move(run));
+  server->shutdown_grace_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options.shutdown_grace_s));
 
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, security->credentials, &server->port_);
@@ -95,11 +97,15 @@ void QuadifyServer::wait_until_serving() {
 void QuadifyServer::shutdown() {
   if (stopped_ || !server_) return;
   stopped_ = true;
-  server_->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
-  wait_until_serving();                          // a warm-up is bounded: let it end
-  service_->drain();                             // admitted conversions finish and are answered
-  // Nothing of value is left: without a deadline, Shutdown would wait seconds for idle clients to hang up.
-  server_->Shutdown(std::chrono::system_clock::now());
+  server_->GetHealthCheckService()->Shutdown();             // every service NOT_SERVING from now on
+  wait_until_serving();                                     // a warm-up is bounded: let it end
+  const size_t stalled = service_->drain(shutdown_grace_);  // admitted conversions finish and are answered
+  if (stalled > 0) spdlog::warn("shutdown: {} calls still wait on their peers after the grace; closing them", stalled);
+  // The answers are written, not yet read: closing a connection now would reset it under a client still reading
+  // (the kernel drops what it has not delivered). gRPC has sent GOAWAY; clients hang up once they have read, and
+  // whatever is still open after the grace is closed.
+  server_->Shutdown(std::chrono::system_clock::now() +
+                    std::chrono::duration_cast<std::chrono::system_clock::duration>(shutdown_grace_));
   server_->Wait();
 }
 

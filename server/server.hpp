@@ -3,6 +3,7 @@
 
 #include <grpcpp/server.h>
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -31,6 +32,9 @@ struct ServerOptions {
   double keepalive_timeout_s = 20;          // close it when the ping is not answered this fast
   double max_connection_age_s = 0;          // then GOAWAY: new calls go to a new connection
   double max_connection_age_grace_s = 300;  // calls still running on an aged connection get this long
+  // On shutdown, a peer that holds up a call (its request not sent, its answer not read) gets this long, and then
+  // clients this long again to read what they were sent and hang up.
+  double shutdown_grace_s = 5;
 };
 
 // What the server does after it starts listening and before it reports SERVING (warm_up.hpp has quadify-server's).
@@ -50,8 +54,9 @@ class QuadifyServer {
   void wait_until_serving();
   int port() const { return port_; }
   size_t in_flight() const { return service_->in_flight(); }  // Convert calls admitted and not yet answered
-  // Health turns NOT_SERVING, new Convert calls are refused (UNAVAILABLE), admitted ones finish and are answered;
-  // then whatever else is open (idle connections, health watches) is closed at once, and it returns.
+  // Health turns NOT_SERVING, new Convert calls are refused (UNAVAILABLE), admitted ones convert and are answered;
+  // clients get the shutdown grace to send a request they owe and to read their answers. Then whatever is still
+  // open (idle connections, health watches, a stalled peer's call) is closed, and it returns.
   void shutdown();
 
  private:
@@ -62,6 +67,7 @@ class QuadifyServer {
   std::unique_ptr<grpc::Server> server_;  // declared after the service: destroyed before it
   std::thread warm_up_;                   // joined by wait_until_serving and shutdown
   int port_ = 0;
+  std::chrono::steady_clock::duration shutdown_grace_{};
   bool stopped_ = false;
 };
 

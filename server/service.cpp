@@ -158,7 +158,11 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     triangles_read_ = triangles;
     if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
     triangles_ = triangles;
-    service_.workers_.submit([this] { finish(run()); });
+    service_.workers_.submit([this] {
+      grpc::Status status = run();
+      service_.admission_.converted();
+      finish(std::move(status));
+    });
   }
 
   void OnWriteDone(bool) override {}

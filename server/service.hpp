@@ -57,7 +57,8 @@ class ConverterService final : public v1::MeshConverter::CallbackService {
   explicit ConverterService(ServiceConfig config, ConvertFunction run = &quadify::convert);
 
   // Refuses every new call (UNAVAILABLE) and returns once every admitted call has been answered.
-  void drain() { admission_.drain(); }
+  // Admission::drain: returns how many calls are left waiting on their peers.
+  size_t drain(std::chrono::steady_clock::duration grace) { return admission_.drain(grace); }
   size_t in_flight() const { return admission_.in_flight(); }  // admitted calls not yet answered
 
  private:

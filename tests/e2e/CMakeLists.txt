@@ -22,6 +22,7 @@ set(e2e_cases
   sigterm_drains
   sigterm_drains_in_flight
   sigterm_idle_connection
+  sigterm_stalled_request
   tls_and_tokens
   tls_bad_files
   many_faults

@@ -410,6 +410,46 @@ PY
     grep -q "stopped" "$work/server.err" || fail "server did not log its stop"
     echo "SIGTERM with an idle client connection: stopped in ${took} s"
     ;;
+  sigterm_stalled_request)
+    # A client opens a Convert call and never sends its request: SIGTERM still stops the server, after the grace
+    # (--shutdown-grace 1, twice: once for the request, once for connections to close), and the call ends with an
+    # error rather than an answer.
+    start_server --shutdown-grace 1
+    "$grpc_python" - "$address" >"$work/stalled.txt" 2>&1 <<'PY' &
+import sys, threading, grpc
+channel = grpc.insecure_channel(sys.argv[1])
+grpc.channel_ready_future(channel).result(timeout=30)
+convert = channel.stream_unary("/quadify.v1.MeshConverter/Convert", request_serializer=lambda b: b,
+                               response_deserializer=lambda b: b)
+never = threading.Event()
+print("calling", flush=True)
+def requests():  # the request never comes
+    never.wait(120)
+    yield b""
+try:
+    convert(requests(), timeout=120)
+    print("answered")
+except grpc.RpcError as error:
+    print("ended", error.code().name)
+PY
+    stalled_pid=$!
+    for _ in $(seq 1 600); do grep -q "^calling" "$work/stalled.txt" && break; sleep 0.05; done
+    sleep 1  # for the call to reach the server (which logs nothing until a call ends); checked below
+    kill -TERM "$server_pid"
+    for _ in $(seq 1 1500); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.02; done  # at most 30 s
+    kill -0 "$server_pid" 2>/dev/null && fail "the server still runs 30 s after SIGTERM: the stalled call held it"
+    wait "$server_pid"
+    server_rc=$?
+    server_pid=""
+    [ "$server_rc" -eq 0 ] || fail "server exited $server_rc after SIGTERM"
+    grep -q "received SIGTERM: draining 1 in-flight requests" "$work/server.err" ||
+      fail "SIGTERM did not find the stalled call admitted: $(grep 'received SIGTERM' "$work/server.err")"
+    grep -q "1 calls still wait on their peers after the grace" "$work/server.err" ||
+      fail "the server did not say it closed the stalled call: $(cat "$work/server.err")"
+    timeout 30 tail --pid="$stalled_pid" -f /dev/null
+    wait "$stalled_pid"
+    grep -q "^ended " "$work/stalled.txt" || fail "the stalled call was not ended with an error: $(cat "$work/stalled.txt")"
+    ;;
   tls_and_tokens)
     bash "$here/../support/make_test_certs.sh" "$work/certs" || fail "cannot make test certificates"
     certs=$work/certs

@@ -71,11 +71,60 @@ TEST(Admission, DrainRefusesNewCallsAndWaitsForTheAdmittedOnes) {
   ASSERT_FALSE(admission.admit(5));
   std::atomic<bool> drained{false};
   std::thread drainer([&] {
-    admission.drain();
+    EXPECT_EQ(admission.drain(std::chrono::minutes(10)), 0u);  // released long before the grace ends
     drained = true;
   });
   // Once draining has begun every new call is refused; until the admitted one is released, drain() waits.
   while (!contains(admission.admit(1), "shutting down")) std::this_thread::yield();
+  EXPECT_FALSE(drained.load());
+  admission.converted();
+  admission.release(5);
+  drainer.join();
+  EXPECT_TRUE(drained.load());
+}
+
+// A conversion holds the drain however long it takes; the grace counts only once none runs.
+TEST(Admission, DrainWaitsForAConversionLongerThanTheGrace) {
+  Admission admission(limits(1, 0));
+  ASSERT_FALSE(admission.admit(5));
+  std::atomic<bool> drained{false};
+  std::thread drainer([&] {
+    EXPECT_EQ(admission.drain(std::chrono::milliseconds(1)), 1u);  // converted, never released: left to gRPC
+    drained = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // 200 graces
+  EXPECT_FALSE(drained.load());
+  admission.converted();
+  drainer.join();
+  EXPECT_TRUE(drained.load());
+}
+
+// A call that never sends its request holds the drain only for the grace; a request it sends after that is refused,
+// not converted, since gRPC is closing the connections by then.
+TEST(Admission, DrainGivesACallWaitingOnItsPeerOnlyTheGrace) {
+  Admission admission(limits(1, 1));
+  ASSERT_FALSE(admission.admit_call());  // admitted, its request not read yet
+  EXPECT_EQ(admission.drain(std::chrono::milliseconds(20)), 1u);
+  const auto late = admission.admit_triangles(5);
+  EXPECT_TRUE(contains(late, "shutting down")) << text(late);
+  EXPECT_EQ(late->reason, Refusal::Reason::kShuttingDown);
+  admission.release(0);
+  EXPECT_EQ(admission.in_flight(), 0u);
+}
+
+// While draining, a call admitted before it began still converts when its request arrives.
+TEST(Admission, DrainStillConvertsARequestThatArrivesWithinTheGrace) {
+  Admission admission(limits(1, 0));
+  ASSERT_FALSE(admission.admit_call());
+  std::atomic<bool> drained{false};
+  std::thread drainer([&] {
+    EXPECT_EQ(admission.drain(std::chrono::minutes(10)), 0u);
+    drained = true;
+  });
+  // Full (one place, taken): a new call is refused as busy until draining begins, then as shutting down.
+  while (!contains(admission.admit_call(), "shutting down")) std::this_thread::yield();
+  EXPECT_FALSE(admission.admit_triangles(5));  // its request arrived: it converts
+  admission.converted();
   EXPECT_FALSE(drained.load());
   admission.release(5);
   drainer.join();
