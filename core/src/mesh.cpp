@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "release.hpp"
 
 namespace quadify {
 namespace {
@@ -48,7 +49,7 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
     for_each_side(begin, end, [&](const Side& s) { sides[at[b * ranges + s.lo / kVertexRange]++] = s; });
   });
-  at = {};
+  detail::release(at);
 
   // Each range, in place: sides by smaller vertex, then by (larger vertex, face side); its edges in that order.
   struct RangeEdges {

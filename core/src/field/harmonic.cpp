@@ -6,6 +6,7 @@
 
 #include "quadify/geometry.hpp"
 #include "quadify/numerical/linear_solve.hpp"
+#include "release.hpp"
 
 namespace quadify {
 namespace {
@@ -98,9 +99,9 @@ Status solve_harmonic(const TriMesh& mesh, const EdgeTopology& topology, const s
       }
     }
   }
-  weight = {};
+  detail::release(weight);
   numerical::SparseRowMatrix full = numerical::from_rows(n, n, outer, entries);
-  entries = {};
+  detail::release(entries);
   if (!control.keep_going(Stage::kField, 2, kSteps)) return cancelled_status();
 
   Eigen::MatrixX2d z(n, 2);
@@ -155,7 +156,7 @@ Status boundary_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacenc
     const double length = sum[v].norm();
     if (fixed[v] && length > 1e-9) values[v] = sum[v] / length;  // cancelled: held to zero
   }
-  sum = {};
+  detail::release(sum);
 
   TriangleLocator locator(mesh);
   std::vector<SoftConstraint> soft;

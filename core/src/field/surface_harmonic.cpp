@@ -10,6 +10,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/numerical/linear_solve.hpp"
 #include "quadify/surface.hpp"
+#include "release.hpp"
 
 namespace quadify {
 namespace {
@@ -219,7 +220,7 @@ Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency
     const double length = std::abs(sum[v]);
     if (fixed[v] && length > 1e-9) z[v] = sum[v] / length;  // cancelled: held to zero
   }
-  sum = {};
+  detail::release(sum);
 
   // Every connected part needs a held vertex (union-find over the triangles).
   std::vector<uint32_t> parent(nt);
@@ -301,7 +302,7 @@ Status surface_harmonic_field(const TriMesh& mesh, const TriAdjacency& adjacency
       }
     }
     numerical::SparseRowMatrix full = numerical::from_rows(2 * n, 2 * n, outer, entries);
-    entries = {};
+    detail::release(entries);
     if (!control.keep_going(Stage::kField, 2, kSteps)) return cancelled_status();
     Eigen::MatrixX2d x = Eigen::MatrixX2d::Zero(2 * n, 2);
     numerical::SolveStats solved;
