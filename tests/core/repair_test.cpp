@@ -224,6 +224,10 @@ TEST(Repair, TheSamePairsSearchedInTheMeshsOwnNumberingAsSortedIntoZOrder) {
       EXPECT_EQ(own.pairs, sorted.pairs) << named.name;
       EXPECT_EQ(own.mate, sorted.mate) << named.name << ", max path cost " << limits.max_path_cost;
       differs_from_greedy += own.mate != greedy.mate;
+      for (const int threads : {1, 3}) {  // the graph, the search's records and the write-back are built in blocks
+        const Pairing threaded = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits, threads);
+        EXPECT_EQ(threaded.mate, own.mate) << named.name << ", " << threads << " threads";
+      }
     }
   }
   EXPECT_GT(differs_from_greedy, meshes.size());  // the searches had work to do
