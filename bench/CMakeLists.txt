@@ -57,6 +57,11 @@ target_include_directories(surface_stages PRIVATE ${PROJECT_SOURCE_DIR}/proto/in
 add_executable(burst_client burst_client.cpp)
 target_link_libraries(burst_client PRIVATE quadify_proto)
 
+# The lean load generator of bench/small-requests: chains of callback calls, the request sent as bytes, each response's
+# quad and triangle counts read from its wire bytes (issue 12 item 4).
+add_executable(small_client small_client.cpp)
+target_link_libraries(small_client PRIVATE quadify_client_lib)
+
 add_executable(heap_by_stage heap_by_stage.cpp)
 target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)
 
