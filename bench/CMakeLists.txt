@@ -5,6 +5,7 @@ if(NOT TARGET quadify_test_fixtures)
 endif()
 
 add_executable(core_bench core_bench.cpp)
+target_include_directories(core_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # planar_overlap.hpp
 target_link_libraries(core_bench PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
 
 add_executable(pairing_bench pairing_bench.cpp)

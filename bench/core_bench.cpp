@@ -6,6 +6,7 @@
 #include <map>
 
 #include "fixtures.hpp"
+#include "planar_overlap.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/split.hpp"
 #include "quadify/validation.hpp"
@@ -61,6 +62,16 @@ void BM_Validate(benchmark::State& state) {
     benchmark::DoNotOptimize(validate_and_orient(copy));
   }
   per_triangle(state, mesh.triangles.size());
+}
+
+// Validation's overlap check alone (planar_overlap.hpp), with the convex-loop shortcut (second argument 1: a grid's
+// outline is one convex loop) or the triangulation every mesh else takes (0).
+void BM_PlanarOverlap(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0));
+  const auto shortcut = state.range(1) ? detail::ConvexLoopShortcut::kTake : detail::ConvexLoopShortcut::kSkip;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(detail::check_planar_overlap(p.mesh, p.adjacency.topology, {}, shortcut));
+  per_triangle(state, p.mesh.triangles.size());
 }
 
 void BM_Adjacency(benchmark::State& state) {
@@ -137,6 +148,7 @@ void BM_ConvertBoundary(benchmark::State& state) {
 #define SIZES ->Arg(10'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_Validate) SIZES;
 BENCHMARK(BM_Adjacency) SIZES;
+BENCHMARK(BM_PlanarOverlap)->ArgsProduct({{2'000, 100'000}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BoundaryField) SIZES;
 BENCHMARK(BM_Scoring) SIZES;
 BENCHMARK(BM_Sort) SIZES;

@@ -1,12 +1,14 @@
 #include "planar_overlap.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <tuple>
 #include <vector>
 
 #include "quadify/geometry.hpp"
 #include "retriangulate/cdt.hpp"
+#include "retriangulate/predicates.hpp"
 #include "triangle_side.hpp"
 
 namespace quadify::detail {
@@ -63,15 +65,80 @@ void outline_points(const TriMesh& mesh, std::vector<BoundaryEdge>& boundary, st
   }
 }
 
+// The shortcut for the commonest outline, one convex polygon (a square, a disc): whether the boundary edges make one
+// loop through every point of the outline, each once, that turns left or runs straight on at each point and turns
+// once round in all. Then the mesh covers no point twice, and the triangulation has nothing to find. The proof:
+//  - Off the outline, the cover of a point is the winding number of the loop round it: both are 0 far away, and both
+//    change only across a boundary edge, by 1, up on its left (the side of its triangle: planar_overlap.hpp).
+//  - The loop's turns are each in [0, π) (left, or 0 when straight on), so its direction turns 2πk in all for some
+//    k ≥ 1. The x component of the direction changes sign each time the direction passes a vertical, and a turn
+//    under π passes one vertical at most (an edge that is itself vertical sits on one, and the turns before and
+//    after it, each under π, reach no other); so the edges' nonzero x components change sign 2k times round the
+//    loop, and k = 1 iff they change sign twice.
+//  - A closed polygon that never turns right and turns 2π in all has total curvature 2π, so it is convex and simple
+//    (Fenchel's theorem): a convex polygon run counter-clockwise once, winding number 1 inside, 0 outside. No point
+//    is covered twice, and no point of the outline lies inside another's edge (no T-junction).
+// The turns use the exact orientation predicate, exact while no product of two coordinate differences underflows
+// or overflows: the shortcut takes only outlines whose nonzero coordinates lie within 2^±100 (differences of distinct
+// ones are then at least 2^-152), and leaves any other to the triangulation, which scales them.
+bool one_convex_loop(const std::vector<Point2>& points, const std::vector<BoundaryEdge>& boundary) {
+  const size_t n = points.size();
+  if (n < 3 || boundary.size() != n) return false;
+  const double least = std::ldexp(1.0, -100), largest = std::ldexp(1.0, 100);
+  for (const Point2& p : points) {
+    for (const double c : {std::abs(p.x()), std::abs(p.y())})
+      if (c != 0 && !(c >= least && c <= largest)) return false;
+  }
+  // As many edges as points, none with two leaving one point: one leaves each. One loop iff the walk from point 0
+  // comes back to it after n steps and not before.
+  constexpr Index kUnset = std::numeric_limits<Index>::max();
+  std::vector<Index> next(n, kUnset);
+  for (const BoundaryEdge& e : boundary) {
+    if (e.a == e.b || next[e.a] != kUnset) return false;
+    next[e.a] = e.b;
+  }
+  std::vector<Index> loop;
+  loop.reserve(n);
+  for (Index p = 0; loop.size() < n; p = next[p]) {
+    if (!loop.empty() && p == 0) return false;
+    loop.push_back(p);
+  }
+  if (next[loop.back()] != 0) return false;
+  auto sign = [](double from, double to) { return (to > from) - (to < from); };
+  int x_sign_changes = 0, last_x_sign = 0, first_x_sign = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Point2& u = points[loop[(i + n - 1) % n]];
+    const Point2& v = points[loop[i]];
+    const Point2& w = points[loop[(i + 1) % n]];
+    const double turn = orient2d(u, v, w);
+    if (turn < 0) return false;
+    // Straight on, not back: on one line, v → w runs as u → v does.
+    if (turn == 0 && (sign(u.x(), v.x()) != sign(v.x(), w.x()) || sign(u.y(), v.y()) != sign(v.y(), w.y())))
+      return false;
+    const int x_sign = sign(v.x(), w.x());
+    if (x_sign == 0) continue;
+    if (last_x_sign != 0 && x_sign != last_x_sign) ++x_sign_changes;
+    if (first_x_sign == 0) first_x_sign = x_sign;
+    last_x_sign = x_sign;
+  }
+  if (last_x_sign != first_x_sign) ++x_sign_changes;  // round the loop's end
+  return x_sign_changes == 2;
+}
+
 }  // namespace
 
-OverlapCheck check_planar_overlap(const TriMesh& mesh, const EdgeTopology& topology, const RunControl& control) {
+OverlapCheck check_planar_overlap(const TriMesh& mesh, const EdgeTopology& topology, const RunControl& control,
+                                  ConvexLoopShortcut shortcut) {
   OverlapCheck check;
   std::vector<BoundaryEdge> boundary = boundary_edges(mesh, topology);
   if (boundary.empty()) return check;
   std::vector<Point2> points;
   std::vector<Index> names;
   outline_points(mesh, boundary, points, names);
+  if (shortcut == ConvexLoopShortcut::kTake && one_convex_loop(points, boundary)) {
+    check.by_convex_loop = true;
+    return check;
+  }
 
   // The outline's segments, each once, with its net count: boundary edges running it from its smaller point to its
   // larger, less those running it back (a cut's two sides cancel; two triangles on one side add up).

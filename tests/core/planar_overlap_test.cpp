@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "planar_overlap.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/validation.hpp"
 
@@ -228,6 +229,90 @@ TEST(PlanarOverlap, AgreesWithEveryPairOfTrianglesOnRandomArrangements) {
   EXPECT_GT(overlapping, 50);
   EXPECT_GT(apart, 20);
   EXPECT_LT(skipped, 100);
+}
+
+// A fan of triangles round vertex 0 through rim vertices at the angles `angles` (radians, increasing by less than π
+// each, the last back to the first plus 2π·turns) and the radii `radii`.
+TriMesh fan(const std::vector<double>& angles, const std::vector<double>& radii) {
+  TriMesh mesh;
+  mesh.vertices.emplace_back(0, 0, 0);
+  for (size_t k = 0; k < angles.size(); ++k)
+    mesh.vertices.emplace_back(radii[k] * std::cos(angles[k]), radii[k] * std::sin(angles[k]), 0);
+  const auto n = static_cast<Index>(angles.size());
+  for (Index k = 0; k < n; ++k) mesh.triangles.push_back({0, 1 + k, 1 + (k + 1) % n});
+  return mesh;
+}
+
+// The shortcut for a boundary of one convex loop (planar_overlap.cpp, one_convex_loop) against the triangulation
+// on the same meshes: rectangles with points along their sides (convex, collinear runs: the shortcut must answer),
+// polygons on a circle or an ellipse (convex but for rounding), star-shaped polygons (not convex), fans that wind
+// twice (every turn left, two turns in all: the shortcut must leave them, and the triangulation names the overlap),
+// and the random arrangements of patches above (several loops). Same faults, same T-junction, same reason to skip.
+TEST(PlanarOverlap, TheConvexLoopShortcutAnswersAsTheTriangulationDoes) {
+  std::mt19937 rng(1224);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::uniform_int_distribution<int> small(1, 4), rim(5, 40), quarter(0, 24);
+  int shortcut_taken = 0, wound = 0;
+  for (int round = 0; round < 500; ++round) {
+    const int kind = round % 5;
+    TriMesh mesh;
+    if (kind == 0) {
+      mesh = patch(small(rng), small(rng), quarter(rng) / 4.0 - 3, quarter(rng) / 4.0 - 3, &rng);
+    } else if (kind == 1 || kind == 2 || kind == 3) {
+      const int n = rim(rng), turns = kind == 3 ? 2 : 1;
+      std::vector<double> angles(static_cast<size_t>(n)), radii(static_cast<size_t>(n));
+      for (int k = 0; k < n; ++k) {  // evenly spaced, jittered by under half a step: each step under π
+        angles[k] = 2 * std::numbers::pi * turns * (k + 0.45 * (unit(rng) - 0.5)) / n;
+        const double ellipse = 1 / std::hypot(std::cos(angles[k]), 2 * std::sin(angles[k]));  // x² + 4y² = 1
+        radii[k] = kind == 1 ? ellipse : kind == 2 ? 0.3 + unit(rng) : 1 + 0.5 * k / n;
+      }
+      mesh = fan(angles, radii);
+    } else {
+      mesh = joined(patch(small(rng), small(rng), 0, 0, &rng),
+                    patch(small(rng), small(rng), quarter(rng) / 4.0, quarter(rng) / 4.0, &rng));
+    }
+    const bool expected = overlaps(mesh);
+    ASSERT_FALSE(validate_and_orient(mesh).status.code() == StatusCode::kCancelled);  // counter-clockwise now
+    const TriAdjacency adjacency = build_adjacency(mesh);
+    const EdgeTopology& topology = adjacency.topology;
+    const detail::OverlapCheck fast = detail::check_planar_overlap(mesh, topology, {});
+    const detail::OverlapCheck slow =
+        detail::check_planar_overlap(mesh, topology, {}, detail::ConvexLoopShortcut::kSkip);
+    ASSERT_FALSE(slow.by_convex_loop);
+    const Status fast_faults = fast.faults.to_status(), slow_faults = slow.faults.to_status();
+    ASSERT_EQ(fast_faults.faults().size(), slow_faults.faults().size()) << "round " << round;
+    for (size_t f = 0; f < fast_faults.faults().size(); ++f) {
+      EXPECT_EQ(fast_faults.faults()[f].index, slow_faults.faults()[f].index) << "round " << round;
+      EXPECT_EQ(fast_faults.faults()[f].message, slow_faults.faults()[f].message) << "round " << round;
+    }
+    EXPECT_EQ(fast.t_junction.has_value(), slow.t_junction.has_value()) << "round " << round;
+    EXPECT_EQ(fast.skipped, slow.skipped) << "round " << round;
+    if (!slow.t_junction && slow.skipped.empty()) {
+      EXPECT_EQ(!slow.faults.empty(), expected) << "round " << round << ": the triangulation against every pair";
+    }
+    if (fast.by_convex_loop) {
+      ++shortcut_taken;
+      EXPECT_FALSE(expected) << "round " << round << ": the shortcut answered a mesh that overlaps itself";
+    }
+    if (kind == 0) EXPECT_TRUE(fast.by_convex_loop) << "round " << round << ": a rectangle is one convex loop";
+    if (kind == 3) {
+      ++wound;
+      EXPECT_FALSE(fast.by_convex_loop) << "round " << round << ": a loop that winds twice";
+      EXPECT_EQ(fast.faults.total(), 1u) << "round " << round;
+    }
+  }
+  EXPECT_GE(shortcut_taken, 150);  // the rectangles and most of the ellipses
+  EXPECT_EQ(wound, 100);
+
+  // An L of three squares: one loop, its x components changing sign twice, but one right turn (at (1, 1)): left to
+  // the triangulation, though it finds nothing either.
+  TriMesh l_shape = patch(2, 2, 0, 0);
+  l_shape.triangles.erase(l_shape.triangles.begin() + 6, l_shape.triangles.end());  // the square at (1, 1)
+  ASSERT_TRUE(validate_and_orient(l_shape).status.is_ok());
+  const TriAdjacency adjacency = build_adjacency(l_shape);
+  const detail::OverlapCheck l_check = detail::check_planar_overlap(l_shape, adjacency.topology, {});
+  EXPECT_FALSE(l_check.by_convex_loop);
+  EXPECT_TRUE(l_check.faults.empty() && l_check.skipped.empty() && !l_check.t_junction);
 }
 
 }  // namespace
