@@ -8,18 +8,15 @@
 // Exit 0 when every call was OK and as expected, 1 when any was not, 2 for bad usage, 3 for an unreadable mesh or
 // field, 4 when the server cannot be reached.
 // usage: small_client HOST:PORT MESH [FIELD_SPEC=uniform:30] [CLIENTS=16] [SECONDS=10]
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/wire_format_lite.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/support/proto_buffer_reader.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -38,44 +35,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr char kConvertMethod[] = "/quadify.v1.MeshConverter/Convert";
-
-// How many values the packed fields `quads` (3) and `triangles` (4) of a serialized ConvertResponse hold: a varint's
-// last byte is the one byte below 0x80, so the values are counted without decoding them. Every other field is
-// skipped. False when the bytes are not a well-formed message.
-bool count_output_values(grpc::ByteBuffer& bytes, uint64_t& quad_values, uint64_t& triangle_values) {
-  using google::protobuf::internal::WireFormatLite;
-  quad_values = triangle_values = 0;
-  grpc::ProtoBufferReader reader(&bytes);
-  google::protobuf::io::CodedInputStream input(&reader);
-  for (uint32_t tag = input.ReadTag(); tag != 0; tag = input.ReadTag()) {
-    const int field = WireFormatLite::GetTagFieldNumber(tag);
-    uint64_t* count = field == 3 ? &quad_values : field == 4 ? &triangle_values : nullptr;
-    if (count == nullptr) {
-      if (!WireFormatLite::SkipField(&input, tag)) return false;
-    } else if (WireFormatLite::GetTagWireType(tag) == WireFormatLite::WIRETYPE_VARINT) {  // one unpacked value
-      uint64_t value = 0;
-      if (!input.ReadVarint64(&value)) return false;
-      ++*count;
-    } else {
-      uint32_t length = 0;
-      if (WireFormatLite::GetTagWireType(tag) != WireFormatLite::WIRETYPE_LENGTH_DELIMITED ||
-          !input.ReadVarint32(&length)) {
-        return false;
-      }
-      while (length > 0) {
-        const void* data = nullptr;
-        int size = 0;
-        if (!input.GetDirectBufferPointer(&data, &size) || size <= 0) return false;
-        const auto* first = static_cast<const unsigned char*>(data);
-        const auto* last = first + std::min<uint32_t>(length, static_cast<uint32_t>(size));
-        *count += static_cast<uint64_t>(std::count_if(first, last, [](unsigned char c) { return c < 0x80; }));
-        length -= static_cast<uint32_t>(last - first);
-        input.Skip(static_cast<int>(last - first));
-      }
-    }
-  }
-  return input.ConsumedEntireMessage();
-}
 
 struct Expected {
   uint64_t quad_values = 0, triangle_values = 0;
@@ -107,7 +66,7 @@ struct Chain {
     const auto now = Clock::now();
     ++calls;
     uint64_t quad_values = 0, triangle_values = 0;
-    if (status.ok() && count_output_values(response, quad_values, triangle_values) &&
+    if (status.ok() && client::count_output_values(response, quad_values, triangle_values) &&
         quad_values == expected->quad_values && triangle_values == expected->triangle_values) {
       ok_ms.push_back(std::chrono::duration<double, std::milli>(now - start).count());
     } else if (unexpected++ == 0) {

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   }
   std::printf("%s: %zu triangles, %zu candidates; least CPU ms of %d runs, %d threads:", argv[1],
               input.triangles.size(), candidate_count, runs, kThreads);
-  for (int s = 0; s < kCount; ++s) std::printf(" %s %.1f", names[s], least[s]);
+  for (int s = 0; s < kCount; ++s) std::printf(" %s %.3f", names[s], least[s]);
   std::printf("\n");
   return 0;
 }

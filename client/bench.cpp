@@ -1,18 +1,23 @@
 #include "bench.hpp"
 
 #include <absl/status/status.h>
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/wire_format_lite.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
+#include <grpcpp/support/proto_buffer_reader.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -37,6 +42,19 @@ grpc::ByteBuffer serialized(const google::protobuf::Message& message) {
   const std::string bytes = message.SerializeAsString();
   grpc::Slice slice(bytes);
   return grpc::ByteBuffer(&slice, 1);
+}
+
+// How many of `size` bytes are below 0x80 (a varint's last byte): eight at a time, by their high bits.
+uint64_t last_bytes_of_varints(const unsigned char* bytes, size_t size) {
+  uint64_t count = 0;
+  size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    uint64_t word;
+    std::memcpy(&word, bytes + i, 8);
+    count += static_cast<uint64_t>(std::popcount(~word & 0x8080808080808080ull));
+  }
+  for (; i < size; ++i) count += bytes[i] < 0x80;
+  return count;
 }
 
 // ---- what is sent ----
@@ -449,6 +467,40 @@ bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t i
     if (!use(source)) return false;
   }
   return std::all_of(uses.begin(), uses.end(), [&](uint32_t n) { return all_quad ? n >= 1 : n == 1; });
+}
+
+bool count_output_values(grpc::ByteBuffer& bytes, uint64_t& quad_values, uint64_t& triangle_values) {
+  using google::protobuf::internal::WireFormatLite;
+  quad_values = triangle_values = 0;
+  grpc::ProtoBufferReader reader(&bytes);
+  google::protobuf::io::CodedInputStream input(&reader);
+  for (uint32_t tag = input.ReadTag(); tag != 0; tag = input.ReadTag()) {
+    const int field = WireFormatLite::GetTagFieldNumber(tag);
+    uint64_t* count = field == 3 ? &quad_values : field == 4 ? &triangle_values : nullptr;
+    if (count == nullptr) {
+      if (!WireFormatLite::SkipField(&input, tag)) return false;
+    } else if (WireFormatLite::GetTagWireType(tag) == WireFormatLite::WIRETYPE_VARINT) {  // one unpacked value
+      uint64_t value = 0;
+      if (!input.ReadVarint64(&value)) return false;
+      ++*count;
+    } else {
+      uint32_t length = 0;
+      if (WireFormatLite::GetTagWireType(tag) != WireFormatLite::WIRETYPE_LENGTH_DELIMITED ||
+          !input.ReadVarint32(&length)) {
+        return false;
+      }
+      while (length > 0) {
+        const void* data = nullptr;
+        int size = 0;
+        if (!input.GetDirectBufferPointer(&data, &size) || size <= 0) return false;
+        const uint32_t chunk = std::min<uint32_t>(length, static_cast<uint32_t>(size));
+        *count += last_bytes_of_varints(static_cast<const unsigned char*>(data), chunk);
+        length -= chunk;
+        input.Skip(static_cast<int>(chunk));
+      }
+    }
+  }
+  return input.ConsumedEntireMessage();
 }
 
 double percentile(const std::vector<double>& sorted, double p) {

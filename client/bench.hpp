@@ -4,6 +4,7 @@
 // refused as busy (admission control) waits up to one typical conversion time of that mesh before its next call.
 #pragma once
 
+#include <grpcpp/support/byte_buffer.h>
 #include <grpcpp/support/status.h>
 
 #include <cstdint>
@@ -69,6 +70,11 @@ bool is_expected(RequestClass request_class, const grpc::Status& status, v1::Fau
 // triangle's one), or with the all-quad split at least once (a quad split from one triangle has −1 as its second):
 // what every conversion must return, whatever the mesh.
 bool response_accounts_for_input(const v1::ConvertResponse& response, uint64_t input_triangles, bool all_quad);
+
+// How many values the packed fields `quads` (3) and `triangles` (4) of a serialized ConvertResponse hold, read from
+// its wire bytes without parsing the message (a varint's last byte is its one byte below 0x80; every other field is
+// skipped): what bench/small_client checks each response by. False when the bytes are not a well-formed message.
+bool count_output_values(grpc::ByteBuffer& bytes, uint64_t& quad_values, uint64_t& triangle_values);
 
 // The p-th percentile (0 < p ≤ 100) of ascending `sorted` by the nearest-rank rule; 0 when empty.
 double percentile(const std::vector<double>& sorted, double p);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 
 #include "fixtures.hpp"
@@ -120,6 +121,38 @@ TEST(BenchJudge, BusyIsToldApartFromOtherExhaustion) {
   EXPECT_EQ(outcome_label({grpc::StatusCode::RESOURCE_EXHAUSTED, "too many triangles"}), "RESOURCE_EXHAUSTED");
   EXPECT_EQ(outcome_label(grpc::Status::OK), "OK");
   EXPECT_EQ(outcome_label({grpc::StatusCode::DEADLINE_EXCEEDED, ""}), "DEADLINE_EXCEEDED");
+}
+
+// The wire-level count of quads and triangles (what bench/small_client checks each response by) against the parsed
+// message's sizes: values of every varint length, the other fields in between (negative sources are 10-byte varints),
+// the bytes cut into slices at odd places (a packed field's bytes then arrive in pieces), and a truncated message.
+TEST(BenchResponse, CountsQuadsAndTrianglesFromTheWireBytes) {
+  std::mt19937 rng(12);
+  for (int round = 0; round < 20; ++round) {
+    v1::ConvertResponse response;
+    const int quads = std::uniform_int_distribution<int>(0, 500)(rng), triangles = round % 3 == 0 ? 0 : 3 * round;
+    for (int i = 0; i < quads; ++i) response.add_quads(static_cast<uint32_t>(rng() >> (rng() % 32)));
+    for (int i = 0; i < triangles; ++i) response.add_triangles(static_cast<uint32_t>(rng() >> (rng() % 32)));
+    for (int i = 0; i < quads / 2; ++i) response.add_quad_sources(i % 3 == 0 ? -1 : i);
+    for (int i = 0; i < 40; ++i) response.add_coordinates(0.25 * i);
+    response.add_warnings("a warning");
+    response.mutable_metrics()->set_mean_e_g(0.5);
+    response.set_request_id("17");
+    const std::string bytes = response.SerializeAsString();
+    const size_t piece = 1 + static_cast<size_t>(round) * 7;
+    std::vector<grpc::Slice> slices;
+    for (size_t at = 0; at < bytes.size(); at += piece) slices.emplace_back(bytes.substr(at, piece));
+    grpc::ByteBuffer buffer(slices.data(), slices.size());
+    uint64_t quad_values = 99, triangle_values = 99;
+    ASSERT_TRUE(count_output_values(buffer, quad_values, triangle_values)) << "round " << round;
+    EXPECT_EQ(quad_values, static_cast<uint64_t>(response.quads_size())) << "round " << round;
+    EXPECT_EQ(triangle_values, static_cast<uint64_t>(response.triangles_size())) << "round " << round;
+
+    if (quads == 0) continue;
+    const grpc::Slice truncated(bytes.substr(0, bytes.size() / 2));
+    grpc::ByteBuffer cut(&truncated, 1);
+    EXPECT_FALSE(count_output_values(cut, quad_values, triangle_values)) << "round " << round;
+  }
 }
 
 TEST(BenchResponse, AccountsForEveryInputTriangleOnce) {
