@@ -5,9 +5,11 @@
 // (response_accounts_for_input, as `quadify bench` checks every response); every later one must be OK with the same
 // number of quads and of leftover triangles, which are counted in the wire bytes of those two packed fields without
 // parsing the rest. Prints one JSON object with the fields of `quadify bench --json` that bench/small-requests reads.
-// Exit 0 when every call was OK and as expected, 1 when any was not, 2 for bad usage, 3 for an unreadable mesh or
-// field, 4 when the server cannot be reached.
-// usage: small_client HOST:PORT MESH [FIELD_SPEC=uniform:30] [CLIENTS=16] [SECONDS=10]
+// A call refused as busy (admission control: a call's place is given back when gRPC is done with it, which can be
+// after its client has its answer and has called again) is counted apart and called again at once.
+// Exit 0 when every call was OK and as expected or refused as busy, 1 when any was not, 2 for bad usage, 3 for an
+// unreadable mesh or field, 4 when the server cannot be reached. usage: small_client HOST:PORT MESH
+// [FIELD_SPEC=uniform:30] [CLIENTS=16] [SECONDS=10]
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 
@@ -50,7 +52,7 @@ struct Chain {
   grpc::ByteBuffer response;
   Clock::time_point start;
   std::vector<double> ok_ms;  // latency of each call answered OK as expected
-  uint64_t calls = 0, unexpected = 0;
+  uint64_t calls = 0, busy = 0, unexpected = 0;
   std::string first_unexpected;
   std::function<void()> on_finished;  // called once, from the chain's last callback
 
@@ -69,6 +71,8 @@ struct Chain {
     if (status.ok() && client::count_output_values(response, quad_values, triangle_values) &&
         quad_values == expected->quad_values && triangle_values == expected->triangle_values) {
       ok_ms.push_back(std::chrono::duration<double, std::milli>(now - start).count());
+    } else if (client::outcome_label(status) == "RESOURCE_EXHAUSTED:busy") {
+      ++busy;  // admission control's refusal, as `quadify bench` expects it too: counted, and called again
     } else if (unexpected++ == 0) {
       first_unexpected = status.ok() ? "OK with " + std::to_string(quad_values / 4) + " quads and " +
                                            std::to_string(triangle_values / 3) + " triangles"
@@ -171,11 +175,12 @@ int main(int argc, char** argv) {
   const double elapsed = std::chrono::duration<double>(Clock::now() - run_start).count();
 
   std::vector<double> ms;
-  uint64_t calls = 0, unexpected = 0;
+  uint64_t calls = 0, busy = 0, unexpected = 0;
   std::string first_unexpected;
   for (Chain& chain : chains) {
     ms.insert(ms.end(), chain.ok_ms.begin(), chain.ok_ms.end());
     calls += chain.calls;
+    busy += chain.busy;
     unexpected += chain.unexpected;
     if (first_unexpected.empty()) first_unexpected = chain.first_unexpected;
   }
@@ -185,6 +190,7 @@ int main(int argc, char** argv) {
       {"requests", calls},
       {"conversions", ms.size()},
       {"conversions_per_s", static_cast<double>(ms.size()) / elapsed},
+      {"refused_busy", busy},
       {"unexpected", unexpected},
       {"first_unexpected", first_unexpected},
       {"latency_ms",

@@ -42,6 +42,7 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
   config.max_queue = options.max_queue != 0 ? options.max_queue : 2 * config.worker_threads;
   config.max_inflight_triangles = options.max_inflight_triangles;
   config.worker_nice = options.worker_nice;
+  config.inline_max_triangles = options.inline_max_triangles;
 
   const std::optional<ServerSecurity> security = make_server_security(options.security, error);
   if (!security) return nullptr;

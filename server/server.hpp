@@ -23,6 +23,7 @@ struct ServerOptions {
   size_t max_queue = 0;                 // calls that may wait for a worker; 0: twice the workers
   uint64_t max_inflight_triangles = 0;  // triangles running and queued at once; 0: no budget
   int worker_nice = 10;                 // conversions run at this nice value above gRPC's threads (0–19)
+  uint64_t inline_max_triangles = kDefaultInlineMaxTriangles;  // ServiceConfig's
   SecurityOptions security;
 
   // Connections (seconds). Keepalive pings find dead peers; a maximum age makes clients reconnect now and then,

@@ -158,7 +158,11 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     triangles_read_ = triangles;
     if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
     triangles_ = triangles;
-    service_.workers_.submit([this] { finish(run()); });
+    if (triangles <= service_.config_.inline_max_triangles) {
+      service_.workers_.run_here_or_submit([this] { finish(run()); });
+    } else {
+      service_.workers_.submit([this] { finish(run()); });
+    }
   }
 
   void OnWriteDone(bool) override {}

@@ -16,14 +16,23 @@
 
 namespace quadify::server {
 
+// Off by default: a conversion on gRPC's thread holds it, and what gRPC would run there next waits, the end of calls
+// answered (OnDone) among it, so their places in admission are given back later and more calls are refused as busy
+// under load (docs/PERFORMANCE.md, "Small requests through the server"). Below 32768 triangles the core starts no
+// threads of its own, so none inherits gRPC's priority instead of the workers'.
+constexpr uint64_t kDefaultInlineMaxTriangles = 0;
+
 struct ServiceConfig {
   size_t worker_threads = 1;
   uint64_t max_triangles = kDefaultMaxTriangles;  // more → RESOURCE_EXHAUSTED
-  size_t max_response_bytes = INT32_MAX;   // a larger response → RESOURCE_EXHAUSTED (gRPC's limit, at most 2 GiB)
-  int core_threads = 0;                    // threads one conversion may use (0: all cores)
-  size_t max_queue = 2;                    // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
-  uint64_t max_inflight_triangles = 0;     // triangles running and waiting at once; 0: no budget
-  int worker_nice = 10;                    // the workers run this much lower than gRPC's threads (WorkerPool)
+  size_t max_response_bytes = INT32_MAX;  // a larger response → RESOURCE_EXHAUSTED (gRPC's limit, at most 2 GiB)
+  int core_threads = 0;                   // threads one conversion may use (0: all cores)
+  size_t max_queue = 2;                   // calls that may wait for a worker; more → RESOURCE_EXHAUSTED at once
+  uint64_t max_inflight_triangles = 0;    // triangles running and waiting at once; 0: no budget
+  int worker_nice = 10;                   // the workers run this much lower than gRPC's threads (WorkerPool)
+  // A request of at most this many triangles converts on gRPC's thread when a worker is idle, at that thread's
+  // priority (WorkerPool::run_here_or_submit: the hand-off costs more than a small conversion gains by it); 0: none.
+  uint64_t inline_max_triangles = kDefaultInlineMaxTriangles;
   std::shared_ptr<const TokenSet> tokens;  // the bearer tokens a call must carry; nullptr: none
 };
 

@@ -34,6 +34,27 @@ void WorkerPool::submit(std::function<void()> job) {
   ready_.notify_one();
 }
 
+void WorkerPool::run_here_or_submit(std::function<void()> job) {
+  {
+    std::unique_lock lock(mutex_);
+    if (running_ >= threads_.size() || !jobs_.empty()) {
+      jobs_.push_back(std::move(job));
+      lock.unlock();
+      ready_.notify_one();
+      return;
+    }
+    ++running_;
+  }
+  job();  // jobs catch their own exceptions
+  bool waiting;
+  {
+    std::lock_guard lock(mutex_);
+    --running_;
+    waiting = !jobs_.empty();
+  }
+  if (waiting) ready_.notify_one();  // queued while this one held the last place
+}
+
 void WorkerPool::lower_priority() const {
   if (nice_ == 0) return;
   // On Linux the nice value belongs to the thread, not the process: this thread's, named by its id.
@@ -50,12 +71,15 @@ void WorkerPool::run() {
     std::function<void()> job;
     {
       std::unique_lock lock(mutex_);
-      ready_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+      ready_.wait(lock, [this] { return jobs_.empty() ? stopping_ : running_ < threads_.size(); });
       if (jobs_.empty()) return;  // stopping, and nothing left to run
       job = std::move(jobs_.front());
       jobs_.pop_front();
+      ++running_;
     }
     job();  // jobs catch their own exceptions
+    std::lock_guard lock(mutex_);
+    --running_;
   }
 }
 

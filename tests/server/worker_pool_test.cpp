@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -72,6 +74,78 @@ TEST(WorkerPool, ThreadsRunAtTheLowerPriorityAndPassItOnTheCallerKeepsItsOwn) {
   EXPECT_EQ(in_job, caller + 7);
   EXPECT_EQ(in_child, caller + 7);
   EXPECT_EQ(nice_of_this_thread(), caller);
+}
+
+// run_here_or_submit: on the caller's thread while a worker is idle; queued for a worker while every place is taken
+// (here, by a job the caller holds running on another thread); and from several threads at once never more than
+// size() jobs at a time, each run once.
+TEST(WorkerPool, RunsHereWhenAWorkerIsIdleAndQueuesWhenNone) {
+  WorkerPool pool(1);
+  std::thread::id ran_on;
+  pool.run_here_or_submit([&] { ran_on = std::this_thread::get_id(); });
+  EXPECT_EQ(ran_on, std::this_thread::get_id());  // returned after the job ran: the write is visible
+
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool holding = false, release = false;
+  std::atomic<bool> queued_ran{false};
+  std::atomic<std::thread::id> queued_on{};
+  std::thread holder([&] {
+    pool.run_here_or_submit([&] {
+      std::unique_lock lock(mutex);
+      holding = true;
+      changed.notify_all();
+      changed.wait(lock, [&] { return release; });
+    });
+  });
+  {
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return holding; });
+  }
+  pool.run_here_or_submit([&] {
+    queued_on = std::this_thread::get_id();
+    queued_ran = true;
+  });
+  EXPECT_FALSE(queued_ran.load()) << "the only place is held: the job must wait for it, not run here";
+  {
+    std::lock_guard lock(mutex);
+    release = true;
+  }
+  changed.notify_all();
+  holder.join();
+  while (!queued_ran.load()) std::this_thread::yield();
+  EXPECT_NE(queued_on.load(), std::this_thread::get_id());
+}
+
+TEST(WorkerPool, NeverMoreThanItsSizeAtOnceWhereverTheJobsRun) {
+  constexpr int kCallers = 6, kJobsEach = 200;
+  std::atomic<int> running{0}, most{0}, inline_runs{0};
+  std::vector<int> runs(kCallers * kJobsEach, 0);
+  {
+    WorkerPool pool(2);
+    std::vector<std::thread> callers;
+    for (int c = 0; c < kCallers; ++c) {
+      callers.emplace_back([&, c] {
+        const auto caller = std::this_thread::get_id();
+        for (int j = 0; j < kJobsEach; ++j) {
+          pool.run_here_or_submit([&, caller, slot = c * kJobsEach + j] {
+            const int now = ++running;
+            for (int seen = most.load(); now > seen && !most.compare_exchange_weak(seen, now);) {
+            }
+            if (std::this_thread::get_id() == caller) ++inline_runs;
+            ++runs[slot];
+            std::this_thread::sleep_for(std::chrono::microseconds(20));
+            --running;
+          });
+        }
+      });
+    }
+    for (std::thread& t : callers) t.join();
+  }
+  for (size_t slot = 0; slot < runs.size(); ++slot) EXPECT_EQ(runs[slot], 1) << "job " << slot;
+  EXPECT_LE(most.load(), 2);
+  EXPECT_GT(inline_runs.load(), 0);
+  EXPECT_LT(inline_runs.load(), kCallers * kJobsEach) << "with six callers and two places, some must queue";
 }
 
 }  // namespace
