@@ -158,10 +158,15 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     triangles_read_ = triangles;
     if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
     triangles_ = triangles;
+    auto convert = [this] {
+      grpc::Status status = run();
+      service_.admission_.converted();
+      finish(std::move(status));
+    };
     if (triangles <= service_.config_.inline_max_triangles) {
-      service_.workers_.run_here_or_submit([this] { finish(run()); });
+      service_.workers_.run_here_or_submit(std::move(convert));
     } else {
-      service_.workers_.submit([this] { finish(run()); });
+      service_.workers_.submit(std::move(convert));
     }
   }
 
