@@ -18,8 +18,8 @@ namespace quadify::server {
 
 // Off by default: a conversion on gRPC's thread holds it, and what gRPC would run there next waits, the end of calls
 // answered (OnDone) among it, so their places in admission are given back later and more calls are refused as busy
-// under load (docs/PERFORMANCE.md, "Small requests through the server"). Below 32768 triangles the core starts no
-// threads of its own, so none inherits gRPC's priority instead of the workers'.
+// under load (docs/PERFORMANCE.md, "Small requests through the server"). Keep it below 32768 triangles: there
+// the core starts no threads of its own, which would inherit gRPC's priority instead of the workers'.
 constexpr uint64_t kDefaultInlineMaxTriangles = 0;
 
 struct ServiceConfig {

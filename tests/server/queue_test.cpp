@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -29,6 +32,7 @@ class Gate {
     {
       std::unique_lock lock(mutex_);
       ++started_;
+      nices_.push_back(getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))));
       changed_.notify_all();
       changed_.wait(lock, [this] { return open_; });
     }
@@ -47,11 +51,16 @@ class Gate {
     std::lock_guard lock(mutex_);
     return started_;
   }
+  std::vector<int> nices() {  // of the threads the conversions ran on, in the order they started
+    std::lock_guard lock(mutex_);
+    return nices_;
+  }
 
  private:
   std::mutex mutex_;
   std::condition_variable changed_;
   int started_ = 0;
+  std::vector<int> nices_;
   bool open_ = false;
 };
 
@@ -68,8 +77,9 @@ class QueueTest : public ::testing::Test {
     spdlog::set_default_logger(previous_logger_);
   }
 
-  void start(size_t workers, size_t max_queue, uint64_t max_inflight_triangles = 0) {
+  void start(size_t workers, size_t max_queue, uint64_t max_inflight_triangles = 0, uint64_t inline_max_triangles = 0) {
     ServerOptions options;
+    options.inline_max_triangles = inline_max_triangles;
     options.listen = "127.0.0.1:0";
     options.worker_threads = workers;
     options.max_queue = max_queue;
@@ -137,6 +147,30 @@ TEST_F(QueueTest, CallBeyondTheQueueIsRefusedAtOnceAsBusy) {
   EXPECT_TRUE(running.get().ok());
   EXPECT_TRUE(queued.get().ok());
   EXPECT_TRUE(call(kSmall).ok());  // the places are free again
+}
+
+// The same with --inline-max-triangles: the first call converts on the gRPC thread that read it (the worker is
+// idle), and holds the only place; the second waits for it rather than convert beside it; the third is refused at
+// once though a gRPC thread is held converting; and all answer once the gate opens.
+TEST_F(QueueTest, InlineConversionsKeepTheWorkersLimitAndTheQueue) {
+  start(1, 1, 0, 1000);
+  auto running = call_async(kSmall);
+  gate_.wait_started(1);
+  auto queued = call_async(kSmall);
+  wait_in_flight(2);
+  const grpc::Status refused = call(kSmall);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(refused.error_message().rfind("server busy", 0), 0u) << refused.error_message();
+  EXPECT_EQ(gate_.started(), 1) << "a second conversion started beside the first";
+  gate_.open();
+  EXPECT_TRUE(running.get().ok());
+  EXPECT_TRUE(queued.get().ok());
+  EXPECT_TRUE(call(kSmall).ok());
+  const std::vector<int> nices = gate_.nices();
+  ASSERT_EQ(nices.size(), 3u);
+  const int ours = getpriority(PRIO_PROCESS, 0);
+  EXPECT_EQ(nices[0], ours) << "the first ran on a worker (--worker-nice 10), not on gRPC's thread";
+  EXPECT_EQ(nices[1], std::min(ours + 10, 19)) << "the queued one waits for a worker";
 }
 
 // Over --max-triangles is refused without waiting for the busy worker.
