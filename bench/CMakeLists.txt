@@ -5,6 +5,7 @@ if(NOT TARGET quadify_test_fixtures)
 endif()
 
 add_executable(core_bench core_bench.cpp)
+target_include_directories(core_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # planar_overlap.hpp
 target_link_libraries(core_bench PRIVATE quadify_core quadify_test_fixtures benchmark::benchmark)
 
 add_executable(pairing_bench pairing_bench.cpp)
@@ -56,6 +57,11 @@ target_include_directories(surface_stages PRIVATE ${PROJECT_SOURCE_DIR}/proto/in
 # the Python client's own per-call cost.
 add_executable(burst_client burst_client.cpp)
 target_link_libraries(burst_client PRIVATE quadify_proto)
+
+# The lean load generator of bench/small-requests: chains of callback calls, the request sent as bytes, each response's
+# quad and triangle counts read from its wire bytes (issue 12 item 4).
+add_executable(small_client small_client.cpp)
+target_link_libraries(small_client PRIVATE quadify_client_lib)
 
 add_executable(heap_by_stage heap_by_stage.cpp)
 target_link_libraries(heap_by_stage PRIVATE quadify_client_lib)
