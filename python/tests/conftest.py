@@ -35,7 +35,9 @@ class Server:
             threads = [] if "--threads" in flags else ["--threads", "2"]
             self.process = subprocess.Popen([binary, "--listen", "127.0.0.1:0", *threads, *flags],
                                             stdout=out, stderr=err)
-        deadline = time.monotonic() + 10
+        # A bound against a hang, not a speed figure: the warm-up (--prefault-mb) of a sanitized build on a loaded
+        # machine has taken over 10 s.
+        deadline = time.monotonic() + 60
         while True:
             match = _PORT_LINE.search(self._out_path.read_bytes())
             if match:
@@ -45,7 +47,7 @@ class Server:
                 raise RuntimeError(f"quadify-server exited before listening: {self.log()}")
             if time.monotonic() > deadline:
                 self.stop()
-                raise RuntimeError("quadify-server did not print its port within 10 s")
+                raise RuntimeError("quadify-server did not print its port within 60 s")
             time.sleep(0.02)
         self.address = f"127.0.0.1:{self.port}"
 
@@ -105,9 +107,9 @@ def start_server(work_dir):
         return servers[-1]
 
     yield start
-    for server in servers:  # all at once, and given 3 s in all to drain
+    for server in servers:  # all at once, and given 15 s in all to drain (twice the server's shutdown grace, and more)
         server.terminate()
-    deadline = time.monotonic() + 3
+    deadline = time.monotonic() + 15
     for server in servers:
         server.wait(deadline - time.monotonic())
 

@@ -42,13 +42,13 @@ expect_server_stops() {
 start_server() {
   "$server_bin" --listen 127.0.0.1:0 --threads 2 "$@" >"$work/server.out" 2>"$work/server.err" &
   server_pid=$!
-  for _ in $(seq 1 200); do
+  for _ in $(seq 1 1200); do  # a hang bound (60 s): a sanitized warm-up on a loaded machine has taken over 10 s
     port=$(sed -n 's/^quadify-server listening on port \([0-9][0-9]*\)$/\1/p' "$work/server.out")
     [ -n "$port" ] && break
     kill -0 "$server_pid" 2>/dev/null || fail "the server exited before listening"
     sleep 0.05
   done
-  [ -n "${port:-}" ] || fail "the server did not print its port within 10 s"
+  [ -n "${port:-}" ] || fail "the server did not print its port within 60 s"
   address=127.0.0.1:$port
 }
 
@@ -315,14 +315,14 @@ PY
     # Started without GLIBC_TUNABLES, the server runs itself again with glibc's huge pages on (same pid)...
     env -u GLIBC_TUNABLES "$server_bin" --listen 127.0.0.1:0 --threads 1 >"$work/server.out" 2>"$work/server.err" &
     server_pid=$!
-    for _ in $(seq 1 200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
+    for _ in $(seq 1 1200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
     tr '\0' '\n' <"/proc/$server_pid/environ" | grep -qx "GLIBC_TUNABLES=glibc.malloc.hugetlb=1" ||
       fail "the server's environment lacks the hugetlb tunable"
     kill "$server_pid"; wait "$server_pid" 2>/dev/null
     # ... and one started with GLIBC_TUNABLES set (even empty) keeps it as it is.
     GLIBC_TUNABLES= "$server_bin" --listen 127.0.0.1:0 --threads 1 >"$work/server.out" 2>"$work/server.err" &
     server_pid=$!
-    for _ in $(seq 1 200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
+    for _ in $(seq 1 1200); do grep -q "listening on port" "$work/server.out" && break; sleep 0.05; done
     tr '\0' '\n' <"/proc/$server_pid/environ" | grep -qx "GLIBC_TUNABLES=" ||
       fail "the server changed an explicit GLIBC_TUNABLES"
     # the client does the same; its help still works after running itself again

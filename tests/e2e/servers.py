@@ -19,7 +19,7 @@ class Server:
         listen_flags = ["--listen", listen] if listen is not None else []
         self.process = subprocess.Popen([binary, *listen_flags, *flags], stdout=self._out, stderr=self._err)
         self.port = None
-        deadline = time.monotonic() + 10
+        deadline = time.monotonic() + 60  # a hang bound: a sanitized warm-up on a loaded machine is slow
         while self.port is None:
             self._out.seek(0)
             found = re.search(r"^quadify-server listening on port (\d+)$", self._out.read(), re.M)
