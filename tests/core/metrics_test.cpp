@@ -171,16 +171,7 @@ std::vector<FieldCase> planar_and_surface_cases() {
     cases.push_back({name + ", uniform", mesh, uniform});
     cases.push_back({name + ", boundary", mesh, boundary});
   }
-  TriMesh saddle = testing::perturbed_grid(30, 30, 0.2, 5);
-  for (Point3& p : saddle.vertices) {
-    const double u = p.x() / 15 - 1, v = p.y() / 15 - 1;
-    p.z() = 7.5 * (u * u - v * v);
-  }
-  const std::vector<std::pair<std::string, TriMesh>> surfaces = {
-      {"saddle", saddle},
-      {"cylinder", testing::cylinder_patch(24, 10, 3, 2.5, 4)},
-      {"sphere cap", testing::sphere_cap(24, 8, 2, 1.2)},
-      {"bent sheet", testing::bent_sheet(12, 8, M_PI / 2)}};
+  const auto surfaces = testing::curved_surfaces();
   for (const auto& [name, mesh] : surfaces) {
     cases.push_back({name + ", direction", mesh, direction});
     cases.push_back({name + ", boundary", mesh, boundary});

@@ -224,16 +224,7 @@ TEST(Pairing, QuadScoreGivesTheEquationSixAndSevenTermsOfItsScore) {
 // quad_score refuses (warped or not strictly convex) or that cross a feature edge. On surfaces of many chunks with a
 // field per vertex (the boundary field) and per triangle (a direction), at a warp limit that refuses some quads.
 TEST(Pairing, ASurfacesCandidatesScoredInChunksScoreAsEachAlone) {
-  TriMesh saddle = testing::perturbed_grid(30, 30, 0.2, 5);
-  for (Point3& p : saddle.vertices) {
-    const double u = p.x() / 15 - 1, v = p.y() / 15 - 1;
-    p.z() = 7.5 * (u * u - v * v);
-  }
-  const std::vector<std::pair<std::string, TriMesh>> surfaces = {
-      {"saddle", saddle},
-      {"cylinder", testing::cylinder_patch(24, 10, 3, 2.5, 4)},
-      {"sphere cap", testing::sphere_cap(24, 8, 2, 1.2)},
-      {"bent sheet", testing::bent_sheet(12, 8, M_PI / 2)}};
+  const auto surfaces = testing::curved_surfaces();
   FieldOptions boundary, direction;
   direction.source = FieldSource::kDirection;
   direction.direction = Point3(std::cos(0.5), std::sin(0.5), 0.2);

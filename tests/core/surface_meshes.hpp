@@ -4,8 +4,11 @@
 
 #include <array>
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "fixtures.hpp"
 #include "quadify/mesh.hpp"
 
 namespace quadify::testing {
@@ -81,6 +84,20 @@ inline Surface bent_sheet(int nx, int ny, double angle) {
     if (x <= crease) return Point3(x, j, 0);
     return Point3(crease + (x - crease) * std::cos(angle), j, (x - crease) * std::sin(angle));
   });
+}
+
+// Four surfaces of many scoring chunks and both kinds of curvature: a perturbed 30 × 30 grid bent into a saddle, a
+// cylinder patch, a sphere cap and a sheet bent 90° along a crease.
+inline std::vector<std::pair<std::string, Surface>> curved_surfaces() {
+  Surface saddle = perturbed_grid(30, 30, 0.2, 5);
+  for (Point3& p : saddle.vertices) {
+    const double u = p.x() / 15 - 1, v = p.y() / 15 - 1;
+    p.z() = 7.5 * (u * u - v * v);
+  }
+  return {{"saddle", saddle},
+          {"cylinder", cylinder_patch(24, 10, 3, 2.5, 4)},
+          {"sphere cap", sphere_cap(24, 8, 2, 1.2)},
+          {"bent sheet", bent_sheet(12, 8, M_PI / 2)}};
 }
 
 }  // namespace quadify::testing
