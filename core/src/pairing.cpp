@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <utility>
 
 #include "parallel.hpp"
@@ -148,43 +149,54 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
       surface.reserve(kSurfaceChunk + 3);
       surface_edge.reserve(kSurfaceChunk + 3);
     }
-    for (size_t t = begin; t < end; ++t) {
-      // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
-      // neighbour's input id: t's candidates in (t0, t1) order, as the order is throughout.
-      std::array<std::pair<Index, int>, 3> sides;  // (id of the neighbour, side)
-      int count = 0;
-      for (int k = 0; k < 3; ++k) {
-        const int32_t nb = adjacency.neighbor[t][k];
-        if (nb != kNone && id(nb) > id(static_cast<int32_t>(t))) sides[count++] = {id(nb), k};
-      }
-      if (count > 1 && sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
-      if (count > 2 && sides[2].first < sides[1].first) {
-        std::swap(sides[1], sides[2]);
-        if (sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
-      }
-      for (int i = 0; i < count; ++i) {
-        const int k = sides[i].second;
-        const int32_t nb = adjacency.neighbor[t][k];
-        const auto edge = [&] { return static_cast<size_t>(adjacency.topology.edge_of(t, k)); };
-        if ((!locked.empty() && locked[edge()]) || (has_regions && mesh.regions[t] != mesh.regions[nb])) {
-          if (figures) (*figures)[edge()] = kNoCandidate;
-          continue;
+    // One loop per kind of mesh: the planar one carries none of the surface chunk's tests.
+    const auto score_triangles = [&](auto planar) {
+      constexpr bool kPlanar = decltype(planar)::value;
+      for (size_t t = begin; t < end; ++t) {
+        // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
+        // neighbour's input id: t's candidates in (t0, t1) order, as the order is throughout.
+        std::array<std::pair<Index, int>, 3> sides;  // (id of the neighbour, side)
+        int count = 0;
+        for (int k = 0; k < 3; ++k) {
+          const int32_t nb = adjacency.neighbor[t][k];
+          if (nb != kNone && id(nb) > id(static_cast<int32_t>(t))) sides[count++] = {id(nb), k};
         }
-        const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-        if (!field.is_planar()) {
-          SurfaceCandidate& c = surface.emplace_back();
-          c.quad.corners = corners3(mesh.vertices, idx);
-          c.t0 = static_cast<int32_t>(t);
-          c.t1 = nb;
-          surface_edge.push_back(figures ? edge() : 0);
-          continue;
+        if (count > 1 && sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
+        if (count > 2 && sides[2].first < sides[1].first) {
+          std::swap(sides[1], sides[2]);
+          if (sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
         }
-        const auto score =
-            quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
-        if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
-        if (figures) (*figures)[edge()] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
+        for (int i = 0; i < count; ++i) {
+          const int k = sides[i].second;
+          const int32_t nb = adjacency.neighbor[t][k];
+          const auto edge = [&] { return static_cast<size_t>(adjacency.topology.edge_of(t, k)); };
+          if ((!locked.empty() && locked[edge()]) || (has_regions && mesh.regions[t] != mesh.regions[nb])) {
+            if (figures) (*figures)[edge()] = kNoCandidate;
+            continue;
+          }
+          const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
+          if constexpr (!kPlanar) {
+            SurfaceCandidate& c = surface.emplace_back();
+            c.quad.corners = corners3(mesh.vertices, idx);
+            c.t0 = static_cast<int32_t>(t);
+            c.t1 = nb;
+            surface_edge.push_back(figures ? edge() : 0);
+          } else {
+            const auto score =
+                quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
+            if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
+            if (figures) (*figures)[edge()] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
+          }
+        }
+        if constexpr (!kPlanar) {
+          if (surface.size() >= kSurfaceChunk || (t + 1 == end && !surface.empty())) score_surface();
+        }
       }
-      if (surface.size() >= kSurfaceChunk || (t + 1 == end && !surface.empty())) score_surface();
+    };
+    if (field.is_planar()) {
+      score_triangles(std::true_type{});
+    } else {
+      score_triangles(std::false_type{});
     }
     ++blocks_done;
   });
