@@ -65,8 +65,8 @@ class ConverterService final : public v1::MeshConverter::CallbackService {
  public:
   explicit ConverterService(ServiceConfig config, ConvertFunction run = &quadify::convert);
 
-  // Refuses every new call (UNAVAILABLE) and returns once every admitted call has been answered.
-  // Admission::drain: returns how many calls are left waiting on their peers.
+  // Refuses every new call (UNAVAILABLE); returns once every admitted call has been answered, or once only calls
+  // waiting on their peers are left after `grace` (Admission::drain), with how many.
   size_t drain(std::chrono::steady_clock::duration grace) { return admission_.drain(grace); }
   size_t in_flight() const { return admission_.in_flight(); }  // admitted calls not yet answered
 

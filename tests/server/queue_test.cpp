@@ -117,6 +117,21 @@ class QueueTest : public ::testing::Test {
     }
   }
 
+  // With one worker and one queue place: a call held at the gate on the worker, and a second queued behind it.
+  std::pair<std::future<grpc::Status>, std::future<grpc::Status>> hold_worker_and_queue(
+      const v1::ConvertRequest& request) {
+    auto running = call_async(request);
+    gate_.wait_started(1);
+    auto queued = call_async(request);
+    wait_in_flight(2);
+    return {std::move(running), std::move(queued)};
+  }
+
+  static void expect_busy(const grpc::Status& refused) {
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_EQ(refused.error_message().rfind("server busy", 0), 0u) << refused.error_message();
+  }
+
   std::string log() {
     spdlog::default_logger()->flush();
     return log_.str();
@@ -135,13 +150,8 @@ const v1::ConvertRequest kSmall = request_for(testing::structured_grid(3, 3));  
 // it would wait for the gate, which opens only after it returned: it would end DEADLINE_EXCEEDED instead.
 TEST_F(QueueTest, CallBeyondTheQueueIsRefusedAtOnceAsBusy) {
   start(1, 1);
-  auto running = call_async(kSmall);
-  gate_.wait_started(1);
-  auto queued = call_async(kSmall);
-  wait_in_flight(2);
-  const grpc::Status refused = call(kSmall);
-  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_EQ(refused.error_message().rfind("server busy", 0), 0u) << refused.error_message();
+  auto [running, queued] = hold_worker_and_queue(kSmall);
+  expect_busy(call(kSmall));
   EXPECT_EQ(gate_.started(), 1);
   gate_.open();
   EXPECT_TRUE(running.get().ok());
@@ -154,13 +164,8 @@ TEST_F(QueueTest, CallBeyondTheQueueIsRefusedAtOnceAsBusy) {
 // once though a gRPC thread is held converting; and all answer once the gate opens.
 TEST_F(QueueTest, InlineConversionsKeepTheWorkersLimitAndTheQueue) {
   start(1, 1, 0, 1000);
-  auto running = call_async(kSmall);
-  gate_.wait_started(1);
-  auto queued = call_async(kSmall);
-  wait_in_flight(2);
-  const grpc::Status refused = call(kSmall);
-  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_EQ(refused.error_message().rfind("server busy", 0), 0u) << refused.error_message();
+  auto [running, queued] = hold_worker_and_queue(kSmall);
+  expect_busy(call(kSmall));
   EXPECT_EQ(gate_.started(), 1) << "a second conversion started beside the first";
   gate_.open();
   EXPECT_TRUE(running.get().ok());
