@@ -148,8 +148,10 @@ class BlossomForest {
                     KeepGoing&& keep_going) {
     PhaseResult result;
     size_t pops = 0;
+    stream_ = stream_end_ = 0;
     for (size_t first = 0; first < roots.size() && !result.stopped && result.augmented < max_paths && scanned < budget;
          first += kChunk) {
+      stream_next_chunk(roots, first + kChunk);
       seed(roots, first);
       grow(tree_cap, budget, max_paths, scanned, pops, result, keep_going);
       reset();
@@ -188,6 +190,7 @@ class BlossomForest {
     Entry e;
     while (result.augmented < max_paths && queue_.pop(e)) {
       prefetch_ahead();
+      stream();
       if (++pops % RunControl::kPollInterval == 0 && !keep_going()) {
         result.stopped = true;
         break;
@@ -273,6 +276,27 @@ class BlossomForest {
     }
   }
   static constexpr size_t kAhead = 8;
+
+  // Where the nodes are numbered in Z order, a chunk's trees read the records (and sides) of a run of nodes about as
+  // long as the span of its roots, in no order the prefetchers of the machine can follow: while one chunk grows, the
+  // next chunk's run is read ahead, one line of records a pop, in order (on square1000k: the first phase's 632k scans
+  // in 57 ms of CPU instead of 76).
+  void stream_next_chunk(const std::vector<Index>& roots, size_t first) {
+    if (!g_.nodes_in_z_order() || first >= roots.size()) return;
+    const size_t last = std::min(roots.size(), first + kChunk) - 1;
+    const size_t lo = roots[first] > kStreamMargin ? roots[first] - kStreamMargin : 0;
+    stream_ = std::max(stream_, lo);
+    stream_end_ = std::min(node_.size(), size_t{roots[last]} + kStreamMargin);
+  }
+  void stream() {
+    for (int i = 0; i < kStreamRate && stream_ < stream_end_; ++i, stream_ += 2) {
+      detail::prefetch(node_.data() + stream_);  // two records a line, their sides one or two lines
+      detail::prefetch(g_.sides.data() + stream_);
+      detail::prefetch(g_.sides.data() + stream_ + 1);
+    }
+  }
+  static constexpr size_t kStreamMargin = 256;
+  static constexpr int kStreamRate = 1;
 
   // A triangle's search state and its pair, in one 32-byte record: a scan reads the records of the triangle
   // and of its three neighbours, one cache line each. The state of a triangle whose tree is retired is stale
@@ -460,6 +484,7 @@ class BlossomForest {
   std::vector<MoveEntry> heap_;  // move_to_boundary's binary heap, kept from one move to the next
   BucketQueue<Entry> queue_;     // kept across phases, so its storage is reused
   size_t augmented_ = 0;
+  size_t stream_ = 0, stream_end_ = 0;  // the records still to read ahead
 };
 
 }  // namespace quadify::repair_detail

@@ -51,6 +51,8 @@ class CandidateGraph {
     const int32_t m = mate_[triangle(node)];
     return m == kNone || rank_.empty() ? m : static_cast<int32_t>(rank_[m]);
   }
+  // Whether node order is the Z order (no codes): then nodes near in the mesh are mostly near in number too.
+  bool nodes_in_z_order() const { return codes_ == nullptr; }
   // Greedy's leftovers, as nodes in Z order (the searches' roots).
   const std::vector<Index>& leftovers() const { return leftovers_; }
   // The Z order of nodes (triangle_order's: by code, ties by index), for ties between them; kNone before all.
