@@ -36,17 +36,21 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
       stopped = stopped || !control.keep_going(Stage::kPairing, pairing.pairs, n / 2);
       return !stopped;
     };
+    const auto target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
     // Trees may scan first_tree triangles in the first phase, ×4 each phase after: the many near leftovers
-    // pair cheaply, and only the few far ones left pay for wide trees. A phase that pairs under 1% of the
-    // leftovers it started from ends a round with a cost bound: on frontal meshes the later phases each cost a
-    // pass over the mesh for a handful of paths. Without a bound, the round goes on while phases pair (towards
-    // maximum cardinality) or until it has paired `max_paths`.
+    // pair cheaply, and only the few far ones left pay for wide trees. A round with a cost bound ends after a phase
+    // that pairs under 1% of the leftovers it started from (on frontal meshes the later phases each cost a pass over
+    // the mesh for a handful of paths), or during one after the first that yields under a path per scans_per_path
+    // scans once at most the leftover target stays (RepairLimits::yield_sample). Without a bound, the round goes on
+    // while phases pair (towards maximum cardinality) or until it has paired `max_paths`.
     auto round = [&](size_t round_budget, size_t max_paths, bool bounded) {
       size_t cap = limits.first_tree;
       for (int phase = 0; phase < limits.max_phases && round_budget > 0 && leftovers.size() > 1 && max_paths > 0;
            ++phase) {
         size_t scanned = 0;
-        const auto result = forest.phase(leftovers, cap, round_budget, max_paths, scanned, keep_going);
+        BlossomForest::YieldFloor floor;
+        if (bounded && phase > 0) floor = {limits.yield_sample, limits.scans_per_path, target};
+        const auto result = forest.phase(leftovers, cap, round_budget, max_paths, scanned, floor, keep_going);
         round_budget -= std::min(round_budget, scanned);
         max_paths -= std::min(max_paths, result.augmented);
         if (stopped) return;
@@ -54,13 +58,13 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
         std::erase_if(leftovers, [&](Index t) { return forest.paired(t); });
         if (result.augmented == 0 && !result.capped) return;  // a Hungarian forest: maximum cardinality
         if (bounded && 100 * result.augmented < before && phase > 0) return;
+        if (result.poor_yield) return;
         if (cap < n) cap *= 4;  // no further once a tree may cover the mesh
       }
     };
     round(budget, SIZE_MAX, std::isfinite(limits.max_path_cost));
     // Where the cost bound left more than leftover_target of the triangles (frontal meshes, whose last
     // leftovers are far apart), dearer paths are taken too, until that fraction is reached.
-    const auto target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
     if (!stopped && leftovers.size() > std::max<size_t>(target, 1) && std::isfinite(limits.max_path_cost)) {
       forest.set_max_path_cost(std::numeric_limits<double>::infinity());
       round(budget, (leftovers.size() - target + 1) / 2, false);
@@ -70,8 +74,12 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
       return;
     }
     // Then each triangle still left over (the odd one of a region, or one no cheap path reached) moves to the
-    // boundary of its region, if it is not there already.
+    // boundary of its region, if it is not there already and not too far from it (RepairLimits::move_reach).
     std::erase_if(leftovers, [&](Index t) { return forest.paired(t) || graph.boundary[t]; });
+    if (!leftovers.empty()) {
+      const std::vector<uint8_t> near = graph.near_boundary(limits.move_reach);
+      std::erase_if(leftovers, [&](Index t) { return !near[t]; });
+    }
     budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;
     for (size_t i = 0; i < leftovers.size() && budget > 0; ++i) {
       if (i % 256 == 0 && !control.keep_going(Stage::kPairing, leftovers.size() + i, 2 * leftovers.size())) break;

@@ -185,6 +185,127 @@ TEST(Repair, DearerPathsUntilAtMostTheLeftoverTargetStays) {
   }
 }
 
+// The poor-yield end of the bounded round (RepairLimits::yield_sample, scans_per_path), made to fire on small meshes:
+// any phase after the first ends after its first chunk of roots, once it has found fewer paths than it scanned. Trees
+// of 2 scans in the first phase leave work for the later ones.
+RepairLimits ending_on_poor_yield() {
+  RepairLimits limits;
+  limits.yield_sample = 0;
+  limits.scans_per_path = 1;
+  limits.first_tree = 2;
+  return limits;
+}
+
+TEST(Repair, APoorYieldEndsTheRoundOnlyOnceAtMostTheLeftoverTargetStays) {
+  size_t ended_early = 0;
+  for (const auto& named : meshes_with_blossoms()) {
+    const auto s = scored(named.mesh);
+    const size_t n = s.mesh.triangles.size();
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    RepairLimits limits = ending_on_poor_yield();
+    const Pairing ended = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+    expect_valid(ended, s.sorted, named.name);
+    const size_t target = static_cast<size_t>(limits.leftover_target * static_cast<double>(n));
+    const size_t fewest = n - 2 * maximum_pairs(s);
+    EXPECT_LE(n - 2 * ended.pairs, std::max({target, fewest, testing::odd_regions(s.mesh)})) << named.name;
+    // Where more than the target would stay, it never ends a phase: the pairs are those without it.
+    limits.leftover_target = 0;
+    RepairLimits without = limits;
+    without.scans_per_path = 0;
+    EXPECT_EQ(repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits).mate,
+              repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, without).mate)
+        << named.name;
+    RepairLimits full = ending_on_poor_yield();
+    full.scans_per_path = 0;
+    ended_early += ended.pairs < repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, full).pairs;
+  }
+  EXPECT_GT(ended_early, 0u);  // it ended some rounds before their last paths
+}
+
+TEST(Repair, APoorYieldEndPairsAsARoundCutAfterThatPhase) {
+  // Where greedy leaves at most one chunk of roots (256), a phase that ends after its first chunk has run whole: the
+  // round then ends where a round of two phases would (max_phases 2, no end for the yield), with the same pairs.
+  // leftover_target 1: no round of dearer paths in either.
+  size_t compared = 0, cut_short = 0;
+  for (const auto& named : meshes_with_blossoms()) {
+    const auto s = scored(named.mesh);
+    const size_t n = s.mesh.triangles.size();
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    if (n - 2 * greedy.pairs > 256) continue;
+    RepairLimits ended = ending_on_poor_yield();
+    ended.leftover_target = 1;
+    RepairLimits two_phases = ended;
+    two_phases.scans_per_path = 0;
+    two_phases.max_phases = 2;
+    RepairLimits all_phases = two_phases;
+    all_phases.max_phases = RepairLimits{}.max_phases;
+    const Pairing result = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, ended);
+    EXPECT_EQ(result.mate, repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, two_phases).mate) << named.name;
+    cut_short += result.mate != repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, all_phases).mate;
+    ++compared;
+  }
+  EXPECT_GT(compared, 3u);
+  EXPECT_GT(cut_short, 0u);  // the end changed something
+}
+
+// How many candidate sides each triangle is from one with a boundary side (breadth first; SIZE_MAX: unreachable).
+std::vector<size_t> candidate_steps_to_boundary(const testing::Scored& s) {
+  const size_t n = s.mesh.triangles.size();
+  std::vector<std::vector<Index>> across(n);
+  for (const Candidate& c : s.sorted) {
+    across[c.t0].push_back(c.t1);
+    across[c.t1].push_back(c.t0);
+  }
+  std::vector<size_t> steps(n, SIZE_MAX);
+  std::vector<Index> queue;
+  for (size_t t = 0; t < n; ++t) {
+    const auto& nb = s.adjacency.neighbor[t];
+    if (nb[0] == kNone || nb[1] == kNone || nb[2] == kNone) {
+      steps[t] = 0;
+      queue.push_back(static_cast<Index>(t));
+    }
+  }
+  for (size_t head = 0; head < queue.size(); ++head)
+    for (const Index y : across[queue[head]])
+      if (steps[y] == SIZE_MAX) {
+        steps[y] = steps[queue[head]] + 1;
+        queue.push_back(y);
+      }
+  return steps;
+}
+
+TEST(Repair, ALeftoverFartherThanMoveReachFromTheBoundaryStaysWhereItIs) {
+  // An odd grid's lone leftover, as the searches leave it (no moves): moved to the boundary when move_reach reaches
+  // it, left alone when it is one side farther.
+  // The first of a few odd grids whose leftover the searches leave inside.
+  testing::Scored s;
+  Pairing greedy, before;
+  size_t steps = 0;
+  RepairLimits unmoved;
+  unmoved.max_settled_per_move = 0;
+  for (size_t removed = 0; removed < 40 && steps < 2; ++removed) {
+    TriMesh mesh = testing::perturbed_grid(24, 24, 0.2, 3);
+    mesh.triangles.erase(mesh.triangles.begin() + static_cast<std::ptrdiff_t>(2 * (12 * 24 + 4) + removed));
+    s = scored(mesh);
+    greedy = pair_greedy(s.mesh.triangles.size(), s.sorted);
+    before = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, unmoved);
+    const auto lone = std::find(before.mate.begin(), before.mate.end(), kNone) - before.mate.begin();
+    steps = candidate_steps_to_boundary(s)[static_cast<size_t>(lone)];
+  }
+  ASSERT_EQ(before.pairs, (s.mesh.triangles.size() - 1) / 2);
+  ASSERT_GE(steps, 2u) << "no leftover left inside";
+  ASSERT_LE(steps, RepairLimits{}.move_reach);
+  RepairLimits limits;
+  limits.move_reach = steps - 1;
+  EXPECT_EQ(repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits).mate, before.mate);
+  limits.move_reach = steps;
+  const Pairing moved = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+  expect_valid(moved, s.sorted, "odd grid");
+  ASSERT_EQ(moved.pairs, before.pairs);
+  const auto now = static_cast<size_t>(std::find(moved.mate.begin(), moved.mate.end(), kNone) - moved.mate.begin());
+  EXPECT_EQ(candidate_steps_to_boundary(s)[now], 0u) << "leftover " << now << " is interior";
+}
+
 // `mesh` with its triangles in a random order (a mesh as gmsh numbers it: no spatial order).
 TriMesh shuffled_triangles(const TriMesh& mesh, uint32_t seed) {
   std::vector<Index> order(mesh.triangles.size());

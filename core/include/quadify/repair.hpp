@@ -16,10 +16,20 @@ struct RepairLimits {
   double augment_budget = 1.0;  // all augmenting phases together scan at most this × triangle count
   double max_path_cost =
       2.0;  // an augmenting path may raise the total score by at most this (a quad scores 0.3 on average)
-  double leftover_target = 0.005;     // … unless more than this fraction of the triangles would stay: then dearer too
-  size_t budget_floor = 1 << 15;      // … plus this many (small meshes run every phase)
+  double leftover_target = 0.005;  // … unless more than this fraction of the triangles would stay: then dearer too
+  size_t budget_floor = 1 << 15;   // … plus this many (small meshes run every phase)
+  // A phase after the first ends the bounded round (the one with max_path_cost) once it has scanned yield_sample
+  // triangles for fewer than one path per scans_per_path of them, if at most leftover_target of the triangles stays:
+  // the late phases reach far for few paths (on a 1M gmsh Delaunay square, 40% of the scans for 1.6% of the paths).
+  // scans_per_path 0: no such end.
+  size_t yield_sample = 1 << 15;
+  size_t scans_per_path = 256;
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
+  // A leftover more than this many candidate sides from the boundary is not moved: its move would settle its
+  // max_settled_per_move and fail (on a 1M gmsh Delaunay square, every move that succeeded started at most 19 sides
+  // from the boundary, and 407 of the 467 that failed more than 64).
+  size_t move_reach = 64;
   // A mesh not in spatial order is sorted into it for the searches when greedy leaves more than this fraction of its
   // triangles (else they run in its own order). The pairs are the same either way.
   double sort_leftovers = 1.0 / 64;
@@ -34,7 +44,8 @@ struct RepairLimits {
 // of candidate pairs, found by a bounded Dijkstra on the increase in total score grown from
 // all leftovers at once, through blossoms (Edmonds' search in forest form, in phases like Hopcroft–Karp); a path
 // that would raise the total score by more than `max_path_cost` is not taken. Then moves each triangle still left
-// over to the region's boundary along the cheapest even alternating path found, when one is within the bound. Only
+// over to the region's boundary along the cheapest even alternating path found, when one is within the bound (and
+// the triangle within move_reach of the boundary). Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
 // `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality.
 // The searches take their roots and break their ties in the core's spatial order of the triangles (a Z curve), and

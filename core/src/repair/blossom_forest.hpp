@@ -138,14 +138,22 @@ class BlossomForest {
     size_t augmented = 0;
     bool capped = false;  // a tree reached tree_cap, or the phase ran out of budget
     bool stopped = false;
+    bool poor_yield = false;  // ended by its YieldFloor
+  };
+
+  // When a phase may end for a poor yield: once it has scanned at least `sample` triangles (counted at the end of a
+  // chunk of roots), if it found fewer than one path per `scans_per_path` of them and at most `max_left` of its roots
+  // are still unpaired. scans_per_path 0: never.
+  struct YieldFloor {
+    size_t sample = 0, scans_per_path = 0, max_left = 0;
   };
 
   // One phase from the unpaired triangles among `roots`; each tree scans at most `tree_cap` outer triangles, the
-  // phase at most `budget` (counted into `scanned`), and it ends after `max_paths` paths. False from
+  // phase at most `budget` (counted into `scanned`), and it ends after `max_paths` paths, or by `floor`. False from
   // `keep_going` stops it.
   template <typename KeepGoing>
   PhaseResult phase(const std::vector<Index>& roots, size_t tree_cap, size_t budget, size_t max_paths, size_t& scanned,
-                    KeepGoing&& keep_going) {
+                    const YieldFloor& floor, KeepGoing&& keep_going) {
     PhaseResult result;
     size_t pops = 0;
     stream_ = stream_end_ = 0;
@@ -155,6 +163,11 @@ class BlossomForest {
       seed(roots, first);
       grow(tree_cap, budget, max_paths, scanned, pops, result, keep_going);
       reset();
+      if (floor.scans_per_path > 0 && scanned >= floor.sample && result.augmented * floor.scans_per_path < scanned &&
+          roots.size() - 2 * result.augmented <= floor.max_left) {
+        result.poor_yield = true;
+        break;
+      }
     }
     augmented_ += result.augmented;
     return result;

@@ -74,4 +74,23 @@ CandidateGraph::CandidateGraph(const TriMesh& mesh, const TriAdjacency& adjacenc
   }
 }
 
+std::vector<uint8_t> CandidateGraph::near_boundary(size_t reach) const {
+  std::vector<uint8_t> near(boundary);
+  std::vector<int32_t> level, next;
+  for (size_t i = 0; i < near.size(); ++i)
+    if (near[i]) level.push_back(static_cast<int32_t>(i));
+  for (size_t step = 0; step < reach && !level.empty(); ++step) {
+    next.clear();
+    for (const int32_t t : level) {
+      for (const int32_t y : sides[t].to) {
+        if (y == kNone || near[y]) continue;
+        near[y] = 1;
+        next.push_back(y);
+      }
+    }
+    level.swap(next);
+  }
+  return near;
+}
+
 }  // namespace quadify::repair_detail

@@ -62,6 +62,10 @@ class CandidateGraph {
     return {uint64_t{static_cast<Index>(node)} + 1, 0};
   }
 
+  // Per node: whether it is at most `reach` candidate sides from a node on the boundary (breadth first from all of
+  // them at once; what it visits is at most the nodes within `reach` of the boundary).
+  std::vector<uint8_t> near_boundary(size_t reach) const;
+
   double score(int32_t t, int32_t neighbour) const {
     const Sides& s = sides[t];
     for (int k = 0; k < 3; ++k)
