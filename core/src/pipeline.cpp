@@ -67,8 +67,8 @@ Status merge(const Status& status, const FaultList& more) {
 
 // Unpairs every pair that is not a candidate (adjacent, strictly convex quad), so that no strategy can emit an
 // invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). Pairs also in `checked`
-// (PairingResult::candidate_mates, e.g. the greedy pairing repair starts from) are skipped if it is given. The check
-// runs in parallel blocks; the (rare) unpairing after it, in triangle order.
+// (PairingResult::candidate_mates, e.g. the greedy pairing a strategy started from) are skipped if it is given. The
+// check runs in parallel blocks; the (rare) unpairing after it, in triangle order.
 size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, bool planar, Pairing& pairing,
                           int threads, const std::vector<int32_t>* checked = nullptr) {
   std::vector<std::vector<Index>> invalid(detail::block_count(pairing.mate.size()));

@@ -136,9 +136,11 @@ PairingResult repair_strategy(const PairingInput& input) {
   limits.max_path_cost = input.repair_max_path_cost;
   PairingResult result;
   Pairing greedy = pair_greedy(input.mesh.triangles.size(), input.sorted);
-  result.candidate_mates = greedy.mate;  // the pairs it starts from: candidates, so the pipeline skips them
   result.pairing = repair_pairing(input.mesh, input.adjacency, input.sorted, std::move(greedy), input.control, limits,
                                   input.threads, !input.input_triangle.empty());
+  // Only candidates, by construction: greedy's pairs are, and the searches pair two triangles only across a side the
+  // candidate graph holds (a candidate's). So the pipeline need not check them.
+  result.all_candidates = true;
   return result;
 }
 
