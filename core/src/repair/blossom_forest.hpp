@@ -89,9 +89,9 @@ class BlossomForest {
   bool move_to_boundary(int32_t u, size_t limit, size_t& settled) {
     const float shift = static_cast<float>(g_.shift);
     int32_t found = kNone;
-    push_move({0, u, kNone, g_.order_key(u), g_.order_key(kNone)});
+    push_move({0, u, kNone});
     while (!heap_.empty() && settled < limit) {
-      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>{});
+      std::pop_heap(heap_.begin(), heap_.end(), MoveAfter{g_});
       const MoveEntry e = heap_.back();
       heap_.pop_back();
       Node& d = node_[e.node];
@@ -110,8 +110,7 @@ class BlossomForest {
         const int32_t ym = node_[y].mate;
         if (ym == kNone || ym == e.node || node_[ym].outer) continue;
         const float key = e.key + sides.score[k] - node_[y].mate_score + shift;
-        if (node_[ym].tree == kNone || key < node_[ym].key)
-          push_move({key, ym, e.node, g_.order_key(ym), g_.order_key(e.node)});
+        if (node_[ym].tree == kNone || key < node_[ym].key) push_move({key, ym, e.node});
       }
     }
     if (found != kNone) {  // every pair on the way turns, and `found` is left over instead of u
@@ -338,11 +337,15 @@ class BlossomForest {
     float key;  // shifted cost
     int32_t node;
     int32_t from;
-    std::pair<uint64_t, Index> node_order, from_order;  // ties in the Z order of node, then of from
-    bool operator>(const MoveEntry& o) const {
-      if (key != o.key) return key > o.key;
-      if (node_order != o.node_order) return node_order > o.node_order;
-      return from_order > o.from_order;
+  };
+  // The heap's order, least first: by key, ties in the Z order of node, then of from. The Z order is asked for only on
+  // a tie (rare: the keys are sums of scores), so an entry is 12 bytes, not the 48 that would hold it.
+  struct MoveAfter {
+    const CandidateGraph& g;
+    bool operator()(const MoveEntry& a, const MoveEntry& b) const {
+      if (a.key != b.key) return a.key > b.key;
+      if (a.node != b.node) return g.order_key(a.node) > g.order_key(b.node);
+      return g.order_key(a.from) > g.order_key(b.from);
     }
   };
 
@@ -355,7 +358,7 @@ class BlossomForest {
     }
     d.key = e.key;
     heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>{});
+    std::push_heap(heap_.begin(), heap_.end(), MoveAfter{g_});
   }
 
   // Whether the path back from settled `last` visits each triangle once: it does not when it holds both
