@@ -20,15 +20,14 @@ struct RepairLimits {
   size_t budget_floor = 1 << 15;   // … plus this many (small meshes run every phase)
   // A phase after the first ends the bounded round (the one with max_path_cost) once it has scanned yield_sample
   // triangles for fewer than one path per scans_per_path of them, if at most leftover_target of the triangles stays:
-  // the late phases reach far for few paths (on a 1M gmsh Delaunay square, 40% of the scans for 1.6% of the paths).
-  // scans_per_path 0: no such end.
+  // on large meshes the late phases reach far for few paths (docs/PERFORMANCE.md, repair12c). scans_per_path 0: no
+  // such end.
   size_t yield_sample = 1 << 15;
   size_t scans_per_path = 256;
   size_t max_settled_per_move = 256;  // per leftover moved to the boundary
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
-  // A leftover more than this many candidate sides from the boundary is not moved: its move would settle its
-  // max_settled_per_move and fail (on a 1M gmsh Delaunay square, every move that succeeded started at most 19 sides
-  // from the boundary, and 407 of the 467 that failed more than 64).
+  // A leftover more than this many candidate sides from the boundary is not moved: within max_settled_per_move its
+  // move reaches about a disc of 20 sides around it and fails (docs/PERFORMANCE.md, repair12c, for the counts).
   size_t move_reach = 64;
   // A mesh not in spatial order is sorted into it for the searches when greedy leaves more than this fraction of its
   // triangles (else they run in its own order). The pairs are the same either way.

@@ -291,8 +291,8 @@ class BlossomForest {
 
   // Where the nodes are numbered in Z order, a chunk's trees read the records (and sides) of a run of nodes about as
   // long as the span of its roots, in no order the prefetchers of the machine can follow: while one chunk grows, the
-  // next chunk's run is read ahead, one line of records a pop, in order (on square1000k: the first phase's 632k scans
-  // in 57 ms of CPU instead of 76).
+  // next chunk's run is read ahead, one line of records a pop, in order (about a quarter less time in the first phase
+  // on 1M gmsh meshes).
   void stream_next_chunk(const std::vector<Index>& roots, size_t first) {
     if (!g_.nodes_in_z_order() || first >= roots.size()) return;
     const size_t last = std::min(roots.size(), first + kChunk) - 1;

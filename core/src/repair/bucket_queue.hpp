@@ -21,8 +21,7 @@ class BucketQueue {
     current_ = head_ = used_ = 0;
   }
 
-  // Inlined into the search's loop (out of line, the loop kept its state on the stack across the call: the first
-  // phase on square1000k took 57-58 ms of CPU instead of 52-53).
+  // Inlined into the search's loop: out of line, the loop kept its state on the stack across each call.
   [[gnu::always_inline]] void push(double key, const T& item) {
     const double scaled = key / width_;
     size_t b = scaled < static_cast<double>(kMaxBuckets) ? static_cast<size_t>(std::max(0.0, scaled)) : kMaxBuckets;
