@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -19,6 +20,10 @@ namespace {
 
 using namespace repair_detail;
 
+// From this many triangles the moves' breadth-first pass runs on a thread of its own (a thread costs about as much as
+// the pass on a mesh of a few thousand triangles).
+constexpr size_t kNearBesideFrom = 1 << 16;
+
 // repair_pairing through `graph` (built from `pairing`, greedy's), which it updates.
 void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits,
             int threads) {
@@ -30,6 +35,12 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
   // Augmenting paths from all leftovers at once, in rounds of phases.
   std::vector<Index> leftovers = graph.leftovers();
   {
+    // The triangles the moves to the boundary may start from (RepairLimits::move_reach): on a large mesh with a
+    // second thread, found beside the searches, which run on this one (the pass reads only the graph).
+    const bool near_beside = threads != 1 && n > kNearBesideFrom && limits.max_settled_per_move > 0;
+    std::future<std::vector<uint8_t>> near_later;
+    if (near_beside)
+      near_later = std::async(std::launch::async, [&] { return graph.near_boundary(limits.move_reach); });
     BlossomForest forest(graph, limits.max_path_cost, threads);
     bool stopped = false;
     auto keep_going = [&] {
@@ -76,8 +87,8 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
     // Then each triangle still left over (the odd one of a region, or one no cheap path reached) moves to the
     // boundary of its region, if it is not there already and not too far from it (RepairLimits::move_reach).
     std::erase_if(leftovers, [&](Index t) { return forest.paired(t) || graph.boundary[t]; });
-    if (!leftovers.empty()) {
-      const std::vector<uint8_t> near = graph.near_boundary(limits.move_reach);
+    if (near_beside || !leftovers.empty()) {
+      const std::vector<uint8_t> near = near_beside ? near_later.get() : graph.near_boundary(limits.move_reach);
       std::erase_if(leftovers, [&](Index t) { return !near[t]; });
     }
     budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;

@@ -306,6 +306,30 @@ TEST(Repair, ALeftoverFartherThanMoveReachFromTheBoundaryStaysWhereItIs) {
   EXPECT_EQ(candidate_steps_to_boundary(s)[now], 0u) << "leftover " << now << " is interior";
 }
 
+TEST(Repair, TheMovesPassBesideTheSearchesOnALargeMeshGivesTheSamePairs) {
+  // From 2^16 triangles, with a second thread, the breadth-first pass of move_reach runs beside the searches; on one
+  // thread it runs after them. A tight bound leaves many triangles for the moves, some of them near the boundary.
+  TriMesh mesh = testing::perturbed_grid(190, 190, 0.2, 4);
+  std::vector<std::array<Index, 3>> kept;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    if ((t * 2654435761u) % 23 != 0) kept.push_back(mesh.triangles[t]);  // holes, as meshes_with_blossoms punches
+  mesh.triangles = kept;
+  const auto s = scored(mesh);
+  ASSERT_GT(s.mesh.triangles.size(), size_t{1} << 16);
+  const Pairing greedy = pair_greedy(s.mesh.triangles.size(), s.sorted);
+  RepairLimits limits;
+  limits.max_path_cost = 1e-3;
+  limits.leftover_target = 1;
+  limits.move_reach = 4;
+  const Pairing one = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits, 1);
+  expect_valid(one, s.sorted, "190 x 190");
+  for (const int threads : {2, 0})
+    EXPECT_EQ(repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits, threads).mate, one.mate) << threads;
+  RepairLimits unmoved = limits;
+  unmoved.max_settled_per_move = 0;
+  EXPECT_NE(repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, unmoved, 2).mate, one.mate);  // moves were made
+}
+
 // `mesh` with its triangles in a random order (a mesh as gmsh numbers it: no spatial order).
 TriMesh shuffled_triangles(const TriMesh& mesh, uint32_t seed) {
   std::vector<Index> order(mesh.triangles.size());
