@@ -35,13 +35,15 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
   // Augmenting paths from all leftovers at once, in rounds of phases.
   std::vector<Index> leftovers = graph.leftovers();
   {
-    // The triangles the moves to the boundary may start from (RepairLimits::move_reach): on a large mesh with a
-    // second thread, found beside the searches, which run on this one (the pass reads only the graph).
-    const bool near_beside = threads != 1 && n > kNearBesideFrom && limits.max_settled_per_move > 0;
+    BlossomForest forest(graph, limits.max_path_cost, threads);
+    // The triangles the moves to the boundary may start from (RepairLimits::move_reach): on a large mesh in Z order
+    // with a second thread, found beside the searches, which run on this one (the pass reads only the graph). In a
+    // mesh's own numbering the pass reads far and wide, so it runs after them, and only if a leftover is to move.
+    const bool near_beside =
+        threads != 1 && n > kNearBesideFrom && limits.max_settled_per_move > 0 && graph.nodes_in_z_order();
     std::future<std::vector<uint8_t>> near_later;
     if (near_beside)
       near_later = std::async(std::launch::async, [&] { return graph.near_boundary(limits.move_reach); });
-    BlossomForest forest(graph, limits.max_path_cost, threads);
     bool stopped = false;
     auto keep_going = [&] {
       stopped = stopped || !control.keep_going(Stage::kPairing, pairing.pairs, n / 2);
