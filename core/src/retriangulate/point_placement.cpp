@@ -129,6 +129,23 @@ class PointPlacement::Impl {
 
   std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
 
+  Point2 direction_of(Index point) const { return sites_[point].u; }
+
+  bool insert_points(std::span<const Point2> p, std::span<const Index> near, double clearance, double spacing) {
+    std::array<Site, 4> site;
+    if (p.size() > site.size() || near.size() != p.size()) return false;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!fits(p[i], near[i], clearance, spacing, site[i])) return false;
+      const Point2 u = site[i].u, v = turn_left(u);
+      for (size_t j = 0; j < i; ++j) {
+        const Point2 d = p[j] - p[i];
+        if (std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) < spacing * site[i].h) return false;
+      }
+    }
+    for (size_t i = 0; i < p.size(); ++i) add_point(p[i], site[i]);
+    return true;
+  }
+
   // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
   // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
   // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)). A move that leaves the domain or
@@ -211,6 +228,14 @@ class PointPlacement::Impl {
     auto low = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 10);
     std::nth_element(h.begin(), low, h.end());
     return kSpacing * *low;
+  }
+
+  // Whether p may be added (insert_points), its site in `site`.
+  bool fits(const Point2& p, Index near, double clearance, double spacing, Site& site) const {
+    const int32_t t = sites_[near].triangle;
+    const int32_t start = t != kNone || near >= in_.kept.size() ? t : vertex_triangle_[in_.kept[near]];
+    return site_at(p, start, Point2::UnitX(), site) && clear_of_points(p, site, spacing) &&
+           clear_of_segments(p, site.h * clearance / kSegmentClearance);
   }
 
   void index_segments() {
@@ -370,10 +395,34 @@ std::vector<double> vertex_target_lengths(const TriMesh& mesh) {
   return sum;
 }
 
+std::array<Point2, 2> one_to_three_points(const Quad& q) {
+  const Point2 centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+  return {0.5 * (0.5 * (q[0] + q[1]) + centre), 0.5 * (0.5 * (q[2] + q[3]) + centre)};
+}
+
+std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double hanging_degrees) {
+  const double straightest = std::cos(hanging_degrees * std::numbers::pi / 180);
+  std::optional<Point2> point;
+  double best = straightest;
+  for (int i : {2, 4}) {
+    const Point2 before = (p[(i + 4) % 5] - p[i]).normalized(), after = (p[(i + 1) % 5] - p[i]).normalized();
+    const double turn = before.dot(after);  // −1 for a straight side (a little reflex is as good as convex)
+    if (turn > best) continue;
+    best = turn;
+    point = 0.5 * (p[i] + 0.5 * (p[(i + 2) % 5] + p[(i + 3) % 5]));
+  }
+  return point;
+}
+
 PointPlacement::PointPlacement(const PlacementInput& input) : impl_(std::make_unique<Impl>(input)) {}
 PointPlacement::~PointPlacement() = default;
 bool PointPlacement::place() { return impl_->run(); }
 bool PointPlacement::relax(std::span<const std::array<Index, 3>> triangles) { return impl_->relax(triangles); }
 std::span<const Point2> PointPlacement::points() const { return impl_->placed(); }
+Point2 PointPlacement::direction_of(Index point) const { return impl_->direction_of(point); }
+bool PointPlacement::insert_points(std::span<const Point2> points, std::span<const Index> near, double clearance,
+                                   double spacing) {
+  return impl_->insert_points(points, near, clearance, spacing);
+}
 
 }  // namespace quadify::detail

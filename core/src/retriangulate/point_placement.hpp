@@ -8,6 +8,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -50,10 +51,33 @@ class PointPlacement {
   // too near another. False: cancelled.
   bool relax(std::span<const std::array<Index, 3>> triangles);
   std::span<const Point2> points() const;
+  // The field's direction (one arm of its cross, unit) where point `point` was placed (the kept vertices in
+  // input.kept's order, then points()).
+  Point2 direction_of(Index point) const;
+  // Adds `points` (at most 4; a seam template's) as new points, all or none: each inside the domain (walked to from
+  // where the point near[i] was located), at least `clearance`·h from every kept segment and `spacing`·h (L∞ in the
+  // field's frame) from every point and from the others. Whether it did.
+  bool insert_points(std::span<const Point2> points, std::span<const Index> near, double clearance, double spacing);
 
  private:
   class Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Seam templates (remesh.cpp): where greedy's pairing of a remesh leaves two triangles near each other, the points
+// that make them and the quads between them quads only (each column one front gains over another is a leftover).
+//
+// The 1:3 template, one coarse side facing three fine ones: q a quad (counter-clockwise), one leftover across its side
+// (q[0], q[1]) and the other across (q[2], q[3]). The points halfway from the middle of each of those sides to q's
+// centre: triangulated, the hexagon of the three becomes four quads (the leftover beside each point, and q cut in two
+// between them). On the hexagon (0,0) (3,0) (3,2) (2,2) (1,2) (0,2), q = (1,2) (0,0) (3,0) (2,2): (1,1) and (2,1).
+std::array<Point2, 2> one_to_three_points(const Quad& q);
+// The 2:4 template, two coarse cells facing four fine ones, whose vertices hang on the coarse cells' sides: of a
+// pentagon p (a leftover and a quad, counter-clockwise) whose side (p[0], p[1]) it shares with the other pentagon,
+// the hanging vertex is the one of p[2], p[4] whose sides turn least there (an angle of at least `hanging_degrees`;
+// none: nullopt); the point is halfway from it to the middle of p's side opposite it. With the middle of (p[0],
+// p[1]), the two pentagons' points make the octagon six quads. On the cell (-1,0) (0,0) (0,0.75) (0,1.5) (-1,1.5)
+// with (0,0.75) hanging and side ((0,1.5), (-1,1.5)) shared: (-0.5, 0.75).
+std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double hanging_degrees);
 
 }  // namespace quadify::detail

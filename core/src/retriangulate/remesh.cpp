@@ -1,12 +1,17 @@
 // remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
 // new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
 // (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
-// region it lies in.
+// region it lies in. Then the boundary strip's and the seams' leftovers: where greedy's pairing of the result leaves
+// two triangles t and s on either side of one of its quads, two points turn the hexagon into four quads (the 1:3
+// transition of a seam where one front has twice the other's columns), and the points are triangulated once more.
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "quadify/geometry.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/quality.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
 #include "retriangulate/cdt.hpp"
@@ -17,6 +22,11 @@ namespace quadify {
 namespace {
 
 constexpr std::string_view kWhat = "retriangulate remesh: ";
+// A seam template's points: at least this·h (L∞, the field's frame) from every other point (the lattice's 0.7, or
+// 0.5 after its relaxation, would keep most templates out of the strips where they belong) and from a kept segment.
+constexpr double kTemplateSpacing = 0.35;
+constexpr double kTemplateClearance = 0.5;
+constexpr double kHangingDegrees = 135;  // a 2:4 template's pentagon bends at least this at its hanging vertex
 
 Status remesh_fault(FaultKind kind, int64_t index, std::string message) {
   return Status::invalid({Fault{kind, index, std::string(kWhat) + std::move(message)}}, 1);
@@ -132,6 +142,164 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
   return remesh_fault(fault.kind, triangle, fault.message);
 }
 
+// Greedy's pairing (Figure 6, eq. 8 at context.weight) of the remeshed triangles `mesh`, the field read at each of
+// its vertices where the placement put it.
+Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const detail::PointPlacement& placement,
+                       const RetriangulationContext& context) {
+  SurfaceField sampled;
+  sampled.at = ValuesAt::kVertex;
+  sampled.values.resize(mesh.vertices.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Point2 u = placement.direction_of(static_cast<Index>(v));
+    sampled.values[v] = Point3(u.x(), u.y(), 0);
+  }
+  const MeshField field = std::move(sampled);
+  const FieldView view(field, mesh, context.threads);
+  std::vector<Candidate> candidates;
+  score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads);
+  sort_candidates(candidates, context.threads);
+  return pair_greedy(mesh.triangles.size(), candidates);
+}
+
+// The side of triangle `t` across which `neighbour` lies (adjacency.neighbor's numbering), or -1.
+int side_toward(const TriAdjacency& adjacency, size_t t, int32_t neighbour) {
+  for (int k = 0; k < 3; ++k)
+    if (adjacency.neighbor[t][k] == neighbour) return k;
+  return -1;
+}
+
+// Quad templates where greedy's pairing of the remeshed triangles `mesh` leaves two triangles near each other (where
+// fronts of different column counts meet, or the lattice's first row meets the boundary strip: each column gained a
+// leftover), their points added to the placement (to be triangulated again; point_placement.hpp says where they go).
+// Each replaces two leftovers and the quads between them with quads only:
+// - 1:3, leftovers t and s on opposite sides of one quad Q = a + b: the hexagon t + Q + s becomes four quads;
+// - 2:4, t beside quad Q_t and s beside quad Q_s, Q_t and Q_s sharing a side: the octagon of the pentagons
+//   P_t = t + Q_t and P_s = s + Q_s becomes six quads; of the octagons at t, the one of the largest quads (the
+//   coarse cells, which the template refines toward the fine ones).
+// First every 1:3, then every 2:4 (a leftover, a quad, is in one template at most). How many templates it placed.
+size_t place_seam_templates(const TriMesh& mesh, const RetriangulationContext& context,
+                            detail::PointPlacement& placement) {
+  const TriAdjacency adjacency = build_adjacency(mesh, context.threads);
+  const std::vector<int32_t> mate = greedy_pairing(mesh, adjacency, placement, context).mate;
+  std::vector<uint8_t> used(mesh.triangles.size(), 0);
+  auto at = [&](Index v) { return xy(mesh.vertices[v]); };
+  auto free_quad = [&](int32_t a) {
+    return a != kNone && mate[static_cast<size_t>(a)] != kNone && !used[static_cast<size_t>(a)] &&
+           !used[static_cast<size_t>(mate[static_cast<size_t>(a)])];
+  };
+  auto free_leftover = [&](int32_t s) {
+    return s != kNone && mate[static_cast<size_t>(s)] == kNone && !used[static_cast<size_t>(s)];
+  };
+  size_t added = 0;
+  // Inserts a template's points (or none, if one would come too near another point or a segment) and marks its
+  // triangles used: the leftovers either way, the quads if it was placed.
+  auto place = [&](std::span<const Point2> points, std::span<const Index> near, std::span<const int32_t> leftovers,
+                   std::span<const int32_t> quads) {
+    for (int32_t x : leftovers) used[static_cast<size_t>(x)] = 1;
+    if (!placement.insert_points(points, near, kTemplateClearance, kTemplateSpacing)) return;
+    for (int32_t x : quads) used[static_cast<size_t>(x)] = 1;
+    ++added;
+  };
+  // The 1:3 template at leftover t across its side k.
+  auto one_to_three = [&](size_t t, int k) {
+    const int32_t a = adjacency.neighbor[t][k];
+    if (!free_quad(a)) return;
+    const int32_t b = mate[static_cast<size_t>(a)];
+    for (int j = 0; j < 3; ++j) {
+      const int32_t s = adjacency.neighbor[static_cast<size_t>(b)][j];
+      if (s == a || static_cast<size_t>(s) == t || !free_leftover(s)) continue;
+      const std::array<Index, 4> q = quad_of(mesh, static_cast<Index>(a),
+                                             side_toward(adjacency, static_cast<size_t>(a), b), static_cast<Index>(b));
+      const auto& T = mesh.triangles[t];
+      const auto& S = mesh.triangles[static_cast<size_t>(s)];
+      const int side_of_s = side_toward(adjacency, static_cast<size_t>(s), b);
+      const Index t0 = T[k], t1 = T[(k + 1) % 3], s0 = S[side_of_s], s1 = S[(side_of_s + 1) % 3];
+      int first = -1;  // Q's corners q[first], q[first + 1] are t's side (t1, t0)
+      for (int m = 0; m < 4; ++m)
+        if (q[m] == t1 && q[(m + 1) % 4] == t0) first = m;
+      if (first < 0 || q[(first + 2) % 4] != s1 || q[(first + 3) % 4] != s0) continue;  // not opposite sides
+      const std::array<Point2, 2> points = detail::one_to_three_points({at(t1), at(t0), at(s1), at(s0)});
+      const std::array<Index, 2> near = {t0, s0};
+      place(points, near, std::array{static_cast<int32_t>(t), s}, std::array{a, b});
+      return;
+    }
+  };
+  // The pentagon of leftover t and the quad {a, b} across its side k, counter-clockwise from side (x, y) of the quad
+  // (all zero if that is not one of its sides).
+  auto pentagon = [&](size_t t, int k, int32_t a, int32_t b, Index x, Index y) {
+    const std::array<Index, 4> q =
+        quad_of(mesh, static_cast<Index>(a), side_toward(adjacency, static_cast<size_t>(a), b), static_cast<Index>(b));
+    const auto& T = mesh.triangles[t];
+    const Index t0 = T[k], t1 = T[(k + 1) % 3], apex = T[(k + 2) % 3];
+    std::array<Index, 5> p{};
+    for (int m = 0; m < 4; ++m)
+      if (q[m] == t1 && q[(m + 1) % 4] == t0) p = {t1, apex, t0, q[(m + 2) % 4], q[(m + 3) % 4]};
+    for (int m = 0; m < 5; ++m)
+      if ((p[m] == x && p[(m + 1) % 5] == y) || (p[m] == y && p[(m + 1) % 5] == x)) {
+        std::rotate(p.begin(), p.begin() + m, p.end());
+        return p;
+      }
+    return std::array<Index, 5>{};
+  };
+  auto area = [&](int32_t x) {
+    const auto [p, q, r] = corners(mesh.vertices, mesh.triangles[static_cast<size_t>(x)]);
+    return std::abs(cross(xy(q) - xy(p), xy(r) - xy(p)));
+  };
+  // The 2:4 template at leftover t.
+  auto two_to_four = [&](size_t t) {
+    double best = 0;
+    std::array<Point2, 3> best_points;
+    std::array<Index, 3> best_near{};
+    std::array<int32_t, 4> best_quads{};
+    int32_t best_s = kNone;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = adjacency.neighbor[t][k];
+      if (!free_quad(a)) continue;
+      const int32_t b = mate[static_cast<size_t>(a)];
+      for (int32_t x : {a, b}) {
+        for (int j = 0; j < 3; ++j) {
+          const int32_t c = adjacency.neighbor[static_cast<size_t>(x)][j];
+          if (c == a || c == b || static_cast<size_t>(c) == t || !free_quad(c)) continue;
+          const int32_t d = mate[static_cast<size_t>(c)];
+          if (d == a || d == b || static_cast<size_t>(d) == t) continue;
+          const auto& X = mesh.triangles[static_cast<size_t>(x)];
+          const Index e0 = X[j], e1 = X[(j + 1) % 3];  // the side Q_t and Q_s share
+          const std::array<Index, 5> pt = pentagon(t, k, a, b, e0, e1);
+          if (pt[0] == pt[1]) continue;
+          for (int32_t y : {c, d}) {
+            for (int m = 0; m < 3; ++m) {
+              const int32_t s = adjacency.neighbor[static_cast<size_t>(y)][m];
+              if (static_cast<size_t>(s) == t || !free_leftover(s)) continue;
+              const std::array<Index, 5> ps = pentagon(
+                  static_cast<size_t>(s), side_toward(adjacency, static_cast<size_t>(s), y), y, y == c ? d : c, e0, e1);
+              if (ps[0] == ps[1]) continue;
+              if (std::any_of(ps.begin() + 2, ps.end(),
+                              [&](Index v) { return std::find(pt.begin(), pt.end(), v) != pt.end(); }))
+                continue;  // the pentagons share more than their side: not an octagon
+              const auto corners_of = [&](const std::array<Index, 5>& p) {
+                return std::array<Point2, 5>{at(p[0]), at(p[1]), at(p[2]), at(p[3]), at(p[4])};
+              };
+              const std::optional<Point2> in_t = detail::two_to_four_point(corners_of(pt), kHangingDegrees);
+              const std::optional<Point2> in_s = detail::two_to_four_point(corners_of(ps), kHangingDegrees);
+              const double size = area(a) + area(b) + area(c) + area(d);
+              if (!in_t || !in_s || size <= best) continue;
+              best = size, best_s = s, best_quads = {a, b, c, d};
+              best_points = {*in_t, *in_s, 0.5 * (at(e0) + at(e1))};
+              best_near = {pt[0], ps[0], e0};
+            }
+          }
+        }
+      }
+    }
+    if (best_s != kNone) place(best_points, best_near, std::array{static_cast<int32_t>(t), best_s}, best_quads);
+  };
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3 && free_leftover(static_cast<int32_t>(t)); ++k) one_to_three(t, k);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (free_leftover(static_cast<int32_t>(t))) two_to_four(t);
+  return added;
+}
+
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -199,20 +367,29 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   if (Status status = triangulate(); !status.is_ok()) return status;
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
 
-  const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
-  out = {};
-  out.vertices.reserve(points.size());
-  for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
-  const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
-  for (const Point2& p : placement.points()) out.vertices.emplace_back(p.x(), p.y(), z);
-  for (size_t t = 0; t < cdt.triangles.size(); ++t) {
-    if (source[t] == kNone) continue;
-    out.triangles.push_back(cdt.triangles[t]);
-    if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
+  // The triangles inside the domain, each with its region, and the tagged edges in out's numbering.
+  auto assemble_out = [&] {
+    const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
+    out = {};
+    out.vertices.reserve(points.size());
+    for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
+    const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
+    for (const Point2& p : placement.points()) out.vertices.emplace_back(p.x(), p.y(), z);
+    for (size_t t = 0; t < cdt.triangles.size(); ++t) {
+      if (source[t] == kNone) continue;
+      out.triangles.push_back(cdt.triangles[t]);
+      if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
+    }
+    for (const TaggedEdge& tagged : mesh.tagged_edges)
+      out.tagged_edges.push_back(
+          {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
+  };
+  assemble_out();
+  if (place_seam_templates(out, context, placement) > 0) {
+    if (Status status = triangulate(); !status.is_ok()) return status;
+    if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
+    assemble_out();
   }
-  for (const TaggedEdge& tagged : mesh.tagged_edges)
-    out.tagged_edges.push_back(
-        {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
   stats.vertices_added = placement.points().size();
   return Status::ok();
 }
