@@ -3,7 +3,7 @@
 paper's mesh 1B recipe make of it, on bench/quality.py's cached gmsh meshes.
 
   bench/remesh_strip.py [--build build] [--meshes DIR] [--sizes 1k,10k] [--fields uniform:30,circular,boundary]
-                        [--json OUT.json] [--markdown]
+                        [--json OUT.json] [--markdown] [--compare BEFORE.json]
 
 For every mesh NAME_SIZE.msh in DIR (made by bench/quality.py; its .msh.json gives the bounding box, whose centre
 is circular's) and field, against a quadify-server it starts on a free loopback port:
@@ -11,6 +11,8 @@ is circular's) and field, against a quadify-server it starts on a free loopback 
   2. `convert RT --pairing greedy`                                                -> greedy's leftovers on RT;
   3. `convert --pairing repair --retriangulate remesh --all-quad --smooth 5`      -> e_g, e_d.
 The figures are the convert's own metrics (--metrics-json). Prints one row per mesh and field, and the means.
+--compare BEFORE.json (a --json of an earlier run, e.g. of another build): the markdown table before -> after per
+row, the means of both, and on how many rows repair's e_g and the smoothed e_g moved by more than 1 % either way.
 """
 import argparse
 import json
@@ -43,6 +45,40 @@ def convert(quadify, server, source, out, spec, extra, tmp):
         return json.load(f)
 
 
+def compare(before, rows, fields):
+    """The markdown table before -> after of the rows `before` also has, then per field the means and the moves."""
+    rows = [x for x in rows if (x["mesh"], x["field"]) in before]
+    print("\n| mesh | field | greedy left | repair e_g | repair e_d | all-quad+smooth 5 e_g | e_d |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for x in rows:
+        b = before[(x["mesh"], x["field"])]
+        cells = [f"{b['greedy_left']} → {x['greedy_left']}"]
+        cells += [f"{b[k]:.4f} → {x[k]:.4f}" for k in ("repair_e_g", "repair_e_d", "smooth_e_g", "smooth_e_d")]
+        print(f"| {x['mesh']} | {x['field']} | " + " | ".join(cells) + " |")
+    print()
+    for field in fields:
+        sel = [x for x in rows if x["field"] == field]
+        if not sel:
+            continue
+        old = [before[(x["mesh"], x["field"])] for x in sel]
+
+        def left(xs):
+            return 100 * sum(x["greedy_left"] for x in xs) / sum(x["triangulation"] for x in xs)
+
+        def mean(xs, k):
+            return sum(x[k] for x in xs) / len(xs)
+
+        def moves(k):
+            better = sum(1 for a, b in zip(old, sel) if b[k] < 0.99 * a[k])
+            worse = sum(1 for a, b in zip(old, sel) if b[k] > 1.01 * a[k])
+            return f"better on {better}, worse on {worse}"
+        print(f"- {field} ({len(sel)} meshes): greedy left {left(old):.2f} → {left(sel):.2f} %; repair e_g "
+              f"{mean(old, 'repair_e_g'):.4f} → {mean(sel, 'repair_e_g'):.4f} ({moves('repair_e_g')}), e_d "
+              f"{mean(old, 'repair_e_d'):.4f} → {mean(sel, 'repair_e_d'):.4f}; all-quad + smooth 5 e_g "
+              f"{mean(old, 'smooth_e_g'):.4f} → {mean(sel, 'smooth_e_g'):.4f} ({moves('smooth_e_g')}), e_d "
+              f"{mean(old, 'smooth_e_d'):.4f} → {mean(sel, 'smooth_e_d'):.4f}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -52,6 +88,7 @@ def main():
     p.add_argument("--names", default=",".join(NAMES))
     p.add_argument("--json", help="write the rows here")
     p.add_argument("--markdown", action="store_true", help="print a markdown table")
+    p.add_argument("--compare", help="a --json of an earlier run: print before -> after")
     args = p.parse_args()
     quadify = os.path.join(args.build, "client", "quadify")
     for size in args.sizes.split(","):
@@ -115,6 +152,10 @@ def main():
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
+    if args.compare:
+        with open(args.compare) as f:
+            before = {(x["mesh"], x["field"]): x for x in json.load(f)}
+        compare(before, rows, args.fields.split(","))
     return 0
 
 

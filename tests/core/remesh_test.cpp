@@ -16,6 +16,8 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
+#include "retriangulate/cdt.hpp"
+#include "retriangulate/point_placement.hpp"
 
 namespace quadify {
 namespace {
@@ -271,8 +273,10 @@ TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) 
 }
 
 // On a grid of unit squares the target length is 1 everywhere: no new point comes nearer than half of it to the
-// boundary, nor (in the field's L∞ metric) than half of it to another point, after the relaxation too.
-TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
+// boundary, nor (in the field's L∞ metric) than 0.35 of it to another point (a seam template's spacing; the
+// lattice's own points keep 0.5 after the relaxation), the templates' points too (at 30° and 12° greedy leaves
+// triangles in the strip beside the boundary, where they go).
+TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndAThirdFromEachOther) {
   const int n = 20;
   const TriMesh mesh = structured_grid(n, n);
   for (double degrees : {30.0, 0.0, 12.0}) {
@@ -289,10 +293,84 @@ TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndFromEachOther) {
       EXPECT_GE(std::min({p.x(), p.y(), n - p.x(), n - p.y()}), 0.5 - 1e-12) << p.transpose();
       for (size_t b = kept; b < a; ++b) {
         const Point2 d = xy(r.out.vertices[b]) - p;
-        ASSERT_GE(std::max(std::abs(d.dot(u)), std::abs(d.dot(v))), 0.5 - 1e-12) << a << " " << b;
+        ASSERT_GE(std::max(std::abs(d.dot(u)), std::abs(d.dot(v))), 0.35 - 1e-12) << a << " " << b;
       }
     }
   }
+}
+
+// The seam templates' polygon (counter-clockwise corners) with the template's points inside, triangulated (every
+// side of the polygon a segment) and paired by greedy at a = 0.5 with the field at 0°: the quads, each as the set
+// of its corners (polygon corners 0.., the points after them), and how many triangles were left.
+std::pair<std::set<std::set<Index>>, size_t> template_quads(std::vector<Point2> points, size_t corners) {
+  std::vector<std::array<Index, 2>> sides;
+  for (size_t k = 0; k < corners; ++k) sides.push_back({static_cast<Index>(k), static_cast<Index>((k + 1) % corners)});
+  detail::Triangulation cdt;
+  EXPECT_TRUE(detail::constrained_delaunay(points, sides, nullptr, cdt).is_ok());
+  TriMesh mesh;
+  for (const Point2& p : points) mesh.vertices.emplace_back(p.x(), p.y(), 0);
+  mesh.triangles = cdt.triangles;
+  const TriAdjacency adjacency = build_adjacency(mesh);
+  const DirectionField field = uniform_field(0);
+  std::vector<Candidate> candidates;
+  EXPECT_TRUE(score_candidates(mesh, adjacency, FieldView(field), 0.5, candidates));
+  sort_candidates(candidates);
+  const Pairing pairing = pair_greedy(mesh.triangles.size(), candidates);
+  std::set<std::set<Index>> quads;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const int32_t m = pairing.mate[t];
+    if (m == kNone || static_cast<size_t>(m) < t) continue;
+    std::set<Index> quad(mesh.triangles[t].begin(), mesh.triangles[t].end());
+    quad.insert(mesh.triangles[static_cast<size_t>(m)].begin(), mesh.triangles[static_cast<size_t>(m)].end());
+    quads.insert(quad);
+  }
+  return {quads, mesh.triangles.size() - 2 * pairing.pairs};
+}
+
+// The 1:3 template (a coarse side of 3 facing three fine sides of 1, two units apart): its points lie halfway from
+// the middles of the leftovers' sides to the quad's centre, (1, 1) and (2, 1) here, and the hexagon with them
+// triangulates into triangles that greedy pairs into the template's four quads, none left.
+TEST(SeamTemplates, OneToThreeTurnsTheHexagonIntoFourQuads) {
+  // Corners 0..5: A (0,0), B (3,0), then the fine row from the right, T3 (3,2) .. T0 (0,2).
+  std::vector<Point2> points = {{0, 0}, {3, 0}, {3, 2}, {2, 2}, {1, 2}, {0, 2}};
+  // The quad A B T2 T1 between leftovers (A, T1, T0) and (B, T3, T2): corners from T1, so that the leftovers lie
+  // across its sides (T1, A) and (B, T2).
+  const std::array<Point2, 2> c = detail::one_to_three_points({points[4], points[0], points[1], points[3]});
+  EXPECT_NEAR((c[0] - Point2(1, 1)).norm(), 0, 1e-15) << c[0].transpose();
+  EXPECT_NEAR((c[1] - Point2(2, 1)).norm(), 0, 1e-15) << c[1].transpose();
+  points.insert(points.end(), c.begin(), c.end());  // c1 = 6, c2 = 7
+  const auto [quads, left] = template_quads(points, 6);
+  EXPECT_EQ(left, 0u);
+  const std::set<std::set<Index>> expected = {{0, 6, 4, 5}, {6, 7, 3, 4}, {7, 1, 2, 3}, {0, 1, 7, 6}};
+  EXPECT_EQ(quads, expected);
+}
+
+// The 2:4 template (two coarse cells 1 x 1.5 facing four fine sides of 0.75 that hang on them): each pentagon's
+// point lies halfway between its hanging vertex and the middle of the side opposite it, (-0.5, 0.75) and
+// (-0.5, 2.25), and with the middle of the shared side (-0.5, 1.5) the octagon triangulates into triangles that greedy
+// pairs into the template's six quads, none left. A pentagon that bends everywhere (regular) has no hanging vertex.
+TEST(SeamTemplates, TwoToFourTurnsTheOctagonIntoSixQuads) {
+  // Corners 0..7: B0 (-1,0), the fine row T0 (0,0) .. T4 (0,3), then B2 (-1,3), B1 (-1,1.5).
+  std::vector<Point2> points = {{-1, 0}, {0, 0}, {0, 0.75}, {0, 1.5}, {0, 2.25}, {0, 3}, {-1, 3}, {-1, 1.5}};
+  // The pentagons from the shared side (T2, B1) and (B1, T2), counter-clockwise.
+  const std::optional<Point2> low =
+      detail::two_to_four_point({points[3], points[7], points[0], points[1], points[2]}, 135);
+  const std::optional<Point2> high =
+      detail::two_to_four_point({points[7], points[3], points[4], points[5], points[6]}, 135);
+  ASSERT_TRUE(low && high);
+  EXPECT_NEAR((*low - Point2(-0.5, 0.75)).norm(), 0, 1e-15) << low->transpose();
+  EXPECT_NEAR((*high - Point2(-0.5, 2.25)).norm(), 0, 1e-15) << high->transpose();
+  points.insert(points.end(), {*low, *high, 0.5 * (points[3] + points[7])});  // c0 = 8, c2 = 9, c1 = 10
+  const auto [quads, left] = template_quads(points, 8);
+  EXPECT_EQ(left, 0u);
+  const std::set<std::set<Index>> expected = {{0, 1, 2, 8}, {8, 2, 3, 10}, {10, 3, 4, 9},
+                                              {9, 4, 5, 6}, {0, 8, 10, 7}, {7, 10, 9, 6}};
+  EXPECT_EQ(quads, expected);
+
+  std::array<Point2, 5> regular;
+  for (int k = 0; k < 5; ++k)
+    regular[k] = Point2(std::cos(0.4 * std::numbers::pi * k), std::sin(0.4 * std::numbers::pi * k));
+  EXPECT_FALSE(detail::two_to_four_point(regular, 135));
 }
 
 // A domain of two parts, apart: no front from one reaches the other, yet both get their lattice (0°: the grids'
