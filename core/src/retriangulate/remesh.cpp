@@ -1,9 +1,9 @@
 // remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
 // new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
 // (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
-// region it lies in. Then the boundary strip's and the seams' leftovers: where greedy's pairing of the result leaves
-// two triangles t and s on either side of one of its quads, two points turn the hexagon into four quads (the 1:3
-// transition of a seam where one front has twice the other's columns), and the points are triangulated once more.
+// region it lies in. Then the seams' and the boundary strip's leftovers: where greedy's pairing of the result leaves
+// two triangles near each other, a quad template's points (1:3 or 2:4, place_seam_templates) make them and the quads
+// between them quads only, and the points are triangulated once more.
 #include <algorithm>
 #include <optional>
 #include <string>
