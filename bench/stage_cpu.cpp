@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     at = cpu_ms();
     score_candidates(mesh, check.adjacency, view, weight, candidates, {}, kThreads, 180, order.triangles.input);
     lap(kScoring);
-    sort_candidates(candidates, kThreads);
+    sort_candidates(candidates, kThreads, order.triangles.input);
     lap(kSorting);
     candidate_count = candidates.size();
     for (int s = 0; s < kCount; ++s) least[s] = std::min(least[s], ms[s]);

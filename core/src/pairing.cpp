@@ -204,61 +204,75 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
   size_t total = 0;
   for (const auto& b : per_block) total += b.size();
   out.clear();
-  if (input_triangle.empty()) {
-    out.reserve(total);
-    for (auto& b : per_block) {
-      out.insert(out.end(), b.begin(), b.end());
-      detail::release(b);
-    }
-    return true;
+  out.reserve(total);
+  for (auto& b : per_block) {
+    out.insert(out.end(), b.begin(), b.end());
+    detail::release(b);
   }
-  // In the input's triangle order: a counting sort on the input id of t0 (each triangle's candidates stay together,
-  // by neighbour).
-  std::vector<uint32_t> start(n + 1, 0);  // each entry is counted by the one block that holds its triangle
-  detail::for_each_block(
-      per_block.size(), threads,
-      [&](size_t, size_t begin, size_t end) {
-        for (size_t b = begin; b < end; ++b) {
-          const auto& block = per_block[b];
-          for (size_t i = 0; i < block.size(); ++i) {
-            if (i + detail::kPrefetchAhead < block.size())
-              detail::prefetch(&start[input_triangle[block[i + detail::kPrefetchAhead].t0] + 1]);
-            ++start[input_triangle[block[i].t0] + 1];
-          }
-        }
-      },
-      1);
-  for (size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  out.resize(total);
-  detail::for_each_block(
-      per_block.size(), threads,
-      [&](size_t, size_t begin, size_t end) {
-        for (size_t b = begin; b < end; ++b) {
-          const auto& block = per_block[b];
-          for (size_t i = 0; i < block.size();) {
-            if (i + detail::kPrefetchAhead < block.size()) {  // where the run ahead goes, out of order
-              const Index ahead = input_triangle[block[i + detail::kPrefetchAhead].t0];
-              detail::prefetch(&start[ahead]);
-              detail::prefetch(&out[start[ahead]]);
-            }
-            uint32_t at = start[input_triangle[block[i].t0]];  // a triangle's run is contiguous and within one block
-            for (const Index t0 = block[i].t0; i < block.size() && block[i].t0 == t0; ++i) out[at++] = block[i];
-          }
-        }
-      },
-      1);
   return true;
 }
 
-void sort_candidates(std::vector<Candidate>& candidates, int threads) {
-  // On the score's order-preserving bit pattern; stability keeps the (t0, t1) order among equal scores.
-  detail::stable_radix_sort(
-      candidates,
-      [](const Candidate& c) {
-        const uint64_t bits = std::bit_cast<uint64_t>(c.score);
-        return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
+namespace {
+
+// The radix sort's key: the score's bits, ordered as the scores are (negative ones flipped). A lambda, so that the
+// sort inlines it (a function pointer would be called for every item and pass).
+constexpr auto score_key = [](const Candidate& c) {
+  const uint64_t bits = std::bit_cast<uint64_t>(c.score);
+  return (bits >> 63) ? ~bits : bits | (uint64_t{1} << 63);
+};
+
+// Candidates sorted by score, each run of equal scores put in (input id of t0, of t1) order. A run's candidates of one
+// triangle t0 are already in their t1 order (score_candidates' order, kept by the stable sort), so a stable sort of
+// the run on the input id of t0 alone gives it: std::stable_sort for short runs, the radix sort for long ones (a grid's
+// equal quads). Runs are found in fixed blocks (each run by the block it starts in), then sorted each on its own.
+void order_ties_by_input(std::vector<Candidate>& sorted, std::span<const Index> input_triangle, int threads) {
+  const size_t n = sorted.size();
+  std::vector<std::vector<std::array<size_t, 2>>> runs(detail::block_count(n));
+  detail::for_each_block(n, threads, [&](size_t b, size_t begin, size_t end) {
+    size_t i = begin;
+    while (i > 0 && i < end && score_key(sorted[i]) == score_key(sorted[i - 1])) ++i;  // the block before's run
+    while (i < end) {
+      const uint64_t key = score_key(sorted[i]);
+      size_t j = i + 1;
+      while (j < n && score_key(sorted[j]) == key) ++j;
+      if (j - i > 1) runs[b].push_back({i, j});
+      i = j;
+    }
+  });
+  const auto input_t0 = [&](const Candidate& c) { return uint64_t{input_triangle[c.t0]}; };
+  constexpr size_t kLongRun = size_t{1} << 12;
+  std::vector<std::array<size_t, 2>> short_runs;
+  std::vector<Candidate> run;
+  for (const auto& block : runs) {
+    for (const auto& [begin, end] : block) {
+      if (end - begin < kLongRun) {
+        short_runs.push_back({begin, end});
+        continue;
+      }
+      run.assign(sorted.begin() + static_cast<std::ptrdiff_t>(begin),
+                 sorted.begin() + static_cast<std::ptrdiff_t>(end));
+      detail::stable_radix_sort(run, input_t0, 32, threads);
+      std::copy(run.begin(), run.end(), sorted.begin() + static_cast<std::ptrdiff_t>(begin));
+    }
+  }
+  detail::for_each_block(
+      short_runs.size(), threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t r = begin; r < end; ++r) {
+          std::stable_sort(sorted.begin() + static_cast<std::ptrdiff_t>(short_runs[r][0]),
+                           sorted.begin() + static_cast<std::ptrdiff_t>(short_runs[r][1]),
+                           [&](const Candidate& x, const Candidate& y) { return input_t0(x) < input_t0(y); });
+        }
       },
-      64, threads);
+      256);
+}
+
+}  // namespace
+
+void sort_candidates(std::vector<Candidate>& candidates, int threads, std::span<const Index> input_triangle) {
+  // On the score's order-preserving bit pattern; stability keeps the (t0, t1) order among equal scores.
+  detail::stable_radix_sort(candidates, score_key, 64, threads);
+  if (!input_triangle.empty()) order_ties_by_input(candidates, input_triangle, threads);
 }
 
 Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted) {

@@ -243,7 +243,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
                         options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr))
     return cancelled(Stage::kScoring);
   clock.lap(Stage::kScoring);
-  sort_candidates(candidates, options.threads);
+  sort_candidates(candidates, options.threads, input_triangle);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);
   clock.lap(Stage::kSorting);
   const PairingStrategyInfo* strategy = find_pairing_strategy(options.pairing);  // check_options: never null

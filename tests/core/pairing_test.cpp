@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <set>
+#include <string>
+#include <tuple>
 
 #include "fixtures.hpp"
 #include "quadify/field/field_options.hpp"
@@ -144,6 +147,45 @@ TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySizeOnAnyThreadCount) {
     for (size_t i = 0; i < n; ++i) {
       ASSERT_EQ(candidates[i].score, expected[i].score) << n << " candidates on " << threads << " threads, at " << i;
       ASSERT_EQ(candidates[i].t0, expected[i].t0) << n << " candidates on " << threads << " threads, at " << i;
+    }
+  }
+}
+
+// sort_candidates given input ids (a renumbered mesh's candidates, each triangle's by the input id of t1 as
+// score_candidates makes them): ties in the order of the input ids of (t0, t1), against std::sort on (score, input id
+// of t0, input id of t1). Few distinct scores, so that the ties are most of the candidates: runs shorter and longer
+// than the 4096 at which the ties are radix-sorted, below and above 2^16 candidates, on 1 to 3 threads.
+TEST(Pairing, SortCandidatesWithInputIdsOrdersTiesByTheInputIds) {
+  std::mt19937 rng(5);
+  for (const auto& [triangles, levels, threads] : std::vector<std::tuple<size_t, int, int>>{
+           {40, 3, 1}, {3000, 5, 2}, {30000, 2, 1}, {30000, 2, 3}, {120000, 40, 2}, {120000, 3, 3}}) {
+    std::vector<Index> input(triangles);  // input[t]: the input id of triangle t
+    std::iota(input.begin(), input.end(), Index{0});
+    std::shuffle(input.begin(), input.end(), rng);
+    std::uniform_int_distribution<int> level(0, levels - 1), count(0, 3);
+    std::uniform_int_distribution<size_t> other(0, triangles - 1);
+    std::vector<Candidate> candidates;
+    for (size_t t = 0; t < triangles; ++t) {
+      std::vector<Index> mates;  // up to three other triangles, each once, by input id
+      for (int c = count(rng); c > 0; --c) {
+        const auto m = static_cast<Index>(other(rng));
+        if (m != t && std::find(mates.begin(), mates.end(), m) == mates.end()) mates.push_back(m);
+      }
+      std::sort(mates.begin(), mates.end(), [&](Index a, Index b) { return input[a] < input[b]; });
+      for (const Index m : mates) candidates.push_back({0.25 * level(rng), static_cast<Index>(t), m});
+    }
+    std::vector<Candidate> expected = candidates;
+    std::sort(expected.begin(), expected.end(), [&](const Candidate& x, const Candidate& y) {
+      return std::tuple(x.score, input[x.t0], input[x.t1]) < std::tuple(y.score, input[y.t0], input[y.t1]);
+    });
+    sort_candidates(candidates, threads, input);
+    const std::string what = std::to_string(triangles) + " triangles, " + std::to_string(levels) + " scores, " +
+                             std::to_string(threads) + " threads";
+    ASSERT_EQ(candidates.size(), expected.size()) << what;
+    for (size_t i = 0; i < candidates.size(); ++i) {
+      ASSERT_EQ(candidates[i].score, expected[i].score) << what << ", at " << i;
+      ASSERT_EQ(candidates[i].t0, expected[i].t0) << what << ", at " << i;
+      ASSERT_EQ(candidates[i].t1, expected[i].t1) << what << ", at " << i;
     }
   }
 }

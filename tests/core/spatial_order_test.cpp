@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <map>
 #include <numeric>
 #include <random>
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "quadify/pairing.hpp"
 #include "quadify/pipeline.hpp"
+#include "quadify/validation.hpp"
 #include "spatial_order.hpp"
 
 namespace quadify {
@@ -168,6 +171,43 @@ TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairin
         EXPECT_NEAR(x.min_scaled_jacobian, y.min_scaled_jacobian, 1e-12) << what;
         EXPECT_EQ(a.warnings, b.warnings) << what;
       }
+    }
+  }
+}
+
+// Scoring the mesh in spatial order with its input ids, then sorting with them, gives the candidates scoring and
+// sorting the input itself gives: the same pairs (as input ids), scores bit for bit, in the same order. On a
+// structured grid (whole rows of equal scores: the tie order decides greedy's pairs) and a perturbed one, both
+// shuffled so that the input's order is not the spatial one, on 1 and 2 threads.
+TEST(SpatialOrder, ScoringAndSortingInSpatialOrderGiveTheInputsCandidatesInTheInputsOrder) {
+  for (const auto& [name, grid] :
+       std::vector<std::pair<std::string, TriMesh>>{{"structured 120x120", testing::structured_grid(120, 120)},
+                                                    {"perturbed 120x120", testing::perturbed_grid(120, 120, 0.2, 9)}}) {
+    TriMesh input = shuffled(grid, 4).mesh;
+    for (const int threads : {1, 2}) {
+      const std::string what = name + ", " + std::to_string(threads) + " threads";
+      const detail::SpatialOrder order = detail::spatial_order(input, threads);
+      TriMesh ordered = detail::renumbered(input, order, threads);
+      TriMesh plain = input;
+      const MeshCheck ordered_check = validate_and_orient(ordered, {}, threads);
+      const MeshCheck plain_check = validate_and_orient(plain, {}, threads);
+      ASSERT_TRUE(ordered_check.status.is_ok() && plain_check.status.is_ok()) << what;
+      const DirectionField field = testing::uniform_field(30);
+      std::vector<Candidate> a, b;
+      ASSERT_TRUE(
+          score_candidates(ordered, ordered_check.adjacency, field, 0.5, a, {}, threads, 180, order.triangles.input));
+      sort_candidates(a, threads, order.triangles.input);
+      ASSERT_TRUE(score_candidates(plain, plain_check.adjacency, field, 0.5, b, {}, threads, 180));
+      sort_candidates(b, threads);
+      ASSERT_EQ(a.size(), b.size()) << what;
+      size_t ties = 0;
+      for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(std::bit_cast<uint64_t>(a[i].score), std::bit_cast<uint64_t>(b[i].score)) << what << ", at " << i;
+        ASSERT_EQ(order.triangles.input[a[i].t0], b[i].t0) << what << ", at " << i;
+        ASSERT_EQ(order.triangles.input[a[i].t1], b[i].t1) << what << ", at " << i;
+        ties += i > 0 && b[i].score == b[i - 1].score;
+      }
+      if (name.starts_with("structured")) EXPECT_GT(ties, a.size() / 2) << what;  // the ties the test is about
     }
   }
 }

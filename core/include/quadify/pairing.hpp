@@ -51,9 +51,10 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldV
 // SurfaceQuad), with scores rounded to kSurfaceScoreQuantum so that ties stay ties under rigid motions.
 // On a surface a quad warped more than max_warp_deg (warp_deg: either diagonal's split) is no candidate either.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
-// `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 and
-// the order are then the input's, and each quad is formed from t0, so that the candidates and their scores are the
-// ones the input itself would give (renumbered).
+// `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 is then
+// the input's first, and each quad is formed from t0, so that the candidates and their scores are the ones the input
+// itself would give (renumbered); they come in the mesh's triangle order, each triangle's by the input id of t1, and
+// sort_candidates given the same ids puts their ties in the input's order.
 // `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
 // (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
 // has it). Read only through quad_figures.
@@ -67,9 +68,11 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
 constexpr double kSurfaceScoreQuantum = 0x1p-40;
 
 // Sorts by score ascending, ties by (t0, t1): the same order on every machine. Expects the (t0, t1) order
-// score_candidates makes (a stable radix sort on the score's bits keeps it for ties). Runs on up to `threads`
-// threads (0: all cores); the order does not depend on it.
-void sort_candidates(std::vector<Candidate>& candidates, int threads = 1);
+// score_candidates makes (a stable radix sort on the score's bits keeps it for ties). With `input_triangle`, the
+// candidates of a renumbered mesh as score_candidates gives them with the same ids: ties by the input ids of
+// (t0, t1), the order the input itself would give. Runs on up to `threads` threads (0: all cores); the order does not
+// depend on it.
+void sort_candidates(std::vector<Candidate>& candidates, int threads = 1, std::span<const Index> input_triangle = {});
 
 // mate[t] is the triangle t is paired with, or kNone.
 struct Pairing {
