@@ -77,23 +77,14 @@ void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& fie
 
 }  // namespace
 
-std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour) {
-  const auto& a = mesh.triangles[t];
-  const Index from = a[side], to = a[(side + 1) % 3], apex = a[(side + 2) % 3];
-  const auto& b = mesh.triangles[neighbour];
-  Index other = b[0];
-  for (Index v : b)
-    if (v != from && v != to) other = v;
-  return {apex, from, other, to};
-}
-
 std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
                                     int32_t t1, double cos_max_warp) {
   if (field.is_planar()) {
     const Quad q = {xy(q3[0]), xy(q3[1]), xy(q3[2]), xy(q3[3])};
-    const double e_g = geometric_irregularity(q);
+    const QuadSidesOf<Point2> sides = quad_sides(q);  // eqs. 6 and 7 read the same sides and lengths
+    const double e_g = geometric_irregularity(q, sides);
     if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
-    const double e_d = weight > 0 ? directionality_error(q, field.in_plane(q, t0, t1)) : 0.0;
+    const double e_d = weight > 0 ? directionality_error(sides, field.in_plane(q, t0, t1)) : 0.0;
     return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
   SurfaceCandidate c;

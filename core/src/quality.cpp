@@ -12,13 +12,14 @@ constexpr double kSqrt2 = 1.4142135623730951;
 
 }  // namespace
 
-double geometric_irregularity(const Quad& q) {  // eq. 6
+double geometric_irregularity(const Quad& q) { return geometric_irregularity(q, quad_sides(q)); }
+
+double geometric_irregularity(const Quad& q, const QuadSidesOf<Point2>& sides) {  // eq. 6
   // Everything from the four edges: lengths, unit left normals, and the lines' offsets relative to q[0].
-  Point2 e[4], n[4];
-  double len[4], offset[4];
+  const auto& [e, len] = sides;
+  Point2 n[4];
+  double offset[4];
   for (int k = 0; k < 4; ++k) {
-    e[k] = q[(k + 1) % 4] - q[k];
-    len[k] = e[k].norm();
     if (!(len[k] > 0)) return 1.0;
     n[k] = turn_left(e[k] / len[k]);
     offset[k] = n[k].dot(q[k] - q[0]);
@@ -42,13 +43,15 @@ double geometric_irregularity(const Quad& q) {  // eq. 6
   return std::clamp(1.0 - kSqrt2 * r / R, 0.0, 1.0);
 }
 
-double directionality_error(const Quad& q, const Point2& d) {  // eq. 7
+double directionality_error(const Quad& q, const Point2& d) { return directionality_error(quad_sides(q), d); }
+
+double directionality_error(const QuadSidesOf<Point2>& sides, const Point2& d) {  // eq. 7
   if (d.squaredNorm() == 0) return 0.0;
   const Point2 n_cross_d = turn_left(d);
   double sum = 0;
   for (int k = 0; k < 4; ++k) {
-    const Point2 e = q[(k + 1) % 4] - q[k];
-    const double len = e.norm();
+    const Point2& e = sides.side[k];
+    const double len = sides.length[k];
     if (len == 0) return 1.0;
     sum += std::max(std::abs(e.dot(d)), std::abs(e.dot(n_cross_d))) / len;
   }

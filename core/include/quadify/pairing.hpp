@@ -27,8 +27,16 @@ struct Candidate {
 };
 
 // The quad of triangles t and its neighbour across side k of t, counter-clockwise, starting at the
-// vertex of t opposite the shared side.
-std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
+// vertex of t opposite the shared side. (Inline: scoring forms one for every candidate.)
+inline std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour) {
+  const auto& a = mesh.triangles[t];
+  const Index from = a[side], to = a[(side + 1) % 3], apex = a[(side + 2) % 3];
+  const auto& b = mesh.triangles[neighbour];
+  Index other = b[0];
+  for (Index v : b)
+    if (v != from && v != to) other = v;
+  return {apex, from, other, to};
+}
 
 // Eq. 8's score of a quad and the two figures it is made of: e_g (eq. 6) and e_d (eq. 7), as the metrics compute
 // them for the same quad (e_d is computed only for a > 0: with a = 0 it is 0 here).

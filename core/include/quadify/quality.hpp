@@ -39,6 +39,9 @@ double geometric_irregularity(const Quad& q);
 // Eq. 7 with d a unit vector (N × d is d turned +90°); 0 for edges along d or N × d, 1 at 45°.
 // A zero d expresses no preference and scores 0.
 double directionality_error(const Quad& q, const Point2& d);
+// The same two with q's sides given (quad_sides(q)), the same bits: what scoring computes once for both.
+double geometric_irregularity(const Quad& q, const QuadSidesOf<Point2>& sides);
+double directionality_error(const QuadSidesOf<Point2>& sides, const Point2& d);
 // Smallest over the corners of sin(corner angle) with the sign of the turn: 1 for a rectangle, ≤ 0 invalid.
 double scaled_jacobian(const Quad& q);
 // The same for a triangle, normalised so that an equilateral triangle scores 1.
