@@ -1,6 +1,7 @@
 #include "quadify/mesh.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 #include <utility>
 
@@ -45,7 +46,8 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
     for (size_t b = 0; b < face_blocks; ++b) sum += std::exchange(at[b * ranges + r], sum);
     range_start[r + 1] = sum;
   }
-  std::vector<Side> sides(range_start[ranges]);
+  // Every side is written below: left uninitialised (a vector would clear them all first, on one thread).
+  const std::unique_ptr<Side[]> sides = std::make_unique_for_overwrite<Side[]>(range_start[ranges]);
   detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
     for_each_side(begin, end, [&](const Side& s) { sides[at[b * ranges + s.lo / kVertexRange]++] = s; });
   });
@@ -67,11 +69,11 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
           const size_t base = r * kVertexRange;
           // The range's own vertices only: a small mesh's one range counts its few vertices, not 2^14.
           const size_t span = std::min(kVertexRange, std::max(vertex_count, base + 1) - base);
-          scratch.assign(sides.begin() + begin, sides.begin() + end);
+          scratch.assign(sides.get() + begin, sides.get() + end);
           count.assign(span + 1, 0u);
           for (const Side& side : scratch) ++count[side.lo - base + 1];
           for (size_t v = 0; v < span; ++v) count[v + 1] += count[v];
-          const auto sorted = sides.begin();
+          Side* const sorted = sides.get();
           for (const Side& side : scratch) sorted[begin + count[side.lo - base]++] = side;
           RangeEdges& out = per_range[r];
           out.edges.reserve((end - begin) / 2 + 16);
@@ -113,7 +115,7 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
       [&](size_t, size_t r_begin, size_t r_end) {
         for (size_t r = r_begin; r < r_end; ++r) {
           const RangeEdges& in = per_range[r];
-          const Side* range_sides = sides.data() + range_start[r];
+          const Side* range_sides = sides.get() + range_start[r];
           for (size_t e = 0; e < in.edges.size(); ++e) {
             const auto id = static_cast<int32_t>(edge_start[r] + e);
             topo.edges[id] = in.edges[e];
