@@ -257,17 +257,26 @@ SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
   order.triangles = by_code(triangle_codes(mesh, q, threads), q.bits(), threads);
   // Vertices in the order the ordered triangles first reach them (then those of no triangle, in input order): one
   // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles. The
-  // pass is serial and reads the input's triangles out of order: each is fetched a few steps ahead.
+  // pass is serial and reads the input's triangles and their corners' ranks out of order: each triangle is fetched
+  // 2·kPrefetchAhead steps ahead, its corners' ranks kPrefetchAhead steps ahead (the triangle is there by then). A
+  // corner's rank is written whether or not it is new (about one in six is: a coin toss to a branch predictor).
   const size_t nv = mesh.vertices.size();
   constexpr Index kUnset = std::numeric_limits<Index>::max();
   Renumbering& v = order.vertices;
   v.rank.assign(nv, kUnset);
   Index next = 0;
   const std::vector<Index>& by_order = order.triangles.input;
-  for (size_t i = 0; i < by_order.size(); ++i) {
-    if (i + kPrefetchAhead < by_order.size()) prefetch(&mesh.triangles[by_order[i + kPrefetchAhead]]);
-    for (Index c : mesh.triangles[by_order[i]])
-      if (v.rank[c] == kUnset) v.rank[c] = next++;
+  const size_t nt = by_order.size();
+  for (size_t i = 0; i < nt; ++i) {
+    if (i + 2 * kPrefetchAhead < nt) prefetch(&mesh.triangles[by_order[i + 2 * kPrefetchAhead]]);
+    if (i + kPrefetchAhead < nt)
+      for (Index c : mesh.triangles[by_order[i + kPrefetchAhead]]) prefetch(&v.rank[c]);
+    for (Index c : mesh.triangles[by_order[i]]) {
+      const Index rank = v.rank[c];
+      const bool fresh = rank == kUnset;
+      v.rank[c] = fresh ? next : rank;
+      next += fresh;
+    }
   }
   for (Index& r : v.rank)
     if (r == kUnset) r = next++;
