@@ -274,11 +274,14 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
       detail::prefetch(&pairing.mate[sorted[i + detail::kPrefetchAhead].t0]);
       detail::prefetch(&pairing.mate[sorted[i + detail::kPrefetchAhead].t1]);
     }
+    // Both unpaired: both mates kNone (−1), the one pattern whose AND is −1. Written without a branch (whether a
+    // candidate is taken is a coin toss to a branch predictor); an unchanged mate is written back as it was.
     const Candidate& c = sorted[i];
-    if (pairing.mate[c.t0] != kNone || pairing.mate[c.t1] != kNone) continue;
-    pairing.mate[c.t0] = static_cast<int32_t>(c.t1);
-    pairing.mate[c.t1] = static_cast<int32_t>(c.t0);
-    ++pairing.pairs;
+    const int32_t m0 = pairing.mate[c.t0], m1 = pairing.mate[c.t1];
+    const bool take = (m0 & m1) == kNone;
+    pairing.mate[c.t0] = take ? static_cast<int32_t>(c.t1) : m0;
+    pairing.mate[c.t1] = take ? static_cast<int32_t>(c.t0) : m1;
+    pairing.pairs += take;
   }
   return pairing;
 }
