@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -25,7 +26,11 @@ void stable_radix_sort(std::vector<T>& items, Key key, int key_bits = 64, int th
   const int digit_bits = n < (size_t{1} << 16) ? 8 : 16;
   const size_t digits = size_t{1} << digit_bits;
   const uint64_t digit_mask = digits - 1;
-  std::vector<T> buffer(n);
+  // The passes scatter from `from` into `to` and swap them; the buffer is left uninitialised (every pass writes all of
+  // it; a vector would clear it first, on one thread).
+  const std::unique_ptr<T[]> buffer = std::make_unique_for_overwrite<T[]>(n);
+  T* from = items.data();
+  T* to = buffer.get();
   std::vector<uint32_t> count(slices * digits);  // [slice · digits + digit]
   auto slice_begin = [&](size_t s) { return n * s / slices; };
   auto on_slices = [&](auto&& fn) {
@@ -40,10 +45,9 @@ void stable_radix_sort(std::vector<T>& items, Key key, int key_bits = 64, int th
     on_slices([&](size_t s) {
       uint32_t* c = count.data() + s * digits;
       std::fill(c, c + digits, 0u);
-      for (size_t i = slice_begin(s), end = slice_begin(s + 1); i < end; ++i)
-        ++c[(key(items[i]) >> shift) & digit_mask];
+      for (size_t i = slice_begin(s), end = slice_begin(s + 1); i < end; ++i) ++c[(key(from[i]) >> shift) & digit_mask];
     });
-    const uint64_t first = (key(items[0]) >> shift) & digit_mask;
+    const uint64_t first = (key(from[0]) >> shift) & digit_mask;
     uint32_t same = 0;
     for (size_t s = 0; s < slices; ++s) same += count[s * digits + first];
     if (same == n) continue;
@@ -54,10 +58,14 @@ void stable_radix_sort(std::vector<T>& items, Key key, int key_bits = 64, int th
     on_slices([&](size_t s) {
       uint32_t* c = count.data() + s * digits;
       for (size_t i = slice_begin(s), end = slice_begin(s + 1); i < end; ++i) {
-        buffer[c[(key(items[i]) >> shift) & digit_mask]++] = items[i];
+        to[c[(key(from[i]) >> shift) & digit_mask]++] = from[i];
       }
     });
-    items.swap(buffer);
+    std::swap(from, to);
+  }
+  if (from != items.data()) {  // an odd number of passes: the sorted items are in the buffer
+    on_slices(
+        [&](size_t s) { std::copy(from + slice_begin(s), from + slice_begin(s + 1), items.data() + slice_begin(s)); });
   }
 }
 

@@ -151,6 +151,27 @@ TEST(Pairing, SortCandidatesIsAStableSortByScoreAtAnySizeOnAnyThreadCount) {
   }
 }
 
+// The radix sort's passes run from the items to a buffer and back; with an odd number of passes (here one: scores
+// 2^k for k a multiple of 16, whose keys differ in the top digit only, of 8 or of 16 bits) the sorted items are copied
+// back from the buffer. Against std::stable_sort, below and above 2^16 candidates, on 1 and 3 threads.
+TEST(Pairing, SortCandidatesInAnOddNumberOfPassesEndsInTheVector) {
+  std::mt19937 rng(4);
+  for (const auto& [n, threads] : std::vector<std::pair<size_t, int>>{{300, 1}, {300, 3}, {200000, 1}, {200000, 3}}) {
+    std::uniform_int_distribution<int> power(-2, 2);
+    std::vector<Candidate> candidates(n);
+    for (size_t i = 0; i < n; ++i)
+      candidates[i] = {std::ldexp(1.0, 16 * power(rng)), static_cast<Index>(i), static_cast<Index>(i + 1)};
+    std::vector<Candidate> expected = candidates;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+    sort_candidates(candidates, threads);
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(candidates[i].score, expected[i].score) << n << " candidates on " << threads << " threads, at " << i;
+      ASSERT_EQ(candidates[i].t0, expected[i].t0) << n << " candidates on " << threads << " threads, at " << i;
+    }
+  }
+}
+
 // sort_candidates given input ids (a renumbered mesh's candidates, each triangle's by the input id of t1 as
 // score_candidates makes them): ties in the order of the input ids of (t0, t1), against std::sort on (score, input id
 // of t0, input id of t1). Few distinct scores, so that the ties are most of the candidates: runs shorter and longer
