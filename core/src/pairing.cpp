@@ -145,7 +145,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
       constexpr bool kPlanar = decltype(planar)::value;
       for (size_t t = begin; t < end; ++t) {
         // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
-        // neighbour's input id: t's candidates in (t0, t1) order, as the order is throughout.
+        // neighbour's input id: t's candidates in (t0, t1) order, which sort_candidates keeps among equal scores.
         std::array<std::pair<Index, int>, 3> sides;  // (id of the neighbour, side)
         int count = 0;
         for (int k = 0; k < 3; ++k) {
