@@ -186,18 +186,23 @@ Quantized quantize(const TriMesh& mesh, int threads) {
   return q;
 }
 
-// The items sorted by their code (of `bits` bits), ties in id order (the items come in id order), as a Renumbering.
-template <typename Item, typename Code, typename Id>
-Renumbering sorted_by_code(std::vector<Item> items, Code code, Id id, int bits, int threads) {
-  stable_radix_sort(items, code, bits, threads);
+struct Keyed {
+  uint64_t code;
+  Index id;
+};
+
+// The ids by code (of `bits` bits), ties in id order, as a Renumbering.
+Renumbering by_code(std::vector<Keyed> keyed, int bits, int threads) {
+  stable_radix_sort(
+      keyed, [](const Keyed& k) { return k.code; }, bits, threads);
   Renumbering r;
-  const size_t n = items.size();
+  const size_t n = keyed.size();
   r.input.resize(n);
   r.rank.resize(n);
   for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      r.input[i] = id(items[i]);
-      r.rank[id(items[i])] = static_cast<Index>(i);
+      r.input[i] = keyed[i].id;
+      r.rank[keyed[i].id] = static_cast<Index>(i);
     }
   });
   return r;
@@ -213,40 +218,17 @@ uint64_t centroid_code(const std::array<Cell, 3>& corners, bool flat) {
   return Quantized::code(centroid, flat);
 }
 
-// make(code, t) of every triangle t, in triangle order.
-template <typename Make>
-auto triangle_codes(const TriMesh& mesh, const Quantized& q, int threads, Make make) {
-  std::vector<decltype(make(uint64_t{0}, Index{0}))> out(mesh.triangles.size());
-  for_each_block(out.size(), threads, [&](size_t, size_t begin, size_t end) {
+std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int threads) {
+  std::vector<Keyed> keyed(mesh.triangles.size());
+  for_each_block(keyed.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       if (t + kPrefetchAhead < end)
         for (Index c : mesh.triangles[t + kPrefetchAhead]) prefetch(&q.cells[c]);
       const auto& tri = mesh.triangles[t];
-      out[t] = make(centroid_code({q.cells[tri[0]], q.cells[tri[1]], q.cells[tri[2]]}, q.flat), static_cast<Index>(t));
+      keyed[t] = {centroid_code({q.cells[tri[0]], q.cells[tri[1]], q.cells[tri[2]]}, q.flat), static_cast<Index>(t)};
     }
   });
-  return out;
-}
-
-// The triangles by code, ties in input order. A flat mesh's code has 32 bits: it is sorted with its triangle in one
-// 64-bit word (code · 2^32 + triangle), half the bytes a pass moves; a longer code beside its triangle.
-Renumbering triangles_by_code(const TriMesh& mesh, const Quantized& q, int threads) {
-  if (q.bits() <= 32) {
-    return sorted_by_code(
-        triangle_codes(mesh, q, threads, [](uint64_t code, Index t) { return code << 32 | t; }),
-        [](uint64_t packed) { return packed >> 32; }, [](uint64_t packed) { return static_cast<Index>(packed); },
-        q.bits(), threads);
-  }
-  struct Keyed {
-    uint64_t code;
-    Index id;
-  };
-  return sorted_by_code(
-      triangle_codes(mesh, q, threads,
-                     [](uint64_t code, Index t) {
-                       return Keyed{code, t};
-                     }),
-      [](const Keyed& k) { return k.code; }, [](const Keyed& k) { return k.id; }, q.bits(), threads);
+  return keyed;
 }
 
 }  // namespace
@@ -272,7 +254,7 @@ bool can_order(const TriMesh& mesh, int threads) {
 SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
   SpatialOrder order;
   const Quantized q = quantize(mesh, threads);
-  order.triangles = triangles_by_code(mesh, q, threads);
+  order.triangles = by_code(triangle_codes(mesh, q, threads), q.bits(), threads);
   // Vertices in the order the ordered triangles first reach them (then those of no triangle, in input order): one
   // pass instead of a second sort, and the vertices of consecutive triangles are as close as those triangles. The
   // pass is serial and reads the input's triangles and their corners' ranks out of order: each triangle is fetched
@@ -307,7 +289,7 @@ SpatialOrder spatial_order(const TriMesh& mesh, int threads) {
 
 std::vector<Index> triangle_order(const TriMesh& mesh, int threads) {
   const Quantized q = quantize(mesh, threads);
-  return triangles_by_code(mesh, q, threads).input;
+  return by_code(triangle_codes(mesh, q, threads), q.bits(), threads).input;
 }
 
 struct TriangleCodes::Grid : detail::Grid {};
