@@ -27,8 +27,16 @@ struct Candidate {
 };
 
 // The quad of triangles t and its neighbour across side k of t, counter-clockwise, starting at the
-// vertex of t opposite the shared side.
-std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour);
+// vertex of t opposite the shared side. (Inline: scoring forms one for every candidate.)
+inline std::array<Index, 4> quad_of(const TriMesh& mesh, Index t, int side, Index neighbour) {
+  const auto& a = mesh.triangles[t];
+  const Index from = a[side], to = a[(side + 1) % 3], apex = a[(side + 2) % 3];
+  const auto& b = mesh.triangles[neighbour];
+  Index other = b[0];
+  for (Index v : b)
+    if (v != from && v != to) other = v;
+  return {apex, from, other, to};
+}
 
 // Eq. 8's score of a quad and the two figures it is made of: e_g (eq. 6) and e_d (eq. 7), as the metrics compute
 // them for the same quad (e_d is computed only for a > 0: with a = 0 it is 0 here).
@@ -51,9 +59,10 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldV
 // SurfaceQuad), with scores rounded to kSurfaceScoreQuantum so that ties stay ties under rigid motions.
 // On a surface a quad warped more than max_warp_deg (warp_deg: either diagonal's split) is no candidate either.
 // Runs on up to `threads` threads (0: all cores); the result does not depend on it. False if cancelled.
-// `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 and
-// the order are then the input's, and each quad is formed from t0, so that the candidates and their scores are the
-// ones the input itself would give (renumbered).
+// `input_triangle` (empty: the mesh is numbered as the input) gives a renumbered mesh's input triangle ids: t0 is then
+// the input's first, and each quad is formed from t0, so that the candidates and their scores are the ones the input
+// itself would give (renumbered); they come in the mesh's triangle order, each triangle's by the input id of t1, and
+// sort_candidates given the same ids puts their ties in the input's order.
 // `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
 // (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
 // has it). Read only through quad_figures.
@@ -67,9 +76,11 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
 constexpr double kSurfaceScoreQuantum = 0x1p-40;
 
 // Sorts by score ascending, ties by (t0, t1): the same order on every machine. Expects the (t0, t1) order
-// score_candidates makes (a stable radix sort on the score's bits keeps it for ties). Runs on up to `threads`
-// threads (0: all cores); the order does not depend on it.
-void sort_candidates(std::vector<Candidate>& candidates, int threads = 1);
+// score_candidates makes (a stable radix sort on the score's bits keeps it for ties). With `input_triangle`, the
+// candidates of a renumbered mesh as score_candidates gives them with the same ids: ties by the input ids of
+// (t0, t1), the order the input itself would give. Runs on up to `threads` threads (0: all cores); the order does not
+// depend on it.
+void sort_candidates(std::vector<Candidate>& candidates, int threads = 1, std::span<const Index> input_triangle = {});
 
 // mate[t] is the triangle t is paired with, or kNone.
 struct Pairing {
