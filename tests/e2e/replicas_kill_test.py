@@ -104,7 +104,10 @@ def kill():
         assert unfinished, "the killed replica's log shows no conversion in flight at the kill"
         before = sum(served_before_kill)
         shares = [n / before for n in served_before_kill]
-        assert all(share >= 0.2 for share in shares), f"shares before the kill: {served_before_kill}"
+        # Every replica served: each process's first call goes to a shuffled address list, so a share is about a
+        # third, but on a loaded machine whichever connection is ready first wins more (31 of 160, 0.19, was seen at
+        # load 10); a replica left out would have none.
+        assert all(share >= 0.1 for share in shares), f"shares before the kill: {served_before_kill}"
         after = [len(request_lines(r.log_text())) for r in replicas]
         assert sum(after) >= total, after  # every request finished somewhere (a retried one may finish twice)
         print(f"replicas kill: {total} of {total} succeeded; finished per replica before the kill "
