@@ -43,27 +43,24 @@ std::optional<Refusal> Admission::admit_triangles(uint64_t triangles) {
 std::optional<Refusal> Admission::admit(uint64_t triangles) {
   if (auto refusal = admit_call()) return refusal;
   if (auto refusal = admit_triangles(triangles)) {
-    release(0);
+    answered(false);
     return refusal;
   }
   return std::nullopt;
 }
 
-void Admission::release(uint64_t triangles) {
+void Admission::answered(bool weighed) {
   {
     std::lock_guard lock(mutex_);
     --calls_;
-    triangles_ -= triangles;
+    if (weighed) --converting_;
   }
-  released_.notify_all();
+  answered_.notify_all();
 }
 
-void Admission::converted() {
-  {
-    std::lock_guard lock(mutex_);
-    --converting_;
-  }
-  released_.notify_all();
+void Admission::release(uint64_t triangles) {
+  std::lock_guard lock(mutex_);
+  triangles_ -= triangles;
 }
 
 size_t Admission::drain(std::chrono::steady_clock::duration grace) {
@@ -73,9 +70,9 @@ size_t Admission::drain(std::chrono::steady_clock::duration grace) {
   auto give_up = std::chrono::steady_clock::now() + grace;
   while (calls_ > 0) {
     if (converting_ > 0) {
-      released_.wait(lock);
+      answered_.wait(lock);
       give_up = std::chrono::steady_clock::now() + grace;
-    } else if (released_.wait_until(lock, give_up) == std::cv_status::timeout && converting_ == 0) {
+    } else if (answered_.wait_until(lock, give_up) == std::cv_status::timeout && converting_ == 0) {
       break;
     }
   }

@@ -39,30 +39,32 @@ class Admission {
 
   // A call is admitted in two steps. admit_call() takes a place the moment the call arrives, before its request is
   // read (so that a busy server refuses a large upload at once, not after receiving it); admit_triangles() then
-  // weighs the request, once read, against --max-triangles and the triangle budget; the call then converts until
-  // converted(). A call refused at the second step keeps its place until release(0).
+  // weighs the request, once read, against --max-triangles and the triangle budget, and the call converts.
+  // answered() gives the place back when the call's answer (its response, or why not) goes to gRPC: the call then
+  // waits for nothing of ours, and its client may call again at once and find the place free. Its triangles stay in
+  // the budget until release(), when gRPC is done with the call: its response is held until then.
   std::optional<Refusal> admit_call();
   std::optional<Refusal> admit_triangles(uint64_t triangles);
   std::optional<Refusal> admit(uint64_t triangles);  // both steps at once (a refusal takes no place)
-  void converted();                                  // an admit_triangles()'d call's conversion ended
-  void release(uint64_t triangles);                  // the call, admitted with `triangles` (0: not weighed), is done
+  void answered(bool weighed);                       // the call (admit_triangles()'d or not: `weighed`) is answered
+  void release(uint64_t triangles);  // gRPC is done with a call answered after admit_triangles(triangles)
 
-  // From now on every new call is refused ("shutting down"). Returns once every admitted call was released, or
-  // once no conversion has run for `grace`: the calls left then wait only on their peers (a request not sent yet,
-  // an answer not read), and from then on a request that arrives is refused rather than converted. Returns how many
-  // calls are left.
+  // From now on every new call is refused ("shutting down"). Returns once every admitted call was answered, or
+  // once no conversion has run for `grace`: the calls left then wait only on their peers (a request not sent yet),
+  // and from then on a request that arrives is refused rather than converted. Returns how many calls are left.
+  // (An answer its client has not read yet is gRPC's to deliver: grpc::Server::Shutdown's deadline.)
   size_t drain(std::chrono::steady_clock::duration grace);
 
-  size_t in_flight() const;
+  size_t in_flight() const;  // calls admitted and not yet answered
   const AdmissionLimits& limits() const { return limits_; }
 
  private:
   const AdmissionLimits limits_;
   mutable std::mutex mutex_;
-  std::condition_variable released_;
-  size_t calls_ = 0;
-  size_t converting_ = 0;  // of calls_, those weighed and not yet converted
-  uint64_t triangles_ = 0;
+  std::condition_variable answered_;
+  size_t calls_ = 0;        // admitted and not yet answered
+  size_t converting_ = 0;   // of calls_, those weighed
+  uint64_t triangles_ = 0;  // of the calls weighed and not yet released
   bool draining_ = false;
   bool closed_ = false;  // drain() returned: not even an admitted call converts any more
 };

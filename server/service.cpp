@@ -130,7 +130,8 @@ grpc::Status refusal_status(const Refusal& refusal) {
 
 // One Convert call. Its constructor runs when the call's metadata has arrived: the token and the call's place are
 // checked there, and only an admitted call reads its request (OnReadDone), is weighed, and goes to a worker. The
-// call's place is given back in OnDone, when gRPC is done with the call (status sent, or the call cancelled).
+// call's place is given back when it is answered (finish), before its client can have the answer and call again; its
+// triangles leave the budget in OnDone, when gRPC is done with the call (status sent, or the call cancelled).
 class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertRequest, v1::ConvertResponse> {
  public:
   Call(ConverterService& service, grpc::CallbackServerContext* context)
@@ -157,12 +158,9 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     const uint64_t triangles = static_cast<uint64_t>(request_.mesh().triangles_size()) / 3;
     triangles_read_ = triangles;
     if (const auto refusal = service_.admission_.admit_triangles(triangles)) return finish(refusal_status(*refusal));
+    weighed_ = true;
     triangles_ = triangles;
-    auto convert = [this] {
-      grpc::Status status = run();
-      service_.admission_.converted();
-      finish(std::move(status));
-    };
+    auto convert = [this] { finish(run()); };
     if (triangles <= service_.config_.inline_max_triangles) {
       service_.workers_.run_here_or_submit(std::move(convert));
     } else {
@@ -173,7 +171,7 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
   void OnWriteDone(bool) override {}
   void OnCancel() override {}  // the worker polls IsCancelled()
   void OnDone() override {
-    if (admitted_) service_.admission_.release(triangles_);
+    if (weighed_) service_.admission_.release(triangles_);
     delete this;
   }
 
@@ -212,7 +210,8 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
     return handle_convert(std::move(request_), response_, service_.config_, call, service_.run_);
   }
 
-  // Logs the call and ends it: OK with the response (a unary caller needs exactly one), anything else without.
+  // Logs the call, gives its place back, and ends it: OK with the response (a unary caller needs exactly one), anything
+  // else without. Called once per call.
   void finish(grpc::Status status) {
     if (status.ok()) response_.set_request_id(id_);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
@@ -220,6 +219,7 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
       log_request(id_, *context_, triangles_read_, response_, ms, status);
     } catch (...) {  // a log line is never worth a call
     }
+    if (admitted_) service_.admission_.answered(weighed_);
     if (status.ok()) {
       StartWriteAndFinish(&response_, grpc::WriteOptions(), status);
     } else {
@@ -233,9 +233,10 @@ class ConverterService::Call final : public grpc::ServerBidiReactor<v1::ConvertR
   const std::chrono::steady_clock::time_point start_;
   v1::ConvertRequest request_;
   v1::ConvertResponse response_;
-  bool admitted_ = false;                   // holds a place in admission_
+  bool admitted_ = false;                   // took a place in admission_ (given back by finish)
+  bool weighed_ = false;                    // its triangles_ are in admission_'s budget (until OnDone)
   std::optional<uint64_t> triangles_read_;  // the request's, once read (the request is released once translated)
-  uint64_t triangles_ = 0;                  // weighed into admission_'s budget
+  uint64_t triangles_ = 0;
 };
 
 ConverterService::ConverterService(ServiceConfig config, ConvertFunction run)

@@ -32,8 +32,23 @@ TEST(Admission, AdmitsTheWorkersAndTheQueueThenRefusesAsBusy) {
   EXPECT_TRUE(contains(refusal, "server busy")) << text(refusal);
   EXPECT_EQ(refusal->reason, Refusal::Reason::kBusy);
   EXPECT_TRUE(contains(refusal, "--max-queue 3")) << text(refusal);
-  admission.release(10);
+  admission.answered(true);
   EXPECT_FALSE(admission.admit(10));  // the freed place is taken again
+}
+
+// A call's place is free once it is answered, though gRPC still holds the call (its client may not have read the
+// answer yet); its triangles stay in the budget until it is released.
+TEST(Admission, AnsweredCallFreesItsPlaceAndReleasedCallItsTriangles) {
+  Admission admission(limits(1, 0, 100));
+  ASSERT_FALSE(admission.admit(60));
+  EXPECT_TRUE(contains(admission.admit_call(), "server busy"));
+  admission.answered(true);
+  EXPECT_EQ(admission.in_flight(), 0u);
+  ASSERT_FALSE(admission.admit_call()) << "the answered call still holds its place";
+  const auto over = admission.admit_triangles(41);  // 60 + 41 > 100: the answered call's 60 still count
+  EXPECT_TRUE(contains(over, "--max-inflight-triangles 100")) << text(over);
+  admission.release(60);
+  EXPECT_FALSE(admission.admit_triangles(41)) << "the released call's triangles still count";
 }
 
 TEST(Admission, ZeroQueueAdmitsOnlyWhatCanRunAtOnce) {
@@ -50,6 +65,7 @@ TEST(Admission, TriangleBudgetCountsRunningAndWaitingTogether) {
   EXPECT_EQ(over->reason, Refusal::Reason::kBusy);
   EXPECT_TRUE(contains(over, "--max-inflight-triangles 100")) << text(over);
   EXPECT_FALSE(admission.admit(40));  // 60 + 40 = 100 fits
+  admission.answered(true);
   admission.release(60);
   EXPECT_FALSE(admission.admit(60));
   EXPECT_EQ(admission.in_flight(), 2u);
@@ -71,14 +87,13 @@ TEST(Admission, DrainRefusesNewCallsAndWaitsForTheAdmittedOnes) {
   ASSERT_FALSE(admission.admit(5));
   std::atomic<bool> drained{false};
   std::thread drainer([&] {
-    EXPECT_EQ(admission.drain(std::chrono::minutes(10)), 0u);  // released long before the grace ends
+    EXPECT_EQ(admission.drain(std::chrono::minutes(10)), 0u);  // answered long before the grace ends
     drained = true;
   });
-  // Once draining has begun every new call is refused; until the admitted one is released, drain() waits.
+  // Once draining has begun every new call is refused; until the admitted one is answered, drain() waits.
   while (!contains(admission.admit(1), "shutting down")) std::this_thread::yield();
   EXPECT_FALSE(drained.load());
-  admission.converted();
-  admission.release(5);
+  admission.answered(true);
   drainer.join();
   EXPECT_TRUE(drained.load());
 }
@@ -89,12 +104,12 @@ TEST(Admission, DrainWaitsForAConversionLongerThanTheGrace) {
   ASSERT_FALSE(admission.admit(5));
   std::atomic<bool> drained{false};
   std::thread drainer([&] {
-    EXPECT_EQ(admission.drain(std::chrono::milliseconds(1)), 1u);  // converted, never released: left to gRPC
+    EXPECT_EQ(admission.drain(std::chrono::milliseconds(1)), 0u);
     drained = true;
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // 200 graces
   EXPECT_FALSE(drained.load());
-  admission.converted();
+  admission.answered(true);
   drainer.join();
   EXPECT_TRUE(drained.load());
 }
@@ -108,7 +123,7 @@ TEST(Admission, DrainGivesACallWaitingOnItsPeerOnlyTheGrace) {
   const auto late = admission.admit_triangles(5);
   EXPECT_TRUE(contains(late, "shutting down")) << text(late);
   EXPECT_EQ(late->reason, Refusal::Reason::kShuttingDown);
-  admission.release(0);
+  admission.answered(false);
   EXPECT_EQ(admission.in_flight(), 0u);
 }
 
@@ -124,9 +139,8 @@ TEST(Admission, DrainStillConvertsARequestThatArrivesWithinTheGrace) {
   // Full (one place, taken): a new call is refused as busy until draining begins, then as shutting down.
   while (!contains(admission.admit_call(), "shutting down")) std::this_thread::yield();
   EXPECT_FALSE(admission.admit_triangles(5));  // its request arrived: it converts
-  admission.converted();
   EXPECT_FALSE(drained.load());
-  admission.release(5);
+  admission.answered(true);
   drainer.join();
   EXPECT_TRUE(drained.load());
 }

@@ -77,13 +77,14 @@ class QueueTest : public ::testing::Test {
     spdlog::set_default_logger(previous_logger_);
   }
 
-  void start(size_t workers, size_t max_queue, uint64_t max_inflight_triangles = 0, uint64_t inline_max_triangles = 0) {
+  void start(size_t workers, size_t max_queue, uint64_t max_inflight_triangles = 0, uint64_t inline_max_triangles = 0,
+             uint64_t max_triangles = 1000) {
     ServerOptions options;
     options.inline_max_triangles = inline_max_triangles;
     options.listen = "127.0.0.1:0";
     options.worker_threads = workers;
     options.max_queue = max_queue;
-    options.max_triangles = 1000;
+    options.max_triangles = max_triangles;
     options.max_inflight_triangles = max_inflight_triangles;
     std::string error;
     server_ = QuadifyServer::start(options, error, [this](TriMesh m, const ConvertOptions& o, const RunControl& c) {
@@ -136,6 +137,14 @@ class QueueTest : public ::testing::Test {
     spdlog::default_logger()->flush();
     return log_.str();
   }
+  // Waits until the log has `text`; fails (instead of hanging the suite) if that takes a minute.
+  void wait_logged(const std::string& text) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+    while (log().find(text) == std::string::npos) {
+      ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "not logged: " << text << "\n" << log();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
 
   Gate gate_;
   std::ostringstream log_;
@@ -176,6 +185,44 @@ TEST_F(QueueTest, InlineConversionsKeepTheWorkersLimitAndTheQueue) {
   const int ours = getpriority(PRIO_PROCESS, 0);
   EXPECT_EQ(nices[0], ours) << "the first ran on a worker (--worker-nice 10), not on gRPC's thread";
   EXPECT_EQ(nices[1], std::min(ours + 10, 19)) << "the queued one waits for a worker";
+}
+
+// A call's place is given back when it is answered, not when gRPC is done with it: two calls whose clients send
+// their requests and never read the answers (larger than the 64 KiB a stream may have unread) fill neither place.
+// Were the places held until gRPC is done with those calls, which waits for the answers to be read, the third
+// call would be refused as busy.
+TEST_F(QueueTest, AnsweredCallsHoldNoPlaceWhileTheirAnswersAreUnread) {
+  start(1, 1, 0, 0, 100'000);
+  gate_.open();
+  const v1::ConvertRequest large = request_for(testing::structured_grid(100, 100));  // 20 000 triangles
+  const std::string bytes = large.SerializeAsString();
+  grpc::ChannelArguments arguments;
+  arguments.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);  // no larger window than the initial 64 KiB
+  grpc::GenericStub generic(grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(server_->port()),
+                                                      grpc::InsecureChannelCredentials(), arguments));
+  grpc::CompletionQueue queue;
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::GenericClientAsyncReaderWriter>> streams;
+  for (int i = 0; i < 2; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    streams.push_back(generic.PrepareCall(contexts.back().get(), "/quadify.v1.MeshConverter/Convert", &queue));
+    void* tag = nullptr;
+    bool ok = false;
+    streams.back()->StartCall(nullptr);
+    ASSERT_TRUE(queue.Next(&tag, &ok) && ok);
+    grpc::Slice slice(bytes);
+    streams.back()->WriteLast(grpc::ByteBuffer(&slice, 1), grpc::WriteOptions(), nullptr);
+    ASSERT_TRUE(queue.Next(&tag, &ok) && ok);
+    wait_logged("convert id=" + std::to_string(i + 1) + " peer=");  // answered: logged just before
+  }
+  EXPECT_EQ(server_->in_flight(), 0u);
+  EXPECT_TRUE(call(kSmall).ok()) << "an unread answer held a place";
+  for (auto& context : contexts) context->TryCancel();
+  queue.Shutdown();
+  void* tag = nullptr;
+  bool ok = false;
+  while (queue.Next(&tag, &ok)) {
+  }
 }
 
 // Over --max-triangles is refused without waiting for the busy worker.
