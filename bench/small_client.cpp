@@ -5,8 +5,8 @@
 // (response_accounts_for_input, as `quadify bench` checks every response); every later one must be OK with the same
 // number of quads and of leftover triangles, which are counted in the wire bytes of those two packed fields without
 // parsing the rest. Prints one JSON object with the fields of `quadify bench --json` that bench/small-requests reads.
-// A call refused as busy (admission control: a call's place is given back when gRPC is done with it, which can be
-// after its client has its answer and has called again) is counted apart and called again at once.
+// A call refused as busy (admission control; bench/small-requests admits one call per chain, and a server gives a
+// call's place back before its client has the answer, so none is expected) is counted apart and called again at once.
 // Exit 0 when every call was OK and as expected or refused as busy, 1 when any was not, 2 for bad usage, 3 for an
 // unreadable mesh or field, 4 when the server cannot be reached. usage: small_client HOST:PORT MESH
 // [FIELD_SPEC=uniform:30] [CLIENTS=16] [SECONDS=10]

@@ -53,9 +53,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 19))
       ->capture_default_str();
   app.add_option("--inline-max-triangles", options.inline_max_triangles,
-                 "a request of at most this many triangles converts at once on the thread that read it when a "
-                 "worker is idle, at that thread's priority, saving the hand-off to the worker; calls then end a "
-                 "little later under load, and more are refused as busy (0: every request on a worker)")
+                 "a request of at most this many triangles converts at once on the gRPC thread that read it when a "
+                 "worker is idle, at that thread's priority, saving the hand-off to the worker; what that thread "
+                 "would do next (other calls' reads, refusals, health checks) waits for it (0: every request on a "
+                 "worker)")
       ->capture_default_str();
   quadify::server::SecurityOptions& security = options.security;
   app.add_option("--tls-cert", security.tls_cert, "PEM certificate chain: serve TLS only (needs --tls-key)");

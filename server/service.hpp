@@ -16,11 +16,14 @@
 
 namespace quadify::server {
 
-// Off by default: a conversion on gRPC's thread holds it, and what gRPC would run there next waits, the end of calls
-// answered (OnDone) among it, so their places in admission are given back later and more calls are refused as busy
-// under load (docs/PERFORMANCE.md, "Small requests through the server"). Keep it below 32768 triangles: there
-// the core starts no threads of its own, which would inherit gRPC's priority instead of the workers'.
-constexpr uint64_t kDefaultInlineMaxTriangles = 0;
+// Small requests convert on gRPC's callback thread that read them, without the hand-off to a worker and back (a few
+// thread wake-ups, a large part of a small request's CPU: docs/PERFORMANCE.md, "Small requests through the server").
+// What gRPC would run on that thread next (other calls' arrivals and reads, refusals, health checks) waits for the
+// conversion: the bound keeps each such hold short, though under a saturating load of small requests the holds add
+// up (the same section). A call's place in admission does not wait for them: it is given back when the call is
+// answered. Keep it below 32768 triangles: there the core starts no threads of its own, which would inherit gRPC's
+// priority instead of the workers'.
+constexpr uint64_t kDefaultInlineMaxTriangles = 4096;
 
 struct ServiceConfig {
   size_t worker_threads = 1;

@@ -187,6 +187,23 @@ TEST_F(QueueTest, InlineConversionsKeepTheWorkersLimitAndTheQueue) {
   EXPECT_EQ(nices[1], std::min(ours + 10, 19)) << "the queued one waits for a worker";
 }
 
+// By default a small request converts on gRPC's thread (at its priority) and a larger one on a worker (--worker-nice
+// 10 lower); the gate records the priority of the thread each conversion ran on.
+TEST_F(QueueTest, DefaultServerConvertsSmallRequestsOnGrpcsThreadAndLargerOnesOnAWorker) {
+  start(1, 1, 0, ServerOptions().inline_max_triangles, 10'000);
+  gate_.open();
+  const uint64_t bound = ServerOptions().inline_max_triangles;
+  ASSERT_GT(bound, 18u) << "the default converts every request on a worker";
+  ASSERT_LT(bound, 5000u);
+  EXPECT_TRUE(call(kSmall).ok());                                         // 18 triangles
+  EXPECT_TRUE(call(request_for(testing::structured_grid(50, 50))).ok());  // 5000
+  const std::vector<int> nices = gate_.nices();
+  ASSERT_EQ(nices.size(), 2u);
+  const int ours = getpriority(PRIO_PROCESS, 0);
+  EXPECT_EQ(nices[0], ours) << "the small request waited for a worker";
+  EXPECT_EQ(nices[1], std::min(ours + 10, 19)) << "the larger request held gRPC's thread";
+}
+
 // A call's place is given back when it is answered, not when gRPC is done with it: two calls whose clients send
 // their requests and never read the answers (larger than the 64 KiB a stream may have unread) fill neither place.
 // Were the places held until gRPC is done with those calls, which waits for the answers to be read, the third
