@@ -71,7 +71,9 @@ spec:
               cpu: "2"
               memory: 1Gi
           # Kubernetes' own gRPC probes (grpc.health.v1, plaintext). Ready means the converter serves; the server
-          # answers health on gRPC's threads, so a long conversion does not fail the liveness probe. Both names answer
+          # answers health on gRPC's threads, so a long conversion (on a worker) does not fail the liveness probe;
+          # small ones (up to --inline-max-triangles, 4096 by default) convert on those threads and can delay a probe
+          # under a flood of them by about a queued call's wait, far within timeoutSeconds. Both names answer
           # NOT_SERVING until the warm-up (--prefault-mb) is done, a fraction of a second after start: the first
           # probe, a second in, finds the pod warm, and the Service sends it calls only then.
           readinessProbe:
