@@ -25,7 +25,7 @@ class WorkerPool {
 
   void submit(std::function<void()> job);
   // Runs `job` on the calling thread, at its priority, when fewer than size() jobs run and none waits (a worker would
-  // be idle: handing the job over costs thread wake-ups, up to about 0.05 ms of CPU a call, docs/PERFORMANCE.md);
+  // be idle: handing the job over and back costs thread wake-ups: docs/PERFORMANCE.md, "Small requests");
   // else queues it as submit does. For jobs short enough to hold the caller (gRPC's callback thread) that long.
   void run_here_or_submit(std::function<void()> job);
   size_t size() const { return threads_.size(); }

@@ -230,7 +230,12 @@ TEST_F(QueueTest, AnsweredCallsHoldNoPlaceWhileTheirAnswersAreUnread) {
     grpc::Slice slice(bytes);
     streams.back()->WriteLast(grpc::ByteBuffer(&slice, 1), grpc::WriteOptions(), nullptr);
     ASSERT_TRUE(queue.Next(&tag, &ok) && ok);
-    wait_logged("convert id=" + std::to_string(i + 1) + " peer=");  // answered: logged just before
+    wait_logged("convert id=" + std::to_string(i + 1) + " peer=");  // converted: logged just before it is answered
+  }
+  // Answered a moment after the log line; 10 s bounds the wait for a place that is never given back.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (server_->in_flight() > 0 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_EQ(server_->in_flight(), 0u);
   EXPECT_TRUE(call(kSmall).ok()) << "an unread answer held a place";
