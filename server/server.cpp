@@ -78,10 +78,11 @@ std::unique_ptr<QuadifyServer> QuadifyServer::start(const ServerOptions& options
     server->set_serving(true);
   }
   spdlog::info(
-      "listening on port {} ({}; {} workers at nice +{}, queue {}, max {} triangles, {} in flight, max message {} MiB)",
+      "listening on port {} ({}; {} workers at nice +{}, queue {}, max {} triangles, {} in flight, inline up to {} "
+      "triangles, max message {} MiB)",
       server->port_, describe_security(options.security), config.worker_threads, config.worker_nice, config.max_queue,
       config.max_triangles, config.max_inflight_triangles > 0 ? std::to_string(config.max_inflight_triangles) : "any",
-      max_bytes >> 20);
+      config.inline_max_triangles, max_bytes >> 20);
   return server;
 }
 
