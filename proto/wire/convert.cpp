@@ -128,7 +128,7 @@ void read_mesh(const v1::Mesh& in, CoreRequest& out, v1::FaultReport& faults) {
   const uint32_t dimension = dimension_of(in.dimension());
   if (malformed(faults, read_coordinates(in.coordinates(), dimension, "mesh", out.mesh.vertices))) return;
   out.dimension = static_cast<int>(dimension);
-  out.planar = is_planar(out.mesh.vertices);
+  out.planar = dimension == 2 || is_planar(out.mesh.vertices);  // 2D: every z is 0
   out.plane_z = out.planar && !out.mesh.vertices.empty() ? out.mesh.vertices[0].z() : 0.0;
   if (malformed(faults, whole_elements(in.triangles_size(), 3, "mesh.triangles", "indices"))) return;
   proto::assign_packed(in.triangles(), out.mesh.triangles);
