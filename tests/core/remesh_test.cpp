@@ -16,6 +16,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
+#include "quadify/validation.hpp"
 #include "retriangulate/cdt.hpp"
 #include "retriangulate/point_placement.hpp"
 
@@ -461,4 +462,39 @@ TEST(Remesh, ReportsItsProgressAsTheRetriangulateStage) {
 }
 
 }  // namespace
+// The fuzzer's input (tests/data/fuzz-regressions/fuzz_convert_request/remesh-sliver-to-a-far-vertex.bin): a
+// boundary edge 6e-8 long beside a vertex 1.3e10 away. No spacing of the lattice puts a point by the short edge, so
+// its triangle reaches the far vertex and has zero area by validation's test: refused as the input's fault, named at
+// the input triangle, rather than passed on to a second conversion that fails.
+TEST(Remesh, RefusesABoundaryWhoseEdgesDifferTooMuchToPlacePointsBetween) {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0},
+                   {1, 0, 0},
+                   {2, 0, 0},
+                   {2.0000000596046466, 0, 0},
+                   {0, 1, 0},
+                   {0.8305233164690435, 0.890935629978776, 0},
+                   {2.111967518273741, 0.9275888910517096, 0},
+                   {12884901888.0, 1, 0},
+                   {0, 2.12060546875, 0},
+                   {0.9753636899404228, 2.1912891584448517, 0},
+                   {2.0893860719166697, 1.9822339630685746, 0},
+                   {3, 2, 0},
+                   {0, 3, 0},
+                   {1.0000000000000067, 3.0000001192092896, 0},
+                   {2, 3, 0},
+                   {2.000000000001819, 3.000000000000004, 0}};
+  mesh.triangles = {{0, 1, 4},  {1, 5, 4},   {1, 2, 6},   {1, 6, 5},   {2, 3, 6},    {3, 7, 6},
+                    {4, 5, 9},  {4, 9, 8},   {5, 6, 9},   {6, 10, 9},  {6, 7, 11},   {6, 11, 10},
+                    {8, 9, 13}, {8, 13, 12}, {9, 10, 14}, {9, 14, 13}, {10, 11, 15}, {10, 15, 14}};
+  TriMesh checked = mesh;
+  ASSERT_TRUE(validate_and_orient(checked).status.is_ok());  // the input itself is a valid mesh
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  ASSERT_EQ(r.status.code(), StatusCode::kInvalidArgument) << r.status.message();
+  ASSERT_EQ(r.status.faults().size(), 1u);
+  EXPECT_EQ(r.status.faults()[0].kind, FaultKind::kZeroArea);
+  EXPECT_NE(r.status.message().find("would have zero area"), std::string::npos) << r.status.message();
+}
+
 }  // namespace quadify

@@ -14,6 +14,7 @@
 #include "quadify/quality.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
+#include "quadify/validation.hpp"
 #include "retriangulate/cdt.hpp"
 #include "retriangulate/point_placement.hpp"
 #include "retriangulate/predicates.hpp"
@@ -300,6 +301,24 @@ size_t place_seam_templates(const TriMesh& mesh, const RetriangulationContext& c
   return added;
 }
 
+// The first remeshed triangle that validation would refuse as collinear (|2·area| <= kZeroAreaTolerance · longest
+// edge², validation.cpp's test), as the input's fault at the input triangle it lies in (`source`, out's triangles'):
+// where the kept boundary's edges differ in length by many orders of magnitude (an edge of 1e-8 beside a vertex 1e10
+// away), the lattice's spacing puts no point near the short edge, and its triangle reaches across to the far vertex.
+Status sliver_fault(const TriMesh& out, const std::vector<int32_t>& source) {
+  for (size_t t = 0; t < out.triangles.size(); ++t) {
+    const auto [pa, pb, pc] = corners(out.vertices, out.triangles[t]);
+    const double longest2 = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+    if (std::abs(cross(pb - pa, pc - pa)) > kZeroAreaTolerance * longest2) continue;
+    return remesh_fault(FaultKind::kZeroArea, source[t],
+                        "the remeshed triangles in input triangle " + std::to_string(source[t]) +
+                            " would have zero area: the boundary's edge lengths differ too much there (by " +
+                            "orders of magnitude) to place points between them; convert without remesh, or "
+                            "refine the boundary");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
@@ -368,9 +387,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
 
   // The triangles inside the domain, each with its region, and the tagged edges in out's numbering.
+  std::vector<int32_t> out_source;  // the input triangle each of out's lies in
   auto assemble_out = [&] {
     const std::vector<int32_t> source = input_triangle_of_pieces(cdt, mesh, topology, kept);
     out = {};
+    out_source.clear();
     out.vertices.reserve(points.size());
     for (Index v : kept) out.vertices.push_back(mesh.vertices[v]);
     const double z = mesh.vertices.empty() ? 0.0 : mesh.vertices.front().z();
@@ -378,6 +399,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     for (size_t t = 0; t < cdt.triangles.size(); ++t) {
       if (source[t] == kNone) continue;
       out.triangles.push_back(cdt.triangles[t]);
+      out_source.push_back(source[t]);
       if (!mesh.regions.empty()) out.regions.push_back(mesh.regions[static_cast<size_t>(source[t])]);
     }
     for (const TaggedEdge& tagged : mesh.tagged_edges)
@@ -390,6 +412,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
   }
+  if (Status status = sliver_fault(out, out_source); !status.is_ok()) return status;
   stats.vertices_added = placement.points().size();
   return Status::ok();
 }
