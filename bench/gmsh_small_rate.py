@@ -9,7 +9,7 @@ RecombinationAlgorithm: 0 simple, 1 blossom), then repeats: clear, open the file
 recombinations it finished and the median time of recombine() alone; the rates printed are the processes' total per
 second (open included) and PROCESSES / median (recombine() alone).
 
-Usage: bench/gmsh_small_rate.py [--build BUILD] [--triangles N] [--seconds S] [--processes P] [--algorithms 0,1]
+Usage: bench/gmsh_small_rate.py [--build BUILD] [--triangles N | --mesh FILE] [--seconds S] [--processes P] [--algorithms 0,1]
 Needs /usr/bin/python3 (Debian's python3-gmsh).
 """
 import argparse
@@ -52,14 +52,16 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default=os.path.join(ROOT, "build"), help="where bench/make_mesh is")
     parser.add_argument("--triangles", type=int, default=2000)
+    parser.add_argument("--mesh", help="this mesh file instead of make_mesh's grid of --triangles")
     parser.add_argument("--seconds", type=float, default=10)
     parser.add_argument("--processes", type=int, default=2)
     parser.add_argument("--algorithms", default="0,1")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as work:
-        mesh = os.path.join(work, "mesh.msh")
-        subprocess.run([os.path.join(args.build, "bench", "make_mesh"), str(args.triangles), mesh], check=True,
-                       stdout=subprocess.DEVNULL)
+        mesh = args.mesh or os.path.join(work, "mesh.msh")
+        if not args.mesh:
+            subprocess.run([os.path.join(args.build, "bench", "make_mesh"), str(args.triangles), mesh], check=True,
+                           stdout=subprocess.DEVNULL)
         for algorithm in [int(a) for a in args.algorithms.split(",")]:
             children = [subprocess.Popen([sys.executable, os.path.abspath(__file__), "_child", mesh, str(algorithm),
                                           str(args.seconds)], stdout=subprocess.PIPE, text=True)
@@ -74,7 +76,7 @@ def main():
                 sys.exit("gmsh_small_rate: recombine() made no quads")
             median = statistics.median(r["median_ms"] for r in results)
             total = sum(r["count"] for r in results)
-            print(f"gmsh recombine() algorithm {algorithm}, make_mesh {args.triangles}, {args.processes} processes, "
+            print(f"gmsh recombine() algorithm {algorithm}, {args.mesh or f'make_mesh {args.triangles}'}, {args.processes} processes, "
                   f"{args.seconds:g} s: {total / args.seconds:.0f}/s with the file's open, "
                   f"{args.processes * 1000 / median:.0f}/s recombine() alone (median {median:.3f} ms, "
                   f"{results[0]['quads']} quads)")
