@@ -131,7 +131,7 @@ Pairing optimal_pairing(size_t triangle_count, const std::vector<Candidate>& can
 
 PairingResult optimal_strategy(const PairingInput& input) {
   const size_t n = input.mesh.triangles.size();
-  if (input.input_triangle.empty()) return {optimal_pairing(n, input.sorted, input.control), false, {}};
+  if (input.input_triangle.empty()) return {optimal_pairing(n, input.sorted, input.control), false};
   // The blossom's choice among equal optima depends on the numbering: it matches in the input's.
   const auto& id = input.input_triangle;
   std::vector<Candidate> candidates(input.sorted.size());
@@ -142,7 +142,7 @@ PairingResult optimal_strategy(const PairingInput& input) {
   const Pairing in_input = optimal_pairing(n, candidates, input.control);
   std::vector<Index> rank(n);
   for (size_t t = 0; t < n; ++t) rank[id[t]] = static_cast<Index>(t);
-  PairingResult result{{std::vector<int32_t>(n, kNone), in_input.pairs}, false, {}};
+  PairingResult result{{std::vector<int32_t>(n, kNone), in_input.pairs}, false};
   for (size_t t = 0; t < n; ++t) {
     const int32_t m = in_input.mate[id[t]];
     if (m != kNone) result.pairing.mate[t] = static_cast<int32_t>(rank[m]);

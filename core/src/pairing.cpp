@@ -287,7 +287,7 @@ Pairing pair_greedy(size_t triangle_count, const std::vector<Candidate>& sorted)
 }
 
 PairingResult greedy_strategy(const PairingInput& input) {
-  return {pair_greedy(input.mesh.triangles.size(), input.sorted), true, {}};  // only candidates, by construction
+  return {pair_greedy(input.mesh.triangles.size(), input.sorted), true};  // only candidates, by construction
 }
 
 QuadMesh assemble(const TriMesh& mesh, const TriAdjacency& adjacency, const Pairing& pairing,

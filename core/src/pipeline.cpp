@@ -66,17 +66,15 @@ Status merge(const Status& status, const FaultList& more) {
 }
 
 // Unpairs every pair that is not a candidate (adjacent, strictly convex quad), so that no strategy can emit an
-// invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). Pairs also in `checked`
-// (PairingResult::candidate_mates, e.g. the greedy pairing a strategy started from) are skipped if it is given. The
-// check runs in parallel blocks; the (rare) unpairing after it, in triangle order.
+// invalid element; returns how many pairs it dropped (0 unless a strategy has a bug). The check runs in parallel
+// blocks; the (rare) unpairing after it, in triangle order.
 size_t drop_invalid_pairs(const TriMesh& mesh, const TriAdjacency& adjacency, bool planar, Pairing& pairing,
-                          int threads, const std::vector<int32_t>* checked = nullptr) {
+                          int threads) {
   std::vector<std::vector<Index>> invalid(detail::block_count(pairing.mate.size()));
   detail::for_each_block(pairing.mate.size(), threads, [&](size_t b, size_t begin, size_t end) {
     for (size_t t = begin; t < end; ++t) {
       const int32_t m = pairing.mate[t];
       if (m == kNone || m < static_cast<int32_t>(t)) continue;
-      if (checked && (*checked)[t] == m && (*checked)[m] == static_cast<int32_t>(t)) continue;
       int side = 0;
       while (side < 3 && adjacency.neighbor[t][side] != m) ++side;
       bool valid = side < 3 && pairing.mate[m] == static_cast<int32_t>(t);
@@ -251,10 +249,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
       {mesh, adjacency, candidates, options.repair_max_path_cost, control, options.threads, input_triangle});
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kPairing);
   detail::release(candidates);
-  const size_t dropped = paired.all_candidates
-                             ? 0
-                             : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads,
-                                                  paired.candidate_mates.empty() ? nullptr : &paired.candidate_mates);
+  const size_t dropped =
+      paired.all_candidates ? 0 : drop_invalid_pairs(mesh, adjacency, check.planar, paired.pairing, options.threads);
   if (dropped > 0) {
     result.warnings.push_back(std::to_string(dropped) +
                               " pairs the pairing strategy made were not valid quads and were left as triangles "

@@ -27,11 +27,10 @@ TEST(PairingStrategies, TheTableHasEveryStrategyOnceWithItsOwnName) {
 }
 
 // Every entry, run through the one signature on every irregular fixture, gives a valid pairing (mutual, pairs
-// counted, only candidates), and says truthfully which pairs are known to be candidates.
+// counted, only candidates: what a strategy that says all_candidates promises).
 TEST(PairingStrategies, EveryEntryGivesAValidPairingThroughTheOneSignature) {
   for (const auto& [name, input] : testing::irregular_meshes()) {
     const testing::Scored s = testing::scored(input);
-    const auto scores = testing::candidate_scores(s.sorted);
     size_t greedy_pairs = 0;
     for (const PairingStrategyInfo& info : pairing_strategies()) {
       const PairingResult r = info.run({s.mesh, s.adjacency, s.sorted, 2.0, {}, 1});
@@ -39,15 +38,6 @@ TEST(PairingStrategies, EveryEntryGivesAValidPairingThroughTheOneSignature) {
       ASSERT_EQ(r.pairing.mate.size(), s.mesh.triangles.size()) << what;
       testing::expect_valid(r.pairing, s.sorted, what);
       if (info.strategy == PairingStrategy::kGreedy) greedy_pairs = r.pairing.pairs;
-      if (!r.candidate_mates.empty()) {
-        ASSERT_EQ(r.candidate_mates.size(), s.mesh.triangles.size()) << what;
-        for (size_t t = 0; t < r.candidate_mates.size(); ++t) {
-          const int32_t m = r.candidate_mates[t];
-          if (m > static_cast<int32_t>(t)) {
-            EXPECT_TRUE(scores.count({static_cast<Index>(t), static_cast<Index>(m)})) << what << " " << t;
-          }
-        }
-      }
       if (info.strategy != PairingStrategy::kGreedy) {
         EXPECT_GE(r.pairing.pairs, greedy_pairs) << what;
       }

@@ -26,13 +26,11 @@ struct PairingInput {
   std::span<const Index> input_triangle = {};
 };
 
-// What it gives back. The pipeline checks every pair that is not known to be a candidate (so that no strategy
-// can emit an invalid quad): none if all_candidates, else those not in candidate_mates (a mate array of pairs
-// known to be candidates, e.g. the greedy pairing a strategy started from; empty: check every pair).
+// What it gives back. Unless all_candidates (every pair is known to be a candidate), the pipeline checks every pair,
+// so that no strategy can emit an invalid quad.
 struct PairingResult {
   Pairing pairing;
   bool all_candidates = false;
-  std::vector<int32_t> candidate_mates;
 };
 
 using PairingFunction = PairingResult (*)(const PairingInput&);
