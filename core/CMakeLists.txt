@@ -21,6 +21,7 @@ add_library(quadify_core
   src/surface.cpp
   src/quality.cpp
   src/pairing.cpp
+  src/surface_scoring.cpp
   src/pairing_strategy.cpp
   src/retriangulate/flip.cpp
   src/repair.cpp
@@ -53,3 +54,6 @@ set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_
 # So does eq. 9's loop on a surface, compiled for AVX-512 (whose instructions include fused multiply-adds) beside AVX2
 # and the baseline: the same bits on each.
 set_source_files_properties(src/field/samples.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# And the surface scoring's field reads in lanes (AVX-512, AVX2 and the baseline), each lane the bits of one read; its
+# roots vectorise where sqrt need not set errno.
+set_source_files_properties(src/surface_scoring.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")

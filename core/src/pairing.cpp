@@ -13,6 +13,7 @@
 #include "quadify/pairing_strategy.hpp"
 #include "radix_sort.hpp"
 #include "release.hpp"
+#include "surface_scoring.hpp"
 
 namespace quadify {
 namespace {
@@ -32,49 +33,6 @@ double surface_score(double e_g, double e_d, double weight) {  // eq. 8, rounded
   return std::round(((1 - weight) * e_g + weight * e_d) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
 }
 
-// A quad on a surface being scored (score_surface_quads).
-struct SurfaceCandidate {
-  SurfaceQuad quad;  // its corners given; the rest once scored
-  QuadSplits splits;
-  int32_t t0, t1;
-  bool is_candidate = false;
-  double e_g = 0, e_d = 0;
-  FieldPoint point;
-  FieldView::Read read;
-};
-
-// quad_score's surface branch for every quad of `quads`, in steps each taken for all of them before the next: a quad's
-// scoring is one long chain of dependent divisions and square roots (its frame, the source triangle's, the field's
-// decode, eq. 7), and the CPU overlaps the chains of many quads only where their steps are short and side by side.
-// Each quad's figures are those it gets alone.
-void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight,
-                         double cos_max_warp) {
-  for (SurfaceCandidate& c : quads) {
-    c.splits = quad_splits(c.quad.corners);                  // the warp test's normals; the first make the quad's
-    c.is_candidate = !warp_exceeds(c.splits, cos_max_warp);  // the other diagonal's split folds more than a feature
-  }
-  for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) c.quad = surface_quad(c.quad.corners, c.splits);
-  for (SurfaceCandidate& c : quads) {
-    if (!c.is_candidate) continue;
-    c.e_g = geometric_irregularity(c.quad.in_plane);
-    c.is_candidate = !(c.e_g >= 1.0 && !is_strictly_convex(c.quad.in_plane));
-  }
-  if (!(weight > 0)) return;  // e_d 0
-  for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) c.point = directionality_point(c.quad, c.t0, c.t1);
-  for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) field.begin_read(c.point.triangle, c.point.at, c.read);
-  if (field.reads_in_steps()) {
-    for (SurfaceCandidate& c : quads)
-      if (c.is_candidate) field.blend(c.read);
-    for (SurfaceCandidate& c : quads)
-      if (c.is_candidate) field.decode(c.read);
-  }
-  for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) c.e_d = end_directionality(c.quad, field, c.read);
-}
-
 }  // namespace
 
 std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const FieldView& field, double weight, int32_t t0,
@@ -87,13 +45,14 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
     const double e_d = weight > 0 ? directionality_error(sides, field.in_plane(q, t0, t1)) : 0.0;
     return QuadScore{(1 - weight) * e_g + weight * e_d, e_g, e_d};  // eq. 8
   }
-  SurfaceCandidate c;
-  c.quad.corners = q3;
-  c.t0 = t0;
-  c.t1 = t1;
-  score_surface_quads({&c, 1}, field, weight, cos_max_warp);
-  if (!c.is_candidate) return std::nullopt;
-  return QuadScore{surface_score(c.e_g, c.e_d, weight), c.e_g, c.e_d};
+  // One quad's steps, one after the other (score_candidates takes them for many quads at once, with the same bits).
+  const QuadSplits splits = quad_splits(q3);
+  if (warp_exceeds(splits, cos_max_warp)) return std::nullopt;  // the other diagonal's split folds more than a feature
+  const SurfaceQuad q = surface_quad(q3, splits);
+  const double e_g = geometric_irregularity(q.in_plane);
+  if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
+  const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
+  return QuadScore{surface_score(e_g, e_d, weight), e_g, e_d};
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
@@ -122,13 +81,14 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     std::vector<Candidate>& local = per_block[block];
     local.reserve((end - begin) * 3 / 2 + 4);
     // A surface's candidates are scored a few dozen at a time (score_surface_quads), in order, with their edges.
-    constexpr size_t kSurfaceChunk = 48;
-    std::vector<SurfaceCandidate> surface;
+    constexpr size_t kSurfaceChunk = 48;  // and up to 2 more: a triangle's candidates are scored together
+    static_assert(kSurfaceChunk + 2 <= detail::kMaxSurfaceQuads);
+    std::vector<detail::SurfaceCandidate> surface;
     std::vector<size_t> surface_edge;
     const auto score_surface = [&] {
-      score_surface_quads(surface, field, weight, cos_max_warp);
+      detail::score_surface_quads(surface, field, weight, cos_max_warp);
       for (size_t i = 0; i < surface.size(); ++i) {
-        const SurfaceCandidate& c = surface[i];
+        const detail::SurfaceCandidate& c = surface[i];
         if (c.is_candidate)
           local.push_back({surface_score(c.e_g, c.e_d, weight), static_cast<Index>(c.t0), static_cast<Index>(c.t1)});
         if (figures) (*figures)[surface_edge[i]] = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
@@ -167,7 +127,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           }
           const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
           if constexpr (!kPlanar) {
-            SurfaceCandidate& c = surface.emplace_back();
+            detail::SurfaceCandidate& c = surface.emplace_back();
             c.quad.corners = corners3(mesh.vertices, idx);
             c.t0 = static_cast<int32_t>(t);
             c.t1 = nb;

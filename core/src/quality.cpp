@@ -106,10 +106,13 @@ FieldPoint directionality_point(const SurfaceQuad& q, int32_t t0, int32_t t1) {
 }
 
 double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read) {
-  const Point3 d = field.direction_onto(read, q.frame.n);
-  const Point2 tangent = q.frame.tangent(d);
+  return directionality_error(q.in_plane, directionality_tangent(q.frame, field, read));
+}
+
+Point2 directionality_tangent(const TangentFrame& frame, const FieldView& field, const FieldView::Read& read) {
+  const Point2 tangent = frame.tangent(field.direction_onto(read, frame.n));
   const double length = tangent.norm();
-  return directionality_error(q.in_plane, length > 0 ? Point2(tangent / length) : Point2::Zero());
+  return length > 0 ? Point2(tangent / length) : Point2::Zero();
 }
 
 double surface_scaled_jacobian(const std::array<Point3, 4>& q) { return surface_scaled_jacobian(q, polygon_normal(q)); }

@@ -73,6 +73,9 @@ struct FieldPoint {
 };
 FieldPoint directionality_point(const SurfaceQuad& q, int32_t t0, int32_t t1);
 double end_directionality(const SurfaceQuad& q, const FieldView& field, const FieldView::Read& read);
+// What end_directionality passes to eq. 7: the read carried onto the plane of `frame` (a quad's) and expressed in it,
+// unit; zero where that has no length.
+Point2 directionality_tangent(const TangentFrame& frame, const FieldView& field, const FieldView::Read& read);
 
 // Smallest over the corners of the sine of the corner angle, signed by the quad's normal (Newell's): ≤ 0 invalid.
 double surface_scaled_jacobian(const std::array<Point3, 4>& q);

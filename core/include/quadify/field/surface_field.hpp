@@ -79,6 +79,11 @@ class FieldView {
   void decode(Read& read) const;
   Point3 direction_onto(const Read& read, const Point3& normal) const;
 
+  // The field on a surface and its mesh (null for a grid): for a reader that takes many reads at once in its own
+  // lanes (surface scoring's), with these steps' bits.
+  const SurfaceField* surface() const { return surface_; }
+  const TriMesh* mesh() const { return mesh_; }
+
  private:
   Point3 direction(size_t t, const Point3& p, const Point3* onto) const;
 

@@ -1,0 +1,40 @@
+// Internal: a surface's candidates scored many at a time (score_candidates' surface path). Each quad gets the figures
+// quad_score gives it alone, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "quadify/field/surface_field.hpp"
+#include "quadify/quality.hpp"
+
+namespace quadify::detail {
+
+// A quad on a surface being scored: its corners and triangles given, the rest once scored.
+struct SurfaceCandidate {
+  SurfaceQuad quad;
+  QuadSplits splits;
+  int32_t t0, t1;
+  bool is_candidate = false;
+  double e_g = 0, e_d = 0;
+  FieldPoint point;
+};
+
+// quad_score's surface branch for every quad of `quads` (at most kMaxSurfaceQuads), in steps each taken for all of them
+// before the next: a quad's scoring is one long chain of dependent divisions and square roots (its frame, the source
+// triangle's, the field's decode, eq. 7), and the CPU overlaps the chains of many quads only where their steps are
+// short and side by side. Eq. 7's field reads are taken in SIMD lanes (read_tangents) where the field allows it.
+constexpr size_t kMaxSurfaceQuads = 56;
+void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight, double cos_max_warp);
+
+// Eq. 7's direction for each of `count` (≤ kMaxSurfaceQuads) quads: the field read at point[i] (FieldView::begin_read,
+// blend, decode), carried onto the plane of frame[i] (direction_onto) and expressed in it, unit (end_directionality's
+// tangent; zero where that has no length). In lanes of `width` doubles (8, 4 or 2; 0: the widest the CPU runs), the
+// bits of those steps one read at a time; a read that leaves the common case (a triangle or quad at one z, a value
+// with no tangent part, a blend that cancels, not finite, …) is taken by those steps themselves. False (nothing
+// written) for a field the lanes do not read: a grid, tensors, or vectors averaged as vectors (kPaper). `in_steps`
+// (if given) counts the reads taken by the steps.
+bool read_tangents(const FieldView& field, const FieldPoint* point, const TangentFrame* const* frame, size_t count,
+                   Point2* tangent, int width = 0, size_t* in_steps = nullptr);
+
+}  // namespace quadify::detail

@@ -1,0 +1,130 @@
+// The surface scoring's field reads in lanes against FieldView's steps taken one read at a time.
+#include "surface_scoring.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <random>
+
+#include "quadify/field/field_options.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/surface.hpp"
+#include "quadify/validation.hpp"
+#include "surface_meshes.hpp"
+
+namespace quadify {
+namespace {
+
+struct Reads {
+  std::vector<SurfaceQuad> quads;
+  std::vector<FieldPoint> points;
+};
+
+// Every interior edge's quad of `mesh` in its best-fit plane, and where eq. 7 reads the field for it.
+Reads quads_of(const TriMesh& mesh, const TriAdjacency& adjacency) {
+  Reads r;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t nb = adjacency.neighbor[t][k];
+      if (nb == kNone || nb < static_cast<int32_t>(t)) continue;
+      r.quads.push_back(
+          surface_quad(corners3(mesh.vertices, quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb)))));
+      r.points.push_back(directionality_point(r.quads.back(), static_cast<int32_t>(t), nb));
+    }
+  }
+  return r;
+}
+
+// The unit tangent end_directionality passes to eq. 7, by FieldView's steps for this one read.
+Point2 tangent_in_steps(const FieldView& field, const FieldPoint& point, const TangentFrame& frame) {
+  FieldView::Read read;
+  field.begin_read(point.triangle, point.at, read);
+  field.blend(read);
+  field.decode(read);
+  return directionality_tangent(frame, field, read);
+}
+
+// All reads of `r` in lanes of `width`, 50 at a time (score_candidates' largest chunk), each against its steps, bit for
+// bit; the number the lanes took (not handed back to the steps).
+size_t expect_lanes_read_as_steps(const FieldView& field, const Reads& r, int width, const std::string& name) {
+  size_t in_steps = 0;
+  for (size_t first = 0; first < r.points.size(); first += 50) {
+    const size_t count = std::min<size_t>(50, r.points.size() - first);
+    std::vector<const TangentFrame*> frames;
+    for (size_t i = first; i < first + count; ++i) frames.push_back(&r.quads[i].frame);
+    std::vector<Point2> tangents(count);
+    EXPECT_TRUE(
+        detail::read_tangents(field, &r.points[first], frames.data(), count, tangents.data(), width, &in_steps));
+    for (size_t i = 0; i < count; ++i) {
+      const Point2 expected = tangent_in_steps(field, r.points[first + i], r.quads[first + i].frame);
+      EXPECT_EQ(std::bit_cast<uint64_t>(tangents[i].x()), std::bit_cast<uint64_t>(expected.x()))
+          << name << ", width " << width << ", read " << first + i;
+      EXPECT_EQ(std::bit_cast<uint64_t>(tangents[i].y()), std::bit_cast<uint64_t>(expected.y()))
+          << name << ", width " << width << ", read " << first + i;
+    }
+  }
+  return r.points.size() - in_steps;
+}
+
+// On the four curved surfaces (the bent sheet's flat half at one z: its triangles' frames are the plane's own, which
+// the lanes leave to the steps), with the boundary field (per vertex), a direction (per triangle) and random values per
+// vertex (some zero, some along the normal, some tiny or huge: the encode's and decode's other branches), at every
+// lane width the build has: the same bits as the steps, and most reads taken in lanes.
+TEST(SurfaceScoring, FieldReadsInLanesGiveTheStepsBitsAtEveryWidth) {
+  std::mt19937_64 random(9);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  size_t in_lanes = 0, reads = 0;
+  for (const auto& [name, surface] : testing::curved_surfaces()) {
+    TriMesh mesh = surface;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok()) << name;
+    const Reads r = quads_of(mesh, check.adjacency);
+    std::vector<std::pair<std::string, MeshField>> fields;
+    FieldOptions direction;
+    direction.source = FieldSource::kDirection;
+    direction.direction = Point3(std::cos(0.5), std::sin(0.5), 0.2);
+    for (const FieldOptions& options : {FieldOptions{}, direction}) {
+      MeshField field;
+      ASSERT_TRUE(build_field(mesh, check.adjacency, options, {}, 1, field).is_ok()) << name;
+      fields.emplace_back(options.source == FieldSource::kDirection ? "direction" : "boundary", std::move(field));
+    }
+    SurfaceField random_values{SurfaceField::At::kVertex, Averaging::kCross, {}, {}};
+    const std::vector<Point3> normals = vertex_normals(mesh);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+      const int kind = static_cast<int>(random() % 16);
+      Point3 value(unit(random), unit(random), unit(random));
+      if (kind == 0) value = Point3::Zero();
+      if (kind == 1) value = normals[v];
+      if (kind == 2) value *= 1e-160;
+      if (kind == 3) value *= 1e160;
+      random_values.values.push_back(value);
+    }
+    fields.emplace_back("random values", MeshField(random_values));
+    for (const auto& [field_name, field] : fields) {
+      const FieldView view(field, mesh);
+      for (const int width : {2, 4, 8}) {
+        in_lanes += expect_lanes_read_as_steps(view, r, width, name + ", " + field_name);
+        reads += r.points.size();
+      }
+    }
+  }
+  EXPECT_GT(in_lanes, reads * 3 / 4);
+}
+
+// A field the lanes do not read (values per vertex averaged as plain vectors) is left to the steps: nothing read.
+TEST(SurfaceScoring, LanesRefuseAFieldAveragedAsVectors) {
+  const TriMesh mesh = testing::curved_surfaces()[0].second;
+  const MeshField field = SurfaceField{
+      SurfaceField::At::kVertex, Averaging::kPaper, std::vector<Point3>(mesh.vertices.size(), Point3(1, 0, 0)), {}};
+  const FieldView view(field, mesh);
+  const SurfaceQuad q = surface_quad(corners3(mesh.vertices, quad_of(mesh, 0, 1, 1)));
+  const FieldPoint point = directionality_point(q, 0, 1);
+  const TangentFrame* frame = &q.frame;
+  Point2 tangent(7, 7);
+  EXPECT_FALSE(detail::read_tangents(view, &point, &frame, 1, &tangent));
+  EXPECT_EQ(tangent, Point2(7, 7));
+}
+
+}  // namespace
+}  // namespace quadify
