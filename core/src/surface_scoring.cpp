@@ -199,31 +199,117 @@ template <size_t W>
   }
 }
 
-template <size_t W>
-[[gnu::always_inline]] inline void read_lanes(ReadLanes& r, size_t count, bool vertex_values) {
-  if (vertex_values) decode_vertex_values<W>(r, count);
-  tangents_onto_quads<W>(r, count);
+struct ReadKernel {
+  template <size_t W>
+  [[gnu::always_inline]] static void run(ReadLanes* r, size_t count, bool vertex_values) {
+    if (vertex_values) decode_vertex_values<W>(*r, count);
+    tangents_onto_quads<W>(*r, count);
+  }
+};
+
+// The quads of a chunk on lanes: their corners in, and their splits' warp test, their frame and their corners in it
+// out (quad_splits, warp_exceeds, surface_quad).
+struct QuadLanes {
+  using Array = std::array<double, kMaxSurfaceQuads>;
+  Array x[4], y[4], z[4];                                      // the corners
+  Array ox, oy, oz, e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz;  // the frame
+  Array u[4], v[4];                                            // the corners in it
+  std::array<int64_t, kMaxSurfaceQuads> exceeds, fallback;
+};
+
+// below_c_root (quality.cpp) on lanes, c the same on all: dot < c·√product as that rounds, decided by the squares
+// where the product is far from under- and overflow and they differ by more than 1e-10 of it.
+template <typename V, typename M>
+[[gnu::always_inline]] inline M below_c_root(const V& dot, double c, const V& product) {
+  const V zero = {};
+  M below = dot < c * lane_sqrt(product);
+  if (!(std::abs(c) >= 1e-10 && std::abs(c) <= 4)) return below;
+  const M guard = (product >= zero + 1e-280) & (product <= zero + 1e280) & (dot - dot == zero);
+  const V dot2 = dot * dot, bar2 = c * c * product;
+  const M all = zero == zero, none = ~all;
+  below = guard & (dot2 > bar2 * (1 + 1e-10)) ? (c < 0 ? all : none) : below;
+  below = guard & (dot2 < bar2 * (1 - 1e-10)) ? (c > 0 ? all : none) : below;
+  if (c < 0) below = guard & ~(dot < zero) ? none : below;
+  if (c > 0) below = guard & ~(dot > zero) ? all : below;
+  return below;
 }
 
-void read_lanes_baseline(ReadLanes& r, size_t count, bool vertex_values) { read_lanes<2>(r, count, vertex_values); }
-#if defined(__x86_64__)
-[[gnu::target("avx512f")]] void read_lanes_avx512(ReadLanes& r, size_t count, bool vertex_values) {
-  read_lanes<8>(r, count, vertex_values);
+struct QuadKernel {
+  template <size_t W>
+  [[gnu::always_inline]] static void run(QuadLanes* lanes, size_t count, double cos_max_warp) {
+    QuadLanes& r = *lanes;
+    using V = typename Lanes<W>::V;
+    using M = typename Lanes<W>::M;
+    const V zero = {};
+    for (size_t first = 0; first < count; first += W) {
+      std::array<Vec3<V>, 4> q;
+      for (int k = 0; k < 4; ++k) q[k] = load3<W>(r.x[k], r.y[k], r.z[k], first);
+      // quad_splits and warp_exceeds: the splits along q0–q2 and q1–q3, their normals' cosine against the limit's.
+      std::array<Vec3<V>, 2> u, v;
+      M exceeds = zero != zero;
+      for (int k = 0; k < 2; ++k) {
+        const Vec3<V>&a = q[k], &b = q[k + 1], &c = q[k + 2], &d = q[(k + 3) % 4];
+        u[k] = cross(b - a, c - a), v[k] = cross(c - a, d - a);
+        const V product = dot(u[k], u[k]) * dot(v[k], v[k]);
+        exceeds |= (product > zero) & below_c_root<V, M>(dot(u[k], v[k]), cos_max_warp, product);
+      }
+      // surface_quad: polygon_normal from the first split ((0 + u0) + v0, unit), its finiteness guard; the frame of
+      // the best-fit plane at the corners' mean, e1 along q0→q1 (frame_of_plane); the corners in it.
+      const Vec3<V> q01 = q[1] - q[0], q03 = q[3] - q[0];
+      M ok = is_finite<V, M>(q[0]) & is_finite<V, M>(q01) & is_finite<V, M>(q03);
+      ok &= ~((q[1].z == q[0].z) & (q[2].z == q[0].z) & (q[3].z == q[0].z));  // at one z: maybe the plane's own
+      const Vec3<V> sum = {(zero + u[0].x) + v[0].x, (zero + u[0].y) + v[0].y, (zero + u[0].z) + v[0].z};
+      const V length = lane_sqrt(dot(sum, sum));
+      ok &= length > zero;
+      const Vec3<V> n = {sum.x / length, sum.y / length, sum.z / length};
+      const Vec3<V> origin = {(((q[0].x + q[1].x) + q[2].x) + q[3].x) / 4, (((q[0].y + q[1].y) + q[2].y) + q[3].y) / 4,
+                              (((q[0].z + q[1].z) + q[2].z) + q[3].z) / 4};
+      const V along_n = dot(q01, n);
+      const Vec3<V> e = {q01.x - along_n * n.x, q01.y - along_n * n.y, q01.z - along_n * n.z};
+      const V e_length2 = dot(e, e);
+      ok &= e_length2 > (zero + 1e-24) * dot(q01, q01);
+      const V e_length = lane_sqrt(e_length2);
+      const Vec3<V> e1 = {e.x / e_length, e.y / e_length, e.z / e_length};
+      const Vec3<V> e2 = cross(n, e1);
+      for (int k = 0; k < 4; ++k) {
+        const Vec3<V> d = q[k] - origin;
+        store<W>(r.u[k], first, dot(d, e1)), store<W>(r.v[k], first, dot(d, e2));
+      }
+      store<W>(r.ox, first, origin.x), store<W>(r.oy, first, origin.y), store<W>(r.oz, first, origin.z);
+      store<W>(r.e1x, first, e1.x), store<W>(r.e1y, first, e1.y), store<W>(r.e1z, first, e1.z);
+      store<W>(r.e2x, first, e2.x), store<W>(r.e2y, first, e2.y), store<W>(r.e2z, first, e2.z);
+      store<W>(r.nx, first, n.x), store<W>(r.ny, first, n.y), store<W>(r.nz, first, n.z);
+      const M fallback = ~ok;
+      std::memcpy(&r.exceeds[first], &exceeds, sizeof exceeds);
+      std::memcpy(&r.fallback[first], &fallback, sizeof fallback);
+    }
+  }
+};
+
+// Kernel::run<W>(args…) for the widest lanes the CPU runs, or `width` (a test's choice among them).
+template <typename Kernel, typename... Args>
+void in_lanes_baseline(const Args&... args) {
+  Kernel::template run<2>(args...);
 }
-[[gnu::target("avx2")]] void read_lanes_avx2(ReadLanes& r, size_t count, bool vertex_values) {
-  read_lanes<4>(r, count, vertex_values);
+#if defined(__x86_64__)
+template <typename Kernel, typename... Args>
+[[gnu::target("avx512f")]] void in_lanes_avx512(const Args&... args) {
+  Kernel::template run<8>(args...);
+}
+template <typename Kernel, typename... Args>
+[[gnu::target("avx2")]] void in_lanes_avx2(const Args&... args) {
+  Kernel::template run<4>(args...);
 }
 #endif
-
-// The widest lanes the CPU runs, or `width` (a test's choice among them).
-void read_lanes_dispatch(ReadLanes& r, size_t count, bool vertex_values, int width) {
+template <typename Kernel, typename... Args>
+void in_lanes(int width, const Args&... args) {
 #if defined(__x86_64__)
   static const int widest = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 2;
   if (width == 0 || width > widest) width = widest;
-  if (width == 8) return read_lanes_avx512(r, count, vertex_values);
-  if (width == 4) return read_lanes_avx2(r, count, vertex_values);
+  if (width == 8) return in_lanes_avx512<Kernel>(args...);
+  if (width == 4) return in_lanes_avx2<Kernel>(args...);
 #endif
-  read_lanes_baseline(r, count, vertex_values);
+  in_lanes_baseline<Kernel>(args...);
 }
 
 void set3(ReadLanes::Array& x, ReadLanes::Array& y, ReadLanes::Array& z, size_t i, const Point3& p) {
@@ -264,7 +350,7 @@ bool read_tangents(const FieldView& field, const FieldPoint* point, const Tangen
   };
   for (size_t i = 0; i < count; ++i) fill(i, i);
   for (size_t lane = count; lane % 8 != 0; ++lane) fill(lane, count - 1);  // the last group's spare lanes
-  read_lanes_dispatch(r, count, vertex_values, width);
+  in_lanes<ReadKernel>(width, &r, count, vertex_values);
   for (size_t i = 0; i < count; ++i) {
     if (vertex_values && r.fallback[i]) {  // the read one step at a time
       if (in_steps) ++*in_steps;
@@ -280,14 +366,36 @@ bool read_tangents(const FieldView& field, const FieldPoint* point, const Tangen
   return true;
 }
 
+void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp, int width) {
+  QuadLanes r;
+  const auto fill = [&](size_t lane, size_t i) {
+    for (int k = 0; k < 4; ++k) {
+      const Point3& p = quads[i].quad.corners[k];
+      r.x[k][lane] = p.x(), r.y[k][lane] = p.y(), r.z[k][lane] = p.z();
+    }
+  };
+  for (size_t i = 0; i < quads.size(); ++i) fill(i, i);
+  for (size_t lane = quads.size(); lane % 8 != 0; ++lane) fill(lane, quads.size() - 1);
+  in_lanes<QuadKernel>(width, &r, quads.size(), cos_max_warp);
+  for (size_t i = 0; i < quads.size(); ++i) {
+    SurfaceCandidate& c = quads[i];
+    c.is_candidate = !r.exceeds[i];  // the other diagonal's split folds more than a feature
+    if (!c.is_candidate) continue;
+    if (r.fallback[i]) {
+      c.quad = surface_quad(c.quad.corners);
+      continue;
+    }
+    TangentFrame& f = c.quad.frame;
+    f.is_xy = false;
+    f.origin = {r.ox[i], r.oy[i], r.oz[i]}, f.n = {r.nx[i], r.ny[i], r.nz[i]};
+    f.e1 = {r.e1x[i], r.e1y[i], r.e1z[i]}, f.e2 = {r.e2x[i], r.e2y[i], r.e2z[i]};
+    for (int k = 0; k < 4; ++k) c.quad.in_plane[k] = {r.u[k][i], r.v[k][i]};
+  }
+}
+
 void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight,
                          double cos_max_warp) {
-  for (SurfaceCandidate& c : quads) {
-    c.splits = quad_splits(c.quad.corners);                  // the warp test's normals; the first make the quad's
-    c.is_candidate = !warp_exceeds(c.splits, cos_max_warp);  // the other diagonal's split folds more than a feature
-  }
-  for (SurfaceCandidate& c : quads)
-    if (c.is_candidate) c.quad = surface_quad(c.quad.corners, c.splits);
+  score_quads_in_lanes(quads, cos_max_warp);
   for (SurfaceCandidate& c : quads) {
     if (!c.is_candidate) continue;
     c.e_g = geometric_irregularity(c.quad.in_plane);

@@ -13,7 +13,6 @@ namespace quadify::detail {
 // A quad on a surface being scored: its corners and triangles given, the rest once scored.
 struct SurfaceCandidate {
   SurfaceQuad quad;
-  QuadSplits splits;
   int32_t t0, t1;
   bool is_candidate = false;
   double e_g = 0, e_d = 0;
@@ -26,6 +25,11 @@ struct SurfaceCandidate {
 // short and side by side. Eq. 7's field reads are taken in SIMD lanes (read_tangents) where the field allows it.
 constexpr size_t kMaxSurfaceQuads = 56;
 void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& field, double weight, double cos_max_warp);
+
+// The first steps of score_surface_quads: each quad's warp test (warp_exceeds of quad_splits: is_candidate) and, for a
+// candidate, its frame and corners in it (surface_quad), in lanes of `width` as read_tangents below; a quad that
+// leaves the common case (at one z, not finite, a degenerate normal or first side) by surface_quad itself.
+void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp, int width = 0);
 
 // Eq. 7's direction for each of `count` (≤ kMaxSurfaceQuads) quads: the field read at point[i] (FieldView::begin_read,
 // blend, decode), carried onto the plane of frame[i] (direction_onto) and expressed in it, unit (end_directionality's

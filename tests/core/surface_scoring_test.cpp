@@ -5,6 +5,8 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "quadify/field/field_options.hpp"
@@ -110,6 +112,86 @@ TEST(SurfaceScoring, FieldReadsInLanesGiveTheStepsBitsAtEveryWidth) {
     }
   }
   EXPECT_GT(in_lanes, reads * 3 / 4);
+}
+
+// The quads' first steps in lanes (the warp test, the frame and the corners in it) against quad_splits, warp_exceeds
+// and surface_quad of each quad alone, bit for bit, at every lane width: every candidate quad of the four surfaces, and
+// random quads (some at one z, facing up or down, some with coincident corners, huge or tiny, or not finite), at warp
+// limits that refuse many, few or none.
+TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
+  std::vector<std::array<Point3, 4>> quads;
+  for (const auto& [name, surface] : testing::curved_surfaces()) {
+    TriMesh mesh = surface;
+    MeshCheck check = validate_and_orient(mesh);
+    ASSERT_TRUE(check.status.is_ok()) << name;
+    for (const SurfaceQuad& q : quads_of(mesh, check.adjacency).quads) quads.push_back(q.corners);
+  }
+  std::mt19937_64 random(12);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int i = 0; i < 4000; ++i) {
+    std::array<Point3, 4> q;
+    const double scale = std::array<double, 4>{1, 1e-150, 1e150, 3}[i % 4];
+    for (int k = 0; k < 4; ++k)
+      q[k] = scale * Point3(std::cos(k * M_PI / 2) + 0.3 * unit(random), std::sin(k * M_PI / 2) + 0.3 * unit(random),
+                            0.4 * unit(random));
+    const int kind = static_cast<int>(random() % 8);
+    if (kind == 0) std::swap(q[1], q[3]);  // at one z below, facing down
+    if (kind <= 1)
+      for (Point3& p : q) p.z() = 0.5;
+    if (kind == 2) q[2] = q[1];
+    if (kind == 3) q[3].y() = std::numeric_limits<double>::quiet_NaN();
+    if (kind == 4) q[0].x() = std::numeric_limits<double>::infinity();
+    quads.push_back(q);
+  }
+  size_t refused = 0;
+  for (const double max_warp_deg : {30.0, 8.0, 0.5, 180.0}) {
+    const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * M_PI / 180);
+    for (const int width : {2, 4, 8}) {
+      for (size_t first = 0; first < quads.size(); first += 50) {
+        std::vector<detail::SurfaceCandidate> chunk(std::min<size_t>(50, quads.size() - first));
+        for (size_t i = 0; i < chunk.size(); ++i) chunk[i].quad.corners = quads[first + i];
+        detail::score_quads_in_lanes(chunk, cos_max_warp, width);
+        for (size_t i = 0; i < chunk.size(); ++i) {
+          const std::array<Point3, 4>& q = quads[first + i];
+          const bool exceeds = warp_exceeds(quad_splits(q), cos_max_warp);
+          ASSERT_EQ(chunk[i].is_candidate, !exceeds) << "quad " << first + i << ", width " << width;
+          refused += exceeds;
+          if (exceeds) continue;
+          const SurfaceQuad alone = surface_quad(q);
+          const SurfaceQuad& lanes = chunk[i].quad;
+          const auto same = [](const auto& a, const auto& b) {
+            return std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+          };
+          EXPECT_EQ(lanes.frame.is_xy, alone.frame.is_xy) << "quad " << first + i;
+          EXPECT_TRUE(same(lanes.frame.origin, alone.frame.origin) && same(lanes.frame.n, alone.frame.n) &&
+                      same(lanes.frame.e1, alone.frame.e1) && same(lanes.frame.e2, alone.frame.e2))
+              << "quad " << first + i << ", width " << width;
+          for (int k = 0; k < 4; ++k)
+            EXPECT_TRUE(same(lanes.in_plane[k], alone.in_plane[k])) << "quad " << first + i << ", corner " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(refused, quads.size());  // over the four limits
+  // At a limit within ulps of a quad's own split cosine, where the squares cannot decide and the root does.
+  size_t near = 0;
+  for (size_t i = 0; i < quads.size(); i += 7) {
+    const QuadSplits splits = quad_splits(quads[i]);
+    const double product = splits.u[0].squaredNorm() * splits.v[0].squaredNorm();
+    const double cosine = splits.u[0].dot(splits.v[0]) / std::sqrt(product);
+    if (!(std::abs(cosine) >= 1e-10 && std::abs(cosine) < 1)) continue;
+    for (int ulps = -3; ulps <= 3; ++ulps) {
+      const double c = std::bit_cast<double>(std::bit_cast<uint64_t>(cosine) + ulps);
+      for (const int width : {2, 4, 8}) {
+        std::vector<detail::SurfaceCandidate> one(1);
+        one[0].quad.corners = quads[i];
+        detail::score_quads_in_lanes(one, c, width);
+        ASSERT_EQ(one[0].is_candidate, !warp_exceeds(splits, c)) << "quad " << i << ", " << ulps << " ulps";
+      }
+    }
+    ++near;
+  }
+  EXPECT_GT(near, 500u);
 }
 
 // A field the lanes do not read (values per vertex averaged as plain vectors) is left to the steps: nothing read.
