@@ -127,10 +127,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
           }
           const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
           if constexpr (!kPlanar) {
-            detail::SurfaceCandidate& c = surface.emplace_back();
-            c.quad.corners = corners3(mesh.vertices, idx);
-            c.t0 = static_cast<int32_t>(t);
-            c.t1 = nb;
+            surface.emplace_back(corners3(mesh.vertices, idx), static_cast<int32_t>(t), nb);
             surface_edge.push_back(figures ? edge() : 0);
           } else {
             const auto score =

@@ -10,13 +10,16 @@
 
 namespace quadify::detail {
 
-// A quad on a surface being scored: its corners and triangles given, the rest once scored.
+// A quad on a surface being scored: its corners and triangles given, the rest once scored. (Constructed from them
+// alone: a value-initialised one would be zeroed whole first, as long as scoring its corners' frame.)
 struct SurfaceCandidate {
+  SurfaceCandidate(const std::array<Point3, 4>& corners, int32_t t0, int32_t t1) : t0(t0), t1(t1) {
+    quad.corners = corners;
+  }
   SurfaceQuad quad;
   int32_t t0, t1;
   bool is_candidate = false;
   double e_g = 0, e_d = 0;
-  FieldPoint point;
 };
 
 // quad_score's surface branch for every quad of `quads` (at most kMaxSurfaceQuads), in steps each taken for all of them

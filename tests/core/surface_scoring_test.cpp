@@ -148,8 +148,8 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
     const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * M_PI / 180);
     for (const int width : {2, 4, 8}) {
       for (size_t first = 0; first < quads.size(); first += 50) {
-        std::vector<detail::SurfaceCandidate> chunk(std::min<size_t>(50, quads.size() - first));
-        for (size_t i = 0; i < chunk.size(); ++i) chunk[i].quad.corners = quads[first + i];
+        std::vector<detail::SurfaceCandidate> chunk;
+        for (size_t i = first; i < std::min(first + 50, quads.size()); ++i) chunk.emplace_back(quads[i], 0, 1);
         detail::score_quads_in_lanes(chunk, cos_max_warp, width);
         for (size_t i = 0; i < chunk.size(); ++i) {
           const std::array<Point3, 4>& q = quads[first + i];
@@ -183,8 +183,7 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
     for (int ulps = -3; ulps <= 3; ++ulps) {
       const double c = std::bit_cast<double>(std::bit_cast<uint64_t>(cosine) + ulps);
       for (const int width : {2, 4, 8}) {
-        std::vector<detail::SurfaceCandidate> one(1);
-        one[0].quad.corners = quads[i];
+        std::vector<detail::SurfaceCandidate> one = {{quads[i], 0, 1}};
         detail::score_quads_in_lanes(one, c, width);
         ASSERT_EQ(one[0].is_candidate, !warp_exceeds(splits, c)) << "quad " << i << ", " << ulps << " ulps";
       }
