@@ -54,6 +54,6 @@ set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_
 # So does eq. 9's loop on a surface, compiled for AVX-512 (whose instructions include fused multiply-adds) beside AVX2
 # and the baseline: the same bits on each.
 set_source_files_properties(src/field/samples.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# And the surface scoring's field reads in lanes (AVX-512, AVX2 and the baseline), each lane the bits of one read; its
+# And the surface scoring's lanes (AVX2 and the baseline), each lane the bits of one quad's scoring alone; its
 # roots vectorise where sqrt need not set errno.
 set_source_files_properties(src/surface_scoring.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")

@@ -3,6 +3,7 @@
 #include <array>
 #include <cfloat>
 #include <cstring>
+#include <limits>
 
 // Every function with vector arguments is internal and inlined: no ABI to keep.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -21,8 +22,8 @@ struct Lanes {
   typedef int64_t M __attribute__((vector_size(8 * W)));  // a comparison's lanes: −1 true, 0 false
 };
 
-// A root on every lane: vectorised (vsqrtpd) in the functions below compiled for AVX-512 and AVX2, since this file does
-// not ask sqrt to set errno.
+// A root on every lane: vectorised (vsqrtpd) in the functions below compiled for AVX2, since this file does not ask
+// sqrt to set errno.
 template <typename V>
 [[gnu::always_inline]] inline V lane_sqrt(V v) {
   for (size_t i = 0; i < sizeof(V) / sizeof(double); ++i) v[i] = __builtin_sqrt(v[i]);
@@ -207,13 +208,14 @@ struct ReadKernel {
   }
 };
 
-// The quads of a chunk on lanes: their corners in, and their splits' warp test, their frame and their corners in it
-// out (quad_splits, warp_exceeds, surface_quad).
+// The quads of a chunk on lanes: their corners in, and their splits' warp test, their frame, their corners in it and
+// eq. 6 of those out (quad_splits, warp_exceeds, surface_quad, geometric_irregularity).
 struct QuadLanes {
   using Array = std::array<double, kMaxSurfaceQuads>;
   Array x[4], y[4], z[4];                                      // the corners
   Array ox, oy, oz, e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz;  // the frame
   Array u[4], v[4];                                            // the corners in it
+  Array e_g;
   std::array<int64_t, kMaxSurfaceQuads> exceeds, fallback;
 };
 
@@ -232,6 +234,53 @@ template <typename V, typename M>
   if (c < 0) below = guard & ~(dot < zero) ? none : below;
   if (c > 0) below = guard & ~(dot > zero) ? all : below;
   return below;
+}
+
+// geometric_irregularity (eq. 6, quality.cpp) of quads in the plane on lanes: the quad's sides (quad_sides), their unit
+// left normals and lines, the strict convexity test, the corner triangles' largest circumradius, the smallest circle
+// tangent to three sides; 1 where the scalar function returns 1 early.
+template <typename V, typename M>
+[[gnu::always_inline]] inline V geometric_irregularity(const std::array<V, 4>& u, const std::array<V, 4>& v) {
+  constexpr double kSqrt2 = 1.4142135623730951;
+  const V zero = {}, one = zero + 1, infinity = zero + std::numeric_limits<double>::infinity();
+  M one_early = zero != zero;
+  std::array<V, 4> eu, ev, length, nu, nv, offset, turn;
+  for (int k = 0; k < 4; ++k) {
+    eu[k] = u[(k + 1) % 4] - u[k], ev[k] = v[(k + 1) % 4] - v[k];
+    length[k] = lane_sqrt(eu[k] * eu[k] + ev[k] * ev[k]);
+  }
+  for (int k = 0; k < 4; ++k) {
+    one_early |= ~(length[k] > zero);
+    nu[k] = -(ev[k] / length[k]), nv[k] = eu[k] / length[k];  // turn_left(e / |e|)
+    offset[k] = nu[k] * (u[k] - u[0]) + nv[k] * (v[k] - v[0]);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const int k1 = (k + 1) % 4;
+    turn[k] = eu[k] * ev[k1] - ev[k] * eu[k1];
+    one_early |= ~(turn[k] > kStrictConvexity * length[k] * length[k1]);
+  }
+  const V du0 = u[2] - u[0], dv0 = v[2] - v[0], du1 = u[3] - u[1], dv1 = v[3] - v[1];
+  const V diagonal[2] = {lane_sqrt(du0 * du0 + dv0 * dv0), lane_sqrt(du1 * du1 + dv1 * dv1)};
+  V R = zero;
+  for (int k = 0; k < 4; ++k) {  // circumradius_from_sides; std::max
+    const V abs_turn = turn[k] < zero ? -turn[k] : turn[k];
+    const V radius = turn[k] == zero ? infinity : length[k] * length[(k + 1) % 4] * diagonal[k % 2] / (2 * abs_turn);
+    R = R < radius ? radius : R;
+  }
+  V r = infinity;
+  for (int k = 0; k < 4; ++k) {  // tangent_radius_of_lines (NaN where singular); std::min over the positive ones
+    const int k1 = (k + 1) % 4, k2 = (k + 2) % 4;
+    const V m0 = nu[k1] * nv[k2] - nv[k1] * nu[k2], m1 = nu[k] * nv[k2] - nv[k] * nu[k2],
+            m2 = nu[k] * nv[k1] - nv[k] * nu[k1];
+    const V det = -(m0 - m1 + m2);
+    const V abs_det = det < zero ? -det : det;
+    const V rk = (offset[k] * m0 - offset[k1] * m1 + offset[k2] * m2) / det;
+    r = (abs_det > zero + 1e-12) & (rk > zero) & (rk < r) ? rk : r;
+  }
+  one_early |= ~((R - R == zero) & (r - r == zero));  // not finite
+  V e_g = one - kSqrt2 * r / R;
+  e_g = e_g < zero ? zero : (one < e_g ? one : e_g);  // std::clamp
+  return one_early ? one : e_g;
 }
 
 struct QuadKernel {
@@ -271,10 +320,13 @@ struct QuadKernel {
       const V e_length = lane_sqrt(e_length2);
       const Vec3<V> e1 = {e.x / e_length, e.y / e_length, e.z / e_length};
       const Vec3<V> e2 = cross(n, e1);
+      std::array<V, 4> in_u, in_v;
       for (int k = 0; k < 4; ++k) {
         const Vec3<V> d = q[k] - origin;
-        store<W>(r.u[k], first, dot(d, e1)), store<W>(r.v[k], first, dot(d, e2));
+        in_u[k] = dot(d, e1), in_v[k] = dot(d, e2);
+        store<W>(r.u[k], first, in_u[k]), store<W>(r.v[k], first, in_v[k]);
       }
+      store<W>(r.e_g, first, geometric_irregularity<V, M>(in_u, in_v));
       store<W>(r.ox, first, origin.x), store<W>(r.oy, first, origin.y), store<W>(r.oz, first, origin.z);
       store<W>(r.e1x, first, e1.x), store<W>(r.e1y, first, e1.y), store<W>(r.e1z, first, e1.z);
       store<W>(r.e2x, first, e2.x), store<W>(r.e2y, first, e2.y), store<W>(r.e2z, first, e2.z);
@@ -286,16 +338,13 @@ struct QuadKernel {
   }
 };
 
-// Kernel::run<W>(args…) for the widest lanes the CPU runs, or `width` (a test's choice among them).
+// Kernel::run<W>(args…) on AVX2's lanes of 4 where the CPU has them, else on the baseline's 2; or on `width` (a test's
+// choice). Not AVX-512's 8, which were slower on this project's machine (docs/PERFORMANCE.md, scoring9d).
 template <typename Kernel, typename... Args>
 void in_lanes_baseline(const Args&... args) {
   Kernel::template run<2>(args...);
 }
 #if defined(__x86_64__)
-template <typename Kernel, typename... Args>
-[[gnu::target("avx512f")]] void in_lanes_avx512(const Args&... args) {
-  Kernel::template run<8>(args...);
-}
 template <typename Kernel, typename... Args>
 [[gnu::target("avx2")]] void in_lanes_avx2(const Args&... args) {
   Kernel::template run<4>(args...);
@@ -304,10 +353,8 @@ template <typename Kernel, typename... Args>
 template <typename Kernel, typename... Args>
 void in_lanes(int width, const Args&... args) {
 #if defined(__x86_64__)
-  static const int widest = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 2;
-  if (width == 0 || width > widest) width = widest;
-  if (width == 8) return in_lanes_avx512<Kernel>(args...);
-  if (width == 4) return in_lanes_avx2<Kernel>(args...);
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  if (has_avx2 && width != 2) return in_lanes_avx2<Kernel>(args...);
 #endif
   in_lanes_baseline<Kernel>(args...);
 }
@@ -349,7 +396,7 @@ bool read_tangents(const FieldView& field, const FieldPoint* point, const Tangen
     r.quad_is_xy[lane] = frame[i]->is_xy ? -1 : 0;
   };
   for (size_t i = 0; i < count; ++i) fill(i, i);
-  for (size_t lane = count; lane % 8 != 0; ++lane) fill(lane, count - 1);  // the last group's spare lanes
+  for (size_t lane = count; lane % 4 != 0; ++lane) fill(lane, count - 1);  // the last group's spare lanes
   in_lanes<ReadKernel>(width, &r, count, vertex_values);
   for (size_t i = 0; i < count; ++i) {
     if (vertex_values && r.fallback[i]) {  // the read one step at a time
@@ -375,7 +422,7 @@ void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp
     }
   };
   for (size_t i = 0; i < quads.size(); ++i) fill(i, i);
-  for (size_t lane = quads.size(); lane % 8 != 0; ++lane) fill(lane, quads.size() - 1);
+  for (size_t lane = quads.size(); lane % 4 != 0; ++lane) fill(lane, quads.size() - 1);
   in_lanes<QuadKernel>(width, &r, quads.size(), cos_max_warp);
   for (size_t i = 0; i < quads.size(); ++i) {
     SurfaceCandidate& c = quads[i];
@@ -383,8 +430,10 @@ void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp
     if (!c.is_candidate) continue;
     if (r.fallback[i]) {
       c.quad = surface_quad(c.quad.corners);
+      c.e_g = quadify::geometric_irregularity(c.quad.in_plane);
       continue;
     }
+    c.e_g = r.e_g[i];
     TangentFrame& f = c.quad.frame;
     f.is_xy = false;
     f.origin = {r.ox[i], r.oy[i], r.oz[i]}, f.n = {r.nx[i], r.ny[i], r.nz[i]};
@@ -398,7 +447,6 @@ void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& fie
   score_quads_in_lanes(quads, cos_max_warp);
   for (SurfaceCandidate& c : quads) {
     if (!c.is_candidate) continue;
-    c.e_g = geometric_irregularity(c.quad.in_plane);
     c.is_candidate = !(c.e_g >= 1.0 && !is_strictly_convex(c.quad.in_plane));
   }
   if (!(weight > 0)) return;  // e_d 0

@@ -36,7 +36,7 @@ void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp
 
 // Eq. 7's direction for each of `count` (≤ kMaxSurfaceQuads) quads: the field read at point[i] (FieldView::begin_read,
 // blend, decode), carried onto the plane of frame[i] (direction_onto) and expressed in it, unit (end_directionality's
-// tangent; zero where that has no length). In lanes of `width` doubles (8, 4 or 2; 0: the widest the CPU runs), the
+// tangent; zero where that has no length). In lanes of `width` doubles (4 or 2; 0: 4 where the CPU runs AVX2), the
 // bits of those steps one read at a time; a read that leaves the common case (a triangle or quad at one z, a value
 // with no tangent part, a blend that cancels, not finite, …) is taken by those steps themselves. False (nothing
 // written) for a field the lanes do not read: a grid, tensors, or vectors averaged as vectors (kPaper). `in_steps`

@@ -105,7 +105,7 @@ TEST(SurfaceScoring, FieldReadsInLanesGiveTheStepsBitsAtEveryWidth) {
     fields.emplace_back("random values", MeshField(random_values));
     for (const auto& [field_name, field] : fields) {
       const FieldView view(field, mesh);
-      for (const int width : {2, 4, 8}) {
+      for (const int width : {2, 4}) {
         in_lanes += expect_lanes_read_as_steps(view, r, width, name + ", " + field_name);
         reads += r.points.size();
       }
@@ -114,10 +114,10 @@ TEST(SurfaceScoring, FieldReadsInLanesGiveTheStepsBitsAtEveryWidth) {
   EXPECT_GT(in_lanes, reads * 3 / 4);
 }
 
-// The quads' first steps in lanes (the warp test, the frame and the corners in it) against quad_splits, warp_exceeds
-// and surface_quad of each quad alone, bit for bit, at every lane width: every candidate quad of the four surfaces, and
-// random quads (some at one z, facing up or down, some with coincident corners, huge or tiny, or not finite), at warp
-// limits that refuse many, few or none.
+// The quads' first steps in lanes (the warp test, the frame, the corners in it, eq. 6) against quad_splits,
+// warp_exceeds, surface_quad and geometric_irregularity of each quad alone, bit for bit, at every lane width: every
+// candidate quad of the four surfaces, and random quads (some at one z, facing up or down, some with coincident
+// corners, huge or tiny, or not finite), at warp limits that refuse many, few or none.
 TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
   std::vector<std::array<Point3, 4>> quads;
   for (const auto& [name, surface] : testing::curved_surfaces()) {
@@ -143,10 +143,10 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
     if (kind == 4) q[0].x() = std::numeric_limits<double>::infinity();
     quads.push_back(q);
   }
-  size_t refused = 0;
+  size_t refused = 0, irregular = 0;
   for (const double max_warp_deg : {30.0, 8.0, 0.5, 180.0}) {
     const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * M_PI / 180);
-    for (const int width : {2, 4, 8}) {
+    for (const int width : {2, 4}) {
       for (size_t first = 0; first < quads.size(); first += 50) {
         std::vector<detail::SurfaceCandidate> chunk;
         for (size_t i = first; i < std::min(first + 50, quads.size()); ++i) chunk.emplace_back(quads[i], 0, 1);
@@ -168,11 +168,15 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
               << "quad " << first + i << ", width " << width;
           for (int k = 0; k < 4; ++k)
             EXPECT_TRUE(same(lanes.in_plane[k], alone.in_plane[k])) << "quad " << first + i << ", corner " << k;
+          const double e_g = geometric_irregularity(alone.in_plane);
+          EXPECT_EQ(std::bit_cast<uint64_t>(chunk[i].e_g), std::bit_cast<uint64_t>(e_g)) << "quad " << first + i;
+          irregular += e_g == 1.0;
         }
       }
     }
   }
   EXPECT_GT(refused, quads.size());  // over the four limits
+  EXPECT_GT(irregular, 100u);        // eq. 6's early ends (not strictly convex, a side of length 0, …) among them
   // At a limit within ulps of a quad's own split cosine, where the squares cannot decide and the root does.
   size_t near = 0;
   for (size_t i = 0; i < quads.size(); i += 7) {
@@ -182,8 +186,9 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
     if (!(std::abs(cosine) >= 1e-10 && std::abs(cosine) < 1)) continue;
     for (int ulps = -3; ulps <= 3; ++ulps) {
       const double c = std::bit_cast<double>(std::bit_cast<uint64_t>(cosine) + ulps);
-      for (const int width : {2, 4, 8}) {
-        std::vector<detail::SurfaceCandidate> one = {{quads[i], 0, 1}};
+      for (const int width : {2, 4}) {
+        std::vector<detail::SurfaceCandidate> one;
+        one.emplace_back(quads[i], 0, 1);
         detail::score_quads_in_lanes(one, c, width);
         ASSERT_EQ(one[0].is_candidate, !warp_exceeds(splits, c)) << "quad " << i << ", " << ulps << " ulps";
       }
