@@ -67,7 +67,8 @@ struct ReadLanes {
   // The quad's frame: its normal, its tangents, and whether it is the plane z = const itself (is_xy).
   Array qnx, qny, qnz, q1x, q1y, q1z, q2x, q2y, q2z;
   std::array<int64_t, kMaxSurfaceQuads> quad_is_xy, fallback;
-  Array tx, ty;  // out
+  Array u[4], v[4];   // the quad's corners in its frame
+  Array tx, ty, e_d;  // out: eq. 7's unit direction in the quad's frame, and eq. 7
 };
 
 template <size_t W>
@@ -196,7 +197,27 @@ template <size_t W>
     const V tu = quad_is_xy ? onto.x : dot(onto, e1), tv = quad_is_xy ? onto.y : dot(onto, e2);
     const V length = lane_sqrt(tu * tu + tv * tv);
     const M has_length = length > zero;
-    store<W>(r.tx, first, has_length ? tu / length : zero), store<W>(r.ty, first, has_length ? tv / length : zero);
+    const V du = has_length ? tu / length : zero, dv = has_length ? tv / length : zero;
+    store<W>(r.tx, first, du), store<W>(r.ty, first, dv);
+    // directionality_error (eq. 7, quality.cpp) of the quad's sides along (du, dv) and (−dv, du): 0 without a
+    // direction, 1 with a side of length 0.
+    std::array<V, 4> u, v;
+    for (int k = 0; k < 4; ++k) u[k] = load<W>(r.u[k], first), v[k] = load<W>(r.v[k], first);
+    V sum = zero;
+    M side_of_length_0 = zero != zero;
+    for (int k = 0; k < 4; ++k) {
+      const V eu = u[(k + 1) % 4] - u[k], ev = v[(k + 1) % 4] - v[k];
+      const V side = lane_sqrt(eu * eu + ev * ev);
+      side_of_length_0 |= side == zero;
+      const V along = eu * du + ev * dv, across = eu * -dv + ev * du;
+      const V abs_along = along < zero ? -along : along, abs_across = across < zero ? -across : across;
+      sum = sum + (abs_along < abs_across ? abs_across : abs_along) / side;  // std::max
+    }
+    constexpr double kSqrt2 = 1.4142135623730951;
+    V e_d = (2 + kSqrt2) * (one - sum / 4);
+    e_d = e_d < zero ? zero : (one < e_d ? one : e_d);  // std::clamp
+    e_d = side_of_length_0 ? one : e_d;
+    store<W>(r.e_d, first, du * du + dv * dv == zero ? zero : e_d);
   }
 }
 
@@ -216,6 +237,8 @@ struct QuadLanes {
   Array ox, oy, oz, e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz;  // the frame
   Array u[4], v[4];                                            // the corners in it
   Array e_g;
+  Array px, py, pz;                             // where eq. 7 reads the field (directionality_point)
+  std::array<int64_t, kMaxSurfaceQuads> at_t0;  // on t0 (else t1)
   std::array<int64_t, kMaxSurfaceQuads> exceeds, fallback;
 };
 
@@ -327,6 +350,26 @@ struct QuadKernel {
         store<W>(r.u[k], first, in_u[k]), store<W>(r.v[k], first, in_v[k]);
       }
       store<W>(r.e_g, first, geometric_irregularity<V, M>(in_u, in_v));
+      // directionality_point: the quad's area centroid (quad_centroid, as two triangles from its corner 0), on the
+      // side of the diagonal q1–q3 it lies (source_triangle_at), in space.
+      V area2 = zero, cu = zero, cv = zero;
+      for (int k = 1; k < 3; ++k) {
+        const V au = in_u[k] - in_u[0], av = in_v[k] - in_v[0], bu = in_u[k + 1] - in_u[0], bv = in_v[k + 1] - in_v[0];
+        const V w = au * bv - av * bu;
+        area2 = area2 + w;
+        cu = cu + w * (au + bu), cv = cv + w * (av + bv);
+      }
+      const M has_area = area2 != zero;
+      const V centroid_u = has_area ? in_u[0] + cu / (3 * area2) : (((in_u[0] + in_u[1]) + in_u[2]) + in_u[3]) / 4;
+      const V centroid_v = has_area ? in_v[0] + cv / (3 * area2) : (((in_v[0] + in_v[1]) + in_v[2]) + in_v[3]) / 4;
+      const V diagonal_u = in_u[3] - in_u[1], diagonal_v = in_v[3] - in_v[1];
+      const M centroid_side = diagonal_u * (centroid_v - in_v[1]) - diagonal_v * (centroid_u - in_u[1]) > zero;
+      const M corner_0_side = diagonal_u * (in_v[0] - in_v[1]) - diagonal_v * (in_u[0] - in_u[1]) > zero;
+      const M at_t0 = centroid_side == corner_0_side;
+      std::memcpy(&r.at_t0[first], &at_t0, sizeof at_t0);
+      store<W>(r.px, first, origin.x + (centroid_u * e1.x + centroid_v * e2.x));
+      store<W>(r.py, first, origin.y + (centroid_u * e1.y + centroid_v * e2.y));
+      store<W>(r.pz, first, origin.z + (centroid_u * e1.z + centroid_v * e2.z));
       store<W>(r.ox, first, origin.x), store<W>(r.oy, first, origin.y), store<W>(r.oz, first, origin.z);
       store<W>(r.e1x, first, e1.x), store<W>(r.e1y, first, e1.y), store<W>(r.e1z, first, e1.z);
       store<W>(r.e2x, first, e2.x), store<W>(r.e2y, first, e2.y), store<W>(r.e2z, first, e2.z);
@@ -365,8 +408,8 @@ void set3(ReadLanes::Array& x, ReadLanes::Array& y, ReadLanes::Array& z, size_t 
 
 }  // namespace
 
-bool read_tangents(const FieldView& field, const FieldPoint* point, const TangentFrame* const* frame, size_t count,
-                   Point2* tangent, int width, size_t* in_steps) {
+bool read_directionality(const FieldView& field, const SurfaceQuad* const* quad, const FieldPoint* point, size_t count,
+                         double* e_d, Point2* tangent, int width, size_t* in_steps) {
   const SurfaceField* surface = field.surface();
   if (surface == nullptr || count > kMaxSurfaceQuads) return false;
   const bool vertex_values = surface->at == SurfaceField::At::kVertex;
@@ -390,10 +433,12 @@ bool read_tangents(const FieldView& field, const FieldPoint* point, const Tangen
       set3(r.dx, r.dy, r.dz, lane, read.direction);
       set3(r.nx, r.ny, r.nz, lane, read.normal);
     }
-    set3(r.qnx, r.qny, r.qnz, lane, frame[i]->n);
-    set3(r.q1x, r.q1y, r.q1z, lane, frame[i]->e1);
-    set3(r.q2x, r.q2y, r.q2z, lane, frame[i]->e2);
-    r.quad_is_xy[lane] = frame[i]->is_xy ? -1 : 0;
+    const TangentFrame& frame = quad[i]->frame;
+    set3(r.qnx, r.qny, r.qnz, lane, frame.n);
+    set3(r.q1x, r.q1y, r.q1z, lane, frame.e1);
+    set3(r.q2x, r.q2y, r.q2z, lane, frame.e2);
+    r.quad_is_xy[lane] = frame.is_xy ? -1 : 0;
+    for (int k = 0; k < 4; ++k) r.u[k][lane] = quad[i]->in_plane[k].x(), r.v[k][lane] = quad[i]->in_plane[k].y();
   };
   for (size_t i = 0; i < count; ++i) fill(i, i);
   for (size_t lane = count; lane % 4 != 0; ++lane) fill(lane, count - 1);  // the last group's spare lanes
@@ -405,9 +450,12 @@ bool read_tangents(const FieldView& field, const FieldPoint* point, const Tangen
       field.begin_read(point[i].triangle, point[i].at, read);
       field.blend(read);
       field.decode(read);
-      tangent[i] = directionality_tangent(*frame[i], field, read);
+      const Point2 d = directionality_tangent(quad[i]->frame, field, read);
+      e_d[i] = directionality_error(quad[i]->in_plane, d);
+      if (tangent) tangent[i] = d;
     } else {
-      tangent[i] = {r.tx[i], r.ty[i]};
+      e_d[i] = r.e_d[i];
+      if (tangent) tangent[i] = {r.tx[i], r.ty[i]};
     }
   }
   return true;
@@ -431,9 +479,11 @@ void score_quads_in_lanes(std::span<SurfaceCandidate> quads, double cos_max_warp
     if (r.fallback[i]) {
       c.quad = surface_quad(c.quad.corners);
       c.e_g = quadify::geometric_irregularity(c.quad.in_plane);
+      c.point = directionality_point(c.quad, c.t0, c.t1);
       continue;
     }
     c.e_g = r.e_g[i];
+    c.point = {static_cast<size_t>(r.at_t0[i] ? c.t0 : c.t1), {r.px[i], r.py[i], r.pz[i]}};
     TangentFrame& f = c.quad.frame;
     f.is_xy = false;
     f.origin = {r.ox[i], r.oy[i], r.oz[i]}, f.n = {r.nx[i], r.ny[i], r.nz[i]};
@@ -451,18 +501,18 @@ void score_surface_quads(std::span<SurfaceCandidate> quads, const FieldView& fie
   }
   if (!(weight > 0)) return;  // e_d 0
   std::array<SurfaceCandidate*, kMaxSurfaceQuads> scored = {};
+  std::array<const SurfaceQuad*, kMaxSurfaceQuads> quad = {};
   std::array<FieldPoint, kMaxSurfaceQuads> point = {};
-  std::array<const TangentFrame*, kMaxSurfaceQuads> frame = {};
   size_t n = 0;
   for (SurfaceCandidate& c : quads) {
     if (!c.is_candidate) continue;
-    point[n] = directionality_point(c.quad, c.t0, c.t1);
-    frame[n] = &c.quad.frame;
+    quad[n] = &c.quad;
+    point[n] = c.point;
     scored[n++] = &c;
   }
-  std::array<Point2, kMaxSurfaceQuads> tangent;
-  if (read_tangents(field, point.data(), frame.data(), n, tangent.data())) {
-    for (size_t i = 0; i < n; ++i) scored[i]->e_d = directionality_error(scored[i]->quad.in_plane, tangent[i]);
+  std::array<double, kMaxSurfaceQuads> e_d;
+  if (read_directionality(field, quad.data(), point.data(), n, e_d.data())) {
+    for (size_t i = 0; i < n; ++i) scored[i]->e_d = e_d[i];
     return;
   }
   std::array<FieldView::Read, kMaxSurfaceQuads> read;  // FieldView's steps, each for all reads before the next

@@ -53,13 +53,17 @@ size_t expect_lanes_read_as_steps(const FieldView& field, const Reads& r, int wi
   size_t in_steps = 0;
   for (size_t first = 0; first < r.points.size(); first += 50) {
     const size_t count = std::min<size_t>(50, r.points.size() - first);
-    std::vector<const TangentFrame*> frames;
-    for (size_t i = first; i < first + count; ++i) frames.push_back(&r.quads[i].frame);
+    std::vector<const SurfaceQuad*> quads;
+    for (size_t i = first; i < first + count; ++i) quads.push_back(&r.quads[i]);
     std::vector<Point2> tangents(count);
-    EXPECT_TRUE(
-        detail::read_tangents(field, &r.points[first], frames.data(), count, tangents.data(), width, &in_steps));
+    std::vector<double> e_d(count);
+    EXPECT_TRUE(detail::read_directionality(field, quads.data(), &r.points[first], count, e_d.data(), tangents.data(),
+                                            width, &in_steps));
     for (size_t i = 0; i < count; ++i) {
-      const Point2 expected = tangent_in_steps(field, r.points[first + i], r.quads[first + i].frame);
+      const SurfaceQuad& q = r.quads[first + i];
+      const Point2 expected = tangent_in_steps(field, r.points[first + i], q.frame);
+      EXPECT_EQ(std::bit_cast<uint64_t>(e_d[i]), std::bit_cast<uint64_t>(directionality_error(q.in_plane, expected)))
+          << name << ", width " << width << ", read " << first + i;
       EXPECT_EQ(std::bit_cast<uint64_t>(tangents[i].x()), std::bit_cast<uint64_t>(expected.x()))
           << name << ", width " << width << ", read " << first + i;
       EXPECT_EQ(std::bit_cast<uint64_t>(tangents[i].y()), std::bit_cast<uint64_t>(expected.y()))
@@ -114,10 +118,10 @@ TEST(SurfaceScoring, FieldReadsInLanesGiveTheStepsBitsAtEveryWidth) {
   EXPECT_GT(in_lanes, reads * 3 / 4);
 }
 
-// The quads' first steps in lanes (the warp test, the frame, the corners in it, eq. 6) against quad_splits,
-// warp_exceeds, surface_quad and geometric_irregularity of each quad alone, bit for bit, at every lane width: every
-// candidate quad of the four surfaces, and random quads (some at one z, facing up or down, some with coincident
-// corners, huge or tiny, or not finite), at warp limits that refuse many, few or none.
+// The quads' first steps in lanes (the warp test, the frame, the corners in it, eq. 6, where eq. 7 reads the field)
+// against quad_splits, warp_exceeds, surface_quad, geometric_irregularity and directionality_point of each quad alone,
+// bit for bit, at every lane width: every candidate quad of the four surfaces, and random quads (some at one z, facing
+// up or down, some with coincident corners, huge or tiny, or not finite), at warp limits that refuse many, few or none.
 TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
   std::vector<std::array<Point3, 4>> quads;
   for (const auto& [name, surface] : testing::curved_surfaces()) {
@@ -168,6 +172,9 @@ TEST(SurfaceScoring, QuadsInLanesGiveEachQuadsOwnWarpTestAndFrameAtEveryWidth) {
               << "quad " << first + i << ", width " << width;
           for (int k = 0; k < 4; ++k)
             EXPECT_TRUE(same(lanes.in_plane[k], alone.in_plane[k])) << "quad " << first + i << ", corner " << k;
+          const FieldPoint point = directionality_point(alone, 0, 1);
+          EXPECT_EQ(chunk[i].point.triangle, point.triangle) << "quad " << first + i;
+          EXPECT_TRUE(same(chunk[i].point.at, point.at)) << "quad " << first + i << ", width " << width;
           const double e_g = geometric_irregularity(alone.in_plane);
           EXPECT_EQ(std::bit_cast<uint64_t>(chunk[i].e_g), std::bit_cast<uint64_t>(e_g)) << "quad " << first + i;
           irregular += e_g == 1.0;
@@ -206,9 +213,11 @@ TEST(SurfaceScoring, LanesRefuseAFieldAveragedAsVectors) {
   const FieldView view(field, mesh);
   const SurfaceQuad q = surface_quad(corners3(mesh.vertices, quad_of(mesh, 0, 1, 1)));
   const FieldPoint point = directionality_point(q, 0, 1);
-  const TangentFrame* frame = &q.frame;
+  const SurfaceQuad* quad = &q;
+  double e_d = 7;
   Point2 tangent(7, 7);
-  EXPECT_FALSE(detail::read_tangents(view, &point, &frame, 1, &tangent));
+  EXPECT_FALSE(detail::read_directionality(view, &quad, &point, 1, &e_d, &tangent));
+  EXPECT_EQ(e_d, 7);
   EXPECT_EQ(tangent, Point2(7, 7));
 }
 
