@@ -86,6 +86,27 @@ void BM_Validate(benchmark::State& state) {
   label(state);
 }
 
+// The field stage as the pipeline runs it on the mesh (the boundary field: §4.4's samples, eq. 9 at the vertices on a
+// surface, on the planar grid on the flat sheet), and the FieldView over it.
+void BM_Field(benchmark::State& state) {
+  const Prepared& p = prepared(state.range(0), state.range(1), state.range(2));
+  FieldOptions options;
+  if (!state.range(2)) {
+    options.source = FieldSource::kDirection;
+    options.direction = Point3(std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  }
+  std::vector<uint8_t> features;
+  if (state.range(1)) features = feature_edge_flags(p.adjacency.topology, triangle_normals(p.mesh), 30);
+  const SurfaceFieldContext context{30, nullptr, state.range(1) ? &features : nullptr};
+  for (auto _ : state) {
+    MeshField field;
+    if (!build_field(p.mesh, p.adjacency, options, {}, 1, field, context).is_ok()) std::abort();
+    const FieldView view(field, p.mesh, 1);
+    benchmark::DoNotOptimize(&view);
+  }
+  label(state);
+}
+
 // Scoring with and without keeping each candidate's e_g and e_d for the metrics (figures 1 / 0).
 void BM_Scoring(benchmark::State& state) {
   const Prepared& p = prepared(state.range(0), state.range(1), state.range(2));
@@ -133,6 +154,7 @@ BENCHMARK(BM_Validate)->Args({1'000'000, 0, 0})->Args({1'000'000, 1, 0})->Unit(b
   ->ArgsProduct({{1'000'000}, {0, 1}, {0, 1}, {0, 1}})           \
       ->ArgNames({"triangles", "saddle", "boundary", "figures"}) \
       ->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Field) CASES;
 BENCHMARK(BM_Scoring) CASES_WITH_FIGURES;
 BENCHMARK(BM_Metrics)
     ->ArgsProduct({{1'000'000}, {0, 1}, {0, 1}, {0, 1, 2}})

@@ -1,6 +1,7 @@
 #include "quadify/field/samples.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -158,6 +159,16 @@ struct Wide {
   typedef double V __attribute__((vector_size(8 * W)));
 };
 
+// The vector width eq9_sums_dispatch and blend_dispatch run (8, 4, or 0 for the baseline's code).
+int lane_width() {
+#if defined(__x86_64__)
+  static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
+  return width;
+#else
+  return 0;
+#endif
+}
+
 // Eq. 9's sums at each lane's point (in its frame); with `coincident_only`, the samples on it alone, each of weight
 // 1. Weights 1/r² in units of the mean edge length squared (unit2), so that no mesh scale under- or overflows them.
 // W lanes at a time.
@@ -227,11 +238,188 @@ template <Averaging averaging>
 template <Averaging averaging>
 void eq9_sums_dispatch(const SampleArrays& s, const LanePoints& g, bool coincident_only, LaneSums& out) {
 #if defined(__x86_64__)
-  static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
-  if (width == 8) return eq9_sums_avx512<averaging>(s, g, coincident_only, out);
-  if (width == 4) return eq9_sums_avx2<averaging>(s, g, coincident_only, out);
+  if (lane_width() == 8) return eq9_sums_avx512<averaging>(s, g, coincident_only, out);
+  if (lane_width() == 4) return eq9_sums_avx2<averaging>(s, g, coincident_only, out);
 #endif
   eq9_sums_baseline<averaging>(s, g, coincident_only, out);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The cube blend (samples_at_vertices on large meshes): kLanes vertices of one cube at a time against the cubes
+// around it, on vector lanes, written once (blend_lanes) and compiled as eq9_sums is. Each lane takes the scalar
+// formula's operations in its order (tangent_frame, the tent weights, the cross's quotient, length_fast and
+// decode_direction_fast with kCross), IEEE-rounded one by one (-ffp-contract=off; sqrt is the instruction, exact):
+// a cube with no say adds +0, which leaves a sum begun at +0 as it is (no partial sum is −0). Where the scalar
+// formula would take another branch (a normal along its frame's axis, hypot for a square that overflows) the lane
+// says so, and the caller takes the scalar functions there.
+
+// The cubes as the blend reads them: representative vertex r, eq. 9's value there and its length (squared).
+struct CubeArrays {
+  const double *rx, *ry, *rz, *vx, *vy, *vz, *length, *length2;
+  double inverse_cell;
+};
+// The lanes' vertices (g) and unit normals (n); their tangent frames (e1, e2) once blend_lanes has them.
+struct LaneVertices {
+  LaneValues gx, gy, gz, nx, ny, nz, e1x, e1y, e1z, e2x, e2y, e2z;
+};
+// Per lane: the value; kCross: the blend's mean in the frame (mx, my); frame_ok, decode_ok: 1, or 0 where the lane's
+// frame or its decode needs the scalar functions.
+struct LaneBlend {
+  LaneValues x, y, z, mx, my, frame_ok, decode_ok;
+};
+
+template <size_t W>
+[[gnu::always_inline]] inline void lane_sqrt(typename Wide<W>::V& v) {
+  for (size_t j = 0; j < W; ++j) v[j] = std::sqrt(v[j]);  // one vector instruction (-fno-math-errno)
+}
+
+// tangent_frame of the lanes' normals (frame_of_plane with `along` the x or y axis: its dot products as Eigen sums
+// them, ((a·b)x + (a·b)y) + (a·b)z). Stops where a lane's e1 is too short (frame_of_plane's other branch).
+template <size_t W>
+[[gnu::always_inline]] inline void frames_lanes(LaneVertices& g, LaneBlend& out) {
+  using V = typename Wide<W>::V;
+  const V zero = {}, one = zero + 1;
+  for (size_t first = 0; first < kLanes; first += W) {
+    V nx, ny, nz;
+    std::memcpy(&nx, &g.nx[first], sizeof(V)), std::memcpy(&ny, &g.ny[first], sizeof(V));
+    std::memcpy(&nz, &g.nz[first], sizeof(V));
+    const V ax = nx < zero ? -nx : nx, ay = ny < zero ? -ny : ny, az = nz < zero ? -nz : nz;  // std::abs
+    const V alx = (ax > ay) & (ax > az) ? zero : one, aly = one - alx, alz = zero;  // along y where n is nearest x
+    const V d = alx * nx + aly * ny + alz * nz;
+    V e1x = alx - d * nx, e1y = aly - d * ny, e1z = alz - d * nz;
+    V length2 = e1x * e1x + e1y * e1y + e1z * e1z;
+    const auto long_enough = length2 > 1e-24 * (alx * alx + aly * aly + alz * alz);
+    lane_sqrt<W>(length2);
+    e1x = e1x / length2, e1y = e1y / length2, e1z = e1z / length2;
+    const V e2x = ny * e1z - nz * e1y, e2y = nz * e1x - nx * e1z, e2z = nx * e1y - ny * e1x;
+    std::memcpy(&g.e1x[first], &e1x, sizeof(V)), std::memcpy(&g.e1y[first], &e1y, sizeof(V));
+    std::memcpy(&g.e1z[first], &e1z, sizeof(V));
+    std::memcpy(&g.e2x[first], &e2x, sizeof(V)), std::memcpy(&g.e2y[first], &e2y, sizeof(V));
+    std::memcpy(&g.e2z[first], &e2z, sizeof(V));
+    const V frame_ok = long_enough ? one : zero;
+    std::memcpy(&out.frame_ok[first], &frame_ok, sizeof(V));
+  }
+}
+
+// length_fast of (x, y) where its square is finite: a square root, where the square is normal as length_fast takes
+// it, and where it is zero or subnormal too small for any threshold that reads it (hypot's answer, below 1e-154,
+// fails them alike). A square that overflows is the caller's to catch.
+template <size_t W>
+[[gnu::always_inline]] inline void lane_length(const typename Wide<W>::V& x, const typename Wide<W>::V& y,
+                                               typename Wide<W>::V& length) {
+  length = x * x + y * y;
+  lane_sqrt<W>(length);
+}
+
+// The blend at the lanes' vertices from the cubes `around` (in their order), frames given.
+template <Averaging averaging, size_t W>
+[[gnu::always_inline]] inline void blend_lanes(const CubeArrays& c, const int64_t* around, size_t count,
+                                               const LaneVertices& g, LaneBlend& out) {
+  using V = typename Wide<W>::V;
+  const V zero = {}, one = zero + 1;
+  for (size_t first = 0; first < kLanes; first += W) {
+    V gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
+    std::memcpy(&gx, &g.gx[first], sizeof(V)), std::memcpy(&gy, &g.gy[first], sizeof(V));
+    std::memcpy(&gz, &g.gz[first], sizeof(V));
+    std::memcpy(&e1x, &g.e1x[first], sizeof(V)), std::memcpy(&e1y, &g.e1y[first], sizeof(V));
+    std::memcpy(&e1z, &g.e1z[first], sizeof(V));
+    std::memcpy(&e2x, &g.e2x[first], sizeof(V)), std::memcpy(&e2y, &g.e2y[first], sizeof(V));
+    std::memcpy(&e2z, &g.e2z[first], sizeof(V));
+    V sx = zero, sy = zero, sz = zero, weight = zero;
+    for (size_t k = 0; k < count; ++k) {
+      const int64_t i = around[k];
+      // Tent weights Π max(0, 1 − |r − g|/side) ((x·y)·z), std::max(0.0, ·)'s choice: +0 for NaN and for −0.
+      V ox = c.rx[i] - gx, oy = c.ry[i] - gy, oz = c.rz[i] - gz;
+      ox = (ox < zero ? -ox : ox) * c.inverse_cell, oy = (oy < zero ? -oy : oy) * c.inverse_cell;
+      oz = (oz < zero ? -oz : oz) * c.inverse_cell;
+      const V tx = one - ox, ty = one - oy, tz = one - oz;
+      const V w = (zero < tx ? tx : zero) * (zero < ty ? ty : zero) * (zero < tz ? tz : zero);
+      weight += w;  // w is +0 where it has no say
+      if constexpr (averaging == Averaging::kPaper) {
+        const auto say = w > zero;
+        sx += say ? w * c.vx[i] : zero, sy += say ? w * c.vy[i] : zero, sz += say ? w * c.vz[i] : zero;
+      } else {
+        const V a = c.vx[i] * e1x + c.vy[i] * e1y + c.vz[i] * e1z;
+        const V b = c.vx[i] * e2x + c.vy[i] * e2y + c.vz[i] * e2z;
+        const V l2 = a * a + b * b;
+        const auto say = (w > zero) & (l2 > 1e-24 * c.length2[i]);
+        const V scale = w * c.length[i] / (l2 * l2);
+        const V p = a * a - b * b, q = 2 * a * b;
+        sx += say ? scale * (p * p - q * q) : zero, sy += say ? scale * (2 * p * q) : zero;
+      }
+    }
+    const auto some = weight > zero;
+    V x, y, z;
+    if constexpr (averaging == Averaging::kPaper) {
+      x = some ? sx / weight : zero, y = some ? sy / weight : zero, z = some ? sz / weight : zero;
+      std::memcpy(&out.mx[first], &zero, sizeof(V)), std::memcpy(&out.my[first], &zero, sizeof(V));
+      std::memcpy(&out.decode_ok[first], &one, sizeof(V));
+    } else {
+      // length · to_space(decode_direction_fast(mean)): two half angles, each a bisector (1 + u.x, u.y) / |·|.
+      const V mx = sx / weight, my = sy / weight;
+      V length, n1, lh, n2;
+      lane_length<W>(mx, my, length);
+      const auto finite_square = mx * mx + my * my <= std::numeric_limits<double>::max();
+      const auto decoded = some & (length > 1e-9);
+      const V ux = mx / length, uy = my / length;
+      const V b1x = one + ux, b1y = uy;
+      lane_length<W>(b1x, b1y, n1);
+      const auto long1 = n1 > 1e-12;
+      const V hx = long1 ? b1x / n1 : zero, hy = long1 ? b1y / n1 : one;
+      lane_length<W>(hx, hy, lh);
+      const V vx = hx / lh, vy = hy / lh;
+      const V b2x = one + vx, b2y = vy;
+      lane_length<W>(b2x, b2y, n2);
+      const auto long2 = n2 > 1e-12;
+      const V dx = long2 ? b2x / n2 : zero, dy = long2 ? b2y / n2 : one;
+      x = decoded ? length * (dx * e1x + dy * e2x) : zero, y = decoded ? length * (dx * e1y + dy * e2y) : zero;
+      z = decoded ? length * (dx * e1z + dy * e2z) : zero;
+      std::memcpy(&out.mx[first], &mx, sizeof(V)), std::memcpy(&out.my[first], &my, sizeof(V));
+      const V decode_ok = some ? (finite_square ? one : zero) : one;
+      std::memcpy(&out.decode_ok[first], &decode_ok, sizeof(V));
+    }
+    std::memcpy(&out.x[first], &x, sizeof(V)), std::memcpy(&out.y[first], &y, sizeof(V));
+    std::memcpy(&out.z[first], &z, sizeof(V));
+  }
+}
+
+void frames_baseline(LaneVertices& g, LaneBlend& out) { frames_lanes<4>(g, out); }
+template <Averaging averaging>
+void blend_baseline(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g,
+                    LaneBlend& out) {
+  blend_lanes<averaging, 4>(c, around, count, g, out);
+}
+#if defined(__x86_64__)
+[[gnu::target("avx512f")]] void frames_avx512(LaneVertices& g, LaneBlend& out) { frames_lanes<8>(g, out); }
+template <Averaging averaging>
+[[gnu::target("avx512f")]] void blend_avx512(const CubeArrays& c, const int64_t* around, size_t count,
+                                             const LaneVertices& g, LaneBlend& out) {
+  blend_lanes<averaging, 8>(c, around, count, g, out);
+}
+[[gnu::target("avx2")]] void frames_avx2(LaneVertices& g, LaneBlend& out) { frames_lanes<4>(g, out); }
+template <Averaging averaging>
+[[gnu::target("avx2")]] void blend_avx2(const CubeArrays& c, const int64_t* around, size_t count,
+                                        const LaneVertices& g, LaneBlend& out) {
+  blend_lanes<averaging, 4>(c, around, count, g, out);
+}
+#endif
+
+// frames_lanes and blend_lanes on the widest vector registers the CPU has.
+void frames_dispatch(LaneVertices& g, LaneBlend& out) {
+#if defined(__x86_64__)
+  if (lane_width() == 8) return frames_avx512(g, out);
+  if (lane_width() == 4) return frames_avx2(g, out);
+#endif
+  frames_baseline(g, out);
+}
+template <Averaging averaging>
+void blend_dispatch(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g,
+                    LaneBlend& out) {
+#if defined(__x86_64__)
+  if (lane_width() == 8) return blend_avx512<averaging>(c, around, count, g, out);
+  if (lane_width() == 4) return blend_avx2<averaging>(c, around, count, g, out);
+#endif
+  blend_baseline<averaging>(c, around, count, g, out);
 }
 
 // Eq. 9 at points of a surface, each with its unit normal (kCross encodes in its tangent plane).
@@ -317,42 +505,70 @@ class SurfaceEq9 {
   std::vector<double> px_, py_, pz_, dx_, dy_, dz_;  // structure of arrays for the inner loop
 };
 
-// Vertices bucketed into cubes of side `cell` (cells sorted by key, each with its vertices).
+// Vertices bucketed into cubes of side `cell` from `origin` (the box's low corner), cubes sorted by (x, y, z), each
+// with its vertices; the occupied cubes of each column (x, y) found by a table, so that a cube is looked up by a short
+// scan (a surface crosses a column in a few cubes). The box spans at most 128 cubes along each axis (the caller's
+// side: at least its longest extent / 127), so the table has at most 128² columns.
 struct CubeCells {
-  std::vector<uint64_t> keys;      // sorted, one per occupied cube
-  std::vector<uint32_t> start;     // keys.size() + 1 offsets into `vertices`
-  std::vector<uint32_t> vertices;  // grouped by cube
+  using Coordinates = std::array<int64_t, 3>;
+  std::vector<uint64_t> keys;           // sorted, one per occupied cube
+  std::vector<uint32_t> start;          // keys.size() + 1 offsets into `vertices`
+  std::vector<uint32_t> vertices;       // grouped by cube
+  std::vector<uint32_t> column_start;   // size[0]·size[1] + 1 offsets into `keys`: column (x, y)'s cubes, by z
+  Coordinates size = {1, 1, 1};         // cubes along each axis
   Point3 origin = Point3::Zero();
   double cell = 1;
 
-  std::array<int64_t, 3> coordinates(const Point3& p) const {
-    std::array<int64_t, 3> c;
+  Coordinates coordinates(const Point3& p) const {
+    Coordinates c;
     for (int a = 0; a < 3; ++a) c[a] = static_cast<int64_t>(std::floor((p[a] - origin[a]) / cell));
     return c;
   }
-  static uint64_t key(const std::array<int64_t, 3>& c) {
-    return (static_cast<uint64_t>(c[0]) << 42) | (static_cast<uint64_t>(c[1]) << 21) | static_cast<uint64_t>(c[2]);
+  // In (x, y, z) order: mixed radix.
+  uint64_t key(const Coordinates& c) const {
+    return (static_cast<uint64_t>(c[0]) * size[1] + static_cast<uint64_t>(c[1])) * size[2] + static_cast<uint64_t>(c[2]);
   }
-  int64_t find(const std::array<int64_t, 3>& c) const {
-    for (int64_t x : c)
-      if (x < 0 || x >= (1 << 21)) return -1;
-    const auto it = std::lower_bound(keys.begin(), keys.end(), key(c));
-    return it != keys.end() && *it == key(c) ? it - keys.begin() : -1;
+  Coordinates coordinates_of(uint64_t key) const {
+    const uint64_t column = key / size[2];
+    return {static_cast<int64_t>(column / size[1]), static_cast<int64_t>(column % size[1]),
+            static_cast<int64_t>(key % size[2])};
+  }
+  int64_t find(const Coordinates& c) const {
+    for (int a = 0; a < 3; ++a)
+      if (c[a] < 0 || c[a] >= size[a]) return -1;
+    const uint64_t k = key(c);
+    const size_t column = static_cast<size_t>(c[0] * size[1] + c[1]);
+    for (uint32_t i = column_start[column]; i < column_start[column + 1] && keys[i] <= k; ++i)
+      if (keys[i] == k) return i;
+    return -1;
   }
 };
 
 CubeCells cube_cells(const std::vector<Point3>& vertices, const std::vector<uint8_t>& used, double cell,
-                     const Point3& origin, int threads) {
+                     const BoundingBox<Point3>& box, int threads) {
   CubeCells cells;
-  cells.origin = origin;
+  cells.origin = box.lo;
   cells.cell = cell;
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
-  for (size_t v = 0; v < vertices.size(); ++v)
-    if (used[v]) keyed.emplace_back(CubeCells::key(cells.coordinates(vertices[v])), static_cast<uint32_t>(v));
+  const CubeCells::Coordinates last = cells.coordinates(box.hi);  // every used vertex's, axis by axis, at most these
+  for (int a = 0; a < 3; ++a) cells.size[a] = last[a] + 1;
+  // (key, vertex) of the used vertices in vertex order: counted, then written, in blocks on the threads.
+  const size_t nv = vertices.size();
+  std::vector<uint32_t> block_first(detail::block_count(nv) + 1, 0);
+  detail::for_each_block(nv, threads, [&](size_t block, size_t begin, size_t end) {
+    block_first[block + 1] = static_cast<uint32_t>(std::count(used.begin() + begin, used.begin() + end, 1));
+  });
+  for (size_t b = 1; b < block_first.size(); ++b) block_first[b] += block_first[b - 1];
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(block_first.back());
+  detail::for_each_block(nv, threads, [&](size_t block, size_t begin, size_t end) {
+    size_t k = block_first[block];
+    for (size_t v = begin; v < end; ++v)
+      if (used[v]) keyed[k++] = {cells.key(cells.coordinates(vertices[v])), static_cast<uint32_t>(v)};
+  });
   // By cube, each cube's vertices in increasing order: keyed is built in vertex order, so the stable sort by cube
   // alone gives the order of sorting the pairs (on the threads).
+  const uint64_t cubes = static_cast<uint64_t>(cells.size[0] * cells.size[1] * cells.size[2]);
   detail::stable_radix_sort(
-      keyed, [](const std::pair<uint64_t, uint32_t>& k) { return k.first; }, 63, threads);
+      keyed, [](const std::pair<uint64_t, uint32_t>& k) { return k.first; }, std::bit_width(cubes), threads);
   for (size_t k = 0; k < keyed.size(); ++k) {
     if (k == 0 || keyed[k].first != keyed[k - 1].first) {
       cells.keys.push_back(keyed[k].first);
@@ -361,6 +577,10 @@ CubeCells cube_cells(const std::vector<Point3>& vertices, const std::vector<uint
     cells.vertices.push_back(keyed[k].second);
   }
   cells.start.push_back(static_cast<uint32_t>(keyed.size()));
+  const size_t columns = static_cast<size_t>(cells.size[0] * cells.size[1]);
+  cells.column_start.assign(columns + 1, 0);
+  for (const uint64_t key : cells.keys) ++cells.column_start[key / cells.size[2] + 1];
+  for (size_t c = 0; c < columns; ++c) cells.column_start[c + 1] += cells.column_start[c];
   return cells;
 }
 
@@ -433,7 +653,7 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   // cube's vector projected onto the vertex's tangent plane and encoded there (kCross).
   const double longest = box.size().maxCoeff();
   const double cell = std::max({2 * mean_edge, longest / 127.0, 1e-300});
-  const CubeCells cells = cube_cells(vertices, used, cell, box.lo, threads);
+  const CubeCells cells = cube_cells(vertices, used, cell, box, threads);
   const size_t nc = cells.keys.size();
   std::vector<uint32_t> representative(nc);
   for (size_t c = 0; c < nc; ++c) {
@@ -451,41 +671,62 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
           nc, [&](size_t c) { return vertices[representative[c]]; },
           [&](size_t c) { return normals[representative[c]]; }, at_cells))
     return cancelled();
-  std::vector<double> at_cells_length(nc), at_cells_length2(nc);
+  // The cubes as the blend reads them (structure of arrays).
+  std::vector<double> cube_data(8 * nc);
+  double* const column = cube_data.data();
   for (size_t c = 0; c < nc; ++c) {
-    at_cells_length2[c] = at_cells[c].squaredNorm();
-    at_cells_length[c] = std::sqrt(at_cells_length2[c]);
+    const Point3& r = vertices[representative[c]];
+    const Point3& value = at_cells[c];
+    column[c] = r.x(), column[nc + c] = r.y(), column[2 * nc + c] = r.z();
+    column[3 * nc + c] = value.x(), column[4 * nc + c] = value.y(), column[5 * nc + c] = value.z();
+    column[6 * nc + c] = value.squaredNorm();
+    column[7 * nc + c] = std::sqrt(column[6 * nc + c]);
   }
-  const double inverse_cell = 1 / cell;
-  // Vertex v's value from the cubes `around` it: tent weights, each cube's vector encoded in v's tangent plane.
-  auto blend = [&](uint32_t v, std::span<const int64_t> around) -> Point3 {
-    const TangentFrame frame = tangent_frame(normals[v]);
-    Point2 encoded = Point2::Zero();
-    Point3 plain = Point3::Zero();
-    double weight_sum = 0;
-    for (const int64_t c : around) {
-      const Point3 offset = (vertices[representative[c]] - vertices[v]).cwiseAbs() * inverse_cell;
-      const double w = std::max(0.0, 1 - offset.x()) * std::max(0.0, 1 - offset.y()) * std::max(0.0, 1 - offset.z());
-      if (!(w > 0)) continue;
-      weight_sum += w;
-      const Point3& value = at_cells[c];
-      if (averaging == Averaging::kPaper) {
-        plain += w * value;
-        continue;
+  const CubeArrays cube_arrays{column,          column + nc,     column + 2 * nc, column + 3 * nc,
+                               column + 4 * nc, column + 5 * nc, column + 7 * nc, column + 6 * nc,
+                               1 / cell};
+  // Vertex v's value from the cubes `around` it: tent weights Π max(0, 1 − |r − v|/side), each cube's vector (its
+  // tangent part in v's frame, squared length l2) as its cross weighted by w·|value| / l2² (one quotient; a part
+  // below 1e-12 of |value|, about normal to v's plane, has no direction there to speak of, and no say); the mean
+  // decoded (decode_direction_fast) and scaled by its length, zero below 1e-9. kPaper: the tent-weighted mean.
+  // kLanes vertices of one cube at a time (blend_lanes); a lane that needs the scalar functions gets them.
+  auto blend_cube = [&](const uint32_t* cube_vertices, size_t n, std::span<const int64_t> around) {
+    for (size_t first = 0; first < n; first += kLanes) {
+      const size_t lanes = std::min(kLanes, n - first);
+      LaneVertices g;
+      for (size_t j = 0; j < kLanes; ++j) {  // the spare lanes repeat the last vertex
+        const uint32_t v = cube_vertices[first + std::min(j, lanes - 1)];
+        g.gx[j] = vertices[v].x(), g.gy[j] = vertices[v].y(), g.gz[j] = vertices[v].z();
+        g.nx[j] = normals[v].x(), g.ny[j] = normals[v].y(), g.nz[j] = normals[v].z();
       }
-      // The cross of the tangent part (squared length l2) weighted by w·|value|: one quotient. A part below 1e-12 of
-      // |value| (a value about normal to v's plane) has no direction there to speak of, and no say.
-      const Point2 in_plane = frame.tangent(value);
-      const double l2 = in_plane.squaredNorm();
-      if (!(l2 > 1e-24 * at_cells_length2[c])) continue;
-      encoded += (w * at_cells_length[c] / (l2 * l2)) * cross_times_length4(in_plane);
+      LaneBlend out;
+      frames_dispatch(g, out);
+      for (size_t j = 0; j < lanes; ++j) {
+        if (out.frame_ok[j] != 0) continue;
+        const TangentFrame frame = tangent_frame(normals[cube_vertices[first + j]]);
+        g.e1x[j] = frame.e1.x(), g.e1y[j] = frame.e1.y(), g.e1z[j] = frame.e1.z();
+        g.e2x[j] = frame.e2.x(), g.e2y[j] = frame.e2.y(), g.e2z[j] = frame.e2.z();
+      }
+      if (averaging == Averaging::kPaper)
+        blend_dispatch<Averaging::kPaper>(cube_arrays, around.data(), around.size(), g, out);
+      else
+        blend_dispatch<Averaging::kCross>(cube_arrays, around.data(), around.size(), g, out);
+      for (size_t j = 0; j < lanes; ++j) {
+        const uint32_t v = cube_vertices[first + j];
+        if (normals[v].squaredNorm() == 0) continue;  // no tangent plane: zero
+        if (out.decode_ok[j] == 0) {
+          TangentFrame frame;
+          frame.is_xy = false;
+          frame.e1 = {g.e1x[j], g.e1y[j], g.e1z[j]}, frame.e2 = {g.e2x[j], g.e2y[j], g.e2z[j]};
+          const Point2 mean(out.mx[j], out.my[j]);
+          const double length = length_fast(mean);
+          values[v] = length > 1e-9 ? Point3(length * frame.to_space(decode_direction_fast(mean, averaging)))
+                                    : Point3(Point3::Zero());
+          continue;
+        }
+        values[v] = {out.x[j], out.y[j], out.z[j]};
+      }
     }
-    if (!(weight_sum > 0)) return Point3::Zero();
-    if (averaging == Averaging::kPaper) return plain / weight_sum;
-    const Point2 mean = encoded / weight_sum;  // decode_direction_fast: zero where |mean| ≤ 1e-9, as here
-    const double length = length_fast(mean);
-    if (!(length > 1e-9)) return Point3::Zero();
-    return length * frame.to_space(decode_direction_fast(mean, averaging));
   };
   // Cube by cube, so that the cubes around a vertex's own are looked up once for all of its vertices.
   std::atomic<bool> stop{false};
@@ -501,17 +742,15 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
           return;
         }
         for (size_t home = begin; home < end; ++home) {
-          const auto at = cells.coordinates(vertices[cells.vertices[cells.start[home]]]);  // the cube's, as its key's
+          const CubeCells::Coordinates at = cells.coordinates_of(cells.keys[home]);
           std::array<int64_t, 27> around;  // the cubes around (and with) `home` that hold vertices, in dz, dy, dx order
           size_t count = 0;
           for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
               for (int dx = -1; dx <= 1; ++dx)
                 if (const int64_t c = cells.find({at[0] + dx, at[1] + dy, at[2] + dz}); c >= 0) around[count++] = c;
-          for (uint32_t k = cells.start[home]; k < cells.start[home + 1]; ++k) {
-            const uint32_t v = cells.vertices[k];
-            if (normals[v].squaredNorm() != 0) values[v] = blend(v, std::span<const int64_t>(around.data(), count));
-          }
+          blend_cube(cells.vertices.data() + cells.start[home], cells.start[home + 1] - cells.start[home],
+                     std::span<const int64_t>(around.data(), count));
         }
       },
       kBlockCubes);
