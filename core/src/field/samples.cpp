@@ -284,11 +284,14 @@ template <size_t W>
     std::memcpy(&nx, &g.nx[first], sizeof(V)), std::memcpy(&ny, &g.ny[first], sizeof(V));
     std::memcpy(&nz, &g.nz[first], sizeof(V));
     const V ax = nx < zero ? -nx : nx, ay = ny < zero ? -ny : ny, az = nz < zero ? -nz : nz;  // std::abs
-    const V alx = (ax > ay) & (ax > az) ? zero : one, aly = one - alx, alz = zero;  // along y where n is nearest x
+    // n nearest x (|n.x| above |n.y| and |n.z|): e1 along y. (One comparison a select: GCC 12 takes two combined, or
+    // nested, lane by lane on AVX-512.)
+    const V other = ax > ay ? az : ax;
+    const V alx = ax > other ? zero : one, aly = one - alx, alz = zero;
     const V d = alx * nx + aly * ny + alz * nz;
     V e1x = alx - d * nx, e1y = aly - d * ny, e1z = alz - d * nz;
     V length2 = e1x * e1x + e1y * e1y + e1z * e1z;
-    const auto long_enough = length2 > 1e-24 * (alx * alx + aly * aly + alz * alz);
+    const auto long_enough = length2 > zero + 1e-24 * (alx * alx + aly * aly + alz * alz);
     lane_sqrt<W>(length2);
     e1x = e1x / length2, e1y = e1y / length2, e1z = e1z / length2;
     const V e2x = ny * e1z - nz * e1y, e2y = nz * e1x - nx * e1z, e2z = nx * e1y - ny * e1x;
@@ -342,7 +345,8 @@ template <Averaging averaging, size_t W>
         const V a = c.vx[i] * e1x + c.vy[i] * e1y + c.vz[i] * e1z;
         const V b = c.vx[i] * e2x + c.vy[i] * e2y + c.vz[i] * e2z;
         const V l2 = a * a + b * b;
-        const auto say = (w > zero) & (l2 > 1e-24 * c.length2[i]);
+        const V l2_where_w = w > zero ? l2 : zero;  // w > 0 and l2 > 1e-24·|value|² (the bound is not negative)
+        const auto say = l2_where_w > zero + 1e-24 * c.length2[i];
         const V scale = w * c.length[i] / (l2 * l2);
         const V p = a * a - b * b, q = 2 * a * b;
         sx += say ? scale * (p * p - q * q) : zero, sy += say ? scale * (2 * p * q) : zero;
@@ -359,23 +363,24 @@ template <Averaging averaging, size_t W>
       const V mx = sx / weight, my = sy / weight;
       V length, n1, lh, n2;
       lane_length<W>(mx, my, length);
-      const auto finite_square = mx * mx + my * my <= std::numeric_limits<double>::max();
-      const auto decoded = some & (length > 1e-9);
+      const V square = mx * mx + my * my, square_where_some = some ? square : zero;
+      const V length_where_some = some ? length : zero;
+      const auto decoded = length_where_some > zero + 1e-9;
       const V ux = mx / length, uy = my / length;
       const V b1x = one + ux, b1y = uy;
       lane_length<W>(b1x, b1y, n1);
-      const auto long1 = n1 > 1e-12;
+      const auto long1 = n1 > zero + 1e-12;
       const V hx = long1 ? b1x / n1 : zero, hy = long1 ? b1y / n1 : one;
       lane_length<W>(hx, hy, lh);
       const V vx = hx / lh, vy = hy / lh;
       const V b2x = one + vx, b2y = vy;
       lane_length<W>(b2x, b2y, n2);
-      const auto long2 = n2 > 1e-12;
+      const auto long2 = n2 > zero + 1e-12;
       const V dx = long2 ? b2x / n2 : zero, dy = long2 ? b2y / n2 : one;
       x = decoded ? length * (dx * e1x + dy * e2x) : zero, y = decoded ? length * (dx * e1y + dy * e2y) : zero;
       z = decoded ? length * (dx * e1z + dy * e2z) : zero;
       std::memcpy(&out.mx[first], &mx, sizeof(V)), std::memcpy(&out.my[first], &my, sizeof(V));
-      const V decode_ok = some ? (finite_square ? one : zero) : one;
+      const V decode_ok = square_where_some <= zero + std::numeric_limits<double>::max() ? one : zero;
       std::memcpy(&out.decode_ok[first], &decode_ok, sizeof(V));
     }
     std::memcpy(&out.x[first], &x, sizeof(V)), std::memcpy(&out.y[first], &y, sizeof(V));
