@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
+#include <map>
 #include <cstdio>
 #include <vector>
 
@@ -167,6 +169,124 @@ TEST(SurfaceSamples, TheCubeBlendGivesTheSameBitsOnAnyThreadCount) {
       for (size_t v = 0; v < one.size(); ++v) ASSERT_EQ(more[v], one[v]) << "vertex " << v << ", threads " << threads;
     }
   }
+}
+
+// The cube blend of samples_at_vertices (large meshes) written with scalars and std::map: cubes of side
+// max(2 × mean edge, longest extent / 127) from the used vertices' box, each cube's representative the vertex nearest
+// the mean of its vertices (the first in vertex order on a tie), eq. 9 exactly there (the exact path's value at that
+// vertex), and at every vertex the cubes around its own in dz, dy, dx order with tent weights, each cube's vector
+// taken in the vertex's tangent_frame as its cross weighted by w·|value| / l2², decoded by decode_direction_fast.
+std::vector<Point3> cube_blend_by_scalars(const TriMesh& mesh, const std::vector<Point3>& exact, Averaging averaging) {
+  const std::vector<Point3>& x = mesh.vertices;
+  const std::vector<Point3> normals = vertex_normals(mesh);
+  double edge_sum = 0;
+  std::vector<bool> used(x.size(), false);
+  BoundingBox<Point3> box;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      edge_sum += (x[t[(k + 1) % 3]] - x[t[k]]).norm();
+      used[t[k]] = true;
+      box.add(x[t[k]]);
+    }
+  }
+  const double mean_edge = edge_sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+  const double cell = std::max({2 * mean_edge, box.size().maxCoeff() / 127.0, 1e-300});
+  using Cube = std::array<int64_t, 3>;
+  auto cube_of = [&](const Point3& p) {
+    Cube c;
+    for (int a = 0; a < 3; ++a) c[a] = static_cast<int64_t>(std::floor((p[a] - box.lo[a]) / cell));
+    return c;
+  };
+  std::map<Cube, std::vector<size_t>> cubes;
+  for (size_t v = 0; v < x.size(); ++v)
+    if (used[v]) cubes[cube_of(x[v])].push_back(v);
+  std::map<Cube, size_t> representative;
+  for (const auto& [cube, members] : cubes) {
+    Point3 mean = Point3::Zero();
+    for (const size_t v : members) mean += x[v];
+    mean /= static_cast<double>(members.size());
+    double best = std::numeric_limits<double>::infinity();
+    for (const size_t v : members) {
+      if ((x[v] - mean).squaredNorm() < best) best = (x[v] - mean).squaredNorm(), representative[cube] = v;
+    }
+  }
+  std::vector<Point3> values(x.size(), Point3::Zero());
+  for (size_t v = 0; v < x.size(); ++v) {
+    if (!used[v] || normals[v].squaredNorm() == 0) continue;
+    const TangentFrame frame = tangent_frame(normals[v]);
+    const Cube home = cube_of(x[v]);
+    Point2 encoded = Point2::Zero();
+    Point3 plain = Point3::Zero();
+    double weight_sum = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = representative.find({home[0] + dx, home[1] + dy, home[2] + dz});
+          if (it == representative.end()) continue;
+          const size_t r = it->second;
+          double w = 1;
+          for (int a = 0; a < 3; ++a) w *= std::max(0.0, 1 - std::abs(x[r][a] - x[v][a]) * (1 / cell));
+          if (!(w > 0)) continue;
+          weight_sum += w;
+          const Point3& value = exact[r];
+          if (averaging == Averaging::kPaper) {
+            plain += w * value;
+            continue;
+          }
+          const double a = value.dot(frame.e1), b = value.dot(frame.e2);
+          const double l2 = a * a + b * b;
+          if (!(l2 > 1e-24 * value.squaredNorm())) continue;
+          const double p = a * a - b * b, q = 2 * a * b;
+          encoded += (w * std::sqrt(value.squaredNorm()) / (l2 * l2)) * Point2(p * p - q * q, 2 * p * q);
+        }
+      }
+    }
+    if (!(weight_sum > 0)) continue;
+    if (averaging == Averaging::kPaper) {
+      values[v] = plain / weight_sum;
+      continue;
+    }
+    const Point2 mean = encoded / weight_sum;
+    const double length = length_fast(mean);
+    if (length > 1e-9) values[v] = length * frame.to_space(decode_direction_fast(mean, averaging));
+  }
+  return values;
+}
+
+TEST(SurfaceSamples, TheCubeBlendGivesTheBitsOfPlainScalarArithmetic) {
+  // The blend runs several vertices of a cube side by side on vector lanes (AVX-512, AVX2 or the baseline): against
+  // the same formula written with scalars, bit for bit, with either averaging, on 1 and 2 threads. A saddle (normals
+  // of every tilt), a cylinder patch about z (normals nearest x: the frame's other axis), a sphere cap and a sheet
+  // bent 90°, each with a vertex of no triangle (zero).
+  std::vector<std::pair<std::string, Surface>> surfaces = testing::curved_surfaces();
+  Surface big_saddle = testing::perturbed_grid(70, 60, 0.2, 9);  // cubes of about 2 edges, some of a vertex or two
+  for (Point3& p : big_saddle.vertices) p.z() = 0.01 * (p.x() * p.x() - 0.7 * p.y() * p.y());
+  surfaces.emplace_back("big saddle", big_saddle);
+  surfaces.emplace_back("cylinder about z", testing::cylinder_patch(40, 12, 5, 3.0, 6));
+  size_t compared = 0;
+  for (auto& [name, surface] : surfaces) {
+    surface.vertices.emplace_back(0.25, 0.5, 0.75);  // used by no triangle
+    std::vector<Point3> points, directions;
+    surface_boundary_samples(surface, build_adjacency(surface), 30, points, directions);
+    ASSERT_FALSE(points.empty()) << name;
+    for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+      std::vector<Point3> exact;
+      ASSERT_TRUE(
+          samples_at_vertices(surface, points, directions, averaging, exact, {}, 1, size_t{1} << 30).is_ok());
+      const std::vector<Point3> expected = cube_blend_by_scalars(surface, exact, averaging);
+      for (const int threads : {1, 2}) {
+        std::vector<Point3> blended;
+        ASSERT_TRUE(samples_at_vertices(surface, points, directions, averaging, blended, {}, threads, 0).is_ok());
+        ASSERT_EQ(blended.size(), expected.size());
+        for (size_t v = 0; v < blended.size(); ++v) {
+          ASSERT_EQ(blended[v], expected[v]) << name << ", vertex " << v << ", threads " << threads;
+          compared += blended[v] != Point3::Zero();
+        }
+        EXPECT_EQ(blended.back(), Point3::Zero()) << name << ": the vertex of no triangle";
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000u);  // nonzero values compared
 }
 
 TEST(SurfaceSamples, EachVertexGetsTheSameBitsWhateverItsNumber) {

@@ -598,24 +598,27 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   const std::vector<std::array<Index, 3>>& triangles = mesh.triangles;
   const size_t nv = vertices.size();
   values.assign(nv, Point3::Zero());
-  const std::vector<Point3> normals = vertex_normals(mesh);
-  // The sides' lengths (the square roots) on the threads; their sum, in the triangles' order as before, here.
-  std::vector<double> side_length(3 * triangles.size());
-  detail::for_each_block(triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t)
-      for (int k = 0; k < 3; ++k)
-        side_length[3 * t + k] = (vertices[triangles[t][(k + 1) % 3]] - vertices[triangles[t][k]]).norm();
-  });
+  // Two tasks, side by side on two threads: the mean edge's sum (the sides' lengths, summed in the triangles' order:
+  // a chain of dependent additions), and the vertex normals with the used vertices and their box.
+  std::vector<Point3> normals;
   std::vector<uint8_t> used(nv, 0);
   double edge_sum = 0;
   BoundingBox<Point3> box;
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      edge_sum += side_length[3 * t + k];
-      used[triangles[t][k]] = 1;
-      box.add(vertices[triangles[t][k]]);
-    }
-  }
+  detail::for_each_block(
+      2, threads,
+      [&](size_t task, size_t, size_t) {
+        if (task == 0) {
+          for (const auto& tri : triangles)
+            for (int k = 0; k < 3; ++k) edge_sum += (vertices[tri[(k + 1) % 3]] - vertices[tri[k]]).norm();
+          return;
+        }
+        normals = vertex_normals(mesh);
+        for (const auto& tri : triangles)
+          for (const Index v : tri) used[v] = 1;
+        for (size_t v = 0; v < nv; ++v)
+          if (used[v]) box.add(vertices[v]);
+      },
+      1);
   const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * static_cast<double>(triangles.size()));
   const SurfaceEq9 eq9(points, directions, averaging, mean_edge);
   const size_t used_count = static_cast<size_t>(std::count(used.begin(), used.end(), 1));
@@ -661,16 +664,18 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   const CubeCells cells = cube_cells(vertices, used, cell, box, threads);
   const size_t nc = cells.keys.size();
   std::vector<uint32_t> representative(nc);
-  for (size_t c = 0; c < nc; ++c) {
-    Point3 mean = Point3::Zero();
-    for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) mean += vertices[cells.vertices[k]];
-    mean /= static_cast<double>(cells.start[c + 1] - cells.start[c]);
-    double best = std::numeric_limits<double>::infinity();
-    for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
-      const double d2 = (vertices[cells.vertices[k]] - mean).squaredNorm();
-      if (d2 < best) best = d2, representative[c] = cells.vertices[k];
+  detail::for_each_block(nc, threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      Point3 mean = Point3::Zero();
+      for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) mean += vertices[cells.vertices[k]];
+      mean /= static_cast<double>(cells.start[c + 1] - cells.start[c]);
+      double best = std::numeric_limits<double>::infinity();
+      for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
+        const double d2 = (vertices[cells.vertices[k]] - mean).squaredNorm();
+        if (d2 < best) best = d2, representative[c] = cells.vertices[k];
+      }
     }
-  }
+  }, 4096);
   std::vector<Point3> at_cells;
   if (!evaluate(
           nc, [&](size_t c) { return vertices[representative[c]]; },
