@@ -10,6 +10,7 @@
 #include <string>
 
 #include "grid_cell.hpp"
+#include "lanes.hpp"
 #include "parallel.hpp"
 #include "quadify/surface.hpp"
 #include "radix_sort.hpp"
@@ -129,15 +130,12 @@ void check_samples(const FieldSamples& samples, FaultList& faults) {
 
 namespace {
 
-// ---------------------------------------------------------------------------------------------------------------
-// Eq. 9's inner loop: kLanes points of a surface against every sample, on the widest vector registers the CPU has.
-// The loop is written once (eq9_sums) and compiled three times: for AVX-512, for AVX2 and for the x86-64 baseline.
-// None of them fuses a multiply and an add (this file is compiled with -ffp-contract=off: AVX-512 has fused
-// multiply-adds), and every operation is IEEE-rounded lane by lane in the samples' order, so that each point's sums
-// are the same bits on every CPU and lane width.
+using namespace field_lanes;
 
-constexpr size_t kLanes = 8;
-using LaneValues = std::array<double, kLanes>;
+// ---------------------------------------------------------------------------------------------------------------
+// Eq. 9's inner loop: kLanes points of a surface against every sample, on the widest vector registers the CPU has
+// (lanes.hpp: written once, compiled for each width, every operation IEEE-rounded lane by lane in the samples'
+// order), so that each point's sums are the same bits on every CPU and lane width.
 
 // The samples as the loop reads them (structure of arrays: unit directions) and eq. 9's constants.
 struct SampleArrays {
@@ -153,21 +151,6 @@ struct LanePoints {
 struct LaneSums {
   LaneValues x, y, z, weight, min_dist2;
 };
-
-template <size_t W>
-struct Wide {
-  typedef double V __attribute__((vector_size(8 * W)));
-};
-
-// The vector width eq9_sums_dispatch and blend_dispatch run (8, 4, or 0 for the baseline's code).
-int lane_width() {
-#if defined(__x86_64__)
-  static const int width = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
-  return width;
-#else
-  return 0;
-#endif
-}
 
 // Eq. 9's sums at each lane's point (in its frame); with `coincident_only`, the samples on it alone, each of weight
 // 1. Weights 1/r² in units of the mean edge length squared (unit2), so that no mesh scale under- or overflows them.
@@ -268,11 +251,6 @@ struct LaneBlend {
   LaneValues x, y, z, mx, my, frame_ok, decode_ok;
 };
 
-template <size_t W>
-[[gnu::always_inline]] inline void lane_sqrt(typename Wide<W>::V& v) {
-  for (size_t j = 0; j < W; ++j) v[j] = std::sqrt(v[j]);  // one vector instruction (-fno-math-errno)
-}
-
 // tangent_frame of the lanes' normals (frame_of_plane with `along` the x or y axis: its dot products as Eigen sums
 // them, ((a·b)x + (a·b)y) + (a·b)z). Stops where a lane's e1 is too short (frame_of_plane's other branch).
 template <size_t W>
@@ -302,16 +280,6 @@ template <size_t W>
     const V frame_ok = long_enough ? one : zero;
     std::memcpy(&out.frame_ok[first], &frame_ok, sizeof(V));
   }
-}
-
-// length_fast of (x, y) where its square is finite: a square root, where the square is normal as length_fast takes
-// it, and where it is zero or subnormal too small for any threshold that reads it (hypot's answer, below 1e-154,
-// fails them alike). A square that overflows is the caller's to catch.
-template <size_t W>
-[[gnu::always_inline]] inline void lane_length(const typename Wide<W>::V& x, const typename Wide<W>::V& y,
-                                               typename Wide<W>::V& length) {
-  length = x * x + y * y;
-  lane_sqrt<W>(length);
 }
 
 // The blend at the lanes' vertices from the cubes `around` (in their order), frames given.
@@ -359,24 +327,13 @@ template <Averaging averaging, size_t W>
       std::memcpy(&out.mx[first], &zero, sizeof(V)), std::memcpy(&out.my[first], &zero, sizeof(V));
       std::memcpy(&out.decode_ok[first], &one, sizeof(V));
     } else {
-      // length · to_space(decode_direction_fast(mean)): two half angles, each a bisector (1 + u.x, u.y) / |·|.
+      // length · to_space(decode_direction_fast(mean)).
       const V mx = sx / weight, my = sy / weight;
-      V length, n1, lh, n2;
-      lane_length<W>(mx, my, length);
+      V length, dx, dy;
+      decode_cross_lanes<W>(mx, my, length, dx, dy);
       const V square = mx * mx + my * my, square_where_some = some ? square : zero;
       const V length_where_some = some ? length : zero;
       const auto decoded = length_where_some > zero + 1e-9;
-      const V ux = mx / length, uy = my / length;
-      const V b1x = one + ux, b1y = uy;
-      lane_length<W>(b1x, b1y, n1);
-      const auto long1 = n1 > zero + 1e-12;
-      const V hx = long1 ? b1x / n1 : zero, hy = long1 ? b1y / n1 : one;
-      lane_length<W>(hx, hy, lh);
-      const V vx = hx / lh, vy = hy / lh;
-      const V b2x = one + vx, b2y = vy;
-      lane_length<W>(b2x, b2y, n2);
-      const auto long2 = n2 > zero + 1e-12;
-      const V dx = long2 ? b2x / n2 : zero, dy = long2 ? b2y / n2 : one;
       x = decoded ? length * (dx * e1x + dy * e2x) : zero, y = decoded ? length * (dx * e1y + dy * e2y) : zero;
       z = decoded ? length * (dx * e1z + dy * e2z) : zero;
       std::memcpy(&out.mx[first], &mx, sizeof(V)), std::memcpy(&out.my[first], &my, sizeof(V));
