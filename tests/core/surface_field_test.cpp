@@ -5,9 +5,10 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
-#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -15,6 +16,7 @@
 #include "quadify/field/grid.hpp"
 #include "quadify/field/harmonic.hpp"
 #include "quadify/field/samples.hpp"
+#include "quadify/field/surface_field.hpp"
 #include "quadify/field/surface_harmonic.hpp"
 #include "quadify/mesh_io.hpp"
 #include "quadify/surface.hpp"
@@ -271,8 +273,7 @@ TEST(SurfaceSamples, TheCubeBlendGivesTheBitsOfPlainScalarArithmetic) {
     ASSERT_FALSE(points.empty()) << name;
     for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
       std::vector<Point3> exact;
-      ASSERT_TRUE(
-          samples_at_vertices(surface, points, directions, averaging, exact, {}, 1, size_t{1} << 30).is_ok());
+      ASSERT_TRUE(samples_at_vertices(surface, points, directions, averaging, exact, {}, 1, size_t{1} << 30).is_ok());
       const std::vector<Point3> expected = cube_blend_by_scalars(surface, exact, averaging);
       for (const int threads : {1, 2}) {
         std::vector<Point3> blended;
@@ -405,6 +406,67 @@ TEST(SurfaceSamples, CubeBlendForLargeMeshesIsAsCloseToEq9AsThePlanarGrid) {
     RecordProperty(std::string(name) + "_grid_gap_deg", std::to_string(grid_gap));
     std::printf("%s: mean gap to eq. 9 at the vertices: blend %.3f°, planar grid %.3f°\n", name, blend_gap, grid_gap);
   }
+}
+
+TEST(SurfaceFieldView, AFieldPerTriangleReadsTheBitsOfTheScalarFunctions) {
+  // FieldView decodes a field per triangle once, several triangles side by side on vector lanes: each triangle's
+  // direction and frame normal must be those of surface_direction and triangle_frame, bit for bit, on 1 and 2 threads.
+  // Surfaces of every tilt (the four curved ones, a planar grid at one z, which takes the plane's own frame), and
+  // values of every kind: one direction for all, random vectors, vectors normal to their triangle, zero, tiny and
+  // huge ones; and a degenerate triangle.
+  std::vector<std::pair<std::string, Surface>> surfaces = testing::curved_surfaces();
+  surfaces.emplace_back("planar grid", testing::perturbed_grid(9, 7, 0.2, 4));
+  Surface degenerate = testing::cylinder_patch(6, 3, 2, 1.5, 2);
+  degenerate.triangles.push_back({0, 0, 1});
+  surfaces.emplace_back("with a degenerate triangle", degenerate);
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  size_t compared = 0;
+  for (const auto& [name, surface] : surfaces) {
+    const size_t nt = surface.triangles.size();
+    const std::vector<Point3> normals = triangle_normals(surface);
+    std::vector<std::vector<Point3>> value_sets = {std::vector<Point3>(nt, Point3(0.8, 0.5, -0.3))};
+    std::vector<Point3> mixed(nt);
+    for (size_t t = 0; t < nt; ++t) {
+      const Point3 r(unit(random), unit(random), unit(random));
+      switch (t % 6) {
+        case 0:
+          mixed[t] = normals[t];
+          break;  // no tangent part
+        case 1:
+          mixed[t] = Point3::Zero();
+          break;
+        case 2:
+          mixed[t] = 1e-200 * r;
+          break;
+        case 3:
+          mixed[t] = 1e200 * r;
+          break;
+        default:
+          mixed[t] = r;
+      }
+    }
+    value_sets.push_back(mixed);
+    for (const std::vector<Point3>& values : value_sets) {
+      const MeshField field = SurfaceField{SurfaceField::At::kTriangle, Averaging::kCross, values, {}};
+      const SurfaceField& surface_field = std::get<SurfaceField>(field);
+      for (const int threads : {1, 2}) {
+        const FieldView view(field, surface, threads);
+        for (size_t t = 0; t < nt; ++t) {
+          const auto& tri = surface.triangles[t];
+          const TangentFrame frame =
+              triangle_frame(surface.vertices[tri[0]], surface.vertices[tri[1]], surface.vertices[tri[2]]);
+          FieldView::Read read;
+          view.begin_read(t, surface.vertices[tri[0]], read);
+          const Point3 expected = surface_direction(surface_field, surface, t, frame, {});
+          ASSERT_EQ(read.direction, expected) << name << ", triangle " << t << ", threads " << threads;
+          ASSERT_EQ(read.normal, frame.n) << name << ", triangle " << t << ", threads " << threads;
+          compared += expected != Point3::Zero();
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 5000u);
 }
 
 // ---------------------------------------------------------------------------------------------------------------

@@ -1,8 +1,8 @@
 #include "quadify/field/samples.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -347,8 +347,7 @@ template <Averaging averaging, size_t W>
 
 void frames_baseline(LaneVertices& g, LaneBlend& out) { frames_lanes<4>(g, out); }
 template <Averaging averaging>
-void blend_baseline(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g,
-                    LaneBlend& out) {
+void blend_baseline(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g, LaneBlend& out) {
   blend_lanes<averaging, 4>(c, around, count, g, out);
 }
 #if defined(__x86_64__)
@@ -360,8 +359,8 @@ template <Averaging averaging>
 }
 [[gnu::target("avx2")]] void frames_avx2(LaneVertices& g, LaneBlend& out) { frames_lanes<4>(g, out); }
 template <Averaging averaging>
-[[gnu::target("avx2")]] void blend_avx2(const CubeArrays& c, const int64_t* around, size_t count,
-                                        const LaneVertices& g, LaneBlend& out) {
+[[gnu::target("avx2")]] void blend_avx2(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g,
+                                        LaneBlend& out) {
   blend_lanes<averaging, 4>(c, around, count, g, out);
 }
 #endif
@@ -375,8 +374,7 @@ void frames_dispatch(LaneVertices& g, LaneBlend& out) {
   frames_baseline(g, out);
 }
 template <Averaging averaging>
-void blend_dispatch(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g,
-                    LaneBlend& out) {
+void blend_dispatch(const CubeArrays& c, const int64_t* around, size_t count, const LaneVertices& g, LaneBlend& out) {
 #if defined(__x86_64__)
   if (lane_width() == 8) return blend_avx512<averaging>(c, around, count, g, out);
   if (lane_width() == 4) return blend_avx2<averaging>(c, around, count, g, out);
@@ -473,11 +471,11 @@ class SurfaceEq9 {
 // side: at least its longest extent / 127), so the table has at most 128² columns.
 struct CubeCells {
   using Coordinates = std::array<int64_t, 3>;
-  std::vector<uint64_t> keys;           // sorted, one per occupied cube
-  std::vector<uint32_t> start;          // keys.size() + 1 offsets into `vertices`
-  std::vector<uint32_t> vertices;       // grouped by cube
-  std::vector<uint32_t> column_start;   // size[0]·size[1] + 1 offsets into `keys`: column (x, y)'s cubes, by z
-  Coordinates size = {1, 1, 1};         // cubes along each axis
+  std::vector<uint64_t> keys;          // sorted, one per occupied cube
+  std::vector<uint32_t> start;         // keys.size() + 1 offsets into `vertices`
+  std::vector<uint32_t> vertices;      // grouped by cube
+  std::vector<uint32_t> column_start;  // size[0]·size[1] + 1 offsets into `keys`: column (x, y)'s cubes, by z
+  Coordinates size = {1, 1, 1};        // cubes along each axis
   Point3 origin = Point3::Zero();
   double cell = 1;
 
@@ -488,7 +486,8 @@ struct CubeCells {
   }
   // In (x, y, z) order: mixed radix.
   uint64_t key(const Coordinates& c) const {
-    return (static_cast<uint64_t>(c[0]) * size[1] + static_cast<uint64_t>(c[1])) * size[2] + static_cast<uint64_t>(c[2]);
+    return (static_cast<uint64_t>(c[0]) * size[1] + static_cast<uint64_t>(c[1])) * size[2] +
+           static_cast<uint64_t>(c[2]);
   }
   Coordinates coordinates_of(uint64_t key) const {
     const uint64_t column = key / size[2];
@@ -621,18 +620,21 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
   const CubeCells cells = cube_cells(vertices, used, cell, box, threads);
   const size_t nc = cells.keys.size();
   std::vector<uint32_t> representative(nc);
-  detail::for_each_block(nc, threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t c = begin; c < end; ++c) {
-      Point3 mean = Point3::Zero();
-      for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) mean += vertices[cells.vertices[k]];
-      mean /= static_cast<double>(cells.start[c + 1] - cells.start[c]);
-      double best = std::numeric_limits<double>::infinity();
-      for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
-        const double d2 = (vertices[cells.vertices[k]] - mean).squaredNorm();
-        if (d2 < best) best = d2, representative[c] = cells.vertices[k];
-      }
-    }
-  }, 4096);
+  detail::for_each_block(
+      nc, threads,
+      [&](size_t, size_t begin, size_t end) {
+        for (size_t c = begin; c < end; ++c) {
+          Point3 mean = Point3::Zero();
+          for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) mean += vertices[cells.vertices[k]];
+          mean /= static_cast<double>(cells.start[c + 1] - cells.start[c]);
+          double best = std::numeric_limits<double>::infinity();
+          for (uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
+            const double d2 = (vertices[cells.vertices[k]] - mean).squaredNorm();
+            if (d2 < best) best = d2, representative[c] = cells.vertices[k];
+          }
+        }
+      },
+      4096);
   std::vector<Point3> at_cells;
   if (!evaluate(
           nc, [&](size_t c) { return vertices[representative[c]]; },
@@ -649,9 +651,8 @@ Status samples_at_vertices(const TriMesh& mesh, const std::vector<Point3>& point
     column[6 * nc + c] = value.squaredNorm();
     column[7 * nc + c] = std::sqrt(column[6 * nc + c]);
   }
-  const CubeArrays cube_arrays{column,          column + nc,     column + 2 * nc, column + 3 * nc,
-                               column + 4 * nc, column + 5 * nc, column + 7 * nc, column + 6 * nc,
-                               1 / cell};
+  const CubeArrays cube_arrays{column,          column + nc,     column + 2 * nc, column + 3 * nc, column + 4 * nc,
+                               column + 5 * nc, column + 7 * nc, column + 6 * nc, 1 / cell};
   // Vertex v's value from the cubes `around` it: tent weights Π max(0, 1 − |r − v|/side), each cube's vector (its
   // tangent part in v's frame, squared length l2) as its cross weighted by w·|value| / l2² (one quotient; a part
   // below 1e-12 of |value|, about normal to v's plane, has no direction there to speak of, and no say); the mean
