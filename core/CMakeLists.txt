@@ -51,8 +51,7 @@ set_target_properties(quadify_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The exact predicates' expansion arithmetic needs every product and sum rounded on its own (no fused multiply-add).
 set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # So do the field's loops on vector lanes (src/field/lanes.hpp: eq. 9 on a surface, the cube blend, a field per
-# triangle), compiled for AVX-512 (whose instructions include fused
-# multiply-adds) beside AVX2 and the baseline: the same bits on each. Without errno (which nothing reads), a square
-# root on vector lanes is one instruction.
+# triangle), compiled for AVX-512 (whose instructions include fused multiply-adds) beside AVX2 and the baseline: the
+# same bits on each. Without errno (which nothing reads), a square root on vector lanes is one instruction.
 set_source_files_properties(src/field/samples.cpp src/field/surface_field.cpp PROPERTIES COMPILE_OPTIONS
                                                                                  "-ffp-contract=off;-fno-math-errno")
