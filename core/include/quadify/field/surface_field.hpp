@@ -35,7 +35,8 @@ Point3 surface_direction(const SurfaceField& field, const TriMesh& mesh, size_t 
 using MeshField = std::variant<DirectionField, SurfaceField>;
 
 // How the stages read a MeshField: by triangle and point. A view: the field and the mesh must outlive it. A field
-// per triangle is decoded once here (on `threads` threads), its direction on each triangle kept.
+// per triangle is decoded once here (on `threads` threads and vector lanes: the same bits), its direction on each
+// triangle kept.
 class FieldView {
  public:
   FieldView(const DirectionField& planar) : grid_(&planar), in_plane_(true) {}  // NOLINT: a grid is a view of itself
