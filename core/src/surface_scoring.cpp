@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "field/lanes.hpp"
+
 // Every function with vector arguments is internal and inlined: no ABI to keep.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
@@ -12,21 +14,19 @@ namespace quadify::detail {
 namespace {
 
 // ---------------------------------------------------------------------------------------------------------------
-// Lanes: W doubles side by side (GCC's vector extensions), each lane the arithmetic of one read in the order the
-// scalar steps take it (Eigen's dot products and squared norms sum x, y, z left to right; its cross is the textbook
-// formula; this file is compiled without fused multiply-adds), so that a lane's bits are that read's.
+// Lanes: W doubles side by side (field/lanes.hpp's), each lane the arithmetic of one candidate in the order the scalar
+// steps take it (Eigen's dot products and squared norms sum x, y, z left to right; its cross is the textbook formula;
+// this file is compiled without fused multiply-adds), so that a lane's bits are that candidate's.
 
 template <size_t W>
 struct Lanes {
-  typedef double V __attribute__((vector_size(8 * W)));
+  using V = typename field_lanes::Wide<W>::V;
   typedef int64_t M __attribute__((vector_size(8 * W)));  // a comparison's lanes: −1 true, 0 false
 };
 
-// A root on every lane: vectorised (vsqrtpd) in the functions below compiled for AVX2, since this file does not ask
-// sqrt to set errno.
 template <typename V>
-[[gnu::always_inline]] inline V lane_sqrt(V v) {
-  for (size_t i = 0; i < sizeof(V) / sizeof(double); ++i) v[i] = __builtin_sqrt(v[i]);
+[[gnu::always_inline]] inline V lane_sqrt(V v) {  // field_lanes::lane_sqrt, by value
+  field_lanes::lane_sqrt<sizeof(V) / sizeof(double)>(v);
   return v;
 }
 
@@ -143,26 +143,11 @@ template <size_t W>
       value_x = value_x + l[k] * ((pu * pu - pv * pv) / t4);
       value_y = value_y + l[k] * ((2.0 * pu * pv) / t4);
     }
-    // decode_direction_fast: |value| (length_fast's root), then two half angles (half_angle), each bisector's length
-    // by its root.
-    const V value2 = value_x * value_x + value_y * value_y;
-    ok &= is_normal_square<V, M>(value2);
-    const V value_length = lane_sqrt(value2);
-    ok &= value_length > zero + 1e-9;
-    V hx = value_x, hy = value_y, h_length = value_length;
-    for (int half = 0; half < 2; ++half) {
-      const V bx = one + hx / h_length, by = hy / h_length;
-      const V b2 = bx * bx + by * by;
-      ok &= is_normal_square<V, M>(b2);
-      const V b_length = lane_sqrt(b2);
-      ok &= b_length > zero + 1e-12;
-      hx = bx / b_length, hy = by / b_length;
-      if (half == 0) {
-        const V h2 = hx * hx + hy * hy;
-        ok &= is_normal_square<V, M>(h2);
-        h_length = lane_sqrt(h2);
-      }
-    }
+    // decode_direction_fast: where |value|² is a normal double (length_fast's root) and |value| above 1e-9, its two
+    // half angles.
+    V value_length, hx, hy;
+    field_lanes::decode_cross_lanes<W>(value_x, value_y, value_length, hx, hy);
+    ok &= is_normal_square<V, M>(value_x * value_x + value_y * value_y) & (value_length > zero + 1e-9);
     ok &= hx * hx + hy * hy > zero;  // decoded_in: a nonzero direction is put in space
     store<W>(r.dx, first, hx * e1.x + hy * e2.x), store<W>(r.dy, first, hx * e1.y + hy * e2.y);
     store<W>(r.dz, first, hx * e1.z + hy * e2.z);
