@@ -35,9 +35,17 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
       }
     }
   };
-  // Sides per (face block, vertex range); then where each face block writes each range's sides, range by range.
+  // Sides per (face block, vertex range); then where each face block writes each range's sides, range by range. With
+  // one range (a small mesh), a block's sides are its faces' and go in face order: counted and written without a
+  // counter in memory per side (each increment of one waits for the last).
   std::vector<uint32_t> at(face_blocks * ranges, 0);
   detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
+    if (ranges == 1) {
+      uint32_t count = 0;
+      for (size_t f = begin; f < end; ++f) count += static_cast<uint32_t>(side_count(f));
+      at[b] = count;
+      return;
+    }
     for_each_side(begin, end, [&](const Side& s) { ++at[b * ranges + s.lo / kVertexRange]; });
   });
   std::vector<uint32_t> range_start(ranges + 1, 0);
@@ -49,6 +57,11 @@ EdgeTopology match_sides(size_t vertex_count, size_t face_count, SideCount side_
   // Every side is written below: left uninitialised (a vector would clear them all first, on one thread).
   const std::unique_ptr<Side[]> sides = std::make_unique_for_overwrite<Side[]>(range_start[ranges]);
   detail::for_each_block(face_count, threads, [&](size_t b, size_t begin, size_t end) {
+    if (ranges == 1) {
+      uint32_t next = at[b];
+      for_each_side(begin, end, [&](const Side& s) { sides[next++] = s; });
+      return;
+    }
     for_each_side(begin, end, [&](const Side& s) { sides[at[b * ranges + s.lo / kVertexRange]++] = s; });
   });
   detail::release(at);
@@ -148,7 +161,8 @@ TriAdjacency build_adjacency(const TriMesh& mesh, int threads) {
         const auto e = static_cast<size_t>(adj.topology.edge_of(t, k));
         const auto& faces = adj.topology.edge_faces[e];
         const bool manifold = adj.topology.edge_face_count[e] == 2;
-        adj.neighbor[t][k] = !manifold ? kNone : (faces[0] == static_cast<int32_t>(t) ? faces[1] : faces[0]);
+        // One of the two faces is t: the other is what is left of their xor (no branch on which one it is).
+        adj.neighbor[t][k] = manifold ? faces[0] ^ faces[1] ^ static_cast<int32_t>(t) : kNone;
       }
     }
   });

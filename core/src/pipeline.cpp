@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "parallel.hpp"
+#include "pipeline_numbering.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/option_names.hpp"
 #include "quadify/pairing_strategy.hpp"
@@ -150,7 +151,7 @@ Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, cons
 
 // `planar_field`: a field of the plane already built for this domain (a retriangulation's first pass), read by point
 // instead of building the options' field again; null: built here.
-ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control,
+ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control, detail::Numbering numbering,
                   const DirectionField* planar_field = nullptr) {
   ConvertResult result;
   StageClock clock(result);
@@ -161,11 +162,15 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 
   FaultList option_faults;
   check_options(options, option_faults);
-  // A planar mesh runs every stage in spatial order (spatial_order.hpp) and is put back in the input's numbering
-  // at the end: the same result, with neighbours close in memory. (A surface runs in the input's numbering, and so
-  // does an attached field, whose values the stages read by the input's vertex and triangle indices.)
-  const bool ordered = detail::can_order(input, options.threads) && is_planar(input.vertices) &&
-                       options.field.source != FieldSource::kAttached;
+  // A planar mesh of many triangles runs every stage in spatial order (spatial_order.hpp) and is put back in the
+  // input's numbering at the end: the same result, with neighbours close in memory (pipeline_numbering.hpp). (A
+  // surface runs in the input's numbering, and so does an attached field, whose values the stages read by the
+  // input's vertex and triangle indices.)
+  const bool ordered =
+      numbering != detail::Numbering::kInput &&
+      (numbering == detail::Numbering::kSpatial || input.triangles.size() >= detail::kMinTrianglesInSpatialOrder) &&
+      detail::can_order(input, options.threads) && is_planar(input.vertices) &&
+      options.field.source != FieldSource::kAttached;
   detail::SpatialOrder order;
   TriMesh renumbered_mesh;
   if (ordered) {
@@ -324,7 +329,8 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
 // Issue 13's kRemesh: validates the input and builds its field, remeshes it, and converts the result as an input of
 // its own; the result carries the triangulation that was converted, both passes' times and the input's warnings.
 // (kFlip is a stage of run().)
-ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const RunControl& control) {
+ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const RunControl& control,
+                           detail::Numbering numbering) {
   ConvertResult first;
   StageClock clock(first);
   auto stop = [&](Status status) { return clock.stop(std::move(status)); };
@@ -361,7 +367,7 @@ ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const R
 
   ConvertOptions rest = options;
   rest.retriangulate = Retriangulation::kNone;
-  ConvertResult result = run(std::move(second_input), rest, control, planar_field);
+  ConvertResult result = run(std::move(second_input), rest, control, numbering, planar_field);
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,
@@ -449,9 +455,15 @@ void check_options(const ConvertOptions& options, FaultList& faults) {
 }
 
 ConvertResult convert(TriMesh mesh, const ConvertOptions& options, const RunControl& control) {
+  return detail::convert_numbered(std::move(mesh), options, control, detail::Numbering::kBySize);
+}
+
+ConvertResult detail::convert_numbered(TriMesh mesh, const ConvertOptions& options, const RunControl& control,
+                                       Numbering numbering) {
   try {
-    if (options.retriangulate == Retriangulation::kRemesh) return run_remeshed(std::move(mesh), options, control);
-    return run(std::move(mesh), options, control);
+    if (options.retriangulate == Retriangulation::kRemesh)
+      return run_remeshed(std::move(mesh), options, control, numbering);
+    return run(std::move(mesh), options, control, numbering);
   } catch (const std::bad_alloc&) {
     ConvertResult result;
     result.status = {StatusCode::kResourceExhausted, "out of memory while converting"};

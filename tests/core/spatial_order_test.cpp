@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "pipeline_numbering.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/pipeline.hpp"
 #include "quadify/validation.hpp"
@@ -175,6 +176,69 @@ TEST(SpatialOrder, ShuffledMeshGivesTheSameResultInItsOwnNumberingForEveryPairin
   }
 }
 
+// convert() runs a mesh of fewer than kMinTrianglesInSpatialOrder triangles in its own numbering, a larger one in
+// spatial order: either gives the other's result, bit for bit (elements, their sources, regions and tagged edges, the
+// vertices, every metric and warning), for every pairing, with and without the all-quad split and smoothing, on the
+// fixtures, a structured grid (rows of equal scores: the tie order decides the pairs) and shuffled copies of them
+// (numbered in no spatial order, as gmsh numbers its meshes).
+TEST(SpatialOrder, InputAndSpatialNumberingGiveTheSameResultBitForBit) {
+  std::vector<testing::NamedMesh> meshes = fixtures();
+  meshes.push_back({"structured_24x24", testing::structured_grid(24, 24)});
+  size_t compared = 0;
+  for (const auto& [name, fixture] : meshes) {
+    for (const uint32_t seed : {0u, 5u}) {
+      const TriMesh mesh = seed == 0 ? fixture : shuffled(fixture, seed).mesh;
+      ASSERT_LT(mesh.triangles.size(), detail::kMinTrianglesInSpatialOrder) << name << ": convert() would order it";
+      for (const PairingStrategy pairing :
+           {PairingStrategy::kGreedy, PairingStrategy::kRepair, PairingStrategy::kOptimal}) {
+        for (const bool post_processed : {false, true}) {
+          const std::string what = name + " seed " + std::to_string(seed) + " pairing " +
+                                   std::to_string(static_cast<int>(pairing)) + (post_processed ? " all-quad" : "");
+          ConvertOptions options;
+          options.pairing = pairing;
+          options.field.grid = testing::uniform_grid(30);
+          options.all_quad = post_processed;
+          options.smoothing_iterations = post_processed ? 3 : 0;
+          const ConvertResult own = detail::convert_numbered(mesh, options, {}, detail::Numbering::kInput);
+          const ConvertResult ordered = detail::convert_numbered(mesh, options, {}, detail::Numbering::kSpatial);
+          ASSERT_TRUE(own.status.is_ok() && ordered.status.is_ok()) << what;
+          ASSERT_GT(own.mesh.quads.size(), 0u) << what;
+          const QuadMesh &a = own.mesh, &b = ordered.mesh;
+          EXPECT_TRUE(a.vertices == b.vertices) << what;
+          EXPECT_TRUE(a.quads == b.quads) << what;
+          EXPECT_TRUE(a.triangles == b.triangles) << what;
+          EXPECT_TRUE(a.quad_sources == b.quad_sources) << what;
+          EXPECT_TRUE(a.triangle_sources == b.triangle_sources) << what;
+          EXPECT_TRUE(a.quad_regions == b.quad_regions && a.triangle_regions == b.triangle_regions) << what;
+          ASSERT_EQ(a.tagged_edges.size(), b.tagged_edges.size()) << what;
+          for (size_t i = 0; i < a.tagged_edges.size(); ++i) {
+            EXPECT_TRUE(a.tagged_edges[i].v0 == b.tagged_edges[i].v0 && a.tagged_edges[i].v1 == b.tagged_edges[i].v1 &&
+                        a.tagged_edges[i].tag == b.tagged_edges[i].tag)
+                << what << " tagged edge " << i;
+          }
+          const Metrics &x = own.metrics, &y = ordered.metrics;
+          EXPECT_EQ(x.quads, y.quads) << what;
+          EXPECT_EQ(x.triangles, y.triangles) << what;
+          EXPECT_EQ(x.mean_e_g, y.mean_e_g) << what;
+          EXPECT_EQ(x.mean_e_d, y.mean_e_d) << what;
+          EXPECT_EQ(x.e_t, y.e_t) << what;
+          EXPECT_EQ(x.e_t_interior, y.e_t_interior) << what;
+          EXPECT_EQ(x.max_e_g, y.max_e_g) << what;
+          EXPECT_EQ(x.min_scaled_jacobian, y.min_scaled_jacobian) << what;
+          EXPECT_EQ(x.max_warp_deg, y.max_warp_deg) << what;
+          EXPECT_EQ(x.max_aspect_ratio, y.max_aspect_ratio) << what;
+          EXPECT_EQ(own.warnings, ordered.warnings) << what;
+          // What convert() chose for a mesh this small.
+          const ConvertResult chosen = convert(mesh, options);
+          EXPECT_TRUE(chosen.mesh.quads == a.quads && chosen.mesh.quad_sources == a.quad_sources) << what;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GE(compared, 48u);
+}
+
 // Scoring the mesh in spatial order with its input ids, then sorting with them, gives the candidates scoring and
 // sorting the input itself gives: the same pairs (as input ids), scores bit for bit, in the same order. On a
 // structured grid (whole rows of equal scores: the tie order decides greedy's pairs) and a perturbed one, both
@@ -207,7 +271,9 @@ TEST(SpatialOrder, ScoringAndSortingInSpatialOrderGiveTheInputsCandidatesInTheIn
         ASSERT_EQ(order.triangles.input[a[i].t1], b[i].t1) << what << ", at " << i;
         ties += i > 0 && b[i].score == b[i - 1].score;
       }
-      if (name.starts_with("structured")) EXPECT_GT(ties, a.size() / 2) << what;  // the ties the test is about
+      if (name.starts_with("structured")) {
+        EXPECT_GT(ties, a.size() / 2) << what;  // the ties the test is about
+      }
     }
   }
 }
