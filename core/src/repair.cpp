@@ -20,6 +20,9 @@ namespace {
 
 using namespace repair_detail;
 
+static_assert(RepairLimits{}.sort_from_triangles == detail::kMinTrianglesInSpatialOrder,
+              "repair sorts a mesh from the size the pipeline orders one");
+
 // From this many triangles the moves' breadth-first pass runs on a thread of its own (a thread costs about as much as
 // the pass on a mesh of a few thousand triangles).
 constexpr size_t kNearBesideFrom = 1 << 16;
@@ -127,7 +130,8 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
   // A mesh not in spatial order is sorted into it when greedy leaves many triangles: the searches then reach much
   // of the mesh, one neighbour after another. With few, they reach little, and its own order costs less than the
   // sort (on the 1M saddle, 0.6% left: ~13k triangles scanned); the roots and ties still go in Z order, by code.
-  const bool sort = !in_spatial_order && static_cast<double>(left) > limits.sort_leftovers * static_cast<double>(n);
+  const bool sort = !in_spatial_order && n >= limits.sort_from_triangles &&
+                    static_cast<double>(left) > limits.sort_leftovers * static_cast<double>(n);
   std::vector<Index> rank;
   if (sort) {
     const std::vector<Index> order = detail::triangle_order(mesh, threads);

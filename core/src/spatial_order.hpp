@@ -23,6 +23,13 @@ struct SpatialOrder {
   Renumbering vertices, triangles;
 };
 
+// From this many triangles convert() runs a planar mesh in spatial order, and repair sorts a mesh not in it into it
+// (RepairLimits::sort_from_triangles). Below, the mesh sits in the caches whatever its numbering, and ordering it and
+// putting the result back cost more than the order saves (docs/PERFORMANCE.md, small12d: on gmsh squares in gmsh's
+// numbering the conversion took 17 % less CPU without the order at 2k triangles, 6 % at 8k, 4 % at 33k; 4 % more at
+// 132k).
+constexpr size_t kMinTrianglesInSpatialOrder = size_t{1} << 15;
+
 // Whether the mesh can be put in spatial order before validation: it has vertices and triangles, every index is
 // in range and every coordinate finite (validation names the faults of any other mesh, in the input's numbering).
 bool can_order(const TriMesh& mesh, int threads);

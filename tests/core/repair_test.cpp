@@ -346,9 +346,9 @@ TriMesh shuffled_triangles(const TriMesh& mesh, uint32_t seed) {
 
 TEST(Repair, TheSamePairsSearchedInTheMeshsOwnNumberingAsSortedIntoZOrder) {
   // A mesh not in spatial order is searched in its own numbering when greedy leaves few triangles, else renumbered
-  // into Z order (RepairLimits::sort_leftovers): two ways to one result, compared here on shuffled meshes with each
-  // kind of bound (the default; no bound, through blossoms; a tight one, whose second round and moves to the
-  // boundary run). An odd grid keeps a triangle to move.
+  // into Z order (RepairLimits::sort_leftovers, sort_from_triangles): two ways to one result, compared here on shuffled
+  // meshes with each kind of bound (the default; no bound, through blossoms; a tight one, whose second round and moves
+  // to the boundary run). An odd grid keeps a triangle to move.
   std::vector<testing::NamedMesh> meshes = testing::irregular_meshes();
   TriMesh odd = testing::perturbed_grid(40, 30, 0.25, 9);
   odd.triangles.erase(odd.triangles.begin() + 700);
@@ -361,7 +361,8 @@ TEST(Repair, TheSamePairsSearchedInTheMeshsOwnNumberingAsSortedIntoZOrder) {
     const size_t n = s.mesh.triangles.size();
     const Pairing greedy = pair_greedy(n, s.sorted);
     for (RepairLimits limits : {RepairLimits{}, RepairLimits::unbounded(), tight}) {
-      limits.sort_leftovers = 0;  // always sorted
+      limits.sort_leftovers = 0;  // always sorted, whatever the mesh's size
+      limits.sort_from_triangles = 0;
       const Pairing sorted = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
       limits.sort_leftovers = 1;  // never
       const Pairing own = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);

@@ -30,8 +30,11 @@ struct RepairLimits {
   // move reaches about a disc of 20 sides around it and fails (docs/PERFORMANCE.md, repair12c, for the counts).
   size_t move_reach = 64;
   // A mesh not in spatial order is sorted into it for the searches when greedy leaves more than this fraction of its
-  // triangles (else they run in its own order). The pairs are the same either way.
+  // triangles and it has at least sort_from_triangles of them (else they run in its own order: a smaller mesh sits in
+  // the caches whatever its order, as the pipeline's kMinTrianglesInSpatialOrder says). The pairs are the same either
+  // way.
   double sort_leftovers = 1.0 / 64;
+  size_t sort_from_triangles = size_t{1} << 15;
 
   // No cost bound and no search budget (augment_budget +∞, phases without limit): the result has maximum
   // cardinality, as many quads as `--pairing optimal`, at the price of the long paths to the last leftovers
