@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <map>
+#include <random>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -13,6 +16,7 @@
 #include "quadify/field/grid.hpp"
 #include "quadify/field/harmonic.hpp"
 #include "quadify/field/samples.hpp"
+#include "quadify/field/surface_field.hpp"
 #include "quadify/field/surface_harmonic.hpp"
 #include "quadify/mesh_io.hpp"
 #include "quadify/surface.hpp"
@@ -169,6 +173,123 @@ TEST(SurfaceSamples, TheCubeBlendGivesTheSameBitsOnAnyThreadCount) {
   }
 }
 
+// The cube blend of samples_at_vertices (large meshes) written with scalars and std::map: cubes of side
+// max(2 × mean edge, longest extent / 127) from the used vertices' box, each cube's representative the vertex nearest
+// the mean of its vertices (the first in vertex order on a tie), eq. 9 exactly there (the exact path's value at that
+// vertex), and at every vertex the cubes around its own in dz, dy, dx order with tent weights, each cube's vector
+// taken in the vertex's tangent_frame as its cross weighted by w·|value| / l2², decoded by decode_direction_fast.
+std::vector<Point3> cube_blend_by_scalars(const TriMesh& mesh, const std::vector<Point3>& exact, Averaging averaging) {
+  const std::vector<Point3>& x = mesh.vertices;
+  const std::vector<Point3> normals = vertex_normals(mesh);
+  double edge_sum = 0;
+  std::vector<bool> used(x.size(), false);
+  BoundingBox<Point3> box;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      edge_sum += (x[t[(k + 1) % 3]] - x[t[k]]).norm();
+      used[t[k]] = true;
+      box.add(x[t[k]]);
+    }
+  }
+  const double mean_edge = edge_sum / (3.0 * static_cast<double>(mesh.triangles.size()));
+  const double cell = std::max({2 * mean_edge, box.size().maxCoeff() / 127.0, 1e-300});
+  using Cube = std::array<int64_t, 3>;
+  auto cube_of = [&](const Point3& p) {
+    Cube c;
+    for (int a = 0; a < 3; ++a) c[a] = static_cast<int64_t>(std::floor((p[a] - box.lo[a]) / cell));
+    return c;
+  };
+  std::map<Cube, std::vector<size_t>> cubes;
+  for (size_t v = 0; v < x.size(); ++v)
+    if (used[v]) cubes[cube_of(x[v])].push_back(v);
+  std::map<Cube, size_t> representative;
+  for (const auto& [cube, members] : cubes) {
+    Point3 mean = Point3::Zero();
+    for (const size_t v : members) mean += x[v];
+    mean /= static_cast<double>(members.size());
+    double best = std::numeric_limits<double>::infinity();
+    for (const size_t v : members) {
+      if ((x[v] - mean).squaredNorm() < best) best = (x[v] - mean).squaredNorm(), representative[cube] = v;
+    }
+  }
+  std::vector<Point3> values(x.size(), Point3::Zero());
+  for (size_t v = 0; v < x.size(); ++v) {
+    if (!used[v] || normals[v].squaredNorm() == 0) continue;
+    const TangentFrame frame = tangent_frame(normals[v]);
+    const Cube home = cube_of(x[v]);
+    Point2 encoded = Point2::Zero();
+    Point3 plain = Point3::Zero();
+    double weight_sum = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = representative.find({home[0] + dx, home[1] + dy, home[2] + dz});
+          if (it == representative.end()) continue;
+          const size_t r = it->second;
+          double w = 1;
+          for (int a = 0; a < 3; ++a) w *= std::max(0.0, 1 - std::abs(x[r][a] - x[v][a]) * (1 / cell));
+          if (!(w > 0)) continue;
+          weight_sum += w;
+          const Point3& value = exact[r];
+          if (averaging == Averaging::kPaper) {
+            plain += w * value;
+            continue;
+          }
+          const double a = value.dot(frame.e1), b = value.dot(frame.e2);
+          const double l2 = a * a + b * b;
+          if (!(l2 > 1e-24 * value.squaredNorm())) continue;
+          const double p = a * a - b * b, q = 2 * a * b;
+          encoded += (w * std::sqrt(value.squaredNorm()) / (l2 * l2)) * Point2(p * p - q * q, 2 * p * q);
+        }
+      }
+    }
+    if (!(weight_sum > 0)) continue;
+    if (averaging == Averaging::kPaper) {
+      values[v] = plain / weight_sum;
+      continue;
+    }
+    const Point2 mean = encoded / weight_sum;
+    const double length = length_fast(mean);
+    if (length > 1e-9) values[v] = length * frame.to_space(decode_direction_fast(mean, averaging));
+  }
+  return values;
+}
+
+TEST(SurfaceSamples, TheCubeBlendGivesTheBitsOfPlainScalarArithmetic) {
+  // The blend runs several vertices of a cube side by side on vector lanes (AVX-512, AVX2 or the baseline): against
+  // the same formula written with scalars, bit for bit, with either averaging, on 1 and 2 threads. A saddle (normals
+  // of every tilt), a cylinder patch about z (normals nearest x: the frame's other axis), a sphere cap and a sheet
+  // bent 90°, each with a vertex of no triangle (zero).
+  std::vector<std::pair<std::string, Surface>> surfaces = testing::curved_surfaces();
+  Surface big_saddle = testing::perturbed_grid(70, 60, 0.2, 9);  // cubes of about 2 edges, some of a vertex or two
+  for (Point3& p : big_saddle.vertices) p.z() = 0.01 * (p.x() * p.x() - 0.7 * p.y() * p.y());
+  surfaces.emplace_back("big saddle", big_saddle);
+  surfaces.emplace_back("cylinder about z", testing::cylinder_patch(40, 12, 5, 3.0, 6));
+  size_t compared = 0;
+  for (auto& [name, surface] : surfaces) {
+    surface.vertices.emplace_back(0.25, 0.5, 0.75);  // used by no triangle
+    std::vector<Point3> points, directions;
+    surface_boundary_samples(surface, build_adjacency(surface), 30, points, directions);
+    ASSERT_FALSE(points.empty()) << name;
+    for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+      std::vector<Point3> exact;
+      ASSERT_TRUE(samples_at_vertices(surface, points, directions, averaging, exact, {}, 1, size_t{1} << 30).is_ok());
+      const std::vector<Point3> expected = cube_blend_by_scalars(surface, exact, averaging);
+      for (const int threads : {1, 2}) {
+        std::vector<Point3> blended;
+        ASSERT_TRUE(samples_at_vertices(surface, points, directions, averaging, blended, {}, threads, 0).is_ok());
+        ASSERT_EQ(blended.size(), expected.size());
+        for (size_t v = 0; v < blended.size(); ++v) {
+          ASSERT_EQ(blended[v], expected[v]) << name << ", vertex " << v << ", threads " << threads;
+          compared += blended[v] != Point3::Zero();
+        }
+        EXPECT_EQ(blended.back(), Point3::Zero()) << name << ": the vertex of no triangle";
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000u);  // nonzero values compared
+}
+
 TEST(SurfaceSamples, EachVertexGetsTheSameBitsWhateverItsNumber) {
   // Eq. 9 runs several vertices side by side on vector lanes: a vertex's value must not depend on which vertices
   // share its lanes. The same surface with its vertices renumbered (the triangles' order kept, so that normals and
@@ -285,6 +406,67 @@ TEST(SurfaceSamples, CubeBlendForLargeMeshesIsAsCloseToEq9AsThePlanarGrid) {
     RecordProperty(std::string(name) + "_grid_gap_deg", std::to_string(grid_gap));
     std::printf("%s: mean gap to eq. 9 at the vertices: blend %.3f°, planar grid %.3f°\n", name, blend_gap, grid_gap);
   }
+}
+
+TEST(SurfaceFieldView, AFieldPerTriangleReadsTheBitsOfTheScalarFunctions) {
+  // FieldView decodes a field per triangle once, several triangles side by side on vector lanes: each triangle's
+  // direction and frame normal must be those of surface_direction and triangle_frame, bit for bit, on 1 and 2 threads.
+  // Surfaces of every tilt (the four curved ones, a planar grid at one z, which takes the plane's own frame), and
+  // values of every kind: one direction for all, random vectors, vectors normal to their triangle, zero, tiny and
+  // huge ones; and a degenerate triangle.
+  std::vector<std::pair<std::string, Surface>> surfaces = testing::curved_surfaces();
+  surfaces.emplace_back("planar grid", testing::perturbed_grid(9, 7, 0.2, 4));
+  Surface degenerate = testing::cylinder_patch(6, 3, 2, 1.5, 2);
+  degenerate.triangles.push_back({0, 0, 1});
+  surfaces.emplace_back("with a degenerate triangle", degenerate);
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  size_t compared = 0;
+  for (const auto& [name, surface] : surfaces) {
+    const size_t nt = surface.triangles.size();
+    const std::vector<Point3> normals = triangle_normals(surface);
+    std::vector<std::vector<Point3>> value_sets = {std::vector<Point3>(nt, Point3(0.8, 0.5, -0.3))};
+    std::vector<Point3> mixed(nt);
+    for (size_t t = 0; t < nt; ++t) {
+      const Point3 r(unit(random), unit(random), unit(random));
+      switch (t % 6) {
+        case 0:
+          mixed[t] = normals[t];
+          break;  // no tangent part
+        case 1:
+          mixed[t] = Point3::Zero();
+          break;
+        case 2:
+          mixed[t] = 1e-200 * r;
+          break;
+        case 3:
+          mixed[t] = 1e200 * r;
+          break;
+        default:
+          mixed[t] = r;
+      }
+    }
+    value_sets.push_back(mixed);
+    for (const std::vector<Point3>& values : value_sets) {
+      const MeshField field = SurfaceField{SurfaceField::At::kTriangle, Averaging::kCross, values, {}};
+      const SurfaceField& surface_field = std::get<SurfaceField>(field);
+      for (const int threads : {1, 2}) {
+        const FieldView view(field, surface, threads);
+        for (size_t t = 0; t < nt; ++t) {
+          const auto& tri = surface.triangles[t];
+          const TangentFrame frame =
+              triangle_frame(surface.vertices[tri[0]], surface.vertices[tri[1]], surface.vertices[tri[2]]);
+          FieldView::Read read;
+          view.begin_read(t, surface.vertices[tri[0]], read);
+          const Point3 expected = surface_direction(surface_field, surface, t, frame, {});
+          ASSERT_EQ(read.direction, expected) << name << ", triangle " << t << ", threads " << threads;
+          ASSERT_EQ(read.normal, frame.n) << name << ", triangle " << t << ", threads " << threads;
+          compared += expected != Point3::Zero();
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 5000u);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
