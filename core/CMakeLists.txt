@@ -21,6 +21,7 @@ add_library(quadify_core
   src/surface.cpp
   src/quality.cpp
   src/pairing.cpp
+  src/planar_scoring.cpp
   src/surface_scoring.cpp
   src/pairing_strategy.cpp
   src/retriangulate/flip.cpp
@@ -52,7 +53,7 @@ set_target_properties(quadify_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The exact predicates' expansion arithmetic needs every product and sum rounded on its own (no fused multiply-add).
 set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # So do the loops on vector lanes (src/field/lanes.hpp: eq. 9 on a surface, the cube blend, a field per triangle, and
-# the surface scoring), compiled for AVX-512 (whose instructions include fused multiply-adds) or AVX2 beside the
+# the planar and surface scoring, src/quad_lanes.hpp), compiled for AVX-512 (whose instructions include fused multiply-adds) or AVX2 beside the
 # baseline: the same bits on each. Without errno (which nothing reads), a square root on vector lanes is one instruction.
-set_source_files_properties(src/field/samples.cpp src/field/surface_field.cpp src/surface_scoring.cpp
+set_source_files_properties(src/field/samples.cpp src/field/surface_field.cpp src/planar_scoring.cpp src/surface_scoring.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "parallel.hpp"
+#include "planar_scoring.hpp"
 #include "prefetch.hpp"
 #include "quadify/pairing_strategy.hpp"
 #include "radix_sort.hpp"
@@ -80,29 +81,47 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     }
     std::vector<Candidate>& local = per_block[block];
     local.reserve((end - begin) * 3 / 2 + 4);
-    // A surface's candidates are scored a few dozen at a time (score_surface_quads), in order, with their edges.
-    constexpr size_t kSurfaceChunk = 48;  // and up to 2 more: a triangle's candidates are scored together
-    static_assert(kSurfaceChunk + 2 <= detail::kMaxSurfaceQuads);
+    // Candidates are scored a few dozen at a time (score_planar_quads, score_surface_quads), in order, with their
+    // edges; up to 2 more than the chunk: a triangle's candidates are scored together.
+    constexpr size_t kChunk = 48;
+    static_assert(kChunk + 2 <= detail::kMaxSurfaceQuads && kChunk + 2 <= detail::kMaxPlanarQuads);
     std::vector<detail::SurfaceCandidate> surface;
-    std::vector<size_t> surface_edge;
-    const auto score_surface = [&] {
-      detail::score_surface_quads(surface, field, weight, cos_max_warp);
-      for (size_t i = 0; i < surface.size(); ++i) {
-        const detail::SurfaceCandidate& c = surface[i];
-        if (c.is_candidate)
-          local.push_back({surface_score(c.e_g, c.e_d, weight), static_cast<Index>(c.t0), static_cast<Index>(c.t1)});
-        if (figures) (*figures)[surface_edge[i]] = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
+    std::vector<detail::PlanarCandidate> planar;
+    std::vector<size_t> chunk_edge;
+    const auto score_chunk = [&](auto planar_mesh) {
+      constexpr bool kPlanar = decltype(planar_mesh)::value;
+      const auto& chunk = [&]() -> const auto& {
+        if constexpr (kPlanar) {
+          detail::score_planar_quads(planar, field, weight);
+          return planar;
+        } else {
+          detail::score_surface_quads(surface, field, weight, cos_max_warp);
+          return surface;
+        }
       }
+      ();
+      for (size_t i = 0; i < chunk.size(); ++i) {
+        const auto& c = chunk[i];
+        const QuadFigures figure = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
+        if (c.is_candidate) {
+          const double score = kPlanar ? (1 - weight) * c.e_g + weight * c.e_d : surface_score(c.e_g, c.e_d, weight);
+          local.push_back({score, static_cast<Index>(c.t0), static_cast<Index>(c.t1)});  // eq. 8
+        }
+        if (figures) (*figures)[chunk_edge[i]] = figure;
+      }
+      planar.clear();
       surface.clear();
-      surface_edge.clear();
+      chunk_edge.clear();
     };
-    if (!field.is_planar()) {
-      surface.reserve(kSurfaceChunk + 3);
-      surface_edge.reserve(kSurfaceChunk + 3);
+    if (field.is_planar()) {
+      planar.reserve(kChunk + 3);
+    } else {
+      surface.reserve(kChunk + 3);
     }
-    // One loop per kind of mesh: the planar one carries none of the surface chunk's tests.
-    const auto score_triangles = [&](auto planar) {
-      constexpr bool kPlanar = decltype(planar)::value;
+    chunk_edge.reserve(kChunk + 3);
+    // One loop per kind of mesh, each with its own chunk.
+    const auto score_triangles = [&](auto planar_mesh) {
+      constexpr bool kPlanar = decltype(planar_mesh)::value;
       for (size_t t = begin; t < end; ++t) {
         // The sides across which t scores a candidate (a neighbour, t first in the input's numbering), by the
         // neighbour's input id: t's candidates in (t0, t1) order, which sort_candidates keeps among equal scores.
@@ -126,19 +145,16 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
             continue;
           }
           const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-          if constexpr (!kPlanar) {
-            surface.emplace_back(corners3(mesh.vertices, idx), static_cast<int32_t>(t), nb);
-            surface_edge.push_back(figures ? edge() : 0);
+          const auto corners = corners3(mesh.vertices, idx);
+          if constexpr (kPlanar) {
+            planar.push_back(
+                {{xy(corners[0]), xy(corners[1]), xy(corners[2]), xy(corners[3])}, static_cast<int32_t>(t), nb});
           } else {
-            const auto score =
-                quad_score(corners3(mesh.vertices, idx), field, weight, static_cast<int32_t>(t), nb, cos_max_warp);
-            if (score) local.push_back({score->score, static_cast<Index>(t), static_cast<Index>(nb)});
-            if (figures) (*figures)[edge()] = score ? QuadFigures{score->e_g, score->e_d} : kNoCandidate;
+            surface.emplace_back(corners, static_cast<int32_t>(t), nb);
           }
+          chunk_edge.push_back(figures ? edge() : 0);
         }
-        if constexpr (!kPlanar) {
-          if (surface.size() >= kSurfaceChunk || (t + 1 == end && !surface.empty())) score_surface();
-        }
+        if (chunk_edge.size() >= kChunk || (t + 1 == end && !chunk_edge.empty())) score_chunk(planar_mesh);
       }
     };
     if (field.is_planar()) {

@@ -9,6 +9,7 @@ add_executable(core_tests
   attached_field_test.cpp
   numerical_test.cpp
   pairing_test.cpp
+  planar_scoring_test.cpp
   surface_scoring_test.cpp
   pairing_strategy_test.cpp
   flip_test.cpp

@@ -1,0 +1,26 @@
+// Internal: a planar mesh's candidates scored many at a time (score_candidates' planar path): eqs. 6 and 7 on SIMD
+// lanes (quad_lanes.hpp), the field read one quad at a time. Each quad gets the figures quad_score gives it alone,
+// bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "quadify/field/surface_field.hpp"
+#include "quadify/quality.hpp"
+
+namespace quadify::detail {
+
+struct PlanarCandidate {
+  Quad quad;
+  int32_t t0, t1;
+  bool is_candidate = false;  // out: convex (eq. 6 below 1, or strictly convex)
+  double e_g = 0, e_d = 0;    // out
+};
+
+// quad_score's planar branch for every quad of `quads` (at most kMaxPlanarQuads), on lanes of `width` doubles (4 or
+// 2; 0: 4 where the CPU runs AVX2).
+constexpr size_t kMaxPlanarQuads = 64;
+void score_planar_quads(std::span<PlanarCandidate> quads, const FieldView& field, double weight, int width = 0);
+
+}  // namespace quadify::detail
