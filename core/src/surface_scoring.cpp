@@ -45,6 +45,21 @@ template <typename V, typename M>
   return (s >= zero + DBL_MIN) & (s <= zero + DBL_MAX);
 }
 
+// frame_of_plane's tangents (surface.hpp) of the plane with unit normal n: e1 along `side` projected into the plane,
+// where that is long enough (else `ok` is cleared), e2 = n × e1.
+template <typename V, typename M>
+[[gnu::always_inline]] inline void frame_in_plane(const Vec3<V>& n, const Vec3<V>& side, M& ok, Vec3<V>& e1,
+                                                  Vec3<V>& e2) {
+  const V zero = {};
+  const V along_n = dot(side, n);
+  const Vec3<V> e = {side.x - along_n * n.x, side.y - along_n * n.y, side.z - along_n * n.z};
+  const V e_length2 = dot(e, e);
+  ok &= e_length2 > (zero + 1e-24) * dot(side, side);
+  const V e_length = lane_sqrt(e_length2);
+  e1 = {e.x / e_length, e.y / e_length, e.z / e_length};
+  e2 = cross(n, e1);
+}
+
 // The SoA copy of a chunk's reads, kMaxSurfaceQuads lanes.
 struct ReadLanes {
   using Array = std::array<double, kMaxSurfaceQuads>;
@@ -97,13 +112,8 @@ template <size_t W>
     ok &= length > zero;
     const Vec3<V> n = {sum.x / length, sum.y / length, sum.z / length};
     // frame_of_plane(a, n, b − a): e1 along b − a in the plane, where that is long enough.
-    const V along_n = dot(ab, n);
-    const Vec3<V> e = {ab.x - along_n * n.x, ab.y - along_n * n.y, ab.z - along_n * n.z};
-    const V e_length2 = dot(e, e);
-    ok &= e_length2 > (zero + 1e-24) * dot(ab, ab);
-    const V e_length = lane_sqrt(e_length2);
-    const Vec3<V> e1 = {e.x / e_length, e.y / e_length, e.z / e_length};
-    const Vec3<V> e2 = cross(n, e1);
+    Vec3<V> e1, e2;
+    frame_in_plane<V, M>(n, ab, ok, e1, e2);
     // blend: the corners and p in the frame (to_plane: relative to its origin a), barycentric, clamped, normalised.
     const auto to_plane = [&](const Vec3<V>& x, V& u, V& v) {
       const Vec3<V> d = x - a;
@@ -246,13 +256,8 @@ struct QuadKernel {
       const Vec3<V> n = {sum.x / length, sum.y / length, sum.z / length};
       const Vec3<V> origin = {(((q[0].x + q[1].x) + q[2].x) + q[3].x) / 4, (((q[0].y + q[1].y) + q[2].y) + q[3].y) / 4,
                               (((q[0].z + q[1].z) + q[2].z) + q[3].z) / 4};
-      const V along_n = dot(q01, n);
-      const Vec3<V> e = {q01.x - along_n * n.x, q01.y - along_n * n.y, q01.z - along_n * n.z};
-      const V e_length2 = dot(e, e);
-      ok &= e_length2 > (zero + 1e-24) * dot(q01, q01);
-      const V e_length = lane_sqrt(e_length2);
-      const Vec3<V> e1 = {e.x / e_length, e.y / e_length, e.z / e_length};
-      const Vec3<V> e2 = cross(n, e1);
+      Vec3<V> e1, e2;
+      frame_in_plane<V, M>(n, q01, ok, e1, e2);
       std::array<V, 4> in_u, in_v;
       for (int k = 0; k < 4; ++k) {
         const Vec3<V> d = q[k] - origin;

@@ -147,6 +147,15 @@ struct SampleArrays {
 struct LanePoints {
   LaneValues gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
 };
+// Lanes first, …, first + W − 1 of a group's points and their tangent frames (LanePoints, LaneVertices).
+template <size_t W, typename Points, typename V = typename Wide<W>::V>
+[[gnu::always_inline]] inline void load_point_frames(const Points& g, size_t first, V& gx, V& gy, V& gz, V& e1x, V& e1y,
+                                                     V& e1z, V& e2x, V& e2y, V& e2z) {
+  const auto load = [first](const LaneValues& from, V& to) { std::memcpy(&to, &from[first], sizeof(V)); };
+  load(g.gx, gx), load(g.gy, gy), load(g.gz, gz);
+  load(g.e1x, e1x), load(g.e1y, e1y), load(g.e1z, e1z);
+  load(g.e2x, e2x), load(g.e2y, e2y), load(g.e2z, e2z);
+}
 // Per lane: Σ w·encoded, Σ w, and the nearest sample's squared distance.
 struct LaneSums {
   LaneValues x, y, z, weight, min_dist2;
@@ -162,12 +171,7 @@ template <Averaging averaging, size_t W>
   const V zero = {}, one = zero + 1;
   for (size_t first = 0; first < kLanes; first += W) {
     V gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;  // lanes first, …, first + W − 1
-    std::memcpy(&gx, &g.gx[first], sizeof(V)), std::memcpy(&gy, &g.gy[first], sizeof(V));
-    std::memcpy(&gz, &g.gz[first], sizeof(V));
-    std::memcpy(&e1x, &g.e1x[first], sizeof(V)), std::memcpy(&e1y, &g.e1y[first], sizeof(V));
-    std::memcpy(&e1z, &g.e1z[first], sizeof(V));
-    std::memcpy(&e2x, &g.e2x[first], sizeof(V)), std::memcpy(&e2y, &g.e2y[first], sizeof(V));
-    std::memcpy(&e2z, &g.e2z[first], sizeof(V));
+    load_point_frames<W>(g, first, gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z);
     V x = zero, y = zero, z = zero, weight = zero, min_dist2 = zero + std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < s.count; ++k) {
       const V rx = gx - s.px[k], ry = gy - s.py[k], rz = gz - s.pz[k];
@@ -290,12 +294,7 @@ template <Averaging averaging, size_t W>
   const V zero = {}, one = zero + 1;
   for (size_t first = 0; first < kLanes; first += W) {
     V gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z;
-    std::memcpy(&gx, &g.gx[first], sizeof(V)), std::memcpy(&gy, &g.gy[first], sizeof(V));
-    std::memcpy(&gz, &g.gz[first], sizeof(V));
-    std::memcpy(&e1x, &g.e1x[first], sizeof(V)), std::memcpy(&e1y, &g.e1y[first], sizeof(V));
-    std::memcpy(&e1z, &g.e1z[first], sizeof(V));
-    std::memcpy(&e2x, &g.e2x[first], sizeof(V)), std::memcpy(&e2y, &g.e2y[first], sizeof(V));
-    std::memcpy(&e2z, &g.e2z[first], sizeof(V));
+    load_point_frames<W>(g, first, gx, gy, gz, e1x, e1y, e1z, e2x, e2y, e2z);
     V sx = zero, sy = zero, sz = zero, weight = zero;
     for (size_t k = 0; k < count; ++k) {
       const int64_t i = around[k];
