@@ -300,7 +300,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
       constraint = surface_constraint(result.mesh, mesh, *projection, options.max_dihedral_deg);
     }
     if (!smooth(result.mesh, options.smoothing_iterations, options.smoothing, control,
-                constraint ? &*constraint : nullptr))
+                constraint ? &*constraint : nullptr, options.threads))
       return cancelled(Stage::kSmoothing);
     clock.lap(Stage::kSmoothing);
   }

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "parallel.hpp"
 #include "quadify/quality.hpp"
 
 namespace quadify {
@@ -120,6 +121,37 @@ std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& to
   return fixed;
 }
 
+// The moving vertices in classes, no two of one class on a common face, each class in vertex order: a guarded move
+// reads the positions of its star's faces and writes its own vertex, so the moves of one class are independent of
+// each other and may run on any number of threads with the same result. Greedy, in vertex order: each vertex takes
+// the first class none of its face-sharing vertices before it has.
+std::vector<std::vector<Index>> independent_classes(const QuadMesh& mesh, const Csr& faces,
+                                                    const std::vector<uint8_t>& fixed) {
+  const size_t nv = mesh.vertices.size(), nq = mesh.quads.size();
+  constexpr uint32_t kNoClass = ~uint32_t{0};
+  std::vector<uint32_t> class_of(nv, kNoClass);
+  std::vector<size_t> seen_by;  // per class: the last vertex that found it taken among its face-sharing vertices
+  std::vector<std::vector<Index>> classes;
+  for (size_t v = 0; v < nv; ++v) {
+    if (fixed[v]) continue;
+    for (Index f : faces.row(v)) {
+      const bool quad = f < nq;
+      const Index* c = quad ? mesh.quads[f].data() : mesh.triangles[f - nq].data();
+      for (int k = 0; k < (quad ? 4 : 3); ++k)
+        if (class_of[c[k]] != kNoClass) seen_by[class_of[c[k]]] = v;
+    }
+    uint32_t k = 0;
+    while (k < classes.size() && seen_by[k] == v) ++k;
+    if (k == classes.size()) {
+      classes.emplace_back();
+      seen_by.push_back(nv);
+    }
+    class_of[v] = k;
+    classes[k].push_back(static_cast<Index>(v));
+  }
+  return classes;
+}
+
 }  // namespace
 
 SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input, const SurfaceProjection& projection,
@@ -154,7 +186,7 @@ SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input,
 }
 
 bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control,
-            SurfaceConstraint* surface) {
+            SurfaceConstraint* surface, int threads) {
   if (iterations <= 0) return true;
   const EdgeTopology topo = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
   const Csr neighbours = vertex_neighbours(mesh.vertices.size(), topo);
@@ -178,36 +210,42 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     for (int it = 0; it < iterations; ++it) {
       if (!control.keep_going(Stage::kSmoothing, static_cast<size_t>(it), static_cast<size_t>(iterations)))
         return false;
-      for (size_t v = 0; v < nv; ++v)
-        next[v] = fixed[v] ? mesh.vertices[v] : on_surface(v, centre_of_neighbours(mesh.vertices, v));
+      detail::for_each_block(nv, threads, [&](size_t, size_t begin, size_t end) {
+        for (size_t v = begin; v < end; ++v)
+          next[v] = fixed[v] ? mesh.vertices[v] : on_surface(v, centre_of_neighbours(mesh.vertices, v));
+      });
       mesh.vertices.swap(next);
     }
     return true;
   }
 
-  // Guarded: Gauss–Seidel moves, each kept only if the star stays valid and its worst quality does not drop.
+  // Guarded: Gauss–Seidel moves, each kept only if the star stays valid and its worst quality does not drop; the
+  // classes one after the other, the moves of each class side by side.
   const Csr faces = vertex_faces(mesh);
+  const auto classes = independent_classes(mesh, faces, fixed);
+  const auto move = [&](size_t v) {
+    const Point3 old = mesh.vertices[v];
+    const Index old_host = surface ? surface->host[v] : 0;
+    const double before = star_quality(mesh, faces, v, surface);
+    const Point3 target = centre_of_neighbours(mesh.vertices, v);
+    for (double step : {1.0, 0.5, 0.25}) {
+      mesh.vertices[v] = on_surface(v, old + step * (target - old));
+      const double after = star_quality(mesh, faces, v, surface);
+      if (after > 0 && after >= before) return;
+    }
+    mesh.vertices[v] = old;
+    if (surface) surface->host[v] = old_host;
+  };
+  constexpr size_t kMovesPerBlock = 4096;
   for (int it = 0; it < iterations; ++it) {
     if (!control.keep_going(Stage::kSmoothing, static_cast<size_t>(it), static_cast<size_t>(iterations))) return false;
-    for (size_t v = 0; v < nv; ++v) {
-      if (fixed[v]) continue;
-      const Point3 old = mesh.vertices[v];
-      const Index old_host = surface ? surface->host[v] : 0;
-      const double before = star_quality(mesh, faces, v, surface);
-      const Point3 target = centre_of_neighbours(mesh.vertices, v);
-      bool accepted = false;
-      for (double step : {1.0, 0.5, 0.25}) {
-        mesh.vertices[v] = on_surface(v, old + step * (target - old));
-        const double after = star_quality(mesh, faces, v, surface);
-        if (after > 0 && after >= before) {
-          accepted = true;
-          break;
-        }
-      }
-      if (!accepted) {
-        mesh.vertices[v] = old;
-        if (surface) surface->host[v] = old_host;
-      }
+    for (const auto& moving : classes) {
+      detail::for_each_block(
+          moving.size(), threads,
+          [&](size_t, size_t begin, size_t end) {
+            for (size_t i = begin; i < end; ++i) move(moving[i]);
+          },
+          kMovesPerBlock);
     }
   }
   return true;

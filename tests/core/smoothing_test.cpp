@@ -59,6 +59,43 @@ TEST(Smoothing, GuardedNeverLowersTheWorstElement) {
   EXPECT_GE(min_quality(mesh), before);
 }
 
+// Both kinds of smoothing give the same bits on 1, 2, 3 and 8 threads, on a mesh whose moving nodes fill many blocks
+// of moves (quads and, where a quad is cut, triangles; every interior node moved, some far enough that the guard
+// halves or drops its move). A class whose nodes share a face, or a sweep whose result depends on the order the
+// blocks run in, would differ between the thread counts.
+TEST(Smoothing, TheSameBitsOnAnyNumberOfThreads) {
+  constexpr int n = 220;
+  QuadMesh mesh = testing::structured_quads(n, n);
+  std::mt19937 rng(23);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const int i = static_cast<int>(v % (n + 1)), j = static_cast<int>(v / (n + 1));
+    if (i > 0 && i < n && j > 0 && j < n)
+      mesh.vertices[v] += Point3((rng() % 1000) / 2000.0 - 0.25, (rng() % 1000) / 2000.0 - 0.25, 0);
+  }
+  for (size_t q = 0; q < mesh.quads.size(); q += 7) {  // every seventh quad cut into two triangles
+    const auto c = mesh.quads[q];
+    mesh.triangles.push_back({c[0], c[1], c[2]});
+    mesh.triangles.push_back({c[0], c[2], c[3]});
+    mesh.quads[q] = mesh.quads.back();
+    mesh.quads.pop_back();
+  }
+  mesh.triangle_sources.assign(mesh.triangles.size(), kNone);
+  for (const SmoothingMethod method : {SmoothingMethod::kGuarded, SmoothingMethod::kLaplacian}) {
+    QuadMesh one = mesh;
+    ASSERT_TRUE(smooth(one, 3, method, {}, nullptr, 1));
+    size_t moved = 0;
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) moved += one.vertices[v] != mesh.vertices[v];
+    EXPECT_GT(moved, 40000u);
+    for (const int threads : {2, 3, 8}) {
+      QuadMesh many = mesh;
+      ASSERT_TRUE(smooth(many, 3, method, {}, nullptr, threads));
+      size_t differ = 0;
+      for (size_t v = 0; v < mesh.vertices.size(); ++v) differ += many.vertices[v] != one.vertices[v];
+      EXPECT_EQ(differ, 0u) << threads << " threads, " << (method == SmoothingMethod::kGuarded ? "guarded" : "plain");
+    }
+  }
+}
+
 TEST(Smoothing, CancelledSmoothingStops) {
   QuadMesh mesh = testing::structured_quads(3, 3);
   RunControl control;

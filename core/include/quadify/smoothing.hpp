@@ -29,7 +29,9 @@ SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input,
 
 // Returns false if cancelled (the mesh then holds the last finished iteration).
 // Nodes on tagged edges and region borders stay fixed too. With `surface` (a mesh off the plane), as it says.
+// On up to `threads` threads (0: all cores), the same result on any number: kGuarded moves the nodes in classes, no
+// two nodes of one class on a common face, one class after the other (a Gauss–Seidel sweep in that order).
 bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control = {},
-            SurfaceConstraint* surface = nullptr);
+            SurfaceConstraint* surface = nullptr, int threads = 1);
 
 }  // namespace quadify
