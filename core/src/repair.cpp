@@ -6,6 +6,7 @@
 #include <future>
 #include <limits>
 #include <optional>
+#include <span>
 #include <utility>
 
 #include "parallel.hpp"
@@ -28,8 +29,43 @@ static_assert(RepairLimits{}.sort_from_triangles == detail::kMinTrianglesInSpati
 constexpr size_t kNearBesideFrom = 1 << 16;
 
 // repair_pairing through `graph` (built from `pairing`, greedy's), which it updates.
-void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& control, const RepairLimits& limits,
-            int threads) {
+// The leftovers that may move to the boundary (those not on it), in Z order, each with its region (numbered from 0)
+// and whether that region keeps a lone one: it is left with an odd number of triangles, none of them on its
+// boundary. Such a region's first leftover that moves moves whatever the cost; every other move only if it costs at
+// most RepairLimits::max_move_cost: it adds no quad, and every pair on its way turns (on a remeshed lattice of
+// squares +0.3 to +6.6 in total score a move; docs/QUALITY.md, "Repair's moves to the boundary").
+struct MoveCandidates {
+  std::vector<Index> nodes;
+  std::vector<uint32_t> region;  // per node of `nodes`
+  std::vector<uint8_t> lone;     // per region: it keeps a lone triangle, not yet on its boundary
+};
+
+MoveCandidates move_candidates(const CandidateGraph& graph, std::span<const int32_t> regions,
+                               const std::vector<Index>& left) {
+  std::vector<int32_t> ids;  // per leftover: its region's id
+  for (Index t : left) ids.push_back(regions.empty() ? 0 : regions[graph.triangle(static_cast<int32_t>(t))]);
+  std::vector<int32_t> distinct(ids);
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  std::vector<uint32_t> count(distinct.size(), 0);
+  std::vector<uint8_t> on_boundary(distinct.size(), 0);
+  MoveCandidates out;
+  for (size_t i = 0; i < left.size(); ++i) {
+    const auto r =
+        static_cast<uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), ids[i]) - distinct.begin());
+    ++count[r];
+    on_boundary[r] |= graph.boundary[left[i]];
+    if (graph.boundary[left[i]]) continue;
+    out.nodes.push_back(left[i]);
+    out.region.push_back(r);
+  }
+  out.lone.resize(distinct.size());
+  for (size_t r = 0; r < distinct.size(); ++r) out.lone[r] = count[r] % 2 == 1 && !on_boundary[r];
+  return out;
+}
+
+void repair(const CandidateGraph& graph, std::span<const int32_t> regions, Pairing& pairing,
+            const RunControl& control, const RepairLimits& limits, int threads) {
   const size_t n = pairing.mate.size();
   size_t budget = std::isfinite(limits.augment_budget)
                       ? static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor
@@ -89,20 +125,34 @@ void repair(const CandidateGraph& graph, Pairing& pairing, const RunControl& con
       forest.write(pairing, threads);
       return;
     }
-    // Then each triangle still left over (the odd one of a region, or one no cheap path reached) moves to the
-    // boundary of its region, if it is not there already and not too far from it (RepairLimits::move_reach).
-    std::erase_if(leftovers, [&](Index t) { return forest.paired(t) || graph.boundary[t]; });
-    if (near_beside || !leftovers.empty()) {
+    // Then triangles still left over move to the boundary of their region, if they are not there already and not
+    // too far from it (RepairLimits::move_reach): a region's lone one whatever it costs, the others where it is cheap
+    // (move_candidates).
+    std::erase_if(leftovers, [&](Index t) { return forest.paired(t); });
+    MoveCandidates movable = move_candidates(graph, regions, leftovers);
+    if (near_beside || !movable.nodes.empty()) {
       const std::vector<uint8_t> near = near_beside ? near_later.get() : graph.near_boundary(limits.move_reach);
-      std::erase_if(leftovers, [&](Index t) { return !near[t]; });
+      size_t kept = 0;
+      for (size_t i = 0; i < movable.nodes.size(); ++i) {
+        if (!near[movable.nodes[i]]) continue;
+        movable.nodes[kept] = movable.nodes[i];
+        movable.region[kept++] = movable.region[i];
+      }
+      movable.nodes.resize(kept);
+      movable.region.resize(kept);
     }
+    const size_t count = movable.nodes.size();
     budget = static_cast<size_t>(limits.move_budget * static_cast<double>(n)) + limits.budget_floor;
-    for (size_t i = 0; i < leftovers.size() && budget > 0; ++i) {
-      if (i % 256 == 0 && !control.keep_going(Stage::kPairing, leftovers.size() + i, 2 * leftovers.size())) break;
-      if (forest.paired(leftovers[i])) continue;  // an earlier move ended there
+    for (size_t i = 0; i < count && budget > 0; ++i) {
+      if (i % 256 == 0 && !control.keep_going(Stage::kPairing, count + i, 2 * count)) break;
+      const Index t = movable.nodes[i];
+      if (forest.paired(t)) continue;  // an earlier move ended there
+      uint8_t& lone = movable.lone[movable.region[i]];
+      const double max_cost = lone ? std::numeric_limits<double>::infinity() : limits.max_move_cost;
       size_t settled = 0;
-      forest.move_to_boundary(static_cast<int32_t>(leftovers[i]), std::min(limits.max_settled_per_move, budget),
-                              settled);
+      if (forest.move_to_boundary(static_cast<int32_t>(t), std::min(limits.max_settled_per_move, budget), max_cost,
+                                  settled))
+        lone = 0;
       budget -= std::min(budget, settled);
     }
     forest.write(pairing, threads);
@@ -143,7 +193,7 @@ Pairing repair_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
   std::optional<detail::TriangleCodes> codes;
   if (!in_spatial_order && !sort) codes.emplace(mesh, threads);
   const CandidateGraph graph(mesh, adjacency, candidates, mate, std::move(rank), codes ? &*codes : nullptr, threads);
-  repair(graph, greedy, control, limits, threads);
+  repair(graph, mesh.regions, greedy, control, limits, threads);
   return greedy;
 }
 

@@ -109,6 +109,36 @@ std::vector<testing::NamedMesh> meshes_with_blossoms() {
   return meshes;
 }
 
+// A tight bound leaves leftovers inside; moving them shears the pairs on the way. Only a region's lone triangle (here:
+// none, the regions are even) moves whatever it costs; every other move costs at most max_move_cost, so the moves
+// together raise the total score by at most that much each: by nothing at the default 0. With the bound lifted (the
+// old rule: every leftover moved) the total rises on some mesh, so this test sees the difference.
+TEST(Repair, MovesOfAnEvenRegionsLeftoversNeverRaiseTheTotalScore) {
+  RepairLimits limits;
+  limits.max_path_cost = 1e-3;
+  limits.leftover_target = 1;
+  RepairLimits unmoved = limits, any_cost = limits;
+  unmoved.max_settled_per_move = 0;
+  any_cost.max_move_cost = std::numeric_limits<double>::infinity();
+  size_t even = 0, dear = 0;
+  for (const auto& named : meshes_with_blossoms()) {
+    const auto s = scored(named.mesh);
+    const size_t n = s.mesh.triangles.size();
+    if (n % 2 == 1) continue;
+    ++even;
+    const Pairing greedy = pair_greedy(n, s.sorted);
+    const Pairing still = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, unmoved);
+    const Pairing moved = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, limits);
+    const Pairing all = repair_pairing(s.mesh, s.adjacency, s.sorted, greedy, {}, any_cost);
+    const double base = expect_valid(still, s.sorted, named.name);
+    EXPECT_EQ(moved.pairs, still.pairs) << named.name;
+    EXPECT_LE(expect_valid(moved, s.sorted, named.name), base + 1e-6) << named.name;
+    if (expect_valid(all, s.sorted, named.name) > base + 1e-6) ++dear;
+  }
+  ASSERT_GT(even, 0u);
+  EXPECT_GT(dear, 0u) << "no mesh where moving every leftover costs: the test cannot tell the rules apart";
+}
+
 TEST(Repair, UnboundedReachesMaximumCardinalityThroughBlossoms) {
   const RepairLimits unbounded = RepairLimits::unbounded();
   for (const auto& named : meshes_with_blossoms()) {

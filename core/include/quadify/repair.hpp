@@ -24,7 +24,10 @@ struct RepairLimits {
   // such end.
   size_t yield_sample = 1 << 15;
   size_t scans_per_path = 256;
-  size_t max_settled_per_move = 256;  // per leftover moved to the boundary
+  size_t max_settled_per_move = 256;  // per leftover moved to the boundary (0: no moves)
+  // A leftover moves to the boundary only if that raises the total score by at most this, unless it is the lone
+  // triangle of a region left with an odd number of them, which moves whatever it costs.
+  double max_move_cost = 0;
   double move_budget = 0.25;          // all moves together settle at most this × triangle count
   // A leftover more than this many candidate sides from the boundary is not moved: within max_settled_per_move its
   // move reaches about a disc of 20 sides around it and fails (docs/PERFORMANCE.md, repair12c, for the counts).
@@ -45,9 +48,11 @@ struct RepairLimits {
 // Starting from `greedy` (which it consumes), pairs leftover triangles two at a time along alternating paths
 // of candidate pairs, found by a bounded Dijkstra on the increase in total score grown from
 // all leftovers at once, through blossoms (Edmonds' search in forest form, in phases like Hopcroft–Karp); a path
-// that would raise the total score by more than `max_path_cost` is not taken. Then moves each triangle still left
-// over to the region's boundary along the cheapest even alternating path found, when one is within the bound (and
-// the triangle within move_reach of the boundary). Only
+// that would raise the total score by more than `max_path_cost` is not taken. Then moves leftovers to the boundary
+// of their region along the cheapest even alternating path found within max_settled_per_move (those within
+// move_reach of it, in Z order): in a region left with an odd number of triangles (one must stay) and none of them on
+// its boundary, the first that can move, whatever it costs; every other only where the move raises the total score by
+// at most max_move_cost (a move adds no quad and turns every pair on its way). Only
 // candidate pairs are ever formed, so every quad stays strictly convex, and the result never has fewer pairs than
 // `greedy`. With max_path_cost infinite and budgets that are not reached, the pairing has maximum cardinality.
 // The searches take their roots and break their ties in the core's spatial order of the triangles (a Z curve), and

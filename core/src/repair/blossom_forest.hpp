@@ -84,9 +84,10 @@ class BlossomForest {
   // least: along the even alternating path of least shifted cost (the nearest, cheapest first) whose triangles
   // are all different, taking at most `limit` triangles from the queue (counted into `settled`). Blossoms are not
   // shrunk here: a path that holds both triangles of a pair is passed over. The move is made whatever its
-  // (small) score change, since a leftover inside the mesh costs more in quality than the score says (it makes
-  // irregular vertices inside). Returns whether it moved.
-  bool move_to_boundary(int32_t u, size_t limit, size_t& settled) {
+  // score change up to `max_cost` (the path's sum of score changes): a leftover inside the mesh costs more in
+  // quality than the score says (it makes irregular vertices inside), but a dear move turns many good pairs.
+  // Returns whether it moved.
+  bool move_to_boundary(int32_t u, size_t limit, double max_cost, size_t& settled) {
     const float shift = static_cast<float>(g_.shift);
     int32_t found = kNone;
     push_move({0, u, kNone});
@@ -100,7 +101,7 @@ class BlossomForest {
       d.parent = e.from;
       ++settled;
       if (e.node != u && g_.boundary[e.node] && simple_path(e.node)) {
-        found = e.node;
+        if (path_cost(e.node, e.key) <= max_cost) found = e.node;
         break;
       }
       const Sides& sides = g_.sides[e.node];
@@ -348,6 +349,14 @@ class BlossomForest {
       return g.order_key(a.from) > g.order_key(b.from);
     }
   };
+
+  // The score change of move_to_boundary's path to `end`, settled with shifted key `key`: each step's key adds
+  // g_.shift to its score change.
+  double path_cost(int32_t end, float key) const {
+    size_t steps = 0;
+    for (int32_t cur = end; node_[cur].parent != kNone; cur = node_[cur].parent) ++steps;
+    return static_cast<double>(key) - static_cast<double>(steps) * static_cast<double>(static_cast<float>(g_.shift));
+  }
 
   // move_to_boundary's queue; Node::tree = 0 marks a triangle it has touched, Node::key its best key so far.
   void push_move(const MoveEntry& e) {
