@@ -30,11 +30,9 @@ std::vector<uint8_t> locked_edges(const TriMesh& mesh, const TriAdjacency& adjac
   return locked;
 }
 
-double planar_score(double e_g, double e_d, double weight) { return (1 - weight) * e_g + weight * e_d; }  // eq. 8
-
 // Eq. 8 rounded to kSurfaceScoreQuantum, so that a surface's ties stay ties under rigid motions (pairing.hpp).
 double surface_score(double e_g, double e_d, double weight) {
-  return std::round(planar_score(e_g, e_d, weight) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
+  return std::round(eq8_score(e_g, e_d, weight) / kSurfaceScoreQuantum) * kSurfaceScoreQuantum;
 }
 
 }  // namespace
@@ -47,7 +45,7 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
     const double e_g = geometric_irregularity(q, sides);
     if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
     const double e_d = weight > 0 ? directionality_error(sides, field.in_plane(q, t0, t1)) : 0.0;
-    return QuadScore{planar_score(e_g, e_d, weight), e_g, e_d};
+    return QuadScore{eq8_score(e_g, e_d, weight), e_g, e_d};
   }
   // One quad's steps, one after the other (score_candidates takes them for many quads at once, with the same bits).
   const QuadSplits splits = quad_splits(q3);
@@ -107,7 +105,7 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         const auto& c = chunk[i];
         const QuadFigures figure = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
         if (c.is_candidate) {
-          const double score = kPlanar ? planar_score(c.e_g, c.e_d, weight) : surface_score(c.e_g, c.e_d, weight);
+          const double score = kPlanar ? eq8_score(c.e_g, c.e_d, weight) : surface_score(c.e_g, c.e_d, weight);
           local.push_back({score, static_cast<Index>(c.t0), static_cast<Index>(c.t1)});
         }
         if (figures) (*figures)[chunk_edge[i]] = figure;

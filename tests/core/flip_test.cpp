@@ -288,6 +288,36 @@ TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
   EXPECT_GT(flips, 1000u);  // the comparisons saw flips
 }
 
+// The first scores of a planar mesh's quads on vector lanes (RetriangulationContext::score_in_lanes) and one quad at
+// a time (quad_score) give the same flips, triangle for triangle, on every mesh, field and weight (red when the lanes'
+// scores drop eq. 7's term; that the lanes give quad_score's very bits is planar_scoring_test's).
+TEST(FlipTowardField, ScoresOnLanesMakeTheFlipsScoresOneAtATimeMake) {
+  auto meshes = meshes_with_constraints();
+  meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
+  std::vector<std::pair<std::string, DirectionField>> fields;
+  fields.emplace_back("uniform 30°", uniform_field(30));
+  fields.emplace_back("circular", circular_field(Point2(5, 4)));
+  size_t flips = 0;
+  for (const auto& [name, mesh] : meshes) {
+    for (const auto& [field_name, field] : fields) {
+      for (const double weight : {0.0, 0.5, 0.9}) {
+        const std::string label = name + ", " + field_name + ", a = " + std::to_string(weight);
+        RetriangulationContext context;
+        context.weight = weight;
+        context.score_in_lanes = false;
+        const Flipped one = flip(mesh, field, context);
+        context.score_in_lanes = true;
+        const Flipped lanes = flip(mesh, field, context);
+        ASSERT_TRUE(one.status.is_ok() && lanes.status.is_ok()) << label;
+        EXPECT_EQ(lanes.stats.edges_flipped, one.stats.edges_flipped) << label;
+        EXPECT_EQ(lanes.mesh.triangles, one.mesh.triangles) << label;
+        flips += one.stats.edges_flipped;
+      }
+    }
+  }
+  EXPECT_GT(flips, 500u);  // the comparisons saw flips
+}
+
 TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {
   auto meshes = oriented_meshes();
   meshes.push_back({"perturbed_190x190 (three blocks of triangles)", perturbed_grid(190, 190, 0.2, 11)});

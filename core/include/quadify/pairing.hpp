@@ -45,6 +45,9 @@ struct QuadScore {
   double e_g, e_d;
 };
 
+// Eq. 8 itself, a planar quad's score: e = (1 − a)·e_g + a·e_d.
+inline double eq8_score(double e_g, double e_d, double weight) { return (1 - weight) * e_g + weight * e_d; }
+
 // Eq. 8's score e = (1 − a)·e_g + a·e_d of the quad with corners `q` (counter-clockwise) made of the triangles
 // t0 = (q0, q1, q3) and t1 = (q1, q2, q3) of the field's mesh (t1 kNone: a quad of t0 alone), which the field is read
 // on; nullopt where it is no candidate: not strictly convex, or (on a surface) warped beyond the angle whose cosine

@@ -33,6 +33,9 @@ struct RetriangulationContext {
   // kFlip: skip the edges whose flip a lower bound of eq. 8 shows cannot gain (flip.cpp); false scores every edge in
   // full, for tests: the flips are the same.
   bool bound_flips = true;
+  // kFlip on a planar mesh: the first scores of every quad many at a time on vector lanes (planar_scoring.hpp); false
+  // scores them one at a time, for tests: the same bits.
+  bool score_in_lanes = true;
 };
 
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles

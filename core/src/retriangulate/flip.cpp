@@ -32,6 +32,7 @@
 #include <optional>
 
 #include "parallel.hpp"
+#include "planar_scoring.hpp"
 #include "predicates.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/retriangulate.hpp"
@@ -95,9 +96,10 @@ class Flipper {
   const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
   size_t size() const { return triangles_.size(); }
 
-  // Every side's score, each scored once from its triangle numbered lower.
-  void score_all(int threads) {
+  // Every side's score, each scored once from its triangle numbered lower; in the plane, many quads at a time.
+  void score_all(int threads, bool in_lanes) {
     detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
+      if (planar_ && in_lanes) return score_in_lanes(begin, end);
       for (size_t t = begin; t < end; ++t)
         for (int s = 0; s < 3; ++s) {
           const int32_t m = neighbor_[t][s];
@@ -220,6 +222,37 @@ class Flipper {
     for (Index v : triangles_[m])
       if (v != from && v != to) other = v;
     return std::array<Point3, 4>{vertices_[apex], vertices_[from], vertices_[other], vertices_[to]};
+  }
+
+  // score_all's sides of triangles [begin, end) of a planar mesh: score_across's quads, scored by
+  // score_planar_quads a chunk at a time (quad_score's planar branch, bit for bit).
+  void score_in_lanes(size_t begin, size_t end) {
+    std::vector<detail::PlanarCandidate> chunk;
+    std::vector<std::pair<size_t, int>> side;  // (triangle, side) of each quad of the chunk
+    chunk.reserve(detail::kMaxPlanarQuads);
+    side.reserve(detail::kMaxPlanarQuads);
+    const auto score_chunk = [&] {
+      detail::score_planar_quads(chunk, field_, weight_);
+      for (size_t i = 0; i < chunk.size(); ++i)
+        score_[side[i].first][side[i].second] =
+            chunk[i].is_candidate ? eq8_score(chunk[i].e_g, chunk[i].e_d, weight_) : kNoQuad;
+      chunk.clear();
+      side.clear();
+    };
+    for (size_t t = begin; t < end; ++t)
+      for (int s = 0; s < 3; ++s) {
+        const int32_t m = neighbor_[t][s];
+        if (m != kNone && static_cast<size_t>(m) < t) continue;
+        const auto q = quad_across(triangles_[t], s, static_cast<Index>(t), m);
+        if (!q) {
+          score_[t][s] = kNoQuad;
+          continue;
+        }
+        chunk.push_back({{xy((*q)[0]), xy((*q)[1]), xy((*q)[2]), xy((*q)[3])}, static_cast<int32_t>(t), m});
+        side.emplace_back(t, s);
+        if (chunk.size() == detail::kMaxPlanarQuads) score_chunk();
+      }
+    if (!chunk.empty()) score_chunk();
   }
 
   // Eq. 8's score of that quad (kNoQuad: none can form there).
@@ -397,7 +430,7 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
   const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
   const size_t n = mesh.triangles.size();
   Flipper flipper(mesh, adjacency, field, context);
-  flipper.score_all(context.threads);
+  flipper.score_all(context.threads, context.score_in_lanes);
   std::vector<uint8_t> dirty(n, 1);   // triangles whose edges are scored in the next pass
   std::vector<uint32_t> taken(n, 0);  // the pass that last flipped a triangle (+1)
   std::vector<std::vector<Flip>> per_block(detail::block_count(n));
