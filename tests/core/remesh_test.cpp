@@ -15,6 +15,8 @@
 #include "fixtures.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
+#include "quadify/quality.hpp"
+#include "quadify/repair.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/validation.hpp"
 #include "retriangulate/cdt.hpp"
@@ -61,10 +63,13 @@ struct Remeshed {
   RetriangulationStats stats;
 };
 
-Remeshed remesh(const TriMesh& mesh, const FieldView& field, const RunControl* control = nullptr) {
+// relax_on_quads: false for the tests of where the placement puts the points (before the relaxation on the quads).
+Remeshed remesh(const TriMesh& mesh, const FieldView& field, const RunControl* control = nullptr,
+                bool relax_on_quads = true) {
   Remeshed r;
   RetriangulationContext context;
   context.control = control;
+  context.relax_on_quads = relax_on_quads;
   r.status = remesh_along_field(mesh, build_adjacency(mesh), field, context, r.out, r.stats);
   return r;
 }
@@ -234,14 +239,15 @@ TEST(Remesh, GreedyLeavesNoTriangleWhereTheFieldFollowsTheSides) {
 }
 
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
-// points are the nodes of one lattice of unit spacing turned 30°, every node there present. (The relaxation moves
-// the points near the boundary, and through them, one ring of neighbours a pass, those up to 8 rings further in:
-// the margin is beyond that.)
+// points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
+// before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near
+// the boundary, and through them, one ring of neighbours a pass, those up to 8 rings further in: the margin is
+// beyond that.)
 TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) {
   const int n = 40;
   const TriMesh mesh = structured_grid(n, n);
   const DirectionField field = uniform_field(30);
-  const Remeshed r = remesh(mesh, field);
+  const Remeshed r = remesh(mesh, field, nullptr, /*relax_on_quads=*/false);
   ASSERT_TRUE(r.status.is_ok()) << r.status.message();
   const size_t kept = 4 * n;
   const double angle = 30 * std::numbers::pi / 180;
@@ -276,14 +282,15 @@ TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) 
 // On a grid of unit squares the target length is 1 everywhere: no new point comes nearer than half of it to the
 // boundary, nor (in the field's L∞ metric) than 0.35 of it to another point (a seam template's spacing; the
 // lattice's own points keep 0.5 after the relaxation), the templates' points too (at 30° and 12° greedy leaves
-// triangles in the strip beside the boundary, where they go).
+// triangles in the strip beside the boundary, where they go): the placement's points, before the relaxation on the
+// quads (which keeps only the triangles valid).
 TEST(Remesh, NewPointsKeepHalfTheLengthFromTheBoundaryAndAThirdFromEachOther) {
   const int n = 20;
   const TriMesh mesh = structured_grid(n, n);
   for (double degrees : {30.0, 0.0, 12.0}) {
     SCOPED_TRACE(degrees);
     const DirectionField field = uniform_field(degrees);
-    const Remeshed r = remesh(mesh, field);
+    const Remeshed r = remesh(mesh, field, nullptr, /*relax_on_quads=*/false);
     ASSERT_TRUE(r.status.is_ok()) << r.status.message();
     const double angle = degrees * std::numbers::pi / 180;
     const Point2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
@@ -459,6 +466,161 @@ TEST(Remesh, ReportsItsProgressAsTheRetriangulateStage) {
     EXPECT_GE(reports[k].second, k == 0 ? 0.0 : reports[k - 1].second);
     EXPECT_LE(reports[k].second, 1.0);
   }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The relaxation on the quads (relax_on_quads)
+
+// `mesh` with its vertices renumbered: `first` (in that order), then the others in their order.
+TriMesh with_vertices_first(const TriMesh& mesh, const std::vector<Index>& first) {
+  std::vector<Index> order(first);
+  std::vector<uint8_t> taken(mesh.vertices.size(), 0);
+  for (Index v : first) taken[v] = 1;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v)
+    if (!taken[v]) order.push_back(static_cast<Index>(v));
+  std::vector<Index> renumbered(mesh.vertices.size());
+  TriMesh out;
+  for (size_t k = 0; k < order.size(); ++k) {
+    renumbered[order[k]] = static_cast<Index>(k);
+    out.vertices.push_back(mesh.vertices[order[k]]);
+  }
+  for (const auto& t : mesh.triangles) out.triangles.push_back({renumbered[t[0]], renumbered[t[1]], renumbered[t[2]]});
+  return out;
+}
+
+// A grid of n × n unit squares cut by diagonals, its boundary vertices first (then `held`, grid vertex (i, j) at
+// j·(n + 1) + i, if any), paired by greedy at a = 0.5 with the field at 0° into its n² squares.
+struct PairedGrid {
+  TriMesh mesh;
+  QuadMesh paired;
+  size_t first_free = 0;
+};
+
+PairedGrid paired_grid(int n, std::vector<Index> held = {}) {
+  const TriMesh grid = structured_grid(n, n);
+  std::vector<Index> first;
+  for (size_t v = 0; v < grid.vertices.size(); ++v) {
+    const Point3& p = grid.vertices[v];
+    if (p.x() == 0 || p.y() == 0 || p.x() == n || p.y() == n) first.push_back(static_cast<Index>(v));
+  }
+  first.insert(first.end(), held.begin(), held.end());
+  PairedGrid g;
+  g.mesh = with_vertices_first(grid, first);
+  g.first_free = first.size();
+  const TriAdjacency adjacency = build_adjacency(g.mesh);
+  const DirectionField field = uniform_field(0);
+  std::vector<Candidate> candidates;
+  EXPECT_TRUE(score_candidates(g.mesh, adjacency, FieldView(field), 0.5, candidates));
+  sort_candidates(candidates);
+  const Pairing pairing = pair_greedy(g.mesh.triangles.size(), candidates);
+  EXPECT_EQ(pairing.pairs, static_cast<size_t>(n * n));
+  g.paired = assemble(g.mesh, adjacency, pairing);
+  return g;
+}
+
+// Every triangle counter-clockwise and far from collinear by the relaxation's own bound (|2·area| > 1e-6 · longest
+// side²), computed here.
+void expect_valid_triangles(const TriMesh& mesh) {
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto [a, b, c] = corners(mesh.vertices, mesh.triangles[t]);
+    const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    EXPECT_GT(cross(b - a, c - a), 1e-6 * longest2) << "triangle " << t;
+  }
+}
+
+// One interior point of the square lattice moved off its node by (0.3, −0.2): its quads' other corners put it back
+// on its node, as does the mean of its neighbours, and the neighbours it pulled along in the first pass come back in
+// the next ones: after five passes every point within 0.05 of its node (0.025 at most when written). Red when the
+// relaxation does nothing (the point stays 0.36 away).
+TEST(RelaxOnQuads, MovesADisplacedLatticePointBackToItsNode) {
+  const int n = 6;
+  PairedGrid g = paired_grid(n);
+  std::vector<Point2> node(g.mesh.vertices.size());
+  for (size_t v = 0; v < node.size(); ++v) node[v] = xy(g.mesh.vertices[v]);
+  size_t moved = g.first_free;
+  while (node[moved] != Point2(3, 3)) ++moved;
+  g.mesh.vertices[moved] += Point3(0.3, -0.2, 0);
+  const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
+  EXPECT_GT(detail::relax_on_quads(g.mesh, g.first_free, g.paired, direction, 5, 1), 0u);
+  for (size_t v = 0; v < node.size(); ++v)
+    EXPECT_LT((xy(g.mesh.vertices[v]) - node[v]).norm(), 0.05) << v << ": " << g.mesh.vertices[v].transpose();
+  expect_valid_triangles(g.mesh);
+}
+
+// The vertices before first_free never move, not a bit: here the displaced point is among them, and stays displaced
+// (while the relaxation moves the others: bit-for-bit compared with where they were).
+TEST(RelaxOnQuads, NeverMovesAVertexBeforeTheFirstFreeOne) {
+  const int n = 6;
+  PairedGrid g = paired_grid(n, {3 * (n + 1) + 3});  // grid vertex (3, 3) held
+  g.mesh.vertices[g.first_free - 1] += Point3(0.3, -0.2, 0);
+  const std::vector<Point3> before = g.mesh.vertices;
+  const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
+  EXPECT_GT(detail::relax_on_quads(g.mesh, g.first_free, g.paired, direction, 5, 1), 0u);
+  for (size_t v = 0; v < g.first_free; ++v) EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
+  size_t moved = 0;
+  for (size_t v = g.first_free; v < before.size(); ++v) moved += !same_bits(g.mesh.vertices[v], before[v]);
+  EXPECT_GT(moved, 0u);
+  expect_valid_triangles(g.mesh);
+}
+
+// A free point p in the corner square of an L (the fan of its triangles to the L's six corners, all held, left as
+// triangles): the mean of its neighbours, (11/3, 11/3), lies in the L's notch, outside the domain, and so do the half
+// and the quarter of the way there; each would turn triangles clockwise. The point stays, every triangle valid.
+TEST(RelaxOnQuads, MakesNoMoveThatInvertsATriangle) {
+  TriMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {10, 0, 0}, {10, 1, 0}, {1, 1, 0}, {1, 10, 0}, {0, 10, 0}, {0.5, 0.5, 0}};
+  for (Index k = 0; k < 6; ++k) mesh.triangles.push_back({k, static_cast<Index>((k + 1) % 6), 6});
+  expect_valid_triangles(mesh);
+  QuadMesh paired;  // no quads: every triangle left over
+  paired.triangles = mesh.triangles;
+  const std::vector<Point2> direction(mesh.vertices.size(), Point2::UnitX());
+  EXPECT_EQ(detail::relax_on_quads(mesh, 6, paired, direction, 5, 1), 0u);
+  EXPECT_EQ(mesh.vertices[6], Point3(0.5, 0.5, 0));
+  expect_valid_triangles(mesh);
+  // The same fan in an L whose arms are 3 wide: the quarter step, (1.29, 1.29), lies inside: it is made.
+  mesh.vertices = {{0, 0, 0}, {10, 0, 0}, {10, 3, 0}, {3, 3, 0}, {3, 10, 0}, {0, 10, 0}, {0.5, 0.5, 0}};
+  expect_valid_triangles(mesh);
+  EXPECT_EQ(detail::relax_on_quads(mesh, 6, paired, direction, 1, 1), 1u);
+  EXPECT_NE(mesh.vertices[6], Point3(0.5, 0.5, 0));
+  expect_valid_triangles(mesh);
+}
+
+// The mean e_g and e_d (eq. 6, eq. 7) of the quads repair pairs `mesh` into, read with `field`.
+std::pair<double, double> repaired_means(const TriMesh& mesh, const FieldView& field) {
+  const TriAdjacency adjacency = build_adjacency(mesh);
+  std::vector<Candidate> candidates;
+  EXPECT_TRUE(score_candidates(mesh, adjacency, field, 0.5, candidates));
+  sort_candidates(candidates);
+  const Pairing pairing = repair_pairing(mesh, adjacency, candidates, pair_greedy(mesh.triangles.size(), candidates));
+  const QuadMesh quads = assemble(mesh, adjacency, pairing);
+  double e_g = 0, e_d = 0;
+  for (const auto& q : quads.quads) {
+    const Quad at = corners(quads.vertices, q);
+    e_g += geometric_irregularity(at);
+    e_d += directionality_error(at, field.in_plane(at, kNone, kNone));
+  }
+  return {e_g / static_cast<double>(quads.quads.size()), e_d / static_cast<double>(quads.quads.size())};
+}
+
+// What the relaxation is for: with a field that follows no side (uniform at 30°), the quads repair pairs the remesh
+// into, on the same triangles, are more regular relaxed than as placed (mean e_g at least 10 % lower on every planar
+// fixture: 20–31 % when written) and better aligned on the whole (the sum of the fixtures' mean e_d lower: 2.49 →
+// 2.40; three of the eleven, the smallest, whose quads lie mostly in the boundary strip, get 2–12 % worse).
+TEST(RelaxOnQuads, LowersTheMeanErrorsOfTheRepairedQuads) {
+  const DirectionField field = uniform_field(30);
+  double sum_before = 0, sum_after = 0;
+  for (const testing::NamedMesh& m : planar_meshes()) {
+    SCOPED_TRACE(m.name);
+    const Remeshed placed = remesh(m.mesh, field, nullptr, /*relax_on_quads=*/false);
+    const Remeshed relaxed = remesh(m.mesh, field);
+    ASSERT_TRUE(placed.status.is_ok() && relaxed.status.is_ok());
+    ASSERT_EQ(placed.out.triangles, relaxed.out.triangles);  // the connectivity kept
+    const auto [g0, d0] = repaired_means(placed.out, FieldView(field));
+    const auto [g1, d1] = repaired_means(relaxed.out, FieldView(field));
+    EXPECT_LT(g1, 0.9 * g0);
+    sum_before += d0, sum_after += d1;
+  }
+  EXPECT_LT(sum_after, sum_before);
 }
 
 }  // namespace

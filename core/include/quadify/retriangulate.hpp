@@ -33,6 +33,9 @@ struct RetriangulationContext {
   // kFlip: skip the edges whose flip a lower bound of eq. 8 shows cannot gain (flip.cpp); false scores every edge in
   // full, for tests: the flips are the same.
   bool bound_flips = true;
+  // kRemesh: relax the new points on the quads the triangles pair into (remesh.cpp); false leaves them where the
+  // placement put them, for tests of the placement.
+  bool relax_on_quads = true;
 };
 
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles

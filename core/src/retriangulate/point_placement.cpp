@@ -7,6 +7,8 @@
 
 #include "parallel.hpp"
 #include "quadify/geometry.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/quality.hpp"
 
 namespace quadify::detail {
 namespace {
@@ -412,6 +414,183 @@ std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double h
     point = 0.5 * (p[i] + 0.5 * (p[(i + 2) % 5] + p[(i + 3) % 5]));
   }
   return point;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Relaxing the points on their quads
+
+namespace {
+
+constexpr double kShapeWeight = 0.5;        // of the Laplacian target against the field's square (relax_on_quads)
+constexpr double kRelaxedArea = 1e-6;       // a moved point's triangles keep |2·area| above this·(longest side)²
+constexpr double kRelaxedConvexity = 1e-3;  // … and its quads every corner's sine above this
+constexpr int kHalvings = 3;                // a move that breaks an element is halved this often, then not made
+
+// Compressed rows: items of row v are items[start[v] .. start[v + 1]).
+struct Rows {
+  std::vector<uint32_t> start, items;
+  std::span<const uint32_t> row(size_t v) const {
+    return std::span<const uint32_t>(items.data() + start[v], items.data() + start[v + 1]);
+  }
+};
+
+// Row v: N·f + k for every corner k of element f that is vertex v.
+template <size_t N>
+Rows corner_rows(size_t vertices, const std::vector<std::array<Index, N>>& elements) {
+  Rows rows;
+  rows.start.assign(vertices + 1, 0);
+  for (const auto& e : elements)
+    for (Index v : e) ++rows.start[v + 1];
+  for (size_t v = 0; v < vertices; ++v) rows.start[v + 1] += rows.start[v];
+  rows.items.resize(rows.start.back());
+  std::vector<uint32_t> fill(rows.start.begin(), rows.start.end() - 1);
+  for (size_t f = 0; f < elements.size(); ++f)
+    for (size_t k = 0; k < N; ++k) rows.items[fill[elements[f][k]]++] = static_cast<uint32_t>(N * f + k);
+  return rows;
+}
+
+// Where quad q's corners other than k put corner k for a square along the field's cross there (unit direction u):
+// the arm e of the cross that best follows q's sides from corner k (the largest (a − p)·e + (c − p)·e⊥, a and c the
+// corners after and before p = q[k]), and the square (corners 0, e, e + e⊥, e⊥ from corner k, scaled by s) whose
+// least-squares fit to the three other corners (the scale s and the offset) is best.
+Point2 field_square_corner(const Quad& q, size_t k, const Point2& u) {
+  const Point2 p = q[k], a = q[(k + 1) % 4], b = q[(k + 2) % 4], c = q[(k + 3) % 4];
+  const Point2 g = (a - p) - turn_left(c - p);  // (c − p)·e⊥ = −turn_left(c − p)·e
+  const Point2 v = turn_left(u);
+  const double along_u = g.dot(u), along_v = g.dot(v);
+  const Point2 e =
+      std::abs(along_u) >= std::abs(along_v) ? (along_u >= 0 ? u : Point2(-u)) : (along_v >= 0 ? v : Point2(-v));
+  const Point2 f = turn_left(e);
+  const Point2 mean = (a + b + c) / 3, d_mean = (2.0 / 3) * (e + f);
+  // s = Σ (x_i − mean)·(d_i − d_mean) / Σ |d_i − d_mean|², d = e, e + f, f (the last sum is 4/3).
+  const double s = ((a - mean).dot(e - d_mean) + (b - mean).dot(e + f - d_mean) + (c - mean).dot(f - d_mean)) * 0.75;
+  return mean - s * d_mean;
+}
+
+}  // namespace
+
+size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
+                      int passes, int threads) {
+  const size_t nv = mesh.vertices.size();
+  if (passes <= 0 || first_free >= nv) return 0;
+  const auto& quads = paired.quads;
+  const auto& triangles = mesh.triangles;
+  const Rows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
+  const Rows leftover_corners = corner_rows(nv, paired.triangles);
+  const size_t free_count = nv - first_free;
+  std::vector<Point2> old(nv), next(nv);
+  for (size_t v = 0; v < nv; ++v) old[v] = xy(mesh.vertices[v]);
+  next = old;
+  std::vector<Point2> target(free_count);
+  std::vector<uint8_t> bad_triangle(triangles.size()), bad_quad(quads.size()), step_of(free_count);
+  // The halving rounds: which a vertex was last halved in, which an element was last checked in.
+  uint32_t round = 0;
+  std::vector<uint32_t> halved_in(free_count, 0), checked_triangle(triangles.size(), 0), checked_quad(quads.size(), 0);
+  std::vector<uint32_t> broken_triangles, broken_quads, halved;
+  // Whether an element is valid at `next`, or has not moved (an element the triangulation made poor stays allowed).
+  auto triangle_ok = [&](size_t t) {
+    const auto& tri = triangles[t];
+    if (tri[0] < first_free && tri[1] < first_free && tri[2] < first_free) return true;
+    const Point2 a = next[tri[0]], b = next[tri[1]], c = next[tri[2]];
+    const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (cross(b - a, c - a) > kRelaxedArea * longest2) return true;
+    return next[tri[0]] == old[tri[0]] && next[tri[1]] == old[tri[1]] && next[tri[2]] == old[tri[2]];
+  };
+  auto quad_ok = [&](size_t f) {
+    const auto& q = quads[f];
+    const Quad at = {next[q[0]], next[q[1]], next[q[2]], next[q[3]]};
+    if (scaled_jacobian(at) > kRelaxedConvexity) return true;
+    return std::all_of(q.begin(), q.end(), [&](Index v) { return next[v] == old[v]; });
+  };
+
+  size_t moves = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    // Each free vertex's target, from where all were after the last pass (Jacobi): the mean of the Laplacian one (its
+    // neighbours across the quads' and leftovers' sides; each side is counted by both faces on it) and the field's
+    // square (field_square_corner, over its quads).
+    for_each_block(free_count, threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const size_t v = first_free + i;
+        Point2 around = Point2::Zero(), square = Point2::Zero();
+        double sides = 0, squares = 0;
+        for (uint32_t code : quad_corners.row(v)) {
+          const auto& q = quads[code / 4];
+          const size_t k = code % 4;
+          around += old[q[(k + 1) % 4]] + old[q[(k + 3) % 4]];
+          sides += 2;
+          square += field_square_corner({old[q[0]], old[q[1]], old[q[2]], old[q[3]]}, k, direction[v]);
+          squares += 1;
+        }
+        for (uint32_t code : leftover_corners.row(v)) {
+          const auto& t = paired.triangles[code / 3];
+          const size_t k = code % 3;
+          around += old[t[(k + 1) % 3]] + old[t[(k + 2) % 3]];
+          sides += 2;
+        }
+        if (sides == 0) {
+          target[i] = old[v];
+        } else if (squares == 0) {
+          target[i] = around / sides;
+        } else {
+          target[i] = kShapeWeight * (around / sides) + (1 - kShapeWeight) * (square / squares);
+        }
+        step_of[i] = 0;
+      }
+    });
+    // Every vertex moves to its target at once; where that breaks an element, its free corners' moves are halved,
+    // then given up (an element whose corners all stay is as valid as before), until none is broken. The first check
+    // reads every element (side by side), the next ones those around the vertices just halved (few: in turn).
+    auto place_at_step = [&](size_t v) {
+      const size_t i = v - first_free;
+      next[v] = step_of[i] >= kHalvings ? old[v] : Point2(old[v] + std::ldexp(1.0, -step_of[i]) * (target[i] - old[v]));
+    };
+    for_each_block(free_count, threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) place_at_step(first_free + i);
+    });
+    for_each_block(triangles.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t) bad_triangle[t] = !triangle_ok(t);
+    });
+    for_each_block(quads.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t f = begin; f < end; ++f) bad_quad[f] = !quad_ok(f);
+    });
+    broken_triangles.clear();
+    broken_quads.clear();
+    for (size_t t = 0; t < triangles.size(); ++t)
+      if (bad_triangle[t]) broken_triangles.push_back(static_cast<uint32_t>(t));
+    for (size_t f = 0; f < quads.size(); ++f)
+      if (bad_quad[f]) broken_quads.push_back(static_cast<uint32_t>(f));
+    while (!broken_triangles.empty() || !broken_quads.empty()) {
+      ++round;
+      halved.clear();
+      auto halve = [&](Index v) {
+        if (v < first_free || halved_in[v - first_free] == round || step_of[v - first_free] >= kHalvings) return;
+        halved_in[v - first_free] = round;
+        ++step_of[v - first_free];
+        halved.push_back(v);
+      };
+      for (uint32_t t : broken_triangles)
+        for (Index v : triangles[t]) halve(v);
+      for (uint32_t f : broken_quads)
+        for (Index v : quads[f]) halve(v);
+      for (Index v : halved) place_at_step(v);
+      broken_triangles.clear();
+      broken_quads.clear();
+      for (Index v : halved) {
+        for (uint32_t code : triangle_corners.row(v))
+          if (checked_triangle[code / 3] != round && (checked_triangle[code / 3] = round, !triangle_ok(code / 3)))
+            broken_triangles.push_back(code / 3);
+        for (uint32_t code : quad_corners.row(v))
+          if (checked_quad[code / 4] != round && (checked_quad[code / 4] = round, !quad_ok(code / 4)))
+            broken_quads.push_back(code / 4);
+      }
+    }
+    for (size_t i = 0; i < free_count; ++i)
+      moves += step_of[i] < kHalvings && next[first_free + i] != old[first_free + i];
+    old.swap(next);
+  }
+  const double z = mesh.vertices[first_free].z();
+  for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(old[v].x(), old[v].y(), z);
+  return moves;
 }
 
 PointPlacement::PointPlacement(const PlacementInput& input) : impl_(std::make_unique<Impl>(input)) {}

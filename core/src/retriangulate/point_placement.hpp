@@ -80,4 +80,16 @@ std::array<Point2, 2> one_to_three_points(const Quad& q);
 // with (0,0.75) hanging and side ((0,1.5), (-1,1.5)) shared: (-0.5, 0.75).
 std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double hanging_degrees);
 
+// Remesh's last step: the new points relaxed on the quads the triangles pair into. Moves the vertices of `mesh` from
+// `first_free` on (the ones before never move, not a bit) `passes` times, each time all at once (Jacobi) toward the
+// mean of two targets: the mean of its neighbours across the sides of the faces of `paired` (a pairing of `mesh`: its
+// quads and leftover triangles, on mesh's vertices), which squares the quads up, and the mean over its quads of where
+// each quad's other three corners put it for a square along the field's cross (`direction`: unit, one arm of it, per
+// vertex) fitted to them, which turns them to the field. Keeps the connectivity: where a move would leave a triangle of
+// `mesh` clockwise or near collinear, or a quad of `paired` not strictly convex, the moves of its corners are halved,
+// three times, then not made. On up to `threads` threads (0: all cores), the same result on any number. How many moves
+// the passes made.
+size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
+                      int passes, int threads);
+
 }  // namespace quadify::detail

@@ -3,7 +3,13 @@
 // (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
 // region it lies in. Then the seams' and the boundary strip's leftovers: where greedy's pairing of the result leaves
 // two triangles near each other, a quad template's points (1:3 or 2:4, place_seam_templates) make them and the quads
-// between them quads only, and the points are triangulated once more.
+// between them quads only, and the points are triangulated once more. Last, the new points are relaxed on the quads
+// the triangles will form (relax_new_points): the final triangles paired as the pipeline pairs them (greedy then
+// repair, scored with the field where each point was placed), and each new point moved a few times toward the mean of
+// its quad neighbours' centre and of where its quads put it for squares along the field (relax_on_quads), the
+// triangles kept as they are (none inverted or near collinear). So the quads a conversion reports are made of
+// remesh's own points placed and then relaxed on those quads: the kept vertices (the input's boundary, tagged edges
+// and region borders) never move, and the input's interior vertices are not among the output's.
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -12,6 +18,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
+#include "quadify/repair.hpp"
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
@@ -28,6 +35,7 @@ constexpr std::string_view kWhat = "retriangulate remesh: ";
 constexpr double kTemplateSpacing = 0.35;
 constexpr double kTemplateClearance = 0.5;
 constexpr double kHangingDegrees = 135;  // a 2:4 template's pentagon bends at least this at its hanging vertex
+constexpr int kQuadRelaxPasses = 5;      // of the new points on their quads (relax_on_quads)
 
 Status remesh_fault(FaultKind kind, int64_t index, std::string message) {
   return Status::invalid({Fault{kind, index, std::string(kWhat) + std::move(message)}}, 1);
@@ -143,10 +151,11 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
   return remesh_fault(fault.kind, triangle, fault.message);
 }
 
-// Greedy's pairing (Figure 6, eq. 8 at context.weight) of the remeshed triangles `mesh`, the field read at each of
-// its vertices where the placement put it.
-Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const detail::PointPlacement& placement,
-                       const RetriangulationContext& context) {
+// Eq. 8's candidates (at context.weight) of the remeshed triangles `mesh`, sorted, the field read at each of its
+// vertices where the placement put it.
+std::vector<Candidate> sorted_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
+                                         const detail::PointPlacement& placement,
+                                         const RetriangulationContext& context) {
   SurfaceField sampled;
   sampled.at = ValuesAt::kVertex;
   sampled.values.resize(mesh.vertices.size());
@@ -159,7 +168,13 @@ Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const
   std::vector<Candidate> candidates;
   score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads);
   sort_candidates(candidates, context.threads);
-  return pair_greedy(mesh.triangles.size(), candidates);
+  return candidates;
+}
+
+// Greedy's pairing (Figure 6) of those candidates.
+Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const detail::PointPlacement& placement,
+                       const RetriangulationContext& context) {
+  return pair_greedy(mesh.triangles.size(), sorted_candidates(mesh, adjacency, placement, context));
 }
 
 // The side of triangle `t` across which `neighbour` lies (adjacency.neighbor's numbering), or -1.
@@ -301,6 +316,20 @@ size_t place_seam_templates(const TriMesh& mesh, const RetriangulationContext& c
   return added;
 }
 
+// The new points of `out` (its vertices from `kept` on) relaxed on the quads its triangles pair into: the candidates
+// as greedy_pairing scores them, greedy then repair (relax_on_quads).
+void relax_new_points(TriMesh& out, size_t kept, const detail::PointPlacement& placement,
+                      const RetriangulationContext& context) {
+  const TriAdjacency adjacency = build_adjacency(out, context.threads);
+  const std::vector<Candidate> candidates = sorted_candidates(out, adjacency, placement, context);
+  Pairing pairing = repair_pairing(out, adjacency, candidates, pair_greedy(out.triangles.size(), candidates),
+                                   RunControl{}, RepairLimits{}, context.threads);
+  const QuadMesh paired = assemble(out, adjacency, pairing, {}, context.threads);
+  std::vector<Point2> direction(out.vertices.size());
+  for (size_t v = 0; v < out.vertices.size(); ++v) direction[v] = placement.direction_of(static_cast<Index>(v));
+  detail::relax_on_quads(out, kept, paired, direction, kQuadRelaxPasses, context.threads);
+}
+
 // The first remeshed triangle that validation would refuse as collinear (|2·area| <= kZeroAreaTolerance · longest
 // edge², validation.cpp's test), as the input's fault at the input triangle it lies in (`source`, out's triangles'):
 // where the kept boundary's edges differ in length by many orders of magnitude (an edge of 1e-8 beside a vertex 1e10
@@ -412,7 +441,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
   }
+  // The input's fault, if any, before the relaxation (which makes no triangle near collinear, and moves none of its
+  // corners where one is).
   if (Status status = sliver_fault(out, out_source); !status.is_ok()) return status;
+  if (context.relax_on_quads) relax_new_points(out, kept.size(), placement, context);
+  if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
   stats.vertices_added = placement.points().size();
   return Status::ok();
 }
