@@ -4,6 +4,7 @@
 // points already placed, a candidate kept when it lies inside the domain, at least kSegmentClearance·h from every
 // kept segment and at least kSpacing·h (L∞ in the field's frame there) from every other point; then relaxed toward
 // the lattice their neighbours in a triangulation of them say they lie on (where fronts meet, and where h changes).
+// Last, once triangulated for good and paired, relaxed on the quads they form (relax_on_quads).
 #pragma once
 
 #include <array>
@@ -83,7 +84,8 @@ std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double h
 // Remesh's last step: the new points relaxed on the quads the triangles pair into. Moves the vertices of `mesh` from
 // `first_free` on (the ones before never move, not a bit) `passes` times, each time all at once (Jacobi) toward the
 // mean of two targets: the mean of its neighbours across the sides of the faces of `paired` (a pairing of `mesh`: its
-// quads and leftover triangles, on mesh's vertices), which squares the quads up, and the mean over its quads of where
+// quads and leftover triangles in mesh's vertex numbers; only their corners are read, the positions are mesh's),
+// which squares the quads up, and the mean over its quads of where
 // each quad's other three corners put it for a square along the field's cross (`direction`: unit, one arm of it, per
 // vertex) fitted to them, which turns them to the field. Keeps the connectivity: where a move would leave a triangle of
 // `mesh` clockwise or near collinear, or a quad of `paired` not strictly convex, the moves of its corners are halved,
