@@ -36,6 +36,9 @@ struct RetriangulationContext {
   // kFlip on a planar mesh: the first scores of every quad many at a time on vector lanes (planar_scoring.hpp); false
   // scores them one at a time, for tests: the same bits.
   bool score_in_lanes = true;
+  // kRemesh: relax the new points on the quads the triangles pair into (remesh.cpp); false leaves them where the
+  // placement put them, for tests of the placement.
+  bool relax_on_quads = true;
 };
 
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles
