@@ -51,8 +51,7 @@ MoveCandidates move_candidates(const CandidateGraph& graph, std::span<const int3
   std::vector<uint8_t> on_boundary(distinct.size(), 0);
   MoveCandidates out;
   for (size_t i = 0; i < left.size(); ++i) {
-    const auto r =
-        static_cast<uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), ids[i]) - distinct.begin());
+    const auto r = static_cast<uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), ids[i]) - distinct.begin());
     ++count[r];
     on_boundary[r] |= graph.boundary[left[i]];
     if (graph.boundary[left[i]]) continue;
@@ -64,8 +63,8 @@ MoveCandidates move_candidates(const CandidateGraph& graph, std::span<const int3
   return out;
 }
 
-void repair(const CandidateGraph& graph, std::span<const int32_t> regions, Pairing& pairing,
-            const RunControl& control, const RepairLimits& limits, int threads) {
+void repair(const CandidateGraph& graph, std::span<const int32_t> regions, Pairing& pairing, const RunControl& control,
+            const RepairLimits& limits, int threads) {
   const size_t n = pairing.mate.size();
   size_t budget = std::isfinite(limits.augment_budget)
                       ? static_cast<size_t>(limits.augment_budget * static_cast<double>(n)) + limits.budget_floor

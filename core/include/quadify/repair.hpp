@@ -28,7 +28,7 @@ struct RepairLimits {
   // A leftover moves to the boundary only if that raises the total score by at most this, unless it is the lone
   // triangle of a region left with an odd number of them, which moves whatever it costs.
   double max_move_cost = 0;
-  double move_budget = 0.25;          // all moves together settle at most this × triangle count
+  double move_budget = 0.25;  // all moves together settle at most this × triangle count
   // A leftover more than this many candidate sides from the boundary is not moved: within max_settled_per_move its
   // move reaches about a disc of 20 sides around it and fails (docs/PERFORMANCE.md, repair12c, for the counts).
   size_t move_reach = 64;
