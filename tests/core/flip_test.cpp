@@ -258,9 +258,10 @@ DirectionField circular_field(const Point2& centre) {
   return DirectionField::from_grid(grid, Averaging::kCross);
 }
 
-// The pre-test (RetriangulationContext::bound_flips) only skips edges whose flip cannot gain: with it and without it
-// (every edge scored in full) the flips are the same, triangle for triangle, on every mesh, field and weight.
-TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
+// Two ways to the same flips: on meshes with constraints and a perturbed grid, uniform 0° and 30° and circular fields
+// and a = 0, 0.5, 0.9, the flips with `option` false and true are the same, triangle for triangle. How many flips the
+// comparisons saw.
+size_t expect_the_same_flips(bool RetriangulationContext::*option) {
   auto meshes = meshes_with_constraints();
   meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
   std::vector<std::pair<std::string, DirectionField>> fields;
@@ -274,48 +275,31 @@ TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
         const std::string label = name + ", " + field_name + ", a = " + std::to_string(weight);
         RetriangulationContext context;
         context.weight = weight;
-        context.bound_flips = false;
-        const Flipped full = flip(mesh, field, context);
-        context.bound_flips = true;
-        const Flipped bounded = flip(mesh, field, context);
-        ASSERT_TRUE(full.status.is_ok() && bounded.status.is_ok()) << label;
-        EXPECT_EQ(bounded.stats.edges_flipped, full.stats.edges_flipped) << label;
-        EXPECT_EQ(bounded.mesh.triangles, full.mesh.triangles) << label;
-        flips += full.stats.edges_flipped;
+        context.*option = false;
+        const Flipped off = flip(mesh, field, context);
+        context.*option = true;
+        const Flipped on = flip(mesh, field, context);
+        EXPECT_TRUE(off.status.is_ok() && on.status.is_ok()) << label;
+        EXPECT_EQ(on.stats.edges_flipped, off.stats.edges_flipped) << label;
+        EXPECT_EQ(on.mesh.triangles, off.mesh.triangles) << label;
+        flips += off.stats.edges_flipped;
       }
     }
   }
-  EXPECT_GT(flips, 1000u);  // the comparisons saw flips
+  return flips;
+}
+
+// The pre-test (RetriangulationContext::bound_flips) only skips edges whose flip cannot gain: with it and without it
+// (every edge scored in full) the flips are the same.
+TEST(FlipTowardField, TheBoundSkipsNoFlipTheFullEvaluationMakes) {
+  EXPECT_GT(expect_the_same_flips(&RetriangulationContext::bound_flips), 1000u);  // the comparisons saw flips
 }
 
 // The first scores of a planar mesh's quads on vector lanes (RetriangulationContext::score_in_lanes) and one quad at
-// a time (quad_score) give the same flips, triangle for triangle, on every mesh, field and weight (red when the lanes'
-// scores drop eq. 7's term; that the lanes give quad_score's very bits is planar_scoring_test's).
+// a time (quad_score) give the same flips (red when the lanes' scores drop eq. 7's term; that the lanes give
+// quad_score's very bits is planar_scoring_test's).
 TEST(FlipTowardField, ScoresOnLanesMakeTheFlipsScoresOneAtATimeMake) {
-  auto meshes = meshes_with_constraints();
-  meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
-  std::vector<std::pair<std::string, DirectionField>> fields;
-  fields.emplace_back("uniform 30°", uniform_field(30));
-  fields.emplace_back("circular", circular_field(Point2(5, 4)));
-  size_t flips = 0;
-  for (const auto& [name, mesh] : meshes) {
-    for (const auto& [field_name, field] : fields) {
-      for (const double weight : {0.0, 0.5, 0.9}) {
-        const std::string label = name + ", " + field_name + ", a = " + std::to_string(weight);
-        RetriangulationContext context;
-        context.weight = weight;
-        context.score_in_lanes = false;
-        const Flipped one = flip(mesh, field, context);
-        context.score_in_lanes = true;
-        const Flipped lanes = flip(mesh, field, context);
-        ASSERT_TRUE(one.status.is_ok() && lanes.status.is_ok()) << label;
-        EXPECT_EQ(lanes.stats.edges_flipped, one.stats.edges_flipped) << label;
-        EXPECT_EQ(lanes.mesh.triangles, one.mesh.triangles) << label;
-        flips += one.stats.edges_flipped;
-      }
-    }
-  }
-  EXPECT_GT(flips, 500u);  // the comparisons saw flips
+  EXPECT_GT(expect_the_same_flips(&RetriangulationContext::score_in_lanes), 1000u);
 }
 
 TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {
