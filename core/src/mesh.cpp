@@ -169,6 +169,117 @@ TriAdjacency build_adjacency(const TriMesh& mesh, int threads) {
   return adj;
 }
 
+TriAdjacency patch_adjacency(const TriMesh& mesh, const TriAdjacency& before, std::span<const Index> changed,
+                             int threads) {
+  const auto& T = mesh.triangles;
+  const EdgeTopology& old = before.topology;
+  std::vector<uint8_t> is_changed(T.size(), 0);
+  for (Index t : changed) is_changed[t] = 1;
+  const auto key = [](Index a, Index b) { return std::array<Index, 2>{std::min(a, b), std::max(a, b)}; };
+  // The changed triangles' sides now, and the old edges they had.
+  std::vector<std::array<Index, 2>> now;
+  std::vector<int32_t> had;
+  for (size_t t = 0; t < T.size(); ++t) {
+    if (!is_changed[t]) continue;
+    for (int k = 0; k < 3; ++k) {
+      now.push_back(key(T[t][k], T[t][(k + 1) % 3]));
+      had.push_back(old.edge_of(t, k));
+    }
+  }
+  std::sort(now.begin(), now.end());
+  now.erase(std::unique(now.begin(), now.end()), now.end());
+  std::sort(had.begin(), had.end());
+  had.erase(std::unique(had.begin(), had.end()), had.end());
+  // An old edge of a changed triangle stays if an unchanged triangle has it, or a changed one has it now.
+  std::vector<uint8_t> dropped(old.edges.size(), 0);
+  for (int32_t e : had) {
+    const auto& faces = old.edge_faces[static_cast<size_t>(e)];
+    if (old.edge_face_count[static_cast<size_t>(e)] > 2) return build_adjacency(mesh, threads);  // not manifold
+    const bool kept_by_unchanged = std::any_of(
+        faces.begin(), faces.end(), [&](int32_t f) { return f != kNone && !is_changed[static_cast<size_t>(f)]; });
+    dropped[static_cast<size_t>(e)] =
+        !kept_by_unchanged && !std::binary_search(now.begin(), now.end(), old.edges[static_cast<size_t>(e)]);
+  }
+  std::vector<std::array<Index, 2>> added;
+  for (const auto& k : now)
+    if (find_edge(old, k[0], k[1]) == kNone) added.push_back(k);
+
+  // The edges in order: the old ones not dropped, merged with the added (both sorted); each old edge's new id.
+  TriAdjacency adj;
+  EdgeTopology& topo = adj.topology;
+  const size_t edge_count =
+      old.edges.size() - static_cast<size_t>(std::count(dropped.begin(), dropped.end(), 1)) + added.size();
+  topo.edges.reserve(edge_count);
+  topo.edge_faces.reserve(edge_count);
+  topo.edge_face_count.reserve(edge_count);
+  std::vector<int32_t> new_id(old.edges.size(), kNone);
+  size_t next_added = 0;
+  const auto push = [&](const std::array<Index, 2>& edge, const std::array<int32_t, 2>& faces, uint8_t count) {
+    topo.edges.push_back(edge);
+    topo.edge_faces.push_back(faces);
+    topo.edge_face_count.push_back(count);
+  };
+  for (size_t e = 0; e < old.edges.size(); ++e) {
+    if (dropped[e]) continue;
+    for (; next_added < added.size() && added[next_added] < old.edges[e]; ++next_added)
+      push(added[next_added], {kNone, kNone}, 0);
+    new_id[e] = static_cast<int32_t>(topo.edges.size());
+    push(old.edges[e], old.edge_faces[e], old.edge_face_count[e]);
+  }
+  for (; next_added < added.size(); ++next_added) push(added[next_added], {kNone, kNone}, 0);
+
+  topo.side_edge.resize(old.side_edge.size());
+  detail::for_each_block(T.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t)
+      for (int k = 0; k < 4; ++k) {
+        const int32_t e = old.side_edge[t * 4 + k];
+        topo.side_edge[t * 4 + k] = e == kNone || is_changed[t] ? kNone : new_id[static_cast<size_t>(e)];
+      }
+  });
+  // The edges a changed triangle has or had: their faces again, the unchanged ones kept, the changed ones now there.
+  std::vector<int32_t> touched;
+  for (int32_t e : had)
+    if (new_id[static_cast<size_t>(e)] != kNone) touched.push_back(new_id[static_cast<size_t>(e)]);
+  for (const auto& k : now) touched.push_back(find_edge(topo, k[0], k[1]));
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  std::vector<std::vector<int32_t>> faces_of(touched.size());
+  const auto slot = [&](int32_t e) {
+    return static_cast<size_t>(std::lower_bound(touched.begin(), touched.end(), e) - touched.begin());
+  };
+  for (int32_t e : touched)
+    for (int32_t f : topo.edge_faces[static_cast<size_t>(e)])
+      if (f != kNone && !is_changed[static_cast<size_t>(f)]) faces_of[slot(e)].push_back(f);
+  for (size_t t = 0; t < T.size(); ++t) {
+    if (!is_changed[t]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const auto [a, b] = key(T[t][k], T[t][(k + 1) % 3]);
+      const int32_t e = find_edge(topo, a, b);
+      topo.side_edge[t * 4 + k] = e;
+      faces_of[slot(e)].push_back(static_cast<int32_t>(t));
+    }
+  }
+  for (size_t i = 0; i < touched.size(); ++i) {
+    auto& faces = faces_of[i];
+    std::sort(faces.begin(), faces.end());
+    const auto e = static_cast<size_t>(touched[i]);
+    topo.edge_faces[e] = {faces.size() > 0 ? faces[0] : kNone, faces.size() > 1 ? faces[1] : kNone};
+    topo.edge_face_count[e] = static_cast<uint8_t>(std::min<size_t>(faces.size(), 255));
+  }
+  // Neighbours: as before, except across the touched edges.
+  adj.neighbor = before.neighbor;
+  const auto across = [&](size_t t, int k) {
+    const auto e = static_cast<size_t>(topo.edge_of(t, k));
+    const auto& faces = topo.edge_faces[e];
+    return topo.edge_face_count[e] == 2 ? faces[0] ^ faces[1] ^ static_cast<int32_t>(t) : kNone;
+  };
+  for (int32_t e : touched)
+    for (int32_t f : topo.edge_faces[static_cast<size_t>(e)])
+      if (f != kNone)
+        for (int k = 0; k < 3; ++k) adj.neighbor[static_cast<size_t>(f)][k] = across(static_cast<size_t>(f), k);
+  return adj;
+}
+
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,
                                  const std::vector<std::array<Index, 3>>& triangles, int threads) {
   const size_t nq = quads.size();

@@ -302,6 +302,39 @@ TEST(FlipTowardField, ScoresOnLanesMakeTheFlipsScoresOneAtATimeMake) {
   EXPECT_GT(expect_the_same_flips(&RetriangulationContext::score_in_lanes), 1000u);
 }
 
+// After the flips the pipeline patches the adjacency (patch_adjacency) instead of building it again: the same
+// neighbours, edges, edge faces and counts, side by side, on every mesh and field of the comparisons above, on 1 and
+// 2 threads, and for the flips undone again (the changed slots hold their old triangles: only the edges move back).
+TEST(FlipTowardField, ThePatchedAdjacencyIsTheOneBuiltAgain) {
+  auto meshes = meshes_with_constraints();
+  meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
+  const auto expect_equal = [](const TriAdjacency& a, const TriAdjacency& b, const std::string& label) {
+    EXPECT_EQ(a.neighbor, b.neighbor) << label;
+    EXPECT_EQ(a.topology.edges, b.topology.edges) << label;
+    EXPECT_EQ(a.topology.edge_faces, b.topology.edge_faces) << label;
+    EXPECT_EQ(a.topology.edge_face_count, b.topology.edge_face_count) << label;
+    EXPECT_EQ(a.topology.side_edge, b.topology.side_edge) << label;
+  };
+  size_t patched = 0;
+  for (const auto& [name, mesh] : meshes) {
+    for (const double degrees : {0.0, 30.0}) {
+      const Flipped flipped = flip(mesh, uniform_field(degrees), {});
+      ASSERT_TRUE(flipped.status.is_ok()) << name;
+      std::vector<Index> changed;
+      for (size_t t = 0; t < mesh.triangles.size(); ++t)
+        if (flipped.mesh.triangles[t] != mesh.triangles[t]) changed.push_back(static_cast<Index>(t));
+      if (changed.empty()) continue;
+      const std::string label = name + ", uniform " + std::to_string(degrees) + "°";
+      const TriAdjacency original = build_adjacency(mesh), rebuilt = build_adjacency(flipped.mesh);
+      for (const int threads : {1, 2})
+        expect_equal(patch_adjacency(flipped.mesh, original, changed, threads), rebuilt, label);
+      expect_equal(patch_adjacency(mesh, rebuilt, changed), original, label + ", undone");
+      ++patched;
+    }
+  }
+  EXPECT_GT(patched, 3u);
+}
+
 TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {
   auto meshes = oriented_meshes();
   meshes.push_back({"perturbed_190x190 (three blocks of triangles)", perturbed_grid(190, 190, 0.2, 11)});

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "quadify/geometry.hpp"
@@ -70,6 +71,13 @@ struct TriAdjacency {
 // Builds the adjacency in O(n) from edges bucketed by their smaller vertex. Assumes validated input (indices in
 // range). Runs on up to `threads` threads (0: all cores); the result does not depend on it.
 TriAdjacency build_adjacency(const TriMesh& mesh, int threads = 0);
+
+// What build_adjacency(mesh) gives, from `before`, the adjacency of the mesh as it was before the triangles in the
+// slots `changed` changed (the same vertices and triangle count, every other triangle as it was, a manifold mesh
+// before and after: validated, then flipped): the edges that only changed triangles had are dropped, theirs added,
+// and every other record moved to its edge's new id, in plain passes instead of matching every side again.
+TriAdjacency patch_adjacency(const TriMesh& mesh, const TriAdjacency& before, std::span<const Index> changed,
+                             int threads = 0);
 
 // Edges of a mixed mesh; faces are the quads followed by the triangles. Threads as for build_adjacency.
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,
