@@ -4,58 +4,37 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <span>
 
 #include <Eigen/Geometry>
 
 #include "parallel.hpp"
 #include "quadify/quality.hpp"
+#include "vertex_rows.hpp"
 
 namespace quadify {
 namespace {
 
-// Compressed rows: items of row v are items[start[v] .. start[v + 1]).
-struct Csr {
-  std::vector<uint32_t> start;
-  std::vector<Index> items;
-  auto row(size_t v) const { return std::span<const Index>(items.data() + start[v], items.data() + start[v + 1]); }
-};
+using Csr = detail::VertexRows;
 
 Csr vertex_neighbours(size_t nv, const EdgeTopology& topo) {
-  Csr csr;
-  csr.start.assign(nv + 1, 0);
-  for (const auto& e : topo.edges) {
-    ++csr.start[e[0] + 1];
-    ++csr.start[e[1] + 1];
-  }
-  std::partial_sum(csr.start.begin(), csr.start.end(), csr.start.begin());
-  csr.items.resize(csr.start.back());
-  std::vector<uint32_t> fill(csr.start.begin(), csr.start.end() - 1);
-  for (const auto& e : topo.edges) {
-    csr.items[fill[e[0]]++] = e[1];
-    csr.items[fill[e[1]]++] = e[0];
-  }
-  return csr;
+  return detail::vertex_rows(nv, [&](auto&& emit) {
+    for (const auto& e : topo.edges) {
+      emit(e[0], e[1]);
+      emit(e[1], e[0]);
+    }
+  });
 }
 
 // Faces around each vertex; faces are the quads, then the triangles.
 Csr vertex_faces(const QuadMesh& mesh) {
-  Csr csr;
   const size_t nq = mesh.quads.size();
-  csr.start.assign(mesh.vertices.size() + 1, 0);
-  for (const auto& q : mesh.quads)
-    for (Index v : q) ++csr.start[v + 1];
-  for (const auto& t : mesh.triangles)
-    for (Index v : t) ++csr.start[v + 1];
-  std::partial_sum(csr.start.begin(), csr.start.end(), csr.start.begin());
-  csr.items.resize(csr.start.back());
-  std::vector<uint32_t> fill(csr.start.begin(), csr.start.end() - 1);
-  for (size_t f = 0; f < nq; ++f)
-    for (Index v : mesh.quads[f]) csr.items[fill[v]++] = static_cast<Index>(f);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (Index v : mesh.triangles[t]) csr.items[fill[v]++] = static_cast<Index>(nq + t);
-  return csr;
+  return detail::vertex_rows(mesh.vertices.size(), [&](auto&& emit) {
+    for (size_t f = 0; f < nq; ++f)
+      for (Index v : mesh.quads[f]) emit(v, static_cast<uint32_t>(f));
+    for (size_t t = 0; t < mesh.triangles.size(); ++t)
+      for (Index v : mesh.triangles[t]) emit(v, static_cast<uint32_t>(nq + t));
+  });
 }
 
 // The smallest corner sine of a face on a surface, signed by the turn about `normal` (its source triangles' normal):

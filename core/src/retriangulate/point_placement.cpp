@@ -9,6 +9,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
+#include "vertex_rows.hpp"
 
 namespace quadify::detail {
 namespace {
@@ -426,27 +427,13 @@ constexpr double kRelaxedArea = 1e-6;       // a moved point's triangles keep |2
 constexpr double kRelaxedConvexity = 1e-3;  // … and its quads every corner's sine above this
 constexpr int kHalvings = 3;                // a move that breaks an element is halved this often, then not made
 
-// Compressed rows: items of row v are items[start[v] .. start[v + 1]).
-struct Rows {
-  std::vector<uint32_t> start, items;
-  std::span<const uint32_t> row(size_t v) const {
-    return std::span<const uint32_t>(items.data() + start[v], items.data() + start[v + 1]);
-  }
-};
-
 // Row v: N·f + k for every corner k of element f that is vertex v.
 template <size_t N>
-Rows corner_rows(size_t vertices, const std::vector<std::array<Index, N>>& elements) {
-  Rows rows;
-  rows.start.assign(vertices + 1, 0);
-  for (const auto& e : elements)
-    for (Index v : e) ++rows.start[v + 1];
-  for (size_t v = 0; v < vertices; ++v) rows.start[v + 1] += rows.start[v];
-  rows.items.resize(rows.start.back());
-  std::vector<uint32_t> fill(rows.start.begin(), rows.start.end() - 1);
-  for (size_t f = 0; f < elements.size(); ++f)
-    for (size_t k = 0; k < N; ++k) rows.items[fill[elements[f][k]]++] = static_cast<uint32_t>(N * f + k);
-  return rows;
+VertexRows corner_rows(size_t vertices, const std::vector<std::array<Index, N>>& elements) {
+  return vertex_rows(vertices, [&](auto&& emit) {
+    for (size_t f = 0; f < elements.size(); ++f)
+      for (size_t k = 0; k < N; ++k) emit(elements[f][k], static_cast<uint32_t>(N * f + k));
+  });
 }
 
 // Where quad q's corners other than k put corner k for a square along the field's cross there (unit direction u):
@@ -475,8 +462,8 @@ size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, 
   if (passes <= 0 || first_free >= nv) return 0;
   const auto& quads = paired.quads;
   const auto& triangles = mesh.triangles;
-  const Rows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
-  const Rows leftover_corners = corner_rows(nv, paired.triangles);
+  const VertexRows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
+  const VertexRows leftover_corners = corner_rows(nv, paired.triangles);
   const size_t free_count = nv - first_free;
   std::vector<Point2> old(nv), next(nv);
   for (size_t v = 0; v < nv; ++v) old[v] = xy(mesh.vertices[v]);
