@@ -84,3 +84,8 @@ endif()
 # Repair before and after flip_toward_field on one mesh and field, side by side (docs/QUALITY.md, issue 13 item 2).
 add_executable(flip_probe flip_probe.cpp)
 target_link_libraries(flip_probe PRIVATE quadify_client_lib)
+
+# The dominant mesh of remesh + repair, its all-quad split and the split smoothed by each method, side by side, the
+# split's e_g grouped by the parents' (docs/QUALITY.md, issue 13's mesh 1B recipe).
+add_executable(smooth_probe smooth_probe.cpp)
+target_link_libraries(smooth_probe PRIVATE quadify_client_lib)
