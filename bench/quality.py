@@ -1188,7 +1188,8 @@ def write_doc(args, results, skipped, started, wall_s, path):
       "the first).")
     if args.smoothing_flag:
         w(f"- Smoothing: `--smooth {SMOOTH} {' '.join(args.smoothing_flag)}` (the CLI's guarded smoothing: a move "
-          "is kept only if no element inverts and the star's worst quality holds).")
+          "is kept only if no element inverts and the star's worst scaled Jacobian stays at least 0.5, or as it was "
+          "below that).")
     else:
         w(f"- Smoothing: `--smooth {SMOOTH}`. The CLI had no flag for guarded smoothing (`SMOOTHING_GUARDED` exists "
           "only in the RPC), so the smoothed rows use the CLI's Laplacian smoothing (the paper's).")

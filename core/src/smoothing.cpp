@@ -198,19 +198,19 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     return true;
   }
 
-  // Guarded: Gauss–Seidel moves, each kept only if the star stays valid and its worst quality does not drop; the
-  // classes one after the other, the moves of each class side by side.
+  // Guarded: Gauss–Seidel moves, each kept only if the star stays valid and its worst quality at least the floor (or,
+  // below it already, as it was); the classes one after the other, the moves of each class side by side.
   const Csr faces = vertex_faces(mesh);
   const auto classes = independent_classes(mesh, faces, fixed);
   const auto move = [&](size_t v) {
     const Point3 old = mesh.vertices[v];
     const Index old_host = surface ? surface->host[v] : 0;
-    const double before = star_quality(mesh, faces, v, surface);
+    const double least = std::min(star_quality(mesh, faces, v, surface), kGuardedQualityFloor);
     const Point3 target = centre_of_neighbours(mesh.vertices, v);
     for (double step : {1.0, 0.5, 0.25}) {
       mesh.vertices[v] = on_surface(v, old + step * (target - old));
       const double after = star_quality(mesh, faces, v, surface);
-      if (after > 0 && after >= before) return;
+      if (after > 0 && after >= least) return;
     }
     mesh.vertices[v] = old;
     if (surface) surface->host[v] = old_host;

@@ -45,7 +45,8 @@ TEST(Smoothing, LaplacianRestoresAPerturbedStructuredGrid) {
     EXPECT_NEAR((mesh.vertices[v] - Point3(v % 7, v / 7, 0)).norm(), 0.0, 1e-9) << v;
 }
 
-TEST(Smoothing, GuardedNeverLowersTheWorstElement) {
+// The guard's invariant: no element at or below the floor that was not there before, and none inverted.
+TEST(Smoothing, GuardedKeepsTheWorstElementAtTheFloorOrAsItWas) {
   QuadMesh mesh = testing::structured_quads(8, 8);
   std::mt19937 rng(11);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -56,7 +57,50 @@ TEST(Smoothing, GuardedNeverLowersTheWorstElement) {
   const double before = min_quality(mesh);
   ASSERT_GT(before, 0.0);
   ASSERT_TRUE(smooth(mesh, 20, SmoothingMethod::kGuarded));
-  EXPECT_GE(min_quality(mesh), before);
+  EXPECT_GE(min_quality(mesh), std::min(before, kGuardedQualityFloor));
+}
+
+// The 2 × 2 grid's interior node 4 among four boundary nodes (1, 3, 5 and 7; the corners stay where they are).
+QuadMesh star_of_four(const Point3& bottom, const Point3& left, const Point3& right, const Point3& top,
+                      const Point3& centre) {
+  QuadMesh mesh = testing::structured_quads(2, 2);
+  mesh.vertices[1] = bottom;
+  mesh.vertices[3] = left;
+  mesh.vertices[5] = right;
+  mesh.vertices[7] = top;
+  mesh.vertices[4] = centre;
+  return mesh;
+}
+
+// Node 4 on the straight line x = 1.5 between the shifted bottom and top nodes: four rectangles, 1.5 and 0.5 wide,
+// the best worst corner there is (1). The centre of its neighbours, (1.25, 1), bends that line and lowers the worst
+// corner to 0.97, above the floor: the move is made whole (a guard that let no star's worst drop would refuse it, its
+// half and its quarter, and keep the node where it is).
+TEST(Smoothing, GuardedTakesAMoveThatLowersTheStarsWorstAboveTheFloor) {
+  QuadMesh mesh = star_of_four({1.5, 0, 0}, {0, 1, 0}, {2, 1, 0}, {1.5, 2, 0}, {1.5, 1, 0});
+  QuadMesh at_centre = mesh;
+  at_centre.vertices[4] = Point3(1.25, 1, 0);  // (1.5 + 0 + 2 + 1.5) / 4, (0 + 1 + 1 + 2) / 4
+  ASSERT_NEAR(min_quality(mesh), 1.0, 1e-15);
+  ASSERT_LT(min_quality(at_centre), min_quality(mesh));
+  ASSERT_GE(min_quality(at_centre), kGuardedQualityFloor);
+  ASSERT_TRUE(smooth(mesh, 1, SmoothingMethod::kGuarded));
+  EXPECT_NEAR((mesh.vertices[4] - at_centre.vertices[4]).norm(), 0.0, 1e-15);
+}
+
+// The centre of node 4's neighbours, (0.95, 0.875), would leave a corner of the star under 30° (a scaled Jacobian
+// below the floor, from 0.81); half the way there it stays above: the move is halved once.
+TEST(Smoothing, GuardedHalvesAMoveThatWouldTakeTheStarBelowTheFloor) {
+  const Point3 start(0.7, 1, 0), centre(0.95, 0.875, 0);  // (0.7 + 0 + 2.4 + 0.7) / 4, (0.5 + 0.5 + 0.5 + 2) / 4
+  QuadMesh mesh = star_of_four({0.7, 0.5, 0}, {0, 0.5, 0}, {2.4, 0.5, 0}, {0.7, 2, 0}, start);
+  QuadMesh at_centre = mesh, half_way = mesh;
+  at_centre.vertices[4] = centre;
+  half_way.vertices[4] = (start + centre) / 2;
+  ASSERT_GT(min_quality(mesh), kGuardedQualityFloor);
+  ASSERT_GT(min_quality(at_centre), 0.0);
+  ASSERT_LT(min_quality(at_centre), kGuardedQualityFloor);
+  ASSERT_GE(min_quality(half_way), kGuardedQualityFloor);
+  ASSERT_TRUE(smooth(mesh, 1, SmoothingMethod::kGuarded));
+  EXPECT_NEAR((mesh.vertices[4] - half_way.vertices[4]).norm(), 0.0, 1e-15);
 }
 
 // Both kinds of smoothing give the same bits on 1, 2, 3 and 8 threads, on a mesh whose moving nodes fill many blocks

@@ -8,9 +8,13 @@
 namespace quadify {
 
 // kLaplacian: the paper's plain smoothing (each node to the mean of the nodes it shares an edge with).
-// kGuarded: a move is kept only where no incident element inverts and the worst quality of the
-// star does not drop; otherwise it is halved, then dropped.
+// kGuarded: a move is kept only where no incident element inverts and the worst quality of the star (its smallest
+// scaled Jacobian) stays at least kGuardedQualityFloor or, where it was below that already, does not drop; otherwise it
+// is halved, then dropped.
 enum class SmoothingMethod { kLaplacian, kGuarded };
+// The sine of a 30° corner. A floor rather than "the worst may not drop": that rule also stops the moves that square a
+// star up at the price of its best-shaped element, and an all-quad split's stars are a parent's shape four times over.
+constexpr double kGuardedQualityFloor = 0.5;
 
 // What keeps the vertices of a surface mesh on the surface while they move: every position tried is put back on
 // the input triangles (SurfaceProjection, searched from the vertex's host triangle), a face is judged by its
