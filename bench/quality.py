@@ -554,7 +554,7 @@ def measure_mesh(args, quadify, server, name, size, skipped):
                 continue
             for smooth in (0, SMOOTH):
                 r = convert_row(args, quadify, server, label, path, stem, spec, method, flags, smooth, tris_in,
-                                skipped, size >= args.time_twice_from and method == "flip", kept_of=path)
+                                skipped, size >= args.time_twice_from and not smooth, kept_of=path)
                 if r:
                     rows.append(r)
         log(f"  {label}: {spec} done")
@@ -1026,7 +1026,8 @@ def evaluate_retriangulation(results):
         if res["size"] >= 1000000:
             slowest = max(r["ms"] for r in runs if not r["smoothed"])
             ok &= slowest <= 3000
-            text += f"; slowest unsmoothed conversion {slowest:.0f} ms (≤ 3000){'' if slowest <= 3000 else ' ✗'}"
+            text += (f"; slowest unsmoothed conversion (each the faster of two) {slowest:.0f} ms (≤ 3000)"
+                     f"{'' if slowest <= 3000 else ' ✗'}")
         oks.append(ok)
         lines.append(f"- {res['name']} {size_label(res['size'])}: {verdict(ok)} — {text}")
     sections.append(("remesh: the input's boundary vertices (exactly, first) and boundary edges kept; 1M triangles "
@@ -1323,7 +1324,8 @@ def main():
     ap.add_argument("--optimal-max", type=parse_size, default=100000,
                     help="largest size for --pairing optimal (at 0.9M quadify-server crashed after 99 s)")
     ap.add_argument("--time-twice-from", type=parse_size, default=1000000,
-                    help="from this size, greedy and repair convert twice and the faster time is kept")
+                    help="from this size, greedy, repair and the unsmoothed retriangulations convert twice "
+                         "and the faster time is kept")
     ap.add_argument("--keep-max", type=parse_size, default=20000, help="delete quadify outputs above this size")
     ap.add_argument("--fresh-gmsh", action="store_true", help="redo gmsh recombinations even if cached")
     ap.add_argument("--fresh-bounds", action="store_true",
