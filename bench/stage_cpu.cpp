@@ -1,8 +1,9 @@
 // The CPU time (all threads) of the planar pipeline's first stages taken apart, on one mesh file: the spatial order,
-// the renumbered copy, validation (with its adjacency), scoring and sorting, each the least of RUNS runs, with
+// the renumbered copy, validation (with its adjacency), scoring and sorting, and the flips of `--retriangulate flip`
+// with the adjacency they patch (flip_toward_field, on a copy of the validated mesh), each the least of RUNS runs, with
 // quadify-server's memory settings (process_memory.hpp) so that the runs after the first reuse their memory. CPU
 // time, not wall time, so that what one change saves shows on a machine others load (docs/PERFORMANCE.md).
-// Run: build/bench/stage_cpu MESH [RUNS] [WEIGHT] (uniform field at 30°, 2 threads)
+// Run: build/bench/stage_cpu MESH [RUNS] [WEIGHT] [FIELD] (default field uniform:30; 2 threads)
 #include <time.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "quadify/field/field_options.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/process_memory.hpp"
+#include "quadify/retriangulate.hpp"
 #include "quadify/validation.hpp"
 #include "spatial_order.hpp"
 
@@ -31,7 +33,7 @@ double cpu_ms() {
 int main(int argc, char** argv) {
   proto::tune_process_memory(argv);
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s MESH [RUNS] [WEIGHT]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s MESH [RUNS] [WEIGHT] [FIELD]\n", argv[0]);
     return 2;
   }
   const int runs = argc > 2 ? std::atoi(argv[2]) : 5;
@@ -39,12 +41,13 @@ int main(int argc, char** argv) {
   constexpr int kThreads = 2;
   TriMesh input;
   FieldOptions field_options;
-  if (const int failed = bench::load_mesh_case(argv[1], "uniform:30", input, field_options)) return failed;
-  enum { kOrder, kRenumber, kValidate, kScoring, kSorting, kCount };
-  const char* names[kCount] = {"order", "renumber", "validate", "scoring", "sorting"};
+  if (const int failed = bench::load_mesh_case(argv[1], argc > 4 ? argv[4] : "uniform:30", input, field_options))
+    return failed;
+  enum { kOrder, kRenumber, kValidate, kScoring, kSorting, kFlip, kCount };
+  const char* names[kCount] = {"order", "renumber", "validate", "scoring", "sorting", "flip"};
   double least[kCount];
   std::fill(least, least + kCount, 1e300);
-  size_t candidate_count = 0;
+  size_t candidate_count = 0, flips = 0;
   for (int run = 0; run < runs; ++run) {
     double ms[kCount];
     double at = cpu_ms();
@@ -73,10 +76,17 @@ int main(int argc, char** argv) {
     sort_candidates(candidates, kThreads, order.triangles.input);
     lap(kSorting);
     candidate_count = candidates.size();
+    TriMesh flipped = mesh;
+    TriAdjacency adjacency = check.adjacency;
+    RetriangulationStats stats;
+    at = cpu_ms();
+    if (!flip_toward_field(flipped, adjacency, view, {weight, 30, kThreads}, stats).is_ok()) return 3;
+    lap(kFlip);
+    flips = stats.edges_flipped;
     for (int s = 0; s < kCount; ++s) least[s] = std::min(least[s], ms[s]);
   }
-  std::printf("%s: %zu triangles, %zu candidates; least CPU ms of %d runs, %d threads:", argv[1],
-              input.triangles.size(), candidate_count, runs, kThreads);
+  std::printf("%s: %zu triangles, %zu candidates, %zu flips; least CPU ms of %d runs, %d threads:", argv[1],
+              input.triangles.size(), candidate_count, flips, runs, kThreads);
   for (int s = 0; s < kCount; ++s) std::printf(" %s %.3f", names[s], least[s]);
   std::printf("\n");
   return 0;

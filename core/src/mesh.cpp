@@ -169,7 +169,7 @@ TriAdjacency build_adjacency(const TriMesh& mesh, int threads) {
   return adj;
 }
 
-TriAdjacency patch_adjacency(const TriMesh& mesh, const TriAdjacency& before, std::span<const Index> changed,
+TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span<const Index> changed,
                              int threads) {
   const auto& T = mesh.triangles;
   const EdgeTopology& old = before.topology;
@@ -267,7 +267,7 @@ TriAdjacency patch_adjacency(const TriMesh& mesh, const TriAdjacency& before, st
     topo.edge_face_count[e] = static_cast<uint8_t>(std::min<size_t>(faces.size(), 255));
   }
   // Neighbours: as before, except across the touched edges.
-  adj.neighbor = before.neighbor;
+  adj.neighbor = std::move(before.neighbor);
   const auto across = [&](size_t t, int k) {
     const auto e = static_cast<size_t>(topo.edge_of(t, k));
     const auto& faces = topo.edge_faces[e];

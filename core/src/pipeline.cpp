@@ -129,23 +129,17 @@ void add_validation_warnings(const MeshCheck& check, std::span<const Index> inpu
 }
 
 // Issue 13's kFlip, as a stage of run(): flips the validated mesh's interior edges in place (in whatever numbering
-// run() gives it), then rebuilds what the later stages read of it: its adjacency and, unless the field is one of
-// the plane (read by point, whatever the triangles), the field on the new triangles. The flipped mesh needs no
+// run() gives it), with its adjacency, then builds again what else the later stages read of it: unless the field is
+// one of the plane (read by point, whatever the triangles), the field on the new triangles. The flipped mesh needs no
 // second validation: a flip keeps every vertex, boundary edge and orientation, and makes no degenerate triangle.
 Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, const ConvertOptions& options,
                   const RunControl& control, StageClock& clock, ConvertResult& result) {
   const RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
-  const std::vector<std::array<Index, 3>> before = mesh.triangles;
   Status status =
       flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context, result.retriangulation);
   if (!status.is_ok()) return status;
-  clock.lap(Stage::kRetriangulate);
+  clock.lap(Stage::kRetriangulate);  // the flips and the adjacency they patched
   if (result.retriangulation.edges_flipped == 0) return Status::ok();  // the mesh, its adjacency and field as they were
-  std::vector<Index> changed;                                          // the slots whose triangle a flip replaced
-  for (size_t t = 0; t < before.size(); ++t)
-    if (mesh.triangles[t] != before[t]) changed.push_back(static_cast<Index>(t));
-  adjacency = patch_adjacency(mesh, adjacency, changed, options.threads);
-  clock.lap(Stage::kAdjacency);
   if (std::holds_alternative<DirectionField>(field)) return Status::ok();
   status = build_field(mesh, adjacency, options.field, control, options.threads, field,
                        {options.max_dihedral_deg, &result.warnings});

@@ -39,7 +39,29 @@ struct PlanarKernel {
   }
 };
 
+struct ShapeKernel {
+  template <size_t W>
+  [[gnu::always_inline]] static void run(const std::array<Quad, 4>* quads, std::array<double, 4>* e_g) {
+    using V = typename Lanes<W>::V;
+    using M = typename Lanes<W>::M;
+    for (size_t first = 0; first < 4; first += W) {
+      std::array<V, 4> u, v;
+      for (int k = 0; k < 4; ++k)
+        for (size_t lane = 0; lane < W; ++lane)
+          u[k][lane] = (*quads)[first + lane][k].x(), v[k][lane] = (*quads)[first + lane][k].y();
+      const V lanes = geometric_irregularity<V, M>(u, v);
+      for (size_t lane = 0; lane < W; ++lane) (*e_g)[first + lane] = lanes[lane];
+    }
+  }
+};
+
 }  // namespace
+
+std::array<double, 4> four_irregularities(const std::array<Quad, 4>& quads, int width) {
+  std::array<double, 4> e_g;
+  in_lanes<ShapeKernel>(width, &quads, &e_g);
+  return e_g;
+}
 
 void score_planar_quads(std::span<PlanarCandidate> quads, const FieldView& field, double weight, int width) {
   const size_t n = quads.size();

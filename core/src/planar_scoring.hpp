@@ -3,6 +3,7 @@
 // bit for bit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -22,5 +23,9 @@ struct PlanarCandidate {
 // 2; 0: 4 where the CPU runs AVX2).
 constexpr size_t kMaxPlanarQuads = 64;
 void score_planar_quads(std::span<PlanarCandidate> quads, const FieldView& field, double weight, int width = 0);
+
+// geometric_irregularity (eq. 6) of four quads in the plane at once, on lanes as above: each the scalar function's
+// bits (1 for a quad it rejects early).
+std::array<double, 4> four_irregularities(const std::array<Quad, 4>& quads, int width = 0);
 
 }  // namespace quadify::detail

@@ -47,8 +47,15 @@ struct Flipped {
 
 Flipped flip(const TriMesh& input, const FieldView& field, RetriangulationContext context = {}) {
   Flipped out{Status::ok(), input, {}};
-  const TriAdjacency adjacency = build_adjacency(input);
+  TriAdjacency adjacency = build_adjacency(input);
   out.status = flip_toward_field(out.mesh, adjacency, field, context, out.stats);
+  // The adjacency it leaves is the flipped mesh's (or, cancelled, the input's).
+  const TriAdjacency built = build_adjacency(out.mesh);
+  EXPECT_EQ(adjacency.neighbor, built.neighbor);
+  EXPECT_EQ(adjacency.topology.edges, built.topology.edges);
+  EXPECT_EQ(adjacency.topology.edge_faces, built.topology.edge_faces);
+  EXPECT_EQ(adjacency.topology.edge_face_count, built.topology.edge_face_count);
+  EXPECT_EQ(adjacency.topology.side_edge, built.topology.side_edge);
   return out;
 }
 

@@ -44,9 +44,10 @@ struct RetriangulationContext {
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles
 // pair into quads better aligned with `field` (read as the pipeline reads it). Never flips a boundary edge, a tagged
 // edge, a feature edge or a region border, and never makes an inverted or degenerate triangle. Vertices, regions
-// (per triangle, carried with it) and tagged edges stay as they are; triangles are renumbered as it pleases.
-// Returns kOk with stats.edges_flipped set, or kCancelled.
-Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+// (per triangle, carried with it) and tagged edges stay as they are; each new triangle takes the slot of one it
+// replaced. Returns kOk with stats.edges_flipped set and `adjacency` that of the flipped mesh (what build_adjacency
+// gives, patched: patch_adjacency), or kCancelled with both as they were.
+Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView& field,
                          const RetriangulationContext& context, RetriangulationStats& stats);
 
 // A new triangulation of a validated planar mesh (`adjacency` is its own): every boundary vertex and edge, tagged

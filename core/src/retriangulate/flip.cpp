@@ -11,9 +11,9 @@
 // Passes: each scores every edge whose gain may have changed (both triangles within two steps of a flip of the last
 // pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
 // of this pass already touched (its gain would be stale). Most edges of a good mesh cannot gain: a flip gains only if
-// one of its four new quads scores below a value of the triangles beside it, and a cheap exact lower bound of eq. 6
-// (score_bound) shows that none does for nearly all of them (docs/PERFORMANCE.md), so they are never scored in
-// full. Ties by (triangle, side): the result does not depend on the thread count. The mesh is written once at the end,
+// one of its four new quads scores below a value of the triangles beside it, and eq. 6 alone, a lower bound of eq. 8
+// computed for the four quads at once on vector lanes (side_bounds), shows that none does for nearly all of them
+// (docs/PERFORMANCE.md), so they are never scored in full. Ties by (triangle, side): the result does not depend on the thread count. The mesh is written once at the end,
 // so a cancelled run leaves it as it was.
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
@@ -30,6 +30,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 #include "parallel.hpp"
 #include "planar_scoring.hpp"
@@ -45,7 +46,7 @@ constexpr double kMinGain = 1e-9;         // a flip lowers its two triangles' co
 constexpr double kMinSine = 1e-3;         // every corner of a new triangle is wider than about 0.06°
 constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
 constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
-constexpr double kBoundMargin = 1e-12;    // score_bound's, below eq. 8's score
+constexpr double kBoundMargin = 1e-12;    // side_bounds', below eq. 8's score
 constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
 uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
@@ -81,7 +82,8 @@ class Flipper {
             context.max_dihedral_deg >= 180 ? -2.0 : std::cos(context.max_dihedral_deg * std::numbers::pi / 180)),
         triangles_(mesh.triangles),
         neighbor_(adjacency.neighbor),
-        score_(mesh.triangles.size()) {
+        score_(mesh.triangles.size()),
+        count_(mesh.vertices.size(), 0) {
     for (const TaggedEdge& e : mesh.tagged_edges) locked_.push_back(edge_key(e.v0, e.v1));
     if (!planar_) {
       for (const TaggedEdge& e :
@@ -89,10 +91,17 @@ class Flipper {
         locked_.push_back(edge_key(e.v0, e.v1));
     }
     std::sort(locked_.begin(), locked_.end());
-    mark_single_fans(context.threads);
+    for (const auto& tri : triangles_)
+      for (Index v : tri) ++count_[v];
   }
 
   std::vector<std::array<Index, 3>>& triangles() { return triangles_; }
+  // The slots whose triangle a flip replaced (ascending, once each; a slot flipped back to where it was too).
+  std::vector<Index> flipped_slots() {
+    std::sort(flipped_.begin(), flipped_.end());
+    flipped_.erase(std::unique(flipped_.begin(), flipped_.end()), flipped_.end());
+    return flipped_;
+  }
   const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
   size_t size() const { return triangles_.size(); }
 
@@ -136,7 +145,7 @@ class Flipper {
     const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};
     Flip f{0, t, k, {}};
     f.scores[0] = score_[t][k];  // the same quad, cut the other way
-    // The quads across the four other sides, new_t's two and new_m's: scored where score_bound cannot show that the
+    // The quads across the four other sides, new_t's two and new_m's: scored where side_bounds cannot show that the
     // quad scores at least `below` (no_gain_from), and then only if one of them scores less.
     std::array<bool, 4> scored{};
     const auto score_side = [&](int i) {
@@ -144,11 +153,12 @@ class Flipper {
       scored[i] = true;
     };
     if (bounded_) {
+      const std::array<double, 4> bound = side_bounds(new_t, new_m, t, static_cast<Index>(m), outer);
       bool may_gain = false;
       for (int i = 0; i < 4; ++i) {
         if (outer[i] == kNone) continue;  // a boundary side: no quad across it, before or after
         const double below = no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
-        if (score_bound(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : static_cast<Index>(m), outer[i]) >= below) continue;
+        if (bound[i] >= below) continue;
         score_side(i);
         may_gain = may_gain || f.scores[i + 1] < below;
       }
@@ -193,7 +203,7 @@ class Flipper {
     const auto T = triangles_[t], M = triangles_[m];
     const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3], d = M[(j + 2) % 3];
     // A walk around c (or d) meets every edge it has only if its triangles form one fan.
-    if (one_fan_[c] ? edge_exists(t, c, d) : !one_fan_[d] || edge_exists(m, d, c)) return false;
+    if (one_fan(t, c) ? edge_exists(t, c, d) : !one_fan(m, d) || edge_exists(m, d, c)) return false;
     const int32_t n_bc = neighbor_[t][(k + 1) % 3], n_ca = neighbor_[t][(k + 2) % 3];
     const int32_t n_ad = neighbor_[m][(j + 1) % 3], n_db = neighbor_[m][(j + 2) % 3];
     triangles_[t] = {c, a, d};  // sides (c, a), (a, d), (d, c)
@@ -206,6 +216,9 @@ class Flipper {
     repoint(n_ad, m, t, f.scores[2]);
     repoint(n_db, m, m, f.scores[3]);
     repoint(n_bc, t, m, f.scores[4]);
+    ++count_[c], ++count_[d], --count_[a], --count_[b];
+    flipped_.push_back(t);
+    flipped_.push_back(m);
     return true;
   }
 
@@ -263,41 +276,34 @@ class Flipper {
     return score ? score->score : kNoQuad;
   }
 
-  // At most score_across's value, and cheaper (planar only): kNoQuad where the quad has a corner that does not turn
-  // left (eq. 6 and 8 reject it), else (1 − a) times a lower bound of its eq. 6 irregularity (eq. 7's term is ≥ 0).
-  // Eq. 6 is 1 − √2 r / R, with R the largest circumradius of the quad's four corner triangles and r the least radius
-  // of the circles tangent to three consecutive sides (those inside). Half of each bounds it: r of the two runs of
-  // sides through the apex q0, and R of the two corner triangles on the diagonal q0–q2, where eq. 6 finds its extremes
-  // on nearly all of a flip's quads. They are computed as geometric_irregularity computes them (quality.cpp), the
-  // same operations on the same values, so that the bound holds in floating point too (rounding is monotone);
-  // kBoundMargin below it covers a compiler that fuses a multiply-add in one place and not in the other.
-  // flip_test.cpp checks that it never skips a flip the full evaluation makes.
-  double score_bound(const std::array<Index, 3>& tri, int s, Index t, int32_t m) const {
-    const auto q3 = quad_across(tri, s, t, m);
-    if (!q3) return kNoQuad;
-    const Quad q = {xy((*q3)[0]), xy((*q3)[1]), xy((*q3)[2]), xy((*q3)[3])};
-    Point2 e[4], n[4];
-    double len[4], offset[4];
-    for (int i = 0; i < 4; ++i) e[i] = q[(i + 1) % 4] - q[i];
-    for (int i = 0; i < 4; ++i)
-      if (!(cross(e[i], e[(i + 1) % 4]) > 0)) return kNoQuad;
+  // At most score_across's value of each of a flip's four side quads (planar only; evaluate's order: new_t's two
+  // sides, then new_m's): kNoQuad where no quad forms, else (1 − a) times its eq. 6 irregularity, all four computed
+  // at once on vector lanes with the scalar function's bits (four_irregularities), less kBoundMargin. Eq. 8 adds
+  // a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin covers a
+  // compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full evaluation
+  // makes.
+  std::array<double, 4> side_bounds(const std::array<Index, 3>& new_t, const std::array<Index, 3>& new_m, Index t,
+                                    Index m, const std::array<int32_t, 4>& outer) const {
+    std::array<Quad, 4> quads{};
+    std::array<bool, 4> formed{};
+    int any = -1;
     for (int i = 0; i < 4; ++i) {
-      len[i] = e[i].norm();
-      n[i] = turn_left(e[i] / len[i]);
-      offset[i] = n[i].dot(q[i] - q[0]);
+      if (outer[i] == kNone) continue;
+      const auto q3 = quad_across(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : m, outer[i]);
+      if (!q3) continue;
+      for (int k = 0; k < 4; ++k) quads[i][k] = xy((*q3)[k]);
+      formed[i] = true;
+      any = i;
     }
-    double r = std::numeric_limits<double>::infinity();
-    for (const int i : {2, 3}) {
-      const double ri = tangent_radius_of_lines(n[i], n[(i + 1) % 4], n[(i + 2) % 4], offset[i], offset[(i + 1) % 4],
-                                                offset[(i + 2) % 4]);
-      if (ri > 0) r = std::min(r, ri);
-    }
-    const double diagonal = (q[2] - q[0]).norm();
-    double R = 0;
-    for (const int i : {0, 2})
-      R = std::max(R, circumradius_from_sides(len[i], len[(i + 1) % 4], diagonal, cross(e[i], e[(i + 1) % 4])));
-    if (!std::isfinite(r) || !std::isfinite(R)) return 0;  // no bound: eq. 6 may skip these circles, or return 1
-    return (1 - weight_) * std::clamp(1.0 - std::numbers::sqrt2 * r / R, 0.0, 1.0) - kBoundMargin;
+    std::array<double, 4> bound;
+    bound.fill(kNoQuad);
+    if (any < 0) return bound;
+    for (int i = 0; i < 4; ++i)
+      if (!formed[i]) quads[i] = quads[any];  // a lane of its own, never read
+    const std::array<double, 4> e_g = detail::four_irregularities(quads);
+    for (int i = 0; i < 4; ++i)
+      if (formed[i]) bound[i] = (1 - weight_) * e_g[i] - kBoundMargin;
+    return bound;
   }
 
   // A flip gains only if one of the four quads across its sides scores below the value of the triangle on either side
@@ -344,24 +350,11 @@ class Flipper {
     return true;
   }
 
-  // one_fan_[v]: whether v's triangles form one fan, joined across shared sides (what the walks of edge_exists see).
+  // Whether v's triangles form one fan, joined across shared sides (what the walks of edge_exists see); t holds v.
   // Validation does not ask it of a planar mesh: an input that overlaps itself away from its shared edges can join
-  // two fans at one vertex. A flip keeps it (its new edge is new, so each corner's fan stays one).
-  void mark_single_fans(int threads) {
-    const size_t n = vertices_.size();
-    std::vector<uint32_t> count(n, 0);
-    std::vector<int32_t> first(n, kNone);
-    for (size_t t = 0; t < triangles_.size(); ++t)
-      for (Index v : triangles_[t]) {
-        ++count[v];
-        if (first[v] == kNone) first[v] = static_cast<int32_t>(t);
-      }
-    one_fan_.assign(n, 1);
-    detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t v = begin; v < end; ++v)
-        if (first[v] != kNone) one_fan_[v] = fan_size(first[v], static_cast<Index>(v)) == count[v];
-    });
-  }
+  // two fans at one vertex. A flip keeps it (its new edge is new, so each corner's fan stays one), so it is asked
+  // only of the corners of the flips made, when they are made.
+  bool one_fan(Index t, Index v) const { return fan_size(static_cast<int32_t>(t), v) == count_[v]; }
 
   // How many triangles a walk around v from t (which holds v) visits, both ways.
   size_t fan_size(int32_t t, Index v) const {
@@ -409,20 +402,21 @@ class Flipper {
   const std::vector<int32_t>& regions_;
   const FieldView& field_;
   const double weight_;
-  std::vector<uint8_t> one_fan_;
   const bool planar_;
-  const bool bounded_;                           // score_bound first (planar only)
+  const bool bounded_;                           // side_bounds first (planar only)
   const double cos_max_warp_;                    // a flip's quad folds less than this
   const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
   std::vector<std::array<int32_t, 3>> neighbor_;
   std::vector<std::array<double, 3>> score_;  // of the quad across each side
+  std::vector<uint32_t> count_;               // per vertex: how many triangles it has
+  std::vector<Index> flipped_;                 // t and m of every flip made
   std::vector<uint64_t> locked_;              // sorted edge keys never flipped
 };
 
 }  // namespace
 
-Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
+Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView& field,
                          const RetriangulationContext& context, RetriangulationStats& stats) {
   stats.edges_flipped = 0;
   const RunControl no_control;
@@ -431,15 +425,28 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
   const size_t n = mesh.triangles.size();
   Flipper flipper(mesh, adjacency, field, context);
   flipper.score_all(context.threads, context.score_in_lanes);
-  std::vector<uint8_t> dirty(n, 1);   // triangles whose edges are scored in the next pass
+  // Scored in a pass: every edge in the first; then the edges of the triangles in `dirty` (listed, ascending, in
+  // dirty_list), each once, from its triangle numbered lower (Flip's t).
+  std::vector<uint8_t> dirty(n, 1);
+  std::vector<Index> dirty_list;
   std::vector<uint32_t> taken(n, 0);  // the pass that last flipped a triangle (+1)
   std::vector<std::vector<Flip>> per_block(detail::block_count(n));
   std::vector<Flip> flips;
+  const auto& neighbor = flipper.neighbors();
+  const auto evaluate_sides = [&](Index t, std::vector<Flip>& out) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t m = neighbor[t][k];
+      if (m == kNone || (dirty[m] && static_cast<Index>(m) < t)) continue;  // a boundary side, or m's to score
+      const auto lower = std::min(t, static_cast<Index>(m));
+      const int side = lower == t ? k : side_of(neighbor[m], static_cast<int32_t>(t));
+      if (const auto f = flipper.evaluate(lower, side)) out.push_back(*f);
+    }
+  };
   for (size_t pass = 0; pass < kMaxPasses; ++pass) {
     if (cancelled()) return Status::cancelled("cancelled while flipping edges");
     std::atomic<bool> stop{false};
-    const auto& neighbor = flipper.neighbors();
-    detail::for_each_block(n, context.threads, [&](size_t block, size_t begin, size_t end) {
+    const size_t count = pass == 0 ? n : dirty_list.size();
+    detail::for_each_block(count, context.threads, [&](size_t block, size_t begin, size_t end) {
       auto& local = per_block[block];
       local.clear();
       if (stop.load(std::memory_order_relaxed)) return;
@@ -447,28 +454,33 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
         stop = true;
         return;
       }
-      for (size_t t = begin; t < end; ++t) {
-        for (int k = 0; k < 3; ++k) {
-          const int32_t m = neighbor[t][k];
-          if (m == kNone || static_cast<size_t>(m) < t || !(dirty[t] || dirty[m])) continue;
-          if (const auto f = flipper.evaluate(static_cast<Index>(t), k)) local.push_back(*f);
-        }
-      }
+      for (size_t i = begin; i < end; ++i) evaluate_sides(pass == 0 ? static_cast<Index>(i) : dirty_list[i], local);
     });
     if (stop) return Status::cancelled("cancelled while flipping edges");
     flips.clear();
-    for (const auto& local : per_block) flips.insert(flips.end(), local.begin(), local.end());
+    for (size_t block = 0; block < detail::block_count(count); ++block)
+      flips.insert(flips.end(), per_block[block].begin(), per_block[block].end());
     if (flips.empty()) break;
     std::sort(flips.begin(), flips.end(), [](const Flip& x, const Flip& y) {
       if (x.gain != y.gain) return x.gain > y.gain;
       return x.t != y.t ? x.t < y.t : x.side < y.side;
     });
-    std::fill(dirty.begin(), dirty.end(), 0);
+    if (pass == 0) {
+      std::fill(dirty.begin(), dirty.end(), 0);
+    } else {
+      for (Index t : dirty_list) dirty[t] = 0;
+    }
+    dirty_list.clear();
+    const auto mark_dirty = [&](int32_t x) {
+      if (x == kNone || dirty[x]) return;
+      dirty[x] = 1;
+      dirty_list.push_back(static_cast<Index>(x));
+    };
     const auto stamp = static_cast<uint32_t>(pass + 1);
     size_t made = 0;
     for (const Flip& f : flips) {
       // Its triangles as they were when it was scored, unless a flip of this pass changed one of them.
-      if (taken[f.t] == stamp || taken[flipper.neighbors()[f.t][f.side]] == stamp) continue;
+      if (taken[f.t] == stamp || taken[neighbor[f.t][f.side]] == stamp) continue;
       const auto reach = flipper.reach(f);
       // A better flip changed one of the triangles this one reads (and so its gain).
       if (std::any_of(reach.begin(), reach.end(), [&](int32_t x) { return x != kNone && taken[x] == stamp; })) continue;
@@ -477,16 +489,20 @@ Status flip_toward_field(TriMesh& mesh, const TriAdjacency& adjacency, const Fie
       if (!flipper.apply(f)) continue;
       for (const int32_t x : reach) {  // the edges whose gain it changed: those of these triangles and their neighbours
         if (x == kNone) continue;
-        dirty[x] = 1;
-        for (const int32_t y : flipper.neighbors()[x])
-          if (y != kNone) dirty[y] = 1;
+        mark_dirty(x);
+        for (const int32_t y : neighbor[x]) mark_dirty(y);
       }
       ++made;
     }
+    std::sort(dirty_list.begin(), dirty_list.end());
     stats.edges_flipped += made;
     if (made == 0) break;
   }
+  // The slots whose triangle changed, then the mesh and its adjacency (what build_adjacency gives).
+  std::vector<Index> changed = flipper.flipped_slots();
+  std::erase_if(changed, [&](Index t) { return flipper.triangles()[t] == mesh.triangles[t]; });
   mesh.triangles = std::move(flipper.triangles());
+  if (!changed.empty()) adjacency = patch_adjacency(mesh, std::move(adjacency), changed, context.threads);
   return Status::ok();
 }
 
