@@ -42,10 +42,7 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
   if (field.is_planar()) {
     const Quad q = {xy(q3[0]), xy(q3[1]), xy(q3[2]), xy(q3[3])};
     const QuadSidesOf<Point2> sides = quad_sides(q);  // eqs. 6 and 7 read the same sides and lengths
-    const double e_g = geometric_irregularity(q, sides);
-    if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
-    const double e_d = weight > 0 ? directionality_error(sides, field.in_plane(q, t0, t1)) : 0.0;
-    return QuadScore{eq8_score(e_g, e_d, weight), e_g, e_d};
+    return planar_quad_score(q, sides, geometric_irregularity(q, sides), field, weight, t0, t1);
   }
   // One quad's steps, one after the other (score_candidates takes them for many quads at once, with the same bits).
   const QuadSplits splits = quad_splits(q3);
@@ -55,6 +52,13 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q3, const Field
   if (e_g >= 1.0 && !is_strictly_convex(q.in_plane)) return std::nullopt;
   const double e_d = weight > 0 ? directionality_error(q, field, t0, t1) : 0.0;
   return QuadScore{surface_score(e_g, e_d, weight), e_g, e_d};
+}
+
+std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Point2>& sides, double e_g,
+                                           const FieldView& field, double weight, int32_t t0, int32_t t1) {
+  if (e_g >= 1.0 && !is_strictly_convex(q)) return std::nullopt;  // a non-convex quad is never formed
+  const double e_d = weight > 0 ? directionality_error(sides, field.in_plane(q, t0, t1)) : 0.0;
+  return QuadScore{eq8_score(e_g, e_d, weight), e_g, e_d};
 }
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,

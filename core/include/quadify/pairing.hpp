@@ -55,6 +55,10 @@ inline double eq8_score(double e_g, double e_d, double weight) { return (1 - wei
 // score rounded to kSurfaceScoreQuantum. What score_candidates gives each pair.
 std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldView& field, double weight, int32_t t0,
                                     int32_t t1, double cos_max_warp);
+// quad_score's planar branch (field.is_planar()) for a quad with sides quad_sides(q) whose eq. 6 irregularity e_g
+// (geometric_irregularity's bits) is known already.
+std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Point2>& sides, double e_g,
+                                           const FieldView& field, double weight, int32_t t0, int32_t t1);
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.

@@ -12,7 +12,7 @@
 // pass) on a few threads, then makes the best of those flips, best first, skipping any whose six triangles a flip
 // of this pass already touched (its gain would be stale). Most edges of a good mesh cannot gain: a flip gains only if
 // one of its four new quads scores below a value of the triangles beside it, and eq. 6 alone, a lower bound of eq. 8
-// computed for the four quads at once on vector lanes (side_bounds), shows that none does for nearly all of them
+// computed for the four quads at once on vector lanes (side_quads), shows that none does for nearly all of them
 // (docs/PERFORMANCE.md), so they are never scored in full. Ties by (triangle, side): the result does not depend on the thread count. The mesh is written once at the end,
 // so a cancelled run leaves it as it was.
 //
@@ -46,7 +46,7 @@ constexpr double kMinGain = 1e-9;         // a flip lowers its two triangles' co
 constexpr double kMinSine = 1e-3;         // every corner of a new triangle is wider than about 0.06°
 constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
 constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
-constexpr double kBoundMargin = 1e-12;    // side_bounds', below eq. 8's score
+constexpr double kBoundMargin = 1e-12;    // side_quads', below eq. 8's score
 constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
 uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
@@ -145,7 +145,7 @@ class Flipper {
     const std::array<Index, 3> new_t = {c, a, d}, new_m = {d, b, c};
     Flip f{0, t, k, {}};
     f.scores[0] = score_[t][k];  // the same quad, cut the other way
-    // The quads across the four other sides, new_t's two and new_m's: scored where side_bounds cannot show that the
+    // The quads across the four other sides, new_t's two and new_m's: scored where side_quads cannot show that the
     // quad scores at least `below` (no_gain_from), and then only if one of them scores less.
     std::array<bool, 4> scored{};
     const auto score_side = [&](int i) {
@@ -153,13 +153,17 @@ class Flipper {
       scored[i] = true;
     };
     if (bounded_) {
-      const std::array<double, 4> bound = side_bounds(new_t, new_m, t, static_cast<Index>(m), outer);
+      const SideQuads sides = side_quads(new_t, new_m, t, static_cast<Index>(m), outer);
       bool may_gain = false;
       for (int i = 0; i < 4; ++i) {
         if (outer[i] == kNone) continue;  // a boundary side: no quad across it, before or after
         const double below = no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
-        if (bound[i] >= below) continue;
-        score_side(i);
+        if (sides.bound[i] >= below) continue;
+        // in full, e_g known (a lane's bits are the scalar function's)
+        const auto score = planar_quad_score(sides.quad[i], quad_sides(sides.quad[i]), sides.e_g[i], field_, weight_,
+                                             static_cast<int32_t>(i < 2 ? t : static_cast<Index>(m)), outer[i]);
+        f.scores[i + 1] = score ? score->score : kNoQuad;
+        scored[i] = true;
         may_gain = may_gain || f.scores[i + 1] < below;
       }
       if (!may_gain) return std::nullopt;
@@ -276,34 +280,37 @@ class Flipper {
     return score ? score->score : kNoQuad;
   }
 
-  // At most score_across's value of each of a flip's four side quads (planar only; evaluate's order: new_t's two
-  // sides, then new_m's): kNoQuad where no quad forms, else (1 − a) times its eq. 6 irregularity, all four computed
-  // at once on vector lanes with the scalar function's bits (four_irregularities), less kBoundMargin. Eq. 8 adds
-  // a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin covers a
-  // compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full evaluation
-  // makes.
-  std::array<double, 4> side_bounds(const std::array<Index, 3>& new_t, const std::array<Index, 3>& new_m, Index t,
-                                    Index m, const std::array<int32_t, 4>& outer) const {
-    std::array<Quad, 4> quads{};
+  // A flip's four side quads (planar only; evaluate's order: new_t's two sides, then new_m's) and a lower bound of
+  // score_across's value of each: kNoQuad where no quad forms, else (1 − a) times its eq. 6 irregularity, all four
+  // computed at once on vector lanes with the scalar function's bits (four_irregularities), less kBoundMargin. Eq. 8
+  // adds a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin
+  // covers a compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full
+  // evaluation makes.
+  struct SideQuads {
+    std::array<Quad, 4> quad{};
+    std::array<double, 4> e_g{}, bound{};
+  };
+  SideQuads side_quads(const std::array<Index, 3>& new_t, const std::array<Index, 3>& new_m, Index t, Index m,
+                       const std::array<int32_t, 4>& outer) const {
+    SideQuads sides;
     std::array<bool, 4> formed{};
     int any = -1;
     for (int i = 0; i < 4; ++i) {
       if (outer[i] == kNone) continue;
       const auto q3 = quad_across(i < 2 ? new_t : new_m, i % 2, i < 2 ? t : m, outer[i]);
       if (!q3) continue;
-      for (int k = 0; k < 4; ++k) quads[i][k] = xy((*q3)[k]);
+      for (int k = 0; k < 4; ++k) sides.quad[i][k] = xy((*q3)[k]);
       formed[i] = true;
       any = i;
     }
-    std::array<double, 4> bound;
-    bound.fill(kNoQuad);
-    if (any < 0) return bound;
+    sides.bound.fill(kNoQuad);
+    if (any < 0) return sides;
     for (int i = 0; i < 4; ++i)
-      if (!formed[i]) quads[i] = quads[any];  // a lane of its own, never read
-    const std::array<double, 4> e_g = detail::four_irregularities(quads);
+      if (!formed[i]) sides.quad[i] = sides.quad[any];  // a lane of its own, never read
+    sides.e_g = detail::four_irregularities(sides.quad);
     for (int i = 0; i < 4; ++i)
-      if (formed[i]) bound[i] = (1 - weight_) * e_g[i] - kBoundMargin;
-    return bound;
+      if (formed[i]) sides.bound[i] = (1 - weight_) * sides.e_g[i] - kBoundMargin;
+    return sides;
   }
 
   // A flip gains only if one of the four quads across its sides scores below the value of the triangle on either side
@@ -403,7 +410,7 @@ class Flipper {
   const FieldView& field_;
   const double weight_;
   const bool planar_;
-  const bool bounded_;                           // side_bounds first (planar only)
+  const bool bounded_;                           // side_quads first (planar only)
   const double cos_max_warp_;                    // a flip's quad folds less than this
   const double cos_candidate_warp_;              // a quad folding more is no candidate (score_candidates' max_warp_deg)
   std::vector<std::array<Index, 3>> triangles_;  // a copy: the field may be a view of the input's triangles
