@@ -173,14 +173,16 @@ TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span
                              int threads) {
   const auto& T = mesh.triangles;
   const EdgeTopology& old = before.topology;
+  std::vector<Index> slots(changed.begin(), changed.end());  // each once
+  std::sort(slots.begin(), slots.end());
+  slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   std::vector<uint8_t> is_changed(T.size(), 0);
-  for (Index t : changed) is_changed[t] = 1;
+  for (Index t : slots) is_changed[t] = 1;
   const auto key = [](Index a, Index b) { return std::array<Index, 2>{std::min(a, b), std::max(a, b)}; };
   // The changed triangles' sides now, and the old edges they had.
   std::vector<std::array<Index, 2>> now;
   std::vector<int32_t> had;
-  for (size_t t = 0; t < T.size(); ++t) {
-    if (!is_changed[t]) continue;
+  for (const Index t : slots) {
     for (int k = 0; k < 3; ++k) {
       now.push_back(key(T[t][k], T[t][(k + 1) % 3]));
       had.push_back(old.edge_of(t, k));
@@ -204,29 +206,49 @@ TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span
   for (const auto& k : now)
     if (find_edge(old, k[0], k[1]) == kNone) added.push_back(k);
 
-  // The edges in order: the old ones not dropped, merged with the added (both sorted); each old edge's new id.
+  // The edges in order: the old ones not dropped, merged with the added (both sorted); each old edge's new id. In
+  // blocks of old edges, side by side: block b writes its kept edges and the added ones from its first old edge's key
+  // (any key, for block 0) to the next block's, from where the kept edges before it and the added below that key end.
   TriAdjacency adj;
   EdgeTopology& topo = adj.topology;
-  const size_t edge_count =
-      old.edges.size() - static_cast<size_t>(std::count(dropped.begin(), dropped.end(), 1)) + added.size();
-  topo.edges.reserve(edge_count);
-  topo.edge_faces.reserve(edge_count);
-  topo.edge_face_count.reserve(edge_count);
-  std::vector<int32_t> new_id(old.edges.size(), kNone);
-  size_t next_added = 0;
-  const auto push = [&](const std::array<Index, 2>& edge, const std::array<int32_t, 2>& faces, uint8_t count) {
-    topo.edges.push_back(edge);
-    topo.edge_faces.push_back(faces);
-    topo.edge_face_count.push_back(count);
+  const size_t old_count = old.edges.size(), blocks = detail::block_count(old_count);
+  std::vector<size_t> kept_before(blocks + 1, 0);
+  detail::for_each_block(old_count, threads, [&](size_t block, size_t begin, size_t end) {
+    kept_before[block + 1] = static_cast<size_t>(std::count(dropped.begin() + begin, dropped.begin() + end, 0));
+  });
+  for (size_t b = 0; b < blocks; ++b) kept_before[b + 1] += kept_before[b];
+  const size_t edge_count = kept_before[blocks] + added.size();
+  topo.edges.resize(edge_count);
+  topo.edge_faces.resize(edge_count);
+  topo.edge_face_count.resize(edge_count);
+  std::vector<int32_t> new_id(old_count, kNone);
+  const auto added_below = [&](size_t e) {  // how many added edges sort before old edge e (all of them past the end)
+    return e >= old_count ? added.size()
+                          : static_cast<size_t>(std::lower_bound(added.begin(), added.end(), old.edges[e]) -
+                                                added.begin());
   };
-  for (size_t e = 0; e < old.edges.size(); ++e) {
-    if (dropped[e]) continue;
-    for (; next_added < added.size() && added[next_added] < old.edges[e]; ++next_added)
-      push(added[next_added], {kNone, kNone}, 0);
-    new_id[e] = static_cast<int32_t>(topo.edges.size());
-    push(old.edges[e], old.edge_faces[e], old.edge_face_count[e]);
+  const auto merge = [&](size_t block, size_t begin, size_t end) {
+    size_t next_added = block == 0 ? 0 : added_below(begin);
+    const size_t added_end = added_below(end);
+    size_t out = kept_before[block] + next_added;
+    const auto put = [&](const std::array<Index, 2>& edge, const std::array<int32_t, 2>& faces, uint8_t count) {
+      topo.edges[out] = edge, topo.edge_faces[out] = faces, topo.edge_face_count[out] = count;
+      ++out;
+    };
+    for (size_t e = begin; e < end; ++e) {
+      if (dropped[e]) continue;
+      for (; next_added < added_end && added[next_added] < old.edges[e]; ++next_added)
+        put(added[next_added], {kNone, kNone}, 0);
+      new_id[e] = static_cast<int32_t>(out);
+      put(old.edges[e], old.edge_faces[e], old.edge_face_count[e]);
+    }
+    for (; next_added < added_end; ++next_added) put(added[next_added], {kNone, kNone}, 0);
+  };
+  if (old_count == 0) {
+    for (size_t i = 0; i < added.size(); ++i) topo.edges[i] = added[i], topo.edge_faces[i] = {kNone, kNone};
+  } else {
+    detail::for_each_block(old_count, threads, merge);
   }
-  for (; next_added < added.size(); ++next_added) push(added[next_added], {kNone, kNone}, 0);
 
   topo.side_edge.resize(old.side_edge.size());
   detail::for_each_block(T.size(), threads, [&](size_t, size_t begin, size_t end) {
@@ -250,8 +272,7 @@ TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span
   for (int32_t e : touched)
     for (int32_t f : topo.edge_faces[static_cast<size_t>(e)])
       if (f != kNone && !is_changed[static_cast<size_t>(f)]) faces_of[slot(e)].push_back(f);
-  for (size_t t = 0; t < T.size(); ++t) {
-    if (!is_changed[t]) continue;
+  for (const Index t : slots) {
     for (int k = 0; k < 3; ++k) {
       const auto [a, b] = key(T[t][k], T[t][(k + 1) % 3]);
       const int32_t e = find_edge(topo, a, b);

@@ -45,17 +45,21 @@ struct Flipped {
   RetriangulationStats stats;
 };
 
+// Field for field the same adjacency.
+void expect_same_adjacency(const TriAdjacency& a, const TriAdjacency& b, const std::string& label) {
+  EXPECT_EQ(a.neighbor, b.neighbor) << label;
+  EXPECT_EQ(a.topology.edges, b.topology.edges) << label;
+  EXPECT_EQ(a.topology.edge_faces, b.topology.edge_faces) << label;
+  EXPECT_EQ(a.topology.edge_face_count, b.topology.edge_face_count) << label;
+  EXPECT_EQ(a.topology.side_edge, b.topology.side_edge) << label;
+}
+
 Flipped flip(const TriMesh& input, const FieldView& field, RetriangulationContext context = {}) {
   Flipped out{Status::ok(), input, {}};
   TriAdjacency adjacency = build_adjacency(input);
   out.status = flip_toward_field(out.mesh, adjacency, field, context, out.stats);
-  // The adjacency it leaves is the flipped mesh's (or, cancelled, the input's).
-  const TriAdjacency built = build_adjacency(out.mesh);
-  EXPECT_EQ(adjacency.neighbor, built.neighbor);
-  EXPECT_EQ(adjacency.topology.edges, built.topology.edges);
-  EXPECT_EQ(adjacency.topology.edge_faces, built.topology.edge_faces);
-  EXPECT_EQ(adjacency.topology.edge_face_count, built.topology.edge_face_count);
-  EXPECT_EQ(adjacency.topology.side_edge, built.topology.side_edge);
+  // The adjacency it leaves is the flipped mesh's (or, cancelled, the input's), as built again.
+  expect_same_adjacency(adjacency, build_adjacency(out.mesh), "the adjacency flip_toward_field leaves");
   return out;
 }
 
@@ -309,19 +313,15 @@ TEST(FlipTowardField, ScoresOnLanesMakeTheFlipsScoresOneAtATimeMake) {
   EXPECT_GT(expect_the_same_flips(&RetriangulationContext::score_in_lanes), 1000u);
 }
 
-// After the flips the pipeline patches the adjacency (patch_adjacency) instead of building it again: the same
+// After the flips flip_toward_field patches the adjacency (patch_adjacency) instead of building it again: the same
 // neighbours, edges, edge faces and counts, side by side, on every mesh and field of the comparisons above, on 1 and
 // 2 threads, and for the flips undone again (the changed slots hold their old triangles: only the edges move back).
+// The 190 x 190 grid has several blocks of edges, which patch_adjacency merges side by side.
 TEST(FlipTowardField, ThePatchedAdjacencyIsTheOneBuiltAgain) {
   auto meshes = meshes_with_constraints();
   meshes.push_back({"perturbed_60x60 (0.24)", perturbed_grid(60, 60, 0.24, 21)});
-  const auto expect_equal = [](const TriAdjacency& a, const TriAdjacency& b, const std::string& label) {
-    EXPECT_EQ(a.neighbor, b.neighbor) << label;
-    EXPECT_EQ(a.topology.edges, b.topology.edges) << label;
-    EXPECT_EQ(a.topology.edge_faces, b.topology.edge_faces) << label;
-    EXPECT_EQ(a.topology.edge_face_count, b.topology.edge_face_count) << label;
-    EXPECT_EQ(a.topology.side_edge, b.topology.side_edge) << label;
-  };
+  meshes.push_back({"perturbed_190x190 (0.24)", perturbed_grid(190, 190, 0.24, 11)});
+  const auto expect_equal = expect_same_adjacency;
   size_t patched = 0;
   for (const auto& [name, mesh] : meshes) {
     for (const double degrees : {0.0, 30.0}) {
