@@ -47,6 +47,7 @@ constexpr double kMinSine = 1e-3;         // every corner of a new triangle is w
 constexpr double kMaxSurfaceWarpDeg = 5;  // a surface's quad folds at most this much along either diagonal
 constexpr size_t kMaxPasses = 1000;       // a guard only: the cost falls with every flip
 constexpr double kBoundMargin = 1e-12;    // side_quads', below eq. 8's score
+constexpr double kCornerMargin = 1e-9;    // corner_bounds', below eq. 8's score
 constexpr double kNoQuad = 2.0;  // the score of a side no quad can form across: worse than any quad (eq. 8: ≤ 1)
 
 uint64_t edge_key(Index u, Index v) { return u < v ? (uint64_t{u} << 32 | v) : (uint64_t{v} << 32 | u); }
@@ -60,6 +61,17 @@ int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
 // A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the scores
 // of the five quads it makes possible: across the new edge c–d, and across the four sides of its quad, in the order
 // (c, a), (a, d), (d, b), (b, c).
+// Whether evaluate tries corner_bounds before side_quads: worth it where it ends most edges (near-lattice frontal
+// meshes: 97 % of the first pass's on plate_hole_frontal 1M), not where it ends few (8 % on graded_square_delaunay 1M,
+// whose Delaunay triangles are less regular). Each block of a pass tries it on its first kCornerTrial edges and goes on
+// only while it ends at least a quarter of those it tries. Either way the same flips: both only skip flips that
+// cannot gain.
+constexpr size_t kCornerTrial = 256;
+struct CornerTrial {
+  size_t tried = 0, ended = 0;
+  bool worth_it() const { return tried < kCornerTrial || 4 * ended >= tried; }
+};
+
 struct Flip {
   double gain;
   Index t;
@@ -127,7 +139,7 @@ class Flipper {
   }
 
   // The flip of side k of t, if it is allowed and gains more than kMinGain.
-  std::optional<Flip> evaluate(Index t, int k) const {
+  std::optional<Flip> evaluate(Index t, int k, CornerTrial& trial) const {
     const int32_t m = neighbor_[t][k];
     const auto& T = triangles_[t];
     const Index a = T[k], b = T[(k + 1) % 3], c = T[(k + 2) % 3];
@@ -153,18 +165,35 @@ class Flipper {
       scored[i] = true;
     };
     if (bounded_) {
+      // A boundary side has no quad across it, before or after; nor has a side that a quad of its new triangle
+      // cannot make gain by its corner angle alone (corner_bounds).
+      std::array<double, 4> below;
+      for (int i = 0; i < 4; ++i)
+        below[i] = outer[i] == kNone
+                       ? -kNoQuad
+                       : no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
+      std::array<double, 4> corner;
+      corner.fill(-kNoQuad);
+      if (trial.worth_it()) {
+        corner = corner_bounds(new_t, new_m);
+        bool open = false;
+        for (int i = 0; i < 4; ++i) open = open || corner[i] < below[i];
+        ++trial.tried;
+        if (!open) {
+          ++trial.ended;
+          return std::nullopt;
+        }
+      }
       const SideQuads sides = side_quads(new_t, new_m, t, static_cast<Index>(m), outer);
       bool may_gain = false;
       for (int i = 0; i < 4; ++i) {
-        if (outer[i] == kNone) continue;  // a boundary side: no quad across it, before or after
-        const double below = no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
-        if (sides.bound[i] >= below) continue;
+        if (corner[i] >= below[i] || sides.bound[i] >= below[i]) continue;
         // in full, e_g known (a lane's bits are the scalar function's)
         const auto score = planar_quad_score(sides.quad[i], quad_sides(sides.quad[i]), sides.e_g[i], field_, weight_,
                                              static_cast<int32_t>(i < 2 ? t : static_cast<Index>(m)), outer[i]);
         f.scores[i + 1] = score ? score->score : kNoQuad;
         scored[i] = true;
-        may_gain = may_gain || f.scores[i + 1] < below;
+        may_gain = may_gain || f.scores[i + 1] < below[i];
       }
       if (!may_gain) return std::nullopt;
     }
@@ -286,6 +315,33 @@ class Flipper {
   // adds a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin
   // covers a compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full
   // evaluation makes.
+  // Lower bounds of the same four scores, cheaper still, from the new triangles alone: the side quad across side s
+  // of a new triangle (from, to, apex) has that triangle as its corner triangle at the apex, whose corner there is the
+  // triangle's own, of angle θ; so eq. 6's R is at least |from − to| / (2 sin θ), and its r at most the circle
+  // tangent to the side from the apex to `from` (or to `to`) and to the sides beside it, |apex − from| / (cot θ/2 +
+  // cot φ/2) < |apex − from|·tan θ/2 (φ < π the quad's corner at `from`). Hence e_g ≥ 1 − √2·2(1 − cos θ)·min(|apex −
+  // from|, |apex − to|) / |from − to|, less kCornerMargin for the rounding of this formula, which is not eq. 6's own
+  // arithmetic (eq. 6's degenerate cases, where it skips a tangent circle, are quads with a corner of nearly 180°, whose
+  // R and so e_g are then near 1). A flip of a rhombus's short diagonal makes 30-30-120° triangles, whose side
+  // quads this shows are at least 0.62 irregular: most edges end here.
+  std::array<double, 4> corner_bounds(const std::array<Index, 3>& new_t, const std::array<Index, 3>& new_m) const {
+    std::array<double, 4> bound;
+    for (int n = 0; n < 2; ++n) {
+      const auto& tri = n == 0 ? new_t : new_m;
+      Point2 p[3];
+      for (int k = 0; k < 3; ++k) p[k] = xy(vertices_[tri[k]]);
+      const double side[3] = {(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()};  // side k: p_k p_k+1
+      for (int s = 0; s < 2; ++s) {  // the quad across side s (p_s, p_s+1), apex p_s+2
+        const int from = s, to = (s + 1) % 3, apex = (s + 2) % 3;
+        const double to_apex = side[to], apex_from = side[apex];  // |p_to − p_apex|, |p_apex − p_from|
+        const double cos_apex = (p[from] - p[apex]).dot(p[to] - p[apex]) / (to_apex * apex_from);
+        const double e_g = 1 - 2 * std::numbers::sqrt2 * (1 - cos_apex) * std::min(to_apex, apex_from) / side[from];
+        bound[2 * n + s] = std::isfinite(e_g) ? (1 - weight_) * e_g - kCornerMargin : -kNoQuad;
+      }
+    }
+    return bound;
+  }
+
   struct SideQuads {
     std::array<Quad, 4> quad{};
     std::array<double, 4> e_g{}, bound{};
@@ -440,13 +496,13 @@ Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView
   std::vector<std::vector<Flip>> per_block(detail::block_count(n));
   std::vector<Flip> flips;
   const auto& neighbor = flipper.neighbors();
-  const auto evaluate_sides = [&](Index t, std::vector<Flip>& out) {
+  const auto evaluate_sides = [&](Index t, std::vector<Flip>& out, CornerTrial& trial) {
     for (int k = 0; k < 3; ++k) {
       const int32_t m = neighbor[t][k];
       if (m == kNone || (dirty[m] && static_cast<Index>(m) < t)) continue;  // a boundary side, or m's to score
       const auto lower = std::min(t, static_cast<Index>(m));
       const int side = lower == t ? k : side_of(neighbor[m], static_cast<int32_t>(t));
-      if (const auto f = flipper.evaluate(lower, side)) out.push_back(*f);
+      if (const auto f = flipper.evaluate(lower, side, trial)) out.push_back(*f);
     }
   };
   for (size_t pass = 0; pass < kMaxPasses; ++pass) {
@@ -461,7 +517,9 @@ Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView
         stop = true;
         return;
       }
-      for (size_t i = begin; i < end; ++i) evaluate_sides(pass == 0 ? static_cast<Index>(i) : dirty_list[i], local);
+      CornerTrial trial;
+      for (size_t i = begin; i < end; ++i)
+        evaluate_sides(pass == 0 ? static_cast<Index>(i) : dirty_list[i], local, trial);
     });
     if (stop) return Status::cancelled("cancelled while flipping edges");
     flips.clear();
