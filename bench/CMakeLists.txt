@@ -84,3 +84,7 @@ endif()
 # Repair before and after flip_toward_field on one mesh and field, side by side (docs/QUALITY.md, issue 13 item 2).
 add_executable(flip_probe flip_probe.cpp)
 target_link_libraries(flip_probe PRIVATE quadify_client_lib)
+
+# What a converted mesh's e_g is made of: skew, aspect and taper per quad (docs/QUALITY.md, remesh on graded meshes).
+add_executable(quad_shape quad_shape.cpp)
+target_link_libraries(quad_shape PRIVATE quadify_core quadify_mesh_io)
