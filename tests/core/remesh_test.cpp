@@ -238,6 +238,68 @@ TEST(Remesh, GreedyLeavesNoTriangleWhereTheFieldFollowsTheSides) {
   }
 }
 
+// quantized_target_lengths: a near-uniform length is left as it is, bit for bit.
+TEST(TargetLengths, ANearUniformLengthIsLeftAsItIs) {
+  const std::vector<double> h = {1.0, 1.1, 0.95, 1.2, 1.05, 0.9, 1.15, 1.0, 0.97, 1.12, 1.08, 0.99};
+  const std::vector<Index> kept = {0, 3, 6};
+  const std::vector<double> out = detail::quantized_target_lengths(h, kept);
+  ASSERT_EQ(out.size(), h.size());
+  for (size_t v = 0; v < h.size(); ++v) EXPECT_EQ(std::memcmp(&out[v], &h[v], sizeof(double)), 0) << v;
+}
+
+// Where the length changes across the domain (here 0.1 to 2 over 20 vertices), the kept vertices keep theirs bit for
+// bit and every other becomes the power of √2 times the kept vertices' median nearest its own: checked against the
+// candidates one level either side.
+TEST(TargetLengths, AChangingLengthBecomesLevelsOfTheKeptVerticesMedian) {
+  std::vector<double> h;
+  for (int i = 0; i < 20; ++i) h.push_back(0.1 * std::pow(20.0, i / 19.0));
+  const std::vector<Index> kept = {2, 9, 15};  // median: h[9]
+  const std::vector<double> out = detail::quantized_target_lengths(h, kept);
+  ASSERT_EQ(out.size(), h.size());
+  const double reference = h[9];
+  std::set<double> levels;
+  for (size_t v = 0; v < h.size(); ++v) {
+    if (v == 2 || v == 9 || v == 15) {
+      EXPECT_EQ(std::memcmp(&out[v], &h[v], sizeof(double)), 0) << v;
+      continue;
+    }
+    const double k = std::log(out[v] / reference) / std::log(std::numbers::sqrt2);
+    EXPECT_NEAR(k, std::round(k), 1e-9) << v;  // a level
+    for (double other : {std::round(k) - 1, std::round(k) + 1})  // no other level nearer h[v] (in ratio)
+      EXPECT_LE(std::abs(std::log(out[v] / h[v])),
+                std::abs(std::log(reference * std::pow(std::numbers::sqrt2, other) / h[v])) + 1e-12)
+          << v;
+    levels.insert(std::round(k));
+  }
+  EXPECT_LE(levels.size(), 10u);  // 0.1 to 2 spans 8.6 levels of √2: at most 10 of them met
+}
+
+// Where the target length changes along the rows (a grid whose columns widen 12 % each, under a field at 0°), the
+// placement's rows tilt less when stepped with patches of one length: the placed points' edges that run within 20° of
+// the field's x arm do so by 4.5° on average, against 6.0° stepped with lengths that change along the rows (the
+// target length as vertex_target_lengths gives it, quantized_target_lengths left out: the rows tilt by about the
+// change per row).
+TEST(Remesh, RowsStayLevelWhereTheTargetLengthChangesAlongThem) {
+  TriMesh mesh = structured_grid(14, 14);
+  for (Point3& p : mesh.vertices) p.x() = (std::pow(1.12, p.x()) - 1) / 0.12;
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field, nullptr, /*relax_on_quads=*/false);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  const size_t kept = vertices_to_keep(mesh).size();
+  double tilt = 0;
+  size_t rows = 0;
+  for (const auto& [edge, triangles] : edge_triangles(r.out)) {
+    if (edge.first < kept || edge.second < kept) continue;
+    const Point3 d = r.out.vertices[edge.second] - r.out.vertices[edge.first];
+    const double degrees = std::atan2(std::abs(d.y()), std::abs(d.x())) * 180 / std::numbers::pi;
+    if (degrees > 20) continue;
+    tilt += degrees;
+    ++rows;
+  }
+  ASSERT_GT(rows, 50u);
+  EXPECT_LT(tilt / rows, 5.25) << rows << " row edges";
+}
+
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
 // points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
 // before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near

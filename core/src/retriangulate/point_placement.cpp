@@ -87,6 +87,7 @@ class PointPlacement::Impl {
       }
       for (size_t v = 0; v < sum.size(); ++v) h_at_vertex_[v] = sum[v] / count[v];
     }
+    h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
   }
 
   bool run() {
@@ -380,6 +381,31 @@ class PointPlacement::Impl {
   std::deque<uint32_t> front_;
   size_t steps_ = 0;
 };
+
+std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<const Index> kept) {
+  constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' lengths
+  if (h.size() < 2) return h;
+  auto nth = [](std::vector<double>& x, size_t i) {
+    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(i), x.end());
+    return x[i];
+  };
+  std::vector<double> sorted(h);
+  const double low = nth(sorted, h.size() / 10), high = nth(sorted, h.size() * 9 / 10);
+  if (!(high > kLevel * low)) return h;
+  std::vector<uint8_t> is_kept(h.size(), 0);
+  std::vector<double> of_kept;
+  for (Index k : kept) {
+    is_kept[k] = 1;
+    of_kept.push_back(h[k]);
+  }
+  if (of_kept.empty()) of_kept = h;
+  const double reference = nth(of_kept, of_kept.size() / 2);
+  if (!(reference > 0)) return h;
+  const double log_level = std::log(kLevel);
+  for (size_t v = 0; v < h.size(); ++v)
+    if (!is_kept[v] && h[v] > 0) h[v] = reference * std::pow(kLevel, std::round(std::log(h[v] / reference) / log_level));
+  return h;
+}
 
 std::vector<double> vertex_target_lengths(const TriMesh& mesh) {
   std::vector<double> sum(mesh.vertices.size(), 0.0);

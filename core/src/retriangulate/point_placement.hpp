@@ -36,14 +36,21 @@ struct PlacementInput {
 // which the lattice grown from them keeps; 1 on a grid of unit squares cut by diagonals).
 std::vector<double> vertex_target_lengths(const TriMesh& mesh);
 
+// The target lengths `h` (per input vertex) made patches of one length where they change across the domain: where the
+// 90th percentile of h exceeds √2 times its 10th, every vertex's length but the kept ones' becomes h_ref·√2^k, k the
+// nearest integer to log_√2(h/h_ref), h_ref the median length of the kept vertices (of all, if none is kept); a
+// near-uniform h is returned as it is. A front stepped with lengths that change along its rows tilts them by about
+// that change per row (the graded squares' skew, docs/QUALITY.md); stepped with one length, its rows stay level.
+std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<const Index> kept);
+
 // New points of the domain, none of them a kept vertex, in a deterministic order.
 class PointPlacement {
  public:
   explicit PointPlacement(const PlacementInput& input);  // the input must outlive it
   ~PointPlacement();
 
-  // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times and
-  // interpolated on the input's triangles. Seeds: the kept vertices whose kept edges all run along the field
+  // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times,
+  // quantized (quantized_target_lengths) and interpolated on the input's triangles. Seeds: the kept vertices whose kept edges all run along the field
   // (within kAlignedDegrees), stepped from first; then, while some input vertex could still be accepted, that
   // vertex (a part of the domain or a gap no front reached). False: cancelled.
   bool place();
