@@ -89,3 +89,7 @@ target_link_libraries(flip_probe PRIVATE quadify_client_lib)
 # split's e_g grouped by the parents' (docs/QUALITY.md, issue 13's mesh 1B recipe).
 add_executable(smooth_probe smooth_probe.cpp)
 target_link_libraries(smooth_probe PRIVATE quadify_client_lib)
+
+# What a converted mesh's e_g is made of: skew, aspect and taper per quad (docs/QUALITY.md, remesh on graded meshes).
+add_executable(quad_shape quad_shape.cpp)
+target_link_libraries(quad_shape PRIVATE quadify_core quadify_mesh_io)
