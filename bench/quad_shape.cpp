@@ -99,11 +99,12 @@ int main(int argc, char** argv) {
     }
     const double n = static_cast<double>(shapes.size()), mild = static_cast<double>(skew.size());
     std::printf("%s: %zu quads, mean e_g %.4f\n", argv[f], shapes.size(), sum / n);
-    std::printf("  e_g < %.2f: %.1f %% of the quads, %.1f %% of the e_g sum, mean e_g %.4f; median skew %.1f deg, "
-                "aspect %.3f, taper %.3f; alone: skew %.4f, aspect %.4f, taper %.4f\n",
-                kMild, 100 * mild / n, 100 * mild_sum / sum, mild > 0 ? mild_sum / mild : 0.0, median(skew),
-                median(aspect), median(taper), mild > 0 ? rhombus / mild : 0.0, mild > 0 ? rectangle / mild : 0.0,
-                mild > 0 ? trapezoid / mild : 0.0);
+    std::printf(
+        "  e_g < %.2f: %.1f %% of the quads, %.1f %% of the e_g sum, mean e_g %.4f; median skew %.1f deg, "
+        "aspect %.3f, taper %.3f; alone: skew %.4f, aspect %.4f, taper %.4f\n",
+        kMild, 100 * mild / n, 100 * mild_sum / sum, mild > 0 ? mild_sum / mild : 0.0, median(skew), median(aspect),
+        median(taper), mild > 0 ? rhombus / mild : 0.0, mild > 0 ? rectangle / mild : 0.0,
+        mild > 0 ? trapezoid / mild : 0.0);
     std::printf("  by skew (deg):");
     double low = 0;
     for (double high : kSkewBins) {

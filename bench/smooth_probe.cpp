@@ -59,8 +59,8 @@ void print_groups(const QuadMesh& dominant, const QuadMesh& split, bool last) {
     const int n = groups == by_parent ? 5 : 2;
     for (int g = 0; g < n; ++g) {
       const Group& x = groups[g];
-      std::printf("%s\"%s\": {\"quads\": %zu, \"mean_e_g\": %.4f, \"share\": %.3f}", first ? "" : ", ", x.name,
-                  x.count, x.count ? x.sum / x.count : 0.0, total > 0 ? x.sum / total : 0.0);
+      std::printf("%s\"%s\": {\"quads\": %zu, \"mean_e_g\": %.4f, \"share\": %.3f}", first ? "" : ", ", x.name, x.count,
+                  x.count ? x.sum / x.count : 0.0, total > 0 ? x.sum / total : 0.0);
       first = false;
     }
   }

@@ -169,8 +169,7 @@ TriAdjacency build_adjacency(const TriMesh& mesh, int threads) {
   return adj;
 }
 
-TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span<const Index> changed,
-                             int threads) {
+TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span<const Index> changed, int threads) {
   const auto& T = mesh.triangles;
   const EdgeTopology& old = before.topology;
   std::vector<Index> slots(changed.begin(), changed.end());  // each once
@@ -223,9 +222,9 @@ TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span
   topo.edge_face_count.resize(edge_count);
   std::vector<int32_t> new_id(old_count, kNone);
   const auto added_below = [&](size_t e) {  // how many added edges sort before old edge e (all of them past the end)
-    return e >= old_count ? added.size()
-                          : static_cast<size_t>(std::lower_bound(added.begin(), added.end(), old.edges[e]) -
-                                                added.begin());
+    return e >= old_count
+               ? added.size()
+               : static_cast<size_t>(std::lower_bound(added.begin(), added.end(), old.edges[e]) - added.begin());
   };
   const auto merge = [&](size_t block, size_t begin, size_t end) {
     size_t next_added = block == 0 ? 0 : added_below(begin);

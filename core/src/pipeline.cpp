@@ -138,7 +138,8 @@ Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, cons
   Status status =
       flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context, result.retriangulation);
   if (!status.is_ok()) return status;
-  clock.lap(Stage::kRetriangulate);  // the flips and the adjacency they patched
+  // The flips and the adjacency they patched.
+  clock.lap(Stage::kRetriangulate);
   if (result.retriangulation.edges_flipped == 0) return Status::ok();  // the mesh, its adjacency and field as they were
   if (std::holds_alternative<DirectionField>(field)) return Status::ok();
   status = build_field(mesh, adjacency, options.field, control, options.threads, field,

@@ -264,7 +264,7 @@ TEST(TargetLengths, AChangingLengthBecomesLevelsOfTheKeptVerticesMedian) {
       continue;
     }
     const double k = std::log(out[v] / reference) / std::log(std::numbers::sqrt2);
-    EXPECT_NEAR(k, std::round(k), 1e-9) << v;  // a level
+    EXPECT_NEAR(k, std::round(k), 1e-9) << v;                    // a level
     for (double other : {std::round(k) - 1, std::round(k) + 1})  // no other level nearer h[v] (in ratio)
       EXPECT_LE(std::abs(std::log(out[v] / h[v])),
                 std::abs(std::log(reference * std::pow(std::numbers::sqrt2, other) / h[v])) + 1e-12)

@@ -77,8 +77,7 @@ TriAdjacency build_adjacency(const TriMesh& mesh, int threads = 0);
 // before and after: validated, then flipped): the edges that only changed triangles had are dropped, theirs added,
 // and every other record moved to its edge's new id, in plain passes instead of matching every side again.
 // `before` is taken by value: moved in, its neighbours are patched where they are.
-TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span<const Index> changed,
-                             int threads = 0);
+TriAdjacency patch_adjacency(const TriMesh& mesh, TriAdjacency before, std::span<const Index> changed, int threads = 0);
 
 // Edges of a mixed mesh; faces are the quads followed by the triangles. Threads as for build_adjacency.
 EdgeTopology build_edge_topology(size_t vertex_count, const std::vector<std::array<Index, 4>>& quads,

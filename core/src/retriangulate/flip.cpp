@@ -13,8 +13,8 @@
 // of this pass already touched (its gain would be stale). Most edges of a good mesh cannot gain: a flip gains only if
 // one of its four new quads scores below a value of the triangles beside it, and eq. 6 alone, a lower bound of eq. 8
 // computed for the four quads at once on vector lanes (side_quads), shows that none does for nearly all of them
-// (docs/PERFORMANCE.md), so they are never scored in full. Ties by (triangle, side): the result does not depend on the thread count. The mesh is written once at the end,
-// so a cancelled run leaves it as it was.
+// (docs/PERFORMANCE.md), so they are never scored in full. Ties by (triangle, side): the result does not depend on the
+// thread count. The mesh is written once at the end, so a cancelled run leaves it as it was.
 //
 // Never flipped: boundary edges, tagged edges, region borders, feature edges (on a surface: the input's edges
 // whose triangles' normals differ by more than max_dihedral_deg), and any edge whose quad is not strictly convex
@@ -169,9 +169,8 @@ class Flipper {
       // cannot make gain by its corner angle alone (corner_bounds).
       std::array<double, 4> below;
       for (int i = 0; i < 4; ++i)
-        below[i] = outer[i] == kNone
-                       ? -kNoQuad
-                       : no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
+        below[i] = outer[i] == kNone ? -kNoQuad
+                                     : no_gain_from(i < 2 ? t : static_cast<Index>(m), static_cast<Index>(outer[i]));
       std::array<double, 4> corner;
       corner.fill(-kNoQuad);
       if (trial.worth_it()) {
@@ -321,8 +320,8 @@ class Flipper {
   // tangent to the side from the apex to `from` (or to `to`) and to the sides beside it, |apex − from| / (cot θ/2 +
   // cot φ/2) < |apex − from|·tan θ/2 (φ < π the quad's corner at `from`). Hence e_g ≥ 1 − √2·2(1 − cos θ)·min(|apex −
   // from|, |apex − to|) / |from − to|, less kCornerMargin for the rounding of this formula, which is not eq. 6's own
-  // arithmetic (eq. 6's degenerate cases, where it skips a tangent circle, are quads with a corner of nearly 180°, whose
-  // R and so e_g are then near 1). A flip of a rhombus's short diagonal makes 30-30-120° triangles, whose side
+  // arithmetic (eq. 6's degenerate cases, where it skips a tangent circle, are quads with a corner of nearly 180°,
+  // whose R and so e_g are then near 1). A flip of a rhombus's short diagonal makes 30-30-120° triangles, whose side
   // quads this shows are at least 0.62 irregular: most edges end here.
   std::array<double, 4> corner_bounds(const std::array<Index, 3>& new_t, const std::array<Index, 3>& new_m) const {
     std::array<double, 4> bound;
@@ -473,7 +472,7 @@ class Flipper {
   std::vector<std::array<int32_t, 3>> neighbor_;
   std::vector<std::array<double, 3>> score_;  // of the quad across each side
   std::vector<uint32_t> count_;               // per vertex: how many triangles it has
-  std::vector<Index> flipped_;                 // t and m of every flip made
+  std::vector<Index> flipped_;                // t and m of every flip made
   std::vector<uint64_t> locked_;              // sorted edge keys never flipped
 };
 

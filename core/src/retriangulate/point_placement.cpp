@@ -403,7 +403,8 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
   if (!(reference > 0)) return h;
   const double log_level = std::log(kLevel);
   for (size_t v = 0; v < h.size(); ++v)
-    if (!is_kept[v] && h[v] > 0) h[v] = reference * std::pow(kLevel, std::round(std::log(h[v] / reference) / log_level));
+    if (!is_kept[v] && h[v] > 0)
+      h[v] = reference * std::pow(kLevel, std::round(std::log(h[v] / reference) / log_level));
   return h;
 }
 

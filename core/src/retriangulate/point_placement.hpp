@@ -50,9 +50,9 @@ class PointPlacement {
   ~PointPlacement();
 
   // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times,
-  // quantized (quantized_target_lengths) and interpolated on the input's triangles. Seeds: the kept vertices whose kept edges all run along the field
-  // (within kAlignedDegrees), stepped from first; then, while some input vertex could still be accepted, that
-  // vertex (a part of the domain or a gap no front reached). False: cancelled.
+  // quantized (quantized_target_lengths) and interpolated on the input's triangles. Seeds: the kept vertices whose kept
+  // edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
+  // still be accepted, that vertex (a part of the domain or a gap no front reached). False: cancelled.
   bool place();
   // Moves each point toward where its neighbours in `triangles` (a triangulation of the kept vertices, in
   // input.kept's order, then points()) say the field's lattice puts it, a few times; then drops the points that came
