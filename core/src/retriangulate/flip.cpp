@@ -58,9 +58,6 @@ int side_of(const std::array<int32_t, 3>& neighbor, int32_t t) {
   return -1;
 }
 
-// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the scores
-// of the five quads it makes possible: across the new edge c–d, and across the four sides of its quad, in the order
-// (c, a), (a, d), (d, b), (b, c).
 // Whether evaluate tries corner_bounds before side_quads: worth it where it ends most edges (near-lattice frontal
 // meshes: 97 % of the first pass's on plate_hole_frontal 1M), not where it ends few (8 % on graded_square_delaunay 1M,
 // whose Delaunay triangles are less regular). Each block of a pass tries it on its first kCornerTrial edges and goes on
@@ -72,6 +69,9 @@ struct CornerTrial {
   bool worth_it() const { return tried < kCornerTrial || 4 * ended >= tried; }
 };
 
+// A flip of side `side` of triangle t (its neighbour across it numbered higher), with what it gains and the scores
+// of the five quads it makes possible: across the new edge c–d, and across the four sides of its quad, in the order
+// (c, a), (a, d), (d, b), (b, c).
 struct Flip {
   double gain;
   Index t;
@@ -308,13 +308,7 @@ class Flipper {
     return score ? score->score : kNoQuad;
   }
 
-  // A flip's four side quads (planar only; evaluate's order: new_t's two sides, then new_m's) and a lower bound of
-  // score_across's value of each: kNoQuad where no quad forms, else (1 − a) times its eq. 6 irregularity, all four
-  // computed at once on vector lanes with the scalar function's bits (four_irregularities), less kBoundMargin. Eq. 8
-  // adds a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin
-  // covers a compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full
-  // evaluation makes.
-  // Lower bounds of the same four scores, cheaper still, from the new triangles alone: the side quad across side s
+  // Lower bounds of side_quads' four scores, cheaper still, from the new triangles alone: the side quad across side s
   // of a new triangle (from, to, apex) has that triangle as its corner triangle at the apex, whose corner there is the
   // triangle's own, of angle θ; so eq. 6's R is at least |from − to| / (2 sin θ), and its r at most the circle
   // tangent to the side from the apex to `from` (or to `to`) and to the sides beside it, |apex − from| / (cot θ/2 +
@@ -341,6 +335,12 @@ class Flipper {
     return bound;
   }
 
+  // A flip's four side quads (planar only; evaluate's order: new_t's two sides, then new_m's) and a lower bound of
+  // score_across's value of each: kNoQuad where no quad forms, else (1 − a) times its eq. 6 irregularity, all four
+  // computed at once on vector lanes with the scalar function's bits (four_irregularities), less kBoundMargin. Eq. 8
+  // adds a·e_d ≥ 0 to that product, and rounding is monotone, so the bound holds in floating point too (the margin
+  // covers a compiler that fuses eq. 8's multiply-add). flip_test.cpp checks that it never skips a flip the full
+  // evaluation makes.
   struct SideQuads {
     std::array<Quad, 4> quad{};
     std::array<double, 4> e_g{}, bound{};
