@@ -1,4 +1,4 @@
-// The planar scoring's eqs. 6 and 7 in lanes against quad_score, one quad at a time.
+// The planar scoring's eqs. 6 and 7 in lanes against quad_score and geometric_irregularity, one quad at a time.
 #include "planar_scoring.hpp"
 
 #include <gtest/gtest.h>
@@ -112,6 +112,25 @@ TEST(PlanarScoring, LanesGiveEachQuadTheFiguresQuadScoreGivesItAlone) {
   EXPECT_GT(candidates, 10000u);
   EXPECT_GT(not_candidates, 1000u);
   EXPECT_GT(no_direction, 0u);
+}
+
+// Four quads at a time (the flips' pre-test, flip.cpp) on lanes of 2 and of 4: eq. 6 of each the bits of
+// geometric_irregularity, 1 where it rejects the quad early.
+TEST(PlanarScoring, FourIrregularitiesAreTheScalarFunctionsBits) {
+  const std::vector<Quad> quads = quads_of_every_kind();
+  size_t compared = 0;
+  for (const int width : {2, 4}) {
+    for (size_t first = 0; first + 4 <= quads.size(); first += 4) {
+      const std::array<Quad, 4> four = {quads[first], quads[first + 1], quads[first + 2], quads[first + 3]};
+      const std::array<double, 4> e_g = detail::four_irregularities(four, width);
+      for (size_t i = 0; i < 4; ++i, ++compared) {
+        const double alone = geometric_irregularity(four[i]);
+        EXPECT_EQ(bits(e_g[i]), bits(alone))
+            << "quad " << first + i << ", width " << width << ": " << e_g[i] << " against " << alone;
+      }
+    }
+  }
+  EXPECT_GT(compared, 2 * 6000u);
 }
 
 }  // namespace
