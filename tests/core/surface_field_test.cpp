@@ -469,6 +469,54 @@ TEST(SurfaceFieldView, AFieldPerTriangleReadsTheBitsOfTheScalarFunctions) {
   EXPECT_GT(compared, 5000u);
 }
 
+TEST(SurfaceFieldView, AFieldPerVertexOnAPlaneReadsTheBitsOfTheScalarFunctions) {
+  // On a planar mesh FieldView encodes values per vertex once, in the plane's frame, and blends those: each read must
+  // be surface_direction's (which encodes every corner's value in the triangle's own frame) at the barycentric
+  // coordinates blend computes, bit for bit, in both averagings. A grid at z = 3 facing up (the plane's frame), the
+  // same grid with every triangle turned clockwise (facing down: another frame, read without the stored values), and
+  // values of every kind: random vectors with a z part, zero, tiny and huge ones, and one along z alone.
+  TriMesh up = testing::perturbed_grid(9, 7, 0.2, 4);
+  for (Point3& p : up.vertices) p.z() = 3;
+  TriMesh down = up;
+  for (auto& tri : down.triangles) std::swap(tri[1], tri[2]);
+  std::mt19937_64 random(23);
+  std::uniform_real_distribution<double> unit(-1, 1), inside(0.05, 1);
+  std::vector<Point3> values(up.vertices.size());
+  for (size_t v = 0; v < values.size(); ++v) {
+    const Point3 r(unit(random), unit(random), unit(random));
+    const double scale[] = {1, 0, 1e-200, 1e200, 1, 1, 1};
+    values[v] = v % 7 == 6 ? Point3::UnitZ() : Point3(scale[v % 7] * r);
+  }
+  size_t compared = 0;
+  for (const TriMesh* mesh : {&up, &down}) {
+    for (const Averaging averaging : {Averaging::kCross, Averaging::kPaper}) {
+      const MeshField field = SurfaceField{SurfaceField::At::kVertex, averaging, values, {}};
+      const FieldView view(field, *mesh, 2);
+      ASSERT_TRUE(view.is_planar());
+      for (size_t t = 0; t < mesh->triangles.size(); ++t) {
+        const auto& tri = mesh->triangles[t];
+        const Point3 &a = mesh->vertices[tri[0]], &b = mesh->vertices[tri[1]], &c = mesh->vertices[tri[2]];
+        const TangentFrame frame = triangle_frame(a, b, c);
+        ASSERT_EQ(frame.is_xy, mesh == &up) << "triangle " << t;
+        for (int k = 0; k < 4; ++k) {
+          const double l0 = inside(random), l1 = inside(random), l2 = inside(random), sum = l0 + l1 + l2;
+          const Point3 p = (l0 / sum) * a + (l1 / sum) * b + (l2 / sum) * c;
+          // blend's coordinates: p's barycentrics in the frame's plane, clamped to the triangle.
+          const Point2 pa = frame.to_plane(a), pb = frame.to_plane(b), pc = frame.to_plane(c);
+          std::array<double, 3> l = barycentric(frame.to_plane(p), pa, pb, pc, cross(pb - pa, pc - pa));
+          double total = 0;
+          for (double& x : l) total += (x = std::max(x, 0.0));
+          for (double& x : l) x = x / total;
+          const Point3 expected = surface_direction(std::get<SurfaceField>(field), *mesh, t, frame, l);
+          ASSERT_EQ(view.direction(t, p), expected) << (mesh == &up ? "up" : "down") << ", triangle " << t;
+          compared += expected != Point3::Zero();
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 500u);
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Boundary and feature edge samples
 

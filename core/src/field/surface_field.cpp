@@ -169,7 +169,17 @@ void triangle_directions(const LaneTriangles& t, LaneDirections& out) {
 FieldView::FieldView(const MeshField& field, const TriMesh& mesh, int threads)
     : grid_(std::get_if<DirectionField>(&field)), surface_(std::get_if<SurfaceField>(&field)), mesh_(&mesh) {
   in_plane_ = grid_ != nullptr || quadify::is_planar(mesh.vertices);
-  if (surface_ == nullptr || surface_->at != SurfaceField::At::kTriangle) return;
+  if (surface_ == nullptr) return;
+  if (surface_->at == SurfaceField::At::kVertex) {
+    if (!in_plane_ || !surface_->tensors.empty()) return;
+    encoded_in_plane_.resize(surface_->values.size());
+    const TangentFrame plane;  // the xy frame: triangle_frame's for a triangle of the plane facing up
+    detail::for_each_block(encoded_in_plane_.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t v = begin; v < end; ++v)
+        encoded_in_plane_[v] = encoded_in(plane, surface_->values[v], surface_->averaging);
+    });
+    return;
+  }
   on_triangle_.resize(mesh.triangles.size());
   // A field per triangle does not read the barycentric coordinates: its direction and t's frame normal, once.
   auto scalar = [&](size_t t) {
@@ -275,7 +285,13 @@ void FieldView::blend(Read& read) const {
     read.next = Read::Step::kDone;
     return;
   }
-  read.encoded = blend_at_vertices(*surface_, *mesh_, read.t, frame, l);
+  if (frame.is_xy && !encoded_in_plane_.empty()) {  // blend_at_vertices' sum, each value encoded once
+    Point2 value = Point2::Zero();
+    for (int k = 0; k < 3; ++k) value += l[k] * encoded_in_plane_[tri[k]];
+    read.encoded = value;
+  } else {
+    read.encoded = blend_at_vertices(*surface_, *mesh_, read.t, frame, l);
+  }
   read.next = Read::Step::kDecode;
 }
 

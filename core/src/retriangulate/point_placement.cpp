@@ -90,7 +90,19 @@ class PointPlacement::Impl {
     h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
   }
 
+  // The walks of the placement read the input's triangles from records side by side, made for it and freed after it
+  // (the seam templates' few walks read the mesh).
   bool run() {
+    walk_triangles_.resize(in_.mesh.triangles.size());
+    for_each_block(walk_triangles_.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t t = begin; t < end; ++t) walk_triangles_[t] = walk_triangle_of_mesh(t);
+    });
+    const bool placed = place_all();
+    walk_triangles_ = {};
+    return placed;
+  }
+
+  bool place_all() {
     std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
     for (Index k : in_.kept) {
       is_kept[k] = 1;
@@ -261,13 +273,13 @@ class PointPlacement::Impl {
   // the most negative barycentric; kNone where the walk leaves the mesh (p outside it, or past a concave boundary
   // between: no candidate of a step of h that the clearance would keep) or takes too long.
   int32_t walk(const Point2& p, int32_t t, std::array<double, 3>& l) const {
-    const auto& V = in_.mesh.vertices;
     for (int step = 0; step < kMaxWalk && t != kNone; ++step) {
-      const auto [a, b, c] = corners(V, in_.mesh.triangles[static_cast<size_t>(t)]);
+      const WalkTriangle triangle = walk_triangle(static_cast<size_t>(t));
+      const auto& [a, b, c] = triangle.corner;
       l = barycentric(p, a, b, c, cross(b - a, c - a));
       const int worst = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
       if (l[worst] >= -kInsideTolerance) return t;
-      t = in_.adjacency.neighbor[static_cast<size_t>(t)][(worst + 1) % 3];  // the side opposite corner `worst`
+      t = triangle.neighbor[(worst + 1) % 3];  // the side opposite corner `worst`
     }
     return kNone;
   }
@@ -278,9 +290,9 @@ class PointPlacement::Impl {
     std::array<double, 3> l{};
     const int32_t t = p.allFinite() ? walk(p, start, l) : kNone;
     if (t == kNone) return false;
-    const auto& tri = in_.mesh.triangles[static_cast<size_t>(t)];
+    const WalkTriangle triangle = walk_triangle(static_cast<size_t>(t));
     site.h = 0;
-    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * h_at_vertex_[tri[k]];
+    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * triangle.h[k];
     const Point2 d = xy(in_.field.direction(static_cast<size_t>(t), Point3(p.x(), p.y(), z_)));
     const double length = d.norm();
     site.u = length > 0 ? Point2(d / length) : fallback;
@@ -369,9 +381,27 @@ class PointPlacement::Impl {
     return true;
   }
 
+  // An input triangle as the walks read it: its corners, the target length at each and its neighbours, side by side
+  // in walk_triangles_ (a step reads one or two cache lines, where the mesh's own arrays are five apart).
+  struct WalkTriangle {
+    std::array<Point2, 3> corner;
+    std::array<double, 3> h;
+    std::array<int32_t, 3> neighbor;
+  };
+  WalkTriangle walk_triangle_of_mesh(size_t t) const {
+    const auto& tri = in_.mesh.triangles[t];
+    return {corners(in_.mesh.vertices, tri),
+            {h_at_vertex_[tri[0]], h_at_vertex_[tri[1]], h_at_vertex_[tri[2]]},
+            in_.adjacency.neighbor[t]};
+  }
+  WalkTriangle walk_triangle(size_t t) const {
+    return walk_triangles_.empty() ? walk_triangle_of_mesh(t) : walk_triangles_[t];
+  }
+
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
-  std::vector<int32_t> vertex_triangle_;  // a triangle of each input vertex
+  std::vector<WalkTriangle> walk_triangles_;  // per input triangle, while placing
+  std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex
   double z_;
   CellGrid grid_;
   std::vector<uint32_t> segment_start_, segment_in_cell_;

@@ -98,6 +98,9 @@ class FieldView {
   const TriMesh* mesh_ = nullptr;  // the surface field's
   bool in_plane_ = false;
   std::vector<OnTriangle> on_triangle_;  // a field per triangle, computed once
+  // Values per vertex (no tensors) on a planar mesh: each encoded in the plane's frame once, which is the frame of
+  // every triangle facing up (blend reads them there; the same bits as encoding them at each read).
+  std::vector<Point2> encoded_in_plane_;
 };
 
 // The one of a quad's two source triangles (t0 holds q0's side of the diagonal q1–q3; t1 kNone: t0 alone) that
