@@ -622,6 +622,86 @@ TEST(ConstrainedDelaunay, ACoordinateTooNearZeroIsRefusedByName) {
   }
 }
 
+// The triangles as sets of corners (each sorted): what two triangulations of the same points share.
+std::set<std::array<Index, 3>> corner_sets(const Triangulation& tri) {
+  std::set<std::array<Index, 3>> sets;
+  for (auto v : tri.triangles) {
+    std::sort(v.begin(), v.end());
+    sets.insert(v);
+  }
+  return sets;
+}
+
+// Points inserted into the triangulation of the others (insert_points) give their constrained Delaunay
+// triangulation: every property expect_constrained_delaunay checks, and, in general position (random doubles, where
+// it is unique), the very triangles constrained_delaunay makes of all the points at once (a second method).
+TEST(InsertPoints, RandomPointsIntoATriangulationOfTheRestAreTheirTriangulation) {
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    std::vector<Point2> points = random_points(60 + 15 * seed, seed);
+    // The first points' hull holds every later one: the box's corners first.
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Point2& p : points)
+      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    points.insert(points.begin(), {{x0 - 1, y0 - 1}, {x1 + 1, y0 - 1}, {x1 + 1, y1 + 1}, {x0 - 1, y1 + 1}});
+    const size_t first = points.size() / 2;
+    const std::vector<Point2> before(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(first));
+    const std::vector<Segment> segments = random_segments(before, 6 + seed, seed % 2 ? 3.0 : 0.6, seed + 7);
+    ASSERT_GE(segments.size(), 3u);
+    // Later points on a segment's line within its span would lie on it: none, in general position.
+    Triangulation tri = triangulate(before, segments);
+    const Status status = insert_points(points, first, nullptr, tri);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    expect_constrained_delaunay(points, segments, tri);
+    EXPECT_EQ(corner_sets(tri), corner_sets(triangulate(points, segments))) << "seed " << seed;
+  }
+}
+
+// Cocircular and collinear everywhere: a lattice inside a boundary of segments (what remesh triangulates), then
+// points at cell centres (inside a triangle) and at the middles of cell sides and of cell diagonals (on a side of a
+// triangle, or on the side between two: the split in four), none on a segment.
+TEST(InsertPoints, PointsAtLatticeCentresAndOnSidesKeepItConstrainedDelaunay) {
+  for (double degrees : {0.0, 30.0}) {
+    testing::PointSet set = testing::turned_lattice_in_square(600, degrees);
+    const size_t first = set.points.size();
+    std::mt19937 rng(3);
+    Triangulation tri = triangulate(set.points, set.segments);
+    std::vector<Point2> added;
+    std::set<std::pair<double, double>> taken;
+    for (const Point2& p : set.points) taken.insert({p.x(), p.y()});
+    for (size_t t = 0; t < tri.triangles.size() && added.size() < 60; t += 1 + rng() % 7) {
+      const auto& v = tri.triangles[t];
+      const int k = static_cast<int>(rng() % 4);  // 3: the centroid; else the middle of side k
+      if (k < 3 && tri.constrained[t][k]) continue;
+      const Point2 p = k == 3 ? Point2((set.points[v[0]] + set.points[v[1]] + set.points[v[2]]) / 3)
+                              : Point2(0.5 * (set.points[v[k]] + set.points[v[(k + 1) % 3]]));
+      if (taken.insert({p.x(), p.y()}).second) added.push_back(p);
+    }
+    ASSERT_GE(added.size(), 40u);
+    set.points.insert(set.points.end(), added.begin(), added.end());
+    const Status status = insert_points(set.points, first, nullptr, tri);
+    ASSERT_TRUE(status.is_ok()) << status.message();
+    expect_constrained_delaunay(set.points, set.segments, tri);
+  }
+}
+
+TEST(InsertPoints, APointOnASegmentOutsideOrRepeatedIsRefusedByIndex) {
+  const std::vector<Point2> square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1.2}};
+  const std::vector<Segment> sides = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}};
+  const std::pair<Point2, std::string> cases[] = {{{1, 1}, "point 5 (1, 1) lies on a segment"},
+                                                  {{1, 0}, "point 5 (1, 0) lies on a segment"},
+                                                  {{3, 1}, "point 5 (3, 1) lies outside the triangulation"},
+                                                  {{1, 1.2}, "points 4 and 5 are the same point 5 (1, 1.2)"}};
+  for (const auto& [point, message] : cases) {
+    Triangulation tri = triangulate(square, sides);
+    std::vector<Point2> points = square;
+    points.push_back(point);
+    const Status status = insert_points(points, square.size(), nullptr, tri);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << message;
+    EXPECT_EQ(status.message(), message);
+    EXPECT_TRUE(tri.triangles.empty());
+  }
+}
+
 TEST(ConstrainedDelaunay, Cancelled) {
   const std::vector<Point2> points = random_points(3 * RunControl::kPollInterval, 9);
   RunControl control;

@@ -85,6 +85,9 @@ class Builder {
 
   Status triangulate();
   Status insert_segments(std::span<const std::array<Index, 2>> segments);
+  // Takes over `cdt`, a triangulation of the points before `first` (its ghosts made again round the hull), and
+  // inserts the points from `first` on (insert_points, cdt.hpp).
+  Status insert_after(Triangulation& cdt, size_t first);
   void emit(Triangulation& out);  // moves the triangles out
   const std::optional<SegmentConflict>& conflict() const { return conflict_; }
 
@@ -97,6 +100,7 @@ class Builder {
     v_.push_back({a, b, c});
     n_.push_back({kNone, kNone, kNone});
     mark_.push_back(0);
+    if (!segment_.empty()) segment_.push_back({kNone, kNone, kNone});
     return static_cast<int32_t>(v_.size() - 1);
   }
   void link(int32_t t, int k, int32_t u, int j) { n_[t][k] = u, n_[u][j] = t; }
@@ -105,6 +109,14 @@ class Builder {
   bool in_conflict(int32_t t, const Point2& q) const;
   int32_t locate(const Point2& q, int32_t start) const;
   Status insert_point(Index i);
+  // Point i into the finished triangulation: the triangle holding it split in three, or the two beside the side it
+  // lies on in four, then Lawson flips (restore_delaunay).
+  Status split_at_point(Index i);
+  Status same_point(Index v, Index i) const {
+    return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(v, i)) + " and " +
+                                                    point_name(names_, std::max(v, i)) + " are the same point " +
+                                                    point_text(i));
+  }
   // The triangle and side of directed edge a → b, or {kNone, 0}.
   std::pair<int32_t, int> find_edge(Index a, Index b) const;
   void flip(int32_t t, int k);
@@ -167,11 +179,24 @@ bool Builder::in_conflict(int32_t t, const Point2& q) const {
 }
 
 // Visibility walk from `start` (a real triangle) to the real triangle holding q, or to a ghost whose hull side q
-// sees. Terminates in a Delaunay triangulation whatever the sides' order.
+// sees. Terminates in a Delaunay triangulation whatever the sides' order; in a constrained one it may circle, so after
+// as many steps as there are triangles every triangle is tried in turn.
 int32_t Builder::locate(const Point2& q, int32_t start) const {
   int32_t t = start, from = kNone;
   int offset = 0;
-  for (;;) {
+  for (size_t steps = 0;; ++steps) {
+    if (steps > v_.size()) {
+      for (size_t u = 0; u < v_.size(); ++u) {
+        const auto& v = v_[u];
+        if (!is_ghost(static_cast<int32_t>(u)) && orient2d(p_[v[0]], p_[v[1]], q) >= 0 &&
+            orient2d(p_[v[1]], p_[v[2]], q) >= 0 && orient2d(p_[v[2]], p_[v[0]], q) >= 0)
+          return static_cast<int32_t>(u);
+      }
+      for (size_t u = 0; u < v_.size(); ++u)
+        if (is_ghost(static_cast<int32_t>(u)) && in_conflict(static_cast<int32_t>(u), q))
+          return static_cast<int32_t>(u);
+      return start;
+    }
     const auto& v = v_[t];
     int k = 0;
     for (; k < 3; ++k) {
@@ -194,10 +219,7 @@ Status Builder::insert_point(Index i) {
   const int32_t found = locate(q, last_);
   if (!is_ghost(found)) {
     for (Index v : v_[found])
-      if (p_[v] == q)
-        return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(v, i)) + " and " +
-                                                        point_name(names_, std::max(v, i)) + " are the same point " +
-                                                        point_text(i));
+      if (p_[v] == q) return same_point(v, i);
   }
   // The cavity: the triangles whose circumcircle holds q strictly (a connected star around q).
   ++stamp_;
@@ -240,6 +262,94 @@ Status Builder::insert_point(Index i) {
   for (size_t s = 0; s < sides_.size(); ++s) {
     const int32_t t = s < cavity_.size() ? cavity_[s] : static_cast<int32_t>(v_.size() - sides_.size() + s);
     link(t, 1, start_at_[sides_[s].b], 2);
+  }
+  return Status::ok();
+}
+
+Status Builder::split_at_point(Index i) {
+  const Point2& q = p_[i];
+  const int32_t t = locate(q, last_);
+  if (is_ghost(t))
+    return Status(StatusCode::kInvalidArgument, "point " + point_text(i) + " lies outside the triangulation");
+  int on = -1;  // the side of t that q lies on, if any
+  for (int k = 0; k < 3; ++k) {
+    if (p_[v_[t][k]] == q) return same_point(v_[t][k], i);
+    if (orient2d(p_[v_[t][k]], p_[v_[t][next(k)]], q) == 0) on = k;
+  }
+  std::vector<std::array<Index, 2>> stack;
+  if (on < 0) {  // (a, b, c) → (a, b, q), (b, c, q), (c, a, q)
+    const Index a = v_[t][0], b = v_[t][1], c = v_[t][2];
+    const auto [n_ab, n_bc, n_ca] = n_[t];
+    const auto [s_ab, s_bc, s_ca] = segment_[t];
+    const int32_t t1 = add_triangle(b, c, i), t2 = add_triangle(c, a, i);
+    v_[t] = {a, b, i};
+    n_[t] = {n_ab, t1, t2}, n_[t1] = {n_bc, t2, t}, n_[t2] = {n_ca, t, t1};
+    segment_[t] = {s_ab, kNone, kNone}, segment_[t1] = {s_bc, kNone, kNone}, segment_[t2] = {s_ca, kNone, kNone};
+    n_[n_bc][side_to(n_bc, t)] = t1, n_[n_ca][side_to(n_ca, t)] = t2;
+    vertex_triangle_[a] = t, vertex_triangle_[b] = t, vertex_triangle_[c] = t1, vertex_triangle_[i] = t;
+    stack = {{a, b}, {b, c}, {c, a}};
+  } else {  // q inside side (a, b) of t = (a, b, c) and u = (b, a, d) → (a, q, c), (q, b, c), (b, q, d), (q, a, d)
+    const int32_t u = n_[t][on];
+    if (segment_[t][on] != kNone)
+      return Status(StatusCode::kInvalidArgument, "point " + point_text(i) + " lies on a segment");
+    if (is_ghost(u))
+      return Status(StatusCode::kInvalidArgument, "point " + point_text(i) + " lies on the triangulation's hull");
+    const int j = side_to(u, t);
+    const Index a = v_[t][on], b = v_[t][next(on)], c = v_[t][prev(on)], d = v_[u][prev(j)];
+    const int32_t n_bc = n_[t][next(on)], n_ca = n_[t][prev(on)], n_ad = n_[u][next(j)], n_db = n_[u][prev(j)];
+    const int32_t s_bc = segment_[t][next(on)], s_ca = segment_[t][prev(on)];
+    const int32_t s_ad = segment_[u][next(j)], s_db = segment_[u][prev(j)];
+    const int32_t t1 = add_triangle(i, b, c), u1 = add_triangle(i, a, d);
+    v_[t] = {a, i, c}, v_[u] = {b, i, d};
+    n_[t] = {u1, t1, n_ca}, n_[t1] = {u, n_bc, t}, n_[u] = {t1, u1, n_db}, n_[u1] = {t, n_ad, u};
+    segment_[t] = {kNone, kNone, s_ca}, segment_[t1] = {kNone, s_bc, kNone};
+    segment_[u] = {kNone, kNone, s_db}, segment_[u1] = {kNone, s_ad, kNone};
+    n_[n_bc][side_to(n_bc, t)] = t1, n_[n_ad][side_to(n_ad, u)] = u1;
+    vertex_triangle_[a] = t, vertex_triangle_[c] = t, vertex_triangle_[i] = t, vertex_triangle_[b] = t1;
+    vertex_triangle_[d] = u;
+    stack = {{c, a}, {b, c}, {a, d}, {d, b}};
+  }
+  last_ = t;
+  restore_delaunay(stack);
+  return Status::ok();
+}
+
+Status Builder::insert_after(Triangulation& cdt, size_t first) {
+  const size_t n = p_.size();
+  for (size_t i = first; i < n; ++i)
+    if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
+      return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
+                               "point " + point_text(Index(i)) + " is not finite"}},
+                             1);
+  if (Status status = scale_into_range(); !status.is_ok()) return status;
+  const size_t real = cdt.triangles.size();
+  for (const auto& tri : cdt.triangles)
+    for (Index v : tri)
+      if (v >= first) return Status(StatusCode::kInternal, "insert_points: a triangle has a point not yet inserted");
+  v_ = std::move(cdt.triangles), n_ = std::move(cdt.neighbor);
+  segment_.resize(real);  // a constrained side's segment is not known, only that it is one: 0 stands for it
+  for (size_t t = 0; t < real; ++t)
+    for (int k = 0; k < 3; ++k) segment_[t][k] = cdt.constrained[t][k] ? 0 : kNone;
+  cdt = {};
+  mark_.assign(real, 0);
+  // A ghost (b, a, ghost) across each hull side a → b; ghost (b, a, ·)'s side (a, ghost) meets the ghost from a.
+  std::vector<int32_t> ghost_from(n + 1, kNone);
+  for (size_t t = 0; t < real; ++t)
+    for (int k = 0; k < 3; ++k) {
+      if (n_[t][k] != kNone) continue;
+      const Index a = v_[t][k], b = v_[t][next(k)];
+      const int32_t g = add_triangle(b, a, ghost_);
+      link(static_cast<int32_t>(t), k, g, 0);
+      ghost_from[b] = g;
+    }
+  for (size_t g = real; g < v_.size(); ++g) link(static_cast<int32_t>(g), 1, ghost_from[v_[g][1]], 2);
+  vertex_triangle_.assign(n + 1, kNone);
+  for (size_t t = 0; t < v_.size(); ++t)
+    for (Index v : v_[t]) vertex_triangle_[v] = static_cast<int32_t>(t);
+  last_ = 0;
+  for (size_t i = first; i < n; ++i) {
+    if (i % RunControl::kPollInterval == 0 && cancelled()) return Status::cancelled("triangulation cancelled");
+    if (Status status = split_at_point(static_cast<Index>(i)); !status.is_ok()) return status;
   }
   return Status::ok();
 }
@@ -290,10 +400,7 @@ Status Builder::triangulate() {
   const std::vector<Index> order = hilbert_order(p_);
   // The first triangle: the first two points and the first point after them off their line.
   const Index a = order[0], b = order[1];
-  if (p_[a] == p_[b])
-    return Status(StatusCode::kInvalidArgument, "points " + point_name(names_, std::min(a, b)) + " and " +
-                                                    point_name(names_, std::max(a, b)) + " are the same point " +
-                                                    point_text(a));
+  if (p_[a] == p_[b]) return same_point(std::min(a, b), std::max(a, b));
   size_t third = 2;
   double o = 0;
   for (; third < n; ++third)
@@ -489,6 +596,13 @@ void Builder::emit(Triangulation& out) {
 }
 
 }  // namespace
+
+Status insert_points(std::span<const Point2> points, size_t first, const RunControl* control, Triangulation& cdt) {
+  Builder builder(points, {}, control);
+  Status status = builder.insert_after(cdt, first);
+  if (status.is_ok()) builder.emit(cdt);
+  return status;
+}
 
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
                             const RunControl* control, Triangulation& out, std::span<const Index> names) {

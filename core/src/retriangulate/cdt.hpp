@@ -47,4 +47,13 @@ struct Triangulation {
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
                             const RunControl* control, Triangulation& out, std::span<const Index> names = {});
 
+// `cdt`, constrained_delaunay's triangulation of points[0, first) and some segments, with the points from `first` on
+// inserted one at a time: the triangle that holds each split in three (or the two beside the side it lies on, in
+// four), then Lawson flips that never cross a segment until every side off the segments is locally Delaunay again.
+// So the constrained Delaunay triangulation of all the points with those segments: where four points are cocircular
+// it may be another than constrained_delaunay's of them all. Each new point must lie inside the hull of the points
+// before it, on no segment and at no point: kInvalidArgument naming it (by its index) otherwise; kCancelled when
+// `control` asks. On any fault `cdt` is left empty.
+Status insert_points(std::span<const Point2> points, size_t first, const RunControl* control, Triangulation& cdt);
+
 }  // namespace quadify::detail

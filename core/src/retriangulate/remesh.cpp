@@ -1,15 +1,15 @@
-// remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments,
-// new interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both
-// (cdt.hpp), the points relaxed on it and triangulated again, and the triangles inside the domain, each with the
-// region it lies in. Then the seams' and the boundary strip's leftovers: where greedy's pairing of the result leaves
-// two triangles near each other, a quad template's points (1:3 or 2:4, place_seam_templates) make them and the quads
-// between them quads only, and the points are triangulated once more. Last, the new points are relaxed on the quads
-// the triangles will form (relax_new_points): the final triangles paired as the pipeline pairs them (greedy then
-// repair, scored with the field where each point was placed), and each new point moved a few times toward the mean of
-// its quad neighbours' centre and of where its quads put it for squares along the field (relax_on_quads), the
-// triangles kept as they are (none inverted or near collinear). So the quads a conversion reports are made of
-// remesh's own points placed and then relaxed on those quads: the kept vertices (the input's boundary, tagged edges
-// and region borders) never move, and the input's interior vertices are not among the output's.
+// remesh_along_field (retriangulate.hpp): the input's boundary, tagged edges and region borders kept as segments, new
+// interior points placed along the field (point_placement.hpp), a constrained Delaunay triangulation of both (cdt.hpp),
+// the points relaxed on it and triangulated again, and the triangles inside the domain, each with the region it lies
+// in. Then the seams' and the boundary strip's leftovers: where greedy's pairing of the result leaves two triangles
+// near each other, a quad template's points (1:3 or 2:4, place_seam_templates) make them and the quads between them
+// quads only, and the points are inserted into the triangulation (insert_points). Last, the new points are relaxed on
+// the quads the triangles will form (relax_new_points): the final triangles paired as the pipeline pairs them (greedy
+// then repair, scored with the field where each point was placed), and each new point moved a few times toward the mean
+// of its quad neighbours' centre and of where its quads put it for squares along the field (relax_on_quads), the
+// triangles kept as they are (none inverted or near collinear). So the quads a conversion reports are made of remesh's
+// own points placed and then relaxed on those quads: the kept vertices (the input's boundary, tagged edges and region
+// borders) never move, and the input's interior vertices are not among the output's.
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -436,8 +436,15 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
           {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
   };
   assemble_out();
+  const size_t triangulated = points.size();
   if (place_seam_templates(out, context, placement) > 0) {
-    if (Status status = triangulate(); !status.is_ok()) return status;
+    // The templates' few points inserted into the triangulation (where one cannot be, a bug, all are triangulated
+    // again).
+    points.insert(points.end(), placement.points().begin() + static_cast<std::ptrdiff_t>(triangulated - kept.size()),
+                  placement.points().end());
+    Status status = detail::insert_points(points, triangulated, context.control, cdt);
+    if (!status.is_ok() && status.code() != StatusCode::kCancelled) status = triangulate();
+    if (!status.is_ok()) return status;
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
   }
