@@ -63,7 +63,8 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
-                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures) {
+                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures,
+                      std::span<const uint8_t> touching) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
@@ -134,7 +135,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         int count = 0;
         for (int k = 0; k < 3; ++k) {
           const int32_t nb = adjacency.neighbor[t][k];
-          if (nb != kNone && id(nb) > id(static_cast<int32_t>(t))) sides[count++] = {id(nb), k};
+          if (nb != kNone && id(nb) > id(static_cast<int32_t>(t)) &&
+              (touching.empty() || touching[t] || touching[static_cast<size_t>(nb)]))
+            sides[count++] = {id(nb), k};
         }
         if (count > 1 && sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
         if (count > 2 && sides[2].first < sides[1].first) {

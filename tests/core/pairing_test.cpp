@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <set>
@@ -363,6 +364,40 @@ TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {
   ASSERT_EQ(p.quads.quads.size(), 1u);
   EXPECT_EQ(p.quads.quad_regions, std::vector<int32_t>{1});
   EXPECT_EQ(p.quads.triangle_regions, (std::vector<int32_t>{2, 1}));
+}
+
+TEST(Pairing, ScoringOnlyThePairsTouchingMarkedTrianglesGivesTheFullListsCandidatesOfThosePairs) {
+  // Remesh scores again only around the triangles it changed: `touching` must keep exactly the full list's candidates
+  // with a marked triangle, in its order and with its scores (bit for bit), on any thread count; none with no mark.
+  TriMesh mesh = testing::perturbed_grid(40, 30, 0.25, 3);
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_TRUE(check.status.is_ok());
+  const DirectionField field = testing::uniform_field(0.4);
+  std::vector<Candidate> full;
+  ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, full));
+  std::mt19937 random(11);
+  std::vector<uint8_t> touching(mesh.triangles.size(), 0);
+  for (size_t t = 0; t < touching.size(); ++t) touching[t] = random() % 9 == 0;
+  std::vector<Candidate> expected;
+  for (const Candidate& c : full)
+    if (touching[c.t0] || touching[c.t1]) expected.push_back(c);
+  ASSERT_GT(expected.size(), 100u);
+  ASSERT_LT(expected.size(), full.size() / 2);
+  for (const int threads : {1, 2}) {
+    std::vector<Candidate> some;
+    ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, some, {}, threads,
+                                 std::numeric_limits<double>::infinity(), {}, nullptr, touching));
+    ASSERT_EQ(some.size(), expected.size());
+    for (size_t i = 0; i < some.size(); ++i) {
+      EXPECT_EQ(std::bit_cast<uint64_t>(some[i].score), std::bit_cast<uint64_t>(expected[i].score)) << i;
+      EXPECT_EQ(some[i].t0, expected[i].t0) << i;
+      EXPECT_EQ(some[i].t1, expected[i].t1) << i;
+    }
+  }
+  std::vector<Candidate> none;
+  ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, none, {}, 2, std::numeric_limits<double>::infinity(),
+                               {}, nullptr, std::vector<uint8_t>(mesh.triangles.size(), 0)));
+  EXPECT_TRUE(none.empty());
 }
 
 }  // namespace

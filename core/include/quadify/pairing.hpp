@@ -73,10 +73,13 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 // `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
 // (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
 // has it). Read only through quad_figures.
+// `touching` (empty: every pair) keeps only the pairs with a triangle t whose touching[t] is nonzero: the full list's
+// candidates of those pairs, in its order (what a triangulation changed in a few places needs scored again).
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
                       double max_warp_deg = std::numeric_limits<double>::infinity(),
-                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr);
+                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr,
+                      std::span<const uint8_t> touching = {});
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.

@@ -11,7 +11,9 @@
 // own points placed and then relaxed on those quads: the kept vertices (the input's boundary, tagged edges and region
 // borders) never move, and the input's interior vertices are not among the output's.
 #include <algorithm>
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -151,11 +153,11 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
   return remesh_fault(fault.kind, triangle, fault.message);
 }
 
-// Eq. 8's candidates (at context.weight) of the remeshed triangles `mesh`, sorted, the field read at each of its
-// vertices where the placement put it.
-std::vector<Candidate> sorted_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
-                                         const detail::PointPlacement& placement,
-                                         const RetriangulationContext& context) {
+// Eq. 8's candidates (at context.weight) of the remeshed triangles `mesh` in score_candidates' order, the field read at
+// each of its vertices where the placement put it; only the pairs with a triangle `touching` marks, if given.
+std::vector<Candidate> scored_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
+                                         const detail::PointPlacement& placement, const RetriangulationContext& context,
+                                         std::span<const uint8_t> touching = {}) {
   SurfaceField sampled;
   sampled.at = ValuesAt::kVertex;
   sampled.values.resize(mesh.vertices.size());
@@ -166,15 +168,33 @@ std::vector<Candidate> sorted_candidates(const TriMesh& mesh, const TriAdjacency
   const MeshField field = std::move(sampled);
   const FieldView view(field, mesh, context.threads);
   std::vector<Candidate> candidates;
-  score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads);
+  score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads,
+                   std::numeric_limits<double>::infinity(), {}, nullptr, touching);
+  return candidates;
+}
+
+std::vector<Candidate> sorted(std::vector<Candidate> candidates, const RetriangulationContext& context) {
   sort_candidates(candidates, context.threads);
   return candidates;
 }
 
-// Greedy's pairing (Figure 6) of those candidates.
-Pairing greedy_pairing(const TriMesh& mesh, const TriAdjacency& adjacency, const detail::PointPlacement& placement,
-                       const RetriangulationContext& context) {
-  return pair_greedy(mesh.triangles.size(), sorted_candidates(mesh, adjacency, placement, context));
+// The candidates of `mesh`, the remeshed triangles `before` changed in a few places (the seam templates' points
+// inserted), from `scored`, those of `before`: its pairs of triangles that kept their slot and corners, and the pairs
+// with a triangle that did not scored anew; the same list, in the same order, as scoring `mesh` afresh gives (the
+// kept triangles keep their numbers and so their order, the field at their corners is the same, and eq. 8 reads only
+// the two triangles).
+std::vector<Candidate> rescored_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
+                                           std::span<const std::array<Index, 3>> before, std::vector<Candidate> scored,
+                                           const detail::PointPlacement& placement,
+                                           const RetriangulationContext& context) {
+  std::vector<uint8_t> changed(mesh.triangles.size(), 1);
+  for (size_t t = 0; t < std::min(before.size(), changed.size()); ++t) changed[t] = mesh.triangles[t] != before[t];
+  std::erase_if(scored, [&](const Candidate& c) { return changed[c.t0] || changed[c.t1]; });
+  const std::vector<Candidate> fresh = scored_candidates(mesh, adjacency, placement, context, changed);
+  std::vector<Candidate> merged(scored.size() + fresh.size());
+  std::merge(scored.begin(), scored.end(), fresh.begin(), fresh.end(), merged.begin(),
+             [](const Candidate& a, const Candidate& b) { return std::pair(a.t0, a.t1) < std::pair(b.t0, b.t1); });
+  return merged;
 }
 
 // The side of triangle `t` across which `neighbour` lies (adjacency.neighbor's numbering), or -1.
@@ -184,19 +204,18 @@ int side_toward(const TriAdjacency& adjacency, size_t t, int32_t neighbour) {
   return -1;
 }
 
-// Quad templates where greedy's pairing of the remeshed triangles `mesh` leaves two triangles near each other (where
-// fronts of different column counts meet, or the lattice's first row meets the boundary strip: each column gained a
-// leftover), their points added to the placement (to be triangulated again; point_placement.hpp says where they go).
+// Quad templates where greedy's pairing of the remeshed triangles `mesh` (`mate`) leaves two triangles near each other
+// (where fronts of different column counts meet, or the lattice's first row meets the boundary strip: each column
+// gained a leftover), their points added to the placement (to be inserted into the triangulation; point_placement.hpp
+// says where they go).
 // Each replaces two leftovers and the quads between them with quads only:
 // - 1:3, leftovers t and s on opposite sides of one quad Q = a + b: the hexagon t + Q + s becomes four quads;
 // - 2:4, t beside quad Q_t and s beside quad Q_s, Q_t and Q_s sharing a side: the octagon of the pentagons
 //   P_t = t + Q_t and P_s = s + Q_s becomes six quads; of the octagons at t, the one of the largest quads (the
 //   coarse cells, which the template refines toward the fine ones).
 // First every 1:3, then every 2:4 (a leftover, a quad, is in one template at most). How many templates it placed.
-size_t place_seam_templates(const TriMesh& mesh, const RetriangulationContext& context,
+size_t place_seam_templates(const TriMesh& mesh, const TriAdjacency& adjacency, std::span<const int32_t> mate,
                             detail::PointPlacement& placement) {
-  const TriAdjacency adjacency = build_adjacency(mesh, context.threads);
-  const std::vector<int32_t> mate = greedy_pairing(mesh, adjacency, placement, context).mate;
   std::vector<uint8_t> used(mesh.triangles.size(), 0);
   auto at = [&](Index v) { return xy(mesh.vertices[v]); };
   auto free_quad = [&](int32_t a) {
@@ -316,12 +335,10 @@ size_t place_seam_templates(const TriMesh& mesh, const RetriangulationContext& c
   return added;
 }
 
-// The new points of `out` (its vertices from `kept` on) relaxed on the quads its triangles pair into: the candidates
-// as greedy_pairing scores them, greedy then repair (relax_on_quads).
-void relax_new_points(TriMesh& out, size_t kept, const detail::PointPlacement& placement,
-                      const RetriangulationContext& context) {
-  const TriAdjacency adjacency = build_adjacency(out, context.threads);
-  const std::vector<Candidate> candidates = sorted_candidates(out, adjacency, placement, context);
+// The new points of `out` (its vertices from `kept` on) relaxed on the quads its triangles pair into: its candidates
+// (`candidates`, sorted), greedy then repair (relax_on_quads).
+void relax_new_points(TriMesh& out, const TriAdjacency& adjacency, const std::vector<Candidate>& candidates,
+                      size_t kept, const detail::PointPlacement& placement, const RetriangulationContext& context) {
   Pairing pairing = repair_pairing(out, adjacency, candidates, pair_greedy(out.triangles.size(), candidates),
                                    RunControl{}, RepairLimits{}, context.threads);
   const QuadMesh paired = assemble(out, adjacency, pairing, {}, context.threads);
@@ -436,8 +453,13 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
           {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
   };
   assemble_out();
+  // Greedy's pairing of it, for the seam templates; its candidates kept for relax_new_points.
+  TriAdjacency out_adjacency = build_adjacency(out, context.threads);
+  std::vector<Candidate> candidates = scored_candidates(out, out_adjacency, placement, context);
+  const std::vector<int32_t> mate = pair_greedy(out.triangles.size(), sorted(candidates, context)).mate;
   const size_t triangulated = points.size();
-  if (place_seam_templates(out, context, placement) > 0) {
+  if (place_seam_templates(out, out_adjacency, mate, placement) > 0) {
+    const std::vector<std::array<Index, 3>> before = std::move(out.triangles);
     // The templates' few points inserted into the triangulation (where one cannot be, a bug, all are triangulated
     // again).
     points.insert(points.end(), placement.points().begin() + static_cast<std::ptrdiff_t>(triangulated - kept.size()),
@@ -447,11 +469,15 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     if (!status.is_ok()) return status;
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
+    out_adjacency = build_adjacency(out, context.threads);
+    if (context.relax_on_quads)
+      candidates = rescored_candidates(out, out_adjacency, before, std::move(candidates), placement, context);
   }
   // The input's fault, if any, before the relaxation (which makes no triangle near collinear, and moves none of its
   // corners where one is).
   if (Status status = sliver_fault(out, out_source); !status.is_ok()) return status;
-  if (context.relax_on_quads) relax_new_points(out, kept.size(), placement, context);
+  if (context.relax_on_quads)
+    relax_new_points(out, out_adjacency, sorted(std::move(candidates), context), kept.size(), placement, context);
   if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
   stats.vertices_added = placement.points().size();
   return Status::ok();
