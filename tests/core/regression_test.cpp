@@ -144,6 +144,17 @@ std::vector<Case> cases(const TriMesh& mesh) {
     c.options.pairing = PairingStrategy::kGreedy;  // the name says greedy (recorded when it was the default)
     out.push_back(std::move(c));
   }
+  // Issue 13's retriangulations before repair, with a field the mesh's sides do not follow and with the boundary's.
+  for (const auto& [name, retriangulation] :
+       {std::pair{"flip", Retriangulation::kFlip}, std::pair{"remesh", Retriangulation::kRemesh}}) {
+    for (const bool uniform : {true, false}) {
+      Case c{std::string(uniform ? "uniform30" : "boundary") + "/repair/" + name, {}};
+      if (uniform) c.options.field = fields[0].options;
+      c.options.pairing = PairingStrategy::kRepair;
+      c.options.retriangulate = retriangulation;
+      out.push_back(std::move(c));
+    }
+  }
   {
     Case c{"boundary/repair-unbounded/plain", {}};
     c.options.pairing = PairingStrategy::kRepair;
