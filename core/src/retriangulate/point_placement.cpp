@@ -26,6 +26,13 @@ constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (i
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 
+// x rounded to the nearest whole number (halves up), clamped to [−1, 1]: clamp(floor(x + 0.5), −1, 1) for finite x,
+// without floor's rounding (below 0, −1; from 1 on, 1).
+inline double lattice_step(double x) {
+  const double y = x + 0.5;
+  return y < 0 ? -1.0 : y >= 1 ? 1.0 : 0.0;
+}
+
 // A uniform grid of square cells over a box: which points and segments lie near a point.
 class CellGrid {
  public:
@@ -203,10 +210,10 @@ class PointPlacement::Impl {
           for (uint32_t k = start[p]; k < end[p]; ++k) {
             const Point2 q = at[neighbour[k]], d = q - at[p];
             const double hq = 0.5 * (h + site[neighbour[k]].h);  // the side's length: the mean of its ends'
-            const double i = std::clamp(std::floor(d.dot(u) / hq + 0.5), -1.0, 1.0);
-            const double j = std::clamp(std::floor(d.dot(v) / hq + 0.5), -1.0, 1.0);
+            const double i = lattice_step(d.dot(u) / hq), j = lattice_step(d.dot(v) / hq);
             if (i == 0 && j == 0) continue;
-            const double w = (neighbour[k] < kept ? kKeptWeight : 1.0) / (i * i + j * j);
+            const double w =
+                (neighbour[k] < kept ? kKeptWeight : 1.0) * (i == 0 || j == 0 ? 1.0 : 0.5);  // · 1/(i² + j²)
             sum += w * (q - hq * (i * u + j * v));
             weight += w;
           }
