@@ -9,6 +9,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
+#include "spatial_order.hpp"
 #include "vertex_rows.hpp"
 
 namespace quadify::detail {
@@ -97,14 +98,25 @@ class PointPlacement::Impl {
     h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
   }
 
-  // The walks of the placement read the input's triangles from records side by side, made for it and freed after it
-  // (the seam templates' few walks read the mesh).
+  // The walks of the placement read the input's triangles from records side by side, in spatial order (triangle_order:
+  // a walk's next triangle is near in memory, where gmsh's numbering puts it anywhere), made for it and freed after it
+  // (the seam templates' few walks read the mesh). While they exist a triangle is named by its slot among them: the
+  // sites' triangles are made input ids again at the end.
   bool run() {
-    walk_triangles_.resize(in_.mesh.triangles.size());
-    for_each_block(walk_triangles_.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t t = begin; t < end; ++t) walk_triangles_[t] = walk_triangle_of_mesh(t);
+    const std::vector<Index> order = triangle_order(in_.mesh, in_.threads);
+    std::vector<int32_t> slot(order.size());
+    for (size_t s = 0; s < order.size(); ++s) slot[order[s]] = static_cast<int32_t>(s);
+    walk_triangles_.resize(order.size());
+    for_each_block(order.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t s = begin; s < end; ++s) {
+        WalkTriangle& triangle = walk_triangles_[s] = walk_triangle_of_mesh(order[s]);
+        for (int32_t& t : triangle.neighbor) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
+      }
     });
+    for (int32_t& t : vertex_triangle_) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
     const bool placed = place_all();
+    for (Site& site : sites_) site.triangle = input_triangle(site.triangle);
+    for (int32_t& t : vertex_triangle_) t = input_triangle(t);
     walk_triangles_ = {};
     return placed;
   }
@@ -300,7 +312,7 @@ class PointPlacement::Impl {
     const WalkTriangle triangle = walk_triangle(static_cast<size_t>(t));
     site.h = 0;
     for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * triangle.h[k];
-    const Point2 d = xy(in_.field.direction(static_cast<size_t>(t), Point3(p.x(), p.y(), z_)));
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(triangle.id), Point3(p.x(), p.y(), z_)));
     const double length = d.norm();
     site.u = length > 0 ? Point2(d / length) : fallback;
     site.triangle = t;
@@ -394,21 +406,25 @@ class PointPlacement::Impl {
     std::array<Point2, 3> corner;
     std::array<double, 3> h;
     std::array<int32_t, 3> neighbor;
+    int32_t id;  // the input's triangle
   };
   WalkTriangle walk_triangle_of_mesh(size_t t) const {
     const auto& tri = in_.mesh.triangles[t];
     return {corners(in_.mesh.vertices, tri),
             {h_at_vertex_[tri[0]], h_at_vertex_[tri[1]], h_at_vertex_[tri[2]]},
-            in_.adjacency.neighbor[t]};
+            in_.adjacency.neighbor[t],
+            static_cast<int32_t>(t)};
   }
+  // Triangle t: a slot while the records exist, else an input triangle.
   WalkTriangle walk_triangle(size_t t) const {
     return walk_triangles_.empty() ? walk_triangle_of_mesh(t) : walk_triangles_[t];
   }
+  int32_t input_triangle(int32_t t) const { return t == kNone ? kNone : walk_triangle(static_cast<size_t>(t)).id; }
 
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
-  std::vector<WalkTriangle> walk_triangles_;  // per input triangle, while placing
-  std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex
+  std::vector<WalkTriangle> walk_triangles_;  // in spatial order, while placing
+  std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex (a slot while placing)
   double z_;
   CellGrid grid_;
   std::vector<uint32_t> segment_start_, segment_in_cell_;
