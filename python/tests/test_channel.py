@@ -46,9 +46,17 @@ def _served(servers, before):
 
 def test_one_client_spreads_its_calls_round_robin(replicas):
     servers, target = replicas
-    before = [s.finished_requests() for s in servers]
     with quadify.Client(target, timeout=60) as client:
         client.wait_ready()
+        # Round robin picks among the connections that are ready: on a loaded machine one may still be connecting
+        # when the first calls go, so they are counted from when every replica has answered one.
+        warm = [s.finished_requests() for s in servers]
+        for _ in range(100):
+            if min(_served(servers, warm)) >= 1:
+                break
+            client.convert(*grid_mesh(4, 4))
+        assert min(_served(servers, warm)) >= 1, _served(servers, warm)
+        before = [s.finished_requests() for s in servers]
         for _ in range(30):
             client.convert(*grid_mesh(4, 4))
     served = _served(servers, before)
