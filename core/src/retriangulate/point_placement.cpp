@@ -98,26 +98,42 @@ class PointPlacement::Impl {
     h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
   }
 
-  // The walks of the placement read the input's triangles from records side by side, in spatial order (triangle_order:
-  // a walk's next triangle is near in memory, where gmsh's numbering puts it anywhere), made for it and freed after it
-  // (the seam templates' few walks read the mesh). While they exist a triangle is named by its slot among them: the
-  // sites' triangles are made input ids again at the end.
+  // The walks of the placement read the input's triangles and vertices from a copy in spatial order (triangle_order,
+  // the vertices in the order those triangles first use them: a walk's next triangle and its corners are near in
+  // memory, where gmsh's numbering puts them anywhere), made for it and freed after it (the seam templates' few walks
+  // read the mesh). While it exists a triangle is named by its slot in it: the sites' triangles are made input ids
+  // again at the end.
   bool run() {
     const std::vector<Index> order = triangle_order(in_.mesh, in_.threads);
-    std::vector<int32_t> slot(order.size());
-    for (size_t s = 0; s < order.size(); ++s) slot[order[s]] = static_cast<int32_t>(s);
-    walk_triangles_.resize(order.size());
-    for_each_block(order.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t s = begin; s < end; ++s) {
-        WalkTriangle& triangle = walk_triangles_[s] = walk_triangle_of_mesh(order[s]);
-        for (int32_t& t : triangle.neighbor) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
+    {
+      std::vector<int32_t> slot(order.size());
+      for (size_t s = 0; s < order.size(); ++s) slot[order[s]] = static_cast<int32_t>(s);
+      std::vector<uint32_t> vertex_slot(in_.mesh.vertices.size(), kUnplaced);
+      walk_vertices_.clear();
+      walk_vertices_.reserve(in_.mesh.vertices.size());
+      walk_triangles_.resize(order.size());
+      for (size_t s = 0; s < order.size(); ++s) {
+        const auto& tri = in_.mesh.triangles[order[s]];
+        WalkTriangle& triangle = walk_triangles_[s];
+        for (int k = 0; k < 3; ++k) {
+          uint32_t& v = vertex_slot[tri[k]];
+          if (v == kUnplaced) {
+            v = static_cast<uint32_t>(walk_vertices_.size());
+            walk_vertices_.push_back({xy(in_.mesh.vertices[tri[k]]), h_at_vertex_[tri[k]]});
+          }
+          triangle.corner[k] = v;
+          const int32_t across = in_.adjacency.neighbor[order[s]][k];
+          triangle.neighbor[k] = across == kNone ? kNone : slot[static_cast<size_t>(across)];
+        }
+        triangle.id = static_cast<int32_t>(order[s]);
       }
-    });
-    for (int32_t& t : vertex_triangle_) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
+      for (int32_t& t : vertex_triangle_) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
+    }
     const bool placed = place_all();
     for (Site& site : sites_) site.triangle = input_triangle(site.triangle);
     for (int32_t& t : vertex_triangle_) t = input_triangle(t);
     walk_triangles_ = {};
+    walk_vertices_ = {};
     return placed;
   }
 
@@ -293,7 +309,7 @@ class PointPlacement::Impl {
   // between: no candidate of a step of h that the clearance would keep) or takes too long.
   int32_t walk(const Point2& p, int32_t t, std::array<double, 3>& l) const {
     for (int step = 0; step < kMaxWalk && t != kNone; ++step) {
-      const WalkTriangle triangle = walk_triangle(static_cast<size_t>(t));
+      const TriangleView triangle = walk_triangle(static_cast<size_t>(t));
       const auto& [a, b, c] = triangle.corner;
       l = barycentric(p, a, b, c, cross(b - a, c - a));
       const int worst = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
@@ -309,7 +325,7 @@ class PointPlacement::Impl {
     std::array<double, 3> l{};
     const int32_t t = p.allFinite() ? walk(p, start, l) : kNone;
     if (t == kNone) return false;
-    const WalkTriangle triangle = walk_triangle(static_cast<size_t>(t));
+    const TriangleView triangle = walk_triangle(static_cast<size_t>(t));
     site.h = 0;
     for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * triangle.h[k];
     const Point2 d = xy(in_.field.direction(static_cast<size_t>(triangle.id), Point3(p.x(), p.y(), z_)));
@@ -402,28 +418,48 @@ class PointPlacement::Impl {
 
   // An input triangle as the walks read it: its corners, the target length at each and its neighbours, side by side
   // in walk_triangles_ (a step reads one or two cache lines, where the mesh's own arrays are five apart).
-  struct WalkTriangle {
+  struct WalkTriangle {  // in the copy: its corners' slots, its neighbours' slots, the input's triangle
+    std::array<uint32_t, 3> corner;
+    std::array<int32_t, 3> neighbor;
+    int32_t id;
+  };
+  struct WalkVertex {
+    Point2 at;
+    double h;
+  };
+  static constexpr uint32_t kUnplaced = ~uint32_t{0};
+  // What a walk reads of triangle t (a slot while the copy exists, else an input triangle): its corners, the target
+  // length at each, its neighbours across sides (k, k + 1) and its input id.
+  struct TriangleView {
     std::array<Point2, 3> corner;
     std::array<double, 3> h;
     std::array<int32_t, 3> neighbor;
-    int32_t id;  // the input's triangle
+    int32_t id;
   };
-  WalkTriangle walk_triangle_of_mesh(size_t t) const {
-    const auto& tri = in_.mesh.triangles[t];
-    return {corners(in_.mesh.vertices, tri),
-            {h_at_vertex_[tri[0]], h_at_vertex_[tri[1]], h_at_vertex_[tri[2]]},
-            in_.adjacency.neighbor[t],
-            static_cast<int32_t>(t)};
-  }
-  // Triangle t: a slot while the records exist, else an input triangle.
-  WalkTriangle walk_triangle(size_t t) const {
-    return walk_triangles_.empty() ? walk_triangle_of_mesh(t) : walk_triangles_[t];
+  TriangleView walk_triangle(size_t t) const {
+    TriangleView view;
+    if (walk_triangles_.empty()) {
+      const auto& tri = in_.mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) view.corner[k] = xy(in_.mesh.vertices[tri[k]]), view.h[k] = h_at_vertex_[tri[k]];
+      view.neighbor = in_.adjacency.neighbor[t];
+      view.id = static_cast<int32_t>(t);
+      return view;
+    }
+    const WalkTriangle& triangle = walk_triangles_[t];
+    for (int k = 0; k < 3; ++k) {
+      const WalkVertex& corner = walk_vertices_[triangle.corner[k]];
+      view.corner[k] = corner.at, view.h[k] = corner.h;
+    }
+    view.neighbor = triangle.neighbor;
+    view.id = triangle.id;
+    return view;
   }
   int32_t input_triangle(int32_t t) const { return t == kNone ? kNone : walk_triangle(static_cast<size_t>(t)).id; }
 
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
-  std::vector<WalkTriangle> walk_triangles_;  // in spatial order, while placing
+  std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
+  std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
   std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex (a slot while placing)
   double z_;
   CellGrid grid_;
