@@ -9,6 +9,7 @@
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
+#include "spatial_order.hpp"
 #include "vertex_rows.hpp"
 
 namespace quadify::detail {
@@ -25,6 +26,13 @@ constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than th
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
+
+// x rounded to the nearest whole number (halves up), clamped to [−1, 1]: clamp(floor(x + 0.5), −1, 1) for finite x,
+// without floor's rounding (below 0, −1; from 1 on, 1).
+inline double lattice_step(double x) {
+  const double y = x + 0.5;
+  return y < 0 ? -1.0 : y >= 1 ? 1.0 : 0.0;
+}
 
 // A uniform grid of square cells over a box: which points and segments lie near a point.
 class CellGrid {
@@ -90,7 +98,46 @@ class PointPlacement::Impl {
     h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
   }
 
+  // The walks of the placement read the input's triangles and vertices from a copy in spatial order (triangle_order,
+  // the vertices in the order those triangles first use them: a walk's next triangle and its corners are near in
+  // memory, where gmsh's numbering puts them anywhere), made for it and freed after it (the seam templates' few walks
+  // read the mesh). While it exists a triangle is named by its slot in it: the sites' triangles are made input ids
+  // again at the end.
   bool run() {
+    const std::vector<Index> order = triangle_order(in_.mesh, in_.threads);
+    {
+      std::vector<int32_t> slot(order.size());
+      for (size_t s = 0; s < order.size(); ++s) slot[order[s]] = static_cast<int32_t>(s);
+      std::vector<uint32_t> vertex_slot(in_.mesh.vertices.size(), kUnplaced);
+      walk_vertices_.clear();
+      walk_vertices_.reserve(in_.mesh.vertices.size());
+      walk_triangles_.resize(order.size());
+      for (size_t s = 0; s < order.size(); ++s) {
+        const auto& tri = in_.mesh.triangles[order[s]];
+        WalkTriangle& triangle = walk_triangles_[s];
+        for (int k = 0; k < 3; ++k) {
+          uint32_t& v = vertex_slot[tri[k]];
+          if (v == kUnplaced) {
+            v = static_cast<uint32_t>(walk_vertices_.size());
+            walk_vertices_.push_back({xy(in_.mesh.vertices[tri[k]]), h_at_vertex_[tri[k]]});
+          }
+          triangle.corner[k] = v;
+          const int32_t across = in_.adjacency.neighbor[order[s]][k];
+          triangle.neighbor[k] = across == kNone ? kNone : slot[static_cast<size_t>(across)];
+        }
+        triangle.id = static_cast<int32_t>(order[s]);
+      }
+      for (int32_t& t : vertex_triangle_) t = t == kNone ? kNone : slot[static_cast<size_t>(t)];
+    }
+    const bool placed = place_all();
+    for (Site& site : sites_) site.triangle = input_triangle(site.triangle);
+    for (int32_t& t : vertex_triangle_) t = input_triangle(t);
+    walk_triangles_ = {};
+    walk_vertices_ = {};
+    return placed;
+  }
+
+  bool place_all() {
     std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
     for (Index k : in_.kept) {
       is_kept[k] = 1;
@@ -191,10 +238,10 @@ class PointPlacement::Impl {
           for (uint32_t k = start[p]; k < end[p]; ++k) {
             const Point2 q = at[neighbour[k]], d = q - at[p];
             const double hq = 0.5 * (h + site[neighbour[k]].h);  // the side's length: the mean of its ends'
-            const double i = std::clamp(std::floor(d.dot(u) / hq + 0.5), -1.0, 1.0);
-            const double j = std::clamp(std::floor(d.dot(v) / hq + 0.5), -1.0, 1.0);
+            const double i = lattice_step(d.dot(u) / hq), j = lattice_step(d.dot(v) / hq);
             if (i == 0 && j == 0) continue;
-            const double w = (neighbour[k] < kept ? kKeptWeight : 1.0) / (i * i + j * j);
+            const double w =
+                (neighbour[k] < kept ? kKeptWeight : 1.0) * (i == 0 || j == 0 ? 1.0 : 0.5);  // · 1/(i² + j²)
             sum += w * (q - hq * (i * u + j * v));
             weight += w;
           }
@@ -261,13 +308,13 @@ class PointPlacement::Impl {
   // the most negative barycentric; kNone where the walk leaves the mesh (p outside it, or past a concave boundary
   // between: no candidate of a step of h that the clearance would keep) or takes too long.
   int32_t walk(const Point2& p, int32_t t, std::array<double, 3>& l) const {
-    const auto& V = in_.mesh.vertices;
     for (int step = 0; step < kMaxWalk && t != kNone; ++step) {
-      const auto [a, b, c] = corners(V, in_.mesh.triangles[static_cast<size_t>(t)]);
+      const TriangleView triangle = walk_triangle(static_cast<size_t>(t));
+      const auto& [a, b, c] = triangle.corner;
       l = barycentric(p, a, b, c, cross(b - a, c - a));
       const int worst = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
       if (l[worst] >= -kInsideTolerance) return t;
-      t = in_.adjacency.neighbor[static_cast<size_t>(t)][(worst + 1) % 3];  // the side opposite corner `worst`
+      t = triangle.neighbor[(worst + 1) % 3];  // the side opposite corner `worst`
     }
     return kNone;
   }
@@ -278,10 +325,10 @@ class PointPlacement::Impl {
     std::array<double, 3> l{};
     const int32_t t = p.allFinite() ? walk(p, start, l) : kNone;
     if (t == kNone) return false;
-    const auto& tri = in_.mesh.triangles[static_cast<size_t>(t)];
+    const TriangleView triangle = walk_triangle(static_cast<size_t>(t));
     site.h = 0;
-    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * h_at_vertex_[tri[k]];
-    const Point2 d = xy(in_.field.direction(static_cast<size_t>(t), Point3(p.x(), p.y(), z_)));
+    for (int k = 0; k < 3; ++k) site.h += std::max(l[k], 0.0) * triangle.h[k];
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(triangle.id), Point3(p.x(), p.y(), z_)));
     const double length = d.norm();
     site.u = length > 0 ? Point2(d / length) : fallback;
     site.triangle = t;
@@ -369,9 +416,51 @@ class PointPlacement::Impl {
     return true;
   }
 
+  // An input triangle as the walks read it: its corners, the target length at each and its neighbours, side by side
+  // in walk_triangles_ (a step reads one or two cache lines, where the mesh's own arrays are five apart).
+  struct WalkTriangle {  // in the copy: its corners' slots, its neighbours' slots, the input's triangle
+    std::array<uint32_t, 3> corner;
+    std::array<int32_t, 3> neighbor;
+    int32_t id;
+  };
+  struct WalkVertex {
+    Point2 at;
+    double h;
+  };
+  static constexpr uint32_t kUnplaced = ~uint32_t{0};
+  // What a walk reads of triangle t (a slot while the copy exists, else an input triangle): its corners, the target
+  // length at each, its neighbours across sides (k, k + 1) and its input id.
+  struct TriangleView {
+    std::array<Point2, 3> corner;
+    std::array<double, 3> h;
+    std::array<int32_t, 3> neighbor;
+    int32_t id;
+  };
+  TriangleView walk_triangle(size_t t) const {
+    TriangleView view;
+    if (walk_triangles_.empty()) {
+      const auto& tri = in_.mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) view.corner[k] = xy(in_.mesh.vertices[tri[k]]), view.h[k] = h_at_vertex_[tri[k]];
+      view.neighbor = in_.adjacency.neighbor[t];
+      view.id = static_cast<int32_t>(t);
+      return view;
+    }
+    const WalkTriangle& triangle = walk_triangles_[t];
+    for (int k = 0; k < 3; ++k) {
+      const WalkVertex& corner = walk_vertices_[triangle.corner[k]];
+      view.corner[k] = corner.at, view.h[k] = corner.h;
+    }
+    view.neighbor = triangle.neighbor;
+    view.id = triangle.id;
+    return view;
+  }
+  int32_t input_triangle(int32_t t) const { return t == kNone ? kNone : walk_triangle(static_cast<size_t>(t)).id; }
+
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
-  std::vector<int32_t> vertex_triangle_;  // a triangle of each input vertex
+  std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
+  std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
+  std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex (a slot while placing)
   double z_;
   CellGrid grid_;
   std::vector<uint32_t> segment_start_, segment_in_cell_;
