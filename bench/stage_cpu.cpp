@@ -1,6 +1,8 @@
 // The CPU time (all threads) of the planar pipeline's first stages taken apart, on one mesh file: the spatial order,
 // the renumbered copy, validation (with its adjacency), scoring and sorting, and the flips of `--retriangulate flip`
-// with the adjacency they patch (flip_toward_field, on a copy of the validated mesh), each the least of RUNS runs, with
+// with the adjacency they patch (flip_toward_field, on a copy of the validated mesh, in the pipeline's numbering) and
+// the scoring of the flipped mesh that follows them (`rescoring`: score_candidates taking the quads the flips handed
+// over where the field is read by point, as the pipeline does), each the least of RUNS runs, with
 // quadify-server's memory settings (process_memory.hpp) so that the runs after the first reuse their memory. CPU
 // time, not wall time, so that what one change saves shows on a machine others load (docs/PERFORMANCE.md).
 // Run: build/bench/stage_cpu MESH [RUNS] [WEIGHT] [FIELD] (default field uniform:30; 2 threads)
@@ -9,6 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <variant>
 
 #include "mesh_case.hpp"
 #include "quadify/field/field_options.hpp"
@@ -43,8 +46,8 @@ int main(int argc, char** argv) {
   FieldOptions field_options;
   if (const int failed = bench::load_mesh_case(argv[1], argc > 4 ? argv[4] : "uniform:30", input, field_options))
     return failed;
-  enum { kOrder, kRenumber, kValidate, kScoring, kSorting, kFlip, kCount };
-  const char* names[kCount] = {"order", "renumber", "validate", "scoring", "sorting", "flip"};
+  enum { kOrder, kRenumber, kValidate, kScoring, kSorting, kFlip, kRescoring, kCount };
+  const char* names[kCount] = {"order", "renumber", "validate", "scoring", "sorting", "flip", "rescoring"};
   double least[kCount];
   std::fill(least, least + kCount, 1e300);
   size_t candidate_count = 0, flips = 0;
@@ -79,9 +82,19 @@ int main(int argc, char** argv) {
     TriMesh flipped = mesh;
     TriAdjacency adjacency = check.adjacency;
     RetriangulationStats stats;
+    RetriangulationContext context{weight, 30, kThreads};
+    context.input_triangle = order.triangles.input;
+    ScoredSides scored;
+    const bool read_by_point = std::holds_alternative<DirectionField>(field);
     at = cpu_ms();
-    if (!flip_toward_field(flipped, adjacency, view, {weight, 30, kThreads}, stats).is_ok()) return 3;
+    if (!flip_toward_field(flipped, adjacency, view, context, stats, read_by_point ? &scored : nullptr).is_ok())
+      return 3;
     lap(kFlip);
+    const FieldView flipped_view(field, flipped, kThreads);  // as the pipeline's (a field not read by point: stale)
+    at = cpu_ms();
+    score_candidates(flipped, adjacency, flipped_view, weight, candidates, {}, kThreads, 180, order.triangles.input,
+                     nullptr, scored.empty() ? nullptr : &scored);
+    lap(kRescoring);
     flips = stats.edges_flipped;
     for (int s = 0; s < kCount; ++s) least[s] = std::min(least[s], ms[s]);
   }

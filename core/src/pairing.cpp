@@ -63,12 +63,14 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
-                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures) {
+                      std::span<const Index> input_triangle, std::vector<QuadFigures>* figures,
+                      const ScoredSides* scored) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
   const double cos_max_warp = max_warp_deg >= 180 ? -2.0 : std::cos(max_warp_deg * std::numbers::pi / 180);
   const size_t n = mesh.triangles.size();
+  if (scored != nullptr && scored->size() != n) scored = nullptr;  // not of this mesh: everything scored here
   if (figures) {  // every interior edge is written below (by its first triangle); a boundary edge never read
     figures->clear();
     figures->resize(adjacency.topology.edges.size());
@@ -92,7 +94,14 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     static_assert(kChunk + 2 <= detail::kMaxSurfaceQuads && kChunk + 2 <= detail::kMaxPlanarQuads);
     std::vector<detail::SurfaceCandidate> surface;
     std::vector<detail::PlanarCandidate> planar;
-    std::vector<size_t> chunk_edge;
+    // The chunk's quads in order, those of `scored` among them: each one's edge, and where its figures are.
+    struct Pending {
+      size_t edge;
+      int32_t t0, t1;
+      int scored_at;      // its index in planar or surface; -1: taken from `scored`
+      QuadFigures taken;  // e_g +inf: no candidate
+    };
+    std::vector<Pending> pending;
     const auto score_chunk = [&](auto planar_mesh) {
       constexpr bool kPlanar = decltype(planar_mesh)::value;
       const auto& chunk = [&]() -> const auto& {
@@ -105,25 +114,34 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         }
       }
       ();
-      for (size_t i = 0; i < chunk.size(); ++i) {
-        const auto& c = chunk[i];
-        const QuadFigures figure = c.is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
-        if (c.is_candidate) {
-          const double score = kPlanar ? eq8_score(c.e_g, c.e_d, weight) : surface_score(c.e_g, c.e_d, weight);
-          local.push_back({score, static_cast<Index>(c.t0), static_cast<Index>(c.t1)});
+      for (const Pending& p : pending) {
+        bool is_candidate;
+        QuadFigures figure;
+        if (p.scored_at < 0) {  // taken: e_g +inf marks no candidate
+          is_candidate = p.taken.e_g != std::numeric_limits<double>::infinity();
+          figure = is_candidate ? p.taken : kNoCandidate;
+        } else {
+          const auto& c = chunk[static_cast<size_t>(p.scored_at)];
+          is_candidate = c.is_candidate;
+          figure = is_candidate ? QuadFigures{c.e_g, c.e_d} : kNoCandidate;
         }
-        if (figures) (*figures)[chunk_edge[i]] = figure;
+        if (is_candidate) {
+          const double score =
+              kPlanar ? eq8_score(figure.e_g, figure.e_d, weight) : surface_score(figure.e_g, figure.e_d, weight);
+          local.push_back({score, static_cast<Index>(p.t0), static_cast<Index>(p.t1)});
+        }
+        if (figures) (*figures)[p.edge] = figure;
       }
       planar.clear();
       surface.clear();
-      chunk_edge.clear();
+      pending.clear();
     };
     if (field.is_planar()) {
       planar.reserve(kChunk + 3);
     } else {
       surface.reserve(kChunk + 3);
     }
-    chunk_edge.reserve(kChunk + 3);
+    pending.reserve(kChunk + 3);
     // One loop per kind of mesh, each with its own chunk.
     const auto score_triangles = [&](auto planar_mesh) {
       constexpr bool kPlanar = decltype(planar_mesh)::value;
@@ -149,17 +167,23 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
             if (figures) (*figures)[edge()] = kNoCandidate;
             continue;
           }
-          const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
-          const auto corners = corners3(mesh.vertices, idx);
-          if constexpr (kPlanar) {
-            planar.push_back(
-                {{xy(corners[0]), xy(corners[1]), xy(corners[2]), xy(corners[3])}, static_cast<int32_t>(t), nb});
-          } else {
-            surface.emplace_back(corners, static_cast<int32_t>(t), nb);
+          Pending p{figures ? edge() : 0, static_cast<int32_t>(t), nb, -1, kNotScored};
+          if (kPlanar && scored != nullptr) p.taken = (*scored)[t][k];
+          if (std::isnan(p.taken.e_g)) {  // not scored before: scored here
+            const auto idx = quad_of(mesh, static_cast<Index>(t), k, static_cast<Index>(nb));
+            const auto corners = corners3(mesh.vertices, idx);
+            if constexpr (kPlanar) {
+              p.scored_at = static_cast<int>(planar.size());
+              planar.push_back(
+                  {{xy(corners[0]), xy(corners[1]), xy(corners[2]), xy(corners[3])}, static_cast<int32_t>(t), nb});
+            } else {
+              p.scored_at = static_cast<int>(surface.size());
+              surface.emplace_back(corners, static_cast<int32_t>(t), nb);
+            }
           }
-          chunk_edge.push_back(figures ? edge() : 0);
+          pending.push_back(p);
         }
-        if (chunk_edge.size() >= kChunk || (t + 1 == end && !chunk_edge.empty())) score_chunk(planar_mesh);
+        if (pending.size() >= kChunk || (t + 1 == end && !pending.empty())) score_chunk(planar_mesh);
       }
     };
     if (field.is_planar()) {

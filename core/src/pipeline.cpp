@@ -132,16 +132,21 @@ void add_validation_warnings(const MeshCheck& check, std::span<const Index> inpu
 // run() gives it), with its adjacency, then builds again what else the later stages read of it: unless the field is
 // one of the plane (read by point, whatever the triangles), the field on the new triangles. The flipped mesh needs no
 // second validation: a flip keeps every vertex, boundary edge and orientation, and makes no degenerate triangle.
+// `scored`: where the field is one of the plane, the quads the flips scored and left as they were, for scoring to take
+// (ScoredSides; `input_triangle` the ids scoring reads too).
 Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, const ConvertOptions& options,
-                  const RunControl& control, StageClock& clock, ConvertResult& result) {
-  const RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
-  Status status =
-      flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context, result.retriangulation);
+                  std::span<const Index> input_triangle, const RunControl& control, StageClock& clock,
+                  ConvertResult& result, ScoredSides& scored) {
+  RetriangulationContext context{options.weight, options.max_dihedral_deg, options.threads, &control};
+  context.input_triangle = input_triangle;
+  const bool read_by_point = std::holds_alternative<DirectionField>(field);
+  Status status = flip_toward_field(mesh, adjacency, FieldView(field, mesh, options.threads), context,
+                                    result.retriangulation, read_by_point ? &scored : nullptr);
   if (!status.is_ok()) return status;
   // The flips and the adjacency they patched.
   clock.lap(Stage::kRetriangulate);
   if (result.retriangulation.edges_flipped == 0) return Status::ok();  // the mesh, its adjacency and field as they were
-  if (std::holds_alternative<DirectionField>(field)) return Status::ok();
+  if (read_by_point) return Status::ok();
   status = build_field(mesh, adjacency, options.field, control, options.threads, field,
                        {options.max_dihedral_deg, &result.warnings});
   if (status.code() == StatusCode::kCancelled) return Status::cancelled("cancelled during field");
@@ -219,9 +224,12 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   }
   if (field_status.code() == StatusCode::kCancelled) return cancelled(Stage::kField);
   if (!field_status.is_ok()) return stop(field_status);
+  ScoredSides flips_scored;  // kFlip: the quads the flips scored already
   if (options.retriangulate == Retriangulation::kFlip) {
     clock.lap(Stage::kField);
-    if (Status status = flip_stage(mesh, adjacency, field, options, control, clock, result); !status.is_ok())
+    if (Status status =
+            flip_stage(mesh, adjacency, field, options, input_triangle, control, clock, result, flips_scored);
+        !status.is_ok())
       return stop(std::move(status));
     // The triangulation converted, in the input's numbering: the input's vertices and tagged edges (not the
     // features added above), the flipped triangles each in the slot of the input triangle whose place it took.
@@ -242,8 +250,10 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
   std::vector<QuadFigures> figures_by_edge;
   std::vector<Candidate> candidates;
   if (!score_candidates(mesh, adjacency, field_view, options.weight, candidates, control, options.threads,
-                        options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr))
+                        options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr,
+                        flips_scored.empty() ? nullptr : &flips_scored))
     return cancelled(Stage::kScoring);
+  detail::release(flips_scored);
   clock.lap(Stage::kScoring);
   sort_candidates(candidates, options.threads, input_triangle);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);

@@ -4,10 +4,13 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "quadify/field/surface_field.hpp"
+#include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
 
 namespace quadify::detail {
@@ -18,6 +21,13 @@ struct PlanarCandidate {
   bool is_candidate = false;  // out: convex (eq. 6 below 1, or strictly convex)
   double e_g = 0, e_d = 0;    // out
 };
+
+// A scored quad's figures as ScoredSides keeps them (pairing.hpp): kNotScored where e_g is not finite, so that no
+// figure of a candidate is taken for the mark of one that is not.
+inline QuadFigures scored_figures(const PlanarCandidate& c) {
+  if (!c.is_candidate) return {std::numeric_limits<double>::infinity(), 0.0};
+  return std::isfinite(c.e_g) ? QuadFigures{c.e_g, c.e_d} : kNotScored;
+}
 
 // quad_score's planar branch for every quad of `quads` (at most kMaxPlanarQuads), on lanes of `width` doubles (4 or
 // 2; 0: 4 where the CPU runs AVX2).

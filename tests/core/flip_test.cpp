@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <set>
 #include <utility>
 
@@ -358,6 +361,77 @@ TEST(FlipTowardField, TheResultDoesNotDependOnTheThreadCount) {
       EXPECT_EQ(many.stats.edges_flipped, one.stats.edges_flipped) << name;
     }
   }
+}
+
+// The quads the flips hand to scoring (flip_toward_field's `scored`, ScoredSides) are what score_candidates computes
+// for the flipped mesh, bit for bit, each at the side of its pair's triangle first in the input's numbering (shuffled
+// here, so that it is not the mesh's), none across a side a flip changed; and score_candidates given them returns the
+// very candidates and figures it computes without them (red when a flip leaves a neighbour's stale figure behind).
+TEST(FlipTowardField, TheQuadsHandedToScoringAreTheOnesItScores) {
+  const TriMesh input = perturbed_grid(60, 60, 0.24, 21);
+  const size_t n = input.triangles.size();
+  std::vector<Index> ids(n);
+  for (size_t t = 0; t < n; ++t) ids[t] = static_cast<Index>(t);
+  std::mt19937 random(7);
+  std::shuffle(ids.begin(), ids.end(), random);
+  std::vector<std::pair<std::string, DirectionField>> fields;
+  fields.emplace_back("uniform 30°", uniform_field(30));
+  fields.emplace_back("circular", circular_field(Point2(5, 4)));
+  const auto same_bits = [](double x, double y) { return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y); };
+  size_t flips = 0;
+  for (const auto& [field_name, field] : fields) {
+    for (const double weight : {0.0, 0.5, 0.9}) {
+      const std::string label = field_name + ", a = " + std::to_string(weight);
+      TriMesh mesh = input;
+      TriAdjacency adjacency = build_adjacency(mesh);
+      RetriangulationContext context;
+      context.weight = weight;
+      context.input_triangle = ids;
+      RetriangulationStats stats;
+      ScoredSides scored;
+      ASSERT_TRUE(flip_toward_field(mesh, adjacency, field, context, stats, &scored).is_ok()) << label;
+      ASSERT_EQ(scored.size(), n) << label;
+      flips += stats.edges_flipped;
+      std::vector<Candidate> fresh, taken;
+      std::vector<QuadFigures> fresh_figures, taken_figures;
+      const double any_warp = std::numeric_limits<double>::infinity();
+      ASSERT_TRUE(score_candidates(mesh, adjacency, field, weight, fresh, {}, 1, any_warp, ids, &fresh_figures));
+      ASSERT_TRUE(
+          score_candidates(mesh, adjacency, field, weight, taken, {}, 1, any_warp, ids, &taken_figures, &scored));
+      ASSERT_EQ(taken.size(), fresh.size()) << label;
+      for (size_t i = 0; i < fresh.size(); ++i)
+        ASSERT_TRUE(same_bits(taken[i].score, fresh[i].score) && taken[i].t0 == fresh[i].t0 &&
+                    taken[i].t1 == fresh[i].t1)
+            << label << ": candidate " << i;
+      ASSERT_EQ(taken_figures.size(), fresh_figures.size()) << label;
+      for (size_t e = 0; e < fresh_figures.size(); ++e)
+        ASSERT_TRUE(same_bits(taken_figures[e].e_g, fresh_figures[e].e_g) &&
+                    same_bits(taken_figures[e].e_d, fresh_figures[e].e_d))
+            << label << ": edge " << e;
+      size_t handed = 0;
+      for (size_t t = 0; t < n; ++t)
+        for (int k = 0; k < 3; ++k) {
+          const QuadFigures& f = scored[t][k];
+          if (std::isnan(f.e_g)) continue;
+          ++handed;
+          EXPECT_EQ(mesh.triangles[t], input.triangles[t]) << label << ": triangle " << t << " was flipped";
+          const int32_t m = adjacency.neighbor[t][k];
+          ASSERT_NE(m, kNone) << label;
+          EXPECT_LT(ids[t], ids[m]) << label << ": triangle " << t << " side " << k;
+          EXPECT_EQ(mesh.triangles[m], input.triangles[m]) << label << ": triangle " << m << " was flipped";
+          const QuadFigures& computed = fresh_figures[adjacency.topology.edge_of(t, k)];
+          if (std::isinf(f.e_g)) {
+            EXPECT_TRUE(std::isnan(computed.e_g)) << label << ": triangle " << t << " side " << k << " is a candidate";
+          } else {
+            EXPECT_TRUE(same_bits(f.e_g, computed.e_g) && same_bits(f.e_d, computed.e_d))
+                << label << ": triangle " << t << " side " << k;
+          }
+        }
+      // Handed over: 37-93 % of the candidates (a = 0.9 flips much of this grid; a gmsh mesh, 99 %).
+      EXPECT_GT(handed, fresh.size() / 4) << label;
+    }
+  }
+  EXPECT_GT(flips, 100u);  // and the flips changed some
 }
 
 TEST(FlipTowardField, CancellationLeavesTheMeshAsItWas) {

@@ -60,6 +60,13 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldV
 std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Point2>& sides, double e_g,
                                            const FieldView& field, double weight, int32_t t0, int32_t t1);
 
+// Quads scored before score_candidates (the flips' first scores, flip.cpp), for it to take instead of scoring them
+// again: at [t][k], the figures of the quad across side k of triangle t, where t is the pair's triangle first in the
+// input's numbering, with the bits score_candidates' planar path gives that pair (the field read by point, so that a
+// flip does not change what it reads); e_g +inf where that quad is no candidate, kNotScored where it is not known.
+using ScoredSides = std::vector<std::array<QuadFigures, 3>>;
+inline constexpr QuadFigures kNotScored = {std::numeric_limits<double>::quiet_NaN(), 0.0};
+
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's
 // area centroid), in (t0, t1) order. Pairs across a region border or a tagged edge are left out.
 // A planar field scores the quad in the plane; a surface field, in the quad's best-fit plane (quality.hpp's
@@ -73,10 +80,13 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 // `figures` (null: not kept) gets each candidate's QuadScore figures by the edge its triangles share
 // (adjacency.topology's numbering), e_g NaN on an interior edge that is no candidate (a boundary edge's: zeros, no quad
 // has it). Read only through quad_figures.
+// `scored` (null: none; planar meshes only): quads scored already (ScoredSides, of this mesh with these ids and
+// weight), taken as they are; the rest are scored here. The same candidates and figures either way.
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
                       double max_warp_deg = std::numeric_limits<double>::infinity(),
-                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr);
+                      std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr,
+                      const ScoredSides* scored = nullptr);
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.

@@ -8,10 +8,12 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 
 #include "quadify/control.hpp"
 #include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
+#include "quadify/pairing.hpp"
 #include "quadify/status.hpp"
 
 namespace quadify {
@@ -39,6 +41,9 @@ struct RetriangulationContext {
   // kRemesh: relax the new points on the quads the triangles pair into (remesh.cpp); false leaves them where the
   // placement put them, for tests of the placement.
   bool relax_on_quads = true;
+  // kFlip: the input's id of each of the mesh's triangles (empty: the mesh is numbered as the input); each quad is
+  // scored from its pair's triangle first in it, as score_candidates forms it with the same ids.
+  std::span<const Index> input_triangle = {};
 };
 
 // Flips interior edges of a validated, consistently oriented mesh (`adjacency` is its own) so that its triangles
@@ -47,8 +52,12 @@ struct RetriangulationContext {
 // (per triangle, carried with it) and tagged edges stay as they are; each new triangle takes the slot of one it
 // replaced. Returns kOk with stats.edges_flipped set and `adjacency` that of the flipped mesh (what build_adjacency
 // gives, patched: patch_adjacency), or kCancelled with both as they were.
+// `scored` (null: not kept): on a planar mesh, on kOk, the figures of the flipped mesh's quads the first scores found
+// and no flip changed (ScoredSides, for score_candidates with the same ids and weight on a field read by point);
+// empty on a surface.
 Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView& field,
-                         const RetriangulationContext& context, RetriangulationStats& stats);
+                         const RetriangulationContext& context, RetriangulationStats& stats,
+                         ScoredSides* scored = nullptr);
 
 // A new triangulation of a validated planar mesh (`adjacency` is its own): every boundary vertex and edge, tagged
 // edge and region border of the input kept exactly (the same coordinates, bit for bit, as the first vertices of

@@ -30,6 +30,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "parallel.hpp"
@@ -82,9 +83,10 @@ struct Flip {
 class Flipper {
  public:
   Flipper(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field,
-          const RetriangulationContext& context)
+          const RetriangulationContext& context, ScoredSides* scored)
       : vertices_(mesh.vertices),
         regions_(mesh.regions),
+        input_triangle_(context.input_triangle),
         field_(field),
         weight_(context.weight),
         planar_(field.is_planar()),
@@ -105,6 +107,10 @@ class Flipper {
     std::sort(locked_.begin(), locked_.end());
     for (const auto& tri : triangles_)
       for (Index v : tri) ++count_[v];
+    if (scored != nullptr && planar_) {
+      scored->assign(triangles_.size(), {kNotScored, kNotScored, kNotScored});
+      scored_ = scored;
+    }
   }
 
   std::vector<std::array<Index, 3>>& triangles() { return triangles_; }
@@ -117,14 +123,16 @@ class Flipper {
   const std::vector<std::array<int32_t, 3>>& neighbors() const { return neighbor_; }
   size_t size() const { return triangles_.size(); }
 
-  // Every side's score, each scored once from its triangle numbered lower; in the plane, many quads at a time.
+  // Every side's score, each scored once from its pair's triangle first in the input's numbering, as
+  // score_candidates forms it (so that the scores do not depend on the mesh's numbering, and score_candidates can
+  // take them: ScoredSides); in the plane, many quads at a time.
   void score_all(int threads, bool in_lanes) {
     detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
       if (planar_ && in_lanes) return score_in_lanes(begin, end);
       for (size_t t = begin; t < end; ++t)
         for (int s = 0; s < 3; ++s) {
           const int32_t m = neighbor_[t][s];
-          if (m == kNone || static_cast<size_t>(m) > t)
+          if (m == kNone || scores_from(static_cast<Index>(t), m))
             score_[t][s] = score_across(triangles_[t], s, static_cast<Index>(t), m);
         }
     });
@@ -132,7 +140,7 @@ class Flipper {
       for (size_t t = begin; t < end; ++t)
         for (int s = 0; s < 3; ++s) {
           const int32_t m = neighbor_[t][s];
-          if (m != kNone && static_cast<size_t>(m) < t)
+          if (m != kNone && !scores_from(static_cast<Index>(t), m))
             score_[t][s] = score_[m][side_of(neighbor_[m], static_cast<int32_t>(t))];
         }
     });
@@ -249,12 +257,21 @@ class Flipper {
     repoint(n_db, m, m, f.scores[3]);
     repoint(n_bc, t, m, f.scores[4]);
     ++count_[c], ++count_[d], --count_[a], --count_[b];
+    if (scored_ != nullptr) {  // their quads are new, or (across c–d) formed from other corners; repoint's too
+      (*scored_)[t].fill(kNotScored);
+      (*scored_)[m].fill(kNotScored);
+    }
     flipped_.push_back(t);
     flipped_.push_back(m);
     return true;
   }
 
  private:
+  // Whether the quad of t and its neighbour m is scored from t: t comes first in the input's numbering.
+  bool scores_from(Index t, int32_t m) const {
+    return input_triangle_.empty() ? t < static_cast<Index>(m) : input_triangle_[t] < input_triangle_[m];
+  }
+
   // The best quad a triangle can form: the least of its sides' scores.
   double value(Index t) const { return std::min({score_[t][0], score_[t][1], score_[t][2]}); }
 
@@ -278,16 +295,18 @@ class Flipper {
     side.reserve(detail::kMaxPlanarQuads);
     const auto score_chunk = [&] {
       detail::score_planar_quads(chunk, field_, weight_);
-      for (size_t i = 0; i < chunk.size(); ++i)
-        score_[side[i].first][side[i].second] =
-            chunk[i].is_candidate ? eq8_score(chunk[i].e_g, chunk[i].e_d, weight_) : kNoQuad;
+      for (size_t i = 0; i < chunk.size(); ++i) {
+        const auto& c = chunk[i];
+        score_[side[i].first][side[i].second] = c.is_candidate ? eq8_score(c.e_g, c.e_d, weight_) : kNoQuad;
+        if (scored_ != nullptr) (*scored_)[side[i].first][side[i].second] = detail::scored_figures(c);
+      }
       chunk.clear();
       side.clear();
     };
     for (size_t t = begin; t < end; ++t)
       for (int s = 0; s < 3; ++s) {
         const int32_t m = neighbor_[t][s];
-        if (m != kNone && static_cast<size_t>(m) < t) continue;
+        if (m != kNone && !scores_from(static_cast<Index>(t), m)) continue;
         const auto q = quad_across(triangles_[t], s, static_cast<Index>(t), m);
         if (!q) {
           score_[t][s] = kNoQuad;
@@ -452,16 +471,18 @@ class Flipper {
     return false;
   }
 
-  // Neighbour `neighbour` of `from` now faces `to` across that side, whose quad scores `score`.
+  // Neighbour `neighbour` of `from` now faces `to` across that side, whose quad (a new one) scores `score`.
   void repoint(int32_t neighbour, Index from, Index to, double score) {
     if (neighbour == kNone) return;
     const int s = side_of(neighbor_[neighbour], static_cast<int32_t>(from));
     neighbor_[neighbour][s] = static_cast<int32_t>(to);
     score_[neighbour][s] = score;
+    if (scored_ != nullptr) (*scored_)[neighbour][s] = kNotScored;
   }
 
   const std::vector<Point3>& vertices_;
   const std::vector<int32_t>& regions_;
+  const std::span<const Index> input_triangle_;  // empty: the mesh is numbered as the input
   const FieldView& field_;
   const double weight_;
   const bool planar_;
@@ -474,18 +495,20 @@ class Flipper {
   std::vector<uint32_t> count_;               // per vertex: how many triangles it has
   std::vector<Index> flipped_;                // t and m of every flip made
   std::vector<uint64_t> locked_;              // sorted edge keys never flipped
+  ScoredSides* scored_ = nullptr;             // planar, if asked: the first scores' figures, as long as they hold
 };
 
 }  // namespace
 
 Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView& field,
-                         const RetriangulationContext& context, RetriangulationStats& stats) {
+                         const RetriangulationContext& context, RetriangulationStats& stats, ScoredSides* scored) {
   stats.edges_flipped = 0;
   const RunControl no_control;
   const RunControl& control = context.control != nullptr ? *context.control : no_control;
   const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
   const size_t n = mesh.triangles.size();
-  Flipper flipper(mesh, adjacency, field, context);
+  if (scored != nullptr) scored->clear();
+  Flipper flipper(mesh, adjacency, field, context, scored);
   flipper.score_all(context.threads, context.score_in_lanes);
   // Scored in a pass: every edge in the first; then the edges of the triangles in `dirty` (listed, ascending, in
   // dirty_list), each once, from its triangle numbered lower (Flip's t).
