@@ -26,6 +26,7 @@
 // stay as they were until the end).
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -126,22 +127,15 @@ class Flipper {
   // Every side's score, each scored once from its pair's triangle first in the input's numbering, as
   // score_candidates forms it (so that the scores do not depend on the mesh's numbering, and score_candidates can
   // take them: ScoredSides); in the plane, many quads at a time.
+  // Each score is written to both sides of its edge at once (by the one block that scores it).
   void score_all(int threads, bool in_lanes) {
     detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
       if (planar_ && in_lanes) return score_in_lanes(begin, end);
       for (size_t t = begin; t < end; ++t)
-        for (int s = 0; s < 3; ++s) {
+        for (unsigned sides = sides_scored_from(static_cast<Index>(t)); sides != 0; sides &= sides - 1) {
+          const int s = std::countr_zero(sides);
           const int32_t m = neighbor_[t][s];
-          if (m == kNone || scores_from(static_cast<Index>(t), m))
-            score_[t][s] = score_across(triangles_[t], s, static_cast<Index>(t), m);
-        }
-    });
-    detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t t = begin; t < end; ++t)
-        for (int s = 0; s < 3; ++s) {
-          const int32_t m = neighbor_[t][s];
-          if (m != kNone && !scores_from(static_cast<Index>(t), m))
-            score_[t][s] = score_[m][side_of(neighbor_[m], static_cast<int32_t>(t))];
+          set_score(static_cast<Index>(t), s, m, score_across(triangles_[t], s, static_cast<Index>(t), m));
         }
     });
   }
@@ -267,9 +261,23 @@ class Flipper {
   }
 
  private:
-  // Whether the quad of t and its neighbour m is scored from t: t comes first in the input's numbering.
-  bool scores_from(Index t, int32_t m) const {
-    return input_triangle_.empty() ? t < static_cast<Index>(m) : input_triangle_[t] < input_triangle_[m];
+  // The sides of t whose quads score_all scores from t, as bits: where t comes first in the input's numbering, and
+  // boundary sides. (Without branches: which it is, is as good as random in the mesh's spatial order.)
+  unsigned sides_scored_from(Index t) const {
+    unsigned sides = 0;
+    for (int s = 0; s < 3; ++s) {
+      const int32_t m = neighbor_[t][s];
+      const Index other = m == kNone ? t : static_cast<Index>(m);
+      const bool first = input_triangle_.empty() ? t < other : input_triangle_[t] < input_triangle_[other];
+      sides |= static_cast<unsigned>((m == kNone) | first) << s;
+    }
+    return sides;
+  }
+
+  // The score of side s of t, and of the same side of its neighbour m across it.
+  void set_score(Index t, int s, int32_t m, double score) {
+    score_[t][s] = score;
+    if (m != kNone) score_[m][side_of(neighbor_[m], static_cast<int32_t>(t))] = score;
   }
 
   // The best quad a triangle can form: the least of its sides' scores.
@@ -297,19 +305,20 @@ class Flipper {
       detail::score_planar_quads(chunk, field_, weight_);
       for (size_t i = 0; i < chunk.size(); ++i) {
         const auto& c = chunk[i];
-        score_[side[i].first][side[i].second] = c.is_candidate ? eq8_score(c.e_g, c.e_d, weight_) : kNoQuad;
+        set_score(static_cast<Index>(side[i].first), side[i].second, c.t1,
+                  c.is_candidate ? eq8_score(c.e_g, c.e_d, weight_) : kNoQuad);
         if (scored_ != nullptr) (*scored_)[side[i].first][side[i].second] = detail::scored_figures(c);
       }
       chunk.clear();
       side.clear();
     };
     for (size_t t = begin; t < end; ++t)
-      for (int s = 0; s < 3; ++s) {
+      for (unsigned sides = sides_scored_from(static_cast<Index>(t)); sides != 0; sides &= sides - 1) {
+        const int s = std::countr_zero(sides);
         const int32_t m = neighbor_[t][s];
-        if (m != kNone && !scores_from(static_cast<Index>(t), m)) continue;
         const auto q = quad_across(triangles_[t], s, static_cast<Index>(t), m);
         if (!q) {
-          score_[t][s] = kNoQuad;
+          set_score(static_cast<Index>(t), s, m, kNoQuad);
           continue;
         }
         chunk.push_back({{xy((*q)[0]), xy((*q)[1]), xy((*q)[2]), xy((*q)[3])}, static_cast<int32_t>(t), m});
