@@ -253,7 +253,7 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
                         options.max_dihedral_deg, input_triangle, keep_figures ? &figures_by_edge : nullptr,
                         flips_scored.empty() ? nullptr : &flips_scored))
     return cancelled(Stage::kScoring);
-  detail::release(flips_scored);
+  flips_scored = {};
   clock.lap(Stage::kScoring);
   sort_candidates(candidates, options.threads, input_triangle);
   if (control.cancelled && control.cancelled()) return cancelled(Stage::kSorting);

@@ -1,7 +1,9 @@
 // Scoring the quads two adjacent triangles can form (eq. 8) and pairing triangles (Figure 6).
 #pragma once
 
+#include <array>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -64,7 +66,20 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 // again: at [t][k], the figures of the quad across side k of triangle t, where t is the pair's triangle first in the
 // input's numbering, with the bits score_candidates' planar path gives that pair (the field read by point, so that a
 // flip does not change what it reads); e_g +inf where that quad is no candidate, kNotScored where it is not known.
-using ScoredSides = std::vector<std::array<QuadFigures, 3>>;
+// Allocated unfilled (its maker writes every entry, side by side on its threads: a million triangles' 48 MB).
+struct ScoredSides {
+  std::unique_ptr<std::array<QuadFigures, 3>[]> sides;
+  size_t count = 0;  // triangles
+
+  void allocate(size_t triangles) {
+    sides = std::make_unique_for_overwrite<std::array<QuadFigures, 3>[]>(triangles);
+    count = triangles;
+  }
+  size_t size() const { return count; }
+  bool empty() const { return count == 0; }
+  std::array<QuadFigures, 3>& operator[](size_t t) { return sides[t]; }
+  const std::array<QuadFigures, 3>& operator[](size_t t) const { return sides[t]; }
+};
 inline constexpr QuadFigures kNotScored = {std::numeric_limits<double>::quiet_NaN(), 0.0};
 
 // Every adjacent pair whose quad is strictly convex, scored once (the field is read at the quad's

@@ -109,7 +109,7 @@ class Flipper {
     for (const auto& tri : triangles_)
       for (Index v : tri) ++count_[v];
     if (scored != nullptr && planar_) {
-      scored->assign(triangles_.size(), {kNotScored, kNotScored, kNotScored});
+      scored->allocate(triangles_.size());  // every entry written by score_all
       scored_ = scored;
     }
   }
@@ -131,12 +131,14 @@ class Flipper {
   void score_all(int threads, bool in_lanes) {
     detail::for_each_block(size(), threads, [&](size_t, size_t begin, size_t end) {
       if (planar_ && in_lanes) return score_in_lanes(begin, end);
-      for (size_t t = begin; t < end; ++t)
+      for (size_t t = begin; t < end; ++t) {
+        if (scored_ != nullptr) (*scored_)[t] = {kNotScored, kNotScored, kNotScored};  // none handed over
         for (unsigned sides = sides_scored_from(static_cast<Index>(t)); sides != 0; sides &= sides - 1) {
           const int s = std::countr_zero(sides);
           const int32_t m = neighbor_[t][s];
           set_score(static_cast<Index>(t), s, m, score_across(triangles_[t], s, static_cast<Index>(t), m));
         }
+      }
     });
   }
 
@@ -312,7 +314,8 @@ class Flipper {
       chunk.clear();
       side.clear();
     };
-    for (size_t t = begin; t < end; ++t)
+    for (size_t t = begin; t < end; ++t) {
+      if (scored_ != nullptr) (*scored_)[t] = {kNotScored, kNotScored, kNotScored};  // score_chunk's where it scores
       for (unsigned sides = sides_scored_from(static_cast<Index>(t)); sides != 0; sides &= sides - 1) {
         const int s = std::countr_zero(sides);
         const int32_t m = neighbor_[t][s];
@@ -325,6 +328,7 @@ class Flipper {
         side.emplace_back(t, s);
         if (chunk.size() == detail::kMaxPlanarQuads) score_chunk();
       }
+    }
     if (!chunk.empty()) score_chunk();
   }
 
@@ -516,7 +520,7 @@ Status flip_toward_field(TriMesh& mesh, TriAdjacency& adjacency, const FieldView
   const RunControl& control = context.control != nullptr ? *context.control : no_control;
   const auto cancelled = [&] { return control.cancelled && control.cancelled(); };
   const size_t n = mesh.triangles.size();
-  if (scored != nullptr) scored->clear();
+  if (scored != nullptr) *scored = {};
   Flipper flipper(mesh, adjacency, field, context, scored);
   flipper.score_all(context.threads, context.score_in_lanes);
   // Scored in a pass: every edge in the first; then the edges of the triangles in `dirty` (listed, ascending, in
