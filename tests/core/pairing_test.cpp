@@ -386,7 +386,7 @@ TEST(Pairing, ScoringOnlyThePairsTouchingMarkedTrianglesGivesTheFullListsCandida
   for (const int threads : {1, 2}) {
     std::vector<Candidate> some;
     ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, some, {}, threads,
-                                 std::numeric_limits<double>::infinity(), {}, nullptr, touching));
+                                 std::numeric_limits<double>::infinity(), {}, nullptr, nullptr, touching));
     ASSERT_EQ(some.size(), expected.size());
     for (size_t i = 0; i < some.size(); ++i) {
       EXPECT_EQ(std::bit_cast<uint64_t>(some[i].score), std::bit_cast<uint64_t>(expected[i].score)) << i;
@@ -396,7 +396,7 @@ TEST(Pairing, ScoringOnlyThePairsTouchingMarkedTrianglesGivesTheFullListsCandida
   }
   std::vector<Candidate> none;
   ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, none, {}, 2, std::numeric_limits<double>::infinity(),
-                               {}, nullptr, std::vector<uint8_t>(mesh.triangles.size(), 0)));
+                               {}, nullptr, nullptr, std::vector<uint8_t>(mesh.triangles.size(), 0)));
   EXPECT_TRUE(none.empty());
 }
 

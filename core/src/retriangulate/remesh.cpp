@@ -169,7 +169,7 @@ std::vector<Candidate> scored_candidates(const TriMesh& mesh, const TriAdjacency
   const FieldView view(field, mesh, context.threads);
   std::vector<Candidate> candidates;
   score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads,
-                   std::numeric_limits<double>::infinity(), {}, nullptr, touching);
+                   std::numeric_limits<double>::infinity(), {}, nullptr, nullptr, touching);
   return candidates;
 }
 
