@@ -106,6 +106,15 @@ class Builder {
   void link(int32_t t, int k, int32_t u, int j) { n_[t][k] = u, n_[u][j] = t; }
 
   Status scale_into_range();
+  // The first point from `first` on that is not finite, as the fault, if any.
+  Status finite_from(size_t first) const {
+    for (size_t i = first; i < p_.size(); ++i)
+      if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
+        return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
+                                 "point " + point_text(Index(i)) + " is not finite"}},
+                               1);
+    return Status::ok();
+  }
   bool in_conflict(int32_t t, const Point2& q) const;
   int32_t locate(const Point2& q, int32_t start) const;
   Status insert_point(Index i);
@@ -316,11 +325,7 @@ Status Builder::split_at_point(Index i) {
 
 Status Builder::insert_after(Triangulation& cdt, size_t first) {
   const size_t n = p_.size();
-  for (size_t i = first; i < n; ++i)
-    if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
-      return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
-                               "point " + point_text(Index(i)) + " is not finite"}},
-                             1);
+  if (Status status = finite_from(first); !status.is_ok()) return status;
   if (Status status = scale_into_range(); !status.is_ok()) return status;
   const size_t real = cdt.triangles.size();
   for (const auto& tri : cdt.triangles)
@@ -390,11 +395,7 @@ Status Builder::scale_into_range() {
 
 Status Builder::triangulate() {
   const size_t n = p_.size();
-  for (size_t i = 0; i < n; ++i)
-    if (!std::isfinite(p_[i].x()) || !std::isfinite(p_[i].y()))
-      return Status::invalid({{FaultKind::kNonFiniteCoordinate, static_cast<int64_t>(i),
-                               "point " + point_text(Index(i)) + " is not finite"}},
-                             1);
+  if (Status status = finite_from(0); !status.is_ok()) return status;
   if (n < 3) return Status(StatusCode::kInvalidArgument, "fewer than 3 points: nothing to triangulate");
   if (Status status = scale_into_range(); !status.is_ok()) return status;
   const std::vector<Index> order = hilbert_order(p_);
@@ -600,7 +601,10 @@ void Builder::emit(Triangulation& out) {
 Status insert_points(std::span<const Point2> points, size_t first, const RunControl* control, Triangulation& cdt) {
   Builder builder(points, {}, control);
   Status status = builder.insert_after(cdt, first);
-  if (status.is_ok()) builder.emit(cdt);
+  if (status.is_ok())
+    builder.emit(cdt);
+  else
+    cdt = {};  // (a fault found before the builder took it over would leave it as it was)
   return status;
 }
 

@@ -416,9 +416,9 @@ class PointPlacement::Impl {
     return true;
   }
 
-  // An input triangle as the walks read it: its corners, the target length at each and its neighbours, side by side
-  // in walk_triangles_ (a step reads one or two cache lines, where the mesh's own arrays are five apart).
-  struct WalkTriangle {  // in the copy: its corners' slots, its neighbours' slots, the input's triangle
+  // The walks' copy of the input (run()): a triangle's corners' slots in walk_vertices_, its neighbours' slots, and
+  // its input id; a vertex's position and target length.
+  struct WalkTriangle {
     std::array<uint32_t, 3> corner;
     std::array<int32_t, 3> neighbor;
     int32_t id;
