@@ -445,7 +445,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
   const std::vector<int32_t> mate = pair_greedy(out.triangles.size(), sorted(candidates, context)).mate;
   const size_t triangulated = points.size();
   if (place_seam_templates(out, out_adjacency, mate, placement) > 0) {
-    const std::vector<std::array<Index, 3>> before = std::move(out.triangles);
+    std::vector<std::array<Index, 3>> before = std::move(out.triangles);
     detail::release(candidates);  // scored again below
     // The templates' few points inserted into the triangulation (where one cannot be, a bug, all are triangulated
     // again).
@@ -456,11 +456,14 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     if (!status.is_ok()) return status;
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
+    cdt = {};  // out holds its triangles now: its memory is the scoring's and the relaxation's below
     if (context.relax_on_quads) {
       // The pairs of triangles the templates left as they were keep their figures; the rest are scored anew: the
       // candidates scoring `out` afresh gives (the field at the kept triangles' corners is as it was).
       const ScoredSides known = kept_scores(out, before, out_adjacency, figures, context.threads);
       detail::release(figures);
+      detail::release(before);
+      out_adjacency = {};  // before's, freed before out's is built
       out_adjacency = build_adjacency(out, context.threads);
       candidates = scored_candidates(out, out_adjacency, placement, context, nullptr, &known);
     }
