@@ -702,6 +702,52 @@ TEST(InsertPoints, APointOnASegmentOutsideOrRepeatedIsRefusedByIndex) {
   }
 }
 
+// remesh's choice: the points inserted where insert_points takes them all, else every point triangulated again. A
+// point outside the triangulation (refused by insert_points, checked here) leaves the constrained Delaunay
+// triangulation of all the points with every segment; points it takes leave insert_points' very triangles (not a
+// second triangulation's, which on a lattice's cocircular points may differ); a point on a segment, which
+// constrained_delaunay refuses too, its fault.
+TEST(InsertOrTriangulate, APointInsertionRefusesIsTriangulatedWithAllTheOthers) {
+  testing::PointSet set = testing::turned_lattice_in_square(400, 30);
+  const size_t first = set.points.size();
+  const Triangulation before = triangulate(set.points, set.segments);
+  double x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Point2& p : set.points) x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  std::vector<Point2> inside;  // cell centres, inside a triangle each
+  for (size_t t = 0; t < before.triangles.size() && inside.size() < 30; t += 11) {
+    const auto& v = before.triangles[t];
+    inside.push_back((set.points[v[0]] + set.points[v[1]] + set.points[v[2]]) / 3);
+  }
+  std::vector<Point2> taken = set.points;
+  taken.insert(taken.end(), inside.begin(), inside.end());
+  Triangulation inserted = before;
+  ASSERT_TRUE(insert_points(taken, first, nullptr, inserted).is_ok());
+  Triangulation tri = before;
+  ASSERT_TRUE(insert_or_triangulate(taken, first, set.segments, nullptr, tri).is_ok());
+  expect_constrained_delaunay(taken, set.segments, tri);
+  EXPECT_EQ(tri.triangles, inserted.triangles);
+
+  std::vector<Point2> refused = taken;
+  refused.insert(refused.begin() + static_cast<std::ptrdiff_t>(first) + 10, Point2(x1 + 1, 0.5 * (y0 + y1)));
+  Triangulation alone = before;
+  const Status insertion = insert_points(refused, first, nullptr, alone);
+  ASSERT_EQ(insertion.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(insertion.message().find("lies outside the triangulation"), std::string::npos) << insertion.message();
+  tri = before;
+  const Status status = insert_or_triangulate(refused, first, set.segments, nullptr, tri);
+  ASSERT_TRUE(status.is_ok()) << status.message();
+  expect_constrained_delaunay(refused, set.segments, tri);
+
+  std::vector<Point2> on_segment = taken;
+  const Segment& s = set.segments[0];
+  on_segment.push_back(0.5 * (set.points[s[0]] + set.points[s[1]]));
+  tri = before;
+  const Status fault = insert_or_triangulate(on_segment, first, set.segments, nullptr, tri);
+  EXPECT_EQ(fault.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(fault.message().find("passes through point " + std::to_string(on_segment.size() - 1)), std::string::npos)
+      << fault.message();
+}
+
 TEST(ConstrainedDelaunay, Cancelled) {
   const std::vector<Point2> points = random_points(3 * RunControl::kPollInterval, 9);
   RunControl control;

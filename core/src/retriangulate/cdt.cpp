@@ -608,6 +608,14 @@ Status insert_points(std::span<const Point2> points, size_t first, const RunCont
   return status;
 }
 
+Status insert_or_triangulate(std::span<const Point2> points, size_t first,
+                             std::span<const std::array<Index, 2>> segments, const RunControl* control,
+                             Triangulation& cdt) {
+  Status status = insert_points(points, first, control, cdt);
+  if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
+  return constrained_delaunay(points, segments, control, cdt);
+}
+
 Status constrained_delaunay(std::span<const Point2> points, std::span<const std::array<Index, 2>> segments,
                             const RunControl* control, Triangulation& out, std::span<const Index> names) {
   out = {};

@@ -56,4 +56,12 @@ Status constrained_delaunay(std::span<const Point2> points, std::span<const std:
 // `control` asks. On any fault `cdt` is left empty.
 Status insert_points(std::span<const Point2> points, size_t first, const RunControl* control, Triangulation& cdt);
 
+// insert_points, or where it refuses a point (outside the hull of those before it, on its hull, on a segment or at a
+// point), constrained_delaunay of all the points with `segments` (those `cdt` was made with) again: so the
+// constrained Delaunay triangulation of all the points with those segments either way, unless constrained_delaunay
+// refuses them too (its fault); kCancelled when `control` asks.
+Status insert_or_triangulate(std::span<const Point2> points, size_t first,
+                             std::span<const std::array<Index, 2>> segments, const RunControl* control,
+                             Triangulation& cdt);
+
 }  // namespace quadify::detail

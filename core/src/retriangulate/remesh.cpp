@@ -44,6 +44,12 @@ Status remesh_fault(FaultKind kind, int64_t index, std::string message) {
   return Status::invalid({Fault{kind, index, std::string(kWhat) + std::move(message)}}, 1);
 }
 
+// A triangulation's status as remesh's: a fault in it is ours (the kept edges alone triangulate: outline_fault).
+Status triangulation_status(Status status) {
+  if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
+  return Status(StatusCode::kInternal, std::string(kWhat) + "the triangulation failed: " + status.message());
+}
+
 bool cancelled(const RunControl* control) { return control != nullptr && control->cancelled && control->cancelled(); }
 
 // The input's edges that the remesh keeps: boundary edges, region borders and tagged edges (edge ids, ascending).
@@ -404,9 +410,7 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     for (size_t k = 0; k < kept.size(); ++k) points[k] = xy(mesh.vertices[kept[k]]);
     std::copy(placement.points().begin(), placement.points().end(),
               points.begin() + static_cast<std::ptrdiff_t>(kept.size()));
-    Status status = detail::constrained_delaunay(points, segments, context.control, cdt);
-    if (status.is_ok() || status.code() == StatusCode::kCancelled) return status;
-    return Status(StatusCode::kInternal, std::string(kWhat) + "the triangulation failed: " + status.message());
+    return triangulation_status(detail::constrained_delaunay(points, segments, context.control, cdt));
   };
   if (!placement.place()) return Status::cancelled("cancelled while placing the remesh's points");
   if (Status status = triangulate(); !status.is_ok()) return status;
@@ -448,12 +452,13 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     std::vector<std::array<Index, 3>> before = std::move(out.triangles);
     detail::release(candidates);  // scored again below
     // The templates' few points inserted into the triangulation (where one cannot be, a bug, all are triangulated
-    // again).
+    // again: `points` are then kept + placement.points(), what triangulate() reads).
     points.insert(points.end(), placement.points().begin() + static_cast<std::ptrdiff_t>(triangulated - kept.size()),
                   placement.points().end());
-    Status status = detail::insert_points(points, triangulated, context.control, cdt);
-    if (!status.is_ok() && status.code() != StatusCode::kCancelled) status = triangulate();
-    if (!status.is_ok()) return status;
+    if (Status status =
+            triangulation_status(detail::insert_or_triangulate(points, triangulated, segments, context.control, cdt));
+        !status.is_ok())
+      return status;
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
     cdt = {};  // out holds its triangles now: its memory is the scoring's and the relaxation's below
