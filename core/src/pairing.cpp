@@ -221,8 +221,13 @@ ScoredSides kept_scores(const TriMesh& mesh, std::span<const std::array<Index, 3
       for (int k = 0; k < 3; ++k) {
         // Both triangles kept: the neighbour across side k is the one before's was.
         if (!kept(before_adjacency.neighbor[t][k])) continue;
+        // e_g NaN: no candidate (a candidate's eq. 6 is in [0, 1]), which ScoredSides marks +inf.
         const QuadFigures& f = figures[static_cast<size_t>(before_adjacency.topology.edge_of(t, k))];
-        if (std::isfinite(f.e_g)) scored[t][k] = f;
+        if (std::isnan(f.e_g)) {
+          scored[t][k] = {std::numeric_limits<double>::infinity(), 0.0};
+        } else if (std::isfinite(f.e_g)) {
+          scored[t][k] = f;
+        }
       }
     }
   });

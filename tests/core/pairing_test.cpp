@@ -457,8 +457,9 @@ SurfaceField field_at_vertices(const TriMesh& mesh) {
 TEST(Pairing, KeptScoresAreThePairsThatKeptTheirTrianglesAndScoreAsAfresh) {
   // A mesh changed in a few places as remesh's seam templates change it: some triangles split in three at their
   // centroid (the new point appended, the triangle's slot taken by one of its three, the others appended).
-  // kept_scores hands score_candidates the figures of every pair of triangles that kept their slot and corners and
-  // no other (none across a side whose neighbour changed), and scoring with them gives what scoring afresh does.
+  // kept_scores hands score_candidates the figures of every pair of triangles that kept their slot and corners (or
+  // its mark of no candidate) and no other (none across a side whose neighbour changed), and scoring with them gives
+  // what scoring afresh does.
   const TriMesh before = testing::perturbed_grid(30, 24, 0.25, 5);
   const TriAdjacency before_adjacency = build_adjacency(before);
   const double weight = 0.5;
@@ -493,19 +494,25 @@ TEST(Pairing, KeptScoresAreThePairsThatKeptTheirTrianglesAndScoreAsAfresh) {
   for (const Candidate& c : fresh) kept_pairs += kept(c.t0) && kept(c.t1);
   ASSERT_GT(kept_pairs, fresh.size() / 2);
   ASSERT_LT(kept_pairs + 100, fresh.size());
+  size_t kept_sides = 0;  // interior sides between two kept triangles: known, candidates or not
+  for (size_t t = 0; t < n; ++t)
+    for (const int32_t m : adjacency.neighbor[t]) kept_sides += m != kNone && kept(t) && kept(static_cast<size_t>(m));
+  ASSERT_GT(kept_sides, 2 * kept_pairs);  // some are no candidate
   for (const int threads : {1, 2}) {
     const ScoredSides known = kept_scores(after, before.triangles, before_adjacency, figures, threads);
     ASSERT_EQ(known.size(), n);
-    size_t sides_known = 0;
+    size_t sides_known = 0, sides_of_candidates = 0;
     for (size_t t = 0; t < n; ++t)
       for (int k = 0; k < 3; ++k) {
         if (std::isnan(known[t][k].e_g)) continue;
         ++sides_known;
+        sides_of_candidates += std::isfinite(known[t][k].e_g);
         const int32_t m = adjacency.neighbor[t][k];
         ASSERT_NE(m, kNone);
         EXPECT_TRUE(kept(t) && kept(static_cast<size_t>(m))) << "triangle " << t << " side " << k;
       }
-    EXPECT_EQ(sides_known, 2 * kept_pairs);  // each pair at both its triangles' sides
+    EXPECT_EQ(sides_known, kept_sides);
+    EXPECT_EQ(sides_of_candidates, 2 * kept_pairs);  // each pair at both its triangles' sides
     std::vector<Candidate> taken;
     std::vector<QuadFigures> taken_figures;
     ASSERT_TRUE(score_candidates(after, adjacency, FieldView(field, after), weight, taken, {}, threads,

@@ -108,8 +108,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
 // weight): `mesh` is `before` (its triangles, in its numbering, with adjacency `before_adjacency`) changed in a few
 // places, with the same vertices and more (a remesh's seam templates' points inserted), and `figures` is what
 // score_candidates gave `before` by edge. A pair of triangles that kept their slot and corners keeps its figures
-// (eq. 8 reads only the pair's two triangles, and the field on them, where the caller keeps it as it was); every
-// other side, and a pair's figures that are not finite, kNotScored. Runs on up to `threads` threads (0: all cores).
+// (eq. 8 reads only the pair's two triangles, and the field on them, where the caller keeps it as it was), or its
+// mark of no candidate (`figures`' e_g NaN: a candidate's eq. 6 is in [0, 1]); every other side kNotScored. Runs on up
+// to `threads` threads (0: all cores).
 ScoredSides kept_scores(const TriMesh& mesh, std::span<const std::array<Index, 3>> before,
                         const TriAdjacency& before_adjacency, std::span<const QuadFigures> figures, int threads = 0);
 
