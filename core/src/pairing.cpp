@@ -64,7 +64,7 @@ std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Poin
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control, int threads, double max_warp_deg,
                       std::span<const Index> input_triangle, std::vector<QuadFigures>* figures,
-                      const ScoredSides* scored) {
+                      const ScoredSides* scored, std::span<const uint8_t> touching) {
   const auto id = [&](int32_t t) { return input_triangle.empty() ? static_cast<Index>(t) : input_triangle[t]; };
   const auto locked = locked_edges(mesh, adjacency);
   const bool has_regions = !mesh.regions.empty();
@@ -152,7 +152,9 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
         int count = 0;
         for (int k = 0; k < 3; ++k) {
           const int32_t nb = adjacency.neighbor[t][k];
-          if (nb != kNone && id(nb) > id(static_cast<int32_t>(t))) sides[count++] = {id(nb), k};
+          if (nb != kNone && id(nb) > id(static_cast<int32_t>(t)) &&
+              (touching.empty() || touching[t] || touching[static_cast<size_t>(nb)]))
+            sides[count++] = {id(nb), k};
         }
         if (count > 1 && sides[1].first < sides[0].first) std::swap(sides[0], sides[1]);
         if (count > 2 && sides[2].first < sides[1].first) {
@@ -203,35 +205,6 @@ bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const 
     detail::release(b);
   }
   return true;
-}
-
-ScoredSides kept_scores(const TriMesh& mesh, std::span<const std::array<Index, 3>> before,
-                        const TriAdjacency& before_adjacency, std::span<const QuadFigures> figures, int threads) {
-  const size_t n = mesh.triangles.size();
-  const auto kept = [&](int32_t t) {
-    const auto slot = static_cast<size_t>(t);
-    return t != kNone && slot < before.size() && slot < n && mesh.triangles[slot] == before[slot];
-  };
-  ScoredSides scored;
-  scored.allocate(n);
-  detail::for_each_block(n, threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t t = begin; t < end; ++t) {
-      scored[t].fill(kNotScored);
-      if (!kept(static_cast<int32_t>(t))) continue;
-      for (int k = 0; k < 3; ++k) {
-        // Both triangles kept: the neighbour across side k is the one before's was.
-        if (!kept(before_adjacency.neighbor[t][k])) continue;
-        // e_g NaN: no candidate (a candidate's eq. 6 is in [0, 1]), which ScoredSides marks +inf.
-        const QuadFigures& f = figures[static_cast<size_t>(before_adjacency.topology.edge_of(t, k))];
-        if (std::isnan(f.e_g)) {
-          scored[t][k] = {std::numeric_limits<double>::infinity(), 0.0};
-        } else if (std::isfinite(f.e_g)) {
-          scored[t][k] = f;
-        }
-      }
-    }
-  });
-  return scored;
 }
 
 namespace {

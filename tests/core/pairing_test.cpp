@@ -366,6 +366,40 @@ TEST(Pairing, TrianglesOfDifferentRegionsOrAcrossTaggedEdgesAreNotPaired) {
   EXPECT_EQ(p.quads.triangle_regions, (std::vector<int32_t>{2, 1}));
 }
 
+TEST(Pairing, ScoringOnlyThePairsTouchingMarkedTrianglesGivesTheFullListsCandidatesOfThosePairs) {
+  // Remesh scores again only around the triangles it changed: `touching` must keep exactly the full list's candidates
+  // with a marked triangle, in its order and with its scores (bit for bit), on any thread count; none with no mark.
+  TriMesh mesh = testing::perturbed_grid(40, 30, 0.25, 3);
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_TRUE(check.status.is_ok());
+  const DirectionField field = testing::uniform_field(0.4);
+  std::vector<Candidate> full;
+  ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, full));
+  std::mt19937 random(11);
+  std::vector<uint8_t> touching(mesh.triangles.size(), 0);
+  for (size_t t = 0; t < touching.size(); ++t) touching[t] = random() % 9 == 0;
+  std::vector<Candidate> expected;
+  for (const Candidate& c : full)
+    if (touching[c.t0] || touching[c.t1]) expected.push_back(c);
+  ASSERT_GT(expected.size(), 100u);
+  ASSERT_LT(expected.size(), full.size() / 2);
+  for (const int threads : {1, 2}) {
+    std::vector<Candidate> some;
+    ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, some, {}, threads,
+                                 std::numeric_limits<double>::infinity(), {}, nullptr, nullptr, touching));
+    ASSERT_EQ(some.size(), expected.size());
+    for (size_t i = 0; i < some.size(); ++i) {
+      EXPECT_EQ(std::bit_cast<uint64_t>(some[i].score), std::bit_cast<uint64_t>(expected[i].score)) << i;
+      EXPECT_EQ(some[i].t0, expected[i].t0) << i;
+      EXPECT_EQ(some[i].t1, expected[i].t1) << i;
+    }
+  }
+  std::vector<Candidate> none;
+  ASSERT_TRUE(score_candidates(mesh, check.adjacency, field, 0.5, none, {}, 2, std::numeric_limits<double>::infinity(),
+                               {}, nullptr, nullptr, std::vector<uint8_t>(mesh.triangles.size(), 0)));
+  EXPECT_TRUE(none.empty());
+}
+
 bool same_bits(double x, double y) { return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y); }
 
 // The side of triangle t across which m lies, or -1.
@@ -376,10 +410,11 @@ int side_toward(const TriAdjacency& adjacency, size_t t, int32_t m) {
 }
 
 TEST(Pairing, QuadsScoredAlreadyAreTakenAsHandedAndOnlyTheOthersAreScored) {
-  // Remesh scores again only around the triangles it changed (kept_scores): score_candidates must take every quad
-  // ScoredSides knows as it is handed (altered here, so that a quad scored again shows), no candidate where it says so,
-  // and score the others as the full list does, bit for bit, in the full list's order, on any thread count; and score
-  // none when it knows them all.
+  // The flips hand scoring the quads they scored (ScoredSides): score_candidates must take every quad it knows as it
+  // is handed (altered here, so that a quad scored again shows), no candidate where it says so, and score the others
+  // as the full list does, bit for bit, in the full list's order, on any thread count; and score none when it knows
+  // them all. (flip_test checks that the flips' figures are the ones scoring computes, which holds as well when they
+  // are scored again.)
   TriMesh mesh = testing::perturbed_grid(40, 30, 0.25, 3);
   const MeshCheck check = validate_and_orient(mesh);
   ASSERT_TRUE(check.status.is_ok());
@@ -443,90 +478,6 @@ TEST(Pairing, QuadsScoredAlreadyAreTakenAsHandedAndOnlyTheOthersAreScored) {
   ASSERT_TRUE(score_candidates(mesh, adjacency, field, weight, none, {}, 2, std::numeric_limits<double>::infinity(), {},
                                nullptr, &all_known));
   EXPECT_TRUE(none.empty());
-}
-
-// A direction per vertex, as remesh reads its placement's (turning across the mesh).
-SurfaceField field_at_vertices(const TriMesh& mesh) {
-  SurfaceField field;
-  field.at = ValuesAt::kVertex;
-  for (const Point3& p : mesh.vertices)
-    field.values.emplace_back(std::cos(0.3 * p.x() + 0.2 * p.y()), std::sin(0.3 * p.x() + 0.2 * p.y()), 0);
-  return field;
-}
-
-TEST(Pairing, KeptScoresAreThePairsThatKeptTheirTrianglesAndScoreAsAfresh) {
-  // A mesh changed in a few places as remesh's seam templates change it: some triangles split in three at their
-  // centroid (the new point appended, the triangle's slot taken by one of its three, the others appended).
-  // kept_scores hands score_candidates the figures of every pair of triangles that kept their slot and corners (or
-  // its mark of no candidate) and no other (none across a side whose neighbour changed), and scoring with them gives
-  // what scoring afresh does.
-  const TriMesh before = testing::perturbed_grid(30, 24, 0.25, 5);
-  const TriAdjacency before_adjacency = build_adjacency(before);
-  const double weight = 0.5;
-  const MeshField before_field = field_at_vertices(before);
-  std::vector<Candidate> before_candidates;
-  std::vector<QuadFigures> figures;
-  ASSERT_TRUE(score_candidates(before, before_adjacency, FieldView(before_field, before), weight, before_candidates, {},
-                               1, std::numeric_limits<double>::infinity(), {}, &figures));
-  TriMesh after = before;
-  std::mt19937 random(5);
-  for (size_t t = 0; t < before.triangles.size(); ++t) {
-    if (random() % 12 != 0) continue;
-    const auto [a, b, c] = before.triangles[t];
-    const Index p = static_cast<Index>(after.vertices.size());
-    after.vertices.push_back((before.vertices[a] + before.vertices[b] + before.vertices[c]) / 3);
-    after.triangles[t] = {a, b, p};
-    after.triangles.push_back({b, c, p});
-    after.triangles.push_back({c, a, p});
-  }
-  const size_t n = after.triangles.size();
-  TriMesh checked = after;
-  ASSERT_TRUE(validate_and_orient(checked).status.is_ok());
-  ASSERT_EQ(checked.triangles, after.triangles);  // oriented as they were
-  const TriAdjacency adjacency = build_adjacency(after);
-  const MeshField field = field_at_vertices(after);  // the same at the vertices both have
-  const auto kept = [&](size_t t) { return t < before.triangles.size() && after.triangles[t] == before.triangles[t]; };
-  std::vector<Candidate> fresh;
-  std::vector<QuadFigures> fresh_figures;
-  ASSERT_TRUE(score_candidates(after, adjacency, FieldView(field, after), weight, fresh, {}, 1,
-                               std::numeric_limits<double>::infinity(), {}, &fresh_figures));
-  size_t kept_pairs = 0;  // candidates of two kept triangles: their figures are known
-  for (const Candidate& c : fresh) kept_pairs += kept(c.t0) && kept(c.t1);
-  ASSERT_GT(kept_pairs, fresh.size() / 2);
-  ASSERT_LT(kept_pairs + 100, fresh.size());
-  size_t kept_sides = 0;  // interior sides between two kept triangles: known, candidates or not
-  for (size_t t = 0; t < n; ++t)
-    for (const int32_t m : adjacency.neighbor[t]) kept_sides += m != kNone && kept(t) && kept(static_cast<size_t>(m));
-  ASSERT_GT(kept_sides, 2 * kept_pairs);  // some are no candidate
-  for (const int threads : {1, 2}) {
-    const ScoredSides known = kept_scores(after, before.triangles, before_adjacency, figures, threads);
-    ASSERT_EQ(known.size(), n);
-    size_t sides_known = 0, sides_of_candidates = 0;
-    for (size_t t = 0; t < n; ++t)
-      for (int k = 0; k < 3; ++k) {
-        if (std::isnan(known[t][k].e_g)) continue;
-        ++sides_known;
-        sides_of_candidates += std::isfinite(known[t][k].e_g);
-        const int32_t m = adjacency.neighbor[t][k];
-        ASSERT_NE(m, kNone);
-        EXPECT_TRUE(kept(t) && kept(static_cast<size_t>(m))) << "triangle " << t << " side " << k;
-      }
-    EXPECT_EQ(sides_known, kept_sides);
-    EXPECT_EQ(sides_of_candidates, 2 * kept_pairs);  // each pair at both its triangles' sides
-    std::vector<Candidate> taken;
-    std::vector<QuadFigures> taken_figures;
-    ASSERT_TRUE(score_candidates(after, adjacency, FieldView(field, after), weight, taken, {}, threads,
-                                 std::numeric_limits<double>::infinity(), {}, &taken_figures, &known));
-    ASSERT_EQ(taken.size(), fresh.size());
-    for (size_t i = 0; i < fresh.size(); ++i)
-      ASSERT_TRUE(same_bits(taken[i].score, fresh[i].score) && taken[i].t0 == fresh[i].t0 && taken[i].t1 == fresh[i].t1)
-          << "candidate " << i;
-    ASSERT_EQ(taken_figures.size(), fresh_figures.size());
-    for (size_t e = 0; e < fresh_figures.size(); ++e)
-      ASSERT_TRUE(same_bits(taken_figures[e].e_g, fresh_figures[e].e_g) &&
-                  same_bits(taken_figures[e].e_d, fresh_figures[e].e_d))
-          << "edge " << e;
-  }
 }
 
 }  // namespace

@@ -62,11 +62,10 @@ std::optional<QuadScore> quad_score(const std::array<Point3, 4>& q, const FieldV
 std::optional<QuadScore> planar_quad_score(const Quad& q, const QuadSidesOf<Point2>& sides, double e_g,
                                            const FieldView& field, double weight, int32_t t0, int32_t t1);
 
-// Quads scored before score_candidates, for it to take instead of scoring them again (the flips' first scores,
-// flip.cpp; the pairs a remesh's seam templates left as they were, kept_scores): at [t][k], the figures of the quad
-// across side k of triangle t, where t is the pair's triangle first in the input's numbering, with the bits
-// score_candidates' planar path gives that pair on the mesh and field it is handed with; e_g +inf where that quad is
-// no candidate, kNotScored where it is not known.
+// Quads scored before score_candidates (the flips' first scores, flip.cpp), for it to take instead of scoring them
+// again: at [t][k], the figures of the quad across side k of triangle t, where t is the pair's triangle first in the
+// input's numbering, with the bits score_candidates' planar path gives that pair (the field read by point, so that a
+// flip does not change what it reads); e_g +inf where that quad is no candidate, kNotScored where it is not known.
 // Allocated unfilled (its maker writes every entry, side by side on its threads: a million triangles' 48 MB).
 struct ScoredSides {
   std::unique_ptr<std::array<QuadFigures, 3>[]> sides;
@@ -98,21 +97,13 @@ inline constexpr QuadFigures kNotScored = {std::numeric_limits<double>::quiet_Na
 // has it). Read only through quad_figures.
 // `scored` (null: none; planar meshes only): quads scored already (ScoredSides, of this mesh with these ids and
 // weight), taken as they are; the rest are scored here. The same candidates and figures either way.
+// `touching` (empty: every pair) keeps only the pairs with a triangle t whose touching[t] is nonzero: the full list's
+// candidates of those pairs, in its order (what a triangulation changed in a few places needs scored again).
 bool score_candidates(const TriMesh& mesh, const TriAdjacency& adjacency, const FieldView& field, double weight,
                       std::vector<Candidate>& out, const RunControl& control = {}, int threads = 0,
                       double max_warp_deg = std::numeric_limits<double>::infinity(),
                       std::span<const Index> input_triangle = {}, std::vector<QuadFigures>* figures = nullptr,
-                      const ScoredSides* scored = nullptr);
-
-// The quads of planar `mesh` that scoring `before` scored already, for score_candidates on `mesh` (no ids, the same
-// weight): `mesh` is `before` (its triangles, in its numbering, with adjacency `before_adjacency`) changed in a few
-// places, with the same vertices and more (a remesh's seam templates' points inserted), and `figures` is what
-// score_candidates gave `before` by edge. A pair of triangles that kept their slot and corners keeps its figures
-// (eq. 8 reads only the pair's two triangles, and the field on them, where the caller keeps it as it was), or its
-// mark of no candidate (`figures`' e_g NaN: a candidate's eq. 6 is in [0, 1]); every other side kNotScored. Runs on up
-// to `threads` threads (0: all cores).
-ScoredSides kept_scores(const TriMesh& mesh, std::span<const std::array<Index, 3>> before,
-                        const TriAdjacency& before_adjacency, std::span<const QuadFigures> figures, int threads = 0);
+                      const ScoredSides* scored = nullptr, std::span<const uint8_t> touching = {});
 
 // A surface's scores are multiples of this (2^-40): scores that differ only by rounding (a rigidly moved copy of
 // a mesh) stay equal, and their order is (t0, t1) as for equal planar scores.

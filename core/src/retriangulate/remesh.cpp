@@ -24,7 +24,6 @@
 #include "quadify/retriangulate.hpp"
 #include "quadify/surface.hpp"
 #include "quadify/validation.hpp"
-#include "release.hpp"
 #include "retriangulate/cdt.hpp"
 #include "retriangulate/point_placement.hpp"
 #include "retriangulate/predicates.hpp"
@@ -161,11 +160,10 @@ Status outline_fault(const TriMesh& mesh, const EdgeTopology& topology, const st
 }
 
 // Eq. 8's candidates (at context.weight) of the remeshed triangles `mesh` in score_candidates' order, the field read at
-// each of its vertices where the placement put it; `figures` and `scored` as score_candidates takes them.
+// each of its vertices where the placement put it; only the pairs with a triangle `touching` marks, if given.
 std::vector<Candidate> scored_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
                                          const detail::PointPlacement& placement, const RetriangulationContext& context,
-                                         std::vector<QuadFigures>* figures = nullptr,
-                                         const ScoredSides* scored = nullptr) {
+                                         std::span<const uint8_t> touching = {}) {
   SurfaceField sampled;
   sampled.at = ValuesAt::kVertex;
   sampled.values.resize(mesh.vertices.size());
@@ -177,13 +175,32 @@ std::vector<Candidate> scored_candidates(const TriMesh& mesh, const TriAdjacency
   const FieldView view(field, mesh, context.threads);
   std::vector<Candidate> candidates;
   score_candidates(mesh, adjacency, view, context.weight, candidates, RunControl{}, context.threads,
-                   std::numeric_limits<double>::infinity(), {}, figures, scored);
+                   std::numeric_limits<double>::infinity(), {}, nullptr, nullptr, touching);
   return candidates;
 }
 
 std::vector<Candidate> sorted(std::vector<Candidate> candidates, const RetriangulationContext& context) {
   sort_candidates(candidates, context.threads);
   return candidates;
+}
+
+// The candidates of `mesh`, the remeshed triangles `before` changed in a few places (the seam templates' points
+// inserted), from `scored`, those of `before`: its pairs of triangles that kept their slot and corners, and the pairs
+// with a triangle that did not scored anew; the same list, in the same order, as scoring `mesh` afresh gives (the
+// kept triangles keep their numbers and so their order, the field at their corners is the same, and eq. 8 reads only
+// the two triangles).
+std::vector<Candidate> rescored_candidates(const TriMesh& mesh, const TriAdjacency& adjacency,
+                                           std::span<const std::array<Index, 3>> before, std::vector<Candidate> scored,
+                                           const detail::PointPlacement& placement,
+                                           const RetriangulationContext& context) {
+  std::vector<uint8_t> changed(mesh.triangles.size(), 1);
+  for (size_t t = 0; t < std::min(before.size(), changed.size()); ++t) changed[t] = mesh.triangles[t] != before[t];
+  std::erase_if(scored, [&](const Candidate& c) { return changed[c.t0] || changed[c.t1]; });
+  const std::vector<Candidate> fresh = scored_candidates(mesh, adjacency, placement, context, changed);
+  std::vector<Candidate> merged(scored.size() + fresh.size());
+  std::merge(scored.begin(), scored.end(), fresh.begin(), fresh.end(), merged.begin(),
+             [](const Candidate& a, const Candidate& b) { return std::pair(a.t0, a.t1) < std::pair(b.t0, b.t1); });
+  return merged;
 }
 
 // The side of triangle `t` across which `neighbour` lies (adjacency.neighbor's numbering), or -1.
@@ -440,17 +457,13 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
           {static_cast<Index>(kept_index[tagged.v0]), static_cast<Index>(kept_index[tagged.v1]), tagged.tag});
   };
   assemble_out();
-  // Greedy's pairing of it, for the seam templates; its candidates kept for relax_new_points, and their figures for
-  // scoring the triangles again after the templates.
+  // Greedy's pairing of it, for the seam templates; its candidates kept for relax_new_points.
   TriAdjacency out_adjacency = build_adjacency(out, context.threads);
-  std::vector<QuadFigures> figures;  // by edge of out_adjacency
-  std::vector<Candidate> candidates =
-      scored_candidates(out, out_adjacency, placement, context, context.relax_on_quads ? &figures : nullptr);
+  std::vector<Candidate> candidates = scored_candidates(out, out_adjacency, placement, context);
   const std::vector<int32_t> mate = pair_greedy(out.triangles.size(), sorted(candidates, context)).mate;
   const size_t triangulated = points.size();
   if (place_seam_templates(out, out_adjacency, mate, placement) > 0) {
-    std::vector<std::array<Index, 3>> before = std::move(out.triangles);
-    detail::release(candidates);  // scored again below
+    const std::vector<std::array<Index, 3>> before = std::move(out.triangles);
     // The templates' few points inserted into the triangulation (where one cannot be, a bug, all are triangulated
     // again: `points` are then kept + placement.points(), what triangulate() reads).
     points.insert(points.end(), placement.points().begin() + static_cast<std::ptrdiff_t>(triangulated - kept.size()),
@@ -461,17 +474,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
       return status;
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
-    cdt = {};  // out holds its triangles now: its memory is the scoring's and the relaxation's below
-    if (context.relax_on_quads) {
-      // The pairs of triangles the templates left as they were keep their figures; the rest are scored anew: the
-      // candidates scoring `out` afresh gives (the field at the kept triangles' corners is as it was).
-      const ScoredSides known = kept_scores(out, before, out_adjacency, figures, context.threads);
-      detail::release(figures);
-      detail::release(before);
-      out_adjacency = {};  // before's, freed before out's is built
-      out_adjacency = build_adjacency(out, context.threads);
-      candidates = scored_candidates(out, out_adjacency, placement, context, nullptr, &known);
-    }
+    cdt = {};            // out holds its triangles now: its memory is the scoring's and the relaxation's below
+    out_adjacency = {};  // the seam pass's, freed before out's is built
+    out_adjacency = build_adjacency(out, context.threads);
+    if (context.relax_on_quads)
+      candidates = rescored_candidates(out, out_adjacency, before, std::move(candidates), placement, context);
   }
   // The input's fault, if any, before the relaxation (which makes no triangle near collinear, and moves none of its
   // corners where one is).
