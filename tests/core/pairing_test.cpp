@@ -400,5 +400,85 @@ TEST(Pairing, ScoringOnlyThePairsTouchingMarkedTrianglesGivesTheFullListsCandida
   EXPECT_TRUE(none.empty());
 }
 
+bool same_bits(double x, double y) { return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y); }
+
+// The side of triangle t across which m lies, or -1.
+int side_toward(const TriAdjacency& adjacency, size_t t, int32_t m) {
+  for (int k = 0; k < 3; ++k)
+    if (adjacency.neighbor[t][k] == m) return k;
+  return -1;
+}
+
+TEST(Pairing, QuadsScoredAlreadyAreTakenAsHandedAndOnlyTheOthersAreScored) {
+  // The flips hand scoring the quads they scored (ScoredSides): score_candidates must take every quad it knows as it
+  // is handed (altered here, so that a quad scored again shows), no candidate where it says so, and score the others
+  // as the full list does, bit for bit, in the full list's order, on any thread count; and score none when it knows
+  // them all. (flip_test checks that the flips' figures are the ones scoring computes, which holds as well when they
+  // are scored again.)
+  TriMesh mesh = testing::perturbed_grid(40, 30, 0.25, 3);
+  const MeshCheck check = validate_and_orient(mesh);
+  ASSERT_TRUE(check.status.is_ok());
+  const TriAdjacency& adjacency = check.adjacency;
+  const DirectionField field = testing::uniform_field(0.4);
+  const double weight = 0.5;
+  std::vector<Candidate> full;
+  std::vector<QuadFigures> full_figures;
+  ASSERT_TRUE(score_candidates(mesh, adjacency, field, weight, full, {}, 1, std::numeric_limits<double>::infinity(), {},
+                               &full_figures));
+  const size_t n = mesh.triangles.size();
+  std::mt19937 random(11);
+  std::vector<uint8_t> marked(n, 0);  // not known: its pairs scored
+  for (size_t t = 0; t < n; ++t) marked[t] = random() % 9 == 0;
+  const QuadFigures kNoCandidate = {std::numeric_limits<double>::infinity(), 0.0};
+  ScoredSides handed;
+  handed.allocate(n);
+  for (size_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t m = adjacency.neighbor[t][k];
+      handed[t][k] = kNotScored;
+      if (m == kNone || marked[t] || marked[static_cast<size_t>(m)]) continue;
+      const QuadFigures& f = full_figures[static_cast<size_t>(adjacency.topology.edge_of(t, k))];
+      if (std::isnan(f.e_g) || random() % 10 == 0) {
+        handed[t][k] = kNoCandidate;
+      } else {
+        handed[t][k] = {f.e_g * 0.5, f.e_d * 0.25};
+      }
+    }
+  }
+  std::vector<Candidate> expected;
+  size_t scored_here = 0, taken = 0;
+  for (const Candidate& c : full) {
+    if (marked[c.t0] || marked[c.t1]) {
+      expected.push_back(c), ++scored_here;
+      continue;
+    }
+    const QuadFigures& h = handed[c.t0][side_toward(adjacency, c.t0, static_cast<int32_t>(c.t1))];
+    if (std::isinf(h.e_g)) continue;
+    expected.push_back({(1 - weight) * h.e_g + weight * h.e_d, c.t0, c.t1}), ++taken;
+  }
+  ASSERT_GT(scored_here, 100u);
+  ASSERT_GT(taken, full.size() / 2);
+  ASSERT_LT(expected.size(), full.size());  // some handed as no candidate
+  for (const int threads : {1, 2}) {
+    std::vector<Candidate> some;
+    std::vector<QuadFigures> some_figures;
+    ASSERT_TRUE(score_candidates(mesh, adjacency, field, weight, some, {}, threads,
+                                 std::numeric_limits<double>::infinity(), {}, &some_figures, &handed));
+    ASSERT_EQ(some.size(), expected.size()) << threads << " threads";
+    for (size_t i = 0; i < some.size(); ++i) {
+      EXPECT_TRUE(same_bits(some[i].score, expected[i].score)) << i;
+      EXPECT_EQ(some[i].t0, expected[i].t0) << i;
+      EXPECT_EQ(some[i].t1, expected[i].t1) << i;
+    }
+  }
+  ScoredSides all_known;  // every pair no candidate
+  all_known.allocate(n);
+  for (size_t t = 0; t < n; ++t) all_known[t].fill(kNoCandidate);
+  std::vector<Candidate> none;
+  ASSERT_TRUE(score_candidates(mesh, adjacency, field, weight, none, {}, 2, std::numeric_limits<double>::infinity(), {},
+                               nullptr, &all_known));
+  EXPECT_TRUE(none.empty());
+}
+
 }  // namespace
 }  // namespace quadify
