@@ -183,15 +183,9 @@ TEST(Remesh, TrianglesAreCounterClockwiseAndCoverEachRegionsArea) {
   }
 }
 
-// A field at 0° on a grid of unit squares: the boundary vertices step one unit along the axes, so the new points are
-// exactly the grid's interior vertices.
-TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
-  const int n = 12;
-  const TriMesh mesh = structured_grid(n, n);
-  const DirectionField field = uniform_field(0);
-  const Remeshed r = remesh(mesh, field);
-  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
-  const size_t kept = 4 * n;
+// Whether the new points of r (those after `kept`) are exactly the interior nodes of the n × n grid of unit squares,
+// each once, triangulated as two right triangles a square.
+void expect_unit_lattice(const Remeshed& r, int n, size_t kept) {
   ASSERT_EQ(r.out.vertices.size(), kept + (n - 1) * (n - 1));
   std::set<std::pair<int, int>> nodes;
   for (size_t v = kept; v < r.out.vertices.size(); ++v) {
@@ -204,8 +198,48 @@ TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
     nodes.insert({static_cast<int>(i), static_cast<int>(j)});
   }
   EXPECT_EQ(nodes.size(), static_cast<size_t>((n - 1) * (n - 1)));
-  // Two right triangles per unit square.
   EXPECT_EQ(r.out.triangles.size(), static_cast<size_t>(2 * n * n));
+}
+
+// A field at 0° on a grid of unit squares: the boundary vertices step one unit along the axes, so the new points are
+// exactly the grid's interior vertices.
+TEST(Remesh, UniformFieldAtZeroOnASquareGivesTheSquareLattice) {
+  const int n = 12;
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(structured_grid(n, n), field);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  expect_unit_lattice(r, n, 4 * n);
+}
+
+// A grid of unit squares each cut into four triangles at its centre: the legs of every triangle are √½ long
+// (vertex_target_lengths gives √½ at every vertex, checked), the boundary's spacing is 1. The length is uniform and
+// the field follows the sides, so the lattice takes the boundary's spacing: the unit grid again, where a lattice
+// stepped by the legs would fall out of step with the boundary. Under a field that follows no side, the legs' length
+// stays.
+TEST(Remesh, ANearUniformLengthIsTheSpacingOfTheBoundaryTheFieldFollows) {
+  const int n = 12;
+  TriMesh mesh;
+  auto corner = [&](int i, int j) { return static_cast<Index>(j * (n + 1) + i); };
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) mesh.vertices.emplace_back(i, j, 0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const Index c = static_cast<Index>(mesh.vertices.size());
+      mesh.vertices.emplace_back(i + 0.5, j + 0.5, 0);
+      const Index a = corner(i, j), b = corner(i + 1, j), d = corner(i + 1, j + 1), e = corner(i, j + 1);
+      for (const auto& [from, to] : {std::pair{a, b}, {b, d}, {d, e}, {e, a}}) mesh.triangles.push_back({from, to, c});
+    }
+  }
+  for (double h : detail::vertex_target_lengths(mesh)) ASSERT_NEAR(h, std::sqrt(0.5), 1e-12);
+  const DirectionField field = uniform_field(0);
+  const Remeshed r = remesh(mesh, field);
+  ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+  expect_unit_lattice(r, n, 4 * n);
+  // A field at 30° follows no side: the lattice keeps the legs' length, about twice as many points as the unit grid's.
+  const DirectionField turned = uniform_field(30);
+  const Remeshed across = remesh(mesh, turned);
+  ASSERT_TRUE(across.status.is_ok()) << across.status.message();
+  EXPECT_GT(across.out.vertices.size() - 4 * n, 1.6 * (n - 1) * (n - 1));
 }
 
 // The boundary strip (issue 13): where the field follows the domain's sides, the lattice grown from the boundary fills

@@ -27,6 +27,24 @@ constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (i
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 
+constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' target lengths
+
+// Whether the target length changes across the domain: the 90th percentile of h above kLevel times its 10th.
+bool graded(std::vector<double> h) {
+  if (h.size() < 2) return false;
+  auto nth = [&](size_t i) {
+    std::nth_element(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(i), h.end());
+    return h[i];
+  };
+  const double low = nth(h.size() / 10), high = nth(h.size() * 9 / 10);
+  return high > kLevel * low;
+}
+
+double median(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2), x.end());
+  return x[x.size() / 2];
+}
+
 // x rounded to the nearest whole number (halves up), clamped to [−1, 1]: clamp(floor(x + 0.5), −1, 1) for finite x,
 // without floor's rounding (below 0, −1; from 1 on, 1).
 inline double lattice_step(double x) {
@@ -95,7 +113,13 @@ class PointPlacement::Impl {
       }
       for (size_t v = 0; v < sum.size(); ++v) h_at_vertex_[v] = sum[v] / count[v];
     }
-    h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
+    kept_edges_ = vertex_rows(input.mesh.vertices.size(), [&](auto&& emit) {
+      for (const auto& s : input.segments) emit(s[0], s[1]), emit(s[1], s[0]);
+    });
+    if (graded(h_at_vertex_))
+      h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
+    else
+      take_the_seeds_spacing();
   }
 
   // The walks of the placement read the input's triangles and vertices from a copy in spatial order (triangle_order,
@@ -137,6 +161,48 @@ class PointPlacement::Impl {
     return placed;
   }
 
+  // Whether the kept edges from p to `others` (at least one) all run along the field's cross at p (u, one arm of
+  // it, unit), within kAlignedDegrees: p seeds a front.
+  bool runs_along(const Point2& p, const Point2& u, std::span<const uint32_t> others) const {
+    const double aligned = std::cos(kAlignedDegrees * std::numbers::pi / 180);
+    const Point2 v = turn_left(u);
+    for (Index other : others) {
+      const Point2 d = (xy(in_.mesh.vertices[other]) - p).normalized();
+      if (std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) < aligned) return false;
+    }
+    return !others.empty();
+  }
+
+  // A near-uniform target length made the seeds' spacing, where at least half the kept vertices on kept edges are
+  // seeds (the field runs along most of the boundary): each seed's length the mean of its kept edges', every other
+  // vertex's but the kept ones' the median of the seeds'. The legs of the input's triangles (vertex_target_lengths)
+  // run shorter than the spacing of its boundary, by about 3 % on gmsh's frontal meshes and 11 % on its Delaunay
+  // ones, and a front stepped from the boundary with them falls out of step with it (docs/QUALITY.md).
+  void take_the_seeds_spacing() {
+    const auto& V = in_.mesh.vertices;
+    std::vector<std::pair<Index, double>> seeds;
+    size_t on_edges = 0;
+    for (Index k : in_.kept) {
+      const auto others = kept_edges_.row(k);
+      if (others.empty() || vertex_triangle_[k] == kNone) continue;
+      ++on_edges;
+      const Point2 p = xy(V[k]), u = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[k]), V[k]));
+      if (!(u.norm() > 0) || !runs_along(p, u.normalized(), others)) continue;
+      double sum = 0;
+      for (Index other : others) sum += (xy(V[other]) - p).norm();
+      seeds.emplace_back(k, sum / static_cast<double>(others.size()));
+    }
+    if (seeds.empty() || 2 * seeds.size() < on_edges) return;
+    std::vector<double> lengths;
+    for (const auto& seed : seeds) lengths.push_back(seed.second);
+    const double spacing = median(std::move(lengths));
+    std::vector<uint8_t> is_kept(V.size(), 0);
+    for (Index k : in_.kept) is_kept[k] = 1;
+    for (size_t v = 0; v < V.size(); ++v)
+      if (!is_kept[v]) h_at_vertex_[v] = spacing;
+    for (const auto& [k, length] : seeds) h_at_vertex_[k] = length;
+  }
+
   bool place_all() {
     std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
     for (Index k : in_.kept) {
@@ -147,22 +213,8 @@ class PointPlacement::Impl {
       add_point(p, site);
     }
     // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
-    std::vector<std::vector<Index>> incident(in_.mesh.vertices.size());
-    for (const auto& s : in_.segments) {
-      incident[s[0]].push_back(s[1]);
-      incident[s[1]].push_back(s[0]);
-    }
-    const double aligned = std::cos(kAlignedDegrees * std::numbers::pi / 180);
-    for (size_t k = 0; k < in_.kept.size(); ++k) {
-      const Point2 p = points_[k];
-      const Point2 u = sites_[k].u, v = turn_left(u);
-      bool along = !incident[in_.kept[k]].empty();
-      for (Index other : incident[in_.kept[k]]) {
-        const Point2 d = (xy(in_.mesh.vertices[other]) - p).normalized();
-        along = along && std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= aligned;
-      }
-      if (along) front_.push_back(static_cast<uint32_t>(k));
-    }
+    for (size_t k = 0; k < in_.kept.size(); ++k)
+      if (runs_along(points_[k], sites_[k].u, kept_edges_.row(in_.kept[k]))) front_.push_back(static_cast<uint32_t>(k));
     if (!advance()) return false;
     // Every input vertex no front reached (another part of the domain, a gap between fronts) seeds a front.
     for (size_t i = 0; i < in_.mesh.vertices.size(); ++i) {
@@ -460,6 +512,7 @@ class PointPlacement::Impl {
   std::vector<double> h_at_vertex_;
   std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
   std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
+  VertexRows kept_edges_;                     // the other ends of the kept edges at each input vertex
   std::vector<int32_t> vertex_triangle_;      // a triangle of each input vertex (a slot while placing)
   double z_;
   CellGrid grid_;
@@ -472,15 +525,7 @@ class PointPlacement::Impl {
 };
 
 std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<const Index> kept) {
-  constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' lengths
-  if (h.size() < 2) return h;
-  auto nth = [](std::vector<double>& x, size_t i) {
-    std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(i), x.end());
-    return x[i];
-  };
-  std::vector<double> sorted(h);
-  const double low = nth(sorted, h.size() / 10), high = nth(sorted, h.size() * 9 / 10);
-  if (!(high > kLevel * low)) return h;
+  if (!graded(h)) return h;
   std::vector<uint8_t> is_kept(h.size(), 0);
   std::vector<double> of_kept;
   for (Index k : kept) {
@@ -488,7 +533,7 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
     of_kept.push_back(h[k]);
   }
   if (of_kept.empty()) of_kept = h;
-  const double reference = nth(of_kept, of_kept.size() / 2);
+  const double reference = median(std::move(of_kept));
   if (!(reference > 0)) return h;
   const double log_level = std::log(kLevel);
   for (size_t v = 0; v < h.size(); ++v)

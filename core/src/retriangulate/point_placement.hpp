@@ -49,8 +49,10 @@ class PointPlacement {
   explicit PointPlacement(const PlacementInput& input);  // the input must outlive it
   ~PointPlacement();
 
-  // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times,
-  // quantized (quantized_target_lengths) and interpolated on the input's triangles. Seeds: the kept vertices whose kept
+  // Places the points: the target length is vertex_target_lengths averaged with the neighbours' a few times; where it
+  // changes across the domain, quantized (quantized_target_lengths); where it does not and at least half the kept
+  // vertices on kept edges are seeds, the seeds' spacing (each seed's the mean length of its kept edges, every vertex's
+  // but the kept ones' the seeds' median); interpolated on the input's triangles. Seeds: the kept vertices whose kept
   // edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
   // still be accepted, that vertex (a part of the domain or a gap no front reached). False: cancelled.
   bool place();
