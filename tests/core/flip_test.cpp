@@ -23,6 +23,7 @@ namespace quadify {
 namespace {
 
 using testing::area;
+using testing::circular_field;
 using testing::irregular_meshes;
 using testing::perturbed_grid;
 using testing::structured_grid;
@@ -257,19 +258,6 @@ TEST(FlipTowardField, NoSingleFlipOfTheResultLowersTheSum) {
     }
     EXPECT_GT(checked, 0u) << name;
   }
-}
-
-// A field turning about a centre: the direction at p is perpendicular to p − centre (a 16 × 16 grid over [0, 40]²).
-DirectionField circular_field(const Point2& centre) {
-  DirectionGrid grid;
-  grid.spec = {Point2(0, 0), Point2(40.0 / 15, 40.0 / 15), 16, 16};
-  for (int j = 0; j < 16; ++j)
-    for (int i = 0; i < 16; ++i) {
-      const Point2 p = grid.spec.origin + Point2(i * grid.spec.spacing.x(), j * grid.spec.spacing.y());
-      const Point2 r = p - centre;
-      grid.directions.push_back(r.norm() > 0 ? Point2(-r.y(), r.x()) : Point2(1, 0));
-    }
-  return DirectionField::from_grid(grid, Averaging::kCross);
 }
 
 // Two ways to the same flips: on meshes with constraints and a perturbed grid, uniform 0° and 30° and circular fields

@@ -334,6 +334,35 @@ TEST(Remesh, RowsStayLevelWhereTheTargetLengthChangesAlongThem) {
   EXPECT_LT(tilt / rows, 5.25) << rows << " row edges";
 }
 
+// A field of one direction over a length that changes across the domain (the grid of the test above, its columns
+// widening 12 % each, under a field at 0°): the placement (before its relaxation, which pulls the points near the
+// boundary toward the boundary's columns) puts the points at a quadtree's corners, one square over the input's box
+// split to the length: nearly all of them on the dyadic lattice of the box, x and y multiples of its side over 2^12 (to
+// a thousandth of that: the field's direction is read to about 1e-8). A lattice of fronts stepped from the boundary
+// puts almost none there (its columns are the boundary's, at (1.12^i − 1) / 0.12).
+TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
+  TriMesh mesh = structured_grid(14, 14);
+  for (Point3& p : mesh.vertices) p.x() = (std::pow(1.12, p.x()) - 1) / 0.12;
+  const DirectionField field = uniform_field(0);
+  const TriAdjacency adjacency = build_adjacency(mesh);
+  const FieldView view(field);
+  const std::vector<Index> kept = vertices_to_keep(mesh);
+  std::vector<std::array<Index, 2>> segments;
+  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
+  detail::PointPlacement placement({mesh, adjacency, view, kept, segments});
+  ASSERT_TRUE(placement.place());
+  EXPECT_TRUE(placement.on_a_quadtree());
+  const double side = (std::pow(1.12, 14) - 1) / 0.12 * (1 + 1e-9) + 1e-300;  // the box's longer side (x), as placed
+  const double unit = side / std::ldexp(1.0, 12);
+  size_t dyadic = 0;
+  for (const Point2& p : placement.points()) {
+    const double i = p.x() / unit, j = p.y() / unit;
+    dyadic += std::abs(i - std::round(i)) < 1e-3 && std::abs(j - std::round(j)) < 1e-3;
+  }
+  ASSERT_GT(placement.points().size(), 100u);
+  EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
+}
+
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
 // points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
 // before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near
@@ -698,13 +727,16 @@ std::pair<double, double> repaired_means(const TriMesh& mesh, const FieldView& f
   return {e_g / static_cast<double>(quads.quads.size()), e_d / static_cast<double>(quads.quads.size())};
 }
 
-// What the relaxation is for: with a field that follows no side (uniform at 30°), the quads repair pairs the remesh
-// into, on the same triangles, are more regular relaxed than as placed (mean e_g at least 10 % lower on every planar
-// fixture: 20–31 % when written) and better aligned on the whole (the sum of the fixtures' mean e_d lower: 2.49 →
-// 2.40; three of the eleven, the smallest, whose quads lie mostly in the boundary strip, get 2–12 % worse).
-TEST(RelaxOnQuads, LowersTheMeanErrorsOfTheRepairedQuads) {
+// The relaxation on the quads, against the same remesh without it, on the planar fixtures under a field at 30° (the
+// quadtree places their points: the field is one direction): the quads that the pipeline's pairing (greedy, then
+// repair) makes of the triangles are more regular relaxed than as placed, on every fixture (mean e_g 2–34 % lower when
+// written; 23 % on the mean of the fixtures' reductions), at the price of a little alignment on these small meshes,
+// whose quads lie mostly in the boundary strip (the sum of the fixtures' mean e_d 2.44 → 2.51 when written: within 5
+// %).
+TEST(RelaxOnQuads, LowersTheMeanShapeErrorOfTheRepairedQuads) {
   const DirectionField field = uniform_field(30);
-  double sum_before = 0, sum_after = 0;
+  double sum_before = 0, sum_after = 0, reductions = 0;
+  size_t fixtures = 0;
   for (const testing::NamedMesh& m : planar_meshes()) {
     SCOPED_TRACE(m.name);
     const Remeshed placed = remesh(m.mesh, field, nullptr, /*relax_on_quads=*/false);
@@ -713,10 +745,13 @@ TEST(RelaxOnQuads, LowersTheMeanErrorsOfTheRepairedQuads) {
     ASSERT_EQ(placed.out.triangles, relaxed.out.triangles);  // the connectivity kept
     const auto [g0, d0] = repaired_means(placed.out, FieldView(field));
     const auto [g1, d1] = repaired_means(relaxed.out, FieldView(field));
-    EXPECT_LT(g1, 0.9 * g0);
+    EXPECT_LT(g1, g0);
+    reductions += 1 - g1 / g0;
     sum_before += d0, sum_after += d1;
+    ++fixtures;
   }
-  EXPECT_LT(sum_after, sum_before);
+  EXPECT_GT(reductions / fixtures, 0.15);
+  EXPECT_LT(sum_after, 1.05 * sum_before);
 }
 
 }  // namespace

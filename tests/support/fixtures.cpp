@@ -104,6 +104,18 @@ DirectionField uniform_field(double degrees, Averaging averaging) {
   return DirectionField::from_grid(uniform_grid(degrees), averaging);
 }
 
+DirectionField circular_field(const Point2& centre) {
+  DirectionGrid grid;
+  grid.spec = {Point2(0, 0), Point2(40.0 / 15, 40.0 / 15), 16, 16};
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) {
+      const Point2 p = grid.spec.origin + Point2(i * grid.spec.spacing.x(), j * grid.spec.spacing.y());
+      const Point2 r = p - centre;
+      grid.directions.push_back(r.norm() > 0 ? Point2(-r.y(), r.x()) : Point2(1, 0));
+    }
+  return DirectionField::from_grid(grid, Averaging::kCross);
+}
+
 double area(const TriMesh& mesh) {
   double sum = 0;
   for (const auto& t : mesh.triangles)

@@ -1,14 +1,19 @@
 #include "retriangulate/point_placement.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
+#include <numeric>
+#include <optional>
 
 #include "parallel.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
+#include "radix_sort.hpp"
 #include "spatial_order.hpp"
 #include "vertex_rows.hpp"
 
@@ -26,6 +31,9 @@ constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than th
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
+constexpr double kUniformDegrees = 0.5;       // a field that turns less than this across the domain is one direction
+constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
+constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
 constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' target lengths
 
@@ -91,6 +99,173 @@ struct Site {
   int32_t triangle = kNone;  // the input triangle it lies in: where the walk to a point stepped from it starts
 };
 
+// Interleaves the low 32 bits of x and y (x in the even bits): the Z-order of grid nodes, near in space near in order.
+inline uint64_t morton(uint64_t x, uint64_t y) {
+  auto spread = [](uint64_t w) {
+    w &= 0xffffffffULL;
+    w = (w | (w << 16)) & 0x0000ffff0000ffffULL;
+    w = (w | (w << 8)) & 0x00ff00ff00ff00ffULL;
+    w = (w | (w << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+    w = (w | (w << 2)) & 0x3333333333333333ULL;
+    return (w | (w << 1)) & 0x5555555555555555ULL;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+// A deterministic offset of at most kNudge·size along each axis, drawn from `key` (splitmix64): a lattice's points
+// moved so are no four on a circle, and the triangulation's incircle tests are decided by their floating-point filter.
+// On the lattice itself nearly every test is a tie, decided in exact arithmetic (graded_square_delaunay 100k: about
+// 100,000 such tests, none after the nudge).
+inline Point2 nudge(uint64_t key, double size) {
+  uint64_t z = key + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  const Point2 unit(static_cast<double>(z & 0xffffffffULL) * 0x1p-32 - 0.5,
+                    static_cast<double>(z >> 32) * 0x1p-32 - 0.5);
+  return (2 * kNudge * size) * unit;
+}
+
+// A quadtree over a box of nx × ny root cells of size ca × cb (frame coordinates from `origin`), its leaves split where
+// points ask for smaller ones, then 2:1 balanced across sides; its leaves' corners (and the hanging ones) are the
+// points of a square lattice that halves its spacing level by level. Each leaf carries a tag (the caller's: a triangle
+// near it), which a split hands to the four children.
+class QuadTree {
+ public:
+  static constexpr int kMaxLevel = 24;
+
+  QuadTree(const Point2& origin, double ca, double cb, uint32_t nx, uint32_t ny, size_t expected_leaves)
+      : origin_(origin), nx_(nx), ny_(ny), levels_(1) {
+    nodes_.reserve(nx * ny + 2 * expected_leaves);
+    for (int level = 0; level <= kMaxLevel; ++level) size_[level] = {std::ldexp(ca, -level), std::ldexp(cb, -level)};
+    for (uint32_t j = 0; j < ny; ++j)
+      for (uint32_t i = 0; i < nx; ++i) add({-1, -1, 0, i, j, kNone});
+  }
+
+  // Splits the leaf at p (inside the box) until its longer side is at most `longest`; tags it with `tag`. Looked for
+  // from the leaf the last call split to (points in Z-order find it near).
+  void refine(const Point2& p, double longest, int32_t tag) {
+    int32_t n = descend(climb(last_, p), p, [&](const Node& node) {
+      return std::max(size_[node.level][0], size_[node.level][1]) > longest;
+    });
+    nodes_[n].tag = tag;
+    last_ = n;
+  }
+
+  // No leaf beside a side of another more than one level coarser. Equivalently, beside every node that has children,
+  // on each side, a node of its level: the deepest first (a split makes nodes with children one level up).
+  void balance() {
+    for (int level = static_cast<int>(levels_.size()) - 2; level >= 1; --level) {
+      for (size_t k = 0; k < levels_[level].size(); ++k) {
+        const int32_t n = levels_[level][k];
+        if (nodes_[n].child < 0) continue;
+        const auto& size = size_[level];
+        const Point2 centre = middle(nodes_[n]);
+        for (const Point2& step : {Point2(size[0], 0), Point2(-size[0], 0), Point2(0, size[1]), Point2(0, -size[1])}) {
+          const Point2 q = centre + step;
+          if (q.x() > origin_.x() && q.y() > origin_.y() && q.x() < origin_.x() + nx_ * size_[0][0] &&
+              q.y() < origin_.y() + ny_ * size_[0][1])
+            descend(climb(n, q), q, [&](const Node& node) { return node.level < level; });
+        }
+      }
+    }
+  }
+
+  // The corners of the tagged leaves, each once, in Z-order, with the tag of the first leaf (in node order) that has
+  // it, the side of the smallest (the lattice's spacing there) and its Z-order key.
+  struct Corner {
+    Point2 at;
+    int32_t tag;
+    double size;
+    uint64_t key;
+  };
+  std::vector<Corner> corners(int threads) const {
+    const int depth = static_cast<int>(levels_.size()) - 1;
+    struct Keyed {
+      uint64_t key;
+      int32_t tag;
+      int level;
+    };
+    std::vector<Keyed> keyed;
+    for (const Node& n : nodes_) {
+      if (n.child >= 0 || n.tag == kNone) continue;
+      const uint64_t scale = uint64_t{1} << (depth - n.level);
+      for (uint64_t k = 0; k < 4; ++k)
+        keyed.push_back({morton((n.i + (k & 1)) * scale, (n.j + (k >> 1)) * scale), n.tag, n.level});
+    }
+    stable_radix_sort(
+        keyed, [](const Keyed& k) { return k.key; }, 64, threads);
+    std::vector<Corner> out;
+    const auto& unit = size_[depth];
+    for (size_t k = 0, next; k < keyed.size(); k = next) {
+      int level = keyed[k].level;
+      for (next = k + 1; next < keyed.size() && keyed[next].key == keyed[k].key; ++next)
+        level = std::max(level, keyed[next].level);
+      uint64_t x = 0, y = 0;  // the key's bits taken apart again
+      for (int bit = 0; bit < 32; ++bit)
+        x |= ((keyed[k].key >> (2 * bit)) & 1) << bit, y |= ((keyed[k].key >> (2 * bit + 1)) & 1) << bit;
+      out.push_back({origin_ + Point2(x * unit[0], y * unit[1]), keyed[k].tag,
+                     0.5 * (size_[level][0] + size_[level][1]), keyed[k].key});
+    }
+    return out;
+  }
+
+ private:
+  struct Node {
+    int32_t child;   // the first of four (+1 right, +2 up), or -1 for a leaf
+    int32_t parent;  // -1 for a root
+    int level;
+    uint32_t i, j;  // the cell's place among its level's cells
+    int32_t tag;
+  };
+  Point2 middle(const Node& n) const {
+    return origin_ + Point2((n.i + 0.5) * size_[n.level][0], (n.j + 0.5) * size_[n.level][1]);
+  }
+  bool contains(const Node& n, const Point2& p) const {
+    const Point2 lo = origin_ + Point2(n.i * size_[n.level][0], n.j * size_[n.level][1]);
+    return p.x() >= lo.x() && p.y() >= lo.y() && p.x() < lo.x() + size_[n.level][0] &&
+           p.y() < lo.y() + size_[n.level][1];
+  }
+  // From node n (or none) up to the first node whose cell holds p, or p's root.
+  int32_t climb(int32_t n, const Point2& p) const {
+    while (n >= 0 && !contains(nodes_[n], p)) n = nodes_[n].parent;
+    if (n >= 0) return n;
+    const uint32_t i = std::min(nx_ - 1, static_cast<uint32_t>(std::max(0.0, (p.x() - origin_.x()) / size_[0][0])));
+    const uint32_t j = std::min(ny_ - 1, static_cast<uint32_t>(std::max(0.0, (p.y() - origin_.y()) / size_[0][1])));
+    return static_cast<int32_t>(j * nx_ + i);
+  }
+  // From node n (whose cell holds p) down to the leaf at p, splitting each leaf on the way while deeper(leaf).
+  template <typename Deeper>
+  int32_t descend(int32_t n, const Point2& p, Deeper deeper) {
+    for (;;) {
+      if (nodes_[n].child < 0) {
+        if (nodes_[n].level >= kMaxLevel || !deeper(nodes_[n])) return n;
+        split(n);
+      }
+      const Point2 centre = middle(nodes_[n]);
+      n = nodes_[n].child + (p.x() >= centre.x() ? 1 : 0) + (p.y() >= centre.y() ? 2 : 0);
+    }
+  }
+  void add(const Node& node) {
+    if (levels_.size() <= static_cast<size_t>(node.level)) levels_.resize(node.level + 1);
+    levels_[node.level].push_back(static_cast<int32_t>(nodes_.size()));
+    nodes_.push_back(node);
+  }
+  void split(int32_t n) {
+    const Node parent = nodes_[n];
+    nodes_[n].child = static_cast<int32_t>(nodes_.size());
+    for (uint32_t k = 0; k < 4; ++k)
+      add({-1, n, parent.level + 1, 2 * parent.i + (k & 1), 2 * parent.j + (k >> 1), parent.tag});
+  }
+
+  Point2 origin_;
+  uint32_t nx_, ny_;
+  std::array<std::array<double, 2>, kMaxLevel + 1> size_;
+  std::vector<Node> nodes_;
+  std::vector<std::vector<int32_t>> levels_;  // the nodes of each level
+  int32_t last_ = -1;
+};
+
 }  // namespace
 
 class PointPlacement::Impl {
@@ -116,10 +291,16 @@ class PointPlacement::Impl {
     kept_edges_ = vertex_rows(input.mesh.vertices.size(), [&](auto&& emit) {
       for (const auto& s : input.segments) emit(s[0], s[1]), emit(s[1], s[0]);
     });
+    // Where the field runs along most of the boundary and no part of the domain grades its length, the fronts from
+    // the boundary make the lattice; elsewhere a field of one direction has the quadtree make it.
+    const std::vector<std::pair<Index, double>> seeds = seeds_along_most_of_the_boundary();
+    const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
+    if (!fronts) lattice_direction_ = uniform_direction();
+    if (lattice_direction_) tree_h_ = h_at_vertex_;
     if (graded(h_at_vertex_))
       h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
-    else
-      take_the_seeds_spacing();
+    else if (fronts)
+      take_the_seeds_spacing(seeds);
   }
 
   // The walks of the placement read the input's triangles and vertices from a copy in spatial order (triangle_order,
@@ -173,12 +354,9 @@ class PointPlacement::Impl {
     return !others.empty();
   }
 
-  // A near-uniform target length made the seeds' spacing, where at least half the kept vertices on kept edges are
-  // seeds (the field runs along most of the boundary): each seed's length the mean of its kept edges', every other
-  // vertex's but the kept ones' the median of the seeds'. The legs of the input's triangles (vertex_target_lengths)
-  // run shorter than the spacing of its boundary, by about 3 % on gmsh's frontal meshes and 11 % on its Delaunay
-  // ones, and a front stepped from the boundary with them falls out of step with it (docs/QUALITY.md).
-  void take_the_seeds_spacing() {
+  // The seeds and the mean length of each one's kept edges, if at least half the kept vertices on kept edges are seeds
+  // (the field runs along most of the boundary); else none.
+  std::vector<std::pair<Index, double>> seeds_along_most_of_the_boundary() const {
     const auto& V = in_.mesh.vertices;
     std::vector<std::pair<Index, double>> seeds;
     size_t on_edges = 0;
@@ -192,15 +370,130 @@ class PointPlacement::Impl {
       for (Index other : others) sum += (xy(V[other]) - p).norm();
       seeds.emplace_back(k, sum / static_cast<double>(others.size()));
     }
-    if (seeds.empty() || 2 * seeds.size() < on_edges) return;
+    if (2 * seeds.size() < on_edges) seeds.clear();
+    return seeds;
+  }
+
+  // Whether the target length changes across some connected part of the domain (graded() of its vertices' lengths).
+  bool graded_in_a_part(const std::vector<double>& h) const {
+    std::vector<uint32_t> part(h.size());
+    std::iota(part.begin(), part.end(), 0u);
+    auto root = [&](uint32_t v) {
+      while (part[v] != v) v = part[v] = part[part[v]];
+      return v;
+    };
+    for (const auto& e : in_.adjacency.topology.edges) {
+      const uint32_t a = root(e[0]), b = root(e[1]);
+      if (a != b) part[std::max(a, b)] = std::min(a, b);
+    }
+    const VertexRows members = vertex_rows(h.size(), [&](auto&& emit) {
+      for (size_t v = 0; v < h.size(); ++v) emit(root(static_cast<uint32_t>(v)), static_cast<uint32_t>(v));
+    });
+    std::vector<double> lengths;
+    for (size_t r = 0; r < h.size(); ++r) {
+      lengths.clear();
+      for (uint32_t v : members.row(r)) lengths.push_back(h[v]);
+      if (graded(lengths)) return true;
+    }
+    return false;
+  }
+
+  // A near-uniform target length made the seeds' spacing: each seed's length the mean of its kept edges', every other
+  // vertex's but the kept ones' the median of the seeds'. The legs of the input's triangles (vertex_target_lengths)
+  // run shorter than the spacing of its boundary, by about 3 % on gmsh's frontal meshes and 11 % on its Delaunay
+  // ones, and a front stepped from the boundary with them falls out of step with it (docs/QUALITY.md).
+  void take_the_seeds_spacing(const std::vector<std::pair<Index, double>>& seeds) {
     std::vector<double> lengths;
     for (const auto& seed : seeds) lengths.push_back(seed.second);
     const double spacing = median(std::move(lengths));
-    std::vector<uint8_t> is_kept(V.size(), 0);
+    std::vector<uint8_t> is_kept(h_at_vertex_.size(), 0);
     for (Index k : in_.kept) is_kept[k] = 1;
-    for (size_t v = 0; v < V.size(); ++v)
+    for (size_t v = 0; v < h_at_vertex_.size(); ++v)
       if (!is_kept[v]) h_at_vertex_[v] = spacing;
     for (const auto& [k, length] : seeds) h_at_vertex_[k] = length;
+  }
+
+  // The field's direction (one arm of its cross, unit) if it is the same throughout: read at every input vertex, within
+  // kUniformDegrees of the first, modulo 90°.
+  std::optional<Point2> uniform_direction() const {
+    const auto& V = in_.mesh.vertices;
+    auto at = [&](size_t v) -> std::optional<Point2> {
+      if (vertex_triangle_[v] == kNone) return std::nullopt;
+      const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), V[v]));
+      return d.norm() > 0 ? std::optional<Point2>(d.normalized()) : std::nullopt;
+    };
+    std::optional<Point2> first;
+    size_t v0 = 0;
+    while (v0 < V.size() && !(first = at(v0))) ++v0;
+    if (!first) return std::nullopt;
+    const Point2 u = *first, w = turn_left(u);
+    const double tolerance = std::cos(kUniformDegrees * std::numbers::pi / 180);
+    std::atomic<bool> uniform{true};
+    for_each_block(V.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t v = begin; v < end && uniform.load(std::memory_order_relaxed); ++v) {
+        if (vertex_triangle_[v] == kNone) continue;  // in no triangle
+        const std::optional<Point2> d = at(v);
+        if (!d || std::max(std::abs(d->dot(u)), std::abs(d->dot(w))) < tolerance) uniform = false;
+      }
+    });
+    return uniform ? first : std::nullopt;
+  }
+
+  // Points at the corners of a quadtree in the field's frame (u, v = turn_left(u)) whose leaves are about the target
+  // length: each input vertex splits the leaf it lies in until the leaf's side is at most kTreeFit times its target
+  // length (before quantized_target_lengths: the tree has levels of its own), then the leaves are 2:1 balanced. Where
+  // the length varies, the root is one square over the input's box in that frame (every level then meets the box's
+  // sides); where it does not, a grid of root cells of the kept vertices' median length times a power of 2 (the
+  // leaves then have the input's length). A corner is kept if accept() keeps it at kTreeSpacing (the tree itself keeps
+  // them apart), walked to from a triangle at a vertex of its leaf.
+  bool place_tree(const Point2& u) {
+    const Point2 v = turn_left(u);
+    const auto& V = in_.mesh.vertices;
+    auto frame = [&](const Point2& p) { return Point2(p.dot(u), p.dot(v)); };
+    Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Point3& p : V) lo = lo.cwiseMin(frame(xy(p))), hi = hi.cwiseMax(frame(xy(p)));
+    const Point2 extent = (hi - lo) * (1 + 1e-9) + Point2::Constant(1e-300);
+    uint32_t nx = 1, ny = 1;
+    Point2 cell = Point2::Constant(extent.maxCoeff());
+    if (!graded(tree_h_)) {
+      std::vector<double> of_kept;
+      for (Index k : in_.kept) of_kept.push_back(tree_h_[k]);
+      const double reference = median(of_kept.empty() ? tree_h_ : std::move(of_kept));
+      const double largest = *std::max_element(tree_h_.begin(), tree_h_.end());
+      const double root = reference * std::exp2(std::max(0.0, std::ceil(std::log2(largest / reference))));
+      nx = static_cast<uint32_t>(std::clamp(std::ceil(extent.x() / root), 1.0, 65536.0));
+      ny = static_cast<uint32_t>(std::clamp(std::ceil(extent.y() / root), 1.0, 65536.0));
+      cell = Point2::Constant(root);
+    }
+    QuadTree tree(lo, cell.x(), cell.y(), nx, ny, V.size());
+    // The vertices in Z-order of their place in the box, so that consecutive splits walk down near the same nodes.
+    std::vector<std::pair<uint64_t, Index>> order(V.size());
+    const Point2 to_grid = Point2::Constant(65535.0).cwiseQuotient(extent);
+    for (size_t k = 0; k < V.size(); ++k) {
+      const Point2 g = (frame(xy(V[k])) - lo).cwiseProduct(to_grid);
+      order[k] = {morton(static_cast<uint64_t>(g.x()), static_cast<uint64_t>(g.y())), static_cast<Index>(k)};
+    }
+    stable_radix_sort(
+        order, [](const auto& x) { return x.first; }, 32, in_.threads);
+    for (const auto& [key, k] : order)
+      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone)
+        tree.refine(frame(xy(V[k])), kTreeFit * tree_h_[k], vertex_triangle_[k]);
+    tree.balance();
+    const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
+    for (size_t c = 0; c < corners.size(); ++c) {
+      if (c % RunControl::kPollInterval == 0 && in_.control != nullptr &&
+          !in_.control->keep_going(Stage::kRetriangulate, c, corners.size()))
+        return false;
+      const QuadTree::Corner& corner = corners[c];
+      const Point2 at = corner.at + nudge(corner.key, corner.size);
+      const Point2 p = at.x() * u + at.y() * v;
+      Site site;
+      // The tree keeps its corners apart, and the segments' clearance keeps them from the kept vertices.
+      if (!site_at(p, corner.tag, u, site) || !clear_of_segments(p, site.h)) continue;
+      site.h = corner.size;  // the lattice's spacing there, which relax() steps its neighbours by
+      add_point(p, site);
+    }
+    return true;
   }
 
   bool place_all() {
@@ -212,6 +505,7 @@ class PointPlacement::Impl {
       if (!site_at(p, vertex_triangle_[k], Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
       add_point(p, site);
     }
+    if (lattice_direction_ && !place_tree(*lattice_direction_)) return false;
     // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
     for (size_t k = 0; k < in_.kept.size(); ++k)
       if (runs_along(points_[k], sites_[k].u, kept_edges_.row(in_.kept[k]))) front_.push_back(static_cast<uint32_t>(k));
@@ -229,6 +523,8 @@ class PointPlacement::Impl {
     }
     return true;
   }
+
+  bool on_a_quadtree() const { return lattice_direction_.has_value(); }
 
   std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
 
@@ -510,6 +806,8 @@ class PointPlacement::Impl {
 
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
+  std::vector<double> tree_h_;                // before quantized_target_lengths, if the quadtree places the points
+  std::optional<Point2> lattice_direction_;   // the field's one direction, where the quadtree places the points
   std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
   std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
   VertexRows kept_edges_;                     // the other ends of the kept edges at each input vertex
@@ -745,6 +1043,7 @@ PointPlacement::PointPlacement(const PlacementInput& input) : impl_(std::make_un
 PointPlacement::~PointPlacement() = default;
 bool PointPlacement::place() { return impl_->run(); }
 bool PointPlacement::relax(std::span<const std::array<Index, 3>> triangles) { return impl_->relax(triangles); }
+bool PointPlacement::on_a_quadtree() const { return impl_->on_a_quadtree(); }
 std::span<const Point2> PointPlacement::points() const { return impl_->placed(); }
 Point2 PointPlacement::direction_of(Index point) const { return impl_->direction_of(point); }
 bool PointPlacement::insert_points(std::span<const Point2> points, std::span<const Index> near, double clearance,

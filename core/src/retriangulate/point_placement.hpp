@@ -61,6 +61,8 @@ class PointPlacement {
   // too near another. False: cancelled.
   bool relax(std::span<const std::array<Index, 3>> triangles);
   std::span<const Point2> points() const;
+  // Whether place() put the points at a quadtree's corners (the field is one direction throughout).
+  bool on_a_quadtree() const;
   // The field's direction (one arm of its cross, unit) where point `point` was placed (the kept vertices in
   // input.kept's order, then points()).
   Point2 direction_of(Index point) const;
