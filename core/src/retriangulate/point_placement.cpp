@@ -136,6 +136,9 @@ class QuadTree {
 
   QuadTree(const Point2& origin, double ca, double cb, uint32_t nx, uint32_t ny, size_t expected_leaves)
       : origin_(origin), nx_(nx), ny_(ny), levels_(1) {
+    // A corner's place at the finest level, (i + 1)·2^(depth − level) for i < nx·2^level, fits the 32 bits morton()
+    // interleaves.
+    while (max_level_ > 0 && (uint64_t{std::max(nx, ny)} << max_level_) >= (uint64_t{1} << 31)) --max_level_;
     nodes_.reserve(nx * ny + 2 * expected_leaves);
     for (int level = 0; level <= kMaxLevel; ++level) size_[level] = {std::ldexp(ca, -level), std::ldexp(cb, -level)};
     for (uint32_t j = 0; j < ny; ++j)
@@ -239,7 +242,7 @@ class QuadTree {
   int32_t descend(int32_t n, const Point2& p, Deeper deeper) {
     for (;;) {
       if (nodes_[n].child < 0) {
-        if (nodes_[n].level >= kMaxLevel || !deeper(nodes_[n])) return n;
+        if (nodes_[n].level >= max_level_ || !deeper(nodes_[n])) return n;
         split(n);
       }
       const Point2 centre = middle(nodes_[n]);
@@ -264,6 +267,7 @@ class QuadTree {
   std::vector<Node> nodes_;
   std::vector<std::vector<int32_t>> levels_;  // the nodes of each level
   int32_t last_ = -1;
+  int max_level_ = kMaxLevel;
 };
 
 }  // namespace
