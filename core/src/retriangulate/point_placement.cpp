@@ -485,8 +485,11 @@ class PointPlacement::Impl {
     tree.balance();
     const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
     for (size_t c = 0; c < corners.size(); ++c) {
+      // Progress as advance() counts it (the points placed of about as many as the input has vertices), so that the
+      // fronts after the tree carry on from it.
+      const size_t about = in_.mesh.vertices.size();
       if (c % RunControl::kPollInterval == 0 && in_.control != nullptr &&
-          !in_.control->keep_going(Stage::kRetriangulate, c, corners.size()))
+          !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
         return false;
       const QuadTree::Corner& corner = corners[c];
       const Point2 at = corner.at + nudge(corner.key, corner.size);
