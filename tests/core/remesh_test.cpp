@@ -349,7 +349,8 @@ TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   const std::vector<Index> kept = vertices_to_keep(mesh);
   std::vector<std::array<Index, 2>> segments;
   for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
-  detail::PointPlacement placement({mesh, adjacency, view, kept, segments});
+  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
+  detail::PointPlacement placement(input);
   ASSERT_TRUE(placement.place());
   EXPECT_TRUE(placement.on_a_quadtree());
   const double side = (std::pow(1.12, 14) - 1) / 0.12 * (1 + 1e-9) + 1e-300;  // the box's longer side (x), as placed
