@@ -15,9 +15,10 @@ namespace {
 
 constexpr size_t kMaxTriangles = size_t{1} << 29;  // validation's limit: face·4 + side fits in 32 bits
 
-// x's low 16 bits to the even bits of the result (a 2D Morton code's x part).
+// x's low 32 bits to the even bits of the result (a 2D Morton code's x part).
 uint64_t spread2(uint64_t x) {
-  x &= 0xFFFF;
+  x &= 0xFFFFFFFFull;
+  x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
   x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
   x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
   x = (x | (x << 2)) & 0x3333333333333333ull;
@@ -43,7 +44,7 @@ struct Quantized {
   int bits() const { return flat ? 32 : 48; }
 
   static uint64_t code(const Cell& c, bool flat) {
-    return flat ? spread2(c[0]) | (spread2(c[1]) << 1) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
+    return flat ? morton_code(c[0], c[1]) : spread3(c[0]) | (spread3(c[1]) << 1) | (spread3(c[2]) << 2);
   }
 };
 
@@ -232,6 +233,8 @@ std::vector<Keyed> triangle_codes(const TriMesh& mesh, const Quantized& q, int t
 }
 
 }  // namespace
+
+uint64_t morton_code(uint64_t x, uint64_t y) { return spread2(x) | (spread2(y) << 1); }
 
 bool can_order(const TriMesh& mesh, int threads) {
   const size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();

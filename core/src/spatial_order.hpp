@@ -30,6 +30,9 @@ struct SpatialOrder {
 // 132k).
 constexpr size_t kMinTrianglesInSpatialOrder = size_t{1} << 15;
 
+// The 2D Morton (Z-order) code of (x, y): the low 32 bits of x in the even bits, of y in the odd ones.
+uint64_t morton_code(uint64_t x, uint64_t y);
+
 // Whether the mesh can be put in spatial order before validation: it has vertices and triangles, every index is
 // in range and every coordinate finite (validation names the faults of any other mesh, in the input's numbering).
 bool can_order(const TriMesh& mesh, int threads);

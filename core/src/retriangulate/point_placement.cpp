@@ -99,19 +99,6 @@ struct Site {
   int32_t triangle = kNone;  // the input triangle it lies in: where the walk to a point stepped from it starts
 };
 
-// Interleaves the low 32 bits of x and y (x in the even bits): the Z-order of grid nodes, near in space near in order.
-inline uint64_t morton(uint64_t x, uint64_t y) {
-  auto spread = [](uint64_t w) {
-    w &= 0xffffffffULL;
-    w = (w | (w << 16)) & 0x0000ffff0000ffffULL;
-    w = (w | (w << 8)) & 0x00ff00ff00ff00ffULL;
-    w = (w | (w << 4)) & 0x0f0f0f0f0f0f0f0fULL;
-    w = (w | (w << 2)) & 0x3333333333333333ULL;
-    return (w | (w << 1)) & 0x5555555555555555ULL;
-  };
-  return spread(x) | (spread(y) << 1);
-}
-
 // A deterministic offset of at most kNudge·size along each axis, drawn from `key` (splitmix64): a lattice's points
 // moved so are no four on a circle, and the triangulation's incircle tests are decided by their floating-point filter.
 // On the lattice itself nearly every test is a tie, decided in exact arithmetic (graded_square_delaunay 100k: about
@@ -136,8 +123,8 @@ class QuadTree {
 
   QuadTree(const Point2& origin, double ca, double cb, uint32_t nx, uint32_t ny, size_t expected_leaves)
       : origin_(origin), nx_(nx), ny_(ny), levels_(1) {
-    // A corner's place at the finest level, (i + 1)·2^(depth − level) for i < nx·2^level, fits the 32 bits morton()
-    // interleaves.
+    // A corner's place at the finest level, (i + 1)·2^(depth − level) for i < nx·2^level, fits the 32 bits
+    // morton_code() interleaves.
     while (max_level_ > 0 && (uint64_t{std::max(nx, ny)} << max_level_) >= (uint64_t{1} << 31)) --max_level_;
     nodes_.reserve(nx * ny + 2 * expected_leaves);
     for (int level = 0; level <= kMaxLevel; ++level) size_[level] = {std::ldexp(ca, -level), std::ldexp(cb, -level)};
@@ -194,7 +181,7 @@ class QuadTree {
       if (n.child >= 0 || n.tag == kNone) continue;
       const uint64_t scale = uint64_t{1} << (depth - n.level);
       for (uint64_t k = 0; k < 4; ++k)
-        keyed.push_back({morton((n.i + (k & 1)) * scale, (n.j + (k >> 1)) * scale), n.tag, n.level});
+        keyed.push_back({morton_code((n.i + (k & 1)) * scale, (n.j + (k >> 1)) * scale), n.tag, n.level});
     }
     stable_radix_sort(
         keyed, [](const Keyed& k) { return k.key; }, 64, threads);
@@ -292,6 +279,8 @@ class PointPlacement::Impl {
       }
       for (size_t v = 0; v < sum.size(); ++v) h_at_vertex_[v] = sum[v] / count[v];
     }
+    is_kept_.assign(input.mesh.vertices.size(), 0);
+    for (Index k : input.kept) is_kept_[k] = 1;
     kept_edges_ = vertex_rows(input.mesh.vertices.size(), [&](auto&& emit) {
       for (const auto& s : input.segments) emit(s[0], s[1]), emit(s[1], s[0]);
     });
@@ -301,7 +290,8 @@ class PointPlacement::Impl {
     const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
     if (!fronts) lattice_direction_ = uniform_direction();
     if (lattice_direction_) tree_h_ = h_at_vertex_;
-    if (graded(h_at_vertex_))
+    length_varies_ = graded(h_at_vertex_);
+    if (length_varies_)
       h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
     else if (fronts)
       take_the_seeds_spacing(seeds);
@@ -410,10 +400,8 @@ class PointPlacement::Impl {
     std::vector<double> lengths;
     for (const auto& seed : seeds) lengths.push_back(seed.second);
     const double spacing = median(std::move(lengths));
-    std::vector<uint8_t> is_kept(h_at_vertex_.size(), 0);
-    for (Index k : in_.kept) is_kept[k] = 1;
     for (size_t v = 0; v < h_at_vertex_.size(); ++v)
-      if (!is_kept[v]) h_at_vertex_[v] = spacing;
+      if (!is_kept_[v]) h_at_vertex_[v] = spacing;
     for (const auto& [k, length] : seeds) h_at_vertex_[k] = length;
   }
 
@@ -448,8 +436,8 @@ class PointPlacement::Impl {
   // length (before quantized_target_lengths: the tree has levels of its own), then the leaves are 2:1 balanced. Where
   // the length varies, the root is one square over the input's box in that frame (every level then meets the box's
   // sides); where it does not, a grid of root cells of the kept vertices' median length times a power of 2 (the
-  // leaves then have the input's length). A corner is kept if accept() keeps it at kTreeSpacing (the tree itself keeps
-  // them apart), walked to from a triangle at a vertex of its leaf.
+  // leaves then have the input's length). A corner, nudged, is kept if it lies in the domain (walked to from a triangle
+  // at a vertex of its leaf) and clear of the kept segments: the tree itself keeps the corners apart.
   bool place_tree(const Point2& u) {
     const Point2 v = turn_left(u);
     const auto& V = in_.mesh.vertices;
@@ -459,7 +447,7 @@ class PointPlacement::Impl {
     const Point2 extent = (hi - lo) * (1 + 1e-9) + Point2::Constant(1e-300);
     uint32_t nx = 1, ny = 1;
     Point2 cell = Point2::Constant(extent.maxCoeff());
-    if (!graded(tree_h_)) {
+    if (!length_varies_) {
       std::vector<double> of_kept;
       for (Index k : in_.kept) of_kept.push_back(tree_h_[k]);
       const double reference = median(of_kept.empty() ? tree_h_ : std::move(of_kept));
@@ -475,7 +463,7 @@ class PointPlacement::Impl {
     const Point2 to_grid = Point2::Constant(65535.0).cwiseQuotient(extent);
     for (size_t k = 0; k < V.size(); ++k) {
       const Point2 g = (frame(xy(V[k])) - lo).cwiseProduct(to_grid);
-      order[k] = {morton(static_cast<uint64_t>(g.x()), static_cast<uint64_t>(g.y())), static_cast<Index>(k)};
+      order[k] = {morton_code(static_cast<uint64_t>(g.x()), static_cast<uint64_t>(g.y())), static_cast<Index>(k)};
     }
     stable_radix_sort(
         order, [](const auto& x) { return x.first; }, 32, in_.threads);
@@ -484,10 +472,10 @@ class PointPlacement::Impl {
         tree.refine(frame(xy(V[k])), kTreeFit * tree_h_[k], vertex_triangle_[k]);
     tree.balance();
     const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
+    // Progress as advance() counts it (the points placed of about as many as the input has vertices), so that the
+    // fronts after the tree carry on from it.
+    const size_t about = in_.mesh.vertices.size();
     for (size_t c = 0; c < corners.size(); ++c) {
-      // Progress as advance() counts it (the points placed of about as many as the input has vertices), so that the
-      // fronts after the tree carry on from it.
-      const size_t about = in_.mesh.vertices.size();
       if (c % RunControl::kPollInterval == 0 && in_.control != nullptr &&
           !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
         return false;
@@ -504,9 +492,7 @@ class PointPlacement::Impl {
   }
 
   bool place_all() {
-    std::vector<uint8_t> is_kept(in_.mesh.vertices.size(), 0);
     for (Index k : in_.kept) {
-      is_kept[k] = 1;
       const Point2 p = xy(in_.mesh.vertices[k]);
       Site site;
       if (!site_at(p, vertex_triangle_[k], Point2::UnitX(), site)) site = {Point2::UnitX(), h_at_vertex_[k]};
@@ -519,7 +505,7 @@ class PointPlacement::Impl {
     if (!advance()) return false;
     // Every input vertex no front reached (another part of the domain, a gap between fronts) seeds a front.
     for (size_t i = 0; i < in_.mesh.vertices.size(); ++i) {
-      if (is_kept[i]) continue;
+      if (is_kept_[i]) continue;
       const Point2 p = xy(in_.mesh.vertices[i]);
       Site site;  // a point nearer than the spacing in any frame: seen before locating
       if (near_a_point(p, kPreliminarySpacing * kSpacing * h_at_vertex_[i]) ||
@@ -814,6 +800,8 @@ class PointPlacement::Impl {
   const PlacementInput& in_;
   std::vector<double> h_at_vertex_;
   std::vector<double> tree_h_;                // before quantized_target_lengths, if the quadtree places the points
+  bool length_varies_ = false;                // graded(): the length before quantized_target_lengths changes
+  std::vector<uint8_t> is_kept_;              // per input vertex: one of input.kept
   std::optional<Point2> lattice_direction_;   // the field's one direction, where the quadtree places the points
   std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
   std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them

@@ -475,10 +475,11 @@ Status remesh_along_field(const TriMesh& mesh, const TriAdjacency& adjacency, co
     if (cancelled(context.control)) return Status::cancelled("cancelled while remeshing");
     assemble_out();
     cdt = {};            // out holds its triangles now: its memory is the scoring's and the relaxation's below
-    out_adjacency = {};  // the seam pass's, freed before out's is built
-    out_adjacency = build_adjacency(out, context.threads);
-    if (context.relax_on_quads)
+    out_adjacency = {};  // the seam pass's, freed before out's is built (read only by the relaxation)
+    if (context.relax_on_quads) {
+      out_adjacency = build_adjacency(out, context.threads);
       candidates = rescored_candidates(out, out_adjacency, before, std::move(candidates), placement, context);
+    }
   }
   // The input's fault, if any, before the relaxation (which makes no triangle near collinear, and moves none of its
   // corners where one is).
