@@ -711,6 +711,105 @@ TEST(RelaxOnQuads, MakesNoMoveThatInvertsATriangle) {
   expect_valid_triangles(mesh);
 }
 
+// Over the quads of `g.paired` at g.mesh's positions, with the field at 0°: the summed (e_g + e_d)/2 and the largest
+// e_g, computed here from eq. 6 and eq. 7.
+std::pair<double, double> summed_score_and_worst(const PairedGrid& g) {
+  double sum = 0, worst = 0;
+  for (const auto& q : g.paired.quads) {
+    const Quad at = corners(g.mesh.vertices, q);
+    const double e_g = geometric_irregularity(at);
+    sum += 0.5 * (e_g + directionality_error(at, Point2::UnitX()));
+    worst = std::max(worst, e_g);
+  }
+  return {sum, worst};
+}
+
+// One interior point of the square lattice moved off its node by (0.4, −0.3), so far that its quads are far from
+// square (e_g above the 0.3 that starts the search; checked): the search moves it most of the way back (within
+// 0.1 of its node; 0.5 away before), lowers the summed score of all the quads and their worst e_g, and turns no
+// triangle. Its neighbours on those quads are searched from too (some first, in vertex order: they step toward it,
+// and back while their quads are far from square; within 0.15 of their nodes), every other point stays where it is,
+// bit for bit. Red when the search does nothing.
+TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode) {
+  PairedGrid g = paired_grid(6);
+  size_t moved = g.first_free;
+  while (xy(g.mesh.vertices[moved]) != Point2(3, 3)) ++moved;
+  std::vector<Point2> node(g.mesh.vertices.size());
+  for (size_t v = 0; v < node.size(); ++v) node[v] = xy(g.mesh.vertices[v]);
+  g.mesh.vertices[moved] += Point3(0.4, -0.3, 0);
+  const auto [sum_before, worst_before] = summed_score_and_worst(g);
+  ASSERT_GT(worst_before, 0.3);
+  const std::vector<Point3> before = g.mesh.vertices;
+  const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
+  EXPECT_GE(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction), 1u);
+  for (size_t v = 0; v < node.size(); ++v) {
+    EXPECT_LT((xy(g.mesh.vertices[v]) - node[v]).norm(), v == moved ? 0.1 : 0.15) << v;
+    const bool on_its_quads = (node[v] - Point2(3, 3)).lpNorm<Eigen::Infinity>() <= 1;
+    if (!on_its_quads) EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
+  }
+  const auto [sum_after, worst_after] = summed_score_and_worst(g);
+  EXPECT_LT(sum_after, sum_before);
+  EXPECT_LT(worst_after, worst_before);
+  expect_valid_triangles(g.mesh);
+}
+
+// The same point moved by only (0.05, 0): its quads stay near square (e_g below 0.3; checked), so nothing moves,
+// not a bit. Red when every point is searched from.
+TEST(DescendOnQuads, LeavesAPointWhoseQuadsAreNearSquare) {
+  PairedGrid g = paired_grid(6);
+  size_t moved = g.first_free;
+  while (xy(g.mesh.vertices[moved]) != Point2(3, 3)) ++moved;
+  g.mesh.vertices[moved] += Point3(0.05, 0, 0);
+  ASSERT_LT(summed_score_and_worst(g).second, 0.3);
+  const std::vector<Point3> before = g.mesh.vertices;
+  const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
+  EXPECT_EQ(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction), 0u);
+  for (size_t v = 0; v < before.size(); ++v) EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
+}
+
+// On each planar fixture under a field at 30°, the quads the pipeline's pairing (greedy, then repair) makes of the
+// placed points, relaxed on them (relax_on_quads), as remesh does: the search lowers their summed (e_g + e_d)/2 and
+// does not raise their worst e_g, every triangle stays counter-clockwise, the kept vertices stay where they are, bit
+// for bit. Red when a step may raise the worst e_g of its star (the worst then rises on all 11 fixtures), or when
+// steps are taken whether or not they lower the star's score.
+TEST(DescendOnQuads, LowersTheSummedScoreWithoutWorseningTheWorstQuad) {
+  const DirectionField field = uniform_field(30);
+  const Point2 arm(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6));
+  for (const testing::NamedMesh& m : planar_meshes()) {
+    SCOPED_TRACE(m.name);
+    Remeshed r = remesh(m.mesh, field, nullptr, /*relax_on_quads=*/false);
+    ASSERT_TRUE(r.status.is_ok());
+    const size_t first_free = r.out.vertices.size() - r.stats.vertices_added;
+    const TriAdjacency adjacency = build_adjacency(r.out);
+    std::vector<Candidate> candidates;
+    ASSERT_TRUE(score_candidates(r.out, adjacency, FieldView(field), 0.5, candidates));
+    sort_candidates(candidates);
+    const Pairing pairing =
+        repair_pairing(r.out, adjacency, candidates, pair_greedy(r.out.triangles.size(), candidates));
+    const QuadMesh paired = assemble(r.out, adjacency, pairing);
+    const std::vector<Point2> direction(r.out.vertices.size(), arm);
+    detail::relax_on_quads(r.out, first_free, paired, direction, 5, 1);
+    auto sum_and_worst = [&] {
+      double sum = 0, worst = 0;
+      for (const auto& q : paired.quads) {
+        const Quad at = corners(r.out.vertices, q);
+        const double e_g = geometric_irregularity(at);
+        sum += 0.5 * (e_g + directionality_error(at, arm));
+        worst = std::max(worst, e_g);
+      }
+      return std::pair{sum, worst};
+    };
+    const auto [sum_before, worst_before] = sum_and_worst();
+    const std::vector<Point3> before = r.out.vertices;
+    EXPECT_GT(detail::descend_on_quads(r.out, first_free, paired, direction), 0u);
+    const auto [sum_after, worst_after] = sum_and_worst();
+    EXPECT_LT(sum_after, sum_before);
+    EXPECT_LE(worst_after, worst_before);
+    for (size_t v = 0; v < first_free; ++v) EXPECT_TRUE(same_bits(r.out.vertices[v], before[v])) << v;
+    expect_valid_triangles(r.out);
+  }
+}
+
 // The mean e_g and e_d (eq. 6, eq. 7) of the quads repair pairs `mesh` into, read with `field`.
 std::pair<double, double> repaired_means(const TriMesh& mesh, const FieldView& field) {
   const TriAdjacency adjacency = build_adjacency(mesh);

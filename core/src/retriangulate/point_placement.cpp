@@ -880,6 +880,15 @@ constexpr double kShapeWeight = 0.5;        // of the Laplacian target against t
 constexpr double kRelaxedArea = 1e-6;       // a moved point's triangles keep |2·area| above this·(longest side)²
 constexpr double kRelaxedConvexity = 1e-3;  // … and its quads every corner's sine above this
 constexpr int kHalvings = 3;                // a move that breaks an element is halved this often, then not made
+// descend_on_quads: a vertex moves only where one of its quads has e_g above kDescentShapeAbove, to lower its quads'
+// summed score (1 − kDescentFieldWeight)·e_g + kDescentFieldWeight·e_d (eq. 8 at a = 0.5), by a pattern search of
+// kDescentRounds steps that start at kDescentStep times the mean length of its quads' sides at it; kDescentSweeps
+// sweeps in vertex order.
+constexpr double kDescentShapeAbove = 0.3;
+constexpr double kDescentFieldWeight = 0.5;
+constexpr double kDescentStep = 0.1;
+constexpr int kDescentRounds = 6;
+constexpr int kDescentSweeps = 2;
 
 // Row v: N·f + k for every corner k of element f that is vertex v.
 template <size_t N>
@@ -908,6 +917,12 @@ Point2 field_square_corner(const Quad& q, size_t k, const Point2& u) {
   return mean - s * d_mean;
 }
 
+// Whether the triangle is counter-clockwise with |2·area| above kRelaxedArea·(its longest side)².
+bool relaxed_triangle_ok(const Point2& a, const Point2& b, const Point2& c) {
+  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return cross(b - a, c - a) > kRelaxedArea * longest2;
+}
+
 }  // namespace
 
 size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
@@ -932,9 +947,7 @@ size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, 
   auto triangle_ok = [&](size_t t) {
     const auto& tri = triangles[t];
     if (tri[0] < first_free && tri[1] < first_free && tri[2] < first_free) return true;
-    const Point2 a = next[tri[0]], b = next[tri[1]], c = next[tri[2]];
-    const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-    if (cross(b - a, c - a) > kRelaxedArea * longest2) return true;
+    if (relaxed_triangle_ok(next[tri[0]], next[tri[1]], next[tri[2]])) return true;
     return next[tri[0]] == old[tri[0]] && next[tri[1]] == old[tri[1]] && next[tri[2]] == old[tri[2]];
   };
   auto quad_ok = [&](size_t f) {
@@ -1031,6 +1044,87 @@ size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, 
   }
   const double z = mesh.vertices[first_free].z();
   for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(old[v].x(), old[v].y(), z);
+  return moves;
+}
+
+size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction) {
+  const size_t nv = mesh.vertices.size();
+  if (first_free >= nv) return 0;
+  const auto& quads = paired.quads;
+  const auto& triangles = mesh.triangles;
+  const VertexRows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
+  std::vector<Point2> at(nv);
+  for (size_t v = 0; v < nv; ++v) at[v] = xy(mesh.vertices[v]);
+  auto quad_at = [&](uint32_t f) {
+    const auto& q = quads[f];
+    return Quad{at[q[0]], at[q[1]], at[q[2]], at[q[3]]};
+  };
+  // Each quad's e_g, kept current as its corners move.
+  std::vector<double> shape(quads.size());
+  for_each_block(quads.size(), 0, [&](size_t, size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
+  });
+  // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
+  std::vector<double> star_shape;
+  auto star_score = [&](size_t v) {
+    double sum = 0;
+    star_shape.clear();
+    for (uint32_t code : quad_corners.row(v)) {
+      const Quad q = quad_at(code / 4);
+      const double e_g = geometric_irregularity(q);
+      star_shape.push_back(e_g);
+      sum += eq8_score(e_g, directionality_error(q, direction[v]), kDescentFieldWeight);
+    }
+    return sum;
+  };
+  auto star_ok = [&](size_t v) {
+    for (uint32_t code : triangle_corners.row(v)) {
+      const auto& t = triangles[code / 3];
+      if (!relaxed_triangle_ok(at[t[0]], at[t[1]], at[t[2]])) return false;
+    }
+    for (uint32_t code : quad_corners.row(v))
+      if (!(scaled_jacobian(quad_at(code / 4)) > kRelaxedConvexity)) return false;
+    return true;
+  };
+  size_t moves = 0;
+  for (int sweep = 0; sweep < kDescentSweeps; ++sweep) {
+    for (size_t v = first_free; v < nv; ++v) {
+      const auto row = quad_corners.row(v);
+      if (std::none_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > kDescentShapeAbove; }) ||
+          !star_ok(v))
+        continue;
+      const Point2 start = at[v];
+      double best = star_score(v);
+      std::vector<double> best_shape = star_shape;
+      const double worst = *std::max_element(star_shape.begin(), star_shape.end());
+      double step = 0;
+      for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
+      step *= kDescentStep / static_cast<double>(row.size());
+      for (int round = 0; round < kDescentRounds; ++round) {
+        const Point2 here = at[v];
+        bool better = false;
+        for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
+          at[v] = here + d;
+          const double score = star_score(v);
+          if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
+            best = score;
+            best_shape = star_shape;
+            better = true;
+            break;
+          }
+        }
+        if (!better) {
+          at[v] = here;
+          step /= 2;
+        }
+      }
+      if (at[v] == start) continue;
+      ++moves;
+      for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
+    }
+  }
+  const double z = mesh.vertices[first_free].z();
+  for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(at[v].x(), at[v].y(), z);
   return moves;
 }
 

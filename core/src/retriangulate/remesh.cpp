@@ -6,10 +6,12 @@
 // quads only, and the points are inserted into the triangulation (insert_points). Last, the new points are relaxed on
 // the quads the triangles will form (relax_new_points): the final triangles paired as the pipeline pairs them (greedy
 // then repair, scored with the field where each point was placed), and each new point moved a few times toward the mean
-// of its quad neighbours' centre and of where its quads put it for squares along the field (relax_on_quads), the
-// triangles kept as they are (none inverted or near collinear). So the quads a conversion reports are made of remesh's
-// own points placed and then relaxed on those quads: the kept vertices (the input's boundary, tagged edges and region
-// borders) never move, and the input's interior vertices are not among the output's.
+// of its quad neighbours' centre and of where its quads put it for squares along the field (relax_on_quads), then,
+// where one of its quads is still far from square, searched toward a lower summed score of its quads without making
+// the worst of them worse (descend_on_quads); the triangles kept as they are (none inverted or near collinear). So the
+// quads a conversion reports are made of remesh's own points placed and then relaxed on those quads: the kept vertices
+// (the input's boundary, tagged edges and region borders) never move, and the input's interior vertices are not among
+// the output's.
 #include <algorithm>
 #include <limits>
 #include <optional>
@@ -351,6 +353,7 @@ void relax_new_points(TriMesh& out, const TriAdjacency& adjacency, const std::ve
   std::vector<Point2> direction(out.vertices.size());
   for (size_t v = 0; v < out.vertices.size(); ++v) direction[v] = placement.direction_of(static_cast<Index>(v));
   detail::relax_on_quads(out, kept, paired, direction, kQuadRelaxPasses, context.threads);
+  detail::descend_on_quads(out, kept, paired, direction);
 }
 
 // The first remeshed triangle that validation would refuse as collinear (|2·area| <= kZeroAreaTolerance · longest
