@@ -100,37 +100,6 @@ std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& to
   return fixed;
 }
 
-// The moving vertices in classes, no two of one class on a common face, each class in vertex order: a guarded move
-// reads the positions of its star's faces and writes its own vertex, so the moves of one class are independent of
-// each other and may run on any number of threads with the same result. Greedy, in vertex order: each vertex takes
-// the first class none of its face-sharing vertices before it has.
-std::vector<std::vector<Index>> independent_classes(const QuadMesh& mesh, const Csr& faces,
-                                                    const std::vector<uint8_t>& fixed) {
-  const size_t nv = mesh.vertices.size(), nq = mesh.quads.size();
-  constexpr uint32_t kNoClass = ~uint32_t{0};
-  std::vector<uint32_t> class_of(nv, kNoClass);
-  std::vector<size_t> seen_by;  // per class: the last vertex that found it taken among its face-sharing vertices
-  std::vector<std::vector<Index>> classes;
-  for (size_t v = 0; v < nv; ++v) {
-    if (fixed[v]) continue;
-    for (Index f : faces.row(v)) {
-      const bool quad = f < nq;
-      const Index* c = quad ? mesh.quads[f].data() : mesh.triangles[f - nq].data();
-      for (int k = 0; k < (quad ? 4 : 3); ++k)
-        if (class_of[c[k]] != kNoClass) seen_by[class_of[c[k]]] = v;
-    }
-    uint32_t k = 0;
-    while (k < classes.size() && seen_by[k] == v) ++k;
-    if (k == classes.size()) {
-      classes.emplace_back();
-      seen_by.push_back(nv);
-    }
-    class_of[v] = k;
-    classes[k].push_back(static_cast<Index>(v));
-  }
-  return classes;
-}
-
 }  // namespace
 
 SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input, const SurfaceProjection& projection,
@@ -201,7 +170,19 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
   // Guarded: Gauss–Seidel moves, each kept only if the star stays valid and its worst quality at least the floor (or,
   // below it already, as it was); the classes one after the other, the moves of each class side by side.
   const Csr faces = vertex_faces(mesh);
-  const auto classes = independent_classes(mesh, faces, fixed);
+  // The moving vertices in classes, no two of one class on a common face: a guarded move reads the positions of its
+  // star's faces and writes its own vertex.
+  std::vector<uint32_t> movable;
+  for (size_t v = 0; v < nv; ++v)
+    if (!fixed[v]) movable.push_back(static_cast<uint32_t>(v));
+  const size_t nq = mesh.quads.size();
+  const auto classes = detail::independent_classes(nv, movable, [&](uint32_t v, auto&& visit) {
+    for (Index f : faces.row(v)) {
+      const bool quad = f < nq;
+      const Index* c = quad ? mesh.quads[f].data() : mesh.triangles[f - nq].data();
+      for (int k = 0; k < (quad ? 4 : 3); ++k) visit(c[k]);
+    }
+  });
   const auto move = [&](size_t v) {
     const Point3 old = mesh.vertices[v];
     const Index old_host = surface ? surface->host[v] : 0;

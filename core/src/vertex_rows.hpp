@@ -1,4 +1,5 @@
-// Internal: per-vertex lists in compressed rows (smoothing's neighbours and faces, remesh's corners on quads).
+// Internal: per-vertex lists in compressed rows (smoothing's neighbours and faces, remesh's corners on quads), and
+// vertices in classes no two of whose vertices share an element (smoothing's and remesh's moves side by side).
 #pragma once
 
 #include <cstddef>
@@ -29,6 +30,34 @@ VertexRows vertex_rows(size_t vertices, ForEachPair for_each_pair) {
   std::vector<uint32_t> fill(rows.start.begin(), rows.start.end() - 1);
   for_each_pair([&](size_t v, uint32_t item) { rows.items[fill[v]++] = item; });
   return rows;
+}
+
+// `order`'s vertices (of `vertices`) in classes, no two vertices of one class sharing an element, each class in
+// `order`'s order: a move that reads its vertex's elements and writes only that vertex then runs side by side with the
+// others of its class, the same result on any number of threads. Greedy, in `order`: each vertex takes the first class
+// that none of the vertices before it sharing an element with it has. for_each_sharing(v, visit) calls visit(u) for
+// every corner u of every element at v (v itself and repeats allowed).
+template <typename ForEachSharing>
+std::vector<std::vector<uint32_t>> independent_classes(size_t vertices, std::span<const uint32_t> order,
+                                                       ForEachSharing for_each_sharing) {
+  constexpr uint32_t kNoClass = ~uint32_t{0};
+  std::vector<uint32_t> class_of(vertices, kNoClass);
+  std::vector<size_t> seen_by;  // per class: the last vertex that found it taken among the vertices sharing with it
+  std::vector<std::vector<uint32_t>> classes;
+  for (uint32_t v : order) {
+    for_each_sharing(v, [&](uint32_t u) {
+      if (class_of[u] != kNoClass) seen_by[class_of[u]] = v;
+    });
+    uint32_t k = 0;
+    while (k < classes.size() && seen_by[k] == v) ++k;
+    if (k == classes.size()) {
+      classes.emplace_back();
+      seen_by.push_back(vertices);
+    }
+    class_of[v] = k;
+    classes[k].push_back(v);
+  }
+  return classes;
 }
 
 }  // namespace quadify::detail
