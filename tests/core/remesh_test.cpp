@@ -7,6 +7,7 @@
 #include <cstring>
 #include <map>
 #include <numbers>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -741,11 +742,13 @@ TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode)
   ASSERT_GT(worst_before, 0.3);
   const std::vector<Point3> before = g.mesh.vertices;
   const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
-  EXPECT_GE(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction), 1u);
+  EXPECT_GE(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction, 1), 1u);
   for (size_t v = 0; v < node.size(); ++v) {
     EXPECT_LT((xy(g.mesh.vertices[v]) - node[v]).norm(), v == moved ? 0.1 : 0.15) << v;
     const bool on_its_quads = (node[v] - Point2(3, 3)).lpNorm<Eigen::Infinity>() <= 1;
-    if (!on_its_quads) EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
+    if (!on_its_quads) {
+      EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
+    }
   }
   const auto [sum_after, worst_after] = summed_score_and_worst(g);
   EXPECT_LT(sum_after, sum_before);
@@ -763,7 +766,7 @@ TEST(DescendOnQuads, LeavesAPointWhoseQuadsAreNearSquare) {
   ASSERT_LT(summed_score_and_worst(g).second, 0.3);
   const std::vector<Point3> before = g.mesh.vertices;
   const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
-  EXPECT_EQ(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction), 0u);
+  EXPECT_EQ(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction, 1), 0u);
   for (size_t v = 0; v < before.size(); ++v) EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
 }
 
@@ -801,12 +804,34 @@ TEST(DescendOnQuads, LowersTheSummedScoreWithoutWorseningTheWorstQuad) {
     };
     const auto [sum_before, worst_before] = sum_and_worst();
     const std::vector<Point3> before = r.out.vertices;
-    EXPECT_GT(detail::descend_on_quads(r.out, first_free, paired, direction), 0u);
+    EXPECT_GT(detail::descend_on_quads(r.out, first_free, paired, direction, 1), 0u);
     const auto [sum_after, worst_after] = sum_and_worst();
     EXPECT_LT(sum_after, sum_before);
     EXPECT_LE(worst_after, worst_before);
     for (size_t v = 0; v < first_free; ++v) EXPECT_TRUE(same_bits(r.out.vertices[v], before[v])) << v;
     expect_valid_triangles(r.out);
+  }
+}
+
+// A 100 × 100 lattice, every free point jittered by up to ±0.2 along each axis (a fixed seed): searched on 1, 2 and 3
+// threads, every point ends at the same bits (thousands of searches, the classes in blocks of 512 side by side). Red
+// when the searched points are all put in one class.
+TEST(DescendOnQuads, TheSameBitsOnAnyNumberOfThreads) {
+  PairedGrid g = paired_grid(100);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (size_t v = g.first_free; v < g.mesh.vertices.size(); ++v)
+    g.mesh.vertices[v] += Point3(jitter(random), jitter(random), 0);
+  expect_valid_triangles(g.mesh);
+  const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
+  TriMesh one = g.mesh;
+  EXPECT_GT(detail::descend_on_quads(one, g.first_free, g.paired, direction, 1), 2000u);
+  for (const int threads : {2, 3}) {
+    TriMesh many = g.mesh;
+    detail::descend_on_quads(many, g.first_free, g.paired, direction, threads);
+    size_t differ = 0;
+    for (size_t v = 0; v < one.vertices.size(); ++v) differ += !same_bits(many.vertices[v], one.vertices[v]);
+    EXPECT_EQ(differ, 0u) << threads << " threads";
   }
 }
 

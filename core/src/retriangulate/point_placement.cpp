@@ -883,12 +883,13 @@ constexpr int kHalvings = 3;                // a move that breaks an element is 
 // descend_on_quads: a vertex moves only where one of its quads has e_g above kDescentShapeAbove, to lower its quads'
 // summed score (1 − kDescentFieldWeight)·e_g + kDescentFieldWeight·e_d (eq. 8 at a = 0.5), by a pattern search of
 // kDescentRounds steps that start at kDescentStep times the mean length of its quads' sides at it; kDescentSweeps
-// sweeps in vertex order.
+// sweeps, kSearchesPerBlock searches to a block of one thread's work.
 constexpr double kDescentShapeAbove = 0.3;
 constexpr double kDescentFieldWeight = 0.5;
 constexpr double kDescentStep = 0.1;
 constexpr int kDescentRounds = 6;
 constexpr int kDescentSweeps = 2;
+constexpr size_t kSearchesPerBlock = 512;
 
 // Row v: N·f + k for every corner k of element f that is vertex v.
 template <size_t N>
@@ -1047,7 +1048,8 @@ size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, 
   return moves;
 }
 
-size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction) {
+size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
+                        int threads) {
   const size_t nv = mesh.vertices.size();
   if (first_free >= nv) return 0;
   const auto& quads = paired.quads;
@@ -1061,12 +1063,11 @@ size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired
   };
   // Each quad's e_g, kept current as its corners move.
   std::vector<double> shape(quads.size());
-  for_each_block(quads.size(), 0, [&](size_t, size_t begin, size_t end) {
+  for_each_block(quads.size(), threads, [&](size_t, size_t begin, size_t end) {
     for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
   });
   // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
-  std::vector<double> star_shape;
-  auto star_score = [&](size_t v) {
+  auto star_score = [&](size_t v, std::vector<double>& star_shape) {
     double sum = 0;
     star_shape.clear();
     for (uint32_t code : quad_corners.row(v)) {
@@ -1086,42 +1087,65 @@ size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired
       if (!(scaled_jacobian(quad_at(code / 4)) > kRelaxedConvexity)) return false;
     return true;
   };
-  size_t moves = 0;
-  for (int sweep = 0; sweep < kDescentSweeps; ++sweep) {
-    for (size_t v = first_free; v < nv; ++v) {
-      const auto row = quad_corners.row(v);
-      if (std::none_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > kDescentShapeAbove; }) ||
-          !star_ok(v))
-        continue;
-      const Point2 start = at[v];
-      double best = star_score(v);
-      std::vector<double> best_shape = star_shape;
-      const double worst = *std::max_element(star_shape.begin(), star_shape.end());
-      double step = 0;
-      for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
-      step *= kDescentStep / static_cast<double>(row.size());
-      for (int round = 0; round < kDescentRounds; ++round) {
-        const Point2 here = at[v];
-        bool better = false;
-        for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
-          at[v] = here + d;
-          const double score = star_score(v);
-          if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
-            best = score;
-            best_shape = star_shape;
-            better = true;
-            break;
-          }
-        }
-        if (!better) {
-          at[v] = here;
-          step /= 2;
+  // The pattern search from v; reads the corners of v's triangles and quads, writes at[v] and shape[] of v's quads.
+  // Whether v moved.
+  auto search = [&](size_t v, std::vector<double>& star_shape, std::vector<double>& best_shape) {
+    if (!star_ok(v)) return false;
+    const auto row = quad_corners.row(v);
+    const Point2 start = at[v];
+    double best = star_score(v, best_shape);
+    const double worst = *std::max_element(best_shape.begin(), best_shape.end());
+    double step = 0;
+    for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
+    step *= kDescentStep / static_cast<double>(row.size());
+    for (int round = 0; round < kDescentRounds; ++round) {
+      const Point2 here = at[v];
+      bool better = false;
+      for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
+        at[v] = here + d;
+        const double score = star_score(v, star_shape);
+        if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
+          best = score;
+          best_shape.swap(star_shape);
+          better = true;
+          break;
         }
       }
-      if (at[v] == start) continue;
-      ++moves;
-      for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
+      if (!better) {
+        at[v] = here;
+        step /= 2;
+      }
     }
+    if (at[v] == start) return false;
+    for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
+    return true;
+  };
+  // Each sweep: the free points with a quad far from square, in classes no two of whose points share a triangle or a
+  // quad (independent_classes), one class after the other, the searches of a class side by side.
+  std::atomic<size_t> moves{0};
+  for (int sweep = 0; sweep < kDescentSweeps; ++sweep) {
+    std::vector<uint32_t> searched;
+    for (size_t v = first_free; v < nv; ++v) {
+      const auto row = quad_corners.row(v);
+      if (std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > kDescentShapeAbove; }))
+        searched.push_back(static_cast<uint32_t>(v));
+    }
+    const auto classes = independent_classes(nv, searched, [&](uint32_t v, auto&& visit) {
+      for (uint32_t code : triangle_corners.row(v))
+        for (Index u : triangles[code / 3]) visit(u);
+      for (uint32_t code : quad_corners.row(v))
+        for (Index u : quads[code / 4]) visit(u);
+    });
+    for (const auto& members : classes)
+      for_each_block(
+          members.size(), threads,
+          [&](size_t, size_t begin, size_t end) {
+            std::vector<double> star_shape, best_shape;
+            size_t moved = 0;
+            for (size_t i = begin; i < end; ++i) moved += search(members[i], star_shape, best_shape);
+            moves += moved;
+          },
+          kSearchesPerBlock);
   }
   const double z = mesh.vertices[first_free].z();
   for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(at[v].x(), at[v].y(), z);

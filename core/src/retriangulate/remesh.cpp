@@ -353,7 +353,7 @@ void relax_new_points(TriMesh& out, const TriAdjacency& adjacency, const std::ve
   std::vector<Point2> direction(out.vertices.size());
   for (size_t v = 0; v < out.vertices.size(); ++v) direction[v] = placement.direction_of(static_cast<Index>(v));
   detail::relax_on_quads(out, kept, paired, direction, kQuadRelaxPasses, context.threads);
-  detail::descend_on_quads(out, kept, paired, direction);
+  detail::descend_on_quads(out, kept, paired, direction, context.threads);
 }
 
 // The first remeshed triangle that validation would refuse as collinear (|2·area| <= kZeroAreaTolerance · longest
