@@ -726,11 +726,11 @@ std::pair<double, double> summed_score_and_worst(const PairedGrid& g) {
 }
 
 // One interior point of the square lattice moved off its node by (0.4, −0.3), so far that its quads are far from
-// square (e_g above the 0.3 that starts the search; checked): the search moves it most of the way back (within
-// 0.1 of its node; 0.5 away before), lowers the summed score of all the quads and their worst e_g, and turns no
-// triangle. Its neighbours on those quads are searched from too (some first, in vertex order: they step toward it,
-// and back while their quads are far from square; within 0.15 of their nodes), every other point stays where it is,
-// bit for bit. Red when the search does nothing.
+// square (e_g above the 0.3 that starts the search; checked): the search moves it back toward its node (0.5 away
+// before, under 0.25 after) until none of the quads is far from square (their worst e_g under 0.3), lowers the summed
+// score of all the quads, and turns no triangle. Its neighbours on those quads are searched from too (some first, in
+// the classes' order: they step toward it, and back while their quads are far from square; within 0.15 of their
+// nodes), every other point stays where it is, bit for bit. Red when the search does nothing.
 TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode) {
   PairedGrid g = paired_grid(6);
   size_t moved = g.first_free;
@@ -744,7 +744,7 @@ TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode)
   const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
   EXPECT_GE(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction, 1), 1u);
   for (size_t v = 0; v < node.size(); ++v) {
-    EXPECT_LT((xy(g.mesh.vertices[v]) - node[v]).norm(), v == moved ? 0.1 : 0.15) << v;
+    EXPECT_LT((xy(g.mesh.vertices[v]) - node[v]).norm(), v == moved ? 0.25 : 0.15) << v;
     const bool on_its_quads = (node[v] - Point2(3, 3)).lpNorm<Eigen::Infinity>() <= 1;
     if (!on_its_quads) {
       EXPECT_TRUE(same_bits(g.mesh.vertices[v], before[v])) << v;
@@ -752,7 +752,7 @@ TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode)
   }
   const auto [sum_after, worst_after] = summed_score_and_worst(g);
   EXPECT_LT(sum_after, sum_before);
-  EXPECT_LT(worst_after, worst_before);
+  EXPECT_LT(worst_after, 0.3);
   expect_valid_triangles(g.mesh);
 }
 

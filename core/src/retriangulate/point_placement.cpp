@@ -887,7 +887,7 @@ constexpr int kHalvings = 3;                // a move that breaks an element is 
 constexpr double kDescentShapeAbove = 0.3;
 constexpr double kDescentFieldWeight = 0.5;
 constexpr double kDescentStep = 0.1;
-constexpr int kDescentRounds = 6;
+constexpr int kDescentRounds = 4;
 constexpr int kDescentSweeps = 2;
 constexpr size_t kSearchesPerBlock = 512;
 
