@@ -365,6 +365,48 @@ TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
 }
 
+// A field circular about the centre of an annulus (a 400 × 400 grid of it; a structured mesh of the ring between radii
+// 5 and 15 about (20, 20), 96 cells around and 10 rings out, each ring's radius 1.116 times the last): the placement
+// (before its relaxation) puts the points at the corners of a quadtree in log r and θ about the centre, one square
+// of side 2π over the box (log r from log 5, θ from −π) split to the length: nearly all of them on its dyadic lattice,
+// log(r / 5) and θ + π multiples of 2π over 2^12 (to a thousandth of that). The fronts stepped from the two circles
+// put almost none there.
+TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
+  const Point2 centre(20, 20);
+  const int around = 96, rings = 10;
+  TriMesh mesh;
+  for (int k = 0; k <= rings; ++k)
+    for (int i = 0; i < around; ++i) {
+      const double r = 5 * std::pow(3.0, static_cast<double>(k) / rings), a = 2 * std::numbers::pi * i / around;
+      mesh.vertices.push_back({centre.x() + r * std::cos(a), centre.y() + r * std::sin(a), 0});
+    }
+  auto at = [&](int k, int i) { return static_cast<Index>(k * around + (i % around)); };
+  for (int k = 0; k < rings; ++k)
+    for (int i = 0; i < around; ++i) {
+      mesh.triangles.push_back({at(k, i), at(k, i + 1), at(k + 1, i + 1)});
+      mesh.triangles.push_back({at(k, i), at(k + 1, i + 1), at(k + 1, i)});
+    }
+  const DirectionField field = testing::circular_field(centre, 400);
+  const TriAdjacency adjacency = build_adjacency(mesh);
+  const FieldView view(field);
+  const std::vector<Index> kept = vertices_to_keep(mesh);
+  std::vector<std::array<Index, 2>> segments;
+  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
+  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
+  detail::PointPlacement placement(input);
+  ASSERT_TRUE(placement.place());
+  EXPECT_TRUE(placement.on_a_quadtree());
+  const double unit = 2 * std::numbers::pi / std::ldexp(1.0, 12);
+  size_t dyadic = 0;
+  for (const Point2& p : placement.points()) {
+    const Point2 d = p - centre;
+    const double i = std::log(d.norm() / 5) / unit, j = (std::atan2(d.y(), d.x()) + std::numbers::pi) / unit;
+    dyadic += std::abs(i - std::round(i)) < 1e-3 && std::abs(j - std::round(j)) < 1e-3;
+  }
+  ASSERT_GT(placement.points().size(), 300u);
+  EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
+}
+
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
 // points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
 // before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near

@@ -104,11 +104,11 @@ DirectionField uniform_field(double degrees, Averaging averaging) {
   return DirectionField::from_grid(uniform_grid(degrees), averaging);
 }
 
-DirectionField circular_field(const Point2& centre) {
+DirectionField circular_field(const Point2& centre, int n) {
   DirectionGrid grid;
-  grid.spec = {Point2(0, 0), Point2(40.0 / 15, 40.0 / 15), 16, 16};
-  for (int j = 0; j < 16; ++j)
-    for (int i = 0; i < 16; ++i) {
+  grid.spec = {Point2(0, 0), Point2(40.0 / (n - 1), 40.0 / (n - 1)), n, n};
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
       const Point2 p = grid.spec.origin + Point2(i * grid.spec.spacing.x(), j * grid.spec.spacing.y());
       const Point2 r = p - centre;
       grid.directions.push_back(r.norm() > 0 ? Point2(-r.y(), r.x()) : Point2(1, 0));

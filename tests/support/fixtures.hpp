@@ -31,8 +31,8 @@ std::filesystem::path data_dir();
 // A field at `degrees` everywhere (a 2 × 2 grid; points outside a grid read its nearest cell).
 DirectionGrid uniform_grid(double degrees);
 DirectionField uniform_field(double degrees, Averaging averaging = Averaging::kCross);
-// A field turning about a centre: the direction at p is perpendicular to p − centre (a 16 × 16 grid over [0, 40]²).
-DirectionField circular_field(const Point2& centre);
+// A field turning about a centre: the direction at p is perpendicular to p − centre (an n × n grid over [0, 40]²).
+DirectionField circular_field(const Point2& centre, int n = 16);
 
 double area(const TriMesh& mesh);
 double area(const QuadMesh& mesh);  // sum of the signed areas of all elements

@@ -32,6 +32,9 @@ constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (i
 constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a triangle of the input"
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 constexpr double kUniformDegrees = 0.5;       // a field that turns less than this across the domain is one direction
+// A field is circular about a centre where an arm of it is within this of the radius at every vertex: the boundary
+// field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh (more at 1k).
+constexpr double kCircularDegrees = 5;
 constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
@@ -289,7 +292,8 @@ class PointPlacement::Impl {
     const std::vector<std::pair<Index, double>> seeds = seeds_along_most_of_the_boundary();
     const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
     if (!fronts) lattice_direction_ = uniform_direction();
-    if (lattice_direction_) tree_h_ = h_at_vertex_;
+    if (!lattice_direction_) polar_centre_ = circular_centre();
+    if (lattice_direction_ || polar_centre_) tree_h_ = h_at_vertex_;
     length_varies_ = graded(h_at_vertex_);
     if (length_varies_)
       h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
@@ -491,6 +495,81 @@ class PointPlacement::Impl {
     return true;
   }
 
+  // The centre of the input's box, if the field is circular about it (an arm within kCircularDegrees of the radial
+  // direction at every vertex in a triangle) and it lies in no triangle (in a hole of the domain).
+  std::optional<Point2> circular_centre() const {
+    const auto& V = in_.mesh.vertices;
+    Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Point3& p : V) lo = lo.cwiseMin(xy(p)), hi = hi.cwiseMax(xy(p));
+    const Point2 c = 0.5 * (lo + hi);
+    const double tolerance = std::cos(kCircularDegrees * std::numbers::pi / 180);
+    for (size_t v = 0; v < V.size(); ++v) {
+      if (vertex_triangle_[v] == kNone) continue;
+      const Point2 r = xy(V[v]) - c;
+      if (!(r.norm() > 0)) return std::nullopt;
+      const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), V[v]));
+      if (!(d.norm() > 0)) return std::nullopt;
+      const Point2 a = d.normalized(), radial = r.normalized();
+      if (std::max(std::abs(a.dot(radial)), std::abs(a.dot(turn_left(radial)))) < tolerance) return std::nullopt;
+    }
+    for (const auto& t : in_.mesh.triangles) {
+      const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
+      const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
+      if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return std::nullopt;
+    }
+    return c;
+  }
+
+  // place_tree in the coordinates (log r, θ) about the centre c of a circular field, where it is one direction and
+  // a square stays a square (the map is conformal): each vertex splits its leaf to kTreeFit·h/r, the root one square
+  // over the box (θ's 2π), the corners mapped back; a corner on the box's far side in θ is its near side's and is
+  // dropped.
+  bool place_polar_tree(const Point2& c) {
+    const auto& V = in_.mesh.vertices;
+    auto frame = [&](const Point2& p) {
+      const Point2 d = p - c;
+      return Point2(std::log(d.norm()), std::atan2(d.y(), d.x()));
+    };
+    Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Point3& p : V) lo = lo.cwiseMin(frame(xy(p))), hi = hi.cwiseMax(frame(xy(p)));
+    lo.y() = -std::numbers::pi;
+    const double side = std::max((hi.x() - lo.x()) * (1 + 1e-9), 2 * std::numbers::pi);
+    QuadTree tree(lo, side, side, 1, 1, V.size());
+    std::vector<std::pair<uint64_t, Index>> order(V.size());
+    const double to_grid = 65535.0 / side;
+    for (size_t k = 0; k < V.size(); ++k) {
+      const Point2 g = (frame(xy(V[k])) - lo) * to_grid;
+      order[k] = {morton_code(static_cast<uint64_t>(std::max(0.0, g.x())), static_cast<uint64_t>(std::max(0.0, g.y()))),
+                  static_cast<Index>(k)};
+    }
+    stable_radix_sort(
+        order, [](const auto& x) { return x.first; }, 32, in_.threads);
+    for (const auto& [key, k] : order) {
+      const Point2 p = xy(V[k]);
+      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone)
+        tree.refine(frame(p), kTreeFit * tree_h_[k] / (p - c).norm(), vertex_triangle_[k]);
+    }
+    tree.balance();
+    const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
+    const size_t about = in_.mesh.vertices.size();
+    for (size_t k = 0; k < corners.size(); ++k) {
+      if (k % RunControl::kPollInterval == 0 && in_.control != nullptr &&
+          !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
+        return false;
+      const QuadTree::Corner& corner = corners[k];
+      if (corner.at.y() - lo.y() > 2 * std::numbers::pi - 0.25 * corner.size) continue;
+      const Point2 at = corner.at + nudge(corner.key, corner.size);
+      const double r = std::exp(at.x());
+      const Point2 radial(std::cos(at.y()), std::sin(at.y()));
+      const Point2 p = c + r * radial;
+      Site site;
+      if (!site_at(p, corner.tag, radial, site) || !clear_of_segments(p, site.h)) continue;
+      site.h = corner.size * r;
+      add_point(p, site);
+    }
+    return true;
+  }
+
   bool place_all() {
     for (Index k : in_.kept) {
       const Point2 p = xy(in_.mesh.vertices[k]);
@@ -499,6 +578,7 @@ class PointPlacement::Impl {
       add_point(p, site);
     }
     if (lattice_direction_ && !place_tree(*lattice_direction_)) return false;
+    if (polar_centre_ && !place_polar_tree(*polar_centre_)) return false;
     // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
     for (size_t k = 0; k < in_.kept.size(); ++k)
       if (runs_along(points_[k], sites_[k].u, kept_edges_.row(in_.kept[k]))) front_.push_back(static_cast<uint32_t>(k));
@@ -517,7 +597,7 @@ class PointPlacement::Impl {
     return true;
   }
 
-  bool on_a_quadtree() const { return lattice_direction_.has_value(); }
+  bool on_a_quadtree() const { return lattice_direction_.has_value() || polar_centre_.has_value(); }
 
   std::span<const Point2> placed() const { return std::span<const Point2>(points_).subspan(in_.kept.size()); }
 
@@ -803,6 +883,7 @@ class PointPlacement::Impl {
   bool length_varies_ = false;                // graded(): the length before quantized_target_lengths changes
   std::vector<uint8_t> is_kept_;              // per input vertex: one of input.kept
   std::optional<Point2> lattice_direction_;   // the field's one direction, where the quadtree places the points
+  std::optional<Point2> polar_centre_;        // the centre of a circular field, where a log-polar quadtree does
   std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
   std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
   VertexRows kept_edges_;                     // the other ends of the kept edges at each input vertex
