@@ -407,44 +407,6 @@ TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
   EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
 }
 
-// The same about a centre inside the domain: a grid of 20 × 20 unit squares over [10, 30]², a vertex at its centre
-// (20, 20), under the circular field about it. Within 3 target lengths of the centre the field is not read and the
-// tree places nothing (the fronts fill that core); beyond, nearly all placed points lie on the log-polar tree's
-// dyadic lattice (its box from the nearest vertex outside the core), and no two points are nearer than a third of a
-// cell. Red when the tree is not used (no point on the lattice).
-TEST(Remesh, ACircularFieldAboutAPointInsideTheDomainPlacesALogPolarQuadtreesCornersAroundItsCore) {
-  TriMesh mesh = structured_grid(20, 20);
-  for (Point3& p : mesh.vertices) p += Point3(10, 10, 0);
-  const Point2 centre(20, 20);
-  const DirectionField field = testing::circular_field(centre, 400);
-  const TriAdjacency adjacency = build_adjacency(mesh);
-  const FieldView view(field);
-  const std::vector<Index> kept = vertices_to_keep(mesh);
-  std::vector<std::array<Index, 2>> segments;
-  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
-  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
-  detail::PointPlacement placement(input);
-  ASSERT_TRUE(placement.place());
-  EXPECT_TRUE(placement.on_a_quadtree());
-  // The box: log r from the nearest vertex beyond the core (r = 3, at (23, 20), for a target length of 1).
-  const double lo = std::log(3.0), unit = 2 * std::numbers::pi / std::ldexp(1.0, 12);
-  size_t beyond = 0, dyadic = 0;
-  const auto points = placement.points();
-  for (const Point2& p : points) {
-    const Point2 d = p - centre;
-    if (d.norm() < 3.5) continue;
-    ++beyond;
-    const double i = (std::log(d.norm()) - lo) / unit, j = (std::atan2(d.y(), d.x()) + std::numbers::pi) / unit;
-    dyadic += std::abs(i - std::round(i)) < 1e-3 && std::abs(j - std::round(j)) < 1e-3;
-  }
-  ASSERT_GT(beyond, 200u);
-  EXPECT_GT(dyadic, beyond * 9 / 10) << dyadic << " of " << beyond;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (size_t a = 0; a < points.size(); ++a)
-    for (size_t b = a + 1; b < points.size(); ++b) nearest = std::min(nearest, (points[a] - points[b]).norm());
-  EXPECT_GT(nearest, 1.0 / 3);
-}
-
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
 // points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
 // before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near

@@ -35,7 +35,6 @@ constexpr double kUniformDegrees = 0.5;       // a field that turns less than th
 // A field is circular about a centre where an arm of it is within this of the radius at every vertex: the boundary
 // field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh (more at 1k).
 constexpr double kCircularDegrees = 5;
-constexpr double kCircularCore = 3;  // … but within this many target lengths of the centre, where none is read
 constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
@@ -496,11 +495,8 @@ class PointPlacement::Impl {
     return true;
   }
 
-  // Whether p lies within kCircularCore target lengths h of a circular field's centre c.
-  static bool in_core(const Point2& p, const Point2& c, double h) { return (p - c).norm() < kCircularCore * h; }
-
-  // The centre of the input's box, if the field is circular about it: an arm within kCircularDegrees of the radial
-  // direction at every vertex in a triangle but those within kCircularCore times their target length of it.
+  // The centre of the input's box, if the field is circular about it (an arm within kCircularDegrees of the radial
+  // direction at every vertex in a triangle) and it lies in no triangle (in a hole of the domain).
   std::optional<Point2> circular_centre() const {
     const auto& V = in_.mesh.vertices;
     Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -510,20 +506,24 @@ class PointPlacement::Impl {
     for (size_t v = 0; v < V.size(); ++v) {
       if (vertex_triangle_[v] == kNone) continue;
       const Point2 r = xy(V[v]) - c;
-      if (in_core(xy(V[v]), c, h_at_vertex_[v])) continue;  // the field turns too fast there to be read
+      if (!(r.norm() > 0)) return std::nullopt;
       const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), V[v]));
       if (!(d.norm() > 0)) return std::nullopt;
       const Point2 a = d.normalized(), radial = r.normalized();
       if (std::max(std::abs(a.dot(radial)), std::abs(a.dot(turn_left(radial)))) < tolerance) return std::nullopt;
+    }
+    for (const auto& t : in_.mesh.triangles) {
+      const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
+      const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
+      if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return std::nullopt;
     }
     return c;
   }
 
   // place_tree in the coordinates (log r, θ) about the centre c of a circular field, where it is one direction and
   // a square stays a square (the map is conformal): each vertex splits its leaf to kTreeFit·h/r, the root one square
-  // over the box (θ's 2π), the corners mapped back, those on the box's far side in θ dropped (they are its near
-  // side's). Vertices in the core about a centre inside the domain (in_core) neither bound the box nor split a leaf:
-  // the tree has no corner there, and the fronts fill the core.
+  // over the box (θ's 2π), the corners mapped back; a corner on the box's far side in θ is its near side's and is
+  // dropped.
   bool place_polar_tree(const Point2& c) {
     const auto& V = in_.mesh.vertices;
     auto frame = [&](const Point2& p) {
@@ -531,9 +531,7 @@ class PointPlacement::Impl {
       return Point2(std::log(d.norm()), std::atan2(d.y(), d.x()));
     };
     Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (size_t k = 0; k < V.size(); ++k)
-      if (!in_core(xy(V[k]), c, tree_h_[k])) lo = lo.cwiseMin(frame(xy(V[k]))), hi = hi.cwiseMax(frame(xy(V[k])));
-    if (!lo.allFinite()) return true;  // all of the domain in the core: the fronts place every point
+    for (const Point3& p : V) lo = lo.cwiseMin(frame(xy(p))), hi = hi.cwiseMax(frame(xy(p)));
     lo.y() = -std::numbers::pi;
     const double side = std::max((hi.x() - lo.x()) * (1 + 1e-9), 2 * std::numbers::pi);
     QuadTree tree(lo, side, side, 1, 1, V.size());
@@ -548,7 +546,7 @@ class PointPlacement::Impl {
         order, [](const auto& x) { return x.first; }, 32, in_.threads);
     for (const auto& [key, k] : order) {
       const Point2 p = xy(V[k]);
-      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone && !in_core(p, c, tree_h_[k]))
+      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone)
         tree.refine(frame(p), kTreeFit * tree_h_[k] / (p - c).norm(), vertex_triangle_[k]);
     }
     tree.balance();
