@@ -969,7 +969,7 @@ constexpr double kDescentShapeAbove = 0.3;
 constexpr double kDescentFieldWeight = 0.5;
 constexpr double kDescentStep = 0.1;
 constexpr int kDescentRounds = 4;
-constexpr int kDescentSweeps = 2;
+constexpr int kDescentSweeps = 1;
 constexpr size_t kSearchesPerBlock = 512;
 
 // Row v: N·f + k for every corner k of element f that is vertex v.
