@@ -335,6 +335,36 @@ TEST(Remesh, RowsStayLevelWhereTheTargetLengthChangesAlongThem) {
   EXPECT_LT(tilt / rows, 5.25) << rows << " row edges";
 }
 
+// The points the placement puts in `mesh` under `field` (place(), before any relaxation), and whether a quadtree's
+// corners they are.
+struct Placed {
+  std::vector<Point2> points;
+  bool on_a_quadtree = false;
+};
+Placed placed_points(const TriMesh& mesh, const DirectionField& field) {
+  const TriAdjacency adjacency = build_adjacency(mesh);
+  const FieldView view(field);
+  const std::vector<Index> kept = vertices_to_keep(mesh);
+  std::vector<std::array<Index, 2>> segments;
+  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
+  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
+  detail::PointPlacement placement(input);
+  EXPECT_TRUE(placement.place());
+  return {std::vector<Point2>(placement.points().begin(), placement.points().end()), placement.on_a_quadtree()};
+}
+
+// How many of `points` lie on the lattice of spacing `unit` (to a thousandth of it) in the coordinates `to_tree` maps
+// them to.
+template <typename ToTree>
+size_t on_dyadic_lattice(const std::vector<Point2>& points, double unit, ToTree to_tree) {
+  size_t on = 0;
+  for (const Point2& p : points) {
+    const Point2 t = to_tree(p) / unit;
+    on += std::abs(t.x() - std::round(t.x())) < 1e-3 && std::abs(t.y() - std::round(t.y())) < 1e-3;
+  }
+  return on;
+}
+
 // A field of one direction over a length that changes across the domain (the grid of the test above, its columns
 // widening 12 % each, under a field at 0°): the placement (before its relaxation, which pulls the points near the
 // boundary toward the boundary's columns) puts the points at a quadtree's corners, one square over the input's box
@@ -344,25 +374,12 @@ TEST(Remesh, RowsStayLevelWhereTheTargetLengthChangesAlongThem) {
 TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   TriMesh mesh = structured_grid(14, 14);
   for (Point3& p : mesh.vertices) p.x() = (std::pow(1.12, p.x()) - 1) / 0.12;
-  const DirectionField field = uniform_field(0);
-  const TriAdjacency adjacency = build_adjacency(mesh);
-  const FieldView view(field);
-  const std::vector<Index> kept = vertices_to_keep(mesh);
-  std::vector<std::array<Index, 2>> segments;
-  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
-  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
-  detail::PointPlacement placement(input);
-  ASSERT_TRUE(placement.place());
-  EXPECT_TRUE(placement.on_a_quadtree());
+  const Placed placed = placed_points(mesh, uniform_field(0));
+  EXPECT_TRUE(placed.on_a_quadtree);
   const double side = (std::pow(1.12, 14) - 1) / 0.12 * (1 + 1e-9) + 1e-300;  // the box's longer side (x), as placed
-  const double unit = side / std::ldexp(1.0, 12);
-  size_t dyadic = 0;
-  for (const Point2& p : placement.points()) {
-    const double i = p.x() / unit, j = p.y() / unit;
-    dyadic += std::abs(i - std::round(i)) < 1e-3 && std::abs(j - std::round(j)) < 1e-3;
-  }
-  ASSERT_GT(placement.points().size(), 100u);
-  EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
+  const size_t dyadic = on_dyadic_lattice(placed.points, side / std::ldexp(1.0, 12), [](const Point2& p) { return p; });
+  ASSERT_GT(placed.points.size(), 100u);
+  EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
 // A field circular about the centre of an annulus (a 400 × 400 grid of it; a structured mesh of the ring between radii
@@ -386,25 +403,15 @@ TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
       mesh.triangles.push_back({at(k, i), at(k, i + 1), at(k + 1, i + 1)});
       mesh.triangles.push_back({at(k, i), at(k + 1, i + 1), at(k + 1, i)});
     }
-  const DirectionField field = testing::circular_field(centre, 400);
-  const TriAdjacency adjacency = build_adjacency(mesh);
-  const FieldView view(field);
-  const std::vector<Index> kept = vertices_to_keep(mesh);
-  std::vector<std::array<Index, 2>> segments;
-  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
-  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
-  detail::PointPlacement placement(input);
-  ASSERT_TRUE(placement.place());
-  EXPECT_TRUE(placement.on_a_quadtree());
-  const double unit = 2 * std::numbers::pi / std::ldexp(1.0, 12);
-  size_t dyadic = 0;
-  for (const Point2& p : placement.points()) {
-    const Point2 d = p - centre;
-    const double i = std::log(d.norm() / 5) / unit, j = (std::atan2(d.y(), d.x()) + std::numbers::pi) / unit;
-    dyadic += std::abs(i - std::round(i)) < 1e-3 && std::abs(j - std::round(j)) < 1e-3;
-  }
-  ASSERT_GT(placement.points().size(), 300u);
-  EXPECT_GT(dyadic, placement.points().size() * 9 / 10) << dyadic << " of " << placement.points().size();
+  const Placed placed = placed_points(mesh, testing::circular_field(centre, 400));
+  EXPECT_TRUE(placed.on_a_quadtree);
+  const size_t dyadic =
+      on_dyadic_lattice(placed.points, 2 * std::numbers::pi / std::ldexp(1.0, 12), [&](const Point2& p) {
+        const Point2 d = p - centre;
+        return Point2(std::log(d.norm() / 5), std::atan2(d.y(), d.x()) + std::numbers::pi);
+      });
+  ASSERT_GT(placed.points.size(), 300u);
+  EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the

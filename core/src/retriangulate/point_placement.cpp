@@ -462,18 +462,44 @@ class PointPlacement::Impl {
       cell = Point2::Constant(root);
     }
     QuadTree tree(lo, cell.x(), cell.y(), nx, ny, V.size());
-    // The vertices in Z-order of their place in the box, so that consecutive splits walk down near the same nodes.
+    return place_tree_corners(
+        tree, frame, lo, extent, [&](Index k) { return tree_h_[k]; },
+        [&](const QuadTree::Corner& corner, const Point2& at) {
+          // The lattice's spacing there, which relax() steps its neighbours by.
+          return std::optional<TreePoint>({at.x() * u + at.y() * v, u, corner.size});
+        });
+  }
+
+  // A point of a quadtree's, mapped back from the tree's coordinates: where, the field's arm there, the lattice's
+  // spacing there.
+  struct TreePoint {
+    Point2 at, u;
+    double h;
+  };
+
+  // The points of `tree` (place_tree, place_polar_tree), over the box from `lo` of `extent` in the coordinates that
+  // `frame` maps a point of the plane to: each input vertex k, in the Z-order of its place in the box (consecutive
+  // splits walk down near the same nodes), splits its leaf until the leaf's side is at most kTreeFit·length(k) (none
+  // where that is not positive), then the tree is 2:1 balanced. Each corner, nudged (nudge()), is mapped back by
+  // back(corner, at) (nullopt: no point) and kept if it lies in the domain (walked to from a triangle at a vertex of
+  // its leaf) and clear of the kept segments: the tree keeps the corners apart, and the segments' clearance keeps
+  // them from the kept vertices. False: cancelled.
+  template <typename Frame, typename Length, typename Back>
+  bool place_tree_corners(QuadTree& tree, Frame frame, const Point2& lo, const Point2& extent, Length length,
+                          Back back) {
+    const auto& V = in_.mesh.vertices;
     std::vector<std::pair<uint64_t, Index>> order(V.size());
     const Point2 to_grid = Point2::Constant(65535.0).cwiseQuotient(extent);
     for (size_t k = 0; k < V.size(); ++k) {
-      const Point2 g = (frame(xy(V[k])) - lo).cwiseProduct(to_grid);
+      const Point2 g = (frame(xy(V[k])) - lo).cwiseProduct(to_grid).cwiseMax(Point2::Zero());
       order[k] = {morton_code(static_cast<uint64_t>(g.x()), static_cast<uint64_t>(g.y())), static_cast<Index>(k)};
     }
     stable_radix_sort(
         order, [](const auto& x) { return x.first; }, 32, in_.threads);
-    for (const auto& [key, k] : order)
-      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone)
-        tree.refine(frame(xy(V[k])), kTreeFit * tree_h_[k], vertex_triangle_[k]);
+    for (const auto& [key, k] : order) {
+      const double l = length(k);
+      if (l > 0 && vertex_triangle_[k] != kNone) tree.refine(frame(xy(V[k])), kTreeFit * l, vertex_triangle_[k]);
+    }
     tree.balance();
     const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
     // Progress as advance() counts it (the points placed of about as many as the input has vertices), so that the
@@ -484,13 +510,11 @@ class PointPlacement::Impl {
           !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
         return false;
       const QuadTree::Corner& corner = corners[c];
-      const Point2 at = corner.at + nudge(corner.key, corner.size);
-      const Point2 p = at.x() * u + at.y() * v;
+      const std::optional<TreePoint> point = back(corner, Point2(corner.at + nudge(corner.key, corner.size)));
       Site site;
-      // The tree keeps its corners apart, and the segments' clearance keeps them from the kept vertices.
-      if (!site_at(p, corner.tag, u, site) || !clear_of_segments(p, site.h)) continue;
-      site.h = corner.size;  // the lattice's spacing there, which relax() steps its neighbours by
-      add_point(p, site);
+      if (!point || !site_at(point->at, corner.tag, point->u, site) || !clear_of_segments(point->at, site.h)) continue;
+      site.h = point->h;
+      add_point(point->at, site);
     }
     return true;
   }
@@ -535,39 +559,14 @@ class PointPlacement::Impl {
     lo.y() = -std::numbers::pi;
     const double side = std::max((hi.x() - lo.x()) * (1 + 1e-9), 2 * std::numbers::pi);
     QuadTree tree(lo, side, side, 1, 1, V.size());
-    std::vector<std::pair<uint64_t, Index>> order(V.size());
-    const double to_grid = 65535.0 / side;
-    for (size_t k = 0; k < V.size(); ++k) {
-      const Point2 g = (frame(xy(V[k])) - lo) * to_grid;
-      order[k] = {morton_code(static_cast<uint64_t>(std::max(0.0, g.x())), static_cast<uint64_t>(std::max(0.0, g.y()))),
-                  static_cast<Index>(k)};
-    }
-    stable_radix_sort(
-        order, [](const auto& x) { return x.first; }, 32, in_.threads);
-    for (const auto& [key, k] : order) {
-      const Point2 p = xy(V[k]);
-      if (tree_h_[k] > 0 && vertex_triangle_[k] != kNone)
-        tree.refine(frame(p), kTreeFit * tree_h_[k] / (p - c).norm(), vertex_triangle_[k]);
-    }
-    tree.balance();
-    const std::vector<QuadTree::Corner> corners = tree.corners(in_.threads);
-    const size_t about = in_.mesh.vertices.size();
-    for (size_t k = 0; k < corners.size(); ++k) {
-      if (k % RunControl::kPollInterval == 0 && in_.control != nullptr &&
-          !in_.control->keep_going(Stage::kRetriangulate, std::min(points_.size(), about), about))
-        return false;
-      const QuadTree::Corner& corner = corners[k];
-      if (corner.at.y() - lo.y() > 2 * std::numbers::pi - 0.25 * corner.size) continue;
-      const Point2 at = corner.at + nudge(corner.key, corner.size);
-      const double r = std::exp(at.x());
-      const Point2 radial(std::cos(at.y()), std::sin(at.y()));
-      const Point2 p = c + r * radial;
-      Site site;
-      if (!site_at(p, corner.tag, radial, site) || !clear_of_segments(p, site.h)) continue;
-      site.h = corner.size * r;
-      add_point(p, site);
-    }
-    return true;
+    return place_tree_corners(
+        tree, frame, lo, Point2::Constant(side), [&](Index k) { return tree_h_[k] / (xy(V[k]) - c).norm(); },
+        [&](const QuadTree::Corner& corner, const Point2& at) -> std::optional<TreePoint> {
+          if (corner.at.y() - lo.y() > 2 * std::numbers::pi - 0.25 * corner.size) return std::nullopt;  // θ's far side
+          const double r = std::exp(at.x());
+          const Point2 radial(std::cos(at.y()), std::sin(at.y()));
+          return TreePoint{c + r * radial, radial, corner.size * r};
+        });
   }
 
   bool place_all() {
