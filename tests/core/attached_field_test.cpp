@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 
+#include "angles.hpp"
 #include "fixtures.hpp"
 #include "quadify/metrics.hpp"
 #include "quadify/pipeline.hpp"
@@ -18,12 +19,6 @@ namespace quadify {
 namespace {
 
 using Surface = TriMesh;
-
-double cross_gap_degrees(const Point3& a, const Point3& b) {
-  const double angle = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
-  const double d = std::fmod(angle, 90.0);
-  return std::min(d, 90.0 - d);
-}
 
 // The principal direction a second way: the eigenvectors of P T P (P = I − n nᵀ) other than n, the one of the
 // larger eigenvalue.

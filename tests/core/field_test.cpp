@@ -12,17 +12,13 @@
 #include <utility>
 #include <vector>
 
+#include "angles.hpp"
 #include "field/grid_cell.hpp"
 #include "fixtures.hpp"
 #include "quadify/validation.hpp"
 
 namespace quadify {
 namespace {
-
-Point2 at_degrees(double deg) {
-  const double r = deg * M_PI / 180;
-  return {std::cos(r), std::sin(r)};
-}
 
 double degrees_of(const Point2& d) { return std::atan2(d.y(), d.x()) * 180 / M_PI; }
 

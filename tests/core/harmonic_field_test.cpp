@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "angles.hpp"
 #include "fixtures.hpp"
 #include "quadify/mesh_io.hpp"
 #include "quadify/pipeline.hpp"
@@ -16,11 +17,6 @@
 
 namespace quadify {
 namespace {
-
-Point2 at_degrees(double deg) {
-  const double r = deg * M_PI / 180;
-  return {std::cos(r), std::sin(r)};
-}
 
 // How far apart two crosses are, in degrees (0 … 45): directions modulo 90°.
 double cross_difference_degrees(const Point2& a, const Point2& b) {

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "angles.hpp"
 #include "quadify/surface.hpp"
 
 namespace quadify {
@@ -17,11 +18,6 @@ namespace {
 const double kSqrt2 = std::sqrt(2.0);
 
 Quad unit_square() { return {Point2(0, 0), Point2(1, 0), Point2(1, 1), Point2(0, 1)}; }
-
-Point2 at_degrees(double deg) {
-  const double r = deg * M_PI / 180;
-  return {std::cos(r), std::sin(r)};
-}
 
 TEST(GeometricIrregularity, SquareScoresZero) {
   // R = √2/2 (half the diagonal), r = 1/2, so r/R = 1/√2 and e_g = 1 − √2/√2 = 0.

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "angles.hpp"
 #include "fixtures.hpp"
 #include "quadify/field/boundary.hpp"
 #include "quadify/field/grid.hpp"
@@ -27,13 +28,6 @@ namespace quadify {
 namespace {
 
 using Surface = TriMesh;
-
-// How far apart two crosses in the same plane are, in degrees (0 … 45): their angle modulo 90°.
-double cross_gap_degrees(const Point3& a, const Point3& b) {
-  const double angle = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;  // 0 … 180
-  const double d = std::fmod(angle, 90.0);
-  return std::min(d, 90.0 - d);
-}
 
 double vector_gap_degrees(const Point3& a, const Point3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
