@@ -35,6 +35,7 @@ if(QUADIFY_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(cmake/build_time.cmake)
 
 add_subdirectory(core)
 add_subdirectory(proto)

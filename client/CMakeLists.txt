@@ -24,6 +24,7 @@ target_include_directories(quadify_client_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(quadify_client_lib
   PUBLIC quadify_core quadify_mesh_io quadify_wire quadify_proto gRPC::grpc++ nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11)
+quadify_unity_build(quadify_client_lib)
 
 add_executable(quadify main.cpp)
 target_link_libraries(quadify PRIVATE quadify_client_lib CLI11::CLI11)

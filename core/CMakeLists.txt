@@ -42,6 +42,7 @@ add_library(quadify_core
 )
 target_include_directories(quadify_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(quadify_core PUBLIC Eigen3::Eigen)
+quadify_precompile_core_headers(quadify_core)
 # LEMON (Debian liblemon-dev, header-only for what we use) for the weighted blossom of --pairing optimal.
 # LEMON 1.3.1 uses std::allocator members that C++20 removed, so its one translation unit is C++17.
 find_package(LEMON REQUIRED CONFIG NAMES lemon LEMON)
@@ -57,3 +58,6 @@ set_source_files_properties(src/retriangulate/predicates.cpp PROPERTIES COMPILE_
 # baseline: the same bits on each. Without errno (which nothing reads), a square root on vector lanes is one instruction.
 set_source_files_properties(src/field/samples.cpp src/field/surface_field.cpp src/planar_scoring.cpp src/surface_scoring.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+# Their own flags, so the precompiled headers (built with the target's) are left out of them.
+set_source_files_properties(src/retriangulate/predicates.cpp src/field/samples.cpp src/field/surface_field.cpp
+                            src/planar_scoring.cpp src/surface_scoring.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -12,3 +12,4 @@ add_library(quadify_mesh_io STATIC
 )
 target_include_directories(quadify_mesh_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadify_mesh_io PUBLIC quadify_core)
+quadify_precompile_core_headers(quadify_mesh_io)

@@ -11,5 +11,6 @@ add_executable(client_tests
   conversion_test.cpp
 )
 target_link_libraries(client_tests PRIVATE quadify_client_lib quadify_server_lib quadify_test_fixtures GTest::gtest_main)
+quadify_unity_build(client_tests)
 target_compile_definitions(client_tests PRIVATE QUADIFY_TEST_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(client_tests TEST_PREFIX "client." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -34,6 +34,7 @@ add_executable(core_tests
 # cdt_test reads the core's internal headers (retriangulate/).
 target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(core_tests PRIVATE quadify_core quadify_test_fixtures GTest::gtest_main)
+quadify_unity_build(core_tests)
 
 # LEMON's unweighted maximum matching, the independent reference for repair's cardinality; C++17 for the reason
 # core/CMakeLists.txt gives.

@@ -9,6 +9,7 @@ add_executable(server_tests
   warm_up_test.cpp
 )
 target_link_libraries(server_tests PRIVATE quadify_server_lib quadify_test_fixtures GTest::gtest_main)
+quadify_unity_build(server_tests)
 gtest_discover_tests(server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 # The wire library's tests (both sides' translation) go with the server's suite.
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../wire ${CMAKE_CURRENT_BINARY_DIR}/../wire)

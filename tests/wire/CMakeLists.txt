@@ -6,4 +6,5 @@ add_executable(wire_tests
 )
 target_include_directories(wire_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)  # requests.hpp
 target_link_libraries(wire_tests PRIVATE quadify_wire quadify_mesh_io quadify_test_fixtures GTest::gtest_main)
+quadify_unity_build(wire_tests)
 gtest_discover_tests(wire_tests TEST_PREFIX "wire." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
