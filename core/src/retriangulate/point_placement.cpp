@@ -409,30 +409,42 @@ class PointPlacement::Impl {
     for (const auto& [k, length] : seeds) h_at_vertex_[k] = length;
   }
 
+  // The field's arm (unit) at input vertex v, read in the triangle it was found in; none for a vertex in no triangle
+  // or a zero direction.
+  std::optional<Point2> arm_at(size_t v) const {
+    if (vertex_triangle_[v] == kNone) return std::nullopt;
+    const Point3& p = in_.mesh.vertices[v];
+    const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), p));
+    return d.norm() > 0 ? std::optional<Point2>(d.normalized()) : std::nullopt;
+  }
+
+  // Whether the field follows `reference` within `degrees` (modulo 90°) at every input vertex in a triangle:
+  // reference(v) is the unit direction one of the field's arms should have there, or none where v is not read. Read
+  // side by side, until the first vertex that does not.
+  template <typename Reference>
+  bool field_follows(double degrees, Reference reference) const {
+    const double tolerance = std::cos(degrees * std::numbers::pi / 180);
+    std::atomic<bool> follows{true};
+    for_each_block(in_.mesh.vertices.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t v = begin; v < end && follows.load(std::memory_order_relaxed); ++v) {
+        if (vertex_triangle_[v] == kNone) continue;  // in no triangle
+        const std::optional<Point2> r = reference(v);
+        if (!r) continue;
+        const std::optional<Point2> d = arm_at(v);
+        if (!d || std::max(std::abs(d->dot(*r)), std::abs(d->dot(turn_left(*r)))) < tolerance) follows = false;
+      }
+    });
+    return follows;
+  }
+
   // The field's direction (one arm of its cross, unit) if it is the same throughout: read at every input vertex, within
   // kUniformDegrees of the first, modulo 90°.
   std::optional<Point2> uniform_direction() const {
-    const auto& V = in_.mesh.vertices;
-    auto at = [&](size_t v) -> std::optional<Point2> {
-      if (vertex_triangle_[v] == kNone) return std::nullopt;
-      const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), V[v]));
-      return d.norm() > 0 ? std::optional<Point2>(d.normalized()) : std::nullopt;
-    };
     std::optional<Point2> first;
-    size_t v0 = 0;
-    while (v0 < V.size() && !(first = at(v0))) ++v0;
+    for (size_t v = 0; v < in_.mesh.vertices.size() && !first; ++v) first = arm_at(v);
     if (!first) return std::nullopt;
-    const Point2 u = *first, w = turn_left(u);
-    const double tolerance = std::cos(kUniformDegrees * std::numbers::pi / 180);
-    std::atomic<bool> uniform{true};
-    for_each_block(V.size(), in_.threads, [&](size_t, size_t begin, size_t end) {
-      for (size_t v = begin; v < end && uniform.load(std::memory_order_relaxed); ++v) {
-        if (vertex_triangle_[v] == kNone) continue;  // in no triangle
-        const std::optional<Point2> d = at(v);
-        if (!d || std::max(std::abs(d->dot(u)), std::abs(d->dot(w))) < tolerance) uniform = false;
-      }
-    });
-    return uniform ? first : std::nullopt;
+    const Point2 u = *first;
+    return field_follows(kUniformDegrees, [&](size_t) { return std::optional<Point2>(u); }) ? first : std::nullopt;
   }
 
   // Points at the corners of a quadtree in the field's frame (u, v = turn_left(u)) whose leaves are about the target
@@ -523,19 +535,13 @@ class PointPlacement::Impl {
   // direction at every vertex in a triangle) and it lies in no triangle (in a hole of the domain).
   std::optional<Point2> circular_centre() const {
     const auto& V = in_.mesh.vertices;
-    Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Point3& p : V) lo = lo.cwiseMin(xy(p)), hi = hi.cwiseMax(xy(p));
-    const Point2 c = 0.5 * (lo + hi);
-    const double tolerance = std::cos(kCircularDegrees * std::numbers::pi / 180);
-    for (size_t v = 0; v < V.size(); ++v) {
-      if (vertex_triangle_[v] == kNone) continue;
+    const BoundingBox<Point2> box = domain_box(in_.mesh);
+    const Point2 c = 0.5 * (box.lo + box.hi);
+    auto radial = [&](size_t v) -> std::optional<Point2> {
       const Point2 r = xy(V[v]) - c;
-      if (!(r.norm() > 0)) return std::nullopt;
-      const Point2 d = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[v]), V[v]));
-      if (!(d.norm() > 0)) return std::nullopt;
-      const Point2 a = d.normalized(), radial = r.normalized();
-      if (std::max(std::abs(a.dot(radial)), std::abs(a.dot(turn_left(radial)))) < tolerance) return std::nullopt;
-    }
+      return r.norm() > 0 ? std::optional<Point2>(r.normalized()) : std::nullopt;  // a vertex at c: its triangle has c
+    };
+    if (!field_follows(kCircularDegrees, radial)) return std::nullopt;
     for (const auto& t : in_.mesh.triangles) {
       const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
       const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
