@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
@@ -335,6 +337,35 @@ TEST(Remesh, RowsStayLevelWhereTheTargetLengthChangesAlongThem) {
   EXPECT_LT(tilt / rows, 5.25) << rows << " row edges";
 }
 
+// A placement of the points of `mesh` under a copy of `field`, with what it reads (which must outlive it: so not
+// movable). `mesh` must outlive it too.
+struct Placing {
+  Placing(const TriMesh& mesh, const DirectionField& field)
+      : adjacency(build_adjacency(mesh)),
+        field(field),
+        view(this->field),
+        kept(vertices_to_keep(mesh)),
+        segments(kept_segments(mesh)),
+        input{mesh, adjacency, view, kept, segments},
+        placement(input) {}
+  Placing(const Placing&) = delete;
+  Placing& operator=(const Placing&) = delete;
+
+  static std::vector<std::array<Index, 2>> kept_segments(const TriMesh& mesh) {
+    std::vector<std::array<Index, 2>> out;
+    for (const auto& [a, b] : edges_to_keep(mesh)) out.push_back({a, b});
+    return out;
+  }
+
+  TriAdjacency adjacency;
+  DirectionField field;
+  FieldView view;
+  std::vector<Index> kept;
+  std::vector<std::array<Index, 2>> segments;
+  detail::PlacementInput input;
+  detail::PointPlacement placement;
+};
+
 // The points the placement puts in `mesh` under `field` (place(), before any relaxation), and whether a quadtree's
 // corners they are.
 struct Placed {
@@ -342,15 +373,10 @@ struct Placed {
   bool on_a_quadtree = false;
 };
 Placed placed_points(const TriMesh& mesh, const DirectionField& field) {
-  const TriAdjacency adjacency = build_adjacency(mesh);
-  const FieldView view(field);
-  const std::vector<Index> kept = vertices_to_keep(mesh);
-  std::vector<std::array<Index, 2>> segments;
-  for (const auto& [a, b] : edges_to_keep(mesh)) segments.push_back({a, b});
-  const detail::PlacementInput input{mesh, adjacency, view, kept, segments};  // outlives the placement, as it must
-  detail::PointPlacement placement(input);
-  EXPECT_TRUE(placement.place());
-  return {std::vector<Point2>(placement.points().begin(), placement.points().end()), placement.on_a_quadtree()};
+  Placing placing(mesh, field);
+  EXPECT_TRUE(placing.placement.place());
+  const auto points = placing.placement.points();
+  return {std::vector<Point2>(points.begin(), points.end()), placing.placement.on_a_quadtree()};
 }
 
 // How many of `points` lie on the lattice of spacing `unit` (to a thousandth of it) in the coordinates `to_tree` maps
@@ -412,6 +438,81 @@ TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
       });
   ASSERT_GT(placed.points.size(), 300u);
   EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
+}
+
+// The same about a centre inside the domain, where the length does not vary: a grid of 20 × 20 unit squares over
+// [10, 30]², a vertex at its centre (20, 20), under the circular field about it. Within 3 target lengths of the centre
+// the field is not read and the tree places nothing (the fronts fill that core); beyond, nearly all placed points lie
+// on the log-polar tree's dyadic lattice (its box from the nearest vertex outside the core, r = 3 at (23, 20) for a
+// target length of 1), and no two points are nearer than a third of a cell. Red when the tree is not used (no point
+// on the lattice).
+TEST(Remesh, ACircularFieldAboutAPointInsideTheDomainPlacesALogPolarQuadtreesCornersAroundItsCore) {
+  TriMesh mesh = structured_grid(20, 20);
+  for (Point3& p : mesh.vertices) p += Point3(10, 10, 0);
+  const Point2 centre(20, 20);
+  const Placed placed = placed_points(mesh, testing::circular_field(centre, 400));
+  EXPECT_TRUE(placed.on_a_quadtree);
+  std::vector<Point2> beyond;
+  for (const Point2& p : placed.points)
+    if ((p - centre).norm() >= 3.5) beyond.push_back(p);
+  const size_t dyadic = on_dyadic_lattice(beyond, 2 * std::numbers::pi / std::ldexp(1.0, 12), [&](const Point2& p) {
+    const Point2 d = p - centre;
+    return Point2(std::log(d.norm() / 3), std::atan2(d.y(), d.x()) + std::numbers::pi);
+  });
+  ASSERT_GT(beyond.size(), 200u);
+  EXPECT_GT(dyadic, beyond.size() * 9 / 10) << dyadic << " of " << beyond.size();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t a = 0; a < placed.points.size(); ++a)
+    for (size_t b = a + 1; b < placed.points.size(); ++b)
+      nearest = std::min(nearest, (placed.points[a] - placed.points[b]).norm());
+  EXPECT_GT(nearest, 1.0 / 3);
+}
+
+// … but not where the length varies (the grid whose columns widen 12 % each, under the circular field about its box's
+// centre, which lies inside it): there the tree's balance refines across the grading, and the fronts place the points
+// (point_placement.cpp, circular_centre: on the graded square at 1M the tree took more than the remesh's 3 s).
+TEST(Remesh, ACircularFieldAboutAPointInsideAGradedDomainKeepsTheFronts) {
+  TriMesh mesh = structured_grid(14, 14);
+  for (Point3& p : mesh.vertices) p.x() = (std::pow(1.12, p.x()) - 1) / 0.12;
+  const Point2 centre((std::pow(1.12, 14) - 1) / 0.12 / 2, 7);
+  const Placed placed = placed_points(mesh, testing::circular_field(centre, 400));
+  EXPECT_FALSE(placed.on_a_quadtree);
+  EXPECT_GT(placed.points.size(), 100u);
+}
+
+// The placement's relaxation on the triangulation (relax()) moves a point only where its move is more than a
+// thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
+// 40 × 40 grid of unit squares under a field at 30° (a quadtree's corners, its leaves 1 wide), the corners more than
+// 14 from the boundary, beyond the 8 rings of neighbours (up to √2 each) that the boundary layer's pull reaches in 8
+// passes, keep their bits; near the boundary most move. Red when every point is moved by its pass (the exact lattice's
+// corners then move by the rounding of their targets and the undoing of their nudge).
+TEST(Remesh, TheRelaxationLeavesTheLatticeWhereNoNeighbourMoves) {
+  const int n = 40;
+  const TriMesh mesh = structured_grid(n, n);
+  Placing placing(mesh, uniform_field(30));
+  ASSERT_TRUE(placing.placement.place());
+  ASSERT_TRUE(placing.placement.on_a_quadtree());
+  const auto placed = placing.placement.points();
+  const std::vector<Point2> before(placed.begin(), placed.end());
+  std::vector<Point2> points;
+  for (Index k : placing.kept) points.push_back(xy(mesh.vertices[k]));
+  points.insert(points.end(), before.begin(), before.end());
+  detail::Triangulation cdt;  // the square is convex: its Delaunay triangulation has the boundary's edges
+  ASSERT_TRUE(detail::constrained_delaunay(points, {}, nullptr, cdt).is_ok());
+  ASSERT_TRUE(placing.placement.relax(cdt.triangles));
+  auto bits = [](const Point2& p) { return std::pair(std::bit_cast<uint64_t>(p.x()), std::bit_cast<uint64_t>(p.y())); };
+  std::set<std::pair<uint64_t, uint64_t>> was;
+  for (const Point2& p : before) was.insert(bits(p));
+  size_t inside = 0, inside_kept = 0, outside = 0, outside_moved = 0;
+  for (const Point2& p : placing.placement.points()) {
+    const double from_boundary = std::min({p.x(), p.y(), n - p.x(), n - p.y()});
+    const bool kept_bits = was.count(bits(p)) > 0;
+    if (from_boundary > 14) ++inside, inside_kept += kept_bits;
+    if (from_boundary < 2) ++outside, outside_moved += !kept_bits;
+  }
+  ASSERT_GT(inside, 50u);
+  EXPECT_EQ(inside_kept, inside);
+  EXPECT_GT(outside_moved, outside / 4) << outside_moved << " of " << outside;
 }
 
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the

@@ -26,6 +26,7 @@ constexpr double kAlignedDegrees = 10;     // a kept edge within this of the fie
 constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
 constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
 constexpr double kRelaxStep = 0.8;
+constexpr double kRelaxStill = 1e-3;     // a point that moves less than this·h in a pass is still (relax())
 constexpr double kKeptWeight = 10;       // a kept vertex's say in relax(), against 1 of a new point: the boundary layer
 constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than this·h (L∞) to one before it
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
@@ -35,6 +36,7 @@ constexpr double kUniformDegrees = 0.5;       // a field that turns less than th
 // A field is circular about a centre where an arm of it is within this of the radius at every vertex: the boundary
 // field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh (more at 1k).
 constexpr double kCircularDegrees = 5;
+constexpr double kCircularCore = 3;  // … but within this many target lengths of the centre, where none is read
 constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
@@ -291,10 +293,10 @@ class PointPlacement::Impl {
     // the boundary make the lattice; elsewhere a field of one direction has the quadtree make it.
     const std::vector<std::pair<Index, double>> seeds = seeds_along_most_of_the_boundary();
     const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
+    length_varies_ = graded(h_at_vertex_);
     if (!fronts) lattice_direction_ = uniform_direction();
     if (!lattice_direction_) polar_centre_ = circular_centre();
     if (lattice_direction_ || polar_centre_) tree_h_ = h_at_vertex_;
-    length_varies_ = graded(h_at_vertex_);
     if (length_varies_)
       h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
     else if (fronts)
@@ -531,42 +533,55 @@ class PointPlacement::Impl {
     return true;
   }
 
-  // The centre of the input's box, if the field is circular about it (an arm within kCircularDegrees of the radial
-  // direction at every vertex in a triangle) and it lies in no triangle (in a hole of the domain).
+  // Whether p lies within kCircularCore target lengths h of a circular field's centre c.
+  static bool in_core(const Point2& p, const Point2& c, double h) { return (p - c).norm() < kCircularCore * h; }
+
+  // The centre of the input's box, if the field is circular about it: an arm within kCircularDegrees of the radial
+  // direction at every vertex in a triangle but those within kCircularCore times their target length of it (in_core),
+  // where the field turns too fast to be read. Where the length varies, only a centre in a hole of the domain (in no
+  // triangle): about a centre inside a graded domain the tree's 2:1 balance refines across the grading, and on the
+  // graded square at 1M the tree made 12 % more quads than the fronts and took about ×1.08 of their time, past the
+  // 3 s the remesh has there.
   std::optional<Point2> circular_centre() const {
     const auto& V = in_.mesh.vertices;
     const BoundingBox<Point2> box = domain_box(in_.mesh);
     const Point2 c = 0.5 * (box.lo + box.hi);
     auto radial = [&](size_t v) -> std::optional<Point2> {
-      const Point2 r = xy(V[v]) - c;
-      return r.norm() > 0 ? std::optional<Point2>(r.normalized()) : std::nullopt;  // a vertex at c: its triangle has c
+      if (in_core(xy(V[v]), c, h_at_vertex_[v])) return std::nullopt;
+      return (xy(V[v]) - c).normalized();
     };
     if (!field_follows(kCircularDegrees, radial)) return std::nullopt;
-    for (const auto& t : in_.mesh.triangles) {
-      const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
-      const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
-      if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return std::nullopt;
-    }
+    if (length_varies_)
+      for (const auto& t : in_.mesh.triangles) {
+        const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
+        const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
+        if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return std::nullopt;
+      }
     return c;
   }
 
   // place_tree in the coordinates (log r, θ) about the centre c of a circular field, where it is one direction and
-  // a square stays a square (the map is conformal): each vertex splits its leaf to kTreeFit·h/r, the root one square
-  // over the box (θ's 2π), the corners mapped back; a corner on the box's far side in θ is its near side's and is
-  // dropped.
+  // a square stays a square (the map is conformal): each vertex splits its leaf to kTreeFit·h/r, the root one
+  // square over the box (θ's 2π), the corners mapped back; a corner on the box's far side in θ is its near side's and
+  // is dropped. Vertices in the core about c (in_core: a centre inside the domain) neither bound the box nor split a
+  // leaf: the tree has no corner there, and the fronts fill the core.
   bool place_polar_tree(const Point2& c) {
     const auto& V = in_.mesh.vertices;
     auto frame = [&](const Point2& p) {
       const Point2 d = p - c;
       return Point2(std::log(d.norm()), std::atan2(d.y(), d.x()));
     };
+    auto outside = [&](Index k) { return !in_core(xy(V[k]), c, tree_h_[k]); };
     Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Point3& p : V) lo = lo.cwiseMin(frame(xy(p))), hi = hi.cwiseMax(frame(xy(p)));
+    for (size_t k = 0; k < V.size(); ++k)
+      if (outside(static_cast<Index>(k))) lo = lo.cwiseMin(frame(xy(V[k]))), hi = hi.cwiseMax(frame(xy(V[k])));
+    if (!lo.allFinite()) return true;  // all of the domain in the core: the fronts place every point
     lo.y() = -std::numbers::pi;
     const double side = std::max((hi.x() - lo.x()) * (1 + 1e-9), 2 * std::numbers::pi);
     QuadTree tree(lo, side, side, 1, 1, V.size());
     return place_tree_corners(
-        tree, frame, lo, Point2::Constant(side), [&](Index k) { return tree_h_[k] / (xy(V[k]) - c).norm(); },
+        tree, frame, lo, Point2::Constant(side),
+        [&](Index k) { return outside(k) ? tree_h_[k] / (xy(V[k]) - c).norm() : 0.0; },
         [&](const QuadTree::Corner& corner, const Point2& at) -> std::optional<TreePoint> {
           if (corner.at.y() - lo.y() > 2 * std::numbers::pi - 0.25 * corner.size) return std::nullopt;  // θ's far side
           const double r = std::exp(at.x());
@@ -653,10 +668,15 @@ class PointPlacement::Impl {
     // short (at most half the segment clearance, so that no point crosses a segment: each stays at least the
     // clearance from all).
     std::vector<Point2> next(at);
+    // A pass moves only the active points: every point in the first, then those that moved or have a neighbour that
+    // moved more than kRelaxStill·h in the pass before (the others' targets are where they were).
+    std::vector<uint8_t> active(n, 1), moved(n, 0);
     for (int pass = 0; pass < kRelaxPasses; ++pass) {
       if (cancelled()) return false;
       for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
         for (size_t p = kept + begin; p < kept + stop; ++p) {
+          moved[p] = 0;
+          if (!active[p]) continue;
           const Point2 u = site[p].u, v = turn_left(u);
           const double h = site[p].h;
           Point2 sum = Point2::Zero();
@@ -675,8 +695,15 @@ class PointPlacement::Impl {
           Point2 move = kRelaxStep * (sum / weight - at[p]);
           const double longest = 0.5 * kSegmentClearance * h, length = move.norm();
           if (length > longest) move *= longest / length;
-          const Point2 moved = at[p] + move;
-          next[p] = clear_of_segments(moved, h) ? moved : at[p];
+          const Point2 moved_to = at[p] + move;
+          if (length > kRelaxStill * h && clear_of_segments(moved_to, h)) next[p] = moved_to, moved[p] = 1;
+        }
+      });
+      for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+        for (size_t p = kept + begin; p < kept + stop; ++p) {
+          uint8_t a = moved[p];
+          for (uint32_t k = start[p]; !a && k < end[p]; ++k) a = moved[neighbour[k]];
+          active[p] = a;
         }
       });
       at.swap(next);
