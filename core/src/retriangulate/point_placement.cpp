@@ -550,14 +550,13 @@ class PointPlacement::Impl {
       if (in_core(xy(V[v]), c, h_at_vertex_[v])) return std::nullopt;
       return (xy(V[v]) - c).normalized();
     };
-    if (!field_follows(kCircularDegrees, radial)) return std::nullopt;
-    if (length_varies_)
+    if (length_varies_)  // before the field is read: the cheaper test
       for (const auto& t : in_.mesh.triangles) {
         const Point2 a = xy(V[t[0]]), b = xy(V[t[1]]), q = xy(V[t[2]]);
         const double s0 = cross(b - a, c - a), s1 = cross(q - b, c - b), s2 = cross(a - q, c - q);
         if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return std::nullopt;
       }
-    return c;
+    return field_follows(kCircularDegrees, radial) ? std::optional<Point2>(c) : std::nullopt;
   }
 
   // place_tree in the coordinates (log r, θ) about the centre c of a circular field, where it is one direction and
