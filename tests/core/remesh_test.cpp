@@ -481,7 +481,7 @@ TEST(Remesh, ACircularFieldAboutAPointInsideAGradedDomainKeepsTheFronts) {
 }
 
 // The placement's relaxation on the triangulation (relax()) moves a point only where its move is more than a
-// thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
+// ten-thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
 // 40 × 40 grid of unit squares under a field at 30° (a quadtree's corners, its leaves 1 wide), the corners more than
 // 14 from the boundary, beyond the 8 rings of neighbours (up to √2 each) that the boundary layer's pull reaches in 8
 // passes, keep their bits; near the boundary most move. Red when every point is moved by its pass (the exact lattice's
