@@ -33,6 +33,7 @@ add_library(quadify_core
   src/matching.cpp
   src/split.cpp
   src/smoothing.cpp
+  src/quad_descent.cpp
   src/surface_projection.cpp
   src/metrics.cpp
   src/pipeline.cpp

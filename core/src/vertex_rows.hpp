@@ -1,9 +1,11 @@
-// Internal: per-vertex lists in compressed rows (smoothing's neighbours and faces, remesh's corners on quads), and
-// vertices in classes no two of whose vertices share an element (smoothing's and remesh's moves side by side).
+// Internal: per-vertex lists in compressed rows (smoothing's neighbours and faces, the corners of elements at a
+// vertex), and vertices in classes no two of whose vertices share an element (smoothing's and remesh's moves side by
+// side).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <numeric>
 #include <span>
 #include <vector>
@@ -30,6 +32,17 @@ VertexRows vertex_rows(size_t vertices, ForEachPair for_each_pair) {
   std::vector<uint32_t> fill(rows.start.begin(), rows.start.end() - 1);
   for_each_pair([&](size_t v, uint32_t item) { rows.items[fill[v]++] = item; });
   return rows;
+}
+
+// Row v: N·f + k for every corner k of element f (of `elements`, each an array of N vertex indices) that is vertex v.
+template <typename Elements>
+VertexRows corner_rows(size_t vertices, const Elements& elements) {
+  return vertex_rows(vertices, [&](auto&& emit) {
+    for (size_t f = 0; f < elements.size(); ++f) {
+      const size_t n = std::size(elements[f]);
+      for (size_t k = 0; k < n; ++k) emit(elements[f][k], static_cast<uint32_t>(n * f + k));
+    }
+  });
 }
 
 // `order`'s vertices (of `vertices`) in classes, no two vertices of one class sharing an element, each class in

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "quad_descent.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"

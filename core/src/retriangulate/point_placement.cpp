@@ -12,6 +12,7 @@
 #include "parallel.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
+#include "quad_descent.hpp"
 #include "quadify/quality.hpp"
 #include "radix_sort.hpp"
 #include "spatial_order.hpp"
@@ -962,29 +963,8 @@ std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double h
 
 namespace {
 
-constexpr double kShapeWeight = 0.5;        // of the Laplacian target against the field's square (relax_on_quads)
-constexpr double kRelaxedArea = 1e-6;       // a moved point's triangles keep |2·area| above this·(longest side)²
-constexpr double kRelaxedConvexity = 1e-3;  // … and its quads every corner's sine above this
-constexpr int kHalvings = 3;                // a move that breaks an element is halved this often, then not made
-// descend_on_quads: a vertex moves only where one of its quads has e_g above kDescentShapeAbove, to lower its quads'
-// summed score (1 − kDescentFieldWeight)·e_g + kDescentFieldWeight·e_d (eq. 8 at a = 0.5), by a pattern search of
-// kDescentRounds steps that start at kDescentStep times the mean length of its quads' sides at it; kDescentSweeps
-// sweeps, kSearchesPerBlock searches to a block of one thread's work.
-constexpr double kDescentShapeAbove = 0.3;
-constexpr double kDescentFieldWeight = 0.5;
-constexpr double kDescentStep = 0.1;
-constexpr int kDescentRounds = 4;
-constexpr int kDescentSweeps = 1;
-constexpr size_t kSearchesPerBlock = 512;
-
-// Row v: N·f + k for every corner k of element f that is vertex v.
-template <size_t N>
-VertexRows corner_rows(size_t vertices, const std::vector<std::array<Index, N>>& elements) {
-  return vertex_rows(vertices, [&](auto&& emit) {
-    for (size_t f = 0; f < elements.size(); ++f)
-      for (size_t k = 0; k < N; ++k) emit(elements[f][k], static_cast<uint32_t>(N * f + k));
-  });
-}
+constexpr double kShapeWeight = 0.5;  // of the Laplacian target against the field's square (relax_on_quads)
+constexpr int kHalvings = 3;          // a move that breaks an element is halved this often, then not made
 
 // Where quad q's corners other than k put corner k for a square along the field's cross there (unit direction u):
 // the arm e of the cross that best follows q's sides from corner k (the largest (a − p)·e + (c − p)·e⊥, a and c the
@@ -1002,12 +982,6 @@ Point2 field_square_corner(const Quad& q, size_t k, const Point2& u) {
   // s = Σ (x_i − mean)·(d_i − d_mean) / Σ |d_i − d_mean|², d = e, e + f, f (the last sum is 4/3).
   const double s = ((a - mean).dot(e - d_mean) + (b - mean).dot(e + f - d_mean) + (c - mean).dot(f - d_mean)) * 0.75;
   return mean - s * d_mean;
-}
-
-// Whether the triangle is counter-clockwise with |2·area| above kRelaxedArea·(its longest side)².
-bool relaxed_triangle_ok(const Point2& a, const Point2& b, const Point2& c) {
-  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  return cross(b - a, c - a) > kRelaxedArea * longest2;
 }
 
 }  // namespace
@@ -1131,110 +1105,6 @@ size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, 
   }
   const double z = mesh.vertices[first_free].z();
   for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(old[v].x(), old[v].y(), z);
-  return moves;
-}
-
-size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
-                        int threads) {
-  const size_t nv = mesh.vertices.size();
-  if (first_free >= nv) return 0;
-  const auto& quads = paired.quads;
-  const auto& triangles = mesh.triangles;
-  const VertexRows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
-  std::vector<Point2> at(nv);
-  for (size_t v = 0; v < nv; ++v) at[v] = xy(mesh.vertices[v]);
-  auto quad_at = [&](uint32_t f) {
-    const auto& q = quads[f];
-    return Quad{at[q[0]], at[q[1]], at[q[2]], at[q[3]]};
-  };
-  // Each quad's e_g, kept current as its corners move.
-  std::vector<double> shape(quads.size());
-  for_each_block(quads.size(), threads, [&](size_t, size_t begin, size_t end) {
-    for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
-  });
-  // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
-  auto star_score = [&](size_t v, std::vector<double>& star_shape) {
-    double sum = 0;
-    star_shape.clear();
-    for (uint32_t code : quad_corners.row(v)) {
-      const Quad q = quad_at(code / 4);
-      const double e_g = geometric_irregularity(q);
-      star_shape.push_back(e_g);
-      sum += eq8_score(e_g, directionality_error(q, direction[v]), kDescentFieldWeight);
-    }
-    return sum;
-  };
-  auto star_ok = [&](size_t v) {
-    for (uint32_t code : triangle_corners.row(v)) {
-      const auto& t = triangles[code / 3];
-      if (!relaxed_triangle_ok(at[t[0]], at[t[1]], at[t[2]])) return false;
-    }
-    for (uint32_t code : quad_corners.row(v))
-      if (!(scaled_jacobian(quad_at(code / 4)) > kRelaxedConvexity)) return false;
-    return true;
-  };
-  // The pattern search from v; reads the corners of v's triangles and quads, writes at[v] and shape[] of v's quads.
-  // Whether v moved.
-  auto search = [&](size_t v, std::vector<double>& star_shape, std::vector<double>& best_shape) {
-    if (!star_ok(v)) return false;
-    const auto row = quad_corners.row(v);
-    const Point2 start = at[v];
-    double best = star_score(v, best_shape);
-    const double worst = *std::max_element(best_shape.begin(), best_shape.end());
-    double step = 0;
-    for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
-    step *= kDescentStep / static_cast<double>(row.size());
-    for (int round = 0; round < kDescentRounds; ++round) {
-      const Point2 here = at[v];
-      bool better = false;
-      for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
-        at[v] = here + d;
-        const double score = star_score(v, star_shape);
-        if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
-          best = score;
-          best_shape.swap(star_shape);
-          better = true;
-          break;
-        }
-      }
-      if (!better) {
-        at[v] = here;
-        step /= 2;
-      }
-    }
-    if (at[v] == start) return false;
-    for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
-    return true;
-  };
-  // Each sweep: the free points with a quad far from square, in classes no two of whose points share a triangle or a
-  // quad (independent_classes), one class after the other, the searches of a class side by side.
-  std::atomic<size_t> moves{0};
-  for (int sweep = 0; sweep < kDescentSweeps; ++sweep) {
-    std::vector<uint32_t> searched;
-    for (size_t v = first_free; v < nv; ++v) {
-      const auto row = quad_corners.row(v);
-      if (std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > kDescentShapeAbove; }))
-        searched.push_back(static_cast<uint32_t>(v));
-    }
-    const auto classes = independent_classes(nv, searched, [&](uint32_t v, auto&& visit) {
-      for (uint32_t code : triangle_corners.row(v))
-        for (Index u : triangles[code / 3]) visit(u);
-      for (uint32_t code : quad_corners.row(v))
-        for (Index u : quads[code / 4]) visit(u);
-    });
-    for (const auto& members : classes)
-      for_each_block(
-          members.size(), threads,
-          [&](size_t, size_t begin, size_t end) {
-            std::vector<double> star_shape, best_shape;
-            size_t moved = 0;
-            for (size_t i = begin; i < end; ++i) moved += search(members[i], star_shape, best_shape);
-            moves += moved;
-          },
-          kSearchesPerBlock);
-  }
-  const double z = mesh.vertices[first_free].z();
-  for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(at[v].x(), at[v].y(), z);
   return moves;
 }
 

@@ -106,14 +106,4 @@ std::optional<Point2> two_to_four_point(const std::array<Point2, 5>& p, double h
 size_t relax_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
                       int passes, int threads);
 
-// After relax_on_quads: where a new point (a vertex of `mesh` from `first_free` on) has a quad of `paired` far from
-// square (e_g above 0.3), a pattern search moves it to lower its quads' summed score (e_g + e_d)/2, e_d against its
-// arm of the field's cross (`direction`), while its worst quad's e_g does not rise, every triangle of `mesh` around
-// it stays counter-clockwise and every quad around it strictly convex. One sweep over the points in classes no two
-// of whose points share an element (Gauss–Seidel in the classes' order), on up to `threads` threads (0: all cores),
-// the same result on any number. Each step taken lowers the summed score of all the quads. How many
-// searches moved their point.
-size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
-                        int threads);
-
 }  // namespace quadify::detail

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "quad_descent.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"

@@ -1,0 +1,142 @@
+#include "quad_descent.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <vector>
+
+#include "parallel.hpp"
+#include "quadify/pairing.hpp"
+#include "quadify/quality.hpp"
+#include "vertex_rows.hpp"
+
+namespace quadify::detail {
+namespace {
+
+// The pattern search's first step (of the mean length of a vertex's quads' sides at it), its rounds, and how many
+// searches make one block of a thread's work.
+constexpr double kDescentStep = 0.1;
+constexpr int kDescentRounds = 4;
+constexpr size_t kSearchesPerBlock = 512;
+// Remesh's search: from the quads above this e_g, the score (e_g + e_d)/2 (eq. 8 at a = 0.5), one sweep.
+constexpr DescentSettings kRemeshDescent{0.3, 0.5, 1};
+
+}  // namespace
+
+size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
+                        std::span<const std::array<Index, 4>> quads, std::span<const std::array<Index, 3>> triangles,
+                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads) {
+  const size_t nv = at.size();
+  if (movable.empty()) return 0;
+  const VertexRows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
+  auto quad_at = [&](uint32_t f) {
+    const auto& q = quads[f];
+    return Quad{at[q[0]], at[q[1]], at[q[2]], at[q[3]]};
+  };
+  // Each quad's e_g, kept current as its corners move.
+  std::vector<double> shape(quads.size());
+  for_each_block(quads.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
+  });
+  // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
+  auto star_score = [&](size_t v, std::vector<double>& star_shape) {
+    double sum = 0;
+    star_shape.clear();
+    for (uint32_t code : quad_corners.row(v)) {
+      const Quad q = quad_at(code / 4);
+      const double e_g = geometric_irregularity(q);
+      star_shape.push_back(e_g);
+      sum += eq8_score(e_g, directionality_error(q, corner_direction[code]), settings.field_weight);
+    }
+    return sum;
+  };
+  auto star_ok = [&](size_t v) {
+    for (uint32_t code : triangle_corners.row(v)) {
+      const auto& t = triangles[code / 3];
+      if (!relaxed_triangle_ok(at[t[0]], at[t[1]], at[t[2]])) return false;
+    }
+    for (uint32_t code : quad_corners.row(v))
+      if (!(scaled_jacobian(quad_at(code / 4)) > kRelaxedConvexity)) return false;
+    return true;
+  };
+  // The pattern search from v; reads the corners of v's triangles and quads, writes at[v] and shape[] of v's quads.
+  // Whether v moved.
+  auto search = [&](size_t v, std::vector<double>& star_shape, std::vector<double>& best_shape) {
+    if (!star_ok(v)) return false;
+    const auto row = quad_corners.row(v);
+    const Point2 start = at[v];
+    double best = star_score(v, best_shape);
+    const double worst = *std::max_element(best_shape.begin(), best_shape.end());
+    double step = 0;
+    for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
+    step *= kDescentStep / static_cast<double>(row.size());
+    for (int round = 0; round < kDescentRounds; ++round) {
+      const Point2 here = at[v];
+      bool better = false;
+      for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
+        at[v] = here + d;
+        const double score = star_score(v, star_shape);
+        if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
+          best = score;
+          best_shape.swap(star_shape);
+          better = true;
+          break;
+        }
+      }
+      if (!better) {
+        at[v] = here;
+        step /= 2;
+      }
+    }
+    if (at[v] == start) return false;
+    for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
+    return true;
+  };
+  // Each sweep: the movable vertices with a quad far from square, in classes no two of whose vertices share a
+  // triangle or a quad (independent_classes), one class after the other, the searches of a class side by side.
+  std::atomic<size_t> moves{0};
+  for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
+    std::vector<uint32_t> searched;
+    for (uint32_t v : movable) {
+      const auto row = quad_corners.row(v);
+      if (std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > settings.shape_above; }))
+        searched.push_back(v);
+    }
+    const auto classes = independent_classes(nv, searched, [&](uint32_t v, auto&& visit) {
+      for (uint32_t code : triangle_corners.row(v))
+        for (Index u : triangles[code / 3]) visit(u);
+      for (uint32_t code : quad_corners.row(v))
+        for (Index u : quads[code / 4]) visit(u);
+    });
+    for (const auto& members : classes)
+      for_each_block(
+          members.size(), threads,
+          [&](size_t, size_t begin, size_t end) {
+            std::vector<double> star_shape, best_shape;
+            size_t moved = 0;
+            for (size_t i = begin; i < end; ++i) moved += search(members[i], star_shape, best_shape);
+            moves += moved;
+          },
+          kSearchesPerBlock);
+  }
+  return moves;
+}
+
+size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
+                        int threads) {
+  const size_t nv = mesh.vertices.size();
+  if (first_free >= nv) return 0;
+  std::vector<Point2> at(nv);
+  for (size_t v = 0; v < nv; ++v) at[v] = xy(mesh.vertices[v]);
+  std::vector<uint32_t> movable(nv - first_free);
+  for (size_t i = 0; i < movable.size(); ++i) movable[i] = static_cast<uint32_t>(first_free + i);
+  std::vector<Point2> corner_direction(4 * paired.quads.size());
+  for (size_t f = 0; f < paired.quads.size(); ++f)
+    for (size_t k = 0; k < 4; ++k) corner_direction[4 * f + k] = direction[paired.quads[f][k]];
+  const size_t moves =
+      descend_on_quads(at, movable, paired.quads, mesh.triangles, corner_direction, kRemeshDescent, threads);
+  const double z = mesh.vertices[first_free].z();
+  for (size_t v = first_free; v < nv; ++v) mesh.vertices[v] = Point3(at[v].x(), at[v].y(), z);
+  return moves;
+}
+
+}  // namespace quadify::detail

@@ -1,0 +1,53 @@
+// Internal: moving vertices one by one to make the quads around them squarer (a pattern search on their summed score,
+// the worst of them never worse), and the validity rule every such move keeps. Remesh runs it on the points it
+// placed (descend_on_quads' TriMesh form), guarded smoothing after its passes on remesh's all-quad split.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "quadify/geometry.hpp"
+#include "quadify/mesh.hpp"
+
+namespace quadify::detail {
+
+constexpr double kRelaxedArea = 1e-6;       // a moved point's triangles keep |2·area| above this·(longest side)²
+constexpr double kRelaxedConvexity = 1e-3;  // … and its quads every corner's sine above this
+
+// Whether the triangle is counter-clockwise with |2·area| above kRelaxedArea·(its longest side)².
+inline bool relaxed_triangle_ok(const Point2& a, const Point2& b, const Point2& c) {
+  const double longest2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return cross(b - a, c - a) > kRelaxedArea * longest2;
+}
+
+struct DescentSettings {
+  double shape_above = 0.3;   // a vertex is searched where one of its quads has e_g above this
+  double field_weight = 0.5;  // the summed score's weight of e_d against e_g (eq. 8's a)
+  int sweeps = 1;             // over the vertices searched, each time those with a quad above shape_above
+};
+
+// The pattern search over `movable` (vertices of `at`, in the order their classes are formed): a vertex with a quad
+// of e_g above settings.shape_above takes steps of 0.1 times the mean length of its quads' sides at it along ±x and
+// ±y, the first that helps, the step halved when none does, four rounds. A step helps where it lowers the summed score
+// (1 − a)·e_g + a·e_d of the vertex's quads (e_d of the quad whose corner k is the vertex against
+// corner_direction[4·quad + k]: unit, or zero for no preference), does not raise their worst e_g, and leaves every
+// triangle around it counter-clockwise (relaxed_triangle_ok) and every quad around it strictly convex (each corner's
+// sine above kRelaxedConvexity). A vertex whose elements are not all so already is not searched. In classes no two
+// of whose vertices share an element, one class after the other, the searches of a class side by side on up to
+// `threads` threads (0: all cores): the same result on any number. Only `at[movable]` changes. How many searches
+// moved their vertex.
+size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
+                        std::span<const std::array<Index, 4>> quads, std::span<const std::array<Index, 3>> triangles,
+                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads);
+
+// Remesh's form, after relax_on_quads: the vertices of `mesh` from `first_free` on (the ones before never move, not a
+// bit), judged on the quads of `paired` (a pairing of `mesh` in its vertex numbers; only their corners are read) and
+// the triangles of `mesh`, e_d against each vertex's arm of the field's cross (`direction`: unit, per vertex) in the
+// quads at it; one sweep from the quads above 0.3, the score (e_g + e_d)/2. Each step taken lowers the summed score
+// of all the quads.
+size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
+                        int threads);
+
+}  // namespace quadify::detail
