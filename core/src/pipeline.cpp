@@ -154,9 +154,10 @@ Status flip_stage(TriMesh& mesh, TriAdjacency& adjacency, MeshField& field, cons
 }
 
 // `planar_field`: a field of the plane already built for this domain (a retriangulation's first pass), read by point
-// instead of building the options' field again; null: built here.
+// instead of building the options' field again; null: built here. `remeshed`: the mesh is remesh's (guarded smoothing
+// then ends with the search of the quads still far from square, descend_on_smoothed_quads).
 ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl& control, detail::Numbering numbering,
-                  const DirectionField* planar_field = nullptr) {
+                  const DirectionField* planar_field = nullptr, bool remeshed = false) {
   ConvertResult result;
   StageClock clock(result);
   auto stop = [&](Status status) { return clock.stop(std::move(status)); };
@@ -311,6 +312,11 @@ ConvertResult run(TriMesh input, const ConvertOptions& options, const RunControl
     if (!smooth(result.mesh, options.smoothing_iterations, options.smoothing, control,
                 constraint ? &*constraint : nullptr, options.threads))
       return cancelled(Stage::kSmoothing);
+    // On remesh's mesh, the quads still far from square are searched (its own points were, before the split).
+    if (remeshed && options.smoothing == SmoothingMethod::kGuarded) {
+      descend_on_smoothed_quads(result.mesh, field_view, control, options.threads);
+      if (control.cancelled && control.cancelled()) return cancelled(Stage::kSmoothing);
+    }
     clock.lap(Stage::kSmoothing);
   }
   adjacency = {};  // the metrics build the result's own edges: the peak is lower without the input's
@@ -376,7 +382,7 @@ ConvertResult run_remeshed(TriMesh input, const ConvertOptions& options, const R
 
   ConvertOptions rest = options;
   rest.retriangulate = Retriangulation::kNone;
-  ConvertResult result = run(std::move(second_input), rest, control, numbering, planar_field);
+  ConvertResult result = run(std::move(second_input), rest, control, numbering, planar_field, true);
   if (!result.status.is_ok() && result.status.code() != StatusCode::kCancelled &&
       result.status.code() != StatusCode::kResourceExhausted) {
     result.status = {StatusCode::kInternal,

@@ -12,19 +12,17 @@
 namespace quadify::detail {
 namespace {
 
-// The pattern search's first step (of the mean length of a vertex's quads' sides at it), its rounds, and how many
-// searches make one block of a thread's work.
-constexpr double kDescentStep = 0.1;
-constexpr int kDescentRounds = 4;
+// How many searches make one block of a thread's work.
 constexpr size_t kSearchesPerBlock = 512;
 // Remesh's search: from the quads above this e_g, the score (e_g + e_d)/2 (eq. 8 at a = 0.5), one sweep.
-constexpr DescentSettings kRemeshDescent{0.3, 0.5, 1};
+constexpr DescentSettings kRemeshDescent{.shape_above = 0.3, .field_weight = 0.5, .sweeps = 1};
 
 }  // namespace
 
 size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
                         std::span<const std::array<Index, 4>> quads, std::span<const std::array<Index, 3>> triangles,
-                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads) {
+                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads,
+                        const RunControl* control) {
   const size_t nv = at.size();
   if (movable.empty()) return 0;
   const VertexRows quad_corners = corner_rows(nv, quads), triangle_corners = corner_rows(nv, triangles);
@@ -43,43 +41,51 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
     star_shape.clear();
     for (uint32_t code : quad_corners.row(v)) {
       const Quad q = quad_at(code / 4);
-      const double e_g = geometric_irregularity(q);
+      const QuadSidesOf<Point2> sides = quad_sides(q);
+      const double e_g = geometric_irregularity(q, sides);
       star_shape.push_back(e_g);
-      sum += eq8_score(e_g, directionality_error(q, corner_direction[code]), settings.field_weight);
+      sum += eq8_score(e_g, directionality_error(sides, corner_direction[code]), settings.field_weight);
     }
     return sum;
   };
-  auto star_ok = [&](size_t v) {
+  // The smallest scaled Jacobian of v's quads (1 without any), or 0 where one of its triangles is not counter-clockwise
+  // enough (relaxed_triangle_ok) or one of its quads not strictly convex (kRelaxedConvexity).
+  auto star_quality = [&](size_t v) {
     for (uint32_t code : triangle_corners.row(v)) {
       const auto& t = triangles[code / 3];
-      if (!relaxed_triangle_ok(at[t[0]], at[t[1]], at[t[2]])) return false;
+      if (!relaxed_triangle_ok(at[t[0]], at[t[1]], at[t[2]])) return 0.0;
     }
-    for (uint32_t code : quad_corners.row(v))
-      if (!(scaled_jacobian(quad_at(code / 4)) > kRelaxedConvexity)) return false;
-    return true;
+    double least = 1;
+    for (uint32_t code : quad_corners.row(v)) least = std::min(least, scaled_jacobian(quad_at(code / 4)));
+    return least > kRelaxedConvexity ? least : 0.0;
   };
   // The pattern search from v; reads the corners of v's triangles and quads, writes at[v] and shape[] of v's quads.
   // Whether v moved.
   auto search = [&](size_t v, std::vector<double>& star_shape, std::vector<double>& best_shape) {
-    if (!star_ok(v)) return false;
+    const double quality = star_quality(v);
+    if (quality == 0) return false;
+    const double least_quality = std::min(quality, settings.quality_floor);
     const auto row = quad_corners.row(v);
     const Point2 start = at[v];
     double best = star_score(v, best_shape);
-    const double worst = *std::max_element(best_shape.begin(), best_shape.end());
+    const double worst = std::max(settings.shape_ceiling, *std::max_element(best_shape.begin(), best_shape.end()));
     double step = 0;
     for (uint32_t code : row) step += (at[quads[code / 4][(code % 4 + 1) % 4]] - start).norm();
-    step *= kDescentStep / static_cast<double>(row.size());
-    for (int round = 0; round < kDescentRounds; ++round) {
+    step *= settings.step / static_cast<double>(row.size());
+    for (int round = 0; round < settings.rounds; ++round) {
       const Point2 here = at[v];
       bool better = false;
       for (const Point2& d : {Point2(step, 0), Point2(-step, 0), Point2(0, step), Point2(0, -step)}) {
         at[v] = here + d;
         const double score = star_score(v, star_shape);
-        if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst && star_ok(v)) {
-          best = score;
-          best_shape.swap(star_shape);
-          better = true;
-          break;
+        if (score < best && *std::max_element(star_shape.begin(), star_shape.end()) <= worst) {
+          const double after = star_quality(v);
+          if (after > 0 && after >= least_quality) {
+            best = score;
+            best_shape.swap(star_shape);
+            better = true;
+            break;
+          }
         }
       }
       if (!better) {
@@ -91,32 +97,48 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
     for (size_t i = 0; i < row.size(); ++i) shape[row[i] / 4] = best_shape[i];
     return true;
   };
-  // Each sweep: the movable vertices with a quad far from square, in classes no two of whose vertices share a
-  // triangle or a quad (independent_classes), one class after the other, the searches of a class side by side.
+  auto for_each_sharing = [&](uint32_t v, auto&& visit) {
+    for (uint32_t code : triangle_corners.row(v))
+      for (Index u : triangles[code / 3]) visit(u);
+    for (uint32_t code : quad_corners.row(v))
+      for (Index u : quads[code / 4]) visit(u);
+  };
+  // Each sweep: the movable vertices with a quad far from square whose elements changed since they were last searched
+  // (all, the first time: a search from the same star takes the same steps), in classes no two of whose vertices
+  // share a triangle or a quad (independent_classes), one class after the other, the searches of a class side by side.
+  std::vector<uint8_t> moved(nv, 0), changed(nv, 1);
   std::atomic<size_t> moves{0};
   for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
+    if (control && control->cancelled && control->cancelled()) break;
     std::vector<uint32_t> searched;
     for (uint32_t v : movable) {
       const auto row = quad_corners.row(v);
-      if (std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > settings.shape_above; }))
+      if (changed[v] &&
+          std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > settings.shape_above; }))
         searched.push_back(v);
     }
-    const auto classes = independent_classes(nv, searched, [&](uint32_t v, auto&& visit) {
-      for (uint32_t code : triangle_corners.row(v))
-        for (Index u : triangles[code / 3]) visit(u);
-      for (uint32_t code : quad_corners.row(v))
-        for (Index u : quads[code / 4]) visit(u);
-    });
+    if (searched.empty()) break;
+    const auto classes = independent_classes(nv, searched, for_each_sharing);
     for (const auto& members : classes)
       for_each_block(
           members.size(), threads,
           [&](size_t, size_t begin, size_t end) {
             std::vector<double> star_shape, best_shape;
-            size_t moved = 0;
-            for (size_t i = begin; i < end; ++i) moved += search(members[i], star_shape, best_shape);
-            moves += moved;
+            size_t count = 0;
+            for (size_t i = begin; i < end; ++i)
+              count += moved[members[i]] = search(members[i], star_shape, best_shape);
+            moves += count;
           },
           kSearchesPerBlock);
+    if (sweep + 1 == settings.sweeps) break;
+    for_each_block(movable.size(), threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        bool any = false;
+        for_each_sharing(movable[i], [&](uint32_t u) { any = any || moved[u]; });
+        changed[movable[i]] = any;
+      }
+    });
+    for (uint32_t v : searched) moved[v] = 0;
   }
   return moves;
 }

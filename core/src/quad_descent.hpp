@@ -3,11 +3,13 @@
 // placed (descend_on_quads' TriMesh form), guarded smoothing after its passes on remesh's all-quad split.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
+#include "quadify/control.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/mesh.hpp"
 
@@ -25,22 +27,28 @@ inline bool relaxed_triangle_ok(const Point2& a, const Point2& b, const Point2& 
 struct DescentSettings {
   double shape_above = 0.3;   // a vertex is searched where one of its quads has e_g above this
   double field_weight = 0.5;  // the summed score's weight of e_d against e_g (eq. 8's a)
-  int sweeps = 1;             // over the vertices searched, each time those with a quad above shape_above
+  int sweeps = 1;             // over the vertices searched; after the first, only those whose elements have moved
+  double step = 0.1;          // the first step, of the mean length of the vertex's quads' sides at it
+  int rounds = 4;             // steps tried, each taken or halved
+  double shape_ceiling = 0;   // a step may raise the worst e_g of the vertex's quads up to this (0: never raise it)
+  double quality_floor = 0;   // … and may not lower their least scaled Jacobian below min(this, as it was) (0: > 0)
 };
 
 // The pattern search over `movable` (vertices of `at`, in the order their classes are formed): a vertex with a quad
-// of e_g above settings.shape_above takes steps of 0.1 times the mean length of its quads' sides at it along ±x and
-// ±y, the first that helps, the step halved when none does, four rounds. A step helps where it lowers the summed score
-// (1 − a)·e_g + a·e_d of the vertex's quads (e_d of the quad whose corner k is the vertex against
-// corner_direction[4·quad + k]: unit, or zero for no preference), does not raise their worst e_g, and leaves every
-// triangle around it counter-clockwise (relaxed_triangle_ok) and every quad around it strictly convex (each corner's
-// sine above kRelaxedConvexity). A vertex whose elements are not all so already is not searched. In classes no two
-// of whose vertices share an element, one class after the other, the searches of a class side by side on up to
-// `threads` threads (0: all cores): the same result on any number. Only `at[movable]` changes. How many searches
-// moved their vertex.
+// of e_g above settings.shape_above takes steps along ±x and ±y, the first that helps, the step halved when none
+// does. A step helps where it lowers the summed score (1 − a)·e_g + a·e_d of the vertex's quads (e_d of the quad whose
+// corner k is the vertex against corner_direction[4·quad + k]: unit, or zero for no preference), leaves their worst
+// e_g at most max(as it was, shape_ceiling), their least scaled Jacobian at least min(as it was, quality_floor), every
+// triangle around the vertex counter-clockwise (relaxed_triangle_ok) and every quad around it strictly convex (each
+// corner's sine above kRelaxedConvexity). A vertex whose elements are not all so already is not searched. Each sweep
+// searches again only the vertices an element of which has moved since their last search (from the same star a
+// search takes the same steps). In classes no two of whose vertices share an element, one class after the other, the
+// searches of a class side by side on up to `threads` threads (0: all cores): the same result on any number. Only
+// `at[movable]` changes; with `control`, no sweep starts once it is cancelled. How many searches moved their vertex.
 size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
                         std::span<const std::array<Index, 4>> quads, std::span<const std::array<Index, 3>> triangles,
-                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads);
+                        std::span<const Point2> corner_direction, const DescentSettings& settings, int threads,
+                        const RunControl* control = nullptr);
 
 // Remesh's form, after relax_on_quads: the vertices of `mesh` from `first_free` on (the ones before never move, not a
 // bit), judged on the quads of `paired` (a pairing of `mesh` in its vertex numbers; only their corners are read) and

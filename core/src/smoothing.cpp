@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "parallel.hpp"
+#include "quad_descent.hpp"
 #include "quadify/quality.hpp"
 #include "vertex_rows.hpp"
 
@@ -16,6 +17,15 @@ namespace quadify {
 namespace {
 
 using Csr = detail::VertexRows;
+
+// descend_on_smoothed_quads: every movable vertex with a quad of e_g above 0.01, the score 0.8·e_g + 0.2·e_d, ten
+// sweeps; a star's worst e_g may rise to 0.3 (remesh's "far from square"), its least scaled Jacobian stays at least
+// min(as it was, the guard's floor).
+constexpr detail::DescentSettings kSmoothedDescent{.shape_above = 0.01,
+                                                   .field_weight = 0.2,
+                                                   .sweeps = 10,
+                                                   .shape_ceiling = 0.3,
+                                                   .quality_floor = kGuardedQualityFloor};
 
 Csr vertex_neighbours(size_t nv, const EdgeTopology& topo) {
   return detail::vertex_rows(nv, [&](auto&& emit) {
@@ -209,6 +219,31 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
     }
   }
   return true;
+}
+
+size_t descend_on_smoothed_quads(QuadMesh& mesh, const FieldView& field, const RunControl& control, int threads) {
+  const size_t nv = mesh.vertices.size();
+  if (nv == 0 || mesh.quads.empty()) return 0;
+  const EdgeTopology topo = build_edge_topology(nv, mesh.quads, mesh.triangles);
+  const std::vector<uint8_t> fixed = fixed_vertices(mesh, topo, vertex_neighbours(nv, topo), nullptr);
+  std::vector<uint32_t> movable;
+  for (size_t v = 0; v < nv; ++v)
+    if (!fixed[v]) movable.push_back(static_cast<uint32_t>(v));
+  std::vector<Point2> at(nv);
+  for (size_t v = 0; v < nv; ++v) at[v] = xy(mesh.vertices[v]);
+  // Eq. 7's direction of each quad where the metrics read it (at its centroid, on its sources), for each corner.
+  std::vector<Point2> corner_direction(4 * mesh.quads.size());
+  detail::for_each_block(mesh.quads.size(), threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      const auto sources = mesh.quad_sources.empty() ? std::array<int32_t, 2>{kNone, kNone} : mesh.quad_sources[f];
+      const Point2 d = field.in_plane(corners(at, mesh.quads[f]), sources[0], sources[1]);
+      std::fill_n(corner_direction.begin() + static_cast<std::ptrdiff_t>(4 * f), 4, d);
+    }
+  });
+  const size_t moves = detail::descend_on_quads(at, movable, mesh.quads, mesh.triangles, corner_direction,
+                                                kSmoothedDescent, threads, &control);
+  for (uint32_t v : movable) mesh.vertices[v] = Point3(at[v].x(), at[v].y(), mesh.vertices[v].z());
+  return moves;
 }
 
 }  // namespace quadify

@@ -12,6 +12,7 @@
 
 #include "fixtures.hpp"
 #include "quadify/quality.hpp"
+#include "quadify/smoothing.hpp"
 
 namespace quadify {
 namespace {
@@ -276,6 +277,38 @@ TEST(Pipeline, SameInputSameOutput) {
 
 namespace quadify {
 namespace {
+
+// With remesh, guarded smoothing ends with the search of the quads still far from square: convert's all-quad + smooth 5
+// is the remeshed triangulation converted again (without remesh: the second pass) and then searched
+// (descend_on_smoothed_quads), bit for bit; with plain Laplacian smoothing, or without remesh, nothing is searched.
+// Red when convert leaves out the search, or runs it after Laplacian smoothing or on a mesh of no remesh.
+TEST(Pipeline, RemeshsGuardedSmoothingEndsWithTheSearchOfTheQuadsFarFromSquare) {
+  const TriMesh mesh = testing::perturbed_grid(12, 9, 0.2, 1);
+  const DirectionField field = testing::uniform_field(30);
+  auto same_vertices = [](const QuadMesh& a, const QuadMesh& b) {
+    return a.vertices.size() == b.vertices.size() &&
+           std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(Point3)) == 0;
+  };
+  for (const SmoothingMethod method : {SmoothingMethod::kGuarded, SmoothingMethod::kLaplacian}) {
+    SCOPED_TRACE(method == SmoothingMethod::kGuarded ? "guarded" : "laplacian");
+    ConvertOptions options = with_grid(30, 0.5);
+    options.all_quad = true;
+    options.smoothing_iterations = 5;
+    options.smoothing = method;
+    options.retriangulate = Retriangulation::kRemesh;
+    const ConvertResult remeshed = convert(mesh, options);
+    ASSERT_TRUE(remeshed.status.is_ok()) << remeshed.status.message();
+    options.retriangulate = Retriangulation::kNone;
+    const ConvertResult again = convert(remeshed.retriangulated, options);
+    ASSERT_TRUE(again.status.is_ok()) << again.status.message();
+    QuadMesh searched = again.mesh;
+    const size_t moves = descend_on_smoothed_quads(searched, FieldView(field), {}, 1);
+    ASSERT_GT(moves, 0u);
+    EXPECT_EQ(remeshed.mesh.quads, again.mesh.quads);
+    EXPECT_TRUE(same_vertices(remeshed.mesh, method == SmoothingMethod::kGuarded ? searched : again.mesh));
+    EXPECT_FALSE(same_vertices(searched, again.mesh));
+  }
+}
 
 TEST(Pipeline, GuardedSmoothingNeverInvertsAnElementAndNeverLowersTheWorst) {
   for (const auto& [name, mesh] : testing::irregular_meshes()) {

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "fixtures.hpp"
+#include "quadify/pipeline.hpp"
 #include "quadify/quality.hpp"
 #include "quadify/split.hpp"
 #include "quadify/surface_projection.hpp"
@@ -137,6 +140,75 @@ TEST(Smoothing, TheSameBitsOnAnyNumberOfThreads) {
       for (size_t v = 0; v < mesh.vertices.size(); ++v) differ += many.vertices[v] != one.vertices[v];
       EXPECT_EQ(differ, 0u) << threads << " threads, " << (method == SmoothingMethod::kGuarded ? "guarded" : "plain");
     }
+  }
+}
+
+// Remesh's all-quad split of `mesh` under a field at 30°, smoothed 5 times (guarded): convert's mesh before its search
+// of the quads still far from square (the remeshed triangulation converted again, without remesh, as convert's second
+// pass converts it), and that field.
+struct SmoothedSplit {
+  QuadMesh mesh;
+  DirectionField field;
+};
+SmoothedSplit remeshed_smoothed_split(const TriMesh& mesh) {
+  ConvertOptions options;
+  options.field.source = FieldSource::kGrid;
+  options.field.grid = testing::uniform_grid(30);
+  options.retriangulate = Retriangulation::kRemesh;
+  const ConvertResult remeshed = convert(mesh, options);
+  EXPECT_TRUE(remeshed.status.is_ok()) << remeshed.status.message();
+  options.retriangulate = Retriangulation::kNone;
+  options.all_quad = true;
+  options.smoothing_iterations = 5;
+  ConvertResult split = convert(remeshed.retriangulated, options);
+  EXPECT_TRUE(split.status.is_ok()) << split.status.message();
+  return {std::move(split.mesh), testing::uniform_field(30)};
+}
+
+struct ShapeFigures {
+  double mean_e_g = 0, max_e_g = 0, min_scaled_jacobian = 1;
+};
+ShapeFigures shape_figures(const QuadMesh& mesh) {
+  ShapeFigures f;
+  for (const auto& q : mesh.quads) {
+    const Quad at = corners(mesh.vertices, q);
+    const double e_g = geometric_irregularity(at);
+    f.mean_e_g += e_g / static_cast<double>(mesh.quads.size());
+    f.max_e_g = std::max(f.max_e_g, e_g);
+    f.min_scaled_jacobian = std::min(f.min_scaled_jacobian, scaled_jacobian(at));
+  }
+  return f;
+}
+
+// On remesh's smoothed all-quad split of every planar fixture (field at 30°), the search lowers the mean e_g on every
+// one, leaves no quad's e_g above max(the worst before, 0.3) and no scaled Jacobian below min(the least before, the
+// guard's floor), keeps the boundary vertices where they are, bit for bit, and gives the same bits on 1 and 3 threads.
+// Red when no vertex is searched, or when a step may raise its star's worst e_g without a ceiling (the worst then rises
+// above max(before, 0.3) on some fixtures).
+TEST(DescendOnSmoothedQuads, LowersTheMeanEGOfRemeshsSmoothedSplitWithinTheCeilingAndTheFloor) {
+  for (const auto& [name, input] : testing::irregular_meshes()) {
+    if (std::any_of(input.vertices.begin(), input.vertices.end(),
+                    [&](const Point3& p) { return p.z() != input.vertices.front().z(); }))
+      continue;  // remesh is for planar meshes
+    SCOPED_TRACE(name);
+    const SmoothedSplit split = remeshed_smoothed_split(input);
+    const ShapeFigures before = shape_figures(split.mesh);
+    QuadMesh one = split.mesh, three = split.mesh;
+    EXPECT_GT(descend_on_smoothed_quads(one, FieldView(split.field), {}, 1), 0u);
+    descend_on_smoothed_quads(three, FieldView(split.field), {}, 3);
+    const ShapeFigures after = shape_figures(one);
+    EXPECT_LT(after.mean_e_g, before.mean_e_g);
+    EXPECT_LE(after.max_e_g, std::max(before.max_e_g, 0.3));
+    EXPECT_GE(after.min_scaled_jacobian, std::min(before.min_scaled_jacobian, kGuardedQualityFloor));
+    const EdgeTopology topo = build_edge_topology(one.vertices.size(), one.quads, one.triangles);
+    const std::vector<uint8_t> boundary = boundary_vertices(one.vertices.size(), topo);
+    size_t moved_on_boundary = 0, differ = 0;
+    for (size_t v = 0; v < one.vertices.size(); ++v) {
+      moved_on_boundary += boundary[v] && one.vertices[v] != split.mesh.vertices[v];
+      differ += std::memcmp(&one.vertices[v], &three.vertices[v], sizeof(Point3)) != 0;
+    }
+    EXPECT_EQ(moved_on_boundary, 0u);
+    EXPECT_EQ(differ, 0u);
   }
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "quadify/control.hpp"
+#include "quadify/field/surface_field.hpp"
 #include "quadify/mesh.hpp"
 #include "quadify/surface_projection.hpp"
 
@@ -37,5 +38,15 @@ SurfaceConstraint surface_constraint(const QuadMesh& mesh, const TriMesh& input,
 // two nodes of one class on a common face, one class after the other (a Gauss–Seidel sweep in that order).
 bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunControl& control = {},
             SurfaceConstraint* surface = nullptr, int threads = 1);
+
+// After guarded smoothing of a planar mesh (remesh's, in convert): every vertex smoothing may move whose quads are not
+// all near square (e_g above 0.01) is moved by remesh's pattern search (descend_on_quads) to lower its quads' summed
+// 0.8·e_g + 0.2·e_d, e_d against `field` read where the metrics read it for each quad, in ten sweeps, each after the
+// first over the vertices whose quads have moved. A step keeps every quad around the vertex strictly convex and every
+// leftover triangle counter-clockwise, its quads' worst e_g at most max(as it was, 0.3) and their least scaled Jacobian
+// at least min(as it was, kGuardedQualityFloor). Stops between sweeps once `control` is cancelled. On up to `threads`
+// threads (0: all cores), the same result on any number. How many searches moved their vertex.
+size_t descend_on_smoothed_quads(QuadMesh& mesh, const FieldView& field, const RunControl& control = {},
+                                 int threads = 1);
 
 }  // namespace quadify

@@ -10,9 +10,9 @@
 #include <optional>
 
 #include "parallel.hpp"
+#include "quad_descent.hpp"
 #include "quadify/geometry.hpp"
 #include "quadify/pairing.hpp"
-#include "quad_descent.hpp"
 #include "quadify/quality.hpp"
 #include "radix_sort.hpp"
 #include "spatial_order.hpp"
