@@ -57,7 +57,8 @@ void add_convert_settings(CLI::App& command, quadify::client::ConvertSettings& s
   command
       .add_option("--smoothing", settings.smoothing,
                   "guarded (a move is kept only if no element inverts and the star's worst scaled Jacobian stays "
-                  "at least 0.5, or as it was below that) or "
+                  "at least 0.5, or as it was below that; after --retriangulate remesh, then a search of the quads "
+                  "still far from square) or "
                   "laplacian (the paper's plain smoothing)")
       ->check(CLI::IsMember(quadify::option_name_list<quadify::SmoothingMethod>()))
       ->capture_default_str();
