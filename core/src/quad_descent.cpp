@@ -1,10 +1,12 @@
 #include "quad_descent.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <vector>
 
 #include "parallel.hpp"
+#include "planar_scoring.hpp"
 #include "quadify/pairing.hpp"
 #include "quadify/quality.hpp"
 #include "vertex_rows.hpp"
@@ -36,15 +38,21 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
     for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
   });
   // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
+  // eq. 6 four quads at a time on lanes (four_irregularities: the scalar function's bits).
   auto star_score = [&](size_t v, std::vector<double>& star_shape) {
+    const auto row = quad_corners.row(v);
+    star_shape.resize(row.size());
+    for (size_t first = 0; first < row.size(); first += 4) {
+      std::array<Quad, 4> four;
+      for (size_t i = 0; i < 4; ++i) four[i] = quad_at(row[std::min(first + i, row.size() - 1)] / 4);
+      const std::array<double, 4> e_g = four_irregularities(four);
+      for (size_t i = 0; i < 4 && first + i < row.size(); ++i) star_shape[first + i] = e_g[i];
+    }
     double sum = 0;
-    star_shape.clear();
-    for (uint32_t code : quad_corners.row(v)) {
-      const Quad q = quad_at(code / 4);
-      const QuadSidesOf<Point2> sides = quad_sides(q);
-      const double e_g = geometric_irregularity(q, sides);
-      star_shape.push_back(e_g);
-      sum += eq8_score(e_g, directionality_error(sides, corner_direction[code]), settings.field_weight);
+    for (size_t i = 0; i < row.size(); ++i) {
+      const uint32_t code = row[i];
+      sum += eq8_score(star_shape[i], directionality_error(quad_sides(quad_at(code / 4)), corner_direction[code]),
+                       settings.field_weight);
     }
     return sum;
   };
