@@ -80,6 +80,14 @@ double star_quality(const QuadMesh& mesh, const Csr& faces, size_t v, const Surf
   return worst;
 }
 
+// The vertices smoothing may move: those `fixed` does not mark, in order.
+std::vector<uint32_t> movable_vertices(const std::vector<uint8_t>& fixed) {
+  std::vector<uint32_t> movable;
+  for (size_t v = 0; v < fixed.size(); ++v)
+    if (!fixed[v]) movable.push_back(static_cast<uint32_t>(v));
+  return movable;
+}
+
 // Boundary nodes, ends of tagged edges, nodes on region borders and (on a surface) on feature edges never move.
 std::vector<uint8_t> fixed_vertices(const QuadMesh& mesh, const EdgeTopology& topo, const Csr& neighbours,
                                     const SurfaceConstraint* surface) {
@@ -182,9 +190,7 @@ bool smooth(QuadMesh& mesh, int iterations, SmoothingMethod method, const RunCon
   const Csr faces = vertex_faces(mesh);
   // The moving vertices in classes, no two of one class on a common face: a guarded move reads the positions of its
   // star's faces and writes its own vertex.
-  std::vector<uint32_t> movable;
-  for (size_t v = 0; v < nv; ++v)
-    if (!fixed[v]) movable.push_back(static_cast<uint32_t>(v));
+  const std::vector<uint32_t> movable = movable_vertices(fixed);
   const size_t nq = mesh.quads.size();
   const auto classes = detail::independent_classes(nv, movable, [&](uint32_t v, auto&& visit) {
     for (Index f : faces.row(v)) {
@@ -225,10 +231,8 @@ size_t descend_on_smoothed_quads(QuadMesh& mesh, const FieldView& field, const R
   const size_t nv = mesh.vertices.size();
   if (nv == 0 || mesh.quads.empty()) return 0;
   const EdgeTopology topo = build_edge_topology(nv, mesh.quads, mesh.triangles);
-  const std::vector<uint8_t> fixed = fixed_vertices(mesh, topo, vertex_neighbours(nv, topo), nullptr);
-  std::vector<uint32_t> movable;
-  for (size_t v = 0; v < nv; ++v)
-    if (!fixed[v]) movable.push_back(static_cast<uint32_t>(v));
+  const std::vector<uint32_t> movable =
+      movable_vertices(fixed_vertices(mesh, topo, vertex_neighbours(nv, topo), nullptr));
   std::vector<Point2> at(nv);
   for (size_t v = 0; v < nv; ++v) at[v] = xy(mesh.vertices[v]);
   // Eq. 7's direction of each quad where the metrics read it (at its centroid, on its sources), for each corner.

@@ -699,13 +699,14 @@ class PointPlacement::Impl {
           if (length > kRelaxStill * h && clear_of_segments(moved_to, h)) next[p] = moved_to, moved[p] = 1;
         }
       });
-      for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
-        for (size_t p = kept + begin; p < kept + stop; ++p) {
-          uint8_t a = moved[p];
-          for (uint32_t k = start[p]; !a && k < end[p]; ++k) a = moved[neighbour[k]];
-          active[p] = a;
-        }
-      });
+      if (pass + 1 < kRelaxPasses)
+        for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
+          for (size_t p = kept + begin; p < kept + stop; ++p) {
+            uint8_t a = moved[p];
+            for (uint32_t k = start[p]; !a && k < end[p]; ++k) a = moved[neighbour[k]];
+            active[p] = a;
+          }
+        });
       at.swap(next);
       std::copy(at.begin() + static_cast<std::ptrdiff_t>(kept), at.end(),
                 next.begin() + static_cast<std::ptrdiff_t>(kept));
