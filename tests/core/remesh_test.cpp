@@ -485,8 +485,8 @@ TEST(Remesh, ACircularFieldAboutAPointInsideAGradedDomainKeepsTheFronts) {
 // ten-thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
 // 40 × 40 grid of unit squares under a field at 30° (a quadtree's corners, its leaves 1 wide), the corners more than
 // 14 from the boundary, beyond the 8 rings of neighbours (up to √2 each) that the boundary layer's pull reaches in 8
-// passes, keep their bits; near the boundary most move. Red when every point is moved by its pass (the exact lattice's
-// corners then move by the rounding of their targets and the undoing of their nudge).
+// passes, keep their bits; within 2 of it over a quarter move. Red when every point is moved by its pass (the exact
+// lattice's corners then move by the rounding of their targets and the undoing of their nudge).
 TEST(Remesh, TheRelaxationLeavesTheLatticeWhereNoNeighbourMoves) {
   const int n = 40;
   const TriMesh mesh = structured_grid(n, n);
