@@ -16,8 +16,6 @@ namespace {
 
 // How many searches make one block of a thread's work.
 constexpr size_t kSearchesPerBlock = 512;
-// Remesh's search: from the quads above this e_g, the score (e_g + e_d)/2 (eq. 8 at a = 0.5), one sweep.
-constexpr DescentSettings kRemeshDescent{.shape_above = 0.3, .field_weight = 0.5, .sweeps = 1};
 
 }  // namespace
 
@@ -116,6 +114,7 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
   // share a triangle or a quad (independent_classes), one class after the other, the searches of a class side by side.
   std::vector<uint8_t> moved(nv, 0), changed(nv, 1);
   std::atomic<size_t> moves{0};
+  size_t searches = 0;
   for (int sweep = 0; sweep < settings.sweeps; ++sweep) {
     if (control && control->cancelled && control->cancelled()) break;
     std::vector<uint32_t> searched;
@@ -125,7 +124,21 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
           std::any_of(row.begin(), row.end(), [&](uint32_t code) { return shape[code / 4] > settings.shape_above; }))
         searched.push_back(v);
     }
-    if (searched.empty()) break;
+    if (searched.empty() || searches == settings.max_searches) break;
+    if (searched.size() > settings.max_searches - searches) {  // the vertices of the worst quads, as many as are left
+      std::vector<std::pair<double, uint32_t>> worst(searched.size());
+      for (size_t i = 0; i < searched.size(); ++i) {
+        double w = 0;
+        for (uint32_t code : quad_corners.row(searched[i])) w = std::max(w, shape[code / 4]);
+        worst[i] = {-w, searched[i]};
+      }
+      const auto keep = static_cast<std::ptrdiff_t>(settings.max_searches - searches);
+      std::nth_element(worst.begin(), worst.begin() + keep, worst.end());
+      searched.resize(static_cast<size_t>(keep));
+      for (size_t i = 0; i < searched.size(); ++i) searched[i] = worst[i].second;
+      std::sort(searched.begin(), searched.end());
+    }
+    searches += searched.size();
     const auto classes = independent_classes(nv, searched, for_each_sharing);
     for (const auto& members : classes)
       for_each_block(

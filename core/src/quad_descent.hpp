@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "quadify/control.hpp"
@@ -32,7 +33,21 @@ struct DescentSettings {
   int rounds = 4;             // steps tried, each taken or halved
   double shape_ceiling = 0;   // a step may raise the worst e_g of the vertex's quads up to this (0: never raise it)
   double quality_floor = 0;   // … and may not lower their least scaled Jacobian below min(this, as it was) (0: > 0)
+  // At most this many searches in all sweeps together: where a sweep would exceed it, only the vertices whose worst
+  // quad is worst are searched (ties: the lower index first), as many as are left. It bounds the time on large meshes
+  // (a search costs about 2 µs on one core: 100,000 about 0.1 s on two) and leaves small ones their sweeps.
+  size_t max_searches = std::numeric_limits<size_t>::max();
 };
+
+// Remesh's search: from the quads above 0.05 e_g, the score 0.7·e_g + 0.3·e_d, ten sweeps, a step free to raise the
+// worst e_g of the vertex's quads up to 0.3, at most 50,000 searches (about 0.1 s at 1M triangles, docs/PERFORMANCE.md).
+// On the 18 meshes at 1k and 10k against one sweep from 0.3 at (e_g + e_d)/2: repair's e_g 15–25 % lower with every
+// field, e_d 10–20 % higher (docs/QUALITY.md, session 20).
+inline constexpr DescentSettings kRemeshDescent{.shape_above = 0.05,
+                                                .field_weight = 0.3,
+                                                .sweeps = 10,
+                                                .shape_ceiling = 0.3,
+                                                .max_searches = 50'000};
 
 // The pattern search over `movable` (vertices of `at`, in the order their classes are formed): a vertex with a quad
 // of e_g above settings.shape_above takes steps along ±x and ±y, the first that helps, the step halved when none
@@ -43,7 +58,8 @@ struct DescentSettings {
 // corner's sine above kRelaxedConvexity). A vertex whose elements are not all so already is not searched. Each sweep
 // searches again only the vertices an element of which has moved since their last search (from the same star a
 // search takes the same steps). In classes no two of whose vertices share an element, one class after the other, the
-// searches of a class side by side on up to `threads` threads (0: all cores): the same result on any number. Only
+// searches of a class side by side on up to `threads` threads (0: all cores): the same result on any number. At most
+// settings.max_searches searches in all, the vertices of the worst quads first where a sweep would exceed it. Only
 // `at[movable]` changes; with `control`, no sweep starts once it is cancelled. How many searches moved their vertex.
 size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
                         std::span<const std::array<Index, 4>> quads, std::span<const std::array<Index, 3>> triangles,
@@ -53,8 +69,7 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
 // Remesh's form, after relax_on_quads: the vertices of `mesh` from `first_free` on (the ones before never move, not a
 // bit), judged on the quads of `paired` (a pairing of `mesh` in its vertex numbers; only their corners are read) and
 // the triangles of `mesh`, e_d against each vertex's arm of the field's cross (`direction`: unit, per vertex) in the
-// quads at it; one sweep from the quads above 0.3, the score (e_g + e_d)/2. Each step taken lowers the summed score
-// of all the quads.
+// quads at it, with kRemeshDescent. Each step taken lowers the summed score of all the quads.
 size_t descend_on_quads(TriMesh& mesh, size_t first_free, const QuadMesh& paired, std::span<const Point2> direction,
                         int threads);
 

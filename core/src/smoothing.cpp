@@ -19,13 +19,14 @@ namespace {
 using Csr = detail::VertexRows;
 
 // descend_on_smoothed_quads: every movable vertex with a quad of e_g above 0.01, the score 0.8·e_g + 0.2·e_d, ten
-// sweeps; a star's worst e_g may rise to 0.3 (remesh's "far from square"), its least scaled Jacobian stays at least
-// min(as it was, the guard's floor).
+// sweeps, at most 500,000 searches (about 1 s at 1M triangles on two cores: 12 s unbounded); a star's worst e_g may
+// rise to 0.3 (remesh's "far from square"), its least scaled Jacobian stays at least min(as it was, the guard's floor).
 constexpr detail::DescentSettings kSmoothedDescent{.shape_above = 0.01,
                                                    .field_weight = 0.2,
                                                    .sweeps = 10,
                                                    .shape_ceiling = 0.3,
-                                                   .quality_floor = kGuardedQualityFloor};
+                                                   .quality_floor = kGuardedQualityFloor,
+                                                   .max_searches = 500'000};
 
 Csr vertex_neighbours(size_t nv, const EdgeTopology& topo) {
   return detail::vertex_rows(nv, [&](auto&& emit) {

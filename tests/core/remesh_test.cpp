@@ -863,25 +863,31 @@ TEST(RelaxOnQuads, MakesNoMoveThatInvertsATriangle) {
   expect_valid_triangles(mesh);
 }
 
-// Over the quads of `g.paired` at g.mesh's positions, with the field at 0°: the summed (e_g + e_d)/2 and the largest
-// e_g, computed here from eq. 6 and eq. 7.
+// Remesh's search's score of a quad, (1 − a)·e_g + a·e_d with its a, computed here from eq. 6 and eq. 7.
+double remesh_search_score(const Quad& at, const Point2& arm) {
+  const double a = detail::kRemeshDescent.field_weight;
+  return (1 - a) * geometric_irregularity(at) + a * directionality_error(at, arm);
+}
+
+// Over the quads of `g.paired` at g.mesh's positions, with the field at 0°: the summed remesh_search_score and the
+// largest e_g.
 std::pair<double, double> summed_score_and_worst(const PairedGrid& g) {
   double sum = 0, worst = 0;
   for (const auto& q : g.paired.quads) {
     const Quad at = corners(g.mesh.vertices, q);
     const double e_g = geometric_irregularity(at);
-    sum += 0.5 * (e_g + directionality_error(at, Point2::UnitX()));
+    sum += remesh_search_score(at, Point2::UnitX());
     worst = std::max(worst, e_g);
   }
   return {sum, worst};
 }
 
 // One interior point of the square lattice moved off its node by (0.4, −0.3), so far that its quads are far from
-// square (e_g above the 0.3 that starts the search; checked): the search moves it back toward its node (0.5 away
-// before, under 0.25 after) until none of the quads is far from square (their worst e_g under 0.3), lowers the summed
-// score of all the quads, and turns no triangle. Its neighbours on those quads are searched from too (some first, in
-// the classes' order: they step toward it, and back while their quads are far from square; within 0.15 of their
-// nodes), every other point stays where it is, bit for bit. Red when the search does nothing.
+// square (e_g above 0.3; checked): the search moves it back toward its node (0.5 away before, under 0.25 after) until
+// none of the quads is far from square (their worst e_g under 0.3), lowers the summed score of all the quads, and
+// turns no triangle. Its neighbours on those quads are searched from too (some first, in the classes' order: they step
+// toward it, and back while their quads are far from square; within 0.15 of their nodes), every other point stays
+// where it is, bit for bit. Red when the search does nothing.
 TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode) {
   PairedGrid g = paired_grid(6);
   size_t moved = g.first_free;
@@ -907,14 +913,14 @@ TEST(DescendOnQuads, MovesAPointThatMakesItsQuadsFarFromSquareBackTowardItsNode)
   expect_valid_triangles(g.mesh);
 }
 
-// The same point moved by only (0.05, 0): its quads stay near square (e_g below 0.3; checked), so nothing moves,
-// not a bit. Red when every point is searched from.
+// The same point moved by only (0.05, 0): its quads stay near square (e_g below the search's threshold; checked), so
+// nothing moves, not a bit. Red when every point is searched from.
 TEST(DescendOnQuads, LeavesAPointWhoseQuadsAreNearSquare) {
   PairedGrid g = paired_grid(6);
   size_t moved = g.first_free;
   while (xy(g.mesh.vertices[moved]) != Point2(3, 3)) ++moved;
   g.mesh.vertices[moved] += Point3(0.05, 0, 0);
-  ASSERT_LT(summed_score_and_worst(g).second, 0.3);
+  ASSERT_LT(summed_score_and_worst(g).second, detail::kRemeshDescent.shape_above);
   const std::vector<Point3> before = g.mesh.vertices;
   const std::vector<Point2> direction(g.mesh.vertices.size(), Point2::UnitX());
   EXPECT_EQ(detail::descend_on_quads(g.mesh, g.first_free, g.paired, direction, 1), 0u);
@@ -922,10 +928,10 @@ TEST(DescendOnQuads, LeavesAPointWhoseQuadsAreNearSquare) {
 }
 
 // On each planar fixture under a field at 30°, the quads the pipeline's pairing (greedy, then repair) makes of the
-// placed points, relaxed on them (relax_on_quads), as remesh does: the search lowers their summed (e_g + e_d)/2 and
-// does not raise their worst e_g, every triangle stays counter-clockwise, the kept vertices stay where they are, bit
-// for bit. Red when a step may raise the worst e_g of its star (the worst then rises on all 11 fixtures), or when
-// steps are taken whether or not they lower the star's score.
+// placed points, relaxed on them (relax_on_quads), as remesh does: the search lowers their summed score and raises
+// their worst e_g to no more than max(as it was, the search's ceiling), every triangle stays counter-clockwise, the
+// kept vertices stay where they are, bit for bit. Red when steps are taken whether or not they lower the star's score,
+// or when a step may raise the worst e_g of its star without the ceiling.
 TEST(DescendOnQuads, LowersTheSummedScoreWithoutWorseningTheWorstQuad) {
   const DirectionField field = uniform_field(30);
   const Point2 arm(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6));
@@ -947,9 +953,8 @@ TEST(DescendOnQuads, LowersTheSummedScoreWithoutWorseningTheWorstQuad) {
       double sum = 0, worst = 0;
       for (const auto& q : paired.quads) {
         const Quad at = corners(r.out.vertices, q);
-        const double e_g = geometric_irregularity(at);
-        sum += 0.5 * (e_g + directionality_error(at, arm));
-        worst = std::max(worst, e_g);
+        sum += remesh_search_score(at, arm);
+        worst = std::max(worst, geometric_irregularity(at));
       }
       return std::pair{sum, worst};
     };
@@ -958,10 +963,70 @@ TEST(DescendOnQuads, LowersTheSummedScoreWithoutWorseningTheWorstQuad) {
     EXPECT_GT(detail::descend_on_quads(r.out, first_free, paired, direction, 1), 0u);
     const auto [sum_after, worst_after] = sum_and_worst();
     EXPECT_LT(sum_after, sum_before);
-    EXPECT_LE(worst_after, worst_before);
+    EXPECT_LE(worst_after, std::max(worst_before, detail::kRemeshDescent.shape_ceiling));
     for (size_t v = 0; v < first_free; ++v) EXPECT_TRUE(same_bits(r.out.vertices[v], before[v])) << v;
     expect_valid_triangles(r.out);
   }
+}
+
+// Two points of the square lattice moved off their nodes, one far ((0.4, −0.3) at (2, 2)), one less ((0.15, 0.1) at
+// (6, 6)), searched with remesh's settings but a budget of one search: the one search is from the lowest-numbered free
+// corner of the worst quad (found here from eq. 6), which moves; every other point keeps its bits, the one less moved
+// among them. With a budget of 4 in one sweep (under the sweep's count of points to search; checked), between one and
+// four points move, none of them on (6, 6)'s quads, whose worst e_g is the lower. Red when the budget is not kept or
+// not spent on the worst quads first.
+TEST(DescendOnQuads, ABudgetOfSearchesGoesToTheWorstQuadsFirst) {
+  PairedGrid g = paired_grid(8);
+  auto index_of = [&](const Point2& p) {
+    size_t v = g.first_free;
+    while (xy(g.mesh.vertices[v]) != p) ++v;
+    return v;
+  };
+  const size_t far = index_of({2, 2}), near = index_of({6, 6});
+  g.mesh.vertices[far] += Point3(0.4, -0.3, 0);
+  g.mesh.vertices[near] += Point3(0.15, 0.1, 0);
+  std::vector<Point2> at(g.mesh.vertices.size());
+  for (size_t v = 0; v < at.size(); ++v) at[v] = xy(g.mesh.vertices[v]);
+  std::vector<uint32_t> movable;
+  for (size_t v = g.first_free; v < at.size(); ++v) movable.push_back(static_cast<uint32_t>(v));
+  const std::vector<Point2> corner_direction(4 * g.paired.quads.size(), Point2::UnitX());
+  double worst = -1;
+  size_t expected = at.size();
+  std::vector<uint8_t> on_near_quads(at.size(), 0);
+  for (const auto& q : g.paired.quads) {
+    const double e_g = geometric_irregularity(corners(g.mesh.vertices, q));
+    const bool has_near = std::find(q.begin(), q.end(), near) != q.end();
+    for (Index v : q) on_near_quads[v] |= has_near;
+    for (Index v : q) {
+      if (v < g.first_free) continue;
+      if (e_g > worst || (e_g == worst && v < expected)) worst = e_g, expected = v;
+    }
+  }
+  ASSERT_GT(worst, 0.3);
+  detail::DescentSettings settings = detail::kRemeshDescent;
+  settings.max_searches = 1;
+  std::vector<Point2> one = at;
+  EXPECT_EQ(detail::descend_on_quads(one, movable, g.paired.quads, g.mesh.triangles, corner_direction, settings, 1), 1u);
+  for (size_t v = 0; v < at.size(); ++v) EXPECT_EQ(one[v] != at[v], v == expected) << v;
+
+  settings.max_searches = 4;
+  settings.sweeps = 1;
+  size_t first_sweep = 0;
+  for (uint32_t v : movable)
+    for (const auto& q : g.paired.quads)
+      if (std::find(q.begin(), q.end(), v) != q.end() &&
+          geometric_irregularity(corners(g.mesh.vertices, q)) > settings.shape_above) {
+        ++first_sweep;
+        break;
+      }
+  ASSERT_GT(first_sweep, 4u);
+  std::vector<Point2> four = at;
+  const size_t moved =
+      detail::descend_on_quads(four, movable, g.paired.quads, g.mesh.triangles, corner_direction, settings, 1);
+  EXPECT_LE(moved, 4u);
+  EXPECT_GE(moved, 1u);
+  for (size_t v = 0; v < at.size(); ++v)
+    if (on_near_quads[v]) EXPECT_EQ(four[v], at[v]) << v;
 }
 
 // A 100 × 100 lattice, every free point jittered by up to ±0.2 along each axis (a fixed seed): searched on 1, 2 and 3
@@ -1005,10 +1070,10 @@ std::pair<double, double> repaired_means(const TriMesh& mesh, const FieldView& f
 
 // The relaxation on the quads, against the same remesh without it, on the planar fixtures under a field at 30° (the
 // quadtree places their points: the field is one direction): the quads that the pipeline's pairing (greedy, then
-// repair) makes of the triangles are more regular relaxed than as placed, on every fixture (mean e_g 2–34 % lower when
-// written; 23 % on the mean of the fixtures' reductions), at the price of a little alignment on these small meshes,
-// whose quads lie mostly in the boundary strip (the sum of the fixtures' mean e_d 2.44 → 2.51 when written: within 5
-// %).
+// repair) makes of the triangles are more regular relaxed than as placed, on every fixture (mean e_g 21–51 % lower
+// when written; 44 % on the mean of the fixtures' reductions), at the price of a little alignment on these small
+// meshes, whose quads lie mostly in the boundary strip and whose search weighs e_g 0.7 against e_d 0.3 (the sum of
+// the fixtures' mean e_d 2.46 → 2.59 when written, +5 %: within 10 %).
 TEST(RelaxOnQuads, LowersTheMeanShapeErrorOfTheRepairedQuads) {
   const DirectionField field = uniform_field(30);
   double sum_before = 0, sum_after = 0, reductions = 0;
@@ -1026,8 +1091,8 @@ TEST(RelaxOnQuads, LowersTheMeanShapeErrorOfTheRepairedQuads) {
     sum_before += d0, sum_after += d1;
     ++fixtures;
   }
-  EXPECT_GT(reductions / fixtures, 0.15);
-  EXPECT_LT(sum_after, 1.05 * sum_before);
+  EXPECT_GT(reductions / fixtures, 0.3);
+  EXPECT_LT(sum_after, 1.10 * sum_before);
 }
 
 }  // namespace
