@@ -35,7 +35,7 @@ struct DescentSettings {
   double quality_floor = 0;   // … and may not lower their least scaled Jacobian below min(this, as it was) (0: > 0)
   // At most this many searches in all sweeps together: where a sweep would exceed it, only the vertices whose worst
   // quad is worst are searched (ties: the lower index first), as many as are left. It bounds the time on large meshes
-  // (a search costs about 2 µs on one core: 100,000 about 0.1 s on two) and leaves small ones their sweeps.
+  // (a search costs about 3.5 µs of one core: 50,000 about 0.09 s on two) and leaves small ones their sweeps.
   size_t max_searches = std::numeric_limits<size_t>::max();
 };
 
