@@ -55,7 +55,33 @@ struct ShapeKernel {
   }
 };
 
+struct FiguresKernel {
+  template <size_t W>
+  [[gnu::always_inline]] static void run(const std::array<Quad, 4>* quads, const std::array<Point2, 4>* directions,
+                                         FourFigures* out) {
+    using V = typename Lanes<W>::V;
+    using M = typename Lanes<W>::M;
+    for (size_t first = 0; first < 4; first += W) {
+      std::array<V, 4> u, v;
+      V du, dv;
+      for (size_t lane = 0; lane < W; ++lane) {
+        for (int k = 0; k < 4; ++k)
+          u[k][lane] = (*quads)[first + lane][k].x(), v[k][lane] = (*quads)[first + lane][k].y();
+        du[lane] = (*directions)[first + lane].x(), dv[lane] = (*directions)[first + lane].y();
+      }
+      const V e_g = geometric_irregularity<V, M>(u, v), e_d = directionality_error<V, M>(u, v, du, dv);
+      for (size_t lane = 0; lane < W; ++lane) out->e_g[first + lane] = e_g[lane], out->e_d[first + lane] = e_d[lane];
+    }
+  }
+};
+
 }  // namespace
+
+FourFigures four_figures(const std::array<Quad, 4>& quads, const std::array<Point2, 4>& directions, int width) {
+  FourFigures figures;
+  in_lanes<FiguresKernel>(width, &quads, &directions, &figures);
+  return figures;
+}
 
 std::array<double, 4> four_irregularities(const std::array<Quad, 4>& quads, int width) {
   std::array<double, 4> e_g;

@@ -38,4 +38,11 @@ void score_planar_quads(std::span<PlanarCandidate> quads, const FieldView& field
 // bits (1 for a quad it rejects early).
 std::array<double, 4> four_irregularities(const std::array<Quad, 4>& quads, int width = 0);
 
+// The same with directionality_error (eq. 7) of each quad along directions[i] (unit, or zero for no preference: e_d
+// 0): both the scalar functions' bits.
+struct FourFigures {
+  std::array<double, 4> e_g, e_d;
+};
+FourFigures four_figures(const std::array<Quad, 4>& quads, const std::array<Point2, 4>& directions, int width = 0);
+
 }  // namespace quadify::detail

@@ -36,21 +36,23 @@ size_t descend_on_quads(std::span<Point2> at, std::span<const uint32_t> movable,
     for (size_t f = begin; f < end; ++f) shape[f] = geometric_irregularity(quad_at(static_cast<uint32_t>(f)));
   });
   // The summed score of v's quads with v at `at[v]`, their e_g in `star_shape` (in quad_corners.row(v)'s order).
-  // eq. 6 four quads at a time on lanes (four_irregularities: the scalar function's bits).
+  // eqs. 6 and 7 four quads at a time on lanes (four_figures: the scalar functions' bits).
   auto star_score = [&](size_t v, std::vector<double>& star_shape) {
     const auto row = quad_corners.row(v);
     star_shape.resize(row.size());
+    double sum = 0;
     for (size_t first = 0; first < row.size(); first += 4) {
       std::array<Quad, 4> four;
-      for (size_t i = 0; i < 4; ++i) four[i] = quad_at(row[std::min(first + i, row.size() - 1)] / 4);
-      const std::array<double, 4> e_g = four_irregularities(four);
-      for (size_t i = 0; i < 4 && first + i < row.size(); ++i) star_shape[first + i] = e_g[i];
-    }
-    double sum = 0;
-    for (size_t i = 0; i < row.size(); ++i) {
-      const uint32_t code = row[i];
-      sum += eq8_score(star_shape[i], directionality_error(quad_sides(quad_at(code / 4)), corner_direction[code]),
-                       settings.field_weight);
+      std::array<Point2, 4> directions;
+      for (size_t i = 0; i < 4; ++i) {
+        const uint32_t code = row[std::min(first + i, row.size() - 1)];
+        four[i] = quad_at(code / 4), directions[i] = corner_direction[code];
+      }
+      const FourFigures figures = four_figures(four, directions);
+      for (size_t i = 0; i < 4 && first + i < row.size(); ++i) {
+        star_shape[first + i] = figures.e_g[i];
+        sum += eq8_score(figures.e_g[i], figures.e_d[i], settings.field_weight);
+      }
     }
     return sum;
   };
