@@ -7,9 +7,9 @@ paper's mesh 1B recipe make of it, on bench/quality.py's cached gmsh meshes.
 
 For every mesh NAME_SIZE.msh in DIR (made by bench/quality.py; its .msh.json gives the bounding box, whose centre
 is circular's) and field, against a quadify-server it starts on a free loopback port:
-  1. `convert --pairing repair --retriangulate remesh --write-retriangulated RT`  -> repair's e_g, e_d, triangles;
+  1. `convert --pairing repair --retriangulate remesh --write-retriangulated RT`  -> repair's e_g, e_d, triangles, least scaled Jacobian;
   2. `convert RT --pairing greedy`                                                -> greedy's leftovers on RT;
-  3. `convert --pairing repair --retriangulate remesh --all-quad --smooth 5`      -> e_g, e_d.
+  3. `convert --pairing repair --retriangulate remesh --all-quad --smooth 5`      -> e_g, e_d, least scaled Jacobian.
 The figures are the convert's own metrics (--metrics-json). Prints one row per mesh and field, and the means.
 --compare BEFORE.json (a --json of an earlier run, e.g. of another build): the markdown table before -> after per
 row, the means of both, and on how many rows repair's e_g and the smoothed e_g moved by more than 1 % either way.
@@ -122,12 +122,15 @@ def main():
                                      "greedy_left": g["triangles"], "greedy_e_g": g["e_g"], "greedy_e_d": g["e_d"],
                                      "repair_left": r["triangles"], "repair_e_g": r["e_g"], "repair_e_d": r["e_d"],
                                      "smooth_e_g": s["e_g"], "smooth_e_d": s["e_d"],
+                                     "repair_min_sj": r["min_scaled_jacobian"],
+                                     "smooth_min_sj": s["min_scaled_jacobian"],
                                      "remesh_ms": r["timings_ms"].get("retriangulate", 0.0)})
                         x = rows[-1]
                         print(f"{x['mesh']:28} {field:10} tris {tris:6} greedy left {x['greedy_left']:4} "
                               f"({100 * x['greedy_left'] / tris:4.2f} %) | repair left {x['repair_left']:3} "
                               f"e_g {x['repair_e_g']:.4f} e_d {x['repair_e_d']:.4f} | all-quad+smooth e_g "
-                              f"{x['smooth_e_g']:.4f} e_d {x['smooth_e_d']:.4f}", flush=True)
+                              f"{x['smooth_e_g']:.4f} e_d {x['smooth_e_d']:.4f} | least SJ {x['repair_min_sj']:.4f}, "
+                              f"smoothed {x['smooth_min_sj']:.4f}", flush=True)
     finally:
         server.terminate()
         server.wait()
@@ -141,8 +144,10 @@ def main():
                   and x["smooth_e_d"] <= 0.05)
         print(f"mean {field:10}: greedy left {100 * left:.2f} % of triangles | repair e_g {mean['repair_e_g']:.4f} "
               f"e_d {mean['repair_e_d']:.4f} | all-quad+smooth e_g {mean['smooth_e_g']:.4f} e_d "
-              f"{mean['smooth_e_d']:.4f}" + (f" | issue 13's boundary-field target met on {met} of {len(sel)}"
-                                             if field == "boundary" else ""))
+              f"{mean['smooth_e_d']:.4f} | least SJ {min(x['repair_min_sj'] for x in sel):.4f}, smoothed "
+              f"{min(x['smooth_min_sj'] for x in sel):.4f}, rows under 0.2: "
+              f"{sum(1 for x in sel if x['repair_min_sj'] < 0.2)}, smoothed {sum(1 for x in sel if x['smooth_min_sj'] < 0.2)}"
+              + (f" | issue 13's boundary-field target met on {met} of {len(sel)}" if field == "boundary" else ""))
     if args.markdown:
         print("\n| mesh | field | greedy left | repair e_g | repair e_d | all-quad+smooth 5 e_g | e_d |")
         print("|---|---|---:|---:|---:|---:|---:|")
