@@ -41,8 +41,8 @@ struct DescentSettings {
 
 // Remesh's search: from the quads above 0.05 e_g, the score 0.7·e_g + 0.3·e_d, ten sweeps, a step free to raise the
 // worst e_g of the vertex's quads up to 0.3, at most 50,000 searches (about 0.1 s at 1M triangles, docs/PERFORMANCE.md).
-// On the 18 meshes at 1k and 10k against one sweep from 0.3 at (e_g + e_d)/2: repair's e_g 15–25 % lower with every
-// field, e_d 10–20 % higher (docs/QUALITY.md, session 20).
+// Against one sweep from 0.3 at (e_g + e_d)/2, remesh_strip.py's means over the 18 meshes at 1k and 10k: repair's e_g
+// 15–18 % lower with each field, e_d 13–16 % higher (docs/QUALITY.md, session 20).
 inline constexpr DescentSettings kRemeshDescent{.shape_above = 0.05,
                                                 .field_weight = 0.3,
                                                 .sweeps = 10,
