@@ -516,6 +516,40 @@ TEST(Remesh, TheRelaxationLeavesTheLatticeWhereNoNeighbourMoves) {
   EXPECT_GT(outside_moved, outside / 4) << outside_moved << " of " << outside;
 }
 
+// … and holds the quadtree's corners beyond two edges of every point the tree did not place (the kept boundary, the
+// fronts' few points beside it), where the length is near-uniform: on the same grid, the corners more than 4.5 from the
+// boundary (beyond 1.5, where the fronts' points are, and two edges of up to √2) keep their bits, while within 2 of it
+// over a quarter move. Red when the tree's corners are relaxed throughout (those 4.5 to 14 from the boundary then
+// move: the boundary layer's pull reaches them within the 8 passes).
+TEST(Remesh, TheRelaxationHoldsTheTreesCornersAwayFromThePointsItDidNotPlace) {
+  const int n = 40;
+  const TriMesh mesh = structured_grid(n, n);
+  Placing placing(mesh, uniform_field(30));
+  ASSERT_TRUE(placing.placement.place());
+  ASSERT_TRUE(placing.placement.on_a_quadtree());
+  const auto placed = placing.placement.points();
+  const std::vector<Point2> before(placed.begin(), placed.end());
+  std::vector<Point2> points;
+  for (Index k : placing.kept) points.push_back(xy(mesh.vertices[k]));
+  points.insert(points.end(), before.begin(), before.end());
+  detail::Triangulation cdt;
+  ASSERT_TRUE(detail::constrained_delaunay(points, {}, nullptr, cdt).is_ok());
+  ASSERT_TRUE(placing.placement.relax(cdt.triangles));
+  auto bits = [](const Point2& p) { return std::pair(std::bit_cast<uint64_t>(p.x()), std::bit_cast<uint64_t>(p.y())); };
+  std::set<std::pair<uint64_t, uint64_t>> was;
+  for (const Point2& p : before) was.insert(bits(p));
+  size_t inside = 0, inside_kept = 0, outside = 0, outside_moved = 0;
+  for (const Point2& p : placing.placement.points()) {
+    const double from_boundary = std::min({p.x(), p.y(), n - p.x(), n - p.y()});
+    const bool kept_bits = was.count(bits(p)) > 0;
+    if (from_boundary > 4.5) ++inside, inside_kept += kept_bits;
+    if (from_boundary < 2) ++outside, outside_moved += !kept_bits;
+  }
+  ASSERT_GT(inside, 800u);
+  EXPECT_EQ(inside_kept, inside);
+  EXPECT_GT(outside_moved, outside / 4) << outside_moved << " of " << outside;
+}
+
 // A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
 // points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
 // before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near

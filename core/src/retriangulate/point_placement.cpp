@@ -28,6 +28,12 @@ constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of t
 constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
 constexpr double kRelaxStep = 0.8;
 constexpr double kRelaxStill = 1e-4;     // a point that moves less than this·h in a pass is still (relax())
+// relax() moves a quadtree's corner only within this many edges of the triangulation from a point the tree did not
+// place (a kept vertex, a front's point), where the length is near-uniform: farther in, the tree is the field's
+// lattice already, and relaxing it only carried the boundary strip's distortion inward, a ring a pass
+// (plate_hole_delaunay 10k under uniform:30: repair's e_g 0.0860 → 0.0599; docs/QUALITY.md, session 20). Where the
+// length varies, the tree's 2:1 steps in the interior need the relaxation.
+constexpr int kTreeRelaxReach = 2;
 constexpr double kKeptWeight = 10;       // a kept vertex's say in relax(), against 1 of a new point: the boundary layer
 constexpr double kRelaxedSpacing = 0.5;  // relax() drops a point nearer than this·h (L∞) to one before it
 constexpr double kPreliminarySpacing = 0.95;  // candidates this near a point (in its frame) are not located
@@ -599,6 +605,7 @@ class PointPlacement::Impl {
     }
     if (lattice_direction_ && !place_tree(*lattice_direction_)) return false;
     if (polar_centre_ && !place_polar_tree(*polar_centre_)) return false;
+    tree_end_ = points_.size();
     // Seeds: the kept vertices whose kept edges run along the field, their lattice that of the boundary.
     for (size_t k = 0; k < in_.kept.size(); ++k)
       if (runs_along(points_[k], sites_[k].u, kept_edges_.row(in_.kept[k]))) front_.push_back(static_cast<uint32_t>(k));
@@ -638,10 +645,32 @@ class PointPlacement::Impl {
     return true;
   }
 
+  // Per point (the kept ones, then points_), whether relax() holds it: a quadtree's corner more than kTreeRelaxReach
+  // edges (`neighbour` from `start` to `end`, per point) from every point the tree did not place, where the length is
+  // near-uniform.
+  std::vector<uint8_t> held_tree_corners(std::span<const uint32_t> start, std::span<const uint32_t> end,
+                                         std::span<const uint32_t> neighbour) const {
+    const size_t kept = in_.kept.size(), n = points_.size();
+    std::vector<uint8_t> held(n, 0);
+    if (length_varies_ || tree_end_ <= kept) return held;
+    std::vector<int> reach(n, -1);  // edges from the nearest point not the tree's, up to kTreeRelaxReach
+    std::vector<uint32_t> queue;
+    for (size_t p = 0; p < n; ++p)
+      if (p < kept || p >= tree_end_) reach[p] = 0, queue.push_back(static_cast<uint32_t>(p));
+    for (size_t i = 0; i < queue.size(); ++i) {
+      const uint32_t p = queue[i];
+      if (reach[p] == kTreeRelaxReach) continue;
+      for (uint32_t k = start[p]; k < end[p]; ++k)
+        if (reach[neighbour[k]] < 0) reach[neighbour[k]] = reach[p] + 1, queue.push_back(neighbour[k]);
+    }
+    for (size_t p = kept; p < n; ++p) held[p] = reach[p] < 0;
+    return held;
+  }
+
   // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
   // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
-  // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)). A move that leaves the domain or
-  // nears a segment is not made. Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
+  // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)); a quadtree's corner far from the
+  // other points stays (held_tree_corners). A move that leaves the domain or nears a segment is not made. Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
   bool relax(std::span<const std::array<Index, 3>> triangles) {
     const size_t kept = in_.kept.size(), n = points_.size();
     std::vector<Point2> at(points_);
@@ -669,8 +698,11 @@ class PointPlacement::Impl {
     // clearance from all).
     std::vector<Point2> next(at);
     // A pass moves only the active points: every point in the first, then those that moved or have a neighbour that
-    // moved more than kRelaxStill·h in the pass before (the others' targets are where they were).
+    // moved more than kRelaxStill·h in the pass before (the others' targets are where they were). Never the tree's
+    // corners beyond kTreeRelaxReach of the other points, where the length is near-uniform (held).
+    const std::vector<uint8_t> held = held_tree_corners(start, end, neighbour);
     std::vector<uint8_t> active(n, 1), moved(n, 0);
+    for (size_t p = 0; p < n; ++p) active[p] = !held[p];
     for (int pass = 0; pass < kRelaxPasses; ++pass) {
       if (cancelled()) return false;
       for_each_block(n - kept, in_.threads, [&](size_t, size_t begin, size_t stop) {
@@ -704,7 +736,7 @@ class PointPlacement::Impl {
           for (size_t p = kept + begin; p < kept + stop; ++p) {
             uint8_t a = moved[p];
             for (uint32_t k = start[p]; !a && k < end[p]; ++k) a = moved[neighbour[k]];
-            active[p] = a;
+            active[p] = a && !held[p];
           }
         });
       at.swap(next);
@@ -712,6 +744,7 @@ class PointPlacement::Impl {
                 next.begin() + static_cast<std::ptrdiff_t>(kept));
     }
     points_.clear();
+    tree_end_ = 0;  // renumbered below: a second relax() holds no corner
     sites_.clear();
     point_next_.clear();
     std::fill(point_head_.begin(), point_head_.end(), kNone);
@@ -917,6 +950,7 @@ class PointPlacement::Impl {
   std::vector<uint8_t> is_kept_;              // per input vertex: one of input.kept
   std::optional<Point2> lattice_direction_;   // the field's one direction, where the quadtree places the points
   std::optional<Point2> polar_centre_;        // the centre of a circular field, where a log-polar quadtree does
+  size_t tree_end_ = 0;                       // points_ from the kept ones to this: the quadtree's corners (place())
   std::vector<WalkTriangle> walk_triangles_;  // the input's triangles in spatial order, while placing
   std::vector<WalkVertex> walk_vertices_;     // their corners, in the order they first use them
   VertexRows kept_edges_;                     // the other ends of the kept edges at each input vertex

@@ -57,8 +57,9 @@ class PointPlacement {
   // still be accepted, that vertex (a part of the domain or a gap no front reached). False: cancelled.
   bool place();
   // Moves each point toward where its neighbours in `triangles` (a triangulation of the kept vertices, in
-  // input.kept's order, then points()) say the field's lattice puts it, a few times; then drops the points that came
-  // too near another. False: cancelled.
+  // input.kept's order, then points()) say the field's lattice puts it, a few times, but not a quadtree's corner more
+  // than two edges from every point the tree did not place, where the length is near-uniform; then drops the points
+  // that came too near another. False: cancelled.
   bool relax(std::span<const std::array<Index, 3>> triangles);
   std::span<const Point2> points() const;
   // Whether place() put the points at a quadtree's corners: the field is one direction throughout, or circular about
