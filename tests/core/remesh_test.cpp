@@ -481,65 +481,65 @@ TEST(Remesh, ACircularFieldAboutAPointInsideAGradedDomainKeepsTheFronts) {
   EXPECT_GT(placed.points.size(), 100u);
 }
 
-// The placement's relaxation on the triangulation (relax()) moves a point only where its move is more than a
-// ten-thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
-// 40 × 40 grid of unit squares under a field at 30° (a quadtree's corners, its leaves 1 wide), the corners more than
-// 14 from the boundary, beyond the 8 rings of neighbours (up to √2 each) that the boundary layer's pull reaches in 8
-// passes, keep their bits; within 2 of it over a quarter move. Red when every point is moved by its pass (the exact
-// lattice's corners then move by the rounding of their targets and the undoing of their nudge).
-TEST(Remesh, TheRelaxationLeavesTheLatticeWhereNoNeighbourMoves) {
-  const int n = 40;
-  const TriMesh mesh = structured_grid(n, n);
-  Placing placing(mesh, uniform_field(30));
-  ASSERT_TRUE(placing.placement.place());
-  ASSERT_TRUE(placing.placement.on_a_quadtree());
+// The placement's points of `mesh` under `field` before and after relax() on the Delaunay triangulation of the kept
+// vertices and them (the mesh a convex square: that triangulation has the boundary's edges), and whether a quadtree
+// placed them.
+struct RelaxedPlacement {
+  std::vector<Point2> before, after;
+  bool on_a_quadtree = false;
+};
+RelaxedPlacement relaxed_placement(const TriMesh& mesh, const DirectionField& field) {
+  Placing placing(mesh, field);
+  RelaxedPlacement r;
+  EXPECT_TRUE(placing.placement.place());
+  r.on_a_quadtree = placing.placement.on_a_quadtree();
   const auto placed = placing.placement.points();
-  const std::vector<Point2> before(placed.begin(), placed.end());
+  r.before.assign(placed.begin(), placed.end());
   std::vector<Point2> points;
   for (Index k : placing.kept) points.push_back(xy(mesh.vertices[k]));
-  points.insert(points.end(), before.begin(), before.end());
-  detail::Triangulation cdt;  // the square is convex: its Delaunay triangulation has the boundary's edges
-  ASSERT_TRUE(detail::constrained_delaunay(points, {}, nullptr, cdt).is_ok());
-  ASSERT_TRUE(placing.placement.relax(cdt.triangles));
-  auto bits = [](const Point2& p) { return std::pair(std::bit_cast<uint64_t>(p.x()), std::bit_cast<uint64_t>(p.y())); };
-  std::set<std::pair<uint64_t, uint64_t>> was;
-  for (const Point2& p : before) was.insert(bits(p));
-  size_t inside = 0, inside_kept = 0, outside = 0, outside_moved = 0;
-  for (const Point2& p : placing.placement.points()) {
-    const double from_boundary = std::min({p.x(), p.y(), n - p.x(), n - p.y()});
-    const bool kept_bits = was.count(bits(p)) > 0;
-    if (from_boundary > 14) ++inside, inside_kept += kept_bits;
-    if (from_boundary < 2) ++outside, outside_moved += !kept_bits;
-  }
-  ASSERT_GT(inside, 50u);
-  EXPECT_EQ(inside_kept, inside);
-  EXPECT_GT(outside_moved, outside / 4) << outside_moved << " of " << outside;
+  points.insert(points.end(), r.before.begin(), r.before.end());
+  detail::Triangulation cdt;
+  EXPECT_TRUE(detail::constrained_delaunay(points, {}, nullptr, cdt).is_ok());
+  EXPECT_TRUE(placing.placement.relax(cdt.triangles));
+  const auto relaxed = placing.placement.points();
+  r.after.assign(relaxed.begin(), relaxed.end());
+  return r;
 }
 
-// … and holds the quadtree's corners beyond two edges of every point the tree did not place (the kept boundary, the
-// fronts' few points beside it), where the length is near-uniform: on the same grid, the corners more than 4.5 from the
-// boundary (beyond 1.5, where the fronts' points are, and two edges of up to √2) keep their bits, while within 2 of it
-// over a quarter move. Red when the tree's corners are relaxed throughout (those 4.5 to 14 from the boundary then
-// move: the boundary layer's pull reaches them within the 8 passes).
+// The placement's relaxation on the triangulation (relax()) moves a point only where its move is more than a
+// ten-thousandth of its spacing, and after the first pass only where it or a neighbour moved in the pass before: on a
+// 40 × 40 grid of squares 0.1 wide under a field at 0° (the fronts step from its sides, 0.1 at a time: their lattice
+// is the field's to within rounding), every point keeps its bits. Red when every point is moved by its pass (the
+// targets, stepped back from the neighbours, differ from the points by rounding: 30 of the 1521 then keep theirs).
+TEST(Remesh, TheRelaxationLeavesTheLatticeWhereNoNeighbourMoves) {
+  TriMesh mesh = structured_grid(40, 40);
+  for (Point3& p : mesh.vertices) p *= 0.1;
+  const RelaxedPlacement r = relaxed_placement(mesh, uniform_field(0));
+  EXPECT_FALSE(r.on_a_quadtree);
+  ASSERT_GT(r.before.size(), 1000u);
+  ASSERT_EQ(r.after.size(), r.before.size());
+  size_t kept_bits = 0;
+  for (size_t i = 0; i < r.before.size(); ++i)
+    kept_bits += std::bit_cast<uint64_t>(r.before[i].x()) == std::bit_cast<uint64_t>(r.after[i].x()) &&
+                 std::bit_cast<uint64_t>(r.before[i].y()) == std::bit_cast<uint64_t>(r.after[i].y());
+  EXPECT_EQ(kept_bits, r.before.size());
+}
+
+// … and holds a quadtree's corners beyond two edges of every point the tree did not place (the kept boundary, the
+// fronts' few points beside it), where the length is near-uniform: on a 40 × 40 grid of unit squares under a field at
+// 30° (a quadtree's corners, its leaves 1 wide), the corners more than 4.5 from the boundary (beyond 1.5, where the
+// fronts' points are, and two edges of up to √2) keep their bits, while within 2 of it over a quarter move. Red when
+// the tree's corners are relaxed throughout (those 4.5 to 14 from the boundary then move: the boundary layer's pull
+// reaches them within the 8 passes).
 TEST(Remesh, TheRelaxationHoldsTheTreesCornersAwayFromThePointsItDidNotPlace) {
   const int n = 40;
-  const TriMesh mesh = structured_grid(n, n);
-  Placing placing(mesh, uniform_field(30));
-  ASSERT_TRUE(placing.placement.place());
-  ASSERT_TRUE(placing.placement.on_a_quadtree());
-  const auto placed = placing.placement.points();
-  const std::vector<Point2> before(placed.begin(), placed.end());
-  std::vector<Point2> points;
-  for (Index k : placing.kept) points.push_back(xy(mesh.vertices[k]));
-  points.insert(points.end(), before.begin(), before.end());
-  detail::Triangulation cdt;
-  ASSERT_TRUE(detail::constrained_delaunay(points, {}, nullptr, cdt).is_ok());
-  ASSERT_TRUE(placing.placement.relax(cdt.triangles));
+  const RelaxedPlacement r = relaxed_placement(structured_grid(n, n), uniform_field(30));
+  ASSERT_TRUE(r.on_a_quadtree);
   auto bits = [](const Point2& p) { return std::pair(std::bit_cast<uint64_t>(p.x()), std::bit_cast<uint64_t>(p.y())); };
   std::set<std::pair<uint64_t, uint64_t>> was;
-  for (const Point2& p : before) was.insert(bits(p));
+  for (const Point2& p : r.before) was.insert(bits(p));
   size_t inside = 0, inside_kept = 0, outside = 0, outside_moved = 0;
-  for (const Point2& p : placing.placement.points()) {
+  for (const Point2& p : r.after) {
     const double from_boundary = std::min({p.x(), p.y(), n - p.x(), n - p.y()});
     const bool kept_bits = was.count(bits(p)) > 0;
     if (from_boundary > 4.5) ++inside, inside_kept += kept_bits;
