@@ -550,11 +550,10 @@ TEST(Remesh, TheRelaxationHoldsTheTreesCornersAwayFromThePointsItDidNotPlace) {
   EXPECT_GT(outside_moved, outside / 4) << outside_moved << " of " << outside;
 }
 
-// A field at 30° on a square whose sides it does not follow: one front from one seed, so away from the boundary the
-// points are the nodes of one lattice of unit spacing turned 30°, every node there present: the placement's points,
-// before the relaxation on the quads. (The placement's own relaxation on the triangulation moves the points near
-// the boundary, and through them, one ring of neighbours a pass, those up to 8 rings further in: the margin is
-// beyond that.)
+// A field at 30° on a square whose sides it does not follow: a quadtree's corners in the field's frame, so away from
+// the boundary the points are the nodes of one lattice of unit spacing turned 30°, every node there present: the
+// placement's points, before the relaxation on the quads. (The placement's own relaxation on the triangulation moves
+// the points near the boundary and holds the tree's corners two edges further in: the margin of 11 is well beyond.)
 TEST(Remesh, UniformFieldAtThirtyDegreesGivesATurnedLatticeAwayFromTheBoundary) {
   const int n = 40;
   const TriMesh mesh = structured_grid(n, n);
