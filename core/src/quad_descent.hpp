@@ -1,6 +1,6 @@
 // Internal: moving vertices one by one to make the quads around them squarer (a pattern search on their summed score,
-// the worst of them never worse), and the validity rule every such move keeps. Remesh runs it on the points it
-// placed (descend_on_quads' TriMesh form), guarded smoothing after its passes on remesh's all-quad split.
+// the worst of them worse only up to a ceiling), and the validity rule every such move keeps. Remesh runs it on the
+// points it placed (descend_on_quads' TriMesh form), guarded smoothing after its passes on remesh's all-quad split.
 #pragma once
 
 #include <algorithm>
@@ -40,14 +40,11 @@ struct DescentSettings {
 };
 
 // Remesh's search: from the quads above 0.05 e_g, the score 0.7·e_g + 0.3·e_d, ten sweeps, a step free to raise the
-// worst e_g of the vertex's quads up to 0.3, at most 50,000 searches (about 0.1 s at 1M triangles, docs/PERFORMANCE.md).
-// Against one sweep from 0.3 at (e_g + e_d)/2, remesh_strip.py's means over the 18 meshes at 1k and 10k: repair's e_g
-// 15–18 % lower with each field, e_d 13–16 % higher (docs/QUALITY.md, session 20).
-inline constexpr DescentSettings kRemeshDescent{.shape_above = 0.05,
-                                                .field_weight = 0.3,
-                                                .sweeps = 10,
-                                                .shape_ceiling = 0.3,
-                                                .max_searches = 50'000};
+// worst e_g of the vertex's quads up to 0.3, at most 50,000 searches (about 0.1 s at 1M triangles,
+// docs/PERFORMANCE.md). Against one sweep from 0.3 at (e_g + e_d)/2, remesh_strip.py's means over the 18 meshes at 1k
+// and 10k: repair's e_g 15–18 % lower with each field, e_d 13–16 % higher (docs/QUALITY.md, session 20).
+inline constexpr DescentSettings kRemeshDescent{
+    .shape_above = 0.05, .field_weight = 0.3, .sweeps = 10, .shape_ceiling = 0.3, .max_searches = 50'000};
 
 // The pattern search over `movable` (vertices of `at`, in the order their classes are formed): a vertex with a quad
 // of e_g above settings.shape_above takes steps along ±x and ±y, the first that helps, the step halved when none

@@ -1039,7 +1039,8 @@ TEST(DescendOnQuads, ABudgetOfSearchesGoesToTheWorstQuadsFirst) {
   detail::DescentSettings settings = detail::kRemeshDescent;
   settings.max_searches = 1;
   std::vector<Point2> one = at;
-  EXPECT_EQ(detail::descend_on_quads(one, movable, g.paired.quads, g.mesh.triangles, corner_direction, settings, 1), 1u);
+  EXPECT_EQ(detail::descend_on_quads(one, movable, g.paired.quads, g.mesh.triangles, corner_direction, settings, 1),
+            1u);
   for (size_t v = 0; v < at.size(); ++v) EXPECT_EQ(one[v] != at[v], v == expected) << v;
 
   settings.max_searches = 4;

@@ -27,7 +27,7 @@ constexpr double kAlignedDegrees = 10;     // a kept edge within this of the fie
 constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
 constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
 constexpr double kRelaxStep = 0.8;
-constexpr double kRelaxStill = 1e-4;     // a point that moves less than this·h in a pass is still (relax())
+constexpr double kRelaxStill = 1e-4;  // a point that moves less than this·h in a pass is still (relax())
 // relax() moves a quadtree's corner only within this many edges of the triangulation from a point the tree did not
 // place (a kept vertex, a front's point), where the length is near-uniform: farther in, the tree is the field's
 // lattice already, and relaxing it only carried the boundary strip's distortion inward, a ring a pass
@@ -670,7 +670,8 @@ class PointPlacement::Impl {
   // Moves each new point toward where its neighbours in `triangles` (of the kept points then `placed_`) put it on
   // the field's lattice: neighbour q at lattice offset (i, j) ∈ {−1, 0, 1}² from p (rounded in p's frame) says
   // p = q − h·(i·u + j·v), weighted 1/(i² + j²) (a kept q: kKeptWeight/(i² + j²)); a quadtree's corner far from the
-  // other points stays (held_tree_corners). A move that leaves the domain or nears a segment is not made. Then keeps the moved points that are kRelaxedSpacing·h apart (in their order).
+  // other points stays (held_tree_corners). A move that leaves the domain or nears a segment is not made. Then keeps
+  // the moved points that are kRelaxedSpacing·h apart (in their order).
   bool relax(std::span<const std::array<Index, 3>> triangles) {
     const size_t kept = in_.kept.size(), n = points_.size();
     std::vector<Point2> at(points_);
