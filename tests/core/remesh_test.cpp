@@ -409,19 +409,16 @@ TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
-// A field circular about the centre of an annulus (a 400 × 400 grid of it; a structured mesh of the ring between radii
-// 5 and 15 about (20, 20), 96 cells around and 10 rings out, each ring's radius 1.116 times the last): the placement
-// (before its relaxation) puts the points at the corners of a quadtree in log r and θ about the centre, one square
-// of side 2π over the box (log r from log 5, θ from −π) split to the length: nearly all of them on its dyadic lattice,
-// log(r / 5) and θ + π multiples of 2π over 2^12 (to a thousandth of that). The fronts stepped from the two circles
-// put almost none there.
-TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
-  const Point2 centre(20, 20);
+// A structured mesh of the annulus between radii 5 and 15 about `centre`: 96 cells around and 10 rings out, each
+// ring's radius 1.116 times the last; the inner circle's vertex i at angle 2πi/96 plus shift(i).
+template <typename Shift>
+TriMesh structured_annulus(const Point2& centre, Shift shift) {
   const int around = 96, rings = 10;
   TriMesh mesh;
   for (int k = 0; k <= rings; ++k)
     for (int i = 0; i < around; ++i) {
-      const double r = 5 * std::pow(3.0, static_cast<double>(k) / rings), a = 2 * std::numbers::pi * i / around;
+      const double r = 5 * std::pow(3.0, static_cast<double>(k) / rings);
+      const double a = 2 * std::numbers::pi * i / around + (k == 0 ? shift(i) : 0.0);
       mesh.vertices.push_back({centre.x() + r * std::cos(a), centre.y() + r * std::sin(a), 0});
     }
   auto at = [&](int k, int i) { return static_cast<Index>(k * around + (i % around)); };
@@ -430,6 +427,19 @@ TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
       mesh.triangles.push_back({at(k, i), at(k, i + 1), at(k + 1, i + 1)});
       mesh.triangles.push_back({at(k, i), at(k + 1, i + 1), at(k + 1, i)});
     }
+  return mesh;
+}
+
+// A field circular about the centre of an annulus (structured_annulus, under a 400 × 400 grid of the field) whose
+// inner circle's vertices are not evenly spaced (every other one turned by a third of the angle between them, so no
+// circle of kept vertices sets the tree's cells): the placement (before its relaxation) puts the points at the corners
+// of a quadtree in log r and θ about the centre, one square of side 2π over the box (log r from log 5, θ from −π) split
+// to the length: nearly all of them on its dyadic lattice, log(r / 5) and θ + π multiples of 2π over 2^12 (to a
+// thousandth of that). The fronts stepped from the two circles put almost none there.
+TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
+  const Point2 centre(20, 20);
+  const TriMesh mesh =
+      structured_annulus(centre, [](int i) { return i % 2 == 1 ? 2 * std::numbers::pi / 96 / 3 : 0.0; });
   const Placed placed = placed_points(mesh, testing::circular_field(centre, 400));
   EXPECT_TRUE(placed.on_a_quadtree);
   const size_t dyadic =
@@ -439,6 +449,28 @@ TEST(Remesh, ACircularFieldAboutAHolePlacesALogPolarQuadtreesCorners) {
       });
   ASSERT_GT(placed.points.size(), 300u);
   EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
+}
+
+// … and where the inner circle's 96 vertices are evenly spaced, the tree's roots are 96 squares around, one at each of
+// them (concentric_circle in point_placement.cpp): the first ring of points out from the circle, within one and a half
+// of its angles 2π/96 in log r, is 96 points, one on each vertex's ray (to 1e-6 radians). Red with the single root of
+// the test above: 25 points in that band, 12 of them on a vertex's ray.
+TEST(Remesh, ACircularFieldAboutACircleOfEvenlySpacedVerticesPlacesTheTreesCornersOnTheirRays) {
+  const Point2 centre(20, 20);
+  const TriMesh mesh = structured_annulus(centre, [](int) { return 0.0; });
+  const Placed placed = placed_points(mesh, testing::circular_field(centre, 400));
+  EXPECT_TRUE(placed.on_a_quadtree);
+  const double gap = 2 * std::numbers::pi / 96;
+  size_t first_ring = 0, on_a_ray = 0;
+  for (const Point2& p : placed.points) {
+    const Point2 d = p - centre;
+    if (std::log(d.norm() / 5) > 1.5 * gap) continue;
+    ++first_ring;
+    const double steps = (std::atan2(d.y(), d.x()) + std::numbers::pi) / gap;
+    on_a_ray += std::abs(steps - std::round(steps)) * gap < 1e-6;
+  }
+  EXPECT_EQ(first_ring, 96u);
+  EXPECT_EQ(on_a_ray, 96u);
 }
 
 // The same about a centre inside the domain, where the length does not vary: a grid of 20 × 20 unit squares over

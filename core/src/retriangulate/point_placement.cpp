@@ -41,9 +41,16 @@ constexpr double kInsideTolerance = 1e-12;    // barycentric slack of "inside a 
 constexpr int kMaxWalk = 1024;                // triangles a walk to a point visits at most
 constexpr double kUniformDegrees = 0.5;       // a field that turns less than this across the domain is one direction
 // A field is circular about a centre where an arm of it is within this of the radius at every vertex: the boundary
-// field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh (more at 1k).
-constexpr double kCircularDegrees = 5;
-constexpr double kCircularCore = 3;  // … but within this many target lengths of the centre, where none is read
+// field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh, 5–8° on its 1k one.
+constexpr double kCircularDegrees = 8;
+// The kept vertices nearest a circular field's centre lie on a circle about it where their radii are within this
+// fraction of the nearest's (gmsh's annuli: 0.15 % off their box's centre) and the angles between consecutive ones
+// within kConcentricGap of 2π/n, n ≥ kConcentricCount of them (concentric_circle).
+constexpr double kConcentricRadius = 0.01;
+constexpr double kConcentricGap = 0.25;
+constexpr uint32_t kConcentricCount = 8;
+constexpr double kMaxRootsPerVertex = 2;  // the circle's roots (place_polar_tree): at most this many per input vertex
+constexpr double kCircularCore = 3;       // … but within this many target lengths of the centre, where none is read
 constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
@@ -566,28 +573,83 @@ class PointPlacement::Impl {
     return field_follows(kCircularDegrees, radial) ? std::optional<Point2>(c) : std::nullopt;
   }
 
+  // A circle of kept vertices about c (concentric_circle): how many, the angle of the first (in [−π, π]), and its
+  // spacing over the median target length of its vertices.
+  struct ConcentricCircle {
+    uint32_t count = 0;
+    double phase = 0, scale = 1;
+  };
+
+  // The kept vertices nearest c, if they lie on a circle about it spaced evenly all around (kConcentricRadius,
+  // kConcentricGap, kConcentricCount): a hole's boundary about the centre of a circular field.
+  std::optional<ConcentricCircle> concentric_circle(const Point2& c) const {
+    const auto& V = in_.mesh.vertices;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Index k : in_.kept) nearest = std::min(nearest, (xy(V[k]) - c).norm());
+    std::vector<double> angles, lengths;
+    for (Index k : in_.kept) {
+      const Point2 d = xy(V[k]) - c;
+      if (d.norm() > nearest * (1 + kConcentricRadius)) continue;
+      angles.push_back(std::atan2(d.y(), d.x()));
+      lengths.push_back(tree_h_[k]);
+    }
+    if (angles.size() < kConcentricCount || !(nearest > 0)) return std::nullopt;
+    std::sort(angles.begin(), angles.end());
+    const double gap = 2 * std::numbers::pi / static_cast<double>(angles.size());
+    for (size_t i = 0; i < angles.size(); ++i) {
+      const double next = i + 1 < angles.size() ? angles[i + 1] : angles.front() + 2 * std::numbers::pi;
+      if (std::abs(next - angles[i] - gap) > kConcentricGap * gap) return std::nullopt;
+    }
+    const double h = median(std::move(lengths));
+    if (!(h > 0)) return std::nullopt;
+    return ConcentricCircle{static_cast<uint32_t>(angles.size()), angles.front(), nearest * gap / h};
+  }
+
   // place_tree in the coordinates (log r, θ) about the centre c of a circular field, where it is one direction and
   // a square stays a square (the map is conformal): each vertex splits its leaf to kTreeFit·h/r, the root one
   // square over the box (θ's 2π), the corners mapped back; a corner on the box's far side in θ is its near side's and
-  // is dropped. Vertices in the core about c (in_core: a centre inside the domain) neither bound the box nor split a
-  // leaf: the tree has no corner there, and the fronts fill the core.
+  // is dropped. Where the kept vertices nearest c are a circle about it (concentric_circle: an annulus, a hole about
+  // the centre), the roots are instead a row of n squares around, of side 2π/n from the angle of its first vertex, and
+  // each h is scaled by the circle's spacing over its median h: the tree's corners on the circle are its vertices, and
+  // the cells between it and the first row of corners are the tree's own (annulus_frontal 1k under its boundary
+  // field, 41 vertices on the inner circle: repair's e_g 0.135 with the fronts or the single root, 0.084 with
+  // the circle's roots; docs/QUALITY.md, session 21). Vertices in the core
+  // about c (in_core: a centre inside the domain) neither bound the box nor split a leaf: the tree has no corner
+  // there, and the fronts fill the core.
   bool place_polar_tree(const Point2& c) {
     const auto& V = in_.mesh.vertices;
+    std::optional<ConcentricCircle> circle = concentric_circle(c);
+    double from = -std::numbers::pi;  // θ's least, where the box starts
     auto frame = [&](const Point2& p) {
       const Point2 d = p - c;
-      return Point2(std::log(d.norm()), std::atan2(d.y(), d.x()));
+      const double a = std::atan2(d.y(), d.x());
+      return Point2(std::log(d.norm()), a < from ? a + 2 * std::numbers::pi : a);
     };
     auto outside = [&](Index k) { return !in_core(xy(V[k]), c, tree_h_[k]); };
     Point2 lo = Point2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (size_t k = 0; k < V.size(); ++k)
       if (outside(static_cast<Index>(k))) lo = lo.cwiseMin(frame(xy(V[k]))), hi = hi.cwiseMax(frame(xy(V[k])));
     if (!lo.allFinite()) return true;  // all of the domain in the core: the fronts place every point
-    lo.y() = -std::numbers::pi;
-    const double side = std::max((hi.x() - lo.x()) * (1 + 1e-9), 2 * std::numbers::pi);
-    QuadTree tree(lo, side, side, 1, 1, V.size());
+    const double radial = (hi.x() - lo.x()) * (1 + 1e-9);  // log r's extent (θ's is 2π)
+    // The circle's roots, unless there would be more of them than kMaxRootsPerVertex per input vertex (a fine circle
+    // in a wide domain whose length grows outward: the roots would be finer than its leaves).
+    if (circle && std::ceil(radial * circle->count / (2 * std::numbers::pi)) * circle->count >
+                      kMaxRootsPerVertex * static_cast<double>(V.size()))
+      circle.reset();
+    double side = std::max(radial, 2 * std::numbers::pi), scale = 1;
+    uint32_t across = 1, around = 1;
+    if (circle) {
+      around = circle->count;
+      side = 2 * std::numbers::pi / around;
+      across = static_cast<uint32_t>(std::max(1.0, std::ceil(radial / side)));
+      from = circle->phase;  // frame() maps θ into [from, from + 2π) from here on
+      scale = circle->scale;
+    }
+    lo.y() = from;
+    QuadTree tree(lo, side, side, across, around, V.size());
     return place_tree_corners(
-        tree, frame, lo, Point2::Constant(side),
-        [&](Index k) { return outside(k) ? tree_h_[k] / (xy(V[k]) - c).norm() : 0.0; },
+        tree, frame, lo, Point2(across * side, around * side),
+        [&](Index k) { return outside(k) ? scale * tree_h_[k] / (xy(V[k]) - c).norm() : 0.0; },
         [&](const QuadTree::Corner& corner, const Point2& at) -> std::optional<TreePoint> {
           if (corner.at.y() - lo.y() > 2 * std::numbers::pi - 0.25 * corner.size) return std::nullopt;  // θ's far side
           const double r = std::exp(at.x());

@@ -63,7 +63,8 @@ class PointPlacement {
   bool relax(std::span<const std::array<Index, 3>> triangles);
   std::span<const Point2> points() const;
   // Whether place() put the points at a quadtree's corners: the field is one direction throughout, or circular about
-  // the centre of the input's box (the tree then in log r and θ about it).
+  // the centre of the input's box (the tree then in log r and θ about it, its cells around those of a circle of kept
+  // vertices about the centre, if there is one).
   bool on_a_quadtree() const;
   // The field's direction (one arm of its cross, unit) where point `point` was placed (the kept vertices in
   // input.kept's order, then points()).
