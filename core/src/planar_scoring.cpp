@@ -39,6 +39,14 @@ struct PlanarKernel {
   }
 };
 
+// The corners of quads[first + lane], W lanes from `first`, in lanes: u the x of each corner, v its y.
+template <size_t W, typename V>
+[[gnu::always_inline]] inline void load_corners(const std::array<Quad, 4>& quads, size_t first, std::array<V, 4>& u,
+                                                std::array<V, 4>& v) {
+  for (size_t lane = 0; lane < W; ++lane)
+    for (int k = 0; k < 4; ++k) u[k][lane] = quads[first + lane][k].x(), v[k][lane] = quads[first + lane][k].y();
+}
+
 struct ShapeKernel {
   template <size_t W>
   [[gnu::always_inline]] static void run(const std::array<Quad, 4>* quads, std::array<double, 4>* e_g) {
@@ -46,9 +54,7 @@ struct ShapeKernel {
     using M = typename Lanes<W>::M;
     for (size_t first = 0; first < 4; first += W) {
       std::array<V, 4> u, v;
-      for (int k = 0; k < 4; ++k)
-        for (size_t lane = 0; lane < W; ++lane)
-          u[k][lane] = (*quads)[first + lane][k].x(), v[k][lane] = (*quads)[first + lane][k].y();
+      load_corners<W>(*quads, first, u, v);
       const V lanes = geometric_irregularity<V, M>(u, v);
       for (size_t lane = 0; lane < W; ++lane) (*e_g)[first + lane] = lanes[lane];
     }
@@ -64,11 +70,9 @@ struct FiguresKernel {
     for (size_t first = 0; first < 4; first += W) {
       std::array<V, 4> u, v;
       V du, dv;
-      for (size_t lane = 0; lane < W; ++lane) {
-        for (int k = 0; k < 4; ++k)
-          u[k][lane] = (*quads)[first + lane][k].x(), v[k][lane] = (*quads)[first + lane][k].y();
+      load_corners<W>(*quads, first, u, v);
+      for (size_t lane = 0; lane < W; ++lane)
         du[lane] = (*directions)[first + lane].x(), dv[lane] = (*directions)[first + lane].y();
-      }
       const V e_g = geometric_irregularity<V, M>(u, v), e_d = directionality_error<V, M>(u, v, du, dv);
       for (size_t lane = 0; lane < W; ++lane) out->e_g[first + lane] = e_g[lane], out->e_d[first + lane] = e_d[lane];
     }
