@@ -409,15 +409,16 @@ TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
-// A structured mesh of the annulus between radii 5 and 15 about `centre`: 96 cells around and 10 rings out, each
-// ring's radius 1.116 times the last; the inner circle's vertex i at angle 2πi/96 plus shift(i).
+// A structured mesh of the annulus between radii 5 and 5·outer about `centre`: 96 cells around and `rings` rings out,
+// each ring's radius outer^(1/rings) times the last (1.116 for the default 3 and 10); the inner circle's vertex i at
+// angle 2πi/96 plus shift(i).
 template <typename Shift>
-TriMesh structured_annulus(const Point2& centre, Shift shift) {
-  const int around = 96, rings = 10;
+TriMesh structured_annulus(const Point2& centre, Shift shift, double outer = 3, int rings = 10) {
+  const int around = 96;
   TriMesh mesh;
   for (int k = 0; k <= rings; ++k)
     for (int i = 0; i < around; ++i) {
-      const double r = 5 * std::pow(3.0, static_cast<double>(k) / rings);
+      const double r = 5 * std::pow(outer, static_cast<double>(k) / rings);
       const double a = 2 * std::numbers::pi * i / around + (k == 0 ? shift(i) : 0.0);
       mesh.vertices.push_back({centre.x() + r * std::cos(a), centre.y() + r * std::sin(a), 0});
     }
@@ -471,6 +472,32 @@ TEST(Remesh, ACircularFieldAboutACircleOfEvenlySpacedVerticesPlacesTheTreesCorne
   }
   EXPECT_EQ(first_ring, 96u);
   EXPECT_EQ(on_a_ray, 96u);
+}
+
+// … but not where the circle's roots would be far finer than the domain needs: the annulus of the test above out to
+// radius 5·10^4 in 50 rings (each 1.2 times the last, 4896 vertices; the field from its values at them), where 96
+// roots around over log r's 9.2 would be 13,536, past 2 per input vertex (kMaxRootsPerVertex). The single root
+// places the points: nearly all on its dyadic lattice (log(r / 5) and θ + π multiples of its side, 9.2, over 2^12),
+// and fewer than 2 per input vertex. Red with the guard off: 9,408 points on the circle's roots, none on that lattice.
+TEST(Remesh, ACircleOfVerticesFarFinerThanItsDomainKeepsTheSingleRoot) {
+  const Point2 centre(0, 0);
+  const TriMesh mesh = structured_annulus(
+      centre, [](int) { return 0.0; }, 1e4, 50);
+  std::vector<Point2> tangent;  // the circular field at each vertex, as kCross encodes it: (cos 4θ, sin 4θ)
+  for (const Point3& p : mesh.vertices) {
+    const double a = 4 * std::atan2(p.x(), -p.y());  // the angle of (−y, x)
+    tangent.emplace_back(std::cos(a), std::sin(a));
+  }
+  const Placed placed = placed_points(mesh, DirectionField::from_vertex_values(mesh, tangent));
+  EXPECT_TRUE(placed.on_a_quadtree);
+  const double side = std::log(1e4) * (1 + 1e-9);  // the single root's, log r's extent (above θ's 2π)
+  const size_t dyadic = on_dyadic_lattice(placed.points, side / std::ldexp(1.0, 12), [&](const Point2& p) {
+    const Point2 d = p - centre;
+    return Point2(std::log(d.norm() / 5), std::atan2(d.y(), d.x()) + std::numbers::pi);
+  });
+  ASSERT_GT(placed.points.size(), 1000u);
+  EXPECT_LT(placed.points.size(), 2 * mesh.vertices.size());
+  EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
 // The same about a centre inside the domain, where the length does not vary: a grid of 20 × 20 unit squares over
