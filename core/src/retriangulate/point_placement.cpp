@@ -43,6 +43,7 @@ constexpr double kUniformDegrees = 0.5;       // a field that turns less than th
 // A field is circular about a centre where an arm of it is within this of the radius at every vertex: the boundary
 // field of an annulus, circular in the continuum, is within 2–5° of it on gmsh's 10k mesh, 5–8° on its 1k one.
 constexpr double kCircularDegrees = 8;
+constexpr double kCircularCore = 3;  // … but within this many target lengths of the centre, where none is read
 // The kept vertices nearest a circular field's centre lie on a circle about it where their radii are within this
 // fraction of the nearest's (gmsh's annuli: 0.15 % off their box's centre) and the angles between consecutive ones
 // within kConcentricGap of 2π/n, n ≥ kConcentricCount of them (concentric_circle).
@@ -50,7 +51,6 @@ constexpr double kConcentricRadius = 0.01;
 constexpr double kConcentricGap = 0.25;
 constexpr uint32_t kConcentricCount = 8;
 constexpr double kMaxRootsPerVertex = 2;  // the circle's roots (place_polar_tree): at most this many per input vertex
-constexpr double kCircularCore = 3;       // … but within this many target lengths of the centre, where none is read
 constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split while its side exceeds this·h
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
@@ -612,10 +612,9 @@ class PointPlacement::Impl {
   // the centre), the roots are instead a row of n squares around, of side 2π/n from the angle of its first vertex, and
   // each h is scaled by the circle's spacing over its median h: the tree's corners on the circle are its vertices, and
   // the cells between it and the first row of corners are the tree's own (annulus_frontal 1k under its boundary
-  // field, 41 vertices on the inner circle: repair's e_g 0.135 with the fronts or the single root, 0.084 with
-  // the circle's roots; docs/QUALITY.md, session 21). Vertices in the core
-  // about c (in_core: a centre inside the domain) neither bound the box nor split a leaf: the tree has no corner
-  // there, and the fronts fill the core.
+  // field, 41 vertices on the inner circle: repair's e_g 0.135 with the fronts or the single root, 0.084 with the
+  // circle's roots; docs/QUALITY.md, session 21). Vertices in the core about c (in_core: a centre inside the domain)
+  // neither bound the box nor split a leaf: the tree has no corner there, and the fronts fill the core.
   bool place_polar_tree(const Point2& c) {
     const auto& V = in_.mesh.vertices;
     std::optional<ConcentricCircle> circle = concentric_circle(c);
