@@ -5,12 +5,16 @@
 //   aspect  (sum of one pair of opposite sides) / (sum of the other pair), ≥ 1; alone: the rectangle of that aspect
 //   taper   the larger ratio of two opposite sides, ≥ 1; alone: the isosceles trapezoid of height 1, sides 1 and taper
 // Prints per file the mean e_g, what the quads of e_g < 0.25 ("mild") carry of its sum, their median skew, aspect and
-// taper and the mean e_g of each departure alone, then the quads and the share of the e_g sum by skew.
+// taper and the mean e_g of each departure alone, then the quads and the share of the e_g sum by skew, and by the
+// distance of each quad's centre from the mesh's boundary (the edges of one face) in bands of h, the mean side of its
+// quads (docs/QUALITY.md's tables of e_g by distance from the boundary; brute force over the boundary's edges, so
+// skipped above kMaxDistancePairs quad-edge pairs).
 // Usage: quad_shape FILE...   (the quads of each file: a `quadify convert` output, .msh or .vtk)
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -24,6 +28,8 @@ using namespace quadify;
 
 constexpr double kMild = 0.25;  // the quads below this e_g: the bulk, away from the seams' and templates' few
 constexpr std::array<double, 5> kSkewBins = {3, 6, 10, 15, 1e9};  // degrees: the upper ends
+constexpr int kDistanceBands = 8;                                 // of h from the boundary, then the rest
+constexpr double kMaxDistancePairs = 2e9;                         // quads × boundary edges, at most
 
 struct Shape {
   double e_g = 0, skew = 0, aspect = 1, taper = 1;
@@ -59,6 +65,27 @@ double rectangle_e_g(double aspect) {
 double trapezoid_e_g(double taper) {
   return geometric_irregularity(
       Quad{Point2(0, 0), Point2(1, 0), Point2(0.5 + 0.5 * taper, 1), Point2(0.5 - 0.5 * taper, 1)});
+}
+
+// Each quad's centre's distance from the nearest edge of the mesh that only one face uses.
+std::vector<double> boundary_distances(const QuadMesh& mesh) {
+  const EdgeTopology topology = build_edge_topology(mesh.vertices.size(), mesh.quads, mesh.triangles);
+  std::vector<std::array<Point2, 2>> boundary;
+  for (size_t e = 0; e < topology.edges.size(); ++e)
+    if (topology.edge_face_count[e] == 1)
+      boundary.push_back({xy(mesh.vertices[topology.edges[e][0]]), xy(mesh.vertices[topology.edges[e][1]])});
+  std::vector<double> distance(mesh.quads.size(), std::numeric_limits<double>::infinity());
+  if (static_cast<double>(mesh.quads.size()) * static_cast<double>(boundary.size()) > kMaxDistancePairs) return {};
+  for (size_t f = 0; f < mesh.quads.size(); ++f) {
+    Point2 c = Point2::Zero();
+    for (Index v : mesh.quads[f]) c += 0.25 * xy(mesh.vertices[v]);
+    for (const auto& [a, b] : boundary) {
+      const Point2 ab = b - a;
+      const double t = std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      distance[f] = std::min(distance[f], (c - (a + t * ab)).norm());
+    }
+  }
+  return distance;
 }
 
 double median(std::vector<double> x) {
@@ -118,6 +145,30 @@ int main(int argc, char** argv) {
         std::printf(" >= %g %.1f %% of quads, %.1f %% of e_g\n", low, 100 * count / n, 100 * part / sum);
       }
       low = high;
+    }
+    const std::vector<double> distance = boundary_distances(read.mesh);
+    if (distance.empty()) {
+      std::printf("  by distance from the boundary: skipped (more than %g quad-edge pairs)\n", kMaxDistancePairs);
+      continue;
+    }
+    double h = 0;
+    for (const auto& q : read.mesh.quads)
+      for (int k = 0; k < 4; ++k) h += (xy(read.mesh.vertices[q[(k + 1) % 4]]) - xy(read.mesh.vertices[q[k]])).norm();
+    h /= 4 * n;
+    std::array<double, kDistanceBands + 1> count{}, part{};
+    for (size_t f = 0; f < shapes.size(); ++f) {
+      const int band = std::min(kDistanceBands, static_cast<int>(distance[f] / h));
+      count[band] += 1, part[band] += shapes[f].e_g;
+    }
+    std::printf("  by distance from the boundary (h = %.4g, the quads' mean side):", h);
+    for (int b = 0; b <= kDistanceBands; ++b) {
+      const char* sep = b < kDistanceBands ? ";" : "\n";
+      if (b < kDistanceBands)
+        std::printf(" [%d, %d) h", b, b + 1);
+      else
+        std::printf(" >= %d h", b);
+      std::printf(" %.1f %% of quads, mean e_g %.3f, %.1f %% of e_g%s", 100 * count[b] / n,
+                  count[b] > 0 ? part[b] / count[b] : 0.0, 100 * part[b] / sum, sep);
     }
   }
   return 0;
