@@ -74,16 +74,14 @@ std::vector<double> boundary_distances(const QuadMesh& mesh) {
   for (size_t e = 0; e < topology.edges.size(); ++e)
     if (topology.edge_face_count[e] == 1)
       boundary.push_back({xy(mesh.vertices[topology.edges[e][0]]), xy(mesh.vertices[topology.edges[e][1]])});
-  std::vector<double> distance(mesh.quads.size(), std::numeric_limits<double>::infinity());
   if (static_cast<double>(mesh.quads.size()) * static_cast<double>(boundary.size()) > kMaxDistancePairs) return {};
+  std::vector<double> distance(mesh.quads.size());
   for (size_t f = 0; f < mesh.quads.size(); ++f) {
     Point2 c = Point2::Zero();
     for (Index v : mesh.quads[f]) c += 0.25 * xy(mesh.vertices[v]);
-    for (const auto& [a, b] : boundary) {
-      const Point2 ab = b - a;
-      const double t = std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      distance[f] = std::min(distance[f], (c - (a + t * ab)).norm());
-    }
+    double nearest2 = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : boundary) nearest2 = std::min(nearest2, segment_distance2(c, a, b).first);
+    distance[f] = std::sqrt(nearest2);
   }
   return distance;
 }
