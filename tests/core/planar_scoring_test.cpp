@@ -133,5 +133,34 @@ TEST(PlanarScoring, FourIrregularitiesAreTheScalarFunctionsBits) {
   EXPECT_GT(compared, 2 * 6000u);
 }
 
+// The same with eq. 7 (remesh's search, quad_descent.cpp): four_figures on lanes of 2 and of 4 gives each quad's e_g
+// and e_d the bits of geometric_irregularity and directionality_error, along a direction that turns from quad to
+// quad, and along none (zero: e_d 0) on every fifth.
+TEST(PlanarScoring, FourFiguresAreTheScalarFunctionsBits) {
+  const std::vector<Quad> quads = quads_of_every_kind();
+  size_t compared = 0, along_none = 0;
+  for (const int width : {2, 4}) {
+    for (size_t first = 0; first + 4 <= quads.size(); first += 4) {
+      std::array<Quad, 4> four;
+      std::array<Point2, 4> directions;
+      for (size_t i = 0; i < 4; ++i) {
+        const size_t q = first + i;
+        const double a = 0.37 * static_cast<double>(q);
+        four[i] = quads[q], directions[i] = q % 5 == 0 ? Point2::Zero() : Point2(std::cos(a), std::sin(a));
+      }
+      const detail::FourFigures figures = detail::four_figures(four, directions, width);
+      for (size_t i = 0; i < 4; ++i, ++compared) {
+        const double e_g = geometric_irregularity(four[i]), e_d = directionality_error(four[i], directions[i]);
+        const std::string where = "quad " + std::to_string(first + i) + ", width " + std::to_string(width);
+        EXPECT_EQ(bits(figures.e_g[i]), bits(e_g)) << where << ": e_g " << figures.e_g[i] << " against " << e_g;
+        EXPECT_EQ(bits(figures.e_d[i]), bits(e_d)) << where << ": e_d " << figures.e_d[i] << " against " << e_d;
+        along_none += directions[i].squaredNorm() == 0;
+      }
+    }
+  }
+  EXPECT_GT(compared, 2 * 6000u);
+  EXPECT_GT(along_none, 0u);
+}
+
 }  // namespace
 }  // namespace quadify
