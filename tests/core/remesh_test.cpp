@@ -409,6 +409,71 @@ TEST(Remesh, AFieldOfOneDirectionOverAChangingLengthPlacesAQuadtreesCorners) {
   EXPECT_GT(dyadic, placed.points.size() * 9 / 10) << dyadic << " of " << placed.points.size();
 }
 
+// front_step against every from·2^k, k in [−60, 60]: the one it returns lies in the window (target / 1.7, 1.2·target)
+// and no k nearer 0 does (the step changes only as far as the window makes it), over targets and steps log-uniform
+// across a factor 10^6.
+TEST(FrontStep, ChangesTheStepByTheLeastPowerOfTwoThatBringsItIntoItsWindow) {
+  std::mt19937_64 random(13);
+  std::uniform_real_distribution<double> exponent(-3, 3);
+  for (int trial = 0; trial < 10000; ++trial) {
+    const double from = std::pow(10.0, exponent(random)), target = std::pow(10.0, exponent(random));
+    const double step = detail::front_step(from, target);
+    const double k = std::log2(step / from);
+    ASSERT_NEAR(k, std::round(k), 1e-9) << from << " " << target;
+    auto in_window = [&](double s) { return target < 1.7 * s && s < 1.2 * target; };
+    EXPECT_TRUE(in_window(step)) << from << " " << target << ": " << step;
+    for (int other = -60; other <= 60; ++other)
+      if (std::abs(other) < std::abs(std::lround(k)))
+        EXPECT_FALSE(in_window(std::ldexp(from, other))) << from << " " << target << ": k " << other;
+  }
+}
+
+// Where the target length grades and the field follows the boundary, a front keeps its step through a patch of the
+// next quantized length: a 60 × 16 grid whose rows are 1 high but for the middle eight, up to 2.2 high (the target
+// length, the mean of a cell's sides, 1 to 1.6: a level of √2 above the boundary's from about 1.19), its columns 1
+// wide, under a field turning 1.5° across it (not one direction, so the fronts place the points). The bottom's and
+// top's fronts step 1, as their seeds do, into the middle rows: in the middle third (away from the sides' fronts, which
+// step the sides' spacing) nine in ten of the placed points have the next point up their column 0.95–1.05 above them
+// (the rest: the row where the two fronts meet). Stepped with the quantized length instead, the middle rows step √2
+// under the boundary's columns (cells 1 × √2): 200 of 360 at 1.
+TEST(Remesh, AFrontKeepsItsStepThroughAPatchOfTheNextLength) {
+  TriMesh mesh = structured_grid(60, 16);
+  auto height = [](int row) {  // 1 + 1.2·sin²(π(row − 4)/8) for rows 4 to 11, 1 outside
+    const double s = row >= 4 && row < 12 ? std::sin(std::numbers::pi * (row - 4) / 8) : 0.0;
+    return 1 + 1.2 * s * s;
+  };
+  for (Point3& p : mesh.vertices) {
+    double y = 0;
+    for (int row = 0; row < static_cast<int>(p.y()); ++row) y += height(row);
+    p.y() = y;
+  }
+  DirectionGrid grid;
+  grid.spec = {Point2(0, 0), Point2(60, 30), 2, 2};
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const double turn = 1.5 * i * std::numbers::pi / 180;
+      grid.directions.emplace_back(std::cos(turn), std::sin(turn));
+    }
+  const Placed placed = placed_points(mesh, DirectionField::from_grid(grid, Averaging::kCross));
+  ASSERT_FALSE(placed.on_a_quadtree);
+  std::vector<Point2> all = placed.points;
+  for (Index k : vertices_to_keep(mesh)) all.push_back(xy(mesh.vertices[k]));
+  size_t middle = 0, unit = 0;
+  for (size_t i = 0; i < placed.points.size(); ++i) {
+    if (placed.points[i].x() < 20 || placed.points[i].x() > 40) continue;
+    double nearest = std::numeric_limits<double>::infinity();  // the next point up its column
+    for (size_t j = 0; j < all.size(); ++j) {
+      const Point2 d = all[j] - placed.points[i];
+      if (d.y() > 0.1 && std::abs(d.x()) < 0.3) nearest = std::min(nearest, d.y());
+    }
+    if (!std::isfinite(nearest)) continue;  // the top row
+    ++middle;
+    unit += nearest > 0.95 && nearest < 1.05;
+  }
+  ASSERT_GT(middle, 300u);
+  EXPECT_GT(unit, middle * 9 / 10) << unit << " of " << middle;
+}
+
 // A structured mesh of the annulus between radii 5 and 5·outer about `centre`: 96 cells around and `rings` rings out,
 // each ring's radius outer^(1/rings) times the last (1.116 for the default 3 and 10); the inner circle's vertex i at
 // angle 2πi/96 plus shift(i).

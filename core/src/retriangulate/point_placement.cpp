@@ -55,6 +55,13 @@ constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split wh
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
 constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' target lengths
+// front_step's window: a step doubles where the target is at least kStepGrowth times it and halves where it is at least
+// kStepShrink times the target; their product must exceed 2. kStepShrink 1.15, 1.18, 1.2, 1.25, 1.3 gave
+// airfoil_frontal 100k's repair e_g 0.0656, 0.0420, 0.0457, 0.0532, 0.0649 (boundary field), a held-out graded mesh
+// 0.058–0.060 with each (docs/QUALITY.md, session 22).
+constexpr double kStepGrowth = 1.7;
+constexpr double kStepShrink = 1.2;
+static_assert(kStepGrowth * kStepShrink > 2);
 
 // Whether the target length changes across the domain: the 90th percentile of h above kLevel times its 10th.
 bool graded(std::vector<double> h) {
@@ -308,6 +315,7 @@ class PointPlacement::Impl {
     const std::vector<std::pair<Index, double>> seeds = seeds_along_most_of_the_boundary();
     const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
     length_varies_ = graded(h_at_vertex_);
+    steps_carry_on_ = length_varies_ && !seeds.empty();
     if (!fronts) lattice_direction_ = uniform_direction();
     if (!lattice_direction_) polar_centre_ = circular_centre();
     if (lattice_direction_ || polar_centre_) tree_h_ = h_at_vertex_;
@@ -958,8 +966,10 @@ class PointPlacement::Impl {
         Site site;
         // Most candidates fall near a point already placed: that is seen in this point's frame without locating.
         if (clear_of_points(candidate, here, kPreliminarySpacing * kSpacing) &&
-            accept(candidate, here.triangle, u, site))
+            accept(candidate, here.triangle, u, site)) {
+          if (steps_carry_on_) site.h = front_step(here.h, site.h);
           front_.push_back(add_point(candidate, site));
+        }
       }
     }
     return true;
@@ -1009,6 +1019,7 @@ class PointPlacement::Impl {
   std::vector<double> h_at_vertex_;
   std::vector<double> tree_h_;                // before quantized_target_lengths, if the quadtree places the points
   bool length_varies_ = false;                // graded(): the length before quantized_target_lengths changes
+  bool steps_carry_on_ = false;               // a front's new point steps front_step of its parent's length
   std::vector<uint8_t> is_kept_;              // per input vertex: one of input.kept
   std::optional<Point2> lattice_direction_;   // the field's one direction, where the quadtree places the points
   std::optional<Point2> polar_centre_;        // the centre of a circular field, where a log-polar quadtree does
@@ -1043,6 +1054,13 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
     if (!is_kept[v] && h[v] > 0)
       h[v] = reference * std::pow(kLevel, std::round(std::log(h[v] / reference) / log_level));
   return h;
+}
+
+double front_step(double from, double target) {
+  double step = from;
+  while (target >= kStepGrowth * step) step *= 2;
+  while (step >= kStepShrink * target) step *= 0.5;
+  return step;
 }
 
 std::vector<double> vertex_target_lengths(const TriMesh& mesh) {

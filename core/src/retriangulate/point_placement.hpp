@@ -43,6 +43,14 @@ std::vector<double> vertex_target_lengths(const TriMesh& mesh);
 // that change per row (the graded squares' skew, docs/QUALITY.md); stepped with one length, its rows stay level.
 std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<const Index> kept);
 
+// The step of a front's new point where the target length grades and the fronts come from the boundary: `from`, the
+// step of the point it was stepped from, doubled while `target` is at least 1.7 times it and halved while it is at
+// least 1.2 times `target` (so within (target / 1.7, 1.2·target): a window wider than 2, which some from·2^k always
+// meets). A column keeps its spacing across the patches of the quantized length that the window covers, so that the
+// rows stepped from it make squares with it; where the step halves, the spacing test lets a column in between (and
+// where it doubles, drops every other one). Both positive.
+double front_step(double from, double target);
+
 // New points of the domain, none of them a kept vertex, in a deterministic order.
 class PointPlacement {
  public:
@@ -54,7 +62,9 @@ class PointPlacement {
   // vertices on kept edges are seeds, the seeds' spacing (each seed's the mean length of its kept edges, every vertex's
   // but the kept ones' the seeds' median); interpolated on the input's triangles. Seeds: the kept vertices whose kept
   // edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
-  // still be accepted, that vertex (a part of the domain or a gap no front reached). False: cancelled.
+  // still be accepted, that vertex (a part of the domain or a gap no front reached). Each point steps its own length;
+  // where the length changes and at least half the kept vertices on kept edges are seeds, each new point's length is
+  // front_step of the length of the point it was stepped from and its target. False: cancelled.
   bool place();
   // Moves each point toward where its neighbours in `triangles` (a triangulation of the kept vertices, in
   // input.kept's order, then points()) say the field's lattice puts it, a few times, but not a quadtree's corner more
