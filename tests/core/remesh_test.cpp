@@ -428,15 +428,15 @@ TEST(FrontStep, ChangesTheStepByTheLeastPowerOfTwoThatBringsItIntoItsWindow) {
   }
 }
 
-// Where the target length grades and the field follows the boundary, a front keeps its step through a patch of the
-// next quantized length: a 60 × 16 grid whose rows are 1 high but for the middle eight, up to 2.2 high (the target
+// The placement's points on a 60 × 16 grid whose rows are 1 high but for the middle eight, up to 2.2 high (the target
 // length, the mean of a cell's sides, 1 to 1.6: a level of √2 above the boundary's from about 1.19), its columns 1
-// wide, under a field turning 1.5° across it (not one direction, so the fronts place the points). The bottom's and
-// top's fronts step 1, as their seeds do, into the middle rows: in the middle third (away from the sides' fronts, which
-// step the sides' spacing) nine in ten of the placed points have the next point up their column 0.95–1.05 above them
-// (the rest: the row where the two fronts meet). Stepped with the quantized length instead, the middle rows step √2
-// under the boundary's columns (cells 1 × √2): 200 of 360 at 1.
-TEST(Remesh, AFrontKeepsItsStepThroughAPatchOfTheNextLength) {
+// wide, sheared by x += shear·y, under a field turning 1.5° across it (not one direction, so the fronts place the
+// points): of those in the middle third (x − shear·y in [20, 40], away from the sides), how many have the next point up
+// their column 0.95–1.05 above them.
+struct ColumnSteps {
+  size_t unit = 0, middle = 0;
+};
+ColumnSteps column_steps_over_taller_rows(double shear) {
   TriMesh mesh = structured_grid(60, 16);
   auto height = [](int row) {  // 1 + 1.2·sin²(π(row − 4)/8) for rows 4 to 11, 1 outside
     const double s = row >= 4 && row < 12 ? std::sin(std::numbers::pi * (row - 4) / 8) : 0.0;
@@ -445,33 +445,51 @@ TEST(Remesh, AFrontKeepsItsStepThroughAPatchOfTheNextLength) {
   for (Point3& p : mesh.vertices) {
     double y = 0;
     for (int row = 0; row < static_cast<int>(p.y()); ++row) y += height(row);
-    p.y() = y;
+    p = Point3(p.x() + shear * y, y, 0);
   }
   DirectionGrid grid;
-  grid.spec = {Point2(0, 0), Point2(60, 30), 2, 2};
+  grid.spec = {Point2(0, 0), Point2(60 + 30 * shear, 30), 2, 2};
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i < 2; ++i) {
       const double turn = 1.5 * i * std::numbers::pi / 180;
       grid.directions.emplace_back(std::cos(turn), std::sin(turn));
     }
   const Placed placed = placed_points(mesh, DirectionField::from_grid(grid, Averaging::kCross));
-  ASSERT_FALSE(placed.on_a_quadtree);
+  EXPECT_FALSE(placed.on_a_quadtree);
   std::vector<Point2> all = placed.points;
   for (Index k : vertices_to_keep(mesh)) all.push_back(xy(mesh.vertices[k]));
-  size_t middle = 0, unit = 0;
-  for (size_t i = 0; i < placed.points.size(); ++i) {
-    if (placed.points[i].x() < 20 || placed.points[i].x() > 40) continue;
+  ColumnSteps out;
+  for (const Point2& p : placed.points) {
+    if (p.x() - shear * p.y() < 20 || p.x() - shear * p.y() > 40) continue;
     double nearest = std::numeric_limits<double>::infinity();  // the next point up its column
-    for (size_t j = 0; j < all.size(); ++j) {
-      const Point2 d = all[j] - placed.points[i];
-      if (d.y() > 0.1 && std::abs(d.x()) < 0.3) nearest = std::min(nearest, d.y());
-    }
+    for (const Point2& q : all)
+      if (q.y() - p.y() > 0.1 && std::abs(q.x() - p.x()) < 0.3) nearest = std::min(nearest, q.y() - p.y());
     if (!std::isfinite(nearest)) continue;  // the top row
-    ++middle;
-    unit += nearest > 0.95 && nearest < 1.05;
+    ++out.middle;
+    out.unit += nearest > 0.95 && nearest < 1.05;
   }
-  ASSERT_GT(middle, 300u);
-  EXPECT_GT(unit, middle * 9 / 10) << unit << " of " << middle;
+  return out;
+}
+
+// Where the target length grades and the field follows the boundary, a front keeps its step through a patch of the
+// next quantized length: on the grid above unsheared, the bottom's and top's fronts step 1, as their seeds do, into
+// the taller rows, and nine in ten of the middle third's points have the next point up their column 1 above them (the
+// rest: the row where the two fronts meet). Stepped with the quantized length instead, the middle rows step √2 under
+// the boundary's columns (cells 1 × √2): 200 of 360 at 1.
+TEST(Remesh, AFrontKeepsItsStepThroughAPatchOfTheNextLength) {
+  const ColumnSteps steps = column_steps_over_taller_rows(0);
+  ASSERT_GT(steps.middle, 300u);
+  EXPECT_GT(steps.unit, steps.middle * 9 / 10) << steps.unit << " of " << steps.middle;
+}
+
+// … but only where the field follows nearly all the boundary (9 in 10 of the kept vertices on kept edges seed fronts):
+// sheared by 0.3 the grid's sides run 17° off the field, 118 of its 152 such vertices seed, and the fronts step the
+// quantized length, √2 in the taller rows: fewer than three in four of the middle third's points step 1 up their
+// column (160 of 235; with the fronts' own half instead of 9 in 10, 267 of 278).
+TEST(Remesh, AFrontStepsTheQuantizedLengthWhereTheFieldLeavesPartOfTheBoundary) {
+  const ColumnSteps steps = column_steps_over_taller_rows(0.3);
+  ASSERT_GT(steps.middle, 150u) << steps.unit;
+  EXPECT_LT(steps.unit, steps.middle * 3 / 4) << steps.unit << " of " << steps.middle;
 }
 
 // A structured mesh of the annulus between radii 5 and 5·outer about `centre`: 96 cells around and `rings` rings out,

@@ -62,6 +62,10 @@ constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring
 constexpr double kStepGrowth = 1.7;
 constexpr double kStepShrink = 1.2;
 static_assert(kStepGrowth * kStepShrink > 2);
+// … where at least this share of the kept vertices on kept edges seed fronts (the field follows nearly all the
+// boundary). With the fronts' own half, the airfoils under the circular field (163 of 292 seeds at 10k) lost 8–14 % of
+// their repair e_g at 10k; at 0.9 only the boundary field's rows change (docs/QUALITY.md, session 22).
+constexpr double kCarryShare = 0.9;
 
 // Whether the target length changes across the domain: the 90th percentile of h above kLevel times its 10th.
 bool graded(std::vector<double> h) {
@@ -312,17 +316,17 @@ class PointPlacement::Impl {
     });
     // Where the field runs along most of the boundary and no part of the domain grades its length, the fronts from
     // the boundary make the lattice; elsewhere a field of one direction has the quadtree make it.
-    const std::vector<std::pair<Index, double>> seeds = seeds_along_most_of_the_boundary();
-    const bool fronts = !seeds.empty() && !graded_in_a_part(h_at_vertex_);
+    const BoundarySeeds found = seeds_along_the_boundary();
+    const bool fronts = found.along_a_share(0.5) && !graded_in_a_part(h_at_vertex_);
     length_varies_ = graded(h_at_vertex_);
-    steps_carry_on_ = length_varies_ && !seeds.empty();
+    steps_carry_on_ = length_varies_ && found.along_a_share(kCarryShare);
     if (!fronts) lattice_direction_ = uniform_direction();
     if (!lattice_direction_) polar_centre_ = circular_centre();
     if (lattice_direction_ || polar_centre_) tree_h_ = h_at_vertex_;
     if (length_varies_)
       h_at_vertex_ = quantized_target_lengths(std::move(h_at_vertex_), input.kept);
     else if (fronts)
-      take_the_seeds_spacing(seeds);
+      take_the_seeds_spacing(found.seeds);
   }
 
   // The walks of the placement read the input's triangles and vertices from a copy in spatial order (triangle_order,
@@ -376,24 +380,29 @@ class PointPlacement::Impl {
     return !others.empty();
   }
 
-  // The seeds and the mean length of each one's kept edges, if at least half the kept vertices on kept edges are seeds
-  // (the field runs along most of the boundary); else none.
-  std::vector<std::pair<Index, double>> seeds_along_most_of_the_boundary() const {
-    const auto& V = in_.mesh.vertices;
+  // The seeds (the kept vertices whose kept edges run along the field) and the mean length of each one's kept edges,
+  // and how many kept vertices are on kept edges.
+  struct BoundarySeeds {
     std::vector<std::pair<Index, double>> seeds;
     size_t on_edges = 0;
+    bool along_a_share(double share) const {
+      return !seeds.empty() && static_cast<double>(seeds.size()) >= share * static_cast<double>(on_edges);
+    }
+  };
+  BoundarySeeds seeds_along_the_boundary() const {
+    const auto& V = in_.mesh.vertices;
+    BoundarySeeds out;
     for (Index k : in_.kept) {
       const auto others = kept_edges_.row(k);
       if (others.empty() || vertex_triangle_[k] == kNone) continue;
-      ++on_edges;
+      ++out.on_edges;
       const Point2 p = xy(V[k]), u = xy(in_.field.direction(static_cast<size_t>(vertex_triangle_[k]), V[k]));
       if (!(u.norm() > 0) || !runs_along(p, u.normalized(), others)) continue;
       double sum = 0;
       for (Index other : others) sum += (xy(V[other]) - p).norm();
-      seeds.emplace_back(k, sum / static_cast<double>(others.size()));
+      out.seeds.emplace_back(k, sum / static_cast<double>(others.size()));
     }
-    if (2 * seeds.size() < on_edges) seeds.clear();
-    return seeds;
+    return out;
   }
 
   // Whether the target length changes across some connected part of the domain (graded() of its vertices' lengths).

@@ -63,8 +63,8 @@ class PointPlacement {
   // but the kept ones' the seeds' median); interpolated on the input's triangles. Seeds: the kept vertices whose kept
   // edges all run along the field (within kAlignedDegrees), stepped from first; then, while some input vertex could
   // still be accepted, that vertex (a part of the domain or a gap no front reached). Each point steps its own length;
-  // where the length changes and at least half the kept vertices on kept edges are seeds, each new point's length is
-  // front_step of the length of the point it was stepped from and its target. False: cancelled.
+  // where the length changes and at least 9 in 10 of the kept vertices on kept edges are seeds, each new point's
+  // length is front_step of the length of the point it was stepped from and its target. False: cancelled.
   bool place();
   // Moves each point toward where its neighbours in `triangles` (a triangulation of the kept vertices, in
   // input.kept's order, then points()) say the field's lattice puts it, a few times, but not a quadtree's corner more
