@@ -294,7 +294,9 @@ TEST(PlanarOverlap, TheConvexLoopShortcutAnswersAsTheTriangulationDoes) {
       ++shortcut_taken;
       EXPECT_FALSE(expected) << "round " << round << ": the shortcut answered a mesh that overlaps itself";
     }
-    if (kind == 0) EXPECT_TRUE(fast.by_convex_loop) << "round " << round << ": a rectangle is one convex loop";
+    if (kind == 0) {
+      EXPECT_TRUE(fast.by_convex_loop) << "round " << round << ": a rectangle is one convex loop";
+    }
     if (kind == 3) {
       ++wound;
       EXPECT_FALSE(fast.by_convex_loop) << "round " << round << ": a loop that winds twice";

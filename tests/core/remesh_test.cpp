@@ -422,9 +422,11 @@ TEST(FrontStep, ChangesTheStepByTheLeastPowerOfTwoThatBringsItIntoItsWindow) {
     ASSERT_NEAR(k, std::round(k), 1e-9) << from << " " << target;
     auto in_window = [&](double s) { return target < 1.7 * s && s < 1.2 * target; };
     EXPECT_TRUE(in_window(step)) << from << " " << target << ": " << step;
-    for (int other = -60; other <= 60; ++other)
-      if (std::abs(other) < std::abs(std::lround(k)))
+    for (int other = -60; other <= 60; ++other) {
+      if (std::abs(other) < std::abs(std::lround(k))) {
         EXPECT_FALSE(in_window(std::ldexp(from, other))) << from << " " << target << ": k " << other;
+      }
+    }
   }
 }
 
@@ -1201,8 +1203,11 @@ TEST(DescendOnQuads, ABudgetOfSearchesGoesToTheWorstQuadsFirst) {
       detail::descend_on_quads(four, movable, g.paired.quads, g.mesh.triangles, corner_direction, settings, 1);
   EXPECT_LE(moved, 4u);
   EXPECT_GE(moved, 1u);
-  for (size_t v = 0; v < at.size(); ++v)
-    if (on_near_quads[v]) EXPECT_EQ(four[v], at[v]) << v;
+  for (size_t v = 0; v < at.size(); ++v) {
+    if (on_near_quads[v]) {
+      EXPECT_EQ(four[v], at[v]) << v;
+    }
+  }
 }
 
 // A 100 × 100 lattice, every free point jittered by up to ±0.2 along each axis (a fixed seed): searched on 1, 2 and 3
