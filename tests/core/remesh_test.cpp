@@ -477,7 +477,7 @@ ColumnSteps column_steps_over_taller_rows(double shear) {
 // next quantized length: on the grid above unsheared, the bottom's and top's fronts step 1, as their seeds do, into
 // the taller rows, and nine in ten of the middle third's points have the next point up their column 1 above them (the
 // rest: the row where the two fronts meet). Stepped with the quantized length instead, the middle rows step √2 under
-// the boundary's columns (cells 1 × √2): 200 of 360 at 1.
+// the boundary's columns (cells 1 × √2): 200 of 340 at 1.
 TEST(Remesh, AFrontKeepsItsStepThroughAPatchOfTheNextLength) {
   const ColumnSteps steps = column_steps_over_taller_rows(0);
   ASSERT_GT(steps.middle, 300u);
