@@ -55,15 +55,19 @@ constexpr double kTreeFit = std::numbers::sqrt2;  // a quadtree leaf is split wh
 constexpr double kNudge = 1e-7;                   // nudge()'s largest offset, of the lattice's spacing
 
 constexpr double kLevel = std::numbers::sqrt2;  // the ratio of two neighbouring patches' target lengths
+// The fronts from the boundary make the lattice where at least this share of the kept vertices on kept edges seed them
+// (and the length does not grade in any part of the domain).
+constexpr double kFrontShare = 0.5;
 // front_step's window: a step doubles where the target is at least kStepGrowth times it and halves where it is at least
 // kStepShrink times the target; their product must exceed 2. kStepShrink 1.15, 1.18, 1.2, 1.25, 1.3 gave
-// airfoil_frontal 100k's repair e_g 0.0656, 0.0420, 0.0457, 0.0532, 0.0649 (boundary field), a held-out graded mesh
-// 0.058–0.060 with each (docs/QUALITY.md, session 22).
+// airfoil_frontal 100k's repair e_g 0.0656, 0.0420, 0.0457, 0.0532, 0.0649 (boundary field); held out, a box with a
+// hole graded from its top side 0.058–0.060 at 100k with each, graded from the hole 0.095–0.100 at 10k against 0.094
+// without the rule (docs/QUALITY.md, session 22).
 constexpr double kStepGrowth = 1.7;
 constexpr double kStepShrink = 1.2;
 static_assert(kStepGrowth * kStepShrink > 2);
 // … where at least this share of the kept vertices on kept edges seed fronts (the field follows nearly all the
-// boundary). With the fronts' own half, the airfoils under the circular field (163 of 292 seeds at 10k) lost 8–14 % of
+// boundary). With kFrontShare instead, the airfoils under the circular field (163 of 292 seeds at 10k) lost 8–14 % of
 // their repair e_g at 10k; at 0.9 only the boundary field's rows change (docs/QUALITY.md, session 22).
 constexpr double kCarryShare = 0.9;
 
@@ -317,7 +321,7 @@ class PointPlacement::Impl {
     // Where the field runs along most of the boundary and no part of the domain grades its length, the fronts from
     // the boundary make the lattice; elsewhere a field of one direction has the quadtree make it.
     const BoundarySeeds found = seeds_along_the_boundary();
-    const bool fronts = found.along_a_share(0.5) && !graded_in_a_part(h_at_vertex_);
+    const bool fronts = found.along_a_share(kFrontShare) && !graded_in_a_part(h_at_vertex_);
     length_varies_ = graded(h_at_vertex_);
     steps_carry_on_ = length_varies_ && found.along_a_share(kCarryShare);
     if (!fronts) lattice_direction_ = uniform_direction();
