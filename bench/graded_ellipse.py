@@ -10,9 +10,13 @@ top: of the box's top side), COARSE from 1.2 on and between them graded (a Thres
 and not taken from the boundary. ALGORITHM is gmsh's Mesh.Algorithm (6, Frontal-Delaunay, by default; 5 is
 Delaunay). Prints the file and its triangle count. The sizes docs/QUALITY.md (session 22) used are there.
 """
+import os
 import sys
 
 import gmsh
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from quality import graded_by_distance  # noqa: E402 (bench/quality.py, beside this file)
 
 
 def main():
@@ -48,14 +52,7 @@ def main():
         distance = field.add("Distance")
         field.setNumbers(distance, "EdgesList", curves)
         field.setNumber(distance, "NumPointsPerCurve", 400)
-        threshold = field.add("Threshold")
-        field.setNumber(threshold, "InField", distance)
-        field.setNumber(threshold, "SizeMin", fine)
-        field.setNumber(threshold, "SizeMax", coarse)
-        field.setNumber(threshold, "DistMin", 0.05)
-        field.setNumber(threshold, "DistMax", 1.2)
-        field.setAsBackgroundMesh(threshold)
-        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+        graded_by_distance(gmsh, distance, fine, coarse, 0.05, 1.2)
         gmsh.option.setNumber("Mesh.Algorithm", algorithm)
         gmsh.model.mesh.generate(2)
         gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)

@@ -113,6 +113,20 @@ def naca0012(n):
     return lower + upper
 
 
+def graded_by_distance(gmsh, distance, fine, coarse, near, far):
+    """gmsh's background mesh size: `fine` within `near` of what the Distance field `distance` measures from, `coarse`
+    from `far` on, graded between (a Threshold field); the sizes at the boundary's points not extended inward."""
+    field = gmsh.model.mesh.field
+    threshold = field.add("Threshold")
+    field.setNumber(threshold, "InField", distance)
+    field.setNumber(threshold, "SizeMin", fine)
+    field.setNumber(threshold, "SizeMax", coarse)
+    field.setNumber(threshold, "DistMin", near)
+    field.setNumber(threshold, "DistMax", far)
+    field.setAsBackgroundMesh(threshold)
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
+
+
 def build_geometry(gmsh, geometry, s):
     """Defines the geometry with every size multiplied by s; one physical surface (region 1)."""
     geo, occ = gmsh.model.geo, gmsh.model.occ
@@ -145,18 +159,10 @@ def build_geometry(gmsh, geometry, s):
         lines = [geo.addLine(p[i], p[(i + 1) % 4]) for i in range(4)]
         geo.addPlaneSurface([geo.addCurveLoop(lines)])
         geo.synchronize()
-        field = gmsh.model.mesh.field
-        distance = field.add("Distance")
-        field.setNumbers(distance, "PointsList", [p[0]])
-        threshold = field.add("Threshold")
-        field.setNumber(threshold, "InField", distance)
-        field.setNumber(threshold, "SizeMin", fine)
-        field.setNumber(threshold, "SizeMax", coarse)
-        field.setNumber(threshold, "DistMin", 0.0)
-        field.setNumber(threshold, "DistMax", 1.0)
-        field.setAsBackgroundMesh(threshold)
+        distance = gmsh.model.mesh.field.add("Distance")
+        gmsh.model.mesh.field.setNumbers(distance, "PointsList", [p[0]])
+        graded_by_distance(gmsh, distance, fine, coarse, 0.0, 1.0)
         gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 0)
-        gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
     elif geometry == "airfoil":
         h_box, h_air = 0.25 * s, 0.025 * s
         box = [geo.addPoint(x, y, 0, h_box) for x, y in [(-1.5, -1.5), (3.5, -1.5), (3.5, 1.5), (-1.5, 1.5)]]
