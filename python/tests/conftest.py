@@ -58,6 +58,19 @@ class Server:
         """How many Convert calls this server has logged as finished (any status)."""
         return len(re.findall(r"^.*\bconvert id=\d+ peer=", self.log(), re.MULTILINE))
 
+    def settled_finished_requests(self, quiet=0.3, timeout=10):
+        """finished_requests once the log has not grown for `quiet` seconds: a call's line is written after its reply
+        reaches the client, so a count read at once can miss the last call of the test before."""
+        deadline = time.monotonic() + timeout
+        size = -1
+        while time.monotonic() < deadline:
+            now = self.log_path.stat().st_size
+            if now == size:
+                break
+            size = now
+            time.sleep(quiet)
+        return self.finished_requests()
+
     def started_requests(self):
         """Calls it has begun converting (logged at --log-level debug only)."""
         return len(re.findall(r"\bconvert id=\d+ started\b", self.log()))

@@ -119,9 +119,9 @@ def test_a_request_over_the_message_limit_is_refused_before_sending_naming_its_s
     points, triangles = grid_mesh(3, 3)
     import quadify.client as module
     monkeypatch.setattr(module, "_MAX_MESSAGE_BYTES", 100)  # the 2 GiB limit, scaled down to this small mesh
-    before = server.finished_requests()
+    before = server.settled_finished_requests()
     with pytest.raises(ValueError, match=r"the request for 18 triangles would be .* GiB.*under 2 GiB"):
         client.convert(points, triangles)
-    assert server.finished_requests() == before  # refused before it was sent
+    assert server.settled_finished_requests() == before  # refused before it was sent
     monkeypatch.setattr(module, "_MAX_MESSAGE_BYTES", 2**31 - 1)
     assert len(client.convert(points, triangles).quads) == 9
