@@ -165,6 +165,8 @@ int run_metrics(const MetricsArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const Averaging averaging = averaging_of(args.averaging);
   Report report;
+  std::vector<ElementFigures> elements;
+  std::vector<ElementFigures>* per_element = args.elements_csv.empty() ? nullptr : &elements;
   if (is_planar(mesh.vertices) && spec.kind != FieldKind::kAttached) {  // a field of the plane, read at (x, y)
     DirectionField field;
     std::string error;
@@ -172,7 +174,7 @@ int run_metrics(const MetricsArgs& args) {
       std::cerr << "quadify: " << error << "\n";
       return kExitBadInput;
     }
-    report.metrics = compute_metrics(mesh, field);
+    report.metrics = compute_metrics(mesh, field, 0, {}, {}, per_element);
   } else {  // a field on the mesh's triangles (each quad cut in two), read on each quad's two as convert reads it
     const TriMesh cut = cut_into_triangles(mesh);
     FieldOptions options;
@@ -200,7 +202,7 @@ int run_metrics(const MetricsArgs& args) {
       return kExitBadInput;
     }
     set_cut_sources(mesh);
-    report.metrics = compute_metrics(mesh, FieldView(field, cut));
+    report.metrics = compute_metrics(mesh, FieldView(field, cut), 0, {}, {}, per_element);
   }
   report.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   report.timings_ms.emplace_back("metrics", report.total_ms);
@@ -214,6 +216,12 @@ int run_metrics(const MetricsArgs& args) {
   if (!args.metrics_json.empty()) {
     if (const std::string json_error = write_json(args.metrics_json, to_json(report)); !json_error.empty()) {
       std::cerr << "quadify: " << json_error << "\n";
+      return kExitFailure;
+    }
+  }
+  if (per_element != nullptr) {
+    if (const std::string error = write_elements_csv(args.elements_csv, mesh, elements); !error.empty()) {
+      std::cerr << "quadify: " << error << "\n";
       return kExitFailure;
     }
   }

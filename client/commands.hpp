@@ -51,6 +51,7 @@ struct MetricsArgs {
   double max_dihedral = 30;  // degrees: a surface's feature edges, for its boundary field
   std::string averaging = "cross";
   std::string metrics_json;
+  std::string elements_csv;  // each element's figures (report.hpp's write_elements_csv)
 };
 int run_metrics(const MetricsArgs& args);
 

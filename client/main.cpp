@@ -146,6 +146,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(quadify::option_name_list<quadify::Averaging>()))
       ->capture_default_str();
   metrics_cmd->add_option("--metrics-json", metrics.metrics_json, "write the metrics as one JSON object");
+  metrics_cmd->add_option("--elements-csv", metrics.elements_csv,
+                          "write each element's e_g, e_d and scaled Jacobian with its centre, one CSV row per element "
+                          "(quads, then triangles), to find the bad ones");
 
   HealthArgs health;
   CLI::App* health_cmd = app.add_subcommand("health", "exit 0 when the server reports SERVING");

@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -65,6 +67,33 @@ std::string summary_line(const Report& report) {
             " edges flipped, " + std::to_string(report.retriangulation.vertices_added) + " vertices placed";
   }
   return text;
+}
+
+std::string write_elements_csv(const std::filesystem::path& path, const QuadMesh& mesh,
+                               std::span<const ElementFigures> elements) {
+  std::ofstream out(path);
+  if (!out) return path.string() + ": cannot open for writing";
+  char buffer[32];
+  auto field = [&](double x) {
+    out << ',';
+    if (std::isnan(x)) return;
+    out.write(buffer, std::to_chars(buffer, buffer + sizeof buffer, x).ptr - buffer);
+  };
+  auto row = [&](const char* type, size_t index, auto corners, const ElementFigures& figures) {
+    Point3 centre = Point3::Zero();
+    for (Index v : corners) centre += mesh.vertices[v];
+    centre /= static_cast<double>(corners.size());
+    out << type << ',' << index;
+    for (double x : {centre.x(), centre.y(), centre.z(), figures.e_g, figures.e_d, figures.scaled_jacobian}) field(x);
+    out << '\n';
+  };
+  out << "type,index,x,y,z,e_g,e_d,scaled_jacobian\n";
+  for (size_t q = 0; q < mesh.quads.size(); ++q) row("quad", q, mesh.quads[q], elements[q]);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    row("triangle", t, mesh.triangles[t], elements[mesh.quads.size() + t]);
+  out.close();
+  if (!out) return path.string() + ": write failed";
+  return {};
 }
 
 std::string write_json(const std::filesystem::path& path, const nlohmann::json& json) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +38,12 @@ nlohmann::json to_json(const Report& report);
 // "quads 980, triangles 12, vertices 1010 | e_g 0.142 (max 0.611) e_d 0.083 e_t 0.051 | min scaled Jacobian 0.43 | 12.3
 // ms"
 std::string summary_line(const Report& report);
+// One row per element of `mesh` with compute_metrics' `elements` (quads, then triangles): "type,index,x,y,z,e_g,e_d,
+// scaled_jacobian", index counting the elements of its type in the mesh's order from 0, (x, y, z) the mean of its
+// corners, a figure that was not measured (a triangle's e_g and e_d) empty; numbers in their shortest exact form.
+// Empty on success, else the error.
+std::string write_elements_csv(const std::filesystem::path& path, const QuadMesh& mesh,
+                               std::span<const ElementFigures> elements);
 // Empty on success, else the error.
 std::string write_json(const std::filesystem::path& path, const nlohmann::json& json);
 

@@ -51,7 +51,8 @@ NodeDegrees paired_node_degrees(const TriMesh& mesh, const TriAdjacency& adjacen
 }
 
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads,
-                        std::span<const uint32_t> quad_position, const FromPairing& known) {
+                        std::span<const uint32_t> quad_position, const FromPairing& known,
+                        std::vector<ElementFigures>* elements) {
   const std::span<const QuadFigures> scored = known.figures;
   Metrics m;
   m.quads = mesh.quads.size();
@@ -74,6 +75,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
   const size_t nq = mesh.quads.size();
   std::vector<Sums> blocks(detail::block_count(nq));
   std::vector<double> quad_e_g(nq), quad_e_d(nq);  // by position; NaN: not measured
+  if (elements != nullptr) elements->assign(nq + mesh.triangles.size(), ElementFigures{});
   detail::for_each_block(nq, threads, [&](size_t b, size_t begin, size_t end) {
     Sums& s = blocks[b];
     for (size_t i = begin; i < end; ++i) {
@@ -110,7 +112,9 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
         sj = surface_scaled_jacobian(sides, q.frame.n);  // the frame's normal is the quad's
       }
       const size_t at = quad_position.empty() ? i : quad_position[i];
-      if (!std::isfinite(e_g) || !std::isfinite(e_d) || !std::isfinite(sj)) {
+      const bool measured = std::isfinite(e_g) && std::isfinite(e_d) && std::isfinite(sj);
+      if (elements != nullptr && measured) (*elements)[i] = {e_g, e_d, sj};
+      if (!measured) {
         ++s.unmeasured;
         quad_e_g[at] = std::numeric_limits<double>::quiet_NaN();
         continue;
@@ -164,6 +168,7 @@ Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int thread
       if (!std::isfinite(sj)) {
         ++s.unmeasured;
       } else {
+        if (elements != nullptr) (*elements)[nq + i].scaled_jacobian = sj;
         s.inverted += sj <= 0;
         s.min_sj = std::min(s.min_sj, sj);
         if (std::isfinite(aspect)) s.max_aspect = std::max(s.max_aspect, aspect);

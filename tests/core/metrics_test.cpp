@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "quadify/pairing.hpp"
@@ -88,6 +90,41 @@ TEST(Metrics, MinimumScaledJacobianCoversTheTriangles) {
   const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0));
   EXPECT_NEAR(metrics.min_scaled_jacobian, std::sqrt(2.0 / 3.0), 1e-12);
   EXPECT_EQ(metrics.inverted_elements, 0u);
+}
+
+// Each element's figures, by hand: a unit square turned 30° from a field at 0° (e_g 0; eq. 7's sides each
+// max(cos 30°, sin 30°): e_d = (2 + √2)(1 − cos 30°)), a 2 × 1 rectangle along it (R = √5 / 2, r = 1 / 2:
+// e_g = 1 − √2 / √5; e_d 0), a rhombus of 60° (scaled Jacobian sin 60°; sides at 0° and 60°: e_d = (2 + √2)(1 − (2 +
+// 2 sin 60°) / 4)), a right isosceles triangle (√(2/3), no e_g or e_d) and a quad whose scores overflow (all NaN).
+TEST(Metrics, EachElementsFiguresAreItsOwnInTheMeshsOrder) {
+  const double c = std::cos(std::numbers::pi / 6), s = 0.5, h = std::sqrt(3.0) / 2, far = 1e308;
+  QuadMesh mesh;
+  mesh.vertices = {Point3(0, 0, 0),      Point3(c, s, 0),     Point3(c - s, s + c, 0), Point3(-s, c, 0),
+                   Point3(3, 0, 0),      Point3(5, 0, 0),     Point3(5, 1, 0),         Point3(3, 1, 0),
+                   Point3(7, 0, 0),      Point3(8, 0, 0),     Point3(8.5, h, 0),       Point3(7.5, h, 0),
+                   Point3(10, 0, 0),     Point3(11, 0, 0),    Point3(10, 1, 0),        Point3(-far, -far, 0),
+                   Point3(far, -far, 0), Point3(far, far, 0), Point3(-far, far, 0)};
+  mesh.quads = {{0, 1, 2, 3}, {4, 5, 6, 7}, {15, 16, 17, 18}, {8, 9, 10, 11}};
+  mesh.triangles = {{12, 13, 14}};
+  std::vector<ElementFigures> elements;
+  const Metrics metrics = compute_metrics(mesh, testing::uniform_field(0), 0, {}, {}, &elements);
+  ASSERT_EQ(elements.size(), 5u);
+  const double k = 2 + std::sqrt(2.0);
+  EXPECT_NEAR(elements[0].e_g, 0, 1e-12);
+  EXPECT_NEAR(elements[0].e_d, k * (1 - c), 1e-12);
+  EXPECT_NEAR(elements[0].scaled_jacobian, 1, 1e-12);
+  EXPECT_NEAR(elements[1].e_g, 1 - std::sqrt(2.0 / 5.0), 1e-12);
+  EXPECT_NEAR(elements[1].e_d, 0, 1e-12);
+  EXPECT_NEAR(elements[1].scaled_jacobian, 1, 1e-12);
+  EXPECT_TRUE(std::isnan(elements[2].e_g) && std::isnan(elements[2].e_d) && std::isnan(elements[2].scaled_jacobian));
+  EXPECT_NEAR(elements[3].e_d, k * (1 - (2 + 2 * h) / 4), 1e-12);
+  EXPECT_NEAR(elements[3].scaled_jacobian, h, 1e-12);
+  EXPECT_TRUE(std::isnan(elements[4].e_g) && std::isnan(elements[4].e_d));
+  EXPECT_NEAR(elements[4].scaled_jacobian, std::sqrt(2.0 / 3.0), 1e-12);
+  // The means are the measured quads' means.
+  EXPECT_EQ(metrics.unmeasured_elements, 1u);
+  EXPECT_NEAR(metrics.mean_e_g, (elements[0].e_g + elements[1].e_g + elements[3].e_g) / 3, 1e-15);
+  EXPECT_NEAR(metrics.mean_e_d, (elements[0].e_d + elements[1].e_d + elements[3].e_d) / 3, 1e-15);
 }
 
 TEST(Metrics, NoElementMeasuredLeavesZeroMeansAndSaysSo) {

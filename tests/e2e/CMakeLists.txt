@@ -29,6 +29,7 @@ set(e2e_cases
   metrics_command
   metrics_degenerate_quads
   metrics_boundary_matches_convert
+  metrics_elements_csv
   bench_mix
   surfaces
   attached_fields

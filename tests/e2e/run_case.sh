@@ -554,6 +554,43 @@ PY
     client metrics "$work/out.obj" --field nope
     expect_rc 2
     ;;
+  metrics_elements_csv)
+    # --elements-csv: a row per element of the written file, in its order; centres recomputed from the file's own
+    # corners, the quads' means equal to the summary's, and every triangle without e_g and e_d.
+    start_server
+    client convert "$data/plate_hole.msh" -o "$work/out.obj" --server "$address" --field uniform:30
+    expect_rc 0
+    client metrics "$work/out.obj" --field uniform:30 --metrics-json "$work/m.json" --elements-csv "$work/e.csv"
+    expect_rc 0
+    "$python" - "$work/out.obj" "$work/m.json" "$work/e.csv" <<'PY' || fail "the elements' CSV disagrees"
+import csv, json, sys
+v, faces = [], []
+for line in open(sys.argv[1]):
+    w = line.split()
+    if w and w[0] == "v": v.append([float(x) for x in w[1:4]])
+    if w and w[0] == "f": faces.append([int(x.split("/")[0]) - 1 for x in w[1:]])
+quads, tris = [f for f in faces if len(f) == 4], [f for f in faces if len(f) == 3]
+m = json.load(open(sys.argv[2]))
+rows = list(csv.DictReader(open(sys.argv[3])))
+assert [r["type"] for r in rows] == ["quad"] * len(quads) + ["triangle"] * len(tris), "rows: types or counts"
+bad = []
+for r, f in zip(rows, quads + tris):
+    centre = [sum(v[i][k] for i in f) / len(f) for k in range(3)]
+    if any(abs(float(r[a]) - c) > 1e-9 for a, c in zip("xyz", centre)): bad.append(("centre", r))
+    if not 0 < float(r["scaled_jacobian"]) <= 1: bad.append(("scaled_jacobian", r))
+    if len(f) == 3 and (r["e_g"] or r["e_d"]): bad.append(("triangle with e_g or e_d", r))
+q = rows[:len(quads)]
+for key in ("e_g", "e_d"):
+    mean = sum(float(r[key]) for r in q) / len(q)
+    if abs(mean - m[key]) > 1e-9: bad.append((key, mean, m[key]))
+if abs(max(float(r["e_g"]) for r in q) - m["max_e_g"]) > 1e-12: bad.append("max_e_g")
+if abs(min(float(r["scaled_jacobian"]) for r in rows) - m["min_scaled_jacobian"]) > 1e-12: bad.append("min sj")
+sys.exit(print(bad[:5]) or 1 if bad else 0)
+PY
+    client metrics "$work/out.obj" --elements-csv "$work/no/such/dir/e.csv"
+    expect_rc 1
+    expect_stderr "no/such/dir/e.csv: cannot open for writing"
+    ;;
   metrics_boundary_matches_convert)
     # Without the all-quad split the output has the input's boundary sides and its quads hold the input's
     # triangles: metrics builds the same boundary field as convert did and reports the same e_d and e_g.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -40,6 +41,14 @@ struct NodeDegrees {
   std::vector<uint8_t> on_boundary;
 };
 
+// One element's figures, for finding the bad ones (compute_metrics' `elements`): NaN where the element was not
+// measured (as Metrics::unmeasured_elements counts), and a triangle's e_g and e_d.
+struct ElementFigures {
+  double e_g = std::numeric_limits<double>::quiet_NaN();
+  double e_d = std::numeric_limits<double>::quiet_NaN();
+  double scaled_jacobian = std::numeric_limits<double>::quiet_NaN();
+};
+
 // Those of the quad-dominant mesh that pairing `mate` (pairing.hpp's Pairing::mate) makes of a validated `mesh`:
 // the edges of its triangles less each pair's shared side (a boundary edge stays one), without that mesh's edges.
 NodeDegrees paired_node_degrees(const TriMesh& mesh, const TriAdjacency& adjacency, std::span<const int32_t> mate);
@@ -57,7 +66,10 @@ struct FromPairing {
 // `quad_position` (empty: the mesh's order) is each quad's place in the order the means are summed in: the figures
 // of a renumbered mesh given the positions of its quads in the original are the original's, bit for bit.
 // `known` gives what scoring and pairing already computed: the same bits as computing it here.
+// `elements`, if given, is set to each element's figures: the quads' in the mesh's order, then the triangles'. The
+// means above are the means of its quads' (those measured).
 Metrics compute_metrics(const QuadMesh& mesh, const FieldView& field, int threads = 0,
-                        std::span<const uint32_t> quad_position = {}, const FromPairing& known = {});
+                        std::span<const uint32_t> quad_position = {}, const FromPairing& known = {},
+                        std::vector<ElementFigures>* elements = nullptr);
 
 }  // namespace quadify
