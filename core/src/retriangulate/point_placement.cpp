@@ -22,10 +22,20 @@ namespace quadify::detail {
 namespace {
 
 constexpr double kSpacing = 0.7;           // no two points nearer than this·h in the field's L∞ metric
-constexpr double kSegmentClearance = 0.5;  // no new point nearer than this·h to a kept segment
-constexpr double kAlignedDegrees = 10;     // a kept edge within this of the field's cross runs along it
-constexpr int kSizeSmoothing = 3;          // passes of neighbour averaging of the target length (a smooth lattice)
-constexpr int kRelaxPasses = 8;            // of relax(): each moves a point kRelaxStep of the way to its target
+constexpr double kSegmentClearance = 0.5;  // no new point nearer than this·h to a kept segment along the field, …
+// … and to one 45° across it, this (linear in the angle beyond kAlignedDegrees). Where the field crosses a wall, the
+// lattice's points lie at every distance from it, and the clearance of a wall along it cut the last points before it
+// too: a strip up to 1.5 h wide that the boundary's vertices and the lattice triangulate unevenly. With 0.3, over
+// remesh_strip.py's 18 meshes at 1k and 10k, repair's mean e_g under uniform:30 0.1369 → 0.1273 (better on 13, worse
+// on 3), under circular 0.1440 → 0.1394 (better on 7, worse on 2); no row under the boundary field changes. Held out,
+// better on all 16 meshes under uniform:30; under circular 13 unchanged, a square with a hole at 1k 33 % worse
+// (docs/QUALITY.md, session 23). relax() moves a point at most half kSegmentClearance·h, less than this: none crosses
+// a segment.
+constexpr double kObliqueClearance = 0.3;
+static_assert(0.5 * kSegmentClearance < kObliqueClearance);
+constexpr double kAlignedDegrees = 10;  // a kept edge within this of the field's cross runs along it
+constexpr int kSizeSmoothing = 3;       // passes of neighbour averaging of the target length (a smooth lattice)
+constexpr int kRelaxPasses = 8;         // of relax(): each moves a point kRelaxStep of the way to its target
 constexpr double kRelaxStep = 0.8;
 constexpr double kRelaxStill = 1e-4;  // a point that moves less than this·h in a pass is still (relax())
 // relax() moves a quadtree's corner only within this many edges of the triangulation from a point the tree did not
@@ -561,7 +571,8 @@ class PointPlacement::Impl {
       const QuadTree::Corner& corner = corners[c];
       const std::optional<TreePoint> point = back(corner, Point2(corner.at + nudge(corner.key, corner.size)));
       Site site;
-      if (!point || !site_at(point->at, corner.tag, point->u, site) || !clear_of_segments(point->at, site.h)) continue;
+      if (!point || !site_at(point->at, corner.tag, point->u, site) || !clear_of_segments(point->at, site.h, &site.u))
+        continue;
       site.h = point->h;
       add_point(point->at, site);
     }
@@ -811,7 +822,7 @@ class PointPlacement::Impl {
           const double longest = 0.5 * kSegmentClearance * h, length = move.norm();
           if (length > longest) move *= longest / length;
           const Point2 moved_to = at[p] + move;
-          if (length > kRelaxStill * h && clear_of_segments(moved_to, h)) next[p] = moved_to, moved[p] = 1;
+          if (length > kRelaxStill * h && clear_of_segments(moved_to, h, &u)) next[p] = moved_to, moved[p] = 1;
         }
       });
       if (pass + 1 < kRelaxPasses)
@@ -907,10 +918,13 @@ class PointPlacement::Impl {
 
   // Whether p may be a new point: inside the domain, clear of the kept segments and of every point (L∞ spacing·h).
   bool accept(const Point2& p, int32_t start, const Point2& fallback, Site& site, double spacing = kSpacing) const {
-    return site_at(p, start, fallback, site) && clear_of_segments(p, site.h) && clear_of_points(p, site, spacing);
+    return site_at(p, start, fallback, site) && clear_of_segments(p, site.h, &site.u) &&
+           clear_of_points(p, site, spacing);
   }
 
-  bool clear_of_segments(const Point2& p, double h) const {
+  // Whether p lies at least kSegmentClearance·h from every kept segment; with the field's arm u at p, only
+  // segment_clearance(…, u)·h from each.
+  bool clear_of_segments(const Point2& p, double h, const Point2* u = nullptr) const {
     const auto& V = in_.mesh.vertices;
     const double clearance = kSegmentClearance * h;
     const Point2 reach = Point2::Constant(clearance);
@@ -918,7 +932,11 @@ class PointPlacement::Impl {
     grid_.for_cells(p - reach, p + reach, [&](size_t c) {
       for (uint32_t k = segment_start_[c]; clear && k < segment_start_[c + 1]; ++k) {
         const auto& s = in_.segments[segment_in_cell_[k]];
-        clear = segment_distance2(p, xy(V[s[0]]), xy(V[s[1]])).first >= clearance * clearance;
+        const Point2 a = xy(V[s[0]]), b = xy(V[s[1]]);
+        const double d2 = segment_distance2(p, a, b).first;
+        if (d2 >= clearance * clearance) continue;
+        const double oblique = u != nullptr ? segment_clearance(b - a, *u) * h : clearance;
+        clear = d2 >= oblique * oblique;
       }
     });
     return clear;
@@ -1067,6 +1085,15 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
     if (!is_kept[v] && h[v] > 0)
       h[v] = reference * std::pow(kLevel, std::round(std::log(h[v] / reference) / log_level));
   return h;
+}
+
+double segment_clearance(const Point2& along, const Point2& u) {
+  const double length = along.norm();
+  if (!(length > 0)) return kSegmentClearance;
+  const double cosine = std::max(std::abs(along.dot(u)), std::abs(along.dot(turn_left(u)))) / length;
+  const double degrees = std::acos(std::min(1.0, cosine)) * 180 / std::numbers::pi;  // 0 to 45
+  const double t = std::clamp((degrees - kAlignedDegrees) / (45 - kAlignedDegrees), 0.0, 1.0);
+  return kSegmentClearance + t * (kObliqueClearance - kSegmentClearance);
 }
 
 double front_step(double from, double target) {

@@ -51,6 +51,10 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
 // where it doubles, drops every other one). Both positive.
 double front_step(double from, double target);
 
+// The clearance (of h) a new point keeps from a kept segment running `along` (nonzero), the field's arm u there (unit):
+// 0.5 where the segment runs along the field's cross (within 10°), falling linearly with the angle to 0.3 at 45°.
+double segment_clearance(const Point2& along, const Point2& u);
+
 // New points of the domain, none of them a kept vertex, in a deterministic order.
 class PointPlacement {
  public:
