@@ -812,6 +812,52 @@ TEST(Remesh, LatticePointsComeNearerToAWallTheFieldCrosses) {
   EXPECT_GE(nearest(along), 0.5 - 1e-12);
 }
 
+// The clearance bounds the points from below too. The centre-cut grid with every other boundary vertex taken out
+// (a boundary spacing of 2 against legs of √½ inside, triangulated again) leaves the lattice room by the walls
+// between the kept vertices. Under fields that cross the sides at 12° to 45° no new point comes nearer to a side
+// than that angle's clearance (0.5 − 0.2·(θ − 10°)/35°) times the least target length at any vertex (each point's
+// own length is an average of the vertices').
+TEST(Remesh, NoNewPointComesNearerToAWallThanItsClearance) {
+  const int n = 12;
+  const TriMesh grid = centre_cut_grid(n);
+  std::vector<Point2> points;
+  for (const Point3& p : grid.vertices) {
+    const bool on_side = p.x() == 0 || p.y() == 0 || p.x() == n || p.y() == n;
+    if (!on_side || (static_cast<int>(p.x()) % 2 == 0 && static_cast<int>(p.y()) % 2 == 0)) points.push_back(xy(p));
+  }
+  std::vector<Index> ring;  // the boundary counter-clockwise from (0, 0)
+  auto boundary_index = [&](double x, double y) {
+    for (size_t k = 0; k < points.size(); ++k)
+      if (points[k].x() == x && points[k].y() == y) return static_cast<Index>(k);
+    return Index{0};
+  };
+  for (int i = 0; i < n; i += 2) ring.push_back(boundary_index(i, 0));
+  for (int j = 0; j < n; j += 2) ring.push_back(boundary_index(n, j));
+  for (int i = n; i > 0; i -= 2) ring.push_back(boundary_index(i, n));
+  for (int j = n; j > 0; j -= 2) ring.push_back(boundary_index(0, j));
+  std::vector<std::array<Index, 2>> segments;
+  for (size_t k = 0; k < ring.size(); ++k) segments.push_back({ring[k], ring[(k + 1) % ring.size()]});
+  detail::Triangulation cdt;
+  ASSERT_TRUE(detail::constrained_delaunay(points, segments, nullptr, cdt).is_ok());
+  TriMesh mesh;
+  for (const Point2& p : points) mesh.vertices.emplace_back(p.x(), p.y(), 0);
+  mesh.triangles = cdt.triangles;
+  const std::vector<double> lengths = detail::vertex_target_lengths(mesh);
+  const double least = *std::min_element(lengths.begin(), lengths.end());
+  for (double degrees : {12.0, 30.0, 45.0}) {
+    SCOPED_TRACE(degrees);
+    const Remeshed r = remesh(mesh, uniform_field(degrees), nullptr, /*relax_on_quads=*/false);
+    ASSERT_TRUE(r.status.is_ok()) << r.status.message();
+    const double bound = (0.5 - 0.2 * (degrees - 10) / 35) * least;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t a = ring.size(); a < r.out.vertices.size(); ++a) {
+      const Point2 p = xy(r.out.vertices[a]);
+      nearest = std::min({nearest, p.x(), p.y(), n - p.x(), n - p.y()});
+    }
+    EXPECT_GE(nearest, bound - 1e-12);
+  }
+}
+
 // The seam templates' polygon (counter-clockwise corners) with the template's points inside, triangulated (every
 // side of the polygon a segment) and paired by greedy at a = 0.5 with the field at 0°: the quads, each as the set
 // of its corners (polygon corners 0.., the points after them), and how many triangles were left.
