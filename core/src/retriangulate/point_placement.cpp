@@ -81,6 +81,12 @@ static_assert(kStepGrowth * kStepShrink > 2);
 // their repair e_g at 10k; at 0.9 only the boundary field's rows change (docs/QUALITY.md, session 22).
 constexpr double kCarryShare = 0.9;
 
+// The L∞ norm of d in the field's frame (u, turn_left(u)), u unit: for a unit d, the cosine of its angle from the
+// nearer arm of the cross.
+inline double frame_norm(const Point2& d, const Point2& u) {
+  return std::max(std::abs(d.dot(u)), std::abs(d.dot(turn_left(u))));
+}
+
 // Whether the target length changes across the domain: the 90th percentile of h above kLevel times its 10th.
 bool graded(std::vector<double> h) {
   if (h.size() < 2) return false;
@@ -386,11 +392,8 @@ class PointPlacement::Impl {
   // it, unit), within kAlignedDegrees: p seeds a front.
   bool runs_along(const Point2& p, const Point2& u, std::span<const uint32_t> others) const {
     const double aligned = std::cos(kAlignedDegrees * std::numbers::pi / 180);
-    const Point2 v = turn_left(u);
-    for (Index other : others) {
-      const Point2 d = (xy(in_.mesh.vertices[other]) - p).normalized();
-      if (std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) < aligned) return false;
-    }
+    for (Index other : others)
+      if (frame_norm((xy(in_.mesh.vertices[other]) - p).normalized(), u) < aligned) return false;
     return !others.empty();
   }
 
@@ -728,11 +731,8 @@ class PointPlacement::Impl {
     if (p.size() > site.size() || near.size() != p.size()) return false;
     for (size_t i = 0; i < p.size(); ++i) {
       if (!fits(p[i], near[i], clearance, spacing, site[i])) return false;
-      const Point2 u = site[i].u, v = turn_left(u);
-      for (size_t j = 0; j < i; ++j) {
-        const Point2 d = p[j] - p[i];
-        if (std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) < spacing * site[i].h) return false;
-      }
+      for (size_t j = 0; j < i; ++j)
+        if (frame_norm(p[j] - p[i], site[i].u) < spacing * site[i].h) return false;
     }
     for (size_t i = 0; i < p.size(); ++i) add_point(p[i], site[i]);
     return true;
@@ -955,14 +955,12 @@ class PointPlacement::Impl {
 
   bool clear_of_points(const Point2& p, const Site& site, double spacing) const {
     const double r = spacing * site.h;
-    const Point2 u = site.u, v = turn_left(u);
+    const Point2 u = site.u;
     const Point2 box = Point2::Constant(r * (std::abs(u.x()) + std::abs(u.y())));  // the turned square's box
     bool clear = true;
     grid_.for_cells(p - box, p + box, [&](size_t c) {
-      for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)]) {
-        const Point2 d = points_[static_cast<size_t>(q)] - p;
-        clear = std::max(std::abs(d.dot(u)), std::abs(d.dot(v))) >= r;
-      }
+      for (int32_t q = point_head_[c]; clear && q != kNone; q = point_next_[static_cast<size_t>(q)])
+        clear = frame_norm(points_[static_cast<size_t>(q)] - p, u) >= r;
     });
     return clear;
   }
@@ -1090,7 +1088,7 @@ std::vector<double> quantized_target_lengths(std::vector<double> h, std::span<co
 double segment_clearance(const Point2& along, const Point2& u) {
   const double length = along.norm();
   if (!(length > 0)) return kSegmentClearance;
-  const double cosine = std::max(std::abs(along.dot(u)), std::abs(along.dot(turn_left(u)))) / length;
+  const double cosine = frame_norm(along, u) / length;
   const double degrees = std::acos(std::min(1.0, cosine)) * 180 / std::numbers::pi;  // 0 to 45
   const double t = std::clamp((degrees - kAlignedDegrees) / (45 - kAlignedDegrees), 0.0, 1.0);
   return kSegmentClearance + t * (kObliqueClearance - kSegmentClearance);
